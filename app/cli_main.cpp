@@ -1,0 +1,177 @@
+// standee-cli: the pipeline without a window (product.md §7). Thin: parse arguments, call core.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "standee/authoring/import_folder.h"
+#include "standee/authoring/mannequin.h"
+#include "standee/authoring/project_files.h"
+#include "standee/runtime/file_io.h"
+
+namespace {
+
+using Args = std::vector<std::string_view>;
+
+struct Command {
+  std::string_view name;
+  std::string_view usage;
+  std::string_view help;
+  std::function<int(const Args&)> run;
+};
+
+void printDiagnostic(const char* kind, const standee::Error& error) {
+  std::fprintf(stderr, "%s%s\n", kind, error.message().c_str());
+}
+
+bool wantsHelp(const Args& args) {
+  for (auto a : args) {
+    if (a == "--help" || a == "-h") return true;
+  }
+  return false;
+}
+
+// Splits "-o X" style options from positional arguments. Returns false on a malformed option.
+struct Parsed {
+  std::vector<std::string> positional;
+  std::vector<std::pair<std::string, std::string>> options;
+  [[nodiscard]] const std::string* option(std::string_view name) const {
+    for (const auto& [key, value] : options) {
+      if (key == name) return &value;
+    }
+    return nullptr;
+  }
+};
+
+bool parseArgs(const Args& args, std::initializer_list<std::string_view> valueOptions, Parsed& out) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    if (a.size() > 1 && a[0] == '-') {
+      bool known = false;
+      for (auto o : valueOptions) known = known || o == a;
+      if (!known) {
+        std::fprintf(stderr, "standee-cli: unknown option '%.*s'\n", static_cast<int>(a.size()), a.data());
+        return false;
+      }
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "standee-cli: option '%.*s' needs a value\n", static_cast<int>(a.size()), a.data());
+        return false;
+      }
+      out.options.emplace_back(std::string(a), std::string(args[++i]));
+    } else {
+      out.positional.emplace_back(a);
+    }
+  }
+  return true;
+}
+
+int runValidate(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {}, parsed) || parsed.positional.size() != 1) {
+    std::fprintf(stderr, "usage: standee-cli validate PROJECT.json\n");
+    return 2;
+  }
+  const auto diagnostics = standee::authoring::validateProjectFile(parsed.positional[0]);
+  for (const auto& w : diagnostics.warnings) printDiagnostic("warning: ", w);
+  for (const auto& e : diagnostics.errors) printDiagnostic("", e);
+  if (!diagnostics.ok()) {
+    std::fprintf(stderr, "%zu error(s)\n", diagnostics.errors.size());
+    return 1;
+  }
+  std::printf("%s: ok\n", parsed.positional[0].c_str());
+  return 0;
+}
+
+int runImport(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o"}, parsed) || parsed.positional.size() != 1 || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli import DIR -o PROJECT.json\n");
+    return 2;
+  }
+  auto imported = standee::authoring::importFolder(parsed.positional[0], *parsed.option("-o"));
+  if (!imported) {
+    printDiagnostic("", imported.error());
+    return 1;
+  }
+  for (const auto& w : imported->warnings) printDiagnostic("warning: ", w);
+  std::printf("imported %zu parts into %s\n", imported->project.parts.size(), parsed.option("-o")->c_str());
+  return 0;
+}
+
+int runMannequin(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o"}, parsed) || !parsed.positional.empty() || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR\n");
+    return 2;
+  }
+  const std::filesystem::path folder = *parsed.option("-o");
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
+    return 1;
+  }
+  if (auto written = standee::authoring::writeMannequinProject(folder); !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  std::printf("wrote %s\n", (folder / "mannequin.json").c_str());
+  return 0;
+}
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"validate", "validate PROJECT.json",
+       "Checks a project file and every file it refers to. Prints one line per problem as\n"
+       "\"FILE: where: what\" and exits 1 if there is any error, 0 otherwise. Warnings (unknown\n"
+       "fields, empty joint masks) do not fail validation.",
+       runValidate},
+      {"import", "import DIR -o PROJECT.json",
+       "Imports the folder layout DIR/<part>/<view>.png (full-canvas layers sharing one canvas\n"
+       "size) with optional joint masks DIR/<part>/<view>.joint-<neighbour>.png. Each layer is\n"
+       "trimmed and written to drawings/<part>/ beside PROJECT.json; a view without a drawing is\n"
+       "marked absent. Never overwrites an input file.",
+       runImport},
+      {"mannequin", "mannequin -o DIR",
+       "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"
+       "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
+       "the same build writes byte-identical files.",
+       runMannequin},
+  };
+  return table;
+}
+
+void printUsage(std::FILE* to) {
+  std::fprintf(to, "usage: standee-cli COMMAND [ARGS]   (standee-cli COMMAND --help for details)\n\ncommands:\n");
+  for (const Command& c : commands()) std::fprintf(to, "  standee-cli %.*s\n", static_cast<int>(c.usage.size()), c.usage.data());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args(argv + 1, argv + argc);
+  if (args.empty()) {
+    printUsage(stderr);
+    return 2;
+  }
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    printUsage(stdout);
+    return 0;
+  }
+  for (const Command& c : commands()) {
+    if (c.name != args[0]) continue;
+    Args rest(args.begin() + 1, args.end());
+    if (wantsHelp(rest)) {
+      std::printf("usage: standee-cli %.*s\n\n%.*s\n", static_cast<int>(c.usage.size()), c.usage.data(),
+                  static_cast<int>(c.help.size()), c.help.data());
+      return 0;
+    }
+    return c.run(rest);
+  }
+  std::fprintf(stderr, "standee-cli: unknown command '%s'\n", argv[1]);
+  printUsage(stderr);
+  return 2;
+}

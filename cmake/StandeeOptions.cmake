@@ -1,0 +1,14 @@
+# Compiler options shared by every Standee target: strict warnings and the sanitizer build.
+add_library(standee_options INTERFACE)
+target_compile_options(standee_options INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+  -Woverloaded-virtual -Wimplicit-fallthrough -Wformat=2>
+  $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic>)
+if(STANDEE_STRICT)
+  target_compile_options(standee_options INTERFACE -Werror)
+endif()
+if(STANDEE_SANITIZE)
+  target_compile_options(standee_options INTERFACE -fsanitize=address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(standee_options INTERFACE -fsanitize=address,undefined)
+endif()

@@ -1,0 +1,10 @@
+# standee_authoring: document, import, meshing, fitting, transition build, saving. GPL-3.0-or-later.
+# May use everything the runtime uses plus CGAL; must not include ImGui, GLFW or GL (tests/arch).
+add_library(standee_authoring STATIC
+  src/atomic_file.cpp
+  src/import_folder.cpp
+  src/layers.cpp
+  src/mannequin.cpp
+  src/project_files.cpp)
+target_include_directories(standee_authoring PUBLIC include)
+target_link_libraries(standee_authoring PUBLIC standee_runtime PRIVATE standee_options CGAL::CGAL)

@@ -1,0 +1,84 @@
+// The procedural mannequin: our ground-truth character (product.md §5).
+// A 3D figure of simple solids, rendered by our own CPU ray caster into per-part drawings for
+// the eight views, with joint masks, true depths and truth renders at any azimuth/elevation.
+// Everything is deterministic: the same parameters give byte-identical files.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "standee/runtime/expected.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/views.h"
+
+namespace standee::authoring {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+/// A solid of a part. Ellipsoid: centre + radii along the world axes. Capsule: segment a-b, radius.
+struct Solid {
+  enum class Kind { Ellipsoid, Capsule } kind = Kind::Ellipsoid;
+  Vec3 a;       ///< Ellipsoid centre, or capsule start.
+  Vec3 b;       ///< Capsule end (unused for ellipsoids).
+  Vec3 radii;   ///< Ellipsoid radii; capsule radius in radii.x.
+};
+
+/// Surface pattern, computed from the 3D surface point in the part's own frame, so it moves
+/// with the surface from view to view (texture motion stays visible).
+enum class Pattern { Plain, Stripes, Rings, Dots, Pupil };
+
+struct MannequinPart {
+  std::string name;
+  std::vector<Solid> solids;
+  std::array<unsigned char, 3> colour{};
+  std::array<unsigned char, 3> patternColour{};
+  Pattern pattern = Pattern::Plain;
+  double patternScale = 0.05;  ///< World units per pattern period.
+  Vec3 axis{0, 1, 0};          ///< Stripe/ring axis (limb direction).
+  Vec3 centre;                 ///< Reference point for depth and pattern frame.
+};
+
+/// The character: +y up, facing +z, its right hand on the -x side, standing at the origin (metres).
+struct Mannequin {
+  std::vector<MannequinPart> parts;
+};
+
+struct MannequinParams {
+  int canvasWidth = 480;
+  int canvasHeight = 720;
+  double pixelsPerUnit = 360;  ///< Canvas pixels per metre.
+  int supersample = 3;         ///< Rays per pixel per axis (anti-aliasing).
+};
+
+/// The 19-part mannequin in a walking pose (right arm and left leg forward).
+Mannequin buildMannequin();
+
+/// Canvas point that the character's origin (between the feet, on the ground) projects to.
+std::array<double, 2> mannequinAnchor(const MannequinParams& params);
+
+/// The true 3D mannequin seen from azimuth/elevation (degrees, product.md §1), orthographic,
+/// mapping the canvas 1:1 (same scale and anchor as the drawings). Straight-alpha RGBA.
+Image renderMannequinTruth(const Mannequin& mannequin, double azimuthDeg, double elevationDeg,
+                           const MannequinParams& params);
+
+/// One part drawn alone in a view (a full-canvas layer), with its two joint masks: pixels whose
+/// surface point is also visible in the neighbouring view ([0] toward k-1, [1] toward k+1).
+struct MannequinLayer {
+  Image drawing;
+  std::array<Image, 2> jointMasks;
+  double visibleFraction = 0;  ///< Share of the layer's pixels not hidden by other parts.
+};
+MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part, View view, const MannequinParams& params);
+
+/// Signed depth of a part's reference point toward the viewer of `view` (metres; + = nearer).
+double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view);
+
+/// Writes the sample project into `folder`: mannequin.json, drawings/, truth/ (renders at every
+/// view centre and sector boundary, depths.json). Parts hidden in a view are marked absent.
+Status writeMannequinProject(const std::filesystem::path& folder, const MannequinParams& params = {});
+
+}  // namespace standee::authoring

@@ -1,0 +1,13 @@
+# standee_runtime: what engines link. MIT-licensed (LICENSE beside this file).
+# May use Eigen, nlohmann_json and stb_image only: no CGAL, no GL, no ImGui (tests/arch checks).
+add_library(standee_runtime STATIC
+  src/expected.cpp
+  src/file_io.cpp
+  src/image.cpp
+  src/project.cpp
+  src/project_json.cpp
+  src/views.cpp)
+target_include_directories(standee_runtime PUBLIC include)
+target_link_libraries(standee_runtime
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE standee_options PkgConfig::STB)

@@ -1,0 +1,27 @@
+// Hard limits shared by every loader in Standee. Inputs over a limit are refused before any
+// expensive work (decoding, allocating) is done, with an Error that names the limit.
+#pragma once
+
+#include <cstdint>
+
+namespace standee::limits {
+
+/// Largest accepted file on disk for a project JSON.
+inline constexpr std::uint64_t kMaxJsonFileBytes = 32ull << 20;
+/// Largest accepted image file (compressed bytes).
+inline constexpr std::uint64_t kMaxImageFileBytes = 64ull << 20;
+/// Largest image side in pixels, either axis.
+inline constexpr int kMaxImageSide = 8192;
+/// Largest decoded image, RGBA8 bytes (a 8192x8192 image is 256 MiB; we allow 128 MiB).
+inline constexpr std::uint64_t kMaxDecodedImageBytes = 128ull << 20;
+/// Deepest JSON nesting accepted (objects and arrays).
+inline constexpr int kMaxJsonDepth = 64;
+/// Counts in a project.
+inline constexpr int kMaxParts = 512;
+inline constexpr int kMaxPinsPerPart = 4096;
+/// Longest accepted string in a project (names, paths).
+inline constexpr std::size_t kMaxStringBytes = 4096;
+/// Canvas side limit (same as images: a drawing cannot be larger than a canvas we could draw).
+inline constexpr int kMaxCanvasSide = kMaxImageSide;
+
+}  // namespace standee::limits

@@ -1,0 +1,127 @@
+#include "standee/runtime/image.h"
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/limits.h"
+
+namespace standee {
+namespace {
+
+constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+bool hasPngSignature(std::span<const std::uint8_t> bytes) {
+  return bytes.size() >= kPngSignature.size() && std::equal(kPngSignature.begin(), kPngSignature.end(), bytes.begin());
+}
+
+struct StbFree {
+  void operator()(unsigned char* data) const { stbi_image_free(data); }
+};
+
+}  // namespace
+
+Expected<ImageSize> probePng(std::span<const std::uint8_t> bytes, std::string_view fileName) {
+  const std::string name(fileName);
+  if (!hasPngSignature(bytes)) return Error{name, "", "not a PNG file (bad signature)"};
+  // The IHDR chunk is first and fixed: width and height are big-endian at bytes 16..23.
+  if (bytes.size() < 33) return Error{name, "", "PNG file is truncated (no complete header)"};
+  if (std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) return Error{name, "", "PNG file has no IHDR header chunk"};
+  auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
+           (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
+  };
+  const std::uint32_t width = be32(16);
+  const std::uint32_t height = be32(20);
+  if (width == 0 || height == 0) return Error{name, "", "PNG header claims an empty image"};
+  if (width > static_cast<std::uint32_t>(limits::kMaxImageSide) ||
+      height > static_cast<std::uint32_t>(limits::kMaxImageSide)) {
+    return Error{name, "",
+                 "image is " + std::to_string(width) + "x" + std::to_string(height) +
+                     " pixels, over the limit of " + std::to_string(limits::kMaxImageSide) + " per side"};
+  }
+  const std::uint64_t decoded = std::uint64_t{width} * height * 4;
+  if (decoded > limits::kMaxDecodedImageBytes) {
+    return Error{name, "",
+                 "image is " + std::to_string(width) + "x" + std::to_string(height) + " pixels (" +
+                     std::to_string(decoded >> 20) + " MiB decoded), over the limit of " +
+                     std::to_string(limits::kMaxDecodedImageBytes >> 20) + " MiB"};
+  }
+  return ImageSize{static_cast<int>(width), static_cast<int>(height)};
+}
+
+Expected<Image> decodePng(std::span<const std::uint8_t> bytes, std::string_view fileName) {
+  auto size = probePng(bytes, fileName);
+  if (!size) return size.error();
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    return Error{std::string(fileName), "", "PNG file too large"};
+  }
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::unique_ptr<unsigned char, StbFree> data(
+      stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width, &height, &channels, 4));
+  if (!data) {
+    const char* reason = stbi_failure_reason();
+    return Error{std::string(fileName), "", std::string("corrupt PNG: ") + (reason ? reason : "decoder failed")};
+  }
+  if (width != size->width || height != size->height) {
+    return Error{std::string(fileName), "", "corrupt PNG: decoded size differs from its header"};
+  }
+  Image image(width, height);
+  std::memcpy(image.rgba.data(), data.get(), image.rgba.size());
+  return image;
+}
+
+Expected<Image> loadPng(const std::filesystem::path& path) {
+  auto bytes = readFileBytes(path, limits::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  return decodePng(*bytes, displayPath(path));
+}
+
+std::vector<std::uint8_t> encodePng(const Image& image) {
+  STANDEE_ASSERT(!image.empty() && image.rgba.size() == static_cast<std::size_t>(image.width) * image.height * 4,
+                 "standee::encodePng(): image is empty or its pixel buffer has the wrong size");
+  std::vector<std::uint8_t> out;
+  auto append = [](void* context, void* data, int size) {
+    auto* target = static_cast<std::vector<std::uint8_t>*>(context);
+    const auto* begin = static_cast<const std::uint8_t*>(data);
+    target->insert(target->end(), begin, begin + size);
+  };
+  stbi_write_png_to_func(append, &out, image.width, image.height, 4, image.rgba.data(), image.width * 4);
+  return out;
+}
+
+PixelRect opaqueBounds(const Image& image) {
+  int minX = image.width, minY = image.height, maxX = -1, maxY = -1;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      if (image.alpha(x, y) == 0) continue;
+      minX = std::min(minX, x);
+      maxX = std::max(maxX, x);
+      minY = std::min(minY, y);
+      maxY = std::max(maxY, y);
+    }
+  }
+  if (maxX < 0) return {};
+  return {minX, minY, maxX - minX + 1, maxY - minY + 1};
+}
+
+Image crop(const Image& image, const PixelRect& rect) {
+  STANDEE_ASSERT(rect.x >= 0 && rect.y >= 0 && rect.x + rect.width <= image.width &&
+                     rect.y + rect.height <= image.height && !rect.empty(),
+                 "standee::crop(): rectangle is empty or outside the image");
+  Image out(rect.width, rect.height);
+  for (int y = 0; y < rect.height; ++y) {
+    std::memcpy(out.pixel(0, y), image.pixel(rect.x, rect.y + y), static_cast<std::size_t>(rect.width) * 4);
+  }
+  return out;
+}
+
+}  // namespace standee

@@ -1,0 +1,566 @@
+// Project JSON v1: reader with JSON-pointer diagnostics and canonical writer.
+#include "standee/runtime/project_json.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/limits.h"
+
+namespace standee {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// JSON pointer token escaping (RFC 6901).
+std::string pointerToken(std::string_view token) {
+  std::string out;
+  for (char c : token) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string child(const std::string& path, std::string_view key) { return path + "/" + pointerToken(key); }
+std::string child(const std::string& path, std::size_t index) { return path + "/" + std::to_string(index); }
+std::string shown(const std::string& path) { return path.empty() ? std::string("/") : path; }
+
+// Deepest nesting of objects and arrays, found without parsing (so a hostile file cannot make the
+// recursive parser run out of stack).
+int nestingDepth(std::string_view text) {
+  int depth = 0;
+  int deepest = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        inString = false;
+      }
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '{' || c == '[') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+const char* typeName(const Json& value) {
+  if (value.is_null()) return "null";
+  if (value.is_boolean()) return "a boolean";
+  if (value.is_number()) return "a number";
+  if (value.is_string()) return "a string";
+  if (value.is_array()) return "an array";
+  return "an object";
+}
+
+// Collects diagnostics while walking the document; every accessor reports its own problems.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  void error(const std::string& path, std::string what) { diagnostics.errors.push_back({file_, shown(path), std::move(what)}); }
+  void warning(const std::string& path, std::string what) {
+    diagnostics.warnings.push_back({file_, shown(path), std::move(what)});
+  }
+
+  // Warns about keys of `object` that are not in `known`.
+  void checkKeys(const Json& object, const std::string& path, std::initializer_list<std::string_view> known) {
+    for (const auto& item : object.items()) {
+      bool isKnown = false;
+      for (std::string_view key : known) isKnown = isKnown || key == item.key();
+      if (!isKnown) warning(child(path, item.key()), "unknown field, ignored");
+    }
+  }
+
+  const Json* object(const Json& parent, const std::string& path, std::string_view key, bool required) {
+    const Json* value = find(parent, path, key, required);
+    if (value && !value->is_object()) {
+      error(child(path, key), std::string("expected an object, found ") + typeName(*value));
+      return nullptr;
+    }
+    return value;
+  }
+
+  const Json* array(const Json& parent, const std::string& path, std::string_view key, bool required) {
+    const Json* value = find(parent, path, key, required);
+    if (value && !value->is_array()) {
+      error(child(path, key), std::string("expected an array, found ") + typeName(*value));
+      return nullptr;
+    }
+    return value;
+  }
+
+  std::string string(const Json& parent, const std::string& path, std::string_view key, bool required) {
+    const Json* value = find(parent, path, key, required);
+    if (!value) return {};
+    if (!value->is_string()) {
+      error(child(path, key), std::string("expected a string, found ") + typeName(*value));
+      return {};
+    }
+    auto text = value->get<std::string>();
+    if (text.size() > limits::kMaxStringBytes) {
+      error(child(path, key), "string is longer than " + std::to_string(limits::kMaxStringBytes) + " bytes");
+      return {};
+    }
+    for (unsigned char c : text) {
+      if (c < 0x20) {
+        error(child(path, key), "string contains a control character");
+        return {};
+      }
+    }
+    return text;
+  }
+
+  // A finite number in [lo, hi] (or (lo, hi] when loOpen).
+  double number(const Json& parent, const std::string& path, std::string_view key, bool required, double fallback,
+                double lo, double hi, bool loOpen = false) {
+    const Json* value = find(parent, path, key, required);
+    if (!value) return fallback;
+    return checkNumber(*value, child(path, key), fallback, lo, hi, loOpen);
+  }
+
+  double checkNumber(const Json& value, const std::string& path, double fallback, double lo, double hi,
+                     bool loOpen = false) {
+    if (!value.is_number()) {
+      error(path, std::string("expected a number, found ") + typeName(value));
+      return fallback;
+    }
+    const double x = value.get<double>();
+    if (!std::isfinite(x) || x < lo || x > hi || (loOpen && x == lo)) {
+      error(path, "value " + value.dump() + " is outside " + (loOpen ? "(" : "[") + format(lo) + ", " + format(hi) + "]");
+      return fallback;
+    }
+    return x;
+  }
+
+  long long integer(const Json& parent, const std::string& path, std::string_view key, bool required,
+                    long long fallback, long long lo, long long hi) {
+    const Json* value = find(parent, path, key, required);
+    if (!value) return fallback;
+    if (!value->is_number_integer()) {
+      error(child(path, key), std::string("expected an integer, found ") +
+                                  (value->is_number() ? "a fractional number" : typeName(*value)));
+      return fallback;
+    }
+    const long long x = value->is_number_unsigned() && value->get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
+                            ? hi + 1
+                            : value->get<long long>();
+    if (x < lo || x > hi) {
+      error(child(path, key), "value " + value->dump() + " is outside [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "]");
+      return fallback;
+    }
+    return x;
+  }
+
+  bool boolean(const Json& parent, const std::string& path, std::string_view key, bool fallback) {
+    const Json* value = find(parent, path, key, false);
+    if (!value) return fallback;
+    if (!value->is_boolean()) {
+      error(child(path, key), std::string("expected true or false, found ") + typeName(*value));
+      return fallback;
+    }
+    return value->get<bool>();
+  }
+
+  // [x, y] with finite numbers.
+  Vec2 point(const Json& value, const std::string& path) {
+    if (!value.is_array() || value.size() != 2) {
+      error(path, "expected [x, y], found " + std::string(typeName(value)));
+      return {};
+    }
+    const double lim = 1e9;
+    return {checkNumber(value[0], child(path, std::size_t{0}), 0, -lim, lim),
+            checkNumber(value[1], child(path, std::size_t{1}), 0, -lim, lim)};
+  }
+
+  Vec2 point(const Json& parent, const std::string& path, std::string_view key, bool required) {
+    const Json* value = find(parent, path, key, required);
+    return value ? point(*value, child(path, key)) : Vec2{};
+  }
+
+  // A file path relative to the project file.
+  std::string relativePath(const Json& parent, const std::string& path, std::string_view key, bool required) {
+    std::string text = string(parent, path, key, required);
+    if (text.empty()) {
+      if (required && find(parent, path, key, false)) error(child(path, key), "path is empty");
+      return text;
+    }
+    const std::filesystem::path asPath(text);
+    if (asPath.is_absolute() || text.front() == '/' || text.front() == '\\' ||
+        (text.size() > 1 && text[1] == ':')) {
+      error(child(path, key), "path '" + text + "' must be relative to the project file");
+      return {};
+    }
+    return text;
+  }
+
+  ProjectDiagnostics diagnostics;
+
+ private:
+  const Json* find(const Json& parent, const std::string& path, std::string_view key, bool required) {
+    auto it = parent.find(std::string(key));
+    if (it == parent.end()) {
+      if (required) error(child(path, key), "missing required field");
+      return nullptr;
+    }
+    return &*it;
+  }
+
+  static std::string format(double x) {
+    Json j = x;
+    return j.dump();
+  }
+
+  std::string file_;
+};
+
+bool validPartName(const std::string& name) {
+  if (name.empty()) return false;
+  for (unsigned char c : name) {
+    if (!(std::isalnum(c) || c == '_' || c == '-' || c == '.')) return false;
+  }
+  return name != "." && name != "..";
+}
+
+void readSettingsInto(Reader& reader, const Json& object, const std::string& path, CharacterSettings& settings) {
+  settings.zeta = reader.number(object, path, "zeta", false, settings.zeta, 0, 1e6, true);
+  settings.xi = reader.number(object, path, "xi", false, settings.xi, 0, 1);
+  settings.thresholdHalfWidthDeg =
+      reader.number(object, path, "thresholdHalfWidthDeg", false, settings.thresholdHalfWidthDeg, 0, 22.5, true);
+}
+
+void readOverrides(Reader& reader, const Json& object, const std::string& path, PartOverrides& overrides) {
+  reader.checkKeys(object, path, {"zeta", "xi", "thresholdHalfWidthDeg"});
+  if (object.contains("zeta")) overrides.zeta = reader.number(object, path, "zeta", true, 1, 0, 1e6, true);
+  if (object.contains("xi")) overrides.xi = reader.number(object, path, "xi", true, 0, 0, 1);
+  if (object.contains("thresholdHalfWidthDeg")) {
+    overrides.thresholdHalfWidthDeg = reader.number(object, path, "thresholdHalfWidthDeg", true, 8, 0, 22.5, true);
+  }
+}
+
+void readPartView(Reader& reader, const Json& object, const std::string& path, View view, PartView& out) {
+  out.absent = reader.boolean(object, path, "absent", false);
+  if (out.absent) {
+    reader.checkKeys(object, path, {"absent"});
+    return;
+  }
+  reader.checkKeys(object, path, {"absent", "drawing", "placement", "jointMasks", "lambda", "lambdaOverride", "drawOrder"});
+  out.drawing = reader.relativePath(object, path, "drawing", true);
+  out.placement = reader.point(object, path, "placement", true);
+  if (const Json* masks = reader.object(object, path, "jointMasks", false)) {
+    const std::string masksPath = child(path, "jointMasks");
+    for (const auto& item : masks->items()) {
+      const auto neighbour = viewFromName(item.key());
+      if (!neighbour) {
+        reader.error(child(masksPath, item.key()), "'" + item.key() + "' is not a view name");
+      } else if (!areNeighbours(view, *neighbour)) {
+        reader.error(child(masksPath, item.key()), "'" + item.key() + "' is not a neighbour of '" +
+                                                       std::string(viewName(view)) + "' (joint masks face the views " +
+                                                       std::string(viewName(previousView(view))) + " and " +
+                                                       std::string(viewName(nextView(view))) + ")");
+      } else {
+        out.jointMasks[static_cast<std::size_t>(jointSlotToward(view, *neighbour))] =
+            reader.relativePath(*masks, masksPath, item.key(), true);
+      }
+    }
+  }
+  out.lambda = reader.number(object, path, "lambda", false, 0, -1e6, 1e6);
+  out.lambdaOverride = reader.boolean(object, path, "lambdaOverride", false);
+  out.drawOrder = static_cast<int>(reader.integer(object, path, "drawOrder", false, 0, -1000000, 1000000));
+}
+
+void readPin(Reader& reader, const Json& object, const std::string& path, Pin& pin) {
+  if (!object.is_object()) {
+    reader.error(path, std::string("expected an object, found ") + typeName(object));
+    return;
+  }
+  reader.checkKeys(object, path, {"views", "points"});
+  const Json* views = reader.array(object, path, "views", true);
+  if (views) {
+    const std::string viewsPath = child(path, "views");
+    if (views->size() != 2) {
+      reader.error(viewsPath, "expected two view names");
+    } else {
+      for (std::size_t i = 0; i < 2; ++i) {
+        const Json& name = (*views)[i];
+        const auto view = name.is_string() ? viewFromName(name.get<std::string>()) : std::nullopt;
+        if (!view) {
+          reader.error(child(viewsPath, i), "expected a view name, found " + name.dump());
+        } else {
+          pin.views[i] = *view;
+        }
+      }
+      if (!areNeighbours(pin.views[0], pin.views[1])) {
+        reader.error(viewsPath, "pins join neighbouring views; " + std::string(viewName(pin.views[0])) + " and " +
+                                    std::string(viewName(pin.views[1])) + " are not neighbours");
+      }
+    }
+  }
+  const Json* points = reader.array(object, path, "points", true);
+  if (points) {
+    const std::string pointsPath = child(path, "points");
+    if (points->size() != 2) {
+      reader.error(pointsPath, "expected two points [[x, y], [x, y]]");
+    } else {
+      for (std::size_t i = 0; i < 2; ++i) pin.points[i] = reader.point((*points)[i], child(pointsPath, i));
+    }
+  }
+}
+
+void readPart(Reader& reader, const Json& object, const std::string& path, Part& part) {
+  if (!object.is_object()) {
+    reader.error(path, std::string("expected an object, found ") + typeName(object));
+    return;
+  }
+  reader.checkKeys(object, path, {"name", "views", "overrides", "pins"});
+  part.name = reader.string(object, path, "name", true);
+  if (object.contains("name") && !validPartName(part.name)) {
+    reader.error(child(path, "name"),
+                 "part name '" + part.name + "' must be non-empty and use only letters, digits, '_', '-' and '.'");
+  }
+  if (const Json* overrides = reader.object(object, path, "overrides", false)) {
+    readOverrides(reader, *overrides, child(path, "overrides"), part.overrides);
+  }
+  if (const Json* views = reader.object(object, path, "views", true)) {
+    const std::string viewsPath = child(path, "views");
+    for (const auto& item : views->items()) {
+      if (!viewFromName(item.key())) {
+        reader.error(child(viewsPath, item.key()), "'" + item.key() + "' is not a view name (expected one of front, "
+                                                   "front_right, right, rear_right, rear, rear_left, left, front_left)");
+      }
+    }
+    for (View view : kAllViews) {
+      const std::string name(viewName(view));
+      const Json* viewObject = reader.object(*views, viewsPath, name, false);
+      if (!views->contains(name)) {
+        reader.error(child(viewsPath, name), "missing view '" + name + "' (mark it {\"absent\": true} if the part is "
+                                             "hidden in that view)");
+      } else if (viewObject) {
+        readPartView(reader, *viewObject, child(viewsPath, name), view, part.view(view));
+      }
+    }
+  }
+  if (const Json* pins = reader.array(object, path, "pins", false)) {
+    if (pins->size() > static_cast<std::size_t>(limits::kMaxPinsPerPart)) {
+      reader.error(child(path, "pins"), "more than " + std::to_string(limits::kMaxPinsPerPart) + " pins");
+    } else {
+      part.pins.resize(pins->size());
+      for (std::size_t i = 0; i < pins->size(); ++i) readPin(reader, (*pins)[i], child(child(path, "pins"), i), part.pins[i]);
+    }
+  }
+}
+
+void readProject(Reader& reader, const Json& root, Project& project) {
+  reader.checkKeys(root, "", {"format", "character", "parts"});
+  if (const Json* character = reader.object(root, "", "character", true)) {
+    const std::string path = "/character";
+    reader.checkKeys(*character, path,
+                     {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "zeta", "xi", "thresholdHalfWidthDeg"});
+    project.name = reader.string(*character, path, "name", true);
+    if (const Json* canvas = reader.object(*character, path, "canvas", true)) {
+      const std::string canvasPath = path + "/canvas";
+      reader.checkKeys(*canvas, canvasPath, {"width", "height"});
+      project.canvasWidth = static_cast<int>(reader.integer(*canvas, canvasPath, "width", true, 0, 1, limits::kMaxCanvasSide));
+      project.canvasHeight = static_cast<int>(reader.integer(*canvas, canvasPath, "height", true, 0, 1, limits::kMaxCanvasSide));
+    }
+    project.anchor = reader.point(*character, path, "anchor", true);
+    project.pixelsPerUnit = reader.number(*character, path, "pixelsPerUnit", true, 100, 0, 1e6, true);
+    project.depthUnitPx = reader.number(*character, path, "depthUnitPx", false, project.depthUnitPx, 0, 1e6);
+    readSettingsInto(reader, *character, path, project.settings);
+  }
+  if (const Json* parts = reader.array(root, "", "parts", true)) {
+    if (parts->size() > static_cast<std::size_t>(limits::kMaxParts)) {
+      reader.error("/parts", "more than " + std::to_string(limits::kMaxParts) + " parts");
+      return;
+    }
+    project.parts.resize(parts->size());
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < parts->size(); ++i) {
+      const std::string path = child(std::string("/parts"), i);
+      readPart(reader, (*parts)[i], path, project.parts[i]);
+      const std::string& name = project.parts[i].name;
+      if (!name.empty() && !names.insert(name).second) reader.error(path + "/name", "duplicate part name '" + name + "'");
+    }
+  }
+}
+
+Json pointJson(const Vec2& p) { return Json::array({p.x, p.y}); }
+
+}  // namespace
+
+std::span<const MigrationStep> projectMigrations() {
+  // Version 1 is the first format: no step yet. A v2 adds {1, &migrateV1ToV2} here.
+  return {};
+}
+
+Status migrateDocument(nlohmann::ordered_json& document, int fromVersion, int toVersion,
+                       std::span<const MigrationStep> steps, std::string_view fileName) {
+  for (int version = fromVersion; version < toVersion; ++version) {
+    const MigrationStep* step = nullptr;
+    for (const MigrationStep& candidate : steps) {
+      if (candidate.fromVersion == version) step = &candidate;
+    }
+    if (!step || !step->apply) {
+      return Error{std::string(fileName), "/format/version",
+                   "no migration from format version " + std::to_string(version) + " to " + std::to_string(version + 1)};
+    }
+    Status result = step->apply(document);
+    if (!result) return result.error();
+    document["format"]["version"] = version + 1;
+  }
+  return Done{};
+}
+
+ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::string_view fileName, Project* out) {
+  Reader reader{std::string(fileName)};
+  if (jsonText.size() > limits::kMaxJsonFileBytes) {
+    reader.error("", "JSON text is over the limit of " + std::to_string(limits::kMaxJsonFileBytes) + " bytes");
+    return reader.diagnostics;
+  }
+  if (nestingDepth(jsonText) > limits::kMaxJsonDepth) {
+    reader.error("", "JSON nesting is deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels");
+    return reader.diagnostics;
+  }
+  Json root;
+  try {
+    root = Json::parse(jsonText.begin(), jsonText.end());
+  } catch (const Json::parse_error& e) {
+    // e.byte is the 1-based offset of the problem; turn it into line and column.
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < jsonText.size(); ++i) {
+      if (jsonText[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string what = e.what();
+    const auto colon = what.find("syntax error");
+    reader.error("line " + std::to_string(line) + ", column " + std::to_string(column),
+                 "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
+    reader.diagnostics.errors.back().where = "line " + std::to_string(line) + ", column " + std::to_string(column);
+    return reader.diagnostics;
+  }
+  if (!root.is_object()) {
+    reader.error("", std::string("expected a JSON object at the top, found ") + typeName(root));
+    return reader.diagnostics;
+  }
+  const Json* format = reader.object(root, "", "format", true);
+  if (!format) return reader.diagnostics;
+  reader.checkKeys(*format, "/format", {"name", "version"});
+  const std::string name = reader.string(*format, "/format", "name", true);
+  if (!name.empty() && name != kProjectFormatName) {
+    reader.error("/format/name", "this is a '" + name + "' file, not a " + std::string(kProjectFormatName) + " file");
+  }
+  const long long version = reader.integer(*format, "/format", "version", true, 0, 1, 1000000);
+  if (!reader.diagnostics.ok()) return reader.diagnostics;
+  if (version > kProjectFormatVersion) {
+    reader.error("/format/version", "written by a newer Standee (format version " + std::to_string(version) +
+                                        "; this build reads up to " + std::to_string(kProjectFormatVersion) +
+                                        "); update Standee to open it. The file was not changed");
+    return reader.diagnostics;
+  }
+  if (version < kProjectFormatVersion) {
+    Status migrated = migrateDocument(root, static_cast<int>(version), kProjectFormatVersion, projectMigrations(), fileName);
+    if (!migrated) {
+      reader.diagnostics.errors.push_back(migrated.error());
+      return reader.diagnostics;
+    }
+  }
+  Project project;
+  try {
+    readProject(reader, root, project);
+  } catch (const std::exception& e) {  // nlohmann type errors we did not anticipate
+    reader.error("", std::string("unexpected content: ") + e.what());
+  }
+  if (reader.diagnostics.ok() && out) *out = std::move(project);
+  return reader.diagnostics;
+}
+
+Expected<LoadedProject> parseProject(std::string_view jsonText, std::string_view fileName) {
+  LoadedProject loaded;
+  ProjectDiagnostics diagnostics = parseProjectDiagnostics(jsonText, fileName, &loaded.project);
+  if (!diagnostics.ok()) return diagnostics.errors.front();
+  loaded.warnings = std::move(diagnostics.warnings);
+  return loaded;
+}
+
+Expected<LoadedProject> loadProject(const std::filesystem::path& path) {
+  auto text = readFileText(path, limits::kMaxJsonFileBytes);
+  if (!text) return text.error();
+  return parseProject(*text, displayPath(path));
+}
+
+std::string projectToJson(const Project& project) {
+  Json root;
+  root["format"] = {{"name", kProjectFormatName}, {"version", kProjectFormatVersion}};
+  Json character;
+  character["name"] = project.name;
+  character["canvas"] = {{"width", project.canvasWidth}, {"height", project.canvasHeight}};
+  character["anchor"] = pointJson(project.anchor);
+  character["pixelsPerUnit"] = project.pixelsPerUnit;
+  character["depthUnitPx"] = project.depthUnitPx;
+  character["zeta"] = project.settings.zeta;
+  character["xi"] = project.settings.xi;
+  character["thresholdHalfWidthDeg"] = project.settings.thresholdHalfWidthDeg;
+  root["character"] = std::move(character);
+  Json parts = Json::array();
+  for (const Part& part : project.parts) {
+    Json partJson;
+    partJson["name"] = part.name;
+    Json overrides = Json::object();
+    if (part.overrides.zeta) overrides["zeta"] = *part.overrides.zeta;
+    if (part.overrides.xi) overrides["xi"] = *part.overrides.xi;
+    if (part.overrides.thresholdHalfWidthDeg) overrides["thresholdHalfWidthDeg"] = *part.overrides.thresholdHalfWidthDeg;
+    if (!overrides.empty()) partJson["overrides"] = std::move(overrides);
+    Json views = Json::object();
+    for (View view : kAllViews) {
+      const PartView& pv = part.view(view);
+      Json v;
+      if (pv.absent) {
+        v["absent"] = true;
+      } else {
+        v["drawing"] = pv.drawing;
+        v["placement"] = pointJson(pv.placement);
+        Json masks = Json::object();
+        // Fixed order: toward the previous view, then toward the next.
+        if (!pv.jointMasks[0].empty()) masks[std::string(viewName(previousView(view)))] = pv.jointMasks[0];
+        if (!pv.jointMasks[1].empty()) masks[std::string(viewName(nextView(view)))] = pv.jointMasks[1];
+        if (!masks.empty()) v["jointMasks"] = std::move(masks);
+        v["lambda"] = pv.lambda;
+        if (pv.lambdaOverride) v["lambdaOverride"] = true;
+        v["drawOrder"] = pv.drawOrder;
+      }
+      views[std::string(viewName(view))] = std::move(v);
+    }
+    partJson["views"] = std::move(views);
+    if (!part.pins.empty()) {
+      Json pins = Json::array();
+      for (const Pin& pin : part.pins) {
+        pins.push_back({{"views", {viewName(pin.views[0]), viewName(pin.views[1])}},
+                        {"points", {pointJson(pin.points[0]), pointJson(pin.points[1])}}});
+      }
+      partJson["pins"] = std::move(pins);
+    }
+    parts.push_back(std::move(partJson));
+  }
+  root["parts"] = std::move(parts);
+  return root.dump(2) + "\n";
+}
+
+}  // namespace standee
