@@ -23,8 +23,9 @@ if(STANDEE_BUILD_GUI)
   add_library(standee_imgui_backends STATIC
     ${STANDEE_IMGUI_BACKEND_DIR}/imgui_impl_glfw.cpp
     ${STANDEE_IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp)
+  find_path(STANDEE_IMGUI_BACKEND_INCLUDE imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
   target_include_directories(standee_imgui_backends SYSTEM PUBLIC ${IMGUI_STATIC_INCLUDE_DIRS}
-    ${IMGUI_STATIC_INCLUDE_DIRS}/backends)
+    ${STANDEE_IMGUI_BACKEND_INCLUDE})
   target_link_libraries(standee_imgui_backends PUBLIC ${IMGUI_STATIC_LIBS} glfw OpenGL::GL ${CMAKE_DL_LIBS})
   # Third-party sources: no -Werror for code we do not own.
   target_compile_options(standee_imgui_backends PRIVATE -w)

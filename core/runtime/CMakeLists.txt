@@ -3,6 +3,7 @@
 add_library(standee_runtime STATIC
   src/expected.cpp
   src/file_io.cpp
+  src/frame.cpp
   src/image.cpp
   src/project.cpp
   src/project_json.cpp

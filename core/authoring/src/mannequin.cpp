@@ -239,9 +239,10 @@ std::vector<double> partDepthMap(const MannequinPart& part, const Camera& camera
   return depth;
 }
 
-// Layer order for a view as an artist would stack the layers: where two parts overlap, the one
-// in front in most overlapping pixels is drawn later. Greedy: repeatedly emit the part that is in
-// front of the fewest remaining parts' pixels (net), ties by centroid depth. Returns rank per part.
+// Layer order for a view as an artist would stack the layers: where two parts overlap, the one in
+// front in most of the overlapping pixels must be drawn later. Topological order of those
+// constraints (far parts first, ties by centroid depth); a cycle is broken at its weakest link.
+// Returns the rank of each part.
 std::vector<int> layerOrder(const Mannequin& mannequin, View view, const MannequinParams& params) {
   const Camera camera(viewCentreDegrees(view), 0, params);
   const std::size_t n = mannequin.parts.size();
@@ -256,21 +257,24 @@ std::vector<int> layerOrder(const Mannequin& mannequin, View view, const Mannequ
       }
     }
   }
+  // mustFollow[i][j]: i is in front of j more often than behind it, so j is drawn first.
+  auto mustFollow = [&](std::size_t i, std::size_t j) { return inFront[i][j] > inFront[j][i]; };
   std::vector<int> rank(n, -1);
   for (int next = 0; next < static_cast<int>(n); ++next) {
     std::size_t best = n;
-    long long bestScore = 0;
+    long long bestBlocking = 0;
     double bestDepth = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (rank[i] >= 0) continue;
-      long long score = 0;
+      // Weight of the constraints emitting i now would break: remaining parts that i must follow.
+      long long blocking = 0;
       for (std::size_t j = 0; j < n; ++j) {
-        if (rank[j] < 0 && j != i) score += inFront[i][j] - inFront[j][i];
+        if (j != i && rank[j] < 0 && mustFollow(i, j)) blocking += inFront[i][j] - inFront[j][i];
       }
       const double depth = dot(mannequin.parts[i].centre, camera.toViewer);
-      if (best == n || score < bestScore || (score == bestScore && depth < bestDepth)) {
+      if (best == n || blocking < bestBlocking || (blocking == bestBlocking && depth < bestDepth)) {
         best = i;
-        bestScore = score;
+        bestBlocking = blocking;
         bestDepth = depth;
       }
     }

@@ -1,0 +1,178 @@
+// standee-viewer: characters standing in a 3D scene. Links the runtime and the renderer only
+// (no authoring code, no CGAL), which is the proof that the runtime stands alone.
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "standee/render/scene_renderer.h"
+#include "standee/render/window.h"
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/frame.h"
+#include "standee/runtime/project_json.h"
+
+namespace {
+
+void usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: standee-viewer PROJECT.json [--size WxH] [--azimuth DEG] [--elevation DEG]\n"
+               "                      [--orbit DEG_PER_S] [--frames N] [--screenshot OUT.png]\n\n"
+               "Shows the character standing in a 3D scene. Drag with the left mouse button to orbit,\n"
+               "wheel to zoom, O toggles the automatic orbit, Esc quits.\n");
+}
+
+struct Scroll {
+  double delta = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  standee::render::WindowOptions window;
+  window.title = "Standee viewer";
+  standee::render::OrbitCamera camera;
+  double orbitSpeed = 0;
+  int frames = -1;
+  std::string screenshot, projectPath;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "standee-viewer: option '%s' needs a value\n", arg.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (arg == "--size") {
+      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 16 || window.height < 16) {
+        std::fprintf(stderr, "standee-viewer: --size expects WxH\n");
+        return 2;
+      }
+    } else if (arg == "--azimuth") {
+      camera.azimuthDeg = std::atof(value());
+    } else if (arg == "--elevation") {
+      camera.elevationDeg = std::atof(value());
+    } else if (arg == "--orbit") {
+      orbitSpeed = std::atof(value());
+    } else if (arg == "--frames") {
+      frames = std::atoi(value());
+    } else if (arg == "--screenshot") {
+      screenshot = value();
+    } else if (!arg.empty() && arg[0] == '-') {
+      std::fprintf(stderr, "standee-viewer: unknown option '%s'\n", arg.c_str());
+      usage(stderr);
+      return 2;
+    } else {
+      projectPath = arg;
+    }
+  }
+  if (projectPath.empty()) {
+    usage(stderr);
+    return 2;
+  }
+  auto loaded = standee::loadProject(projectPath);
+  if (!loaded) {
+    std::fprintf(stderr, "standee-viewer: %s\n", loaded.error().message().c_str());
+    return 1;
+  }
+  const standee::Project& project = loaded->project;
+  if (!screenshot.empty() && frames < 0) frames = 2;
+  window.vsync = frames < 0;
+  auto opened = standee::render::Window::open(window);
+  if (!opened) {
+    std::fprintf(stderr, "standee-viewer: %s\n", opened.error().message().c_str());
+    return 1;
+  }
+  standee::render::Window& win = **opened;
+  auto renderer = standee::render::SceneRenderer::create();
+  if (!renderer) {
+    std::fprintf(stderr, "standee-viewer: %s\n", renderer.error().message().c_str());
+    return 1;
+  }
+  // Textures for every drawing; a drawing that fails to load is reported and left out.
+  const std::filesystem::path folder = std::filesystem::path(projectPath).parent_path();
+  std::vector<standee::render::Texture> textures(project.parts.size() * standee::kViewCount);
+  std::vector<std::array<int, 2>> sizes(textures.size(), {0, 0});
+  for (std::size_t part = 0; part < project.parts.size(); ++part) {
+    for (standee::View view : standee::kAllViews) {
+      const auto& pv = project.parts[part].view(view);
+      if (pv.absent) continue;
+      auto image = standee::loadPng(folder / pv.drawing);
+      if (!image) {
+        std::fprintf(stderr, "standee-viewer: %s\n", image.error().message().c_str());
+        continue;
+      }
+      const auto index = static_cast<std::size_t>(standee::drawingTextureIndex(static_cast<int>(part), view));
+      sizes[index] = {image->width, image->height};
+      textures[index] = standee::render::Texture(*image);
+    }
+  }
+
+  Scroll scroll;
+  glfwSetWindowUserPointer(win.handle(), &scroll);
+  glfwSetScrollCallback(win.handle(), [](GLFWwindow* w, double, double dy) {
+    static_cast<Scroll*>(glfwGetWindowUserPointer(w))->delta += dy;
+  });
+  std::vector<standee::DrawItem> drawList;
+  double lastX = 0, lastY = 0, lastTime = glfwGetTime();
+  bool dragging = false, orbitKeyDown = false;
+  for (int rendered = 0; !win.shouldClose(); ++rendered) {
+    standee::render::Window::pollEvents();
+    const double now = glfwGetTime();
+    camera.azimuthDeg += orbitSpeed * (now - lastTime);
+    lastTime = now;
+    double x = 0, y = 0;
+    glfwGetCursorPos(win.handle(), &x, &y);
+    if (glfwGetMouseButton(win.handle(), GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
+      if (dragging) {
+        camera.azimuthDeg -= (x - lastX) * 0.4;
+        camera.elevationDeg = std::clamp(camera.elevationDeg + (y - lastY) * 0.3, -60.0, 80.0);
+      }
+      dragging = true;
+    } else {
+      dragging = false;
+    }
+    lastX = x;
+    lastY = y;
+    camera.distance = std::clamp(camera.distance * (1.0 - scroll.delta * 0.1), 0.8, 30.0);
+    scroll.delta = 0;
+    const bool orbitKey = glfwGetKey(win.handle(), GLFW_KEY_O) == GLFW_PRESS;
+    if (orbitKey && !orbitKeyDown) orbitSpeed = orbitSpeed == 0 ? 30 : 0;
+    orbitKeyDown = orbitKey;
+    if (glfwGetKey(win.handle(), GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
+
+    const auto size = win.framebufferSize();
+    standee::render::RenderTarget::bindDefault(size[0], size[1]);
+    (*renderer)->clear(size[0], size[1], glm::vec3(0.55f, 0.68f, 0.82f));
+    const glm::mat4 viewProjection =
+        camera.projection(static_cast<float>(size[0]) / static_cast<float>(std::max(1, size[1]))) * camera.view();
+    (*renderer)->drawGround(viewProjection);
+    const glm::vec3 eye = camera.eye();
+    const double azimuth = standee::signedAzimuthDeg(eye.x, eye.z);
+    standee::buildSnapDrawList(project, sizes, azimuth, drawList);
+    standee::render::CharacterPlacement placement;
+    placement.billboardAzimuthDeg = azimuth;
+    (*renderer)->drawCharacter(drawList, textures, placement, viewProjection);
+    if (frames >= 0 && rendered + 1 >= frames) {
+      if (!screenshot.empty()) {
+        const auto bytes = standee::encodePng(standee::render::readFramebuffer(size[0], size[1]));
+        std::FILE* out = std::fopen(screenshot.c_str(), "wb");
+        if (!out || std::fwrite(bytes.data(), 1, bytes.size(), out) != bytes.size()) {
+          std::fprintf(stderr, "standee-viewer: %s: cannot write the screenshot\n", screenshot.c_str());
+          if (out) std::fclose(out);
+          return 1;
+        }
+        std::fclose(out);
+      }
+      break;
+    }
+    win.swapBuffers();
+  }
+  return 0;
+}

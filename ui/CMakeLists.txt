@@ -1,0 +1,24 @@
+# ui/render (standee_render): the OpenGL 3.3 renderer; ui (standee_ui): the ImGui editor.
+include(EmbedResources)
+standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp standee::render::shaders
+  ${PROJECT_SOURCE_DIR}/resources/shaders/card.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/card.frag
+  ${PROJECT_SOURCE_DIR}/resources/shaders/ground.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/ground.frag)
+
+add_library(standee_render STATIC
+  render/src/scene_renderer.cpp
+  render/src/window.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
+target_include_directories(standee_render PUBLIC render/include)
+target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL::GL PRIVATE standee_options)
+
+add_library(standee_ui STATIC
+  src/editor.cpp
+  src/document.cpp
+  src/panels/coverage_panel.cpp
+  src/panels/canvas_panel.cpp
+  src/panels/preview_panel.cpp
+  src/panels/orbit_bar.cpp)
+target_include_directories(standee_ui PUBLIC include PRIVATE src)
+target_link_libraries(standee_ui PUBLIC standee_authoring standee_render standee_imgui_backends PRIVATE standee_options)

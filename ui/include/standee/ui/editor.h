@@ -1,0 +1,43 @@
+// The Standee editor: owns the open project, its GPU resources and the panels.
+// app/editor_main.cpp creates the window and calls frame() in its loop.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "standee/render/window.h"
+#include "standee/runtime/expected.h"
+#include "standee/runtime/views.h"
+
+namespace standee::ui {
+
+struct EditorOptions {
+  std::optional<std::filesystem::path> project;  ///< Opened at start.
+  double azimuthDeg = 20;                        ///< Initial orbit azimuth of the preview.
+  std::string selectPart;                        ///< Initially selected part (by name), if any.
+  std::optional<View> selectView;
+};
+
+class Editor {
+ public:
+  /// Needs a current OpenGL 3.3 context (the window's); initialises Dear ImGui on it.
+  static Expected<std::unique_ptr<Editor>> create(render::Window& window, const EditorOptions& options);
+  ~Editor();
+  Editor(const Editor&) = delete;
+  Editor& operator=(const Editor&) = delete;
+
+  /// Opens a project: on failure the current project stays open and the error is shown.
+  Status openProject(const std::filesystem::path& path);
+  /// Builds and renders one frame into the window's framebuffer (does not swap).
+  void frame();
+  [[nodiscard]] bool quitRequested() const;
+
+ private:
+  Editor() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace standee::ui

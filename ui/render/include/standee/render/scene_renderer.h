@@ -1,0 +1,98 @@
+// The OpenGL 3.3 renderer shared by the editor preview, the viewer and headless renders:
+// ground, characters from their draw lists, offscreen targets. Knows nothing of ImGui.
+#pragma once
+
+#include <array>
+#include <glm/glm.hpp>
+#include <memory>
+#include <vector>
+
+#include "standee/runtime/expected.h"
+#include "standee/runtime/frame.h"
+#include "standee/runtime/image.h"
+
+namespace standee::render {
+
+/// An RGBA8 texture (linear filtering, clamped).
+class Texture {
+ public:
+  Texture() = default;
+  explicit Texture(const Image& image);
+  ~Texture();
+  Texture(Texture&& other) noexcept;
+  Texture& operator=(Texture&& other) noexcept;
+  Texture(const Texture&) = delete;
+  Texture& operator=(const Texture&) = delete;
+
+  [[nodiscard]] unsigned id() const { return id_; }
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+
+ private:
+  unsigned id_ = 0;
+  int width_ = 0;
+  int height_ = 0;
+};
+
+/// Colour texture + depth buffer to render into (the editor's 3D preview).
+class RenderTarget {
+ public:
+  RenderTarget() = default;
+  ~RenderTarget();
+  RenderTarget(const RenderTarget&) = delete;
+  RenderTarget& operator=(const RenderTarget&) = delete;
+  /// (Re)allocates when the size changes. Returns false if the framebuffer is incomplete.
+  bool resize(int width, int height);
+  void bind() const;
+  static void bindDefault(int width, int height);
+  [[nodiscard]] unsigned colourTexture() const { return colour_; }
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+
+ private:
+  void release();
+  unsigned framebuffer_ = 0, colour_ = 0, depth_ = 0;
+  int width_ = 0, height_ = 0;
+};
+
+/// A camera orbiting a target (degrees; azimuth as in product.md §1).
+struct OrbitCamera {
+  glm::vec3 target{0.0f, 0.9f, 0.0f};
+  double azimuthDeg = 20;
+  double elevationDeg = 8;
+  double distance = 3.5;
+  double verticalFovDeg = 40;
+
+  [[nodiscard]] glm::vec3 eye() const;
+  [[nodiscard]] glm::mat4 view() const;
+  [[nodiscard]] glm::mat4 projection(float aspect) const;
+};
+
+/// Where a character stands and how its billboard plane is oriented this frame.
+struct CharacterPlacement {
+  glm::vec3 position{0.0f};
+  double billboardAzimuthDeg = 0;  ///< The plane faces the viewer at this azimuth (eq. 1).
+};
+
+class SceneRenderer {
+ public:
+  static Expected<std::unique_ptr<SceneRenderer>> create();
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  void clear(int width, int height, glm::vec3 colour) const;
+  void drawGround(const glm::mat4& viewProjection) const;
+  /// Draws a character's draw list (back to front, as given). `textures` is indexed by
+  /// DrawItem::texture.
+  void drawCharacter(const std::vector<DrawItem>& items, const std::vector<Texture>& textures,
+                     const CharacterPlacement& placement, const glm::mat4& viewProjection);
+
+ private:
+  SceneRenderer() = default;
+  unsigned cardProgram_ = 0, groundProgram_ = 0;
+  unsigned cardVao_ = 0, cardVbo_ = 0, groundVao_ = 0, groundVbo_ = 0;
+  std::vector<float> scratch_;  // vertex staging, reused every frame
+};
+
+}  // namespace standee::render

@@ -1,0 +1,249 @@
+#include "standee/render/scene_renderer.h"
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <numbers>
+#include <string>
+
+#include "standee/render/gl.h"
+
+namespace standee::render {
+
+namespace shaders {
+extern const char* const card_vert;
+extern const char* const card_frag;
+extern const char* const ground_vert;
+extern const char* const ground_frag;
+}  // namespace shaders
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+Expected<unsigned> compile(GLenum type, const char* source, const char* name) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    glDeleteShader(shader);
+    return Error{name, "shader", std::string("does not compile: ") + log};
+  }
+  return shader;
+}
+
+Expected<unsigned> link(const char* vertex, const char* fragment, const char* name) {
+  auto vs = compile(GL_VERTEX_SHADER, vertex, name);
+  if (!vs) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+  if (!fs) {
+    glDeleteShader(*vs);
+    return fs.error();
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, *vs);
+  glAttachShader(program, *fs);
+  glLinkProgram(program);
+  glDeleteShader(*vs);
+  glDeleteShader(*fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    glDeleteProgram(program);
+    return Error{name, "shader", std::string("does not link: ") + log};
+  }
+  return program;
+}
+
+}  // namespace
+
+// ---- Texture -------------------------------------------------------------------------------
+Texture::Texture(const Image& image) : width_(image.width), height_(image.height) {
+  glGenTextures(1, &id_);
+  glBindTexture(GL_TEXTURE_2D, id_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+Texture::~Texture() {
+  if (id_) glDeleteTextures(1, &id_);
+}
+
+Texture::Texture(Texture&& other) noexcept : id_(other.id_), width_(other.width_), height_(other.height_) { other.id_ = 0; }
+
+Texture& Texture::operator=(Texture&& other) noexcept {
+  if (this != &other) {
+    if (id_) glDeleteTextures(1, &id_);
+    id_ = other.id_;
+    width_ = other.width_;
+    height_ = other.height_;
+    other.id_ = 0;
+  }
+  return *this;
+}
+
+// ---- RenderTarget --------------------------------------------------------------------------
+RenderTarget::~RenderTarget() { release(); }
+
+void RenderTarget::release() {
+  if (framebuffer_) glDeleteFramebuffers(1, &framebuffer_);
+  if (colour_) glDeleteTextures(1, &colour_);
+  if (depth_) glDeleteRenderbuffers(1, &depth_);
+  framebuffer_ = colour_ = depth_ = 0;
+  width_ = height_ = 0;
+}
+
+bool RenderTarget::resize(int width, int height) {
+  if (width == width_ && height == height_ && framebuffer_) return true;
+  release();
+  if (width <= 0 || height <= 0) return false;
+  width_ = width;
+  height_ = height;
+  glGenTextures(1, &colour_);
+  glBindTexture(GL_TEXTURE_2D, colour_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glGenRenderbuffers(1, &depth_);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth_);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+  glGenFramebuffers(1, &framebuffer_);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return complete;
+}
+
+void RenderTarget::bind() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glViewport(0, 0, width_, height_);
+}
+
+void RenderTarget::bindDefault(int width, int height) {
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, width, height);
+}
+
+// ---- OrbitCamera ---------------------------------------------------------------------------
+glm::vec3 OrbitCamera::eye() const {
+  const double a = azimuthDeg * kDegree, e = elevationDeg * kDegree;
+  const glm::dvec3 toViewer{-std::sin(a) * std::cos(e), std::sin(e), std::cos(a) * std::cos(e)};
+  return target + glm::vec3(toViewer * distance);
+}
+
+glm::mat4 OrbitCamera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 1, 0)); }
+
+glm::mat4 OrbitCamera::projection(float aspect) const {
+  return glm::perspective(static_cast<float>(verticalFovDeg * kDegree), aspect, 0.05f, 200.0f);
+}
+
+// ---- SceneRenderer -------------------------------------------------------------------------
+Expected<std::unique_ptr<SceneRenderer>> SceneRenderer::create() {
+  std::unique_ptr<SceneRenderer> renderer(new SceneRenderer());
+  auto card = link(shaders::card_vert, shaders::card_frag, "card shader");
+  if (!card) return card.error();
+  renderer->cardProgram_ = *card;
+  auto ground = link(shaders::ground_vert, shaders::ground_frag, "ground shader");
+  if (!ground) return ground.error();
+  renderer->groundProgram_ = *ground;
+
+  glGenVertexArrays(1, &renderer->cardVao_);
+  glGenBuffers(1, &renderer->cardVbo_);
+  glBindVertexArray(renderer->cardVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, renderer->cardVbo_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+
+  const float size = 40.0f;
+  const float groundQuad[] = {-size, 0, -size, size, 0, -size, size, 0, size, -size, 0, -size, size, 0, size, -size, 0, size};
+  glGenVertexArrays(1, &renderer->groundVao_);
+  glGenBuffers(1, &renderer->groundVbo_);
+  glBindVertexArray(renderer->groundVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, renderer->groundVbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof groundQuad, groundQuad, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glBindVertexArray(0);
+  return renderer;
+}
+
+SceneRenderer::~SceneRenderer() {
+  glDeleteProgram(cardProgram_);
+  glDeleteProgram(groundProgram_);
+  glDeleteBuffers(1, &cardVbo_);
+  glDeleteBuffers(1, &groundVbo_);
+  glDeleteVertexArrays(1, &cardVao_);
+  glDeleteVertexArrays(1, &groundVao_);
+}
+
+void SceneRenderer::clear(int width, int height, glm::vec3 colour) const {
+  glViewport(0, 0, width, height);
+  glClearColor(colour.r, colour.g, colour.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
+void SceneRenderer::drawGround(const glm::mat4& viewProjection) const {
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glUseProgram(groundProgram_);
+  glUniformMatrix4fv(glGetUniformLocation(groundProgram_, "uViewProjection"), 1, GL_FALSE, glm::value_ptr(viewProjection));
+  glUniform3f(glGetUniformLocation(groundProgram_, "uBase"), 0.42f, 0.47f, 0.40f);
+  glUniform3f(glGetUniformLocation(groundProgram_, "uLine"), 0.30f, 0.34f, 0.29f);
+  glBindVertexArray(groundVao_);
+  glDrawArrays(GL_TRIANGLES, 0, 6);
+}
+
+void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std::vector<Texture>& textures,
+                                  const CharacterPlacement& placement, const glm::mat4& viewProjection) {
+  // Billboard basis (paper eq. 1 with the signed azimuth): the plane's right axis is the screen
+  // right of a viewer at that azimuth, its up axis is world up.
+  const double a = placement.billboardAzimuthDeg * kDegree;
+  const glm::vec3 right{static_cast<float>(std::cos(a)), 0.0f, static_cast<float>(std::sin(a))};
+  const glm::vec3 up{0.0f, 1.0f, 0.0f};
+  scratch_.clear();
+  for (const DrawItem& item : items) {
+    static constexpr std::array<int, 6> kCorners = {0, 1, 2, 0, 2, 3};
+    for (int corner : kCorners) {
+      const PlaneVertex& v = item.quad[static_cast<std::size_t>(corner)];
+      const glm::vec3 p = placement.position + right * v.x + up * v.y;
+      scratch_.insert(scratch_.end(), {p.x, p.y, p.z, v.u, v.v});
+    }
+  }
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);  // parts share one plane: order, not depth, decides among them
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(cardProgram_);
+  glUniformMatrix4fv(glGetUniformLocation(cardProgram_, "uViewProjection"), 1, GL_FALSE, glm::value_ptr(viewProjection));
+  glUniform1i(glGetUniformLocation(cardProgram_, "uDrawing"), 0);
+  glBindVertexArray(cardVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, cardVbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch_.size() * sizeof(float)), scratch_.data(), GL_STREAM_DRAW);
+  glActiveTexture(GL_TEXTURE0);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const auto texture = static_cast<std::size_t>(items[i].texture);
+    if (texture >= textures.size() || textures[texture].id() == 0) continue;
+    glBindTexture(GL_TEXTURE_2D, textures[texture].id());
+    glUniform1f(glGetUniformLocation(cardProgram_, "uOpacity"), items[i].opacity);
+    glDrawArrays(GL_TRIANGLES, static_cast<GLint>(i * 6), 6);
+  }
+  glDepthMask(GL_TRUE);
+  glBindVertexArray(0);
+}
+
+}  // namespace standee::render

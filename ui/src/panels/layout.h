@@ -1,0 +1,50 @@
+// The editor's fixed layout: where each panel sits, as fractions of the main viewport.
+#pragma once
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstdint>
+
+namespace standee::ui {
+
+enum class Slot { Coverage, Canvas, Preview, OrbitBar };
+
+/// Positions the next window in its slot (call before ImGui::Begin).
+inline void placeInSlot(Slot slot) {
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  const ImVec2 origin = viewport->WorkPos;
+  const ImVec2 size = viewport->WorkSize;
+  const float orbitHeight = 96;
+  const float leftWidth = std::max(380.0f, size.x * 0.33f);
+  const float rightWidth = size.x * 0.32f;
+  const float top = origin.y, bottom = origin.y + size.y - orbitHeight;
+  ImVec2 pos, extent;
+  switch (slot) {
+    case Slot::Coverage:
+      pos = {origin.x, top};
+      extent = {leftWidth, bottom - top};
+      break;
+    case Slot::Canvas:
+      pos = {origin.x + leftWidth, top};
+      extent = {size.x - leftWidth - rightWidth, bottom - top};
+      break;
+    case Slot::Preview:
+      pos = {origin.x + size.x - rightWidth, top};
+      extent = {rightWidth, bottom - top};
+      break;
+    case Slot::OrbitBar:
+      pos = {origin.x, bottom};
+      extent = {size.x, orbitHeight};
+      break;
+  }
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(extent);
+}
+
+inline constexpr ImGuiWindowFlags kPanelFlags =
+    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+inline ImTextureID textureId(unsigned id) { return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(id)); }
+
+}  // namespace standee::ui

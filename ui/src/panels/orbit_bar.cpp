@@ -1,0 +1,47 @@
+// Orbit bar: azimuth 0-360 with the sector boundaries and the transition zones drawn on it
+// (the paper's fig. 5 unrolled), elevation, distance and play/loop.
+#include <imgui.h>
+
+#include <cmath>
+
+#include "../editor_state.h"
+#include "layout.h"
+
+namespace standee::ui {
+
+void drawOrbitBar(PanelContext& context) {
+  placeInSlot(Slot::OrbitBar);
+  ImGui::Begin("Orbit", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar);
+  EditorState& state = *context.state;
+  ImGui::Checkbox("play", &state.playOrbit);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 420);
+  float azimuth = static_cast<float>(state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0));
+  if (ImGui::SliderFloat("##azimuth", &azimuth, 0.0f, 360.0f, "azimuth %.1f")) state.orbit.azimuthDeg = azimuth;
+  const ImVec2 barMin = ImGui::GetItemRectMin(), barMax = ImGui::GetItemRectMax();
+  // Sector boundaries (red) and transition zones (shaded), under the slider. With δ <= 22.5°
+  // no zone crosses 360°.
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const double delta = context.document ? context.document->project.settings.thresholdHalfWidthDeg : 8.0;
+  auto xAt = [&](double degrees) { return barMin.x + static_cast<float>(degrees / 360.0) * (barMax.x - barMin.x); };
+  const float y0 = barMax.y + 2, y1 = barMax.y + 10;
+  for (View view : kAllViews) {
+    const double boundary = viewCentreDegrees(view) + 22.5;
+    draw->AddRectFilled(ImVec2(xAt(boundary - delta), y0), ImVec2(xAt(std::min(360.0, boundary + delta)), y1),
+                        IM_COL32(230, 160, 60, 140));
+    draw->AddLine(ImVec2(xAt(boundary), y0 - 2), ImVec2(xAt(boundary), y1 + 2), IM_COL32(230, 60, 50, 255), 2);
+    draw->AddText(ImVec2(xAt(viewCentreDegrees(view)) + 2, y1), IM_COL32(200, 200, 200, 255),
+                  std::string(viewName(view)).c_str());
+  }
+  ImGui::SameLine();
+  float elevation = static_cast<float>(state.orbit.elevationDeg);
+  ImGui::SetNextItemWidth(170);
+  if (ImGui::SliderFloat("##elevation", &elevation, -60.0f, 80.0f, "elevation %.0f")) state.orbit.elevationDeg = elevation;
+  ImGui::SameLine();
+  float distance = static_cast<float>(state.orbit.distance);
+  ImGui::SetNextItemWidth(170);
+  if (ImGui::SliderFloat("##distance", &distance, 0.8f, 30.0f, "distance %.1f m")) state.orbit.distance = distance;
+  ImGui::End();
+}
+
+}  // namespace standee::ui
