@@ -1,0 +1,25 @@
+# Tests mirror the source tree. Every test is registered with CTest and labelled:
+#   core  — headless unit and property tests of core/runtime and core/authoring
+#   app   — the command-line programs, run as a user would
+#   gui   — the real editor and viewer under xvfb-run (Mesa llvmpipe), screenshots read back
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(STANDEE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# standee_add_test(NAME LABEL label SOURCES ... LIBS ...)
+function(standee_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} standee_options GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STANDEE_TEST_DATA_DIR="${STANDEE_TEST_DATA_DIR}"
+    STANDEE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
+
+# (further test executables are added below as their sources land)
