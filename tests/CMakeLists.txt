@@ -22,4 +22,18 @@ endfunction()
 
 standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
 
-# (further test executables are added below as their sources land)
+standee_add_test(runtime_test LABEL core
+  SOURCES
+    core/runtime/frame_test.cpp
+    core/runtime/image_test.cpp
+    core/runtime/project_json_test.cpp
+    core/runtime/views_test.cpp
+  LIBS standee_runtime)
+
+standee_add_test(authoring_test LABEL core
+  SOURCES
+    core/authoring/atomic_file_test.cpp
+    core/authoring/import_folder_test.cpp
+    core/authoring/mannequin_test.cpp
+    core/authoring/project_files_test.cpp
+  LIBS standee_authoring)

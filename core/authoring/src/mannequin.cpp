@@ -318,7 +318,7 @@ Mannequin buildMannequin() {
   // Head with a nose, so the facing direction reads in every view.
   p.push_back(makePart("head", {ellipsoid({0, 1.60, 0.0}, {0.105, 0.125, 0.11}), ellipsoid({0, 1.585, 0.105}, {0.018, 0.03, 0.03})},
                        {232, 190, 160}, Pattern::Dots, {214, 160, 130}, 0.035));
-  p.push_back(makePart("hair", {ellipsoid({0, 1.655, -0.03}, {0.115, 0.105, 0.11})}, {92, 58, 40}, Pattern::Stripes,
+  p.push_back(makePart("hair", {ellipsoid({0, 1.665, -0.04}, {0.113, 0.1, 0.105})}, {92, 58, 40}, Pattern::Stripes,
                        {120, 80, 52}, 0.03));
   p.back().axis = normalized({1, 0, 0.3});
   // Eyes look forward (+z); eye_r is on the character's right (-x).

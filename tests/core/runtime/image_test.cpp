@@ -1,0 +1,108 @@
+#include "standee/runtime/image.h"
+
+#include <gtest/gtest.h>
+
+#include "standee/runtime/limits.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+Image gradient(int w, int h) {
+  Image image(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = image.pixel(x, y);
+      p[0] = static_cast<std::uint8_t>(x * 7);
+      p[1] = static_cast<std::uint8_t>(y * 13);
+      p[2] = static_cast<std::uint8_t>(x ^ y);
+      p[3] = static_cast<std::uint8_t>((x + y) % 2 ? 255 : 0);
+    }
+  }
+  return image;
+}
+
+TEST(Png, EncodeDecodeRoundTripsExactly) {
+  const Image image = gradient(37, 21);
+  const auto bytes = encodePng(image);
+  auto decoded = decodePng(bytes, "gradient.png");
+  ASSERT_TRUE(decoded.ok()) << decoded.error().message();
+  EXPECT_EQ(*decoded, image);
+  EXPECT_EQ(encodePng(image), bytes) << "encoding must be deterministic";
+}
+
+TEST(Png, RefusesNonPngWithTheFileName) {
+  const std::string text = "GIF89a not a png at all, but long enough to have a header";
+  auto decoded = decodePng({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}, "art/head.png");
+  ASSERT_FALSE(decoded.ok());
+  EXPECT_EQ(decoded.error().file, "art/head.png");
+  EXPECT_NE(decoded.error().what.find("not a PNG"), std::string::npos) << decoded.error().message();
+}
+
+TEST(Png, RefusesHugeClaimsBeforeDecoding) {
+  auto bytes = encodePng(gradient(4, 4));
+  // Patch IHDR to claim 20000 x 20000 pixels; the probe must refuse it without decoding.
+  const std::uint32_t side = 20000;
+  for (int i = 0; i < 4; ++i) {
+    bytes[16 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(side >> (24 - 8 * i));
+    bytes[20 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(side >> (24 - 8 * i));
+  }
+  auto probed = probePng(bytes, "huge.png");
+  ASSERT_FALSE(probed.ok());
+  EXPECT_NE(probed.error().what.find("20000x20000"), std::string::npos) << probed.error().message();
+  EXPECT_FALSE(decodePng(bytes, "huge.png").ok());
+}
+
+TEST(Png, RefusesDecodedSizeOverTheLimitEvenWhenSidesAreAllowed) {
+  auto bytes = encodePng(gradient(4, 4));
+  // 8000 x 8000 x 4 bytes = 244 MiB > the decoded limit, although each side is allowed.
+  const std::uint32_t side = 8000;
+  static_assert(8000 <= limits::kMaxImageSide);
+  for (int i = 0; i < 4; ++i) {
+    bytes[16 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(side >> (24 - 8 * i));
+    bytes[20 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(side >> (24 - 8 * i));
+  }
+  auto probed = probePng(bytes, "big.png");
+  ASSERT_FALSE(probed.ok());
+  EXPECT_NE(probed.error().what.find("MiB"), std::string::npos) << probed.error().message();
+}
+
+TEST(Png, CorruptDataIsAnErrorNotACrash) {
+  auto bytes = encodePng(gradient(16, 16));
+  for (std::size_t i = 40; i < bytes.size(); i += 3) bytes[i] ^= 0x5a;
+  auto decoded = decodePng(bytes, "corrupt.png");
+  ASSERT_FALSE(decoded.ok());
+  EXPECT_NE(decoded.error().what.find("corrupt PNG"), std::string::npos) << decoded.error().message();
+  // Truncated to the signature only.
+  auto truncated = decodePng(std::span<const std::uint8_t>(bytes.data(), 8), "short.png");
+  ASSERT_FALSE(truncated.ok());
+  EXPECT_NE(truncated.error().what.find("truncated"), std::string::npos);
+}
+
+TEST(Png, LoadNamesMissingFilesAndFolders) {
+  test::TempDir dir;
+  auto missing = loadPng(dir / "nope.png");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message().find("nope.png: file not found"), std::string::npos) << missing.error().message();
+  auto folder = loadPng(dir.path());
+  ASSERT_FALSE(folder.ok());
+  EXPECT_NE(folder.error().what.find("folder"), std::string::npos);
+}
+
+TEST(ImageOps, OpaqueBoundsAndCrop) {
+  Image image(10, 8);
+  EXPECT_TRUE(opaqueBounds(image).empty());
+  image.pixel(3, 2)[3] = 1;
+  image.pixel(6, 5)[3] = 255;
+  image.pixel(6, 5)[0] = 99;
+  const PixelRect rect = opaqueBounds(image);
+  EXPECT_EQ(rect, (PixelRect{3, 2, 4, 4}));
+  const Image cropped = crop(image, rect);
+  EXPECT_EQ(cropped.width, 4);
+  EXPECT_EQ(cropped.height, 4);
+  EXPECT_EQ(cropped.pixel(3, 3)[0], 99);
+  EXPECT_EQ(cropped.alpha(0, 0), 1);
+}
+
+}  // namespace
+}  // namespace standee
