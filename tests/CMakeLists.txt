@@ -37,3 +37,6 @@ standee_add_test(authoring_test LABEL core
     core/authoring/mannequin_test.cpp
     core/authoring/project_files_test.cpp
   LIBS standee_authoring)
+
+standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring)
+add_dependencies(cli_test standee-cli)

@@ -1,0 +1,134 @@
+// standee-cli run as a user would: exit codes, messages, files written and not written.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "standee/authoring/atomic_file.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/views.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+const std::string kCli = test::quoted(test::binaryDir() / "app" / "standee-cli");
+
+test::RunResult cli(const std::string& args) { return test::run(kCli + " " + args); }
+
+bool contains(const std::string& text, const std::string& fragment) { return text.find(fragment) != std::string::npos; }
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* command : {"validate", "import", "mannequin"}) {
+    const auto result = cli(std::string(command) + " --help");
+    EXPECT_EQ(result.exitCode, 0) << command;
+    EXPECT_TRUE(contains(result.output, std::string("usage: standee-cli ") + command)) << result.output;
+  }
+  const auto top = cli("--help");
+  EXPECT_EQ(top.exitCode, 0);
+  EXPECT_TRUE(contains(top.output, "standee-cli validate PROJECT.json"));
+}
+
+TEST(Cli, BadUsageFailsWithUsage) {
+  EXPECT_EQ(cli("").exitCode, 2);
+  const auto unknown = cli("frobnicate");
+  EXPECT_EQ(unknown.exitCode, 2);
+  EXPECT_TRUE(contains(unknown.output, "unknown command 'frobnicate'"));
+  EXPECT_EQ(cli("validate").exitCode, 2);
+  EXPECT_EQ(cli("import somewhere").exitCode, 2);
+  EXPECT_EQ(cli("mannequin --bogus x").exitCode, 2);
+}
+
+TEST(Cli, ValidateAcceptsTheSample) {
+  const auto result = cli("validate " + test::quoted(test::mannequinProject()));
+  EXPECT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_TRUE(contains(result.output, ": ok"));
+}
+
+// A copy of the sample whose JSON is then damaged in one place.
+struct DamagedCopy {
+  test::TempDir dir;
+  std::filesystem::path json = dir / "mannequin.json";
+  DamagedCopy() {
+    std::filesystem::copy(test::mannequinProject().parent_path(), dir.path(), std::filesystem::copy_options::recursive);
+  }
+  void edit(const std::function<void(nlohmann::ordered_json&)>& change) {
+    auto document = nlohmann::ordered_json::parse(test::readText(json));
+    change(document);
+    test::writeText(json, document.dump(2));
+  }
+};
+
+TEST(Cli, ValidateNamesFilePointerAndProblem) {
+  DamagedCopy copy;
+  copy.edit([](auto& j) { j["parts"][5]["views"]["left"]["lambda"] = "near"; });  // torso
+  const std::string before = test::readText(copy.json);
+  const auto result = cli("validate " + test::quoted(copy.json));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_TRUE(contains(result.output, copy.json.generic_string() + ": /parts/5/views/left/lambda: expected a number, found a string"))
+      << result.output;
+  EXPECT_EQ(test::readText(copy.json), before) << "validate must not touch the file";
+}
+
+TEST(Cli, ValidateReportsTruncatedJsonWithLineAndColumn) {
+  DamagedCopy copy;
+  const std::string text = test::readText(copy.json);
+  test::writeText(copy.json, text.substr(0, text.size() / 2));
+  const auto result = cli("validate " + test::quoted(copy.json));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_TRUE(contains(result.output, ": line ")) << result.output;
+  EXPECT_TRUE(contains(result.output, "malformed JSON")) << result.output;
+}
+
+TEST(Cli, ValidateRefusesNewerVersions) {
+  DamagedCopy copy;
+  copy.edit([](auto& j) { j["format"]["version"] = 7; });
+  const auto result = cli("validate " + test::quoted(copy.json));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_TRUE(contains(result.output, "/format/version: written by a newer Standee (format version 7")) << result.output;
+}
+
+TEST(Cli, ValidateNamesAMissingDrawing) {
+  DamagedCopy copy;
+  std::filesystem::remove(copy.dir / "drawings" / "torso" / "rear.png");
+  const auto result = cli("validate " + test::quoted(copy.json));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_TRUE(contains(result.output, "drawings/torso/rear.png: part 'torso', view 'rear': file not found")) << result.output;
+}
+
+TEST(Cli, ValidateWarnsAboutUnknownFieldsButPasses) {
+  DamagedCopy copy;
+  copy.edit([](auto& j) { j["character"]["mood"] = "cheerful"; });
+  const auto result = cli("validate " + test::quoted(copy.json));
+  EXPECT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_TRUE(contains(result.output, "warning: " + copy.json.generic_string() + ": /character/mood: unknown field"))
+      << result.output;
+}
+
+TEST(Cli, ImportWritesAProjectThatValidates) {
+  test::TempDir dir;
+  for (View view : kAllViews) {
+    Image layer(40, 60);
+    for (int y = 10; y < 50; ++y) {
+      for (int x = 5 + viewIndex(view); x < 25; ++x) {
+        layer.pixel(x, y)[1] = 200;
+        layer.pixel(x, y)[3] = 255;
+      }
+    }
+    std::filesystem::create_directories(dir / "art" / "blob");
+    ASSERT_TRUE(authoring::writeFileAtomic(dir / "art" / "blob" / (std::string(viewName(view)) + ".png"), encodePng(layer)).ok());
+  }
+  const auto imported = cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "out" / "blob.json"));
+  ASSERT_EQ(imported.exitCode, 0) << imported.output;
+  EXPECT_TRUE(contains(imported.output, "imported 1 parts"));
+  const auto validated = cli("validate " + test::quoted(dir / "out" / "blob.json"));
+  EXPECT_EQ(validated.exitCode, 0) << validated.output;
+  // Refuses to write the project over one of its inputs, and leaves it as it was.
+  const std::string input = test::readText(dir / "art" / "blob" / "front.png");
+  const auto refused = cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "art" / "blob" / "front.png"));
+  EXPECT_EQ(refused.exitCode, 1);
+  EXPECT_EQ(test::readText(dir / "art" / "blob" / "front.png"), input);
+}
+
+}  // namespace
+}  // namespace standee
