@@ -40,3 +40,9 @@ standee_add_test(authoring_test LABEL core
 
 standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring)
 add_dependencies(cli_test standee-cli)
+
+if(STANDEE_BUILD_GUI)
+  # Runs the real programs in a virtual X server (xvfb-run); the test binary needs no display.
+  standee_add_test(gui_test LABEL gui SOURCES gui/gui_test.cpp LIBS standee_runtime)
+  add_dependencies(gui_test standee standee-viewer)
+endif()

@@ -18,7 +18,7 @@ struct EditorState {
   render::OrbitCamera orbit;
   bool playOrbit = false;
   double orbitDegreesPerSecond = 30;
-  bool showJointToward[2] = {true, false};  // overlays in the canvas
+  bool showJointToward[2] = {false, false};  // joint-mask overlays in the canvas
   float canvasZoom = 0;                     // 0 = fit
 };
 

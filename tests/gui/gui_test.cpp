@@ -1,0 +1,115 @@
+// The real editor and viewer, run under a virtual X server (xvfb-run, Mesa llvmpipe); their
+// screenshots are read back and checked pixel by pixel.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <functional>
+
+#include "standee/runtime/image.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+const std::filesystem::path kEditor = test::binaryDir() / "app" / "standee";
+const std::filesystem::path kViewer = test::binaryDir() / "app" / "standee-viewer";
+
+// Runs a GUI program in its own virtual display and returns its screenshot.
+Image screenshotOf(const std::filesystem::path& program, const std::string& args, const test::TempDir& dir,
+                   int* exitCode = nullptr) {
+  const auto shot = dir / "shot.png";
+  std::filesystem::remove(shot);
+  const std::string command = "xvfb-run -a -s '-screen 0 1600x1200x24' " + test::quoted(program) + " " + args +
+                              " --screenshot " + test::quoted(shot);
+  const auto result = test::run(command);
+  if (exitCode) *exitCode = result.exitCode;
+  EXPECT_EQ(result.exitCode, 0) << command << "\n" << result.output;
+  auto image = loadPng(shot);
+  EXPECT_TRUE(image.ok()) << command << "\n" << result.output;
+  return image.ok() ? *image : Image();
+}
+
+struct Region {
+  int x0, y0, x1, y1;
+};
+
+long long countPixels(const Image& image, Region r, const std::function<bool(int, int, int)>& test) {
+  long long n = 0;
+  for (int y = std::max(0, r.y0); y < std::min(image.height, r.y1); ++y) {
+    for (int x = std::max(0, r.x0); x < std::min(image.width, r.x1); ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      n += test(p[0], p[1], p[2]);
+    }
+  }
+  return n;
+}
+
+double meanX(const Image& image, const std::function<bool(int, int, int)>& test) {
+  double sum = 0;
+  long long n = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      if (test(p[0], p[1], p[2])) {
+        sum += x;
+        ++n;
+      }
+    }
+  }
+  EXPECT_GT(n, 200) << "colour class not found in the screenshot";
+  return n ? sum / static_cast<double>(n) : 0;
+}
+
+bool near(int r, int g, int b, int R, int G, int B, int tolerance) {
+  return std::abs(r - R) + std::abs(g - G) + std::abs(b - B) <= tolerance;
+}
+
+// Colour classes of the mannequin (shaded, so by ratio): the character's right side is warm,
+// its left side cool.
+bool rightArmRed(int r, int g, int b) { return r > 90 && r > 1.8 * g && r > 1.8 * b; }
+bool leftArmBlue(int r, int g, int b) { return b > 90 && b > 1.8 * r && b > 1.4 * g; }
+bool torsoTeal(int r, int g, int b) { return g > 60 && g > 2.2 * r && std::abs(g - b) < 0.35 * g; }
+bool sky(int r, int g, int b) { return near(r, g, b, 140, 173, 209, 12); }
+
+TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
+  test::TempDir dir;
+  const Image shot = screenshotOf(kEditor, test::quoted(test::mannequinProject()) + " --size 1280x720 --select torso/front --frames 4", dir);
+  ASSERT_EQ(shot.width, 1280);
+  ASSERT_EQ(shot.height, 720);
+  const Region coverage{0, 20, 420, 620}, canvas{430, 60, 840, 610}, preview{850, 60, 1280, 610};
+  // Coverage matrix: green cells (drawn, both joints painted) and grey ones (absent views).
+  const long long green = countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 56, 140, 77, 30); });
+  const long long grey = countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 77, 77, 82, 10); });
+  EXPECT_GT(green, 20000) << "coverage matrix cells";
+  EXPECT_GT(grey, 1000) << "absent cells";
+  // Canvas: the selected torso drawing, teal stripes.
+  EXPECT_GT(countPixels(shot, canvas, torsoTeal), 20000) << "torso drawing in the canvas";
+  // Preview: sky, ground and the character standing in it.
+  EXPECT_GT(countPixels(shot, preview, sky), 20000) << "sky in the 3D preview";
+  EXPECT_GT(countPixels(shot, preview, torsoTeal), 1500) << "character in the 3D preview";
+}
+
+TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {
+  test::TempDir dir;
+  const Image empty = screenshotOf(kEditor, "--size 1280x720 --frames 3", dir);
+  EXPECT_GT(countPixels(empty, {850, 60, 1280, 610}, sky), 20000);
+  EXPECT_EQ(countPixels(empty, {0, 0, 1280, 720}, torsoTeal), 0) << "nothing loaded, nothing drawn";
+  test::writeText(dir / "broken.json", "{ \"format\": ");
+  const Image broken = screenshotOf(kEditor, test::quoted(dir / "broken.json") + " --size 1280x720 --frames 3", dir);
+  EXPECT_EQ(broken.width, 1280);
+}
+
+TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
+  test::TempDir dir;
+  const std::string project = test::quoted(test::mannequinProject());
+  const Image front = screenshotOf(kViewer, project + " --size 480x640 --azimuth 0 --elevation 0", dir);
+  ASSERT_EQ(front.width, 480);
+  EXPECT_GT(countPixels(front, {0, 0, 480, 640}, sky), 10000);
+  // From the front, the character's right arm (red) is on our left of its left arm (blue).
+  EXPECT_LT(meanX(front, rightArmRed), meanX(front, leftArmBlue));
+  const Image rear = screenshotOf(kViewer, project + " --size 480x640 --azimuth 180 --elevation 0", dir);
+  EXPECT_GT(meanX(rear, rightArmRed), meanX(rear, leftArmBlue));
+}
+
+}  // namespace
+}  // namespace standee
