@@ -146,7 +146,8 @@ const std::vector<Command>& commands() {
 
 void printUsage(std::FILE* to) {
   std::fprintf(to, "usage: standee-cli COMMAND [ARGS]   (standee-cli COMMAND --help for details)\n\ncommands:\n");
-  for (const Command& c : commands()) std::fprintf(to, "  standee-cli %.*s\n", static_cast<int>(c.usage.size()), c.usage.data());
+  for (const Command& c : commands())
+    std::fprintf(to, "  standee-cli %.*s\n", static_cast<int>(c.usage.size()), c.usage.data());
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
       usage(stdout);
       return 0;
     } else if (arg == "--size") {
-      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 320 || window.height < 240) {
+      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 320 ||
+          window.height < 240) {
         std::fprintf(stderr, "standee: --size expects WxH, at least 320x240\n");
         return 2;
       }

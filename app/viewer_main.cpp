@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
       usage(stdout);
       return 0;
     } else if (arg == "--size") {
-      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 16 || window.height < 16) {
+      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 16 ||
+          window.height < 16) {
         std::fprintf(stderr, "standee-viewer: --size expects WxH\n");
         return 2;
       }

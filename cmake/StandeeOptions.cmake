@@ -11,4 +11,8 @@ if(STANDEE_SANITIZE)
   target_compile_options(standee_options INTERFACE -fsanitize=address,undefined
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(standee_options INTERFACE -fsanitize=address,undefined)
+  # GCC 12's flow analysis is confused by sanitizer instrumentation and reports false
+  # maybe-uninitialized warnings inside libstdc++ (std::regex, std::function); the normal build
+  # keeps the warning.
+  target_compile_options(standee_options INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()

@@ -65,7 +65,8 @@ TEST(Cli, ValidateNamesFilePointerAndProblem) {
   const std::string before = test::readText(copy.json);
   const auto result = cli("validate " + test::quoted(copy.json));
   EXPECT_EQ(result.exitCode, 1);
-  EXPECT_TRUE(contains(result.output, copy.json.generic_string() + ": /parts/5/views/left/lambda: expected a number, found a string"))
+  EXPECT_TRUE(contains(result.output,
+                       copy.json.generic_string() + ": /parts/5/views/left/lambda: expected a number, found a string"))
       << result.output;
   EXPECT_EQ(test::readText(copy.json), before) << "validate must not touch the file";
 }
@@ -85,7 +86,8 @@ TEST(Cli, ValidateRefusesNewerVersions) {
   copy.edit([](auto& j) { j["format"]["version"] = 7; });
   const auto result = cli("validate " + test::quoted(copy.json));
   EXPECT_EQ(result.exitCode, 1);
-  EXPECT_TRUE(contains(result.output, "/format/version: written by a newer Standee (format version 7")) << result.output;
+  EXPECT_TRUE(contains(result.output, "/format/version: written by a newer Standee (format version 7"))
+      << result.output;
 }
 
 TEST(Cli, ValidateNamesAMissingDrawing) {
@@ -93,7 +95,8 @@ TEST(Cli, ValidateNamesAMissingDrawing) {
   std::filesystem::remove(copy.dir / "drawings" / "torso" / "rear.png");
   const auto result = cli("validate " + test::quoted(copy.json));
   EXPECT_EQ(result.exitCode, 1);
-  EXPECT_TRUE(contains(result.output, "drawings/torso/rear.png: part 'torso', view 'rear': file not found")) << result.output;
+  EXPECT_TRUE(contains(result.output, "drawings/torso/rear.png: part 'torso', view 'rear': file not found"))
+      << result.output;
 }
 
 TEST(Cli, ValidateWarnsAboutUnknownFieldsButPasses) {
@@ -116,7 +119,9 @@ TEST(Cli, ImportWritesAProjectThatValidates) {
       }
     }
     std::filesystem::create_directories(dir / "art" / "blob");
-    ASSERT_TRUE(authoring::writeFileAtomic(dir / "art" / "blob" / (std::string(viewName(view)) + ".png"), encodePng(layer)).ok());
+    ASSERT_TRUE(
+        authoring::writeFileAtomic(dir / "art" / "blob" / (std::string(viewName(view)) + ".png"), encodePng(layer))
+            .ok());
   }
   const auto imported = cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "out" / "blob.json"));
   ASSERT_EQ(imported.exitCode, 0) << imported.output;
@@ -125,7 +130,8 @@ TEST(Cli, ImportWritesAProjectThatValidates) {
   EXPECT_EQ(validated.exitCode, 0) << validated.output;
   // Refuses to write the project over one of its inputs, and leaves it as it was.
   const std::string input = test::readText(dir / "art" / "blob" / "front.png");
-  const auto refused = cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "art" / "blob" / "front.png"));
+  const auto refused =
+      cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "art" / "blob" / "front.png"));
   EXPECT_EQ(refused.exitCode, 1);
   EXPECT_EQ(test::readText(dir / "art" / "blob" / "front.png"), input);
 }

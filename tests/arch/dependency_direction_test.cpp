@@ -43,8 +43,10 @@ std::string describe(const std::vector<Violation>& violations) {
 const std::filesystem::path kSource = STANDEE_SOURCE_DIR;
 
 // A GUI or GL include, in any spelling we know of.
-const std::regex kGuiInclude(R"(^\s*#\s*include\s*[<"](imgui|GLFW/|GL/|glad/|epoxy/|backends/imgui|standee/render/|standee/ui/))");
-const std::regex kCgalOrAuthoringInclude(R"(^\s*#\s*include\s*[<"](CGAL/|standee/authoring/|standee/render/|standee/ui/))");
+const std::regex kGuiInclude(
+    R"(^\s*#\s*include\s*[<"](imgui|GLFW/|GL/|glad/|epoxy/|backends/imgui|standee/render/|standee/ui/))");
+const std::regex kCgalOrAuthoringInclude(
+    R"(^\s*#\s*include\s*[<"](CGAL/|standee/authoring/|standee/render/|standee/ui/))");
 
 }  // namespace
 
@@ -63,14 +65,16 @@ TEST(DependencyDirection, RuntimeBuildLinksNoCgalGlOrImgui) {
   std::ifstream cmake(kSource / "core" / "runtime" / "CMakeLists.txt");
   ASSERT_TRUE(cmake) << "core/runtime/CMakeLists.txt not found";
   const std::string text((std::istreambuf_iterator<char>(cmake)), std::istreambuf_iterator<char>());
-  for (const char* forbidden : {"CGAL", "OpenGL", "glfw", "imgui", "standee_authoring", "standee_render", "standee_ui"}) {
+  for (const char* forbidden :
+       {"CGAL", "OpenGL", "glfw", "imgui", "standee_authoring", "standee_render", "standee_ui"}) {
     // Comments may name them (to forbid them); only code lines count.
     std::istringstream lines(text);
     std::string line;
     while (std::getline(lines, line)) {
       const auto hash = line.find('#');
       const std::string code = line.substr(0, hash);
-      EXPECT_EQ(code.find(forbidden), std::string::npos) << "core/runtime/CMakeLists.txt links " << forbidden << ": " << line;
+      EXPECT_EQ(code.find(forbidden), std::string::npos)
+          << "core/runtime/CMakeLists.txt links " << forbidden << ": " << line;
     }
   }
 }

@@ -73,12 +73,14 @@ bool sky(int r, int g, int b) { return near(r, g, b, 140, 173, 209, 12); }
 
 TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   test::TempDir dir;
-  const Image shot = screenshotOf(kEditor, test::quoted(test::mannequinProject()) + " --size 1280x720 --select torso/front --frames 4", dir);
+  const Image shot = screenshotOf(
+      kEditor, test::quoted(test::mannequinProject()) + " --size 1280x720 --select torso/front --frames 4", dir);
   ASSERT_EQ(shot.width, 1280);
   ASSERT_EQ(shot.height, 720);
   const Region coverage{0, 20, 420, 620}, canvas{430, 60, 840, 610}, preview{850, 60, 1280, 610};
   // Coverage matrix: green cells (drawn, both joints painted) and grey ones (absent views).
-  const long long green = countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 56, 140, 77, 30); });
+  const long long green =
+      countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 56, 140, 77, 30); });
   const long long grey = countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 77, 77, 82, 10); });
   EXPECT_GT(green, 20000) << "coverage matrix cells";
   EXPECT_GT(grey, 1000) << "absent cells";

@@ -3,12 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
-#include <sys/wait.h>
 
 namespace standee::test {
 
@@ -17,7 +17,8 @@ class TempDir {
  public:
   TempDir() {
     std::random_device entropy;
-    path_ = std::filesystem::temp_directory_path() / ("standee-test-" + std::to_string(entropy()) + std::to_string(entropy()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("standee-test-" + std::to_string(entropy()) + std::to_string(entropy()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {

@@ -18,7 +18,8 @@ Expected<Document> loadDocument(const std::filesystem::path& path) {
     const Part& part = document.project.parts[index];
     for (View view : kAllViews) {
       const PartView& pv = part.view(view);
-      DrawingFiles& files = document.files[static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(index), view))];
+      DrawingFiles& files =
+          document.files[static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(index), view))];
       if (pv.absent) continue;
       auto drawing = loadPng(folder / pv.drawing);
       if (!drawing) {

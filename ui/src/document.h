@@ -15,9 +15,9 @@
 namespace standee::ui {
 
 struct DrawingFiles {
-  std::optional<Image> drawing;                   ///< nullopt: absent, or failed (see error).
-  std::array<std::optional<Image>, 2> jointMasks; ///< [0] toward k-1, [1] toward k+1.
-  std::string error;                              ///< Why a file of this part-view failed.
+  std::optional<Image> drawing;                    ///< nullopt: absent, or failed (see error).
+  std::array<std::optional<Image>, 2> jointMasks;  ///< [0] toward k-1, [1] toward k+1.
+  std::string error;                               ///< Why a file of this part-view failed.
 };
 
 struct Document {

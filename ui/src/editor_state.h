@@ -19,7 +19,7 @@ struct EditorState {
   bool playOrbit = false;
   double orbitDegreesPerSecond = 30;
   bool showJointToward[2] = {false, false};  // joint-mask overlays in the canvas
-  float canvasZoom = 0;                     // 0 = fit
+  float canvasZoom = 0;                      // 0 = fit
 };
 
 /// GPU copies of a document's images, indexed like Document::files.

@@ -37,8 +37,8 @@ Status writeFileAtomic(const std::filesystem::path& path, std::span<const std::u
                        const AtomicWriteOptions& options) {
   const std::filesystem::path folder = path.parent_path();
   std::random_device entropy;
-  const std::filesystem::path temp =
-      folder / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(entropy()));
+  const std::filesystem::path temp = folder / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                                               "-" + std::to_string(entropy()));
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return ioError(path, "creating a temporary file beside it", errno);
   auto fail = [&](std::string_view step, int error) -> Status {

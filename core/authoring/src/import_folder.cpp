@@ -15,7 +15,8 @@ namespace {
 
 bool validName(const std::string& name) {
   if (name.empty() || name == "." || name == "..") return false;
-  return std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-' || c == '.'; });
+  return std::all_of(name.begin(), name.end(),
+                     [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-' || c == '.'; });
 }
 
 }  // namespace
@@ -35,7 +36,8 @@ Expected<FolderImport> importFolder(const std::filesystem::path& folder, const s
   }
   if (ec) return Error{displayPath(folder), "", "cannot list the folder: " + ec.message()};
   std::sort(partFolders.begin(), partFolders.end());
-  if (partFolders.empty()) return Error{displayPath(folder), "", "no part folders found (expected DIR/<part>/<view>.png)"};
+  if (partFolders.empty())
+    return Error{displayPath(folder), "", "no part folders found (expected DIR/<part>/<view>.png)"};
   if (partFolders.size() > static_cast<std::size_t>(limits::kMaxParts)) {
     return Error{displayPath(folder), "", "more than " + std::to_string(limits::kMaxParts) + " part folders"};
   }
@@ -77,8 +79,9 @@ Expected<FolderImport> importFolder(const std::filesystem::path& folder, const s
       const std::string drawingName = std::string(viewName(view)) + ".png";
       auto found = files.find(drawingName);
       if (found == files.end()) {
-        result.warnings.push_back({displayPath(partFolder / drawingName), "",
-                                   "no drawing for view '" + std::string(viewName(view)) + "': the part is marked absent there"});
+        result.warnings.push_back(
+            {displayPath(partFolder / drawingName), "",
+             "no drawing for view '" + std::string(viewName(view)) + "': the part is marked absent there"});
         continue;
       }
       used[drawingName] = true;
@@ -98,23 +101,26 @@ Expected<FolderImport> importFolder(const std::filesystem::path& folder, const s
       std::array<int, 2> lost{};
       auto layer = trimLayer(*drawing, masks, &lost);
       if (!layer) {
-        result.warnings.push_back({displayPath(found->second), "", "drawing is fully transparent: the part is marked absent there"});
+        result.warnings.push_back(
+            {displayPath(found->second), "", "drawing is fully transparent: the part is marked absent there"});
         continue;
       }
       for (int slot = 0; slot < 2; ++slot) {
         if (lost[static_cast<std::size_t>(slot)] > 0) {
           const View toward = slot == 0 ? previousView(view) : nextView(view);
           result.warnings.push_back({displayPath(partFolder / (std::string(viewName(view)) + ".joint-" +
-                                                                std::string(viewName(toward)) + ".png")),
-                                     "", std::to_string(lost[static_cast<std::size_t>(slot)]) +
-                                             " mask pixels lie outside the drawing and were dropped"});
+                                                               std::string(viewName(toward)) + ".png")),
+                                     "",
+                                     std::to_string(lost[static_cast<std::size_t>(slot)]) +
+                                         " mask pixels lie outside the drawing and were dropped"});
         }
       }
       layers.views[static_cast<std::size_t>(viewIndex(view))] = std::move(layer);
       ++present;
     }
     for (const auto& [name, path] : files) {
-      if (!used.count(name)) result.warnings.push_back({displayPath(path), "", "not a view drawing or joint mask, ignored"});
+      if (!used.count(name))
+        result.warnings.push_back({displayPath(path), "", "not a view drawing or joint mask, ignored"});
     }
     if (present == 0) return Error{displayPath(partFolder), "", "part has no drawing in any view"};
     stack.parts.push_back(std::move(layers));

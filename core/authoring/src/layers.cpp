@@ -88,7 +88,8 @@ Expected<Project> writeLayerStack(const LayerStack& stack, const std::filesystem
     std::error_code ec;
     auto target = std::filesystem::weakly_canonical(projectFolder / file.relative, ec);
     if (std::find(protectedCanonical.begin(), protectedCanonical.end(), target) != protectedCanonical.end()) {
-      return Error{displayPath(projectFolder / file.relative), "", "would overwrite an input file; choose another output folder"};
+      return Error{displayPath(projectFolder / file.relative), "",
+                   "would overwrite an input file; choose another output folder"};
     }
   }
   for (const PlannedFile& file : planned) {

@@ -198,7 +198,8 @@ void storePixel(Image& image, int x, int y, const std::array<double, 3>& premult
   std::uint8_t* px = image.pixel(x, y);
   if (hits == 0) return;
   for (int c = 0; c < 3; ++c) {
-    px[c] = static_cast<std::uint8_t>(std::clamp(std::lround(premultipliedSum[static_cast<std::size_t>(c)] / hits), 0L, 255L));
+    px[c] = static_cast<std::uint8_t>(
+        std::clamp(std::lround(premultipliedSum[static_cast<std::size_t>(c)] / hits), 0L, 255L));
   }
   px[3] = static_cast<std::uint8_t>(std::lround(255.0 * hits / samples));
 }
@@ -228,7 +229,8 @@ PixelRect screenBounds(const Mannequin& mannequin, const std::vector<std::size_t
 
 // Ray distance to the part at every pixel centre (kInf where the part is not hit).
 std::vector<double> partDepthMap(const MannequinPart& part, const Camera& camera, const MannequinParams& params) {
-  std::vector<double> depth(static_cast<std::size_t>(params.canvasWidth) * static_cast<std::size_t>(params.canvasHeight), kInf);
+  std::vector<double> depth(
+      static_cast<std::size_t>(params.canvasWidth) * static_cast<std::size_t>(params.canvasHeight), kInf);
   const Vec3 direction = camera.toViewer * -1.0;
   for (int y = 0; y < params.canvasHeight; ++y) {
     for (int x = 0; x < params.canvasWidth; ++x) {
@@ -316,21 +318,22 @@ Mannequin buildMannequin() {
   Mannequin m;
   auto& p = m.parts;
   // Head with a nose, so the facing direction reads in every view.
-  p.push_back(makePart("head", {ellipsoid({0, 1.60, 0.0}, {0.105, 0.125, 0.11}), ellipsoid({0, 1.585, 0.105}, {0.018, 0.03, 0.03})},
-                       {232, 190, 160}, Pattern::Dots, {214, 160, 130}, 0.035));
+  p.push_back(makePart(
+      "head", {ellipsoid({0, 1.60, 0.0}, {0.105, 0.125, 0.11}), ellipsoid({0, 1.585, 0.105}, {0.018, 0.03, 0.03})},
+      {232, 190, 160}, Pattern::Dots, {214, 160, 130}, 0.035));
   p.push_back(makePart("hair", {ellipsoid({0, 1.665, -0.04}, {0.113, 0.1, 0.105})}, {92, 58, 40}, Pattern::Stripes,
                        {120, 80, 52}, 0.03));
   p.back().axis = normalized({1, 0, 0.3});
   // Eyes look forward (+z); eye_r is on the character's right (-x).
-  p.push_back(makePart("eye_r", {ellipsoid({-0.038, 1.625, 0.088}, {0.02, 0.016, 0.02})}, {250, 250, 245}, Pattern::Pupil,
-                       {30, 40, 90}));
-  p.push_back(makePart("eye_l", {ellipsoid({0.038, 1.625, 0.088}, {0.02, 0.016, 0.02})}, {250, 250, 245}, Pattern::Pupil,
-                       {30, 40, 90}));
+  p.push_back(makePart("eye_r", {ellipsoid({-0.038, 1.625, 0.088}, {0.02, 0.016, 0.02})}, {250, 250, 245},
+                       Pattern::Pupil, {30, 40, 90}));
+  p.push_back(makePart("eye_l", {ellipsoid({0.038, 1.625, 0.088}, {0.02, 0.016, 0.02})}, {250, 250, 245},
+                       Pattern::Pupil, {30, 40, 90}));
   p.push_back(makePart("mouth", {ellipsoid({0, 1.54, 0.094}, {0.036, 0.011, 0.018})}, {170, 40, 50}));
   p.push_back(makePart("torso", {ellipsoid({0, 1.26, 0}, {0.19, 0.25, 0.12})}, {40, 150, 130}, Pattern::Stripes,
                        {230, 230, 210}, 0.06));
-  p.push_back(makePart("pelvis", {ellipsoid({0, 0.96, 0}, {0.16, 0.1, 0.11})}, {40, 50, 110}, Pattern::Dots, {200, 200, 230},
-                       0.04));
+  p.push_back(makePart("pelvis", {ellipsoid({0, 0.96, 0}, {0.16, 0.1, 0.11})}, {40, 50, 110}, Pattern::Dots,
+                       {200, 200, 230}, 0.04));
   // Walking pose: right arm forward, left arm back; left leg forward, right leg back.
   const Vec3 shoulder{-0.205, 1.43, 0}, elbow{-0.265, 1.17, 0.07}, wrist{-0.275, 0.94, 0.13}, hand{-0.28, 0.88, 0.15};
   const Vec3 hip{-0.09, 0.93, 0}, knee{-0.10, 0.52, -0.07}, ankle{-0.10, 0.10, -0.10};
@@ -350,14 +353,15 @@ Mannequin buildMannequin() {
     const std::string s = side.suffix;
     p.push_back(makePart("upper_arm" + s, {capsule(place(shoulder), place(elbow), 0.046)}, side.upperArm,
                          Pattern::Rings, {250, 240, 220}, 0.05));
-    p.push_back(makePart("lower_arm" + s, {capsule(place(elbow), place(wrist), 0.038)}, side.lowerArm,
-                         Pattern::Dots, {255, 250, 230}, 0.03));
+    p.push_back(makePart("lower_arm" + s, {capsule(place(elbow), place(wrist), 0.038)}, side.lowerArm, Pattern::Dots,
+                         {255, 250, 230}, 0.03));
     p.push_back(makePart("hand" + s, {ellipsoid(place(hand), {0.03, 0.05, 0.04})}, side.hand));
-    p.push_back(makePart("upper_leg" + s, {capsule(place(hip), place(knee), 0.07)}, side.upperLeg,
-                         Pattern::Rings, {240, 220, 200}, 0.07));
-    p.push_back(makePart("lower_leg" + s, {capsule(place(knee), place(ankle), 0.055)}, side.lowerLeg,
-                         Pattern::Dots, {235, 225, 240}, 0.04));
-    p.push_back(makePart("foot" + s, {ellipsoid(place(ankle) + Vec3{0, -0.055, 0.05}, {0.045, 0.045, 0.1})}, side.foot));
+    p.push_back(makePart("upper_leg" + s, {capsule(place(hip), place(knee), 0.07)}, side.upperLeg, Pattern::Rings,
+                         {240, 220, 200}, 0.07));
+    p.push_back(makePart("lower_leg" + s, {capsule(place(knee), place(ankle), 0.055)}, side.lowerLeg, Pattern::Dots,
+                         {235, 225, 240}, 0.04));
+    p.push_back(
+        makePart("foot" + s, {ellipsoid(place(ankle) + Vec3{0, -0.055, 0.05}, {0.045, 0.045, 0.1})}, side.foot));
   }
   return m;
 }
@@ -459,7 +463,8 @@ MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part
       }
     }
   }
-  layer.visibleFraction = partSamples > 0 ? static_cast<double>(visibleSamples) / static_cast<double>(partSamples) : 0.0;
+  layer.visibleFraction =
+      partSamples > 0 ? static_cast<double>(visibleSamples) / static_cast<double>(partSamples) : 0.0;
   return layer;
 }
 

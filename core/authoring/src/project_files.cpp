@@ -19,7 +19,8 @@ std::string partViewLabel(const Part& part, View view) {
 
 }  // namespace
 
-void checkProjectFiles(const Project& project, const std::filesystem::path& projectFile, ProjectDiagnostics& diagnostics) {
+void checkProjectFiles(const Project& project, const std::filesystem::path& projectFile,
+                       ProjectDiagnostics& diagnostics) {
   const std::filesystem::path folder = projectFile.parent_path();
   for (const Part& part : project.parts) {
     std::array<ImageSize, kViewCount> sizes{};
@@ -37,8 +38,9 @@ void checkProjectFiles(const Project& project, const std::filesystem::path& proj
       }
       sizes[static_cast<std::size_t>(viewIndex(view))] = {image->width, image->height};
       if (opaqueBounds(*image).empty()) {
-        diagnostics.errors.push_back({displayPath(drawingPath), where,
-                                      "drawing is fully transparent (mark the view absent if the part is hidden there)"});
+        diagnostics.errors.push_back(
+            {displayPath(drawingPath), where,
+             "drawing is fully transparent (mark the view absent if the part is hidden there)"});
       }
       if (pv.placement.x < 0 || pv.placement.y < 0 || pv.placement.x + image->width > project.canvasWidth ||
           pv.placement.y + image->height > project.canvasHeight) {
@@ -72,7 +74,8 @@ void checkProjectFiles(const Project& project, const std::filesystem::path& proj
       }
     }
     if (present == 0) {
-      diagnostics.errors.push_back({displayPath(projectFile), "part '" + part.name + "'", "part is absent in every view"});
+      diagnostics.errors.push_back(
+          {displayPath(projectFile), "part '" + part.name + "'", "part is absent in every view"});
     }
     for (std::size_t i = 0; i < part.pins.size(); ++i) {
       const Pin& pin = part.pins[i];
@@ -81,14 +84,16 @@ void checkProjectFiles(const Project& project, const std::filesystem::path& proj
         const std::string where = "part '" + part.name + "', pin " + std::to_string(i);
         if (part.view(view).absent) {
           diagnostics.errors.push_back(
-              {displayPath(projectFile), where, "pin refers to view '" + std::string(viewName(view)) + "', where the part is absent"});
+              {displayPath(projectFile), where,
+               "pin refers to view '" + std::string(viewName(view)) + "', where the part is absent"});
           continue;
         }
         const ImageSize size = sizes[static_cast<std::size_t>(viewIndex(view))];
         const Vec2 p = pin.points[static_cast<std::size_t>(side)];
         if (size.width > 0 && (p.x < 0 || p.y < 0 || p.x > size.width || p.y > size.height)) {
-          diagnostics.errors.push_back({displayPath(projectFile), where,
-                                        "pin point lies outside the drawing of view '" + std::string(viewName(view)) + "'"});
+          diagnostics.errors.push_back(
+              {displayPath(projectFile), where,
+               "pin point lies outside the drawing of view '" + std::string(viewName(view)) + "'"});
         }
       }
     }

@@ -23,8 +23,7 @@ Expected<Container> readWhole(const std::filesystem::path& path, std::uint64_t m
   const std::uint64_t size = std::filesystem::file_size(path, ec);
   if (ec) return Error{name, "", "cannot read the file size: " + ec.message()};
   if (size > maxBytes) {
-    return Error{name, "",
-                 "file is " + std::to_string(size) + " bytes, over the limit of " + std::to_string(maxBytes)};
+    return Error{name, "", "file is " + std::to_string(size) + " bytes, over the limit of " + std::to_string(maxBytes)};
   }
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
   if (!file) return Error{name, "", std::string("cannot open: ") + std::strerror(errno)};

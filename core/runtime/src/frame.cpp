@@ -38,7 +38,8 @@ void buildSnapDrawList(const Project& project, const std::vector<std::array<int,
     item.view = view;
     item.texture = texture;
     item.drawOrder = pv.drawOrder;
-    item.quad = {PlaneVertex{x0, y0, 0, 0}, PlaneVertex{x1, y0, 1, 0}, PlaneVertex{x1, y1, 1, 1}, PlaneVertex{x0, y1, 0, 1}};
+    item.quad = {PlaneVertex{x0, y0, 0, 0}, PlaneVertex{x1, y0, 1, 0}, PlaneVertex{x1, y1, 1, 1},
+                 PlaneVertex{x0, y1, 0, 1}};
     out.push_back(item);
   }
   // Insertion sort: stable (equal draw orders keep the file's part order) and, unlike

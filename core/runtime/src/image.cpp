@@ -43,8 +43,8 @@ Expected<ImageSize> probePng(std::span<const std::uint8_t> bytes, std::string_vi
   if (width > static_cast<std::uint32_t>(limits::kMaxImageSide) ||
       height > static_cast<std::uint32_t>(limits::kMaxImageSide)) {
     return Error{name, "",
-                 "image is " + std::to_string(width) + "x" + std::to_string(height) +
-                     " pixels, over the limit of " + std::to_string(limits::kMaxImageSide) + " per side"};
+                 "image is " + std::to_string(width) + "x" + std::to_string(height) + " pixels, over the limit of " +
+                     std::to_string(limits::kMaxImageSide) + " per side"};
   }
   const std::uint64_t decoded = std::uint64_t{width} * height * 4;
   if (decoded > limits::kMaxDecodedImageBytes) {

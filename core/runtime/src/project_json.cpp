@@ -71,7 +71,9 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  void error(const std::string& path, std::string what) { diagnostics.errors.push_back({file_, shown(path), std::move(what)}); }
+  void error(const std::string& path, std::string what) {
+    diagnostics.errors.push_back({file_, shown(path), std::move(what)});
+  }
   void warning(const std::string& path, std::string what) {
     diagnostics.warnings.push_back({file_, shown(path), std::move(what)});
   }
@@ -140,7 +142,8 @@ class Reader {
     }
     const double x = value.get<double>();
     if (!std::isfinite(x) || x < lo || x > hi || (loOpen && x == lo)) {
-      error(path, "value " + value.dump() + " is outside " + (loOpen ? "(" : "[") + format(lo) + ", " + format(hi) + "]");
+      error(path,
+            "value " + value.dump() + " is outside " + (loOpen ? "(" : "[") + format(lo) + ", " + format(hi) + "]");
       return fallback;
     }
     return x;
@@ -159,8 +162,8 @@ class Reader {
                             ? hi + 1
                             : value->get<long long>();
     if (x < lo || x > hi) {
-      error(child(path, key), "value " + value->dump() + " is outside [" + std::to_string(lo) + ", " +
-                                  std::to_string(hi) + "]");
+      error(child(path, key),
+            "value " + value->dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       return fallback;
     }
     return x;
@@ -200,8 +203,7 @@ class Reader {
       return text;
     }
     const std::filesystem::path asPath(text);
-    if (asPath.is_absolute() || text.front() == '/' || text.front() == '\\' ||
-        (text.size() > 1 && text[1] == ':')) {
+    if (asPath.is_absolute() || text.front() == '/' || text.front() == '\\' || (text.size() > 1 && text[1] == ':')) {
       error(child(path, key), "path '" + text + "' must be relative to the project file");
       return {};
     }
@@ -258,7 +260,8 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
     reader.checkKeys(object, path, {"absent"});
     return;
   }
-  reader.checkKeys(object, path, {"absent", "drawing", "placement", "jointMasks", "lambda", "lambdaOverride", "drawOrder"});
+  reader.checkKeys(object, path,
+                   {"absent", "drawing", "placement", "jointMasks", "lambda", "lambdaOverride", "drawOrder"});
   out.drawing = reader.relativePath(object, path, "drawing", true);
   out.placement = reader.point(object, path, "placement", true);
   if (const Json* masks = reader.object(object, path, "jointMasks", false)) {
@@ -339,16 +342,19 @@ void readPart(Reader& reader, const Json& object, const std::string& path, Part&
     const std::string viewsPath = child(path, "views");
     for (const auto& item : views->items()) {
       if (!viewFromName(item.key())) {
-        reader.error(child(viewsPath, item.key()), "'" + item.key() + "' is not a view name (expected one of front, "
-                                                   "front_right, right, rear_right, rear, rear_left, left, front_left)");
+        reader.error(child(viewsPath, item.key()),
+                     "'" + item.key() +
+                         "' is not a view name (expected one of front, "
+                         "front_right, right, rear_right, rear, rear_left, left, front_left)");
       }
     }
     for (View view : kAllViews) {
       const std::string name(viewName(view));
       const Json* viewObject = reader.object(*views, viewsPath, name, false);
       if (!views->contains(name)) {
-        reader.error(child(viewsPath, name), "missing view '" + name + "' (mark it {\"absent\": true} if the part is "
-                                             "hidden in that view)");
+        reader.error(child(viewsPath, name), "missing view '" + name +
+                                                 "' (mark it {\"absent\": true} if the part is "
+                                                 "hidden in that view)");
       } else if (viewObject) {
         readPartView(reader, *viewObject, child(viewsPath, name), view, part.view(view));
       }
@@ -359,7 +365,8 @@ void readPart(Reader& reader, const Json& object, const std::string& path, Part&
       reader.error(child(path, "pins"), "more than " + std::to_string(limits::kMaxPinsPerPart) + " pins");
     } else {
       part.pins.resize(pins->size());
-      for (std::size_t i = 0; i < pins->size(); ++i) readPin(reader, (*pins)[i], child(child(path, "pins"), i), part.pins[i]);
+      for (std::size_t i = 0; i < pins->size(); ++i)
+        readPin(reader, (*pins)[i], child(child(path, "pins"), i), part.pins[i]);
     }
   }
 }
@@ -368,14 +375,17 @@ void readProject(Reader& reader, const Json& root, Project& project) {
   reader.checkKeys(root, "", {"format", "character", "parts"});
   if (const Json* character = reader.object(root, "", "character", true)) {
     const std::string path = "/character";
-    reader.checkKeys(*character, path,
-                     {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "zeta", "xi", "thresholdHalfWidthDeg"});
+    reader.checkKeys(
+        *character, path,
+        {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "zeta", "xi", "thresholdHalfWidthDeg"});
     project.name = reader.string(*character, path, "name", true);
     if (const Json* canvas = reader.object(*character, path, "canvas", true)) {
       const std::string canvasPath = path + "/canvas";
       reader.checkKeys(*canvas, canvasPath, {"width", "height"});
-      project.canvasWidth = static_cast<int>(reader.integer(*canvas, canvasPath, "width", true, 0, 1, limits::kMaxCanvasSide));
-      project.canvasHeight = static_cast<int>(reader.integer(*canvas, canvasPath, "height", true, 0, 1, limits::kMaxCanvasSide));
+      project.canvasWidth =
+          static_cast<int>(reader.integer(*canvas, canvasPath, "width", true, 0, 1, limits::kMaxCanvasSide));
+      project.canvasHeight =
+          static_cast<int>(reader.integer(*canvas, canvasPath, "height", true, 0, 1, limits::kMaxCanvasSide));
     }
     project.anchor = reader.point(*character, path, "anchor", true);
     project.pixelsPerUnit = reader.number(*character, path, "pixelsPerUnit", true, 100, 0, 1e6, true);
@@ -393,7 +403,8 @@ void readProject(Reader& reader, const Json& root, Project& project) {
       const std::string path = child(std::string("/parts"), i);
       readPart(reader, (*parts)[i], path, project.parts[i]);
       const std::string& name = project.parts[i].name;
-      if (!name.empty() && !names.insert(name).second) reader.error(path + "/name", "duplicate part name '" + name + "'");
+      if (!name.empty() && !names.insert(name).second)
+        reader.error(path + "/name", "duplicate part name '" + name + "'");
     }
   }
 }
@@ -415,8 +426,9 @@ Status migrateDocument(nlohmann::ordered_json& document, int fromVersion, int to
       if (candidate.fromVersion == version) step = &candidate;
     }
     if (!step || !step->apply) {
-      return Error{std::string(fileName), "/format/version",
-                   "no migration from format version " + std::to_string(version) + " to " + std::to_string(version + 1)};
+      return Error{
+          std::string(fileName), "/format/version",
+          "no migration from format version " + std::to_string(version) + " to " + std::to_string(version + 1)};
     }
     Status result = step->apply(document);
     if (!result) return result.error();
@@ -476,7 +488,8 @@ ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::strin
     return reader.diagnostics;
   }
   if (version < kProjectFormatVersion) {
-    Status migrated = migrateDocument(root, static_cast<int>(version), kProjectFormatVersion, projectMigrations(), fileName);
+    Status migrated =
+        migrateDocument(root, static_cast<int>(version), kProjectFormatVersion, projectMigrations(), fileName);
     if (!migrated) {
       reader.diagnostics.errors.push_back(migrated.error());
       return reader.diagnostics;
@@ -526,7 +539,8 @@ std::string projectToJson(const Project& project) {
     Json overrides = Json::object();
     if (part.overrides.zeta) overrides["zeta"] = *part.overrides.zeta;
     if (part.overrides.xi) overrides["xi"] = *part.overrides.xi;
-    if (part.overrides.thresholdHalfWidthDeg) overrides["thresholdHalfWidthDeg"] = *part.overrides.thresholdHalfWidthDeg;
+    if (part.overrides.thresholdHalfWidthDeg)
+      overrides["thresholdHalfWidthDeg"] = *part.overrides.thresholdHalfWidthDeg;
     if (!overrides.empty()) partJson["overrides"] = std::move(overrides);
     Json views = Json::object();
     for (View view : kAllViews) {

@@ -2,8 +2,8 @@
 
 namespace standee {
 namespace {
-constexpr std::array<std::string_view, kViewCount> kNames = {
-    "front", "front_right", "right", "rear_right", "rear", "rear_left", "left", "front_left"};
+constexpr std::array<std::string_view, kViewCount> kNames = {"front", "front_right", "right", "rear_right",
+                                                             "rear",  "rear_left",   "left",  "front_left"};
 }  // namespace
 
 std::string_view viewName(View view) { return kNames[static_cast<std::size_t>(viewIndex(view))]; }

@@ -103,7 +103,8 @@ Image composite(const Project& project, View view, bool reversed = false) {
         const std::uint8_t* s = image->pixel(x, y);
         const double a = s[3] / 255.0;
         const std::size_t at = (static_cast<std::size_t>(y + static_cast<int>(pv.placement.y)) * project.canvasWidth +
-                                static_cast<std::size_t>(x + static_cast<int>(pv.placement.x))) * 4;
+                                static_cast<std::size_t>(x + static_cast<int>(pv.placement.x))) *
+                               4;
         for (int c = 0; c < 3; ++c) acc[at + c] = s[c] * a + acc[at + c] * (1 - a);
         acc[at + 3] = a + acc[at + 3] * (1 - a);
       }
@@ -140,7 +141,8 @@ CompositeMatch compareWithTruth(const Image& drawn, View view) {
       mismatch += diff > 48;
     }
   }
-  return {static_cast<double>(both) / static_cast<double>(either), static_cast<double>(mismatch) / static_cast<double>(opaque)};
+  return {static_cast<double>(both) / static_cast<double>(either),
+          static_cast<double>(mismatch) / static_cast<double>(opaque)};
 }
 
 TEST(Mannequin, LayersInDrawOrderReproduceTheTrue3dRender) {

@@ -16,18 +16,16 @@ double azimuthOfViewerAt(double degrees, double radius = 3) {
 }
 
 TEST(SignedAzimuth, TellsLeftFromRight) {
-  EXPECT_NEAR(signedAzimuthDeg(0, 5), 0, 1e-12);               // in front (+z)
-  EXPECT_NEAR(signedAzimuthDeg(-5, 0), 90, 1e-12);             // on the character's right (-x)
-  EXPECT_NEAR(signedAzimuthDeg(5, 0), 270, 1e-12);             // on its left
-  EXPECT_NEAR(signedAzimuthDeg(0, -5), 180, 1e-12);            // behind
+  EXPECT_NEAR(signedAzimuthDeg(0, 5), 0, 1e-12);     // in front (+z)
+  EXPECT_NEAR(signedAzimuthDeg(-5, 0), 90, 1e-12);   // on the character's right (-x)
+  EXPECT_NEAR(signedAzimuthDeg(5, 0), 270, 1e-12);   // on its left
+  EXPECT_NEAR(signedAzimuthDeg(0, -5), 180, 1e-12);  // behind
   for (double a = 0; a < 360; a += 7.5) EXPECT_NEAR(azimuthOfViewerAt(a), a, 1e-9) << a;
   // arccos(u.v) would give 90 for both sides; the signed angle does not.
   EXPECT_NE(azimuthOfViewerAt(90), azimuthOfViewerAt(270));
 }
 
-TEST(SignedAzimuth, IsRelativeToTheCharacterPosition) {
-  EXPECT_NEAR(signedAzimuthDeg(10 - 2, 4, 10, 4), 90, 1e-12);
-}
+TEST(SignedAzimuth, IsRelativeToTheCharacterPosition) { EXPECT_NEAR(signedAzimuthDeg(10 - 2, 4, 10, 4), 90, 1e-12); }
 
 TEST(NearestView, SectorsAreCentredOnTheViews) {
   EXPECT_EQ(nearestView(0), View::Front);

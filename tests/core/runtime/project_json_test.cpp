@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "test_support.h"
@@ -126,7 +126,9 @@ nlohmann::ordered_json sampleJson() {
   return nlohmann::ordered_json::parse(projectToJson(project));
 }
 
-ProjectDiagnostics parse(const nlohmann::ordered_json& json) { return parseProjectDiagnostics(json.dump(), "p.json", nullptr); }
+ProjectDiagnostics parse(const nlohmann::ordered_json& json) {
+  return parseProjectDiagnostics(json.dump(), "p.json", nullptr);
+}
 
 bool hasError(const ProjectDiagnostics& d, const std::string& where, const std::string& fragment) {
   for (const Error& e : d.errors) {
@@ -184,7 +186,8 @@ TEST(ProjectJsonErrors, MissingViewIsAnErrorThatSaysHowToMarkAbsence) {
 
 TEST(ProjectJsonErrors, JointMaskMustFaceANeighbour) {
   auto json = sampleJson();
-  json["parts"][0]["views"]["front"] = {{"drawing", "a.png"}, {"placement", {0, 0}}, {"jointMasks", {{"rear", "m.png"}}}};
+  json["parts"][0]["views"]["front"] = {
+      {"drawing", "a.png"}, {"placement", {0, 0}}, {"jointMasks", {{"rear", "m.png"}}}};
   const auto d = parse(json);
   EXPECT_TRUE(hasError(d, "/parts/0/views/front/jointMasks/rear", "not a neighbour of 'front'")) << listed(d);
 }
@@ -196,7 +199,8 @@ TEST(ProjectJsonErrors, DuplicatePartNamesAndBadNames) {
   json["parts"][1]["name"] = json["parts"][json["parts"].size() - 1]["name"];
   const auto d = parse(json);
   EXPECT_TRUE(hasError(d, "/parts/0/name", "must be non-empty")) << listed(d);
-  EXPECT_TRUE(hasError(d, "/parts/" + std::to_string(json["parts"].size() - 1) + "/name", "duplicate part name")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/parts/" + std::to_string(json["parts"].size() - 1) + "/name", "duplicate part name"))
+      << listed(d);
 }
 
 TEST(ProjectJsonErrors, AbsolutePathsAreRefused) {

@@ -79,7 +79,9 @@ Texture::~Texture() {
   if (id_) glDeleteTextures(1, &id_);
 }
 
-Texture::Texture(Texture&& other) noexcept : id_(other.id_), width_(other.width_), height_(other.height_) { other.id_ = 0; }
+Texture::Texture(Texture&& other) noexcept : id_(other.id_), width_(other.width_), height_(other.height_) {
+  other.id_ = 0;
+}
 
 Texture& Texture::operator=(Texture&& other) noexcept {
   if (this != &other) {
@@ -169,7 +171,8 @@ Expected<std::unique_ptr<SceneRenderer>> SceneRenderer::create() {
   glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
 
   const float size = 40.0f;
-  const float groundQuad[] = {-size, 0, -size, size, 0, -size, size, 0, size, -size, 0, -size, size, 0, size, -size, 0, size};
+  const float groundQuad[] = {-size, 0, -size, size, 0, -size, size,  0, size,
+                              -size, 0, -size, size, 0, size,  -size, 0, size};
   glGenVertexArrays(1, &renderer->groundVao_);
   glGenBuffers(1, &renderer->groundVbo_);
   glBindVertexArray(renderer->groundVao_);
@@ -201,7 +204,8 @@ void SceneRenderer::drawGround(const glm::mat4& viewProjection) const {
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glUseProgram(groundProgram_);
-  glUniformMatrix4fv(glGetUniformLocation(groundProgram_, "uViewProjection"), 1, GL_FALSE, glm::value_ptr(viewProjection));
+  glUniformMatrix4fv(glGetUniformLocation(groundProgram_, "uViewProjection"), 1, GL_FALSE,
+                     glm::value_ptr(viewProjection));
   glUniform3f(glGetUniformLocation(groundProgram_, "uBase"), 0.42f, 0.47f, 0.40f);
   glUniform3f(glGetUniformLocation(groundProgram_, "uLine"), 0.30f, 0.34f, 0.29f);
   glBindVertexArray(groundVao_);
@@ -229,11 +233,13 @@ void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std:
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glUseProgram(cardProgram_);
-  glUniformMatrix4fv(glGetUniformLocation(cardProgram_, "uViewProjection"), 1, GL_FALSE, glm::value_ptr(viewProjection));
+  glUniformMatrix4fv(glGetUniformLocation(cardProgram_, "uViewProjection"), 1, GL_FALSE,
+                     glm::value_ptr(viewProjection));
   glUniform1i(glGetUniformLocation(cardProgram_, "uDrawing"), 0);
   glBindVertexArray(cardVao_);
   glBindBuffer(GL_ARRAY_BUFFER, cardVbo_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch_.size() * sizeof(float)), scratch_.data(), GL_STREAM_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch_.size() * sizeof(float)), scratch_.data(),
+               GL_STREAM_DRAW);
   glActiveTexture(GL_TEXTURE0);
   for (std::size_t i = 0; i < items.size(); ++i) {
     const auto texture = static_cast<std::size_t>(items[i].texture);

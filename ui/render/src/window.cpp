@@ -31,7 +31,8 @@ bool ensureGlfw() {
 
 Expected<std::unique_ptr<Window>> Window::open(const WindowOptions& options) {
   if (!ensureGlfw()) {
-    return Error{"", "window", "cannot initialise GLFW (is there a display? run under xvfb-run for headless use): " + lastGlfwError};
+    return Error{"", "window",
+                 "cannot initialise GLFW (is there a display? run under xvfb-run for headless use): " + lastGlfwError};
   }
   glfwDefaultWindowHints();
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);

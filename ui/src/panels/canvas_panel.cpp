@@ -20,7 +20,8 @@ void drawCanvasPanel(PanelContext& context) {
   }
   EditorState& state = *context.state;
   const Project& project = context.document->project;
-  const auto partIndex = static_cast<std::size_t>(std::clamp(state.selectedPart, 0, static_cast<int>(project.parts.size()) - 1));
+  const auto partIndex =
+      static_cast<std::size_t>(std::clamp(state.selectedPart, 0, static_cast<int>(project.parts.size()) - 1));
   const Part& part = project.parts[partIndex];
   const View view = state.selectedView;
   ImGui::Text("%s / %s", part.name.c_str(), std::string(viewName(view)).c_str());
@@ -43,11 +44,13 @@ void drawCanvasPanel(PanelContext& context) {
     return;
   }
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float fit = std::min(avail.x / static_cast<float>(drawing.width()), avail.y / static_cast<float>(drawing.height()));
+  const float fit =
+      std::min(avail.x / static_cast<float>(drawing.width()), avail.y / static_cast<float>(drawing.height()));
   const float zoom = state.canvasZoom > 0 ? state.canvasZoom : std::max(0.1f, std::floor(fit * 4) / 4);
   const ImVec2 size(static_cast<float>(drawing.width()) * zoom, static_cast<float>(drawing.height()) * zoom);
   const ImVec2 cursor = ImGui::GetCursorScreenPos();
-  const ImVec2 origin(cursor.x + std::max(0.0f, (avail.x - size.x) / 2), cursor.y + std::max(0.0f, (avail.y - size.y) / 2));
+  const ImVec2 origin(cursor.x + std::max(0.0f, (avail.x - size.x) / 2),
+                      cursor.y + std::max(0.0f, (avail.y - size.y) / 2));
   ImDrawList* draw = ImGui::GetWindowDrawList();
   // Checkerboard shows transparency.
   const float check = 12;
@@ -64,7 +67,8 @@ void drawCanvasPanel(PanelContext& context) {
   const render::Texture* masks[2] = {&context.textures->masksPrevious[texture], &context.textures->masksNext[texture]};
   for (int slot = 0; slot < 2; ++slot) {
     if (state.showJointToward[slot] && masks[slot]->id() != 0) {
-      draw->AddImage(textureId(masks[slot]->id()), origin, end, ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, 110));
+      draw->AddImage(textureId(masks[slot]->id()), origin, end, ImVec2(0, 0), ImVec2(1, 1),
+                     IM_COL32(255, 255, 255, 110));
     }
   }
   draw->AddRect(origin, end, IM_COL32(200, 200, 200, 120));

@@ -25,15 +25,17 @@ void drawCoveragePanel(PanelContext& context) {
   ImGui::Text("%s", project.name.c_str());
   ImGui::SameLine();
   ImGui::TextDisabled("canvas %dx%d, %zu parts", project.canvasWidth, project.canvasHeight, project.parts.size());
-  ImGui::TextDisabled("green: drawn, both joints painted   amber: a joint unpainted   grey: absent   red: file problem");
+  ImGui::TextDisabled(
+      "green: drawn, both joints painted   amber: a joint unpainted   grey: absent   red: file problem");
 
   const float cell = 26;
-  const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
-                                ImGuiTableFlags_SizingFixedFit;
+  const ImGuiTableFlags flags =
+      ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit;
   if (ImGui::BeginTable("coverage", kViewCount + 1, flags)) {
     ImGui::TableSetupScrollFreeze(1, 1);
     ImGui::TableSetupColumn("part", ImGuiTableColumnFlags_WidthStretch, 90);
-    for (View view : kAllViews) ImGui::TableSetupColumn(kShortViewNames[viewIndex(view)], ImGuiTableColumnFlags_WidthFixed, cell);
+    for (View view : kAllViews)
+      ImGui::TableSetupColumn(kShortViewNames[viewIndex(view)], ImGuiTableColumnFlags_WidthFixed, cell);
     ImGui::TableHeadersRow();
     for (std::size_t index = 0; index < project.parts.size(); ++index) {
       const Part& part = project.parts[index];
@@ -68,7 +70,8 @@ void drawCoveragePanel(PanelContext& context) {
         if (tex.id() != 0) {
           // Thumbnail fitted into the cell, aspect kept.
           const float aspect = static_cast<float>(tex.width()) / static_cast<float>(tex.height());
-          const ImVec2 thumb = aspect > 1 ? ImVec2(cell - 6, (cell - 6) / aspect) : ImVec2((cell - 6) * aspect, cell - 6);
+          const ImVec2 thumb =
+              aspect > 1 ? ImVec2(cell - 6, (cell - 6) / aspect) : ImVec2((cell - 6) * aspect, cell - 6);
           ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2((cell - thumb.x) / 2, (cell - thumb.y) / 2));
           clicked = ImGui::ImageButton(textureId(tex.id()), thumb, ImVec2(0, 0), ImVec2(1, 1), -1, colour);
           ImGui::PopStyleVar();
@@ -77,7 +80,8 @@ void drawCoveragePanel(PanelContext& context) {
         }
         ImGui::PopStyleColor(2);
         if (selected) {
-          ImGui::GetWindowDrawList()->AddRect(start, ImVec2(start.x + cell, start.y + cell), IM_COL32(255, 255, 255, 255), 0, 0, 2);
+          ImGui::GetWindowDrawList()->AddRect(start, ImVec2(start.x + cell, start.y + cell),
+                                              IM_COL32(255, 255, 255, 255), 0, 0, 2);
         }
         if (ImGui::IsItemHovered()) {
           ImGui::BeginTooltip();

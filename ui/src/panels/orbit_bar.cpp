@@ -36,7 +36,8 @@ void drawOrbitBar(PanelContext& context) {
   ImGui::SameLine();
   float elevation = static_cast<float>(state.orbit.elevationDeg);
   ImGui::SetNextItemWidth(170);
-  if (ImGui::SliderFloat("##elevation", &elevation, -60.0f, 80.0f, "elevation %.0f")) state.orbit.elevationDeg = elevation;
+  if (ImGui::SliderFloat("##elevation", &elevation, -60.0f, 80.0f, "elevation %.0f"))
+    state.orbit.elevationDeg = elevation;
   ImGui::SameLine();
   float distance = static_cast<float>(state.orbit.distance);
   ImGui::SetNextItemWidth(170);

@@ -34,15 +34,16 @@ void drawPreviewPanel(PanelContext& context) {
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     // GL textures are bottom-up: flip v.
-    ImGui::Image(textureId(context.previewTarget->colourTexture()), ImVec2(static_cast<float>(width), static_cast<float>(height)),
-                 ImVec2(0, 1), ImVec2(1, 0));
+    ImGui::Image(textureId(context.previewTarget->colourTexture()),
+                 ImVec2(static_cast<float>(width), static_cast<float>(height)), ImVec2(0, 1), ImVec2(1, 0));
     if (ImGui::IsItemHovered()) {
       const ImGuiIO& io = ImGui::GetIO();
       if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
         state.orbit.azimuthDeg -= io.MouseDelta.x * 0.4;
         state.orbit.elevationDeg = std::clamp(state.orbit.elevationDeg + io.MouseDelta.y * 0.3, -60.0, 80.0);
       }
-      if (io.MouseWheel != 0) state.orbit.distance = std::clamp(state.orbit.distance * (1.0 - io.MouseWheel * 0.1), 0.8, 30.0);
+      if (io.MouseWheel != 0)
+        state.orbit.distance = std::clamp(state.orbit.distance * (1.0 - io.MouseWheel * 0.1), 0.8, 30.0);
     }
   }
   ImGui::End();

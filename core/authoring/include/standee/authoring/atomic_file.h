@@ -20,6 +20,7 @@ struct AtomicWriteOptions {
 /// file is removed and the Error names the file and the failing step.
 Status writeFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes,
                        const AtomicWriteOptions& options = {});
-Status writeFileAtomic(const std::filesystem::path& path, std::string_view text, const AtomicWriteOptions& options = {});
+Status writeFileAtomic(const std::filesystem::path& path, std::string_view text,
+                       const AtomicWriteOptions& options = {});
 
 }  // namespace standee::authoring

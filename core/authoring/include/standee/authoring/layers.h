@@ -15,9 +15,9 @@ namespace standee::authoring {
 
 /// One part in one view, already trimmed to its opaque pixels.
 struct TrimmedLayer {
-  Image drawing;                                  ///< Trimmed RGBA.
-  PixelRect rect;                                 ///< Where the trimmed drawing sits on the canvas.
-  std::array<std::optional<Image>, 2> jointMasks; ///< Same size as drawing; [0] toward k-1, [1] toward k+1.
+  Image drawing;                                   ///< Trimmed RGBA.
+  PixelRect rect;                                  ///< Where the trimmed drawing sits on the canvas.
+  std::array<std::optional<Image>, 2> jointMasks;  ///< Same size as drawing; [0] toward k-1, [1] toward k+1.
 };
 
 struct PartLayers {

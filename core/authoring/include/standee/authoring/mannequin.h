@@ -22,9 +22,9 @@ struct Vec3 {
 /// A solid of a part. Ellipsoid: centre + radii along the world axes. Capsule: segment a-b, radius.
 struct Solid {
   enum class Kind { Ellipsoid, Capsule } kind = Kind::Ellipsoid;
-  Vec3 a;       ///< Ellipsoid centre, or capsule start.
-  Vec3 b;       ///< Capsule end (unused for ellipsoids).
-  Vec3 radii;   ///< Ellipsoid radii; capsule radius in radii.x.
+  Vec3 a;      ///< Ellipsoid centre, or capsule start.
+  Vec3 b;      ///< Capsule end (unused for ellipsoids).
+  Vec3 radii;  ///< Ellipsoid radii; capsule radius in radii.x.
 };
 
 /// Surface pattern, computed from the 3D surface point in the part's own frame, so it moves
@@ -72,7 +72,8 @@ struct MannequinLayer {
   std::array<Image, 2> jointMasks;
   double visibleFraction = 0;  ///< Share of the layer's pixels not hidden by other parts.
 };
-MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part, View view, const MannequinParams& params);
+MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part, View view,
+                                    const MannequinParams& params);
 
 /// Signed depth of a part's reference point toward the viewer of `view` (metres; + = nearer).
 double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view);

@@ -19,7 +19,8 @@ Status saveProject(const std::filesystem::path& path, const Project& project);
 /// drawings exist, decode, are within limits, are not fully transparent and fit the canvas;
 /// joint masks decode and match their drawing's size; pins lie inside their drawings.
 /// Appends to `diagnostics`; messages name the image file, the part and view, and the problem.
-void checkProjectFiles(const Project& project, const std::filesystem::path& projectFile, ProjectDiagnostics& diagnostics);
+void checkProjectFiles(const Project& project, const std::filesystem::path& projectFile,
+                       ProjectDiagnostics& diagnostics);
 
 /// Parse + file checks: what `standee-cli validate` runs.
 ProjectDiagnostics validateProjectFile(const std::filesystem::path& projectFile);

@@ -31,8 +31,8 @@ using Warning = Error;
 template <class T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : state_(std::move(value)) {}            // NOLINT(google-explicit-constructor)
-  Expected(Error error) : state_(std::move(error)) {}        // NOLINT(google-explicit-constructor)
+  Expected(T value) : state_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
+  Expected(Error error) : state_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
   [[nodiscard]] bool ok() const { return state_.index() == 0; }
   explicit operator bool() const { return ok(); }
@@ -72,10 +72,10 @@ using Status = Expected<Done>;
 }  // namespace standee
 
 /// Programmer-error check that stays on in release builds. Message starts with the function name.
-#define STANDEE_ASSERT(condition, message)                                               \
-  do {                                                                                   \
-    if (!(condition)) {                                                                  \
-      std::fprintf(stderr, "%s (%s:%d)\n", message, __FILE__, __LINE__);                 \
-      std::abort();                                                                      \
-    }                                                                                    \
+#define STANDEE_ASSERT(condition, message)                               \
+  do {                                                                   \
+    if (!(condition)) {                                                  \
+      std::fprintf(stderr, "%s (%s:%d)\n", message, __FILE__, __LINE__); \
+      std::abort();                                                      \
+    }                                                                    \
   } while (false)

@@ -36,15 +36,15 @@ struct PartOverrides {
 
 /// One part as drawn in one view.
 struct PartView {
-  bool absent = false;         ///< Hidden in this view (behind the body): data, not an error.
-  std::string drawing;         ///< RGBA PNG, path relative to the project file.
-  Vec2 placement;              ///< Canvas position of the drawing's top-left pixel.
+  bool absent = false;  ///< Hidden in this view (behind the body): data, not an error.
+  std::string drawing;  ///< RGBA PNG, path relative to the project file.
+  Vec2 placement;       ///< Canvas position of the drawing's top-left pixel.
   /// Joint masks, one toward each neighbouring view: index 0 toward previousView (k-1),
   /// index 1 toward nextView (k+1). Same size as the drawing; empty string = not painted yet.
   std::array<std::string, 2> jointMasks;
-  double lambda = 0.0;         ///< λ: proximity to the viewer in this view (0 = torso plane).
-  bool lambdaOverride = false; ///< The artist set λ by hand; automatic λ leaves it alone.
-  int drawOrder = 0;           ///< Higher is drawn later (on top).
+  double lambda = 0.0;          ///< λ: proximity to the viewer in this view (0 = torso plane).
+  bool lambdaOverride = false;  ///< The artist set λ by hand; automatic λ leaves it alone.
+  int drawOrder = 0;            ///< Higher is drawn later (on top).
   bool operator==(const PartView&) const = default;
 };
 
@@ -72,9 +72,9 @@ struct Part {
 
 struct Project {
   std::string name;
-  int canvasWidth = 0;   ///< Every view shares one canvas size.
+  int canvasWidth = 0;  ///< Every view shares one canvas size.
   int canvasHeight = 0;
-  Vec2 anchor;           ///< Canvas point that stands on the character's origin (between the feet).
+  Vec2 anchor;                   ///< Canvas point that stands on the character's origin (between the feet).
   double pixelsPerUnit = 100.0;  ///< Canvas pixels per world unit (metre) on the billboard plane.
   double depthUnitPx = 20.0;     ///< D: parallax shift in pixels of one λ unit at ζ = 1 (product.md §2.2).
   CharacterSettings settings;

@@ -21,9 +21,8 @@ enum class View : int {
 };
 
 inline constexpr int kViewCount = 8;
-inline constexpr std::array<View, kViewCount> kAllViews = {
-    View::Front, View::FrontRight, View::Right,    View::RearRight,
-    View::Rear,  View::RearLeft,   View::Left,     View::FrontLeft};
+inline constexpr std::array<View, kViewCount> kAllViews = {View::Front, View::FrontRight, View::Right, View::RearRight,
+                                                           View::Rear,  View::RearLeft,   View::Left,  View::FrontLeft};
 
 /// Stable names used in files: "front", "front_right", ...
 std::string_view viewName(View view);
