@@ -27,6 +27,11 @@ if(STANDEE_BUILD_GUI)
   target_include_directories(standee_imgui_backends SYSTEM PUBLIC ${IMGUI_STATIC_INCLUDE_DIRS}
     ${STANDEE_IMGUI_BACKEND_INCLUDE})
   target_link_libraries(standee_imgui_backends PUBLIC ${IMGUI_STATIC_LIBS} glfw OpenGL::GL ${CMAKE_DL_LIBS})
+  # The backend's own GL loader in Debian's 1.86 writes one entry past its function table
+  # (caught by UBSan); use libGL's exported prototypes instead, through our gl.h.
+  set_source_files_properties(${STANDEE_IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp PROPERTIES
+    COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
+    COMPILE_OPTIONS "-include;${PROJECT_SOURCE_DIR}/ui/render/include/standee/render/gl.h")
   # Third-party sources: no -Werror for code we do not own.
   target_compile_options(standee_imgui_backends PRIVATE -w)
   if(STANDEE_SANITIZE)

@@ -21,9 +21,13 @@ if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
     -DSTANDEE_BUILD_TESTS=ON > /dev/null
   cmake --build "$root/build-asan" -j"$jobs"
   echo "== tests under ASan + UBSan"
-  # Leaks inside Mesa, LLVM and Xlib (the GUI tests' drivers) are not ours: suppressed by name.
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/tests/lsan.supp":print_suppressions=0 \
-  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs"
+    ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs" -LE gui
+  # The GUI programs load Mesa's driver, which keeps allocations past exit from libraries it has
+  # already unloaded (unsymbolisable, so not suppressible by name): leak checking is off for the
+  # GUI label only; every other ASan and UBSan check stays on.
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
+    ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs" -L gui
 fi

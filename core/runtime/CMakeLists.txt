@@ -7,8 +7,12 @@ add_library(standee_runtime STATIC
   src/image.cpp
   src/project.cpp
   src/project_json.cpp
+  src/stb_png.cpp
   src/views.cpp)
 target_include_directories(standee_runtime PUBLIC include)
 target_link_libraries(standee_runtime
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE standee_options PkgConfig::STB)
+  PRIVATE standee_options)
+# stb's implementation is third-party code: build it with Debian's headers, without our warnings.
+target_include_directories(standee_runtime SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
+set_source_files_properties(src/stb_png.cpp PROPERTIES COMPILE_OPTIONS "-w")

@@ -1,16 +1,15 @@
 #include "standee/runtime/image.h"
 
-#include <stb_image.h>
-#include <stb_image_write.h>
-
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
+#include "stb_png.h"
 
 namespace standee {
 namespace {
@@ -21,8 +20,8 @@ bool hasPngSignature(std::span<const std::uint8_t> bytes) {
   return bytes.size() >= kPngSignature.size() && std::equal(kPngSignature.begin(), kPngSignature.end(), bytes.begin());
 }
 
-struct StbFree {
-  void operator()(unsigned char* data) const { stbi_image_free(data); }
+struct PngFree {
+  void operator()(unsigned char* data) const { detail::pngFree(data); }
 };
 
 }  // namespace
@@ -64,11 +63,10 @@ Expected<Image> decodePng(std::span<const std::uint8_t> bytes, std::string_view 
   }
   int width = 0;
   int height = 0;
-  int channels = 0;
-  std::unique_ptr<unsigned char, StbFree> data(
-      stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width, &height, &channels, 4));
+  const char* reason = nullptr;
+  std::unique_ptr<unsigned char, PngFree> data(
+      detail::pngDecode(bytes.data(), static_cast<int>(bytes.size()), &width, &height, &reason));
   if (!data) {
-    const char* reason = stbi_failure_reason();
     return Error{std::string(fileName), "", std::string("corrupt PNG: ") + (reason ? reason : "decoder failed")};
   }
   if (width != size->width || height != size->height) {
@@ -89,12 +87,7 @@ std::vector<std::uint8_t> encodePng(const Image& image) {
   STANDEE_ASSERT(!image.empty() && image.rgba.size() == static_cast<std::size_t>(image.width) * image.height * 4,
                  "standee::encodePng(): image is empty or its pixel buffer has the wrong size");
   std::vector<std::uint8_t> out;
-  auto append = [](void* context, void* data, int size) {
-    auto* target = static_cast<std::vector<std::uint8_t>*>(context);
-    const auto* begin = static_cast<const std::uint8_t*>(data);
-    target->insert(target->end(), begin, begin + size);
-  };
-  stbi_write_png_to_func(append, &out, image.width, image.height, 4, image.rgba.data(), image.width * 4);
+  detail::pngEncode(image.rgba.data(), image.width, image.height, out);
   return out;
 }
 

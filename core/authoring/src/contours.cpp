@@ -1,0 +1,427 @@
+// Marching squares, ring cleaning and intersection-free simplification.
+#include "standee/authoring/contours.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace standee::authoring {
+namespace {
+
+Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+
+double pointSegmentDistance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a, ap = p - a;
+  const double length2 = dot(ab, ab);
+  const double t = length2 > 0 ? std::clamp(dot(ap, ab) / length2, 0.0, 1.0) : 0.0;
+  const Vec2 closest{a.x + ab.x * t, a.y + ab.y * t};
+  return std::hypot(p.x - closest.x, p.y - closest.y);
+}
+
+int orientation(Vec2 a, Vec2 b, Vec2 c) {
+  const double value = cross(b - a, c - a);
+  return value > 0 ? 1 : (value < 0 ? -1 : 0);
+}
+
+bool onSegment(Vec2 a, Vec2 b, Vec2 p) {
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+}
+
+bool segmentsIntersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d), o3 = orientation(c, d, a), o4 = orientation(c, d, b);
+  if (o1 != o2 && o3 != o4) return true;
+  return (o1 == 0 && onSegment(a, b, c)) || (o2 == 0 && onSegment(a, b, d)) || (o3 == 0 && onSegment(c, d, a)) ||
+         (o4 == 0 && onSegment(c, d, b));
+}
+
+// Uniform grid over segments, for intersection and distance queries on large contours.
+class SegmentGrid {
+ public:
+  struct Segment {
+    Vec2 a, b;
+    int ring;
+    int index;  // segment index within its ring (segment i joins point i and i+1)
+  };
+
+  SegmentGrid(std::vector<Segment> segments, double cell) : segments_(std::move(segments)), cell_(cell) {
+    for (const Segment& s : segments_) {
+      minX_ = std::min({minX_, s.a.x, s.b.x});
+      minY_ = std::min({minY_, s.a.y, s.b.y});
+    }
+    for (std::size_t i = 0; i < segments_.size(); ++i) {
+      const Segment& s = segments_[i];
+      forCells(std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y),
+               [&](long long key) { cells_[key].push_back(static_cast<int>(i)); });
+    }
+  }
+
+  [[nodiscard]] const std::vector<Segment>& segments() const { return segments_; }
+
+  // Calls f(j) for every segment j sharing a cell with the box (may repeat j).
+  template <class F>
+  void near(double x0, double y0, double x1, double y1, F&& f) const {
+    forCells(x0, y0, x1, y1, [&](long long key) {
+      auto it = cells_.find(key);
+      if (it == cells_.end()) return;
+      for (int j : it->second) f(j);
+    });
+  }
+
+  [[nodiscard]] double distance(Vec2 p, double searchRadius) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (double r = searchRadius;; r *= 2) {
+      near(p.x - r, p.y - r, p.x + r, p.y + r,
+           [&](int j) { best = std::min(best, pointSegmentDistance(p, segments_[j].a, segments_[j].b)); });
+      if (best <= r || r > 1e7) return best;
+    }
+  }
+
+ private:
+  template <class F>
+  void forCells(double x0, double y0, double x1, double y1, F&& f) const {
+    const auto cx0 = static_cast<long long>(std::floor((x0 - minX_) / cell_));
+    const auto cy0 = static_cast<long long>(std::floor((y0 - minY_) / cell_));
+    const auto cx1 = static_cast<long long>(std::floor((x1 - minX_) / cell_));
+    const auto cy1 = static_cast<long long>(std::floor((y1 - minY_) / cell_));
+    for (long long cy = cy0; cy <= cy1; ++cy) {
+      for (long long cx = cx0; cx <= cx1; ++cx) f(cy * 1000003LL + cx);
+    }
+  }
+
+  std::vector<Segment> segments_;
+  double cell_;
+  double minX_ = std::numeric_limits<double>::infinity();
+  double minY_ = std::numeric_limits<double>::infinity();
+  std::unordered_map<long long, std::vector<int>> cells_;
+};
+
+std::vector<SegmentGrid::Segment> segmentsOf(const std::vector<const Ring*>& rings) {
+  std::vector<SegmentGrid::Segment> segments;
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    const auto& pts = rings[r]->points;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      segments.push_back({pts[i], pts[(i + 1) % pts.size()], static_cast<int>(r), static_cast<int>(i)});
+    }
+  }
+  return segments;
+}
+
+// Pairs of intersecting segments (as indices into grid.segments()), adjacent ring edges excepted.
+std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const std::vector<const Ring*>& rings) {
+  std::vector<std::pair<int, int>> found;
+  const auto& segments = grid.segments();
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const auto& s = segments[i];
+    grid.near(std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y),
+              [&](int j) {
+                if (j <= static_cast<int>(i)) return;
+                const auto& t = segments[static_cast<std::size_t>(j)];
+                if (s.ring == t.ring) {
+                  const int n = static_cast<int>(rings[static_cast<std::size_t>(s.ring)]->points.size());
+                  const int gap = std::abs(s.index - t.index);
+                  if (gap == 1 || gap == n - 1) return;  // neighbours share an endpoint
+                }
+                if (segmentsIntersect(s.a, s.b, t.a, t.b)) found.emplace_back(static_cast<int>(i), j);
+              });
+  }
+  std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
+  return found;
+}
+
+bool pointInRing(Vec2 p, const Ring& ring) {
+  bool inside = false;
+  const auto& pts = ring.points;
+  for (std::size_t i = 0, j = pts.size() - 1; i < pts.size(); j = i++) {
+    if ((pts[i].y > p.y) != (pts[j].y > p.y) &&
+        p.x < (pts[j].x - pts[i].x) * (p.y - pts[i].y) / (pts[j].y - pts[i].y) + pts[i].x) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+// ---- simplification ---------------------------------------------------------------------------
+// A simplified ring is a subset of its original points (kept[i]); spans between kept points are
+// refined by inserting the farthest original point until within tolerance and intersection-free.
+
+struct Simplified {
+  const Ring* original;
+  std::vector<bool> kept;
+};
+
+// Farthest original point strictly between kept indices a and b (cyclic), and its distance.
+std::pair<int, double> farthestInSpan(const Ring& ring, int a, int b) {
+  const auto& pts = ring.points;
+  const int n = static_cast<int>(pts.size());
+  int best = -1;
+  double bestDistance = -1;
+  for (int i = (a + 1) % n; i != b; i = (i + 1) % n) {
+    const double d = pointSegmentDistance(pts[static_cast<std::size_t>(i)], pts[static_cast<std::size_t>(a)],
+                                          pts[static_cast<std::size_t>(b)]);
+    if (d > bestDistance) {
+      bestDistance = d;
+      best = i;
+    }
+  }
+  return {best, bestDistance};
+}
+
+void douglasPeucker(const Ring& ring, int a, int b, double tolerance, std::vector<bool>& kept) {
+  // Iterative: a stack of spans to examine.
+  std::vector<std::pair<int, int>> stack{{a, b}};
+  while (!stack.empty()) {
+    auto [from, to] = stack.back();
+    stack.pop_back();
+    auto [index, distance] = farthestInSpan(ring, from, to);
+    if (index >= 0 && distance > tolerance) {
+      kept[static_cast<std::size_t>(index)] = true;
+      stack.emplace_back(from, index);
+      stack.emplace_back(index, to);
+    }
+  }
+}
+
+Ring keptRing(const Simplified& s) {
+  Ring ring;
+  for (std::size_t i = 0; i < s.kept.size(); ++i) {
+    if (s.kept[i]) ring.points.push_back(s.original->points[i]);
+  }
+  return ring;
+}
+
+std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double tolerance) {
+  std::vector<Simplified> simplified;
+  for (const Ring* ring : rings) {
+    const auto& pts = ring->points;
+    const int n = static_cast<int>(pts.size());
+    Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0)};
+    if (tolerance > 0) {
+      // Anchors: point 0 and the point farthest from it.
+      int far = 0;
+      double farDistance = -1;
+      for (int i = 0; i < n; ++i) {
+        const double d = std::hypot(pts[static_cast<std::size_t>(i)].x - pts[0].x, pts[static_cast<std::size_t>(i)].y - pts[0].y);
+        if (d > farDistance) {
+          farDistance = d;
+          far = i;
+        }
+      }
+      s.kept[0] = true;
+      s.kept[static_cast<std::size_t>(far)] = true;
+      douglasPeucker(*ring, 0, far, tolerance, s.kept);
+      douglasPeucker(*ring, far, 0, tolerance, s.kept);
+      // A ring needs three points; take the farthest from the anchor line.
+      if (std::count(s.kept.begin(), s.kept.end(), true) < 3) {
+        auto [index, distance] = farthestInSpan(*ring, far, 0);
+        if (index < 0 || distance <= 0) std::tie(index, distance) = farthestInSpan(*ring, 0, far);
+        if (index >= 0) s.kept[static_cast<std::size_t>(index)] = true;
+      }
+    }
+    simplified.push_back(std::move(s));
+  }
+  // Repair: while simplified edges cross, put back the farthest original point of each crossing span.
+  for (int round = 0; round < 64; ++round) {
+    std::vector<Ring> current;
+    for (const auto& s : simplified) current.push_back(keptRing(s));
+    std::vector<const Ring*> pointers;
+    for (const auto& r : current) pointers.push_back(&r);
+    const SegmentGrid grid(segmentsOf(pointers), 8.0);
+    const auto crossing = intersections(grid, pointers);
+    if (crossing.empty()) return current;
+    bool changed = false;
+    for (auto [i, j] : crossing) {
+      for (int segmentIndex : {i, j}) {
+        const auto& segment = grid.segments()[static_cast<std::size_t>(segmentIndex)];
+        Simplified& s = simplified[static_cast<std::size_t>(segment.ring)];
+        // Map the simplified segment back to its original span.
+        std::vector<int> keptIndices;
+        for (std::size_t k = 0; k < s.kept.size(); ++k) {
+          if (s.kept[k]) keptIndices.push_back(static_cast<int>(k));
+        }
+        const int a = keptIndices[static_cast<std::size_t>(segment.index)];
+        const int b = keptIndices[(static_cast<std::size_t>(segment.index) + 1) % keptIndices.size()];
+        auto [index, distance] = farthestInSpan(*s.original, a, b);
+        (void)distance;
+        if (index >= 0 && !s.kept[static_cast<std::size_t>(index)]) {
+          s.kept[static_cast<std::size_t>(index)] = true;
+          changed = true;
+        }
+      }
+    }
+    if (!changed) return current;  // original rings themselves touch; nothing more to restore
+  }
+  std::vector<Ring> current;
+  for (const auto& s : simplified) current.push_back(keptRing(s));
+  return current;
+}
+
+}  // namespace
+
+double signedArea(const Ring& ring) {
+  double area = 0;
+  const auto& pts = ring.points;
+  for (std::size_t i = 0, j = pts.size() - 1; i < pts.size(); j = i++) area += cross(pts[j], pts[i]);
+  return area / 2;
+}
+
+std::vector<Ring> traceAlphaRings(const Image& image, int alphaThreshold) {
+  const int w = image.width, h = image.height;
+  const double level = alphaThreshold - 0.5;  // inside: alpha >= threshold, for integer alpha
+  auto value = [&](int i, int j) -> double {
+    return (i < 0 || j < 0 || i >= w || j >= h) ? 0.0 : static_cast<double>(image.alpha(i, j));
+  };
+  // Crossing edges are named by the sample they start from and their direction.
+  const long long stride = static_cast<long long>(w) + 2;
+  auto horizontal = [&](int i, int j) { return ((static_cast<long long>(j) + 1) * stride + (i + 1)) * 2; };
+  auto vertical = [&](int i, int j) { return ((static_cast<long long>(j) + 1) * stride + (i + 1)) * 2 + 1; };
+  auto crossingPoint = [&](int i0, int j0, int i1, int j1) {
+    const double a = value(i0, j0), b = value(i1, j1);
+    const double t = (level - a) / (b - a);
+    return Vec2{i0 + 0.5 + t * (i1 - i0), j0 + 0.5 + t * (j1 - j0)};
+  };
+  struct Segment {
+    long long end;
+    Vec2 start;
+  };
+  std::unordered_map<long long, Segment> segments;
+  for (int j = -1; j < h; ++j) {
+    for (int i = -1; i < w; ++i) {
+      // Corners in the cyclic order c0 (i,j), c1 (i+1,j), c2 (i+1,j+1), c3 (i,j+1): positive
+      // orientation in the (x, y) frame.
+      const int ci[4] = {i, i + 1, i + 1, i};
+      const int cj[4] = {j, j, j + 1, j + 1};
+      bool inside[4];
+      int count = 0;
+      for (int k = 0; k < 4; ++k) count += (inside[k] = value(ci[k], cj[k]) >= level);
+      if (count == 0 || count == 4) continue;
+      // Crossings along the cycle: edge k joins corner k and k+1.
+      struct Crossing {
+        long long id;
+        Vec2 point;
+        bool leaving;  // inside -> outside along the cycle
+      };
+      Crossing crossings[4];
+      int n = 0;
+      for (int k = 0; k < 4; ++k) {
+        const int next = (k + 1) % 4;
+        if (inside[k] == inside[next]) continue;
+        long long id = 0;
+        if (k == 0) id = horizontal(i, j);
+        if (k == 1) id = vertical(i + 1, j);
+        if (k == 2) id = horizontal(i, j + 1);
+        if (k == 3) id = vertical(i, j);
+        crossings[n++] = {id, crossingPoint(ci[k], cj[k], ci[next], cj[next]), inside[k]};
+      }
+      // Inside stays on the left: each segment runs from a leaving crossing to an entering one,
+      // the next along the cycle (saddle joined through the centre) or the previous (split).
+      const double centre = (value(ci[0], cj[0]) + value(ci[1], cj[1]) + value(ci[2], cj[2]) + value(ci[3], cj[3])) / 4;
+      const bool joined = centre >= level;
+      for (int k = 0; k < n; ++k) {
+        if (!crossings[k].leaving) continue;
+        const Crossing& to = joined || n == 2 ? crossings[(k + 1) % n] : crossings[(k + n - 1) % n];
+        segments[crossings[k].id] = {to.id, crossings[k].point};
+      }
+    }
+  }
+  std::vector<Ring> rings;
+  while (!segments.empty()) {
+    Ring ring;
+    const long long first = segments.begin()->first;
+    long long at = first;
+    while (true) {
+      auto it = segments.find(at);
+      if (it == segments.end()) break;  // cannot happen for closed level sets; stop safely
+      ring.points.push_back(it->second.start);
+      const long long next = it->second.end;
+      segments.erase(it);
+      if (next == first) break;
+      at = next;
+    }
+    if (ring.points.size() >= 3) rings.push_back(std::move(ring));
+  }
+  // Deterministic order regardless of hash iteration: by first point, rotated to its smallest point.
+  for (Ring& ring : rings) {
+    auto smallest = std::min_element(ring.points.begin(), ring.points.end(),
+                                     [](Vec2 a, Vec2 b) { return a.y < b.y || (a.y == b.y && a.x < b.x); });
+    std::rotate(ring.points.begin(), smallest, ring.points.end());
+  }
+  std::sort(rings.begin(), rings.end(), [](const Ring& a, const Ring& b) {
+    return a.points[0].y < b.points[0].y || (a.points[0].y == b.points[0].y && a.points[0].x < b.points[0].x);
+  });
+  return rings;
+}
+
+std::vector<ContourComponent> traceAlphaContours(const Image& image, const ContourParams& params) {
+  std::vector<Ring> rings = traceAlphaRings(image, params.alphaThreshold);
+  std::vector<Ring> outers, holes;
+  for (Ring& ring : rings) {
+    const double area = signedArea(ring);
+    if (std::abs(area) < params.minAreaPx) continue;
+    (area > 0 ? outers : holes).push_back(std::move(ring));
+  }
+  // Each hole belongs to the smallest outer ring around it.
+  std::vector<std::vector<Ring>> holesOf(outers.size());
+  for (Ring& hole : holes) {
+    int owner = -1;
+    double ownerArea = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < outers.size(); ++k) {
+      const double area = signedArea(outers[k]);
+      if (area < ownerArea && pointInRing(hole.points[0], outers[k])) {
+        owner = static_cast<int>(k);
+        ownerArea = area;
+      }
+    }
+    if (owner >= 0) holesOf[static_cast<std::size_t>(owner)].push_back(std::move(hole));
+  }
+  // Simplify every ring together, so that no two of them cross afterwards.
+  std::vector<const Ring*> all;
+  for (std::size_t k = 0; k < outers.size(); ++k) {
+    all.push_back(&outers[k]);
+    for (const Ring& hole : holesOf[k]) all.push_back(&hole);
+  }
+  std::vector<Ring> simplified = simplifyAll(all, params.maxDeviationPx);
+  std::vector<ContourComponent> components;
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < outers.size(); ++k) {
+    ContourComponent component;
+    component.outer = std::move(simplified[next++]);
+    for (std::size_t hole = 0; hole < holesOf[k].size(); ++hole) component.holes.push_back(std::move(simplified[next++]));
+    components.push_back(std::move(component));
+  }
+  return components;
+}
+
+bool ringsAreSimple(const std::vector<const Ring*>& rings) {
+  const SegmentGrid grid(segmentsOf(rings), 8.0);
+  return intersections(grid, rings).empty();
+}
+
+double ringsHausdorffDistance(const std::vector<Ring>& a, const std::vector<Ring>& b, double step) {
+  auto oneWay = [step](const std::vector<Ring>& from, const std::vector<Ring>& to) {
+    std::vector<const Ring*> pointers;
+    for (const Ring& r : to) pointers.push_back(&r);
+    const SegmentGrid grid(segmentsOf(pointers), 8.0);
+    double worst = 0;
+    for (const Ring& ring : from) {
+      const auto& pts = ring.points;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Vec2 p = pts[i], q = pts[(i + 1) % pts.size()];
+        const double length = std::hypot(q.x - p.x, q.y - p.y);
+        const int samples = std::max(1, static_cast<int>(std::ceil(length / step)));
+        for (int s = 0; s < samples; ++s) {
+          const double t = static_cast<double>(s) / samples;
+          worst = std::max(worst, grid.distance({p.x + (q.x - p.x) * t, p.y + (q.y - p.y) * t}, 2.0));
+        }
+      }
+    }
+    return worst;
+  };
+  if (a.empty() || b.empty()) return a.empty() && b.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+  return std::max(oneWay(a, b), oneWay(b, a));
+}
+
+}  // namespace standee::authoring
