@@ -7,10 +7,17 @@
 #include <string_view>
 #include <vector>
 
+#include "standee/authoring/atomic_file.h"
 #include "standee/authoring/import_folder.h"
 #include "standee/authoring/mannequin.h"
+#include "standee/authoring/mesh_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/file_io.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/project_json.h"
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -122,6 +129,164 @@ int runMannequin(const Args& args) {
   return 0;
 }
 
+// Reads a number option; false (with a message) when it is not a number in [lo, hi].
+bool numberOption(const Parsed& parsed, std::string_view name, double lo, double hi, double& out) {
+  const std::string* text = parsed.option(name);
+  if (!text) return true;
+  char* end = nullptr;
+  const double value = std::strtod(text->c_str(), &end);
+  if (end == text->c_str() || *end != '\0' || !(value >= lo && value <= hi)) {
+    std::fprintf(stderr, "standee-cli: %.*s expects a number in [%g, %g], got '%s'\n", static_cast<int>(name.size()),
+                 name.data(), lo, hi, text->c_str());
+    return false;
+  }
+  out = value;
+  return true;
+}
+
+bool meshParams(const Parsed& parsed, standee::authoring::AlphaMeshParams& params) {
+  double threshold = params.contour.alphaThreshold;
+  if (!numberOption(parsed, "--max-edge", 0, 1e5, params.maxEdgePx) ||
+      !numberOption(parsed, "--min-angle", 1, 33, params.minAngleDeg) ||
+      !numberOption(parsed, "--alpha-threshold", 1, 255, threshold)) {
+    return false;
+  }
+  params.contour.alphaThreshold = static_cast<int>(threshold);
+  return true;
+}
+
+// Refuses to write over an input file.
+bool isInput(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  for (const auto& input : inputs) {
+    if (std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, input, ec)) {
+      std::fprintf(stderr, "%s: is an input; choose another output\n", output.c_str());
+      return true;
+    }
+  }
+  return false;
+}
+
+int runMesh(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args,
+                 {"-o", "--joint", "--joint-previous", "--max-edge", "--min-angle", "--alpha-threshold", "--report"},
+                 parsed) ||
+      parsed.positional.size() != 1 || !parsed.option("-o")) {
+    std::fprintf(stderr,
+                 "usage: standee-cli mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] -o OUT.obj "
+                 "[--report R.json]\n");
+    return 2;
+  }
+  standee::authoring::AlphaMeshParams params;
+  if (!meshParams(parsed, params)) return 2;
+  const std::filesystem::path imagePath = parsed.positional[0];
+  std::vector<std::filesystem::path> inputs{imagePath};
+  auto image = standee::loadPng(imagePath);
+  if (!image) {
+    printDiagnostic("", image.error());
+    return 1;
+  }
+  std::array<std::optional<standee::Image>, 2> masks;
+  const char* maskOptions[2] = {"--joint-previous", "--joint"};
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::string* maskPath = parsed.option(maskOptions[s]);
+    if (!maskPath) continue;
+    inputs.emplace_back(*maskPath);
+    auto mask = standee::loadPng(*maskPath);
+    if (!mask) {
+      printDiagnostic("", mask.error());
+      return 1;
+    }
+    masks[s] = std::move(*mask);
+  }
+  const std::filesystem::path out = *parsed.option("-o");
+  const std::string* reportPath = parsed.option("--report");
+  if (isInput(out, inputs) || (reportPath && isInput(*reportPath, inputs))) return 1;
+  auto meshed = standee::authoring::meshDrawing(
+      *image, {masks[0] ? &*masks[0] : nullptr, masks[1] ? &*masks[1] : nullptr}, params, imagePath.generic_string());
+  if (!meshed) {
+    printDiagnostic("", meshed.error());
+    return 1;
+  }
+  for (const auto& issue : meshed->issues) printDiagnostic("warning: ", issue);
+  if (auto written = standee::authoring::writeFileAtomic(out, standee::authoring::meshToObj(meshed->mesh)); !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  if (reportPath) {
+    const std::string text = standee::authoring::meshReport(*meshed).dump(2) + "\n";
+    if (auto written = standee::authoring::writeFileAtomic(*reportPath, text); !written) {
+      printDiagnostic("", written.error());
+      return 1;
+    }
+  }
+  const auto& s = meshed->stats;
+  std::printf("%s: %d vertices, %d triangles, min angle %.1f deg, outline within %.2f px\n", out.c_str(), s.vertices,
+              s.triangles, s.minAngleDeg, s.outlineDistancePx);
+  return 0;
+}
+
+int runBuild(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"--report", "--max-edge", "--min-angle", "--alpha-threshold"}, parsed) ||
+      parsed.positional.size() != 1) {
+    std::fprintf(stderr, "usage: standee-cli build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG]\n");
+    return 2;
+  }
+  standee::authoring::AlphaMeshParams params;
+  if (!meshParams(parsed, params)) return 2;
+  const std::filesystem::path projectPath = parsed.positional[0];
+  auto loaded = standee::loadProject(projectPath);
+  if (!loaded) {
+    printDiagnostic("", loaded.error());
+    return 1;
+  }
+  const std::string* reportPath = parsed.option("--report");
+  if (reportPath && isInput(*reportPath, {projectPath})) return 1;
+  const auto meshes = standee::authoring::meshProject(loaded->project, projectPath, params, [](int done, int total) {
+    std::fprintf(stderr, "\rmeshing %d/%d", done, total);
+    return true;
+  });
+  std::fprintf(stderr, "\n");
+  for (const auto& issue : meshes.issues) printDiagnostic("warning: ", issue);
+  for (const auto& error : meshes.errors) printDiagnostic("", error);
+  long long vertices = 0;
+  double minAngle = 180, worstOutline = 0, totalMs = 0;
+  int inverted = 0, proposals = 0;
+  nlohmann::ordered_json report;
+  report["project"] = projectPath.generic_string();
+  report["drawings"] = nlohmann::ordered_json::array();
+  for (const auto& m : meshes.meshes) {
+    vertices += m.result.stats.vertices;
+    minAngle = std::min(minAngle, m.result.stats.minAngleDeg);
+    worstOutline = std::max(worstOutline, m.result.stats.outlineDistancePx);
+    inverted += m.result.stats.invertedTriangles + m.result.stats.degenerateTriangles;
+    totalMs += m.milliseconds;
+    proposals += m.maskProposed[0] + m.maskProposed[1];
+    nlohmann::ordered_json entry;
+    entry["part"] = loaded->project.parts[static_cast<std::size_t>(m.part)].name;
+    entry["view"] = std::string(standee::viewName(m.view));
+    entry["milliseconds"] = m.milliseconds;
+    entry["proposedMasks"] = {m.maskProposed[0], m.maskProposed[1]};
+    entry["mesh"] = standee::authoring::meshReport(m.result);
+    report["drawings"].push_back(std::move(entry));
+  }
+  std::printf(
+      "%zu drawings meshed, %lld vertices (%.0f per drawing), min angle %.1f deg, outline within %.2f px, "
+      "%d inverted or degenerate triangles, %d proposed joint masks, %.0f ms\n",
+      meshes.meshes.size(), vertices,
+      meshes.meshes.empty() ? 0.0 : static_cast<double>(vertices) / static_cast<double>(meshes.meshes.size()), minAngle,
+      worstOutline, inverted, proposals, totalMs);
+  if (reportPath) {
+    if (auto written = standee::authoring::writeFileAtomic(*reportPath, report.dump(2) + "\n"); !written) {
+      printDiagnostic("", written.error());
+      return 1;
+    }
+  }
+  return meshes.errors.empty() ? 0 : 1;
+}
+
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"validate", "validate PROJECT.json",
@@ -140,6 +305,21 @@ const std::vector<Command>& commands() {
        "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
        "the same build writes byte-identical files.",
        runMannequin},
+      {"mesh", "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] -o OUT.obj [--report R.json]",
+       "Meshes one drawing from its alpha: marching-squares outline (holes kept, specks dropped,\n"
+       "simplified within 0.5 px), then a CGAL constrained Delaunay triangulation with Delaunay\n"
+       "refinement (min angle, default 25; max edge in px, default 12). --joint MASK.png (toward the\n"
+       "next view) and --joint-previous MASK.png split the mesh into joint and margin regions along\n"
+       "constrained seams. Writes OUT.obj (drawing pixels); --report writes statistics, issues, the\n"
+       "region of every triangle and the margin coordinate of every vertex. --alpha-threshold N\n"
+       "(default 128) sets what counts as opaque.",
+       runMesh},
+      {"build", "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG]",
+       "Meshes every drawing of the project with its joint masks (an unpainted mask is replaced by\n"
+       "a proposal: the overlap with the neighbouring view on the canvas). Prints a summary and the\n"
+       "region problems found; --report writes per-drawing statistics. Exit 1 if a drawing cannot\n"
+       "be meshed. (Keyframe maps and transitions join this command with the issues that own them.)",
+       runBuild},
   };
   return table;
 }

@@ -1,9 +1,12 @@
 # standee_authoring: document, import, meshing, fitting, transition build, saving. GPL-3.0-or-later.
 # May use everything the runtime uses plus CGAL; must not include ImGui, GLFW or GL (tests/arch).
 add_library(standee_authoring STATIC
+  src/alpha_mesh.cpp
   src/atomic_file.cpp
+  src/contours.cpp
   src/import_folder.cpp
   src/layers.cpp
+  src/mesh_build.cpp
   src/mannequin.cpp
   src/project_files.cpp)
 target_include_directories(standee_authoring PUBLIC include)

@@ -27,7 +27,8 @@ int orientation(Vec2 a, Vec2 b, Vec2 c) {
 }
 
 bool onSegment(Vec2 a, Vec2 b, Vec2 p) {
-  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
 }
 
 bool segmentsIntersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
@@ -204,7 +205,8 @@ std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double tole
       int far = 0;
       double farDistance = -1;
       for (int i = 0; i < n; ++i) {
-        const double d = std::hypot(pts[static_cast<std::size_t>(i)].x - pts[0].x, pts[static_cast<std::size_t>(i)].y - pts[0].y);
+        const double d =
+            std::hypot(pts[static_cast<std::size_t>(i)].x - pts[0].x, pts[static_cast<std::size_t>(i)].y - pts[0].y);
         if (d > farDistance) {
           farDistance = d;
           far = i;
@@ -389,7 +391,8 @@ std::vector<ContourComponent> traceAlphaContours(const Image& image, const Conto
   for (std::size_t k = 0; k < outers.size(); ++k) {
     ContourComponent component;
     component.outer = std::move(simplified[next++]);
-    for (std::size_t hole = 0; hole < holesOf[k].size(); ++hole) component.holes.push_back(std::move(simplified[next++]));
+    for (std::size_t hole = 0; hole < holesOf[k].size(); ++hole)
+      component.holes.push_back(std::move(simplified[next++]));
     components.push_back(std::move(component));
   }
   return components;

@@ -27,9 +27,9 @@ struct ContourComponent {
 };
 
 struct ContourParams {
-  int alphaThreshold = 128;    ///< A pixel is inside where alpha >= this (1..255).
-  double minAreaPx = 4.0;      ///< Components and holes smaller than this (px²) are dropped.
-  double maxDeviationPx = 0.5; ///< Simplification tolerance; 0 keeps every marching-squares point.
+  int alphaThreshold = 128;     ///< A pixel is inside where alpha >= this (1..255).
+  double minAreaPx = 4.0;       ///< Components and holes smaller than this (px²) are dropped.
+  double maxDeviationPx = 0.5;  ///< Simplification tolerance; 0 keeps every marching-squares point.
 };
 
 /// Signed shoelace area of a ring (positive = CCW in the stored frame).

@@ -1,0 +1,79 @@
+// Meshes from art: a quality constrained Delaunay triangulation (CGAL) of a drawing's alpha,
+// split into joint and margin regions for each of its two transitions (product.md §2.1 step 2,
+// §2.3). GUI-free; Params in, plain data out.
+//
+// Frame: drawing pixels (x right, y down), as in contours.h. Triangles have positive signed area
+// in that frame. Vertices on the outline lie on the simplified alpha contour.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "standee/authoring/contours.h"
+#include "standee/runtime/expected.h"
+#include "standee/runtime/image.h"
+
+namespace standee::authoring {
+
+struct AlphaMeshParams {
+  ContourParams contour;    ///< Outline extraction (threshold, speck area, simplification).
+  double minAngleDeg = 25;  ///< Delaunay refinement angle bound (CGAL terminates reliably up to ~30°).
+  double maxEdgePx = 12;    ///< Longest edge allowed inside the mesh, pixels (density); 0 = no bound.
+};
+
+/// Which region of one transition a triangle belongs to (paper fig. 6: joint red, margins blue).
+/// Left/right are along the drawing's x axis, relative to the joint.
+enum class Region : std::uint8_t { Joint = 0, MarginLeft = 1, MarginRight = 2 };
+
+/// The split of a mesh for one transition (one joint mask).
+struct RegionSplit {
+  bool hasMask = false;                ///< A mask (painted or proposed) was given for this side.
+  std::vector<Region> triangleRegion;  ///< #F. Without a mask: every triangle is Joint.
+  /// #V margin coordinate m in [0, 1]: 0 on the joint seam (and on joint-only vertices), 1 at the
+  /// margin's far edge, measured along x (product.md §2.3).
+  std::vector<double> marginCoordinate;
+  std::vector<bool> seamVertex;  ///< #V: shared by a joint and a margin triangle.
+};
+
+struct DrawingMesh {
+  std::vector<Vec2> vertices;                 ///< #V, drawing pixels.
+  std::vector<std::array<int, 3>> triangles;  ///< #F, positive orientation.
+  std::array<RegionSplit, 2> regions;         ///< [0] toward view k-1, [1] toward view k+1.
+};
+
+struct MeshStats {
+  int vertices = 0;
+  int triangles = 0;
+  int components = 0;  ///< Connected pieces of the drawing.
+  int holes = 0;
+  double minAngleDeg = 0;        ///< Smallest triangle angle in the mesh.
+  int degenerateTriangles = 0;   ///< |area| < 1e-9 px².
+  int invertedTriangles = 0;     ///< Non-positive area.
+  double outlineDistancePx = 0;  ///< Hausdorff distance, mesh outline vs exact alpha contour.
+};
+
+struct MeshResult {
+  DrawingMesh mesh;
+  MeshStats stats;
+  /// Problems an artist should fix (joint split into pieces, margin not touching the joint,
+  /// slivers, mask outside the drawing); `where` names the transition side.
+  std::vector<Warning> issues;
+};
+
+/// Meshes `drawing`. `jointMasks[s]` (may be null) has the drawing's size; a pixel is joint
+/// where its alpha >= 128. `label` names the drawing in messages ("head/front"). Errors: no
+/// opaque pixel, masks of the wrong size, a triangulation failure.
+Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Image*, 2>& jointMasks,
+                                 const AlphaMeshParams& params, const std::string& label);
+
+/// Smallest angle of a triangle, degrees.
+double minAngleDeg(Vec2 a, Vec2 b, Vec2 c);
+
+/// A proposed joint mask for a drawing that has none painted: the pixels where it overlaps the
+/// neighbouring view's drawing once both are placed on the canvas (product.md §2.1; the artist
+/// accepts or repaints it). Same size as `drawing`, red where set.
+Image proposeJointMask(const Image& drawing, Vec2 placement, const Image& neighbour, Vec2 neighbourPlacement);
+
+}  // namespace standee::authoring

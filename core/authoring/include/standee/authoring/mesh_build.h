@@ -1,0 +1,44 @@
+// Meshing every drawing of a project (what `standee-cli build` runs before fitting), and the
+// text forms of a drawing mesh (OBJ, JSON report).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "standee/authoring/alpha_mesh.h"
+#include "standee/runtime/project.h"
+
+namespace standee::authoring {
+
+/// The mesh of one part in one view, with what was used for its joint masks.
+struct PartViewMesh {
+  int part = 0;
+  View view = View::Front;
+  MeshResult result;
+  std::array<bool, 2> maskProposed{};  ///< The side had no painted mask; an automatic proposal was used.
+  double milliseconds = 0;
+};
+
+struct ProjectMeshes {
+  std::vector<PartViewMesh> meshes;
+  std::vector<Error> errors;    ///< Drawings that could not be meshed (the rest still are).
+  std::vector<Warning> issues;  ///< Region problems an artist should look at.
+};
+
+/// Meshes every present drawing. Unpainted joint masks are replaced by proposals (the overlap
+/// with the neighbouring view's drawing on the canvas). `progress(done, total)` may return false
+/// to cancel; then the result holds what was done so far.
+ProjectMeshes meshProject(const Project& project, const std::filesystem::path& projectFile,
+                          const AlphaMeshParams& params, const std::function<bool(int, int)>& progress = {});
+
+/// Wavefront OBJ of the mesh: `v x y 0` per vertex (drawing pixels), `f a b c` (1-based).
+std::string meshToObj(const DrawingMesh& mesh);
+
+/// JSON report of a mesh: statistics, issues, and per side the region of every triangle
+/// ("joint", "margin_left", "margin_right") and the margin coordinate of every vertex.
+nlohmann::ordered_json meshReport(const MeshResult& result);
+
+}  // namespace standee::authoring

@@ -1,0 +1,113 @@
+#include "standee/authoring/mesh_build.h"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "standee/runtime/file_io.h"
+
+namespace standee::authoring {
+
+ProjectMeshes meshProject(const Project& project, const std::filesystem::path& projectFile,
+                          const AlphaMeshParams& params, const std::function<bool(int, int)>& progress) {
+  ProjectMeshes out;
+  const std::filesystem::path folder = projectFile.parent_path();
+  // Decode every drawing once: proposals need the neighbours' drawings.
+  std::vector<std::optional<Image>> drawings(project.parts.size() * kViewCount);
+  int total = 0;
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project.parts[p].view(view);
+      if (pv.absent) continue;
+      auto image = loadPng(folder / pv.drawing);
+      if (!image) {
+        out.errors.push_back(image.error());
+        continue;
+      }
+      drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(view))] = std::move(*image);
+      ++total;
+    }
+  }
+  int done = 0;
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    const Part& part = project.parts[p];
+    for (View view : kAllViews) {
+      const auto& drawing = drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(view))];
+      if (!drawing) continue;
+      if (progress && !progress(done, total)) return out;
+      const PartView& pv = part.view(view);
+      const std::string label = part.name + "/" + std::string(viewName(view));
+      PartViewMesh entry;
+      entry.part = static_cast<int>(p);
+      entry.view = view;
+      std::array<std::optional<Image>, 2> masks;
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (!pv.jointMasks[s].empty()) {
+          auto mask = loadPng(folder / pv.jointMasks[s]);
+          if (!mask) {
+            out.errors.push_back(mask.error());
+            continue;
+          }
+          masks[s] = std::move(*mask);
+        } else {
+          const View neighbour = s == 0 ? previousView(view) : nextView(view);
+          const auto& other = drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(neighbour))];
+          if (!other) continue;  // absent neighbour: nothing to join, the part fades there
+          masks[s] = proposeJointMask(*drawing, pv.placement, *other, part.view(neighbour).placement);
+          entry.maskProposed[s] = true;
+        }
+      }
+      const auto start = std::chrono::steady_clock::now();
+      auto meshed =
+          meshDrawing(*drawing, {masks[0] ? &*masks[0] : nullptr, masks[1] ? &*masks[1] : nullptr}, params, label);
+      entry.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      ++done;
+      if (!meshed) {
+        out.errors.push_back(meshed.error());
+        continue;
+      }
+      entry.result = std::move(*meshed);
+      for (const Warning& issue : entry.result.issues) out.issues.push_back(issue);
+      out.meshes.push_back(std::move(entry));
+    }
+  }
+  if (progress) progress(done, total);
+  return out;
+}
+
+std::string meshToObj(const DrawingMesh& mesh) {
+  std::ostringstream obj;
+  obj.precision(17);
+  obj << "# Standee drawing mesh: drawing pixels, x right, y down\n";
+  for (const Vec2& v : mesh.vertices) obj << "v " << v.x << ' ' << v.y << " 0\n";
+  for (const auto& t : mesh.triangles) obj << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  return obj.str();
+}
+
+nlohmann::ordered_json meshReport(const MeshResult& result) {
+  nlohmann::ordered_json report;
+  const MeshStats& s = result.stats;
+  report["vertices"] = s.vertices;
+  report["triangles"] = s.triangles;
+  report["components"] = s.components;
+  report["holes"] = s.holes;
+  report["minAngleDeg"] = s.minAngleDeg;
+  report["degenerateTriangles"] = s.degenerateTriangles;
+  report["invertedTriangles"] = s.invertedTriangles;
+  report["outlineDistancePx"] = s.outlineDistancePx;
+  report["issues"] = nlohmann::ordered_json::array();
+  for (const Warning& w : result.issues) report["issues"].push_back(w.message());
+  static const char* names[] = {"joint", "margin_left", "margin_right"};
+  for (std::size_t side = 0; side < 2; ++side) {
+    const RegionSplit& split = result.mesh.regions[side];
+    nlohmann::ordered_json j;
+    j["hasMask"] = split.hasMask;
+    j["triangleRegion"] = nlohmann::ordered_json::array();
+    for (Region r : split.triangleRegion) j["triangleRegion"].push_back(names[static_cast<int>(r)]);
+    j["marginCoordinate"] = split.marginCoordinate;
+    report[side == 0 ? "towardPrevious" : "towardNext"] = std::move(j);
+  }
+  return report;
+}
+
+}  // namespace standee::authoring
