@@ -83,6 +83,54 @@ std::vector<Point> holeSeeds(const Cdt& cdt) {
   return seeds;
 }
 
+bool insideShape(Vec2 p, const std::vector<const Ring*>& outline) {
+  bool inside = false;
+  for (const Ring* ring : outline) {
+    const auto& pts = ring->points;
+    for (std::size_t i = 0, j = pts.size() - 1; i < pts.size(); j = i++) {
+      if ((pts[i].y > p.y) != (pts[j].y > p.y) &&
+          p.x < (pts[j].x - pts[i].x) * (p.y - pts[i].y) / (pts[j].y - pts[i].y) + pts[i].x) {
+        inside = !inside;
+      }
+    }
+  }
+  return inside;
+}
+
+// Douglas-Peucker on an open polyline (end points kept).
+std::vector<Vec2> simplifyPolyline(const std::vector<Vec2>& points, double tolerance) {
+  if (points.size() < 3) return points;
+  std::vector<bool> keep(points.size(), false);
+  keep.front() = keep.back() = true;
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, points.size() - 1}};
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    double worst = -1;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const Vec2 p = points[i], u = points[a], v = points[b];
+      const double dx = v.x - u.x, dy = v.y - u.y, length2 = dx * dx + dy * dy;
+      const double t = length2 > 0 ? std::clamp(((p.x - u.x) * dx + (p.y - u.y) * dy) / length2, 0.0, 1.0) : 0.0;
+      const double d = std::hypot(p.x - u.x - dx * t, p.y - u.y - dy * t);
+      if (d > worst) {
+        worst = d;
+        at = i;
+      }
+    }
+    if (worst > tolerance) {
+      keep[at] = true;
+      stack.emplace_back(a, at);
+      stack.emplace_back(at, b);
+    }
+  }
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (keep[i]) out.push_back(points[i]);
+  }
+  return out;
+}
+
 // Open polylines of the joint region's boundary that run through the inside of the drawing
 // (the seams between joint and margins), each end pushed a little past the outline so the
 // triangulation splits the outline exactly where the seam meets it.
@@ -123,45 +171,62 @@ std::vector<std::vector<Vec2>> seamPolylines(const std::vector<ContourComponent>
     for (const Ring* ring : rings) {
       const auto& pts = ring->points;
       const std::size_t n = pts.size();
-      std::vector<bool> outline(n);
-      for (std::size_t i = 0; i < n; ++i) outline[i] = onOutline(pts[i]);
-      if (std::none_of(outline.begin(), outline.end(), [](bool b) { return b; })) {
+      // An edge of the joint contour is a seam edge when it leaves the drawing's edge: some point
+      // of it more than one pixel inside. (Vertices alone do not tell: a straight seam from edge
+      // to edge has both its vertices on the outline.)
+      std::vector<bool> seamEdge(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = pts[i], b = pts[(i + 1) % n];
+        for (double t : {0.25, 0.5, 0.75}) {
+          if (!onOutline({a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t})) seamEdge[i] = true;
+        }
+      }
+      if (std::all_of(seamEdge.begin(), seamEdge.end(), [](bool b) { return b; })) {
         // The whole ring is inside the drawing: a closed seam (a joint island or a margin island).
         std::vector<Vec2> closed(pts.begin(), pts.end());
         closed.push_back(pts.front());
         seams.push_back(std::move(closed));
         continue;
       }
-      // Runs of inside points, with the outline point before and after each run.
+      // Chains of consecutive seam edges.
       std::size_t start = 0;
-      while (!outline[start]) ++start;
+      while (seamEdge[start]) ++start;  // an edge that follows the outline
       for (std::size_t k = 1; k <= n; ++k) {
         const std::size_t i = (start + k) % n;
-        if (outline[i]) continue;
-        std::vector<Vec2> seam{pts[(i + n - 1) % n]};
+        if (!seamEdge[i]) continue;
+        std::vector<Vec2> chain{pts[i]};
         std::size_t j = i;
-        while (!outline[j]) {
-          seam.push_back(pts[j]);
+        while (seamEdge[j] && k <= n) {
+          chain.push_back(pts[(j + 1) % n]);
           j = (j + 1) % n;
           ++k;
         }
-        seam.push_back(pts[j]);
-        // Meet the outline squarely: drop the seam's last points that creep along the edge
-        // (within 2 px of it), then run straight to the nearest edge point and a little past it.
-        // A grazing junction would leave needle triangles no refinement can fix.
-        std::vector<Vec2> inner(seam.begin() + 1, seam.end() - 1);
-        while (inner.size() > 2 && nearestOnOutline(inner.front()).first < 2.0) inner.erase(inner.begin());
-        while (inner.size() > 2 && nearestOnOutline(inner.back()).first < 2.0) inner.pop_back();
-        // A seam that never gets 2 px away from the edge separates nothing an artist painted:
-        // the mask just follows the outline there.
-        if (inner.empty() || nearestOnOutline(inner.front()).first < 2.0 ||
-            nearestOnOutline(inner.back()).first < 2.0) {
-          continue;
+        // Meet the outline squarely: drop end points that creep along the edge (within 2 px of
+        // it), then run straight to the nearest edge point and a little past it. A grazing
+        // junction would leave needle triangles that no refinement can fix.
+        while (chain.size() > 2 && nearestOnOutline(chain[1]).first < 2.0) chain.erase(chain.begin());
+        while (chain.size() > 2 && nearestOnOutline(chain[chain.size() - 2]).first < 2.0) chain.pop_back();
+        chain = simplifyPolyline(chain, 1.0);  // painted masks are binary: drop their pixel staircase
+        double deepest = 0;
+        for (Vec2 p : chain) deepest = std::max(deepest, nearestOnOutline(p).first);
+        for (std::size_t e = 0; e + 1 < chain.size(); ++e) {
+          deepest = std::max(
+              deepest, nearestOnOutline({(chain[e].x + chain[e + 1].x) / 2, (chain[e].y + chain[e + 1].y) / 2}).first);
         }
-        std::vector<Vec2> squared{extend(inner.front(), nearestOnOutline(inner.front()).second, 1.5)};
-        squared.insert(squared.end(), inner.begin(), inner.end());
-        squared.push_back(extend(inner.back(), nearestOnOutline(inner.back()).second, 1.5));
-        seams.push_back(std::move(squared));
+        // A seam that never gets 2 px away from the edge separates nothing an artist painted.
+        if (deepest < 2.0) continue;
+        // Carry the seam on in its own direction until it is past the outline; only if that
+        // runs along the edge instead, turn it straight toward the nearest edge point.
+        auto squaredEnd = [&](Vec2 end, Vec2 neighbour) {
+          const auto [distance, foot] = nearestOnOutline(end);
+          const Vec2 straight = extend(neighbour, end, distance + 1.5);
+          if (!insideShape(straight, outlinePointers) && nearestOnOutline(straight).first > 0.5) return straight;
+          if (distance <= 0.25) return extend(neighbour, end, 1.5);
+          return insideShape(end, outlinePointers) ? extend(end, foot, 1.5) : extend(foot, end, 1.5);
+        };
+        chain.front() = squaredEnd(chain.front(), chain[1]);
+        chain.back() = squaredEnd(chain.back(), chain[chain.size() - 2]);
+        seams.push_back(std::move(chain));
       }
     }
   }
@@ -175,20 +240,6 @@ struct PlanarGraph {
   std::vector<Vec2> points;
   std::vector<std::array<int, 2>> segments;
 };
-
-bool insideShape(Vec2 p, const std::vector<const Ring*>& outline) {
-  bool inside = false;
-  for (const Ring* ring : outline) {
-    const auto& pts = ring->points;
-    for (std::size_t i = 0, j = pts.size() - 1; i < pts.size(); j = i++) {
-      if ((pts[i].y > p.y) != (pts[j].y > p.y) &&
-          p.x < (pts[j].x - pts[i].x) * (p.y - pts[i].y) / (pts[j].y - pts[i].y) + pts[i].x) {
-        inside = !inside;
-      }
-    }
-  }
-  return inside;
-}
 
 PlanarGraph buildPlanarGraph(const std::vector<const Ring*>& outline, const std::vector<std::vector<Vec2>>& seams) {
   struct Piece {
@@ -234,12 +285,15 @@ PlanarGraph buildPlanarGraph(const std::vector<const Ring*>& outline, const std:
         const double qpx = q.a.x - p.a.x, qpy = q.a.y - p.a.y;
         const double t = (qpx * sy - qpy * sx) / denominator;
         const double u = (qpx * ry - qpy * rx) / denominator;
-        constexpr double kEnd = 1e-9;
-        if (t < -kEnd || t > 1 + kEnd || u < -kEnd || u > 1 + kEnd) continue;
-        const bool pEnd = t <= kEnd || t >= 1 - kEnd, qEnd = u <= kEnd || u >= 1 - kEnd;
+        // Crossings within 0.05 px of an end point snap to it: a new vertex that close to an
+        // existing one would only make slivers (and near-degenerate input for the mesher).
+        const double pEndT = 0.05 / std::max(1e-12, std::hypot(rx, ry)),
+                     qEndT = 0.05 / std::max(1e-12, std::hypot(sx, sy));
+        if (t < -pEndT || t > 1 + pEndT || u < -qEndT || u > 1 + qEndT) continue;
+        const bool pEnd = t <= pEndT || t >= 1 - pEndT, qEnd = u <= qEndT || u >= 1 - qEndT;
         if (pEnd && qEnd) continue;  // they meet at end points already
         const Vec2 point =
-            pEnd ? (t <= kEnd ? p.a : p.b) : (qEnd ? (u <= kEnd ? q.a : q.b) : Vec2{p.a.x + rx * t, p.a.y + ry * t});
+            pEnd ? (t <= pEndT ? p.a : p.b) : (qEnd ? (u <= qEndT ? q.a : q.b) : Vec2{p.a.x + rx * t, p.a.y + ry * t});
         if (!pEnd) p.splits.emplace_back(t, point);
         if (!qEnd) q.splits.emplace_back(u, point);
       }
@@ -409,14 +463,15 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
       }
     }
     const std::string side = s == 0 ? "joint toward the previous view" : "joint toward the next view";
-    if (outside > 4 && outside * 100 > set) {
+    // Paint spilling past the drawing is harmless; a mask mostly off the drawing is misplaced.
+    if (outside > 4 && outside * 2 > set) {
       result.issues.push_back(
           {label, side, "joint mask extends outside the drawing (" + std::to_string(outside) + " px)"});
     }
     ContourParams jointParams = params.contour;
     jointParams.alphaThreshold = 128;
-    // Painted masks are binary: their pixel staircase is not a shape to keep.
-    jointParams.maxDeviationPx = std::max(1.0, params.contour.maxDeviationPx);
+    // Exact contours: seams are told from the outline on the exact geometry, then simplified.
+    jointParams.maxDeviationPx = 0;
     for (auto& seam : seamPolylines(traceAlphaContours(jointRaster[s], jointParams), exactOutline)) {
       seams.push_back(std::move(seam));
     }
@@ -615,16 +670,41 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
       for (int k : mesh.triangles[static_cast<std::size_t>(f)])
         vertexMargin[static_cast<std::size_t>(k)] = margin[static_cast<std::size_t>(f)];
     }
+    // Outward normals of the margins' outline at their vertices: where the outline faces away
+    // from the joint, the vertex is on the far edge (m = 1).
+    std::vector<Vec2> outward(mesh.vertices.size());
+    for (int f = 0; f < faceCount; ++f) {
+      if (isJoint[static_cast<std::size_t>(f)]) continue;
+      for (int i = 0; i < 3; ++i) {
+        if (neighbours[static_cast<std::size_t>(f)][static_cast<std::size_t>(i)] >= 0) continue;
+        const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
+        const int ia = t[static_cast<std::size_t>((i + 1) % 3)], ib = t[static_cast<std::size_t>((i + 2) % 3)];
+        const Vec2 a = mesh.vertices[static_cast<std::size_t>(ia)], b = mesh.vertices[static_cast<std::size_t>(ib)];
+        const Vec2 normal{b.y - a.y, a.x - b.x};  // interior on the left of a->b
+        for (int k : {ia, ib}) {
+          outward[static_cast<std::size_t>(k)].x += normal.x;
+          outward[static_cast<std::size_t>(k)].y += normal.y;
+        }
+      }
+    }
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
       if (vertexMargin[v] < 0 || split.seamVertex[v]) continue;
       const auto m = static_cast<std::size_t>(vertexMargin[v]);
       const Vec2 p = mesh.vertices[v];
       const bool left = marginX[m] / marginArea[m] < jointX;
       const double towardJoint = left ? 1.0 : -1.0;
+      const Vec2 n = outward[v];
+      const double nLength = std::hypot(n.x, n.y);
+      if (nLength > 0 && -towardJoint * n.x > 0.5 * nLength) {
+        split.marginCoordinate[v] = 1.0;
+        continue;
+      }
       // Nearest crossing of the horizontal line through p, on the given side, with segments.
       auto crossing = [&](const std::vector<Segment>& segments, double direction) {
         double best = std::numeric_limits<double>::infinity();
         for (const Segment& seg : segments) {
+          // The vertex's own boundary edges start at it: they are not the edge it looks for.
+          if ((seg.a.x == p.x && seg.a.y == p.y) || (seg.b.x == p.x && seg.b.y == p.y)) continue;
           if ((seg.a.y > p.y) == (seg.b.y > p.y)) continue;
           const double x = seg.a.x + (p.y - seg.a.y) * (seg.b.x - seg.a.x) / (seg.b.y - seg.a.y);
           const double d = (x - p.x) * direction;
@@ -639,7 +719,15 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
         }
       }
       double toEdge = crossing(edgeOf[m], -towardJoint);
-      if (!std::isfinite(toEdge)) toEdge = 0;
+      if (!std::isfinite(toEdge)) {
+        // On the margin's own top or bottom edge, where no far edge lies straight across: use the
+        // margin's extent along x instead.
+        double extreme = p.x;
+        for (const Segment& seg : edgeOf[m]) {
+          for (Vec2 q : {seg.a, seg.b}) extreme = left ? std::min(extreme, q.x) : std::max(extreme, q.x);
+        }
+        toEdge = std::abs(extreme - p.x);
+      }
       split.marginCoordinate[v] =
           std::isfinite(toSeam) && toSeam + toEdge > 0 ? std::clamp(toSeam / (toSeam + toEdge), 0.0, 1.0) : 1.0;
     }

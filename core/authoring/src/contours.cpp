@@ -194,36 +194,44 @@ Ring keptRing(const Simplified& s) {
   return ring;
 }
 
-std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double tolerance) {
+std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxTolerance) {
   std::vector<Simplified> simplified;
   for (const Ring* ring : rings) {
-    const auto& pts = ring->points;
-    const int n = static_cast<int>(pts.size());
-    Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0)};
-    if (tolerance > 0) {
-      // Anchors: point 0 and the point farthest from it.
-      int far = 0;
-      double farDistance = -1;
-      for (int i = 0; i < n; ++i) {
-        const double d =
-            std::hypot(pts[static_cast<std::size_t>(i)].x - pts[0].x, pts[static_cast<std::size_t>(i)].y - pts[0].y);
-        if (d > farDistance) {
-          farDistance = d;
-          far = i;
+    // Thin features (a 1 px line) can collapse within the tolerance: halve it for a ring until
+    // its area is kept within 2 % (or 1 px²).
+    const double exactArea = std::abs(signedArea(*ring));
+    for (double tolerance = maxTolerance;; tolerance /= 2) {
+      const auto& pts = ring->points;
+      const int n = static_cast<int>(pts.size());
+      Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0)};
+      if (tolerance > 0) {
+        // Anchors: point 0 and the point farthest from it.
+        int far = 0;
+        double farDistance = -1;
+        for (int i = 0; i < n; ++i) {
+          const double d =
+              std::hypot(pts[static_cast<std::size_t>(i)].x - pts[0].x, pts[static_cast<std::size_t>(i)].y - pts[0].y);
+          if (d > farDistance) {
+            farDistance = d;
+            far = i;
+          }
+        }
+        s.kept[0] = true;
+        s.kept[static_cast<std::size_t>(far)] = true;
+        douglasPeucker(*ring, 0, far, tolerance, s.kept);
+        douglasPeucker(*ring, far, 0, tolerance, s.kept);
+        // A ring needs three points; take the farthest from the anchor line.
+        if (std::count(s.kept.begin(), s.kept.end(), true) < 3) {
+          auto [index, distance] = farthestInSpan(*ring, far, 0);
+          if (index < 0 || distance <= 0) std::tie(index, distance) = farthestInSpan(*ring, 0, far);
+          if (index >= 0) s.kept[static_cast<std::size_t>(index)] = true;
         }
       }
-      s.kept[0] = true;
-      s.kept[static_cast<std::size_t>(far)] = true;
-      douglasPeucker(*ring, 0, far, tolerance, s.kept);
-      douglasPeucker(*ring, far, 0, tolerance, s.kept);
-      // A ring needs three points; take the farthest from the anchor line.
-      if (std::count(s.kept.begin(), s.kept.end(), true) < 3) {
-        auto [index, distance] = farthestInSpan(*ring, far, 0);
-        if (index < 0 || distance <= 0) std::tie(index, distance) = farthestInSpan(*ring, 0, far);
-        if (index >= 0) s.kept[static_cast<std::size_t>(index)] = true;
-      }
+      const double keptArea = std::abs(signedArea(keptRing(s)));
+      if (tolerance > 0.02 && std::abs(keptArea - exactArea) > std::max(1.0, 0.02 * exactArea)) continue;
+      simplified.push_back(std::move(s));
+      break;
     }
-    simplified.push_back(std::move(s));
   }
   // Repair: while simplified edges cross, put back the farthest original point of each crossing span.
   for (int round = 0; round < 64; ++round) {
