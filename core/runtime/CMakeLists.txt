@@ -5,8 +5,10 @@ add_library(standee_runtime STATIC
   src/file_io.cpp
   src/frame.cpp
   src/image.cpp
+  src/mesh2.cpp
   src/project.cpp
   src/project_json.cpp
+  src/shape_interpolation.cpp
   src/views.cpp)
 target_include_directories(standee_runtime PUBLIC include)
 target_link_libraries(standee_runtime

@@ -1,0 +1,224 @@
+// Per-frame shape interpolation between two keyframes of one mesh: BDH (bdh.md §3) and the two
+// baselines, linear vertex blending and ARAP (Alexa et al. 2000), behind one interface.
+//
+// Split of work (bdh.md §3.8):
+//  * precompute, once per keyframe pair: the constructors here (sparse factorization, endpoint
+//    calibration) and, for BDH, standee::authoring::buildBdhTransition() (Cauchy coordinates,
+//    keyframe fit and certification, continuous logs, metric harmonic extension), which needs the
+//    authoring library;
+//  * per frame: MeshInterpolator::evaluate(t, out), which writes into caller-provided storage and
+//    performs no heap allocation (tests/core/runtime/shape_interpolation_test.cpp checks this).
+// Everything here uses Eigen only, so an engine links standee_runtime alone and feeds it a
+// BdhTransition built offline.
+#pragma once
+
+#include <complex>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "standee/runtime/expected.h"
+#include "standee/runtime/mesh2.h"
+
+namespace standee {
+
+/// The interpolation methods, with their command-line names ("linear", "arap", "bdh-nu",
+/// "bdh-eta", "bdh" = metric, the default).
+enum class InterpolationMethod { kLinear, kArap, kBdhNu, kBdhEta, kBdhMetric };
+
+std::string_view methodName(InterpolationMethod method);
+/// Parses a command-line name; returns false for an unknown name.
+bool parseMethodName(std::string_view name, InterpolationMethod& method);
+
+/// Common interface of all interpolators. Time t is clamped to [0, 1]; t = 0 gives keyframe 0 and
+/// t = 1 keyframe 1 (for BDH: the certified harmonic fits of the keyframes, see BdhTransition).
+class MeshInterpolator {
+ public:
+  virtual ~MeshInterpolator() = default;
+  /// Writes the #V x 2 positions at time t into `positions` (must already be #V x 2). No heap
+  /// allocation. Not thread-safe on one object (it uses internal scratch buffers).
+  virtual void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) = 0;
+  [[nodiscard]] virtual int vertexCount() const = 0;
+  [[nodiscard]] virtual InterpolationMethod method() const = 0;
+};
+
+/// A symmetric positive definite sparse matrix factored once (simplicial LDL^T, AMD ordering),
+/// solved for complex right-hand sides (real and imaginary parts together) without allocating.
+class SparseSpdSolver {
+ public:
+  struct Entry {
+    int row;
+    int col;
+    double value;
+  };
+  /// Factors the n x n matrix given by its entries (duplicates are summed; both triangles or only
+  /// the lower one may be given, entries with row < col are ignored). Returns false if the matrix
+  /// is not positive definite.
+  bool factor(int n, const std::vector<Entry>& entries);
+  /// Solves in place: rhs (n values) becomes the solution. No allocation.
+  void solveInPlace(std::complex<double>* rhs) const;
+  [[nodiscard]] int size() const { return n_; }
+  [[nodiscard]] long long factorNonZeros() const { return static_cast<long long>(rowIndex_.size()); }
+
+ private:
+  int n_ = 0;
+  std::vector<int> perm_;       // permuted index of original row i (Eigen's P)
+  std::vector<int> colStart_;   // CSC of the strictly lower unit factor L
+  std::vector<int> rowIndex_;
+  std::vector<double> value_;
+  std::vector<double> invDiag_;
+  mutable std::vector<std::complex<double>> work_;
+};
+
+/// Linear vertex blending (1 - t) y0 + t y1.
+class LinearInterpolator final : public MeshInterpolator {
+ public:
+  LinearInterpolator(Eigen::MatrixX2d y0, Eigen::MatrixX2d y1);
+  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
+  [[nodiscard]] int vertexCount() const override { return static_cast<int>(y0_.rows()); }
+  [[nodiscard]] InterpolationMethod method() const override { return InterpolationMethod::kLinear; }
+
+ private:
+  Eigen::MatrixX2d y0_, y1_;
+};
+
+struct ArapParams {
+  /// Make per-triangle rotation angles consistent over the triangle adjacency graph (unwrap each
+  /// angle to within pi of its neighbour's). false gives the naive principal angles, which fold
+  /// under large rotations (kept for comparison only).
+  bool consistentAngles = true;
+  /// Whole turns added to the rotation path (0: the path whose area-weighted mean rotation has the
+  /// smallest magnitude, the same rule the BDH build uses).
+  int extraTurns = 0;
+};
+
+/// ARAP interpolation (Alexa, Cohen-Or, Levin 2000): each triangle's Jacobian A = R(theta) S is
+/// blended as R(t theta)((1 - t) I + t S) and the positions are the area-weighted least-squares
+/// fit of those Jacobians (one prefactored sparse solve per frame). Translation: the area-weighted
+/// centroid moves linearly between the keyframes' centroids. Keyframe 0 is the domain.
+class ArapInterpolator final : public MeshInterpolator {
+ public:
+  /// `keyframe0` gives the connectivity and keyframe-0 positions; `keyframe1` is #V x 2.
+  /// Fails (Error naming `file`) if keyframe0 is not a usable disk mesh.
+  static Expected<std::unique_ptr<ArapInterpolator>> create(const TriMesh2& keyframe0,
+                                                            const Eigen::MatrixX2d& keyframe1,
+                                                            const ArapParams& params = {},
+                                                            const std::string& file = "keyframe 0");
+  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
+  [[nodiscard]] int vertexCount() const override { return vertexCount_; }
+  [[nodiscard]] InterpolationMethod method() const override { return InterpolationMethod::kArap; }
+
+ private:
+  ArapInterpolator() = default;
+  int vertexCount_ = 0;
+  Eigen::MatrixX3i triangles_;
+  Eigen::VectorXd theta_;                  // #F unwrapped rotation angle of keyframe 0 -> 1
+  Eigen::VectorXd stretchReal_;            // #F: S dz = s dz + w conj(dz), s real
+  Eigen::VectorXcd stretchConj_;           // #F: w
+  Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 3> areaU_;  // area * conj(i e_k) / 4A
+  Eigen::VectorXd vertexWeight_;           // #V lumped area weights, sum 1
+  std::complex<double> centroid0_, centroid1_;
+  SparseSpdSolver solver_;                 // pinned vertex 0
+  Eigen::VectorXcd rhs_;                   // scratch, #V
+};
+
+/// Which BDH variant (bdh.md §3.2-3.4).
+enum class BdhVariant { kNu, kEta, kMetric };
+
+/// Precomputed data of one BDH transition (keyframe pair on one domain mesh), plain data.
+/// Produced by standee::authoring::buildBdhTransition(); an engine may store and reload it.
+/// All complex fields live in the working frame: the domain as given, mirrored in y when the
+/// domain's triangles are negatively oriented (mirrorY), so the working domain is always CCW.
+/// Notation: a = f_z, b = conj(f_zbar) (both holomorphic), l = continuous log a.
+struct BdhTransition {
+  BdhVariant variant = BdhVariant::kMetric;
+  bool mirrorY = false;
+  int vertexCount = 0;
+  Eigen::MatrixX2i edges;       ///< #E x 2 unique mesh edges (s, e).
+  Eigen::VectorXcd edgeDelta;   ///< #E domain edge vectors X_e - X_s.
+  Eigen::VectorXd vertexWeight;  ///< #V lumped area weights (sum 1), for the centroid.
+
+  // Per vertex (#V). nu and eta: l_t = (1 - t) log0 + t log1. second = nu_i = b_i / a_i (kNu)
+  // or eta_i = a_i b_i (kEta, kMetric), blended linearly.
+  Eigen::VectorXcd log0, log1;
+  Eigen::VectorXcd second0, second1;
+
+  // Metric only: l_t = sum_k L_k(t) logNodes(v, k), piecewise Chebyshev-Lobatto interpolation in t
+  // (`segments` equal segments of [0, 1], `degree` per segment, nodes shared at segment ends, so
+  // segments * degree + 1 columns). Column 0 is log0 and the last column is log1 exactly.
+  int segments = 0;
+  int degree = 0;
+  Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> logNodes;  ///< #V x nodes
+
+  // Boundary samples (#S, the interpolation samples on the domain outline), for rho(t) and for
+  // the analytic bounds. logAbs* = log|a_i|, second* as above; metric: sampleLogAbsNodes (#S x nodes).
+  Eigen::VectorXd sampleLogAbs0, sampleLogAbs1;
+  Eigen::VectorXcd sampleSecond0, sampleSecond1;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> sampleLogAbsNodes;
+
+  /// Scale rho(t) (bdh.md §3.3, global form) applied to the second quantity so that, on the
+  /// samples, k <= boundK, sigma1 <= boundSigma1 and sigma2 >= boundSigma2 hold wherever a
+  /// scaling can achieve it. Keeps every field holomorphic (rho is a constant per frame).
+  bool useRho = true;
+  double boundK = 1.0;
+  double boundSigma1 = 0.0;
+  double boundSigma2 = 0.0;
+
+  /// Keyframe positions f_i(X) of the two certified maps (#V, working frame). Used for the pose:
+  /// the evaluation is calibrated so that t = 0 and t = 1 reproduce them (the integration error
+  /// at the endpoints is blended out linearly; translation follows the centroid linearly).
+  Eigen::VectorXcd keyframe0, keyframe1;
+};
+
+/// Analytic distortion of the last evaluated frame: a_t, b_t at the vertices and at the boundary
+/// samples, before integration.
+struct BdhFieldStats {
+  DistortionStats vertices;
+  DistortionStats samples;
+  double rho = 1.0;
+};
+
+/// The per-frame BDH evaluator: blends the fields, applies rho(t), integrates by edge least
+/// squares on the prefactored graph Laplacian (vertex 0 pinned), fixes the pose.
+class BdhInterpolator final : public MeshInterpolator {
+ public:
+  /// Precompute: factors the Laplacian and calibrates the endpoints. Asserts on malformed data
+  /// (sizes that do not match); a BdhTransition from buildBdhTransition() is always well formed.
+  explicit BdhInterpolator(BdhTransition transition);
+  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
+  [[nodiscard]] int vertexCount() const override { return data_.vertexCount; }
+  [[nodiscard]] InterpolationMethod method() const override;
+
+  /// Analytic field statistics of the last evaluate() call. No allocation.
+  [[nodiscard]] BdhFieldStats lastFieldStats() const;
+  /// rho used by the last evaluate() call.
+  [[nodiscard]] double lastRho() const { return lastRho_; }
+  /// Largest endpoint integration error before calibration (max over both keyframes, in the
+  /// units of the mesh): how far edge least squares alone is from reproducing the keyframes.
+  [[nodiscard]] double rawEndpointError() const { return rawEndpointError_; }
+  [[nodiscard]] const BdhTransition& transition() const { return data_; }
+  /// Fields of the last frame (#V): a_t and b_t at the vertices (working frame).
+  [[nodiscard]] const Eigen::VectorXcd& lastFz() const { return a_; }
+  [[nodiscard]] const Eigen::VectorXcd& lastB() const { return b_; }
+
+ private:
+  void integrate(double t, bool calibrated);
+  double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const;
+  int lagrangeWeights(double t, double* weights, int& firstNode) const;
+
+  BdhTransition data_;
+  SparseSpdSolver solver_;
+  Eigen::VectorXcd a_, b_, p_;
+  Eigen::VectorXcd correction0_, correction1_;
+  std::complex<double> centroid0_, centroid1_;
+  double lastT_ = 0.0;
+  double lastRho_ = 1.0;
+  double rawEndpointError_ = 0.0;
+};
+
+/// Largest number of Chebyshev nodes per metric segment (degree + 1).
+inline constexpr int kMaxBdhNodesPerSegment = 17;
+
+}  // namespace standee
