@@ -7,7 +7,9 @@
 #include <string_view>
 #include <vector>
 
+#include "standee/authoring/atomic_file.h"
 #include "standee/authoring/import_folder.h"
+#include "standee/authoring/interpolation_report.h"
 #include "standee/authoring/mannequin.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/file_io.h"
@@ -122,6 +124,145 @@ int runMannequin(const Args& args) {
   return 0;
 }
 
+bool parsePositiveInt(const std::string& text, int& value) {
+  try {
+    std::size_t used = 0;
+    value = std::stoi(text, &used);
+    return used == text.size() && value >= 1;
+  } catch (...) {
+    return false;
+  }
+}
+
+// True if `candidate` names the same file as any input (so it must not be written).
+bool isInput(const std::filesystem::path& candidate, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  const auto target = std::filesystem::weakly_canonical(candidate, ec);
+  for (const auto& input : inputs) {
+    std::error_code ec2;
+    if (!ec && target == std::filesystem::weakly_canonical(input, ec2)) return true;
+  }
+  return false;
+}
+
+int runInterpolate(const Args& args) {
+  constexpr const char* kUsage =
+      "usage: standee-cli interpolate A.obj B.obj --method bdh|bdh-eta|bdh-nu|arap|linear --steps N -o DIR "
+      "[--report R.json]\n";
+  Parsed parsed;
+  if (!parseArgs(args, {"--method", "--steps", "-o", "--report"}, parsed) || parsed.positional.size() != 2 ||
+      !parsed.option("-o")) {
+    std::fprintf(stderr, "%s", kUsage);
+    return 2;
+  }
+  standee::InterpolationMethod method = standee::InterpolationMethod::kBdhMetric;
+  if (const auto* m = parsed.option("--method"); m && !standee::parseMethodName(*m, method)) {
+    std::fprintf(stderr, "standee-cli: unknown method '%s'\n%s", m->c_str(), kUsage);
+    return 2;
+  }
+  int steps = 10;
+  if (const auto* s = parsed.option("--steps"); s && !parsePositiveInt(*s, steps)) {
+    std::fprintf(stderr, "standee-cli: --steps needs a positive integer, got '%s'\n", s->c_str());
+    return 2;
+  }
+  const std::string& fileA = parsed.positional[0];
+  const std::string& fileB = parsed.positional[1];
+  auto a = standee::authoring::readObj(fileA);
+  if (!a) {
+    printDiagnostic("", a.error());
+    return 1;
+  }
+  auto b = standee::authoring::readObj(fileB);
+  if (!b) {
+    printDiagnostic("", b.error());
+    return 1;
+  }
+  if (b->vertexCount() != a->vertexCount() || b->triangles != a->triangles) {
+    printDiagnostic("", {fileB, "faces", "connectivity differs from " + fileA +
+                                             " (the two meshes must have the same vertices and faces, in order)"});
+    return 1;
+  }
+  const std::filesystem::path folder = *parsed.option("-o");
+  const std::vector<std::filesystem::path> inputs = {fileA, fileB};
+  std::vector<std::filesystem::path> outputs;
+  for (int i = 0; i <= steps; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "step_%04d.obj", i);
+    outputs.push_back(folder / name);
+  }
+  const std::string* reportPath = parsed.option("--report");
+  for (const auto& out : outputs) {
+    if (isInput(out, inputs)) {
+      printDiagnostic("", {out.string(), "", "refusing to overwrite an input file"});
+      return 1;
+    }
+  }
+  if (reportPath && isInput(*reportPath, inputs)) {
+    printDiagnostic("", {*reportPath, "", "refusing to overwrite an input file"});
+    return 1;
+  }
+  std::vector<Eigen::MatrixX2d> frames;
+  auto report = standee::authoring::runInterpolationSequence(*a, b->vertices, method, {}, steps, &frames, fileA, fileB);
+  if (!report) {
+    printDiagnostic("", report.error());
+    return 1;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
+    return 1;
+  }
+  standee::TriMesh2 frame{Eigen::MatrixX2d(), a->triangles};
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    frame.vertices = frames[i];
+    char comment[96];
+    std::snprintf(comment, sizeof comment, "standee-cli interpolate --method %s, t = %.6g",
+                  std::string(standee::methodName(method)).c_str(), report->steps[i].t);
+    if (auto written = standee::authoring::writeFileAtomic(outputs[i], standee::authoring::objText(frame, comment));
+        !written) {
+      printDiagnostic("", written.error());
+      return 1;
+    }
+  }
+  if (reportPath) {
+    if (auto written = standee::authoring::writeFileAtomic(*reportPath, standee::authoring::sequenceReportJson(*report));
+        !written) {
+      printDiagnostic("", written.error());
+      return 1;
+    }
+  }
+  std::printf("%s: %zu meshes in %s; flipped triangle-frames %d, max k %.4f, max sigma1 %.4f, min sigma2 %.4f\n",
+              std::string(standee::methodName(method)).c_str(), frames.size(), folder.c_str(), report->overall.flipped,
+              report->overall.maxK, report->overall.maxSigma1, report->overall.minSigma2);
+  return 0;
+}
+
+int runInterpolateTable(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o", "--vertices", "--steps"}, parsed) || !parsed.positional.empty() || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli interpolate-table -o FILE.md [--vertices N] [--steps N]\n");
+    return 2;
+  }
+  int vertices = 3000;
+  int steps = 20;
+  if (const auto* v = parsed.option("--vertices"); v && !parsePositiveInt(*v, vertices)) {
+    std::fprintf(stderr, "standee-cli: --vertices needs a positive integer\n");
+    return 2;
+  }
+  if (const auto* s = parsed.option("--steps"); s && !parsePositiveInt(*s, steps)) {
+    std::fprintf(stderr, "standee-cli: --steps needs a positive integer\n");
+    return 2;
+  }
+  const std::string markdown = standee::authoring::interpolationTableMarkdown(vertices, steps, {});
+  if (auto written = standee::authoring::writeFileAtomic(*parsed.option("-o"), markdown); !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  std::printf("wrote %s\n", parsed.option("-o")->c_str());
+  return 0;
+}
+
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"validate", "validate PROJECT.json",
@@ -140,6 +281,20 @@ const std::vector<Command>& commands() {
        "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
        "the same build writes byte-identical files.",
        runMannequin},
+      {"interpolate", "interpolate A.obj B.obj --method bdh|bdh-eta|bdh-nu|arap|linear --steps N -o DIR [--report R.json]",
+       "Interpolates between two triangle meshes with the same connectivity (OBJ 'v x y [z]' and 'f'\n"
+       "lines; z is ignored). Writes N + 1 meshes DIR/step_0000.obj .. (t = 0, 1/N, .., 1) and, with\n"
+       "--report, a JSON report: per step the flipped triangles, max k, max sigma1, min sigma2 and the\n"
+       "milliseconds of the evaluation; for BDH also the keyframe bounds and the fit residual.\n"
+       "Methods: bdh (metric variant, default), bdh-eta, bdh-nu, arap (Alexa 2000), linear.\n"
+       "A keyframe whose harmonic fit is not locally injective is refused with its location.\n"
+       "Never overwrites an input file.",
+       runInterpolate},
+      {"interpolate-table", "interpolate-table -o FILE.md [--vertices N] [--steps N]",
+       "Regenerates the interpolation quality table (docs/interpolation.md): the generated test\n"
+       "pairs (bent bar, snake, star with a twisted arm, stretched blob) under every method, with\n"
+       "flipped triangles, max k, max sigma1 and min sigma2 against the inputs' envelope.",
+       runInterpolateTable},
   };
   return table;
 }

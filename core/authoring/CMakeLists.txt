@@ -2,7 +2,10 @@
 # May use everything the runtime uses plus CGAL; must not include ImGui, GLFW or GL (tests/arch).
 add_library(standee_authoring STATIC
   src/atomic_file.cpp
+  src/bdh_build.cpp
+  src/cauchy.cpp
   src/import_folder.cpp
+  src/interpolation_report.cpp
   src/layers.cpp
   src/mannequin.cpp
   src/project_files.cpp)

@@ -257,6 +257,38 @@ void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions
 
 // [SECTION] BDH ---------------------------------------------------------------------------------
 
+double chebyshevLobattoNodeTime(int segments, int degree, int index) {
+  const int segment = std::min(index / degree, segments - 1);
+  const int j = index - segment * degree;
+  return (segment + 0.5 * (1.0 - std::cos(std::numbers::pi * j / degree))) / segments;
+}
+
+int chebyshevLobattoWeights(int segments, int degree, double t, double* weights, int& firstNode) {
+  STANDEE_ASSERT(segments >= 1 && degree >= 1 && degree < kMaxBdhNodesPerSegment,
+                 "standee::chebyshevLobattoWeights(): bad grid");
+  // Barycentric form on x_j = (1 - cos(pi j / p)) / 2: weights (-1)^j, halved at both ends. Stable
+  // for any degree, and exact (weight 1) on a node.
+  t = std::clamp(t, 0.0, 1.0);
+  const int p = degree;
+  const int segment = std::min(static_cast<int>(t * segments), segments - 1);
+  const double u = t * segments - segment;
+  firstNode = segment * p;
+  double sum = 0.0;
+  for (int j = 0; j <= p; ++j) {
+    const double xj = 0.5 * (1.0 - std::cos(std::numbers::pi * j / p));
+    const double diff = u - xj;
+    if (diff == 0.0) {
+      for (int k = 0; k <= p; ++k) weights[k] = k == j ? 1.0 : 0.0;
+      return p + 1;
+    }
+    const double wj = ((j % 2) ? -1.0 : 1.0) * ((j == 0 || j == p) ? 0.5 : 1.0);
+    weights[j] = wj / diff;
+    sum += weights[j];
+  }
+  for (int j = 0; j <= p; ++j) weights[j] /= sum;
+  return p + 1;
+}
+
 InterpolationMethod BdhInterpolator::method() const {
   switch (data_.variant) {
     case BdhVariant::kNu: return InterpolationMethod::kBdhNu;
@@ -318,29 +350,6 @@ BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(tra
   rawEndpointError_ = std::max(correction0_.cwiseAbs().maxCoeff(), correction1_.cwiseAbs().maxCoeff());
 }
 
-int BdhInterpolator::lagrangeWeights(double t, double* weights, int& firstNode) const {
-  // Barycentric Lagrange interpolation on Chebyshev-Lobatto nodes x_j = (1 - cos(pi j / p)) / 2 of
-  // one segment; weights (-1)^j, halved at both ends.
-  const int p = data_.degree;
-  const int segment = std::min(static_cast<int>(t * data_.segments), data_.segments - 1);
-  const double u = t * data_.segments - segment;
-  firstNode = segment * p;
-  double sum = 0.0;
-  for (int j = 0; j <= p; ++j) {
-    const double xj = 0.5 * (1.0 - std::cos(std::numbers::pi * j / p));
-    const double diff = u - xj;
-    if (diff == 0.0) {
-      for (int k = 0; k <= p; ++k) weights[k] = k == j ? 1.0 : 0.0;
-      return p + 1;
-    }
-    const double wj = ((j % 2) ? -1.0 : 1.0) * ((j == 0 || j == p) ? 0.5 : 1.0);
-    weights[j] = wj / diff;
-    sum += weights[j];
-  }
-  for (int j = 0; j <= p; ++j) weights[j] /= sum;
-  return p + 1;
-}
-
 double BdhInterpolator::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const {
   const double w0 = 1.0 - w1;
   const bool metric = data_.variant == BdhVariant::kMetric;
@@ -375,7 +384,7 @@ void BdhInterpolator::integrate(double t, bool calibrated) {
   double lagrange[kMaxBdhNodesPerSegment] = {};
   int firstNode = 0;
   int nodeCount = 0;
-  if (metric) nodeCount = lagrangeWeights(w1, lagrange, firstNode);
+  if (metric) nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, w1, lagrange, firstNode);
   const double rho = data_.useRho ? computeRho(w1, lagrange, firstNode, nodeCount) : 1.0;
   lastT_ = w1;
   lastRho_ = rho;
@@ -448,7 +457,7 @@ BdhFieldStats BdhInterpolator::lastFieldStats() const {
   int firstNode = 0;
   int nodeCount = 0;
   const bool metric = data_.variant == BdhVariant::kMetric;
-  if (metric) nodeCount = lagrangeWeights(w1, lagrange, firstNode);
+  if (metric) nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, w1, lagrange, firstNode);
   for (Eigen::Index s = 0; s < data_.sampleLogAbs0.size(); ++s) {
     double logAbs = 0.0;
     if (metric) {

@@ -206,7 +206,6 @@ class BdhInterpolator final : public MeshInterpolator {
  private:
   void integrate(double t, bool calibrated);
   double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const;
-  int lagrangeWeights(double t, double* weights, int& firstNode) const;
 
   BdhTransition data_;
   SparseSpdSolver solver_;
@@ -220,5 +219,13 @@ class BdhInterpolator final : public MeshInterpolator {
 
 /// Largest number of Chebyshev nodes per metric segment (degree + 1).
 inline constexpr int kMaxBdhNodesPerSegment = 17;
+
+/// Time of node `index` (0 .. segments * degree) of the piecewise Chebyshev-Lobatto grid on [0, 1]
+/// used by the metric variant: `segments` equal segments, nodes (1 - cos(pi j / degree)) / 2 in each.
+double chebyshevLobattoNodeTime(int segments, int degree, int index);
+/// Barycentric Lagrange weights at time t (clamped to [0, 1]) on that grid: writes degree + 1
+/// weights for nodes firstNode .. firstNode + degree and returns degree + 1. No allocation.
+/// Precondition: 1 <= degree < kMaxBdhNodesPerSegment, segments >= 1.
+int chebyshevLobattoWeights(int segments, int degree, double t, double* weights, int& firstNode);
 
 }  // namespace standee

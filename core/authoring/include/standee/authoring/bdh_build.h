@@ -1,0 +1,165 @@
+// Precompute for BDH shape interpolation (bdh.md §2.2, §3): harmonic keyframe maps fitted to
+// meshes and certified, the continuous logs, the metric variant's harmonic extension, and the
+// factory that builds any of the interpolators of standee/runtime/shape_interpolation.h from two
+// compatible meshes.
+//
+// Frames: inputs are meshes in their own frame (standee::TriMesh2). Internally everything runs in
+// the "working frame", which is the input frame mirrored in y when the domain's triangles are
+// negatively oriented, so that the working domain is CCW (Cauchy coordinates need a CCW cage).
+// Reported locations are converted back to the input frame.
+#pragma once
+
+#include <complex>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "standee/authoring/cauchy.h"
+#include "standee/runtime/expected.h"
+#include "standee/runtime/mesh2.h"
+#include "standee/runtime/shape_interpolation.h"
+
+namespace standee::authoring {
+
+// [SECTION] Harmonic maps on a cage ---------------------------------------------------------------
+
+/// f(z) = Phi(z) + conj(Psi(z)) with Phi = sum_j C_j phi_j, Psi = sum_j C_j psi_j on a cage (#n).
+/// Gauge: psi_0 = 0. The identity is phi = cage, psi = 0.
+struct HarmonicMap {
+  Eigen::VectorXcd phi;
+  Eigen::VectorXcd psi;
+};
+
+/// f at points whose Cauchy coordinates are `c` (#P x n): returns #P values.
+Eigen::VectorXcd evaluateHarmonicMap(const Eigen::MatrixXcd& c, const HarmonicMap& map);
+
+/// Regularised real-linear least squares (bdh.md §2.2):
+///   min sum_v w_v |f(x_v) - y_v|^2 / size^2 + lambda size^2 / m sum_s (|E_s phi|^2 + |E_s psi|^2),
+/// psi_0 = 0. `c` is #V x n at the points x_v, `weights` #V (e.g. lumped areas, any positive
+/// scale), `targets` #V, `e` the second-derivative matrix at m boundary samples (m x n), `size` the
+/// shape size (bbox diagonal), which makes lambda dimensionless.
+HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::VectorXcd& targets,
+                           const Eigen::MatrixXcd& e, double lambda, double size);
+
+/// Fit residual |f(x_v) - y_v| over the vertices, relative to the shape size.
+struct FitResidual {
+  double max = 0.0;
+  double rms = 0.0;
+};
+
+struct CertifyParams {
+  double maxK = 0.999;        ///< Certified only if k < maxK everywhere sampled (so sigma2 > 0).
+  double maxArgStep = 0.785;  ///< Largest turn of arg f_z between consecutive samples (sampling check).
+};
+
+/// Certificate of local injectivity and the distortion bounds of one map (bdh.md §2.2 step 3).
+struct MapCertificate {
+  bool ok = false;
+  int winding = 0;                  ///< Winding number of f_z along the boundary samples (0 = no zeros).
+  double maxArgStep = 0.0;          ///< Largest arg f_z increment between consecutive samples.
+  DistortionStats boundary;         ///< Dense boundary samples: the keyframe's k, sigma1, sigma2 bounds.
+  DistortionStats interior;         ///< Mesh vertices (must not exceed the boundary, maximum principle).
+  int worstSample = -1;             ///< Boundary sample with the smallest sigma2.
+  std::complex<double> worstPoint;  ///< Its position (working frame).
+  std::string problem;              ///< Empty if ok, else what fails ("not locally injective: ...").
+};
+
+/// Certifies a map from its derivative matrices: `dSamples` (#S x n) at dense boundary samples in
+/// loop order, `dVertices` (#V x n) at the mesh vertices, `samples` the sample positions (#S).
+MapCertificate certifyHarmonicMap(const Eigen::MatrixXcd& dSamples, const Eigen::VectorXcd& samples,
+                                  const Eigen::MatrixXcd& dVertices, const HarmonicMap& map,
+                                  const CertifyParams& params);
+
+// [SECTION] Keyframe fitting and the transition build -------------------------------------------
+
+struct BdhBuildParams {
+  BdhVariant variant = BdhVariant::kMetric;
+  VirtualCageParams cage;  ///< offsetFraction there is ignored: offsetFractions below are tried.
+  /// Cage offsets (fractions of the shape size) tried in order until both keyframes certify
+  /// (bdh.md pitfall 11: no single offset suits every shape).
+  std::vector<double> offsetFractions = {0.005, 0.01, 0.003, 0.002};
+  double regularization = 1e-7;    ///< lambda of fitHarmonicMap; on failure retried x100 ...
+  int regularizationRetries = 2;   ///< ... this many times (stronger smoothing as a repair).
+  int samplesPerCageEdge = 20;     ///< Interpolation samples on the outline (rho, metric fit).
+  int certifySamplesPerCageEdge = 64;  ///< Dense certification samples on the outline.
+  CertifyParams certify;
+  int metricRefinement = 4;        ///< Harmonic-extension basis = cage subdivided this many times.
+  int metricDegree = 8;            ///< Chebyshev degree per segment in t (metric).
+  double metricTimeTolerance = 1e-7;  ///< Max error of the t-interpolation of log|a| (metric).
+  int metricMaxSegments = 32;
+  std::optional<bool> useRho;      ///< Default: on for eta and metric, off for nu.
+  double boundSlack = 0.0;         ///< Relative slack on the envelope bounds rho enforces.
+  int extraTurns = 0;              ///< Whole turns added to the rotation path (0 = smallest mean rotation).
+};
+
+struct KeyframeReport {
+  HarmonicMap map;
+  FitResidual residual;  ///< Against the input mesh.
+  MapCertificate certificate;
+};
+
+struct BdhBuildReport {
+  int cageVertices = 0;
+  double cageOffsetFraction = 0.0;
+  double regularization = 0.0;
+  int attempts = 0;                ///< Cage offset / regularisation combinations tried.
+  KeyframeReport keyframes[2];
+  int turns = 0;                   ///< Whole turns subtracted from keyframe 1's log (branch choice).
+  int samples = 0;                 ///< Interpolation samples.
+  int denseSamples = 0;            ///< Certification samples.
+  int metricBasis = 0;             ///< n' (metric).
+  int metricSegments = 0;
+  double metricExtensionResidual = 0.0;  ///< max |Re H[r] - r| over samples and nodes (log|a| units).
+  double metricTimeError = 0.0;    ///< Max error of the t-interpolation of the boundary data.
+  Eigen::VectorXcd cage;           ///< The virtual cage (working frame).
+  Eigen::VectorXcd samplePoints;   ///< Interpolation samples (working frame).
+};
+
+struct BdhBuild {
+  BdhTransition transition;
+  BdhBuildReport report;
+};
+
+/// Builds a BDH transition on `domain` between the keyframe meshes y0 and y1 (#V x 2 each, same
+/// connectivity as domain; y0 may equal domain.vertices). Fits and certifies both keyframe maps,
+/// repairing by other cage offsets and stronger regularisation; if no setting certifies, returns
+/// an Error (file = fileY0 or fileY1, where = the boundary location, what = why).
+Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::MatrixX2d& y0, const Eigen::MatrixX2d& y1,
+                                      const BdhBuildParams& params, const std::string& fileY0 = "keyframe 0",
+                                      const std::string& fileY1 = "keyframe 1");
+
+/// One-shot keyframe fit for tests and scripts: one certified map domain -> target, with the
+/// same cage / repair logic as buildBdhTransition().
+struct KeyframeFit {
+  KeyframeReport keyframe;
+  Eigen::VectorXcd cage;                ///< working frame
+  Eigen::MatrixXcd cAtVertices;         ///< #V x n
+  double partitionOfUnityError = 0.0;   ///< max |sum_j C_j - 1| at the vertices
+  bool mirrored = false;
+};
+Expected<KeyframeFit> fitKeyframe(const TriMesh2& domain, const Eigen::MatrixX2d& target, const BdhBuildParams& params,
+                                  const std::string& file = "keyframe");
+
+// [SECTION] Interpolator factory ----------------------------------------------------------------
+
+struct InterpolationParams {
+  BdhBuildParams bdh;  ///< variant is set from the method.
+  ArapParams arap;
+};
+
+struct InterpolatorBuild {
+  std::unique_ptr<MeshInterpolator> interpolator;
+  std::optional<BdhBuildReport> bdh;  ///< BDH methods only.
+  double buildMilliseconds = 0.0;
+};
+
+/// Builds the interpolator of `method` between keyframe a (mesh) and keyframe b (#V x 2 positions
+/// on a's connectivity). Errors name fileA / fileB.
+Expected<InterpolatorBuild> makeInterpolator(const TriMesh2& a, const Eigen::MatrixX2d& b, InterpolationMethod method,
+                                             const InterpolationParams& params, const std::string& fileA = "A",
+                                             const std::string& fileB = "B");
+
+}  // namespace standee::authoring

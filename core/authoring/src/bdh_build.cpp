@@ -1,0 +1,627 @@
+#include "standee/authoring/bdh_build.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <queue>
+
+namespace standee::authoring {
+
+using Complex = std::complex<double>;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string formatPoint(Complex z) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.6g, %.6g)", z.real(), z.imag());
+  return text;
+}
+
+std::string formatNumber(double v) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+// [SECTION] Domain and cage setup ---------------------------------------------------------------
+
+struct WorkingDomain {
+  Eigen::VectorXcd x;  // working frame (mirrored in y if the domain is negatively oriented)
+  bool mirror = false;
+  double size = 0.0;
+  Eigen::VectorXd weights;  // lumped areas, sum 1
+  std::vector<int> loop;    // boundary vertices, CCW in the working frame
+  Eigen::VectorXcd outline;
+  Eigen::MatrixX2i edges;
+};
+
+Complex toUser(Complex z, bool mirror) { return mirror ? std::conj(z) : z; }
+
+Expected<WorkingDomain> prepareDomain(const TriMesh2& domain, const std::string& file) {
+  auto sign = checkDiskMesh(domain, file);
+  if (!sign) return sign.error();
+  WorkingDomain d;
+  d.mirror = *sign < 0;
+  d.x = toComplex(domain.vertices);
+  if (d.mirror) d.x = d.x.conjugate();
+  d.size = boundingBoxDiagonal(domain.vertices);
+  const int nv = domain.vertexCount();
+  d.weights = Eigen::VectorXd::Zero(nv);
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    const double area = std::abs(signedTriangleArea(domain.vertices, domain.triangles, f));
+    for (int k = 0; k < 3; ++k) d.weights[domain.triangles(f, k)] += area / 3.0;
+  }
+  d.weights /= d.weights.sum();
+  // boundaryLoop() is topological: the loop runs along the triangles' own half-edge direction,
+  // which is CCW in the working frame (where every triangle is positive).
+  d.loop = boundaryLoop(domain.triangles, nv);
+  d.outline.resize(static_cast<Eigen::Index>(d.loop.size()));
+  for (std::size_t i = 0; i < d.loop.size(); ++i) d.outline[static_cast<Eigen::Index>(i)] = d.x[d.loop[i]];
+  d.edges = uniqueEdges(domain.triangles, nv);
+  return d;
+}
+
+// Points along the closed outline, about `total` of them spread by arc length, always including the
+// outline vertices. outlineIndex[s] = index (in the outline) of the start of the edge sample s is on.
+Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::vector<int>& outlineIndex) {
+  const Eigen::Index n = outline.size();
+  double perimeter = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) perimeter += std::abs(outline[(i + 1) % n] - outline[i]);
+  std::vector<Complex> points;
+  outlineIndex.clear();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Complex a = outline[i];
+    const Complex b = outline[(i + 1) % n];
+    const int pieces = std::max(1, static_cast<int>(std::lround(std::abs(b - a) / perimeter * total)));
+    for (int k = 0; k < pieces; ++k) {
+      points.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
+      outlineIndex.push_back(static_cast<int>(i));
+    }
+  }
+  Eigen::VectorXcd out(static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) out[static_cast<Eigen::Index>(i)] = points[i];
+  return out;
+}
+
+struct CageSetup {
+  double offsetFraction = 0.0;
+  Eigen::VectorXcd cage;
+  Eigen::VectorXcd samples, dense;
+  std::vector<int> samplesOutline, denseOutline;
+  CauchyMatrices atVertices;  // C and D at the vertices
+  Eigen::MatrixXcd eSamples, dSamples, dDense;
+  double partitionOfUnityError = 0.0;
+};
+
+Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, const BdhBuildParams& params) {
+  CageSetup c;
+  c.offsetFraction = offsetFraction;
+  VirtualCageParams cageParams = params.cage;
+  cageParams.offsetFraction = offsetFraction;
+  auto cage = buildVirtualCage(d.outline, d.size, cageParams);
+  if (!cage) return cage.error();
+  c.cage = std::move(*cage);
+  const int n = static_cast<int>(c.cage.size());
+  c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline);
+  c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline);
+  // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4).
+  const double offset = offsetFraction * d.size;
+  for (Eigen::Index s = 0; s < c.dense.size(); ++s) {
+    if (distanceToPolygon(c.cage, c.dense[s]) < 0.2 * offset) {
+      return Error{"", "outline near " + formatPoint(toUser(c.dense[s], d.mirror)),
+                   "the virtual cage passes too close to the outline"};
+    }
+  }
+  c.atVertices = cauchyCoordinates(c.cage, d.x, kCauchyC | kCauchyD);
+  // Self-check sum C_j = 1: a vertex outside the cage has sum 0.
+  const Eigen::VectorXcd sums = c.atVertices.c.rowwise().sum();
+  for (Eigen::Index v = 0; v < sums.size(); ++v) {
+    if (std::abs(sums[v] - 1.0) > 1e-6) {
+      return Error{"", "vertex " + std::to_string(v) + " at " + formatPoint(toUser(d.x[v], d.mirror)),
+                   "vertex lies outside the virtual cage (sum of Cauchy coordinates " +
+                       formatNumber(std::abs(sums[v])) + ")"};
+    }
+  }
+  c.partitionOfUnityError = cauchyPartitionOfUnityError(c.atVertices.c);
+  CauchyMatrices atSamples = cauchyCoordinates(c.cage, c.samples, kCauchyD | kCauchyE);
+  c.dSamples = std::move(atSamples.d);
+  c.eSamples = std::move(atSamples.e);
+  c.dDense = cauchyCoordinates(c.cage, c.dense, kCauchyD).d;
+  return c;
+}
+
+KeyframeReport fitOn(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& target, double lambda,
+                     const CertifyParams& certify) {
+  KeyframeReport report;
+  report.map = fitHarmonicMap(c.atVertices.c, d.weights, target, c.eSamples, lambda, d.size);
+  const Eigen::VectorXcd fitted = evaluateHarmonicMap(c.atVertices.c, report.map);
+  const Eigen::VectorXd error = (fitted - target).cwiseAbs();
+  report.residual.max = error.maxCoeff() / d.size;
+  report.residual.rms = std::sqrt(error.squaredNorm() / static_cast<double>(error.size())) / d.size;
+  report.certificate = certifyHarmonicMap(c.dDense, c.dense, c.atVertices.d, report.map, certify);
+  return report;
+}
+
+struct SearchResult {
+  CageSetup setup;
+  std::vector<KeyframeReport> keyframes;
+  double lambda = 0.0;
+  int attempts = 0;
+};
+
+// Tries cage offsets x regularisations until every target certifies. The Error reports the first
+// failure (the default setting), which is the most useful to the person who drew the keyframe.
+Expected<SearchResult> searchCertifiedFit(const WorkingDomain& d, const std::vector<Eigen::VectorXcd>& targets,
+                                          const std::vector<std::string>& files, const BdhBuildParams& params) {
+  std::optional<Error> firstError;
+  int attempts = 0;
+  for (double offsetFraction : params.offsetFractions) {
+    auto setup = prepareCage(d, offsetFraction, params);
+    if (!setup) {
+      ++attempts;
+      if (!firstError) {
+        Error e = setup.error();
+        e.file = files[0];
+        firstError = e;
+      }
+      continue;
+    }
+    double lambda = params.regularization;
+    for (int retry = 0; retry <= params.regularizationRetries; ++retry, lambda *= 100.0) {
+      ++attempts;
+      std::vector<KeyframeReport> reports;
+      bool allOk = true;
+      for (std::size_t k = 0; k < targets.size(); ++k) {
+        reports.push_back(fitOn(d, *setup, targets[k], lambda, params.certify));
+        const MapCertificate& cert = reports.back().certificate;
+        if (!cert.ok) {
+          allOk = false;
+          if (!firstError) {
+            const int outlineIndex =
+                cert.worstSample >= 0 ? setup->denseOutline[static_cast<std::size_t>(cert.worstSample)] : 0;
+            firstError = Error{files[k],
+                               "boundary near " + formatPoint(toUser(cert.worstPoint, d.mirror)) + " (vertex " +
+                                   std::to_string(d.loop[static_cast<std::size_t>(outlineIndex)]) + ")",
+                               "the fitted harmonic map is not locally injective: " + cert.problem};
+          }
+          break;
+        }
+      }
+      if (allOk) {
+        SearchResult result;
+        result.setup = std::move(*setup);
+        result.keyframes = std::move(reports);
+        result.lambda = lambda;
+        result.attempts = attempts;
+        return result;
+      }
+    }
+  }
+  Error e = firstError.value_or(Error{files[0], "", "no cage offset to try"});
+  e.what += " (no certified fit with " + std::to_string(attempts) + " cage offset / regularisation settings)";
+  return e;
+}
+
+// Continuous log of a (nonzero) field at the vertices: integrate principal log increments of the
+// ratio a_e / a_s along a BFS tree from `root`, seeded with the principal log there (bdh.md §3.1).
+Eigen::VectorXcd continuousLog(const Eigen::VectorXcd& a, const Eigen::MatrixX2i& edges, int root) {
+  const Eigen::Index nv = a.size();
+  std::vector<int> start(static_cast<std::size_t>(nv) + 1, 0), adjacent(static_cast<std::size_t>(edges.rows()) * 2);
+  for (Eigen::Index e = 0; e < edges.rows(); ++e) {
+    ++start[static_cast<std::size_t>(edges(e, 0)) + 1];
+    ++start[static_cast<std::size_t>(edges(e, 1)) + 1];
+  }
+  for (std::size_t v = 0; v < static_cast<std::size_t>(nv); ++v) start[v + 1] += start[v];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Eigen::Index e = 0; e < edges.rows(); ++e) {
+    adjacent[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges(e, 0))]++)] = edges(e, 1);
+    adjacent[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges(e, 1))]++)] = edges(e, 0);
+  }
+  Eigen::VectorXcd l(nv);
+  std::vector<bool> done(static_cast<std::size_t>(nv), false);
+  std::queue<int> queue;
+  l[root] = std::log(a[root]);
+  done[static_cast<std::size_t>(root)] = true;
+  queue.push(root);
+  while (!queue.empty()) {
+    const int v = queue.front();
+    queue.pop();
+    for (int p = start[static_cast<std::size_t>(v)]; p < start[static_cast<std::size_t>(v) + 1]; ++p) {
+      const int u = adjacent[static_cast<std::size_t>(p)];
+      if (done[static_cast<std::size_t>(u)]) continue;
+      l[u] = l[v] + std::log(a[u] / a[v]);
+      done[static_cast<std::size_t>(u)] = true;
+      queue.push(u);
+    }
+  }
+  return l;
+}
+
+double lagrangeAt(int segments, int degree, double t, const double* nodeValues, Eigen::Index stride) {
+  double w[kMaxBdhNodesPerSegment];
+  int first = 0;
+  const int count = chebyshevLobattoWeights(segments, degree, t, w, first);
+  double sum = 0.0;
+  for (int k = 0; k < count; ++k) sum += w[k] * nodeValues[(first + k) * stride];
+  return sum;
+}
+
+// Metric variant (bdh.md §3.4) with a refined harmonic-extension basis, precomputed on a
+// piecewise-Chebyshev grid in t. Per frame the harmonic extension H[log|a_t|] is then a short
+// linear combination of node fields instead of an n' x m and V x n' product: H is linear, so
+// H[sum_k L_k(t) r_k] = sum_k L_k(t) H[r_k]. The end nodes are corrected by the holomorphic
+// residuals delta_i = l_i - H[r_i], blended linearly, so t = 0 and 1 give the keyframe logs.
+void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& aS0, const Eigen::VectorXcd& bS0,
+                 const Eigen::VectorXcd& aS1, const Eigen::VectorXcd& bS1, const Eigen::VectorXcd& l0,
+                 const Eigen::VectorXcd& l1, const BdhBuildParams& params, BdhTransition& t, BdhBuildReport& report) {
+  const int refine = std::max(1, params.metricRefinement);
+  const Eigen::VectorXcd refined = subdividePolygon(c.cage, refine);
+  const Eigen::Index np = refined.size();
+  const Eigen::Index m = c.samples.size();
+  const Eigen::MatrixXcd cs = cauchyCoordinates(refined, c.samples, kCauchyC).c;
+  Eigen::MatrixXd fit(m, 2 * np);
+  fit << cs.real(), -cs.imag();
+  Eigen::MatrixXd normal = fit.transpose() * fit;
+  // A tiny Tikhonov term picks (near) minimum-norm coefficients: the imaginary constant i*1 is in
+  // the null space (global rotation, fixed by the end-node corrections below).
+  normal.diagonal().array() += 1e-10 * normal.diagonal().mean();
+  const Eigen::LLT<Eigen::MatrixXd> llt(normal);
+
+  const Eigen::ArrayXd s1a = aS0.cwiseAbs().array() + bS0.cwiseAbs().array();
+  const Eigen::ArrayXd s2a = aS0.cwiseAbs().array() - bS0.cwiseAbs().array();
+  const Eigen::ArrayXd s1b = aS1.cwiseAbs().array() + bS1.cwiseAbs().array();
+  const Eigen::ArrayXd s2b = aS1.cwiseAbs().array() - bS1.cwiseAbs().array();
+  auto boundaryData = [&](double time) -> Eigen::VectorXd {
+    const Eigen::ArrayXd big = ((1.0 - time) * s1a.square() + time * s1b.square()).sqrt();
+    const Eigen::ArrayXd small = ((1.0 - time) * s2a.square() + time * s2b.square()).sqrt();
+    return (0.5 * (big + small)).log().matrix();
+  };
+  const int p = std::clamp(params.metricDegree, 1, kMaxBdhNodesPerSegment - 1);
+  int segments = 1;
+  Eigen::MatrixXd r;
+  double timeError = 0.0;
+  for (;;) {
+    const int nodes = segments * p + 1;
+    r.resize(m, nodes);
+    for (int k = 0; k < nodes; ++k) r.col(k) = boundaryData(chebyshevLobattoNodeTime(segments, p, k));
+    const Eigen::MatrixXd rowMajor = r;  // for lagrangeAt's stride
+    timeError = 0.0;
+    for (int k = 0; k + 1 < nodes; ++k) {
+      const double tm =
+          0.5 * (chebyshevLobattoNodeTime(segments, p, k) + chebyshevLobattoNodeTime(segments, p, k + 1));
+      const Eigen::VectorXd exact = boundaryData(tm);
+      for (Eigen::Index s = 0; s < m; ++s) {
+        const double approx = lagrangeAt(segments, p, tm, rowMajor.data() + s, m);
+        timeError = std::max(timeError, std::abs(approx - exact[s]));
+      }
+    }
+    if (timeError <= params.metricTimeTolerance || segments >= params.metricMaxSegments) break;
+    segments *= 2;
+  }
+  const int nodes = segments * p + 1;
+  const Eigen::MatrixXd x = llt.solve(fit.transpose() * r);  // 2n' x nodes
+  const Eigen::MatrixXcd coef = x.topRows(np).cast<Complex>() + Complex(0.0, 1.0) * x.bottomRows(np).cast<Complex>();
+  const Eigen::MatrixXcd hs = cs * coef;  // m x nodes
+  report.metricExtensionResidual = (hs.real() - r).cwiseAbs().maxCoeff();
+  report.metricTimeError = timeError;
+  report.metricBasis = static_cast<int>(np);
+  report.metricSegments = segments;
+  t.segments = segments;
+  t.degree = p;
+  std::vector<double> nodeTime(static_cast<std::size_t>(nodes));
+  for (int k = 0; k < nodes; ++k) nodeTime[static_cast<std::size_t>(k)] = chebyshevLobattoNodeTime(segments, p, k);
+  // Samples: Re of the node fields (only |a| is needed there).
+  t.sampleLogAbsNodes.resize(m, nodes);
+  const Eigen::VectorXd delta0s = aS0.cwiseAbs().array().log().matrix() - hs.col(0).real();
+  const Eigen::VectorXd delta1s = aS1.cwiseAbs().array().log().matrix() - hs.col(nodes - 1).real();
+  for (int k = 0; k < nodes; ++k) {
+    const double tk = nodeTime[static_cast<std::size_t>(k)];
+    t.sampleLogAbsNodes.col(k) = hs.col(k).real() + (1.0 - tk) * delta0s + tk * delta1s;
+  }
+  t.sampleLogAbsNodes.col(0) = aS0.cwiseAbs().array().log().matrix();
+  t.sampleLogAbsNodes.col(nodes - 1) = aS1.cwiseAbs().array().log().matrix();
+  // Vertices, in blocks so the V x n' coordinate matrix is never stored whole.
+  const Eigen::Index nv = d.x.size();
+  t.logNodes.resize(nv, nodes);
+  constexpr Eigen::Index kBlock = 2048;
+  for (Eigen::Index begin = 0; begin < nv; begin += kBlock) {
+    const Eigen::Index count = std::min(kBlock, nv - begin);
+    const Eigen::MatrixXcd cb = cauchyCoordinates(refined, d.x.segment(begin, count), kCauchyC).c;
+    const Eigen::MatrixXcd hb = cb * coef;  // count x nodes
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const Eigen::Index v = begin + i;
+      const Complex delta0 = l0[v] - hb(i, 0);
+      const Complex delta1 = l1[v] - hb(i, nodes - 1);
+      for (int k = 0; k < nodes; ++k) {
+        const double tk = nodeTime[static_cast<std::size_t>(k)];
+        t.logNodes(v, k) = hb(i, k) + (1.0 - tk) * delta0 + tk * delta1;
+      }
+      t.logNodes(v, 0) = l0[v];
+      t.logNodes(v, nodes - 1) = l1[v];
+    }
+  }
+}
+
+}  // namespace
+
+// [SECTION] Harmonic maps -----------------------------------------------------------------------
+
+Eigen::VectorXcd evaluateHarmonicMap(const Eigen::MatrixXcd& c, const HarmonicMap& map) {
+  return c * map.phi + (c * map.psi).conjugate();
+}
+
+HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::VectorXcd& targets,
+                           const Eigen::MatrixXcd& e, double lambda, double size) {
+  const Eigen::Index nv = c.rows();
+  const Eigen::Index n = c.cols();
+  STANDEE_ASSERT(weights.size() == nv && targets.size() == nv && e.cols() == n && size > 0.0,
+                 "standee::authoring::fitHarmonicMap(): inconsistent sizes");
+  // Unknowns x = [Re phi, Im phi, Re psi, Im psi]. With P = [Re C, -Im C] and Q = [Im C, Re C]:
+  //   Re f = P [phi] + P [psi],  Im f = Q [phi] - Q [psi],
+  // so the normal matrix has blocks G1 + G2 and G1 - G2 with G1 = P^T W P, G2 = Q^T W Q.
+  const Eigen::VectorXd sw = (weights / weights.sum()).cwiseSqrt() / size;
+  Eigen::MatrixXd p(nv, 2 * n), q(nv, 2 * n);
+  p << c.real(), -c.imag();
+  q << c.imag(), c.real();
+  p = sw.asDiagonal() * p;
+  q = sw.asDiagonal() * q;
+  const Eigen::VectorXd yr = sw.cwiseProduct(targets.real());
+  const Eigen::VectorXd yi = sw.cwiseProduct(targets.imag());
+  Eigen::MatrixXd g1(2 * n, 2 * n), g2(2 * n, 2 * n);
+  g1.setZero();
+  g2.setZero();
+  g1.selfadjointView<Eigen::Lower>().rankUpdate(p.transpose());
+  g2.selfadjointView<Eigen::Lower>().rankUpdate(q.transpose());
+  g1 = g1.selfadjointView<Eigen::Lower>();
+  g2 = g2.selfadjointView<Eigen::Lower>();
+  Eigen::MatrixXd normal(4 * n, 4 * n);
+  normal << g1 + g2, g1 - g2, g1 - g2, g1 + g2;
+  Eigen::VectorXd rhs(4 * n);
+  const Eigen::VectorXd pr = p.transpose() * yr;
+  const Eigen::VectorXd qi = q.transpose() * yi;
+  rhs << pr + qi, pr - qi;
+  // Second-derivative regulariser on the boundary samples, same form for phi and psi.
+  if (lambda > 0.0 && e.rows() > 0) {
+    Eigen::MatrixXd re(e.rows(), 2 * n), se(e.rows(), 2 * n);
+    re << e.real(), -e.imag();
+    se << e.imag(), e.real();
+    const double scale = lambda * size * size / static_cast<double>(e.rows());
+    const Eigen::MatrixXd reg = scale * (re.transpose() * re + se.transpose() * se);
+    normal.topLeftCorner(2 * n, 2 * n) += reg;
+    normal.bottomRightCorner(2 * n, 2 * n) += reg;
+  }
+  // Gauge psi_0 = 0: (phi + c, psi - conj(c)) is the same map (sum C_j = 1) and the regulariser
+  // is blind to it too (sum E_j = 0), so a penalty on psi_0 selects psi_0 = 0 without bias.
+  const double gauge = normal.diagonal().mean();
+  normal(2 * n, 2 * n) += gauge;
+  normal(3 * n, 3 * n) += gauge;
+  const Eigen::VectorXd x = normal.ldlt().solve(rhs);
+  HarmonicMap map;
+  map.phi = x.segment(0, n).cast<Complex>() + Complex(0.0, 1.0) * x.segment(n, n).cast<Complex>();
+  map.psi = x.segment(2 * n, n).cast<Complex>() + Complex(0.0, 1.0) * x.segment(3 * n, n).cast<Complex>();
+  return map;
+}
+
+MapCertificate certifyHarmonicMap(const Eigen::MatrixXcd& dSamples, const Eigen::VectorXcd& samples,
+                                  const Eigen::MatrixXcd& dVertices, const HarmonicMap& map,
+                                  const CertifyParams& params) {
+  MapCertificate cert;
+  const Eigen::VectorXcd a = dSamples * map.phi;
+  const Eigen::VectorXcd b = dSamples * map.psi;
+  const Eigen::Index ns = a.size();
+  double turn = 0.0;
+  double worst = std::numeric_limits<double>::infinity();
+  bool zero = false;
+  for (Eigen::Index s = 0; s < ns; ++s) {
+    cert.boundary.add(a[s], b[s]);
+    const double sigma2 = std::abs(a[s]) - std::abs(b[s]);
+    if (sigma2 < worst) {
+      worst = sigma2;
+      cert.worstSample = static_cast<int>(s);
+    }
+    const Complex next = a[(s + 1) % ns];
+    if (a[s] == 0.0 || next == 0.0) {
+      zero = true;
+      continue;
+    }
+    const double step = std::arg(next / a[s]);
+    cert.maxArgStep = std::max(cert.maxArgStep, std::abs(step));
+    turn += step;
+  }
+  cert.winding = static_cast<int>(std::lround(turn / (2.0 * kPi)));
+  if (cert.worstSample >= 0) cert.worstPoint = samples[cert.worstSample];
+  const Eigen::VectorXcd av = dVertices * map.phi;
+  const Eigen::VectorXcd bv = dVertices * map.psi;
+  for (Eigen::Index v = 0; v < av.size(); ++v) cert.interior.add(av[v], bv[v]);
+  if (zero) {
+    cert.problem = "f_z vanishes on the boundary";
+  } else if (cert.winding != 0) {
+    cert.problem = "f_z has " + std::to_string(std::abs(cert.winding)) +
+                   " zero(s) inside (winding number " + std::to_string(cert.winding) + ")";
+  } else if (!(cert.boundary.maxK < params.maxK) || !(cert.boundary.minSigma2 > 0.0)) {
+    cert.problem = "sigma2 = " + formatNumber(cert.boundary.minSigma2) + ", k = " + formatNumber(cert.boundary.maxK) +
+                   " (orientation reverses or collapses)";
+  } else if (!(cert.interior.maxK < params.maxK) || !(cert.interior.minSigma2 > 0.0)) {
+    cert.problem = "inside the shape: sigma2 = " + formatNumber(cert.interior.minSigma2) +
+                   ", k = " + formatNumber(cert.interior.maxK);
+  } else if (cert.maxArgStep > params.maxArgStep) {
+    cert.problem = "boundary sampling too coarse for this map (arg f_z turns by " + formatNumber(cert.maxArgStep) +
+                   " rad between samples)";
+  }
+  cert.ok = cert.problem.empty();
+  return cert;
+}
+
+// [SECTION] Keyframes and transitions -----------------------------------------------------------
+
+Expected<KeyframeFit> fitKeyframe(const TriMesh2& domain, const Eigen::MatrixX2d& target, const BdhBuildParams& params,
+                                  const std::string& file) {
+  auto d = prepareDomain(domain, file);
+  if (!d) return d.error();
+  if (target.rows() != domain.vertexCount()) {
+    return Error{file, "", "target has " + std::to_string(target.rows()) + " vertices, the domain has " +
+                               std::to_string(domain.vertexCount())};
+  }
+  Eigen::VectorXcd y = toComplex(target);
+  if (d->mirror) y = y.conjugate();
+  auto found = searchCertifiedFit(*d, {y}, {file}, params);
+  if (!found) return found.error();
+  KeyframeFit fit;
+  fit.keyframe = std::move(found->keyframes[0]);
+  fit.cage = found->setup.cage;
+  fit.cAtVertices = std::move(found->setup.atVertices.c);
+  fit.partitionOfUnityError = found->setup.partitionOfUnityError;
+  fit.mirrored = d->mirror;
+  return fit;
+}
+
+Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::MatrixX2d& y0, const Eigen::MatrixX2d& y1,
+                                      const BdhBuildParams& params, const std::string& fileY0,
+                                      const std::string& fileY1) {
+  auto prepared = prepareDomain(domain, fileY0);
+  if (!prepared) return prepared.error();
+  const WorkingDomain& d = *prepared;
+  const int nv = domain.vertexCount();
+  for (const auto& [y, file] : {std::pair{&y0, &fileY0}, std::pair{&y1, &fileY1}}) {
+    if (y->rows() != nv) {
+      return Error{*file, "", "keyframe has " + std::to_string(y->rows()) + " vertices, the domain has " +
+                                  std::to_string(nv) + " (meshes must have the same connectivity)"};
+    }
+    if (!y->allFinite()) return Error{*file, "vertices", "a vertex coordinate is not a finite number"};
+  }
+  Eigen::VectorXcd target0 = toComplex(y0);
+  Eigen::VectorXcd target1 = toComplex(y1);
+  if (d.mirror) {
+    target0 = target0.conjugate();
+    target1 = target1.conjugate();
+  }
+  auto found = searchCertifiedFit(d, {target0, target1}, {fileY0, fileY1}, params);
+  if (!found) return found.error();
+  const CageSetup& c = found->setup;
+  const HarmonicMap& map0 = found->keyframes[0].map;
+  const HarmonicMap& map1 = found->keyframes[1].map;
+
+  BdhBuild build;
+  BdhTransition& t = build.transition;
+  BdhBuildReport& report = build.report;
+  t.variant = params.variant;
+  t.mirrorY = d.mirror;
+  t.vertexCount = nv;
+  t.edges = d.edges;
+  t.edgeDelta.resize(d.edges.rows());
+  for (Eigen::Index e = 0; e < d.edges.rows(); ++e) t.edgeDelta[e] = d.x[d.edges(e, 1)] - d.x[d.edges(e, 0)];
+  t.vertexWeight = d.weights;
+  t.keyframe0 = evaluateHarmonicMap(c.atVertices.c, map0);
+  t.keyframe1 = evaluateHarmonicMap(c.atVertices.c, map1);
+
+  const Eigen::VectorXcd a0 = c.atVertices.d * map0.phi;
+  const Eigen::VectorXcd b0 = c.atVertices.d * map0.psi;
+  const Eigen::VectorXcd a1 = c.atVertices.d * map1.phi;
+  const Eigen::VectorXcd b1 = c.atVertices.d * map1.psi;
+  // Continuous logs, then the explicit relative branch: keyframe 1's log is shifted by whole turns
+  // so that the area-weighted mean rotation between the keyframes is smallest (plus extraTurns).
+  const int root = d.loop.front();
+  const Eigen::VectorXcd l0 = continuousLog(a0, d.edges, root);
+  Eigen::VectorXcd l1 = continuousLog(a1, d.edges, root);
+  const double meanTurn = d.weights.dot((l1 - l0).imag()) / (2.0 * kPi);
+  report.turns = static_cast<int>(std::lround(meanTurn)) - params.extraTurns;
+  l1.array() -= Complex(0.0, 2.0 * kPi * report.turns);
+
+  const Eigen::VectorXcd aS0 = c.dSamples * map0.phi;
+  const Eigen::VectorXcd bS0 = c.dSamples * map0.psi;
+  const Eigen::VectorXcd aS1 = c.dSamples * map1.phi;
+  const Eigen::VectorXcd bS1 = c.dSamples * map1.psi;
+  t.sampleLogAbs0 = aS0.cwiseAbs().array().log().matrix();
+  t.sampleLogAbs1 = aS1.cwiseAbs().array().log().matrix();
+  if (params.variant == BdhVariant::kNu) {
+    t.second0 = b0.cwiseQuotient(a0);
+    t.second1 = b1.cwiseQuotient(a1);
+    t.sampleSecond0 = bS0.cwiseQuotient(aS0);
+    t.sampleSecond1 = bS1.cwiseQuotient(aS1);
+  } else {
+    t.second0 = a0.cwiseProduct(b0);
+    t.second1 = a1.cwiseProduct(b1);
+    t.sampleSecond0 = aS0.cwiseProduct(bS0);
+    t.sampleSecond1 = aS1.cwiseProduct(bS1);
+  }
+  // Envelope of the two keyframes over the dense certification samples and the interpolation
+  // samples, so rho(0) = rho(1) = 1 exactly.
+  DistortionStats envelope = found->keyframes[0].certificate.boundary;
+  envelope.merge(found->keyframes[1].certificate.boundary);
+  for (Eigen::Index s = 0; s < aS0.size(); ++s) {
+    envelope.add(aS0[s], bS0[s]);
+    envelope.add(aS1[s], bS1[s]);
+  }
+  t.useRho = params.useRho.value_or(params.variant != BdhVariant::kNu);
+  t.boundK = envelope.maxK * (1.0 + params.boundSlack) + 1e-12;
+  t.boundSigma1 = envelope.maxSigma1 * (1.0 + params.boundSlack) + 1e-12;
+  t.boundSigma2 = envelope.minSigma2 * (1.0 - params.boundSlack) - 1e-12;
+  if (params.variant == BdhVariant::kMetric) {
+    buildMetric(d, c, aS0, bS0, aS1, bS1, l0, l1, params, t, report);
+  } else {
+    t.log0 = l0;
+    t.log1 = l1;
+  }
+  report.cageVertices = static_cast<int>(c.cage.size());
+  report.cageOffsetFraction = c.offsetFraction;
+  report.regularization = found->lambda;
+  report.attempts = found->attempts;
+  report.keyframes[0] = std::move(found->keyframes[0]);
+  report.keyframes[1] = std::move(found->keyframes[1]);
+  report.samples = static_cast<int>(c.samples.size());
+  report.denseSamples = static_cast<int>(c.dense.size());
+  report.cage = c.cage;
+  report.samplePoints = c.samples;
+  return build;
+}
+
+// [SECTION] Factory -----------------------------------------------------------------------------
+
+Expected<InterpolatorBuild> makeInterpolator(const TriMesh2& a, const Eigen::MatrixX2d& b, InterpolationMethod method,
+                                             const InterpolationParams& params, const std::string& fileA,
+                                             const std::string& fileB) {
+  const auto start = std::chrono::steady_clock::now();
+  InterpolatorBuild out;
+  if (b.rows() != a.vertexCount()) {
+    return Error{fileB, "", "mesh has " + std::to_string(b.rows()) + " vertices, " + fileA + " has " +
+                                std::to_string(a.vertexCount()) + " (meshes must have the same connectivity)"};
+  }
+  switch (method) {
+    case InterpolationMethod::kLinear: {
+      auto checked = checkDiskMesh(a, fileA);
+      if (!checked) return checked.error();
+      out.interpolator = std::make_unique<LinearInterpolator>(a.vertices, b);
+      break;
+    }
+    case InterpolationMethod::kArap: {
+      auto arap = ArapInterpolator::create(a, b, params.arap, fileA);
+      if (!arap) return arap.error();
+      out.interpolator = std::move(*arap);
+      break;
+    }
+    case InterpolationMethod::kBdhNu:
+    case InterpolationMethod::kBdhEta:
+    case InterpolationMethod::kBdhMetric: {
+      BdhBuildParams bdh = params.bdh;
+      bdh.variant = method == InterpolationMethod::kBdhNu    ? BdhVariant::kNu
+                    : method == InterpolationMethod::kBdhEta ? BdhVariant::kEta
+                                                             : BdhVariant::kMetric;
+      auto built = buildBdhTransition(a, a.vertices, b, bdh, fileA, fileB);
+      if (!built) return built.error();
+      out.bdh = std::move(built->report);
+      out.interpolator = std::make_unique<BdhInterpolator>(std::move(built->transition));
+      break;
+    }
+  }
+  out.buildMilliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace standee::authoring

@@ -1,0 +1,252 @@
+#include "standee/authoring/cauchy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace standee::authoring {
+
+using Complex = std::complex<double>;
+
+namespace {
+
+double cross(Complex a, Complex b) { return a.real() * b.imag() - a.imag() * b.real(); }
+
+double segmentDistance(Complex p, Complex a, Complex b) {
+  const Complex ab = b - a;
+  const double len2 = std::norm(ab);
+  double s = len2 > 0.0 ? (std::conj(ab) * (p - a)).real() / len2 : 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  return std::abs(p - (a + s * ab));
+}
+
+bool segmentsIntersect(Complex a, Complex b, Complex c, Complex d) {
+  const double d1 = cross(b - a, c - a);
+  const double d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c);
+  const double d4 = cross(d - c, b - c);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+}
+
+void douglasPeucker(const Eigen::VectorXcd& p, int first, int last, double tolerance, std::vector<bool>& keep) {
+  // Chain first..last (indices modulo n, last may exceed n - 1).
+  const int n = static_cast<int>(p.size());
+  double worst = -1.0;
+  int worstIndex = -1;
+  for (int k = first + 1; k < last; ++k) {
+    const double d = segmentDistance(p[k % n], p[first % n], p[last % n]);
+    if (d > worst) {
+      worst = d;
+      worstIndex = k;
+    }
+  }
+  if (worstIndex < 0 || worst <= tolerance) return;
+  keep[static_cast<std::size_t>(worstIndex % n)] = true;
+  douglasPeucker(p, first, worstIndex, tolerance, keep);
+  douglasPeucker(p, worstIndex, last, tolerance, keep);
+}
+
+}  // namespace
+
+double polygonSignedArea(const Eigen::VectorXcd& polygon) {
+  double twice = 0.0;
+  const Eigen::Index n = polygon.size();
+  for (Eigen::Index i = 0; i < n; ++i) twice += cross(polygon[i], polygon[(i + 1) % n]);
+  return 0.5 * twice;
+}
+
+bool isSimplePolygon(const Eigen::VectorXcd& polygon) {
+  const Eigen::Index n = polygon.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      if (segmentsIntersect(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) return false;
+    }
+  }
+  return true;
+}
+
+double distanceToPolygon(const Eigen::VectorXcd& polygon, Complex z) {
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Index n = polygon.size();
+  for (Eigen::Index i = 0; i < n; ++i) best = std::min(best, segmentDistance(z, polygon[i], polygon[(i + 1) % n]));
+  return best;
+}
+
+std::vector<int> simplifyClosedPolygon(const Eigen::VectorXcd& polygon, double tolerance) {
+  const int n = static_cast<int>(polygon.size());
+  std::vector<int> kept;
+  if (n <= 3) {
+    for (int i = 0; i < n; ++i) kept.push_back(i);
+    return kept;
+  }
+  // Split the loop at vertex 0 and the vertex farthest from it, then simplify both chains.
+  int far = 1;
+  for (int i = 1; i < n; ++i) {
+    if (std::abs(polygon[i] - polygon[0]) > std::abs(polygon[far] - polygon[0])) far = i;
+  }
+  std::vector<bool> keep(static_cast<std::size_t>(n), false);
+  keep[0] = true;
+  keep[static_cast<std::size_t>(far)] = true;
+  douglasPeucker(polygon, 0, far, tolerance, keep);
+  douglasPeucker(polygon, far, n, tolerance, keep);
+  for (int i = 0; i < n; ++i) {
+    if (keep[static_cast<std::size_t>(i)]) kept.push_back(i);
+  }
+  // A degenerate chain (all within tolerance) may leave only 2 vertices: add the farthest third.
+  if (kept.size() < 3) {
+    int third = -1;
+    double best = -1.0;
+    for (int i = 0; i < n; ++i) {
+      const double d = segmentDistance(polygon[i], polygon[0], polygon[far]);
+      if (d > best && i != 0 && i != far) {
+        best = d;
+        third = i;
+      }
+    }
+    kept.push_back(third);
+    std::sort(kept.begin(), kept.end());
+  }
+  return kept;
+}
+
+Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, double distance) {
+  const Eigen::Index n = ccwPolygon.size();
+  std::vector<Complex> out;
+  out.reserve(static_cast<std::size_t>(n) * 2);
+  const Complex minusI(0.0, -1.0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Complex prev = ccwPolygon[(i + n - 1) % n];
+    const Complex cur = ccwPolygon[i];
+    const Complex next = ccwPolygon[(i + 1) % n];
+    // Outward normals of the two edges (the interior of a CCW polygon is on the left).
+    const Complex n0 = minusI * (cur - prev) / std::abs(cur - prev);
+    const Complex n1 = minusI * (next - cur) / std::abs(next - cur);
+    const double dot = (std::conj(n0) * n1).real();
+    const bool convex = cross(cur - prev, next - cur) > 0.0;
+    if (convex && 1.0 + dot < 0.125) {
+      out.push_back(cur + distance * n0);
+      out.push_back(cur + distance * n1);
+    } else {
+      out.push_back(cur + distance * (n0 + n1) / (1.0 + dot));
+    }
+  }
+  Eigen::VectorXcd result(static_cast<Eigen::Index>(out.size()));
+  for (std::size_t i = 0; i < out.size(); ++i) result[static_cast<Eigen::Index>(i)] = out[i];
+  return result;
+}
+
+Eigen::VectorXcd subdividePolygon(const Eigen::VectorXcd& polygon, int factor) {
+  STANDEE_ASSERT(factor >= 1, "standee::authoring::subdividePolygon(): factor must be >= 1");
+  const Eigen::Index n = polygon.size();
+  Eigen::VectorXcd out(n * factor);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Complex a = polygon[i];
+    const Complex b = polygon[(i + 1) % n];
+    for (int k = 0; k < factor; ++k) out[i * factor + k] = a + (b - a) * (static_cast<double>(k) / factor);
+  }
+  return out;
+}
+
+Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, double shapeSize,
+                                            const VirtualCageParams& params) {
+  if (outline.size() < 3) return Error{"", "outline", "outline has fewer than 3 vertices"};
+  const double offset = params.offsetFraction * shapeSize;
+  if (!(offset > 0.0)) return Error{"", "outline", "cage offset must be positive"};
+  // Tolerance: at most offset/2, so the simplified outline offset by `offset` still clears the
+  // true outline by about offset/2; lowered (bisection) to keep up to targetVertices of detail.
+  double hi = 0.5 * offset;
+  std::vector<int> kept = simplifyClosedPolygon(outline, hi);
+  if (static_cast<int>(kept.size()) > params.maxVertices) {
+    return Error{"", "outline",
+                 "outline is too detailed for a virtual cage at offset " + std::to_string(params.offsetFraction) +
+                     " of the shape size (" + std::to_string(kept.size()) + " vertices needed, limit " +
+                     std::to_string(params.maxVertices) + ")"};
+  }
+  if (static_cast<int>(kept.size()) < params.targetVertices) {
+    double lo = offset / 64.0;
+    std::vector<int> fine = simplifyClosedPolygon(outline, lo);
+    if (static_cast<int>(fine.size()) <= params.targetVertices) {
+      kept = fine;
+    } else {
+      for (int iteration = 0; iteration < 20; ++iteration) {
+        const double mid = 0.5 * (lo + hi);
+        std::vector<int> trial = simplifyClosedPolygon(outline, mid);
+        if (static_cast<int>(trial.size()) <= params.targetVertices) {
+          hi = mid;
+          kept = std::move(trial);
+        } else {
+          lo = mid;
+        }
+      }
+    }
+  }
+  Eigen::VectorXcd simplified(static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) simplified[static_cast<Eigen::Index>(i)] = outline[kept[i]];
+  if (polygonSignedArea(simplified) <= 0.0) simplified.reverseInPlace();
+  Eigen::VectorXcd cage = offsetPolygon(simplified, offset);
+  // Subdivide the longest edges: more coefficients (expressiveness) without moving the cage.
+  while (cage.size() < params.minVertices) {
+    Eigen::Index longest = 0;
+    for (Eigen::Index i = 0; i < cage.size(); ++i) {
+      if (std::abs(cage[(i + 1) % cage.size()] - cage[i]) >
+          std::abs(cage[(longest + 1) % cage.size()] - cage[longest])) {
+        longest = i;
+      }
+    }
+    Eigen::VectorXcd grown(cage.size() + 1);
+    grown.head(longest + 1) = cage.head(longest + 1);
+    grown[longest + 1] = 0.5 * (cage[longest] + cage[(longest + 1) % cage.size()]);
+    grown.tail(cage.size() - longest - 1) = cage.tail(cage.size() - longest - 1);
+    cage = std::move(grown);
+  }
+  if (polygonSignedArea(cage) <= 0.0 || !isSimplePolygon(cage)) {
+    return Error{"", "outline",
+                 "the outward offset of the outline self-intersects (a narrow gap or notch narrower than the "
+                 "offset " +
+                     std::to_string(params.offsetFraction) + " of the shape size)"};
+  }
+  return cage;
+}
+
+CauchyMatrices cauchyCoordinates(const Eigen::VectorXcd& cage, const Eigen::VectorXcd& points, unsigned parts) {
+  const Eigen::Index n = cage.size();
+  const Eigen::Index np = points.size();
+  STANDEE_ASSERT(n >= 3, "standee::authoring::cauchyCoordinates(): cage has fewer than 3 vertices");
+  CauchyMatrices out;
+  const bool wantC = (parts & kCauchyC) != 0;
+  const bool wantD = (parts & kCauchyD) != 0;
+  const bool wantE = (parts & kCauchyE) != 0;
+  if (wantC) out.c.resize(np, n);
+  if (wantD) out.d.resize(np, n);
+  if (wantE) out.e.resize(np, n);
+  // edge[j] = v_{j+1} - v_j (the bdh.md A_{j+1}); k = 1 / (2 pi i).
+  Eigen::VectorXcd edge(n);
+  for (Eigen::Index j = 0; j < n; ++j) edge[j] = cage[(j + 1) % n] - cage[j];
+  const Complex k = 1.0 / Complex(0.0, 2.0 * std::numbers::pi);
+  Eigen::VectorXcd b(n), logRatio(n);
+  for (Eigen::Index p = 0; p < np; ++p) {
+    const Complex z = points[p];
+    for (Eigen::Index j = 0; j < n; ++j) b[j] = cage[j] - z;
+    // One log per (point, edge), shared by the two columns of the edge's end vertices.
+    if (wantC || wantD) {
+      for (Eigen::Index j = 0; j < n; ++j) logRatio[j] = std::log(b[(j + 1) % n] / b[j]);
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Eigen::Index jm = (j + n - 1) % n;
+      const Eigen::Index jp = (j + 1) % n;
+      if (wantC) out.c(p, j) = k * (b[jp] / edge[j] * logRatio[j] - b[jm] / edge[jm] * logRatio[jm]);
+      if (wantD) out.d(p, j) = k * (logRatio[jm] / edge[jm] - logRatio[j] / edge[j]);
+      if (wantE) out.e(p, j) = k * (b[jp] - b[jm]) / (b[jm] * b[j] * b[jp]);
+    }
+  }
+  return out;
+}
+
+double cauchyPartitionOfUnityError(const Eigen::MatrixXcd& c) {
+  if (c.rows() == 0) return 0.0;
+  return (c.rowwise().sum().array() - Complex(1.0, 0.0)).abs().maxCoeff();
+}
+
+}  // namespace standee::authoring

@@ -1,0 +1,428 @@
+#include "standee/authoring/interpolation_report.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numbers>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "standee/runtime/file_io.h"
+
+namespace standee::authoring {
+
+using Complex = std::complex<double>;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr std::uint64_t kMaxObjBytes = 256ull << 20;
+}  // namespace
+
+// [SECTION] OBJ ---------------------------------------------------------------------------------
+
+Expected<TriMesh2> readObj(const std::filesystem::path& path) {
+  const std::string name = displayPath(path);
+  auto text = readFileText(path, kMaxObjBytes);
+  if (!text) return text.error();
+  std::vector<double> xy;
+  std::vector<int> faces;
+  std::istringstream in(*text);
+  std::string line;
+  int lineNumber = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    const std::string where = "line " + std::to_string(lineNumber);
+    std::istringstream words(line);
+    std::string kind;
+    if (!(words >> kind)) continue;
+    if (kind == "v") {
+      double x = 0.0, y = 0.0;
+      if (!(words >> x >> y) || !std::isfinite(x) || !std::isfinite(y)) {
+        return Error{name, where, "expected 'v x y [z]' with finite numbers"};
+      }
+      xy.push_back(x);
+      xy.push_back(y);
+    } else if (kind == "f") {
+      std::vector<int> polygon;
+      std::string token;
+      const int vertexCount = static_cast<int>(xy.size() / 2);
+      while (words >> token) {
+        const std::string first = token.substr(0, token.find('/'));
+        int index = 0;
+        const auto [end, ec] = std::from_chars(first.data(), first.data() + first.size(), index);
+        if (ec != std::errc() || end != first.data() + first.size() || index == 0) {
+          return Error{name, where, "bad face index '" + token + "'"};
+        }
+        const int zeroBased = index > 0 ? index - 1 : vertexCount + index;
+        if (zeroBased < 0 || zeroBased >= vertexCount) {
+          return Error{name, where, "face index " + first + " refers to a vertex not defined before this line"};
+        }
+        polygon.push_back(zeroBased);
+      }
+      if (polygon.size() < 3) return Error{name, where, "a face needs at least 3 vertices"};
+      for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+        faces.push_back(polygon[0]);
+        faces.push_back(polygon[k]);
+        faces.push_back(polygon[k + 1]);
+      }
+    }
+  }
+  if (xy.empty() || faces.empty()) return Error{name, "", "no vertices or no faces ('v' and 'f' lines)"};
+  TriMesh2 mesh;
+  mesh.vertices.resize(static_cast<Eigen::Index>(xy.size() / 2), 2);
+  for (std::size_t i = 0; i < xy.size() / 2; ++i) {
+    mesh.vertices(static_cast<Eigen::Index>(i), 0) = xy[2 * i];
+    mesh.vertices(static_cast<Eigen::Index>(i), 1) = xy[2 * i + 1];
+  }
+  mesh.triangles.resize(static_cast<Eigen::Index>(faces.size() / 3), 3);
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    mesh.triangles(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = faces[i];
+  }
+  return mesh;
+}
+
+std::string objText(const TriMesh2& mesh, std::string_view comment) {
+  std::string out;
+  out.reserve(static_cast<std::size_t>(mesh.vertexCount()) * 40 + static_cast<std::size_t>(mesh.triangleCount()) * 24);
+  if (!comment.empty()) {
+    out += "# ";
+    out += comment;
+    out += '\n';
+  }
+  char buffer[96];
+  for (int v = 0; v < mesh.vertexCount(); ++v) {
+    std::snprintf(buffer, sizeof buffer, "v %.17g %.17g 0\n", mesh.vertices(v, 0), mesh.vertices(v, 1));
+    out += buffer;
+  }
+  for (int f = 0; f < mesh.triangleCount(); ++f) {
+    std::snprintf(buffer, sizeof buffer, "f %d %d %d\n", mesh.triangles(f, 0) + 1, mesh.triangles(f, 1) + 1,
+                  mesh.triangles(f, 2) + 1);
+    out += buffer;
+  }
+  return out;
+}
+
+// [SECTION] Sequences ---------------------------------------------------------------------------
+
+Expected<SequenceReport> runInterpolationSequence(const TriMesh2& a, const Eigen::MatrixX2d& b,
+                                                  InterpolationMethod method, const InterpolationParams& params,
+                                                  int steps, std::vector<Eigen::MatrixX2d>* frames,
+                                                  const std::string& fileA, const std::string& fileB) {
+  STANDEE_ASSERT(steps >= 1, "standee::authoring::runInterpolationSequence(): steps must be >= 1");
+  auto built = makeInterpolator(a, b, method, params, fileA, fileB);
+  if (!built) return built.error();
+  SequenceReport report;
+  report.method = method;
+  report.vertices = a.vertexCount();
+  report.triangles = a.triangleCount();
+  report.buildMilliseconds = built->buildMilliseconds;
+  report.shapeSize = boundingBoxDiagonal(a.vertices);
+  report.bdh = built->bdh;
+  report.inputEnvelope = triangleDistortion(a, a.vertices);
+  report.inputEnvelope.merge(triangleDistortion(a, b));
+  MeshInterpolator& interpolator = *built->interpolator;
+  const auto* bdh = dynamic_cast<const BdhInterpolator*>(&interpolator);
+  if (bdh) report.bdhRawEndpointError = bdh->rawEndpointError() / report.shapeSize;
+  Eigen::MatrixX2d positions(a.vertexCount(), 2);
+  if (frames) frames->clear();
+  for (int i = 0; i <= steps; ++i) {
+    StepReport step;
+    step.t = static_cast<double>(i) / steps;
+    const auto start = std::chrono::steady_clock::now();
+    interpolator.evaluate(step.t, positions);
+    step.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    step.triangles = triangleDistortion(a, positions);
+    if (bdh) step.fields = bdh->lastFieldStats();
+    report.overall.merge(step.triangles);
+    if (i > 0 && i < steps) report.overallInterior.merge(step.triangles);
+    if (i == 0) report.endpointError0 = maxVertexDistance(positions, a.vertices) / report.shapeSize;
+    if (i == steps) report.endpointError1 = maxVertexDistance(positions, b) / report.shapeSize;
+    if (frames) frames->push_back(positions);
+    report.steps.push_back(step);
+  }
+  return report;
+}
+
+namespace {
+
+nlohmann::json statsJson(const DistortionStats& s) {
+  return {{"count", s.count},
+          {"flipped", s.flipped},
+          {"max_k", s.maxK},
+          {"max_sigma1", s.maxSigma1},
+          {"min_sigma2", std::isfinite(s.minSigma2) ? s.minSigma2 : 0.0}};
+}
+
+}  // namespace
+
+std::string sequenceReportJson(const SequenceReport& r) {
+  nlohmann::json j;
+  j["method"] = std::string(methodName(r.method));
+  j["vertices"] = r.vertices;
+  j["triangles"] = r.triangles;
+  j["build_ms"] = r.buildMilliseconds;
+  j["shape_size"] = r.shapeSize;
+  j["input_envelope"] = statsJson(r.inputEnvelope);
+  j["overall"] = statsJson(r.overall);
+  j["endpoint_error"] = {{"t0", r.endpointError0}, {"t1", r.endpointError1}, {"relative_to", "shape size"}};
+  if (r.bdh) {
+    const BdhBuildReport& b = *r.bdh;
+    nlohmann::json keyframes = nlohmann::json::array();
+    for (const KeyframeReport& k : b.keyframes) {
+      keyframes.push_back({{"bounds", statsJson(k.certificate.boundary)},
+                           {"interior", statsJson(k.certificate.interior)},
+                           {"winding", k.certificate.winding},
+                           {"fit_residual", {{"max", k.residual.max}, {"rms", k.residual.rms}}}});
+    }
+    j["bdh"] = {{"cage_vertices", b.cageVertices},
+                {"cage_offset", b.cageOffsetFraction},
+                {"regularization", b.regularization},
+                {"attempts", b.attempts},
+                {"turns", b.turns},
+                {"samples", b.samples},
+                {"dense_samples", b.denseSamples},
+                {"metric_basis", b.metricBasis},
+                {"metric_segments", b.metricSegments},
+                {"metric_extension_residual", b.metricExtensionResidual},
+                {"raw_endpoint_error", r.bdhRawEndpointError},
+                {"keyframes", keyframes}};
+  }
+  nlohmann::json steps = nlohmann::json::array();
+  for (const StepReport& s : r.steps) {
+    nlohmann::json step = statsJson(s.triangles);
+    step["t"] = s.t;
+    step["ms"] = s.milliseconds;
+    if (s.fields) {
+      nlohmann::json fields = statsJson(s.fields->samples);
+      fields["rho"] = s.fields->rho;
+      fields["vertices"] = statsJson(s.fields->vertices);
+      step["analytic"] = fields;
+    }
+    steps.push_back(step);
+  }
+  j["steps"] = steps;
+  return j.dump(2) + "\n";
+}
+
+// [SECTION] Generated test pairs ----------------------------------------------------------------
+
+TriMesh2 rectangleMesh(double x0, double y0, double w, double h, int nx, int ny) {
+  STANDEE_ASSERT(nx >= 1 && ny >= 1, "standee::authoring::rectangleMesh(): needs at least one cell");
+  TriMesh2 mesh;
+  mesh.vertices.resize(static_cast<Eigen::Index>(nx + 1) * (ny + 1), 2);
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      mesh.vertices(j * (nx + 1) + i, 0) = x0 + w * i / nx;
+      mesh.vertices(j * (nx + 1) + i, 1) = y0 + h * j / ny;
+    }
+  }
+  mesh.triangles.resize(static_cast<Eigen::Index>(nx) * ny * 2, 3);
+  int f = 0;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int v00 = j * (nx + 1) + i, v10 = v00 + 1, v01 = v00 + nx + 1, v11 = v01 + 1;
+      // Alternate the diagonal so the mesh has no preferred shear direction.
+      if ((i + j) % 2 == 0) {
+        mesh.triangles.row(f++) << v00, v10, v11;
+        mesh.triangles.row(f++) << v00, v11, v01;
+      } else {
+        mesh.triangles.row(f++) << v00, v10, v01;
+        mesh.triangles.row(f++) << v10, v11, v01;
+      }
+    }
+  }
+  return mesh;
+}
+
+namespace {
+
+// Star-shaped polar mesh: centre vertex plus `rings` rings of `sectors` vertices at radius
+// (r / rings) R(theta). CCW.
+TriMesh2 polarMesh(const std::function<double(double)>& radius, int rings, int sectors) {
+  TriMesh2 mesh;
+  mesh.vertices.resize(1 + static_cast<Eigen::Index>(rings) * sectors, 2);
+  mesh.vertices.row(0) << 0.0, 0.0;
+  for (int r = 1; r <= rings; ++r) {
+    for (int s = 0; s < sectors; ++s) {
+      const double theta = 2.0 * kPi * s / sectors;
+      const double rho = radius(theta) * r / rings;
+      mesh.vertices.row(1 + (r - 1) * sectors + s) << rho * std::cos(theta), rho * std::sin(theta);
+    }
+  }
+  mesh.triangles.resize(static_cast<Eigen::Index>(sectors) * (2 * rings - 1), 3);
+  int f = 0;
+  auto id = [&](int r, int s) { return 1 + (r - 1) * sectors + (s % sectors); };
+  for (int s = 0; s < sectors; ++s) mesh.triangles.row(f++) << 0, id(1, s), id(1, s + 1);
+  for (int r = 1; r < rings; ++r) {
+    for (int s = 0; s < sectors; ++s) {
+      mesh.triangles.row(f++) << id(r, s), id(r + 1, s), id(r + 1, s + 1);
+      mesh.triangles.row(f++) << id(r, s), id(r + 1, s + 1), id(r, s + 1);
+    }
+  }
+  return mesh;
+}
+
+Complex simpson(const std::function<Complex(Complex)>& g, Complex from, Complex to, int pieces) {
+  const Complex h = (to - from) / static_cast<double>(2 * pieces);
+  Complex sum = g(from) + g(to);
+  for (int k = 1; k < 2 * pieces; ++k) sum += (k % 2 ? 4.0 : 2.0) * g(from + static_cast<double>(k) * h);
+  return sum * h / 3.0;
+}
+
+Eigen::MatrixX2d mapVertices(const Eigen::MatrixX2d& v, const std::function<Complex(Complex)>& f) {
+  Eigen::MatrixX2d out(v.rows(), 2);
+  for (Eigen::Index i = 0; i < v.rows(); ++i) {
+    const Complex w = f(Complex(v(i, 0), v(i, 1)));
+    out(i, 0) = w.real();
+    out(i, 1) = w.imag();
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> shapePairNames() { return {"bent-bar", "snake-curl", "star-twist", "blob-stretch"}; }
+
+ShapePair makeShapePair(std::string_view name, int vertices) {
+  ShapePair pair;
+  pair.name = std::string(name);
+  const Complex i(0.0, 1.0);
+  if (name == "bent-bar") {
+    // A 10 x 1 bar stretched 1.25 x 0.9 (k = 0.16), bent into a 270-degree arc, turned and moved.
+    const int ny = std::max(2, static_cast<int>(std::lround(std::sqrt(vertices / 10.0))));
+    pair.a = rectangleMesh(-5.0, -0.5, 10.0, 1.0, 10 * ny, ny);
+    const Complex alpha = 1.075, beta = 0.175;
+    const double radius = 12.5 / (1.5 * kPi);
+    pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
+      const Complex w = alpha * z + beta * std::conj(z);
+      return std::exp(i * 0.3) * (-i * radius * (std::exp(i * w / radius) - 1.0)) + Complex(3.0, 1.0);
+    });
+    pair.description = "10 x 1 bar, stretched 1.25 x 0.9 and bent into a 270 degree arc";
+  } else if (name == "snake-curl") {
+    // A 20 x 1.2 bar whose tail curls up: holomorphic g with g' = exp(i phi (z / L)^2), phi = 2.5 pi
+    // (the tail turns by 1.25 turns), composed with a mild shear (k = 0.1).
+    const int ny = std::max(2, static_cast<int>(std::lround(std::sqrt(vertices / 16.7))));
+    const int nx = static_cast<int>(std::lround(16.7 * ny));
+    pair.a = rectangleMesh(0.0, -0.6, 20.0, 1.2, nx, ny);
+    const double phi = 2.5 * kPi, length = 20.0;
+    auto gPrime = [&](Complex z) { return std::exp(i * phi * (z / length) * (z / length)); };
+    // Integrate g' along each grid row (short pieces: accurate), from the row start reached from 0.
+    pair.b.resize(pair.a.vertices.rows(), 2);
+    for (int j = 0; j <= ny; ++j) {
+      Complex previous(0.0, 0.0);
+      Complex g(0.0, 0.0);
+      for (int k = 0; k <= nx; ++k) {
+        const int v = j * (nx + 1) + k;
+        const Complex z(pair.a.vertices(v, 0), pair.a.vertices(v, 1));
+        const Complex w = 1.0 * z + 0.1 * std::conj(z) - Complex(0.0, 0.0);
+        g += k == 0 ? simpson(gPrime, Complex(0.0, 0.0), w, 16) : simpson(gPrime, previous, w, 4);
+        previous = w;
+        pair.b(v, 0) = g.real();
+        pair.b(v, 1) = g.imag();
+      }
+    }
+    pair.description = "20 x 1.2 bar whose tail curls up by 1.25 turns (plus a shear, k = 0.1)";
+  } else if (name == "star-twist") {
+    // Five-armed star; one arm curls about its base by up to 0.6 pi at the tip, and the whole star
+    // turns by 0.5 pi, so the tip turns by 1.1 pi (more than half a turn) in total.
+    const int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / (2.0 * kPi)))));
+    const int sectors = std::max(20, static_cast<int>(std::lround(2.0 * kPi * rings)));
+    pair.a = polarMesh([](double theta) { return 1.0 + 0.5 * std::cos(5.0 * theta); }, rings, sectors);
+    const double tau = 0.6 * kPi;
+    pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
+      const double u = std::clamp(z.real() - 0.5, 0.0, 1.0);
+      const Complex base(0.5, 0.0);
+      const Complex twisted = base + (z - base) * std::exp(i * tau * u * u);
+      return std::exp(i * 0.5 * kPi) * twisted;
+    });
+    pair.description = "five-armed star, one arm curled by 0.6 pi at the tip, whole star turned by 0.5 pi";
+  } else if (name == "blob-stretch") {
+    // A blob stretched 3x along x with a bend (Jacobian [[3, 0], [0.5 x, 1]]) and turned by 126 degrees.
+    const int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / (2.0 * kPi)))));
+    const int sectors = std::max(20, static_cast<int>(std::lround(2.0 * kPi * rings)));
+    pair.a = polarMesh(
+        [](double theta) { return 1.0 + 0.25 * std::sin(3.0 * theta) + 0.1 * std::cos(2.0 * theta); }, rings,
+        sectors);
+    pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
+      const Complex w(3.0 * z.real(), z.imag() + 0.25 * z.real() * z.real());
+      return std::exp(i * 2.2) * w;
+    });
+    pair.description = "blob stretched 3x along x with a bend, turned by 126 degrees";
+  } else {
+    STANDEE_ASSERT(false, "standee::authoring::makeShapePair(): unknown pair name");
+  }
+  return pair;
+}
+
+std::string interpolationTableMarkdown(int vertices, int steps, const InterpolationParams& params) {
+  std::string md;
+  char line[512];
+  md += "# Interpolation quality: BDH against the baselines\n\n";
+  md += "Generated by `standee-cli interpolate-table -o docs/interpolation.md` (do not edit by hand).\n\n";
+  std::snprintf(line, sizeof line,
+                "Each pair is interpolated over %d steps (t = 0, 1/%d, ..., 1). Distortion is measured per triangle "
+                "from the final positions (bdh.md §4.3), over all steps. *Envelope* is the same measure on the two "
+                "input meshes. *In envelope* means 0 flipped triangles, max k <= envelope + 0.01 (k is "
+                "dimensionless), max sigma1 <= 1.01 x envelope and min sigma2 >= 0.99 x envelope. BDH endpoints are "
+                "its certified harmonic fits of the inputs, so its t = 0 and 1 rows carry the fit residual.\n\n",
+                steps, steps);
+  md += line;
+  for (const std::string& name : shapePairNames()) {
+    const ShapePair pair = makeShapePair(name, vertices);
+    std::snprintf(line, sizeof line, "## %s\n\n%s; %d vertices, %d triangles.\n\n", name.c_str(),
+                  pair.description.c_str(), pair.a.vertexCount(), pair.a.triangleCount());
+    md += line;
+    md += "| method | flipped (triangle-frames) | max k | max sigma1 | min sigma2 | in envelope | build ms | ms/frame |\n";
+    md += "|---|---|---|---|---|---|---|---|\n";
+    const DistortionStats envelope = [&] {
+      DistortionStats e = triangleDistortion(pair.a, pair.a.vertices);
+      e.merge(triangleDistortion(pair.a, pair.b));
+      return e;
+    }();
+    std::snprintf(line, sizeof line, "| *envelope (inputs)* | %d | %.3f | %.3f | %.3f | | | |\n", envelope.flipped,
+                  envelope.maxK, envelope.maxSigma1, envelope.minSigma2);
+    md += line;
+    std::string notes;
+    for (auto method : {InterpolationMethod::kLinear, InterpolationMethod::kArap, InterpolationMethod::kBdhNu,
+                        InterpolationMethod::kBdhEta, InterpolationMethod::kBdhMetric}) {
+      auto report = runInterpolationSequence(pair.a, pair.b, method, params, steps);
+      if (!report) {
+        std::snprintf(line, sizeof line, "| %s | build failed: %s | | | | | | |\n",
+                      std::string(methodName(method)).c_str(), report.error().message().c_str());
+        md += line;
+        continue;
+      }
+      const DistortionStats& s = report->overall;
+      const bool inside = s.flipped == 0 && s.maxK <= envelope.maxK + 0.01 &&
+                          s.maxSigma1 <= 1.01 * envelope.maxSigma1 && s.minSigma2 >= 0.99 * envelope.minSigma2;
+      double frameMs = 0.0;
+      for (const StepReport& step : report->steps) frameMs += step.milliseconds;
+      frameMs /= static_cast<double>(report->steps.size());
+      std::snprintf(line, sizeof line, "| %s | %d | %.3f | %.3f | %.3f | %s | %.1f | %.3f |\n",
+                    std::string(methodName(method)).c_str(), s.flipped, s.maxK, s.maxSigma1, s.minSigma2,
+                    inside ? "yes" : "**no**", report->buildMilliseconds, frameMs);
+      md += line;
+      if (report->bdh && method == InterpolationMethod::kBdhMetric) {
+        const BdhBuildReport& b = *report->bdh;
+        std::snprintf(line, sizeof line,
+                      "\nBDH keyframe maps: cage n = %d at offset %.3g of the shape size; keyframe 1 analytic bounds "
+                      "k %.3f, sigma1 %.3f, sigma2 %.3f (winding %d); fit residual max %.2e, rms %.2e of the shape "
+                      "size; metric basis n' = %d, %d t-segment(s), extension residual %.1e; raw integration error "
+                      "at the endpoints %.1e of the shape size (calibrated out).\n",
+                      b.cageVertices, b.cageOffsetFraction, b.keyframes[1].certificate.boundary.maxK,
+                      b.keyframes[1].certificate.boundary.maxSigma1, b.keyframes[1].certificate.boundary.minSigma2,
+                      b.keyframes[1].certificate.winding, b.keyframes[1].residual.max, b.keyframes[1].residual.rms,
+                      b.metricBasis, b.metricSegments, b.metricExtensionResidual, report->bdhRawEndpointError);
+        notes += line;
+      }
+    }
+    md += notes;
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace standee::authoring
