@@ -37,6 +37,7 @@ struct WorkingDomain {
   double size = 0.0;
   Eigen::VectorXd weights;  // lumped areas, sum 1
   std::vector<int> loop;    // boundary vertices, CCW in the working frame
+  Eigen::MatrixX3i triangles;
   Eigen::VectorXcd outline;
   Eigen::MatrixX2i edges;
 };
@@ -64,6 +65,7 @@ Expected<WorkingDomain> prepareDomain(const TriMesh2& domain, const std::string&
   d.outline.resize(static_cast<Eigen::Index>(d.loop.size()));
   for (std::size_t i = 0; i < d.loop.size(); ++i) d.outline[static_cast<Eigen::Index>(i)] = d.x[d.loop[i]];
   d.edges = uniqueEdges(domain.triangles, nv);
+  d.triangles = domain.triangles;
   return d;
 }
 
@@ -137,9 +139,13 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, c
 }
 
 KeyframeReport fitOn(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& target, double lambda,
-                     const CertifyParams& certify) {
+                     const BdhBuildParams& params) {
+  const CertifyParams& certify = params.certify;
   KeyframeReport report;
-  report.map = fitHarmonicMap(c.atVertices.c, d.weights, target, c.eSamples, lambda, d.size);
+  Eigen::VectorXcd targetA, targetB;
+  if (params.derivativeWeight > 0.0) vertexDerivatives(d.x, target, d.triangles, targetA, targetB);
+  report.map = fitHarmonicMap(c.atVertices.c, d.weights, target, c.eSamples, lambda, d.size, &c.atVertices.d, &targetA,
+                              &targetB, params.derivativeWeight);
   const Eigen::VectorXcd fitted = evaluateHarmonicMap(c.atVertices.c, report.map);
   const Eigen::VectorXd error = (fitted - target).cwiseAbs();
   report.residual.max = error.maxCoeff() / d.size;
@@ -178,7 +184,7 @@ Expected<SearchResult> searchCertifiedFit(const WorkingDomain& d, const std::vec
       std::vector<KeyframeReport> reports;
       bool allOk = true;
       for (std::size_t k = 0; k < targets.size(); ++k) {
-        reports.push_back(fitOn(d, *setup, targets[k], lambda, params.certify));
+        reports.push_back(fitOn(d, *setup, targets[k], lambda, params));
         const MapCertificate& cert = reports.back().certificate;
         if (!cert.ok) {
           allOk = false;
@@ -356,8 +362,33 @@ Eigen::VectorXcd evaluateHarmonicMap(const Eigen::MatrixXcd& c, const HarmonicMa
   return c * map.phi + (c * map.psi).conjugate();
 }
 
+void vertexDerivatives(const Eigen::VectorXcd& x, const Eigen::VectorXcd& y, const Eigen::MatrixX3i& triangles,
+                       Eigen::VectorXcd& a, Eigen::VectorXcd& b) {
+  const Eigen::Index nv = x.size();
+  a = Eigen::VectorXcd::Zero(nv);
+  b = Eigen::VectorXcd::Zero(nv);
+  Eigen::VectorXd weight = Eigen::VectorXd::Zero(nv);
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+    const int i0 = triangles(f, 0), i1 = triangles(f, 1), i2 = triangles(f, 2);
+    const TriangleJacobian j = triangleJacobian(x[i0], x[i1], x[i2], y[i0], y[i1], y[i2]);
+    const double area = std::abs((std::conj(x[i1] - x[i0]) * (x[i2] - x[i0])).imag());
+    for (int v : {i0, i1, i2}) {
+      a[v] += area * j.fz;
+      b[v] += area * std::conj(j.fzbar);
+      weight[v] += area;
+    }
+  }
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    if (weight[v] > 0.0) {
+      a[v] /= weight[v];
+      b[v] /= weight[v];
+    }
+  }
+}
+
 HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::VectorXcd& targets,
-                           const Eigen::MatrixXcd& e, double lambda, double size) {
+                           const Eigen::MatrixXcd& e, double lambda, double size, const Eigen::MatrixXcd* d,
+                           const Eigen::VectorXcd* targetA, const Eigen::VectorXcd* targetB, double mu) {
   const Eigen::Index nv = c.rows();
   const Eigen::Index n = c.cols();
   STANDEE_ASSERT(weights.size() == nv && targets.size() == nv && e.cols() == n && size > 0.0,
@@ -395,6 +426,26 @@ HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& wei
     const Eigen::MatrixXd reg = scale * (re.transpose() * re + se.transpose() * se);
     normal.topLeftCorner(2 * n, 2 * n) += reg;
     normal.bottomRightCorner(2 * n, 2 * n) += reg;
+  }
+  // Derivative term: |D phi - a|^2 is complex-linear in phi (no conjugate), so each block gets
+  // R^T W R + S^T W S with R = [Re D, -Im D], S = [Im D, Re D].
+  if (mu > 0.0 && d && targetA && targetB) {
+    STANDEE_ASSERT(d->rows() == nv && d->cols() == n && targetA->size() == nv && targetB->size() == nv,
+                   "standee::authoring::fitHarmonicMap(): derivative term sizes");
+    const Eigen::VectorXd dw = (mu * weights / weights.sum()).cwiseSqrt();
+    Eigen::MatrixXd rd(nv, 2 * n), sd(nv, 2 * n);
+    rd << d->real(), -d->imag();
+    sd << d->imag(), d->real();
+    rd = dw.asDiagonal() * rd;
+    sd = dw.asDiagonal() * sd;
+    Eigen::MatrixXd gd = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    gd.selfadjointView<Eigen::Lower>().rankUpdate(rd.transpose());
+    gd.selfadjointView<Eigen::Lower>().rankUpdate(sd.transpose());
+    gd = gd.selfadjointView<Eigen::Lower>();
+    normal.topLeftCorner(2 * n, 2 * n) += gd;
+    normal.bottomRightCorner(2 * n, 2 * n) += gd;
+    rhs.head(2 * n) += rd.transpose() * dw.cwiseProduct(targetA->real()) + sd.transpose() * dw.cwiseProduct(targetA->imag());
+    rhs.tail(2 * n) += rd.transpose() * dw.cwiseProduct(targetB->real()) + sd.transpose() * dw.cwiseProduct(targetB->imag());
   }
   // Gauge psi_0 = 0: (phi + c, psi - conj(c)) is the same map (sum C_j = 1) and the regulariser
   // is blind to it too (sum E_j = 0), so a penalty on psi_0 selects psi_0 = 0 without bias.

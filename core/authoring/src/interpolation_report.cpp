@@ -291,19 +291,19 @@ ShapePair makeShapePair(std::string_view name, int vertices) {
   pair.name = std::string(name);
   const Complex i(0.0, 1.0);
   if (name == "bent-bar") {
-    // A 10 x 1 bar stretched 1.25 x 0.9 (k = 0.16), bent into a 270-degree arc, turned and moved.
+    // A 10 x 1 bar bent into a 270-degree arc by the conformal g(z) = -i R (exp(i z / R) - 1), then
+    // stretched in the target frame (f = g + 0.15 conj(g), harmonic, k = 0.15), turned and moved.
     const int ny = std::max(2, static_cast<int>(std::lround(std::sqrt(vertices / 10.0))));
     pair.a = rectangleMesh(-5.0, -0.5, 10.0, 1.0, 10 * ny, ny);
-    const Complex alpha = 1.075, beta = 0.175;
-    const double radius = 12.5 / (1.5 * kPi);
+    const double radius = 10.0 / (1.5 * kPi);
     pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
-      const Complex w = alpha * z + beta * std::conj(z);
-      return std::exp(i * 0.3) * (-i * radius * (std::exp(i * w / radius) - 1.0)) + Complex(3.0, 1.0);
+      const Complex g = -i * radius * (std::exp(i * z / radius) - 1.0);
+      return std::exp(i * 0.3) * (g + 0.15 * std::conj(g)) + Complex(3.0, 1.0);
     });
-    pair.description = "10 x 1 bar, stretched 1.25 x 0.9 and bent into a 270 degree arc";
+    pair.description = "10 x 1 bar bent into a 270 degree arc, then stretched (k = 0.15)";
   } else if (name == "snake-curl") {
     // A 20 x 1.2 bar whose tail curls up: holomorphic g with g' = exp(i phi (z / L)^2), phi = 2.5 pi
-    // (the tail turns by 1.25 turns), composed with a mild shear (k = 0.1).
+    // (the tail turns by 1.25 turns, the inner side is compressed to 0.57), plus 0.1 conj(g).
     const int ny = std::max(2, static_cast<int>(std::lround(std::sqrt(vertices / 16.7))));
     const int nx = static_cast<int>(std::lround(16.7 * ny));
     pair.a = rectangleMesh(0.0, -0.6, 20.0, 1.2, nx, ny);
@@ -317,37 +317,39 @@ ShapePair makeShapePair(std::string_view name, int vertices) {
       for (int k = 0; k <= nx; ++k) {
         const int v = j * (nx + 1) + k;
         const Complex z(pair.a.vertices(v, 0), pair.a.vertices(v, 1));
-        const Complex w = 1.0 * z + 0.1 * std::conj(z) - Complex(0.0, 0.0);
-        g += k == 0 ? simpson(gPrime, Complex(0.0, 0.0), w, 16) : simpson(gPrime, previous, w, 4);
-        previous = w;
-        pair.b(v, 0) = g.real();
-        pair.b(v, 1) = g.imag();
+        g += k == 0 ? simpson(gPrime, Complex(0.0, 0.0), z, 16) : simpson(gPrime, previous, z, 4);
+        previous = z;
+        const Complex w = g + 0.1 * std::conj(g);
+        pair.b(v, 0) = w.real();
+        pair.b(v, 1) = w.imag();
       }
     }
-    pair.description = "20 x 1.2 bar whose tail curls up by 1.25 turns (plus a shear, k = 0.1)";
+    pair.description = "20 x 1.2 bar whose tail curls up by 1.25 turns, then sheared (k = 0.1)";
   } else if (name == "star-twist") {
-    // Five-armed star; one arm curls about its base by up to 0.6 pi at the tip, and the whole star
-    // turns by 0.5 pi, so the tip turns by 1.1 pi (more than half a turn) in total.
-    const int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / (2.0 * kPi)))));
-    const int sectors = std::max(20, static_cast<int>(std::lround(2.0 * kPi * rings)));
+    // Five-armed star; one arm curls about its base by up to 0.3 pi at the tip (not a harmonic map),
+    // and the whole star turns by 0.8 pi, so the tip turns by 1.1 pi (more than half a turn).
+    // Three times more sectors than rings: the arms' flanks need angular resolution.
+    const int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / (6.0 * kPi)))));
+    const int sectors = std::max(20, static_cast<int>(std::lround(6.0 * kPi * rings)));
     pair.a = polarMesh([](double theta) { return 1.0 + 0.5 * std::cos(5.0 * theta); }, rings, sectors);
-    const double tau = 0.6 * kPi;
+    const double tau = 0.3 * kPi;
     pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
       const double u = std::clamp(z.real() - 0.5, 0.0, 1.0);
       const Complex base(0.5, 0.0);
       const Complex twisted = base + (z - base) * std::exp(i * tau * u * u);
-      return std::exp(i * 0.5 * kPi) * twisted;
+      return std::exp(i * 0.8 * kPi) * twisted;
     });
-    pair.description = "five-armed star, one arm curled by 0.6 pi at the tip, whole star turned by 0.5 pi";
+    pair.description = "five-armed star, one arm curled by 0.3 pi at the tip (not harmonic), whole star turned by 0.8 pi";
   } else if (name == "blob-stretch") {
-    // A blob stretched 3x along x with a bend (Jacobian [[3, 0], [0.5 x, 1]]) and turned by 126 degrees.
+    // A blob stretched 3x along x with a harmonic bend (w = 3x + i (y + (x^2 - y^2) / 4)), turned by
+    // 126 degrees.
     const int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / (2.0 * kPi)))));
     const int sectors = std::max(20, static_cast<int>(std::lround(2.0 * kPi * rings)));
     pair.a = polarMesh(
         [](double theta) { return 1.0 + 0.25 * std::sin(3.0 * theta) + 0.1 * std::cos(2.0 * theta); }, rings,
         sectors);
     pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
-      const Complex w(3.0 * z.real(), z.imag() + 0.25 * z.real() * z.real());
+      const Complex w(3.0 * z.real(), z.imag() + 0.25 * (z.real() * z.real() - z.imag() * z.imag()));
       return std::exp(i * 2.2) * w;
     });
     pair.description = "blob stretched 3x along x with a bend, turned by 126 degrees";

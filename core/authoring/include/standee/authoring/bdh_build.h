@@ -41,8 +41,20 @@ Eigen::VectorXcd evaluateHarmonicMap(const Eigen::MatrixXcd& c, const HarmonicMa
 /// psi_0 = 0. `c` is #V x n at the points x_v, `weights` #V (e.g. lumped areas, any positive
 /// scale), `targets` #V, `e` the second-derivative matrix at m boundary samples (m x n), `size` the
 /// shape size (bbox diagonal), which makes lambda dimensionless.
+///
+/// Optional derivative term (bdh.md §2.2 "derivative-fit"): with `d` (#V x n, D at the vertices)
+/// and per-vertex target derivatives `targetA` (f_z) and `targetB` (conj f_zbar), adds
+///   mu sum_v w_v (|D_v phi - targetA_v|^2 + |D_v psi - targetB_v|^2),
+/// which fits the distortion (k, sigma) of the target and not only its positions.
 HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::VectorXcd& targets,
-                           const Eigen::MatrixXcd& e, double lambda, double size);
+                           const Eigen::MatrixXcd& e, double lambda, double size, const Eigen::MatrixXcd* d = nullptr,
+                           const Eigen::VectorXcd* targetA = nullptr, const Eigen::VectorXcd* targetB = nullptr,
+                           double mu = 0.0);
+
+/// Per-vertex derivatives of the piecewise-linear map x -> y on the triangles (area-weighted mean
+/// of the incident triangles' f_z and conj(f_zbar)), #V each.
+void vertexDerivatives(const Eigen::VectorXcd& x, const Eigen::VectorXcd& y, const Eigen::MatrixX3i& triangles,
+                       Eigen::VectorXcd& a, Eigen::VectorXcd& b);
 
 /// Fit residual |f(x_v) - y_v| over the vertices, relative to the shape size.
 struct FitResidual {
@@ -81,8 +93,9 @@ struct BdhBuildParams {
   /// Cage offsets (fractions of the shape size) tried in order until both keyframes certify
   /// (bdh.md pitfall 11: no single offset suits every shape).
   std::vector<double> offsetFractions = {0.005, 0.01, 0.003, 0.002};
-  double regularization = 1e-7;    ///< lambda of fitHarmonicMap; on failure retried x100 ...
-  int regularizationRetries = 2;   ///< ... this many times (stronger smoothing as a repair).
+  double regularization = 1e-9;    ///< lambda of fitHarmonicMap; on failure retried x100 ...
+  double derivativeWeight = 1e-2;  ///< mu of fitHarmonicMap (0 = fit positions only).
+  int regularizationRetries = 3;   ///< ... this many times (stronger smoothing as a repair).
   int samplesPerCageEdge = 20;     ///< Interpolation samples on the outline (rho, metric fit).
   int certifySamplesPerCageEdge = 64;  ///< Dense certification samples on the outline.
   CertifyParams certify;

@@ -43,7 +43,7 @@ Eigen::VectorXcd subdividePolygon(const Eigen::VectorXcd& polygon, int factor);
 struct VirtualCageParams {
   double offsetFraction = 0.005;  ///< Offset as a fraction of the shape size (bbox diagonal).
   int targetVertices = 64;        ///< Aim for at most this many cage vertices (simplified outline).
-  int minVertices = 32;           ///< Subdivide long cage edges up to this many vertices.
+  int minVertices = 48;           ///< Subdivide long cage edges up to this many vertices.
   int maxVertices = 256;          ///< Refuse outlines that need more (at tolerance offset / 2).
 };
 
