@@ -178,8 +178,9 @@ int runInterpolate(const Args& args) {
     return 1;
   }
   if (b->vertexCount() != a->vertexCount() || b->triangles != a->triangles) {
-    printDiagnostic("", {fileB, "faces", "connectivity differs from " + fileA +
-                                             " (the two meshes must have the same vertices and faces, in order)"});
+    printDiagnostic("", {fileB, "faces",
+                         "connectivity differs from " + fileA +
+                             " (the two meshes must have the same vertices and faces, in order)"});
     return 1;
   }
   const std::filesystem::path folder = *parsed.option("-o");
@@ -226,7 +227,8 @@ int runInterpolate(const Args& args) {
     }
   }
   if (reportPath) {
-    if (auto written = standee::authoring::writeFileAtomic(*reportPath, standee::authoring::sequenceReportJson(*report));
+    if (auto written =
+            standee::authoring::writeFileAtomic(*reportPath, standee::authoring::sequenceReportJson(*report));
         !written) {
       printDiagnostic("", written.error());
       return 1;
@@ -281,7 +283,8 @@ const std::vector<Command>& commands() {
        "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
        "the same build writes byte-identical files.",
        runMannequin},
-      {"interpolate", "interpolate A.obj B.obj --method bdh|bdh-eta|bdh-nu|arap|linear --steps N -o DIR [--report R.json]",
+      {"interpolate",
+       "interpolate A.obj B.obj --method bdh|bdh-eta|bdh-nu|arap|linear --steps N -o DIR [--report R.json]",
        "Interpolates between two triangle meshes with the same connectivity (OBJ 'v x y [z]' and 'f'\n"
        "lines; z is ignored). Writes N + 1 meshes DIR/step_0000.obj .. (t = 0, 1/N, .., 1) and, with\n"
        "--report, a JSON report: per step the flipped triangles, max k, max sigma1, min sigma2 and the\n"
@@ -301,7 +304,8 @@ const std::vector<Command>& commands() {
 
 void printUsage(std::FILE* to) {
   std::fprintf(to, "usage: standee-cli COMMAND [ARGS]   (standee-cli COMMAND --help for details)\n\ncommands:\n");
-  for (const Command& c : commands()) std::fprintf(to, "  standee-cli %.*s\n", static_cast<int>(c.usage.size()), c.usage.data());
+  for (const Command& c : commands())
+    std::fprintf(to, "  standee-cli %.*s\n", static_cast<int>(c.usage.size()), c.usage.data());
 }
 
 }  // namespace

@@ -23,3 +23,10 @@ endfunction()
 standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
 
 # (further test executables are added below as their sources land)
+
+# BDH engine (issue 4): runtime per-frame interpolators and the authoring precompute.
+standee_add_test(mesh2_test LABEL core SOURCES core/runtime/mesh2_test.cpp LIBS standee_authoring)
+standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_interpolation_test.cpp
+                 LIBS standee_authoring)
+standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
+standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)

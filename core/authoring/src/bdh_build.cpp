@@ -125,9 +125,9 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, c
   const Eigen::VectorXcd sums = c.atVertices.c.rowwise().sum();
   for (Eigen::Index v = 0; v < sums.size(); ++v) {
     if (std::abs(sums[v] - 1.0) > 1e-6) {
-      return Error{"", "vertex " + std::to_string(v) + " at " + formatPoint(toUser(d.x[v], d.mirror)),
-                   "vertex lies outside the virtual cage (sum of Cauchy coordinates " +
-                       formatNumber(std::abs(sums[v])) + ")"};
+      return Error{
+          "", "vertex " + std::to_string(v) + " at " + formatPoint(toUser(d.x[v], d.mirror)),
+          "vertex lies outside the virtual cage (sum of Cauchy coordinates " + formatNumber(std::abs(sums[v])) + ")"};
     }
   }
   c.partitionOfUnityError = cauchyPartitionOfUnityError(c.atVertices.c);
@@ -151,6 +151,15 @@ KeyframeReport fitOn(const WorkingDomain& d, const CageSetup& c, const Eigen::Ve
   report.residual.max = error.maxCoeff() / d.size;
   report.residual.rms = std::sqrt(error.squaredNorm() / static_cast<double>(error.size())) / d.size;
   report.certificate = certifyHarmonicMap(c.dDense, c.dense, c.atVertices.d, report.map, certify);
+  // The smooth map may be certified while its piecewise-linear restriction to a coarse mesh still
+  // folds a triangle where sigma2 is close to 0: what the user sees is the mesh, so check it too.
+  TriMesh2 working{fromComplex(d.x), d.triangles};
+  report.certificate.mesh = triangleDistortion(working, fromComplex(fitted));
+  if (report.certificate.ok && report.certificate.mesh.flipped > 0) {
+    report.certificate.ok = false;
+    report.certificate.problem = "the map folds " + std::to_string(report.certificate.mesh.flipped) +
+                                 " triangle(s) of the mesh (its distortion is too strong for the mesh resolution)";
+  }
   return report;
 }
 
@@ -299,8 +308,7 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
     const Eigen::MatrixXd rowMajor = r;  // for lagrangeAt's stride
     timeError = 0.0;
     for (int k = 0; k + 1 < nodes; ++k) {
-      const double tm =
-          0.5 * (chebyshevLobattoNodeTime(segments, p, k) + chebyshevLobattoNodeTime(segments, p, k + 1));
+      const double tm = 0.5 * (chebyshevLobattoNodeTime(segments, p, k) + chebyshevLobattoNodeTime(segments, p, k + 1));
       const Eigen::VectorXd exact = boundaryData(tm);
       for (Eigen::Index s = 0; s < m; ++s) {
         const double approx = lagrangeAt(segments, p, tm, rowMajor.data() + s, m);
@@ -444,8 +452,10 @@ HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& wei
     gd = gd.selfadjointView<Eigen::Lower>();
     normal.topLeftCorner(2 * n, 2 * n) += gd;
     normal.bottomRightCorner(2 * n, 2 * n) += gd;
-    rhs.head(2 * n) += rd.transpose() * dw.cwiseProduct(targetA->real()) + sd.transpose() * dw.cwiseProduct(targetA->imag());
-    rhs.tail(2 * n) += rd.transpose() * dw.cwiseProduct(targetB->real()) + sd.transpose() * dw.cwiseProduct(targetB->imag());
+    rhs.head(2 * n) +=
+        rd.transpose() * dw.cwiseProduct(targetA->real()) + sd.transpose() * dw.cwiseProduct(targetA->imag());
+    rhs.tail(2 * n) +=
+        rd.transpose() * dw.cwiseProduct(targetB->real()) + sd.transpose() * dw.cwiseProduct(targetB->imag());
   }
   // Gauge psi_0 = 0: (phi + c, psi - conj(c)) is the same map (sum C_j = 1) and the regulariser
   // is blind to it too (sum E_j = 0), so a penalty on psi_0 selects psi_0 = 0 without bias.
@@ -493,8 +503,8 @@ MapCertificate certifyHarmonicMap(const Eigen::MatrixXcd& dSamples, const Eigen:
   if (zero) {
     cert.problem = "f_z vanishes on the boundary";
   } else if (cert.winding != 0) {
-    cert.problem = "f_z has " + std::to_string(std::abs(cert.winding)) +
-                   " zero(s) inside (winding number " + std::to_string(cert.winding) + ")";
+    cert.problem = "f_z has " + std::to_string(std::abs(cert.winding)) + " zero(s) inside (winding number " +
+                   std::to_string(cert.winding) + ")";
   } else if (!(cert.boundary.maxK < params.maxK) || !(cert.boundary.minSigma2 > 0.0)) {
     cert.problem = "sigma2 = " + formatNumber(cert.boundary.minSigma2) + ", k = " + formatNumber(cert.boundary.maxK) +
                    " (orientation reverses or collapses)";
@@ -516,8 +526,9 @@ Expected<KeyframeFit> fitKeyframe(const TriMesh2& domain, const Eigen::MatrixX2d
   auto d = prepareDomain(domain, file);
   if (!d) return d.error();
   if (target.rows() != domain.vertexCount()) {
-    return Error{file, "", "target has " + std::to_string(target.rows()) + " vertices, the domain has " +
-                               std::to_string(domain.vertexCount())};
+    return Error{file, "",
+                 "target has " + std::to_string(target.rows()) + " vertices, the domain has " +
+                     std::to_string(domain.vertexCount())};
   }
   Eigen::VectorXcd y = toComplex(target);
   if (d->mirror) y = y.conjugate();
@@ -541,8 +552,9 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   const int nv = domain.vertexCount();
   for (const auto& [y, file] : {std::pair{&y0, &fileY0}, std::pair{&y1, &fileY1}}) {
     if (y->rows() != nv) {
-      return Error{*file, "", "keyframe has " + std::to_string(y->rows()) + " vertices, the domain has " +
-                                  std::to_string(nv) + " (meshes must have the same connectivity)"};
+      return Error{*file, "",
+                   "keyframe has " + std::to_string(y->rows()) + " vertices, the domain has " + std::to_string(nv) +
+                       " (meshes must have the same connectivity)"};
     }
     if (!y->allFinite()) return Error{*file, "vertices", "a vertex coordinate is not a finite number"};
   }
@@ -640,8 +652,9 @@ Expected<InterpolatorBuild> makeInterpolator(const TriMesh2& a, const Eigen::Mat
   const auto start = std::chrono::steady_clock::now();
   InterpolatorBuild out;
   if (b.rows() != a.vertexCount()) {
-    return Error{fileB, "", "mesh has " + std::to_string(b.rows()) + " vertices, " + fileA + " has " +
-                                std::to_string(a.vertexCount()) + " (meshes must have the same connectivity)"};
+    return Error{fileB, "",
+                 "mesh has " + std::to_string(b.rows()) + " vertices, " + fileA + " has " +
+                     std::to_string(a.vertexCount()) + " (meshes must have the same connectivity)"};
   }
   switch (method) {
     case InterpolationMethod::kLinear: {
@@ -670,8 +683,7 @@ Expected<InterpolatorBuild> makeInterpolator(const TriMesh2& a, const Eigen::Mat
       break;
     }
   }
-  out.buildMilliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.buildMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "standee/runtime/file_io.h"
@@ -339,15 +339,15 @@ ShapePair makeShapePair(std::string_view name, int vertices) {
       const Complex twisted = base + (z - base) * std::exp(i * tau * u * u);
       return std::exp(i * 0.8 * kPi) * twisted;
     });
-    pair.description = "five-armed star, one arm curled by 0.3 pi at the tip (not harmonic), whole star turned by 0.8 pi";
+    pair.description =
+        "five-armed star, one arm curled by 0.3 pi at the tip (not harmonic), whole star turned by 0.8 pi";
   } else if (name == "blob-stretch") {
     // A blob stretched 3x along x with a harmonic bend (w = 3x + i (y + (x^2 - y^2) / 4)), turned by
     // 126 degrees.
     const int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / (2.0 * kPi)))));
     const int sectors = std::max(20, static_cast<int>(std::lround(2.0 * kPi * rings)));
-    pair.a = polarMesh(
-        [](double theta) { return 1.0 + 0.25 * std::sin(3.0 * theta) + 0.1 * std::cos(2.0 * theta); }, rings,
-        sectors);
+    pair.a = polarMesh([](double theta) { return 1.0 + 0.25 * std::sin(3.0 * theta) + 0.1 * std::cos(2.0 * theta); },
+                       rings, sectors);
     pair.b = mapVertices(pair.a.vertices, [&](Complex z) {
       const Complex w(3.0 * z.real(), z.imag() + 0.25 * (z.real() * z.real() - z.imag() * z.imag()));
       return std::exp(i * 2.2) * w;
@@ -377,7 +377,9 @@ std::string interpolationTableMarkdown(int vertices, int steps, const Interpolat
     std::snprintf(line, sizeof line, "## %s\n\n%s; %d vertices, %d triangles.\n\n", name.c_str(),
                   pair.description.c_str(), pair.a.vertexCount(), pair.a.triangleCount());
     md += line;
-    md += "| method | flipped (triangle-frames) | max k | max sigma1 | min sigma2 | in envelope | build ms | ms/frame |\n";
+    md +=
+        "| method | flipped (triangle-frames) | max k | max sigma1 | min sigma2 | in envelope | build ms | ms/frame "
+        "|\n";
     md += "|---|---|---|---|---|---|---|---|\n";
     const DistortionStats envelope = [&] {
       DistortionStats e = triangleDistortion(pair.a, pair.a.vertices);

@@ -75,9 +75,9 @@ Expected<int> checkDiskMesh(const TriMesh2& mesh, const std::string& file) {
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.triangles(f, k);
       if (v < 0 || v >= nv) {
-        return Error{file, "triangle " + std::to_string(f),
-                     "vertex index " + std::to_string(v) + " is out of range (mesh has " + std::to_string(nv) +
-                         " vertices)"};
+        return Error{
+            file, "triangle " + std::to_string(f),
+            "vertex index " + std::to_string(v) + " is out of range (mesh has " + std::to_string(nv) + " vertices)"};
       }
     }
   }
@@ -222,8 +222,8 @@ DistortionStats triangleDistortion(const TriMesh2& source, const Eigen::MatrixX2
     const int i0 = source.triangles(f, 0);
     const int i1 = source.triangles(f, 1);
     const int i2 = source.triangles(f, 2);
-    const TriangleJacobian j = triangleJacobian(z(source.vertices, i0), z(source.vertices, i1),
-                                                z(source.vertices, i2), z(target, i0), z(target, i1), z(target, i2));
+    const TriangleJacobian j = triangleJacobian(z(source.vertices, i0), z(source.vertices, i1), z(source.vertices, i2),
+                                                z(target, i0), z(target, i1), z(target, i2));
     stats.add(j.fz, j.fzbar);
   }
   return stats;

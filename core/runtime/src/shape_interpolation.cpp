@@ -18,11 +18,16 @@ using Complex = std::complex<double>;
 
 std::string_view methodName(InterpolationMethod method) {
   switch (method) {
-    case InterpolationMethod::kLinear: return "linear";
-    case InterpolationMethod::kArap: return "arap";
-    case InterpolationMethod::kBdhNu: return "bdh-nu";
-    case InterpolationMethod::kBdhEta: return "bdh-eta";
-    case InterpolationMethod::kBdhMetric: return "bdh";
+    case InterpolationMethod::kLinear:
+      return "linear";
+    case InterpolationMethod::kArap:
+      return "arap";
+    case InterpolationMethod::kBdhNu:
+      return "bdh-nu";
+    case InterpolationMethod::kBdhEta:
+      return "bdh-eta";
+    case InterpolationMethod::kBdhMetric:
+      return "bdh";
   }
   return "?";
 }
@@ -104,7 +109,8 @@ void SparseSpdSolver::solveInPlace(Complex* rhs) const {
 
 // [SECTION] Linear ------------------------------------------------------------------------------
 
-LinearInterpolator::LinearInterpolator(Eigen::MatrixX2d y0, Eigen::MatrixX2d y1) : y0_(std::move(y0)), y1_(std::move(y1)) {
+LinearInterpolator::LinearInterpolator(Eigen::MatrixX2d y0, Eigen::MatrixX2d y1)
+    : y0_(std::move(y0)), y1_(std::move(y1)) {
   STANDEE_ASSERT(y0_.rows() == y1_.rows(), "standee::LinearInterpolator(): keyframes have different vertex counts");
 }
 
@@ -138,8 +144,9 @@ Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMe
   const int nv = keyframe0.vertexCount();
   const int nf = keyframe0.triangleCount();
   if (keyframe1.rows() != nv) {
-    return Error{file, "", "keyframes have different vertex counts (" + std::to_string(nv) + " and " +
-                               std::to_string(keyframe1.rows()) + ")"};
+    return Error{file, "",
+                 "keyframes have different vertex counts (" + std::to_string(nv) + " and " +
+                     std::to_string(keyframe1.rows()) + ")"};
   }
   if (!keyframe1.allFinite()) return Error{file, "keyframe 1", "a vertex coordinate is not a finite number"};
   std::unique_ptr<ArapInterpolator> arap(new ArapInterpolator());
@@ -291,9 +298,12 @@ int chebyshevLobattoWeights(int segments, int degree, double t, double* weights,
 
 InterpolationMethod BdhInterpolator::method() const {
   switch (data_.variant) {
-    case BdhVariant::kNu: return InterpolationMethod::kBdhNu;
-    case BdhVariant::kEta: return InterpolationMethod::kBdhEta;
-    case BdhVariant::kMetric: return InterpolationMethod::kBdhMetric;
+    case BdhVariant::kNu:
+      return InterpolationMethod::kBdhNu;
+    case BdhVariant::kEta:
+      return InterpolationMethod::kBdhEta;
+    case BdhVariant::kMetric:
+      return InterpolationMethod::kBdhMetric;
   }
   return InterpolationMethod::kBdhMetric;
 }

@@ -74,6 +74,7 @@ struct MapCertificate {
   double maxArgStep = 0.0;          ///< Largest arg f_z increment between consecutive samples.
   DistortionStats boundary;         ///< Dense boundary samples: the keyframe's k, sigma1, sigma2 bounds.
   DistortionStats interior;         ///< Mesh vertices (must not exceed the boundary, maximum principle).
+  DistortionStats mesh;             ///< Per triangle of the mesh under the map (set by the keyframe fit).
   int worstSample = -1;             ///< Boundary sample with the smallest sigma2.
   std::complex<double> worstPoint;  ///< Its position (working frame).
   std::string problem;              ///< Empty if ok, else what fails ("not locally injective: ...").
@@ -93,19 +94,19 @@ struct BdhBuildParams {
   /// Cage offsets (fractions of the shape size) tried in order until both keyframes certify
   /// (bdh.md pitfall 11: no single offset suits every shape).
   std::vector<double> offsetFractions = {0.005, 0.01, 0.003, 0.002};
-  double regularization = 1e-9;    ///< lambda of fitHarmonicMap; on failure retried x100 ...
-  double derivativeWeight = 1e-2;  ///< mu of fitHarmonicMap (0 = fit positions only).
-  int regularizationRetries = 3;   ///< ... this many times (stronger smoothing as a repair).
-  int samplesPerCageEdge = 20;     ///< Interpolation samples on the outline (rho, metric fit).
+  double regularization = 1e-9;        ///< lambda of fitHarmonicMap; on failure retried x100 ...
+  double derivativeWeight = 1e-2;      ///< mu of fitHarmonicMap (0 = fit positions only).
+  int regularizationRetries = 3;       ///< ... this many times (stronger smoothing as a repair).
+  int samplesPerCageEdge = 20;         ///< Interpolation samples on the outline (rho, metric fit).
   int certifySamplesPerCageEdge = 64;  ///< Dense certification samples on the outline.
   CertifyParams certify;
-  int metricRefinement = 4;        ///< Harmonic-extension basis = cage subdivided this many times.
-  int metricDegree = 8;            ///< Chebyshev degree per segment in t (metric).
+  int metricRefinement = 4;           ///< Harmonic-extension basis = cage subdivided this many times.
+  int metricDegree = 8;               ///< Chebyshev degree per segment in t (metric).
   double metricTimeTolerance = 1e-7;  ///< Max error of the t-interpolation of log|a| (metric).
   int metricMaxSegments = 32;
-  std::optional<bool> useRho;      ///< Default: on for eta and metric, off for nu.
-  double boundSlack = 0.0;         ///< Relative slack on the envelope bounds rho enforces.
-  int extraTurns = 0;              ///< Whole turns added to the rotation path (0 = smallest mean rotation).
+  std::optional<bool> useRho;  ///< Default: on for eta and metric, off for nu.
+  double boundSlack = 0.0;     ///< Relative slack on the envelope bounds rho enforces.
+  int extraTurns = 0;          ///< Whole turns added to the rotation path (0 = smallest mean rotation).
 };
 
 struct KeyframeReport {
@@ -118,17 +119,17 @@ struct BdhBuildReport {
   int cageVertices = 0;
   double cageOffsetFraction = 0.0;
   double regularization = 0.0;
-  int attempts = 0;                ///< Cage offset / regularisation combinations tried.
+  int attempts = 0;  ///< Cage offset / regularisation combinations tried.
   KeyframeReport keyframes[2];
-  int turns = 0;                   ///< Whole turns subtracted from keyframe 1's log (branch choice).
-  int samples = 0;                 ///< Interpolation samples.
-  int denseSamples = 0;            ///< Certification samples.
-  int metricBasis = 0;             ///< n' (metric).
+  int turns = 0;         ///< Whole turns subtracted from keyframe 1's log (branch choice).
+  int samples = 0;       ///< Interpolation samples.
+  int denseSamples = 0;  ///< Certification samples.
+  int metricBasis = 0;   ///< n' (metric).
   int metricSegments = 0;
   double metricExtensionResidual = 0.0;  ///< max |Re H[r] - r| over samples and nodes (log|a| units).
-  double metricTimeError = 0.0;    ///< Max error of the t-interpolation of the boundary data.
-  Eigen::VectorXcd cage;           ///< The virtual cage (working frame).
-  Eigen::VectorXcd samplePoints;   ///< Interpolation samples (working frame).
+  double metricTimeError = 0.0;          ///< Max error of the t-interpolation of the boundary data.
+  Eigen::VectorXcd cage;                 ///< The virtual cage (working frame).
+  Eigen::VectorXcd samplePoints;         ///< Interpolation samples (working frame).
 };
 
 struct BdhBuild {
@@ -148,9 +149,9 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
 /// same cage / repair logic as buildBdhTransition().
 struct KeyframeFit {
   KeyframeReport keyframe;
-  Eigen::VectorXcd cage;                ///< working frame
-  Eigen::MatrixXcd cAtVertices;         ///< #V x n
-  double partitionOfUnityError = 0.0;   ///< max |sum_j C_j - 1| at the vertices
+  Eigen::VectorXcd cage;               ///< working frame
+  Eigen::MatrixXcd cAtVertices;        ///< #V x n
+  double partitionOfUnityError = 0.0;  ///< max |sum_j C_j - 1| at the vertices
   bool mirrored = false;
 };
 Expected<KeyframeFit> fitKeyframe(const TriMesh2& domain, const Eigen::MatrixX2d& target, const BdhBuildParams& params,

@@ -41,11 +41,11 @@ struct SequenceReport {
   double buildMilliseconds = 0.0;
   double shapeSize = 0.0;
   std::vector<StepReport> steps;
-  DistortionStats overall;         ///< All steps merged (per triangle).
+  DistortionStats overall;          ///< All steps merged (per triangle).
   DistortionStats overallInterior;  ///< Steps with 0 < t < 1 only.
-  DistortionStats inputEnvelope;   ///< Per triangle over the two input meshes (A -> A and A -> B).
-  double endpointError0 = 0.0;     ///< max |p(0) - A| / shape size.
-  double endpointError1 = 0.0;     ///< max |p(1) - B| / shape size.
+  DistortionStats inputEnvelope;    ///< Per triangle over the two input meshes (A -> A and A -> B).
+  double endpointError0 = 0.0;      ///< max |p(0) - A| / shape size.
+  double endpointError1 = 0.0;      ///< max |p(1) - B| / shape size.
   std::optional<BdhBuildReport> bdh;
   double bdhRawEndpointError = 0.0;  ///< BDH: integration error before calibration / shape size.
 };

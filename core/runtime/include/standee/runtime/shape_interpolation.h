@@ -64,8 +64,8 @@ class SparseSpdSolver {
 
  private:
   int n_ = 0;
-  std::vector<int> perm_;       // permuted index of original row i (Eigen's P)
-  std::vector<int> colStart_;   // CSC of the strictly lower unit factor L
+  std::vector<int> perm_;      // permuted index of original row i (Eigen's P)
+  std::vector<int> colStart_;  // CSC of the strictly lower unit factor L
   std::vector<int> rowIndex_;
   std::vector<double> value_;
   std::vector<double> invDiag_;
@@ -114,14 +114,14 @@ class ArapInterpolator final : public MeshInterpolator {
   ArapInterpolator() = default;
   int vertexCount_ = 0;
   Eigen::MatrixX3i triangles_;
-  Eigen::VectorXd theta_;                  // #F unwrapped rotation angle of keyframe 0 -> 1
-  Eigen::VectorXd stretchReal_;            // #F: S dz = s dz + w conj(dz), s real
-  Eigen::VectorXcd stretchConj_;           // #F: w
+  Eigen::VectorXd theta_;                                         // #F unwrapped rotation angle of keyframe 0 -> 1
+  Eigen::VectorXd stretchReal_;                                   // #F: S dz = s dz + w conj(dz), s real
+  Eigen::VectorXcd stretchConj_;                                  // #F: w
   Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 3> areaU_;  // area * conj(i e_k) / 4A
-  Eigen::VectorXd vertexWeight_;           // #V lumped area weights, sum 1
+  Eigen::VectorXd vertexWeight_;                                  // #V lumped area weights, sum 1
   std::complex<double> centroid0_, centroid1_;
-  SparseSpdSolver solver_;                 // pinned vertex 0
-  Eigen::VectorXcd rhs_;                   // scratch, #V
+  SparseSpdSolver solver_;  // pinned vertex 0
+  Eigen::VectorXcd rhs_;    // scratch, #V
 };
 
 /// Which BDH variant (bdh.md §3.2-3.4).
@@ -136,8 +136,8 @@ struct BdhTransition {
   BdhVariant variant = BdhVariant::kMetric;
   bool mirrorY = false;
   int vertexCount = 0;
-  Eigen::MatrixX2i edges;       ///< #E x 2 unique mesh edges (s, e).
-  Eigen::VectorXcd edgeDelta;   ///< #E domain edge vectors X_e - X_s.
+  Eigen::MatrixX2i edges;        ///< #E x 2 unique mesh edges (s, e).
+  Eigen::VectorXcd edgeDelta;    ///< #E domain edge vectors X_e - X_s.
   Eigen::VectorXd vertexWeight;  ///< #V lumped area weights (sum 1), for the centroid.
 
   // Per vertex (#V). nu and eta: l_t = (1 - t) log0 + t log1. second = nu_i = b_i / a_i (kNu)
