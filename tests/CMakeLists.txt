@@ -30,3 +30,8 @@ standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_
                  LIBS standee_authoring)
 standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
 standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
+
+# Benchmarks (Google Benchmark; not registered with CTest).
+find_package(benchmark REQUIRED)
+add_executable(standee_bench_bdh bench/bdh_bench.cpp)
+target_link_libraries(standee_bench_bdh PRIVATE standee_authoring standee_options benchmark::benchmark)

@@ -73,6 +73,23 @@ bool SparseSpdSolver::factor(int n, const std::vector<Entry>& entries) {
     }
     colStart_[static_cast<std::size_t>(j) + 1] = static_cast<int>(rowIndex_.size());
   }
+  // Row-oriented copy (CSR) of the same factor for the forward sweep.
+  rowStart_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int r : rowIndex_) ++rowStart_[static_cast<std::size_t>(r) + 1];
+  for (int i = 0; i < n; ++i) rowStart_[static_cast<std::size_t>(i) + 1] += rowStart_[static_cast<std::size_t>(i)];
+  colIndex_.resize(rowIndex_.size());
+  rowValue_.resize(rowIndex_.size());
+  {
+    std::vector<int> fill(rowStart_.begin(), rowStart_.end() - 1);
+    for (int j = 0; j < n; ++j) {
+      for (int p = colStart_[static_cast<std::size_t>(j)]; p < colStart_[static_cast<std::size_t>(j) + 1]; ++p) {
+        const int r = rowIndex_[static_cast<std::size_t>(p)];
+        const auto q = static_cast<std::size_t>(fill[static_cast<std::size_t>(r)]++);
+        colIndex_[q] = j;
+        rowValue_[q] = value_[static_cast<std::size_t>(p)];
+      }
+    }
+  }
   invDiag_.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) invDiag_[static_cast<std::size_t>(i)] = 1.0 / d[i];
   perm_.resize(static_cast<std::size_t>(n));
@@ -87,24 +104,51 @@ bool SparseSpdSolver::factor(int n, const std::vector<Entry>& entries) {
 }
 
 void SparseSpdSolver::solveInPlace(Complex* rhs) const {
+  // Both sweeps are gathers (dot products over a row of L, then over a column of L = row of
+  // L^T), which pipeline far better than the scatter form of the column-oriented forward sweep.
   const int n = n_;
-  Complex* y = work_.data();
+  double* y = reinterpret_cast<double*>(work_.data());  // interleaved re, im
+  const double* b = reinterpret_cast<const double*>(rhs);
   const int* perm = perm_.data();
+  for (int i = 0; i < n; ++i) {
+    y[2 * perm[i]] = b[2 * i];
+    y[2 * perm[i] + 1] = b[2 * i + 1];
+  }
+  const int* rowStart = rowStart_.data();
+  const int* colIndex = colIndex_.data();
+  const double* rowValue = rowValue_.data();
+  for (int i = 0; i < n; ++i) {  // L y = P b, row i of the unit lower factor
+    double sr = y[2 * i], si = y[2 * i + 1];
+    for (int p = rowStart[i]; p < rowStart[i + 1]; ++p) {
+      const int j = colIndex[p];
+      sr -= rowValue[p] * y[2 * j];
+      si -= rowValue[p] * y[2 * j + 1];
+    }
+    y[2 * i] = sr;
+    y[2 * i + 1] = si;
+  }
+  for (int i = 0; i < n; ++i) {  // D^-1
+    y[2 * i] *= invDiag_[static_cast<std::size_t>(i)];
+    y[2 * i + 1] *= invDiag_[static_cast<std::size_t>(i)];
+  }
   const int* start = colStart_.data();
   const int* row = rowIndex_.data();
   const double* val = value_.data();
-  for (int i = 0; i < n; ++i) y[perm[i]] = rhs[i];
-  for (int j = 0; j < n; ++j) {  // L y = P b (unit lower, column oriented)
-    const Complex yj = y[j];
-    for (int p = start[j]; p < start[j + 1]; ++p) y[row[p]] -= val[p] * yj;
+  for (int j = n - 1; j >= 0; --j) {  // L^T x = y, column j of L
+    double sr = y[2 * j], si = y[2 * j + 1];
+    for (int p = start[j]; p < start[j + 1]; ++p) {
+      const int r = row[p];
+      sr -= val[p] * y[2 * r];
+      si -= val[p] * y[2 * r + 1];
+    }
+    y[2 * j] = sr;
+    y[2 * j + 1] = si;
   }
-  for (int i = 0; i < n; ++i) y[i] *= invDiag_[static_cast<std::size_t>(i)];
-  for (int j = n - 1; j >= 0; --j) {  // L^T x = y
-    Complex s = y[j];
-    for (int p = start[j]; p < start[j + 1]; ++p) s -= val[p] * y[row[p]];
-    y[j] = s;
+  double* x = reinterpret_cast<double*>(rhs);
+  for (int i = 0; i < n; ++i) {
+    x[2 * i] = y[2 * perm[i]];
+    x[2 * i + 1] = y[2 * perm[i] + 1];
   }
-  for (int i = 0; i < n; ++i) rhs[i] = y[perm[i]];
 }
 
 // [SECTION] Linear ------------------------------------------------------------------------------
@@ -241,13 +285,20 @@ void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions
   const Eigen::Index nf = triangles_.rows();
   for (Eigen::Index f = 0; f < nf; ++f) {
     // Target Jacobian R(t theta)((1 - t) I + t S), as (alpha, beta) with J dz = alpha dz + beta conj(dz).
+    // Explicit real arithmetic, as in the BDH loops (same reason: std::complex multiply overhead).
     const double angle = t * theta_[f];
-    const Complex rot(std::cos(angle), std::sin(angle));
-    const Complex alpha = rot * ((1.0 - t) + t * stretchReal_[f]);
-    const Complex beta = rot * (t * stretchConj_[f]);
+    const double c = std::cos(angle), s = std::sin(angle);
+    const double sa = (1.0 - t) + t * stretchReal_[f];
+    const double alphaR = c * sa, alphaI = s * sa;
+    const double wr = t * stretchConj_[f].real(), wi = t * stretchConj_[f].imag();
+    const double betaR = c * wr - s * wi, betaI = c * wi + s * wr;
     for (int k = 0; k < 3; ++k) {
-      const Complex au = areaU_(f, k);
-      rhs[triangles_(f, k)] += alpha * std::conj(au) + beta * au;
+      const double ur = areaU_(f, k).real(), ui = areaU_(f, k).imag();
+      // alpha conj(u) + beta u
+      const double hr = alphaR * ur + alphaI * ui + betaR * ur - betaI * ui;
+      const double hi = alphaI * ur - alphaR * ui + betaR * ui + betaI * ur;
+      Complex& r = rhs[triangles_(f, k)];
+      r = Complex(r.real() + hr, r.imag() + hi);
     }
   }
   rhs[0] = Complex(0.0, 0.0);
@@ -398,25 +449,41 @@ void BdhInterpolator::integrate(double t, bool calibrated) {
   const double rho = data_.useRho ? computeRho(w1, lagrange, firstNode, nodeCount) : 1.0;
   lastT_ = w1;
   lastRho_ = rho;
+  // Hot loops in explicit real arithmetic: std::complex multiplication carries C99 NaN/Inf
+  // recovery branches and, with GCC, store-forwarding stalls that cost more than the maths.
   Complex* a = a_.data();
   Complex* b = b_.data();
   const Eigen::Index nodeStride = data_.logNodes.cols();
+  const Complex* log0 = data_.log0.data();
+  const Complex* log1 = data_.log1.data();
+  const Complex* q0 = data_.second0.data();
+  const Complex* q1 = data_.second1.data();
   for (int v = 0; v < nv; ++v) {
-    Complex l;
+    double lr = 0.0, li = 0.0;
     if (metric) {
       const Complex* row = data_.logNodes.data() + v * nodeStride + firstNode;
-      l = Complex(0.0, 0.0);
-      for (int k = 0; k < nodeCount; ++k) l += lagrange[k] * row[k];
+      for (int k = 0; k < nodeCount; ++k) {
+        lr += lagrange[k] * row[k].real();
+        li += lagrange[k] * row[k].imag();
+      }
     } else {
-      l = w0 * data_.log0[v] + w1 * data_.log1[v];
+      lr = w0 * log0[v].real() + w1 * log1[v].real();
+      li = w0 * log0[v].imag() + w1 * log1[v].imag();
     }
     // a = exp(l) never vanishes: the blended map stays locally injective (bdh.md §3.2).
-    const double m = std::exp(l.real());
-    const double c = std::cos(l.imag());
-    const double s = std::sin(l.imag());
-    a[v] = Complex(m * c, m * s);
-    const Complex q = w0 * data_.second0[v] + w1 * data_.second1[v];
-    b[v] = nu ? rho * q * a[v] : (rho / m) * q * Complex(c, -s);  // nu a, or rho eta / a
+    const double m = std::exp(lr);
+    const double c = std::cos(li);
+    const double s = std::sin(li);
+    const double ar = m * c, ai = m * s;
+    a[v] = Complex(ar, ai);
+    const double qr = w0 * q0[v].real() + w1 * q1[v].real();
+    const double qi = w0 * q0[v].imag() + w1 * q1[v].imag();
+    if (nu) {  // b = rho nu a
+      b[v] = Complex(rho * (qr * ar - qi * ai), rho * (qr * ai + qi * ar));
+    } else {  // b = rho eta / a = (rho / m) eta (c - i s)
+      const double r = rho / m;
+      b[v] = Complex(r * (qr * c + qi * s), r * (qi * c - qr * s));
+    }
   }
   // Trapezoid increments along every edge, df = a dz + conj(b dz), scattered as G^T g.
   Complex* p = p_.data();
@@ -424,13 +491,17 @@ void BdhInterpolator::integrate(double t, bool calibrated) {
   const Eigen::Index ne = data_.edges.rows();
   const int* edge0 = data_.edges.data();
   const int* edge1 = data_.edges.data() + ne;
+  const Complex* delta = data_.edgeDelta.data();
   for (Eigen::Index e = 0; e < ne; ++e) {
     const int s = edge0[e];
     const int d = edge1[e];
-    const Complex dz = data_.edgeDelta[e];
-    const Complex g = 0.5 * ((a[s] + a[d]) * dz + std::conj((b[s] + b[d]) * dz));
-    p[d] += g;
-    p[s] -= g;
+    const double dx = delta[e].real(), dy = delta[e].imag();
+    const double sar = a[s].real() + a[d].real(), sai = a[s].imag() + a[d].imag();
+    const double sbr = b[s].real() + b[d].real(), sbi = b[s].imag() + b[d].imag();
+    const double gr = 0.5 * ((sar * dx - sai * dy) + (sbr * dx - sbi * dy));
+    const double gi = 0.5 * ((sar * dy + sai * dx) - (sbr * dy + sbi * dx));
+    p[d] = Complex(p[d].real() + gr, p[d].imag() + gi);
+    p[s] = Complex(p[s].real() - gr, p[s].imag() - gi);
   }
   p[0] = Complex(0.0, 0.0);
   solver_.solveInPlace(p + 1);

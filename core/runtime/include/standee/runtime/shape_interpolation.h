@@ -68,6 +68,9 @@ class SparseSpdSolver {
   std::vector<int> colStart_;  // CSC of the strictly lower unit factor L
   std::vector<int> rowIndex_;
   std::vector<double> value_;
+  std::vector<int> rowStart_;  // CSR of the same factor (forward sweep)
+  std::vector<int> colIndex_;
+  std::vector<double> rowValue_;
   std::vector<double> invDiag_;
   mutable std::vector<std::complex<double>> work_;
 };
