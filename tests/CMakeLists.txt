@@ -54,3 +54,14 @@ if(CLANG_FORMAT)
   add_test(NAME format_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
   set_tests_properties(format_check PROPERTIES LABELS core)
 endif()
+# BDH engine (issue 4): runtime per-frame interpolators and the authoring precompute.
+standee_add_test(mesh2_test LABEL core SOURCES core/runtime/mesh2_test.cpp LIBS standee_authoring)
+standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_interpolation_test.cpp
+                 LIBS standee_authoring)
+standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
+standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
+
+# Benchmarks (Google Benchmark; not registered with CTest).
+find_package(benchmark REQUIRED)
+add_executable(standee_bench_bdh bench/bdh_bench.cpp)
+target_link_libraries(standee_bench_bdh PRIVATE standee_authoring standee_options benchmark::benchmark)

@@ -4,7 +4,10 @@ add_library(standee_authoring STATIC
   src/alpha_mesh.cpp
   src/atomic_file.cpp
   src/contours.cpp
+  src/bdh_build.cpp
+  src/cauchy.cpp
   src/import_folder.cpp
+  src/interpolation_report.cpp
   src/layers.cpp
   src/mesh_build.cpp
   src/mannequin.cpp
