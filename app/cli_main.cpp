@@ -426,6 +426,33 @@ int runInterpolateTable(const Args& args) {
   return 0;
 }
 
+int runProposeJoints(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {}, parsed) || parsed.positional.size() != 1) {
+    std::fprintf(stderr, "usage: standee-cli propose-joints PROJECT.json\n");
+    return 2;
+  }
+  const std::filesystem::path projectPath = parsed.positional[0];
+  auto loaded = standee::loadProject(projectPath);
+  if (!loaded) {
+    printDiagnostic("", loaded.error());
+    return 1;
+  }
+  auto proposed = standee::authoring::proposeMissingJointMasks(loaded->project, projectPath);
+  if (!proposed) {
+    printDiagnostic("", proposed.error());
+    return 1;
+  }
+  if (*proposed > 0) {
+    if (auto saved = standee::authoring::saveProject(projectPath, loaded->project); !saved) {
+      printDiagnostic("", saved.error());
+      return 1;
+    }
+  }
+  std::printf("%d joint masks proposed in %s\n", *proposed, projectPath.c_str());
+  return 0;
+}
+
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"validate", "validate PROJECT.json",
@@ -459,6 +486,12 @@ const std::vector<Command>& commands() {
        "region problems found; --report writes per-drawing statistics. Exit 1 if a drawing cannot\n"
        "be meshed. (Keyframe maps and transitions join this command with the issues that own them.)",
        runBuild},
+      {"propose-joints", "propose-joints PROJECT.json",
+       "Proposes a joint mask for every unpainted joint whose neighbouring view has a drawing: the\n"
+       "overlap of the two drawings on the canvas. Writes drawings/<part>/<view>.joint-<nb>.png and\n"
+       "marks each as proposed in the project (\"proposedJointMasks\"), for the artist to accept or\n"
+       "repaint; painted masks are never touched. Saves the project (with backups).",
+       runProposeJoints},
       {"interpolate",
        "interpolate A.obj B.obj --method bdh|bdh-eta|bdh-nu|arap|linear --steps N -o DIR [--report R.json]",
        "Interpolates between two triangle meshes with the same connectivity (OBJ 'v x y [z]' and 'f'\n"

@@ -65,3 +65,7 @@ standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test
 find_package(benchmark REQUIRED)
 add_executable(standee_bench_bdh bench/bdh_bench.cpp)
 target_link_libraries(standee_bench_bdh PRIVATE standee_authoring standee_options benchmark::benchmark)
+add_executable(standee_bench_meshing bench/meshing_bench.cpp)
+target_link_libraries(standee_bench_meshing PRIVATE standee_authoring standee_options benchmark::benchmark)
+target_include_directories(standee_bench_meshing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(standee_bench_meshing PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -19,7 +19,8 @@ test::RunResult cli(const std::string& args) { return test::run(kCli + " " + arg
 bool contains(const std::string& text, const std::string& fragment) { return text.find(fragment) != std::string::npos; }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* command : {"validate", "import", "mannequin"}) {
+  for (const char* command :
+       {"validate", "import", "mannequin", "mesh", "build", "interpolate", "interpolate-table", "propose-joints"}) {
     const auto result = cli(std::string(command) + " --help");
     EXPECT_EQ(result.exitCode, 0) << command;
     EXPECT_TRUE(contains(result.output, std::string("usage: standee-cli ") + command)) << result.output;
@@ -134,6 +135,93 @@ TEST(Cli, ImportWritesAProjectThatValidates) {
       cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "art" / "blob" / "front.png"));
   EXPECT_EQ(refused.exitCode, 1);
   EXPECT_EQ(test::readText(dir / "art" / "blob" / "front.png"), input);
+}
+
+TEST(Cli, MeshWritesAnObjAndAReport) {
+  test::TempDir dir;
+  const auto drawing = test::mannequinProject().parent_path() / "drawings" / "torso" / "front.png";
+  const auto mask = test::mannequinProject().parent_path() / "drawings" / "torso" / "front.joint-front_right.png";
+  const auto result = cli("mesh " + test::quoted(drawing) + " --joint " + test::quoted(mask) + " --max-edge 8 -o " +
+                          test::quoted(dir / "torso.obj") + " --report " + test::quoted(dir / "torso.json"));
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const std::string obj = test::readText(dir / "torso.obj");
+  EXPECT_NE(obj.find("\nv "), std::string::npos);
+  EXPECT_NE(obj.find("\nf "), std::string::npos);
+  const auto report = nlohmann::json::parse(test::readText(dir / "torso.json"));
+  EXPECT_EQ(report["invertedTriangles"], 0);
+  EXPECT_GE(report["minAngleDeg"].get<double>(), 20.0);
+  EXPECT_LE(report["outlineDistancePx"].get<double>(), 1.0);
+  EXPECT_EQ(report["towardNext"]["triangleRegion"].size(), report["triangles"].get<std::size_t>());
+  bool anyMargin = false;
+  for (const auto& region : report["towardNext"]["triangleRegion"]) anyMargin = anyMargin || region != "joint";
+  EXPECT_TRUE(anyMargin);
+  // Bad input: a corrupt PNG is named, nothing written; an input is never overwritten.
+  test::writeText(dir / "bad.png", "not a png");
+  const auto bad = cli("mesh " + test::quoted(dir / "bad.png") + " -o " + test::quoted(dir / "bad.obj"));
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_TRUE(contains(bad.output, "bad.png: not a PNG file")) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.obj"));
+  const std::string before = test::readText(dir / "torso.obj");
+  EXPECT_EQ(cli("mesh " + test::quoted(drawing) + " -o " + test::quoted(drawing)).exitCode, 1);
+  EXPECT_NE(test::readText(drawing).size(), 0u);
+}
+
+TEST(Cli, BuildMeshesEveryDrawingOfTheSample) {
+  test::TempDir dir;
+  const auto result =
+      cli("build " + test::quoted(test::mannequinProject()) + " --report " + test::quoted(dir / "r.json"));
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_TRUE(contains(result.output, "137 drawings meshed")) << result.output;
+  EXPECT_TRUE(contains(result.output, "0 inverted or degenerate triangles")) << result.output;
+  const auto report = nlohmann::json::parse(test::readText(dir / "r.json"));
+  EXPECT_EQ(report["drawings"].size(), 137u);
+}
+
+TEST(Cli, InterpolateWritesEveryStepAndRefusesNonInjectiveInput) {
+  test::TempDir dir;
+  // Two triangles sharing an edge; the target rotates and stretches the square.
+  test::writeText(dir / "a.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  test::writeText(dir / "b.obj", "v 0 0 0\nv 0 1.5 0\nv -1.5 1.5 0\nv -1.5 0 0\nf 1 2 3\nf 1 3 4\n");
+  const auto result =
+      cli("interpolate " + test::quoted(dir / "a.obj") + " " + test::quoted(dir / "b.obj") +
+          " --method arap --steps 4 -o " + test::quoted(dir / "out") + " --report " + test::quoted(dir / "r.json"));
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  for (int i = 0; i <= 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "step_%04d.obj", i);
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
+  }
+  const auto report = nlohmann::json::parse(test::readText(dir / "r.json"));
+  EXPECT_FALSE(report.empty());
+  // A mirrored target is not locally injective from the source: refused, not interpolated.
+  test::writeText(dir / "m.obj", "v 0 0 0\nv -1 0 0\nv -1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  const auto refused = cli("interpolate " + test::quoted(dir / "a.obj") + " " + test::quoted(dir / "m.obj") +
+                           " --method bdh --steps 4 -o " + test::quoted(dir / "mirror"));
+  EXPECT_NE(refused.exitCode, 0) << refused.output;
+  EXPECT_NE(cli("interpolate " + test::quoted(dir / "a.obj") + " " + test::quoted(dir / "b.obj") +
+                " --method nope --steps 4 -o " + test::quoted(dir / "x"))
+                .exitCode,
+            0);
+}
+
+TEST(Cli, ProposeJointsFillsOnlyUnpaintedMasksAndMarksThem) {
+  DamagedCopy copy;
+  const std::string painted = test::readText(copy.dir / "drawings" / "head" / "front.joint-front_right.png");
+  copy.edit([](auto& j) {
+    j["parts"][0]["views"]["front"]["jointMasks"].erase("front_left");  // head: unpainted now
+  });
+  std::filesystem::remove(copy.dir / "drawings" / "head" / "front.joint-front_left.png");
+  const auto result = cli("propose-joints " + test::quoted(copy.json));
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_TRUE(contains(result.output, "1 joint masks proposed")) << result.output;
+  const auto project = nlohmann::json::parse(test::readText(copy.json));
+  const auto& front = project["parts"][0]["views"]["front"];
+  EXPECT_EQ(front["proposedJointMasks"], nlohmann::json::array({"front_left"}));
+  EXPECT_EQ(front["jointMasks"]["front_left"], "drawings/head/front.joint-front_left.png");
+  EXPECT_TRUE(std::filesystem::exists(copy.dir / "drawings" / "head" / "front.joint-front_left.png"));
+  EXPECT_EQ(test::readText(copy.dir / "drawings" / "head" / "front.joint-front_right.png"), painted);
+  EXPECT_TRUE(std::filesystem::exists(copy.dir / "mannequin.json.bak1")) << "the previous project is kept";
+  EXPECT_EQ(cli("validate " + test::quoted(copy.json)).exitCode, 0);
 }
 
 }  // namespace

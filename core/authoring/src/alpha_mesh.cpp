@@ -139,25 +139,8 @@ std::vector<std::vector<Vec2>> seamPolylines(const std::vector<ContourComponent>
   std::vector<const Ring*> outlinePointers;
   for (const Ring& r : exactOutline) outlinePointers.push_back(&r);
   // Nearest point of the drawing's exact edge, and its distance.
-  auto nearestOnOutline = [&](Vec2 p) {
-    double best = std::numeric_limits<double>::infinity();
-    Vec2 at = p;
-    for (const Ring* ring : outlinePointers) {
-      const auto& pts = ring->points;
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        const Vec2 a = pts[i], b = pts[(i + 1) % pts.size()];
-        const double dx = b.x - a.x, dy = b.y - a.y, length2 = dx * dx + dy * dy;
-        const double t = length2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / length2, 0.0, 1.0) : 0.0;
-        const Vec2 q{a.x + dx * t, a.y + dy * t};
-        const double d = std::hypot(p.x - q.x, p.y - q.y);
-        if (d < best) {
-          best = d;
-          at = q;
-        }
-      }
-    }
-    return std::make_pair(best, at);
-  };
+  const RingDistanceIndex outlineIndex(exactOutline);
+  auto nearestOnOutline = [&](Vec2 p) { return outlineIndex.nearest(p); };
   // Within one pixel of the drawing's own edge: the joint boundary follows the outline there.
   auto onOutline = [&](Vec2 p) { return nearestOnOutline(p).first <= 1.0; };
   auto extend = [](Vec2 from, Vec2 to, double by) {

@@ -411,6 +411,43 @@ bool ringsAreSimple(const std::vector<const Ring*>& rings) {
   return intersections(grid, rings).empty();
 }
 
+struct RingDistanceIndex::Impl {
+  std::vector<SegmentGrid::Segment> segments;
+  std::unique_ptr<SegmentGrid> grid;
+  double cell;
+};
+
+RingDistanceIndex::RingDistanceIndex(const std::vector<Ring>& rings, double cellPx) : impl_(std::make_unique<Impl>()) {
+  std::vector<const Ring*> pointers;
+  for (const Ring& r : rings) pointers.push_back(&r);
+  impl_->cell = cellPx;
+  impl_->grid = std::make_unique<SegmentGrid>(segmentsOf(pointers), cellPx);
+}
+
+RingDistanceIndex::~RingDistanceIndex() = default;
+
+std::pair<double, Vec2> RingDistanceIndex::nearest(Vec2 p) const {
+  const auto& segments = impl_->grid->segments();
+  double best = std::numeric_limits<double>::infinity();
+  Vec2 at = p;
+  if (segments.empty()) return {best, at};
+  for (double r = impl_->cell;; r *= 2) {
+    impl_->grid->near(p.x - r, p.y - r, p.x + r, p.y + r, [&](int j) {
+      const auto& s = segments[static_cast<std::size_t>(j)];
+      const Vec2 ab = s.b - s.a, ap = p - s.a;
+      const double length2 = dot(ab, ab);
+      const double t = length2 > 0 ? std::clamp(dot(ap, ab) / length2, 0.0, 1.0) : 0.0;
+      const Vec2 q{s.a.x + ab.x * t, s.a.y + ab.y * t};
+      const double d = std::hypot(p.x - q.x, p.y - q.y);
+      if (d < best) {
+        best = d;
+        at = q;
+      }
+    });
+    if (best <= r || r > 1e7) return {best, at};
+  }
+}
+
 double ringsHausdorffDistance(const std::vector<Ring>& a, const std::vector<Ring>& b, double step) {
   auto oneWay = [step](const std::vector<Ring>& from, const std::vector<Ring>& to) {
     std::vector<const Ring*> pointers;

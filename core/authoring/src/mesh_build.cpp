@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "standee/authoring/atomic_file.h"
+#include "standee/authoring/layers.h"
 #include "standee/runtime/file_io.h"
 
 namespace standee::authoring {
@@ -49,6 +51,7 @@ ProjectMeshes meshProject(const Project& project, const std::filesystem::path& p
             continue;
           }
           masks[s] = std::move(*mask);
+          entry.maskProposed[s] = pv.jointMaskProposed[s];
         } else {
           const View neighbour = s == 0 ? previousView(view) : nextView(view);
           const auto& other = drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(neighbour))];
@@ -73,6 +76,44 @@ ProjectMeshes meshProject(const Project& project, const std::filesystem::path& p
   }
   if (progress) progress(done, total);
   return out;
+}
+
+Expected<int> proposeMissingJointMasks(Project& project, const std::filesystem::path& projectFile) {
+  const std::filesystem::path folder = projectFile.parent_path();
+  int proposed = 0;
+  for (Part& part : project.parts) {
+    for (View view : kAllViews) {
+      PartView& pv = part.view(view);
+      if (pv.absent) continue;
+      std::optional<Image> drawing;
+      for (std::size_t slot = 0; slot < 2; ++slot) {
+        if (!pv.jointMasks[slot].empty()) continue;
+        const View neighbour = slot == 0 ? previousView(view) : nextView(view);
+        const PartView& other = part.view(neighbour);
+        if (other.absent) continue;
+        if (!drawing) {
+          auto loaded = loadPng(folder / pv.drawing);
+          if (!loaded) return loaded.error();
+          drawing = std::move(*loaded);
+        }
+        auto neighbourDrawing = loadPng(folder / other.drawing);
+        if (!neighbourDrawing) return neighbourDrawing.error();
+        const Image mask = proposeJointMask(*drawing, pv.placement, *neighbourDrawing, other.placement);
+        const std::string relative = jointMaskFileName(part.name, view, neighbour);
+        std::error_code ec;
+        std::filesystem::create_directories((folder / relative).parent_path(), ec);
+        if (std::filesystem::exists(folder / relative, ec)) {
+          return Error{displayPath(folder / relative), "",
+                       "a file is already there; refusing to overwrite it with a proposal"};
+        }
+        if (Status written = writeFileAtomic(folder / relative, encodePng(mask)); !written) return written.error();
+        pv.jointMasks[slot] = relative;
+        pv.jointMaskProposed[slot] = true;
+        ++proposed;
+      }
+    }
+  }
+  return proposed;
 }
 
 std::string meshToObj(const DrawingMesh& mesh) {

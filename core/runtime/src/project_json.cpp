@@ -260,8 +260,9 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
     reader.checkKeys(object, path, {"absent"});
     return;
   }
-  reader.checkKeys(object, path,
-                   {"absent", "drawing", "placement", "jointMasks", "lambda", "lambdaOverride", "drawOrder"});
+  reader.checkKeys(
+      object, path,
+      {"absent", "drawing", "placement", "jointMasks", "proposedJointMasks", "lambda", "lambdaOverride", "drawOrder"});
   out.drawing = reader.relativePath(object, path, "drawing", true);
   out.placement = reader.point(object, path, "placement", true);
   if (const Json* masks = reader.object(object, path, "jointMasks", false)) {
@@ -279,6 +280,24 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
         out.jointMasks[static_cast<std::size_t>(jointSlotToward(view, *neighbour))] =
             reader.relativePath(*masks, masksPath, item.key(), true);
       }
+    }
+  }
+  if (const Json* proposed = reader.array(object, path, "proposedJointMasks", false)) {
+    const std::string proposedPath = child(path, "proposedJointMasks");
+    for (std::size_t i = 0; i < proposed->size(); ++i) {
+      const Json& name = (*proposed)[i];
+      const auto neighbour = name.is_string() ? viewFromName(name.get<std::string>()) : std::nullopt;
+      if (!neighbour || !areNeighbours(view, *neighbour)) {
+        reader.error(child(proposedPath, i), "expected the name of a neighbouring view, found " + name.dump());
+        continue;
+      }
+      const auto slot = static_cast<std::size_t>(jointSlotToward(view, *neighbour));
+      if (out.jointMasks[slot].empty()) {
+        reader.error(child(proposedPath, i), "marks the joint mask toward '" + name.get<std::string>() +
+                                                 "' as proposed, but there is no such mask in jointMasks");
+        continue;
+      }
+      out.jointMaskProposed[slot] = true;
     }
   }
   out.lambda = reader.number(object, path, "lambda", false, 0, -1e6, 1e6);
@@ -556,6 +575,10 @@ std::string projectToJson(const Project& project) {
         if (!pv.jointMasks[0].empty()) masks[std::string(viewName(previousView(view)))] = pv.jointMasks[0];
         if (!pv.jointMasks[1].empty()) masks[std::string(viewName(nextView(view)))] = pv.jointMasks[1];
         if (!masks.empty()) v["jointMasks"] = std::move(masks);
+        Json proposed = Json::array();
+        if (pv.jointMaskProposed[0]) proposed.push_back(viewName(previousView(view)));
+        if (pv.jointMaskProposed[1]) proposed.push_back(viewName(nextView(view)));
+        if (!proposed.empty()) v["proposedJointMasks"] = std::move(proposed);
         v["lambda"] = pv.lambda;
         if (pv.lambdaOverride) v["lambdaOverride"] = true;
         v["drawOrder"] = pv.drawOrder;

@@ -46,8 +46,11 @@ class ProjectGenerator {
       }
       pv.drawing = "drawings/" + part.name + "/" + std::string(viewName(view)) + " é.png";
       pv.placement = point();
-      if (coin()) pv.jointMasks[0] = "masks/" + word() + ".png";
-      if (coin()) pv.jointMasks[1] = "masks/" + word() + ".png";
+      for (std::size_t slot = 0; slot < 2; ++slot) {
+        if (!coin()) continue;
+        pv.jointMasks[slot] = "masks/" + word() + ".png";
+        pv.jointMaskProposed[slot] = integer(0, 3) == 0;
+      }
       pv.lambda = real(-10, 10);
       pv.lambdaOverride = coin();
       pv.drawOrder = integer(-50, 50);
@@ -93,7 +96,7 @@ TEST(ProjectJsonProperty, LoadOfSaveIsIdentityAndResaveIsByteStable) {
 
 TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
   // The property above is only as good as its inputs: check they exercise every feature.
-  bool absent = false, mask = false, pins = false, overrides = false, noParts = false;
+  bool absent = false, mask = false, pins = false, overrides = false, noParts = false, proposed = false;
   for (unsigned seed = 1; seed <= 300; ++seed) {
     const Project p = ProjectGenerator(seed).make();
     noParts = noParts || p.parts.empty();
@@ -103,10 +106,11 @@ TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
       for (const PartView& pv : part.views) {
         absent = absent || pv.absent;
         mask = mask || !pv.jointMasks[1].empty();
+        proposed = proposed || pv.jointMaskProposed[0];
       }
     }
   }
-  EXPECT_TRUE(absent && mask && pins && overrides && noParts);
+  EXPECT_TRUE(absent && mask && pins && overrides && noParts && proposed);
 }
 
 TEST(ProjectJson, TheBundledSampleRoundTripsByteForByte) {
@@ -201,6 +205,17 @@ TEST(ProjectJsonErrors, DuplicatePartNamesAndBadNames) {
   EXPECT_TRUE(hasError(d, "/parts/0/name", "must be non-empty")) << listed(d);
   EXPECT_TRUE(hasError(d, "/parts/" + std::to_string(json["parts"].size() - 1) + "/name", "duplicate part name"))
       << listed(d);
+}
+
+TEST(ProjectJsonErrors, ProposedMasksMustExistAndFaceANeighbour) {
+  auto json = sampleJson();
+  json["parts"][0]["views"]["front"] = {{"drawing", "a.png"},
+                                        {"placement", {0, 0}},
+                                        {"jointMasks", {{"front_left", "m.png"}}},
+                                        {"proposedJointMasks", {"front_right", "rear"}}};
+  const auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/parts/0/views/front/proposedJointMasks/0", "no such mask")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/parts/0/views/front/proposedJointMasks/1", "neighbouring view")) << listed(d);
 }
 
 TEST(ProjectJsonErrors, AbsolutePathsAreRefused) {

@@ -8,6 +8,8 @@
 // meshes, BDH — uses the same (x, y) frame.)
 #pragma once
 
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "standee/runtime/image.h"
@@ -49,5 +51,21 @@ bool ringsAreSimple(const std::vector<const Ring*>& rings);
 /// Largest distance from any point of `a`'s edges (sampled every `step` px) to the polyline set
 /// `b` (closed rings), and the same from b to a: the symmetric Hausdorff distance, approximated.
 double ringsHausdorffDistance(const std::vector<Ring>& a, const std::vector<Ring>& b, double step = 0.25);
+
+/// Nearest-point queries against the edges of a set of rings (a uniform grid inside), for
+/// distances from many points to a long outline.
+class RingDistanceIndex {
+ public:
+  explicit RingDistanceIndex(const std::vector<Ring>& rings, double cellPx = 8.0);
+  ~RingDistanceIndex();
+  RingDistanceIndex(const RingDistanceIndex&) = delete;
+  RingDistanceIndex& operator=(const RingDistanceIndex&) = delete;
+  /// Distance to the nearest edge and the nearest point on it (infinite if there are no rings).
+  [[nodiscard]] std::pair<double, Vec2> nearest(Vec2 p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace standee::authoring

@@ -34,6 +34,12 @@ struct ProjectMeshes {
 ProjectMeshes meshProject(const Project& project, const std::filesystem::path& projectFile,
                           const AlphaMeshParams& params, const std::function<bool(int, int)>& progress = {});
 
+/// Writes a proposed joint mask for every unpainted joint whose neighbouring view has a drawing
+/// (the overlap of the two drawings on the canvas), as drawings/<part>/<view>.joint-<nb>.png
+/// beside the project, and records it in `project` marked as proposed. Returns how many were
+/// proposed. Painted masks are never touched; the caller saves the project.
+Expected<int> proposeMissingJointMasks(Project& project, const std::filesystem::path& projectFile);
+
 /// Wavefront OBJ of the mesh: `v x y 0` per vertex (drawing pixels), `f a b c` (1-based).
 std::string meshToObj(const DrawingMesh& mesh);
 

@@ -42,6 +42,8 @@ struct PartView {
   /// Joint masks, one toward each neighbouring view: index 0 toward previousView (k-1),
   /// index 1 toward nextView (k+1). Same size as the drawing; empty string = not painted yet.
   std::array<std::string, 2> jointMasks;
+  /// The mask in that slot is an automatic proposal the artist has not accepted or repainted yet.
+  std::array<bool, 2> jointMaskProposed{};
   double lambda = 0.0;          ///< λ: proximity to the viewer in this view (0 = torso plane).
   bool lambdaOverride = false;  ///< The artist set λ by hand; automatic λ leaves it alone.
   int drawOrder = 0;            ///< Higher is drawn later (on top).
