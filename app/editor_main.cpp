@@ -4,7 +4,7 @@
 #include <cstring>
 #include <string>
 
-#include "standee/authoring/atomic_file.h"
+#include "standee/render/run_options.h"
 #include "standee/render/window.h"
 #include "standee/ui/editor.h"
 
@@ -22,12 +22,13 @@ void usage(std::FILE* to) {
 
 int main(int argc, char** argv) {
   standee::ui::EditorOptions options;
-  standee::render::WindowOptions window;
-  window.title = "Standee";
-  int frames = -1;
-  std::string screenshot;
+  standee::render::RunOptions run;
+  run.window.title = "Standee";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
+    const auto shared = standee::render::parseRunOption("standee", argc, argv, i, run, 320, 240);
+    if (shared == standee::render::ArgResult::Error) return 2;
+    if (shared == standee::render::ArgResult::Handled) continue;
     auto value = [&]() -> const char* {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "standee: option '%s' needs a value\n", arg.c_str());
@@ -38,12 +39,6 @@ int main(int argc, char** argv) {
     if (arg == "--help" || arg == "-h") {
       usage(stdout);
       return 0;
-    } else if (arg == "--size") {
-      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 320 ||
-          window.height < 240) {
-        std::fprintf(stderr, "standee: --size expects WxH, at least 320x240\n");
-        return 2;
-      }
     } else if (arg == "--azimuth") {
       options.azimuthDeg = std::atof(value());
     } else if (arg == "--select") {
@@ -57,10 +52,6 @@ int main(int argc, char** argv) {
           return 2;
         }
       }
-    } else if (arg == "--frames") {
-      frames = std::atoi(value());
-    } else if (arg == "--screenshot") {
-      screenshot = value();
     } else if (!arg.empty() && arg[0] == '-') {
       std::fprintf(stderr, "standee: unknown option '%s'\n", arg.c_str());
       usage(stderr);
@@ -69,10 +60,7 @@ int main(int argc, char** argv) {
       options.project = arg;
     }
   }
-  if (!screenshot.empty() && frames < 0) frames = 3;
-  window.vsync = frames < 0;
-
-  auto opened = standee::render::Window::open(window);
+  auto opened = standee::render::Window::open(run.window);
   if (!opened) {
     std::fprintf(stderr, "standee: %s\n", opened.error().message().c_str());
     return 1;
@@ -87,11 +75,10 @@ int main(int argc, char** argv) {
     standee::render::Window::pollEvents();
     (*editor)->frame();
     ++rendered;
-    if (frames >= 0 && rendered >= frames) {
-      if (!screenshot.empty()) {
+    if (run.frames >= 0 && rendered >= run.frames) {
+      if (!run.screenshot.empty()) {
         const auto size = (*opened)->framebufferSize();
-        const auto image = standee::render::readFramebuffer(size[0], size[1]);
-        if (auto saved = standee::authoring::writeFileAtomic(screenshot, standee::encodePng(image)); !saved) {
+        if (auto saved = standee::render::saveScreenshot(run.screenshot, size[0], size[1]); !saved) {
           std::fprintf(stderr, "standee: %s\n", saved.error().message().c_str());
           return 1;
         }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "standee/render/run_options.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/render/window.h"
 #include "standee/runtime/file_io.h"
@@ -31,14 +32,16 @@ struct Scroll {
 }  // namespace
 
 int main(int argc, char** argv) {
-  standee::render::WindowOptions window;
-  window.title = "Standee viewer";
+  standee::render::RunOptions run;
+  run.window.title = "Standee viewer";
   standee::render::OrbitCamera camera;
   double orbitSpeed = 0;
-  int frames = -1;
-  std::string screenshot, projectPath;
+  std::string projectPath;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
+    const auto shared = standee::render::parseRunOption("standee-viewer", argc, argv, i, run);
+    if (shared == standee::render::ArgResult::Error) return 2;
+    if (shared == standee::render::ArgResult::Handled) continue;
     auto value = [&]() -> const char* {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "standee-viewer: option '%s' needs a value\n", arg.c_str());
@@ -49,22 +52,12 @@ int main(int argc, char** argv) {
     if (arg == "--help" || arg == "-h") {
       usage(stdout);
       return 0;
-    } else if (arg == "--size") {
-      if (std::sscanf(value(), "%dx%d", &window.width, &window.height) != 2 || window.width < 16 ||
-          window.height < 16) {
-        std::fprintf(stderr, "standee-viewer: --size expects WxH\n");
-        return 2;
-      }
     } else if (arg == "--azimuth") {
       camera.azimuthDeg = std::atof(value());
     } else if (arg == "--elevation") {
       camera.elevationDeg = std::atof(value());
     } else if (arg == "--orbit") {
       orbitSpeed = std::atof(value());
-    } else if (arg == "--frames") {
-      frames = std::atoi(value());
-    } else if (arg == "--screenshot") {
-      screenshot = value();
     } else if (!arg.empty() && arg[0] == '-') {
       std::fprintf(stderr, "standee-viewer: unknown option '%s'\n", arg.c_str());
       usage(stderr);
@@ -83,9 +76,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const standee::Project& project = loaded->project;
-  if (!screenshot.empty() && frames < 0) frames = 2;
-  window.vsync = frames < 0;
-  auto opened = standee::render::Window::open(window);
+  auto opened = standee::render::Window::open(run.window);
   if (!opened) {
     std::fprintf(stderr, "standee-viewer: %s\n", opened.error().message().c_str());
     return 1;
@@ -160,16 +151,12 @@ int main(int argc, char** argv) {
     standee::render::CharacterPlacement placement;
     placement.billboardAzimuthDeg = azimuth;
     (*renderer)->drawCharacter(drawList, textures, placement, viewProjection);
-    if (frames >= 0 && rendered + 1 >= frames) {
-      if (!screenshot.empty()) {
-        const auto bytes = standee::encodePng(standee::render::readFramebuffer(size[0], size[1]));
-        std::FILE* out = std::fopen(screenshot.c_str(), "wb");
-        if (!out || std::fwrite(bytes.data(), 1, bytes.size(), out) != bytes.size()) {
-          std::fprintf(stderr, "standee-viewer: %s: cannot write the screenshot\n", screenshot.c_str());
-          if (out) std::fclose(out);
+    if (run.frames >= 0 && rendered + 1 >= run.frames) {
+      if (!run.screenshot.empty()) {
+        if (auto saved = standee::render::saveScreenshot(run.screenshot, size[0], size[1]); !saved) {
+          std::fprintf(stderr, "standee-viewer: %s\n", saved.error().message().c_str());
           return 1;
         }
-        std::fclose(out);
       }
       break;
     }

@@ -8,6 +8,7 @@ standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp standee::render::shad
 
 add_library(standee_render STATIC
   render/src/scene_renderer.cpp
+  render/src/run_options.cpp
   render/src/window.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 target_include_directories(standee_render PUBLIC render/include)

@@ -18,7 +18,12 @@ namespace {
 std::atomic<long long> gAllocations{0};
 }  // namespace
 
-// Counting global allocation functions (this binary only).
+// Counting global allocation functions (this binary only). GCC's -Wmismatched-new-delete
+// cannot see that these replace the standard pair (malloc with free is matched), and fires in
+// optimised sanitizer builds where it inlines them.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
   gAllocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
