@@ -396,8 +396,36 @@ Image proposeJointMask(const Image& drawing, Vec2 placement, const Image& neighb
   return mask;
 }
 
+namespace {
+Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array<const Image*, 2>& jointMasks,
+                                          const AlphaMeshParams& params, const std::string& label, bool withSeams);
+}  // namespace
+
 Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Image*, 2>& jointMasks,
                                  const AlphaMeshParams& params, const std::string& label) {
+  // CGAL reports violated preconditions by throwing; no exception may leave the core API.
+  try {
+    auto result = meshDrawingUnguarded(drawing, jointMasks, params, label, true);
+    if (result && (result->stats.degenerateTriangles > 0 || result->stats.invertedTriangles > 0)) {
+      // Masks so fragmented that their seams crowd each other: mesh the outline alone and
+      // assign regions triangle by triangle, and tell the artist.
+      auto fallback = meshDrawingUnguarded(drawing, jointMasks, params, label, false);
+      if (fallback) {
+        fallback->issues.push_back({label, "joint masks",
+                                    "the masks are too fragmented to follow with seams; regions were assigned "
+                                    "triangle by triangle (clean up the masks for crisp joint edges)"});
+      }
+      return fallback;
+    }
+    return result;
+  } catch (const std::exception& e) {
+    return Error{label, "", std::string("triangulation failed: ") + e.what()};
+  }
+}
+
+namespace {
+Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array<const Image*, 2>& jointMasks,
+                                          const AlphaMeshParams& params, const std::string& label, bool withSeams) {
   const int threshold = params.contour.alphaThreshold;
   for (std::size_t s = 0; s < 2; ++s) {
     if (jointMasks[s] && (jointMasks[s]->width != drawing.width || jointMasks[s]->height != drawing.height)) {
@@ -455,6 +483,7 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
     jointParams.alphaThreshold = 128;
     // Exact contours: seams are told from the outline on the exact geometry, then simplified.
     jointParams.maxDeviationPx = 0;
+    if (!withSeams) continue;
     for (auto& seam : seamPolylines(traceAlphaContours(jointRaster[s], jointParams), exactOutline)) {
       seams.push_back(std::move(seam));
     }
@@ -471,11 +500,29 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
     }
   }
 
+  // Refinement with a budget of inserted points: Delaunay refinement above ~20.7° is not
+  // guaranteed to terminate, and speckled art can ask for endless points. The budget is generous
+  // (many times what the area and density need); past it we say so instead of hanging.
+  double opaqueArea = 0;
+  for (std::size_t i = 3; i < drawing.rgba.size(); i += 4) opaqueArea += drawing.rgba[i] >= threshold ? 1.0 : 0.0;
+  const double edge = params.maxEdgePx > 0 ? params.maxEdgePx : std::sqrt(std::max(1.0, opaqueArea));
+  const auto budget = static_cast<std::size_t>(40.0 * opaqueArea / (edge * edge) +
+                                               20.0 * static_cast<double>(graph.points.size()) + 20000.0);
   Mesher mesher(cdt);
   const double bound = std::pow(std::sin(std::clamp(params.minAngleDeg, 1.0, 33.0) * kPi / 180.0), 2);
   mesher.set_criteria(Criteria(bound, params.maxEdgePx > 0 ? params.maxEdgePx : 0.0));
   mesher.set_seeds(seeds.begin(), seeds.end(), false);
-  mesher.refine_mesh();
+  mesher.init();
+  std::size_t refinementPoints = 0;
+  while (!mesher.is_refinement_done()) {
+    mesher.step_by_step_refine_mesh();
+    if (++refinementPoints > budget) {
+      return Error{label, "",
+                   "mesh refinement did not settle within " + std::to_string(budget) +
+                       " points: the art (or a mask) has features far finer than the requested density; "
+                       "raise the max edge length or clean up speckles"};
+    }
+  }
 
   // Plain arrays: vertices of domain faces, faces, neighbours, constrained edges.
   DrawingMesh& mesh = result.mesh;
@@ -523,13 +570,17 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
 
   // Cells: pieces between constrained edges; each is wholly joint or margin for both masks.
   int cellCount = 0;
-  const std::vector<int> cell = components(
+  std::vector<int> cell = components(
       neighbours, faceCount,
       [&](int f, int g) {
         return !constrained[static_cast<std::size_t>(f)][static_cast<std::size_t>(edgeBetween(f, g))];
       },
       &cellCount);
 
+  if (!withSeams) {  // no seams: every triangle votes for itself
+    for (int f = 0; f < faceCount; ++f) cell[static_cast<std::size_t>(f)] = f;
+    cellCount = faceCount;
+  }
   for (std::size_t s = 0; s < 2; ++s) {
     RegionSplit& split = mesh.regions[s];
     split.hasMask = jointMasks[s] != nullptr;
@@ -736,5 +787,7 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
   stats.outlineDistancePx = ringsHausdorffDistance(boundary, exactOutline);
   return result;
 }
+
+}  // namespace
 
 }  // namespace standee::authoring

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <map>
 #include <numbers>
+#include <random>
 
 #include "shapes.h"
 
@@ -292,6 +293,30 @@ TEST(AlphaMeshProperty, RandomBlobsWithRandomMasks) {
       std::fprintf(r, "]}}\n");
       std::fclose(r);
     }
+  }
+}
+
+TEST(AlphaMeshProperty, NoisyArtAndNoisyMasksNeverBreakTheMesher) {
+  // Hostile-ish input: speckled alpha with holes everywhere and a speckled mask. The mesher must
+  // either produce a valid mesh or say why; it must not crash or emit inverted triangles.
+  AlphaMeshParams params;
+  params.maxEdgePx = 5;
+  for (unsigned seed = 1; seed <= 25; ++seed) {
+    std::mt19937 random(seed);
+    std::uniform_int_distribution<int> coin(0, 99);
+    const int density = 40 + static_cast<int>(seed) * 2;
+    Image drawing(48, 40), mask(48, 40);
+    for (int y = 2; y < 38; ++y) {
+      for (int x = 2; x < 46; ++x) {
+        if (coin(random) < density) drawing.pixel(x, y)[3] = static_cast<std::uint8_t>(128 + coin(random));
+        if (coin(random) < 50) mask.pixel(x, y)[3] = 255;
+      }
+    }
+    auto meshed = meshDrawing(drawing, {&mask, &mask}, params, "noise");
+    if (!meshed) continue;  // refusing is allowed; crashing is not
+    EXPECT_EQ(meshed->stats.invertedTriangles, 0) << "seed " << seed;
+    EXPECT_EQ(meshed->stats.degenerateTriangles, 0) << "seed " << seed;
+    EXPECT_EQ(meshed->mesh.regions[0].triangleRegion.size(), meshed->mesh.triangles.size());
   }
 }
 
