@@ -61,11 +61,14 @@ standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_
 standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
 standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
 
-# Benchmarks (Google Benchmark; not registered with CTest).
-find_package(benchmark REQUIRED)
-add_executable(standee_bench_bdh bench/bdh_bench.cpp)
-target_link_libraries(standee_bench_bdh PRIVATE standee_authoring standee_options benchmark::benchmark)
-add_executable(standee_bench_meshing bench/meshing_bench.cpp)
-target_link_libraries(standee_bench_meshing PRIVATE standee_authoring standee_options benchmark::benchmark)
-target_include_directories(standee_bench_meshing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(standee_bench_meshing PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Benchmarks (Google Benchmark; not registered with CTest). Timing sanitized code means nothing,
+# so the sanitizer build skips them.
+if(STANDEE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(standee_bench_bdh bench/bdh_bench.cpp)
+  target_link_libraries(standee_bench_bdh PRIVATE standee_authoring standee_options benchmark::benchmark)
+  add_executable(standee_bench_meshing bench/meshing_bench.cpp)
+  target_link_libraries(standee_bench_meshing PRIVATE standee_authoring standee_options benchmark::benchmark)
+  target_include_directories(standee_bench_meshing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(standee_bench_meshing PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
