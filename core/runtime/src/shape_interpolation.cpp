@@ -411,22 +411,25 @@ BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(tra
   rawEndpointError_ = std::max(correction0_.cwiseAbs().maxCoeff(), correction1_.cwiseAbs().maxCoeff());
 }
 
+std::pair<double, double> BdhInterpolator::sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange,
+                                                         int firstNode, int nodeCount) const {
+  double logAbs = 0.0;
+  if (data_.variant == BdhVariant::kMetric) {
+    const double* row = data_.sampleLogAbsNodes.data() + s * data_.sampleLogAbsNodes.cols() + firstNode;
+    for (int k = 0; k < nodeCount; ++k) logAbs += lagrange[k] * row[k];
+  } else {
+    logAbs = w0 * data_.sampleLogAbs0[s] + w1 * data_.sampleLogAbs1[s];
+  }
+  return {std::exp(logAbs), std::abs(w0 * data_.sampleSecond0[s] + w1 * data_.sampleSecond1[s])};
+}
+
 double BdhInterpolator::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const {
   const double w0 = 1.0 - w1;
-  const bool metric = data_.variant == BdhVariant::kMetric;
   const bool nu = data_.variant == BdhVariant::kNu;
   double rho = 1.0;
   const Eigen::Index ns = data_.sampleLogAbs0.size();
   for (Eigen::Index s = 0; s < ns; ++s) {
-    double logAbs = 0.0;
-    if (metric) {
-      const double* row = data_.sampleLogAbsNodes.data() + s * data_.sampleLogAbsNodes.cols() + firstNode;
-      for (int k = 0; k < nodeCount; ++k) logAbs += lagrange[k] * row[k];
-    } else {
-      logAbs = w0 * data_.sampleLogAbs0[s] + w1 * data_.sampleLogAbs1[s];
-    }
-    const double a = std::exp(logAbs);
-    const double q = std::abs(w0 * data_.sampleSecond0[s] + w1 * data_.sampleSecond1[s]);
+    const auto [a, q] = sampleFactors(s, w0, w1, lagrange, firstNode, nodeCount);
     const double b = nu ? q * a : q / a;
     if (b <= 0.0) continue;
     rho = std::min(rho, data_.boundK * a / b);
@@ -540,15 +543,7 @@ BdhFieldStats BdhInterpolator::lastFieldStats() const {
   const bool metric = data_.variant == BdhVariant::kMetric;
   if (metric) nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, w1, lagrange, firstNode);
   for (Eigen::Index s = 0; s < data_.sampleLogAbs0.size(); ++s) {
-    double logAbs = 0.0;
-    if (metric) {
-      const double* row = data_.sampleLogAbsNodes.data() + s * data_.sampleLogAbsNodes.cols() + firstNode;
-      for (int k = 0; k < nodeCount; ++k) logAbs += lagrange[k] * row[k];
-    } else {
-      logAbs = w0 * data_.sampleLogAbs0[s] + w1 * data_.sampleLogAbs1[s];
-    }
-    const double a = std::exp(logAbs);
-    const double q = std::abs(w0 * data_.sampleSecond0[s] + w1 * data_.sampleSecond1[s]);
+    const auto [a, q] = sampleFactors(s, w0, w1, lagrange, firstNode, nodeCount);
     const double b = lastRho_ * (data_.variant == BdhVariant::kNu ? q * a : q / a);
     stats.samples.add(Complex(a, 0.0), Complex(b, 0.0));
   }

@@ -12,6 +12,8 @@
 // BdhTransition built offline.
 #pragma once
 
+#include <utility>
+
 #include <complex>
 #include <memory>
 #include <string_view>
@@ -209,6 +211,9 @@ class BdhInterpolator final : public MeshInterpolator {
  private:
   void integrate(double t, bool calibrated);
   double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const;
+  /// |f_z| and |eta| (unscaled) at boundary sample s for time weights w0, w1 (+ metric nodes).
+  std::pair<double, double> sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange, int firstNode,
+                                          int nodeCount) const;
 
   BdhTransition data_;
   SparseSpdSolver solver_;
