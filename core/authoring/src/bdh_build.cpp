@@ -580,8 +580,13 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   t.edgeDelta.resize(d.edges.rows());
   for (Eigen::Index e = 0; e < d.edges.rows(); ++e) t.edgeDelta[e] = d.x[d.edges(e, 1)] - d.x[d.edges(e, 0)];
   t.vertexWeight = d.weights;
-  t.keyframe0 = evaluateHarmonicMap(c.atVertices.c, map0);
-  t.keyframe1 = evaluateHarmonicMap(c.atVertices.c, map1);
+  if (params.reproduceInputKeyframes) {
+    t.keyframe0 = target0;
+    t.keyframe1 = target1;
+  } else {
+    t.keyframe0 = evaluateHarmonicMap(c.atVertices.c, map0);
+    t.keyframe1 = evaluateHarmonicMap(c.atVertices.c, map1);
+  }
 
   const Eigen::VectorXcd a0 = c.atVertices.d * map0.phi;
   const Eigen::VectorXcd b0 = c.atVertices.d * map0.psi;

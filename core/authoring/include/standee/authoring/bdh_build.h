@@ -107,6 +107,10 @@ struct BdhBuildParams {
   std::optional<bool> useRho;  ///< Default: on for eta and metric, off for nu.
   double boundSlack = 0.0;     ///< Relative slack on the envelope bounds rho enforces.
   int extraTurns = 0;          ///< Whole turns added to the rotation path (0 = smallest mean rotation).
+  /// Calibrate the endpoints to the input keyframe positions instead of the certified fits, so
+  /// t = 0 and t = 1 reproduce the inputs exactly (the fit residual is blended out linearly; the
+  /// view transitions need this to meet the drawings and margins exactly).
+  bool reproduceInputKeyframes = false;
 };
 
 struct KeyframeReport {
