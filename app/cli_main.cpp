@@ -1,4 +1,5 @@
 // standee-cli: the pipeline without a window (product.md §7). Thin: parse arguments, call core.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "standee/authoring/interpolation_report.h"
 #include "standee/authoring/mannequin.h"
 #include "standee/authoring/mesh_build.h"
+#include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
@@ -52,11 +54,20 @@ struct Parsed {
     }
     return nullptr;
   }
+  std::vector<std::string> flags;
+  [[nodiscard]] bool flag(std::string_view name) const {
+    return std::find(flags.begin(), flags.end(), name) != flags.end();
+  }
 };
 
-bool parseArgs(const Args& args, std::initializer_list<std::string_view> valueOptions, Parsed& out) {
+bool parseArgs(const Args& args, std::initializer_list<std::string_view> valueOptions, Parsed& out,
+               std::initializer_list<std::string_view> flagOptions = {}) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
+    if (std::find(flagOptions.begin(), flagOptions.end(), a) != flagOptions.end()) {
+      out.flags.emplace_back(a);
+      continue;
+    }
     if (a.size() > 1 && a[0] == '-') {
       bool known = false;
       for (auto o : valueOptions) known = known || o == a;
@@ -225,15 +236,27 @@ int runMesh(const Args& args) {
   return 0;
 }
 
+bool parsePositiveInt(const std::string& text, int& value);
+
 int runBuild(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"--report", "--max-edge", "--min-angle", "--alpha-threshold"}, parsed) ||
+  if (!parseArgs(args, {"--report", "--max-edge", "--min-angle", "--alpha-threshold", "--threads"}, parsed,
+                 {"--no-cache"}) ||
       parsed.positional.size() != 1) {
-    std::fprintf(stderr, "usage: standee-cli build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG]\n");
+    std::fprintf(stderr,
+                 "usage: standee-cli build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] "
+                 "[--threads N] [--no-cache]\n");
     return 2;
   }
-  standee::authoring::AlphaMeshParams params;
-  if (!meshParams(parsed, params)) return 2;
+  standee::authoring::ProjectBuildParams params;
+  if (!meshParams(parsed, params.mesh)) return 2;
+  if (const std::string* threads = parsed.option("--threads")) {
+    if (!parsePositiveInt(*threads, params.threads)) {
+      std::fprintf(stderr, "standee-cli build: --threads needs a positive integer\n");
+      return 2;
+    }
+  }
+  params.useCache = !parsed.flag("--no-cache");
   const std::filesystem::path projectPath = parsed.positional[0];
   auto loaded = standee::loadProject(projectPath);
   if (!loaded) {
@@ -242,47 +265,65 @@ int runBuild(const Args& args) {
   }
   const std::string* reportPath = parsed.option("--report");
   if (reportPath && isInput(*reportPath, {projectPath})) return 1;
-  const auto meshes = standee::authoring::meshProject(loaded->project, projectPath, params, [](int done, int total) {
-    std::fprintf(stderr, "\rmeshing %d/%d", done, total);
+  const auto build = standee::authoring::buildProject(loaded->project, projectPath, params, [](int done, int total) {
+    std::fprintf(stderr, "\rbuilding %d/%d", done, total);
     return true;
   });
   std::fprintf(stderr, "\n");
-  for (const auto& issue : meshes.issues) printDiagnostic("warning: ", issue);
-  for (const auto& error : meshes.errors) printDiagnostic("", error);
-  long long vertices = 0;
-  double minAngle = 180, worstOutline = 0, totalMs = 0;
-  int inverted = 0, proposals = 0;
+  for (const auto& issue : build.issues) printDiagnostic("warning: ", issue);
+  for (const auto& error : build.errors) printDiagnostic("", error);
+  int morphs = 0, fallbacks = 0, fades = 0, flipped = 0;
+  double worstGap = 0, worstExcess = 0, worstMs = 0, totalMs = 0;
   nlohmann::ordered_json report;
   report["project"] = projectPath.generic_string();
-  report["drawings"] = nlohmann::ordered_json::array();
-  for (const auto& m : meshes.meshes) {
-    vertices += m.result.stats.vertices;
-    minAngle = std::min(minAngle, m.result.stats.minAngleDeg);
-    worstOutline = std::max(worstOutline, m.result.stats.outlineDistancePx);
-    inverted += m.result.stats.invertedTriangles + m.result.stats.degenerateTriangles;
-    totalMs += m.milliseconds;
-    proposals += m.maskProposed[0] + m.maskProposed[1];
-    nlohmann::ordered_json entry;
-    entry["part"] = loaded->project.parts[static_cast<std::size_t>(m.part)].name;
-    entry["view"] = std::string(standee::viewName(m.view));
-    entry["milliseconds"] = m.milliseconds;
-    entry["proposedMasks"] = {m.maskProposed[0], m.maskProposed[1]};
-    entry["mesh"] = standee::authoring::meshReport(m.result);
-    report["drawings"].push_back(std::move(entry));
+  report["buildFolder"] = standee::authoring::buildFolderFor(projectPath).generic_string();
+  report["transitions"] = nlohmann::ordered_json::array();
+  for (const auto& t : build.transitions) {
+    const auto& r = t.report;
+    if (r.kind == standee::TransitionKind::Morph) ++morphs;
+    if (r.kind == standee::TransitionKind::CrossFade) {
+      ++fallbacks;
+      std::fprintf(stderr, "warning: %s %s -> %s falls back to a cross-fade: %s\n", r.part.c_str(),
+                   std::string(standee::viewName(r.from)).c_str(), std::string(standee::viewName(r.to)).c_str(),
+                   r.reason.c_str());
+    }
+    if (r.kind == standee::TransitionKind::FadeIn || r.kind == standee::TransitionKind::FadeOut) ++fades;
+    flipped = std::max(flipped, r.flippedTriangles);
+    worstGap = std::max(worstGap, r.seamGap1024Px);
+    worstExcess = std::max(worstExcess, r.envelopeExcess);
+    if (!t.reused) {
+      worstMs = std::max(worstMs, r.milliseconds);
+      totalMs += r.milliseconds;
+    }
+    auto entry = standee::authoring::transitionReportJson(r);
+    entry["reused"] = t.reused;
+    entry["key"] = t.key;
+    report["transitions"].push_back(std::move(entry));
   }
+  report["summary"] = {{"transitions", build.transitions.size()},
+                       {"morphs", morphs},
+                       {"crossFades", fallbacks},
+                       {"fades", fades},
+                       {"rebuilt", build.rebuilt},
+                       {"reused", build.reused},
+                       {"maxFlippedTriangles", flipped},
+                       {"maxSeamGap1024Px", worstGap},
+                       {"maxEnvelopeExcess", worstExcess},
+                       {"maxTransitionMilliseconds", worstMs},
+                       {"wallMilliseconds", build.milliseconds}};
   std::printf(
-      "%zu drawings meshed, %lld vertices (%.0f per drawing), min angle %.1f deg, outline within %.2f px, "
-      "%d inverted or degenerate triangles, %d proposed joint masks, %.0f ms\n",
-      meshes.meshes.size(), vertices,
-      meshes.meshes.empty() ? 0.0 : static_cast<double>(vertices) / static_cast<double>(meshes.meshes.size()), minAngle,
-      worstOutline, inverted, proposals, totalMs);
+      "%zu transitions: %d morphs, %d cross-fades, %d fades; %d rebuilt, %d reused; max %d flipped triangles, "
+      "seam gap %.3f px at 1024 px, envelope excess %.2f%%; slowest transition %.0f ms, %.0f ms of transition "
+      "builds, %.0f ms wall\n",
+      build.transitions.size(), morphs, fallbacks, fades, build.rebuilt, build.reused, flipped, worstGap,
+      100 * worstExcess, worstMs, totalMs, build.milliseconds);
   if (reportPath) {
     if (auto written = standee::authoring::writeFileAtomic(*reportPath, report.dump(2) + "\n"); !written) {
       printDiagnostic("", written.error());
       return 1;
     }
   }
-  return meshes.errors.empty() ? 0 : 1;
+  return build.errors.empty() && !build.cancelled ? 0 : 1;
 }
 
 bool parsePositiveInt(const std::string& text, int& value) {
@@ -480,7 +521,7 @@ const std::vector<Command>& commands() {
        "region of every triangle and the margin coordinate of every vertex. --alpha-threshold N\n"
        "(default 128) sets what counts as opaque.",
        runMesh},
-      {"build", "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG]",
+      {"build", "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] [--threads N] [--no-cache]",
        "Meshes every drawing of the project with its joint masks (an unpainted mask is replaced by\n"
        "a proposal: the overlap with the neighbouring view on the canvas). Prints a summary and the\n"
        "region problems found; --report writes per-drawing statistics. Exit 1 if a drawing cannot\n"

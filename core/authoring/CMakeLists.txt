@@ -11,6 +11,9 @@ add_library(standee_authoring STATIC
   src/layers.cpp
   src/mesh_build.cpp
   src/mannequin.cpp
-  src/project_files.cpp)
+  src/project_build.cpp
+  src/project_files.cpp
+  src/transition_build.cpp)
 target_include_directories(standee_authoring PUBLIC include)
-target_link_libraries(standee_authoring PUBLIC standee_runtime PRIVATE standee_options CGAL::CGAL)
+find_package(Threads REQUIRED)
+target_link_libraries(standee_authoring PUBLIC standee_runtime PRIVATE standee_options CGAL::CGAL Threads::Threads)

@@ -10,6 +10,8 @@ add_library(standee_runtime STATIC
   src/project_json.cpp
   src/shape_interpolation.cpp
   src/stb_png.cpp
+  src/transition.cpp
+  src/transition_io.cpp
   src/views.cpp)
 target_include_directories(standee_runtime PUBLIC include)
 target_link_libraries(standee_runtime

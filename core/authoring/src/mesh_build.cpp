@@ -10,68 +10,80 @@
 
 namespace standee::authoring {
 
-ProjectMeshes meshProject(const Project& project, const std::filesystem::path& projectFile,
-                          const AlphaMeshParams& params, const std::function<bool(int, int)>& progress) {
-  ProjectMeshes out;
+std::vector<std::optional<Image>> loadDrawings(const Project& project, const std::filesystem::path& projectFile,
+                                               std::vector<Error>& errors) {
   const std::filesystem::path folder = projectFile.parent_path();
-  // Decode every drawing once: proposals need the neighbours' drawings.
   std::vector<std::optional<Image>> drawings(project.parts.size() * kViewCount);
-  int total = 0;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
       const PartView& pv = project.parts[p].view(view);
       if (pv.absent) continue;
       auto image = loadPng(folder / pv.drawing);
       if (!image) {
-        out.errors.push_back(image.error());
+        errors.push_back(image.error());
         continue;
       }
-      drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(view))] = std::move(*image);
-      ++total;
+      drawings[drawingSlot(static_cast<int>(p), view)] = std::move(*image);
     }
   }
+  return drawings;
+}
+
+Expected<PartViewMesh> meshPartView(const Project& project, const std::filesystem::path& projectFile, int p, View view,
+                                    const std::vector<std::optional<Image>>& drawings, const AlphaMeshParams& params) {
+  const std::filesystem::path folder = projectFile.parent_path();
+  const Part& part = project.parts[static_cast<std::size_t>(p)];
+  const auto& drawing = drawings[drawingSlot(p, view)];
+  const PartView& pv = part.view(view);
+  const std::string label = part.name + "/" + std::string(viewName(view));
+  if (!drawing) return Error{displayPath(folder / pv.drawing), "", "the drawing could not be loaded"};
+  PartViewMesh entry;
+  entry.part = p;
+  entry.view = view;
+  std::array<std::optional<Image>, 2> masks;
+  for (std::size_t s = 0; s < 2; ++s) {
+    if (!pv.jointMasks[s].empty()) {
+      auto mask = loadPng(folder / pv.jointMasks[s]);
+      if (!mask) return mask.error();
+      masks[s] = std::move(*mask);
+      entry.maskProposed[s] = pv.jointMaskProposed[s];
+    } else {
+      const View neighbour = s == 0 ? previousView(view) : nextView(view);
+      const auto& other = drawings[drawingSlot(p, neighbour)];
+      if (!other) continue;  // absent neighbour: nothing to join, the part fades there
+      masks[s] = proposeJointMask(*drawing, pv.placement, *other, part.view(neighbour).placement);
+      entry.maskProposed[s] = true;
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto meshed =
+      meshDrawing(*drawing, {masks[0] ? &*masks[0] : nullptr, masks[1] ? &*masks[1] : nullptr}, params, label);
+  entry.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!meshed) return meshed.error();
+  entry.result = std::move(*meshed);
+  return entry;
+}
+
+ProjectMeshes meshProject(const Project& project, const std::filesystem::path& projectFile,
+                          const AlphaMeshParams& params, const std::function<bool(int, int)>& progress) {
+  ProjectMeshes out;
+  // Decode every drawing once: proposals need the neighbours' drawings.
+  const std::vector<std::optional<Image>> drawings = loadDrawings(project, projectFile, out.errors);
+  int total = 0;
+  for (const auto& d : drawings) total += d ? 1 : 0;
   int done = 0;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
-    const Part& part = project.parts[p];
     for (View view : kAllViews) {
-      const auto& drawing = drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(view))];
-      if (!drawing) continue;
+      if (!drawings[drawingSlot(static_cast<int>(p), view)]) continue;
       if (progress && !progress(done, total)) return out;
-      const PartView& pv = part.view(view);
-      const std::string label = part.name + "/" + std::string(viewName(view));
-      PartViewMesh entry;
-      entry.part = static_cast<int>(p);
-      entry.view = view;
-      std::array<std::optional<Image>, 2> masks;
-      for (std::size_t s = 0; s < 2; ++s) {
-        if (!pv.jointMasks[s].empty()) {
-          auto mask = loadPng(folder / pv.jointMasks[s]);
-          if (!mask) {
-            out.errors.push_back(mask.error());
-            continue;
-          }
-          masks[s] = std::move(*mask);
-          entry.maskProposed[s] = pv.jointMaskProposed[s];
-        } else {
-          const View neighbour = s == 0 ? previousView(view) : nextView(view);
-          const auto& other = drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(neighbour))];
-          if (!other) continue;  // absent neighbour: nothing to join, the part fades there
-          masks[s] = proposeJointMask(*drawing, pv.placement, *other, part.view(neighbour).placement);
-          entry.maskProposed[s] = true;
-        }
-      }
-      const auto start = std::chrono::steady_clock::now();
-      auto meshed =
-          meshDrawing(*drawing, {masks[0] ? &*masks[0] : nullptr, masks[1] ? &*masks[1] : nullptr}, params, label);
-      entry.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      auto meshed = meshPartView(project, projectFile, static_cast<int>(p), view, drawings, params);
       ++done;
       if (!meshed) {
         out.errors.push_back(meshed.error());
         continue;
       }
-      entry.result = std::move(*meshed);
-      for (const Warning& issue : entry.result.issues) out.issues.push_back(issue);
-      out.meshes.push_back(std::move(entry));
+      for (const Warning& issue : meshed->result.issues) out.issues.push_back(issue);
+      out.meshes.push_back(std::move(*meshed));
     }
   }
   if (progress) progress(done, total);

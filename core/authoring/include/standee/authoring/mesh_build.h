@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,21 @@ struct ProjectMeshes {
   std::vector<Error> errors;    ///< Drawings that could not be meshed (the rest still are).
   std::vector<Warning> issues;  ///< Region problems an artist should look at.
 };
+
+/// Index of (part, view) in the per-drawing arrays below.
+inline std::size_t drawingSlot(int part, View view) {
+  return static_cast<std::size_t>(part) * kViewCount + static_cast<std::size_t>(viewIndex(view));
+}
+
+/// Decodes every present drawing (errors collected; a failed drawing stays empty).
+std::vector<std::optional<Image>> loadDrawings(const Project& project, const std::filesystem::path& projectFile,
+                                               std::vector<Error>& errors);
+
+/// Meshes one drawing with its joint masks; an unpainted mask is proposed from the neighbouring
+/// drawing in `drawings` (from loadDrawings()).
+Expected<PartViewMesh> meshPartView(const Project& project, const std::filesystem::path& projectFile, int part,
+                                    View view, const std::vector<std::optional<Image>>& drawings,
+                                    const AlphaMeshParams& params);
 
 /// Meshes every present drawing. Unpainted joint masks are replaced by proposals (the overlap
 /// with the neighbouring view's drawing on the canvas). `progress(done, total)` may return false

@@ -23,5 +23,8 @@ inline constexpr int kMaxPinsPerPart = 4096;
 inline constexpr std::size_t kMaxStringBytes = 4096;
 /// Canvas side limit (same as images: a drawing cannot be larger than a canvas we could draw).
 inline constexpr int kMaxCanvasSide = kMaxImageSide;
+/// Build data (transitions): file size, and elements per array (vertices, triangles, entries).
+inline constexpr std::uint64_t kMaxTransitionFileBytes = 256ull << 20;
+inline constexpr std::uint64_t kMaxTransitionArrayElements = 8ull << 20;
 
 }  // namespace standee::limits

@@ -1,0 +1,61 @@
+// Building a whole character (what `standee-cli build` and the editor run): every part's eight
+// transitions, on two threads, with progress and cancellation, cached by content hash in the
+// build folder beside the project (`<project stem>.build/`), so that repainting one drawing or
+// mask rebuilds only the transitions that use that drawing.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "standee/authoring/alpha_mesh.h"
+#include "standee/authoring/transition_build.h"
+#include "standee/runtime/project.h"
+
+namespace standee::authoring {
+
+struct ProjectBuildParams {
+  AlphaMeshParams mesh;
+  TransitionBuildParams transition;
+  int threads = 2;         ///< Worker threads (the machines we target have two cores).
+  bool useCache = true;    ///< Reuse cached transitions whose inputs are unchanged.
+  bool writeCache = true;  ///< Write the build folder (off: build in memory only).
+};
+
+struct BuiltTransition {
+  int part = 0;
+  View from = View::Front;
+  View to = View::FrontRight;
+  std::string key;      ///< Content hash of everything the transition depends on.
+  bool reused = false;  ///< Loaded from the build folder instead of rebuilt.
+  TransitionData data;
+  TransitionReport report;
+};
+
+struct ProjectBuild {
+  std::vector<BuiltTransition> transitions;  ///< Part-major, from = front .. front_left.
+  std::vector<Error> errors;                 ///< Drawings or masks that could not be read or meshed.
+  std::vector<Warning> issues;               ///< Region and pin problems an artist should look at.
+  bool cancelled = false;
+  int rebuilt = 0;
+  int reused = 0;
+  double milliseconds = 0;  ///< Wall time of the whole build.
+};
+
+/// `<folder>/<stem>.build` for `<folder>/<stem>.json`.
+std::filesystem::path buildFolderFor(const std::filesystem::path& projectFile);
+
+/// Builds every transition of the project. `progress(done, total)` is called from the calling
+/// thread; returning false cancels (the result then holds what was finished, and nothing already
+/// in the build folder is removed). A drawing that cannot be read or meshed is reported in
+/// `errors` and its transitions fall back to cross-fades (or fades), so the rest still builds.
+ProjectBuild buildProject(const Project& project, const std::filesystem::path& projectFile,
+                          const ProjectBuildParams& params, const std::function<bool(int, int)>& progress = {});
+
+/// The `build --report` entry of one transition, and back (for cached transitions).
+nlohmann::ordered_json transitionReportJson(const TransitionReport& report);
+TransitionReport transitionReportFromJson(const nlohmann::ordered_json& json);
+
+}  // namespace standee::authoring

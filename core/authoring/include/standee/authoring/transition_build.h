@@ -1,0 +1,85 @@
+// View transitions (product.md §2.1 steps 3-4, §2.3, §2.4; paper §3, Algorithm 1): from the
+// meshes of two neighbouring drawings of a part to the runtime's TransitionData, with a report.
+//
+// The morph domain is the source drawing's joint region (toward the target view). Its outline is
+// matched to the target's joint outline by arc length with the best cyclic offset (shapes centred
+// and scaled alike), optionally pinned by the artist. Both meshes are then refined on the joint
+// outline so that the two outlines have the same vertices one to one: every target outline vertex
+// is a morph vertex at t = 1 and every source outline vertex one at t = 0. So t = 0 and t = 1
+// reproduce the two drawings, and the margins of both drawings share the morph's seam vertices
+// (no crack or overlap for any t). The keyframe map is fitted and certified by the BDH engine;
+// what cannot be certified falls back to a cross-fade, reported with the reason.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "standee/authoring/alpha_mesh.h"
+#include "standee/authoring/bdh_build.h"
+#include "standee/runtime/transition.h"
+
+namespace standee::authoring {
+
+/// One drawing's side of a transition.
+struct TransitionSide {
+  const DrawingMesh* mesh = nullptr;  ///< Its mesh (drawing pixels); null = the part is absent there.
+  int slot = 0;                       ///< Which RegionSplit (joint mask) faces the other view.
+  Vec2 placement;                     ///< Canvas position of the drawing's top-left pixel.
+  int width = 0, height = 0;          ///< Drawing size, pixels.
+  std::string label;                  ///< "head/front", for messages.
+};
+
+/// A correspondence pin oriented for this transition: a point of the source drawing and the point
+/// of the target drawing it must meet, both in their drawing pixels.
+struct TransitionPin {
+  Vec2 source;
+  Vec2 target;
+};
+
+struct TransitionBuildParams {
+  BdhBuildParams bdh = defaultBdhParams();
+  int alignmentSamples = 256;    ///< Samples per outline for the cyclic-offset search.
+  double snapPx = 0.05;          ///< Outline points closer than this share one vertex.
+  int statisticsSteps = 100;     ///< The report samples t = 0, 1/N, ..., 1.
+  double characterHeightPx = 0;  ///< Canvas height of the character, for the seam gap at 1024 px (0: unscaled).
+
+  static BdhBuildParams defaultBdhParams() {
+    BdhBuildParams p;
+    p.reproduceInputKeyframes = true;
+    return p;
+  }
+};
+
+/// Per transition: what the build did and measured (the `build --report` entry).
+struct TransitionReport {
+  std::string part;
+  View from = View::Front;
+  View to = View::FrontRight;
+  TransitionKind kind = TransitionKind::Hidden;
+  bool certified = false;
+  std::string reason;  ///< Why it is not a morph (fallbacks), empty otherwise.
+  std::vector<Warning> warnings;
+  int morphVertices = 0, morphTriangles = 0, marginVertices = 0;
+  FitResidual residual;          ///< Keyframe 1 fit, relative to the joint size.
+  DistortionStats envelope;      ///< Keyframe bounds (both certified maps on the dense boundary samples).
+  DistortionStats meshEnvelope;  ///< Per triangle at t = 0 and t = 1 (what the frames are compared with).
+  DistortionStats sampled;       ///< Per triangle of the morph over all sampled t.
+  int flippedTriangles = 0;      ///< Largest number of flipped morph or margin triangles at any sampled t.
+  int flippedFrames = 0;         ///< Sampled t with at least one flip.
+  double envelopeExcess = 0;     ///< Largest relative excess of the sampled k, sigma1, 1/sigma2 over meshEnvelope.
+  double seamGapPx = 0;          ///< Largest gap between a margin's seam edge and the morph outline (canvas px).
+  double seamGap1024Px = 0;      ///< The same at 1024 px character height.
+  double milliseconds = 0;       ///< Build time (correspondence, refinement, fit, precompute), not the statistics.
+};
+
+struct TransitionBuild {
+  TransitionData data;
+  TransitionReport report;
+};
+
+/// Builds the transition source -> target. Never fails: what cannot be morphed is a reported
+/// cross-fade; an absent side gives a fade (or nothing).
+TransitionBuild buildTransition(const TransitionSide& source, const TransitionSide& target,
+                                const std::vector<TransitionPin>& pins, const TransitionBuildParams& params);
+
+}  // namespace standee::authoring

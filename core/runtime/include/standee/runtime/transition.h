@@ -1,0 +1,153 @@
+// One view transition of one part (product.md §1 zones, §2.2 step 2, §2.3, §2.4): the
+// precomputed data (asset, read-only, shareable) and its per-frame evaluation (per instance,
+// allocation-free) into draw data that a renderer or the software rasterizer consumes.
+//
+// A transition runs from view `from` (t = 0) to view `to` = nextView(from) (t = 1). Walking the
+// other way evaluates the same transition at the same t, so the picture depends on t alone.
+//
+// Kinds:
+//  * Morph: the joint region of the source drawing morphs (BDH) onto the joint region of the
+//    target drawing; the source's margins ride on it and are cut where m > 1 - t, the target's
+//    margins are glued to it and shown where m <= t. Joint vertices carry UVs into both drawings
+//    and the fragment cross-dissolves by t.
+//  * CrossFade: the fallback when no certified morph exists (reported by the build, never silent).
+//  * FadeOut / FadeIn: the part is absent in the target / source view.
+//  * Hidden: absent in both.
+//
+// Frame: canvas pixels (x right, y down), the frame of the project.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "standee/runtime/expected.h"
+#include "standee/runtime/project.h"
+#include "standee/runtime/shape_interpolation.h"
+
+namespace standee {
+
+enum class TransitionKind : std::uint8_t { Morph = 0, CrossFade = 1, FadeOut = 2, FadeIn = 3, Hidden = 4 };
+std::string_view transitionKindName(TransitionKind kind);
+
+/// The margins of one drawing for one transition, glued to the morph along the seam.
+struct MarginLayer {
+  Eigen::MatrixX2d rest;       ///< #M canvas positions in the drawing's own view.
+  Eigen::MatrixX2d uv;         ///< #M drawing pixels (rest - placement).
+  Eigen::VectorXd cut;         ///< #M margin coordinate m in [0, 1] (0 at the seam).
+  Eigen::MatrixX3i triangles;  ///< Into the layer's vertices.
+  /// #M: the morph vertex this vertex is glued to (it is the same point for every t), or -1.
+  Eigen::VectorXi glue;
+  /// Free (unglued) vertices follow the best similarity of the glued ones plus a harmonic
+  /// extension of the glued vertices' residual: L_ff h = -L_fg r, L the cotangent Laplacian on
+  /// the rest positions, lightly regularised so pieces without a seam stay rigid. Entries use
+  /// free indices (rank among the unglued vertices) and glued indices (rank among the glued).
+  std::vector<SparseSpdSolver::Entry> freeLaplacian;  ///< L_ff (+ regularisation), lower triangle or full.
+  std::vector<SparseSpdSolver::Entry> coupling;       ///< L_fg: row = free rank, col = glued rank.
+
+  [[nodiscard]] int vertexCount() const { return static_cast<int>(rest.rows()); }
+};
+
+/// Everything the runtime needs for one transition of one part.
+struct TransitionData {
+  TransitionKind kind = TransitionKind::Hidden;
+  std::string reason;  ///< Why this is not a Morph (empty for Morph, or for Fade/Hidden by absence).
+  // The two drawings (for fades, cross-fades and the quads outside the zones).
+  Vec2 sourcePlacement, targetPlacement;
+  int sourceWidth = 0, sourceHeight = 0, targetWidth = 0, targetHeight = 0;
+  // Morph only.
+  Eigen::MatrixX3i morphTriangles;  ///< Domain triangles (same orientation as the drawing mesh).
+  Eigen::MatrixX2d morphUvSource;   ///< #V source drawing pixels (= rest position - source placement).
+  Eigen::MatrixX2d morphUvTarget;   ///< #V target drawing pixels (= t = 1 position - target placement).
+  BdhTransition bdh;                ///< Domain = morph rest positions in canvas pixels.
+  MarginLayer sourceMargin;         ///< Disappearing margins (source drawing).
+  MarginLayer targetMargin;         ///< Appearing margins (target drawing).
+
+  [[nodiscard]] int morphVertexCount() const { return static_cast<int>(morphUvSource.rows()); }
+};
+
+/// What one layer of a part's draw data is.
+enum class LayerKind : std::uint8_t {
+  Morph = 0,          ///< Both textures, blended by `blend`.
+  SourceMargin = 1,   ///< Source texture, kept where m <= cutThreshold.
+  TargetMargin = 2,   ///< Target texture, kept where m <= cutThreshold.
+  SourceDrawing = 3,  ///< The whole source drawing as a quad (fades and cross-fades).
+  TargetDrawing = 4,
+};
+
+/// A renderer vertex: canvas position, UVs in source and target drawing pixels, margin coordinate.
+struct TransitionVertex {
+  float x, y;
+  float u0, v0;
+  float u1, v1;
+  float m;
+};
+
+struct TransitionLayer {
+  LayerKind kind = LayerKind::Morph;
+  int firstIndex = 0;  ///< Into TransitionFrame::indices.
+  int indexCount = 0;
+  float blend = 0;         ///< Weight of the target texture (Morph).
+  float opacity = 1;       ///< Multiplies the layer's alpha.
+  float cutThreshold = 1;  ///< Fragments with m > cutThreshold are discarded; the layer is hidden if <= 0.
+  [[nodiscard]] bool visible() const { return indexCount > 0 && opacity > 0 && cutThreshold > 0; }
+};
+
+/// Draw data of one part at one t. Sized once for its transition (TransitionEvaluator::makeFrame);
+/// evaluate() then only overwrites it. Layers are in drawing order (first drawn first).
+struct TransitionFrame {
+  std::vector<TransitionVertex> vertices;
+  std::vector<std::uint32_t> indices;
+  std::vector<TransitionLayer> layers;
+  double t = 0;
+};
+
+/// Checks sizes and indices of `data` (a package or cache file may be hostile). `file` names it.
+Status validateTransition(const TransitionData& data, const std::string& file);
+
+/// Per-instance evaluation of one transition. Construction is precompute (factorizations);
+/// evaluate() allocates nothing. Not thread-safe on one object; share the TransitionData instead.
+class TransitionEvaluator {
+ public:
+  /// `data` must have passed validateTransition(); it must outlive the evaluator.
+  explicit TransitionEvaluator(const TransitionData& data);
+  ~TransitionEvaluator();
+  TransitionEvaluator(const TransitionEvaluator&) = delete;
+  TransitionEvaluator& operator=(const TransitionEvaluator&) = delete;
+
+  /// A frame with the right sizes, indices and layers for this transition.
+  [[nodiscard]] TransitionFrame makeFrame() const;
+  /// Writes the draw data at t (clamped to [0, 1]) into `frame` (from makeFrame()). No allocation.
+  void evaluate(double t, TransitionFrame& frame);
+  /// Morph vertex positions of the last evaluate() (#V x 2, canvas pixels); empty if not a Morph.
+  [[nodiscard]] const Eigen::MatrixX2d& morphPositions() const { return morph_; }
+  /// Positions of a margin layer's vertices from the last evaluate() (0 = source, 1 = target).
+  [[nodiscard]] const Eigen::MatrixX2d& marginPositions(int layer) const { return margins_[layer].positions; }
+  [[nodiscard]] const TransitionData& data() const { return data_; }
+  /// The BDH interpolator (analytic field statistics of the last frame); null if not a Morph.
+  [[nodiscard]] const BdhInterpolator* interpolator() const { return interpolator_.get(); }
+
+ private:
+  struct MarginState {
+    const MarginLayer* layer = nullptr;
+    std::vector<int> freeVertex;   // free rank -> vertex
+    std::vector<int> gluedVertex;  // glued rank -> vertex
+    Eigen::VectorXcd reference;    // glued rank -> morph position at the layer's own keyframe
+    SparseSpdSolver solver;
+    std::vector<std::complex<double>> rhs;       // free ranks
+    std::vector<std::complex<double>> residual;  // glued ranks
+    Eigen::MatrixX2d positions;
+    bool atEnd = false;  // reference keyframe: 0 for the source layer, 1 for the target layer
+  };
+  void placeMargin(MarginState& state);
+
+  const TransitionData& data_;
+  std::unique_ptr<BdhInterpolator> interpolator_;
+  Eigen::MatrixX2d morph_;
+  MarginState margins_[2];
+};
+
+}  // namespace standee

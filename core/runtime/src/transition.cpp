@@ -1,0 +1,356 @@
+#include "standee/runtime/transition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace standee {
+
+using Complex = std::complex<double>;
+
+std::string_view transitionKindName(TransitionKind kind) {
+  switch (kind) {
+    case TransitionKind::Morph:
+      return "morph";
+    case TransitionKind::CrossFade:
+      return "cross-fade";
+    case TransitionKind::FadeOut:
+      return "fade-out";
+    case TransitionKind::FadeIn:
+      return "fade-in";
+    case TransitionKind::Hidden:
+      return "hidden";
+  }
+  return "?";
+}
+
+// [SECTION] Validation --------------------------------------------------------------------------
+
+namespace {
+
+template <class Matrix>
+bool allFinite(const Matrix& m) {
+  return m.size() == 0 || m.allFinite();
+}
+
+// Index arrays of a triangle list: every index in [0, count).
+bool trianglesInRange(const Eigen::MatrixX3i& triangles, int count) {
+  return triangles.size() == 0 || (triangles.minCoeff() >= 0 && triangles.maxCoeff() < count);
+}
+
+// True if the edges connect all `count` vertices.
+bool connected(const Eigen::MatrixX2i& edges, int count) {
+  std::vector<int> parent(static_cast<std::size_t>(count));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {
+      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+      v = parent[static_cast<std::size_t>(v)];
+    }
+    return v;
+  };
+  int pieces = count;
+  for (Eigen::Index e = 0; e < edges.rows(); ++e) {
+    const int a = find(edges(e, 0)), b = find(edges(e, 1));
+    if (a != b) {
+      parent[static_cast<std::size_t>(a)] = b;
+      --pieces;
+    }
+  }
+  return pieces == 1;
+}
+
+Status checkBdh(const BdhTransition& b, int vertexCount, const std::string& file) {
+  auto bad = [&](const std::string& what) { return Error{file, "morph", what}; };
+  const int nv = b.vertexCount;
+  if (nv != vertexCount)
+    return bad("the BDH data has " + std::to_string(nv) + " vertices, the morph mesh " + std::to_string(vertexCount));
+  if (nv < 3) return bad("the morph has fewer than 3 vertices");
+  const Eigen::Index ns = b.sampleLogAbs0.size();
+  if (b.vertexWeight.size() != nv || b.keyframe0.size() != nv || b.keyframe1.size() != nv ||
+      b.edgeDelta.size() != b.edges.rows() || b.second0.size() != nv || b.second1.size() != nv ||
+      b.sampleSecond0.size() != ns || b.sampleSecond1.size() != ns || b.sampleLogAbs1.size() != ns) {
+    return bad("array sizes of the BDH data do not match");
+  }
+  if (b.variant == BdhVariant::kMetric) {
+    if (b.segments < 1 || b.segments > 4096 || b.degree < 1 || b.degree >= kMaxBdhNodesPerSegment) {
+      return bad("metric interpolation grid out of range");
+    }
+    const Eigen::Index nodes = static_cast<Eigen::Index>(b.segments) * b.degree + 1;
+    if (b.logNodes.rows() != nv || b.logNodes.cols() != nodes || b.sampleLogAbsNodes.rows() != ns ||
+        b.sampleLogAbsNodes.cols() != nodes) {
+      return bad("metric node arrays have the wrong size");
+    }
+  } else if (b.log0.size() != nv || b.log1.size() != nv) {
+    return bad("log arrays have the wrong size");
+  }
+  if (b.edges.rows() < nv - 1 || (b.edges.size() > 0 && (b.edges.minCoeff() < 0 || b.edges.maxCoeff() >= nv))) {
+    return bad("edge indices out of range");
+  }
+  for (Eigen::Index e = 0; e < b.edges.rows(); ++e) {
+    if (b.edges(e, 0) == b.edges(e, 1)) return bad("an edge joins a vertex to itself");
+  }
+  if (!connected(b.edges, nv)) return bad("the morph mesh is not connected");
+  if (!allFinite(b.edgeDelta) || !allFinite(b.vertexWeight) || !allFinite(b.log0) || !allFinite(b.log1) ||
+      !allFinite(b.second0) || !allFinite(b.second1) || !allFinite(b.logNodes) || !allFinite(b.sampleLogAbs0) ||
+      !allFinite(b.sampleLogAbs1) || !allFinite(b.sampleSecond0) || !allFinite(b.sampleSecond1) ||
+      !allFinite(b.sampleLogAbsNodes) || !allFinite(b.keyframe0) || !allFinite(b.keyframe1) ||
+      !std::isfinite(b.boundK) || !std::isfinite(b.boundSigma1) || !std::isfinite(b.boundSigma2)) {
+    return bad("a BDH value is not a finite number");
+  }
+  return Done{};
+}
+
+Status checkMargin(const MarginLayer& m, int morphVertices, const std::string& file, const std::string& where) {
+  auto bad = [&](const std::string& what) { return Error{file, where, what}; };
+  const int n = m.vertexCount();
+  if (m.uv.rows() != n || m.cut.size() != n || m.glue.size() != n) return bad("array sizes do not match");
+  if (!trianglesInRange(m.triangles, n)) return bad("a triangle index is out of range");
+  if (!allFinite(m.rest) || !allFinite(m.uv) || !allFinite(m.cut)) return bad("a value is not a finite number");
+  int glued = 0;
+  for (int v = 0; v < n; ++v) {
+    if (m.glue[v] < -1 || m.glue[v] >= morphVertices) return bad("a seam vertex is glued to no morph vertex");
+    if (m.glue[v] >= 0) ++glued;
+  }
+  const int free = n - glued;
+  for (const auto& e : m.freeLaplacian) {
+    if (e.row < 0 || e.row >= free || e.col < 0 || e.col >= free || !std::isfinite(e.value)) {
+      return bad("a Laplacian entry is out of range");
+    }
+  }
+  for (const auto& e : m.coupling) {
+    if (e.row < 0 || e.row >= free || e.col < 0 || e.col >= glued || !std::isfinite(e.value)) {
+      return bad("a coupling entry is out of range");
+    }
+  }
+  return Done{};
+}
+
+}  // namespace
+
+Status validateTransition(const TransitionData& d, const std::string& file) {
+  if (static_cast<int>(d.kind) > static_cast<int>(TransitionKind::Hidden)) return Error{file, "kind", "unknown kind"};
+  const bool needSource = d.kind != TransitionKind::FadeIn && d.kind != TransitionKind::Hidden;
+  const bool needTarget = d.kind != TransitionKind::FadeOut && d.kind != TransitionKind::Hidden;
+  if ((needSource && (d.sourceWidth <= 0 || d.sourceHeight <= 0)) ||
+      (needTarget && (d.targetWidth <= 0 || d.targetHeight <= 0))) {
+    return Error{file, "drawings", "a drawing size is not positive"};
+  }
+  if (!std::isfinite(d.sourcePlacement.x) || !std::isfinite(d.sourcePlacement.y) ||
+      !std::isfinite(d.targetPlacement.x) || !std::isfinite(d.targetPlacement.y)) {
+    return Error{file, "drawings", "a placement is not a finite number"};
+  }
+  if (d.kind != TransitionKind::Morph) return Done{};
+  const int nv = d.morphVertexCount();
+  if (d.morphUvTarget.rows() != nv || d.morphTriangles.rows() == 0 || !trianglesInRange(d.morphTriangles, nv) ||
+      !allFinite(d.morphUvSource) || !allFinite(d.morphUvTarget)) {
+    return Error{file, "morph", "the morph mesh is malformed"};
+  }
+  if (Status s = checkBdh(d.bdh, nv, file); !s) return s;
+  if (Status s = checkMargin(d.sourceMargin, nv, file, "source margin"); !s) return s;
+  if (Status s = checkMargin(d.targetMargin, nv, file, "target margin"); !s) return s;
+  return Done{};
+}
+
+// [SECTION] Evaluation --------------------------------------------------------------------------
+
+TransitionEvaluator::TransitionEvaluator(const TransitionData& data) : data_(data) {
+  if (data_.kind != TransitionKind::Morph) return;
+  interpolator_ = std::make_unique<BdhInterpolator>(data_.bdh);
+  morph_.resize(data_.morphVertexCount(), 2);
+  const MarginLayer* layers[2] = {&data_.sourceMargin, &data_.targetMargin};
+  for (int i = 0; i < 2; ++i) {
+    MarginState& s = margins_[i];
+    s.layer = layers[i];
+    s.atEnd = i == 1;
+    const MarginLayer& m = *s.layer;
+    for (int v = 0; v < m.vertexCount(); ++v) (m.glue[v] >= 0 ? s.gluedVertex : s.freeVertex).push_back(v);
+    s.positions = m.rest;
+    s.rhs.assign(s.freeVertex.size(), Complex());
+    s.residual.assign(s.gluedVertex.size(), Complex());
+    if (!s.freeVertex.empty() && !s.gluedVertex.empty()) {
+      const bool factored = s.solver.factor(static_cast<int>(s.freeVertex.size()), m.freeLaplacian);
+      STANDEE_ASSERT(factored, "standee::TransitionEvaluator(): margin Laplacian is not positive definite");
+    }
+  }
+}
+
+TransitionEvaluator::~TransitionEvaluator() = default;
+
+namespace {
+
+void appendQuad(TransitionFrame& f, LayerKind kind, Vec2 placement, int width, int height) {
+  const auto base = static_cast<std::uint32_t>(f.vertices.size());
+  const float w = static_cast<float>(width), h = static_cast<float>(height);
+  const float x = static_cast<float>(placement.x), y = static_cast<float>(placement.y);
+  for (auto [u, v] : {std::pair{0.f, 0.f}, {w, 0.f}, {w, h}, {0.f, h}})
+    f.vertices.push_back({x + u, y + v, u, v, u, v, 0.f});
+  TransitionLayer layer;
+  layer.kind = kind;
+  layer.firstIndex = static_cast<int>(f.indices.size());
+  layer.indexCount = 6;
+  for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) f.indices.push_back(base + i);
+  f.layers.push_back(layer);
+}
+
+void appendTriangles(TransitionFrame& f, LayerKind kind, const Eigen::MatrixX3i& triangles, std::uint32_t base) {
+  TransitionLayer layer;
+  layer.kind = kind;
+  layer.firstIndex = static_cast<int>(f.indices.size());
+  layer.indexCount = static_cast<int>(triangles.size());
+  for (Eigen::Index r = 0; r < triangles.rows(); ++r) {
+    for (int c = 0; c < 3; ++c) f.indices.push_back(base + static_cast<std::uint32_t>(triangles(r, c)));
+  }
+  f.layers.push_back(layer);
+}
+
+}  // namespace
+
+TransitionFrame TransitionEvaluator::makeFrame() const {
+  TransitionFrame f;
+  const TransitionData& d = data_;
+  switch (d.kind) {
+    case TransitionKind::Morph: {
+      const int nv = d.morphVertexCount();
+      const int ns = d.sourceMargin.vertexCount(), nt = d.targetMargin.vertexCount();
+      f.vertices.resize(static_cast<std::size_t>(nv + ns + nt));
+      // Static attributes: UVs and margin coordinates.
+      for (int v = 0; v < nv; ++v) {
+        f.vertices[static_cast<std::size_t>(v)] = {0.f,
+                                                   0.f,
+                                                   static_cast<float>(d.morphUvSource(v, 0)),
+                                                   static_cast<float>(d.morphUvSource(v, 1)),
+                                                   static_cast<float>(d.morphUvTarget(v, 0)),
+                                                   static_cast<float>(d.morphUvTarget(v, 1)),
+                                                   0.f};
+      }
+      const MarginLayer* layers[2] = {&d.sourceMargin, &d.targetMargin};
+      int base = nv;
+      for (const MarginLayer* m : layers) {
+        for (int v = 0; v < m->vertexCount(); ++v) {
+          const float u = static_cast<float>(m->uv(v, 0)), w = static_cast<float>(m->uv(v, 1));
+          f.vertices[static_cast<std::size_t>(base + v)] = {0.f, 0.f, u, w, u, w, static_cast<float>(m->cut[v])};
+        }
+        base += m->vertexCount();
+      }
+      appendTriangles(f, LayerKind::SourceMargin, d.sourceMargin.triangles, static_cast<std::uint32_t>(nv));
+      appendTriangles(f, LayerKind::TargetMargin, d.targetMargin.triangles, static_cast<std::uint32_t>(nv + ns));
+      appendTriangles(f, LayerKind::Morph, d.morphTriangles, 0);
+      break;
+    }
+    case TransitionKind::CrossFade:
+      appendQuad(f, LayerKind::SourceDrawing, d.sourcePlacement, d.sourceWidth, d.sourceHeight);
+      appendQuad(f, LayerKind::TargetDrawing, d.targetPlacement, d.targetWidth, d.targetHeight);
+      break;
+    case TransitionKind::FadeOut:
+      appendQuad(f, LayerKind::SourceDrawing, d.sourcePlacement, d.sourceWidth, d.sourceHeight);
+      break;
+    case TransitionKind::FadeIn:
+      appendQuad(f, LayerKind::TargetDrawing, d.targetPlacement, d.targetWidth, d.targetHeight);
+      break;
+    case TransitionKind::Hidden:
+      break;
+  }
+  return f;
+}
+
+void TransitionEvaluator::placeMargin(MarginState& s) {
+  const MarginLayer& m = *s.layer;
+  const auto glued = static_cast<Eigen::Index>(s.gluedVertex.size());
+  auto restOf = [&](int v) { return Complex(m.rest(v, 0), m.rest(v, 1)); };
+  auto morphOf = [&](int g) { return Complex(morph_(g, 0), morph_(g, 1)); };
+  // Best similarity z -> alpha (z - restMean) + nowMean of the anchors: the glued vertices, or,
+  // for a layer that touches no seam, the whole morph at the layer's own keyframe.
+  Complex restMean, nowMean;
+  const Eigen::MatrixX2d& keyUv = s.atEnd ? data_.morphUvTarget : data_.morphUvSource;
+  const Vec2 keyPlacement = s.atEnd ? data_.targetPlacement : data_.sourcePlacement;
+  auto anchorRest = [&](Eigen::Index i) {
+    if (glued > 0) return restOf(s.gluedVertex[static_cast<std::size_t>(i)]);
+    return Complex(keyUv(i, 0) + keyPlacement.x, keyUv(i, 1) + keyPlacement.y);
+  };
+  auto anchorNow = [&](Eigen::Index i) {
+    if (glued > 0) return morphOf(m.glue[s.gluedVertex[static_cast<std::size_t>(i)]]);
+    return morphOf(static_cast<int>(i));
+  };
+  const Eigen::Index anchors = glued > 0 ? glued : morph_.rows();
+  for (Eigen::Index i = 0; i < anchors; ++i) {
+    restMean += anchorRest(i);
+    nowMean += anchorNow(i);
+  }
+  restMean /= static_cast<double>(anchors);
+  nowMean /= static_cast<double>(anchors);
+  Complex num;
+  double den = 0;
+  for (Eigen::Index i = 0; i < anchors; ++i) {
+    const Complex r = anchorRest(i) - restMean;
+    num += std::conj(r) * (anchorNow(i) - nowMean);
+    den += std::norm(r);
+  }
+  const Complex alpha = den > 1e-12 ? num / den : Complex(1.0, 0.0);
+  auto similarity = [&](Complex z) { return alpha * (z - restMean) + nowMean; };
+  for (std::size_t i = 0; i < s.gluedVertex.size(); ++i) {
+    const int v = s.gluedVertex[i];
+    const Complex now = morphOf(m.glue[v]);
+    s.residual[i] = now - similarity(restOf(v));
+    s.positions(v, 0) = now.real();
+    s.positions(v, 1) = now.imag();
+  }
+  if (s.freeVertex.empty()) return;
+  std::fill(s.rhs.begin(), s.rhs.end(), Complex());
+  if (glued > 0) {
+    for (const auto& e : m.coupling) {
+      s.rhs[static_cast<std::size_t>(e.row)] -= e.value * s.residual[static_cast<std::size_t>(e.col)];
+    }
+    s.solver.solveInPlace(s.rhs.data());
+  }
+  for (std::size_t i = 0; i < s.freeVertex.size(); ++i) {
+    const int v = s.freeVertex[i];
+    const Complex p = similarity(restOf(v)) + s.rhs[i];
+    s.positions(v, 0) = p.real();
+    s.positions(v, 1) = p.imag();
+  }
+}
+
+void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
+  frame.t = t;
+  const auto tf = static_cast<float>(t);
+  const TransitionData& d = data_;
+  switch (d.kind) {
+    case TransitionKind::Morph: {
+      interpolator_->evaluate(t, morph_);
+      for (MarginState& s : margins_) placeMargin(s);
+      const int nv = d.morphVertexCount();
+      for (int v = 0; v < nv; ++v) {
+        frame.vertices[static_cast<std::size_t>(v)].x = static_cast<float>(morph_(v, 0));
+        frame.vertices[static_cast<std::size_t>(v)].y = static_cast<float>(morph_(v, 1));
+      }
+      int base = nv;
+      for (const MarginState& s : margins_) {
+        for (Eigen::Index v = 0; v < s.positions.rows(); ++v) {
+          frame.vertices[static_cast<std::size_t>(base + v)].x = static_cast<float>(s.positions(v, 0));
+          frame.vertices[static_cast<std::size_t>(base + v)].y = static_cast<float>(s.positions(v, 1));
+        }
+        base += static_cast<int>(s.positions.rows());
+      }
+      frame.layers[0].cutThreshold = 1.f - tf;  // source margin disappears
+      frame.layers[1].cutThreshold = tf;        // target margin appears
+      frame.layers[2].blend = tf;
+      break;
+    }
+    case TransitionKind::CrossFade:
+      frame.layers[0].opacity = 1.f - tf;
+      frame.layers[1].opacity = tf;
+      break;
+    case TransitionKind::FadeOut:
+      frame.layers[0].opacity = 1.f - tf;
+      break;
+    case TransitionKind::FadeIn:
+      frame.layers[0].opacity = tf;
+      break;
+    case TransitionKind::Hidden:
+      break;
+  }
+}
+
+}  // namespace standee
