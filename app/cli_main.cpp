@@ -19,6 +19,7 @@
 #include "standee/runtime/image.h"
 #include "standee/runtime/project_json.h"
 
+#include <unistd.h>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -266,10 +267,10 @@ int runBuild(const Args& args) {
   const std::string* reportPath = parsed.option("--report");
   if (reportPath && isInput(*reportPath, {projectPath})) return 1;
   const auto build = standee::authoring::buildProject(loaded->project, projectPath, params, [](int done, int total) {
-    std::fprintf(stderr, "\rbuilding %d/%d", done, total);
+    if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\rbuilding %d/%d", done, total);
     return true;
   });
-  std::fprintf(stderr, "\n");
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   for (const auto& issue : build.issues) printDiagnostic("warning: ", issue);
   for (const auto& error : build.errors) printDiagnostic("", error);
   int morphs = 0, fallbacks = 0, fades = 0, flipped = 0;

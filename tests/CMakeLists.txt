@@ -60,6 +60,8 @@ standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_
                  LIBS standee_authoring)
 standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
 standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
+standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
+                 LIBS standee_authoring)
 
 # Benchmarks (Google Benchmark; not registered with CTest). Timing sanitized code means nothing,
 # so the sanitizer build skips them.

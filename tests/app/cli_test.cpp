@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "standee/authoring/atomic_file.h"
+#include "standee/authoring/project_files.h"
 #include "standee/runtime/image.h"
+#include "standee/runtime/project_json.h"
 #include "standee/runtime/views.h"
 #include "test_support.h"
 
@@ -166,15 +168,39 @@ TEST(Cli, MeshWritesAnObjAndAReport) {
   EXPECT_NE(test::readText(drawing).size(), 0u);
 }
 
-TEST(Cli, BuildMeshesEveryDrawingOfTheSample) {
+TEST(Cli, BuildWritesEveryTransitionAndReusesThemNextTime) {
   test::TempDir dir;
-  const auto result =
-      cli("build " + test::quoted(test::mannequinProject()) + " --report " + test::quoted(dir / "r.json"));
+  // The first three parts of the sample (the whole character is measured in the issue notes).
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir / "drawings",
+                        std::filesystem::copy_options::recursive);
+  auto loaded = standee::loadProject(test::mannequinProject());
+  ASSERT_TRUE(loaded.ok());
+  standee::Project project = loaded->project;
+  project.parts.resize(3);
+  ASSERT_TRUE(standee::authoring::saveProject(dir / "small.json", project).ok());
+  const auto result = cli("build " + test::quoted(dir / "small.json") + " --report " + test::quoted(dir / "r.json"));
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  EXPECT_TRUE(contains(result.output, "137 drawings meshed")) << result.output;
-  EXPECT_TRUE(contains(result.output, "0 inverted or degenerate triangles")) << result.output;
+  EXPECT_TRUE(contains(result.output, "24 transitions")) << result.output;
+  EXPECT_TRUE(contains(result.output, "24 rebuilt, 0 reused")) << result.output;
   const auto report = nlohmann::json::parse(test::readText(dir / "r.json"));
-  EXPECT_EQ(report["drawings"].size(), 137u);
+  ASSERT_EQ(report["transitions"].size(), 24u);
+  for (const auto& t : report["transitions"]) {
+    EXPECT_TRUE(t.contains("kind") && t.contains("certified") && t.contains("fitResidual") &&
+                t.contains("keyframeEnvelope") && t.contains("flippedTriangles") && t.contains("seamGap1024Px") &&
+                t.contains("milliseconds"))
+        << t.dump();
+    if (t["kind"] == "cross-fade") {
+      EXPECT_TRUE(t.contains("reason")) << t.dump();
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "small.build" / "transitions"));
+  const auto again = cli("build " + test::quoted(dir / "small.json"));
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(contains(again.output, "0 rebuilt, 24 reused")) << again.output;
+  // The report never overwrites the project.
+  EXPECT_NE(cli("build " + test::quoted(dir / "small.json") + " --report " + test::quoted(dir / "small.json")).exitCode,
+            0);
+  EXPECT_TRUE(standee::loadProject(dir / "small.json").ok());
 }
 
 TEST(Cli, InterpolateWritesEveryStepAndRefusesNonInjectiveInput) {

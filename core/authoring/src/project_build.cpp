@@ -44,7 +44,9 @@ void hashTransitionParams(ContentHash& h, const TransitionBuildParams& p) {
   h.add(b.metricTimeTolerance).add(static_cast<std::int64_t>(b.metricMaxSegments));
   h.add(static_cast<std::int64_t>(b.useRho ? (*b.useRho ? 1 : 0) : 2)).add(b.boundSlack);
   h.add(static_cast<std::int64_t>(b.extraTurns)).add(static_cast<std::int64_t>(b.reproduceInputKeyframes));
-  h.add(static_cast<std::int64_t>(p.alignmentSamples)).add(p.snapPx).add(static_cast<std::int64_t>(p.statisticsSteps));
+  h.add(static_cast<std::int64_t>(p.alignmentSamples))
+      .add(p.snapFraction)
+      .add(static_cast<std::int64_t>(p.statisticsSteps));
   h.add(p.characterHeightPx);
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <set>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -75,8 +76,141 @@ TriMesh2 submesh(const WorkMesh& w, bool wantJoint, std::vector<int>& toLocal, s
   return m;
 }
 
-// Finds the joint outline of `w` (the joint must be a topological disk). Fills loop and param.
+double cross(Complex a, Complex b) { return a.real() * b.imag() - a.imag() * b.real(); }
+
+// Ear-clipping triangulation of a simple polygon given CCW (positive area); appends triangles of
+// vertex indices. Returns false if the polygon is not simple enough to clip.
+bool earClip(const std::vector<Complex>& position, std::vector<int> polygon, std::vector<std::array<int, 3>>& out) {
+  auto at = [&](int v) { return position[static_cast<std::size_t>(v)]; };
+  while (polygon.size() > 3) {
+    const std::size_t n = polygon.size();
+    bool clipped = false;
+    for (std::size_t i = 0; i < n && !clipped; ++i) {
+      const int a = polygon[(i + n - 1) % n], b = polygon[i], c = polygon[(i + 1) % n];
+      const Complex pa = at(a), pb = at(b), pc = at(c);
+      if (cross(pb - pa, pc - pa) <= 1e-12) continue;  // reflex or flat
+      bool empty = true;
+      for (std::size_t j = 0; j < n && empty; ++j) {
+        const int v = polygon[j];
+        if (v == a || v == b || v == c) continue;
+        const Complex p = at(v);
+        empty = !(cross(pb - pa, p - pa) >= 0 && cross(pc - pb, p - pb) >= 0 && cross(pa - pc, p - pc) >= 0);
+      }
+      if (!empty) continue;
+      out.push_back({a, b, c});
+      polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+    }
+    if (!clipped) return false;
+  }
+  if (polygon.size() == 3) out.push_back({polygon[0], polygon[1], polygon[2]});
+  return true;
+}
+
+// Boundary loops of the triangles selected by `keep` (interior on the left); false if a vertex
+// has two outgoing boundary edges (regions touching at a point).
+bool boundaryLoops(const WorkMesh& w, const std::vector<bool>& keep, std::vector<std::vector<int>>& loops) {
+  std::map<std::pair<int, int>, int> directed;
+  for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+    if (!keep[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      ++directed[{w.triangles[f][static_cast<std::size_t>(k)], w.triangles[f][static_cast<std::size_t>((k + 1) % 3)]}];
+    }
+  }
+  std::map<int, int> next;
+  for (const auto& [edge, count] : directed) {
+    if (directed.count({edge.second, edge.first})) continue;
+    if (next.count(edge.first)) return false;
+    next[edge.first] = edge.second;
+  }
+  std::set<int> seen;
+  for (const auto& [start, unused] : next) {
+    if (seen.count(start)) continue;
+    std::vector<int> loop;
+    for (int v = start; !seen.count(v);) {
+      seen.insert(v);
+      loop.push_back(v);
+      const auto it = next.find(v);
+      if (it == next.end()) return false;
+      v = it->second;
+    }
+    loops.push_back(std::move(loop));
+  }
+  return true;
+}
+
+double loopArea(const WorkMesh& w, const std::vector<int>& loop) {
+  double a = 0;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    a += cross(w.position[static_cast<std::size_t>(loop[i])],
+               w.position[static_cast<std::size_t>(loop[(i + 1) % loop.size()])]);
+  }
+  return 0.5 * a;
+}
+
+// Makes the joint region a disk, which the BDH engine needs. Two kinds of holes:
+//  * holes of the whole drawing (transparent, as where another part covers it) are filled with
+//    joint triangles; they are drawn with the morph but sample transparent texels, so the picture
+//    is unchanged;
+//  * margin islands enclosed by the joint (seen in this view, hidden in the other, with no outside
+//    edge to slide toward) become joint: they morph and cross-dissolve with it.
+void fillJointHoles(WorkMesh& w) {
+  for (int round = 0; round < 4; ++round) {
+    std::vector<std::vector<int>> loops;
+    if (!boundaryLoops(w, w.joint, loops) || loops.size() < 2) return;
+    std::map<std::pair<int, int>, int> triangleOf;  // directed edge -> triangle
+    for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        triangleOf[{w.triangles[f][static_cast<std::size_t>(k)],
+                    w.triangles[f][static_cast<std::size_t>((k + 1) % 3)]}] = static_cast<int>(f);
+      }
+    }
+    std::size_t outer = 0;
+    for (std::size_t i = 1; i < loops.size(); ++i) {
+      if (loopArea(w, loops[i]) > loopArea(w, loops[outer])) outer = i;
+    }
+    bool changed = false;
+    for (std::size_t i = 0; i < loops.size(); ++i) {
+      const std::vector<int>& loop = loops[i];
+      if (i == outer || loopArea(w, loop) >= 0) continue;  // holes run clockwise
+      std::vector<int> seeds;
+      for (std::size_t k = 0; k < loop.size(); ++k) {
+        const auto it = triangleOf.find({loop[(k + 1) % loop.size()], loop[k]});
+        if (it != triangleOf.end()) seeds.push_back(it->second);
+      }
+      if (seeds.empty()) {
+        std::vector<int> polygon(loop.rbegin(), loop.rend());
+        std::vector<std::array<int, 3>> pieces;
+        if (!earClip(w.position, polygon, pieces)) continue;
+        for (const auto& t : pieces) {
+          w.triangles.push_back(t);
+          w.joint.push_back(true);
+        }
+        changed = true;
+        continue;
+      }
+      // Flood the enclosed margin triangles.
+      while (!seeds.empty()) {
+        const int f = seeds.back();
+        seeds.pop_back();
+        if (w.joint[static_cast<std::size_t>(f)]) continue;
+        w.joint[static_cast<std::size_t>(f)] = true;
+        changed = true;
+        const auto& t = w.triangles[static_cast<std::size_t>(f)];
+        for (int k = 0; k < 3; ++k) {
+          const auto it = triangleOf.find({t[static_cast<std::size_t>((k + 1) % 3)], t[static_cast<std::size_t>(k)]});
+          if (it != triangleOf.end() && !w.joint[static_cast<std::size_t>(it->second)]) seeds.push_back(it->second);
+        }
+      }
+    }
+    if (!changed) return;
+  }
+}
+
+// Finds the joint outline of `w` (the joint must be a topological disk once the drawing's holes
+// are filled). Fills loop and param.
 Status findJointLoop(WorkMesh& w, const std::string& label) {
+  fillJointHoles(w);
   std::vector<int> toLocal, toGlobal;
   const TriMesh2 joint = submesh(w, true, toLocal, toGlobal);
   if (joint.triangleCount() == 0) return Error{label, "joint", "the joint region is empty"};
@@ -271,55 +405,65 @@ CyclicMap correspondence(const WorkMesh& s, const WorkMesh& t, const std::vector
 // loop[k] to loop[k+1]) and receives the new vertex index of each. The triangles on both sides of
 // the edge are split into fans, keeping their region.
 void splitLoopEdges(WorkMesh& w, std::map<std::size_t, std::vector<std::pair<double, int*>>>& points) {
-  std::map<std::pair<int, int>, std::vector<int>> edgeTriangles;
-  for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+  // Directed edge -> its triangle, kept current as triangles are split (a triangle can lie on
+  // two loop edges, at a corner).
+  std::map<std::pair<int, int>, int> triangleOf;
+  auto index = [&](int f, bool add) {
+    const auto& t = w.triangles[static_cast<std::size_t>(f)];
     for (int k = 0; k < 3; ++k) {
-      edgeTriangles[{w.triangles[f][static_cast<std::size_t>(k)],
-                     w.triangles[f][static_cast<std::size_t>((k + 1) % 3)]}]
-          .push_back(static_cast<int>(f));
+      const std::pair<int, int> e{t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]};
+      if (add) {
+        triangleOf[e] = f;
+      } else {
+        triangleOf.erase(e);
+      }
     }
-  }
+  };
+  for (std::size_t f = 0; f < w.triangles.size(); ++f) index(static_cast<int>(f), true);
   for (auto& [edge, list] : points) {
     const int a = w.loop[edge], b = w.loop[(edge + 1) % w.loop.size()];
     std::sort(list.begin(), list.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    // Keep the new points strictly inside the edge and apart (no zero-area fan triangle).
-    const double step = 1e-4;
+    // Keep the new points well inside the edge and apart: halfway between where the
+    // correspondence puts them and an even spacing (the fan triangles stay fat; the points stay in
+    // order, so the correspondence only shifts along the outline).
+    const double count = static_cast<double>(list.size());
     for (std::size_t i = 0; i < list.size(); ++i) {
-      list[i].first = std::clamp(list[i].first, step * static_cast<double>(i + 1),
-                                 1.0 - step * static_cast<double>(list.size() - i));
-      if (i > 0) list[i].first = std::max(list[i].first, list[i - 1].first + step);
+      list[i].first = 0.5 * list[i].first + 0.5 * static_cast<double>(i + 1) / (count + 1.0);
     }
     std::vector<int> chain = {a};
-    for (auto& [s, index] : list) {
+    for (auto& [s, vertex] : list) {
       const Complex pa = w.position[static_cast<std::size_t>(a)], pb = w.position[static_cast<std::size_t>(b)];
-      *index = static_cast<int>(w.position.size());
+      *vertex = static_cast<int>(w.position.size());
       w.position.push_back(pa + s * (pb - pa));
       w.cut.push_back(0.0);
-      chain.push_back(*index);
+      chain.push_back(*vertex);
     }
     chain.push_back(b);
-    // Triangle with directed edge a->b (the joint side), and the one with b->a (a margin, if any).
+    // The triangle with directed edge a->b (the joint side), and the one with b->a (a margin, if any).
     for (bool forward : {true, false}) {
-      const auto found = edgeTriangles.find(forward ? std::pair{a, b} : std::pair{b, a});
-      if (found == edgeTriangles.end()) continue;
-      for (int f : found->second) {
-        const std::array<int, 3> t = w.triangles[static_cast<std::size_t>(f)];
-        int apex = -1;
-        for (int v : t) {
-          if (v != a && v != b) apex = v;
+      const auto found = triangleOf.find(forward ? std::pair{a, b} : std::pair{b, a});
+      if (found == triangleOf.end()) continue;
+      const int f = found->second;
+      const std::array<int, 3> t = w.triangles[static_cast<std::size_t>(f)];
+      int apex = -1;
+      for (int v : t) {
+        if (v != a && v != b) apex = v;
+      }
+      const bool joint = w.joint[static_cast<std::size_t>(f)];
+      index(f, false);
+      std::vector<int> path = chain;
+      if (!forward) std::reverse(path.begin(), path.end());
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        const std::array<int, 3> piece = {path[i], path[i + 1], apex};
+        int g = f;
+        if (i == 0) {
+          w.triangles[static_cast<std::size_t>(f)] = piece;
+        } else {
+          g = static_cast<int>(w.triangles.size());
+          w.triangles.push_back(piece);
+          w.joint.push_back(joint);
         }
-        const bool joint = w.joint[static_cast<std::size_t>(f)];
-        std::vector<int> path = chain;
-        if (!forward) std::reverse(path.begin(), path.end());
-        for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-          const std::array<int, 3> piece = {path[i], path[i + 1], apex};
-          if (i == 0) {
-            w.triangles[static_cast<std::size_t>(f)] = piece;
-          } else {
-            w.triangles.push_back(piece);
-            w.joint.push_back(joint);
-          }
-        }
+        index(g, true);
       }
     }
   }
@@ -331,36 +475,76 @@ struct Match {
   int source = -1, target = -1;
 };
 
-// Makes the two joint outlines share their vertices one to one under `map`.
-std::vector<Match> matchOutlines(WorkMesh& s, WorkMesh& t, const CyclicMap& map, double snapPx) {
+// Shortest loop edge at loop position i (the edges before and after it), in pixels.
+double localEdge(const WorkMesh& w, std::size_t i) {
+  const std::size_t n = w.loop.size();
+  auto length = [&](std::size_t k) {
+    return std::abs(w.position[static_cast<std::size_t>(w.loop[(k + 1) % n])] -
+                    w.position[static_cast<std::size_t>(w.loop[k])]);
+  };
+  return std::min(length(i), length((i + n - 1) % n));
+}
+
+// Makes the two joint outlines share their vertices one to one under `map`. A source vertex and a
+// target vertex that are neighbours along the outline and close relative to their edges are
+// matched to each other (a local adjustment of the correspondence) instead of each getting a new
+// point on the other outline: new points near existing vertices would make slivers that fold.
+std::vector<Match> matchOutlines(WorkMesh& s, WorkMesh& t, const CyclicMap& map, double snapFraction) {
   struct Event {
     double u;
     int source, target;
+    double reach;  // how far (source arc length, px) this event may snap
   };
   std::vector<Event> events;
-  for (std::size_t i = 0; i < s.loop.size(); ++i) events.push_back({s.param[i], s.loop[i], -1});
-  for (std::size_t j = 0; j < t.loop.size(); ++j) events.push_back({map.invert(t.param[j]), -1, t.loop[j]});
+  for (std::size_t i = 0; i < s.loop.size(); ++i) events.push_back({s.param[i], s.loop[i], -1, localEdge(s, i)});
+  for (std::size_t j = 0; j < t.loop.size(); ++j) {
+    events.push_back({map.invert(t.param[j]), -1, t.loop[j], localEdge(t, j)});
+  }
   std::sort(events.begin(), events.end(), [](const Event& x, const Event& y) { return x.u < y.u; });
-  // Merge a source and a target event closer than snapPx (on both outlines) into one.
+  const std::size_t n = events.size();
+  // Candidate pairs: cyclically adjacent complementary events, cheapest first.
+  struct Pair {
+    double cost;
+    std::size_t first;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Event& x = events[i];
+    const Event& y = events[(i + 1) % n];
+    if ((x.source < 0) == (y.source < 0)) continue;
+    const double du = wrap01(y.u - x.u) * s.perimeter;
+    const double dw = wrap01(map.apply(y.u) - map.apply(x.u)) * t.perimeter;
+    const Event& src = x.source >= 0 ? x : y;
+    const Event& tgt = x.source >= 0 ? y : x;
+    const double cost = std::max(du / std::max(src.reach, 1e-9), dw / std::max(tgt.reach, 1e-9));
+    if (cost < snapFraction) pairs.push_back({cost, i});
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
+  std::vector<int> partner(n, -1);
+  for (const Pair& p : pairs) {
+    const std::size_t j = (p.first + 1) % n;
+    if (partner[p.first] >= 0 || partner[j] >= 0) continue;
+    partner[p.first] = static_cast<int>(j);
+    partner[j] = static_cast<int>(p.first);
+  }
   std::vector<Match> matches;
-  for (std::size_t i = 0; i < events.size(); ++i) {
+  std::vector<bool> used(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (used[i]) continue;
+    used[i] = true;
     Match m{events[i].u, events[i].source, events[i].target};
-    if (i + 1 < events.size()) {
-      const Event& next = events[i + 1];
-      const bool complementary = (m.source < 0) != (next.source < 0);
-      const double du = (next.u - m.u) * s.perimeter;
-      const double dw = wrap01(map.apply(next.u) - map.apply(m.u)) * t.perimeter;
-      if (complementary && du < snapPx && dw < snapPx) {
-        if (m.source < 0) {
-          m.source = next.source;
-          m.u = next.u;
-        }
-        if (m.target < 0) m.target = next.target;
-        ++i;
+    if (partner[i] >= 0) {
+      const Event& other = events[static_cast<std::size_t>(partner[i])];
+      used[static_cast<std::size_t>(partner[i])] = true;
+      if (m.source < 0) {
+        m.source = other.source;
+        m.u = other.u;
       }
+      if (m.target < 0) m.target = other.target;
     }
     matches.push_back(m);
   }
+  std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) { return a.u < b.u; });
   // Insert the missing points.
   std::map<std::size_t, std::vector<std::pair<double, int*>>> sourcePoints, targetPoints;
   for (Match& m : matches) {
@@ -516,8 +700,6 @@ double seamGap(const MarginLayer& layer, const Eigen::MatrixX2d& marginPositions
   return gap;
 }
 
-TriMesh2 layerMesh(const MarginLayer& layer) { return TriMesh2{layer.rest, layer.triangles}; }
-
 void measure(TransitionBuild& build, const TriMesh2& domain, const std::vector<int>& loop,
              const TransitionBuildParams& params) {
   TransitionReport& r = build.report;
@@ -526,7 +708,6 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const std::vector<i
   std::vector<int> loopIndex(static_cast<std::size_t>(domain.vertexCount()), -1);
   for (std::size_t i = 0; i < loop.size(); ++i) loopIndex[static_cast<std::size_t>(loop[i])] = static_cast<int>(i);
   const int steps = std::max(1, params.statisticsSteps);
-  const TriMesh2 margins[2] = {layerMesh(build.data.sourceMargin), layerMesh(build.data.targetMargin)};
   for (int i = 0; i <= steps; ++i) {
     const double t = static_cast<double>(i) / steps;
     evaluator.evaluate(t, frame);
@@ -535,11 +716,19 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const std::vector<i
     r.sampled.merge(morph);
     int flipped = morph.flipped;
     for (int layer = 0; layer < 2; ++layer) {
-      if (margins[layer].triangleCount() == 0) continue;
-      flipped += triangleDistortion(margins[layer], evaluator.marginPositions(layer)).flipped;
-      r.seamGapPx =
-          std::max(r.seamGapPx, seamGap(layer == 0 ? build.data.sourceMargin : build.data.targetMargin,
-                                        evaluator.marginPositions(layer), evaluator.morphPositions(), loop, loopIndex));
+      const MarginLayer& m = layer == 0 ? build.data.sourceMargin : build.data.targetMargin;
+      const float threshold = frame.layers[static_cast<std::size_t>(layer)].cutThreshold;
+      if (m.triangles.rows() == 0 || threshold <= 0) continue;
+      // Flipped margin triangles count where they can be seen: not entirely cut away at this t.
+      const Eigen::MatrixX2d& p = evaluator.marginPositions(layer);
+      for (Eigen::Index f = 0; f < m.triangles.rows(); ++f) {
+        const int a = m.triangles(f, 0), b = m.triangles(f, 1), c = m.triangles(f, 2);
+        if (std::min({m.cut[a], m.cut[b], m.cut[c]}) > threshold) continue;
+        const double before = signedTriangleArea(m.rest, m.triangles, static_cast<int>(f));
+        const double after = signedTriangleArea(p, m.triangles, static_cast<int>(f));
+        if (before * after <= 0) ++flipped;
+      }
+      r.seamGapPx = std::max(r.seamGapPx, seamGap(m, p, evaluator.morphPositions(), loop, loopIndex));
     }
     r.flippedTriangles = std::max(r.flippedTriangles, flipped);
     if (flipped > 0) ++r.flippedFrames;
@@ -586,7 +775,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   if (Status found = findJointLoop(s, source.label); !found) return fallback(found.error());
   if (Status found = findJointLoop(t, target.label); !found) return fallback(found.error());
   const CyclicMap map = correspondence(s, t, pins, source, target, params.alignmentSamples, r.warnings);
-  const std::vector<Match> matches = matchOutlines(s, t, map, params.snapPx);
+  const std::vector<Match> matches = matchOutlines(s, t, map, params.snapFraction);
 
   // The morph domain: the refined source joint. Keyframe 1: outline on the target's outline,
   // interior by the harmonic extension (cotangent weights) of the outline correspondence.

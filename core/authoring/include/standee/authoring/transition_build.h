@@ -38,8 +38,10 @@ struct TransitionPin {
 
 struct TransitionBuildParams {
   BdhBuildParams bdh = defaultBdhParams();
-  int alignmentSamples = 256;    ///< Samples per outline for the cyclic-offset search.
-  double snapPx = 0.05;          ///< Outline points closer than this share one vertex.
+  int alignmentSamples = 256;  ///< Samples per outline for the cyclic-offset search.
+  /// A source and a target outline vertex closer than this fraction of their edges are matched to
+  /// each other instead of each getting a new point on the other outline.
+  double snapFraction = 0.35;
   int statisticsSteps = 100;     ///< The report samples t = 0, 1/N, ..., 1.
   double characterHeightPx = 0;  ///< Canvas height of the character, for the seam gap at 1024 px (0: unscaled).
 

@@ -1,0 +1,33 @@
+// A small CPU rasterizer for draw data: what tests, reports and headless tools use to look at a
+// transition frame without OpenGL. It follows the renderer's rules (product.md §2.3, §2.4):
+// pixel-centre sampling with a consistent edge rule (shared edges are drawn once), nearest
+// texel lookup, cross-dissolve of the two textures by the layer's blend, per-fragment margin cut,
+// premultiplied "over" compositing.
+#pragma once
+
+#include <vector>
+
+#include "standee/runtime/image.h"
+#include "standee/runtime/transition.h"
+
+namespace standee {
+
+/// A float premultiplied RGBA canvas (what the rasterizer composites into).
+struct RasterCanvas {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  ///< Premultiplied, 4 per pixel, row-major, y down.
+  RasterCanvas(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0.f) {}
+  /// Straight-alpha RGBA8 image of the canvas.
+  [[nodiscard]] Image toImage() const;
+};
+
+/// Draws the frame's visible layers, in order, over `canvas`. Frame positions are canvas pixels,
+/// mapped by x' = scale * x + offset. `source` / `target` are the two drawings (may be null when
+/// the frame does not use them).
+void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Image* target, RasterCanvas& canvas,
+                    double scale = 1.0, Vec2 offset = {});
+
+/// Draws a whole drawing at its placement (the static view outside the zones, for comparisons).
+void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas, double scale = 1.0, Vec2 offset = {});
+
+}  // namespace standee
