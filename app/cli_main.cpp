@@ -18,6 +18,7 @@
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/project_json.h"
+#include "standee/runtime/software_raster.h"
 
 #include <unistd.h>
 #include <cstdlib>
@@ -468,6 +469,127 @@ int runInterpolateTable(const Args& args) {
   return 0;
 }
 
+int runTransitionStrip(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o", "--part", "--from", "--frames", "--scale"}, parsed, {"--wire"}) ||
+      parsed.positional.size() != 1 || !parsed.option("-o") || !parsed.option("--part") || !parsed.option("--from")) {
+    std::fprintf(stderr,
+                 "usage: standee-cli transition-strip PROJECT.json --part NAME --from VIEW [--frames N] [--scale S] "
+                 "[--wire] -o OUT.png\n");
+    return 2;
+  }
+  int frames = 9, scale = 2;
+  if (const auto* f = parsed.option("--frames"); f && (!parsePositiveInt(*f, frames) || frames < 2)) {
+    std::fprintf(stderr, "standee-cli: --frames needs an integer >= 2\n");
+    return 2;
+  }
+  if (const auto* f = parsed.option("--scale"); f && !parsePositiveInt(*f, scale)) {
+    std::fprintf(stderr, "standee-cli: --scale needs a positive integer\n");
+    return 2;
+  }
+  const auto from = standee::viewFromName(*parsed.option("--from"));
+  if (!from) {
+    std::fprintf(stderr, "standee-cli: unknown view '%s'\n", parsed.option("--from")->c_str());
+    return 2;
+  }
+  const std::filesystem::path projectPath = parsed.positional[0];
+  if (isInput(*parsed.option("-o"), {projectPath})) return 1;
+  auto loaded = standee::loadProject(projectPath);
+  if (!loaded) {
+    printDiagnostic("", loaded.error());
+    return 1;
+  }
+  const standee::Project& project = loaded->project;
+  int part = -1;
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    if (project.parts[p].name == *parsed.option("--part")) part = static_cast<int>(p);
+  }
+  if (part < 0) {
+    std::fprintf(stderr, "standee-cli: %s has no part '%s'\n", projectPath.c_str(), parsed.option("--part")->c_str());
+    return 1;
+  }
+  const auto build = standee::authoring::buildProject(project, projectPath, {});
+  const standee::authoring::BuiltTransition* found = nullptr;
+  for (const auto& t : build.transitions) {
+    if (t.part == part && t.from == *from) found = &t;
+  }
+  if (!found) {
+    for (const auto& e : build.errors) printDiagnostic("", e);
+    return 1;
+  }
+  std::vector<standee::Error> errors;
+  const auto drawings = standee::authoring::loadDrawings(project, projectPath, errors);
+  const auto& sourceImage = drawings[standee::authoring::drawingSlot(part, found->from)];
+  const auto& targetImage = drawings[standee::authoring::drawingSlot(part, found->to)];
+  // The region both drawings cover on the canvas, padded.
+  const standee::TransitionData& data = found->data;
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  auto extend = [&](standee::Vec2 p, int w, int h) {
+    if (w <= 0) return;
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x + w);
+    y1 = std::max(y1, p.y + h);
+  };
+  extend(data.sourcePlacement, data.sourceWidth, data.sourceHeight);
+  extend(data.targetPlacement, data.targetWidth, data.targetHeight);
+  if (x1 <= x0) {
+    std::fprintf(stderr, "standee-cli: the part is absent in both views\n");
+    return 1;
+  }
+  const int pad = 8;
+  const int cellW = static_cast<int>((x1 - x0) * scale) + 2 * pad,
+            cellH = static_cast<int>((y1 - y0) * scale) + 2 * pad;
+  standee::RasterCanvas canvas(cellW * frames, cellH);
+  for (std::size_t i = 0; i < canvas.rgba.size(); i += 4) {  // light grey paper
+    for (int k = 0; k < 3; ++k) canvas.rgba[i + static_cast<std::size_t>(k)] = 0.92f;
+    canvas.rgba[i + 3] = 1.f;
+  }
+  standee::TransitionEvaluator evaluator(data);
+  standee::TransitionFrame frame = evaluator.makeFrame();
+  const bool wire = parsed.flag("--wire");
+  for (int f = 0; f < frames; ++f) {
+    const double t = static_cast<double>(f) / (frames - 1);
+    evaluator.evaluate(t, frame);
+    const standee::Vec2 offset{f * cellW + pad - x0 * scale, pad - y0 * scale};
+    standee::rasterizeFrame(frame, sourceImage ? &*sourceImage : nullptr, targetImage ? &*targetImage : nullptr, canvas,
+                            scale, offset);
+    if (!wire) continue;
+    for (const auto& layer : frame.layers) {
+      if (!layer.visible()) continue;
+      const float colour[3] = {layer.kind == standee::LayerKind::Morph ? 0.1f : 0.9f, 0.3f,
+                               layer.kind == standee::LayerKind::TargetMargin ? 0.9f : 0.2f};
+      for (int i = layer.firstIndex; i + 2 < layer.firstIndex + layer.indexCount; i += 3) {
+        for (int k = 0; k < 3; ++k) {
+          const auto& a = frame.vertices[frame.indices[static_cast<std::size_t>(i + k)]];
+          const auto& b = frame.vertices[frame.indices[static_cast<std::size_t>(i + (k + 1) % 3)]];
+          const double ax = a.x * scale + offset.x, ay = a.y * scale + offset.y;
+          const double bx = b.x * scale + offset.x, by = b.y * scale + offset.y;
+          const int n = static_cast<int>(std::ceil(std::max(std::abs(bx - ax), std::abs(by - ay)))) + 1;
+          for (int s = 0; s <= n; ++s) {
+            const int x = static_cast<int>(ax + (bx - ax) * s / n), y = static_cast<int>(ay + (by - ay) * s / n);
+            if (x < 0 || y < 0 || x >= canvas.width || y >= canvas.height) continue;
+            float* px = canvas.rgba.data() + (static_cast<std::size_t>(y) * canvas.width + x) * 4;
+            for (int c = 0; c < 3; ++c) px[c] = colour[c];
+            px[3] = 1.f;
+          }
+        }
+      }
+    }
+  }
+  if (auto written = standee::authoring::writeFileAtomic(*parsed.option("-o"), standee::encodePng(canvas.toImage()));
+      !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  std::printf("%s: %s %s -> %s, %s%s%s\n", parsed.option("-o")->c_str(),
+              project.parts[static_cast<std::size_t>(part)].name.c_str(),
+              std::string(standee::viewName(found->from)).c_str(), std::string(standee::viewName(found->to)).c_str(),
+              std::string(standee::transitionKindName(data.kind)).c_str(), data.reason.empty() ? "" : ": ",
+              data.reason.c_str());
+  return 0;
+}
+
 int runProposeJoints(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {}, parsed) || parsed.positional.size() != 1) {
@@ -549,6 +671,12 @@ const std::vector<Command>& commands() {
        "pairs (bent bar, snake, star with a twisted arm, stretched blob) under every method, with\n"
        "flipped triangles, max k, max sigma1 and min sigma2 against the inputs' envelope.",
        runInterpolateTable},
+      {"transition-strip",
+       "transition-strip PROJECT.json --part NAME --from VIEW [--frames N] [--scale S] [--wire] -o OUT.png",
+       "Builds the project (reusing its build folder) and draws one part's transition from VIEW to\n"
+       "the next view as a strip of frames t = 0 .. 1 on the CPU rasterizer; --wire overlays the\n"
+       "triangles (morph dark, disappearing margins orange, appearing margins violet).",
+       runTransitionStrip},
   };
   return table;
 }

@@ -620,8 +620,10 @@ std::vector<Complex> harmonicFill(const std::vector<Complex>& rest, const std::v
   return values;
 }
 
-// The margin layer of `w` (its non-joint triangles); glue[v] = morph vertex or -1.
-MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std::vector<int>& morphVertexOf) {
+// The margin layer of `w` (its non-joint triangles); glue[v] = morph vertex or -1. `outline`
+// lists the morph outline vertices and `reference` their positions at this layer's keyframe.
+MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std::vector<int>& morphVertexOf,
+                        const std::vector<int>& outline, const Eigen::MatrixX2d& reference) {
   MarginLayer layer;
   std::vector<int> toLocal, toGlobal;
   const TriMesh2 margin = submesh(w, false, toLocal, toGlobal);
@@ -633,38 +635,33 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
   layer.triangles = margin.triangles;
   layer.cut.resize(n);
   layer.glue.resize(n);
-  std::vector<int> rank(static_cast<std::size_t>(n));
-  int free = 0, glued = 0;
+  layer.anchors = Eigen::MatrixXi::Constant(n, kMarginAnchors, -1);
+  layer.anchorWeights = Eigen::MatrixXd::Zero(n, kMarginAnchors);
   for (int v = 0; v < n; ++v) {
     const int g = toGlobal[static_cast<std::size_t>(v)];
     layer.cut[v] = std::clamp(w.cut[static_cast<std::size_t>(g)], 0.0, 1.0);
     layer.glue[v] = morphVertexOf[static_cast<std::size_t>(g)];
-    rank[static_cast<std::size_t>(v)] = layer.glue[v] >= 0 ? glued++ : free++;
-    if (layer.glue[v] >= 0) layer.cut[v] = 0.0;
-  }
-  std::vector<Complex> rest(static_cast<std::size_t>(n));
-  for (int v = 0; v < n; ++v) rest[static_cast<std::size_t>(v)] = Complex(layer.rest(v, 0), layer.rest(v, 1));
-  std::vector<std::array<int, 3>> tris(static_cast<std::size_t>(margin.triangleCount()));
-  for (int f = 0; f < margin.triangleCount(); ++f) {
-    tris[static_cast<std::size_t>(f)] = {margin.triangles(f, 0), margin.triangles(f, 1), margin.triangles(f, 2)};
-  }
-  std::vector<double> diagonal(static_cast<std::size_t>(free), 0.0);
-  for (const auto& e : cotanLaplacian(rest, tris)) {
-    const bool rowFree = layer.glue[e.row()] < 0, colFree = layer.glue[e.col()] < 0;
-    if (!rowFree) continue;
-    const int r = rank[static_cast<std::size_t>(e.row())], c = rank[static_cast<std::size_t>(e.col())];
-    if (colFree) {
-      if (r >= c) layer.freeLaplacian.push_back({r, c, e.value()});
-      if (r == c) diagonal[static_cast<std::size_t>(r)] += e.value();
-    } else {
-      layer.coupling.push_back({r, c, e.value()});
+    if (layer.glue[v] >= 0) {
+      layer.cut[v] = 0.0;
+      layer.anchors(v, 0) = layer.glue[v];
+      layer.anchorWeights(v, 0) = 1.0;
+      continue;
+    }
+    // The nearest outline vertices, weighted by inverse squared distance (1 px² softening).
+    const Complex x(layer.rest(v, 0), layer.rest(v, 1));
+    std::vector<std::pair<double, int>> nearest;
+    for (int o : outline) {
+      nearest.emplace_back(std::norm(Complex(reference(o, 0), reference(o, 1)) - x), o);
+    }
+    const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
+    std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
+    double total = 0;
+    for (std::size_t i = 0; i < k; ++i) total += 1.0 / (nearest[i].first + 1.0);
+    for (std::size_t i = 0; i < k; ++i) {
+      layer.anchors(v, static_cast<Eigen::Index>(i)) = nearest[i].second;
+      layer.anchorWeights(v, static_cast<Eigen::Index>(i)) = 1.0 / (nearest[i].first + 1.0) / total;
     }
   }
-  // Regularisation: pieces that touch no seam decay to the similarity instead of being singular.
-  double mean = 0;
-  for (double d : diagonal) mean += d;
-  mean = free > 0 ? mean / free : 0.0;
-  for (int r = 0; r < free; ++r) layer.freeLaplacian.push_back({r, r, 1e-6 * std::max(mean, 1e-9)});
   return layer;
 }
 
@@ -839,8 +836,9 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   d.bdh = std::move(bdh->transition);
   std::vector<int> morphOfSource(s.position.size(), -1);
   for (std::size_t g = 0; g < toLocal.size(); ++g) morphOfSource[g] = toLocal[g];
-  d.sourceMargin = marginLayer(s, source, morphOfSource);
-  d.targetMargin = marginLayer(t, target, morphOfTarget);
+  d.morphOutline = Eigen::Map<const Eigen::VectorXi>(loop.data(), static_cast<Eigen::Index>(loop.size()));
+  d.sourceMargin = marginLayer(s, source, morphOfSource, loop, domain.vertices);
+  d.targetMargin = marginLayer(t, target, morphOfTarget, loop, y1);
   r.morphVertices = nv;
   r.morphTriangles = domain.triangleCount();
   r.marginVertices = d.sourceMargin.vertexCount() + d.targetMargin.vertexCount();

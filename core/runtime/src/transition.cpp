@@ -101,27 +101,30 @@ Status checkBdh(const BdhTransition& b, int vertexCount, const std::string& file
   return Done{};
 }
 
-Status checkMargin(const MarginLayer& m, int morphVertices, const std::string& file, const std::string& where) {
+Status checkMargin(const MarginLayer& m, const std::vector<bool>& onOutline, const std::string& file,
+                   const std::string& where) {
   auto bad = [&](const std::string& what) { return Error{file, where, what}; };
   const int n = m.vertexCount();
-  if (m.uv.rows() != n || m.cut.size() != n || m.glue.size() != n) return bad("array sizes do not match");
+  const int morphVertices = static_cast<int>(onOutline.size());
+  if (m.uv.rows() != n || m.cut.size() != n || m.glue.size() != n || m.anchors.rows() != n ||
+      m.anchors.cols() != kMarginAnchors || m.anchorWeights.rows() != n || m.anchorWeights.cols() != kMarginAnchors) {
+    return bad("array sizes do not match");
+  }
   if (!trianglesInRange(m.triangles, n)) return bad("a triangle index is out of range");
-  if (!allFinite(m.rest) || !allFinite(m.uv) || !allFinite(m.cut)) return bad("a value is not a finite number");
-  int glued = 0;
+  if (!allFinite(m.rest) || !allFinite(m.uv) || !allFinite(m.cut) || !allFinite(m.anchorWeights)) {
+    return bad("a value is not a finite number");
+  }
   for (int v = 0; v < n; ++v) {
     if (m.glue[v] < -1 || m.glue[v] >= morphVertices) return bad("a seam vertex is glued to no morph vertex");
-    if (m.glue[v] >= 0) ++glued;
-  }
-  const int free = n - glued;
-  for (const auto& e : m.freeLaplacian) {
-    if (e.row < 0 || e.row >= free || e.col < 0 || e.col >= free || !std::isfinite(e.value)) {
-      return bad("a Laplacian entry is out of range");
+    double sum = 0;
+    for (int k = 0; k < kMarginAnchors; ++k) {
+      const int a = m.anchors(v, k);
+      if (a < -1 || a >= morphVertices || (a >= 0 && !onOutline[static_cast<std::size_t>(a)])) {
+        return bad("an anchor is not a morph outline vertex");
+      }
+      if (a >= 0) sum += m.anchorWeights(v, k);
     }
-  }
-  for (const auto& e : m.coupling) {
-    if (e.row < 0 || e.row >= free || e.col < 0 || e.col >= glued || !std::isfinite(e.value)) {
-      return bad("a coupling entry is out of range");
-    }
+    if (std::abs(sum - 1.0) > 1e-6) return bad("anchor weights do not sum to 1");
   }
   return Done{};
 }
@@ -147,8 +150,17 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
     return Error{file, "morph", "the morph mesh is malformed"};
   }
   if (Status s = checkBdh(d.bdh, nv, file); !s) return s;
-  if (Status s = checkMargin(d.sourceMargin, nv, file, "source margin"); !s) return s;
-  if (Status s = checkMargin(d.targetMargin, nv, file, "target margin"); !s) return s;
+  std::vector<bool> onOutline(static_cast<std::size_t>(nv), false);
+  if (d.morphOutline.size() < 3) return Error{file, "morph", "the morph outline has fewer than 3 vertices"};
+  for (Eigen::Index i = 0; i < d.morphOutline.size(); ++i) {
+    const int v = d.morphOutline[i];
+    if (v < 0 || v >= nv || onOutline[static_cast<std::size_t>(v)]) {
+      return Error{file, "morph", "the morph outline is malformed"};
+    }
+    onOutline[static_cast<std::size_t>(v)] = true;
+  }
+  if (Status s = checkMargin(d.sourceMargin, onOutline, file, "source margin"); !s) return s;
+  if (Status s = checkMargin(d.targetMargin, onOutline, file, "target margin"); !s) return s;
   return Done{};
 }
 
@@ -160,19 +172,15 @@ TransitionEvaluator::TransitionEvaluator(const TransitionData& data) : data_(dat
   morph_.resize(data_.morphVertexCount(), 2);
   const MarginLayer* layers[2] = {&data_.sourceMargin, &data_.targetMargin};
   for (int i = 0; i < 2; ++i) {
-    MarginState& s = margins_[i];
-    s.layer = layers[i];
-    s.atEnd = i == 1;
-    const MarginLayer& m = *s.layer;
-    for (int v = 0; v < m.vertexCount(); ++v) (m.glue[v] >= 0 ? s.gluedVertex : s.freeVertex).push_back(v);
-    s.positions = m.rest;
-    s.rhs.assign(s.freeVertex.size(), Complex());
-    s.residual.assign(s.gluedVertex.size(), Complex());
-    if (!s.freeVertex.empty() && !s.gluedVertex.empty()) {
-      const bool factored = s.solver.factor(static_cast<int>(s.freeVertex.size()), m.freeLaplacian);
-      STANDEE_ASSERT(factored, "standee::TransitionEvaluator(): margin Laplacian is not positive definite");
-    }
+    margins_[i].layer = layers[i];
+    margins_[i].atEnd = i == 1;
+    margins_[i].positions = layers[i]->rest;
   }
+  outlineIndex_.assign(static_cast<std::size_t>(data_.morphVertexCount()), -1);
+  for (Eigen::Index i = 0; i < data_.morphOutline.size(); ++i) {
+    outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = static_cast<int>(i);
+  }
+  similarity_.assign(static_cast<std::size_t>(data_.morphOutline.size()), Complex(1.0, 0.0));
 }
 
 TransitionEvaluator::~TransitionEvaluator() = default;
@@ -256,56 +264,34 @@ TransitionFrame TransitionEvaluator::makeFrame() const {
 
 void TransitionEvaluator::placeMargin(MarginState& s) {
   const MarginLayer& m = *s.layer;
-  const auto glued = static_cast<Eigen::Index>(s.gluedVertex.size());
-  auto restOf = [&](int v) { return Complex(m.rest(v, 0), m.rest(v, 1)); };
-  auto morphOf = [&](int g) { return Complex(morph_(g, 0), morph_(g, 1)); };
-  // Best similarity z -> alpha (z - restMean) + nowMean of the anchors: the glued vertices, or,
-  // for a layer that touches no seam, the whole morph at the layer's own keyframe.
-  Complex restMean, nowMean;
+  if (m.vertexCount() == 0) return;
+  // The layer's own keyframe positions of the morph (rest for the source, t = 1 for the target).
   const Eigen::MatrixX2d& keyUv = s.atEnd ? data_.morphUvTarget : data_.morphUvSource;
-  const Vec2 keyPlacement = s.atEnd ? data_.targetPlacement : data_.sourcePlacement;
-  auto anchorRest = [&](Eigen::Index i) {
-    if (glued > 0) return restOf(s.gluedVertex[static_cast<std::size_t>(i)]);
-    return Complex(keyUv(i, 0) + keyPlacement.x, keyUv(i, 1) + keyPlacement.y);
-  };
-  auto anchorNow = [&](Eigen::Index i) {
-    if (glued > 0) return morphOf(m.glue[s.gluedVertex[static_cast<std::size_t>(i)]]);
-    return morphOf(static_cast<int>(i));
-  };
-  const Eigen::Index anchors = glued > 0 ? glued : morph_.rows();
-  for (Eigen::Index i = 0; i < anchors; ++i) {
-    restMean += anchorRest(i);
-    nowMean += anchorNow(i);
+  const Vec2 placement = s.atEnd ? data_.targetPlacement : data_.sourcePlacement;
+  auto reference = [&](int v) { return Complex(keyUv(v, 0) + placement.x, keyUv(v, 1) + placement.y); };
+  auto current = [&](int v) { return Complex(morph_(v, 0), morph_(v, 1)); };
+  // Local similarity of the outline at each outline vertex, from its two neighbours.
+  const auto n = static_cast<Eigen::Index>(similarity_.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int prev = data_.morphOutline[(i + n - 1) % n], next = data_.morphOutline[(i + 1) % n];
+    const Complex dr = reference(next) - reference(prev);
+    similarity_[static_cast<std::size_t>(i)] =
+        std::norm(dr) > 1e-18 ? (current(next) - current(prev)) / dr : Complex(1.0, 0.0);
   }
-  restMean /= static_cast<double>(anchors);
-  nowMean /= static_cast<double>(anchors);
-  Complex num;
-  double den = 0;
-  for (Eigen::Index i = 0; i < anchors; ++i) {
-    const Complex r = anchorRest(i) - restMean;
-    num += std::conj(r) * (anchorNow(i) - nowMean);
-    den += std::norm(r);
-  }
-  const Complex alpha = den > 1e-12 ? num / den : Complex(1.0, 0.0);
-  auto similarity = [&](Complex z) { return alpha * (z - restMean) + nowMean; };
-  for (std::size_t i = 0; i < s.gluedVertex.size(); ++i) {
-    const int v = s.gluedVertex[i];
-    const Complex now = morphOf(m.glue[v]);
-    s.residual[i] = now - similarity(restOf(v));
-    s.positions(v, 0) = now.real();
-    s.positions(v, 1) = now.imag();
-  }
-  if (s.freeVertex.empty()) return;
-  std::fill(s.rhs.begin(), s.rhs.end(), Complex());
-  if (glued > 0) {
-    for (const auto& e : m.coupling) {
-      s.rhs[static_cast<std::size_t>(e.row)] -= e.value * s.residual[static_cast<std::size_t>(e.col)];
+  for (int v = 0; v < m.vertexCount(); ++v) {
+    if (m.glue[v] >= 0) {
+      s.positions(v, 0) = morph_(m.glue[v], 0);
+      s.positions(v, 1) = morph_(m.glue[v], 1);
+      continue;
     }
-    s.solver.solveInPlace(s.rhs.data());
-  }
-  for (std::size_t i = 0; i < s.freeVertex.size(); ++i) {
-    const int v = s.freeVertex[i];
-    const Complex p = similarity(restOf(v)) + s.rhs[i];
+    const Complex x(m.rest(v, 0), m.rest(v, 1));
+    Complex p;
+    for (int k = 0; k < kMarginAnchors; ++k) {
+      const int a = m.anchors(v, k);
+      if (a < 0) continue;
+      const Complex alpha = similarity_[static_cast<std::size_t>(outlineIndex_[static_cast<std::size_t>(a)])];
+      p += m.anchorWeights(v, k) * (current(a) + alpha * (x - reference(a)));
+    }
     s.positions(v, 0) = p.real();
     s.positions(v, 1) = p.imag();
   }

@@ -33,14 +33,6 @@ class Writer {
       for (Eigen::Index c = 0; c < m.cols(); ++c) element(m(r, c));
     }
   }
-  void entries(const std::vector<SparseSpdSolver::Entry>& list) {
-    scalar<std::uint64_t>(list.size());
-    for (const auto& e : list) {
-      scalar<std::int32_t>(e.row);
-      scalar<std::int32_t>(e.col);
-      scalar<double>(e.value);
-    }
-  }
 
  private:
   void element(double v) { scalar(v); }
@@ -98,16 +90,6 @@ class Reader {
       for (Eigen::Index c = 0; c < m.cols(); ++c) element(m(r, c));
     }
   }
-  void entries(std::vector<SparseSpdSolver::Entry>& list) {
-    const auto size = count(16);
-    if (failed()) return;
-    list.resize(size);
-    for (auto& e : list) {
-      e.row = scalar<std::int32_t>();
-      e.col = scalar<std::int32_t>();
-      e.value = scalar<double>();
-    }
-  }
   [[nodiscard]] bool atEnd() const { return offset_ == bytes_.size(); }
 
  private:
@@ -157,8 +139,8 @@ void writeMargin(Writer& w, const MarginLayer& m) {
   w.matrix(m.cut);
   w.matrix(m.triangles);
   w.matrix(m.glue);
-  w.entries(m.freeLaplacian);
-  w.entries(m.coupling);
+  w.matrix(m.anchors);
+  w.matrix(m.anchorWeights);
 }
 
 void readMargin(Reader& r, MarginLayer& m) {
@@ -167,8 +149,8 @@ void readMargin(Reader& r, MarginLayer& m) {
   r.matrix(m.cut);
   r.matrix(m.triangles);
   r.matrix(m.glue);
-  r.entries(m.freeLaplacian);
-  r.entries(m.coupling);
+  r.matrix(m.anchors);
+  r.matrix(m.anchorWeights);
 }
 
 }  // namespace
@@ -207,6 +189,7 @@ std::string encodeTransition(const TransitionData& d) {
   for (double v : {b.boundK, b.boundSigma1, b.boundSigma2}) w.scalar(v);
   w.matrix(b.keyframe0);
   w.matrix(b.keyframe1);
+  w.matrix(d.morphOutline);
   writeMargin(w, d.sourceMargin);
   writeMargin(w, d.targetMargin);
   return std::move(w.bytes);
@@ -270,6 +253,7 @@ Expected<TransitionData> decodeTransition(std::string_view bytes, const std::str
   b.boundSigma2 = r.scalar<double>();
   r.matrix(b.keyframe0);
   r.matrix(b.keyframe1);
+  r.matrix(d.morphOutline);
   r.at("source margin");
   readMargin(r, d.sourceMargin);
   r.at("target margin");

@@ -47,6 +47,10 @@ struct TransitionBuildParams {
 
   static BdhBuildParams defaultBdhParams() {
     BdhBuildParams p;
+    // The eta variant keeps the bounds with rho(t) and needs no harmonic-extension precompute.
+    // (The metric variant's rotation path is wrong on some mannequin transitions: it turns a
+    // full extra circle; see the issue notes.)
+    p.variant = BdhVariant::kEta;
     p.reproduceInputKeyframes = true;
     return p;
   }

@@ -33,6 +33,8 @@ namespace standee {
 enum class TransitionKind : std::uint8_t { Morph = 0, CrossFade = 1, FadeOut = 2, FadeIn = 3, Hidden = 4 };
 std::string_view transitionKindName(TransitionKind kind);
 
+inline constexpr int kMarginAnchors = 4;
+
 /// The margins of one drawing for one transition, glued to the morph along the seam.
 struct MarginLayer {
   Eigen::MatrixX2d rest;       ///< #M canvas positions in the drawing's own view.
@@ -41,12 +43,14 @@ struct MarginLayer {
   Eigen::MatrixX3i triangles;  ///< Into the layer's vertices.
   /// #M: the morph vertex this vertex is glued to (it is the same point for every t), or -1.
   Eigen::VectorXi glue;
-  /// Free (unglued) vertices follow the best similarity of the glued ones plus a harmonic
-  /// extension of the glued vertices' residual: L_ff h = -L_fg r, L the cotangent Laplacian on
-  /// the rest positions, lightly regularised so pieces without a seam stay rigid. Entries use
-  /// free indices (rank among the unglued vertices) and glued indices (rank among the glued).
-  std::vector<SparseSpdSolver::Entry> freeLaplacian;  ///< L_ff (+ regularisation), lower triangle or full.
-  std::vector<SparseSpdSolver::Entry> coupling;       ///< L_fg: row = free rank, col = glued rank.
+  /// Every vertex rides on up to kMarginAnchors morph outline vertices (its nearest; a glued
+  /// vertex on itself alone): p = sum_j w_j (c_j + a_j (x - r_j)), where c_j is the anchor's
+  /// current position, r_j its position at this layer's own keyframe and a_j the local similarity
+  /// of the outline at the anchor (from its two outline neighbours). Vertices near the seam so
+  /// follow the seam's local motion and thin margins do not fold. #M x kMarginAnchors, index -1 =
+  /// unused (weight 0); the weights of a vertex sum to 1.
+  Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic> anchors;
+  Eigen::MatrixXd anchorWeights;
 
   [[nodiscard]] int vertexCount() const { return static_cast<int>(rest.rows()); }
 };
@@ -63,6 +67,7 @@ struct TransitionData {
   Eigen::MatrixX2d morphUvSource;   ///< #V source drawing pixels (= rest position - source placement).
   Eigen::MatrixX2d morphUvTarget;   ///< #V target drawing pixels (= t = 1 position - target placement).
   BdhTransition bdh;                ///< Domain = morph rest positions in canvas pixels.
+  Eigen::VectorXi morphOutline;     ///< Morph outline vertices in order (interior on the left).
   MarginLayer sourceMargin;         ///< Disappearing margins (source drawing).
   MarginLayer targetMargin;         ///< Appearing margins (target drawing).
 
@@ -133,12 +138,6 @@ class TransitionEvaluator {
  private:
   struct MarginState {
     const MarginLayer* layer = nullptr;
-    std::vector<int> freeVertex;   // free rank -> vertex
-    std::vector<int> gluedVertex;  // glued rank -> vertex
-    Eigen::VectorXcd reference;    // glued rank -> morph position at the layer's own keyframe
-    SparseSpdSolver solver;
-    std::vector<std::complex<double>> rhs;       // free ranks
-    std::vector<std::complex<double>> residual;  // glued ranks
     Eigen::MatrixX2d positions;
     bool atEnd = false;  // reference keyframe: 0 for the source layer, 1 for the target layer
   };
@@ -148,6 +147,8 @@ class TransitionEvaluator {
   std::unique_ptr<BdhInterpolator> interpolator_;
   Eigen::MatrixX2d morph_;
   MarginState margins_[2];
+  std::vector<int> outlineIndex_;                 // morph vertex -> position in morphOutline, or -1
+  std::vector<std::complex<double>> similarity_;  // per outline position: local similarity a_j
 };
 
 }  // namespace standee
