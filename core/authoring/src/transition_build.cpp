@@ -5,7 +5,9 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <queue>
 #include <set>
+#include <tuple>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -587,9 +589,11 @@ std::vector<Eigen::Triplet<double>> cotanLaplacian(const std::vector<Complex>& p
   return out;
 }
 
-// Harmonic extension: values fixed where `fixed` is set, Laplace elsewhere (cotangent weights).
+// Harmonic extension: values fixed where `fixed` is set, Laplace elsewhere: cotangent weights
+// (close to the continuous harmonic map), or uniform weights (Tutte's embedding, which never folds
+// onto a convex outline).
 std::vector<Complex> harmonicFill(const std::vector<Complex>& rest, const std::vector<std::array<int, 3>>& triangles,
-                                  std::vector<Complex> values, const std::vector<bool>& fixed) {
+                                  std::vector<Complex> values, const std::vector<bool>& fixed, bool uniform = false) {
   const int n = static_cast<int>(rest.size());
   std::vector<int> rank(static_cast<std::size_t>(n), -1);
   int free = 0;
@@ -599,7 +603,11 @@ std::vector<Complex> harmonicFill(const std::vector<Complex>& rest, const std::v
   if (free == 0) return values;
   std::vector<Eigen::Triplet<double>> ff;
   Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(free);
-  for (const auto& e : cotanLaplacian(rest, triangles)) {
+  std::vector<Eigen::Triplet<double>> laplacian = cotanLaplacian(rest, triangles);
+  if (uniform) {
+    for (auto& e : laplacian) e = Eigen::Triplet<double>(e.row(), e.col(), e.row() == e.col() ? 0.5 : -0.5);
+  }
+  for (const auto& e : laplacian) {
     const int r = rank[static_cast<std::size_t>(e.row())], c = rank[static_cast<std::size_t>(e.col())];
     if (r < 0) continue;
     if (c >= 0) {
@@ -618,6 +626,76 @@ std::vector<Complex> harmonicFill(const std::vector<Complex>& rest, const std::v
     if (r >= 0) values[static_cast<std::size_t>(v)] = Complex(re[r], im[r]);
   }
   return values;
+}
+
+// Flips interior edges of folded triangles where both new triangles are positive at rest and at
+// t = 1 (an outline "ear" whose corner turns the other way in the target). Returns the flips made.
+int flipFolds(TriMesh2& domain, const Eigen::MatrixX2d& y) {
+  int flips = 0;
+  auto positive = [&](const Eigen::MatrixX2d& p, int a, int b, int c) {
+    const double ax = p(b, 0) - p(a, 0), ay = p(b, 1) - p(a, 1), bx = p(c, 0) - p(a, 0), by = p(c, 1) - p(a, 1);
+    return ax * by - ay * bx > 0;
+  };
+  for (int round = 0; round < 8; ++round) {
+    std::map<std::pair<int, int>, int> triangleOf;
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      for (int k = 0; k < 3; ++k) triangleOf[{domain.triangles(f, k), domain.triangles(f, (k + 1) % 3)}] = f;
+    }
+    bool changed = false;
+    for (int f = 0; f < domain.triangleCount() && !changed; ++f) {
+      if (signedTriangleArea(y, domain.triangles, f) > 0) continue;
+      for (int k = 0; k < 3 && !changed; ++k) {
+        const int a = domain.triangles(f, k), b = domain.triangles(f, (k + 1) % 3),
+                  c = domain.triangles(f, (k + 2) % 3);
+        const auto it = triangleOf.find({b, a});
+        if (it == triangleOf.end()) continue;
+        const int g = it->second;
+        int d = -1;
+        for (int j = 0; j < 3; ++j) {
+          if (domain.triangles(g, j) != a && domain.triangles(g, j) != b) d = domain.triangles(g, j);
+        }
+        if (!positive(domain.vertices, a, d, c) || !positive(domain.vertices, b, c, d) || !positive(y, a, d, c) ||
+            !positive(y, b, c, d)) {
+          continue;
+        }
+        domain.triangles.row(f) << a, d, c;
+        domain.triangles.row(g) << b, c, d;
+        ++flips;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return flips;
+}
+
+// Local repair of a few folded triangles (tiny ones where a seam meets the outline, an interior
+// vertex a fraction of a pixel from it): the interior vertices of folded triangles move to the
+// centroid of their neighbours, a few rounds, keeping the outline fixed.
+void untangle(const TriMesh2& domain, Eigen::MatrixX2d& y, const std::vector<bool>& fixed) {
+  std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(domain.vertexCount()));
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      neighbours[static_cast<std::size_t>(domain.triangles(f, k))].push_back(domain.triangles(f, (k + 1) % 3));
+    }
+  }
+  for (int round = 0; round < 50; ++round) {
+    std::vector<int> moving;
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      if (signedTriangleArea(domain.vertices, domain.triangles, f) * signedTriangleArea(y, domain.triangles, f) > 0) {
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (!fixed[static_cast<std::size_t>(domain.triangles(f, k))]) moving.push_back(domain.triangles(f, k));
+      }
+    }
+    if (moving.empty()) return;
+    for (int v : moving) {
+      Eigen::RowVector2d mean = Eigen::RowVector2d::Zero();
+      for (int u : neighbours[static_cast<std::size_t>(v)]) mean += y.row(u);
+      y.row(v) = mean / static_cast<double>(neighbours[static_cast<std::size_t>(v)].size());
+    }
+  }
 }
 
 // The margin layer of `w` (its non-joint triangles); glue[v] = morph vertex or -1. `outline`
@@ -647,19 +725,54 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
       layer.anchorWeights(v, 0) = 1.0;
       continue;
     }
-    // The nearest outline vertices, weighted by inverse squared distance (1 px² softening).
-    const Complex x(layer.rest(v, 0), layer.rest(v, 1));
-    std::vector<std::pair<double, int>> nearest;
-    for (int o : outline) {
-      nearest.emplace_back(std::norm(Complex(reference(o, 0), reference(o, 1)) - x), o);
+  }
+  // Anchors of the free vertices: the nearest glued vertices along the margin's own edges (so a
+  // vertex follows the part of the seam it hangs from, not one across a gap), K of them by a
+  // multi-label Dijkstra; a piece of margin that touches no seam takes the nearest outline
+  // vertices in the plane. Weights: inverse squared distance, 1 px² softening.
+  std::vector<std::vector<std::pair<int, double>>> edges(static_cast<std::size_t>(n));
+  for (int f = 0; f < margin.triangleCount(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = margin.triangles(f, k), b = margin.triangles(f, (k + 1) % 3);
+      const double length = (layer.rest.row(a) - layer.rest.row(b)).norm();
+      edges[static_cast<std::size_t>(a)].emplace_back(b, length);
+      edges[static_cast<std::size_t>(b)].emplace_back(a, length);
     }
-    const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
-    std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
+  }
+  std::vector<std::vector<std::pair<double, int>>> found(static_cast<std::size_t>(n));  // (distance, morph vertex)
+  using Item = std::tuple<double, int, int>;                                            // distance, vertex, source
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (int v = 0; v < n; ++v) {
+    if (layer.glue[v] >= 0) queue.emplace(0.0, v, layer.glue[v]);
+  }
+  while (!queue.empty()) {
+    const auto [d, v, source] = queue.top();
+    queue.pop();
+    auto& labels = found[static_cast<std::size_t>(v)];
+    if (labels.size() >= static_cast<std::size_t>(kMarginAnchors)) continue;
+    if (std::any_of(labels.begin(), labels.end(), [&](const auto& l) { return l.second == source; })) continue;
+    labels.emplace_back(d, source);
+    for (const auto& [u, length] : edges[static_cast<std::size_t>(v)]) {
+      if (found[static_cast<std::size_t>(u)].size() < static_cast<std::size_t>(kMarginAnchors)) {
+        queue.emplace(d + length, u, source);
+      }
+    }
+  }
+  for (int v = 0; v < n; ++v) {
+    if (layer.glue[v] >= 0) continue;
+    std::vector<std::pair<double, int>> nearest = found[static_cast<std::size_t>(v)];
+    if (nearest.empty()) {
+      const Complex x(layer.rest(v, 0), layer.rest(v, 1));
+      for (int o : outline) nearest.emplace_back(std::abs(Complex(reference(o, 0), reference(o, 1)) - x), o);
+      const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
+      std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
+      nearest.resize(k);
+    }
     double total = 0;
-    for (std::size_t i = 0; i < k; ++i) total += 1.0 / (nearest[i].first + 1.0);
-    for (std::size_t i = 0; i < k; ++i) {
+    for (const auto& [d, o] : nearest) total += 1.0 / (d * d + 1.0);
+    for (std::size_t i = 0; i < nearest.size(); ++i) {
       layer.anchors(v, static_cast<Eigen::Index>(i)) = nearest[i].second;
-      layer.anchorWeights(v, static_cast<Eigen::Index>(i)) = 1.0 / (nearest[i].first + 1.0) / total;
+      layer.anchorWeights(v, static_cast<Eigen::Index>(i)) = 1.0 / (nearest[i].first * nearest[i].first + 1.0) / total;
     }
   }
   return layer;
@@ -802,21 +915,33 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   Eigen::MatrixX2d y1 = fromComplex(Eigen::Map<const Eigen::VectorXcd>(target1.data(), nv));
   const std::string fileTarget = target.label + " (joint toward " + source.label + ")";
   const std::string fileSource = source.label;
-  if (triangleDistortion(domain, y1).flipped > 0) {
-    // The discrete harmonic extension folds (a strongly concave target): take the interior from the
-    // certified harmonic fit instead, which is locally injective, and keep the exact outline.
-    auto fit = fitKeyframe(domain, y1, params.bdh, fileTarget);
-    if (!fit) return fallback(fit.error());
-    Eigen::VectorXcd fitted = evaluateHarmonicMap(fit->cAtVertices, fit->keyframe.map);
-    if (fit->mirrored) fitted = fitted.conjugate();
+  auto setInterior = [&](const std::vector<Complex>& values) {
     for (int v = 0; v < nv; ++v) {
-      if (!onOutline[static_cast<std::size_t>(v)]) {
-        y1(v, 0) = fitted[v].real();
-        y1(v, 1) = fitted[v].imag();
-      }
+      if (onOutline[static_cast<std::size_t>(v)]) continue;
+      y1(v, 0) = values[static_cast<std::size_t>(v)].real();
+      y1(v, 1) = values[static_cast<std::size_t>(v)].imag();
     }
+  };
+  if (triangleDistortion(domain, y1).flipped > 0) {
+    // The discrete harmonic extension folds (a concave target, or a coarse mesh): take the interior
+    // from the certified harmonic fit, which is locally injective, keeping the exact outline; and
+    // failing that, Tutte's embedding.
+    auto fit = fitKeyframe(domain, y1, params.bdh, fileTarget);
+    if (fit) {
+      Eigen::VectorXcd fitted = evaluateHarmonicMap(fit->cAtVertices, fit->keyframe.map);
+      if (fit->mirrored) fitted = fitted.conjugate();
+      setInterior(std::vector<Complex>(fitted.begin(), fitted.end()));
+    }
+    if (!fit || triangleDistortion(domain, y1).flipped > 0) {
+      setInterior(harmonicFill(rest, localTriangles, target1, onOutline, true));
+    }
+    untangle(domain, y1, onOutline);
+    flipFolds(domain, y1);
     if (triangleDistortion(domain, y1).flipped > 0) {
-      return fallback(Error{fileTarget, "joint", "no fold-free map onto the target joint was found"});
+      return fallback(Error{fileTarget, "joint",
+                            "no fold-free map onto the target joint was found (" +
+                                std::to_string(triangleDistortion(domain, y1).flipped) +
+                                " triangles fold; the two joint outlines may correspond badly: add pins)"});
     }
   }
   auto bdh = buildBdhTransition(domain, domain.vertices, y1, params.bdh, fileSource, fileTarget);
