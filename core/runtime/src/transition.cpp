@@ -284,14 +284,30 @@ void TransitionEvaluator::placeMargin(MarginState& s) {
       s.positions(v, 1) = morph_(m.glue[v], 1);
       continue;
     }
+    // Weighted best similarity of the anchors (r_j -> c_j) about their weighted centres: with the
+    // two ends of a seam edge it is exactly that edge's motion, so margin triangles hanging from
+    // the seam move rigidly with it and cannot fold.
     const Complex x(m.rest(v, 0), m.rest(v, 1));
-    Complex p;
+    Complex restMean, nowMean;
     for (int k = 0; k < kMarginAnchors; ++k) {
       const int a = m.anchors(v, k);
       if (a < 0) continue;
-      const Complex alpha = similarity_[static_cast<std::size_t>(outlineIndex_[static_cast<std::size_t>(a)])];
-      p += m.anchorWeights(v, k) * (current(a) + alpha * (x - reference(a)));
+      restMean += m.anchorWeights(v, k) * reference(a);
+      nowMean += m.anchorWeights(v, k) * current(a);
     }
+    Complex num;
+    double den = 0;
+    for (int k = 0; k < kMarginAnchors; ++k) {
+      const int a = m.anchors(v, k);
+      if (a < 0) continue;
+      const Complex r = reference(a) - restMean;
+      num += m.anchorWeights(v, k) * std::conj(r) * (current(a) - nowMean);
+      den += m.anchorWeights(v, k) * std::norm(r);
+    }
+    const Complex alpha =
+        den > 1e-12 ? num / den
+                    : similarity_[static_cast<std::size_t>(outlineIndex_[static_cast<std::size_t>(m.anchors(v, 0))])];
+    const Complex p = nowMean + alpha * (x - restMean);
     s.positions(v, 0) = p.real();
     s.positions(v, 1) = p.imag();
   }

@@ -43,12 +43,12 @@ struct MarginLayer {
   Eigen::MatrixX3i triangles;  ///< Into the layer's vertices.
   /// #M: the morph vertex this vertex is glued to (it is the same point for every t), or -1.
   Eigen::VectorXi glue;
-  /// Every vertex rides on up to kMarginAnchors morph outline vertices (its nearest; a glued
-  /// vertex on itself alone): p = sum_j w_j (c_j + a_j (x - r_j)), where c_j is the anchor's
-  /// current position, r_j its position at this layer's own keyframe and a_j the local similarity
-  /// of the outline at the anchor (from its two outline neighbours). Vertices near the seam so
-  /// follow the seam's local motion and thin margins do not fold. #M x kMarginAnchors, index -1 =
-  /// unused (weight 0); the weights of a vertex sum to 1.
+  /// Every vertex rides on up to kMarginAnchors morph outline vertices (its nearest along the
+  /// margin's edges; a glued vertex on itself alone): p = c + a (x - r), where r and c are the
+  /// weighted centres of the anchors at this layer's own keyframe and now, and a is their weighted
+  /// best similarity (the outline's local similarity when the anchors are one point). Vertices so
+  /// follow the local motion of the seam they hang from, and thin margins do not fold.
+  /// #M x kMarginAnchors, index -1 = unused (weight 0); the weights of a vertex sum to 1.
   Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic> anchors;
   Eigen::MatrixXd anchorWeights;
 
