@@ -15,8 +15,10 @@
 #include "standee/authoring/mesh_build.h"
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
+#include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
+#include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/software_raster.h"
 
@@ -469,6 +471,76 @@ int runInterpolateTable(const Args& args) {
   return 0;
 }
 
+int runRender(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o", "--azimuth", "--elevation", "--size", "--method"}, parsed,
+                 {"--ortho", "--no-parallax"}) ||
+      parsed.positional.size() != 1 || !parsed.option("-o") || !parsed.option("--azimuth")) {
+    std::fprintf(stderr,
+                 "usage: standee-cli render PROJECT.json --azimuth DEG [--elevation DEG] --ortho [--size WxH] "
+                 "[--method bdh|snap] [--no-parallax] -o OUT.png\n");
+    return 2;
+  }
+  if (!parsed.flag("--ortho")) {
+    std::fprintf(stderr,
+                 "standee-cli render: only --ortho is implemented so far (the perspective render needs the OpenGL "
+                 "renderer of the runtime issue)\n");
+    return 2;
+  }
+  double azimuth = 0, elevation = 0;
+  try {
+    azimuth = std::stod(*parsed.option("--azimuth"));
+    if (const auto* e = parsed.option("--elevation")) elevation = std::stod(*e);
+  } catch (...) {
+    std::fprintf(stderr, "standee-cli render: --azimuth and --elevation need numbers\n");
+    return 2;
+  }
+  if (elevation != 0) {
+    std::fprintf(stderr, "standee-cli render: --ortho is the elevation-0 orthographic view of the canvas\n");
+    return 2;
+  }
+  standee::RigOptions rig;
+  rig.parallax = !parsed.flag("--no-parallax");
+  if (const auto* m = parsed.option("--method")) {
+    if (*m != "bdh" && *m != "snap") {
+      std::fprintf(stderr, "standee-cli render: --method is bdh or snap\n");
+      return 2;
+    }
+    rig.snap = *m == "snap";
+  }
+  const std::filesystem::path projectPath = parsed.positional[0];
+  if (isInput(*parsed.option("-o"), {projectPath})) return 1;
+  auto asset = standee::loadBuiltCharacter(projectPath);
+  if (!asset) {
+    printDiagnostic("", asset.error());
+    return 1;
+  }
+  int width = asset->project.canvasWidth, height = asset->project.canvasHeight;
+  if (const auto* size = parsed.option("--size")) {
+    if (std::sscanf(size->c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 ||
+        width > standee::limits::kMaxCanvasSide || height > standee::limits::kMaxCanvasSide) {
+      std::fprintf(stderr, "standee-cli render: --size needs WxH\n");
+      return 2;
+    }
+  }
+  standee::CharacterInstance instance(*asset);
+  const auto& frame = instance.evaluate({azimuth, 0.0}, rig);
+  // Canvas scaled to fit the output, centred.
+  const double scale = std::min(static_cast<double>(width) / asset->project.canvasWidth,
+                                static_cast<double>(height) / asset->project.canvasHeight);
+  standee::RasterCanvas canvas(width, height);
+  standee::rasterizeCharacter(
+      frame, canvas, scale,
+      {(width - scale * asset->project.canvasWidth) / 2, (height - scale * asset->project.canvasHeight) / 2});
+  if (auto written = standee::authoring::writeFileAtomic(*parsed.option("-o"), standee::encodePng(canvas.toImage()));
+      !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  std::printf("%s: azimuth %.2f deg\n", parsed.option("-o")->c_str(), azimuth);
+  return 0;
+}
+
 int runTransitionStrip(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o", "--part", "--from", "--frames", "--scale"}, parsed, {"--wire"}) ||
@@ -671,6 +743,12 @@ const std::vector<Command>& commands() {
        "pairs (bent bar, snake, star with a twisted arm, stretched blob) under every method, with\n"
        "flipped triangles, max k, max sigma1 and min sigma2 against the inputs' envelope.",
        runInterpolateTable},
+      {"render",
+       "render PROJECT.json --azimuth DEG --ortho [--size WxH] [--method bdh|snap] [--no-parallax] -o OUT.png",
+       "Renders the built character at an azimuth, orthographic at elevation 0, the canvas mapped\n"
+       "1:1 (scaled to --size), on the CPU rasterizer, so it compares pixel by pixel with the\n"
+       "mannequin's truth renders. The perspective (OpenGL) render is not implemented yet.",
+       runRender},
       {"transition-strip",
        "transition-strip PROJECT.json --part NAME --from VIEW [--frames N] [--scale S] [--wire] -o OUT.png",
        "Builds the project (reusing its build folder) and draws one part's transition from VIEW to\n"

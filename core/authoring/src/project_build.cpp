@@ -10,6 +10,7 @@
 
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/mesh_build.h"
+#include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/transition_io.h"
@@ -320,6 +321,25 @@ ProjectBuild buildProject(const Project& project, const std::filesystem::path& p
       if (Status s = writeFileAtomic(entry.report, transitionReportJson(b.report).dump(2) + "\n"); !s) {
         out.errors.push_back(s.error());
       }
+    }
+    // The index the runtime reads: which file holds each transition, and the hash of the inputs
+    // the runtime can check for staleness. Written last, and only for a complete build.
+    if (!out.cancelled) {
+      nlohmann::ordered_json index;
+      index["format"] = {{"name", kBuildIndexFormat}, {"version", kBuildIndexVersion}};
+      index["project"] = projectFile.filename().generic_string();
+      index["transitions"] = nlohmann::ordered_json::array();
+      for (const BuiltTransition& b : out.transitions) {
+        auto inputs = transitionInputsHash(project, projectFile, b.part, b.from);
+        if (!inputs) continue;  // an unreadable input: reported above, and the runtime refuses it
+        index["transitions"].push_back({{"part", project.parts[static_cast<std::size_t>(b.part)].name},
+                                        {"from", std::string(viewName(b.from))},
+                                        {"to", std::string(viewName(b.to))},
+                                        {"kind", std::string(transitionKindName(b.data.kind))},
+                                        {"key", b.key},
+                                        {"inputs", *inputs}});
+      }
+      if (Status s = writeFileAtomic(folder / "index.json", index.dump(2) + "\n"); !s) out.errors.push_back(s.error());
     }
     // Drop entries no transition uses any more (only after a complete build).
     if (!out.cancelled) {

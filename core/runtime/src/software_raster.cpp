@@ -134,4 +134,12 @@ void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas
   rasterizeFrame(frame, &drawing, nullptr, canvas, scale, offset);
 }
 
+void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, double scale, Vec2 offset) {
+  for (const PartState& part : frame.parts) {
+    if (!part.frame) continue;
+    rasterizeFrame(*part.frame, part.source, part.target, canvas, scale,
+                   {offset.x + scale * part.parallaxPx, offset.y});
+  }
+}
+
 }  // namespace standee

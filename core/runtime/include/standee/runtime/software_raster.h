@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "standee/runtime/character.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/transition.h"
 
@@ -29,5 +30,9 @@ void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Ima
 
 /// Draws a whole drawing at its placement (the static view outside the zones, for comparisons).
 void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas, double scale = 1.0, Vec2 offset = {});
+
+/// Draws a character frame back to front, each part shifted by its parallax, canvas pixels
+/// mapped by x' = scale * x + offset (orthographic, elevation 0: the `render --ortho` picture).
+void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, double scale = 1.0, Vec2 offset = {});
 
 }  // namespace standee

@@ -1,0 +1,103 @@
+// A whole character every frame (product.md §2.2, the paper's Algorithm 2 done as a pure
+// function of the pose): signed azimuth, per-part transition zone and t, the transition's draw
+// data, stateless parallax blended through the zones, and the draw order.
+//
+// Asset (CharacterAsset: project, drawings, built transitions) is shared and read-only; the
+// instance (CharacterInstance) holds the per-frame scratch and the last frame. evaluate()
+// allocates nothing.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "standee/runtime/expected.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/project.h"
+#include "standee/runtime/transition.h"
+
+namespace standee {
+
+/// Shared, read-only data of one character.
+struct CharacterAsset {
+  Project project;
+  std::vector<Image> drawings;              ///< part * 8 + view; empty where the part is absent.
+  std::vector<TransitionData> transitions;  ///< part * 8 + from (from -> nextView(from)).
+
+  [[nodiscard]] const Image& drawing(int part, View view) const {
+    return drawings[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
+  }
+  [[nodiscard]] const TransitionData& transition(int part, View from) const {
+    return transitions[static_cast<std::size_t>(part * kViewCount + viewIndex(from))];
+  }
+};
+
+/// The build folder index (`<stem>.build/index.json`) that ties a project to its transitions.
+inline constexpr const char* kBuildIndexFormat = "standee-build";
+inline constexpr int kBuildIndexVersion = 1;
+
+/// Hash of the files and fields one transition depends on that the runtime can check: the bytes
+/// of both drawings and of their masks facing each other, placements and pins. The build records
+/// it in the index; a mismatch means the build data is stale. Errors name unreadable files.
+Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
+                                           View from);
+
+/// Loads a built project: the project JSON, its drawings and the transitions named by the
+/// build index. Refuses a project that was never built or whose build data is stale, with a
+/// message that says to run `standee-cli build`.
+Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& projectFile);
+
+/// Where the viewer is, relative to the character (the character stands at the origin of its
+/// frame facing +z, product.md §1).
+struct ViewAngles {
+  double azimuthDeg = 0;    ///< Signed azimuth, [0, 360).
+  double elevationDeg = 0;  ///< Camera pitch above the ground plane.
+};
+ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double characterX = 0, double characterY = 0,
+                          double characterZ = 0);
+
+/// Where a part is in the current frame.
+struct PartState {
+  int part = 0;
+  View from = View::Front;  ///< The transition being shown (from -> nextView(from)).
+  double t = 0;             ///< 0 outside a zone (the view `from` itself).
+  bool inZone = false;
+  double parallaxPx = 0;  ///< Shift along the canvas x axis, pixels.
+  int drawOrder = 0;
+  const TransitionFrame* frame = nullptr;  ///< The part's draw data (canvas pixels, before the shift).
+  const Image* source = nullptr;           ///< Drawing of `from` (may be null when absent).
+  const Image* target = nullptr;           ///< Drawing of the next view (may be null when absent).
+};
+
+struct CharacterFrame {
+  ViewAngles angles;
+  std::vector<PartState> parts;  ///< Back to front.
+};
+
+/// Options of the per-frame evaluation (the methods compared in the quality report).
+struct RigOptions {
+  bool parallax = true;  ///< Shift parts by -(lambda/zeta) D sin(a - a_c), blended through zones.
+  bool snap = false;     ///< Nearest view only, no transitions (baseline).
+};
+
+class CharacterInstance {
+ public:
+  /// `asset` must outlive the instance.
+  explicit CharacterInstance(const CharacterAsset& asset);
+  ~CharacterInstance();
+  CharacterInstance(const CharacterInstance&) = delete;
+  CharacterInstance& operator=(const CharacterInstance&) = delete;
+
+  /// The frame for these angles. A pure function of its arguments; allocates nothing.
+  const CharacterFrame& evaluate(const ViewAngles& angles, const RigOptions& options = {});
+  [[nodiscard]] const CharacterFrame& frame() const { return frame_; }
+
+ private:
+  const CharacterAsset& asset_;
+  std::vector<std::unique_ptr<TransitionEvaluator>> evaluators_;  // part * 8 + from
+  std::vector<TransitionFrame> frames_;                           // part * 8 + from
+  CharacterFrame frame_;
+};
+
+}  // namespace standee

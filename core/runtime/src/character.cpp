@@ -1,0 +1,266 @@
+#include "standee/runtime/character.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/frame.h"
+#include "standee/runtime/limits.h"
+#include "standee/runtime/project_json.h"
+#include "standee/runtime/transition_io.h"
+
+namespace standee {
+
+namespace {
+
+constexpr double kDegrees = std::numbers::pi / 180.0;
+
+std::filesystem::path buildFolder(const std::filesystem::path& projectFile) {
+  return projectFile.parent_path() / (projectFile.stem().string() + ".build");
+}
+
+// Adds the bytes of a file (or a marker when it is not set) to the hash.
+Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::string& relative) {
+  if (relative.empty()) {
+    h.addString("none");
+    return Done{};
+  }
+  auto bytes = readFileBytes(folder / relative, limits::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  h.add(static_cast<std::int64_t>(bytes->size()));
+  h.add(bytes->data(), bytes->size());
+  return Done{};
+}
+
+bool isHexKey(const std::string& key) {
+  if (key.size() != 16) return false;
+  for (char c : key) {
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
+                                           View from) {
+  const std::filesystem::path folder = projectFile.parent_path();
+  const Part& p = project.parts[static_cast<std::size_t>(part)];
+  ContentHash h;
+  h.addString("transition-inputs-1");
+  for (View view : {from, nextView(from)}) {
+    const PartView& pv = p.view(view);
+    if (pv.absent) {
+      h.addString("absent");
+      continue;
+    }
+    if (Status s = hashFile(h, folder, pv.drawing); !s) return s.error();
+    h.add(pv.placement.x).add(pv.placement.y);
+    // Both masks shape the drawing's mesh; an unpainted one is proposed from the neighbour.
+    for (std::size_t slot = 0; slot < 2; ++slot) {
+      if (Status s = hashFile(h, folder, pv.jointMasks[slot]); !s) return s.error();
+      if (pv.jointMasks[slot].empty()) {
+        const View neighbour = slot == 0 ? previousView(view) : nextView(view);
+        const PartView& other = p.view(neighbour);
+        if (other.absent) {
+          h.addString("absent");
+        } else if (Status s = hashFile(h, folder, other.drawing); !s) {
+          return s.error();
+        } else {
+          h.add(other.placement.x).add(other.placement.y);
+        }
+      }
+    }
+  }
+  for (const Pin& pin : p.pins) {
+    const bool forward = pin.views[0] == from && pin.views[1] == nextView(from);
+    const bool backward = pin.views[1] == from && pin.views[0] == nextView(from);
+    if (!forward && !backward) continue;
+    const Vec2 s = forward ? pin.points[0] : pin.points[1], t = forward ? pin.points[1] : pin.points[0];
+    h.add(s.x).add(s.y).add(t.x).add(t.y);
+  }
+  return h.hex();
+}
+
+Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& projectFile) {
+  auto loaded = loadProject(projectFile);
+  if (!loaded) return loaded.error();
+  CharacterAsset asset;
+  asset.project = std::move(loaded->project);
+  const Project& project = asset.project;
+  const std::filesystem::path folder = projectFile.parent_path();
+  const std::filesystem::path build = buildFolder(projectFile);
+  const std::filesystem::path indexFile = build / "index.json";
+  const std::string indexName = displayPath(indexFile);
+  const std::string rebuild = "; run `standee-cli build " + displayPath(projectFile) + "`";
+  std::error_code ec;
+  if (!std::filesystem::exists(indexFile, ec)) {
+    return Error{displayPath(projectFile), "", "the project has not been built" + rebuild};
+  }
+  auto text = readFileText(indexFile, limits::kMaxJsonFileBytes);
+  if (!text) return text.error();
+  const auto index = nlohmann::json::parse(*text, nullptr, false);
+  if (index.is_discarded() || !index.is_object()) return Error{indexName, "", "not a JSON object"};
+  const auto& format = index.value("format", nlohmann::json::object());
+  if (!format.is_object() || format.value("name", "") != kBuildIndexFormat) {
+    return Error{indexName, "/format", "not a Standee build index"};
+  }
+  const int version = format.value("version", 0);
+  if (version > kBuildIndexVersion) {
+    return Error{indexName, "/format/version",
+                 "written by a newer Standee (build index " + std::to_string(version) + ")" + rebuild};
+  }
+  if (!index.contains("transitions") || !index["transitions"].is_array() ||
+      index["transitions"].size() > project.parts.size() * kViewCount) {
+    return Error{indexName, "/transitions", "missing or too many entries"};
+  }
+  // (part name, from) -> entry.
+  std::vector<const nlohmann::json*> entries(project.parts.size() * kViewCount, nullptr);
+  for (const auto& entry : index["transitions"]) {
+    if (!entry.is_object()) continue;
+    const std::string name = entry.value("part", "");
+    const auto from = viewFromName(entry.value("from", ""));
+    if (!from) continue;
+    for (std::size_t p = 0; p < project.parts.size(); ++p) {
+      if (project.parts[p].name == name) entries[p * kViewCount + static_cast<std::size_t>(viewIndex(*from))] = &entry;
+    }
+  }
+  asset.drawings.resize(project.parts.size() * kViewCount);
+  asset.transitions.resize(project.parts.size() * kViewCount);
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project.parts[p].view(view);
+      if (pv.absent) continue;
+      auto image = loadPng(folder / pv.drawing);
+      if (!image) return image.error();
+      asset.drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(view))] = std::move(*image);
+    }
+    for (View from : kAllViews) {
+      const std::size_t slot = p * kViewCount + static_cast<std::size_t>(viewIndex(from));
+      const std::string what =
+          project.parts[p].name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from)));
+      const nlohmann::json* entry = entries[slot];
+      if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
+      auto inputs = transitionInputsHash(project, projectFile, static_cast<int>(p), from);
+      if (!inputs) return inputs.error();
+      if (entry->value("inputs", "") != *inputs) {
+        return Error{displayPath(projectFile), what,
+                     "the build data is stale (a drawing, mask, placement or pin changed)" + rebuild};
+      }
+      const std::string key = entry->value("key", "");
+      if (!isHexKey(key)) return Error{indexName, what, "malformed transition key"};
+      const std::filesystem::path dataFile = build / "transitions" / (key + ".sdt");
+      auto bytes = readFileBytes(dataFile, limits::kMaxTransitionFileBytes);
+      if (!bytes) return bytes.error();
+      auto data = decodeTransition(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()),
+                                   displayPath(dataFile));
+      if (!data) return data.error();
+      // The drawings the transition was built for must be the ones we have.
+      const Image& source = asset.drawings[slot];
+      const Image& target = asset.drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(nextView(from)))];
+      const bool needSource = data->kind != TransitionKind::FadeIn && data->kind != TransitionKind::Hidden;
+      const bool needTarget = data->kind != TransitionKind::FadeOut && data->kind != TransitionKind::Hidden;
+      if ((needSource && (source.width != data->sourceWidth || source.height != data->sourceHeight)) ||
+          (needTarget && (target.width != data->targetWidth || target.height != data->targetHeight))) {
+        return Error{displayPath(dataFile), what, "built for drawings of another size" + rebuild};
+      }
+      asset.transitions[slot] = std::move(*data);
+    }
+  }
+  return asset;
+}
+
+ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double characterX, double characterY,
+                          double characterZ) {
+  ViewAngles a;
+  a.azimuthDeg = signedAzimuthDeg(viewerX, viewerZ, characterX, characterZ);
+  const double ground = std::hypot(viewerX - characterX, viewerZ - characterZ);
+  a.elevationDeg = std::atan2(viewerY - characterY, ground) / kDegrees;
+  return a;
+}
+
+CharacterInstance::CharacterInstance(const CharacterAsset& asset) : asset_(asset) {
+  evaluators_.reserve(asset.transitions.size());
+  frames_.reserve(asset.transitions.size());
+  for (const TransitionData& data : asset.transitions) {
+    evaluators_.push_back(std::make_unique<TransitionEvaluator>(data));
+    frames_.push_back(evaluators_.back()->makeFrame());
+  }
+  frame_.parts.reserve(asset.project.parts.size());
+}
+
+CharacterInstance::~CharacterInstance() = default;
+
+const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, const RigOptions& options) {
+  const Project& project = asset_.project;
+  frame_.angles = angles;
+  frame_.parts.clear();
+  double a = std::isfinite(angles.azimuthDeg) ? angles.azimuthDeg - 360.0 * std::floor(angles.azimuthDeg / 360.0) : 0;
+  if (a >= 360.0) a -= 360.0;
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    const Part& part = project.parts[p];
+    const double zeta = part.overrides.zeta.value_or(project.settings.zeta);
+    const double delta =
+        std::clamp(part.overrides.thresholdHalfWidthDeg.value_or(project.settings.thresholdHalfWidthDeg), 1e-6, 22.5);
+    PartState state;
+    state.part = static_cast<int>(p);
+    // Sector of view k: [45k - 22.5, 45k + 22.5). Zone around the boundary b = 45k + 22.5.
+    const int k = static_cast<int>(std::floor((a + 22.5) / 45.0)) % kViewCount;
+    const double centre = 45.0 * k;
+    double offset = a - centre;  // in [-22.5, 22.5)
+    if (offset >= 180.0) offset -= 360.0;
+    if (offset < -180.0) offset += 360.0;
+    View from = viewAt(k);
+    double t = 0;
+    bool inZone = false;
+    if (!options.snap) {
+      if (offset > 22.5 - delta) {  // zone toward k+1
+        t = (offset - (22.5 - delta)) / (2 * delta);
+        inZone = true;
+      } else if (offset < -22.5 + delta) {  // zone toward k-1: the transition k-1 -> k
+        from = viewAt(k - 1);
+        t = (offset + 22.5 + delta) / (2 * delta);
+        inZone = true;
+      }
+    }
+    t = std::clamp(t, 0.0, 1.0);
+    state.from = from;
+    state.t = t;
+    state.inZone = inZone;
+    const View to = nextView(from);
+    const std::size_t slot = p * kViewCount + static_cast<std::size_t>(viewIndex(from));
+    evaluators_[slot]->evaluate(t, frames_[slot]);
+    state.frame = &frames_[slot];
+    const Image& source = asset_.drawing(static_cast<int>(p), from);
+    const Image& target = asset_.drawing(static_cast<int>(p), to);
+    state.source = source.empty() ? nullptr : &source;
+    state.target = target.empty() ? nullptr : &target;
+    // Parallax, stateless: each view's shift at this azimuth, blended by t.
+    if (options.parallax && zeta > 0) {
+      auto shift = [&](View v) {
+        const double lambda = part.view(v).lambda;
+        return -(lambda / zeta) * project.depthUnitPx * std::sin((a - viewCentreDegrees(v)) * kDegrees);
+      };
+      state.parallaxPx = (1 - t) * shift(from) + t * shift(to);
+    }
+    // Draw order of the dominant view (switching at t = 1/2); a view where the part is absent
+    // lends the other's.
+    const PartView& first = part.view(from);
+    const PartView& second = part.view(to);
+    const bool useSecond = (t >= 0.5 && !second.absent) || first.absent;
+    state.drawOrder = useSecond ? second.drawOrder : first.drawOrder;
+    frame_.parts.push_back(state);
+  }
+  // Back to front; insertion sort is stable and never allocates.
+  auto& parts = frame_.parts;
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const PartState item = parts[i];
+    std::size_t j = i;
+    for (; j > 0 && parts[j - 1].drawOrder > item.drawOrder; --j) parts[j] = parts[j - 1];
+    parts[j] = item;
+  }
+  return frame_;
+}
+
+}  // namespace standee
