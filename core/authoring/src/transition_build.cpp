@@ -705,7 +705,7 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
   MarginLayer layer;
   std::vector<int> toLocal, toGlobal;
   const TriMesh2 margin = submesh(w, false, toLocal, toGlobal);
-  const int n = margin.vertexCount();
+  int n = margin.vertexCount();
   layer.rest = margin.vertices;
   layer.uv = margin.vertices;
   layer.uv.col(0).array() -= side.placement.x;
@@ -726,14 +726,59 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
       continue;
     }
   }
+  // A margin triangle whose corners all have m = 0 (an ear between two seam edges) would show in
+  // full as soon as its margin starts to appear (or until it has gone): give it a centre vertex
+  // with m > 0 so it grows from the seam like the rest of the margin.
+  {
+    std::vector<std::array<int, 3>> tris(static_cast<std::size_t>(layer.triangles.rows()));
+    for (Eigen::Index f = 0; f < layer.triangles.rows(); ++f) {
+      tris[static_cast<std::size_t>(f)] = {layer.triangles(f, 0), layer.triangles(f, 1), layer.triangles(f, 2)};
+    }
+    std::vector<Eigen::RowVector2d> added;
+    const std::size_t count = tris.size();
+    for (std::size_t f = 0; f < count; ++f) {
+      const auto t = tris[f];
+      if (layer.cut[t[0]] > 0 || layer.cut[t[1]] > 0 || layer.cut[t[2]] > 0) continue;
+      const int c = n + static_cast<int>(added.size());
+      added.push_back((layer.rest.row(t[0]) + layer.rest.row(t[1]) + layer.rest.row(t[2])) / 3.0);
+      tris[f] = {t[0], t[1], c};
+      tris.push_back({t[1], t[2], c});
+      tris.push_back({t[2], t[0], c});
+    }
+    if (!added.empty()) {
+      const int total = n + static_cast<int>(added.size());
+      layer.rest.conservativeResize(total, 2);
+      layer.cut.conservativeResize(total);
+      layer.glue.conservativeResize(total);
+      layer.anchors.conservativeResize(total, kMarginAnchors);
+      layer.anchorWeights.conservativeResize(total, kMarginAnchors);
+      for (std::size_t i = 0; i < added.size(); ++i) {
+        const auto v = static_cast<Eigen::Index>(n + static_cast<int>(i));
+        layer.rest.row(v) = added[i];
+        layer.cut[v] = 0.25;
+        layer.glue[v] = -1;
+        layer.anchors.row(v).setConstant(-1);
+        layer.anchorWeights.row(v).setZero();
+      }
+      layer.uv = layer.rest;
+      layer.uv.col(0).array() -= side.placement.x;
+      layer.uv.col(1).array() -= side.placement.y;
+      layer.triangles.resize(static_cast<Eigen::Index>(tris.size()), 3);
+      for (std::size_t f = 0; f < tris.size(); ++f) {
+        for (int k = 0; k < 3; ++k)
+          layer.triangles(static_cast<Eigen::Index>(f), k) = tris[f][static_cast<std::size_t>(k)];
+      }
+      n = total;
+    }
+  }
   // Anchors of the free vertices: the nearest glued vertices along the margin's own edges (so a
   // vertex follows the part of the seam it hangs from, not one across a gap), K of them by a
   // multi-label Dijkstra; a piece of margin that touches no seam takes the nearest outline
   // vertices in the plane. Weights: inverse squared distance, 1 px² softening.
   std::vector<std::vector<std::pair<int, double>>> edges(static_cast<std::size_t>(n));
-  for (int f = 0; f < margin.triangleCount(); ++f) {
+  for (Eigen::Index f = 0; f < layer.triangles.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
-      const int a = margin.triangles(f, k), b = margin.triangles(f, (k + 1) % 3);
+      const int a = layer.triangles(f, k), b = layer.triangles(f, (k + 1) % 3);
       const double length = (layer.rest.row(a) - layer.rest.row(b)).norm();
       edges[static_cast<std::size_t>(a)].emplace_back(b, length);
       edges[static_cast<std::size_t>(b)].emplace_back(a, length);

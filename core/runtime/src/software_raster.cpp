@@ -76,6 +76,7 @@ Image RasterCanvas::toImage() const {
     const float* p = rgba.data() + i * 4;
     const float a = std::clamp(p[3], 0.f, 1.f);
     std::uint8_t* q = out.rgba.data() + i * 4;
+    if (std::lround(a * 255.f) == 0) continue;  // transparent: no colour either (stays 0, 0, 0, 0)
     for (int k = 0; k < 3; ++k) {
       q[k] = static_cast<std::uint8_t>(std::lround(a > 0 ? std::clamp(p[k] / a, 0.f, 1.f) * 255.f : 0.f));
     }

@@ -1,0 +1,192 @@
+// The character rig on a built project (issue 5 build data, runtime evaluation): loading and
+// staleness, zones and t, no jump at zone boundaries, the ten-circles test, no allocation.
+#include "standee/runtime/character.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "allocation_counter.h"
+#include "standee/authoring/atomic_file.h"
+#include "standee/authoring/project_build.h"
+#include "standee/authoring/project_files.h"
+#include "standee/runtime/project_json.h"
+#include "standee/runtime/software_raster.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+// A built copy of the mannequin's first `parts` parts.
+std::filesystem::path builtMannequin(const test::TempDir& dir, int parts) {
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  auto loaded = loadProject(test::mannequinProject());
+  EXPECT_TRUE(loaded.ok());
+  Project project = loaded->project;
+  project.parts.resize(static_cast<std::size_t>(parts));
+  const auto file = dir.path() / "small.json";
+  EXPECT_TRUE(authoring::saveProject(file, project).ok());
+  const auto build = authoring::buildProject(project, file, {});
+  EXPECT_TRUE(build.errors.empty());
+  return file;
+}
+
+Image render(CharacterInstance& instance, const Project& project, double azimuth) {
+  RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
+  rasterizeCharacter(instance.evaluate({azimuth, 0}), canvas);
+  return canvas.toImage();
+}
+
+int differingPixels(const Image& a, const Image& b) {
+  int count = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); i += 4) count += std::memcmp(&a.rgba[i], &b.rgba[i], 4) != 0;
+  return count;
+}
+
+int coveredPixels(const Image& a) {
+  int count = 0;
+  for (std::size_t i = 3; i < a.rgba.size(); i += 4) count += a.rgba[i] > 0;
+  return count;
+}
+
+TEST(Character, RefusesAProjectThatWasNeverBuiltOrIsStale) {
+  test::TempDir dir;
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "m.json");
+  auto unbuilt = loadBuiltCharacter(dir.path() / "m.json");
+  ASSERT_FALSE(unbuilt.ok());
+  EXPECT_NE(unbuilt.error().message().find("standee-cli build"), std::string::npos) << unbuilt.error().message();
+
+  test::TempDir builtDir;
+  const auto file = builtMannequin(builtDir, 2);
+  auto built = loadBuiltCharacter(file);
+  ASSERT_TRUE(built.ok()) << built.error().message();
+  EXPECT_EQ(built->transitions.size(), 16u);
+  // Repaint a mask: the build data no longer matches.
+  auto project = loadProject(file);
+  ASSERT_TRUE(project.ok());
+  const std::string mask = project->project.parts[1].view(View::Left).jointMasks[0];
+  auto image = loadPng(builtDir.path() / mask);
+  ASSERT_TRUE(image.ok());
+  image->pixel(image->width / 2, image->height / 2)[3] ^= 0xff;
+  ASSERT_TRUE(authoring::writeFileAtomic(builtDir.path() / mask, encodePng(*image)).ok());
+  auto stale = loadBuiltCharacter(file);
+  ASSERT_FALSE(stale.ok());
+  EXPECT_NE(stale.error().what.find("stale"), std::string::npos) << stale.error().message();
+  EXPECT_NE(stale.error().where.find("left"), std::string::npos) << stale.error().message();
+  // A hostile index (a key that walks out of the build folder) is refused.
+  authoring::buildProject(project->project, file, {});
+  const auto indexFile = authoring::buildFolderFor(file) / "index.json";
+  std::string index = test::readText(indexFile);
+  const auto at = index.find("\"key\": \"");
+  ASSERT_NE(at, std::string::npos);
+  index.replace(at + 8, 16, "../../../etc/pas");
+  test::writeText(indexFile, index);
+  auto hostile = loadBuiltCharacter(file);
+  ASSERT_FALSE(hostile.ok());
+  EXPECT_NE(hostile.error().what.find("malformed"), std::string::npos) << hostile.error().message();
+}
+
+class BuiltCharacter : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    const auto file = builtMannequin(*dir_, 6);
+    auto loaded = loadBuiltCharacter(file);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+    asset_ = new CharacterAsset(std::move(*loaded));
+  }
+  static void TearDownTestSuite() {
+    delete asset_;
+    delete dir_;
+  }
+  static test::TempDir* dir_;
+  static CharacterAsset* asset_;
+};
+test::TempDir* BuiltCharacter::dir_ = nullptr;
+CharacterAsset* BuiltCharacter::asset_ = nullptr;
+
+TEST_F(BuiltCharacter, ZonesAndTFollowTheAzimuth) {
+  CharacterInstance instance(*asset_);
+  const double delta = asset_->project.settings.thresholdHalfWidthDeg;
+  for (View v : kAllViews) {
+    const auto& centre = instance.evaluate({viewCentreDegrees(v), 0});
+    for (const PartState& p : centre.parts) {
+      EXPECT_FALSE(p.inZone);
+      EXPECT_EQ(p.from, v);
+      EXPECT_EQ(p.t, 0.0);
+    }
+    const double boundary = viewCentreDegrees(v) + 22.5;
+    const auto& mid = instance.evaluate({boundary, 0});
+    for (const PartState& p : mid.parts) {
+      EXPECT_TRUE(p.inZone);
+      EXPECT_EQ(p.from, v);
+      EXPECT_NEAR(p.t, 0.5, 1e-12);
+    }
+    const auto& quarter = instance.evaluate({boundary - delta / 2, 0});
+    for (const PartState& p : quarter.parts) EXPECT_NEAR(p.t, 0.25, 1e-12);
+  }
+  // Approaching a boundary from the other side runs the same transition backwards.
+  const auto& back = instance.evaluate({360.0 - 22.5 + delta / 2, 0});
+  for (const PartState& p : back.parts) {
+    EXPECT_EQ(p.from, View::FrontLeft);
+    EXPECT_NEAR(p.t, 0.75, 1e-12);
+  }
+}
+
+TEST_F(BuiltCharacter, NothingJumpsAtTheZoneBoundaries) {
+  CharacterInstance instance(*asset_);
+  const Project& project = asset_->project;
+  const double delta = project.settings.thresholdHalfWidthDeg;
+  for (View v : kAllViews) {
+    for (double edge : {viewCentreDegrees(v) + 22.5 - delta, viewCentreDegrees(v) + 22.5 + delta}) {
+      const Image before = render(instance, project, edge - 1e-7), after = render(instance, project, edge + 1e-7);
+      const int covered = coveredPixels(before);
+      ASSERT_GT(covered, 100);
+      // Different triangulations of the same outline: only pixel centres on an outline edge differ.
+      EXPECT_LE(differingPixels(before, after), covered / 500 + 4) << viewName(v) << " at " << edge;
+    }
+  }
+}
+
+TEST_F(BuiltCharacter, CirclingTenTimesGivesTheSameBytes) {
+  CharacterInstance instance(*asset_);
+  const Project& project = asset_->project;
+  const Image first = render(instance, project, 31.0);
+  for (int turn = 0; turn < 10; ++turn) {
+    for (double a = 0; a < 360; a += 7.3) instance.evaluate({a, 0});
+  }
+  EXPECT_EQ(render(instance, project, 31.0).rgba, first.rgba);
+  // And a fresh instance agrees: no state carried between frames.
+  CharacterInstance other(*asset_);
+  EXPECT_EQ(render(other, project, 31.0 + 3600.0).rgba, first.rgba);
+}
+
+TEST_F(BuiltCharacter, EvaluationDoesNotAllocate) {
+  CharacterInstance instance(*asset_);
+  for (double a = 0; a < 360; a += 10) instance.evaluate({a, 0});  // warm up
+  const long long before = test::gAllocations;
+  for (double a = 0; a < 360; a += 0.5) instance.evaluate({a, 3.0});
+  EXPECT_EQ(test::gAllocations - before, 0);
+}
+
+TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
+  CharacterInstance instance(*asset_);
+  RigOptions flat;
+  flat.parallax = false;
+  for (double a : {0.0, 10.0, 30.0, 200.0}) {
+    const auto& withParallax = instance.evaluate({a, 0});
+    std::vector<double> shifts;
+    for (const PartState& p : withParallax.parts) shifts.push_back(p.parallaxPx);
+    const auto& without = instance.evaluate({a, 0}, flat);
+    for (const PartState& p : without.parts) EXPECT_EQ(p.parallaxPx, 0.0);
+    if (a == 0.0) {
+      for (double s : shifts) EXPECT_NEAR(s, 0.0, 1e-12);  // sin(0) at a view centre
+    }
+  }
+}
+
+}  // namespace
+}  // namespace standee
