@@ -15,6 +15,7 @@
 #include "standee/authoring/mesh_build.h"
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
+#include "standee/authoring/quality_report.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
@@ -541,6 +542,48 @@ int runRender(const Args& args) {
   return 0;
 }
 
+int runQuality(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o", "--step", "--threads"}, parsed) || parsed.positional.size() != 1 ||
+      !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]\n");
+    return 2;
+  }
+  standee::authoring::QualityParams params;
+  if (const auto* threads = parsed.option("--threads"); threads && !parsePositiveInt(*threads, params.threads)) {
+    std::fprintf(stderr, "standee-cli quality: --threads needs a positive integer\n");
+    return 2;
+  }
+  if (const auto* step = parsed.option("--step")) {
+    try {
+      params.stepDeg = std::stod(*step);
+    } catch (...) {
+      params.stepDeg = 0;
+    }
+    if (!(params.stepDeg >= 0.1 && params.stepDeg <= 45)) {
+      std::fprintf(stderr, "standee-cli quality: --step needs degrees in [0.1, 45]\n");
+      return 2;
+    }
+  }
+  const std::filesystem::path projectPath = parsed.positional[0];
+  if (isInput(*parsed.option("-o"), {projectPath})) return 1;
+  auto report = standee::authoring::measureQuality(projectPath, params);
+  if (!report) {
+    printDiagnostic("", report.error());
+    return 1;
+  }
+  auto written = standee::authoring::writeQualityReport(*report, *parsed.option("-o"), params);
+  if (!written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  for (const auto& c : report->curves) {
+    std::printf("%-22s mean IoU %.4f  min IoU %.4f  colour %.4f  smoothness %.1f\n", c.method.c_str(), c.meanIoU,
+                c.minIoU, c.meanColourError, c.smoothness);
+  }
+  return 0;
+}
+
 int runTransitionStrip(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o", "--part", "--from", "--frames", "--scale"}, parsed, {"--wire"}) ||
@@ -749,6 +792,11 @@ const std::vector<Command>& commands() {
        "1:1 (scaled to --size), on the CPU rasterizer, so it compares pixel by pixel with the\n"
        "mannequin's truth renders. The perspective (OpenGL) render is not implemented yet.",
        runRender},
+      {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]",
+       "Regenerates the quality report (docs/quality.md and its plots): the built mannequin at every\n"
+       "--step degrees (default 1) against its true 3D render, per method (snap, cross-fade, linear,\n"
+       "ARAP, BDH, each with and without parallax): silhouette IoU, colour error, smoothness.",
+       runQuality},
       {"transition-strip",
        "transition-strip PROJECT.json --part NAME --from VIEW [--frames N] [--scale S] [--wire] -o OUT.png",
        "Builds the project (reusing its build folder) and draws one part's transition from VIEW to\n"

@@ -13,6 +13,7 @@ add_library(standee_authoring STATIC
   src/mannequin.cpp
   src/project_build.cpp
   src/project_files.cpp
+  src/quality_report.cpp
   src/transition_build.cpp)
 target_include_directories(standee_authoring PUBLIC include)
 find_package(Threads REQUIRED)

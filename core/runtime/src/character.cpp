@@ -180,11 +180,13 @@ ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double
   return a;
 }
 
-CharacterInstance::CharacterInstance(const CharacterAsset& asset) : asset_(asset) {
+CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFactory& morphFactory) : asset_(asset) {
   evaluators_.reserve(asset.transitions.size());
   frames_.reserve(asset.transitions.size());
   for (const TransitionData& data : asset.transitions) {
-    evaluators_.push_back(std::make_unique<TransitionEvaluator>(data));
+    std::unique_ptr<MeshInterpolator> morph;
+    if (morphFactory && data.kind == TransitionKind::Morph) morph = morphFactory(data);
+    evaluators_.push_back(std::make_unique<TransitionEvaluator>(data, std::move(morph)));
     frames_.push_back(evaluators_.back()->makeFrame());
   }
   frame_.parts.reserve(asset.project.parts.size());
@@ -236,11 +238,15 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     const Image& target = asset_.drawing(static_cast<int>(p), to);
     state.source = source.empty() ? nullptr : &source;
     state.target = target.empty() ? nullptr : &target;
-    // Parallax, stateless: each view's shift at this azimuth, blended by t.
+    // Parallax, stateless: each view's shift at this azimuth, blended by t. With our azimuth
+    // (increasing toward the character's right side) and canvas x to the right, a point nearer the
+    // viewer moves right as the azimuth grows: x = x_c cos(a - a_c) + depth sin(a - a_c). So the
+    // shift is +(lambda / zeta) D sin(a - a_c); the paper's minus sign belongs to the opposite
+    // azimuth orientation (product.md §2.2 is corrected accordingly).
     if (options.parallax && zeta > 0) {
       auto shift = [&](View v) {
         const double lambda = part.view(v).lambda;
-        return -(lambda / zeta) * project.depthUnitPx * std::sin((a - viewCentreDegrees(v)) * kDegrees);
+        return (lambda / zeta) * project.depthUnitPx * std::sin((a - viewCentreDegrees(v)) * kDegrees);
       };
       state.parallaxPx = (1 - t) * shift(from) + t * shift(to);
     }

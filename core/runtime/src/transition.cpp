@@ -166,9 +166,12 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
 
 // [SECTION] Evaluation --------------------------------------------------------------------------
 
-TransitionEvaluator::TransitionEvaluator(const TransitionData& data) : data_(data) {
+TransitionEvaluator::TransitionEvaluator(const TransitionData& data, std::unique_ptr<MeshInterpolator> morph)
+    : data_(data) {
   if (data_.kind != TransitionKind::Morph) return;
-  interpolator_ = std::make_unique<BdhInterpolator>(data_.bdh);
+  interpolator_ = morph ? std::move(morph) : std::make_unique<BdhInterpolator>(data_.bdh);
+  STANDEE_ASSERT(interpolator_->vertexCount() == data_.morphVertexCount(),
+                 "standee::TransitionEvaluator(): the morph interpolator has another vertex count");
   morph_.resize(data_.morphVertexCount(), 2);
   const MarginLayer* layers[2] = {&data_.sourceMargin, &data_.targetMargin};
   for (int i = 0; i < 2; ++i) {

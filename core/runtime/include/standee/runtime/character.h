@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,8 +84,10 @@ struct RigOptions {
 
 class CharacterInstance {
  public:
+  /// Builds the morph interpolator of a transition (null: its BDH data), for comparisons.
+  using MorphFactory = std::function<std::unique_ptr<MeshInterpolator>(const TransitionData&)>;
   /// `asset` must outlive the instance.
-  explicit CharacterInstance(const CharacterAsset& asset);
+  explicit CharacterInstance(const CharacterAsset& asset, const MorphFactory& morphFactory = {});
   ~CharacterInstance();
   CharacterInstance(const CharacterInstance&) = delete;
   CharacterInstance& operator=(const CharacterInstance&) = delete;

@@ -117,8 +117,10 @@ Status validateTransition(const TransitionData& data, const std::string& file);
 /// evaluate() allocates nothing. Not thread-safe on one object; share the TransitionData instead.
 class TransitionEvaluator {
  public:
-  /// `data` must have passed validateTransition(); it must outlive the evaluator.
-  explicit TransitionEvaluator(const TransitionData& data);
+  /// `data` must have passed validateTransition(); it must outlive the evaluator. `morph`
+  /// replaces the BDH interpolator of a Morph (any MeshInterpolator on the same mesh, from the
+  /// rest positions to the t = 1 positions: the baselines of the quality report).
+  explicit TransitionEvaluator(const TransitionData& data, std::unique_ptr<MeshInterpolator> morph = nullptr);
   ~TransitionEvaluator();
   TransitionEvaluator(const TransitionEvaluator&) = delete;
   TransitionEvaluator& operator=(const TransitionEvaluator&) = delete;
@@ -132,8 +134,8 @@ class TransitionEvaluator {
   /// Positions of a margin layer's vertices from the last evaluate() (0 = source, 1 = target).
   [[nodiscard]] const Eigen::MatrixX2d& marginPositions(int layer) const { return margins_[layer].positions; }
   [[nodiscard]] const TransitionData& data() const { return data_; }
-  /// The BDH interpolator (analytic field statistics of the last frame); null if not a Morph.
-  [[nodiscard]] const BdhInterpolator* interpolator() const { return interpolator_.get(); }
+  /// The morph's interpolator; null if not a Morph.
+  [[nodiscard]] const MeshInterpolator* interpolator() const { return interpolator_.get(); }
 
  private:
   struct MarginState {
@@ -144,7 +146,7 @@ class TransitionEvaluator {
   void placeMargin(MarginState& state);
 
   const TransitionData& data_;
-  std::unique_ptr<BdhInterpolator> interpolator_;
+  std::unique_ptr<MeshInterpolator> interpolator_;
   Eigen::MatrixX2d morph_;
   MarginState margins_[2];
   std::vector<int> outlineIndex_;                 // morph vertex -> position in morphOutline, or -1
