@@ -197,10 +197,43 @@ TEST(Cli, BuildWritesEveryTransitionAndReusesThemNextTime) {
   const auto again = cli("build " + test::quoted(dir / "small.json"));
   ASSERT_EQ(again.exitCode, 0) << again.output;
   EXPECT_TRUE(contains(again.output, "0 rebuilt, 24 reused")) << again.output;
+  // Render: the ortho view of the built project, canvas-sized unless --size says otherwise.
+  const auto render =
+      cli("render " + test::quoted(dir / "small.json") + " --azimuth 30 --ortho -o " + test::quoted(dir / "r.png"));
+  ASSERT_EQ(render.exitCode, 0) << render.output;
+  auto image = standee::loadPng(dir / "r.png");
+  ASSERT_TRUE(image.ok());
+  EXPECT_EQ(image->width, project.canvasWidth);
+  EXPECT_EQ(image->height, project.canvasHeight);
+  int covered = 0;
+  for (std::size_t i = 3; i < image->rgba.size(); i += 4) covered += image->rgba[i] > 0;
+  EXPECT_GT(covered, 1000);
+  ASSERT_EQ(cli("render " + test::quoted(dir / "small.json") + " --azimuth 30 --ortho --size 240x360 -o " +
+                test::quoted(dir / "half.png"))
+                .exitCode,
+            0);
+  EXPECT_EQ(standee::loadPng(dir / "half.png")->width, 240);
+  const auto perspective =
+      cli("render " + test::quoted(dir / "small.json") + " --azimuth 30 -o " + test::quoted(dir / "p.png"));
+  EXPECT_NE(perspective.exitCode, 0);
+  EXPECT_TRUE(contains(perspective.output, "--ortho")) << perspective.output;
   // The report never overwrites the project.
   EXPECT_NE(cli("build " + test::quoted(dir / "small.json") + " --report " + test::quoted(dir / "small.json")).exitCode,
             0);
   EXPECT_TRUE(standee::loadProject(dir / "small.json").ok());
+}
+
+TEST(Cli, RenderRefusesAProjectThatWasNotBuilt) {
+  test::TempDir dir;
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir / "m.json");
+  const auto result =
+      cli("render " + test::quoted(dir / "m.json") + " --azimuth 0 --ortho -o " + test::quoted(dir / "out.png"));
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_TRUE(contains(result.output, "has not been built")) << result.output;
+  EXPECT_TRUE(contains(result.output, "standee-cli build")) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
 }
 
 TEST(Cli, InterpolateWritesEveryStepAndRefusesNonInjectiveInput) {

@@ -130,7 +130,8 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   auto asset = loadBuiltCharacter(projectFile);
   if (!asset) return asset.error();
   const Project& project = asset->project;
-  const MannequinParams mannequinParams{project.canvasWidth, project.canvasHeight, project.pixelsPerUnit, 3};
+  const MannequinParams mannequinParams{project.canvasWidth, project.canvasHeight, project.pixelsPerUnit,
+                                        std::max(1, params.truthSupersample)};
   const Mannequin mannequin = buildMannequin();
   if (project.parts.size() != mannequin.parts.size()) {
     return Error{displayPath(projectFile), "", "not the mannequin: the quality report compares with its 3D truth"};

@@ -10,6 +10,7 @@
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
+#include "standee/authoring/quality_report.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/software_raster.h"
 #include "test_support.h"
@@ -190,3 +191,49 @@ TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
 
 }  // namespace
 }  // namespace standee
+
+namespace standee::authoring {
+namespace {
+
+// The whole pipeline against the 3D truth: at the view centres every method shows the drawings,
+// which are the truth's own pixels; and parallax brings the in-between azimuths closer.
+TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
+  test::TempDir dir;
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "mannequin.json");
+  auto loaded = loadProject(dir.path() / "mannequin.json");
+  ASSERT_TRUE(loaded.ok());
+  ASSERT_TRUE(buildProject(loaded->project, dir.path() / "mannequin.json", {}).errors.empty());
+  QualityParams params;
+  params.stepDeg = 22.5;        // view centres and zone centres
+  params.truthSupersample = 1;  // 9 times faster; edges differ a little from the drawings
+  auto report = measureQuality(dir.path() / "mannequin.json", params);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  const QualityCurve* bdh = nullptr;
+  const QualityCurve* bdhParallax = nullptr;
+  for (const QualityCurve& c : report->curves) {
+    if (c.method == "bdh") bdh = &c;
+    if (c.method == "bdh+parallax") bdhParallax = &c;
+    if (c.method == "truth") continue;
+    for (std::size_t i = 0; i < c.azimuth.size(); i += 2) {  // the view centres
+      EXPECT_GT(c.iou[i], 0.98) << c.method << " at " << c.azimuth[i];
+    }
+  }
+  ASSERT_TRUE(bdh && bdhParallax);
+  double plain = 0, shifted = 0;
+  for (std::size_t i = 1; i < bdh->azimuth.size(); i += 2) {  // the zone centres
+    plain += bdh->iou[i];
+    shifted += bdhParallax->iou[i];
+  }
+  EXPECT_GT(shifted, plain);
+  // Writes the report and its plots.
+  auto md = writeQualityReport(*report, dir.path() / "docs" / "quality.md", params);
+  ASSERT_TRUE(md.ok()) << md.error().message();
+  EXPECT_NE(md->find("| bdh+parallax |"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_iou.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_change.png"));
+}
+
+}  // namespace
+}  // namespace standee::authoring

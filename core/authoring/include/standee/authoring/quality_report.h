@@ -12,8 +12,9 @@
 namespace standee::authoring {
 
 struct QualityParams {
-  double stepDeg = 1.0;  ///< Azimuth step.
-  int threads = 2;       ///< Truth renders run in parallel (the ray caster is the slow part).
+  double stepDeg = 1.0;      ///< Azimuth step.
+  int threads = 2;           ///< Truth renders run in parallel (the ray caster is the slow part).
+  int truthSupersample = 3;  ///< Rays per pixel per axis of the truth (3 = as the drawings were made).
 };
 
 /// One method's curves over the azimuths.
@@ -26,7 +27,7 @@ struct QualityCurve {
   double meanIoU = 0, minIoU = 0, meanColourError = 0;
   /// Largest change per degree divided by the truth's median change per degree.
   double smoothness = 0;
-  int fallbacks = 0;      ///< Transitions this method could not build (shown with BDH instead).
+  int fallbacks = 0;  ///< Transitions this method could not build (shown with BDH instead).
 };
 
 struct QualityReport {
