@@ -27,10 +27,16 @@ const Project& sampleProject() {
   return project;
 }
 
+// The files of a sample, without its build folder (derived data, not committed).
 std::vector<std::filesystem::path> filesUnder(const std::filesystem::path& root) {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) files.push_back(std::filesystem::relative(entry.path(), root));
+  for (auto it = std::filesystem::recursive_directory_iterator(root);
+       it != std::filesystem::recursive_directory_iterator(); ++it) {
+    if (it->is_directory() && it->path().extension() == ".build") {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_regular_file()) files.push_back(std::filesystem::relative(it->path(), root));
   }
   std::sort(files.begin(), files.end());
   return files;
