@@ -11,6 +11,7 @@
 #include "standee/render/run_options.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/render/window.h"
+#include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/frame.h"
 #include "standee/runtime/project_json.h"
@@ -70,12 +71,13 @@ int main(int argc, char** argv) {
     usage(stderr);
     return 2;
   }
-  auto loaded = standee::loadProject(projectPath);
-  if (!loaded) {
-    std::fprintf(stderr, "standee-viewer: %s\n", loaded.error().message().c_str());
+  // The runtime shows built characters only: the transitions come from `standee-cli build`.
+  auto asset = standee::loadBuiltCharacter(projectPath);
+  if (!asset) {
+    std::fprintf(stderr, "standee-viewer: %s\n", asset.error().message().c_str());
     return 1;
   }
-  const standee::Project& project = loaded->project;
+  const standee::Project& project = asset->project;
   auto opened = standee::render::Window::open(run.window);
   if (!opened) {
     std::fprintf(stderr, "standee-viewer: %s\n", opened.error().message().c_str());
@@ -87,31 +89,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "standee-viewer: %s\n", renderer.error().message().c_str());
     return 1;
   }
-  // Textures for every drawing; a drawing that fails to load is reported and left out.
-  const std::filesystem::path folder = std::filesystem::path(projectPath).parent_path();
-  std::vector<standee::render::Texture> textures(project.parts.size() * standee::kViewCount);
-  std::vector<std::array<int, 2>> sizes(textures.size(), {0, 0});
-  for (std::size_t part = 0; part < project.parts.size(); ++part) {
-    for (standee::View view : standee::kAllViews) {
-      const auto& pv = project.parts[part].view(view);
-      if (pv.absent) continue;
-      auto image = standee::loadPng(folder / pv.drawing);
-      if (!image) {
-        std::fprintf(stderr, "standee-viewer: %s\n", image.error().message().c_str());
-        continue;
-      }
-      const auto index = static_cast<std::size_t>(standee::drawingTextureIndex(static_cast<int>(part), view));
-      sizes[index] = {image->width, image->height};
-      textures[index] = standee::render::Texture(*image);
-    }
+  std::vector<standee::render::Texture> textures(asset->drawings.size());
+  for (std::size_t i = 0; i < textures.size(); ++i) {
+    if (!asset->drawings[i].empty()) textures[i] = standee::render::Texture(asset->drawings[i]);
   }
+  standee::CharacterInstance character(*asset);
 
   Scroll scroll;
   glfwSetWindowUserPointer(win.handle(), &scroll);
   glfwSetScrollCallback(win.handle(), [](GLFWwindow* w, double, double dy) {
     static_cast<Scroll*>(glfwGetWindowUserPointer(w))->delta += dy;
   });
-  std::vector<standee::DrawItem> drawList;
   double lastX = 0, lastY = 0, lastTime = glfwGetTime();
   bool dragging = false, orbitKeyDown = false;
   for (int rendered = 0; !win.shouldClose(); ++rendered) {
@@ -146,11 +134,12 @@ int main(int argc, char** argv) {
         camera.projection(static_cast<float>(size[0]) / static_cast<float>(std::max(1, size[1]))) * camera.view();
     (*renderer)->drawGround(viewProjection);
     const glm::vec3 eye = camera.eye();
-    const double azimuth = standee::signedAzimuthDeg(eye.x, eye.z);
-    standee::buildSnapDrawList(project, sizes, azimuth, drawList);
+    const standee::ViewAngles angles = standee::viewAnglesFrom(eye.x, eye.y - camera.target.y, eye.z);
+    const standee::CharacterFrame& frame = character.evaluate(angles);
     standee::render::CharacterPlacement placement;
-    placement.billboardAzimuthDeg = azimuth;
-    (*renderer)->drawCharacter(drawList, textures, placement, viewProjection);
+    placement.billboardAzimuthDeg = angles.azimuthDeg;
+    placement.tiltDeg = project.settings.xi * angles.elevationDeg;
+    (*renderer)->drawCharacterFrame(frame, project, textures, placement, viewProjection);
     if (run.frames >= 0 && rendered + 1 >= run.frames) {
       if (!run.screenshot.empty()) {
         if (auto saved = standee::render::saveScreenshot(run.screenshot, size[0], size[1]); !saved) {

@@ -4,7 +4,9 @@ standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp standee::render::shad
   ${PROJECT_SOURCE_DIR}/resources/shaders/card.vert
   ${PROJECT_SOURCE_DIR}/resources/shaders/card.frag
   ${PROJECT_SOURCE_DIR}/resources/shaders/ground.vert
-  ${PROJECT_SOURCE_DIR}/resources/shaders/ground.frag)
+  ${PROJECT_SOURCE_DIR}/resources/shaders/ground.frag
+  ${PROJECT_SOURCE_DIR}/resources/shaders/morph.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/morph.frag)
 
 add_library(standee_render STATIC
   render/src/scene_renderer.cpp

@@ -101,9 +101,27 @@ TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {
   EXPECT_EQ(broken.width, 1280);
 }
 
+TEST(ViewerGui, RefusesAProjectThatWasNotBuilt) {
+  test::TempDir dir;
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "m.json");
+  const auto result = test::run("xvfb-run -a -s '-screen 0 1600x1200x24' " + test::quoted(kViewer) + " " +
+                                test::quoted(dir.path() / "m.json") + " --frames 1");
+  EXPECT_EQ(result.exitCode, 1);
+  EXPECT_NE(result.output.find("standee-cli build"), std::string::npos) << result.output;
+}
+
 TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   test::TempDir dir;
-  const std::string project = test::quoted(test::mannequinProject());
+  // The viewer shows built characters: build a copy of the sample first.
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "mannequin.json");
+  const auto built = test::run(test::quoted(test::binaryDir() / "app" / "standee-cli") + " build " +
+                               test::quoted(dir.path() / "mannequin.json"));
+  ASSERT_EQ(built.exitCode, 0) << built.output;
+  const std::string project = test::quoted(dir.path() / "mannequin.json");
   const Image front = screenshotOf(kViewer, project + " --size 480x640 --azimuth 0 --elevation 0", dir);
   ASSERT_EQ(front.width, 480);
   EXPECT_GT(countPixels(front, {0, 0, 480, 640}, sky), 10000);
@@ -111,6 +129,14 @@ TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   EXPECT_LT(meanX(front, rightArmRed), meanX(front, leftArmBlue));
   const Image rear = screenshotOf(kViewer, project + " --size 480x640 --azimuth 180 --elevation 0", dir);
   EXPECT_GT(meanX(rear, rightArmRed), meanX(rear, leftArmBlue));
+  // Mid-transition (22.5 degrees, t = 1/2) the character is whole: as many character pixels as at
+  // the view centres, give or take the morph.
+  const Image between = screenshotOf(kViewer, project + " --size 480x640 --azimuth 22.5 --elevation 0", dir);
+  const auto character = [&](const Image& image) {
+    return countPixels(image, {0, 0, 480, 640}, [](int r, int g, int b) { return !sky(r, g, b) && !(g > r && g > b); });
+  };
+  EXPECT_GT(character(between), character(front) * 8 / 10);
+  EXPECT_LT(character(between), character(front) * 12 / 10);
 }
 
 }  // namespace

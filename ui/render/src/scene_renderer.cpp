@@ -15,6 +15,8 @@ extern const char* const card_vert;
 extern const char* const card_frag;
 extern const char* const ground_vert;
 extern const char* const ground_frag;
+extern const char* const morph_vert;
+extern const char* const morph_frag;
 }  // namespace shaders
 
 namespace {
@@ -160,6 +162,25 @@ Expected<std::unique_ptr<SceneRenderer>> SceneRenderer::create() {
   auto ground = link(shaders::ground_vert, shaders::ground_frag, "ground shader");
   if (!ground) return ground.error();
   renderer->groundProgram_ = *ground;
+  auto morph = link(shaders::morph_vert, shaders::morph_frag, "morph shader");
+  if (!morph) return morph.error();
+  renderer->morphProgram_ = *morph;
+  glGenVertexArrays(1, &renderer->morphVao_);
+  glGenBuffers(1, &renderer->morphVbo_);
+  glGenBuffers(1, &renderer->morphEbo_);
+  glBindVertexArray(renderer->morphVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, renderer->morphVbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, renderer->morphEbo_);
+  constexpr GLsizei kStride = 8 * sizeof(float);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(5 * sizeof(float)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(7 * sizeof(float)));
+  glBindVertexArray(0);
 
   glGenVertexArrays(1, &renderer->cardVao_);
   glGenBuffers(1, &renderer->cardVbo_);
@@ -185,6 +206,10 @@ Expected<std::unique_ptr<SceneRenderer>> SceneRenderer::create() {
 }
 
 SceneRenderer::~SceneRenderer() {
+  glDeleteProgram(morphProgram_);
+  glDeleteBuffers(1, &morphVbo_);
+  glDeleteBuffers(1, &morphEbo_);
+  glDeleteVertexArrays(1, &morphVao_);
   glDeleteProgram(cardProgram_);
   glDeleteProgram(groundProgram_);
   glDeleteBuffers(1, &cardVbo_);
@@ -248,6 +273,85 @@ void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std:
     glUniform1f(glGetUniformLocation(cardProgram_, "uOpacity"), items[i].opacity);
     glDrawArrays(GL_TRIANGLES, static_cast<GLint>(i * 6), 6);
   }
+  glDepthMask(GL_TRUE);
+  glBindVertexArray(0);
+}
+
+void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
+                                       const std::vector<Texture>& textures, const CharacterPlacement& placement,
+                                       const glm::mat4& viewProjection) {
+  // Billboard basis (eq. 1) and the xi-attenuated tilt: the plane's up axis leans back by tiltDeg
+  // about its right axis, toward a camera above.
+  const double a = placement.billboardAzimuthDeg * kDegree, tilt = placement.tiltDeg * kDegree;
+  const glm::vec3 right{static_cast<float>(std::cos(a)), 0.0f, static_cast<float>(std::sin(a))};
+  const glm::vec3 normal{static_cast<float>(-std::sin(a)), 0.0f, static_cast<float>(std::cos(a))};
+  const glm::vec3 up =
+      glm::vec3(0.0f, 1.0f, 0.0f) * static_cast<float>(std::cos(tilt)) - normal * static_cast<float>(std::sin(tilt));
+  const auto scale = static_cast<float>(1.0 / project.pixelsPerUnit);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);  // parts share one plane: order, not depth, decides among them
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied, as the shader writes
+  glUseProgram(morphProgram_);
+  glUniformMatrix4fv(glGetUniformLocation(morphProgram_, "uViewProjection"), 1, GL_FALSE,
+                     glm::value_ptr(viewProjection));
+  glUniform1i(glGetUniformLocation(morphProgram_, "uSource"), 0);
+  glUniform1i(glGetUniformLocation(morphProgram_, "uTarget"), 1);
+  const GLint sourceSize = glGetUniformLocation(morphProgram_, "uSourceSize");
+  const GLint targetSize = glGetUniformLocation(morphProgram_, "uTargetSize");
+  const GLint mode = glGetUniformLocation(morphProgram_, "uMode");
+  const GLint blend = glGetUniformLocation(morphProgram_, "uBlend");
+  const GLint opacity = glGetUniformLocation(morphProgram_, "uOpacity");
+  const GLint cut = glGetUniformLocation(morphProgram_, "uCutThreshold");
+  glBindVertexArray(morphVao_);
+  glBindBuffer(GL_ARRAY_BUFFER, morphVbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, morphEbo_);
+  for (const PartState& part : frame.parts) {
+    if (!part.frame) continue;
+    const TransitionFrame& f = *part.frame;
+    scratch_.clear();
+    for (const TransitionVertex& v : f.vertices) {
+      const float x = (v.x + static_cast<float>(part.parallaxPx) - static_cast<float>(project.anchor.x)) * scale;
+      const float y = (static_cast<float>(project.anchor.y) - v.y) * scale;
+      const glm::vec3 p = placement.position + right * x + up * y;
+      scratch_.insert(scratch_.end(), {p.x, p.y, p.z, v.u0, v.v0, v.u1, v.v1, v.m});
+    }
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch_.size() * sizeof(float)), scratch_.data(),
+                 GL_STREAM_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(f.indices.size() * sizeof(std::uint32_t)),
+                 f.indices.data(), GL_STREAM_DRAW);
+    const auto texture = [&](View view) -> const Texture* {
+      const auto index = static_cast<std::size_t>(drawingTextureIndex(part.part, view));
+      return index < textures.size() && textures[index].id() != 0 ? &textures[index] : nullptr;
+    };
+    const Texture* source = texture(part.from);
+    const Texture* target = texture(nextView(part.from));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, source ? source->id() : 0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, target ? target->id() : 0);
+    glUniform2f(sourceSize, source ? static_cast<float>(source->width()) : 1.0f,
+                source ? static_cast<float>(source->height()) : 1.0f);
+    glUniform2f(targetSize, target ? static_cast<float>(target->width()) : 1.0f,
+                target ? static_cast<float>(target->height()) : 1.0f);
+    for (const TransitionLayer& layer : f.layers) {
+      if (!layer.visible()) continue;
+      const bool usesSource = layer.kind != LayerKind::TargetMargin && layer.kind != LayerKind::TargetDrawing;
+      const bool usesTarget = layer.kind != LayerKind::SourceMargin && layer.kind != LayerKind::SourceDrawing;
+      if ((usesSource && !source && layer.kind != LayerKind::Morph) ||
+          (usesTarget && !target && layer.kind != LayerKind::Morph)) {
+        continue;
+      }
+      const int m = layer.kind == LayerKind::Morph ? 0 : usesSource ? 1 : 2;
+      glUniform1i(mode, m);
+      glUniform1f(blend, layer.blend);
+      glUniform1f(opacity, layer.opacity);
+      glUniform1f(cut, layer.cutThreshold);
+      glDrawElements(GL_TRIANGLES, layer.indexCount, GL_UNSIGNED_INT,
+                     reinterpret_cast<void*>(static_cast<std::uintptr_t>(layer.firstIndex) * sizeof(std::uint32_t)));
+    }
+  }
+  glActiveTexture(GL_TEXTURE0);
   glDepthMask(GL_TRUE);
   glBindVertexArray(0);
 }

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "standee/runtime/character.h"
 #include "standee/runtime/expected.h"
 #include "standee/runtime/frame.h"
 #include "standee/runtime/image.h"
@@ -72,6 +73,7 @@ struct OrbitCamera {
 struct CharacterPlacement {
   glm::vec3 position{0.0f};
   double billboardAzimuthDeg = 0;  ///< The plane faces the viewer at this azimuth (eq. 1).
+  double tiltDeg = 0;              ///< Rotation about the plane's x axis toward the camera (xi * pitch).
 };
 
 class SceneRenderer {
@@ -87,11 +89,17 @@ class SceneRenderer {
   /// DrawItem::texture.
   void drawCharacter(const std::vector<DrawItem>& items, const std::vector<Texture>& textures,
                      const CharacterPlacement& placement, const glm::mat4& viewProjection);
+  /// Draws a character frame of the rig (transitions, margin cuts, parallax), back to front.
+  /// `textures` holds the project's drawings, indexed part * 8 + view; canvas pixels map to the
+  /// plane through the project's anchor and pixelsPerUnit.
+  void drawCharacterFrame(const CharacterFrame& frame, const Project& project, const std::vector<Texture>& textures,
+                          const CharacterPlacement& placement, const glm::mat4& viewProjection);
 
  private:
   SceneRenderer() = default;
-  unsigned cardProgram_ = 0, groundProgram_ = 0;
+  unsigned cardProgram_ = 0, groundProgram_ = 0, morphProgram_ = 0;
   unsigned cardVao_ = 0, cardVbo_ = 0, groundVao_ = 0, groundVbo_ = 0;
+  unsigned morphVao_ = 0, morphVbo_ = 0, morphEbo_ = 0;
   std::vector<float> scratch_;  // vertex staging, reused every frame
 };
 
