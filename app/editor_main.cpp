@@ -13,8 +13,10 @@ namespace {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
-               "               [--frames N] [--screenshot OUT.png]\n\n"
-               "Opens the Standee editor. --frames N renders N frames and exits; with --screenshot the\n"
+               "               [--frames N] [--screenshot OUT.png] [--wait-build]\n\n"
+               "Opens the Standee editor. The project is built in the background (transitions for the\n"
+               "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
+               "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
                "last frame is saved as a PNG (use under xvfb-run for headless checks).\n");
 }
 
@@ -41,6 +43,8 @@ int main(int argc, char** argv) {
       return 0;
     } else if (arg == "--azimuth") {
       options.azimuthDeg = std::atof(value());
+    } else if (arg == "--wait-build") {
+      options.waitForBuild = true;
     } else if (arg == "--select") {
       const std::string selection = value();
       const auto slash = selection.find('/');

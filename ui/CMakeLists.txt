@@ -17,6 +17,7 @@ target_include_directories(standee_render PUBLIC render/include)
 target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL::GL PRIVATE standee_options)
 
 add_library(standee_ui STATIC
+  src/build_job.cpp
   src/editor.cpp
   src/document.cpp
   src/panels/coverage_panel.cpp

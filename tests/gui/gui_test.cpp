@@ -71,10 +71,18 @@ bool leftArmBlue(int r, int g, int b) { return b > 90 && b > 1.8 * r && b > 1.4 
 bool torsoTeal(int r, int g, int b) { return g > 60 && g > 2.2 * r && std::abs(g - b) < 0.35 * g; }
 bool sky(int r, int g, int b) { return near(r, g, b, 140, 173, 209, 12); }
 
+// A copy of the sample in `dir` (the editor builds the project it opens, beside it).
+std::string sampleCopy(const test::TempDir& dir) {
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "mannequin.json");
+  return test::quoted(dir.path() / "mannequin.json");
+}
+
 TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   test::TempDir dir;
-  const Image shot = screenshotOf(
-      kEditor, test::quoted(test::mannequinProject()) + " --size 1280x720 --select torso/front --frames 4", dir);
+  const std::string sample = sampleCopy(dir);
+  const Image shot = screenshotOf(kEditor, sample + " --size 1280x720 --select torso/front --frames 4", dir);
   ASSERT_EQ(shot.width, 1280);
   ASSERT_EQ(shot.height, 720);
   const Region coverage{0, 20, 420, 620}, canvas{430, 60, 840, 610}, preview{850, 60, 1280, 610};
@@ -89,6 +97,12 @@ TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   // Preview: sky, ground and the character standing in it.
   EXPECT_GT(countPixels(shot, preview, sky), 20000) << "sky in the 3D preview";
   EXPECT_GT(countPixels(shot, preview, torsoTeal), 1500) << "character in the 3D preview";
+  // Once built (--wait-build), the preview runs the rig: mid-transition the character is whole and
+  // the build wrote its folder beside the project.
+  const Image built = screenshotOf(kEditor, sample + " --size 1280x720 --azimuth 22.5 --wait-build --frames 3", dir);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "mannequin.build" / "index.json"));
+  EXPECT_GT(countPixels(built, preview, torsoTeal), 1500) << "character in the 3D preview, mid-transition";
+  EXPECT_GT(countPixels(built, preview, sky), 20000);
 }
 
 TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {

@@ -23,6 +23,7 @@ struct Editor::Impl {
   DocumentTextures textures;
   EditorState state;
   std::vector<DrawItem> drawList;
+  BuildJob build;
   std::string openError;  // shown in a modal until dismissed
   char openPath[1024] = {};
   bool showOpenDialog = false;
@@ -135,6 +136,7 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
         if (impl.document->project.parts[i].name == options.selectPart) impl.state.selectedPart = static_cast<int>(i);
       }
       if (options.selectView) impl.state.selectedView = *options.selectView;
+      if (options.waitForBuild) impl.build.wait();
     }
   }
   impl.lastTime = glfwGetTime();
@@ -143,6 +145,7 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
 
 Editor::~Editor() {
   if (impl_) {
+    impl_->build.stop();
     impl_->textures = {};
     impl_->renderer.reset();
     ImGui_ImplOpenGL3_Shutdown();
@@ -160,6 +163,7 @@ Status Editor::openProject(const std::filesystem::path& path) {
   impl_->document = std::move(*document);
   impl_->state.selectedPart = 0;
   impl_->uploadTextures();
+  impl_->build.start(impl_->document->project, impl_->document->path);
   std::snprintf(impl_->openPath, sizeof impl_->openPath, "%s", path.c_str());
   return Done{};
 }
@@ -189,6 +193,8 @@ void Editor::frame() {
   context.renderer = impl.renderer.get();
   context.previewTarget = &impl.previewTarget;
   context.drawList = &impl.drawList;
+  impl.build.poll();
+  context.build = &impl.build;
   drawCoveragePanel(context);
   drawCanvasPanel(context);
   drawPreviewPanel(context);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "build_job.h"
 #include "document.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/runtime/frame.h"
@@ -38,6 +39,7 @@ struct PanelContext {
   render::SceneRenderer* renderer = nullptr;
   render::RenderTarget* previewTarget = nullptr;
   std::vector<DrawItem>* drawList = nullptr;
+  BuildJob* build = nullptr;  // the character build and the built character for the preview
 };
 
 void drawCoveragePanel(PanelContext& context);

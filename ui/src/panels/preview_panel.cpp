@@ -15,8 +15,41 @@ void drawPreviewPanel(PanelContext& context) {
   ImGui::Begin("Preview", nullptr, kPanelFlags);
   EditorState& state = *context.state;
   const double azimuth = state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0);
-  const View shown = nearestView(azimuth);
-  ImGui::Text("azimuth %.1f deg, view %s", azimuth, std::string(viewName(shown)).c_str());
+  BuildJob* build = context.build;
+  CharacterInstance* rig = build && context.document ? build->instance() : nullptr;
+  const CharacterFrame* frame = nullptr;
+  if (rig) {
+    frame = &rig->evaluate({azimuth, state.orbit.elevationDeg});
+    const PartState* selected = nullptr;
+    for (const PartState& p : frame->parts) {
+      if (p.part == state.selectedPart) selected = &p;
+    }
+    if (selected && selected->inZone) {
+      ImGui::Text("azimuth %.1f deg, %s -> %s, t = %.2f", azimuth, std::string(viewName(selected->from)).c_str(),
+                  std::string(viewName(nextView(selected->from))).c_str(), selected->t);
+    } else {
+      ImGui::Text("azimuth %.1f deg, view %s", azimuth, std::string(viewName(nearestView(azimuth))).c_str());
+    }
+  } else {
+    ImGui::Text("azimuth %.1f deg, view %s (nearest view only)", azimuth,
+                std::string(viewName(nearestView(azimuth))).c_str());
+  }
+  if (build && context.document) {
+    if (build->running()) {
+      ImGui::SameLine();
+      ImGui::ProgressBar(build->progress(), ImVec2(140, 0), "building");
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Cancel")) build->cancel();
+    } else if (!rig) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", build->problem().c_str());
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Build")) build->start(context.document->project, context.document->path);
+    } else if (!build->summary().empty()) {
+      ImGui::SameLine();
+      ImGui::TextDisabled("%s", build->summary().c_str());
+    }
+  }
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const int width = std::max(16, static_cast<int>(avail.x));
   const int height = std::max(16, static_cast<int>(avail.y));
@@ -27,10 +60,16 @@ void drawPreviewPanel(PanelContext& context) {
         state.orbit.projection(static_cast<float>(width) / static_cast<float>(height)) * state.orbit.view();
     context.renderer->drawGround(viewProjection);
     if (context.document) {
-      buildSnapDrawList(context.document->project, context.textures->drawingSizes, azimuth, *context.drawList);
       render::CharacterPlacement placement;
       placement.billboardAzimuthDeg = azimuth;
-      context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement, viewProjection);
+      if (frame) {
+        placement.tiltDeg = context.document->project.settings.xi * state.orbit.elevationDeg;
+        context.renderer->drawCharacterFrame(*frame, build->character()->project, context.textures->drawings, placement,
+                                             viewProjection);
+      } else {
+        buildSnapDrawList(context.document->project, context.textures->drawingSizes, azimuth, *context.drawList);
+        context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement, viewProjection);
+      }
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     // GL textures are bottom-up: flip v.

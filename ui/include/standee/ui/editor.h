@@ -18,6 +18,7 @@ struct EditorOptions {
   double azimuthDeg = 20;                        ///< Initial orbit azimuth of the preview.
   std::string selectPart;                        ///< Initially selected part (by name), if any.
   std::optional<View> selectView;
+  bool waitForBuild = false;  ///< Finish the character build before the first frame (scripts, tests).
 };
 
 class Editor {

@@ -1,0 +1,80 @@
+#include "build_job.h"
+
+#include <cstdio>
+
+#include "standee/authoring/project_build.h"
+
+namespace standee::ui {
+
+void BuildJob::start(const Project& project, const std::filesystem::path& projectFile) {
+  stop();
+  projectFile_ = projectFile;
+  cancel_ = false;
+  finished_ = false;
+  done_ = 0;
+  total_ = 1;
+  running_ = true;
+  problem_ = "building";
+  worker_ = std::thread([this, project, projectFile] {
+    const auto build = authoring::buildProject(project, projectFile, {}, [this](int done, int total) {
+      done_ = done;
+      total_ = std::max(1, total);
+      return !cancel_;
+    });
+    int morphs = 0, fallbacks = 0;
+    for (const auto& t : build.transitions) {
+      morphs += t.report.kind == TransitionKind::Morph;
+      fallbacks += t.report.kind == TransitionKind::CrossFade;
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "%zu transitions: %d morphs, %d cross-fades; %d rebuilt, %d reused, %.1f s",
+                  build.transitions.size(), morphs, fallbacks, build.rebuilt, build.reused, build.milliseconds / 1000);
+    {
+      std::lock_guard lock(mutex_);
+      workerSummary_ = line;
+      workerProblem_ = build.cancelled         ? "the build was cancelled"
+                       : !build.errors.empty() ? build.errors.front().message()
+                                               : "";
+    }
+    finished_ = true;
+  });
+}
+
+void BuildJob::stop() {
+  cancel_ = true;
+  if (worker_.joinable()) worker_.join();
+  running_ = false;
+}
+
+float BuildJob::progress() const { return static_cast<float>(done_) / static_cast<float>(std::max(1, total_.load())); }
+
+bool BuildJob::poll() {
+  if (!running_ || !finished_) return false;
+  worker_.join();
+  running_ = false;
+  {
+    std::lock_guard lock(mutex_);
+    summary_ = workerSummary_;
+    problem_ = workerProblem_;
+  }
+  if (!problem_.empty()) return false;
+  instance_.reset();
+  auto loaded = loadBuiltCharacter(projectFile_);
+  if (!loaded) {
+    problem_ = loaded.error().message();
+    character_.reset();
+    return false;
+  }
+  character_ = std::make_unique<CharacterAsset>(std::move(*loaded));
+  instance_ = std::make_unique<CharacterInstance>(*character_);
+  return true;
+}
+
+void BuildJob::wait() {
+  if (worker_.joinable()) {
+    while (!finished_) std::this_thread::yield();
+  }
+  poll();
+}
+
+}  // namespace standee::ui

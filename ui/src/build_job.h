@@ -1,0 +1,60 @@
+// The editor's character build: runs standee::authoring::buildProject on a worker thread (the UI
+// stays live and shows progress; the artist can cancel), then loads the built character for the
+// preview. A build of an unchanged project only reads its cache, so it runs on every open.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "standee/runtime/character.h"
+#include "standee/runtime/project.h"
+
+namespace standee::ui {
+
+class BuildJob {
+ public:
+  BuildJob() = default;
+  ~BuildJob() { stop(); }
+  BuildJob(const BuildJob&) = delete;
+  BuildJob& operator=(const BuildJob&) = delete;
+
+  /// Starts building `project` (saved at `projectFile`); a running build is cancelled first.
+  void start(const Project& project, const std::filesystem::path& projectFile);
+  /// Cancels and waits for the worker.
+  void stop();
+  void cancel() { cancel_ = true; }
+  [[nodiscard]] bool running() const { return running_; }
+  /// Progress of the running build, 0..1.
+  [[nodiscard]] float progress() const;
+  /// Call once per frame on the UI thread: when the worker has finished, loads the built
+  /// character (or records why not). Returns true when a new character became available.
+  bool poll();
+  /// Blocks until the worker has finished, then poll()s.
+  void wait();
+
+  [[nodiscard]] const CharacterAsset* character() const { return character_.get(); }
+  [[nodiscard]] CharacterInstance* instance() { return instance_.get(); }
+  /// Why there is no character (not built yet, the build failed or was cancelled), else empty.
+  [[nodiscard]] const std::string& problem() const { return problem_; }
+  /// Transitions that fell back to cross-fades in the last build, and its summary line.
+  [[nodiscard]] const std::string& summary() const { return summary_; }
+
+ private:
+  std::thread worker_;
+  std::atomic<bool> running_{false}, cancel_{false}, finished_{false};
+  std::atomic<int> done_{0}, total_{1};
+  std::filesystem::path projectFile_;
+  std::mutex mutex_;  // guards workerProblem_ / workerSummary_
+  std::string workerProblem_, workerSummary_;
+  std::unique_ptr<CharacterAsset> character_;
+  std::unique_ptr<CharacterInstance> instance_;
+  std::string problem_ = "not built yet";
+  std::string summary_;
+};
+
+}  // namespace standee::ui
