@@ -323,7 +323,16 @@ void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
   const TransitionData& d = data_;
   switch (d.kind) {
     case TransitionKind::Morph: {
-      interpolator_->evaluate(t, morph_);
+      if (t == 0.0 || t == 1.0) {
+        // The keyframes themselves (the interpolators reproduce them exactly): no integration
+        // outside the zones, where every part sits at t = 0.
+        const Eigen::MatrixX2d& uv = t == 0.0 ? d.morphUvSource : d.morphUvTarget;
+        const Vec2 placement = t == 0.0 ? d.sourcePlacement : d.targetPlacement;
+        morph_.col(0) = uv.col(0).array() + placement.x;
+        morph_.col(1) = uv.col(1).array() + placement.y;
+      } else {
+        interpolator_->evaluate(t, morph_);
+      }
       for (MarginState& s : margins_) placeMargin(s);
       const int nv = d.morphVertexCount();
       for (int v = 0; v < nv; ++v) {
