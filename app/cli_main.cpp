@@ -13,6 +13,7 @@
 #include "standee/authoring/interpolation_report.h"
 #include "standee/authoring/mannequin.h"
 #include "standee/authoring/mesh_build.h"
+#include "standee/authoring/package_export.h"
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/authoring/quality_report.h"
@@ -20,6 +21,7 @@
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/limits.h"
+#include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/software_raster.h"
 
@@ -472,6 +474,37 @@ int runInterpolateTable(const Args& args) {
   return 0;
 }
 
+int runExport(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o"}, parsed) || parsed.positional.size() != 1 || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli export PROJECT.json -o PACKAGE.stdpkg\n");
+    return 2;
+  }
+  const std::filesystem::path projectPath = parsed.positional[0];
+  if (isInput(*parsed.option("-o"), {projectPath})) return 1;
+  // Build first (only what changed is rebuilt), so the package is never stale.
+  auto loaded = standee::loadProject(projectPath);
+  if (!loaded) {
+    printDiagnostic("", loaded.error());
+    return 1;
+  }
+  const auto build = standee::authoring::buildProject(loaded->project, projectPath, {});
+  for (const auto& error : build.errors) printDiagnostic("", error);
+  if (!build.errors.empty()) return 1;
+  auto package = standee::authoring::exportPackage(projectPath);
+  if (!package) {
+    printDiagnostic("", package.error());
+    return 1;
+  }
+  if (auto written = standee::authoring::writeFileAtomic(*parsed.option("-o"), *package); !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  std::printf("%s: %zu bytes, %zu parts, %zu transitions (%d rebuilt)\n", parsed.option("-o")->c_str(), package->size(),
+              loaded->project.parts.size(), build.transitions.size(), build.rebuilt);
+  return 0;
+}
+
 int runRender(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o", "--azimuth", "--elevation", "--size", "--method"}, parsed,
@@ -511,7 +544,7 @@ int runRender(const Args& args) {
   }
   const std::filesystem::path projectPath = parsed.positional[0];
   if (isInput(*parsed.option("-o"), {projectPath})) return 1;
-  auto asset = standee::loadBuiltCharacter(projectPath);
+  auto asset = standee::loadCharacter(projectPath);
   if (!asset) {
     printDiagnostic("", asset.error());
     return 1;
@@ -786,8 +819,13 @@ const std::vector<Command>& commands() {
        "pairs (bent bar, snake, star with a twisted arm, stretched blob) under every method, with\n"
        "flipped triangles, max k, max sigma1 and min sigma2 against the inputs' envelope.",
        runInterpolateTable},
+      {"export", "export PROJECT.json -o PACKAGE.stdpkg",
+       "Builds the project if anything changed, then writes its character package: the project,\n"
+       "its drawings and the built transitions in one file the runtime loads (from a path or from\n"
+       "memory). Never overwrites an input.",
+       runExport},
       {"render",
-       "render PROJECT.json --azimuth DEG --ortho [--size WxH] [--method bdh|snap] [--no-parallax] -o OUT.png",
+       "render PROJECT.json|PACKAGE --azimuth DEG --ortho [--size WxH] [--method bdh|snap] [--no-parallax] -o OUT.png",
        "Renders the built character at an azimuth, orthographic at elevation 0, the canvas mapped\n"
        "1:1 (scaled to --size), on the CPU rasterizer, so it compares pixel by pixel with the\n"
        "mannequin's truth renders. The perspective (OpenGL) render is not implemented yet.",

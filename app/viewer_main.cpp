@@ -14,6 +14,7 @@
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/frame.h"
+#include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
 
 namespace {
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   // The runtime shows built characters only: the transitions come from `standee-cli build`.
-  auto asset = standee::loadBuiltCharacter(projectPath);
+  auto asset = standee::loadCharacter(projectPath);
   if (!asset) {
     std::fprintf(stderr, "standee-viewer: %s\n", asset.error().message().c_str());
     return 1;

@@ -11,6 +11,7 @@ add_library(standee_authoring STATIC
   src/layers.cpp
   src/mesh_build.cpp
   src/mannequin.cpp
+  src/package_export.cpp
   src/project_build.cpp
   src/project_files.cpp
   src/quality_report.cpp

@@ -7,6 +7,7 @@ add_library(standee_runtime STATIC
   src/frame.cpp
   src/image.cpp
   src/mesh2.cpp
+  src/package.cpp
   src/project.cpp
   src/project_json.cpp
   src/shape_interpolation.cpp
