@@ -41,6 +41,16 @@ standee_add_test(authoring_test LABEL core
   LIBS standee_authoring)
 
 standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring)
+
+# The C ABI from C: a package of the sample (fixture), then every entry point.
+add_executable(c_api_test c_api/c_api_test.c)
+target_link_libraries(c_api_test PRIVATE standee_runtime standee_options)
+set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME c_api_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c_api/make_package.sh $<TARGET_FILE:standee-cli>
+                                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/c_api_data)
+set_tests_properties(c_api_package PROPERTIES FIXTURES_SETUP c_api_package LABELS app)
+add_test(NAME c_api_test COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg)
+set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED c_api_package LABELS app)
 add_dependencies(cli_test standee-cli)
 
 if(STANDEE_BUILD_GUI)

@@ -1,0 +1,231 @@
+// The C ABI (standee/standee.h) over the C++ runtime. No exception crosses it: every entry point
+// catches, records the message for standee_last_error() and returns a status.
+#include "standee/standee.h"
+
+#include <cmath>
+#include <memory>
+#include <new>
+#include <numbers>
+#include <string>
+
+#include "standee/runtime/character.h"
+#include "standee/runtime/package.h"
+
+struct StandeeCharacter {
+  standee::CharacterAsset asset;
+};
+
+struct StandeeInstance {
+  const StandeeCharacter* character = nullptr;
+  std::unique_ptr<standee::CharacterInstance> rig;
+  standee::ViewAngles angles;
+  bool updated = false;
+  std::vector<StandeeLayer> layers;  // per part, flattened; sized at creation
+  std::vector<int> layerStart;       // per frame part
+};
+
+namespace {
+
+thread_local std::string gLastError;
+
+StandeeStatus fail(StandeeStatus status, std::string message) {
+  gLastError = std::move(message);
+  return status;
+}
+
+StandeeStatus ok() {
+  gLastError.clear();
+  return STANDEE_OK;
+}
+
+template <class Body>
+StandeeStatus guarded(Body&& body) {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    return fail(STANDEE_ERROR_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(STANDEE_ERROR_INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(STANDEE_ERROR_INTERNAL, "internal error");
+  }
+}
+
+StandeeStatus loaded(standee::Expected<standee::CharacterAsset> asset, StandeeCharacter** out) {
+  if (!asset) {
+    const std::string& what = asset.error().what;
+    const bool io = what.find("not found") != std::string::npos || what.find("cannot") != std::string::npos ||
+                    what.find("could not") != std::string::npos;
+    return fail(io ? STANDEE_ERROR_IO : STANDEE_ERROR_FORMAT, asset.error().message());
+  }
+  auto character = std::make_unique<StandeeCharacter>();
+  character->asset = std::move(*asset);
+  *out = character.release();
+  return ok();
+}
+
+}  // namespace
+
+extern "C" {
+
+int32_t standee_abi_version(void) { return STANDEE_ABI_VERSION; }
+
+const char* standee_last_error(void) { return gLastError.c_str(); }
+
+StandeeStatus standee_character_load_file(const char* path, StandeeCharacter** out) {
+  return guarded([&] {
+    if (!path || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_load_file: NULL argument");
+    *out = nullptr;
+    return loaded(standee::loadCharacter(path), out);
+  });
+}
+
+StandeeStatus standee_character_load_memory(const void* data, size_t size, StandeeCharacter** out) {
+  return guarded([&] {
+    if (!data || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_load_memory: NULL argument");
+    *out = nullptr;
+    return loaded(standee::loadCharacterPackage(std::string_view(static_cast<const char*>(data), size), "(memory)"),
+                  out);
+  });
+}
+
+void standee_character_release(StandeeCharacter* character) { delete character; }
+
+StandeeStatus standee_character_part_count(const StandeeCharacter* character, int32_t* out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_part_count: NULL argument");
+  *out = static_cast<int32_t>(character->asset.project.parts.size());
+  return ok();
+}
+
+StandeeStatus standee_character_part_name(const StandeeCharacter* character, int32_t part, const char** out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_part_name: NULL argument");
+  if (part < 0 || part >= static_cast<int32_t>(character->asset.project.parts.size())) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_part_name: part index out of range");
+  }
+  *out = character->asset.project.parts[static_cast<std::size_t>(part)].name.c_str();
+  return ok();
+}
+
+StandeeStatus standee_character_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                        StandeeImage* out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_drawing: NULL argument");
+  if (part < 0 || part >= static_cast<int32_t>(character->asset.project.parts.size()) || view < 0 ||
+      view >= standee::kViewCount) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_drawing: part or view out of range");
+  }
+  const standee::Image& image = character->asset.drawing(part, standee::viewAt(view));
+  out->width = image.width;
+  out->height = image.height;
+  out->rgba = image.rgba.empty() ? nullptr : image.rgba.data();
+  return ok();
+}
+
+StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_t* width, int32_t* height,
+                                       float* anchorX, float* anchorY, float* pixelsPerUnit) {
+  if (!character || !width || !height || !anchorX || !anchorY || !pixelsPerUnit) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_canvas: NULL argument");
+  }
+  const standee::Project& p = character->asset.project;
+  *width = p.canvasWidth;
+  *height = p.canvasHeight;
+  *anchorX = static_cast<float>(p.anchor.x);
+  *anchorY = static_cast<float>(p.anchor.y);
+  *pixelsPerUnit = static_cast<float>(p.pixelsPerUnit);
+  return ok();
+}
+
+StandeeStatus standee_instance_create(const StandeeCharacter* character, StandeeInstance** out) {
+  return guarded([&] {
+    if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_create: NULL argument");
+    *out = nullptr;
+    auto instance = std::make_unique<StandeeInstance>();
+    instance->character = character;
+    instance->rig = std::make_unique<standee::CharacterInstance>(character->asset);
+    const std::size_t parts = character->asset.project.parts.size();
+    instance->layers.resize(parts * 4);  // at most 3 layers per part frame
+    instance->layerStart.resize(parts);
+    *out = instance.release();
+    return ok();
+  });
+}
+
+void standee_instance_release(StandeeInstance* instance) { delete instance; }
+
+StandeeStatus standee_instance_set_camera(StandeeInstance* instance, float x, float y, float z) {
+  if (!instance) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_camera: NULL instance");
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_camera: not a finite position");
+  }
+  instance->angles = standee::viewAnglesFrom(x, y, z);
+  return ok();
+}
+
+StandeeStatus standee_instance_set_angles(StandeeInstance* instance, float azimuthDeg, float elevationDeg) {
+  if (!instance) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_angles: NULL instance");
+  if (!std::isfinite(azimuthDeg) || !std::isfinite(elevationDeg)) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_angles: not finite angles");
+  }
+  instance->angles = {azimuthDeg, elevationDeg};
+  return ok();
+}
+
+StandeeStatus standee_instance_update(StandeeInstance* instance) {
+  if (!instance) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_update: NULL instance");
+  const standee::CharacterFrame& frame = instance->rig->evaluate(instance->angles);
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < frame.parts.size(); ++i) {
+    instance->layerStart[i] = static_cast<int>(next);
+    for (const standee::TransitionLayer& l : frame.parts[i].frame->layers) {
+      if (next >= instance->layers.size()) break;
+      instance->layers[next++] = {
+          static_cast<int32_t>(l.kind), l.firstIndex, l.indexCount, l.blend, l.opacity, l.cutThreshold};
+    }
+  }
+  instance->updated = true;
+  return ok();
+}
+
+StandeeStatus standee_instance_part_count(const StandeeInstance* instance, int32_t* out) {
+  if (!instance || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_count: NULL argument");
+  *out = instance->updated ? static_cast<int32_t>(instance->rig->frame().parts.size()) : 0;
+  return ok();
+}
+
+StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t index, StandeePart* out) {
+  if (!instance || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part: NULL argument");
+  const auto& parts = instance->rig->frame().parts;
+  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size())) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part: index out of range (call update first)");
+  }
+  const standee::PartState& p = parts[static_cast<std::size_t>(index)];
+  static_assert(sizeof(StandeeVertex) == sizeof(standee::TransitionVertex), "vertex layouts must match");
+  out->part = p.part;
+  out->source_view = standee::viewIndex(p.from);
+  out->target_view = standee::viewIndex(standee::nextView(p.from));
+  out->t = static_cast<float>(p.t);
+  out->parallax_px = static_cast<float>(p.parallaxPx);
+  out->draw_order = p.drawOrder;
+  out->vertices = reinterpret_cast<const StandeeVertex*>(p.frame->vertices.data());
+  out->vertex_count = static_cast<int32_t>(p.frame->vertices.size());
+  out->indices = p.frame->indices.data();
+  out->index_count = static_cast<int32_t>(p.frame->indices.size());
+  out->layers = instance->layers.data() + instance->layerStart[static_cast<std::size_t>(index)];
+  out->layer_count = static_cast<int32_t>(p.frame->layers.size());
+  return ok();
+}
+
+StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]) {
+  if (!instance || !right || !up)
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_billboard: NULL argument");
+  const double a = instance->angles.azimuthDeg * std::numbers::pi / 180.0;
+  const double tilt =
+      instance->character->asset.project.settings.xi * instance->angles.elevationDeg * std::numbers::pi / 180.0;
+  const double normal[3] = {-std::sin(a), 0.0, std::cos(a)};
+  right[0] = static_cast<float>(std::cos(a));
+  right[1] = 0.0f;
+  right[2] = static_cast<float>(std::sin(a));
+  for (int k = 0; k < 3; ++k) up[k] = static_cast<float>((k == 1 ? std::cos(tilt) : 0.0) - normal[k] * std::sin(tilt));
+  return ok();
+}
+
+}  // extern "C"

@@ -1,0 +1,189 @@
+/* Exercises every entry point of the C ABI (standee/standee.h) from C: NULLs, bad indices,
+ * missing and corrupt packages, and a real package from a file and from memory.
+ * Usage: c_api_test PACKAGE.stdpkg. Exit status 0 when every check passes. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "standee/standee.h"
+
+static int failures = 0;
+
+#define CHECK(condition)                                                                            \
+  do {                                                                                              \
+    if (!(condition)) {                                                                             \
+      ++failures;                                                                                   \
+      fprintf(stderr, "%s:%d: check failed: %s (last error: %s)\n", __FILE__, __LINE__, #condition, \
+              standee_last_error());                                                                \
+    }                                                                                               \
+  } while (0)
+
+static unsigned char* readAll(const char* path, size_t* size) {
+  FILE* file = fopen(path, "rb");
+  if (!file) return NULL;
+  fseek(file, 0, SEEK_END);
+  long length = ftell(file);
+  fseek(file, 0, SEEK_SET);
+  unsigned char* data = (unsigned char*)malloc((size_t)length);
+  if (data && fread(data, 1, (size_t)length, file) != (size_t)length) {
+    free(data);
+    data = NULL;
+  }
+  fclose(file);
+  *size = (size_t)length;
+  return data;
+}
+
+static void checkNulls(void) {
+  StandeeCharacter* character = NULL;
+  StandeeInstance* instance = NULL;
+  int32_t count = 0, w = 0, h = 0;
+  float ax = 0, ay = 0, ppu = 0, right[3], up[3];
+  const char* name = NULL;
+  StandeeImage image;
+  StandeePart part;
+  CHECK(standee_character_load_file(NULL, &character) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(strlen(standee_last_error()) > 0);
+  CHECK(standee_character_load_file("x.stdpkg", NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_load_memory(NULL, 10, &character) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_load_memory("abc", 3, NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_part_count(NULL, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_part_name(NULL, 0, &name) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_drawing(NULL, 0, 0, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_canvas(NULL, &w, &h, &ax, &ay, &ppu) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_create(NULL, &instance) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_camera(NULL, 0, 0, 1) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_angles(NULL, 0, 0) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_update(NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_part_count(NULL, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_part(NULL, 0, &part) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_billboard(NULL, right, up) == STANDEE_ERROR_INVALID_ARGUMENT);
+  standee_character_release(NULL);
+  standee_instance_release(NULL);
+}
+
+static void checkBadPackages(const unsigned char* good, size_t size) {
+  StandeeCharacter* character = NULL;
+  CHECK(standee_character_load_file("/nonexistent/character.stdpkg", &character) == STANDEE_ERROR_IO);
+  CHECK(character == NULL);
+  CHECK(strstr(standee_last_error(), "nonexistent") != NULL);
+  CHECK(standee_character_load_memory("garbage", 7, &character) == STANDEE_ERROR_FORMAT);
+  /* Truncated at several places. */
+  size_t cuts[4] = {9, 40, size / 2, size - 1};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(standee_character_load_memory(good, cuts[i], &character) == STANDEE_ERROR_FORMAT);
+    CHECK(character == NULL);
+  }
+  /* A newer version. */
+  unsigned char* copy = (unsigned char*)malloc(size);
+  memcpy(copy, good, size);
+  copy[8] = 99;
+  CHECK(standee_character_load_memory(copy, size, &character) == STANDEE_ERROR_FORMAT);
+  CHECK(strstr(standee_last_error(), "newer") != NULL);
+  /* An absurd entry count. */
+  memcpy(copy, good, size);
+  copy[12] = 0xff;
+  copy[13] = 0xff;
+  copy[14] = 0xff;
+  CHECK(standee_character_load_memory(copy, size, &character) == STANDEE_ERROR_FORMAT);
+  free(copy);
+  /* A hand-made package whose entry walks out of the package folder. */
+  unsigned char hostile[64];
+  size_t at = 0;
+  const char magic[8] = {'S', 'T', 'D', 'P', 'K', 'G', '\0', '\1'};
+  memcpy(hostile, magic, 8);
+  at = 8;
+  uint32_t version = 1, count = 1, nameLength = 11;
+  uint64_t entrySize = 0;
+  memcpy(hostile + at, &version, 4);
+  at += 4;
+  memcpy(hostile + at, &count, 4);
+  at += 4;
+  memcpy(hostile + at, &nameLength, 4);
+  at += 4;
+  memcpy(hostile + at, "../evil.png", 11);
+  at += 11;
+  memcpy(hostile + at, &entrySize, 8);
+  at += 8;
+  CHECK(standee_character_load_memory(hostile, at, &character) == STANDEE_ERROR_FORMAT);
+  CHECK(strstr(standee_last_error(), "unsafe") != NULL);
+}
+
+static void checkCharacter(StandeeCharacter* character) {
+  int32_t parts = 0, w = 0, h = 0;
+  float ax = 0, ay = 0, ppu = 0;
+  const char* name = NULL;
+  StandeeImage image;
+  CHECK(standee_character_part_count(character, &parts) == STANDEE_OK);
+  CHECK(parts == 19);
+  CHECK(standee_character_part_name(character, 0, &name) == STANDEE_OK && name && strlen(name) > 0);
+  CHECK(standee_character_part_name(character, parts, &name) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_drawing(character, 0, 0, &image) == STANDEE_OK);
+  CHECK(image.width > 0 && image.height > 0 && image.rgba != NULL);
+  CHECK(standee_character_drawing(character, 0, 8, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_drawing(character, -1, 0, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_canvas(character, &w, &h, &ax, &ay, &ppu) == STANDEE_OK);
+  CHECK(w == 480 && h == 720 && ppu > 0 && ax > 0 && ay > 0);
+
+  StandeeInstance* instance = NULL;
+  StandeePart part;
+  int32_t count = -1;
+  CHECK(standee_instance_create(character, &instance) == STANDEE_OK && instance != NULL);
+  CHECK(standee_instance_part_count(instance, &count) == STANDEE_OK && count == 0); /* before update */
+  CHECK(standee_instance_part(instance, 0, &part) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_angles(instance, NAN, 0) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_camera(instance, INFINITY, 0, 1) == STANDEE_ERROR_INVALID_ARGUMENT);
+  /* At a zone centre every part is half-way through its transition. */
+  CHECK(standee_instance_set_angles(instance, 22.5f, 0) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(standee_instance_part_count(instance, &count) == STANDEE_OK && count == parts);
+  int previousOrder = -1000000;
+  for (int32_t i = 0; i < count; ++i) {
+    CHECK(standee_instance_part(instance, i, &part) == STANDEE_OK);
+    CHECK(fabsf(part.t - 0.5f) < 1e-5f);
+    CHECK(part.source_view == 0 && part.target_view == 1);
+    CHECK(part.draw_order >= previousOrder); /* back to front */
+    previousOrder = part.draw_order;
+    CHECK(part.layer_count >= 1 && part.layers != NULL);
+    for (int32_t k = 0; k < part.index_count; ++k) CHECK(part.indices[k] < (uint32_t)part.vertex_count);
+    for (int32_t l = 0; l < part.layer_count; ++l) {
+      CHECK(part.layers[l].first_index >= 0 &&
+            part.layers[l].first_index + part.layers[l].index_count <= part.index_count);
+    }
+  }
+  CHECK(standee_instance_part(instance, count, &part) == STANDEE_ERROR_INVALID_ARGUMENT);
+  /* From a camera straight in front: the front view itself. */
+  CHECK(standee_instance_set_camera(instance, 0.0f, 1.0f, 3.0f) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(standee_instance_part(instance, 0, &part) == STANDEE_OK && part.t == 0.0f && part.source_view == 0);
+  float right[3], up[3];
+  CHECK(standee_instance_billboard(instance, right, up) == STANDEE_OK);
+  CHECK(fabsf(right[0] - 1.0f) < 1e-5f && fabsf(up[1]) > 0.9f);
+  standee_instance_release(instance);
+}
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    fprintf(stderr, "usage: c_api_test PACKAGE.stdpkg\n");
+    return 2;
+  }
+  CHECK(standee_abi_version() == STANDEE_ABI_VERSION);
+  checkNulls();
+  size_t size = 0;
+  unsigned char* bytes = readAll(argv[1], &size);
+  CHECK(bytes != NULL);
+  if (!bytes) return 1;
+  checkBadPackages(bytes, size);
+  StandeeCharacter* fromFile = NULL;
+  CHECK(standee_character_load_file(argv[1], &fromFile) == STANDEE_OK && fromFile != NULL);
+  if (fromFile) checkCharacter(fromFile);
+  StandeeCharacter* fromMemory = NULL;
+  CHECK(standee_character_load_memory(bytes, size, &fromMemory) == STANDEE_OK && fromMemory != NULL);
+  free(bytes); /* the library copied what it needs */
+  if (fromMemory) checkCharacter(fromMemory);
+  standee_character_release(fromFile);
+  standee_character_release(fromMemory);
+  if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
+  return failures ? 1 : 0;
+}
