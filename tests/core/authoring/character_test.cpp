@@ -8,9 +8,11 @@
 
 #include "allocation_counter.h"
 #include "standee/authoring/atomic_file.h"
+#include "standee/authoring/package_export.h"
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/authoring/quality_report.h"
+#include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/software_raster.h"
 #include "test_support.h"
@@ -233,6 +235,65 @@ TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   EXPECT_NE(md->find("| bdh+parallax |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_iou.png"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_change.png"));
+}
+
+}  // namespace
+}  // namespace standee::authoring
+
+namespace standee::authoring {
+namespace {
+
+TEST(Package, EntryNamesCannotLeaveThePackage) {
+  for (const char* ok : {"project.json", "drawings/0/front.png", "transitions/12/rear_left.sdt", "a-b_c.d"}) {
+    EXPECT_TRUE(isSafePackageName(ok)) << ok;
+  }
+  for (const char* bad : {"", "/etc/passwd", "../x", "a/../b", "a/./b", "a//b", "a/", "c:\\x", "a\\b", "é.png",
+                          "drawings/0/front.png\n", ".."}) {
+    EXPECT_FALSE(isSafePackageName(bad)) << bad;
+  }
+  EXPECT_FALSE(isSafePackageName(std::string(257, 'a')));
+}
+
+TEST(Package, ExportedPackageShowsTheSamePictureAsTheProject) {
+  test::TempDir dir;
+  const auto file = builtMannequin(dir, 4);
+  auto bytes = exportPackage(file);
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message();
+  auto fromPackage = loadCharacterPackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(fromPackage.ok()) << fromPackage.error().message();
+  auto fromProject = loadBuiltCharacter(file);
+  ASSERT_TRUE(fromProject.ok());
+  CharacterInstance a(*fromPackage), b(*fromProject);
+  for (double azimuth : {0.0, 22.5, 100.0, 205.0}) {
+    EXPECT_EQ(render(a, fromPackage->project, azimuth).rgba, render(b, fromProject->project, azimuth).rgba) << azimuth;
+  }
+  // Every entry name is safe, and the masks stayed behind.
+  auto entries = decodePackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(entries.ok());
+  for (const auto& e : *entries) {
+    EXPECT_TRUE(isSafePackageName(e.name));
+    EXPECT_EQ(e.name.find("joint"), std::string::npos) << e.name;
+  }
+  // A package missing one transition, or with a drawing swapped for one of another size, is refused.
+  std::vector<PackageEntry> damaged = *entries;
+  damaged.pop_back();
+  EXPECT_FALSE(loadCharacterPackage(encodePackage(damaged), "p.stdpkg").ok());
+  damaged = *entries;
+  for (auto& e : damaged) {
+    if (e.name == "drawings/0/front.png") {
+      const auto png = encodePng(Image(3, 3));
+      e.bytes.assign(png.begin(), png.end());
+    }
+  }
+  auto swapped = loadCharacterPackage(encodePackage(damaged), "p.stdpkg");
+  ASSERT_FALSE(swapped.ok());
+  EXPECT_NE(swapped.error().what.find("another size"), std::string::npos) << swapped.error().message();
+  // Export refuses a project that was not built.
+  test::TempDir other;
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", other.path() / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), other.path() / "m.json");
+  EXPECT_FALSE(exportPackage(other.path() / "m.json").ok());
 }
 
 }  // namespace
