@@ -226,12 +226,22 @@ CauchyMatrices cauchyCoordinates(const Eigen::VectorXcd& cage, const Eigen::Vect
   for (Eigen::Index j = 0; j < n; ++j) edge[j] = cage[(j + 1) % n] - cage[j];
   const Complex k = 1.0 / Complex(0.0, 2.0 * std::numbers::pi);
   Eigen::VectorXcd b(n), logRatio(n);
+  Eigen::VectorXd logAbs(n);
   for (Eigen::Index p = 0; p < np; ++p) {
     const Complex z = points[p];
     for (Eigen::Index j = 0; j < n; ++j) b[j] = cage[j] - z;
-    // One log per (point, edge), shared by the two columns of the edge's end vertices.
+    // One log per (point, edge), shared by the two columns of the edge's end vertices. The
+    // principal Log(B_{j+1} / B_j) = log|B_{j+1}| - log|B_j| + i arg(B_{j+1} conj(B_j)), from one real
+    // log per cage vertex and an atan2: several times cheaper than std::log of the complex ratio,
+    // which takes a slow exact path when the ratio's modulus is close to 1 (the common case).
     if (wantC || wantD) {
-      for (Eigen::Index j = 0; j < n; ++j) logRatio[j] = std::log(b[(j + 1) % n] / b[j]);
+      for (Eigen::Index j = 0; j < n; ++j) logAbs[j] = 0.5 * std::log(std::norm(b[j]));
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Complex u = b[j], w = b[(j + 1) % n];
+        const double cross = u.real() * w.imag() - u.imag() * w.real();
+        const double dot = u.real() * w.real() + u.imag() * w.imag();
+        logRatio[j] = Complex(logAbs[(j + 1) % n] - logAbs[j], std::atan2(cross, dot));
+      }
     }
     for (Eigen::Index j = 0; j < n; ++j) {
       const Eigen::Index jm = (j + n - 1) % n;
