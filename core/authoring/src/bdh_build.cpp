@@ -274,7 +274,8 @@ double lagrangeAt(int segments, int degree, double t, const double* nodeValues, 
 // residuals delta_i = l_i - H[r_i], blended linearly, so t = 0 and 1 give the keyframe logs.
 void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& aS0, const Eigen::VectorXcd& bS0,
                  const Eigen::VectorXcd& aS1, const Eigen::VectorXcd& bS1, const Eigen::VectorXcd& l0,
-                 const Eigen::VectorXcd& l1, const BdhBuildParams& params, BdhTransition& t, BdhBuildReport& report) {
+                 const Eigen::VectorXcd& l1, const Eigen::VectorXcd* dl0, const Eigen::VectorXcd* dl1,
+                 const BdhBuildParams& params, BdhTransition& t, BdhBuildReport& report) {
   const int refine = std::max(1, params.metricRefinement);
   const Eigen::VectorXcd refined = subdividePolygon(c.cage, refine);
   const Eigen::Index np = refined.size();
@@ -340,14 +341,33 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
   }
   t.sampleLogAbsNodes.col(0) = aS0.cwiseAbs().array().log().matrix();
   t.sampleLogAbsNodes.col(nodes - 1) = aS1.cwiseAbs().array().log().matrix();
+  // Derivative nodes (Hermite rule of the tree integration): the same construction on the degree-2
+  // grid of the same segments, differentiated in z (D = C' of the refined cage, same logs as C).
+  const bool derivatives = dl0 && dl1;
+  const int derivativeNodes = 2 * segments + 1;
+  std::vector<double> derivativeTime(static_cast<std::size_t>(derivativeNodes));
+  Eigen::MatrixXcd derivativeCoef;
+  if (derivatives) {
+    Eigen::MatrixXd rd(m, derivativeNodes);
+    for (int k = 0; k < derivativeNodes; ++k) {
+      derivativeTime[static_cast<std::size_t>(k)] = chebyshevLobattoNodeTime(segments, 2, k);
+      rd.col(k) = boundaryData(derivativeTime[static_cast<std::size_t>(k)]);
+    }
+    const Eigen::MatrixXd xd = llt.solve(fit.transpose() * rd);
+    derivativeCoef = xd.topRows(np).cast<Complex>() + Complex(0.0, 1.0) * xd.bottomRows(np).cast<Complex>();
+  }
   // Vertices, in blocks so the V x n' coordinate matrix is never stored whole.
   const Eigen::Index nv = d.x.size();
   t.logNodes.resize(nv, nodes);
+  if (derivatives) t.dlogNodes.resize(nv, derivativeNodes);
   constexpr Eigen::Index kBlock = 2048;
   for (Eigen::Index begin = 0; begin < nv; begin += kBlock) {
     const Eigen::Index count = std::min(kBlock, nv - begin);
-    const Eigen::MatrixXcd cb = cauchyCoordinates(refined, d.x.segment(begin, count), kCauchyC).c;
-    const Eigen::MatrixXcd hb = cb * coef;  // count x nodes
+    const CauchyMatrices cb =
+        cauchyCoordinates(refined, d.x.segment(begin, count), derivatives ? kCauchyC | kCauchyD : kCauchyC);
+    const Eigen::MatrixXcd hb = cb.c * coef;  // count x nodes
+    Eigen::MatrixXcd dhb;
+    if (derivatives) dhb = cb.d * derivativeCoef;  // count x derivativeNodes
     for (Eigen::Index i = 0; i < count; ++i) {
       const Eigen::Index v = begin + i;
       const Complex delta0 = l0[v] - hb(i, 0);
@@ -358,8 +378,33 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
       }
       t.logNodes(v, 0) = l0[v];
       t.logNodes(v, nodes - 1) = l1[v];
+      if (!derivatives) continue;
+      const Complex ddelta0 = (*dl0)[v] - dhb(i, 0);
+      const Complex ddelta1 = (*dl1)[v] - dhb(i, derivativeNodes - 1);
+      for (int k = 0; k < derivativeNodes; ++k) {
+        const double tk = derivativeTime[static_cast<std::size_t>(k)];
+        t.dlogNodes(v, k) = dhb(i, k) + (1.0 - tk) * ddelta0 + tk * ddelta1;
+      }
+      t.dlogNodes(v, 0) = (*dl0)[v];
+      t.dlogNodes(v, derivativeNodes - 1) = (*dl1)[v];
     }
   }
+}
+
+// Second derivatives Phi'' and Psi'' of both keyframe maps at the points (E = C''), #P x 4 columns
+// (map0 phi, map0 psi, map1 phi, map1 psi), in blocks so the #P x n matrix E is never stored whole.
+Eigen::MatrixXcd secondDerivatives(const Eigen::VectorXcd& cage, const Eigen::VectorXcd& points,
+                                   const HarmonicMap& map0, const HarmonicMap& map1) {
+  const Eigen::Index n = cage.size();
+  Eigen::MatrixXcd coefficients(n, 4);
+  coefficients << map0.phi, map0.psi, map1.phi, map1.psi;
+  Eigen::MatrixXcd out(points.size(), 4);
+  constexpr Eigen::Index kBlock = 2048;
+  for (Eigen::Index begin = 0; begin < points.size(); begin += kBlock) {
+    const Eigen::Index count = std::min(kBlock, points.size() - begin);
+    out.middleRows(begin, count) = cauchyCoordinates(cage, points.segment(begin, count), kCauchyE).e * coefficients;
+  }
+  return out;
 }
 
 }  // namespace
@@ -618,6 +663,23 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
     t.sampleSecond0 = aS0.cwiseProduct(bS0);
     t.sampleSecond1 = aS1.cwiseProduct(bS1);
   }
+  // Derivatives for the Hermite rule of the tree integration: l' = a'/a, nu' = (b' - nu a')/a,
+  // eta' = a' b + a b'.
+  Eigen::VectorXcd dl0, dl1;
+  t.integration = params.integration;
+  const bool derivatives = params.integration == BdhIntegration::kTree;
+  if (derivatives) {
+    const Eigen::MatrixXcd e = secondDerivatives(c.cage, d.x, map0, map1);
+    dl0 = e.col(0).cwiseQuotient(a0);
+    dl1 = e.col(2).cwiseQuotient(a1);
+    if (params.variant == BdhVariant::kNu) {
+      t.dsecond0 = (e.col(1) - t.second0.cwiseProduct(e.col(0))).cwiseQuotient(a0);
+      t.dsecond1 = (e.col(3) - t.second1.cwiseProduct(e.col(2))).cwiseQuotient(a1);
+    } else {
+      t.dsecond0 = e.col(0).cwiseProduct(b0) + a0.cwiseProduct(e.col(1));
+      t.dsecond1 = e.col(2).cwiseProduct(b1) + a1.cwiseProduct(e.col(3));
+    }
+  }
   // Envelope of the two keyframes over the dense certification samples and the interpolation
   // samples, so rho(0) = rho(1) = 1 exactly.
   DistortionStats envelope = found->keyframes[0].certificate.boundary;
@@ -631,10 +693,13 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   t.boundSigma1 = envelope.maxSigma1 * (1.0 + params.boundSlack) + 1e-12;
   t.boundSigma2 = envelope.minSigma2 * (1.0 - params.boundSlack) - 1e-12;
   if (params.variant == BdhVariant::kMetric) {
-    buildMetric(d, c, aS0, bS0, aS1, bS1, l0, l1, params, t, report);
+    buildMetric(d, c, aS0, bS0, aS1, bS1, l0, l1, derivatives ? &dl0 : nullptr, derivatives ? &dl1 : nullptr, params, t,
+                report);
   } else {
     t.log0 = l0;
     t.log1 = l1;
+    t.dlog0 = std::move(dl0);
+    t.dlog1 = std::move(dl1);
   }
   report.cageVertices = static_cast<int>(c.cage.size());
   report.cageOffsetFraction = c.offsetFraction;

@@ -90,6 +90,10 @@ MapCertificate certifyHarmonicMap(const Eigen::MatrixXcd& dSamples, const Eigen:
 
 struct BdhBuildParams {
   BdhVariant variant = BdhVariant::kMetric;
+  /// Per-frame integration (BdhTransition::integration). kTree also needs the field derivatives
+  /// (BdhTransition::dlog0 ...), which the build then computes: second derivatives of the keyframe
+  /// maps at the vertices, and for metric the derivative of the harmonic extension.
+  BdhIntegration integration = BdhIntegration::kTree;
   VirtualCageParams cage;  ///< offsetFraction there is ignored: offsetFractions below are tried.
   /// Cage offsets (fractions of the shape size) tried in order until both keyframes certify
   /// (bdh.md pitfall 11: no single offset suits every shape).

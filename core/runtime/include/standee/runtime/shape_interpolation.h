@@ -132,6 +132,20 @@ class ArapInterpolator final : public MeshInterpolator {
 /// Which BDH variant (bdh.md §3.2-3.4).
 enum class BdhVariant { kNu, kEta, kMetric };
 
+/// How BdhInterpolator integrates the blended derivative fields a_t, b_t to positions (bdh.md §3.6).
+enum class BdhIntegration {
+  /// One sweep in BFS order from a central vertex, O(V), no solve: each vertex is placed from its
+  /// BFS parent (near the outline, where the fields vary fastest, from all its neighbours placed
+  /// before it, averaged) by the corrected trapezoid (Hermite) rule
+  /// dz/2 (f_u + f_v) + dz^2/12 (f'_u - f'_v) for f = a and f = b, fourth order. Needs the field
+  /// derivatives of BdhTransition (dlog*, dsecond*, dlogNodes); a transition without them is
+  /// integrated by kLeastSquares. The default.
+  kTree,
+  /// Edge least squares: min sum over all edges |p_e - p_s - g_e|^2 with trapezoid increments g_e
+  /// (second order), one back-substitution per frame on the prefactored graph Laplacian. Slower.
+  kLeastSquares,
+};
+
 /// Precomputed data of one BDH transition (keyframe pair on one domain mesh), plain data.
 /// Produced by standee::authoring::buildBdhTransition(); an engine may store and reload it.
 /// All complex fields live in the working frame: the domain as given, mirrored in y when the
@@ -139,6 +153,7 @@ enum class BdhVariant { kNu, kEta, kMetric };
 /// Notation: a = f_z, b = conj(f_zbar) (both holomorphic), l = continuous log a.
 struct BdhTransition {
   BdhVariant variant = BdhVariant::kMetric;
+  BdhIntegration integration = BdhIntegration::kTree;
   bool mirrorY = false;
   int vertexCount = 0;
   Eigen::MatrixX2i edges;        ///< #E x 2 unique mesh edges (s, e).
@@ -149,6 +164,10 @@ struct BdhTransition {
   // or eta_i = a_i b_i (kEta, kMetric), blended linearly.
   Eigen::VectorXcd log0, log1;
   Eigen::VectorXcd second0, second1;
+  // Their derivatives d/dz at the vertices (#V each; kMetric leaves dlog* empty and has dlogNodes
+  // below), for BdhIntegration::kTree. All empty: the transition is integrated by least squares.
+  Eigen::VectorXcd dlog0, dlog1;
+  Eigen::VectorXcd dsecond0, dsecond1;
 
   // Metric only: l_t = sum_k L_k(t) logNodes(v, k), piecewise Chebyshev-Lobatto interpolation in t
   // (`segments` equal segments of [0, 1], `degree` per segment, nodes shared at segment ends, so
@@ -156,6 +175,10 @@ struct BdhTransition {
   int segments = 0;
   int degree = 0;
   Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> logNodes;  ///< #V x nodes
+  /// d/dz of l_t on the same segments at degree 2 (#V x (2 segments + 1): segment ends and
+  /// midpoints), or empty (see dlog0). It only feeds the O(h^3) correction term of the Hermite
+  /// rule, for which quadratic interpolation in t is ample.
+  Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dlogNodes;
 
   // Boundary samples (#S, the interpolation samples on the domain outline), for rho(t) and for
   // the analytic bounds. logAbs* = log|a_i|, second* as above; metric: sampleLogAbsNodes (#S x nodes).
