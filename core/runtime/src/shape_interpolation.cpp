@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <queue>
 #include <unordered_map>
 
@@ -368,7 +369,8 @@ BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(tra
   STANDEE_ASSERT(data_.second0.size() == nv && data_.second1.size() == nv && data_.sampleSecond0.size() == ns &&
                      data_.sampleSecond1.size() == ns && data_.sampleLogAbs1.size() == ns,
                  "standee::BdhInterpolator(): malformed transition (second quantity or samples)");
-  if (data_.variant == BdhVariant::kMetric) {
+  const bool metric = data_.variant == BdhVariant::kMetric;
+  if (metric) {
     const Eigen::Index nodes = static_cast<Eigen::Index>(data_.segments) * data_.degree + 1;
     STANDEE_ASSERT(data_.segments >= 1 && data_.degree >= 1 && data_.degree < kMaxBdhNodesPerSegment &&
                        data_.logNodes.rows() == nv && data_.logNodes.cols() == nodes &&
@@ -378,37 +380,186 @@ BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(tra
     STANDEE_ASSERT(data_.log0.size() == nv && data_.log1.size() == nv,
                    "standee::BdhInterpolator(): malformed transition (logs)");
   }
-  // Edge least squares: min sum_edges |p_e - p_s - g_e|^2, normal matrix = graph Laplacian, vertex 0 pinned.
-  std::vector<SparseSpdSolver::Entry> entries;
-  entries.reserve(static_cast<std::size_t>(data_.edges.rows()) * 3 + static_cast<std::size_t>(nv));
-  std::vector<double> degree(static_cast<std::size_t>(nv), 0.0);
   for (Eigen::Index e = 0; e < data_.edges.rows(); ++e) {
     const int s = data_.edges(e, 0);
     const int d = data_.edges(e, 1);
     STANDEE_ASSERT(s >= 0 && s < nv && d >= 0 && d < nv && s != d, "standee::BdhInterpolator(): bad edge index");
-    degree[static_cast<std::size_t>(s)] += 1.0;
-    degree[static_cast<std::size_t>(d)] += 1.0;
-    if (s > 0 && d > 0) entries.push_back({std::max(s, d) - 1, std::min(s, d) - 1, -1.0});
   }
-  for (int v = 1; v < nv; ++v) entries.push_back({v - 1, v - 1, degree[static_cast<std::size_t>(v)]});
-  const bool factored = solver_.factor(nv - 1, entries);
-  STANDEE_ASSERT(factored, "standee::BdhInterpolator(): mesh graph is not connected");
+  // The tree integration needs every derivative array. A transition without any (built for least
+  // squares, or stored before they existed) is integrated by least squares; anything in between is
+  // malformed.
+  const bool hasSecond = data_.dsecond0.size() == nv && data_.dsecond1.size() == nv;
+  const bool hasLog = metric ? data_.dlogNodes.rows() == nv && data_.dlogNodes.cols() == 2 * data_.segments + 1
+                             : data_.dlog0.size() == nv && data_.dlog1.size() == nv;
+  const bool noDerivatives = data_.dsecond0.size() == 0 && data_.dsecond1.size() == 0 && data_.dlog0.size() == 0 &&
+                             data_.dlog1.size() == 0 && data_.dlogNodes.size() == 0;
+  STANDEE_ASSERT((hasSecond && hasLog) || noDerivatives,
+                 "standee::BdhInterpolator(): malformed transition (field derivatives)");
+  integration_ = data_.integration == BdhIntegration::kTree && hasSecond && hasLog ? BdhIntegration::kTree
+                                                                                   : BdhIntegration::kLeastSquares;
+  slot_.resize(static_cast<std::size_t>(nv));
+  std::iota(slot_.begin(), slot_.end(), 0);
+  if (integration_ == BdhIntegration::kTree) {
+    buildTree();
+  } else {
+    // Edge least squares: min sum_edges |p_e - p_s - g_e|^2, normal matrix = graph Laplacian,
+    // vertex 0 pinned.
+    std::vector<SparseSpdSolver::Entry> entries;
+    entries.reserve(static_cast<std::size_t>(data_.edges.rows()) + static_cast<std::size_t>(nv));
+    std::vector<double> degree(static_cast<std::size_t>(nv), 0.0);
+    for (Eigen::Index e = 0; e < data_.edges.rows(); ++e) {
+      const int s = data_.edges(e, 0);
+      const int d = data_.edges(e, 1);
+      degree[static_cast<std::size_t>(s)] += 1.0;
+      degree[static_cast<std::size_t>(d)] += 1.0;
+      if (s > 0 && d > 0) entries.push_back({std::max(s, d) - 1, std::min(s, d) - 1, -1.0});
+    }
+    for (int v = 1; v < nv; ++v) entries.push_back({v - 1, v - 1, degree[static_cast<std::size_t>(v)]});
+    const bool factored = solver_.factor(nv - 1, entries);
+    STANDEE_ASSERT(factored, "standee::BdhInterpolator(): mesh graph is not connected");
+  }
+  const Complex zero(0.0, 0.0);
   a_ = Eigen::VectorXcd::Zero(nv);
   b_ = Eigen::VectorXcd::Zero(nv);
   p_ = Eigen::VectorXcd::Zero(nv);
-  correction0_ = Eigen::VectorXcd::Zero(nv);
-  correction1_ = Eigen::VectorXcd::Zero(nv);
+  blend_.assign(static_cast<std::size_t>(nv), LogBlend{zero, zero, zero, zero});
   const Eigen::VectorXcd w = data_.vertexWeight.cast<Complex>();
   centroid0_ = w.dot(data_.keyframe0);
   centroid1_ = w.dot(data_.keyframe1);
   // Endpoint calibration: the raw (centred) integration at t = 0 and 1 differs from the keyframe by
-  // the quadrature error of the trapezoid increments (and, for metric, nothing else: its end nodes
-  // are the keyframe logs). Blending that difference linearly makes both endpoints exact.
-  integrate(0.0, false);
-  correction0_ = data_.keyframe0 - Eigen::VectorXcd::Constant(nv, centroid0_) - p_;
-  integrate(1.0, false);
-  correction1_ = data_.keyframe1 - Eigen::VectorXcd::Constant(nv, centroid1_) - p_;
+  // the quadrature error of the increments (for metric nothing else: its end nodes are the keyframe
+  // logs), plus the fit residual if the keyframes are the input meshes. Blending that difference
+  // linearly makes both endpoints exact. (p_ is by slot.)
+  auto centred = [&](Complex centroid) {
+    Eigen::VectorXcd out(nv);
+    for (int v = 0; v < nv; ++v) out[v] = p_[slot_[static_cast<std::size_t>(v)]] - centroid;
+    return out;
+  };
+  Complex centroid = integrate(prepareFrame(0.0));
+  correction0_ = data_.keyframe0 - Eigen::VectorXcd::Constant(nv, centroid0_) - centred(centroid);
+  centroid = integrate(prepareFrame(1.0));
+  correction1_ = data_.keyframe1 - Eigen::VectorXcd::Constant(nv, centroid1_) - centred(centroid);
   rawEndpointError_ = std::max(correction0_.cwiseAbs().maxCoeff(), correction1_.cwiseAbs().maxCoeff());
+}
+
+void BdhInterpolator::buildTree() {
+  const int nv = data_.vertexCount;
+  const Eigen::Index ne = data_.edges.rows();
+  // Adjacency (CSR) with the edge vectors towards each neighbour.
+  std::vector<int> start(static_cast<std::size_t>(nv) + 1, 0);
+  std::vector<int> adjacent(static_cast<std::size_t>(ne) * 2);
+  std::vector<Complex> towards(static_cast<std::size_t>(ne) * 2);
+  for (Eigen::Index e = 0; e < ne; ++e) {
+    ++start[static_cast<std::size_t>(data_.edges(e, 0)) + 1];
+    ++start[static_cast<std::size_t>(data_.edges(e, 1)) + 1];
+  }
+  for (std::size_t v = 0; v < static_cast<std::size_t>(nv); ++v) start[v + 1] += start[v];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const int s = data_.edges(e, 0);
+      const int d = data_.edges(e, 1);
+      const auto ps = static_cast<std::size_t>(fill[static_cast<std::size_t>(s)]++);
+      adjacent[ps] = d;
+      towards[ps] = data_.edgeDelta[e];
+      const auto pd = static_cast<std::size_t>(fill[static_cast<std::size_t>(d)]++);
+      adjacent[pd] = s;
+      towards[pd] = -data_.edgeDelta[e];
+    }
+  }
+  // BFS from `from`: order and parents. Returns the number of vertices reached.
+  std::vector<int> order(static_cast<std::size_t>(nv));
+  std::vector<int> parent(static_cast<std::size_t>(nv));
+  auto bfs = [&](int from) {
+    std::fill(parent.begin(), parent.end(), -1);
+    parent[static_cast<std::size_t>(from)] = from;
+    order[0] = from;
+    std::size_t head = 0, tail = 1;
+    while (head < tail) {
+      const int v = order[head++];
+      for (int p = start[static_cast<std::size_t>(v)]; p < start[static_cast<std::size_t>(v) + 1]; ++p) {
+        const int u = adjacent[static_cast<std::size_t>(p)];
+        if (parent[static_cast<std::size_t>(u)] >= 0) continue;
+        parent[static_cast<std::size_t>(u)] = v;
+        order[tail++] = u;
+      }
+    }
+    return tail;
+  };
+  // Root near the centre of the graph (middle of a longest BFS path), so that the paths along which
+  // the quadrature error accumulates are about half as long as from an arbitrary vertex.
+  const std::size_t reached = bfs(0);
+  STANDEE_ASSERT(reached == static_cast<std::size_t>(nv), "standee::BdhInterpolator(): mesh graph is not connected");
+  const int far = order.back();
+  bfs(far);
+  int root = order.back();
+  int length = 0;
+  for (int v = root; v != far; v = parent[static_cast<std::size_t>(v)]) ++length;
+  for (int step = 0; step < length / 2; ++step) root = parent[static_cast<std::size_t>(root)];
+  bfs(root);
+  // Scratch positions = BFS order, which is sorted by depth: one range of nodes_ per level.
+  for (std::size_t i = 0; i < static_cast<std::size_t>(nv); ++i) {
+    slot_[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
+  }
+  std::vector<int> depth(static_cast<std::size_t>(nv), 0);
+  nodes_.assign(static_cast<std::size_t>(nv), TreeNode{});
+  levelStart_.assign(1, 0);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(nv); ++i) {
+    const auto v = static_cast<std::size_t>(order[i]);
+    const auto u = static_cast<std::size_t>(parent[v]);
+    if (i > 0) depth[v] = depth[u] + 1;
+    if (depth[v] == static_cast<int>(levelStart_.size())) levelStart_.push_back(static_cast<int>(i));
+    nodes_[i].vertex = order[i];
+    nodes_[i].parent = slot_[u];  // the root is its own parent
+    nodes_[i].weight = data_.vertexWeight[order[i]];
+  }
+  levelStart_.push_back(nv);
+  // The edges each vertex is placed from: its parent edge, and near the outline all its edges to
+  // earlier vertices. The fields vary fastest there (the cage's singularities lie just outside), so
+  // the quadrature is least accurate, and averaging over several paths keeps neighbouring branches
+  // of the tree consistent where they meet. Outline edges are found from the graph alone: the
+  // endpoints of an interior edge have two common neighbours (the opposite triangle corners), those
+  // of an outline edge one.
+  std::vector<char> nearOutline(static_cast<std::size_t>(nv), 0);
+  {
+    std::vector<char> onOutline(static_cast<std::size_t>(nv), 0);
+    std::vector<Eigen::Index> mark(static_cast<std::size_t>(nv), -1);
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const auto s = static_cast<std::size_t>(data_.edges(e, 0));
+      const auto d = static_cast<std::size_t>(data_.edges(e, 1));
+      for (int p = start[s]; p < start[s + 1]; ++p)
+        mark[static_cast<std::size_t>(adjacent[static_cast<std::size_t>(p)])] = e;
+      int common = 0;
+      for (int p = start[d]; p < start[d + 1]; ++p)
+        common += mark[static_cast<std::size_t>(adjacent[static_cast<std::size_t>(p)])] == e;
+      if (common < 2) onOutline[s] = onOutline[d] = 1;
+    }
+    for (std::size_t v = 0; v < static_cast<std::size_t>(nv); ++v) {
+      if (!onOutline[v]) continue;
+      nearOutline[v] = 1;
+      for (int p = start[v]; p < start[v + 1]; ++p)
+        nearOutline[static_cast<std::size_t>(adjacent[static_cast<std::size_t>(p)])] = 1;
+    }
+  }
+  edges_.clear();
+  edges_.reserve(static_cast<std::size_t>(nv));
+  for (std::size_t i = 1; i < static_cast<std::size_t>(nv); ++i) {
+    const auto v = static_cast<std::size_t>(order[i]);
+    TreeNode& node = nodes_[i];
+    node.edgesBegin = static_cast<int>(edges_.size());
+    for (int p = start[v]; p < start[v + 1]; ++p) {
+      const int from = slot_[static_cast<std::size_t>(adjacent[static_cast<std::size_t>(p)])];
+      if (nearOutline[v] ? from >= static_cast<int>(i) : from != node.parent) continue;
+      const Complex delta = -towards[static_cast<std::size_t>(p)];  // X_v - X_from
+      const Complex hermite = delta * delta / 12.0;
+      edges_.push_back({from, Eigen::Vector2d(0.5 * delta.real(), 0.5 * delta.imag()),
+                        Eigen::Vector2d(hermite.real(), hermite.imag())});
+    }
+    node.edgesEnd = static_cast<int>(edges_.size());
+    node.edgeWeight = 1.0 / (node.edgesEnd - node.edgesBegin);  // the parent edge is always there
+  }
+  nodeA_.assign(static_cast<std::size_t>(nv), Complex(0.0, 0.0));
+  fields_.assign(static_cast<std::size_t>(nv), Fields{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()});
 }
 
 std::pair<double, double> BdhInterpolator::sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange,
@@ -420,7 +571,8 @@ std::pair<double, double> BdhInterpolator::sampleFactors(Eigen::Index s, double 
   } else {
     logAbs = w0 * data_.sampleLogAbs0[s] + w1 * data_.sampleLogAbs1[s];
   }
-  return {std::exp(logAbs), std::abs(w0 * data_.sampleSecond0[s] + w1 * data_.sampleSecond1[s])};
+  const Complex q = w0 * data_.sampleSecond0[s] + w1 * data_.sampleSecond1[s];
+  return {std::exp(logAbs), std::sqrt(std::norm(q))};  // |q|: hypot's care for overflow is not needed here
 }
 
 double BdhInterpolator::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const {
@@ -439,56 +591,204 @@ double BdhInterpolator::computeRho(double w1, const double* lagrange, int firstN
   return std::clamp(rho, 0.0, 1.0);
 }
 
-void BdhInterpolator::integrate(double t, bool calibrated) {
-  const int nv = data_.vertexCount;
-  const double w1 = std::clamp(t, 0.0, 1.0);
-  const double w0 = 1.0 - w1;
-  const bool metric = data_.variant == BdhVariant::kMetric;
-  const bool nu = data_.variant == BdhVariant::kNu;
-  double lagrange[kMaxBdhNodesPerSegment] = {};
-  int firstNode = 0;
-  int nodeCount = 0;
-  if (metric) nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, w1, lagrange, firstNode);
-  const double rho = data_.useRho ? computeRho(w1, lagrange, firstNode, nodeCount) : 1.0;
-  lastT_ = w1;
-  lastRho_ = rho;
-  // Hot loops in explicit real arithmetic: std::complex multiplication carries C99 NaN/Inf
-  // recovery branches and, with GCC, store-forwarding stalls that cost more than the maths.
-  Complex* a = a_.data();
-  Complex* b = b_.data();
-  const Eigen::Index nodeStride = data_.logNodes.cols();
-  const Complex* log0 = data_.log0.data();
-  const Complex* log1 = data_.log1.data();
-  const Complex* q0 = data_.second0.data();
-  const Complex* q1 = data_.second1.data();
-  for (int v = 0; v < nv; ++v) {
-    double lr = 0.0, li = 0.0;
-    if (metric) {
-      const Complex* row = data_.logNodes.data() + v * nodeStride + firstNode;
-      for (int k = 0; k < nodeCount; ++k) {
-        lr += lagrange[k] * row[k].real();
-        li += lagrange[k] * row[k].imag();
-      }
-    } else {
-      lr = w0 * log0[v].real() + w1 * log1[v].real();
-      li = w0 * log0[v].imag() + w1 * log1[v].imag();
-    }
-    // a = exp(l) never vanishes: the blended map stays locally injective (bdh.md §3.2).
-    const double m = std::exp(lr);
-    const double c = std::cos(li);
-    const double s = std::sin(li);
-    const double ar = m * c, ai = m * s;
-    a[v] = Complex(ar, ai);
-    const double qr = w0 * q0[v].real() + w1 * q1[v].real();
-    const double qi = w0 * q0[v].imag() + w1 * q1[v].imag();
-    if (nu) {  // b = rho nu a
-      b[v] = Complex(rho * (qr * ar - qi * ai), rho * (qr * ai + qi * ar));
-    } else {  // b = rho eta / a = (rho / m) eta (c - i s)
-      const double r = rho / m;
-      b[v] = Complex(r * (qr * c + qi * s), r * (qi * c - qr * s));
+BdhInterpolator::Frame BdhInterpolator::prepareFrame(double t) {
+  Frame f;
+  f.w1 = std::clamp(t, 0.0, 1.0);
+  f.w0 = 1.0 - f.w1;
+  if (data_.variant == BdhVariant::kMetric) {
+    f.nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, f.w1, f.lagrange, f.firstNode);
+    if (integration_ == BdhIntegration::kTree) {
+      chebyshevLobattoWeights(data_.segments, 2, f.w1, f.dlagrange, f.firstDerivative);
     }
   }
-  // Trapezoid increments along every edge, df = a dz + conj(b dz), scattered as G^T g.
+  f.rho = data_.useRho ? computeRho(f.w1, f.lagrange, f.firstNode, f.nodeCount) : 1.0;
+  lastT_ = f.w1;
+  lastRho_ = f.rho;
+  return f;
+}
+
+void BdhInterpolator::blendLogs(const Frame& f) {
+  // Sequential in vertex order over the transition's arrays, written by slot. The blends run in
+  // packets of (re, im) (Eigen vectorises Array2d).
+  using Pair = Eigen::Array2d;
+  auto load = [](const Complex* z) { return Eigen::Map<const Pair>(reinterpret_cast<const double*>(z)); };
+  auto store = [](const Pair& x) { return Complex(x[0], x[1]); };
+  const int nv = data_.vertexCount;
+  const double w0 = f.w0, w1 = f.w1;
+  const bool derivatives = integration_ == BdhIntegration::kTree;
+  const int* slot = slot_.data();
+  LogBlend* out = blend_.data();
+  const Complex* q0 = data_.second0.data();
+  const Complex* q1 = data_.second1.data();
+  const Complex* dq0 = data_.dsecond0.data();
+  const Complex* dq1 = data_.dsecond1.data();
+  if (data_.variant == BdhVariant::kMetric) {
+    const Eigen::Index stride = data_.logNodes.cols();
+    const Eigen::Index derivativeStride = data_.dlogNodes.cols();
+    const Complex* nodes = data_.logNodes.data() + f.firstNode;
+    const Complex* derivativeNodes = data_.dlogNodes.data() + f.firstDerivative;
+    const double* lagrange = f.lagrange;
+    const int count = f.nodeCount;
+    for (int v = 0; v < nv; ++v) {
+      // Three partial sums: one chain of dependent additions would cost more than the loads.
+      const Complex* row = nodes + v * stride;
+      Pair l0 = Pair::Zero(), l1 = Pair::Zero(), l2 = Pair::Zero();
+      int k = 0;
+      for (; k + 3 <= count; k += 3) {
+        l0 += lagrange[k] * load(row + k);
+        l1 += lagrange[k + 1] * load(row + k + 1);
+        l2 += lagrange[k + 2] * load(row + k + 2);
+      }
+      for (; k < count; ++k) l0 += lagrange[k] * load(row + k);
+      LogBlend& o = out[slot[v]];
+      o.l = store(l0 + l1 + l2);
+      o.q = store(w0 * load(q0 + v) + w1 * load(q1 + v));
+      if (derivatives) {
+        const Complex* d = derivativeNodes + v * derivativeStride;
+        o.dl = store(f.dlagrange[0] * load(d) + f.dlagrange[1] * load(d + 1) + f.dlagrange[2] * load(d + 2));
+        o.dq = store(w0 * load(dq0 + v) + w1 * load(dq1 + v));
+      }
+    }
+    return;
+  }
+  const Complex* log0 = data_.log0.data();
+  const Complex* log1 = data_.log1.data();
+  const Complex* dlog0 = data_.dlog0.data();
+  const Complex* dlog1 = data_.dlog1.data();
+  for (int v = 0; v < nv; ++v) {
+    LogBlend& o = out[slot[v]];
+    o.l = store(w0 * load(log0 + v) + w1 * load(log1 + v));
+    o.q = store(w0 * load(q0 + v) + w1 * load(q1 + v));
+    if (derivatives) {
+      o.dl = store(w0 * load(dlog0 + v) + w1 * load(dlog1 + v));
+      o.dq = store(w0 * load(dq0 + v) + w1 * load(dq1 + v));
+    }
+  }
+}
+
+namespace {
+
+// exp(d) for |d| <= kShortStep by its Taylor polynomial of degree 8 in Estrin's scheme (no
+// division, a short dependency chain). The truncation error is below |d|^9 / 9! < 2e-14 relative,
+// far below the quadrature error, and it cannot build up along the tree (kAnchorLevels below).
+constexpr double kShortStep = 0.125;
+constexpr std::size_t kAnchorLevels = 32;
+
+inline Complex shortExp(double dr, double di) {
+  const double d2r = dr * dr - di * di, d2i = 2.0 * dr * di;
+  const double d4r = d2r * d2r - d2i * d2i, d4i = 2.0 * d2r * d2i;
+  // Pairs c_k + c_{k+1} d with c_k = 1 / k!.
+  const double p01r = 1.0 + dr, p01i = di;
+  const double p23r = 0.5 + dr * (1.0 / 6.0), p23i = di * (1.0 / 6.0);
+  const double p45r = 1.0 / 24.0 + dr * (1.0 / 120.0), p45i = di * (1.0 / 120.0);
+  const double p67r = 1.0 / 720.0 + dr * (1.0 / 5040.0), p67i = di * (1.0 / 5040.0);
+  const double q0r = p01r + p23r * d2r - p23i * d2i, q0i = p01i + p23r * d2i + p23i * d2r;
+  const double q1r = p45r + p67r * d2r - p67i * d2i + (1.0 / 40320.0) * d4r;  // + c_8 d^4 (times d^4)
+  const double q1i = p45i + p67r * d2i + p67i * d2r + (1.0 / 40320.0) * d4i;
+  return {q0r + q1r * d4r - q1i * d4i, q0i + q1r * d4i + q1i * d4r};
+}
+
+inline Complex mul(Complex x, Complex y) {
+  return {x.real() * y.real() - x.imag() * y.imag(), x.real() * y.imag() + x.imag() * y.real()};
+}
+
+inline Complex expOf(Complex l) {
+  const double m = std::exp(l.real());
+  return {m * std::cos(l.imag()), m * std::sin(l.imag())};
+}
+
+/// Real 2 x 2 Jacobian of dz -> f dz + conj(g dz).
+inline Eigen::Matrix2d jacobian(Complex f, Complex g) {
+  Eigen::Matrix2d j;
+  j << f.real() + g.real(), -f.imag() - g.imag(), f.imag() - g.imag(), f.real() - g.real();
+  return j;
+}
+
+/// g back from the Jacobian of (f, g).
+inline Complex secondOf(const Eigen::Matrix2d& j) { return {0.5 * (j(0, 0) - j(1, 1)), -0.5 * (j(0, 1) + j(1, 0))}; }
+
+}  // namespace
+
+Complex BdhInterpolator::integrate(const Frame& f) {
+  blendLogs(f);
+  if (integration_ == BdhIntegration::kLeastSquares) return integrateLeastSquares(f);
+  return data_.variant == BdhVariant::kNu ? integrateTree<true>(f) : integrateTree<false>(f);
+}
+
+template <bool kNu>
+Complex BdhInterpolator::integrateTree(const Frame& f) {
+  // Three passes over the scratch arrays, which are in BFS order (sequential access; a parent or an
+  // earlier neighbour is about one level back, close by). Three short loops rather than one long
+  // one: the processor then overlaps several iterations, whose dependency chains are long.
+  const int nv = data_.vertexCount;
+  const TreeNode* nodes = nodes_.data();
+  const LogBlend* blend = blend_.data();
+  Complex* a = nodeA_.data();
+  // 1. a = exp(l) in BFS order (the root first, as its own parent), propagated from the parent:
+  //    a_v = a_u exp(l_v - l_u) by a short polynomial for short steps, much cheaper than an exp and
+  //    a sincos; exactly on every kAnchorLevels-th level, so that neither rounding nor the
+  //    polynomial's error can accumulate along long paths.
+  for (std::size_t level = 0; level + 1 < levelStart_.size(); ++level) {
+    const bool anchor = level % kAnchorLevels == 0;
+    const int end = levelStart_[level + 1];
+    for (int i = levelStart_[level]; i < end; ++i) {
+      const Complex l = blend[i].l;
+      const int u = nodes[i].parent;
+      const double dr = l.real() - blend[u].l.real(), di = l.imag() - blend[u].l.imag();
+      a[i] = anchor || dr * dr + di * di > kShortStep * kShortStep ? expOf(l) : mul(a[u], shortExp(dr, di));
+    }
+  }
+  // 2. Per vertex, independent: b = rho nu a (nu) or rho eta / a (eta, metric), a' = l' a and
+  //    b' = rho (nu' + nu l') a or rho (eta' - eta l') / a, as the real Jacobians of
+  //    dz -> a dz + conj(b dz) and dz -> a' dz + conj(b' dz).
+  const double rho = f.rho;
+  Fields* fields = fields_.data();
+  for (int i = 0; i < nv; ++i) {
+    const LogBlend& s = blend[i];
+    const double scale = kNu ? rho : rho / std::norm(a[i]);
+    const Complex factor(scale * a[i].real(), (kNu ? scale : -scale) * a[i].imag());  // rho a or rho / a
+    const Complex qdl = mul(s.q, s.dl);
+    fields[i].j = jacobian(a[i], mul(s.q, factor));
+    fields[i].k = jacobian(mul(s.dl, a[i]), mul(kNu ? s.dq + qdl : s.dq - qdl, factor));
+  }
+  // 3. Positions in BFS order: the mean of the predictions p_u + A dz + conj(B dz) over the edges
+  //    the vertex is placed from (see buildTree), with A dz, B dz the corrected trapezoid integrals
+  //    of a and b along the edge: (J_u + J_v) dz / 2 + (K_u - K_v) dz^2 / 12 in Jacobian form.
+  Complex* p = p_.data();
+  const TreeEdge* edges = edges_.data();
+  double cr = 0.0, ci = 0.0;  // centroid, relative to the root
+  for (int i = 0; i < nv; ++i) {
+    const TreeNode& node = nodes[i];
+    const Fields& fv = fields[i];
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int k = node.edgesBegin; k < node.edgesEnd; ++k) {
+      const TreeEdge& edge = edges[k];
+      const Fields& fu = fields[edge.from];
+      sum += (fu.j + fv.j) * edge.halfDelta + (fu.k - fv.k) * edge.hermite;
+      sum += Eigen::Map<const Eigen::Vector2d>(reinterpret_cast<const double*>(p + edge.from));
+    }
+    const double pr = sum[0] * node.edgeWeight, pi = sum[1] * node.edgeWeight;  // the root: 0
+    p[i] = Complex(pr, pi);
+    cr += node.weight * pr;
+    ci += node.weight * pi;
+  }
+  vertexFieldsStale_ = true;
+  return {cr, ci};
+}
+
+Complex BdhInterpolator::integrateLeastSquares(const Frame& f) {
+  const int nv = data_.vertexCount;
+  const bool nu = data_.variant == BdhVariant::kNu;
+  const LogBlend* blend = blend_.data();
+  Complex* a = a_.data();
+  Complex* b = b_.data();
+  for (int v = 0; v < nv; ++v) {
+    a[v] = expOf(blend[v].l);
+    const double scale = nu ? f.rho : f.rho / std::norm(a[v]);
+    b[v] = mul(blend[v].q, Complex(scale * a[v].real(), (nu ? scale : -scale) * a[v].imag()));
+  }
+  vertexFieldsStale_ = false;
+  // Trapezoid increments along every edge, scattered as G^T g, then the prefactored solve.
   Complex* p = p_.data();
   std::fill(p, p + nv, Complex(0.0, 0.0));
   const Eigen::Index ne = data_.edges.rows();
@@ -508,30 +808,57 @@ void BdhInterpolator::integrate(double t, bool calibrated) {
   }
   p[0] = Complex(0.0, 0.0);
   solver_.solveInPlace(p + 1);
-  Complex centroid(0.0, 0.0);
-  for (int v = 0; v < nv; ++v) centroid += data_.vertexWeight[v] * p[v];
-  if (!calibrated) {
-    for (int v = 0; v < nv; ++v) p[v] -= centroid;
-    return;
+  const double* weight = data_.vertexWeight.data();
+  double cr = 0.0, ci = 0.0;
+  for (int v = 0; v < nv; ++v) {
+    cr += weight[v] * p[v].real();
+    ci += weight[v] * p[v].imag();
   }
-  const Complex shift = w0 * centroid0_ + w1 * centroid1_ - centroid;
-  const Complex* c0 = correction0_.data();
-  const Complex* c1 = correction1_.data();
-  for (int v = 0; v < nv; ++v) p[v] += shift + w0 * c0[v] + w1 * c1[v];
+  return {cr, ci};
 }
 
 void BdhInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) {
   STANDEE_ASSERT(positions.rows() == data_.vertexCount && positions.cols() == 2,
                  "standee::BdhInterpolator::evaluate(): positions must be #V x 2");
-  integrate(t, true);
+  const Frame frame = prepareFrame(t);
+  const Complex centroid = integrate(frame);
+  // Pose: the centroid moves linearly between the keyframes' centroids, and the endpoint
+  // corrections (of zero weighted mean) are blended linearly.
+  const double w0 = frame.w0, w1 = frame.w1;
+  const Complex shift = w0 * centroid0_ + w1 * centroid1_ - centroid;
   const double ySign = data_.mirrorY ? -1.0 : 1.0;
+  const Complex* p = p_.data();
+  const int* slot = slot_.data();
+  const Complex* c0 = correction0_.data();
+  const Complex* c1 = correction1_.data();
   for (int v = 0; v < data_.vertexCount; ++v) {
-    positions(v, 0) = p_[v].real();
-    positions(v, 1) = ySign * p_[v].imag();
+    const Complex pv = p[slot[v]];
+    positions(v, 0) = pv.real() + shift.real() + w0 * c0[v].real() + w1 * c1[v].real();
+    positions(v, 1) = ySign * (pv.imag() + shift.imag() + w0 * c0[v].imag() + w1 * c1[v].imag());
   }
 }
 
+void BdhInterpolator::syncVertexFields() const {
+  if (!vertexFieldsStale_) return;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    a_[nodes_[i].vertex] = nodeA_[i];
+    b_[nodes_[i].vertex] = secondOf(fields_[i].j);
+  }
+  vertexFieldsStale_ = false;
+}
+
+const Eigen::VectorXcd& BdhInterpolator::lastFz() const {
+  syncVertexFields();
+  return a_;
+}
+
+const Eigen::VectorXcd& BdhInterpolator::lastB() const {
+  syncVertexFields();
+  return b_;
+}
+
 BdhFieldStats BdhInterpolator::lastFieldStats() const {
+  syncVertexFields();
   BdhFieldStats stats;
   stats.rho = lastRho_;
   for (int v = 0; v < data_.vertexCount; ++v) stats.vertices.add(a_[v], b_[v]);

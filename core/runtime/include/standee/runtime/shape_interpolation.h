@@ -129,6 +129,9 @@ class ArapInterpolator final : public MeshInterpolator {
   Eigen::VectorXcd rhs_;    // scratch, #V
 };
 
+/// Largest number of Chebyshev nodes per metric segment (degree + 1).
+inline constexpr int kMaxBdhNodesPerSegment = 17;
+
 /// Which BDH variant (bdh.md §3.2-3.4).
 enum class BdhVariant { kNu, kEta, kMetric };
 
@@ -208,12 +211,13 @@ struct BdhFieldStats {
   double rho = 1.0;
 };
 
-/// The per-frame BDH evaluator: blends the fields, applies rho(t), integrates by edge least
-/// squares on the prefactored graph Laplacian (vertex 0 pinned), fixes the pose.
+/// The per-frame BDH evaluator: blends the fields, applies rho(t), integrates them (along a spanning
+/// tree or by edge least squares, see BdhIntegration), fixes the pose.
 class BdhInterpolator final : public MeshInterpolator {
  public:
-  /// Precompute: factors the Laplacian and calibrates the endpoints. Asserts on malformed data
-  /// (sizes that do not match); a BdhTransition from buildBdhTransition() is always well formed.
+  /// Precompute: builds the spanning tree (or factors the Laplacian) and calibrates the endpoints.
+  /// Asserts on malformed data (sizes that do not match); a BdhTransition from
+  /// buildBdhTransition() is always well formed.
   explicit BdhInterpolator(BdhTransition transition);
   void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
   [[nodiscard]] int vertexCount() const override { return data_.vertexCount; }
@@ -224,32 +228,86 @@ class BdhInterpolator final : public MeshInterpolator {
   /// rho used by the last evaluate() call.
   [[nodiscard]] double lastRho() const { return lastRho_; }
   /// Largest endpoint integration error before calibration (max over both keyframes, in the
-  /// units of the mesh): how far edge least squares alone is from reproducing the keyframes.
+  /// units of the mesh): how far the integration alone is from reproducing the keyframes.
   [[nodiscard]] double rawEndpointError() const { return rawEndpointError_; }
+  /// The integration used: the transition's, or kLeastSquares if it has no field derivatives.
+  [[nodiscard]] BdhIntegration integration() const { return integration_; }
   [[nodiscard]] const BdhTransition& transition() const { return data_; }
   /// Fields of the last frame (#V): a_t and b_t at the vertices (working frame).
-  [[nodiscard]] const Eigen::VectorXcd& lastFz() const { return a_; }
-  [[nodiscard]] const Eigen::VectorXcd& lastB() const { return b_; }
+  [[nodiscard]] const Eigen::VectorXcd& lastFz() const;
+  [[nodiscard]] const Eigen::VectorXcd& lastB() const;
 
  private:
-  void integrate(double t, bool calibrated);
+  /// One vertex of the BFS order (index = its tree position): the vertex, the tree position of its
+  /// BFS parent (the root, first, is its own parent), the range of edges_ it is placed from,
+  /// 1 / their number, and the vertex's centroid weight.
+  struct TreeNode {
+    int vertex = 0;
+    int parent = 0;
+    int edgesBegin = 0, edgesEnd = 0;
+    double edgeWeight = 0.0;
+    double weight = 0.0;
+  };
+  /// A mesh edge from an earlier vertex of the BFS order (tree position `from`) to a later one.
+  struct TreeEdge {
+    int from;
+    Eigen::Vector2d halfDelta;  // (X_later - X_earlier) / 2
+    Eigen::Vector2d hermite;    // (X_later - X_earlier)^2 / 12, complex square
+  };
+  /// Per-vertex blend of one frame: l, l' (tree only), the second quantity and its derivative.
+  struct alignas(64) LogBlend {
+    std::complex<double> l, dl, q, dq;
+  };
+  /// Per-vertex fields of one frame as the real Jacobians of dz -> f dz + conj(g dz): j for
+  /// (f, g) = (a, b), k for (a', b').
+  struct alignas(64) Fields {
+    Eigen::Matrix2d j, k;
+  };
+  /// Time weights of one frame.
+  struct Frame {
+    double w0 = 1.0, w1 = 0.0, rho = 1.0;
+    double lagrange[kMaxBdhNodesPerSegment] = {};
+    double dlagrange[3] = {};
+    int firstNode = 0, nodeCount = 0, firstDerivative = 0;
+  };
+  void buildTree();
+  [[nodiscard]] Frame prepareFrame(double t);
+  void blendLogs(const Frame& frame);
+  /// Raw positions p_ (up to translation, by slot) of the frame; returns their weighted centroid.
+  std::complex<double> integrate(const Frame& frame);
+  template <bool kNu>
+  std::complex<double> integrateTree(const Frame& frame);
+  std::complex<double> integrateLeastSquares(const Frame& frame);
+  void syncVertexFields() const;
   double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const;
   /// |f_z| and |eta| (unscaled) at boundary sample s for time weights w0, w1 (+ metric nodes).
   std::pair<double, double> sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange, int firstNode,
                                           int nodeCount) const;
 
   BdhTransition data_;
+  BdhIntegration integration_ = BdhIntegration::kTree;
+  // kTree
+  std::vector<TreeNode> nodes_;
+  std::vector<int> levelStart_;  // first tree position of each BFS depth, and the end
+  std::vector<TreeEdge> edges_;
+  std::vector<std::complex<double>> nodeA_;  // a of the frame, by tree position
+  std::vector<Fields> fields_;               // by tree position
+  // kLeastSquares
   SparseSpdSolver solver_;
-  Eigen::VectorXcd a_, b_, p_;
+  // Both
+  std::vector<int> slot_;        // scratch position of each vertex: tree position (kTree) or itself
+  std::vector<LogBlend> blend_;  // by slot
+  Eigen::VectorXcd p_;           // raw positions of the frame, by slot
+  // Fields of the last frame in vertex order (lastFz(), lastB()); the tree integration keeps them
+  // by tree position and they are gathered on request.
+  mutable Eigen::VectorXcd a_, b_;
+  mutable bool vertexFieldsStale_ = false;
   Eigen::VectorXcd correction0_, correction1_;
   std::complex<double> centroid0_, centroid1_;
   double lastT_ = 0.0;
   double lastRho_ = 1.0;
   double rawEndpointError_ = 0.0;
 };
-
-/// Largest number of Chebyshev nodes per metric segment (degree + 1).
-inline constexpr int kMaxBdhNodesPerSegment = 17;
 
 /// Time of node `index` (0 .. segments * degree) of the piecewise Chebyshev-Lobatto grid on [0, 1]
 /// used by the metric variant: `segments` equal segments, nodes (1 - cos(pi j / degree)) / 2 in each.
