@@ -283,7 +283,9 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
   const Eigen::MatrixXcd cs = cauchyCoordinates(refined, c.samples, kCauchyC).c;
   Eigen::MatrixXd fit(m, 2 * np);
   fit << cs.real(), -cs.imag();
-  Eigen::MatrixXd normal = fit.transpose() * fit;
+  // Normal matrix, lower triangle only (all LLT reads): half the flops of the full product.
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(2 * np, 2 * np);
+  normal.selfadjointView<Eigen::Lower>().rankUpdate(fit.transpose());
   // A tiny Tikhonov term picks (near) minimum-norm coefficients: the imaginary constant i*1 is in
   // the null space (global rotation, fixed by the end-node corrections below).
   normal.diagonal().array() += 1e-10 * normal.diagonal().mean();
@@ -299,25 +301,48 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
     return (0.5 * (big + small)).log().matrix();
   };
   const int p = std::clamp(params.metricDegree, 1, kMaxBdhNodesPerSegment - 1);
-  int segments = 1;
-  Eigen::MatrixXd r;
-  double timeError = 0.0;
-  for (;;) {
-    const int nodes = segments * p + 1;
-    r.resize(m, nodes);
-    for (int k = 0; k < nodes; ++k) r.col(k) = boundaryData(chebyshevLobattoNodeTime(segments, p, k));
-    const Eigen::MatrixXd rowMajor = r;  // for lagrangeAt's stride
-    timeError = 0.0;
+  // Boundary data on the grid of `count` segments (m x nodes) and the grid's interpolation error,
+  // checked between consecutive nodes.
+  auto sampleGrid = [&](int count, Eigen::MatrixXd& values) {
+    const int nodes = count * p + 1;
+    values.resize(m, nodes);
+    for (int k = 0; k < nodes; ++k) values.col(k) = boundaryData(chebyshevLobattoNodeTime(count, p, k));
+    double error = 0.0;
     for (int k = 0; k + 1 < nodes; ++k) {
-      const double tm = 0.5 * (chebyshevLobattoNodeTime(segments, p, k) + chebyshevLobattoNodeTime(segments, p, k + 1));
+      const double tm = 0.5 * (chebyshevLobattoNodeTime(count, p, k) + chebyshevLobattoNodeTime(count, p, k + 1));
       const Eigen::VectorXd exact = boundaryData(tm);
       for (Eigen::Index s = 0; s < m; ++s) {
-        const double approx = lagrangeAt(segments, p, tm, rowMajor.data() + s, m);
-        timeError = std::max(timeError, std::abs(approx - exact[s]));
+        error = std::max(error, std::abs(lagrangeAt(count, p, tm, values.data() + s, m) - exact[s]));
       }
     }
-    if (timeError <= params.metricTimeTolerance || segments >= params.metricMaxSegments) break;
-    segments *= 2;
+    return error;
+  };
+  // The fewest segments that meet the tolerance: double until one does, then bisect between the
+  // last count that failed and it (every node costs a column of V x n' products and storage).
+  const double tolerance = params.metricTimeTolerance;
+  const int maxSegments = std::max(1, params.metricMaxSegments);
+  int segments = 1;
+  int failing = 0;
+  Eigen::MatrixXd r;
+  double timeError = sampleGrid(segments, r);
+  while (timeError > tolerance && segments < maxSegments) {
+    failing = segments;
+    segments = std::min(2 * segments, maxSegments);
+    timeError = sampleGrid(segments, r);
+  }
+  if (timeError <= tolerance) {
+    while (segments - failing > 1) {
+      const int middle = (failing + segments) / 2;
+      Eigen::MatrixXd trial;
+      const double error = sampleGrid(middle, trial);
+      if (error <= tolerance) {
+        segments = middle;
+        timeError = error;
+        r = std::move(trial);
+      } else {
+        failing = middle;
+      }
+    }
   }
   const int nodes = segments * p + 1;
   const Eigen::MatrixXd x = llt.solve(fit.transpose() * r);  // 2n' x nodes
