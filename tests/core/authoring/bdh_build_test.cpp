@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "standee/authoring/interpolation_report.h"
@@ -89,7 +90,7 @@ TEST_P(BdhVariants, EndpointsReproduceTheKeyframes) {
   EXPECT_LT(built->bdh->keyframes[1].residual.max, 1e-3);
   const auto& bdh = dynamic_cast<const BdhInterpolator&>(*built->interpolator);
   EXPECT_LT(maxVertexDistance(p, fromComplex(bdh.transition().keyframe1)), 1e-9 * size);
-  EXPECT_LT(bdh.rawEndpointError(), 1e-3 * size);  // edge least squares alone is already close
+  EXPECT_LT(bdh.rawEndpointError(), 1e-3 * size);  // the integration alone is already close
 }
 
 // bdh.md §4.3: analytic bounds on the samples at every t, 0 flipped triangles, for every pair.
@@ -117,6 +118,54 @@ TEST_P(BdhVariants, BoundsHoldAtEverySampledTimeOnTheTestPairs) {
   }
 }
 
+// The field derivatives of the Hermite rule match the fields: along interior edges the increment of
+// l (and of the second quantity) is the trapezoid integral of its derivative, up to O(h^3).
+TEST_P(BdhVariants, FieldDerivativesMatchFiniteDifferences) {
+  const ShapePair pair = makeShapePair("blob-stretch", 1500);
+  BdhBuildParams params;
+  params.variant = GetParam() == InterpolationMethod::kBdhNu    ? BdhVariant::kNu
+                   : GetParam() == InterpolationMethod::kBdhEta ? BdhVariant::kEta
+                                                                : BdhVariant::kMetric;
+  auto built = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
+  ASSERT_TRUE(built.ok()) << built.error().message();
+  const BdhTransition& t = built->transition;
+  const bool metric = params.variant == BdhVariant::kMetric;
+  ASSERT_EQ(t.dsecond0.size(), t.vertexCount);
+  ASSERT_EQ(metric ? t.dlogNodes.rows() : t.dlog0.size(), t.vertexCount);
+  std::vector<bool> outline(static_cast<std::size_t>(t.vertexCount), false);
+  for (int v : boundaryLoop(pair.a.triangles, t.vertexCount)) outline[static_cast<std::size_t>(v)] = true;
+  // (values, derivatives) pairs: logs at both ends (metric: end nodes; and the middle node, which
+  // the degree-8 and degree-2 grids share) and the second quantity.
+  std::vector<std::pair<Eigen::VectorXcd, Eigen::VectorXcd>> fields;
+  if (metric) {
+    ASSERT_EQ(t.degree % 2, 0);
+    fields.push_back({t.logNodes.col(0), t.dlogNodes.col(0)});
+    fields.push_back({t.logNodes.col(t.degree / 2), t.dlogNodes.col(1)});
+    fields.push_back({t.logNodes.col(t.logNodes.cols() - 1), t.dlogNodes.col(t.dlogNodes.cols() - 1)});
+  } else {
+    fields.push_back({t.log0, t.dlog0});
+    fields.push_back({t.log1, t.dlog1});
+  }
+  fields.push_back({t.second1, t.dsecond1});
+  for (const auto& [value, derivative] : fields) {
+    std::vector<double> residual, increment;
+    for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
+      const int s = t.edges(e, 0), d = t.edges(e, 1);
+      if (outline[static_cast<std::size_t>(s)] || outline[static_cast<std::size_t>(d)]) continue;
+      const Complex change = value[d] - value[s];
+      residual.push_back(std::abs(change - 0.5 * t.edgeDelta[e] * (derivative[s] + derivative[d])));
+      increment.push_back(std::abs(change));
+    }
+    ASSERT_FALSE(residual.empty());
+    std::sort(residual.begin(), residual.end());
+    std::sort(increment.begin(), increment.end());
+    // A wrong derivative leaves residuals as large as the increments themselves. (Keyframe 0 is
+    // the identity: its log is constant, increments and residuals vanish.)
+    EXPECT_LE(residual[residual.size() / 2], 1e-3 * increment[increment.size() / 2] + 1e-12);
+    EXPECT_GT(increment.back(), 0.0);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(All, BdhVariants,
                          ::testing::Values(InterpolationMethod::kBdhNu, InterpolationMethod::kBdhEta,
                                            InterpolationMethod::kBdhMetric),
@@ -125,6 +174,158 @@ INSTANTIATE_TEST_SUITE_P(All, BdhVariants,
                            for (char& ch : n) ch = ch == '-' ? '_' : ch;
                            return n;
                          });
+
+// Reference positions of the nu variant at time t, up to translation: the blended fields evaluated
+// exactly (Cauchy coordinates of the keyframe maps) at 5 Gauss-Legendre points on every edge of a
+// BFS tree from vertex 0, integrated along it. Working frame (the test pairs are CCW).
+Eigen::VectorXcd referenceNuPositions(const TriMesh2& mesh, const BdhTransition& t, const BdhBuildReport& report,
+                                      double time) {
+  constexpr double kNode[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+  constexpr double kWeight[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                 0.2369268850561891};
+  const int nv = mesh.vertexCount();
+  const Eigen::VectorXcd x = toComplex(mesh.vertices);
+  std::vector<std::vector<int>> adjacent(static_cast<std::size_t>(nv));
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
+    adjacent[static_cast<std::size_t>(t.edges(e, 0))].push_back(t.edges(e, 1));
+    adjacent[static_cast<std::size_t>(t.edges(e, 1))].push_back(t.edges(e, 0));
+  }
+  std::vector<int> parent(static_cast<std::size_t>(nv), -1), order{0};
+  parent[0] = 0;
+  for (std::size_t head = 0; head < order.size(); ++head) {
+    for (int u : adjacent[static_cast<std::size_t>(order[head])]) {
+      if (parent[static_cast<std::size_t>(u)] >= 0) continue;
+      parent[static_cast<std::size_t>(u)] = order[head];
+      order.push_back(u);
+    }
+  }
+  Eigen::VectorXcd points(5 * (nv - 1));
+  for (int i = 1; i < nv; ++i) {
+    const int v = order[static_cast<std::size_t>(i)], u = parent[static_cast<std::size_t>(v)];
+    for (int g = 0; g < 5; ++g) points[5 * (i - 1) + g] = 0.5 * (x[u] + x[v]) + 0.5 * kNode[g] * (x[v] - x[u]);
+  }
+  const Eigen::MatrixXcd d = cauchyCoordinates(report.cage, points, kCauchyD).d;
+  const HarmonicMap& m0 = report.keyframes[0].map;
+  const HarmonicMap& m1 = report.keyframes[1].map;
+  const Eigen::VectorXcd a0 = d * m0.phi, b0 = d * m0.psi, a1 = d * m1.phi, b1 = d * m1.psi;
+  Eigen::VectorXcd p = Eigen::VectorXcd::Zero(nv);
+  for (int i = 1; i < nv; ++i) {
+    const int v = order[static_cast<std::size_t>(i)], u = parent[static_cast<std::size_t>(v)];
+    Complex integralA(0.0, 0.0), integralB(0.0, 0.0);
+    for (int g = 0; g < 5; ++g) {
+      const Eigen::Index k = 5 * (i - 1) + g;
+      // Continuous logs from the edge's start vertex.
+      const Complex l0 = t.log0[u] + std::log(a0[k] / std::exp(t.log0[u]));
+      const Complex l1 = t.log1[u] + std::log(a1[k] / std::exp(t.log1[u]));
+      const Complex a = std::exp((1.0 - time) * l0 + time * l1);
+      integralA += kWeight[g] * a;
+      integralB += kWeight[g] * ((1.0 - time) * b0[k] / a0[k] + time * b1[k] / a1[k]) * a;
+    }
+    const Complex dz = x[v] - x[u];
+    p[v] = p[u] + 0.5 * dz * integralA + std::conj(0.5 * dz * integralB);
+  }
+  return p;
+}
+
+// Largest distance between two position sets after removing their weighted mean offset.
+double distanceUpToTranslation(const Eigen::VectorXcd& p, const Eigen::VectorXcd& q, const Eigen::VectorXd& weight) {
+  const Complex shift = weight.cast<Complex>().dot(q - p);
+  return (p.array() + shift - q.array()).abs().maxCoeff();
+}
+
+// The tree integration (Hermite rule) against edge least squares, both against the reference: it
+// must be the more accurate one, in the middle of the transition and at the endpoints before
+// calibration.
+TEST(BdhIntegration, TreeIsMoreAccurateThanLeastSquares) {
+  for (const char* name : {"bent-bar", "snake-curl"}) {
+    const ShapePair pair = makeShapePair(name, 3000);
+    const double size = boundingBoxDiagonal(pair.a.vertices);
+    BdhBuildParams params;
+    params.variant = BdhVariant::kNu;
+    auto built = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
+    ASSERT_TRUE(built.ok()) << built.error().message();
+    ASSERT_FALSE(built->transition.mirrorY);
+    BdhTransition leastSquares = built->transition;
+    leastSquares.integration = BdhIntegration::kLeastSquares;
+    BdhInterpolator tree(built->transition), lsq(leastSquares);
+    ASSERT_EQ(tree.integration(), BdhIntegration::kTree);
+    ASSERT_EQ(lsq.integration(), BdhIntegration::kLeastSquares);
+    EXPECT_LT(tree.rawEndpointError(), 0.5 * lsq.rawEndpointError()) << name;
+    const Eigen::VectorXcd reference = referenceNuPositions(pair.a, built->transition, built->report, 0.5);
+    Eigen::MatrixX2d p(pair.a.vertexCount(), 2);
+    tree.evaluate(0.5, p);
+    const double treeError = distanceUpToTranslation(toComplex(p), reference, built->transition.vertexWeight);
+    lsq.evaluate(0.5, p);
+    const double lsqError = distanceUpToTranslation(toComplex(p), reference, built->transition.vertexWeight);
+    EXPECT_LT(treeError, 0.5 * lsqError) << name;
+    EXPECT_LT(treeError, 1e-5 * size) << name;
+  }
+}
+
+// Both integrations blend the same fields: a = exp(l) propagated along the tree matches the exact
+// exponential, and the analytic statistics agree.
+TEST(BdhIntegration, TreeAndLeastSquaresSeeTheSameFields) {
+  const ShapePair pair = makeShapePair("star-twist", 1200);
+  auto built = buildBdhTransition(pair.a, pair.a.vertices, pair.b, {});
+  ASSERT_TRUE(built.ok()) << built.error().message();
+  BdhTransition leastSquares = built->transition;
+  leastSquares.integration = BdhIntegration::kLeastSquares;
+  BdhInterpolator tree(built->transition), lsq(leastSquares);
+  Eigen::MatrixX2d p(pair.a.vertexCount(), 2), q(pair.a.vertexCount(), 2);
+  for (double t : {0.0, 0.3, 0.77, 1.0}) {
+    tree.evaluate(t, p);
+    lsq.evaluate(t, q);
+    const Eigen::VectorXcd& a = lsq.lastFz();
+    EXPECT_LT(((tree.lastFz() - a).array().abs() / a.array().abs()).maxCoeff(), 1e-11) << t;
+    EXPECT_LT((tree.lastB() - lsq.lastB()).array().abs().maxCoeff(), 1e-11 * a.array().abs().maxCoeff()) << t;
+    const BdhFieldStats ft = tree.lastFieldStats(), fl = lsq.lastFieldStats();
+    EXPECT_NEAR(ft.vertices.maxK, fl.vertices.maxK, 1e-10) << t;
+    EXPECT_NEAR(ft.vertices.minSigma2, fl.vertices.minSigma2, 1e-10) << t;
+    EXPECT_EQ(ft.rho, fl.rho) << t;
+    // Both reproduce the endpoints exactly.
+    if (t == 0.0 || t == 1.0) {
+      EXPECT_LT(maxVertexDistance(p, q), 1e-9 * boundingBoxDiagonal(pair.a.vertices)) << t;
+    }
+  }
+}
+
+// Least squares on request, and for transitions without field derivatives (stored before they
+// existed, or built for least squares): the build then skips them.
+TEST(BdhIntegration, LeastSquaresOnRequestAndWithoutDerivatives) {
+  const ShapePair pair = makeShapePair("blob-stretch", 900);
+  const double size = boundingBoxDiagonal(pair.a.vertices);
+  for (auto variant : {BdhVariant::kNu, BdhVariant::kMetric}) {
+    BdhBuildParams params;
+    params.variant = variant;
+    params.integration = BdhIntegration::kLeastSquares;
+    auto built = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
+    ASSERT_TRUE(built.ok()) << built.error().message();
+    EXPECT_EQ(built->transition.dsecond0.size(), 0);
+    EXPECT_EQ(built->transition.dlog0.size() + built->transition.dlogNodes.size(), 0);
+    BdhInterpolator lsq(built->transition);
+    EXPECT_EQ(lsq.integration(), BdhIntegration::kLeastSquares);
+    // A tree transition with its derivatives dropped falls back to least squares.
+    params.integration = BdhIntegration::kTree;
+    auto tree = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
+    ASSERT_TRUE(tree.ok()) << tree.error().message();
+    BdhTransition stripped = tree->transition;
+    stripped.dlog0.resize(0);
+    stripped.dlog1.resize(0);
+    stripped.dsecond0.resize(0);
+    stripped.dsecond1.resize(0);
+    stripped.dlogNodes.resize(0, 0);
+    BdhInterpolator fallback(stripped);
+    EXPECT_EQ(fallback.integration(), BdhIntegration::kLeastSquares);
+    Eigen::MatrixX2d p(pair.a.vertexCount(), 2), q(pair.a.vertexCount(), 2);
+    for (double t : {0.0, 0.5, 1.0}) {
+      lsq.evaluate(t, p);
+      fallback.evaluate(t, q);
+      EXPECT_LT(maxVertexDistance(p, q), 1e-12 * size) << t;
+    }
+    fallback.evaluate(1.0, q);
+    EXPECT_LT(maxVertexDistance(q, fromComplex(tree->transition.keyframe1)), 1e-9 * size);
+  }
+}
 
 // Rotation of a triangle of the frame (arg f_z of its affine map).
 double frameRotation(const TriMesh2& mesh, const Eigen::MatrixX2d& p, int f = 0) {

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -108,17 +111,34 @@ TEST(LinearInterpolator, BlendsVertices) {
 
 TEST(PerFrame, EvaluateDoesNotAllocate) {
   const auto pair = authoring::makeShapePair("bent-bar", 1200);
-  for (auto method : {InterpolationMethod::kLinear, InterpolationMethod::kArap, InterpolationMethod::kBdhNu,
-                      InterpolationMethod::kBdhEta, InterpolationMethod::kBdhMetric}) {
-    auto built = authoring::makeInterpolator(pair.a, pair.b, method, {});
+  authoring::InterpolationParams leastSquares;
+  leastSquares.bdh.integration = BdhIntegration::kLeastSquares;
+  using Case = std::pair<InterpolationMethod, authoring::InterpolationParams>;
+  const std::vector<Case> cases = {{InterpolationMethod::kLinear, {}},
+                                   {InterpolationMethod::kArap, {}},
+                                   {InterpolationMethod::kBdhNu, {}},
+                                   {InterpolationMethod::kBdhEta, {}},
+                                   {InterpolationMethod::kBdhMetric, {}},
+                                   {InterpolationMethod::kBdhNu, leastSquares},
+                                   {InterpolationMethod::kBdhMetric, leastSquares}};
+  for (const auto& [method, params] : cases) {
+    auto built = authoring::makeInterpolator(pair.a, pair.b, method, params);
     ASSERT_TRUE(built.ok()) << built.error().message();
     Eigen::MatrixX2d positions(pair.a.vertexCount(), 2);
     MeshInterpolator& interpolator = *built->interpolator;
     interpolator.evaluate(0.5, positions);  // warm-up (nothing should be lazily allocated anyway)
     const long long before = gAllocations.load();
-    for (int i = 0; i <= 16; ++i) interpolator.evaluate(i / 16.0, positions);
+    const auto* bdh = dynamic_cast<const BdhInterpolator*>(&interpolator);
+    double minSigma2 = 1.0;
+    for (int i = 0; i <= 16; ++i) {
+      interpolator.evaluate(i / 16.0, positions);
+      // BDH's field statistics are documented as allocation-free too.
+      if (bdh) minSigma2 = std::min(minSigma2, bdh->lastFieldStats().vertices.minSigma2);
+    }
     const long long after = gAllocations.load();
-    EXPECT_EQ(after - before, 0) << methodName(method);
+    EXPECT_GT(minSigma2, 0.0);
+    EXPECT_EQ(after - before, 0) << methodName(method) << (bdh ? " integration " : "")
+                                 << (bdh ? static_cast<int>(bdh->integration()) : 0);
     // The counter works: a heap allocation is seen.
     auto* probe = new std::vector<int>(100);
     EXPECT_GT(gAllocations.load(), after);
