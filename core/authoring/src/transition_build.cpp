@@ -1014,6 +1014,22 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   r.marginVertices = d.sourceMargin.vertexCount() + d.targetMargin.vertexCount();
   finish(TransitionKind::Morph, "");
   measure(build, domain, loop, params);
+  // The tree integration is fast but, on a coarse mesh with strong distortion, less accurate than
+  // edge least squares: if its frames leave the keyframe envelope or fold, keep least squares when
+  // that does better.
+  if (d.bdh.integration == BdhIntegration::kTree && (r.envelopeExcess > 0.005 || r.flippedTriangles > 0)) {
+    TransitionBuild alternative = build;
+    alternative.data.bdh.integration = BdhIntegration::kLeastSquares;
+    alternative.report = build.report;
+    alternative.report.meshEnvelope = {};
+    alternative.report.sampled = {};
+    alternative.report.flippedTriangles = 0;
+    alternative.report.flippedFrames = 0;
+    alternative.report.seamGapPx = 0;
+    measure(alternative, domain, loop, params);
+    const auto score = [](const TransitionReport& x) { return std::pair(x.flippedTriangles, x.envelopeExcess); };
+    if (score(alternative.report) < score(build.report)) build = std::move(alternative);
+  }
   return build;
 }
 

@@ -84,6 +84,18 @@ Status checkBdh(const BdhTransition& b, int vertexCount, const std::string& file
   } else if (b.log0.size() != nv || b.log1.size() != nv) {
     return bad("log arrays have the wrong size");
   }
+  // Field derivatives of the tree integration: all present with the right sizes, or none.
+  const bool metric = b.variant == BdhVariant::kMetric;
+  const bool hasSecond = b.dsecond0.size() == nv && b.dsecond1.size() == nv;
+  const bool hasLog = metric ? b.dlogNodes.rows() == nv && b.dlogNodes.cols() == 2 * b.segments + 1
+                             : b.dlog0.size() == nv && b.dlog1.size() == nv;
+  const bool none = b.dsecond0.size() == 0 && b.dsecond1.size() == 0 && b.dlog0.size() == 0 && b.dlog1.size() == 0 &&
+                    b.dlogNodes.size() == 0;
+  if (!((hasSecond && hasLog) || none)) return bad("field derivative arrays have the wrong size");
+  if (!allFinite(b.dlog0) || !allFinite(b.dlog1) || !allFinite(b.dsecond0) || !allFinite(b.dsecond1) ||
+      !allFinite(b.dlogNodes)) {
+    return bad("a BDH value is not a finite number");
+  }
   if (b.edges.rows() < nv - 1 || (b.edges.size() > 0 && (b.edges.minCoeff() < 0 || b.edges.maxCoeff() >= nv))) {
     return bad("edge indices out of range");
   }

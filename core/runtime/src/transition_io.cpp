@@ -168,6 +168,7 @@ std::string encodeTransition(const TransitionData& d) {
   w.matrix(d.morphUvTarget);
   const BdhTransition& b = d.bdh;
   w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.variant));
+  w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.integration));
   w.scalar<std::uint8_t>(b.mirrorY ? 1 : 0);
   w.scalar<std::int32_t>(b.vertexCount);
   w.matrix(b.edges);
@@ -177,9 +178,14 @@ std::string encodeTransition(const TransitionData& d) {
   w.matrix(b.log1);
   w.matrix(b.second0);
   w.matrix(b.second1);
+  w.matrix(b.dlog0);
+  w.matrix(b.dlog1);
+  w.matrix(b.dsecond0);
+  w.matrix(b.dsecond1);
   w.scalar<std::int32_t>(b.segments);
   w.scalar<std::int32_t>(b.degree);
   w.matrix(b.logNodes);
+  w.matrix(b.dlogNodes);
   w.matrix(b.sampleLogAbs0);
   w.matrix(b.sampleLogAbs1);
   w.matrix(b.sampleSecond0);
@@ -230,6 +236,15 @@ Expected<TransitionData> decodeTransition(std::string_view bytes, const std::str
   const auto variant = r.scalar<std::uint32_t>();
   if (variant > static_cast<std::uint32_t>(BdhVariant::kMetric)) return Error{file, "morph", "unknown BDH variant"};
   b.variant = static_cast<BdhVariant>(variant);
+  if (version >= 2) {
+    const auto integration = r.scalar<std::uint32_t>();
+    if (integration > static_cast<std::uint32_t>(BdhIntegration::kLeastSquares)) {
+      return Error{file, "morph", "unknown BDH integration"};
+    }
+    b.integration = static_cast<BdhIntegration>(integration);
+  } else {
+    b.integration = BdhIntegration::kLeastSquares;  // version 1 stored no field derivatives
+  }
   b.mirrorY = r.scalar<std::uint8_t>() != 0;
   b.vertexCount = r.scalar<std::int32_t>();
   r.matrix(b.edges);
@@ -239,9 +254,16 @@ Expected<TransitionData> decodeTransition(std::string_view bytes, const std::str
   r.matrix(b.log1);
   r.matrix(b.second0);
   r.matrix(b.second1);
+  if (version >= 2) {
+    r.matrix(b.dlog0);
+    r.matrix(b.dlog1);
+    r.matrix(b.dsecond0);
+    r.matrix(b.dsecond1);
+  }
   b.segments = r.scalar<std::int32_t>();
   b.degree = r.scalar<std::int32_t>();
   r.matrix(b.logNodes);
+  if (version >= 2) r.matrix(b.dlogNodes);
   r.matrix(b.sampleLogAbs0);
   r.matrix(b.sampleLogAbs1);
   r.matrix(b.sampleSecond0);

@@ -16,7 +16,9 @@
 
 namespace standee {
 
-inline constexpr std::uint32_t kTransitionFormatVersion = 1;
+/// 2: the BDH field derivatives of the tree integration (version 1 files still load and are
+/// integrated by least squares).
+inline constexpr std::uint32_t kTransitionFormatVersion = 2;
 
 /// Encodes `data` (byte-stable: the same data gives the same bytes).
 std::string encodeTransition(const TransitionData& data);
