@@ -171,13 +171,10 @@ TEST(Cli, MeshWritesAnObjAndAReport) {
 TEST(Cli, BuildWritesEveryTransitionAndReusesThemNextTime) {
   test::TempDir dir;
   // The first three parts of the sample (the whole character is measured in the issue notes).
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir / "drawings",
-                        std::filesystem::copy_options::recursive);
-  auto loaded = standee::loadProject(test::mannequinProject());
+  test::sampleCopy(dir.path(), 3, "small.json");
+  auto loaded = standee::loadProject(dir / "small.json");
   ASSERT_TRUE(loaded.ok());
-  standee::Project project = loaded->project;
-  project.parts.resize(3);
-  ASSERT_TRUE(standee::authoring::saveProject(dir / "small.json", project).ok());
+  const standee::Project& project = loaded->project;
   const auto result = cli("build " + test::quoted(dir / "small.json") + " --report " + test::quoted(dir / "r.json"));
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_TRUE(contains(result.output, "24 transitions")) << result.output;

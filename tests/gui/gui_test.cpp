@@ -71,17 +71,9 @@ bool leftArmBlue(int r, int g, int b) { return b > 90 && b > 1.8 * r && b > 1.4 
 bool torsoTeal(int r, int g, int b) { return g > 60 && g > 2.2 * r && std::abs(g - b) < 0.35 * g; }
 bool sky(int r, int g, int b) { return near(r, g, b, 140, 173, 209, 12); }
 
-// A copy of the sample in `dir` (the editor builds the project it opens, beside it).
-std::string sampleCopy(const test::TempDir& dir) {
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "mannequin.json");
-  return test::quoted(dir.path() / "mannequin.json");
-}
-
 TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   test::TempDir dir;
-  const std::string sample = sampleCopy(dir);
+  const std::string sample = test::quoted(test::sampleCopy(dir.path()));  // the editor builds beside it
   const Image shot = screenshotOf(kEditor, sample + " --size 1280x720 --select torso/front --frames 4", dir);
   ASSERT_EQ(shot.width, 1280);
   ASSERT_EQ(shot.height, 720);
@@ -117,9 +109,7 @@ TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {
 
 TEST(ViewerGui, RefusesAProjectThatWasNotBuilt) {
   test::TempDir dir;
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "m.json");
+  test::sampleCopy(dir.path(), 0, "m.json");
   const auto result = test::run("xvfb-run -a -s '-screen 0 1600x1200x24' " + test::quoted(kViewer) + " " +
                                 test::quoted(dir.path() / "m.json") + " --frames 1");
   EXPECT_EQ(result.exitCode, 1);
@@ -129,9 +119,7 @@ TEST(ViewerGui, RefusesAProjectThatWasNotBuilt) {
 TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   test::TempDir dir;
   // The viewer shows built characters: build a copy of the sample first.
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "mannequin.json");
+  test::sampleCopy(dir.path());
   const auto built = test::run(test::quoted(test::binaryDir() / "app" / "standee-cli") + " build " +
                                test::quoted(dir.path() / "mannequin.json"));
   ASSERT_EQ(built.exitCode, 0) << built.output;

@@ -10,6 +10,8 @@
 #include <random>
 #include <string>
 
+#include "standee/runtime/project_json.h"
+
 namespace standee::test {
 
 /// A fresh folder under the system temp dir, removed when the object goes away.
@@ -49,6 +51,20 @@ inline void writeText(const std::filesystem::path& path, const std::string& text
 inline std::filesystem::path sourceDir() { return STANDEE_SOURCE_DIR; }
 inline std::filesystem::path binaryDir() { return STANDEE_BINARY_DIR; }
 inline std::filesystem::path mannequinProject() { return sourceDir() / "projects" / "mannequin" / "mannequin.json"; }
+
+/// A copy of the sample character in `dir`: its drawings and its project saved as `name` (with
+/// `parts` > 0, only the first `parts` parts). Tests build and edit copies, never the sample.
+inline std::filesystem::path sampleCopy(const std::filesystem::path& dir, int parts = 0,
+                                        const std::string& name = "mannequin.json") {
+  std::filesystem::copy(mannequinProject().parent_path() / "drawings", dir / "drawings",
+                        std::filesystem::copy_options::recursive);
+  auto loaded = loadProject(mannequinProject());
+  EXPECT_TRUE(loaded.ok());
+  Project project = loaded.ok() ? loaded->project : Project{};
+  if (parts > 0) project.parts.resize(static_cast<std::size_t>(parts));
+  std::ofstream(dir / name, std::ios::binary) << projectToJson(project);
+  return dir / name;
+}
 
 struct RunResult {
   int exitCode = -1;

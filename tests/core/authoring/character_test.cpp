@@ -22,15 +22,10 @@ namespace {
 
 // A built copy of the mannequin's first `parts` parts.
 std::filesystem::path builtMannequin(const test::TempDir& dir, int parts) {
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  auto loaded = loadProject(test::mannequinProject());
+  const auto file = test::sampleCopy(dir.path(), parts, "small.json");
+  auto loaded = loadProject(file);
   EXPECT_TRUE(loaded.ok());
-  Project project = loaded->project;
-  project.parts.resize(static_cast<std::size_t>(parts));
-  const auto file = dir.path() / "small.json";
-  EXPECT_TRUE(authoring::saveProject(file, project).ok());
-  const auto build = authoring::buildProject(project, file, {});
+  const auto build = authoring::buildProject(loaded->project, file, {});
   EXPECT_TRUE(build.errors.empty());
   return file;
 }
@@ -55,10 +50,7 @@ int coveredPixels(const Image& a) {
 
 TEST(Character, RefusesAProjectThatWasNeverBuiltOrIsStale) {
   test::TempDir dir;
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "m.json");
-  auto unbuilt = loadBuiltCharacter(dir.path() / "m.json");
+  auto unbuilt = loadBuiltCharacter(test::sampleCopy(dir.path(), 0, "m.json"));
   ASSERT_FALSE(unbuilt.ok());
   EXPECT_NE(unbuilt.error().message().find("standee-cli build"), std::string::npos) << unbuilt.error().message();
 
@@ -201,9 +193,7 @@ namespace {
 // which are the truth's own pixels; and parallax brings the in-between azimuths closer.
 TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   test::TempDir dir;
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy_file(test::mannequinProject(), dir.path() / "mannequin.json");
+  test::sampleCopy(dir.path());
   auto loaded = loadProject(dir.path() / "mannequin.json");
   ASSERT_TRUE(loaded.ok());
   ASSERT_TRUE(buildProject(loaded->project, dir.path() / "mannequin.json", {}).errors.empty());
@@ -290,10 +280,7 @@ TEST(Package, ExportedPackageShowsTheSamePictureAsTheProject) {
   EXPECT_NE(swapped.error().what.find("another size"), std::string::npos) << swapped.error().message();
   // Export refuses a project that was not built.
   test::TempDir other;
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", other.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy_file(test::mannequinProject(), other.path() / "m.json");
-  EXPECT_FALSE(exportPackage(other.path() / "m.json").ok());
+  EXPECT_FALSE(exportPackage(test::sampleCopy(other.path(), 0, "m.json")).ok());
 }
 
 }  // namespace

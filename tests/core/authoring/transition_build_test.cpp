@@ -425,22 +425,9 @@ TEST(MannequinTransitions, EightTransitionsChainAroundTheCircle) {
 
 // [SECTION] Project build and cache --------------------------------------------------------------
 
-// A copy of the mannequin with only its first `parts` parts, in a temporary folder.
-std::filesystem::path smallMannequin(const test::TempDir& dir, int parts) {
-  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir.path() / "drawings",
-                        std::filesystem::copy_options::recursive);
-  auto loaded = loadProject(test::mannequinProject());
-  EXPECT_TRUE(loaded.ok());
-  Project project = loaded->project;
-  project.parts.resize(static_cast<std::size_t>(parts));
-  const auto file = dir.path() / "small.json";
-  EXPECT_TRUE(saveProject(file, project).ok());
-  return file;
-}
-
 TEST(ProjectBuild, CachesByContentAndRebuildsOnlyWhatARepaintedMaskTouches) {
   test::TempDir dir;
-  const auto file = smallMannequin(dir, 2);
+  const auto file = test::sampleCopy(dir.path(), 2, "small.json");
   auto loaded = loadProject(file);
   ASSERT_TRUE(loaded.ok());
   const Project& project = loaded->project;
@@ -485,7 +472,7 @@ TEST(ProjectBuild, CachesByContentAndRebuildsOnlyWhatARepaintedMaskTouches) {
 
 TEST(ProjectBuild, CancelsAndKeepsWhatWasFinished) {
   test::TempDir dir;
-  const auto file = smallMannequin(dir, 1);
+  const auto file = test::sampleCopy(dir.path(), 1, "small.json");
   auto loaded = loadProject(file);
   ASSERT_TRUE(loaded.ok());
   ProjectBuildParams params;
@@ -497,7 +484,7 @@ TEST(ProjectBuild, CancelsAndKeepsWhatWasFinished) {
 
 TEST(ProjectBuild, AnUnreadableDrawingIsReportedAndTheRestStillBuilds) {
   test::TempDir dir;
-  const auto file = smallMannequin(dir, 1);
+  const auto file = test::sampleCopy(dir.path(), 1, "small.json");
   auto loaded = loadProject(file);
   ASSERT_TRUE(loaded.ok());
   const std::string drawing = loaded->project.parts[0].view(View::Left).drawing;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
@@ -17,26 +19,7 @@
 #include "standee/authoring/bdh_build.h"
 #include "standee/authoring/interpolation_report.h"
 
-namespace {
-std::atomic<long long> gAllocations{0};
-}  // namespace
-
-// Counting global allocation functions (this binary only). GCC's -Wmismatched-new-delete
-// cannot see that these replace the standard pair (malloc with free is matched), and fires in
-// optimised sanitizer builds where it inlines them.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  gAllocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using standee::test::gAllocations;
 
 namespace {
 
