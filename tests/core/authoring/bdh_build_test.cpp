@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "standee/authoring/interpolation_report.h"
 
@@ -369,6 +371,49 @@ TEST(BdhPose, RotationFollowsTheChosenBranchAndTranslationIsInterpolated) {
       EXPECT_LT((mid - expectedMid).norm(), 1e-6 * boundingBoxDiagonal(mesh.vertices));
     }
   }
+}
+
+// Regression: on this pair (keyframe 1 nearly degenerate, min sigma2 0.015) the metric variant
+// turned a full extra circle. Each metric node's harmonic conjugate has a free imaginary constant
+// (the fit's null space), which was left to the solver's minimum-norm choice; the end-node
+// correction then ramped the difference between that choice and the keyframe log linearly over the
+// whole interval. The rotation path must follow the same branch as eta: no step turns by more than
+// 30 degrees and the total rotation matches eta's.
+TEST(BdhPose, MetricRotationPathMatchesEtaOnANearlyDegeneratePair) {
+  const std::string dir = std::string(STANDEE_TEST_DATA_DIR) + "/bdh/";
+  auto a = readObj(dir + "lower_arm_spin_a.obj");
+  auto b = readObj(dir + "lower_arm_spin_b.obj");
+  ASSERT_TRUE(a.ok()) << a.error().message();
+  ASSERT_TRUE(b.ok()) << b.error().message();
+  // Unwrapped angle of the chord from the first to the last vertex at t = k / steps, in degrees.
+  auto chordAngles = [&](InterpolationMethod method) {
+    std::vector<double> angles;
+    auto built = makeInterpolator(*a, b->vertices, method, {});
+    EXPECT_TRUE(built.ok()) << built.error().message();
+    if (!built.ok()) return angles;
+    constexpr int kSteps = 16;
+    const int last = a->vertexCount() - 1;
+    Eigen::MatrixX2d p(a->vertexCount(), 2);
+    Complex previous(1.0, 0.0);
+    double angle = 0.0;
+    for (int k = 0; k <= kSteps; ++k) {
+      built->interpolator->evaluate(static_cast<double>(k) / kSteps, p);
+      const Complex chord(p(last, 0) - p(0, 0), p(last, 1) - p(0, 1));
+      angle = k == 0 ? std::arg(chord) : angle + std::arg(chord / previous);
+      previous = chord;
+      angles.push_back(angle * 180.0 / kPi);
+    }
+    return angles;
+  };
+  const std::vector<double> eta = chordAngles(InterpolationMethod::kBdhEta);
+  const std::vector<double> metric = chordAngles(InterpolationMethod::kBdhMetric);
+  ASSERT_EQ(eta.size(), 17u);
+  ASSERT_EQ(metric.size(), 17u);
+  for (std::size_t k = 1; k < metric.size(); ++k) {
+    EXPECT_LT(std::abs(metric[k] - metric[k - 1]), 30.0) << "step " << k;
+    EXPECT_LT(std::abs(eta[k] - eta[k - 1]), 30.0) << "step " << k;
+  }
+  EXPECT_NEAR(metric.back() - metric.front(), eta.back() - eta.front(), 3.0);
 }
 
 TEST(BdhBuild, HandlesNegativelyOrientedDomains) {
