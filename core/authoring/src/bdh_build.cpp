@@ -414,6 +414,21 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
       t.dlogNodes(v, derivativeNodes - 1) = (*dl1)[v];
     }
   }
+  // Rotation gauge of the interior nodes. The imaginary constant of each H[r_k] is free (i*1 is in
+  // the fit's null space) and the solver's near-minimum-norm choice is arbitrary: it can differ
+  // between the end nodes by almost a whole turn, which the end-node corrections above then ramp
+  // linearly over the whole transition (a full extra circle) while the nodes next to t = 1 snap
+  // back. Fix it explicitly: every node's area-weighted mean rotation is the linear blend of the
+  // keyframes' (the eta and nu path, on the branch chosen for l1), so the mean of Im l_t is linear
+  // in t (Lagrange weights reproduce it) and only the shape of the rotation field comes from H.
+  // A constant changes neither Re l (the samples) nor d/dz l (dlogNodes).
+  const double mean0 = d.weights.dot(l0.imag());
+  const double mean1 = d.weights.dot(l1.imag());
+  for (int k = 1; k + 1 < nodes; ++k) {
+    const double tk = nodeTime[static_cast<std::size_t>(k)];
+    const double shift = (1.0 - tk) * mean0 + tk * mean1 - d.weights.dot(t.logNodes.col(k).imag());
+    t.logNodes.col(k).array() += Complex(0.0, shift);
+  }
 }
 
 // Second derivatives Phi'' and Psi'' of both keyframe maps at the points (E = C''), #P x 4 columns

@@ -175,6 +175,8 @@ struct BdhTransition {
   // Metric only: l_t = sum_k L_k(t) logNodes(v, k), piecewise Chebyshev-Lobatto interpolation in t
   // (`segments` equal segments of [0, 1], `degree` per segment, nodes shared at segment ends, so
   // segments * degree + 1 columns). Column 0 is log0 and the last column is log1 exactly.
+  // Every column's #V area-weighted mean of Im l (the mean rotation) is the linear blend of the
+  // first and last columns', so the rotation path is the eta/nu one (same branch of log1).
   int segments = 0;
   int degree = 0;
   Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> logNodes;  ///< #V x nodes
