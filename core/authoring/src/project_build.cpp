@@ -329,8 +329,9 @@ ProjectBuild buildProject(const Project& project, const std::filesystem::path& p
       index["format"] = {{"name", kBuildIndexFormat}, {"version", kBuildIndexVersion}};
       index["project"] = projectFile.filename().generic_string();
       index["transitions"] = nlohmann::ordered_json::array();
+      std::map<std::string, std::string> fileHashes;
       for (const BuiltTransition& b : out.transitions) {
-        auto inputs = transitionInputsHash(project, projectFile, b.part, b.from);
+        auto inputs = transitionInputsHash(project, projectFile, b.part, b.from, &fileHashes);
         if (!inputs) continue;  // an unreadable input: reported above, and the runtime refuses it
         index["transitions"].push_back({{"part", project.parts[static_cast<std::size_t>(b.part)].name},
                                         {"from", std::string(viewName(b.from))},

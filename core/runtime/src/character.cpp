@@ -20,16 +20,27 @@ std::filesystem::path buildFolder(const std::filesystem::path& projectFile) {
   return projectFile.parent_path() / (projectFile.stem().string() + ".build");
 }
 
-// Adds the bytes of a file (or a marker when it is not set) to the hash.
-Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::string& relative) {
+// Adds a file's content hash (or a marker when it is not set) to the hash; `cache` avoids
+// reading a file again for the next transition that uses it.
+Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::string& relative,
+                std::map<std::string, std::string>* cache) {
   if (relative.empty()) {
     h.addString("none");
     return Done{};
   }
+  if (cache) {
+    if (const auto it = cache->find(relative); it != cache->end()) {
+      h.addString(it->second);
+      return Done{};
+    }
+  }
   auto bytes = readFileBytes(folder / relative, limits::kMaxImageFileBytes);
   if (!bytes) return bytes.error();
-  h.add(static_cast<std::int64_t>(bytes->size()));
-  h.add(bytes->data(), bytes->size());
+  ContentHash file;
+  file.add(static_cast<std::int64_t>(bytes->size()));
+  file.add(bytes->data(), bytes->size());
+  if (cache) (*cache)[relative] = file.hex();
+  h.addString(file.hex());
   return Done{};
 }
 
@@ -44,28 +55,28 @@ bool isHexKey(const std::string& key) {
 }  // namespace
 
 Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
-                                           View from) {
+                                           View from, std::map<std::string, std::string>* fileHashes) {
   const std::filesystem::path folder = projectFile.parent_path();
   const Part& p = project.parts[static_cast<std::size_t>(part)];
   ContentHash h;
-  h.addString("transition-inputs-1");
+  h.addString("transition-inputs-2");
   for (View view : {from, nextView(from)}) {
     const PartView& pv = p.view(view);
     if (pv.absent) {
       h.addString("absent");
       continue;
     }
-    if (Status s = hashFile(h, folder, pv.drawing); !s) return s.error();
+    if (Status s = hashFile(h, folder, pv.drawing, fileHashes); !s) return s.error();
     h.add(pv.placement.x).add(pv.placement.y);
     // Both masks shape the drawing's mesh; an unpainted one is proposed from the neighbour.
     for (std::size_t slot = 0; slot < 2; ++slot) {
-      if (Status s = hashFile(h, folder, pv.jointMasks[slot]); !s) return s.error();
+      if (Status s = hashFile(h, folder, pv.jointMasks[slot], fileHashes); !s) return s.error();
       if (pv.jointMasks[slot].empty()) {
         const View neighbour = slot == 0 ? previousView(view) : nextView(view);
         const PartView& other = p.view(neighbour);
         if (other.absent) {
           h.addString("absent");
-        } else if (Status s = hashFile(h, folder, other.drawing); !s) {
+        } else if (Status s = hashFile(h, folder, other.drawing, fileHashes); !s) {
           return s.error();
         } else {
           h.add(other.placement.x).add(other.placement.y);
@@ -128,6 +139,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   }
   asset.drawings.resize(project.parts.size() * kViewCount);
   asset.transitions.resize(project.parts.size() * kViewCount);
+  std::map<std::string, std::string> fileHashes;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
       const PartView& pv = project.parts[p].view(view);
@@ -142,7 +154,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
           project.parts[p].name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from)));
       const nlohmann::json* entry = entries[slot];
       if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
-      auto inputs = transitionInputsHash(project, projectFile, static_cast<int>(p), from);
+      auto inputs = transitionInputsHash(project, projectFile, static_cast<int>(p), from, &fileHashes);
       if (!inputs) return inputs.error();
       if (entry->value("inputs", "") != *inputs) {
         return Error{displayPath(projectFile), what,
