@@ -3,12 +3,12 @@
 #include <cstdio>
 
 #include "standee/authoring/project_build.h"
+#include "standee/runtime/character.h"
 
 namespace standee::ui {
 
 void BuildJob::start(const Project& project, const std::filesystem::path& projectFile) {
   stop();
-  projectFile_ = projectFile;
   cancel_ = false;
   finished_ = false;
   done_ = 0;
@@ -29,12 +29,28 @@ void BuildJob::start(const Project& project, const std::filesystem::path& projec
     char line[256];
     std::snprintf(line, sizeof line, "%zu transitions: %d morphs, %d cross-fades; %d rebuilt, %d reused, %.1f s",
                   build.transitions.size(), morphs, fallbacks, build.rebuilt, build.reused, build.milliseconds / 1000);
+    std::string problem = build.cancelled         ? "the build was cancelled"
+                          : !build.errors.empty() ? build.errors.front().message()
+                                                  : "";
+    // Loading and precomputing the rig (decoding the drawings, factorizing every transition)
+    // also happens here, off the UI thread.
+    std::unique_ptr<CharacterAsset> character;
+    std::unique_ptr<CharacterInstance> instance;
+    if (problem.empty()) {
+      auto loaded = loadBuiltCharacter(projectFile);
+      if (loaded) {
+        character = std::make_unique<CharacterAsset>(std::move(*loaded));
+        instance = std::make_unique<CharacterInstance>(*character);
+      } else {
+        problem = loaded.error().message();
+      }
+    }
     {
       std::lock_guard lock(mutex_);
       workerSummary_ = line;
-      workerProblem_ = build.cancelled         ? "the build was cancelled"
-                       : !build.errors.empty() ? build.errors.front().message()
-                                               : "";
+      workerProblem_ = std::move(problem);
+      workerCharacter_ = std::move(character);
+      workerInstance_ = std::move(instance);
     }
     finished_ = true;
   });
@@ -52,21 +68,12 @@ bool BuildJob::poll() {
   if (!running_ || !finished_) return false;
   worker_.join();
   running_ = false;
-  {
-    std::lock_guard lock(mutex_);
-    summary_ = workerSummary_;
-    problem_ = workerProblem_;
-  }
+  std::lock_guard lock(mutex_);
+  summary_ = workerSummary_;
+  problem_ = workerProblem_;
   if (!problem_.empty()) return false;
-  instance_.reset();
-  auto loaded = loadBuiltCharacter(projectFile_);
-  if (!loaded) {
-    problem_ = loaded.error().message();
-    character_.reset();
-    return false;
-  }
-  character_ = std::make_unique<CharacterAsset>(std::move(*loaded));
-  instance_ = std::make_unique<CharacterInstance>(*character_);
+  instance_ = std::move(workerInstance_);  // the old instance goes before the asset it points to
+  character_ = std::move(workerCharacter_);
   return true;
 }
 

@@ -31,8 +31,8 @@ class BuildJob {
   [[nodiscard]] bool running() const { return running_; }
   /// Progress of the running build, 0..1.
   [[nodiscard]] float progress() const;
-  /// Call once per frame on the UI thread: when the worker has finished, loads the built
-  /// character (or records why not). Returns true when a new character became available.
+  /// Call once per frame on the UI thread: when the worker has finished, takes the character it
+  /// built and loaded (or why there is none). Returns true when a new character became available.
   bool poll();
   /// Blocks until the worker has finished, then poll()s.
   void wait();
@@ -48,9 +48,10 @@ class BuildJob {
   std::thread worker_;
   std::atomic<bool> running_{false}, cancel_{false}, finished_{false};
   std::atomic<int> done_{0}, total_{1};
-  std::filesystem::path projectFile_;
-  std::mutex mutex_;  // guards workerProblem_ / workerSummary_
+  std::mutex mutex_;  // guards the worker's results below until poll() takes them
   std::string workerProblem_, workerSummary_;
+  std::unique_ptr<CharacterAsset> workerCharacter_;
+  std::unique_ptr<CharacterInstance> workerInstance_;
   std::unique_ptr<CharacterAsset> character_;
   std::unique_ptr<CharacterInstance> instance_;
   std::string problem_ = "not built yet";
