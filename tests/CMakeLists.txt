@@ -34,6 +34,7 @@ standee_add_test(authoring_test LABEL core
   SOURCES
     core/authoring/alpha_mesh_test.cpp
     core/authoring/atomic_file_test.cpp
+    core/authoring/auto_lambda_test.cpp
     core/authoring/contours_test.cpp
     core/authoring/import_folder_test.cpp
     core/authoring/mannequin_test.cpp

@@ -3,6 +3,7 @@
 add_library(standee_authoring STATIC
   src/alpha_mesh.cpp
   src/atomic_file.cpp
+  src/auto_lambda.cpp
   src/contours.cpp
   src/bdh_build.cpp
   src/cauchy.cpp

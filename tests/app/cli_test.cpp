@@ -21,8 +21,8 @@ test::RunResult cli(const std::string& args) { return test::run(kCli + " " + arg
 bool contains(const std::string& text, const std::string& fragment) { return text.find(fragment) != std::string::npos; }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* command :
-       {"validate", "import", "mannequin", "mesh", "build", "interpolate", "interpolate-table", "propose-joints"}) {
+  for (const char* command : {"validate", "import", "mannequin", "mesh", "build", "interpolate", "interpolate-table",
+                              "propose-joints", "lambda"}) {
     const auto result = cli(std::string(command) + " --help");
     EXPECT_EQ(result.exitCode, 0) << command;
     EXPECT_TRUE(contains(result.output, std::string("usage: standee-cli ") + command)) << result.output;
@@ -278,6 +278,30 @@ TEST(Cli, ProposeJointsFillsOnlyUnpaintedMasksAndMarksThem) {
   EXPECT_EQ(test::readText(copy.dir / "drawings" / "head" / "front.joint-front_right.png"), painted);
   EXPECT_TRUE(std::filesystem::exists(copy.dir / "mannequin.json.bak1")) << "the previous project is kept";
   EXPECT_EQ(cli("validate " + test::quoted(copy.json)).exitCode, 0);
+}
+
+TEST(Cli, LambdaWritesAutomaticValuesAndKeepsOverrides) {
+  DamagedCopy copy;
+  copy.edit([](auto& j) {
+    j["parts"][0]["views"]["front"]["lambda"] = 9.5;  // head, pinned by the artist
+    j["parts"][0]["views"]["front"]["lambdaOverride"] = true;
+    j["parts"][1]["views"]["front"]["lambda"] = 9.5;  // hair, automatic: gets recomputed
+  });
+  const std::string before = test::readText(copy.json);
+  const auto dry = cli("lambda " + test::quoted(copy.json) + " --dry-run");
+  ASSERT_EQ(dry.exitCode, 0) << dry.output;
+  EXPECT_TRUE(contains(dry.output, "9.50(0.07)")) << dry.output;
+  EXPECT_EQ(test::readText(copy.json), before) << "--dry-run writes nothing";
+  const auto result = cli("lambda " + test::quoted(copy.json) + " --zero-part torso");
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const auto project = nlohmann::json::parse(test::readText(copy.json));
+  EXPECT_EQ(project["character"]["lambdaZeroPart"], "torso");
+  EXPECT_EQ(project["parts"][0]["views"]["front"]["lambda"], 9.5);
+  EXPECT_EQ(project["parts"][1]["views"]["front"]["lambda"], -0.8);
+  EXPECT_EQ(cli("validate " + test::quoted(copy.json)).exitCode, 0);
+  const auto unknown = cli("lambda " + test::quoted(copy.json) + " --zero-part nobody --dry-run");
+  EXPECT_EQ(unknown.exitCode, 0);
+  EXPECT_TRUE(contains(unknown.output, "nobody: the zero part of λ is not a part")) << unknown.output;
 }
 
 }  // namespace

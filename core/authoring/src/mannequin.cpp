@@ -303,6 +303,19 @@ MannequinPart makePart(std::string name, std::vector<Solid> solids, std::array<u
   Vec3 sum;
   for (const Solid& s : part.solids) sum = sum + (s.kind == Solid::Kind::Capsule ? (s.a + s.b) * 0.5 : s.a);
   part.centre = sum * (1.0 / static_cast<double>(part.solids.size()));
+  // Depth is the volume-weighted centre: the head's nose must not pull the head 5 cm forward.
+  constexpr double kPi = 3.14159265358979323846;
+  Vec3 weighted;
+  double volume = 0;
+  for (const Solid& s : part.solids) {
+    const bool capsule = s.kind == Solid::Kind::Capsule;
+    const double r = s.radii.x;
+    const double v = capsule ? kPi * r * r * std::sqrt(dot(s.b - s.a, s.b - s.a)) + 4.0 / 3.0 * kPi * r * r * r
+                             : 4.0 / 3.0 * kPi * s.radii.x * s.radii.y * s.radii.z;
+    weighted = weighted + (capsule ? (s.a + s.b) * 0.5 : s.a) * v;
+    volume += v;
+  }
+  part.massCentre = weighted * (1.0 / volume);
   for (const Solid& s : part.solids) {
     if (s.kind == Solid::Kind::Capsule) {
       part.axis = normalized(s.b - s.a);
@@ -470,7 +483,7 @@ MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part
 
 double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view) {
   const Camera camera(viewCentreDegrees(view), 0, MannequinParams{});
-  return dot(mannequin.parts[part].centre, camera.toViewer);
+  return dot(mannequin.parts[part].massCentre, camera.toViewer);
 }
 
 Status writeMannequinProject(const std::filesystem::path& folder, const MannequinParams& params) {
@@ -504,7 +517,8 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
   std::array<std::vector<int>, kViewCount> orders;
   for (View view : kAllViews) orders[static_cast<std::size_t>(viewIndex(view))] = layerOrder(mannequin, view, params);
   nlohmann::ordered_json depths;
-  depths["about"] = "True depth of each part's reference point toward the viewer of each view, metres (+ = nearer).";
+  depths["about"] =
+      "True depth of each part's volume-weighted centre toward the viewer of each view, metres (+ = nearer).";
   for (std::size_t index = 0; index < mannequin.parts.size(); ++index) {
     Part& part = project.parts[index];
     nlohmann::ordered_json perView;

@@ -260,9 +260,9 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
     reader.checkKeys(object, path, {"absent"});
     return;
   }
-  reader.checkKeys(
-      object, path,
-      {"absent", "drawing", "placement", "jointMasks", "proposedJointMasks", "lambda", "lambdaOverride", "drawOrder"});
+  reader.checkKeys(object, path,
+                   {"absent", "drawing", "placement", "jointMasks", "proposedJointMasks", "lambda", "lambdaOverride",
+                    "drawOrder", "drawOrderOverride"});
   out.drawing = reader.relativePath(object, path, "drawing", true);
   out.placement = reader.point(object, path, "placement", true);
   if (const Json* masks = reader.object(object, path, "jointMasks", false)) {
@@ -303,6 +303,7 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
   out.lambda = reader.number(object, path, "lambda", false, 0, -1e6, 1e6);
   out.lambdaOverride = reader.boolean(object, path, "lambdaOverride", false);
   out.drawOrder = static_cast<int>(reader.integer(object, path, "drawOrder", false, 0, -1000000, 1000000));
+  out.drawOrderOverride = reader.boolean(object, path, "drawOrderOverride", false);
 }
 
 void readPin(Reader& reader, const Json& object, const std::string& path, Pin& pin) {
@@ -394,9 +395,9 @@ void readProject(Reader& reader, const Json& root, Project& project) {
   reader.checkKeys(root, "", {"format", "character", "parts"});
   if (const Json* character = reader.object(root, "", "character", true)) {
     const std::string path = "/character";
-    reader.checkKeys(
-        *character, path,
-        {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "zeta", "xi", "thresholdHalfWidthDeg"});
+    reader.checkKeys(*character, path,
+                     {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "lambdaZeroPart", "zeta", "xi",
+                      "thresholdHalfWidthDeg"});
     project.name = reader.string(*character, path, "name", true);
     if (const Json* canvas = reader.object(*character, path, "canvas", true)) {
       const std::string canvasPath = path + "/canvas";
@@ -409,6 +410,8 @@ void readProject(Reader& reader, const Json& root, Project& project) {
     project.anchor = reader.point(*character, path, "anchor", true);
     project.pixelsPerUnit = reader.number(*character, path, "pixelsPerUnit", true, 100, 0, 1e6, true);
     project.depthUnitPx = reader.number(*character, path, "depthUnitPx", false, project.depthUnitPx, 0, 1e6);
+    if (character->contains("lambdaZeroPart"))
+      project.lambdaZeroPart = reader.string(*character, path, "lambdaZeroPart", true);
     readSettingsInto(reader, *character, path, project.settings);
   }
   if (const Json* parts = reader.array(root, "", "parts", true)) {
@@ -425,6 +428,8 @@ void readProject(Reader& reader, const Json& root, Project& project) {
       if (!name.empty() && !names.insert(name).second)
         reader.error(path + "/name", "duplicate part name '" + name + "'");
     }
+    if (!project.lambdaZeroPart.empty() && !names.contains(project.lambdaZeroPart))
+      reader.error("/character/lambdaZeroPart", "no part is named '" + project.lambdaZeroPart + "'");
   }
 }
 
@@ -547,6 +552,7 @@ std::string projectToJson(const Project& project) {
   character["anchor"] = pointJson(project.anchor);
   character["pixelsPerUnit"] = project.pixelsPerUnit;
   character["depthUnitPx"] = project.depthUnitPx;
+  if (!project.lambdaZeroPart.empty()) character["lambdaZeroPart"] = project.lambdaZeroPart;
   character["zeta"] = project.settings.zeta;
   character["xi"] = project.settings.xi;
   character["thresholdHalfWidthDeg"] = project.settings.thresholdHalfWidthDeg;
@@ -582,6 +588,7 @@ std::string projectToJson(const Project& project) {
         v["lambda"] = pv.lambda;
         if (pv.lambdaOverride) v["lambdaOverride"] = true;
         v["drawOrder"] = pv.drawOrder;
+        if (pv.drawOrderOverride) v["drawOrderOverride"] = true;
       }
       views[std::string(viewName(view))] = std::move(v);
     }

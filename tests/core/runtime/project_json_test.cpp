@@ -28,6 +28,7 @@ class ProjectGenerator {
     p.settings = {real(0.01, 10), real(0, 1), real(0.5, 22.5)};
     const int parts = integer(0, 12);
     for (int i = 0; i < parts; ++i) p.parts.push_back(part("part_" + std::to_string(i) + "." + partWord()));
+    if (!p.parts.empty() && coin()) p.lambdaZeroPart = p.parts[static_cast<std::size_t>(integer(0, parts - 1))].name;
     return p;
   }
 
@@ -54,6 +55,7 @@ class ProjectGenerator {
       pv.lambda = real(-10, 10);
       pv.lambdaOverride = coin();
       pv.drawOrder = integer(-50, 50);
+      pv.drawOrderOverride = coin();
     }
     const int pins = integer(0, 4);
     for (int i = 0; i < pins; ++i) {
@@ -96,10 +98,12 @@ TEST(ProjectJsonProperty, LoadOfSaveIsIdentityAndResaveIsByteStable) {
 
 TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
   // The property above is only as good as its inputs: check they exercise every feature.
-  bool absent = false, mask = false, pins = false, overrides = false, noParts = false, proposed = false;
+  bool absent = false, mask = false, pins = false, overrides = false, noParts = false, proposed = false,
+       zeroPart = false, pinnedOrder = false;
   for (unsigned seed = 1; seed <= 300; ++seed) {
     const Project p = ProjectGenerator(seed).make();
     noParts = noParts || p.parts.empty();
+    zeroPart = zeroPart || !p.lambdaZeroPart.empty();
     for (const Part& part : p.parts) {
       pins = pins || !part.pins.empty();
       overrides = overrides || part.overrides.zeta.has_value();
@@ -107,10 +111,11 @@ TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
         absent = absent || pv.absent;
         mask = mask || !pv.jointMasks[1].empty();
         proposed = proposed || pv.jointMaskProposed[0];
+        pinnedOrder = pinnedOrder || pv.drawOrderOverride;
       }
     }
   }
-  EXPECT_TRUE(absent && mask && pins && overrides && noParts && proposed);
+  EXPECT_TRUE(absent && mask && pins && overrides && noParts && proposed && zeroPart && pinnedOrder);
 }
 
 TEST(ProjectJson, TheBundledSampleRoundTripsByteForByte) {
@@ -205,6 +210,13 @@ TEST(ProjectJsonErrors, DuplicatePartNamesAndBadNames) {
   EXPECT_TRUE(hasError(d, "/parts/0/name", "must be non-empty")) << listed(d);
   EXPECT_TRUE(hasError(d, "/parts/" + std::to_string(json["parts"].size() - 1) + "/name", "duplicate part name"))
       << listed(d);
+}
+
+TEST(ProjectJsonErrors, LambdaZeroPartMustNameAPart) {
+  auto json = sampleJson();
+  json["character"]["lambdaZeroPart"] = "nobody";
+  const auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/character/lambdaZeroPart", "no part is named 'nobody'")) << listed(d);
 }
 
 TEST(ProjectJsonErrors, ProposedMasksMustExistAndFaceANeighbour) {

@@ -39,7 +39,8 @@ struct MannequinPart {
   Pattern pattern = Pattern::Plain;
   double patternScale = 0.05;  ///< World units per pattern period.
   Vec3 axis{0, 1, 0};          ///< Stripe/ring axis (limb direction).
-  Vec3 centre;                 ///< Reference point for depth and pattern frame.
+  Vec3 centre;                 ///< Origin of the pattern frame (mean of the solids' centres).
+  Vec3 massCentre;             ///< Volume-weighted centre of the solids: the part's true depth.
 };
 
 /// The character: +y up, facing +z, its right hand on the -x side, standing at the origin (metres).

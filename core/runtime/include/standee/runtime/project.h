@@ -44,9 +44,10 @@ struct PartView {
   std::array<std::string, 2> jointMasks;
   /// The mask in that slot is an automatic proposal the artist has not accepted or repainted yet.
   std::array<bool, 2> jointMaskProposed{};
-  double lambda = 0.0;          ///< λ: proximity to the viewer in this view (0 = torso plane).
-  bool lambdaOverride = false;  ///< The artist set λ by hand; automatic λ leaves it alone.
-  int drawOrder = 0;            ///< Higher is drawn later (on top).
+  double lambda = 0.0;             ///< λ: proximity to the viewer in this view (0 = torso plane).
+  bool lambdaOverride = false;     ///< The artist set λ by hand; automatic λ leaves it alone.
+  int drawOrder = 0;               ///< Higher is drawn later (on top).
+  bool drawOrderOverride = false;  ///< The artist pinned drawOrder; automatic λ leaves it alone.
   bool operator==(const PartView&) const = default;
 };
 
@@ -79,6 +80,7 @@ struct Project {
   Vec2 anchor;                   ///< Canvas point that stands on the character's origin (between the feet).
   double pixelsPerUnit = 100.0;  ///< Canvas pixels per world unit (metre) on the billboard plane.
   double depthUnitPx = 20.0;     ///< D: parallax shift in pixels of one λ unit at ζ = 1 (product.md §2.2).
+  std::string lambdaZeroPart;    ///< Automatic λ is 0 at this part's depth; empty = the character's axis.
   CharacterSettings settings;
   std::vector<Part> parts;
 
