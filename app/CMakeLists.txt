@@ -3,6 +3,9 @@ add_executable(standee-cli cli_main.cpp)
 target_link_libraries(standee-cli PRIVATE standee_authoring standee_options)
 
 if(STANDEE_BUILD_GUI)
+  # The perspective `render` uses the OpenGL renderer; without the GUI only --ortho exists.
+  target_link_libraries(standee-cli PRIVATE standee_render)
+  target_compile_definitions(standee-cli PRIVATE STANDEE_CLI_HAS_GL=1)
   add_executable(standee editor_main.cpp)
   target_link_libraries(standee PRIVATE standee_ui standee_options)
   add_executable(standee-viewer viewer_main.cpp)

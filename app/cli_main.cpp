@@ -25,6 +25,9 @@
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/software_raster.h"
+#if STANDEE_CLI_HAS_GL
+#include "standee/render/offscreen.h"
+#endif
 
 #include <unistd.h>
 #include <cstdlib>
@@ -508,30 +511,36 @@ int runExport(const Args& args) {
 
 int runRender(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o", "--azimuth", "--elevation", "--size", "--method"}, parsed,
-                 {"--ortho", "--no-parallax"}) ||
+  if (!parseArgs(args, {"-o", "--azimuth", "--elevation", "--size", "--method", "--fov", "--distance"}, parsed,
+                 {"--ortho", "--no-parallax", "--no-ground"}) ||
       parsed.positional.size() != 1 || !parsed.option("-o") || !parsed.option("--azimuth")) {
-    std::fprintf(stderr,
-                 "usage: standee-cli render PROJECT.json --azimuth DEG [--elevation DEG] --ortho [--size WxH] "
-                 "[--method bdh|snap] [--no-parallax] -o OUT.png\n");
+    std::fprintf(
+        stderr,
+        "usage: standee-cli render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] "
+        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] -o OUT.png\n");
     return 2;
   }
-  if (!parsed.flag("--ortho")) {
-    std::fprintf(stderr,
-                 "standee-cli render: only --ortho is implemented so far (the perspective render needs the OpenGL "
-                 "renderer of the runtime issue)\n");
-    return 2;
-  }
-  double azimuth = 0, elevation = 0;
+  const bool ortho = parsed.flag("--ortho");
+  double azimuth = 0, elevation = 0, fov = 30, distance = 0;
   try {
     azimuth = std::stod(*parsed.option("--azimuth"));
     if (const auto* e = parsed.option("--elevation")) elevation = std::stod(*e);
+    if (const auto* f = parsed.option("--fov")) fov = std::stod(*f);
+    if (const auto* d = parsed.option("--distance")) distance = std::stod(*d);
   } catch (...) {
-    std::fprintf(stderr, "standee-cli render: --azimuth and --elevation need numbers\n");
+    std::fprintf(stderr, "standee-cli render: --azimuth, --elevation, --fov and --distance need numbers\n");
     return 2;
   }
-  if (elevation != 0) {
-    std::fprintf(stderr, "standee-cli render: --ortho is the elevation-0 orthographic view of the canvas\n");
+  if (ortho &&
+      (elevation != 0 || parsed.option("--fov") || parsed.option("--distance") || parsed.flag("--no-ground"))) {
+    std::fprintf(stderr,
+                 "standee-cli render: --ortho is the elevation-0 orthographic view of the canvas (no camera, no "
+                 "ground)\n");
+    return 2;
+  }
+  if (!(elevation > -89 && elevation < 89) || !(fov >= 5 && fov <= 120) || distance < 0) {
+    std::fprintf(stderr,
+                 "standee-cli render: --elevation must be in (-89, 89), --fov in [5, 120] degrees, --distance > 0\n");
     return 2;
   }
   standee::RigOptions rig;
@@ -550,7 +559,7 @@ int runRender(const Args& args) {
     printDiagnostic("", asset.error());
     return 1;
   }
-  int width = asset->project.canvasWidth, height = asset->project.canvasHeight;
+  int width = ortho ? asset->project.canvasWidth : 512, height = ortho ? asset->project.canvasHeight : 512;
   if (const auto* size = parsed.option("--size")) {
     if (std::sscanf(size->c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 ||
         width > standee::limits::kMaxCanvasSide || height > standee::limits::kMaxCanvasSide) {
@@ -558,21 +567,45 @@ int runRender(const Args& args) {
       return 2;
     }
   }
-  standee::CharacterInstance instance(*asset);
-  const auto& frame = instance.evaluate({azimuth, 0.0}, rig);
-  // Canvas scaled to fit the output, centred.
-  const double scale = std::min(static_cast<double>(width) / asset->project.canvasWidth,
-                                static_cast<double>(height) / asset->project.canvasHeight);
-  standee::RasterCanvas canvas(width, height);
-  standee::rasterizeCharacter(
-      frame, canvas, scale,
-      {(width - scale * asset->project.canvasWidth) / 2, (height - scale * asset->project.canvasHeight) / 2});
-  if (auto written = standee::authoring::writeFileAtomic(*parsed.option("-o"), standee::encodePng(canvas.toImage()));
-      !written) {
+  standee::Image picture;
+  if (ortho) {
+    standee::CharacterInstance instance(*asset);
+    const auto& frame = instance.evaluate({azimuth, 0.0}, rig);
+    // Canvas scaled to fit the output, centred.
+    const double scale = std::min(static_cast<double>(width) / asset->project.canvasWidth,
+                                  static_cast<double>(height) / asset->project.canvasHeight);
+    standee::RasterCanvas canvas(width, height);
+    standee::rasterizeCharacter(
+        frame, canvas, scale,
+        {(width - scale * asset->project.canvasWidth) / 2, (height - scale * asset->project.canvasHeight) / 2});
+    picture = canvas.toImage();
+  } else {
+#if STANDEE_CLI_HAS_GL
+    standee::render::OffscreenShot shot;
+    shot.camera = standee::render::framingCamera(asset->project, azimuth, elevation, fov);
+    if (distance > 0) shot.camera.distance = distance;
+    shot.width = width;
+    shot.height = height;
+    shot.ground = !parsed.flag("--no-ground");
+    shot.rig = rig;
+    auto rendered = standee::render::renderCharacterShot(*asset, shot);
+    if (!rendered) {
+      printDiagnostic("", rendered.error());
+      return 1;
+    }
+    picture = std::move(*rendered);
+#else
+    std::fprintf(stderr,
+                 "standee-cli render: this build has no OpenGL renderer (STANDEE_BUILD_GUI=OFF); use --ortho\n");
+    return 2;
+#endif
+  }
+  if (auto written = standee::authoring::writeFileAtomic(*parsed.option("-o"), standee::encodePng(picture)); !written) {
     printDiagnostic("", written.error());
     return 1;
   }
-  std::printf("%s: azimuth %.2f deg\n", parsed.option("-o")->c_str(), azimuth);
+  std::printf("%s: azimuth %.2f deg, elevation %.2f deg, %s\n", parsed.option("-o")->c_str(), azimuth, elevation,
+              ortho ? "orthographic (CPU)" : "perspective (OpenGL)");
   return 0;
 }
 
@@ -889,10 +922,14 @@ const std::vector<Command>& commands() {
        "memory). Never overwrites an input.",
        runExport},
       {"render",
-       "render PROJECT.json|PACKAGE --azimuth DEG --ortho [--size WxH] [--method bdh|snap] [--no-parallax] -o OUT.png",
-       "Renders the built character at an azimuth, orthographic at elevation 0, the canvas mapped\n"
-       "1:1 (scaled to --size), on the CPU rasterizer, so it compares pixel by pixel with the\n"
-       "mannequin's truth renders. The perspective (OpenGL) render is not implemented yet.",
+       "render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] [--fov DEG] [--distance M] "
+       "[--no-ground] [--method bdh|snap] [--no-parallax] -o OUT.png",
+       "Renders the built character at an azimuth. By default as the scene shows it: OpenGL,\n"
+       "perspective, the camera aimed at the middle of the canvas from --distance metres (default:\n"
+       "the canvas fills 80 % of the height), on the ground, 512x512; needs a display (run under\n"
+       "xvfb-run when headless). --ortho: elevation 0, orthographic, the canvas mapped 1:1 (scaled\n"
+       "to --size) on the CPU rasterizer, transparent, so it compares pixel by pixel with the\n"
+       "mannequin's truth renders. --method snap shows the nearest view only.",
        runRender},
       {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]",
        "Regenerates the quality report (docs/quality.md and its plots): the built mannequin at every\n"

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "standee/render/offscreen.h"
 #include "standee/render/run_options.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/render/window.h"
@@ -137,10 +138,8 @@ int main(int argc, char** argv) {
     const glm::vec3 eye = camera.eye();
     const standee::ViewAngles angles = standee::viewAnglesFrom(eye.x, eye.y - camera.target.y, eye.z);
     const standee::CharacterFrame& frame = character.evaluate(angles);
-    standee::render::CharacterPlacement placement;
-    placement.billboardAzimuthDeg = angles.azimuthDeg;
-    placement.tiltDeg = project.settings.xi * angles.elevationDeg;
-    (*renderer)->drawCharacterFrame(frame, project, textures, placement, viewProjection);
+    (*renderer)->drawCharacterFrame(frame, project, textures, standee::render::placementFor(angles, project),
+                                    viewProjection);
     if (run.frames >= 0 && rendered + 1 >= run.frames) {
       if (!run.screenshot.empty()) {
         if (auto saved = standee::render::saveScreenshot(run.screenshot, size[0], size[1]); !saved) {

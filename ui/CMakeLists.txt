@@ -9,6 +9,7 @@ standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp standee::render::shad
   ${PROJECT_SOURCE_DIR}/resources/shaders/morph.frag)
 
 add_library(standee_render STATIC
+  render/src/offscreen.cpp
   render/src/scene_renderer.cpp
   render/src/run_options.cpp
   render/src/window.cpp

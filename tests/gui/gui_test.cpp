@@ -141,5 +141,38 @@ TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   EXPECT_LT(character(between), character(front) * 12 / 10);
 }
 
+TEST(RenderGui, PerspectiveRenderIsTheSceneAndIsDeterministic) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path());
+  const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
+  const std::string project = test::quoted(dir.path() / "mannequin.json");
+  ASSERT_EQ(test::run(cli + " build " + project).exitCode, 0);
+  auto render = [&](const std::string& args, const std::string& name) {
+    const auto out = dir / name;
+    const auto result = test::run("xvfb-run -a -s '-screen 0 640x480x24' " + cli + " render " + project + " " + args +
+                                  " -o " + test::quoted(out));
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_NE(result.output.find("perspective (OpenGL)"), std::string::npos) << result.output;
+    return out;
+  };
+  const auto a = render("--azimuth 30 --elevation 10 --size 320x400", "a.png");
+  const auto b = render("--azimuth 30 --elevation 10 --size 320x400", "b.png");
+  EXPECT_EQ(test::readText(a), test::readText(b)) << "same pose, same bytes";
+  auto image = loadPng(a);
+  ASSERT_TRUE(image.ok());
+  ASSERT_EQ(image->width, 320);
+  ASSERT_EQ(image->height, 400);
+  EXPECT_GT(countPixels(*image, {0, 0, 320, 40}, sky), 320 * 40 * 9 / 10) << "sky above the character";
+  EXPECT_GT(countPixels(*image, {0, 0, 320, 400}, torsoTeal), 1000) << "the character is drawn";
+  auto front = loadPng(render("--azimuth 0 --size 320x400", "front.png"));
+  ASSERT_TRUE(front.ok());
+  EXPECT_LT(meanX(*front, rightArmRed), meanX(*front, leftArmBlue));
+  // Without a display the command says how to run it.
+  const auto headless =
+      test::run("env -u DISPLAY " + cli + " render " + project + " --azimuth 0 -o " + test::quoted(dir / "none.png"));
+  EXPECT_EQ(headless.exitCode, 1);
+  EXPECT_NE(headless.output.find("xvfb-run"), std::string::npos) << headless.output;
+}
+
 }  // namespace
 }  // namespace standee
