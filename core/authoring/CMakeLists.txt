@@ -5,6 +5,9 @@ add_library(standee_authoring STATIC
   src/atomic_file.cpp
   src/auto_lambda.cpp
   src/contours.cpp
+  src/document_commands.cpp
+  src/edit_document.cpp
+  src/history.cpp
   src/bdh_build.cpp
   src/cauchy.cpp
   src/import_folder.cpp

@@ -14,6 +14,8 @@ inline constexpr std::uint64_t kMaxImageFileBytes = 64ull << 20;
 inline constexpr int kMaxImageSide = 8192;
 /// Largest decoded image, RGBA8 bytes (a 8192x8192 image is 256 MiB; we allow 128 MiB).
 inline constexpr std::uint64_t kMaxDecodedImageBytes = 128ull << 20;
+/// Largest accepted editor recovery file (the project plus its unsaved masks, base64 PNGs).
+inline constexpr std::uint64_t kMaxRecoveryFileBytes = 1ull << 30;
 /// Deepest JSON nesting accepted (objects and arrays).
 inline constexpr int kMaxJsonDepth = 64;
 /// Counts in a project.

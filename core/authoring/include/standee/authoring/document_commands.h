@@ -1,0 +1,94 @@
+// The commands of the editor (style.md §2): every change of an EditDocument is one of these.
+// One general mechanism for the project data (before/after snapshots: parameters, λ, draw
+// order, overrides, pins, absence...) and one for mask pixels (a rectangle before/after).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "standee/authoring/edit_document.h"
+#include "standee/runtime/image.h"
+
+namespace standee::authoring {
+
+/// A change of the project data. Successive changes with the same non-empty merge key merge
+/// into one step (typing digits into one field, nudging one value with the keyboard).
+class EditProject final : public Command {
+ public:
+  EditProject(std::string label, Project before, Project after, std::string mergeKey = {});
+  [[nodiscard]] std::string label() const override { return label_; }
+  void apply(EditDocument& document) override;
+  void revert(EditDocument& document) override;
+  bool mergeWith(const Command& next) override;
+
+ private:
+  std::string label_, mergeKey_;
+  Project before_, after_;
+};
+
+/// Runs `change` on a copy of the project and applies the result as one step; does nothing
+/// (returns false) when the copy is unchanged or `change` returns false.
+bool editProject(EditDocument& document, std::string label, const std::function<bool(Project&)>& change,
+                 std::string mergeKey = {});
+
+/// Pixels of one joint mask inside `rect`, before and after a stroke or a fill, plus the
+/// project data before and after (a first stroke creates the mask's file entry; painting over
+/// a proposal accepts it). `created`: the mask did not exist before the stroke.
+class PaintMask final : public Command {
+ public:
+  struct Pixels {
+    PixelRect rect;
+    Image before, after;  ///< rect-sized crops
+  };
+  PaintMask(std::string label, std::size_t part, View view, int slot, bool created, Pixels pixels,
+            Project projectBefore, Project projectAfter);
+  [[nodiscard]] std::string label() const override { return label_; }
+  void apply(EditDocument& document) override;
+  void revert(EditDocument& document) override;
+
+ private:
+  void put(EditDocument& document, const Image& crop, bool afterState);
+  std::string label_;
+  std::size_t part_;
+  View view_;
+  int slot_;
+  bool created_;
+  Pixels pixels_;
+  Project projectBefore_, projectAfter_;
+};
+
+/// A gesture on a mask in progress (a brush stroke from press to release): edits a working copy,
+/// then commit() turns what changed into one PaintMask step. The mask is created (drawing-sized,
+/// empty) when the slot has none.
+class MaskStroke {
+ public:
+  MaskStroke(const EditDocument& document, std::size_t part, View view, int slot);
+  /// Paints a round dab at drawing pixel (x, y): `radius` in pixels, `hardness` in [0, 1] (the
+  /// share of the radius at full strength), erase or paint. Returns false outside the drawing.
+  bool dab(double x, double y, double radius, double hardness, bool erase);
+  /// Dabs along the segment from the last dab, spaced a quarter of the radius apart.
+  void line(double x, double y, double radius, double hardness, bool erase);
+  /// Flood fill from (x, y) of the region of the drawing's opaque pixels connected to it
+  /// (alpha > 0), or clears it with `erase`.
+  bool fill(int x, int y, bool erase);
+  /// The working mask, to preview the stroke before it is committed.
+  [[nodiscard]] const Image& mask() const { return working_; }
+  [[nodiscard]] bool changed() const { return !dirty_.empty(); }
+  /// Applies the stroke as one step (nothing when no pixel changed). Returns whether it did.
+  bool commit(EditDocument& document, const std::string& label);
+
+ private:
+  void touch(int x, int y);
+  std::size_t part_;
+  View view_;
+  int slot_;
+  bool created_;
+  Image original_, working_;
+  const Image* drawing_ = nullptr;
+  PixelRect dirty_;
+  std::optional<std::array<double, 2>> last_;
+};
+
+}  // namespace standee::authoring

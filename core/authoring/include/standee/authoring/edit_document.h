@@ -1,0 +1,93 @@
+// The project being edited: its data, its decoded images, its history, saving and recovery.
+// The editor's panels read it and change it only through commands (document_commands.h).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "standee/authoring/history.h"
+#include "standee/runtime/expected.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/project.h"
+
+namespace standee::authoring {
+
+/// The images of one part in one view.
+struct PartViewImages {
+  std::optional<Image> drawing;                    ///< nullopt: absent, or failed (see error).
+  std::array<std::optional<Image>, 2> jointMasks;  ///< [0] toward k-1, [1] toward k+1; nullopt: not painted.
+  std::array<std::uint64_t, 2> maskRevision{};     ///< Bumped on every change (textures, saving).
+  std::string error;                               ///< Why a file of this part-view failed to load.
+};
+
+class EditDocument {
+ public:
+  /// An empty, untitled project.
+  EditDocument();
+  /// Loads the project JSON (fatal errors returned) and every image it refers to (per-file
+  /// problems collected in problems() so the rest stays usable).
+  static Expected<EditDocument> load(const std::filesystem::path& path);
+
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }  ///< Empty: untitled.
+  [[nodiscard]] const Project& project() const { return project_; }
+  [[nodiscard]] const PartViewImages& images(std::size_t part, View view) const { return images_[slot(part, view)]; }
+  [[nodiscard]] const std::vector<Error>& problems() const { return problems_; }
+  [[nodiscard]] const std::vector<Warning>& warnings() const { return warnings_; }
+
+  // ---- Changes: through commands only ------------------------------------------------------
+  void apply(std::unique_ptr<Command> command) { history_.apply(*this, std::move(command)); }
+  bool undo() { return history_.undo(*this); }
+  bool redo() { return history_.redo(*this); }
+  [[nodiscard]] History& history() { return history_; }
+  [[nodiscard]] const History& history() const { return history_; }
+  /// Unsaved changes: the content differs from what was loaded or last saved.
+  [[nodiscard]] bool dirty() const { return history_.version() != savedVersion_; }
+  /// Bumped on every change of the project data (not the masks): preview parameters, rebuilds.
+  [[nodiscard]] std::uint64_t projectRevision() const { return projectRevision_; }
+
+  // ---- Files ---------------------------------------------------------------------------------
+  /// Writes the changed masks, then the project (atomically, with backups). To a new folder
+  /// (Save As), the drawings are copied too; an existing different file there is refused.
+  Status save();
+  Status saveAs(const std::filesystem::path& path);
+  /// The recovery file of this document: `<project>.recovery.json`, or for an untitled one
+  /// `untitled.recovery.json` in `fallbackFolder`.
+  [[nodiscard]] std::filesystem::path recoveryPath(const std::filesystem::path& fallbackFolder) const;
+  /// Writes the whole unsaved state (project and every painted mask) to one file, atomically.
+  Status writeRecovery(const std::filesystem::path& file) const;
+  /// The document as a recovery file left it: the project file's images with the recovered
+  /// project and masks on top, dirty. The recovery file names its project.
+  static Expected<EditDocument> loadRecovery(const std::filesystem::path& file);
+
+  // ---- For commands --------------------------------------------------------------------------
+  Project& mutableProject() {
+    ++projectRevision_;
+    return project_;
+  }
+  /// Replaces a mask (nullopt removes it); bumps its revision.
+  void setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask);
+  PartViewImages& mutableImages(std::size_t part, View view) { return images_[slot(part, view)]; }
+
+ private:
+  static std::size_t slot(std::size_t part, View view) {
+    return part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+  }
+  void resizeImages();
+  Status writeTo(const std::filesystem::path& path, bool copyDrawings);
+
+  std::filesystem::path path_;
+  Project project_;
+  std::vector<PartViewImages> images_;
+  std::vector<std::array<std::uint64_t, 2>> savedMaskRevision_;
+  std::vector<Error> problems_;
+  std::vector<Warning> warnings_;
+  History history_;
+  std::uint64_t savedVersion_ = 0;
+  std::uint64_t projectRevision_ = 0;
+};
+
+}  // namespace standee::authoring

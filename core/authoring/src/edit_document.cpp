@@ -1,0 +1,290 @@
+#include "standee/authoring/edit_document.h"
+
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "standee/authoring/atomic_file.h"
+#include "standee/authoring/project_files.h"
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/limits.h"
+#include "standee/runtime/project_json.h"
+
+namespace standee::authoring {
+namespace {
+
+constexpr const char* kRecoveryFormat = "standee-recovery";
+constexpr int kRecoveryVersion = 1;
+
+// A counter shared by every document: a revision number is never reused, even after undo.
+std::uint64_t nextRevision() {
+  static std::uint64_t counter = 0;
+  return ++counter;
+}
+
+constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+std::string base64Encode(const std::vector<std::uint8_t>& bytes) {
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t a = bytes[i];
+    const std::uint32_t b = i + 1 < bytes.size() ? bytes[i + 1] : 0;
+    const std::uint32_t c = i + 2 < bytes.size() ? bytes[i + 2] : 0;
+    const std::uint32_t triple = (a << 16) | (b << 8) | c;
+    out += kBase64[(triple >> 18) & 63];
+    out += kBase64[(triple >> 12) & 63];
+    out += i + 1 < bytes.size() ? kBase64[(triple >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kBase64[triple & 63] : '=';
+  }
+  return out;
+}
+
+std::optional<std::vector<std::uint8_t>> base64Decode(std::string_view text) {
+  if (text.size() % 4 != 0) return std::nullopt;
+  std::vector<std::uint8_t> out;
+  out.reserve(text.size() / 4 * 3);
+  auto value = [](char ch) -> int {
+    if (ch >= 'A' && ch <= 'Z') return ch - 'A';
+    if (ch >= 'a' && ch <= 'z') return ch - 'a' + 26;
+    if (ch >= '0' && ch <= '9') return ch - '0' + 52;
+    if (ch == '+') return 62;
+    if (ch == '/') return 63;
+    return -1;
+  };
+  for (std::size_t i = 0; i < text.size(); i += 4) {
+    int v[4];
+    int padding = 0;
+    for (int k = 0; k < 4; ++k) {
+      const char ch = text[i + static_cast<std::size_t>(k)];
+      if (ch == '=' && i + 4 == text.size() && k >= 2) {
+        v[k] = 0;
+        ++padding;
+      } else if (padding > 0 || (v[k] = value(ch)) < 0) {
+        return std::nullopt;
+      }
+    }
+    const std::uint32_t triple = (static_cast<std::uint32_t>(v[0]) << 18) | (static_cast<std::uint32_t>(v[1]) << 12) |
+                                 (static_cast<std::uint32_t>(v[2]) << 6) | static_cast<std::uint32_t>(v[3]);
+    out.push_back(static_cast<std::uint8_t>(triple >> 16));
+    if (padding < 2) out.push_back(static_cast<std::uint8_t>((triple >> 8) & 255));
+    if (padding < 1) out.push_back(static_cast<std::uint8_t>(triple & 255));
+  }
+  return out;
+}
+
+bool sameFolder(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  const auto fa = std::filesystem::weakly_canonical(a.parent_path().empty() ? "." : a.parent_path(), ec);
+  const auto fb = std::filesystem::weakly_canonical(b.parent_path().empty() ? "." : b.parent_path(), ec);
+  return fa == fb;
+}
+
+}  // namespace
+
+EditDocument::EditDocument() {
+  project_.name = "untitled";
+  project_.canvasWidth = 512;
+  project_.canvasHeight = 768;
+  project_.anchor = {256, 740};
+}
+
+void EditDocument::resizeImages() {
+  images_.resize(project_.parts.size() * kViewCount);
+  savedMaskRevision_.resize(images_.size());
+}
+
+Expected<EditDocument> EditDocument::load(const std::filesystem::path& path) {
+  auto loaded = loadProject(path);
+  if (!loaded) return loaded.error();
+  EditDocument document;
+  document.path_ = path;
+  document.project_ = std::move(loaded->project);
+  document.warnings_ = std::move(loaded->warnings);
+  document.resizeImages();
+  const std::filesystem::path folder = path.parent_path();
+  for (std::size_t index = 0; index < document.project_.parts.size(); ++index) {
+    for (View view : kAllViews) {
+      const PartView& pv = document.project_.parts[index].view(view);
+      PartViewImages& files = document.images_[slot(index, view)];
+      if (pv.absent) continue;
+      auto drawing = loadPng(folder / pv.drawing);
+      if (!drawing) {
+        files.error = drawing.error().message();
+        document.problems_.push_back(drawing.error());
+        continue;
+      }
+      files.drawing = std::move(*drawing);
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (pv.jointMasks[s].empty()) continue;
+        auto mask = loadPng(folder / pv.jointMasks[s]);
+        if (!mask) {
+          files.error = mask.error().message();
+          document.problems_.push_back(mask.error());
+          continue;
+        }
+        files.jointMasks[s] = std::move(*mask);
+        files.maskRevision[s] = nextRevision();
+      }
+      document.savedMaskRevision_[slot(index, view)] = files.maskRevision;
+    }
+  }
+  return document;
+}
+
+void EditDocument::setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask) {
+  PartViewImages& files = images_[slot(part, view)];
+  files.jointMasks[static_cast<std::size_t>(slotIndex)] = std::move(mask);
+  files.maskRevision[static_cast<std::size_t>(slotIndex)] = nextRevision();
+}
+
+Status EditDocument::save() {
+  if (path_.empty()) return Error{"", "save", "the project has no file yet: use Save As"};
+  return writeTo(path_, false);
+}
+
+Status EditDocument::saveAs(const std::filesystem::path& path) {
+  const bool newFolder = path_.empty() || !sameFolder(path_, path);
+  return writeTo(path, newFolder);
+}
+
+Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) {
+  const std::filesystem::path folder = path.parent_path();
+  const std::filesystem::path oldFolder = path_.parent_path();
+  std::error_code ec;
+  if (!folder.empty()) std::filesystem::create_directories(folder, ec);
+  if (ec) return Error{displayPath(folder), "", "cannot create folder: " + ec.message()};
+  // Drawings first (Save As to a new folder), then masks, then the project that refers to them:
+  // a crash in between leaves the old project pointing at complete files.
+  if (copyFiles && !path_.empty()) {
+    for (const Part& part : project_.parts) {
+      for (const PartView& pv : part.views) {
+        if (pv.absent || pv.drawing.empty()) continue;
+        auto bytes = readFileBytes(oldFolder / pv.drawing, limits::kMaxImageFileBytes);
+        if (!bytes) return bytes.error();
+        const auto target = folder / pv.drawing;
+        if (std::filesystem::exists(target)) {
+          auto existing = readFileBytes(target, limits::kMaxImageFileBytes);
+          if (existing && *existing == *bytes) continue;
+          return Error{displayPath(target), "", "a different file is already there; choose an empty folder"};
+        }
+        std::filesystem::create_directories(target.parent_path(), ec);
+        if (Status s = writeFileAtomic(target, *bytes); !s) return s;
+      }
+    }
+  }
+  for (std::size_t p = 0; p < project_.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project_.parts[p].view(view);
+      const PartViewImages& files = images_[slot(p, view)];
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (pv.absent || pv.jointMasks[s].empty() || !files.jointMasks[s]) continue;
+        if (!copyFiles && files.maskRevision[s] == savedMaskRevision_[slot(p, view)][s]) continue;
+        const auto target = folder / pv.jointMasks[s];
+        std::filesystem::create_directories(target.parent_path(), ec);
+        if (Status st = writeFileAtomic(target, encodePng(*files.jointMasks[s]), {kProjectBackups}); !st) return st;
+      }
+    }
+  }
+  if (Status s = saveProject(path, project_); !s) return s;
+  path_ = path;
+  savedVersion_ = history_.version();
+  for (std::size_t i = 0; i < images_.size(); ++i) savedMaskRevision_[i] = images_[i].maskRevision;
+  return Done{};
+}
+
+std::filesystem::path EditDocument::recoveryPath(const std::filesystem::path& fallbackFolder) const {
+  if (path_.empty()) return fallbackFolder / "untitled.recovery.json";
+  auto file = path_;
+  file += ".recovery.json";
+  return file;
+}
+
+Status EditDocument::writeRecovery(const std::filesystem::path& file) const {
+  nlohmann::json root;
+  root["format"] = {{"name", kRecoveryFormat}, {"version", kRecoveryVersion}};
+  std::error_code ec;
+  root["projectFile"] = path_.empty() ? std::string() : std::filesystem::absolute(path_, ec).string();
+  root["project"] = projectToJson(project_);
+  nlohmann::json masks = nlohmann::json::array();
+  for (std::size_t p = 0; p < project_.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartViewImages& files = images_[slot(p, view)];
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (!files.jointMasks[s] || files.maskRevision[s] == savedMaskRevision_[slot(p, view)][s]) continue;
+        masks.push_back({{"part", project_.parts[p].name},
+                         {"view", viewName(view)},
+                         {"slot", s},
+                         {"png", base64Encode(encodePng(*files.jointMasks[s]))}});
+      }
+    }
+  }
+  root["masks"] = std::move(masks);
+  std::filesystem::create_directories(file.parent_path(), ec);
+  return writeFileAtomic(file, root.dump() + "\n");
+}
+
+Expected<EditDocument> EditDocument::loadRecovery(const std::filesystem::path& file) {
+  const std::string name = displayPath(file);
+  auto text = readFileText(file, limits::kMaxRecoveryFileBytes);
+  if (!text) return text.error();
+  nlohmann::json root = nlohmann::json::parse(*text, nullptr, false);
+  if (root.is_discarded() || !root.is_object()) return Error{name, "", "not a recovery file (malformed JSON)"};
+  const auto& format = root.value("format", nlohmann::json::object());
+  if (format.value("name", "") != kRecoveryFormat) return Error{name, "/format", "not a Standee recovery file"};
+  if (format.value("version", 0) > kRecoveryVersion)
+    return Error{name, "/format/version", "written by a newer Standee; update to restore it"};
+  if (!root.contains("project") || !root["project"].is_string() || !root.contains("masks") || !root["masks"].is_array())
+    return Error{name, "", "the recovery file is incomplete"};
+  const std::string projectFile = root.value("projectFile", "");
+  // The images on disk first (the recovered project may refer to masks it painted).
+  EditDocument document;
+  if (!projectFile.empty() && std::filesystem::exists(projectFile)) {
+    auto onDisk = load(projectFile);
+    if (onDisk) document = std::move(*onDisk);
+  }
+  auto recovered = parseProject(root["project"].get<std::string>(), name);
+  if (!recovered) return recovered.error();
+  EditDocument out;
+  out.path_ = projectFile;
+  out.project_ = std::move(recovered->project);
+  out.resizeImages();
+  const std::filesystem::path folder = std::filesystem::path(projectFile).parent_path();
+  for (std::size_t p = 0; p < out.project_.parts.size(); ++p) {
+    const Part& part = out.project_.parts[p];
+    const Part* before = document.project_.findPart(part.name);
+    const auto beforeIndex = before ? static_cast<std::size_t>(before - document.project_.parts.data()) : 0;
+    for (View view : kAllViews) {
+      const PartView& pv = part.view(view);
+      PartViewImages& files = out.images_[slot(p, view)];
+      if (pv.absent) continue;
+      if (before && before->view(view).drawing == pv.drawing && !before->view(view).absent) {
+        files = document.images_[slot(beforeIndex, view)];
+      } else if (!projectFile.empty()) {
+        auto drawing = loadPng(folder / pv.drawing);
+        if (drawing)
+          files.drawing = std::move(*drawing);
+        else
+          out.problems_.push_back(drawing.error());
+      }
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (pv.jointMasks[s].empty()) files.jointMasks[s].reset();
+      }
+    }
+  }
+  for (const auto& entry : root["masks"]) {
+    const Part* part = entry.is_object() ? out.project_.findPart(entry.value("part", "")) : nullptr;
+    const auto view = entry.is_object() ? viewFromName(entry.value("view", "")) : std::nullopt;
+    const int s = entry.is_object() ? entry.value("slot", -1) : -1;
+    const auto bytes = entry.is_object() ? base64Decode(entry.value("png", "")) : std::nullopt;
+    if (!part || !view || (s != 0 && s != 1) || !bytes) return Error{name, "/masks", "a mask entry is malformed"};
+    auto mask = decodePng(*bytes, name);
+    if (!mask) return mask.error();
+    const auto p = static_cast<std::size_t>(part - out.project_.parts.data());
+    out.setMask(p, *view, s, std::move(*mask));
+  }
+  // Nothing of this is saved: the masks' saved revisions stay 0 and the version differs.
+  out.savedVersion_ = ~std::uint64_t{0};
+  return out;
+}
+
+}  // namespace standee::authoring
