@@ -20,10 +20,13 @@ target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL
 add_library(standee_ui STATIC
   src/build_job.cpp
   src/editor.cpp
-  src/document.cpp
+  src/recent_files.cpp
+  src/textures.cpp
   src/panels/coverage_panel.cpp
   src/panels/canvas_panel.cpp
+  src/panels/inspector_panel.cpp
+  src/panels/orbit_bar.cpp
   src/panels/preview_panel.cpp
-  src/panels/orbit_bar.cpp)
+  src/panels/problems_panel.cpp)
 target_include_directories(standee_ui PUBLIC include PRIVATE src)
 target_link_libraries(standee_ui PUBLIC standee_authoring standee_render standee_imgui_backends PRIVATE standee_options)

@@ -210,10 +210,11 @@ TEST(Cli, BuildWritesEveryTransitionAndReusesThemNextTime) {
                 .exitCode,
             0);
   EXPECT_EQ(standee::loadPng(dir / "half.png")->width, 240);
-  const auto perspective =
-      cli("render " + test::quoted(dir / "small.json") + " --azimuth 30 -o " + test::quoted(dir / "p.png"));
+  // The perspective render needs a display (the GUI test renders it under xvfb-run).
+  const auto perspective = test::run("env -u DISPLAY " + kCli + " render " + test::quoted(dir / "small.json") +
+                                     " --azimuth 30 -o " + test::quoted(dir / "p.png"));
   EXPECT_NE(perspective.exitCode, 0);
-  EXPECT_TRUE(contains(perspective.output, "--ortho")) << perspective.output;
+  EXPECT_TRUE(contains(perspective.output, "xvfb-run")) << perspective.output;
   // The report never overwrites the project.
   EXPECT_NE(cli("build " + test::quoted(dir / "small.json") + " --report " + test::quoted(dir / "small.json")).exitCode,
             0);

@@ -69,6 +69,7 @@ bool near(int r, int g, int b, int R, int G, int B, int tolerance) {
 bool rightArmRed(int r, int g, int b) { return r > 90 && r > 1.8 * g && r > 1.8 * b; }
 bool leftArmBlue(int r, int g, int b) { return b > 90 && b > 1.8 * r && b > 1.4 * g; }
 bool torsoTeal(int r, int g, int b) { return g > 60 && g > 2.2 * r && std::abs(g - b) < 0.35 * g; }
+bool jointRed(int r, int g, int b) { return r > 170 && g < 150 && b < 150 && r > g + 60; }
 bool sky(int r, int g, int b) { return near(r, g, b, 140, 173, 209, 12); }
 
 TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
@@ -77,23 +78,24 @@ TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   const Image shot = screenshotOf(kEditor, sample + " --size 1280x720 --select torso/front --frames 4", dir);
   ASSERT_EQ(shot.width, 1280);
   ASSERT_EQ(shot.height, 720);
-  const Region coverage{0, 20, 420, 620}, canvas{430, 60, 840, 610}, preview{850, 60, 1280, 610};
+  const Region coverage{0, 20, 420, 320}, canvas{430, 60, 860, 610}, preview{875, 90, 1275, 445};
   // Coverage matrix: green cells (drawn, both joints painted) and grey ones (absent views).
   const long long green =
       countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 56, 140, 77, 30); });
   const long long grey = countPixels(shot, coverage, [](int r, int g, int b) { return near(r, g, b, 77, 77, 82, 10); });
-  EXPECT_GT(green, 20000) << "coverage matrix cells";
+  EXPECT_GT(green, 10000) << "coverage matrix cells";
   EXPECT_GT(grey, 1000) << "absent cells";
-  // Canvas: the selected torso drawing, teal stripes.
-  EXPECT_GT(countPixels(shot, canvas, torsoTeal), 20000) << "torso drawing in the canvas";
+  // Canvas: the torso drawings of the pair (teal stripes) under their joint masks (red).
+  EXPECT_GT(countPixels(shot, canvas, torsoTeal), 2000) << "torso drawings in the canvas";
+  EXPECT_GT(countPixels(shot, canvas, jointRed), 20000) << "joint overlays in the canvas";
   // Preview: sky, ground and the character standing in it.
   EXPECT_GT(countPixels(shot, preview, sky), 20000) << "sky in the 3D preview";
-  EXPECT_GT(countPixels(shot, preview, torsoTeal), 1500) << "character in the 3D preview";
+  EXPECT_GT(countPixels(shot, preview, torsoTeal), 800) << "character in the 3D preview";
   // Once built (--wait-build), the preview runs the rig: mid-transition the character is whole and
   // the build wrote its folder beside the project.
   const Image built = screenshotOf(kEditor, sample + " --size 1280x720 --azimuth 22.5 --wait-build --frames 3", dir);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "mannequin.build" / "index.json"));
-  EXPECT_GT(countPixels(built, preview, torsoTeal), 1500) << "character in the 3D preview, mid-transition";
+  EXPECT_GT(countPixels(built, preview, torsoTeal), 800) << "character in the 3D preview, mid-transition";
   EXPECT_GT(countPixels(built, preview, sky), 20000);
 }
 

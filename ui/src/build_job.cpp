@@ -77,6 +77,38 @@ bool BuildJob::poll() {
   return true;
 }
 
+namespace {
+
+/// The project with every rig parameter taken from `parameters` (same parts assumed).
+Project withRigParameters(Project structure, const Project& parameters) {
+  structure.settings = parameters.settings;
+  structure.depthUnitPx = parameters.depthUnitPx;
+  structure.lambdaZeroPart = parameters.lambdaZeroPart;
+  for (std::size_t p = 0; p < structure.parts.size() && p < parameters.parts.size(); ++p) {
+    structure.parts[p].overrides = parameters.parts[p].overrides;
+    for (std::size_t v = 0; v < structure.parts[p].views.size(); ++v) {
+      PartView& pv = structure.parts[p].views[v];
+      const PartView& from = parameters.parts[p].views[v];
+      pv.lambda = from.lambda;
+      pv.lambdaOverride = from.lambdaOverride;
+      pv.drawOrder = from.drawOrder;
+      pv.drawOrderOverride = from.drawOrderOverride;
+      pv.jointMaskProposed = from.jointMaskProposed;
+    }
+  }
+  return structure;
+}
+
+}  // namespace
+
+bool BuildJob::syncRigParameters(const Project& project) {
+  if (!character_) return false;
+  if (character_->project.parts.size() != project.parts.size()) return false;
+  if (withRigParameters(project, character_->project) != character_->project) return false;
+  character_->project = withRigParameters(character_->project, project);
+  return true;
+}
+
 void BuildJob::wait() {
   if (worker_.joinable()) {
     while (!finished_) std::this_thread::yield();

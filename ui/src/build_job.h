@@ -37,6 +37,12 @@ class BuildJob {
   /// Blocks until the worker has finished, then poll()s.
   void wait();
 
+  /// Copies what the rig reads every frame and needs no rebuild (ζ, ξ, δ, D, λ, draw order,
+  /// overrides) from `project` into the built character, so the preview follows edits at once.
+  /// Returns false when anything else differs (drawings, masks, pins, absence): then the
+  /// built character is stale until the next build.
+  bool syncRigParameters(const Project& project);
+
   [[nodiscard]] const CharacterAsset* character() const { return character_.get(); }
   [[nodiscard]] CharacterInstance* instance() { return instance_.get(); }
   /// Why there is no character (not built yet, the build failed or was cancelled), else empty.

@@ -6,105 +6,496 @@
 #include <imgui_impl_opengl3.h>
 
 #include <cstring>
+#include <functional>
 
-#include "document.h"
 #include "editor_state.h"
+#include "recent_files.h"
+#include "standee/authoring/atomic_file.h"
+#include "standee/authoring/mesh_build.h"
+#include "standee/authoring/package_export.h"
 #include "standee/render/gl.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/runtime/file_io.h"
+#include "standee/runtime/package.h"
 
 namespace standee::ui {
+namespace {
+
+enum class PathDialog { None, Open, SaveAs, Export };
+
+/// What to do once the artist has answered "save changes?".
+enum class Pending { None, Quit, New, Open };
+
+std::string fileLabel(const authoring::EditDocument& document) {
+  return document.path().empty() ? std::string("untitled") : document.path().filename().string();
+}
+
+}  // namespace
 
 struct Editor::Impl {
   render::Window* window = nullptr;
+  EditorOptions options;
   std::unique_ptr<render::SceneRenderer> renderer;
   render::RenderTarget previewTarget;
-  std::optional<Document> document;
+  std::unique_ptr<authoring::EditDocument> document;
   DocumentTextures textures;
   EditorState state;
   std::vector<DrawItem> drawList;
   BuildJob build;
-  std::string openError;  // shown in a modal until dismissed
-  char openPath[1024] = {};
-  bool showOpenDialog = false;
-  bool quit = false;
-  double lastTime = 0;
+  std::optional<authoring::AutoLambda> autoLambda;
+  std::vector<Problem> loadProblems, buildProblems, otherProblems, problems;
+  EditorActions actions;
 
-  void uploadTextures() {
-    textures = {};
-    if (!document) return;
-    const std::size_t count = document->files.size();
-    textures.drawings.resize(count);
-    textures.masksPrevious.resize(count);
-    textures.masksNext.resize(count);
-    textures.drawingSizes.assign(count, {0, 0});
-    for (std::size_t i = 0; i < count; ++i) {
-      const DrawingFiles& files = document->files[i];
-      if (files.drawing) {
-        textures.drawings[i] = render::Texture(*files.drawing);
-        textures.drawingSizes[i] = {files.drawing->width, files.drawing->height};
-      }
-      if (files.jointMasks[0]) textures.masksPrevious[i] = render::Texture(*files.jointMasks[0]);
-      if (files.jointMasks[1]) textures.masksNext[i] = render::Texture(*files.jointMasks[1]);
+  // Dialogs.
+  PathDialog pathDialog = PathDialog::None;
+  bool openPathPopup = false;
+  char pathBuffer[1024] = {};
+  std::string message;  // shown in a modal until dismissed
+  std::string messageTitle;
+  Pending pending = Pending::None;
+  std::filesystem::path pendingPath;
+  bool openConfirm = false;
+  std::filesystem::path recoveryOffer;
+  bool showHelp = false;
+  bool quit = false;
+
+  // Bookkeeping.
+  double lastTime = 0;
+  double lastAutosave = 0;
+  std::uint64_t autosavedVersion = 0;
+  std::uint64_t syncedRevision = ~std::uint64_t{0};
+  bool builtIsStale = false;  // edits the preview cannot show until they are saved and built
+  std::string title;
+
+  // ---- Documents -------------------------------------------------------------------------------
+
+  std::filesystem::path recoveryFile() const { return document->recoveryPath(stateFolder()); }
+
+  void adopt(std::unique_ptr<authoring::EditDocument> next) {
+    build.stop();
+    textures.clear();
+    document = std::move(next);
+    state.selectedPart = 0;
+    autoLambda.reset();
+    syncedRevision = ~std::uint64_t{0};
+    autosavedVersion = document->history().version();
+    builtIsStale = false;
+    loadProblems.clear();
+    for (const Error& e : document->problems()) loadProblems.push_back({"load", e.message(), -1, std::nullopt});
+    for (const Warning& w : document->warnings())
+      loadProblems.push_back({"load", "warning: " + w.message(), -1, std::nullopt});
+    buildProblems.clear();
+    textures.sync(*document);
+    if (!document->path().empty()) build.start(document->project(), document->path());
+  }
+
+  Status openNow(const std::filesystem::path& path) {
+    auto loaded = authoring::EditDocument::load(path);
+    if (!loaded) {
+      showMessage("Cannot open project", loaded.error().message());
+      return loaded.error();
     }
+    adopt(std::make_unique<authoring::EditDocument>(std::move(*loaded)));
+    rememberRecentFile(path);
+    std::snprintf(pathBuffer, sizeof pathBuffer, "%s", path.c_str());
+    if (std::filesystem::exists(recoveryFile())) recoveryOffer = recoveryFile();
+    return Done{};
+  }
+
+  void newNow() {
+    adopt(std::make_unique<authoring::EditDocument>());
+    if (std::filesystem::exists(recoveryFile())) recoveryOffer = recoveryFile();
+  }
+
+  /// Runs `action` now, or after asking to save when the document has unsaved changes.
+  void guarded(Pending action, const std::filesystem::path& path = {}) {
+    if (document && document->dirty()) {
+      pending = action;
+      pendingPath = path;
+      openConfirm = true;
+      return;
+    }
+    runPending(action, path);
+  }
+
+  void runPending(Pending action, const std::filesystem::path& path) {
+    if (document && !document->dirty()) removeRecovery();
+    switch (action) {
+      case Pending::Quit:
+        quit = true;
+        break;
+      case Pending::New:
+        newNow();
+        break;
+      case Pending::Open:
+        (void)openNow(path);
+        break;
+      case Pending::None:
+        break;
+    }
+  }
+
+  void removeRecovery() {
+    if (!document) return;
+    std::error_code ec;
+    std::filesystem::remove(recoveryFile(), ec);
+  }
+
+  bool saveTo(const std::optional<std::filesystem::path>& as) {
+    if (!document) return false;
+    if (!as && document->path().empty()) {
+      askPath(PathDialog::SaveAs);
+      return false;
+    }
+    const auto oldRecovery = recoveryFile();
+    const Status saved = as ? document->saveAs(*as) : document->save();
+    if (!saved) {
+      showMessage("Cannot save", saved.error().message() + "\n\nNothing was lost: the document is still open.");
+      return false;
+    }
+    std::error_code ec;
+    std::filesystem::remove(oldRecovery, ec);
+    removeRecovery();
+    rememberRecentFile(document->path());
+    autosavedVersion = document->history().version();
+    // The saved files are what the build reads: rebuild when the preview is behind.
+    if (builtIsStale || !build.character() || as) {
+      builtIsStale = false;
+      build.start(document->project(), document->path());
+    }
+    return true;
+  }
+
+  void exportTo(const std::filesystem::path& target) {
+    if (!document || document->path().empty() || document->dirty()) {
+      showMessage("Cannot export", "Save the project first: the package is made from the saved and built files.");
+      return;
+    }
+    auto bytes = authoring::exportPackage(document->path());
+    if (!bytes) {
+      showMessage("Cannot export", bytes.error().message());
+      return;
+    }
+    if (Status s = authoring::writeFileAtomic(target, *bytes); !s) {
+      showMessage("Cannot export", s.error().message());
+      return;
+    }
+    // Validation: the package must load the way an engine loads it.
+    auto loaded = loadCharacter(target);
+    if (!loaded) {
+      showMessage("Export check failed", loaded.error().message());
+      return;
+    }
+    int morphs = 0, fades = 0, crossFades = 0;
+    for (const auto& t : loaded->transitions) {
+      morphs += t.kind == TransitionKind::Morph;
+      crossFades += t.kind == TransitionKind::CrossFade;
+      fades += t.kind == TransitionKind::FadeIn || t.kind == TransitionKind::FadeOut;
+    }
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s\n%.1f MB, %zu parts; it loads back as an engine loads it.\n"
+                  "Transitions: %d morphs, %d fades, %d cross-fades (cross-fades are transitions that could\n"
+                  "not be certified; the problems panel lists them).",
+                  displayPath(target).c_str(), static_cast<double>(bytes->size()) / 1e6, loaded->project.parts.size(),
+                  morphs, fades, crossFades);
+    showMessage("Exported", line);
+  }
+
+  void showMessage(std::string titleText, std::string text) {
+    messageTitle = std::move(titleText);
+    message = std::move(text);
+  }
+
+  void askPath(PathDialog kind) {
+    pathDialog = kind;
+    openPathPopup = true;
+    if (kind == PathDialog::Export && document && !document->path().empty()) {
+      auto target = document->path();
+      target.replace_extension(".stdpkg");
+      std::snprintf(pathBuffer, sizeof pathBuffer, "%s", target.c_str());
+    }
+  }
+
+  // ---- Per frame -------------------------------------------------------------------------------
+
+  void afterEdits() {
+    if (!document) return;
+    const bool masksChanged = textures.sync(*document), projectChanged = syncedRevision != document->projectRevision();
+    if (projectChanged || masksChanged) {
+      syncedRevision = document->projectRevision();
+      if (masksChanged || !build.syncRigParameters(document->project())) builtIsStale = build.character() != nullptr;
+    }
+  }
+
+  void autosave(double now) {
+    if (!document || !document->dirty() || document->history().version() == autosavedVersion) return;
+    if (now - lastAutosave < options.autosaveSeconds) return;
+    lastAutosave = now;
+    autosavedVersion = document->history().version();
+    if (Status s = document->writeRecovery(recoveryFile()); !s)
+      otherProblems.push_back({"autosave", "autosave failed: " + s.error().message(), -1, std::nullopt});
+  }
+
+  void updateTitle() {
+    std::string next = "Standee";
+    if (document) next = fileLabel(*document) + (document->dirty() ? " *" : "") + " - Standee";
+    if (next != title) {
+      title = next;
+      glfwSetWindowTitle(window->handle(), title.c_str());
+    }
+  }
+
+  void collectProblems() {
+    buildProblems.clear();
+    if (document && !build.running() && !build.problem().empty() && build.problem() != "not built yet")
+      buildProblems.push_back({"build", build.problem(), -1, std::nullopt});
+    if (const auto* character = build.character(); character && document) {
+      for (std::size_t i = 0; i < character->transitions.size(); ++i) {
+        const auto& t = character->transitions[i];
+        if (t.kind != TransitionKind::CrossFade) continue;
+        const int part = static_cast<int>(i / kViewCount);
+        const View from = viewAt(static_cast<int>(i % kViewCount));
+        const std::string name = static_cast<std::size_t>(part) < character->project.parts.size()
+                                     ? character->project.parts[part].name
+                                     : "?";
+        buildProblems.push_back(
+            {"build",
+             name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from))) +
+                 ": no certified morph, shown as a cross-fade" + (t.reason.empty() ? "" : " (" + t.reason + ")"),
+             part, from});
+      }
+    }
+    problems.clear();
+    for (const auto* list : {&loadProblems, &buildProblems, &otherProblems})
+      problems.insert(problems.end(), list->begin(), list->end());
   }
 
   void drawMenuBar() {
     if (!ImGui::BeginMainMenuBar()) return;
     if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("Open...", "Ctrl+O")) showOpenDialog = true;
+      if (ImGui::MenuItem("New", "Ctrl+N")) actions.newProject();
+      if (ImGui::MenuItem("Open...", "Ctrl+O")) actions.open();
+      if (ImGui::BeginMenu("Open Recent")) {
+        const auto recent = loadRecentFiles();
+        if (recent.empty()) ImGui::TextDisabled("(none)");
+        for (const auto& path : recent) {
+          if (ImGui::MenuItem(path.c_str())) guarded(Pending::Open, path);
+        }
+        ImGui::EndMenu();
+      }
       ImGui::Separator();
-      if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit = true;
+      if (ImGui::MenuItem("Save", "Ctrl+S", false, document != nullptr)) actions.save();
+      if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S", false, document != nullptr)) actions.saveAs();
+      if (ImGui::MenuItem("Export Package...", "Ctrl+E", false, document != nullptr)) actions.exportPackage();
+      ImGui::Separator();
+      if (ImGui::MenuItem("Quit", "Ctrl+Q")) guarded(Pending::Quit);
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+      const bool canUndo = document && document->history().canUndo();
+      const bool canRedo = document && document->history().canRedo();
+      const std::string undo = canUndo ? "Undo " + document->history().undoLabel() : "Undo";
+      const std::string redo = canRedo ? "Redo " + document->history().redoLabel() : "Redo";
+      if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, canUndo)) actions.undo();
+      if (ImGui::MenuItem(redo.c_str(), "Ctrl+Shift+Z", false, canRedo)) actions.redo();
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Build")) {
+      if (ImGui::MenuItem("Rebuild transitions", "F5", false, document && !document->path().empty())) actions.rebuild();
+      if (ImGui::MenuItem("Cancel build", nullptr, false, build.running())) build.cancel();
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Help")) {
+      if (ImGui::MenuItem("Shortcuts and help", "F1")) showHelp = true;
       ImGui::EndMenu();
     }
     if (document) {
       ImGui::SameLine(0, 24);
-      ImGui::TextDisabled("%s  (%zu parts)", displayPath(document->path).c_str(), document->project.parts.size());
-      if (!document->problems.empty()) {
-        ImGui::SameLine(0, 16);
-        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%zu file problem(s)", document->problems.size());
-        if (ImGui::IsItemHovered()) {
-          ImGui::BeginTooltip();
-          for (const Error& e : document->problems) ImGui::TextUnformatted(e.message().c_str());
-          ImGui::EndTooltip();
-        }
-      }
+      ImGui::TextDisabled("%s%s  (%zu parts)",
+                          document->path().empty() ? "untitled" : displayPath(document->path()).c_str(),
+                          document->dirty() ? " - unsaved changes" : "", document->project().parts.size());
     }
     ImGui::EndMainMenuBar();
   }
 
-  void drawDialogs(Editor& editor) {
-    if (showOpenDialog) {
-      ImGui::OpenPopup("Open project");
-      showOpenDialog = false;
+  void drawDialogs() {
+    if (openPathPopup) {
+      ImGui::OpenPopup("Choose file");
+      openPathPopup = false;
     }
-    if (ImGui::BeginPopupModal("Open project", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-      ImGui::TextUnformatted("Project file (.json):");
-      ImGui::SetNextItemWidth(480);
-      const bool entered = ImGui::InputText("##path", openPath, sizeof openPath, ImGuiInputTextFlags_EnterReturnsTrue);
-      if (ImGui::Button("Open") || entered) {
+    if (ImGui::BeginPopupModal("Choose file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      const char* prompt = pathDialog == PathDialog::Open     ? "Open project (.json or .stdpkg is not editable):"
+                           : pathDialog == PathDialog::SaveAs ? "Save the project as (.json; drawings are copied):"
+                                                              : "Export the character package to (.stdpkg):";
+      ImGui::TextUnformatted(prompt);
+      ImGui::SetNextItemWidth(560);
+      if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+      const bool entered =
+          ImGui::InputText("##path", pathBuffer, sizeof pathBuffer, ImGuiInputTextFlags_EnterReturnsTrue);
+      const char* verb = pathDialog == PathDialog::Open ? "Open" : pathDialog == PathDialog::SaveAs ? "Save" : "Export";
+      if (ImGui::Button(verb) || entered) {
         ImGui::CloseCurrentPopup();
-        (void)editor.openProject(openPath);
+        const std::filesystem::path path = pathBuffer;
+        if (pathDialog == PathDialog::Open) guarded(Pending::Open, path);
+        if (pathDialog == PathDialog::SaveAs) saveTo(path);
+        if (pathDialog == PathDialog::Export) exportTo(path);
       }
       ImGui::SameLine();
-      if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+      if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
       ImGui::EndPopup();
     }
-    if (!openError.empty()) ImGui::OpenPopup("Cannot open project");
-    if (ImGui::BeginPopupModal("Cannot open project", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-      ImGui::TextUnformatted(openError.c_str());
-      if (ImGui::Button("OK")) {
-        openError.clear();
+
+    if (openConfirm) {
+      ImGui::OpenPopup("Unsaved changes");
+      openConfirm = false;
+    }
+    if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::Text("Save the changes to %s first?", document ? fileLabel(*document).c_str() : "the project");
+      if (ImGui::Button("Save")) {
+        ImGui::CloseCurrentPopup();
+        if (saveTo(std::nullopt)) runPending(pending, pendingPath);
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Don't save")) {
+        ImGui::CloseCurrentPopup();
+        removeRecovery();  // the artist chose to drop them
+        runPending(pending, pendingPath);
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) {
+        ImGui::CloseCurrentPopup();
+        pending = Pending::None;
+      }
+      ImGui::EndPopup();
+    }
+
+    if (!recoveryOffer.empty()) ImGui::OpenPopup("Recover unsaved work");
+    if (ImGui::BeginPopupModal("Recover unsaved work", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::TextUnformatted("Standee did not close cleanly last time. An autosave of this project has");
+      ImGui::TextUnformatted("changes that were never saved:");
+      ImGui::TextDisabled("%s", recoveryOffer.c_str());
+      if (ImGui::Button("Restore")) {
+        auto restored = authoring::EditDocument::loadRecovery(recoveryOffer);
+        ImGui::CloseCurrentPopup();
+        if (restored) {
+          adopt(std::make_unique<authoring::EditDocument>(std::move(*restored)));
+          builtIsStale = true;
+        } else {
+          showMessage("Cannot restore", restored.error().message() + "\n\nThe autosave is kept.");
+        }
+        recoveryOffer.clear();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Discard")) {
+        std::error_code ec;
+        std::filesystem::remove(recoveryOffer, ec);
+        recoveryOffer.clear();
         ImGui::CloseCurrentPopup();
       }
       ImGui::EndPopup();
+    }
+
+    if (!message.empty()) ImGui::OpenPopup("##message");
+    if (ImGui::BeginPopupModal("##message", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::TextUnformatted(messageTitle.c_str());
+      ImGui::Separator();
+      ImGui::TextUnformatted(message.c_str());
+      if (ImGui::Button("OK") || ImGui::IsKeyPressed(GLFW_KEY_ENTER)) {
+        message.clear();
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::EndPopup();
+    }
+
+    if (showHelp) {
+      ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
+      if (ImGui::Begin("Help", &showHelp, ImGuiWindowFlags_NoCollapse)) {
+        ImGui::TextUnformatted("Shortcuts");
+        ImGui::Separator();
+        const char* rows[][2] = {{"Ctrl+N", "new project"},
+                                 {"Ctrl+O", "open a project"},
+                                 {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
+                                 {"Ctrl+E", "export the character package"},
+                                 {"Ctrl+Z", "undo"},
+                                 {"Ctrl+Shift+Z, Ctrl+Y", "redo"},
+                                 {"F5", "rebuild the transitions"},
+                                 {"Space", "play / pause the orbit"},
+                                 {"Left / Right", "previous / next view"},
+                                 {"Up / Down", "previous / next part"},
+                                 {"B / E / F", "brush / eraser / fill (canvas)"},
+                                 {"[ / ]", "smaller / larger brush"},
+                                 {"F1", "this window"},
+                                 {"Ctrl+Q", "quit"}};
+        if (ImGui::BeginTable("keys", 2)) {
+          for (const auto& row : rows) {
+            ImGui::TableNextRow();
+            ImGui::TableSetColumnIndex(0);
+            ImGui::TextUnformatted(row[0]);
+            ImGui::TableSetColumnIndex(1);
+            ImGui::TextUnformatted(row[1]);
+          }
+          ImGui::EndTable();
+        }
+        ImGui::Spacing();
+        ImGui::TextWrapped(
+            "Every change is one undo step; a slider drag is one step. Unsaved work is autosaved every "
+            "minute to a recovery file next to the project, offered back if Standee did not close cleanly. "
+            "Changes to λ, ζ, ξ, δ and the draw order show in the preview at once; painted masks are built "
+            "into the transitions when you save.");
+      }
+      ImGui::End();
     }
   }
 
   void handleShortcuts() {
     const ImGuiIO& io = ImGui::GetIO();
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O)) showOpenDialog = true;
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Q)) quit = true;
+    if (io.WantTextInput) return;
+    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_N)) actions.newProject();
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O)) actions.open();
+    if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_S)) actions.save();
+    if (ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_S)) actions.saveAs();
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E)) actions.exportPackage();
+    if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z)) actions.undo();
+    if ((ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_Z)) || (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y))) actions.redo();
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q)) guarded(Pending::Quit);
+    if (ImGui::IsKeyPressed(GLFW_KEY_F1)) showHelp = !showHelp;
+    if (ImGui::IsKeyPressed(GLFW_KEY_F5)) actions.rebuild();
+    if (ctrl || !document) return;
+    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) state.playOrbit = !state.playOrbit;
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) state.selectedView = previousView(state.selectedView);
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) state.selectedView = nextView(state.selectedView);
+    const int parts = static_cast<int>(document->project().parts.size());
+    if (parts > 0 && ImGui::IsKeyPressed(GLFW_KEY_UP)) state.selectedPart = (state.selectedPart + parts - 1) % parts;
+    if (parts > 0 && ImGui::IsKeyPressed(GLFW_KEY_DOWN)) state.selectedPart = (state.selectedPart + 1) % parts;
+  }
+
+  void bindActions() {
+    actions.newProject = [this] { guarded(Pending::New); };
+    actions.open = [this] { askPath(PathDialog::Open); };
+    actions.save = [this] { saveTo(std::nullopt); };
+    actions.saveAs = [this] {
+      if (document) askPath(PathDialog::SaveAs);
+    };
+    actions.exportPackage = [this] {
+      if (document) askPath(PathDialog::Export);
+    };
+    actions.undo = [this] {
+      if (document) document->undo();
+    };
+    actions.redo = [this] {
+      if (document) document->redo();
+    };
+    actions.rebuild = [this] {
+      if (!document || document->path().empty()) return;
+      if (document->dirty()) {
+        showMessage("Save first", "The build reads the saved files: save the project (Ctrl+S), which rebuilds.");
+        return;
+      }
+      builtIsStale = false;
+      build.start(document->project(), document->path());
+    };
   }
 };
 
@@ -113,6 +504,8 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   editor->impl_ = std::make_unique<Impl>();
   Impl& impl = *editor->impl_;
   impl.window = &window;
+  impl.options = options;
+  impl.bindActions();
   auto renderer = render::SceneRenderer::create();
   if (!renderer) return renderer.error();
   impl.renderer = std::move(*renderer);
@@ -120,7 +513,12 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;  // fixed layout; per-user layout files come with the editor issue
+  io.IniFilename = nullptr;  // fixed layout
+  // DejaVu Sans has the Greek letters the parameters are named by (λ, ζ, ξ, δ); ImGui's built-in
+  // font has none. Without the font file the built-in font is used and the names read "?".
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+  const char* fontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  if (std::filesystem::exists(fontFile)) io.Fonts->AddFontFromFileTTF(fontFile, 15.0f, nullptr, ranges);
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 0;
   ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
@@ -128,25 +526,26 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
 
   impl.state.orbit.azimuthDeg = options.azimuthDeg;
   if (options.project) {
-    if (Status opened = editor->openProject(*options.project); !opened) {
-      // Shown in the window; the editor still starts.
-    }
+    (void)editor->openProject(*options.project);  // a failure is shown in the window
     if (impl.document) {
-      for (std::size_t i = 0; i < impl.document->project.parts.size(); ++i) {
-        if (impl.document->project.parts[i].name == options.selectPart) impl.state.selectedPart = static_cast<int>(i);
+      for (std::size_t i = 0; i < impl.document->project().parts.size(); ++i) {
+        if (impl.document->project().parts[i].name == options.selectPart) impl.state.selectedPart = static_cast<int>(i);
       }
       if (options.selectView) impl.state.selectedView = *options.selectView;
       if (options.waitForBuild) impl.build.wait();
     }
   }
-  impl.lastTime = glfwGetTime();
+  impl.lastTime = impl.lastAutosave = glfwGetTime();
   return editor;
 }
 
 Editor::~Editor() {
   if (impl_) {
+    // A clean exit leaves no recovery file behind; unsaved work (a run stopped by --frames, a
+    // crash) keeps it for the next start.
+    if (impl_->document && !impl_->document->dirty()) impl_->removeRecovery();
     impl_->build.stop();
-    impl_->textures = {};
+    impl_->textures.clear();
     impl_->renderer.reset();
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
@@ -154,19 +553,7 @@ Editor::~Editor() {
   }
 }
 
-Status Editor::openProject(const std::filesystem::path& path) {
-  auto document = loadDocument(path);
-  if (!document) {
-    impl_->openError = document.error().message();
-    return document.error();
-  }
-  impl_->document = std::move(*document);
-  impl_->state.selectedPart = 0;
-  impl_->uploadTextures();
-  impl_->build.start(impl_->document->project, impl_->document->path);
-  std::snprintf(impl_->openPath, sizeof impl_->openPath, "%s", path.c_str());
-  return Done{};
-}
+Status Editor::openProject(const std::filesystem::path& path) { return impl_->openNow(path); }
 
 bool Editor::quitRequested() const { return impl_->quit; }
 
@@ -179,6 +566,20 @@ void Editor::frame() {
     impl.state.orbit.azimuthDeg += impl.state.orbitDegreesPerSecond * dt;
     if (impl.state.orbit.azimuthDeg >= 360) impl.state.orbit.azimuthDeg -= 360;
   }
+  // The window's close button asks first when there are unsaved changes.
+  if (glfwWindowShouldClose(impl.window->handle())) {
+    glfwSetWindowShouldClose(impl.window->handle(), GLFW_FALSE);
+    impl.guarded(Pending::Quit);
+  }
+  if (impl.document && !impl.autoLambda) {
+    std::vector<std::optional<Image>> drawings(impl.document->project().parts.size() * kViewCount);
+    for (std::size_t p = 0; p < impl.document->project().parts.size(); ++p)
+      for (View v : kAllViews)
+        drawings[authoring::drawingSlot(static_cast<int>(p), v)] = impl.document->images(p, v).drawing;
+    authoring::AutoLambdaParams params;
+    params.zeroPart = impl.document->project().lambdaZeroPart;
+    impl.autoLambda = authoring::computeAutoLambda(impl.document->project(), drawings, params);
+  }
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
@@ -186,20 +587,39 @@ void Editor::frame() {
   impl.handleShortcuts();
   impl.drawMenuBar();
 
+  impl.build.poll();
+  impl.afterEdits();
+  impl.collectProblems();
   PanelContext context;
-  context.document = impl.document ? &*impl.document : nullptr;
+  context.document = impl.document.get();
   context.textures = &impl.textures;
   context.state = &impl.state;
   context.renderer = impl.renderer.get();
   context.previewTarget = &impl.previewTarget;
   context.drawList = &impl.drawList;
-  impl.build.poll();
   context.build = &impl.build;
+  context.autoLambda = impl.autoLambda ? &*impl.autoLambda : nullptr;
+  context.problems = &impl.problems;
+  context.actions = &impl.actions;
   drawCoveragePanel(context);
+  drawInspectorPanel(context);
   drawCanvasPanel(context);
   drawPreviewPanel(context);
+  drawProblemsPanel(context);
   drawOrbitBar(context);
-  impl.drawDialogs(*this);
+  impl.drawDialogs();
+  if (impl.builtIsStale && impl.document) {
+    // Shown over the preview until the next build.
+    ImGui::SetNextWindowBgAlpha(0.8f);
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetMainViewport()->WorkPos.x + ImGui::GetMainViewport()->WorkSize.x - 16,
+                                   ImGui::GetMainViewport()->WorkPos.y + 60),
+                            ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::Begin("##stale", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                     ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs);
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Masks or pins changed: save (Ctrl+S) to rebuild the morphs");
+    ImGui::End();
+  }
 
   ImGui::Render();
   const auto size = impl.window->framebufferSize();
@@ -207,6 +627,8 @@ void Editor::frame() {
   glClearColor(0.11f, 0.11f, 0.12f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  impl.autosave(now);
+  impl.updateTitle();
 }
 
 }  // namespace standee::ui

@@ -175,6 +175,17 @@ bool MaskStroke::fill(int x, int y, bool erase) {
   return true;
 }
 
+void MaskStroke::clearAll() {
+  for (int y = 0; y < working_.height; ++y) {
+    for (int x = 0; x < working_.width; ++x) {
+      std::uint8_t* p = working_.pixel(x, y);
+      if (p[3] == 0) continue;
+      p[0] = p[1] = p[2] = p[3] = 0;
+      touch(x, y);
+    }
+  }
+}
+
 bool MaskStroke::commit(EditDocument& document, const std::string& label) {
   if (dirty_.empty()) return false;
   PaintMask::Pixels pixels{dirty_, crop(original_, dirty_), crop(working_, dirty_)};

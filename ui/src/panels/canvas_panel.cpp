@@ -1,58 +1,63 @@
-// Drawing canvas: the selected part in the selected view on a checkerboard, with its joint
-// masks as red overlays (as in the paper's figures). Painting comes with the editor issue.
+// Drawing canvas: the selected view and its neighbour side by side, each with its joint mask
+// toward the other (red) and the rest of the drawing as margin (blue), as in the paper's figures.
+// Brush, eraser and fill paint the masks (one stroke = one undo step); the pin tool places,
+// moves and deletes correspondence pins between the two; the built mesh shows as a wireframe.
+#include <GLFW/glfw3.h>
 #include <imgui.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "../editor_state.h"
 #include "layout.h"
+#include "standee/authoring/document_commands.h"
 
 namespace standee::ui {
+namespace {
 
-void drawCanvasPanel(PanelContext& context) {
-  placeInSlot(Slot::Canvas);
-  ImGui::Begin("Canvas", nullptr, kPanelFlags);
-  if (!context.document || context.document->project.parts.empty()) {
-    ImGui::TextDisabled("Nothing to show.");
-    ImGui::End();
-    return;
+/// One of the two drawings shown.
+struct Side {
+  std::size_t part = 0;
+  View view = View::Front;
+  View toward = View::Front;
+  int slot = 0;  // the mask of `view` toward `toward`
+  ImVec2 origin;
+  ImVec2 size;
+  int width = 0, height = 0;
+  bool valid = false;
+
+  [[nodiscard]] ImVec2 toScreen(double x, double y, float zoom) const {
+    return {origin.x + static_cast<float>(x) * zoom, origin.y + static_cast<float>(y) * zoom};
   }
-  EditorState& state = *context.state;
-  const Project& project = context.document->project;
-  const auto partIndex =
-      static_cast<std::size_t>(std::clamp(state.selectedPart, 0, static_cast<int>(project.parts.size()) - 1));
-  const Part& part = project.parts[partIndex];
-  const View view = state.selectedView;
-  ImGui::Text("%s / %s", part.name.c_str(), std::string(viewName(view)).c_str());
-  for (int slot = 0; slot < 2; ++slot) {
-    const View toward = slot == 0 ? previousView(view) : nextView(view);
-    ImGui::SameLine(0, 16);
-    const std::string label = "joint toward " + std::string(viewName(toward));
-    ImGui::Checkbox(label.c_str(), &state.showJointToward[slot]);
+  [[nodiscard]] bool contains(ImVec2 p) const {
+    return p.x >= origin.x && p.y >= origin.y && p.x < origin.x + size.x && p.y < origin.y + size.y;
   }
-  const std::size_t texture = static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(partIndex), view));
-  const auto& drawing = context.textures->drawings[texture];
-  if (part.view(view).absent) {
-    ImGui::TextDisabled("This part is absent in this view (hidden behind the body).");
-    ImGui::End();
-    return;
-  }
-  if (drawing.id() == 0) {
-    ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "%s", context.document->at(partIndex, view).error.c_str());
-    ImGui::End();
-    return;
-  }
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float fit =
-      std::min(avail.x / static_cast<float>(drawing.width()), avail.y / static_cast<float>(drawing.height()));
-  const float zoom = state.canvasZoom > 0 ? state.canvasZoom : std::max(0.1f, std::floor(fit * 4) / 4);
-  const ImVec2 size(static_cast<float>(drawing.width()) * zoom, static_cast<float>(drawing.height()) * zoom);
-  const ImVec2 cursor = ImGui::GetCursorScreenPos();
-  const ImVec2 origin(cursor.x + std::max(0.0f, (avail.x - size.x) / 2),
-                      cursor.y + std::max(0.0f, (avail.y - size.y) / 2));
-  ImDrawList* draw = ImGui::GetWindowDrawList();
-  // Checkerboard shows transparency.
+};
+
+// The stroke in progress (at most one: one mouse).
+struct ActiveStroke {
+  std::optional<authoring::MaskStroke> stroke;
+  int side = -1;
+  render::Texture preview;
+};
+ActiveStroke& activeStroke() {
+  static ActiveStroke active;
+  return active;
+}
+
+// The pin being placed (first point set) or dragged.
+struct PinEdit {
+  std::optional<Vec2> firstPoint;  // on side 0, waiting for the point on side 1
+  int dragging = -1;               // pin index
+  int draggingEnd = 0;             // which of its two points (0: views[0])
+};
+PinEdit& pinEdit() {
+  static PinEdit edit;
+  return edit;
+}
+
+void drawCheckerboard(ImDrawList* draw, ImVec2 origin, ImVec2 size) {
   const float check = 12;
   for (float y = 0; y < size.y; y += check) {
     for (float x = 0; x < size.x; x += check) {
@@ -62,21 +67,372 @@ void drawCanvasPanel(PanelContext& context) {
                           dark ? IM_COL32(90, 90, 96, 255) : IM_COL32(120, 120, 128, 255));
     }
   }
-  const ImVec2 end(origin.x + size.x, origin.y + size.y);
-  draw->AddImage(textureId(drawing.id()), origin, end);
-  const render::Texture* masks[2] = {&context.textures->masksPrevious[texture], &context.textures->masksNext[texture]};
-  for (int slot = 0; slot < 2; ++slot) {
-    if (state.showJointToward[slot] && masks[slot]->id() != 0) {
-      draw->AddImage(textureId(masks[slot]->id()), origin, end, ImVec2(0, 0), ImVec2(1, 1),
-                     IM_COL32(255, 255, 255, 110));
+}
+
+void drawWireframe(ImDrawList* draw, const Side& side, float zoom, const Eigen::MatrixX3i& triangles,
+                   const Eigen::MatrixX2d& uv, ImU32 colour) {
+  for (int t = 0; t < triangles.rows(); ++t) {
+    for (int e = 0; e < 3; ++e) {
+      const int a = triangles(t, e), b = triangles(t, (e + 1) % 3);
+      if (a < 0 || b < 0 || a >= uv.rows() || b >= uv.rows()) continue;
+      draw->AddLine(side.toScreen(uv(a, 0), uv(a, 1), zoom), side.toScreen(uv(b, 0), uv(b, 1), zoom), colour, 1.0f);
     }
   }
-  draw->AddRect(origin, end, IM_COL32(200, 200, 200, 120));
-  ImGui::Dummy(avail);
-  if (ImGui::IsItemHovered()) {
-    const ImVec2 mouse = ImGui::GetIO().MousePos;
-    ImGui::SetTooltip("pixel %d, %d  (zoom %.2fx)", static_cast<int>((mouse.x - origin.x) / zoom),
-                      static_cast<int>((mouse.y - origin.y) / zoom), static_cast<double>(zoom));
+}
+
+/// The built transition between the two views, and whether `side` is its source.
+const TransitionData* builtTransition(const PanelContext& context, const Side& side, bool& isSource) {
+  const CharacterAsset* built = context.build ? context.build->character() : nullptr;
+  if (!built || side.part >= built->project.parts.size()) return nullptr;
+  isSource = nextView(side.view) == side.toward;
+  const TransitionData& t = built->transition(static_cast<int>(side.part), isSource ? side.view : side.toward);
+  return t.kind == TransitionKind::Morph ? &t : nullptr;
+}
+
+void drawToolbar(EditorState& state) {
+  auto toolButton = [&](const char* label, Tool tool, const char* tip) {
+    const bool active = state.tool == tool;
+    if (active) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+    if (ImGui::Button(label)) state.tool = tool;
+    if (active) ImGui::PopStyleColor();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+    ImGui::SameLine();
+  };
+  toolButton("Brush", Tool::Brush, "Paint the joint mask (B). One stroke is one undo step.");
+  toolButton("Eraser", Tool::Eraser, "Erase the joint mask (E).");
+  toolButton("Fill", Tool::Fill, "Fill the drawing's connected opaque region (F); Shift+click clears it.");
+  toolButton("Pins", Tool::Pin,
+             "Correspondence pins: click a point on the left drawing, then where it lands on the right;\n"
+             "drag a pin end to move it; right-click a pin end to delete the pin.");
+  ImGui::SetNextItemWidth(110);
+  ImGui::SliderFloat("##size", &state.brushRadius, 1.0f, 80.0f, "size %.0f px");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Brush radius in drawing pixels ([ and ] change it)");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  ImGui::SliderFloat("##hardness", &state.brushHardness, 0.0f, 1.0f, "hardness %.2f");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Share of the radius painted at full strength");
+  ImGui::Checkbox("joints", &state.showJointToward[0]);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the joint masks (red)");
+  state.showJointToward[1] = state.showJointToward[0];
+  ImGui::SameLine();
+  ImGui::Checkbox("margins", &state.showMargins);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the margins, the drawing outside the joint (blue)");
+  ImGui::SameLine();
+  ImGui::Checkbox("onion skin", &state.showOnionSkin);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the other view's drawing faintly, where it sits on the canvas");
+  ImGui::SameLine();
+  ImGui::Checkbox("mesh", &state.showWireframe);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the built morph mesh (white) and margin meshes (blue)");
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!io.WantTextInput && !io.KeyCtrl) {
+    if (ImGui::IsKeyPressed(GLFW_KEY_B)) state.tool = Tool::Brush;
+    if (ImGui::IsKeyPressed(GLFW_KEY_E)) state.tool = Tool::Eraser;
+    if (ImGui::IsKeyPressed(GLFW_KEY_F)) state.tool = Tool::Fill;
+    if (ImGui::IsKeyPressed(GLFW_KEY_P)) state.tool = Tool::Pin;
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET)) state.brushRadius = std::max(1.0f, state.brushRadius / 1.25f);
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET)) state.brushRadius = std::min(80.0f, state.brushRadius * 1.25f);
+  }
+}
+
+}  // namespace
+
+void drawCanvasPanel(PanelContext& context) {
+  placeInSlot(Slot::Canvas);
+  ImGui::Begin("Canvas", nullptr, kPanelFlags);
+  if (!context.document || context.document->project().parts.empty()) {
+    ImGui::TextDisabled("Nothing to show. Open a project (Ctrl+O).");
+    ImGui::End();
+    return;
+  }
+  EditorState& state = *context.state;
+  authoring::EditDocument& document = *context.document;
+  const Project& project = document.project();
+  const auto partIndex =
+      static_cast<std::size_t>(std::clamp(state.selectedPart, 0, static_cast<int>(project.parts.size()) - 1));
+  const Part& part = project.parts[partIndex];
+  const View view = state.selectedView;
+
+  // The pair: the selected view and the neighbour chosen with the arrows.
+  ImGui::Text("%s:", part.name.c_str());
+  ImGui::SameLine();
+  if (ImGui::ArrowButton("##pairLeft", ImGuiDir_Left)) state.paintSlot = 0;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Pair with the previous view (k-1)");
+  ImGui::SameLine();
+  const View neighbour = state.paintSlot == 0 ? previousView(view) : nextView(view);
+  ImGui::Text("%s  <->  %s", std::string(viewName(view)).c_str(), std::string(viewName(neighbour)).c_str());
+  ImGui::SameLine();
+  if (ImGui::ArrowButton("##pairRight", ImGuiDir_Right)) state.paintSlot = 1;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Pair with the next view (k+1)");
+  for (int slot = 0; slot < 2; ++slot) {
+    const bool proposed = !part.view(slot == 0 ? view : neighbour).absent &&
+                          part.view(slot == 0 ? view : neighbour)
+                              .jointMaskProposed[static_cast<std::size_t>(
+                                  jointSlotToward(slot == 0 ? view : neighbour, slot == 0 ? neighbour : view))];
+    if (!proposed) continue;
+    const View owner = slot == 0 ? view : neighbour;
+    const View toward = slot == 0 ? neighbour : view;
+    const int maskSlot = jointSlotToward(owner, toward);
+    ImGui::SameLine(0, 16);
+    ImGui::PushID(slot);
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s: automatic joint", std::string(viewName(owner)).c_str());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Accept")) {
+      authoring::editProject(document, "accept joint proposal", [&](Project& p) {
+        p.parts[partIndex].view(owner).jointMaskProposed[static_cast<std::size_t>(maskSlot)] = false;
+        return true;
+      });
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep the proposed joint mask as painted");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Reject")) {
+      // Rejecting clears the proposal to paint it by hand: an empty mask, one undo step.
+      authoring::MaskStroke clear(document, partIndex, owner, maskSlot);
+      clear.clearAll();
+      if (!clear.commit(document, "reject joint proposal")) {
+        // Already empty: rejecting only drops the proposal mark.
+        authoring::editProject(document, "reject joint proposal", [&](Project& p) {
+          p.parts[partIndex].view(owner).jointMaskProposed[static_cast<std::size_t>(maskSlot)] = false;
+          return true;
+        });
+      }
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Clear the proposed mask and paint the joint by hand");
+    ImGui::PopID();
+  }
+  drawToolbar(state);
+
+  std::array<Side, 2> sides;
+  sides[0] = {partIndex, view, neighbour, jointSlotToward(view, neighbour), {}, {}, 0, 0, false};
+  sides[1] = {partIndex, neighbour, view, jointSlotToward(neighbour, view), {}, {}, 0, 0, false};
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float half = (avail.x - 12) / 2;
+  float fit = 1e9f;
+  for (Side& side : sides) {
+    const auto& images = document.images(side.part, side.view);
+    if (part.view(side.view).absent || !images.drawing) continue;
+    side.width = images.drawing->width;
+    side.height = images.drawing->height;
+    side.valid = true;
+    fit = std::min({fit, half / static_cast<float>(side.width), avail.y / static_cast<float>(side.height)});
+  }
+  if (fit > 1e8f) fit = 1;
+  const ImGuiIO& io = ImGui::GetIO();
+  float& zoom = state.canvasZoom;
+  if (zoom <= 0) zoom = std::max(0.1f, std::floor(fit * 4) / 4);
+  const ImVec2 cursor = ImGui::GetCursorScreenPos();
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->PushClipRect(cursor, ImVec2(cursor.x + avail.x, cursor.y + avail.y), true);
+  for (int i = 0; i < 2; ++i) {
+    Side& side = sides[static_cast<std::size_t>(i)];
+    const float left = cursor.x + static_cast<float>(i) * (half + 12);
+    side.size = ImVec2(static_cast<float>(side.width) * zoom, static_cast<float>(side.height) * zoom);
+    side.origin = ImVec2(left + std::max(0.0f, (half - side.size.x) / 2) + state.canvasPan[0],
+                         cursor.y + std::max(0.0f, (avail.y - side.size.y) / 2) + state.canvasPan[1]);
+    if (!side.valid) {
+      draw->AddText(ImVec2(left + 8, cursor.y + 8), IM_COL32(160, 160, 160, 255),
+                    part.view(side.view).absent ? "absent in this view (hidden behind the body)"
+                                                : document.images(side.part, side.view).error.c_str());
+      continue;
+    }
+    const std::size_t texture = static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(side.part), side.view));
+    const ImVec2 end(side.origin.x + side.size.x, side.origin.y + side.size.y);
+    drawCheckerboard(draw, side.origin, side.size);
+    if (state.showOnionSkin) {
+      // The other drawing where it sits on the shared canvas.
+      const Side& other = sides[static_cast<std::size_t>(1 - i)];
+      if (other.valid) {
+        const Vec2 a = part.view(side.view).placement, b = part.view(other.view).placement;
+        const ImVec2 o = side.toScreen(b.x - a.x, b.y - a.y, zoom);
+        const std::size_t otherTexture =
+            static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(other.part), other.view));
+        draw->AddImage(
+            textureId(context.textures->drawings[otherTexture].id()), o,
+            ImVec2(o.x + static_cast<float>(other.width) * zoom, o.y + static_cast<float>(other.height) * zoom),
+            ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, 70));
+      }
+    }
+    draw->AddImage(textureId(context.textures->drawings[texture].id()), side.origin, end);
+    if (state.showMargins) {
+      draw->AddImage(textureId(context.textures->drawings[texture].id()), side.origin, end, ImVec2(0, 0), ImVec2(1, 1),
+                     IM_COL32(60, 110, 255, 90));
+    }
+    const ActiveStroke& active = activeStroke();
+    const render::Texture& mask = active.stroke && active.side == i
+                                      ? active.preview
+                                      : context.textures->masks[texture][static_cast<std::size_t>(side.slot)];
+    if (state.showJointToward[0] && mask.id() != 0) {
+      draw->AddImage(textureId(mask.id()), side.origin, end, ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, 130));
+    }
+    if (state.showWireframe) {
+      bool isSource = false;
+      if (const TransitionData* t = builtTransition(context, side, isSource)) {
+        drawWireframe(draw, side, zoom, t->morphTriangles, isSource ? t->morphUvSource : t->morphUvTarget,
+                      IM_COL32(255, 255, 255, 110));
+        const MarginLayer& margin = isSource ? t->sourceMargin : t->targetMargin;
+        drawWireframe(draw, side, zoom, margin.triangles, margin.uv, IM_COL32(90, 150, 255, 140));
+      }
+    }
+    if (zoom >= 8) {
+      // Pixel grid at high zoom.
+      for (int x = 0; x <= side.width; ++x)
+        draw->AddLine(side.toScreen(x, 0, zoom), side.toScreen(x, side.height, zoom), IM_COL32(0, 0, 0, 50));
+      for (int y = 0; y <= side.height; ++y)
+        draw->AddLine(side.toScreen(0, y, zoom), side.toScreen(side.width, y, zoom), IM_COL32(0, 0, 0, 50));
+    }
+    draw->AddRect(side.origin, end, IM_COL32(200, 200, 200, 120));
+    draw->AddText(ImVec2(side.origin.x, side.origin.y - 16), IM_COL32(220, 220, 220, 255),
+                  (std::string(viewName(side.view)) + ", joint toward " + std::string(viewName(side.toward))).c_str());
+  }
+
+  // Pins between the pair (points in drawing pixels of each side).
+  std::vector<std::pair<int, std::array<Vec2, 2>>> pins;  // pin index, points on side 0 / side 1
+  for (std::size_t p = 0; p < part.pins.size(); ++p) {
+    const Pin& pin = part.pins[p];
+    if (pin.views[0] == view && pin.views[1] == neighbour) pins.push_back({static_cast<int>(p), pin.points});
+    if (pin.views[0] == neighbour && pin.views[1] == view)
+      pins.push_back({static_cast<int>(p), {pin.points[1], pin.points[0]}});
+  }
+  for (std::size_t k = 0; k < pins.size(); ++k) {
+    const auto& pts = pins[k].second;
+    const ImVec2 a = sides[0].toScreen(pts[0].x, pts[0].y, zoom), b = sides[1].toScreen(pts[1].x, pts[1].y, zoom);
+    draw->AddLine(a, b, IM_COL32(255, 220, 60, 120), 1.0f);
+    for (const ImVec2& c : {a, b}) {
+      draw->AddCircleFilled(c, 5, IM_COL32(255, 220, 60, 255));
+      draw->AddText(ImVec2(c.x + 6, c.y - 6), IM_COL32(255, 220, 60, 255), std::to_string(k + 1).c_str());
+    }
+  }
+  if (pinEdit().firstPoint) {
+    const ImVec2 a = sides[0].toScreen(pinEdit().firstPoint->x, pinEdit().firstPoint->y, zoom);
+    draw->AddCircle(a, 6, IM_COL32(255, 220, 60, 255), 0, 2);
+    draw->AddLine(a, io.MousePos, IM_COL32(255, 220, 60, 120));
+  }
+  draw->PopClipRect();
+
+  // Input over the canvas.
+  ImGui::InvisibleButton(
+      "##canvas", ImVec2(std::max(1.0f, avail.x), std::max(1.0f, avail.y)),
+      ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered();
+  int hoveredSide = -1;
+  for (int i = 0; i < 2; ++i)
+    if (sides[static_cast<std::size_t>(i)].valid && sides[static_cast<std::size_t>(i)].contains(io.MousePos))
+      hoveredSide = i;
+  auto drawingPoint = [&](int i) {
+    const Side& side = sides[static_cast<std::size_t>(i)];
+    return Vec2{(io.MousePos.x - side.origin.x) / zoom, (io.MousePos.y - side.origin.y) / zoom};
+  };
+  if (hovered && io.MouseWheel != 0) {
+    zoom = std::clamp(zoom * (io.MouseWheel > 0 ? 1.25f : 0.8f), 0.1f, 32.0f);
+  }
+  if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
+    state.canvasPan[0] += io.MouseDelta.x;
+    state.canvasPan[1] += io.MouseDelta.y;
+  }
+  if (hovered && ImGui::IsKeyPressed(GLFW_KEY_HOME)) {
+    zoom = 0;
+    state.canvasPan[0] = state.canvasPan[1] = 0;
+  }
+
+  ActiveStroke& active = activeStroke();
+  const bool painting = state.tool == Tool::Brush || state.tool == Tool::Eraser;
+  if (painting) {
+    const bool erase = state.tool == Tool::Eraser;
+    if (hovered && hoveredSide >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+      const Side& side = sides[static_cast<std::size_t>(hoveredSide)];
+      active.stroke.emplace(document, side.part, side.view, side.slot);
+      active.side = hoveredSide;
+      const Vec2 p = drawingPoint(hoveredSide);
+      active.stroke->dab(p.x, p.y, state.brushRadius, state.brushHardness, erase);
+    } else if (active.stroke && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      const Vec2 p = drawingPoint(active.side);
+      active.stroke->line(p.x, p.y, state.brushRadius, state.brushHardness, erase);
+    }
+    if (active.stroke) active.preview = render::Texture(active.stroke->mask());
+    if (active.stroke && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      active.stroke->commit(document, erase ? "erase joint" : "paint joint");
+      active.stroke.reset();
+      active.side = -1;
+    }
+    if (hovered && hoveredSide >= 0) {
+      // Brush outline.
+      draw->AddCircle(io.MousePos, state.brushRadius * zoom, IM_COL32(255, 255, 255, 200), 0, 1.0f);
+    }
+  } else if (state.tool == Tool::Fill) {
+    if (hovered && hoveredSide >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+      const Side& side = sides[static_cast<std::size_t>(hoveredSide)];
+      authoring::MaskStroke fill(document, side.part, side.view, side.slot);
+      const Vec2 p = drawingPoint(hoveredSide);
+      if (fill.fill(static_cast<int>(p.x), static_cast<int>(p.y), io.KeyShift))
+        fill.commit(document, io.KeyShift ? "clear joint region" : "fill joint region");
+    }
+  } else if (state.tool == Tool::Pin) {
+    PinEdit& edit = pinEdit();
+    auto nearestEnd = [&](int& pinIndex, int& end) {
+      float best = 8;
+      pinIndex = -1;
+      for (const auto& [index, pts] : pins) {
+        for (int s = 0; s < 2; ++s) {
+          const ImVec2 c = sides[static_cast<std::size_t>(s)].toScreen(pts[static_cast<std::size_t>(s)].x,
+                                                                       pts[static_cast<std::size_t>(s)].y, zoom);
+          const float d = std::hypot(c.x - io.MousePos.x, c.y - io.MousePos.y);
+          if (d < best) {
+            best = d;
+            pinIndex = index;
+            end = s;
+          }
+        }
+      }
+    };
+    int pinIndex = -1, end = 0;
+    nearestEnd(pinIndex, end);
+    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right) && pinIndex >= 0) {
+      authoring::editProject(document, "delete pin", [&](Project& p) {
+        auto& list = p.parts[partIndex].pins;
+        list.erase(list.begin() + pinIndex);
+        return true;
+      });
+    } else if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+      if (pinIndex >= 0 && !edit.firstPoint) {
+        edit.dragging = pinIndex;
+        edit.draggingEnd = end;
+      } else if (hoveredSide == 0 && !edit.firstPoint) {
+        edit.firstPoint = drawingPoint(0);
+      } else if (hoveredSide == 1 && edit.firstPoint) {
+        const Vec2 first = *edit.firstPoint, second = drawingPoint(1);
+        authoring::editProject(document, "add pin", [&](Project& p) {
+          p.parts[partIndex].pins.push_back({{view, neighbour}, {first, second}});
+          return true;
+        });
+        edit.firstPoint.reset();
+      }
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) edit.firstPoint.reset();
+    if (edit.dragging >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) &&
+        static_cast<std::size_t>(edit.dragging) < part.pins.size()) {
+      const Vec2 p = drawingPoint(edit.draggingEnd);
+      const int pinIndexNow = edit.dragging;
+      const int sideNow = edit.draggingEnd;
+      // One drag = one step: the moves merge under one key until the release closes it.
+      authoring::editProject(
+          document, "move pin",
+          [&](Project& project2) {
+            Pin& pin = project2.parts[partIndex].pins[static_cast<std::size_t>(pinIndexNow)];
+            const std::size_t slot = pin.views[0] == (sideNow == 0 ? view : neighbour) ? 0 : 1;
+            pin.points[slot] = p;
+            return true;
+          },
+          "move pin " + std::to_string(pinIndexNow));
+    }
+    if (edit.dragging >= 0 && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      edit.dragging = -1;
+      document.history().closeGesture();
+    }
+  }
+  if (hovered && hoveredSide >= 0) {
+    const Vec2 p = drawingPoint(hoveredSide);
+    ImGui::SetTooltip("%s pixel %d, %d  (zoom %.2fx; wheel zooms, middle-drag pans, Home fits)",
+                      std::string(viewName(sides[static_cast<std::size_t>(hoveredSide)].view)).c_str(),
+                      static_cast<int>(p.x), static_cast<int>(p.y), static_cast<double>(zoom));
   }
   ImGui::End();
 }

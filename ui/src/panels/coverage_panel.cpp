@@ -20,13 +20,14 @@ void drawCoveragePanel(PanelContext& context) {
     ImGui::End();
     return;
   }
-  const Document& document = *context.document;
-  const Project& project = document.project;
+  const authoring::EditDocument& document = *context.document;
+  const Project& project = document.project();
   ImGui::Text("%s", project.name.c_str());
   ImGui::SameLine();
   ImGui::TextDisabled("canvas %dx%d, %zu parts", project.canvasWidth, project.canvasHeight, project.parts.size());
   ImGui::TextDisabled(
-      "green: drawn, both joints painted   amber: a joint unpainted   grey: absent   red: file problem");
+      "green: drawn, both joints painted   amber: a joint unpainted or only proposed   grey: absent   red: file "
+      "problem   red dot: no certified morph toward the next view");
 
   const float cell = 26;
   const ImGuiTableFlags flags =
@@ -48,14 +49,14 @@ void drawCoveragePanel(PanelContext& context) {
       for (View view : kAllViews) {
         ImGui::TableSetColumnIndex(viewIndex(view) + 1);
         const PartView& pv = part.view(view);
-        const DrawingFiles& files = document.at(index, view);
+        const authoring::PartViewImages& files = document.images(index, view);
         const std::size_t texture = static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(index), view));
         ImVec4 colour;
         if (pv.absent) {
           colour = ImVec4(0.30f, 0.30f, 0.32f, 1);
         } else if (!files.error.empty() || !files.drawing) {
           colour = ImVec4(0.75f, 0.20f, 0.18f, 1);
-        } else if (!files.jointMasks[0] || !files.jointMasks[1]) {
+        } else if (!files.jointMasks[0] || !files.jointMasks[1] || pv.jointMaskProposed[0] || pv.jointMaskProposed[1]) {
           colour = ImVec4(0.80f, 0.58f, 0.15f, 1);
         } else {
           colour = ImVec4(0.22f, 0.55f, 0.30f, 1);
@@ -79,6 +80,13 @@ void drawCoveragePanel(PanelContext& context) {
           clicked = ImGui::Button(pv.absent ? "-" : "!", ImVec2(cell, cell));
         }
         ImGui::PopStyleColor(2);
+        // Uncertified transition toward the next view (the build fell back to a cross-fade).
+        if (const CharacterAsset* built = context.build ? context.build->character() : nullptr;
+            built && index < built->project.parts.size() &&
+            built->transition(static_cast<int>(index), view).kind == TransitionKind::CrossFade) {
+          ImGui::GetWindowDrawList()->AddCircleFilled(ImVec2(start.x + cell - 4, start.y + 4), 3.5f,
+                                                      IM_COL32(240, 60, 50, 255));
+        }
         if (selected) {
           ImGui::GetWindowDrawList()->AddRect(start, ImVec2(start.x + cell, start.y + cell),
                                               IM_COL32(255, 255, 255, 255), 0, 0, 2);
@@ -92,8 +100,11 @@ void drawCoveragePanel(PanelContext& context) {
             ImGui::Text("lambda %.2f, draw order %d", pv.lambda, pv.drawOrder);
             for (int slot = 0; slot < 2; ++slot) {
               const View toward = slot == 0 ? previousView(view) : nextView(view);
+              const auto s = static_cast<std::size_t>(slot);
               ImGui::Text("joint toward %s: %s", std::string(viewName(toward)).c_str(),
-                          files.jointMasks[static_cast<std::size_t>(slot)] ? "painted" : "not painted");
+                          !files.jointMasks[s]      ? "not painted"
+                          : pv.jointMaskProposed[s] ? "automatic proposal, not accepted yet"
+                                                    : "painted");
             }
             if (!files.error.empty()) ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "%s", files.error.c_str());
           }

@@ -8,7 +8,7 @@
 
 namespace standee::ui {
 
-enum class Slot { Coverage, Canvas, Preview, OrbitBar };
+enum class Slot { Coverage, Inspector, Canvas, Preview, Problems, OrbitBar };
 
 /// Positions the next window in its slot (call before ImGui::Begin).
 inline void placeInSlot(Slot slot) {
@@ -19,11 +19,20 @@ inline void placeInSlot(Slot slot) {
   const float leftWidth = std::max(380.0f, size.x * 0.33f);
   const float rightWidth = size.x * 0.32f;
   const float top = origin.y, bottom = origin.y + size.y - orbitHeight;
+  const float leftSplit = top + (bottom - top) * 0.5f, rightSplit = top + (bottom - top) * 0.72f;
   ImVec2 pos, extent;
   switch (slot) {
     case Slot::Coverage:
       pos = {origin.x, top};
-      extent = {leftWidth, bottom - top};
+      extent = {leftWidth, leftSplit - top};
+      break;
+    case Slot::Inspector:
+      pos = {origin.x, leftSplit};
+      extent = {leftWidth, bottom - leftSplit};
+      break;
+    case Slot::Problems:
+      pos = {origin.x + size.x - rightWidth, rightSplit};
+      extent = {rightWidth, bottom - rightSplit};
       break;
     case Slot::Canvas:
       pos = {origin.x + leftWidth, top};
@@ -31,7 +40,7 @@ inline void placeInSlot(Slot slot) {
       break;
     case Slot::Preview:
       pos = {origin.x + size.x - rightWidth, top};
-      extent = {rightWidth, bottom - top};
+      extent = {rightWidth, rightSplit - top};
       break;
     case Slot::OrbitBar:
       pos = {origin.x, bottom};

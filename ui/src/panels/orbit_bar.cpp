@@ -14,6 +14,7 @@ void drawOrbitBar(PanelContext& context) {
   ImGui::Begin("Orbit", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar);
   EditorState& state = *context.state;
   ImGui::Checkbox("play", &state.playOrbit);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Orbit the preview camera around the character (Space)");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 420);
   float azimuth = static_cast<float>(state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0));
@@ -22,7 +23,7 @@ void drawOrbitBar(PanelContext& context) {
   // Sector boundaries (red) and transition zones (shaded), under the slider. With δ <= 22.5°
   // no zone crosses 360°.
   ImDrawList* draw = ImGui::GetWindowDrawList();
-  const double delta = context.document ? context.document->project.settings.thresholdHalfWidthDeg : 8.0;
+  const double delta = context.document ? context.document->project().settings.thresholdHalfWidthDeg : 8.0;
   auto xAt = [&](double degrees) { return barMin.x + static_cast<float>(degrees / 360.0) * (barMax.x - barMin.x); };
   const float y0 = barMax.y + 2, y1 = barMax.y + 10;
   for (View view : kAllViews) {

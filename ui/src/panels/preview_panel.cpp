@@ -19,7 +19,10 @@ void drawPreviewPanel(PanelContext& context) {
   CharacterInstance* rig = build && context.document ? build->instance() : nullptr;
   const CharacterFrame* frame = nullptr;
   if (rig) {
-    frame = &rig->evaluate({azimuth, state.orbit.elevationDeg});
+    RigOptions options;
+    options.parallax = state.parallax;
+    options.snap = state.snapPreview;
+    frame = &rig->evaluate({azimuth, state.orbit.elevationDeg}, options);
     const PartState* selected = nullptr;
     for (const PartState& p : frame->parts) {
       if (p.part == state.selectedPart) selected = &p;
@@ -44,12 +47,17 @@ void drawPreviewPanel(PanelContext& context) {
       ImGui::SameLine();
       ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", build->problem().c_str());
       ImGui::SameLine();
-      if (ImGui::SmallButton("Build")) build->start(context.document->project, context.document->path);
+      if (ImGui::SmallButton("Build")) context.actions->rebuild();
     } else if (!build->summary().empty()) {
       ImGui::SameLine();
       ImGui::TextDisabled("%s", build->summary().c_str());
     }
   }
+  ImGui::Checkbox("parallax", &state.parallax);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Shift the parts by their λ as the camera turns (off: flat layers)");
+  ImGui::SameLine();
+  ImGui::Checkbox("nearest view only", &state.snapPreview);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Compare with snapping to the nearest view (no BDH morph)");
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const int width = std::max(16, static_cast<int>(avail.x));
   const int height = std::max(16, static_cast<int>(avail.y));
@@ -63,11 +71,11 @@ void drawPreviewPanel(PanelContext& context) {
       render::CharacterPlacement placement;
       placement.billboardAzimuthDeg = azimuth;
       if (frame) {
-        placement.tiltDeg = context.document->project.settings.xi * state.orbit.elevationDeg;
+        placement.tiltDeg = build->character()->project.settings.xi * state.orbit.elevationDeg;
         context.renderer->drawCharacterFrame(*frame, build->character()->project, context.textures->drawings, placement,
                                              viewProjection);
       } else {
-        buildSnapDrawList(context.document->project, context.textures->drawingSizes, azimuth, *context.drawList);
+        buildSnapDrawList(context.document->project(), context.textures->drawingSizes, azimuth, *context.drawList);
         context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement, viewProjection);
       }
     }

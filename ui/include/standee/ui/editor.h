@@ -18,7 +18,8 @@ struct EditorOptions {
   double azimuthDeg = 20;                        ///< Initial orbit azimuth of the preview.
   std::string selectPart;                        ///< Initially selected part (by name), if any.
   std::optional<View> selectView;
-  bool waitForBuild = false;  ///< Finish the character build before the first frame (scripts, tests).
+  bool waitForBuild = false;    ///< Finish the character build before the first frame (scripts, tests).
+  double autosaveSeconds = 60;  ///< Unsaved work goes to the recovery file this often.
 };
 
 class Editor {

@@ -73,6 +73,8 @@ class MaskStroke {
   /// Flood fill from (x, y) of the region of the drawing's opaque pixels connected to it
   /// (alpha > 0), or clears it with `erase`.
   bool fill(int x, int y, bool erase);
+  /// Clears the whole mask (rejecting a proposal).
+  void clearAll();
   /// The working mask, to preview the stroke before it is committed.
   [[nodiscard]] const Image& mask() const { return working_; }
   [[nodiscard]] bool changed() const { return !dirty_.empty(); }

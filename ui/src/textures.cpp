@@ -1,0 +1,41 @@
+#include "editor_state.h"
+
+namespace standee::ui {
+
+bool DocumentTextures::sync(const authoring::EditDocument& document) {
+  const std::size_t count = document.project().parts.size() * kViewCount;
+  bool masksChanged = false;
+  const bool fresh = uploadedFor != &document || drawings.size() != count;
+  if (uploadedFor != &document || drawings.size() != count) {
+    clear();
+    uploadedFor = &document;
+    drawings.resize(count);
+    masks.resize(count);
+    maskRevisions.assign(count, {~std::uint64_t{0}, ~std::uint64_t{0}});
+    drawingSizes.assign(count, {0, 0});
+    for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
+      for (View view : kAllViews) {
+        const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+        const auto& images = document.images(part, view);
+        if (!images.drawing) continue;
+        drawings[i] = render::Texture(*images.drawing);
+        drawingSizes[i] = {images.drawing->width, images.drawing->height};
+      }
+    }
+  }
+  for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
+    for (View view : kAllViews) {
+      const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+      const auto& images = document.images(part, view);
+      for (std::size_t slot = 0; slot < 2; ++slot) {
+        if (maskRevisions[i][slot] == images.maskRevision[slot]) continue;
+        maskRevisions[i][slot] = images.maskRevision[slot];
+        masksChanged = masksChanged || !fresh;
+        masks[i][slot] = images.jointMasks[slot] ? render::Texture(*images.jointMasks[slot]) : render::Texture();
+      }
+    }
+  }
+  return masksChanged;
+}
+
+}  // namespace standee::ui
