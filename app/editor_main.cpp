@@ -1,8 +1,11 @@
 // standee: the editor. Window, main loop, headless screenshot flags; everything else is in ui/.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "standee/render/run_options.h"
 #include "standee/render/window.h"
@@ -13,16 +16,22 @@ namespace {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
-               "               [--frames N] [--screenshot OUT.png] [--wait-build]\n\n"
+               "               [--frames N] [--screenshot OUT.png] [--wait-build] [--bench-frames N]\n"
+               "               [--autosave-seconds S]\n\n"
                "Opens the Standee editor. The project is built in the background (transitions for the\n"
                "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
                "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
-               "last frame is saved as a PNG (use under xvfb-run for headless checks).\n");
+               "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
+               "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
+               "frame time and the time from launch to the first frame. --autosave-seconds sets how often\n"
+               "unsaved work goes to the recovery file (default 60).\n");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const auto launched = std::chrono::steady_clock::now();
+  int benchFrames = 0;
   standee::ui::EditorOptions options;
   standee::render::RunOptions run;
   run.window.title = "Standee";
@@ -45,6 +54,20 @@ int main(int argc, char** argv) {
       options.azimuthDeg = std::atof(value());
     } else if (arg == "--wait-build") {
       options.waitForBuild = true;
+    } else if (arg == "--bench-frames") {
+      benchFrames = std::atoi(value());
+      if (benchFrames < 1) {
+        std::fprintf(stderr, "standee: --bench-frames needs a positive count\n");
+        return 2;
+      }
+      options.waitForBuild = true;
+      options.playOrbit = true;
+    } else if (arg == "--autosave-seconds") {
+      options.autosaveSeconds = std::atof(value());
+      if (!(options.autosaveSeconds > 0)) {
+        std::fprintf(stderr, "standee: --autosave-seconds needs a positive number\n");
+        return 2;
+      }
     } else if (arg == "--select") {
       const std::string selection = value();
       const auto slash = selection.find('/');
@@ -75,6 +98,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   int rendered = 0;
+  std::vector<double> frameMs;
+  double firstFrameMs = 0;
+  auto last = std::chrono::steady_clock::now();
   while (!(*opened)->shouldClose() && !(*editor)->quitRequested()) {
     standee::render::Window::pollEvents();
     (*editor)->frame();
@@ -90,6 +116,24 @@ int main(int argc, char** argv) {
       break;
     }
     (*opened)->swapBuffers();
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    if (rendered == 1) firstFrameMs = std::chrono::duration<double, std::milli>(now - launched).count();
+    if (benchFrames > 0) {
+      if (rendered > 1) frameMs.push_back(ms);  // the first frame includes start-up
+      if (static_cast<int>(frameMs.size()) >= benchFrames) {
+        std::sort(frameMs.begin(), frameMs.end());
+        const double median = frameMs[frameMs.size() / 2];
+        const double p95 = frameMs[std::min(frameMs.size() - 1, frameMs.size() * 95 / 100)];
+        const auto size = (*opened)->framebufferSize();
+        std::printf(
+            "%d frames at %dx%d while orbiting: median %.2f ms (%.0f frames/s), 95th percentile %.2f ms; "
+            "launch to first frame %.0f ms (including the build)\n",
+            benchFrames, size[0], size[1], median, 1000.0 / median, p95, firstFrameMs);
+        break;
+      }
+    }
   }
   return 0;
 }

@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "editor_state.h"
+#include "key_presses.h"
 #include "recent_files.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/mesh_build.h"
@@ -342,7 +343,7 @@ struct Editor::Impl {
         if (pathDialog == PathDialog::Export) exportTo(path);
       }
       ImGui::SameLine();
-      if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
+      if (ImGui::Button("Cancel") || keys::pressedAny(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
       ImGui::EndPopup();
     }
 
@@ -352,18 +353,18 @@ struct Editor::Impl {
     }
     if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       ImGui::Text("Save the changes to %s first?", document ? fileLabel(*document).c_str() : "the project");
-      if (ImGui::Button("Save")) {
+      if (ImGui::Button("Save (S)") || keys::pressed(GLFW_KEY_S)) {
         ImGui::CloseCurrentPopup();
         if (saveTo(std::nullopt)) runPending(pending, pendingPath);
       }
       ImGui::SameLine();
-      if (ImGui::Button("Don't save")) {
+      if (ImGui::Button("Don't save (N)") || keys::pressed(GLFW_KEY_N)) {
         ImGui::CloseCurrentPopup();
         removeRecovery();  // the artist chose to drop them
         runPending(pending, pendingPath);
       }
       ImGui::SameLine();
-      if (ImGui::Button("Cancel")) {
+      if (ImGui::Button("Cancel (Esc)") || keys::pressedAny(GLFW_KEY_ESCAPE)) {
         ImGui::CloseCurrentPopup();
         pending = Pending::None;
       }
@@ -375,7 +376,7 @@ struct Editor::Impl {
       ImGui::TextUnformatted("Standee did not close cleanly last time. An autosave of this project has");
       ImGui::TextUnformatted("changes that were never saved:");
       ImGui::TextDisabled("%s", recoveryOffer.c_str());
-      if (ImGui::Button("Restore")) {
+      if (ImGui::Button("Restore (R)") || keys::pressed(GLFW_KEY_R)) {
         auto restored = authoring::EditDocument::loadRecovery(recoveryOffer);
         ImGui::CloseCurrentPopup();
         if (restored) {
@@ -387,7 +388,7 @@ struct Editor::Impl {
         recoveryOffer.clear();
       }
       ImGui::SameLine();
-      if (ImGui::Button("Discard")) {
+      if (ImGui::Button("Discard (D)") || keys::pressed(GLFW_KEY_D)) {
         std::error_code ec;
         std::filesystem::remove(recoveryOffer, ec);
         recoveryOffer.clear();
@@ -401,7 +402,7 @@ struct Editor::Impl {
       ImGui::TextUnformatted(messageTitle.c_str());
       ImGui::Separator();
       ImGui::TextUnformatted(message.c_str());
-      if (ImGui::Button("OK") || ImGui::IsKeyPressed(GLFW_KEY_ENTER)) {
+      if (ImGui::Button("OK") || keys::pressedAny(GLFW_KEY_ENTER)) {
         message.clear();
         ImGui::CloseCurrentPopup();
       }
@@ -449,26 +450,25 @@ struct Editor::Impl {
   }
 
   void handleShortcuts() {
-    const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput) return;
-    const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_N)) actions.newProject();
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O)) actions.open();
-    if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_S)) actions.save();
-    if (ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_S)) actions.saveAs();
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E)) actions.exportPackage();
-    if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z)) actions.undo();
-    if ((ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_Z)) || (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y))) actions.redo();
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q)) guarded(Pending::Quit);
-    if (ImGui::IsKeyPressed(GLFW_KEY_F1)) showHelp = !showHelp;
-    if (ImGui::IsKeyPressed(GLFW_KEY_F5)) actions.rebuild();
-    if (ctrl || !document) return;
-    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) state.playOrbit = !state.playOrbit;
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) state.selectedView = previousView(state.selectedView);
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) state.selectedView = nextView(state.selectedView);
+    if (ImGui::GetIO().WantTextInput) return;
+    using keys::pressed;
+    if (pressed(GLFW_KEY_N, true)) actions.newProject();
+    if (pressed(GLFW_KEY_O, true)) actions.open();
+    if (pressed(GLFW_KEY_S, true)) actions.save();
+    if (pressed(GLFW_KEY_S, true, true)) actions.saveAs();
+    if (pressed(GLFW_KEY_E, true)) actions.exportPackage();
+    if (pressed(GLFW_KEY_Z, true)) actions.undo();
+    if (pressed(GLFW_KEY_Z, true, true) || pressed(GLFW_KEY_Y, true)) actions.redo();
+    if (pressed(GLFW_KEY_Q, true)) guarded(Pending::Quit);
+    if (pressed(GLFW_KEY_F1)) showHelp = !showHelp;
+    if (pressed(GLFW_KEY_F5)) actions.rebuild();
+    if (!document) return;
+    if (pressed(GLFW_KEY_SPACE)) state.playOrbit = !state.playOrbit;
+    if (pressed(GLFW_KEY_LEFT)) state.selectedView = previousView(state.selectedView);
+    if (pressed(GLFW_KEY_RIGHT)) state.selectedView = nextView(state.selectedView);
     const int parts = static_cast<int>(document->project().parts.size());
-    if (parts > 0 && ImGui::IsKeyPressed(GLFW_KEY_UP)) state.selectedPart = (state.selectedPart + parts - 1) % parts;
-    if (parts > 0 && ImGui::IsKeyPressed(GLFW_KEY_DOWN)) state.selectedPart = (state.selectedPart + 1) % parts;
+    if (parts > 0 && pressed(GLFW_KEY_UP)) state.selectedPart = (state.selectedPart + parts - 1) % parts;
+    if (parts > 0 && pressed(GLFW_KEY_DOWN)) state.selectedPart = (state.selectedPart + 1) % parts;
   }
 
   void bindActions() {
@@ -522,9 +522,11 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 0;
   ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
+  keys::install(window.handle());
   ImGui_ImplOpenGL3_Init("#version 330");
 
   impl.state.orbit.azimuthDeg = options.azimuthDeg;
+  impl.state.playOrbit = options.playOrbit;
   if (options.project) {
     (void)editor->openProject(*options.project);  // a failure is shown in the window
     if (impl.document) {
@@ -629,6 +631,7 @@ void Editor::frame() {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   impl.autosave(now);
   impl.updateTitle();
+  keys::endFrame();
 }
 
 }  // namespace standee::ui

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "../editor_state.h"
+#include "../key_presses.h"
 #include "layout.h"
 #include "standee/authoring/document_commands.h"
 
@@ -125,12 +126,12 @@ void drawToolbar(EditorState& state) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the built morph mesh (white) and margin meshes (blue)");
   const ImGuiIO& io = ImGui::GetIO();
   if (!io.WantTextInput && !io.KeyCtrl) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_B)) state.tool = Tool::Brush;
-    if (ImGui::IsKeyPressed(GLFW_KEY_E)) state.tool = Tool::Eraser;
-    if (ImGui::IsKeyPressed(GLFW_KEY_F)) state.tool = Tool::Fill;
-    if (ImGui::IsKeyPressed(GLFW_KEY_P)) state.tool = Tool::Pin;
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET)) state.brushRadius = std::max(1.0f, state.brushRadius / 1.25f);
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET)) state.brushRadius = std::min(80.0f, state.brushRadius * 1.25f);
+    if (keys::pressed(GLFW_KEY_B)) state.tool = Tool::Brush;
+    if (keys::pressed(GLFW_KEY_E)) state.tool = Tool::Eraser;
+    if (keys::pressed(GLFW_KEY_F)) state.tool = Tool::Fill;
+    if (keys::pressed(GLFW_KEY_P)) state.tool = Tool::Pin;
+    if (keys::pressed(GLFW_KEY_LEFT_BRACKET)) state.brushRadius = std::max(1.0f, state.brushRadius / 1.25f);
+    if (keys::pressed(GLFW_KEY_RIGHT_BRACKET)) state.brushRadius = std::min(80.0f, state.brushRadius * 1.25f);
   }
 }
 
@@ -217,8 +218,9 @@ void drawCanvasPanel(PanelContext& context) {
   }
   if (fit > 1e8f) fit = 1;
   const ImGuiIO& io = ImGui::GetIO();
-  float& zoom = state.canvasZoom;
-  if (zoom <= 0) zoom = std::max(0.1f, std::floor(fit * 4) / 4);
+  // canvasZoom 0 is "fit", recomputed every frame (another part, a resized window); the wheel
+  // sets an explicit zoom, Home goes back to fit.
+  float zoom = state.canvasZoom > 0 ? state.canvasZoom : std::max(0.1f, std::floor(fit * 4) / 4);
   const ImVec2 cursor = ImGui::GetCursorScreenPos();
   ImDrawList* draw = ImGui::GetWindowDrawList();
   draw->PushClipRect(cursor, ImVec2(cursor.x + avail.x, cursor.y + avail.y), true);
@@ -322,14 +324,14 @@ void drawCanvasPanel(PanelContext& context) {
     return Vec2{(io.MousePos.x - side.origin.x) / zoom, (io.MousePos.y - side.origin.y) / zoom};
   };
   if (hovered && io.MouseWheel != 0) {
-    zoom = std::clamp(zoom * (io.MouseWheel > 0 ? 1.25f : 0.8f), 0.1f, 32.0f);
+    state.canvasZoom = std::clamp(zoom * (io.MouseWheel > 0 ? 1.25f : 0.8f), 0.1f, 32.0f);
   }
   if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
     state.canvasPan[0] += io.MouseDelta.x;
     state.canvasPan[1] += io.MouseDelta.y;
   }
-  if (hovered && ImGui::IsKeyPressed(GLFW_KEY_HOME)) {
-    zoom = 0;
+  if (hovered && keys::pressed(GLFW_KEY_HOME)) {
+    state.canvasZoom = 0;
     state.canvasPan[0] = state.canvasPan[1] = 0;
   }
 
@@ -406,7 +408,7 @@ void drawCanvasPanel(PanelContext& context) {
         edit.firstPoint.reset();
       }
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) edit.firstPoint.reset();
+    if (keys::pressed(GLFW_KEY_ESCAPE)) edit.firstPoint.reset();
     if (edit.dragging >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) &&
         static_cast<std::size_t>(edit.dragging) < part.pins.size()) {
       const Vec2 p = drawingPoint(edit.draggingEnd);

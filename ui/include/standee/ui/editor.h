@@ -20,6 +20,7 @@ struct EditorOptions {
   std::optional<View> selectView;
   bool waitForBuild = false;    ///< Finish the character build before the first frame (scripts, tests).
   double autosaveSeconds = 60;  ///< Unsaved work goes to the recovery file this often.
+  bool playOrbit = false;       ///< Start with the orbit playing (benchmarks).
 };
 
 class Editor {
