@@ -9,7 +9,7 @@ set(STANDEE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # standee_add_test(NAME LABEL label SOURCES ... LIBS ...)
 function(standee_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} standee_options GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -17,7 +17,12 @@ function(standee_add_test name)
     STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STANDEE_TEST_DATA_DIR="${STANDEE_TEST_DATA_DIR}"
     STANDEE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  if(ARG_SERIAL)
+    # Timing-sensitive (real input into a running program): never beside another test.
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
@@ -59,7 +64,7 @@ if(STANDEE_BUILD_GUI)
   # Runs the real programs in a virtual X server (xvfb-run); the test binary needs no display.
   standee_add_test(gui_test LABEL gui SOURCES gui/gui_test.cpp LIBS standee_runtime)
   # Real input events (xdotool) into the real editor on its own Xvfb screen.
-  standee_add_test(editor_e2e_test LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_runtime)
+  standee_add_test(editor_e2e_test SERIAL LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_runtime)
   add_dependencies(editor_e2e_test standee)
   add_dependencies(gui_test standee standee-viewer standee-cli)
 endif()

@@ -24,6 +24,15 @@ const std::filesystem::path kEditor = test::binaryDir() / "app" / "standee";
 
 void sleepMs(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
 
+/// Waits up to `ms` for `condition` (the editor works at its own pace on a loaded machine).
+bool waitFor(const std::function<bool()>& condition, int ms) {
+  for (int waited = 0; waited < ms; waited += 100) {
+    if (condition()) return true;
+    sleepMs(100);
+  }
+  return condition();
+}
+
 pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -250,12 +259,13 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   // Save As a new file: Ctrl+Shift+S, the path, Enter.
   const auto saved = home / "saved" / "hero.json";
   session.key("ctrl+shift+s");
+  sleepMs(700);  // the dialog opens with the path field focused
   session.key("ctrl+a");
   session.type(saved.string());
   session.key("Return");
-  sleepMs(1500);
+  ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(saved); }, 20000)) << "Save As wrote the project";
+  sleepMs(500);
   const Image afterSave = session.screenshot("7-saved");
-  ASSERT_TRUE(std::filesystem::exists(saved)) << "Save As wrote the project";
 
   // Quit: nothing unsaved, so it closes without asking.
   session.key("ctrl+q");
@@ -286,7 +296,11 @@ TEST(EditorEndToEnd, AfterACrashTheAutosaveIsOfferedAndRestored) {
     session.key("ctrl+a");
     session.type("3.25");
     session.key("Return");
-    sleepMs(2500);  // past the autosave interval
+    auto written = project;
+    written += ".recovery.json";
+    // The autosave runs every second while there are unsaved changes: wait for the one with the
+    // whole value (an earlier one may hold "3.2", typed a moment before).
+    waitFor([&] { return test::readText(written).find("3.25") != std::string::npos; }, 10000);
     session.crashEditor();
   }
   auto recovery = project;
@@ -296,13 +310,14 @@ TEST(EditorEndToEnd, AfterACrashTheAutosaveIsOfferedAndRestored) {
 
   Session session(home);
   session.startEditor(project.string());
+  sleepMs(1500);
   const Image offered = session.screenshot("8-offer");
   (void)offered;
   session.key("r");  // Restore
-  sleepMs(500);
+  sleepMs(800);
   // The restored document is unsaved (title marked), and saving writes the autosaved value.
   session.key("ctrl+s");
-  sleepMs(1000);
+  waitFor([&] { return !std::filesystem::exists(recovery); }, 10000);
   const auto json = nlohmann::json::parse(test::readText(project));
   EXPECT_DOUBLE_EQ(json["character"]["zeta"].get<double>(), 3.25);
   EXPECT_FALSE(std::filesystem::exists(recovery)) << "saving removes the recovery file";
