@@ -5,6 +5,8 @@
 // temporary folder and built there at a few mesh densities (once per process).
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <filesystem>
 #include <map>
 #include <random>
@@ -85,11 +87,19 @@ void BM_CharacterFrameInZones(benchmark::State& state) {
 }
 BENCHMARK(BM_CharacterFrameInZones)->Arg(12)->Arg(6)->Arg(4)->Unit(benchmark::kMicrosecond);
 
+// Heap bytes in use (glibc: arena and mmapped blocks).
+double heapBytes() {
+  const struct mallinfo2 info = mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd);
+}
+
 // 100 characters sharing one asset, each with its own instance and camera angle.
 void BM_HundredCharacters(benchmark::State& state) {
   const CharacterAsset& asset = mannequinAt(12);
+  const double heapBefore = heapBytes();
   std::vector<std::unique_ptr<CharacterInstance>> crowd;
   for (int i = 0; i < 100; ++i) crowd.push_back(std::make_unique<CharacterInstance>(asset));
+  state.counters["instance_kB"] = (heapBytes() - heapBefore) / 100.0 / 1024.0;
   double azimuth = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < crowd.size(); ++i) {

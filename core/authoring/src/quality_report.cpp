@@ -157,6 +157,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   for (TransitionData& d : crossFade.transitions) {
     if (d.kind == TransitionKind::Morph) d.kind = TransitionKind::CrossFade;
   }
+  crossFade.prepare();
   QualityReport report;
   QualityCurve truthCurve;
   truthCurve.method = "truth";

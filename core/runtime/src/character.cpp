@@ -180,6 +180,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       asset.transitions[slot] = std::move(*data);
     }
   }
+  asset.prepare();
   return asset;
 }
 
@@ -192,19 +193,121 @@ ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double
   return a;
 }
 
-CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFactory& morphFactory) : asset_(asset) {
-  evaluators_.reserve(asset.transitions.size());
-  frames_.reserve(asset.transitions.size());
-  for (const TransitionData& data : asset.transitions) {
-    std::unique_ptr<MeshInterpolator> morph;
-    if (morphFactory && data.kind == TransitionKind::Morph) morph = morphFactory(data);
-    evaluators_.push_back(std::make_unique<TransitionEvaluator>(data, std::move(morph)));
-    frames_.push_back(evaluators_.back()->makeFrame());
+CharacterAsset::CharacterAsset(const CharacterAsset& other)
+    : project(other.project), drawings(other.drawings), transitions(other.transitions) {}
+
+CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
+  if (this == &other) return *this;
+  models.clear();  // they read the transitions being replaced
+  project = other.project;
+  drawings = other.drawings;
+  transitions = other.transitions;
+  return *this;
+}
+
+CharacterAsset::~CharacterAsset() = default;
+
+void CharacterAsset::prepare() {
+  models.clear();
+  models.reserve(transitions.size());
+  for (const TransitionData& data : transitions) models.push_back(std::make_shared<const TransitionModel>(data));
+}
+
+std::size_t CharacterAsset::modelBytes() const {
+  std::size_t bytes = models.capacity() * sizeof(models[0]);
+  for (const auto& m : models) bytes += sizeof(TransitionModel) + m->bytes();
+  return bytes;
+}
+
+namespace {
+
+template <class Matrix>
+std::size_t matrixBytes(const Matrix& m) {
+  return static_cast<std::size_t>(m.size()) * sizeof(typename Matrix::Scalar);
+}
+
+std::size_t marginBytes(const MarginLayer& m) {
+  return matrixBytes(m.rest) + matrixBytes(m.uv) + matrixBytes(m.cut) + matrixBytes(m.triangles) + matrixBytes(m.glue) +
+         matrixBytes(m.anchors) + matrixBytes(m.anchorWeights);
+}
+
+std::size_t bdhBytes(const BdhTransition& b) {
+  return matrixBytes(b.edges) + matrixBytes(b.edgeDelta) + matrixBytes(b.vertexWeight) + matrixBytes(b.log0) +
+         matrixBytes(b.log1) + matrixBytes(b.second0) + matrixBytes(b.second1) + matrixBytes(b.dlog0) +
+         matrixBytes(b.dlog1) + matrixBytes(b.dsecond0) + matrixBytes(b.dsecond1) + matrixBytes(b.logNodes) +
+         matrixBytes(b.dlogNodes) + matrixBytes(b.sampleLogAbs0) + matrixBytes(b.sampleLogAbs1) +
+         matrixBytes(b.sampleSecond0) + matrixBytes(b.sampleSecond1) + matrixBytes(b.sampleLogAbsNodes) +
+         matrixBytes(b.keyframe0) + matrixBytes(b.keyframe1);
+}
+
+std::size_t frameBytes(const TransitionFrame& f) {
+  return f.vertices.capacity() * sizeof(TransitionVertex) + f.indices.capacity() * sizeof(std::uint32_t) +
+         f.layers.capacity() * sizeof(TransitionLayer);
+}
+
+}  // namespace
+
+std::size_t CharacterAsset::transitionBytes() const {
+  std::size_t bytes = transitions.capacity() * sizeof(TransitionData);
+  for (const TransitionData& d : transitions) {
+    bytes += d.reason.capacity() + matrixBytes(d.morphTriangles) + matrixBytes(d.morphUvSource) +
+             matrixBytes(d.morphUvTarget) + bdhBytes(d.bdh) + matrixBytes(d.morphOutline) +
+             marginBytes(d.sourceMargin) + marginBytes(d.targetMargin);
   }
-  frame_.parts.reserve(asset.project.parts.size());
+  return bytes;
+}
+
+CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFactory& morphFactory) : asset_(asset) {
+  if (asset.prepared()) {
+    models_ = asset.models;
+  } else {
+    privateModels_ = true;
+    models_.reserve(asset.transitions.size());
+    for (const TransitionData& data : asset.transitions)
+      models_.push_back(std::make_shared<const TransitionModel>(data));
+  }
+  if (morphFactory) {
+    morphs_.resize(asset.transitions.size());
+    for (std::size_t i = 0; i < asset.transitions.size(); ++i) {
+      const TransitionData& data = asset.transitions[i];
+      if (data.kind != TransitionKind::Morph) continue;
+      morphs_[i] = morphFactory(data);
+      STANDEE_ASSERT(!morphs_[i] || morphs_[i]->vertexCount() == data.morphVertexCount(),
+                     "standee::CharacterInstance(): a morph interpolator has another vertex count");
+    }
+  }
+  for (const auto& model : models_) model->reserve(scratch_);
+  // One frame per part, with room for the largest of its transitions' draw data.
+  const std::size_t parts = asset.project.parts.size();
+  frames_.resize(parts);
+  frameSlots_.assign(parts, -1);
+  for (std::size_t p = 0; p < parts; ++p) {
+    std::size_t vertices = 0, indices = 0, layers = 0;
+    for (int from = 0; from < kViewCount; ++from) {
+      const TransitionFrame& t = models_[p * kViewCount + static_cast<std::size_t>(from)]->frameTemplate();
+      vertices = std::max(vertices, t.vertices.size());
+      indices = std::max(indices, t.indices.size());
+      layers = std::max(layers, t.layers.size());
+    }
+    frames_[p].vertices.reserve(vertices);
+    frames_[p].indices.reserve(indices);
+    frames_[p].layers.reserve(layers);
+  }
+  frame_.parts.reserve(parts);
 }
 
 CharacterInstance::~CharacterInstance() = default;
+
+std::size_t CharacterInstance::bytes() const {
+  std::size_t bytes = scratch_.bytes() + models_.capacity() * sizeof(models_[0]) +
+                      morphs_.capacity() * sizeof(morphs_[0]) + frames_.capacity() * sizeof(TransitionFrame) +
+                      frameSlots_.capacity() * sizeof(int) + frame_.parts.capacity() * sizeof(PartState);
+  for (const TransitionFrame& f : frames_) bytes += frameBytes(f);
+  if (privateModels_) {
+    for (const auto& m : models_) bytes += sizeof(TransitionModel) + m->bytes();
+  }
+  return bytes;
+}
 
 const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, const RigOptions& options) {
   const Project& project = asset_.project;
@@ -244,8 +347,19 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     state.inZone = inZone;
     const View to = nextView(from);
     const std::size_t slot = p * kViewCount + static_cast<std::size_t>(viewIndex(from));
-    evaluators_[slot]->evaluate(t, frames_[slot]);
-    state.frame = &frames_[slot];
+    TransitionFrame& drawData = frames_[p];
+    const TransitionModel& model = *models_[slot];
+    if (frameSlots_[p] != static_cast<int>(slot)) {
+      // Another transition: its template into the part's frame (within the reserved capacity, so
+      // no allocation). evaluate() then overwrites everything that varies with t.
+      const TransitionFrame& empty = model.frameTemplate();
+      drawData.vertices.assign(empty.vertices.begin(), empty.vertices.end());
+      drawData.indices.assign(empty.indices.begin(), empty.indices.end());
+      drawData.layers.assign(empty.layers.begin(), empty.layers.end());
+      frameSlots_[p] = static_cast<int>(slot);
+    }
+    model.evaluate(t, scratch_, drawData, morphs_.empty() ? nullptr : morphs_[slot].get());
+    state.frame = &drawData;
     const Image& source = asset_.drawing(static_cast<int>(p), from);
     const Image& target = asset_.drawing(static_cast<int>(p), to);
     state.source = source.empty() ? nullptr : &source;

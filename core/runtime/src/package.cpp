@@ -155,6 +155,7 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
       }
     }
   }
+  asset.prepare();
   return asset;
 }
 

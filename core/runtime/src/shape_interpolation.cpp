@@ -100,15 +100,14 @@ bool SparseSpdSolver::factor(int n, const std::vector<Entry>& entries) {
   } else {
     for (int i = 0; i < n; ++i) perm_[static_cast<std::size_t>(i)] = i;
   }
-  work_.assign(static_cast<std::size_t>(n), Complex(0.0, 0.0));
   return true;
 }
 
-void SparseSpdSolver::solveInPlace(Complex* rhs) const {
+void SparseSpdSolver::solveInPlace(Complex* rhs, Complex* work) const {
   // Both sweeps are gathers (dot products over a row of L, then over a column of L = row of
   // L^T), which pipeline far better than the scatter form of the column-oriented forward sweep.
   const int n = n_;
-  double* y = reinterpret_cast<double*>(work_.data());  // interleaved re, im
+  double* y = reinterpret_cast<double*>(work);  // interleaved re, im
   const double* b = reinterpret_cast<const double*>(rhs);
   const int* perm = perm_.data();
   for (int i = 0; i < n; ++i) {
@@ -274,6 +273,7 @@ Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMe
     return Error{file, "", "the ARAP system is singular (degenerate triangles?)"};
   }
   arap->rhs_ = Eigen::VectorXcd::Zero(nv);
+  arap->work_.assign(static_cast<std::size_t>(nv - 1), Complex(0.0, 0.0));
   return arap;
 }
 
@@ -303,7 +303,7 @@ void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions
     }
   }
   rhs[0] = Complex(0.0, 0.0);
-  solver_.solveInPlace(rhs + 1);
+  solver_.solveInPlace(rhs + 1, work_.data());
   Complex centroid(0.0, 0.0);
   for (int v = 0; v < vertexCount_; ++v) centroid += vertexWeight_[v] * rhs[v];
   const Complex shift = (1.0 - t) * centroid0_ + t * centroid1_ - centroid;
@@ -348,7 +348,7 @@ int chebyshevLobattoWeights(int segments, int degree, double t, double* weights,
   return p + 1;
 }
 
-InterpolationMethod BdhInterpolator::method() const {
+InterpolationMethod BdhModel::method() const {
   switch (data_.variant) {
     case BdhVariant::kNu:
       return InterpolationMethod::kBdhNu;
@@ -360,30 +360,30 @@ InterpolationMethod BdhInterpolator::method() const {
   return InterpolationMethod::kBdhMetric;
 }
 
-BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(transition)) {
+BdhModel::BdhModel(const BdhTransition& transition) : data_(transition) {
   const int nv = data_.vertexCount;
   const Eigen::Index ns = data_.sampleLogAbs0.size();
   STANDEE_ASSERT(nv >= 3 && data_.vertexWeight.size() == nv && data_.keyframe0.size() == nv &&
                      data_.keyframe1.size() == nv && data_.edgeDelta.size() == data_.edges.rows(),
-                 "standee::BdhInterpolator(): malformed transition (vertex or edge arrays)");
+                 "standee::BdhModel(): malformed transition (vertex or edge arrays)");
   STANDEE_ASSERT(data_.second0.size() == nv && data_.second1.size() == nv && data_.sampleSecond0.size() == ns &&
                      data_.sampleSecond1.size() == ns && data_.sampleLogAbs1.size() == ns,
-                 "standee::BdhInterpolator(): malformed transition (second quantity or samples)");
+                 "standee::BdhModel(): malformed transition (second quantity or samples)");
   const bool metric = data_.variant == BdhVariant::kMetric;
   if (metric) {
     const Eigen::Index nodes = static_cast<Eigen::Index>(data_.segments) * data_.degree + 1;
     STANDEE_ASSERT(data_.segments >= 1 && data_.degree >= 1 && data_.degree < kMaxBdhNodesPerSegment &&
                        data_.logNodes.rows() == nv && data_.logNodes.cols() == nodes &&
                        data_.sampleLogAbsNodes.rows() == ns && data_.sampleLogAbsNodes.cols() == nodes,
-                   "standee::BdhInterpolator(): malformed transition (metric nodes)");
+                   "standee::BdhModel(): malformed transition (metric nodes)");
   } else {
     STANDEE_ASSERT(data_.log0.size() == nv && data_.log1.size() == nv,
-                   "standee::BdhInterpolator(): malformed transition (logs)");
+                   "standee::BdhModel(): malformed transition (logs)");
   }
   for (Eigen::Index e = 0; e < data_.edges.rows(); ++e) {
     const int s = data_.edges(e, 0);
     const int d = data_.edges(e, 1);
-    STANDEE_ASSERT(s >= 0 && s < nv && d >= 0 && d < nv && s != d, "standee::BdhInterpolator(): bad edge index");
+    STANDEE_ASSERT(s >= 0 && s < nv && d >= 0 && d < nv && s != d, "standee::BdhModel(): bad edge index");
   }
   // The tree integration needs every derivative array. A transition without any (built for least
   // squares, or stored before they existed) is integrated by least squares; anything in between is
@@ -394,7 +394,7 @@ BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(tra
   const bool noDerivatives = data_.dsecond0.size() == 0 && data_.dsecond1.size() == 0 && data_.dlog0.size() == 0 &&
                              data_.dlog1.size() == 0 && data_.dlogNodes.size() == 0;
   STANDEE_ASSERT((hasSecond && hasLog) || noDerivatives,
-                 "standee::BdhInterpolator(): malformed transition (field derivatives)");
+                 "standee::BdhModel(): malformed transition (field derivatives)");
   integration_ = data_.integration == BdhIntegration::kTree && hasSecond && hasLog ? BdhIntegration::kTree
                                                                                    : BdhIntegration::kLeastSquares;
   slot_.resize(static_cast<std::size_t>(nv));
@@ -416,33 +416,31 @@ BdhInterpolator::BdhInterpolator(BdhTransition transition) : data_(std::move(tra
     }
     for (int v = 1; v < nv; ++v) entries.push_back({v - 1, v - 1, degree[static_cast<std::size_t>(v)]});
     const bool factored = solver_.factor(nv - 1, entries);
-    STANDEE_ASSERT(factored, "standee::BdhInterpolator(): mesh graph is not connected");
+    STANDEE_ASSERT(factored, "standee::BdhModel(): mesh graph is not connected");
   }
-  const Complex zero(0.0, 0.0);
-  a_ = Eigen::VectorXcd::Zero(nv);
-  b_ = Eigen::VectorXcd::Zero(nv);
-  p_ = Eigen::VectorXcd::Zero(nv);
-  blend_.assign(static_cast<std::size_t>(nv), LogBlend{zero, zero, zero, zero});
+  BdhScratch scratch;
+  reserve(scratch);
   const Eigen::VectorXcd w = data_.vertexWeight.cast<Complex>();
   centroid0_ = w.dot(data_.keyframe0);
   centroid1_ = w.dot(data_.keyframe1);
   // Endpoint calibration: the raw (centred) integration at t = 0 and 1 differs from the keyframe by
   // the quadrature error of the increments (for metric nothing else: its end nodes are the keyframe
   // logs), plus the fit residual if the keyframes are the input meshes. Blending that difference
-  // linearly makes both endpoints exact. (p_ is by slot.)
+  // linearly makes both endpoints exact. (Raw positions are by slot.)
   auto centred = [&](Complex centroid) {
     Eigen::VectorXcd out(nv);
-    for (int v = 0; v < nv; ++v) out[v] = p_[slot_[static_cast<std::size_t>(v)]] - centroid;
+    for (int v = 0; v < nv; ++v)
+      out[v] = scratch.p_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(v)])] - centroid;
     return out;
   };
-  Complex centroid = integrate(prepareFrame(0.0));
+  Complex centroid = integrate(prepareFrame(0.0, scratch), scratch);
   correction0_ = data_.keyframe0 - Eigen::VectorXcd::Constant(nv, centroid0_) - centred(centroid);
-  centroid = integrate(prepareFrame(1.0));
+  centroid = integrate(prepareFrame(1.0, scratch), scratch);
   correction1_ = data_.keyframe1 - Eigen::VectorXcd::Constant(nv, centroid1_) - centred(centroid);
   rawEndpointError_ = std::max(correction0_.cwiseAbs().maxCoeff(), correction1_.cwiseAbs().maxCoeff());
 }
 
-void BdhInterpolator::buildTree() {
+void BdhModel::buildTree() {
   const int nv = data_.vertexCount;
   const Eigen::Index ne = data_.edges.rows();
   // Adjacency (CSR) with the edge vectors towards each neighbour.
@@ -489,7 +487,7 @@ void BdhInterpolator::buildTree() {
   // Root near the centre of the graph (middle of a longest BFS path), so that the paths along which
   // the quadrature error accumulates are about half as long as from an arbitrary vertex.
   const std::size_t reached = bfs(0);
-  STANDEE_ASSERT(reached == static_cast<std::size_t>(nv), "standee::BdhInterpolator(): mesh graph is not connected");
+  STANDEE_ASSERT(reached == static_cast<std::size_t>(nv), "standee::BdhModel(): mesh graph is not connected");
   const int far = order.back();
   bfs(far);
   int root = order.back();
@@ -558,12 +556,39 @@ void BdhInterpolator::buildTree() {
     node.edgesEnd = static_cast<int>(edges_.size());
     node.edgeWeight = 1.0 / (node.edgesEnd - node.edgesBegin);  // the parent edge is always there
   }
-  nodeA_.assign(static_cast<std::size_t>(nv), Complex(0.0, 0.0));
-  fields_.assign(static_cast<std::size_t>(nv), Fields{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()});
 }
 
-std::pair<double, double> BdhInterpolator::sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange,
-                                                         int firstNode, int nodeCount) const {
+void BdhModel::reserve(BdhScratch& s) const {
+  const auto nv = static_cast<std::size_t>(data_.vertexCount);
+  const Complex zero(0.0, 0.0);
+  if (s.blend_.size() < nv) s.blend_.assign(nv, LogBlend{zero, zero, zero, zero});
+  if (s.p_.size() < nv) s.p_.assign(nv, zero);
+  if (integration_ == BdhIntegration::kTree) {
+    if (s.nodeA_.size() < nv) s.nodeA_.assign(nv, zero);
+    if (s.fields_.size() < nv) s.fields_.assign(nv, Fields{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()});
+  } else {
+    if (s.a_.size() < nv) s.a_.assign(nv, zero);
+    if (s.b_.size() < nv) s.b_.assign(nv, zero);
+    if (s.work_.size() < nv) s.work_.assign(nv, zero);
+  }
+}
+
+std::size_t BdhModel::bytes() const {
+  return nodes_.capacity() * sizeof(TreeNode) + levelStart_.capacity() * sizeof(int) +
+         edges_.capacity() * sizeof(TreeEdge) +
+         static_cast<std::size_t>(solver_.factorNonZeros()) * 2 * (sizeof(int) + sizeof(double)) +
+         static_cast<std::size_t>(solver_.size()) * (3 * sizeof(int) + sizeof(double)) +
+         slot_.capacity() * sizeof(int) +
+         static_cast<std::size_t>(correction0_.size() + correction1_.size()) * sizeof(Complex);
+}
+
+std::size_t BdhScratch::bytes() const {
+  return blend_.capacity() * sizeof(LogBlend) + fields_.capacity() * sizeof(Fields) +
+         (nodeA_.capacity() + a_.capacity() + b_.capacity() + p_.capacity() + work_.capacity()) * sizeof(Complex);
+}
+
+std::pair<double, double> BdhModel::sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange,
+                                                  int firstNode, int nodeCount) const {
   double logAbs = 0.0;
   if (data_.variant == BdhVariant::kMetric) {
     const double* row = data_.sampleLogAbsNodes.data() + s * data_.sampleLogAbsNodes.cols() + firstNode;
@@ -575,7 +600,7 @@ std::pair<double, double> BdhInterpolator::sampleFactors(Eigen::Index s, double 
   return {std::exp(logAbs), std::sqrt(std::norm(q))};  // |q|: hypot's care for overflow is not needed here
 }
 
-double BdhInterpolator::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const {
+double BdhModel::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const {
   const double w0 = 1.0 - w1;
   const bool nu = data_.variant == BdhVariant::kNu;
   double rho = 1.0;
@@ -591,7 +616,7 @@ double BdhInterpolator::computeRho(double w1, const double* lagrange, int firstN
   return std::clamp(rho, 0.0, 1.0);
 }
 
-BdhInterpolator::Frame BdhInterpolator::prepareFrame(double t) {
+BdhModel::Frame BdhModel::prepareFrame(double t, BdhScratch& scratch) const {
   Frame f;
   f.w1 = std::clamp(t, 0.0, 1.0);
   f.w0 = 1.0 - f.w1;
@@ -602,12 +627,12 @@ BdhInterpolator::Frame BdhInterpolator::prepareFrame(double t) {
     }
   }
   f.rho = data_.useRho ? computeRho(f.w1, f.lagrange, f.firstNode, f.nodeCount) : 1.0;
-  lastT_ = f.w1;
-  lastRho_ = f.rho;
+  scratch.lastT_ = f.w1;
+  scratch.lastRho_ = f.rho;
   return f;
 }
 
-void BdhInterpolator::blendLogs(const Frame& f) {
+void BdhModel::blendLogs(const Frame& f, BdhScratch& scratch) const {
   // Sequential in vertex order over the transition's arrays, written by slot. The blends run in
   // packets of (re, im) (Eigen vectorises Array2d).
   using Pair = Eigen::Array2d;
@@ -617,7 +642,7 @@ void BdhInterpolator::blendLogs(const Frame& f) {
   const double w0 = f.w0, w1 = f.w1;
   const bool derivatives = integration_ == BdhIntegration::kTree;
   const int* slot = slot_.data();
-  LogBlend* out = blend_.data();
+  LogBlend* out = scratch.blend_.data();
   const Complex* q0 = data_.second0.data();
   const Complex* q1 = data_.second1.data();
   const Complex* dq0 = data_.dsecond0.data();
@@ -709,21 +734,21 @@ inline Complex secondOf(const Eigen::Matrix2d& j) { return {0.5 * (j(0, 0) - j(1
 
 }  // namespace
 
-Complex BdhInterpolator::integrate(const Frame& f) {
-  blendLogs(f);
-  if (integration_ == BdhIntegration::kLeastSquares) return integrateLeastSquares(f);
-  return data_.variant == BdhVariant::kNu ? integrateTree<true>(f) : integrateTree<false>(f);
+Complex BdhModel::integrate(const Frame& f, BdhScratch& scratch) const {
+  blendLogs(f, scratch);
+  if (integration_ == BdhIntegration::kLeastSquares) return integrateLeastSquares(f, scratch);
+  return data_.variant == BdhVariant::kNu ? integrateTree<true>(f, scratch) : integrateTree<false>(f, scratch);
 }
 
 template <bool kNu>
-Complex BdhInterpolator::integrateTree(const Frame& f) {
+Complex BdhModel::integrateTree(const Frame& f, BdhScratch& scratch) const {
   // Three passes over the scratch arrays, which are in BFS order (sequential access; a parent or an
   // earlier neighbour is about one level back, close by). Three short loops rather than one long
   // one: the processor then overlaps several iterations, whose dependency chains are long.
   const int nv = data_.vertexCount;
   const TreeNode* nodes = nodes_.data();
-  const LogBlend* blend = blend_.data();
-  Complex* a = nodeA_.data();
+  const LogBlend* blend = scratch.blend_.data();
+  Complex* a = scratch.nodeA_.data();
   // 1. a = exp(l) in BFS order (the root first, as its own parent), propagated from the parent:
   //    a_v = a_u exp(l_v - l_u) by a short polynomial for short steps, much cheaper than an exp and
   //    a sincos; exactly on every kAnchorLevels-th level, so that neither rounding nor the
@@ -742,7 +767,7 @@ Complex BdhInterpolator::integrateTree(const Frame& f) {
   //    b' = rho (nu' + nu l') a or rho (eta' - eta l') / a, as the real Jacobians of
   //    dz -> a dz + conj(b dz) and dz -> a' dz + conj(b' dz).
   const double rho = f.rho;
-  Fields* fields = fields_.data();
+  Fields* fields = scratch.fields_.data();
   for (int i = 0; i < nv; ++i) {
     const LogBlend& s = blend[i];
     const double scale = kNu ? rho : rho / std::norm(a[i]);
@@ -754,7 +779,7 @@ Complex BdhInterpolator::integrateTree(const Frame& f) {
   // 3. Positions in BFS order: the mean of the predictions p_u + A dz + conj(B dz) over the edges
   //    the vertex is placed from (see buildTree), with A dz, B dz the corrected trapezoid integrals
   //    of a and b along the edge: (J_u + J_v) dz / 2 + (K_u - K_v) dz^2 / 12 in Jacobian form.
-  Complex* p = p_.data();
+  Complex* p = scratch.p_.data();
   const TreeEdge* edges = edges_.data();
   double cr = 0.0, ci = 0.0;  // centroid, relative to the root
   for (int i = 0; i < nv; ++i) {
@@ -772,24 +797,22 @@ Complex BdhInterpolator::integrateTree(const Frame& f) {
     cr += node.weight * pr;
     ci += node.weight * pi;
   }
-  vertexFieldsStale_ = true;
   return {cr, ci};
 }
 
-Complex BdhInterpolator::integrateLeastSquares(const Frame& f) {
+Complex BdhModel::integrateLeastSquares(const Frame& f, BdhScratch& scratch) const {
   const int nv = data_.vertexCount;
   const bool nu = data_.variant == BdhVariant::kNu;
-  const LogBlend* blend = blend_.data();
-  Complex* a = a_.data();
-  Complex* b = b_.data();
+  const LogBlend* blend = scratch.blend_.data();
+  Complex* a = scratch.a_.data();
+  Complex* b = scratch.b_.data();
   for (int v = 0; v < nv; ++v) {
     a[v] = expOf(blend[v].l);
     const double scale = nu ? f.rho : f.rho / std::norm(a[v]);
     b[v] = mul(blend[v].q, Complex(scale * a[v].real(), (nu ? scale : -scale) * a[v].imag()));
   }
-  vertexFieldsStale_ = false;
   // Trapezoid increments along every edge, scattered as G^T g, then the prefactored solve.
-  Complex* p = p_.data();
+  Complex* p = scratch.p_.data();
   std::fill(p, p + nv, Complex(0.0, 0.0));
   const Eigen::Index ne = data_.edges.rows();
   const int* edge0 = data_.edges.data();
@@ -807,7 +830,7 @@ Complex BdhInterpolator::integrateLeastSquares(const Frame& f) {
     p[s] = Complex(p[s].real() - gr, p[s].imag() - gi);
   }
   p[0] = Complex(0.0, 0.0);
-  solver_.solveInPlace(p + 1);
+  solver_.solveInPlace(p + 1, scratch.work_.data());
   const double* weight = data_.vertexWeight.data();
   double cr = 0.0, ci = 0.0;
   for (int v = 0; v < nv; ++v) {
@@ -817,17 +840,19 @@ Complex BdhInterpolator::integrateLeastSquares(const Frame& f) {
   return {cr, ci};
 }
 
-void BdhInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) {
+void BdhModel::evaluate(double t, BdhScratch& scratch, Eigen::Ref<Eigen::MatrixX2d> positions) const {
   STANDEE_ASSERT(positions.rows() == data_.vertexCount && positions.cols() == 2,
-                 "standee::BdhInterpolator::evaluate(): positions must be #V x 2");
-  const Frame frame = prepareFrame(t);
-  const Complex centroid = integrate(frame);
+                 "standee::BdhModel::evaluate(): positions must be #V x 2");
+  STANDEE_ASSERT(scratch.p_.size() >= static_cast<std::size_t>(data_.vertexCount),
+                 "standee::BdhModel::evaluate(): the scratch was not reserved for this model");
+  const Frame frame = prepareFrame(t, scratch);
+  const Complex centroid = integrate(frame, scratch);
   // Pose: the centroid moves linearly between the keyframes' centroids, and the endpoint
   // corrections (of zero weighted mean) are blended linearly.
   const double w0 = frame.w0, w1 = frame.w1;
   const Complex shift = w0 * centroid0_ + w1 * centroid1_ - centroid;
   const double ySign = data_.mirrorY ? -1.0 : 1.0;
-  const Complex* p = p_.data();
+  const Complex* p = scratch.p_.data();
   const int* slot = slot_.data();
   const Complex* c0 = correction0_.data();
   const Complex* c1 = correction1_.data();
@@ -838,12 +863,69 @@ void BdhInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions)
   }
 }
 
+void BdhModel::vertexFields(const BdhScratch& scratch, Eigen::VectorXcd& a, Eigen::VectorXcd& b) const {
+  const int nv = data_.vertexCount;
+  if (integration_ == BdhIntegration::kLeastSquares) {
+    for (int v = 0; v < nv; ++v) {
+      a[v] = scratch.a_[static_cast<std::size_t>(v)];
+      b[v] = scratch.b_[static_cast<std::size_t>(v)];
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < static_cast<std::size_t>(nv); ++i) {
+    a[nodes_[i].vertex] = scratch.nodeA_[i];
+    b[nodes_[i].vertex] = secondOf(scratch.fields_[i].j);
+  }
+}
+
+BdhFieldStats BdhModel::fieldStats(const BdhScratch& scratch, const Eigen::VectorXcd& fa,
+                                   const Eigen::VectorXcd& fb) const {
+  BdhFieldStats stats;
+  stats.rho = scratch.lastRho_;
+  for (int v = 0; v < data_.vertexCount; ++v) stats.vertices.add(fa[v], fb[v]);
+  const double w1 = scratch.lastT_;
+  const double w0 = 1.0 - w1;
+  double lagrange[kMaxBdhNodesPerSegment] = {};
+  int firstNode = 0;
+  int nodeCount = 0;
+  const bool metric = data_.variant == BdhVariant::kMetric;
+  if (metric) nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, w1, lagrange, firstNode);
+  for (Eigen::Index s = 0; s < data_.sampleLogAbs0.size(); ++s) {
+    const auto [a, q] = sampleFactors(s, w0, w1, lagrange, firstNode, nodeCount);
+    const double b = scratch.lastRho_ * (data_.variant == BdhVariant::kNu ? q * a : q / a);
+    stats.samples.add(Complex(a, 0.0), Complex(b, 0.0));
+  }
+  return stats;
+}
+
+// [SECTION] BDH interpolator --------------------------------------------------------------------
+
+BdhInterpolator::BdhInterpolator(BdhTransition transition)
+    : owned_(std::make_unique<const BdhTransition>(std::move(transition))),
+      model_(std::make_shared<const BdhModel>(*owned_)) {
+  model_->reserve(scratch_);
+  a_ = Eigen::VectorXcd::Zero(model_->vertexCount());
+  b_ = Eigen::VectorXcd::Zero(model_->vertexCount());
+}
+
+BdhInterpolator::BdhInterpolator(std::shared_ptr<const BdhModel> model) : model_(std::move(model)) {
+  STANDEE_ASSERT(model_ != nullptr, "standee::BdhInterpolator(): null model");
+  model_->reserve(scratch_);
+  a_ = Eigen::VectorXcd::Zero(model_->vertexCount());
+  b_ = Eigen::VectorXcd::Zero(model_->vertexCount());
+}
+
+// The model may read *owned_: it goes first (members are destroyed in reverse order anyway).
+BdhInterpolator::~BdhInterpolator() { model_.reset(); }
+
+void BdhInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) {
+  model_->evaluate(t, scratch_, positions);
+  vertexFieldsStale_ = true;
+}
+
 void BdhInterpolator::syncVertexFields() const {
   if (!vertexFieldsStale_) return;
-  for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    a_[nodes_[i].vertex] = nodeA_[i];
-    b_[nodes_[i].vertex] = secondOf(fields_[i].j);
-  }
+  model_->vertexFields(scratch_, a_, b_);
   vertexFieldsStale_ = false;
 }
 
@@ -859,22 +941,7 @@ const Eigen::VectorXcd& BdhInterpolator::lastB() const {
 
 BdhFieldStats BdhInterpolator::lastFieldStats() const {
   syncVertexFields();
-  BdhFieldStats stats;
-  stats.rho = lastRho_;
-  for (int v = 0; v < data_.vertexCount; ++v) stats.vertices.add(a_[v], b_[v]);
-  const double w1 = lastT_;
-  const double w0 = 1.0 - w1;
-  double lagrange[kMaxBdhNodesPerSegment] = {};
-  int firstNode = 0;
-  int nodeCount = 0;
-  const bool metric = data_.variant == BdhVariant::kMetric;
-  if (metric) nodeCount = chebyshevLobattoWeights(data_.segments, data_.degree, w1, lagrange, firstNode);
-  for (Eigen::Index s = 0; s < data_.sampleLogAbs0.size(); ++s) {
-    const auto [a, q] = sampleFactors(s, w0, w1, lagrange, firstNode, nodeCount);
-    const double b = lastRho_ * (data_.variant == BdhVariant::kNu ? q * a : q / a);
-    stats.samples.add(Complex(a, 0.0), Complex(b, 0.0));
-  }
-  return stats;
+  return model_->fieldStats(scratch_, a_, b_);
 }
 
 }  // namespace standee

@@ -178,28 +178,6 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
 
 // [SECTION] Evaluation --------------------------------------------------------------------------
 
-TransitionEvaluator::TransitionEvaluator(const TransitionData& data, std::unique_ptr<MeshInterpolator> morph)
-    : data_(data) {
-  if (data_.kind != TransitionKind::Morph) return;
-  interpolator_ = morph ? std::move(morph) : std::make_unique<BdhInterpolator>(data_.bdh);
-  STANDEE_ASSERT(interpolator_->vertexCount() == data_.morphVertexCount(),
-                 "standee::TransitionEvaluator(): the morph interpolator has another vertex count");
-  morph_.resize(data_.morphVertexCount(), 2);
-  const MarginLayer* layers[2] = {&data_.sourceMargin, &data_.targetMargin};
-  for (int i = 0; i < 2; ++i) {
-    margins_[i].layer = layers[i];
-    margins_[i].atEnd = i == 1;
-    margins_[i].positions = layers[i]->rest;
-  }
-  outlineIndex_.assign(static_cast<std::size_t>(data_.morphVertexCount()), -1);
-  for (Eigen::Index i = 0; i < data_.morphOutline.size(); ++i) {
-    outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = static_cast<int>(i);
-  }
-  similarity_.assign(static_cast<std::size_t>(data_.morphOutline.size()), Complex(1.0, 0.0));
-}
-
-TransitionEvaluator::~TransitionEvaluator() = default;
-
 namespace {
 
 void appendQuad(TransitionFrame& f, LayerKind kind, Vec2 placement, int width, int height) {
@@ -227,11 +205,8 @@ void appendTriangles(TransitionFrame& f, LayerKind kind, const Eigen::MatrixX3i&
   f.layers.push_back(layer);
 }
 
-}  // namespace
-
-TransitionFrame TransitionEvaluator::makeFrame() const {
+TransitionFrame frameTemplateOf(const TransitionData& d) {
   TransitionFrame f;
-  const TransitionData& d = data_;
   switch (d.kind) {
     case TransitionKind::Morph: {
       const int nv = d.morphVertexCount();
@@ -277,26 +252,68 @@ TransitionFrame TransitionEvaluator::makeFrame() const {
   return f;
 }
 
-void TransitionEvaluator::placeMargin(MarginState& s) {
-  const MarginLayer& m = *s.layer;
+}  // namespace
+
+TransitionModel::TransitionModel(const TransitionData& data) : data_(data), template_(frameTemplateOf(data)) {
+  if (data_.kind != TransitionKind::Morph) return;
+  bdh_ = std::make_unique<const BdhModel>(data_.bdh);
+  STANDEE_ASSERT(bdh_->vertexCount() == data_.morphVertexCount(),
+                 "standee::TransitionModel(): the BDH data has another vertex count");
+  outlineIndex_.assign(static_cast<std::size_t>(data_.morphVertexCount()), -1);
+  for (Eigen::Index i = 0; i < data_.morphOutline.size(); ++i) {
+    outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = static_cast<int>(i);
+  }
+}
+
+void TransitionModel::reserve(TransitionScratch& s) const {
+  if (data_.kind != TransitionKind::Morph) return;
+  auto grow = [](Eigen::MatrixX2d& m, Eigen::Index rows) {
+    if (m.rows() < rows) m = Eigen::MatrixX2d::Zero(rows, 2);
+  };
+  grow(s.morph, data_.morphVertexCount());
+  grow(s.margins[0], data_.sourceMargin.vertexCount());
+  grow(s.margins[1], data_.targetMargin.vertexCount());
+  if (s.similarity.size() < static_cast<std::size_t>(data_.morphOutline.size())) {
+    s.similarity.assign(static_cast<std::size_t>(data_.morphOutline.size()), Complex(1.0, 0.0));
+  }
+  bdh_->reserve(s.bdh);
+}
+
+std::size_t TransitionModel::bytes() const {
+  const std::size_t frame = template_.vertices.capacity() * sizeof(TransitionVertex) +
+                            template_.indices.capacity() * sizeof(std::uint32_t) +
+                            template_.layers.capacity() * sizeof(TransitionLayer);
+  return frame + outlineIndex_.capacity() * sizeof(int) + (bdh_ ? sizeof(BdhModel) + bdh_->bytes() : 0);
+}
+
+std::size_t TransitionScratch::bytes() const {
+  return static_cast<std::size_t>(morph.size() + margins[0].size() + margins[1].size()) * sizeof(double) +
+         similarity.capacity() * sizeof(Complex) + bdh.bytes();
+}
+
+void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
+  const bool atEnd = layer == 1;  // reference keyframe: 0 for the source layer, 1 for the target layer
+  const MarginLayer& m = atEnd ? data_.targetMargin : data_.sourceMargin;
   if (m.vertexCount() == 0) return;
+  const Eigen::MatrixX2d& morph = scratch.morph;
+  Eigen::MatrixX2d& positions = scratch.margins[layer];
+  Complex* similarity = scratch.similarity.data();
   // The layer's own keyframe positions of the morph (rest for the source, t = 1 for the target).
-  const Eigen::MatrixX2d& keyUv = s.atEnd ? data_.morphUvTarget : data_.morphUvSource;
-  const Vec2 placement = s.atEnd ? data_.targetPlacement : data_.sourcePlacement;
+  const Eigen::MatrixX2d& keyUv = atEnd ? data_.morphUvTarget : data_.morphUvSource;
+  const Vec2 placement = atEnd ? data_.targetPlacement : data_.sourcePlacement;
   auto reference = [&](int v) { return Complex(keyUv(v, 0) + placement.x, keyUv(v, 1) + placement.y); };
-  auto current = [&](int v) { return Complex(morph_(v, 0), morph_(v, 1)); };
+  auto current = [&](int v) { return Complex(morph(v, 0), morph(v, 1)); };
   // Local similarity of the outline at each outline vertex, from its two neighbours.
-  const auto n = static_cast<Eigen::Index>(similarity_.size());
+  const Eigen::Index n = data_.morphOutline.size();
   for (Eigen::Index i = 0; i < n; ++i) {
     const int prev = data_.morphOutline[(i + n - 1) % n], next = data_.morphOutline[(i + 1) % n];
     const Complex dr = reference(next) - reference(prev);
-    similarity_[static_cast<std::size_t>(i)] =
-        std::norm(dr) > 1e-18 ? (current(next) - current(prev)) / dr : Complex(1.0, 0.0);
+    similarity[i] = std::norm(dr) > 1e-18 ? (current(next) - current(prev)) / dr : Complex(1.0, 0.0);
   }
   for (int v = 0; v < m.vertexCount(); ++v) {
     if (m.glue[v] >= 0) {
-      s.positions(v, 0) = morph_(m.glue[v], 0);
-      s.positions(v, 1) = morph_(m.glue[v], 1);
+      positions(v, 0) = morph(m.glue[v], 0);
+      positions(v, 1) = morph(m.glue[v], 1);
       continue;
     }
     // Weighted best similarity of the anchors (r_j -> c_j) about their weighted centres: with the
@@ -320,44 +337,52 @@ void TransitionEvaluator::placeMargin(MarginState& s) {
       den += m.anchorWeights(v, k) * std::norm(r);
     }
     const Complex alpha =
-        den > 1e-12 ? num / den
-                    : similarity_[static_cast<std::size_t>(outlineIndex_[static_cast<std::size_t>(m.anchors(v, 0))])];
+        den > 1e-12 ? num / den : similarity[outlineIndex_[static_cast<std::size_t>(m.anchors(v, 0))]];
     const Complex p = nowMean + alpha * (x - restMean);
-    s.positions(v, 0) = p.real();
-    s.positions(v, 1) = p.imag();
+    positions(v, 0) = p.real();
+    positions(v, 1) = p.imag();
   }
 }
 
-void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
+void TransitionModel::evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame,
+                               MeshInterpolator* morph) const {
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
   frame.t = t;
   const auto tf = static_cast<float>(t);
   const TransitionData& d = data_;
   switch (d.kind) {
     case TransitionKind::Morph: {
+      const int nv = d.morphVertexCount();
+      STANDEE_ASSERT(scratch.morph.rows() >= nv && frame.vertices.size() == template_.vertices.size(),
+                     "standee::TransitionModel::evaluate(): scratch not reserved or frame not from this model");
+      auto positions = scratch.morph.topRows(nv);
       if (t == 0.0 || t == 1.0) {
         // The keyframes themselves (the interpolators reproduce them exactly): no integration
         // outside the zones, where every part sits at t = 0.
         const Eigen::MatrixX2d& uv = t == 0.0 ? d.morphUvSource : d.morphUvTarget;
         const Vec2 placement = t == 0.0 ? d.sourcePlacement : d.targetPlacement;
-        morph_.col(0) = uv.col(0).array() + placement.x;
-        morph_.col(1) = uv.col(1).array() + placement.y;
+        positions.col(0) = uv.col(0).array() + placement.x;
+        positions.col(1) = uv.col(1).array() + placement.y;
+      } else if (morph) {
+        morph->evaluate(t, positions);
       } else {
-        interpolator_->evaluate(t, morph_);
+        bdh_->evaluate(t, scratch.bdh, positions);
       }
-      for (MarginState& s : margins_) placeMargin(s);
-      const int nv = d.morphVertexCount();
+      placeMargin(0, scratch);
+      placeMargin(1, scratch);
       for (int v = 0; v < nv; ++v) {
-        frame.vertices[static_cast<std::size_t>(v)].x = static_cast<float>(morph_(v, 0));
-        frame.vertices[static_cast<std::size_t>(v)].y = static_cast<float>(morph_(v, 1));
+        frame.vertices[static_cast<std::size_t>(v)].x = static_cast<float>(positions(v, 0));
+        frame.vertices[static_cast<std::size_t>(v)].y = static_cast<float>(positions(v, 1));
       }
       int base = nv;
-      for (const MarginState& s : margins_) {
-        for (Eigen::Index v = 0; v < s.positions.rows(); ++v) {
-          frame.vertices[static_cast<std::size_t>(base + v)].x = static_cast<float>(s.positions(v, 0));
-          frame.vertices[static_cast<std::size_t>(base + v)].y = static_cast<float>(s.positions(v, 1));
+      for (int layer = 0; layer < 2; ++layer) {
+        const Eigen::MatrixX2d& p = scratch.margins[layer];
+        const int count = (layer == 0 ? d.sourceMargin : d.targetMargin).vertexCount();
+        for (int v = 0; v < count; ++v) {
+          frame.vertices[static_cast<std::size_t>(base + v)].x = static_cast<float>(p(v, 0));
+          frame.vertices[static_cast<std::size_t>(base + v)].y = static_cast<float>(p(v, 1));
         }
-        base += static_cast<int>(s.positions.rows());
+        base += count;
       }
       frame.layers[0].cutThreshold = 1.f - tf;  // source margin disappears
       frame.layers[1].cutThreshold = tf;        // target margin appears
@@ -377,6 +402,32 @@ void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
     case TransitionKind::Hidden:
       break;
   }
+}
+
+// [SECTION] Evaluator ---------------------------------------------------------------------------
+
+TransitionEvaluator::TransitionEvaluator(const TransitionData& data, std::unique_ptr<MeshInterpolator> morph)
+    : TransitionEvaluator(std::make_shared<const TransitionModel>(data), std::move(morph)) {}
+
+TransitionEvaluator::TransitionEvaluator(std::shared_ptr<const TransitionModel> model,
+                                         std::unique_ptr<MeshInterpolator> morph)
+    : model_(std::move(model)), morph_(std::move(morph)) {
+  STANDEE_ASSERT(model_ != nullptr, "standee::TransitionEvaluator(): null model");
+  if (model_->data().kind != TransitionKind::Morph) {
+    morph_.reset();
+    return;
+  }
+  STANDEE_ASSERT(!morph_ || morph_->vertexCount() == model_->data().morphVertexCount(),
+                 "standee::TransitionEvaluator(): the morph interpolator has another vertex count");
+  model_->reserve(scratch_);
+  scratch_.margins[0] = model_->data().sourceMargin.rest;
+  scratch_.margins[1] = model_->data().targetMargin.rest;
+}
+
+TransitionEvaluator::~TransitionEvaluator() = default;
+
+void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
+  model_->evaluate(t, scratch_, frame, morph_.get());
 }
 
 }  // namespace standee

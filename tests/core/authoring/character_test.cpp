@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
+#include <thread>
 
 #include "allocation_counter.h"
 #include "standee/authoring/atomic_file.h"
@@ -46,6 +48,44 @@ int coveredPixels(const Image& a) {
   int count = 0;
   for (std::size_t i = 3; i < a.rgba.size(); i += 4) count += a.rgba[i] > 0;
   return count;
+}
+
+// FNV-1a over every byte of a frame's draw data (field by field: no padding bytes).
+struct FrameHash {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* data, std::size_t size) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  template <class T>
+  void value(const T& v) {
+    add(&v, sizeof v);
+  }
+  void frame(const CharacterAsset& asset, const CharacterFrame& f) {
+    for (const PartState& p : f.parts) {
+      value(p.part), value(p.from), value(p.t), value(p.inZone), value(p.parallaxPx), value(p.drawOrder);
+      for (const Image* image : {p.source, p.target}) {
+        const std::ptrdiff_t drawing = image ? image - asset.drawings.data() : -1;  // not the address
+        value(drawing);
+      }
+      const TransitionFrame& tf = *p.frame;
+      value(tf.t);
+      for (const TransitionVertex& v : tf.vertices)
+        value(v.x), value(v.y), value(v.u0), value(v.v0), value(v.u1), value(v.v1), value(v.m);
+      add(tf.indices.data(), tf.indices.size() * sizeof(std::uint32_t));
+      for (const TransitionLayer& l : tf.layers) {
+        value(l.kind), value(l.firstIndex), value(l.indexCount), value(l.blend), value(l.opacity),
+            value(l.cutThreshold);
+      }
+    }
+  }
+};
+
+// Hash of the frames of an orbit (elevation 0 and 4 degrees), every zone and sector visited.
+std::uint64_t orbitHash(const CharacterAsset& asset, CharacterInstance& instance, double start = 0.0) {
+  FrameHash h;
+  for (double a = start; a < start + 360.0; a += 0.7) h.frame(asset, instance.evaluate({a, 4.0 * (a > 180.0)}));
+  return h.h;
 }
 
 TEST(Character, RefusesAProjectThatWasNeverBuiltOrIsStale) {
@@ -157,6 +197,39 @@ TEST_F(BuiltCharacter, CirclingTenTimesGivesTheSameBytes) {
   // And a fresh instance agrees: no state carried between frames.
   CharacterInstance other(*asset_);
   EXPECT_EQ(render(other, project, 31.0 + 3600.0).rgba, first.rgba);
+}
+
+TEST_F(BuiltCharacter, TwoInstancesOfOneAssetGiveIdenticalFrames) {
+  CharacterInstance a(*asset_), b(*asset_);
+  // b first visits other poses: its scratch holds other transitions' data when the orbit starts.
+  for (double x = 3.0; x < 360; x += 11.0) b.evaluate({x, 1.0});
+  const std::uint64_t ha = orbitHash(*asset_, a), hb = orbitHash(*asset_, b);
+  EXPECT_EQ(ha, hb);
+  // Interleaved evaluation of the two instances: each frame only depends on its own pose.
+  FrameHash interleavedA, interleavedB;
+  for (double x = 0; x < 360.0; x += 0.7) {
+    interleavedA.frame(*asset_, a.evaluate({x, 4.0 * (x > 180.0)}));
+    b.evaluate({359.0 - x, 0.0});
+  }
+  EXPECT_EQ(interleavedA.h, ha);
+}
+
+TEST_F(BuiltCharacter, InstancesOnTwoThreadsMatchOneThread) {
+  CharacterInstance reference(*asset_);
+  const std::uint64_t expected = orbitHash(*asset_, reference);
+  const std::uint64_t expectedShifted = orbitHash(*asset_, reference, 123.4);
+  std::uint64_t results[4] = {};
+  {
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 4; ++i) {
+      threads.emplace_back([&, i] {
+        CharacterInstance instance(*asset_);
+        results[i] = i % 2 ? orbitHash(*asset_, instance, 123.4) : orbitHash(*asset_, instance);
+      });
+    }
+    for (auto& t : threads) t.join();
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i], i % 2 ? expectedShifted : expected) << "thread " << i;
 }
 
 TEST_F(BuiltCharacter, EvaluationDoesNotAllocate) {

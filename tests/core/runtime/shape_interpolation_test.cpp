@@ -50,8 +50,8 @@ TEST(SparseSpdSolver, MatchesADenseSolve) {
   Eigen::VectorXcd rhs(n);
   for (int i = 0; i < n; ++i) rhs[i] = Complex(std::sin(i), std::cos(3.0 * i));
   const Eigen::VectorXcd expected = dense.cast<Complex>().ldlt().solve(rhs);
-  Eigen::VectorXcd x = rhs;
-  solver.solveInPlace(x.data());
+  Eigen::VectorXcd x = rhs, work(n);
+  solver.solveInPlace(x.data(), work.data());
   EXPECT_LT((x - expected).cwiseAbs().maxCoeff(), 1e-10);
   // Not positive definite: refused.
   SparseSpdSolver bad;

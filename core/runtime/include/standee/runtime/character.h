@@ -2,9 +2,10 @@
 // function of the pose): signed azimuth, per-part transition zone and t, the transition's draw
 // data, stateless parallax blended through the zones, and the draw order.
 //
-// Asset (CharacterAsset: project, drawings, built transitions) is shared and read-only; the
-// instance (CharacterInstance) holds the per-frame scratch and the last frame. evaluate()
-// allocates nothing.
+// Asset (CharacterAsset: project, drawings, built transitions and their precomputed evaluation
+// models) is shared and read-only, from any number of threads; the instance (CharacterInstance)
+// holds one set of per-frame scratch buffers and the last frame's draw data. evaluate() allocates
+// nothing.
 #pragma once
 
 #include <filesystem>
@@ -26,6 +27,26 @@ struct CharacterAsset {
   Project project;
   std::vector<Image> drawings;              ///< part * 8 + view; empty where the part is absent.
   std::vector<TransitionData> transitions;  ///< part * 8 + from (from -> nextView(from)).
+  /// The evaluation models of `transitions` (same order: BDH trees and calibrations, frame
+  /// templates), read by every instance. Built by prepare(), which the loaders call. They read
+  /// `transitions`: call prepare() again after editing them. A moved asset keeps its models; a
+  /// copy has none until prepare() (an instance of an unprepared asset builds its own).
+  std::vector<std::shared_ptr<const TransitionModel>> models;
+
+  CharacterAsset() = default;
+  CharacterAsset(CharacterAsset&&) = default;
+  CharacterAsset& operator=(CharacterAsset&&) = default;
+  CharacterAsset(const CharacterAsset& other);
+  CharacterAsset& operator=(const CharacterAsset& other);
+  ~CharacterAsset();
+
+  /// (Re)builds `models` from `transitions` (which must have passed validateTransition()).
+  void prepare();
+  [[nodiscard]] bool prepared() const { return models.size() == transitions.size(); }
+  /// Heap bytes of the models (precomputed data, frame templates), not counting `transitions`.
+  [[nodiscard]] std::size_t modelBytes() const;
+  /// Heap bytes of `transitions` (the built data: BDH fields, meshes, margins).
+  [[nodiscard]] std::size_t transitionBytes() const;
 
   [[nodiscard]] const Image& drawing(int part, View view) const {
     return drawings[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
@@ -95,14 +116,21 @@ class CharacterInstance {
   CharacterInstance(const CharacterInstance&) = delete;
   CharacterInstance& operator=(const CharacterInstance&) = delete;
 
-  /// The frame for these angles. A pure function of its arguments; allocates nothing.
+  /// The frame for these angles. A pure function of its arguments; allocates nothing. The frame
+  /// (and the draw data it points to) stays valid until the next evaluate().
   const CharacterFrame& evaluate(const ViewAngles& angles, const RigOptions& options = {});
   [[nodiscard]] const CharacterFrame& frame() const { return frame_; }
+  /// Heap bytes of this instance's own state (scratch, draw data, private models if any).
+  [[nodiscard]] std::size_t bytes() const;
 
  private:
   const CharacterAsset& asset_;
-  std::vector<std::unique_ptr<TransitionEvaluator>> evaluators_;  // part * 8 + from
-  std::vector<TransitionFrame> frames_;                           // part * 8 + from
+  std::vector<std::shared_ptr<const TransitionModel>> models_;  // part * 8 + from: the asset's, or private
+  bool privateModels_ = false;
+  std::vector<std::unique_ptr<MeshInterpolator>> morphs_;  // part * 8 + from, from the MorphFactory (or empty)
+  TransitionScratch scratch_;                              // one for all transitions, fits the largest
+  std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
+  std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)
   CharacterFrame frame_;
 };
 

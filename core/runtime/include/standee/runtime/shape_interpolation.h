@@ -59,8 +59,9 @@ class SparseSpdSolver {
   /// the lower one may be given, entries with row < col are ignored). Returns false if the matrix
   /// is not positive definite.
   bool factor(int n, const std::vector<Entry>& entries);
-  /// Solves in place: rhs (n values) becomes the solution. No allocation.
-  void solveInPlace(std::complex<double>* rhs) const;
+  /// Solves in place: rhs (n values) becomes the solution; `work` is n values of scratch (the
+  /// factor itself is only read, so one solver serves several threads). No allocation.
+  void solveInPlace(std::complex<double>* rhs, std::complex<double>* work) const;
   [[nodiscard]] int size() const { return n_; }
   [[nodiscard]] long long factorNonZeros() const { return static_cast<long long>(rowIndex_.size()); }
 
@@ -74,7 +75,6 @@ class SparseSpdSolver {
   std::vector<int> colIndex_;
   std::vector<double> rowValue_;
   std::vector<double> invDiag_;
-  mutable std::vector<std::complex<double>> work_;
 };
 
 /// Linear vertex blending (1 - t) y0 + t y1.
@@ -125,8 +125,9 @@ class ArapInterpolator final : public MeshInterpolator {
   Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 3> areaU_;  // area * conj(i e_k) / 4A
   Eigen::VectorXd vertexWeight_;                                  // #V lumped area weights, sum 1
   std::complex<double> centroid0_, centroid1_;
-  SparseSpdSolver solver_;  // pinned vertex 0
-  Eigen::VectorXcd rhs_;    // scratch, #V
+  SparseSpdSolver solver_;                  // pinned vertex 0
+  Eigen::VectorXcd rhs_;                    // scratch, #V
+  std::vector<std::complex<double>> work_;  // scratch of the solve, #V - 1
 };
 
 /// Largest number of Chebyshev nodes per metric segment (degree + 1).
@@ -213,33 +214,73 @@ struct BdhFieldStats {
   double rho = 1.0;
 };
 
-/// The per-frame BDH evaluator: blends the fields, applies rho(t), integrates them (along a spanning
-/// tree or by edge least squares, see BdhIntegration), fixes the pose.
-class BdhInterpolator final : public MeshInterpolator {
+class BdhModel;
+
+/// Per-frame working memory of BDH evaluation (blended logs, fields, raw positions): everything
+/// an evaluation writes. One per instance or thread; one scratch serves every model it was
+/// reserved for (BdhModel::reserve() grows it to the largest), since it holds nothing between
+/// frames. Opaque.
+class BdhScratch {
+ public:
+  /// Heap bytes held.
+  [[nodiscard]] std::size_t bytes() const;
+
+ private:
+  friend class BdhModel;
+  friend class BdhInterpolator;
+  /// Per-vertex blend of one frame: l, l' (tree only), the second quantity and its derivative.
+  struct alignas(64) LogBlend {
+    std::complex<double> l, dl, q, dq;
+  };
+  /// Per-vertex fields of one frame as the real Jacobians of dz -> f dz + conj(g dz): j for
+  /// (f, g) = (a, b), k for (a', b').
+  struct alignas(64) Fields {
+    Eigen::Matrix2d j, k;
+  };
+  std::vector<LogBlend> blend_;              // by slot
+  std::vector<std::complex<double>> nodeA_;  // a of the frame, by tree position (kTree)
+  std::vector<Fields> fields_;               // by tree position (kTree)
+  std::vector<std::complex<double>> a_, b_;  // fields by vertex (kLeastSquares)
+  std::vector<std::complex<double>> p_;      // raw positions of the frame, by slot
+  std::vector<std::complex<double>> work_;   // the least-squares solve
+  double lastT_ = 0.0;
+  double lastRho_ = 1.0;
+};
+
+/// The precomputed, immutable part of BDH evaluation for one BdhTransition: the integration
+/// spanning tree (or the factored Laplacian) and the endpoint calibration. Built once per
+/// transition (it is the asset's, not the instance's); every method is const and only reads it,
+/// so one model serves any number of instances on any number of threads, each bringing its own
+/// BdhScratch.
+class BdhModel {
  public:
   /// Precompute: builds the spanning tree (or factors the Laplacian) and calibrates the endpoints.
   /// Asserts on malformed data (sizes that do not match); a BdhTransition from
-  /// buildBdhTransition() is always well formed.
-  explicit BdhInterpolator(BdhTransition transition);
-  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
-  [[nodiscard]] int vertexCount() const override { return data_.vertexCount; }
-  [[nodiscard]] InterpolationMethod method() const override;
+  /// buildBdhTransition() is always well formed. `transition` must outlive the model (it is read,
+  /// not copied).
+  explicit BdhModel(const BdhTransition& transition);
+  BdhModel(const BdhModel&) = delete;
+  BdhModel& operator=(const BdhModel&) = delete;
 
-  /// Analytic field statistics of the last evaluate() call. No allocation.
-  [[nodiscard]] BdhFieldStats lastFieldStats() const;
-  /// rho used by the last evaluate() call.
-  [[nodiscard]] double lastRho() const { return lastRho_; }
+  /// Grows `scratch` to fit this model (no-op if it already does). Allocates.
+  void reserve(BdhScratch& scratch) const;
+  /// Writes the #V x 2 positions at time t into `positions`, using `scratch` (reserved for this
+  /// model). No heap allocation; thread-safe for distinct scratches.
+  void evaluate(double t, BdhScratch& scratch, Eigen::Ref<Eigen::MatrixX2d> positions) const;
+
+  [[nodiscard]] const BdhTransition& transition() const { return data_; }
+  [[nodiscard]] int vertexCount() const { return data_.vertexCount; }
+  [[nodiscard]] InterpolationMethod method() const;
+  /// The integration used: the transition's, or kLeastSquares if it has no field derivatives.
+  [[nodiscard]] BdhIntegration integration() const { return integration_; }
   /// Largest endpoint integration error before calibration (max over both keyframes, in the
   /// units of the mesh): how far the integration alone is from reproducing the keyframes.
   [[nodiscard]] double rawEndpointError() const { return rawEndpointError_; }
-  /// The integration used: the transition's, or kLeastSquares if it has no field derivatives.
-  [[nodiscard]] BdhIntegration integration() const { return integration_; }
-  [[nodiscard]] const BdhTransition& transition() const { return data_; }
-  /// Fields of the last frame (#V): a_t and b_t at the vertices (working frame).
-  [[nodiscard]] const Eigen::VectorXcd& lastFz() const;
-  [[nodiscard]] const Eigen::VectorXcd& lastB() const;
+  /// Heap bytes of the precomputed data (not counting the BdhTransition it reads).
+  [[nodiscard]] std::size_t bytes() const;
 
  private:
+  friend class BdhInterpolator;
   /// One vertex of the BFS order (index = its tree position): the vertex, the tree position of its
   /// BFS parent (the root, first, is its own parent), the range of edges_ it is placed from,
   /// 1 / their number, and the vertex's centroid weight.
@@ -256,15 +297,8 @@ class BdhInterpolator final : public MeshInterpolator {
     Eigen::Vector2d halfDelta;  // (X_later - X_earlier) / 2
     Eigen::Vector2d hermite;    // (X_later - X_earlier)^2 / 12, complex square
   };
-  /// Per-vertex blend of one frame: l, l' (tree only), the second quantity and its derivative.
-  struct alignas(64) LogBlend {
-    std::complex<double> l, dl, q, dq;
-  };
-  /// Per-vertex fields of one frame as the real Jacobians of dz -> f dz + conj(g dz): j for
-  /// (f, g) = (a, b), k for (a', b').
-  struct alignas(64) Fields {
-    Eigen::Matrix2d j, k;
-  };
+  using LogBlend = BdhScratch::LogBlend;
+  using Fields = BdhScratch::Fields;
   /// Time weights of one frame.
   struct Frame {
     double w0 = 1.0, w1 = 0.0, rho = 1.0;
@@ -273,42 +307,74 @@ class BdhInterpolator final : public MeshInterpolator {
     int firstNode = 0, nodeCount = 0, firstDerivative = 0;
   };
   void buildTree();
-  [[nodiscard]] Frame prepareFrame(double t);
-  void blendLogs(const Frame& frame);
-  /// Raw positions p_ (up to translation, by slot) of the frame; returns their weighted centroid.
-  std::complex<double> integrate(const Frame& frame);
+  [[nodiscard]] Frame prepareFrame(double t, BdhScratch& scratch) const;
+  void blendLogs(const Frame& frame, BdhScratch& scratch) const;
+  /// Raw positions (up to translation, by slot) of the frame into scratch; returns their weighted
+  /// centroid.
+  std::complex<double> integrate(const Frame& frame, BdhScratch& scratch) const;
   template <bool kNu>
-  std::complex<double> integrateTree(const Frame& frame);
-  std::complex<double> integrateLeastSquares(const Frame& frame);
-  void syncVertexFields() const;
+  std::complex<double> integrateTree(const Frame& frame, BdhScratch& scratch) const;
+  std::complex<double> integrateLeastSquares(const Frame& frame, BdhScratch& scratch) const;
+  /// a_t and b_t of the last frame of `scratch` in vertex order.
+  void vertexFields(const BdhScratch& scratch, Eigen::VectorXcd& a, Eigen::VectorXcd& b) const;
+  /// Analytic field statistics of the last frame of `scratch` (a, b from vertexFields()).
+  BdhFieldStats fieldStats(const BdhScratch& scratch, const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) const;
   double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const;
   /// |f_z| and |eta| (unscaled) at boundary sample s for time weights w0, w1 (+ metric nodes).
   std::pair<double, double> sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange, int firstNode,
                                           int nodeCount) const;
 
-  BdhTransition data_;
+  const BdhTransition& data_;
   BdhIntegration integration_ = BdhIntegration::kTree;
   // kTree
   std::vector<TreeNode> nodes_;
   std::vector<int> levelStart_;  // first tree position of each BFS depth, and the end
   std::vector<TreeEdge> edges_;
-  std::vector<std::complex<double>> nodeA_;  // a of the frame, by tree position
-  std::vector<Fields> fields_;               // by tree position
   // kLeastSquares
   SparseSpdSolver solver_;
   // Both
-  std::vector<int> slot_;        // scratch position of each vertex: tree position (kTree) or itself
-  std::vector<LogBlend> blend_;  // by slot
-  Eigen::VectorXcd p_;           // raw positions of the frame, by slot
-  // Fields of the last frame in vertex order (lastFz(), lastB()); the tree integration keeps them
-  // by tree position and they are gathered on request.
-  mutable Eigen::VectorXcd a_, b_;
-  mutable bool vertexFieldsStale_ = false;
+  std::vector<int> slot_;  // scratch position of each vertex: tree position (kTree) or itself
   Eigen::VectorXcd correction0_, correction1_;
   std::complex<double> centroid0_, centroid1_;
-  double lastT_ = 0.0;
-  double lastRho_ = 1.0;
   double rawEndpointError_ = 0.0;
+};
+
+/// The per-frame BDH evaluator as a MeshInterpolator: a BdhModel (its own or a shared one) and
+/// its own scratch.
+class BdhInterpolator final : public MeshInterpolator {
+ public:
+  /// Precompute (see BdhModel) on its own copy of the transition.
+  explicit BdhInterpolator(BdhTransition transition);
+  /// Shares `model` (kept alive by the interpolator; the transition it reads must outlive it).
+  explicit BdhInterpolator(std::shared_ptr<const BdhModel> model);
+  ~BdhInterpolator() override;
+  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
+  [[nodiscard]] int vertexCount() const override { return model_->vertexCount(); }
+  [[nodiscard]] InterpolationMethod method() const override { return model_->method(); }
+
+  /// Analytic field statistics of the last evaluate() call. No allocation.
+  [[nodiscard]] BdhFieldStats lastFieldStats() const;
+  /// rho used by the last evaluate() call.
+  [[nodiscard]] double lastRho() const { return scratch_.lastRho_; }
+  /// See BdhModel::rawEndpointError().
+  [[nodiscard]] double rawEndpointError() const { return model_->rawEndpointError(); }
+  /// The integration used: the transition's, or kLeastSquares if it has no field derivatives.
+  [[nodiscard]] BdhIntegration integration() const { return model_->integration(); }
+  [[nodiscard]] const BdhTransition& transition() const { return model_->transition(); }
+  [[nodiscard]] const BdhModel& model() const { return *model_; }
+  /// Fields of the last frame (#V): a_t and b_t at the vertices (working frame).
+  [[nodiscard]] const Eigen::VectorXcd& lastFz() const;
+  [[nodiscard]] const Eigen::VectorXcd& lastB() const;
+
+ private:
+  void syncVertexFields() const;
+
+  std::unique_ptr<const BdhTransition> owned_;  // when constructed from a transition
+  std::shared_ptr<const BdhModel> model_;
+  BdhScratch scratch_;
+  // Fields of the last frame in vertex order (lastFz(), lastB()), gathered on request.
+  mutable Eigen::VectorXcd a_, b_;
+  mutable bool vertexFieldsStale_ = false;
 };
 
 /// Time of node `index` (0 .. segments * degree) of the piecewise Chebyshev-Lobatto grid on [0, 1]

@@ -113,44 +113,85 @@ struct TransitionFrame {
 /// Checks sizes and indices of `data` (a package or cache file may be hostile). `file` names it.
 Status validateTransition(const TransitionData& data, const std::string& file);
 
-/// Per-instance evaluation of one transition. Construction is precompute (factorizations);
-/// evaluate() allocates nothing. Not thread-safe on one object; share the TransitionData instead.
+/// Per-frame working memory of transition evaluation: morph and margin positions, the outline's
+/// local similarities, the BDH scratch. One per instance or thread; TransitionModel::reserve() it
+/// for every model it will evaluate (it then fits the largest). Holds nothing between frames.
+struct TransitionScratch {
+  Eigen::MatrixX2d morph;                        ///< Top #V rows: morph positions of the last evaluation.
+  Eigen::MatrixX2d margins[2];                   ///< Top rows: margin positions (0 = source, 1 = target).
+  std::vector<std::complex<double>> similarity;  ///< Per outline position: local similarity a_j.
+  BdhScratch bdh;
+  /// Heap bytes held.
+  [[nodiscard]] std::size_t bytes() const;
+};
+
+/// The shared, immutable evaluation data of one transition: the TransitionData (read, not
+/// copied), the BDH model of a Morph, the outline index and the frame template (UVs, margin
+/// coordinates, indices, layers). Every method is const, so one model serves any number of
+/// instances on any number of threads, each with its own TransitionScratch and frames.
+class TransitionModel {
+ public:
+  /// Precompute (the BDH tree and calibration). `data` must have passed validateTransition() and
+  /// must outlive the model.
+  explicit TransitionModel(const TransitionData& data);
+  TransitionModel(const TransitionModel&) = delete;
+  TransitionModel& operator=(const TransitionModel&) = delete;
+
+  [[nodiscard]] const TransitionData& data() const { return data_; }
+  /// A frame with the right sizes, indices and layers for this transition (a copy of the template).
+  [[nodiscard]] TransitionFrame makeFrame() const { return template_; }
+  [[nodiscard]] const TransitionFrame& frameTemplate() const { return template_; }
+  /// Grows `scratch` to fit this model. Allocates.
+  void reserve(TransitionScratch& scratch) const;
+  /// Writes the draw data at t (clamped to [0, 1]) into `frame` (a copy of this model's template),
+  /// using `scratch` (reserved for this model). `morph`, if not null, replaces the BDH morph: any
+  /// MeshInterpolator on the same mesh from the rest positions to the t = 1 positions (the
+  /// baselines of the quality report; it is the caller's, per instance). No allocation.
+  void evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph = nullptr) const;
+  /// The BDH model of a Morph; null otherwise.
+  [[nodiscard]] const BdhModel* bdh() const { return bdh_.get(); }
+  /// Heap bytes of the precomputed data and the template (not counting the TransitionData).
+  [[nodiscard]] std::size_t bytes() const;
+
+ private:
+  void placeMargin(int layer, TransitionScratch& scratch) const;
+
+  const TransitionData& data_;
+  std::unique_ptr<const BdhModel> bdh_;
+  std::vector<int> outlineIndex_;  // morph vertex -> position in morphOutline, or -1
+  TransitionFrame template_;
+};
+
+/// Evaluation of one transition on its own: a model (its own or a shared one) and its own scratch.
+/// evaluate() allocates nothing. Not thread-safe on one object; share the model instead.
 class TransitionEvaluator {
  public:
   /// `data` must have passed validateTransition(); it must outlive the evaluator. `morph`
   /// replaces the BDH interpolator of a Morph (any MeshInterpolator on the same mesh, from the
   /// rest positions to the t = 1 positions: the baselines of the quality report).
   explicit TransitionEvaluator(const TransitionData& data, std::unique_ptr<MeshInterpolator> morph = nullptr);
+  /// Shares `model` (kept alive; its TransitionData must outlive the evaluator).
+  explicit TransitionEvaluator(std::shared_ptr<const TransitionModel> model,
+                               std::unique_ptr<MeshInterpolator> morph = nullptr);
   ~TransitionEvaluator();
   TransitionEvaluator(const TransitionEvaluator&) = delete;
   TransitionEvaluator& operator=(const TransitionEvaluator&) = delete;
 
   /// A frame with the right sizes, indices and layers for this transition.
-  [[nodiscard]] TransitionFrame makeFrame() const;
+  [[nodiscard]] TransitionFrame makeFrame() const { return model_->makeFrame(); }
   /// Writes the draw data at t (clamped to [0, 1]) into `frame` (from makeFrame()). No allocation.
   void evaluate(double t, TransitionFrame& frame);
   /// Morph vertex positions of the last evaluate() (#V x 2, canvas pixels); empty if not a Morph.
-  [[nodiscard]] const Eigen::MatrixX2d& morphPositions() const { return morph_; }
+  [[nodiscard]] const Eigen::MatrixX2d& morphPositions() const { return scratch_.morph; }
   /// Positions of a margin layer's vertices from the last evaluate() (0 = source, 1 = target).
-  [[nodiscard]] const Eigen::MatrixX2d& marginPositions(int layer) const { return margins_[layer].positions; }
-  [[nodiscard]] const TransitionData& data() const { return data_; }
-  /// The morph's interpolator; null if not a Morph.
-  [[nodiscard]] const MeshInterpolator* interpolator() const { return interpolator_.get(); }
+  [[nodiscard]] const Eigen::MatrixX2d& marginPositions(int layer) const { return scratch_.margins[layer]; }
+  [[nodiscard]] const TransitionData& data() const { return model_->data(); }
+  [[nodiscard]] const TransitionModel& model() const { return *model_; }
 
  private:
-  struct MarginState {
-    const MarginLayer* layer = nullptr;
-    Eigen::MatrixX2d positions;
-    bool atEnd = false;  // reference keyframe: 0 for the source layer, 1 for the target layer
-  };
-  void placeMargin(MarginState& state);
-
-  const TransitionData& data_;
-  std::unique_ptr<MeshInterpolator> interpolator_;
-  Eigen::MatrixX2d morph_;
-  MarginState margins_[2];
-  std::vector<int> outlineIndex_;                 // morph vertex -> position in morphOutline, or -1
-  std::vector<std::complex<double>> similarity_;  // per outline position: local similarity a_j
+  std::shared_ptr<const TransitionModel> model_;
+  std::unique_ptr<MeshInterpolator> morph_;
+  TransitionScratch scratch_;
 };
 
 }  // namespace standee
