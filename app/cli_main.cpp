@@ -1,13 +1,21 @@
 // standee-cli: the pipeline without a window (product.md §7). Thin: parse arguments, call core.
+#include <malloc.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <numbers>
+#include <random>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "allocation_counter.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/auto_lambda.h"
 #include "standee/authoring/import_folder.h"
@@ -853,6 +861,315 @@ int runLambda(const Args& args) {
   return 0;
 }
 
+// [SECTION] bench ---------------------------------------------------------------------------------
+
+using BenchClock = std::chrono::steady_clock;
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Timing of one measured loop: per repetition, milliseconds per frame.
+struct BenchSeries {
+  std::vector<double> msPerFrame;
+  [[nodiscard]] double medianMs() const { return median(msPerFrame); }
+  [[nodiscard]] double minMs() const { return *std::min_element(msPerFrame.begin(), msPerFrame.end()); }
+  [[nodiscard]] double maxMs() const { return *std::max_element(msPerFrame.begin(), msPerFrame.end()); }
+  [[nodiscard]] nlohmann::ordered_json json() const {
+    return {{"medianMs", medianMs()}, {"minMs", minMs()}, {"maxMs", maxMs()}, {"repetitionsMs", msPerFrame}};
+  }
+};
+
+// Counts allocations over the measured loops (after warm-up) and the frames they evaluated.
+struct AllocationTally {
+  long long allocations = 0;
+  long long frames = 0;
+  [[nodiscard]] double perFrame() const { return frames ? static_cast<double>(allocations) / frames : 0; }
+};
+
+// The azimuths of one orbit: `frames` poses around the character, shifted per repetition so that
+// repetitions do not repeat the same poses; a gentle elevation change on the way.
+standee::ViewAngles orbitPose(int frame, int frames, int repetition) {
+  const double azimuth = 360.0 * frame / frames + 0.37 * repetition;
+  return {azimuth, 3.0 * std::sin(azimuth * std::numbers::pi / 180.0)};
+}
+
+// A pose inside a transition zone of every part (all parts morphing): the expensive case.
+standee::ViewAngles zonePose(const standee::Project& project, int frame, int frames, int repetition) {
+  const double delta = project.settings.thresholdHalfWidthDeg;
+  const double u = std::fmod((frame + 0.5) / frames * 7.0 + 0.13 * repetition, 1.0);  // spread over each zone
+  return {45.0 * (frame % standee::kViewCount) + 22.5 - delta + 2 * delta * u, 0.0};
+}
+
+// Average vertices evaluated per frame over an orbit (what the cost should be linear in).
+double verticesPerFrame(standee::CharacterInstance& instance, int frames) {
+  double total = 0;
+  for (int f = 0; f < frames; ++f) {
+    for (const auto& part : instance.evaluate(orbitPose(f, frames, 0)).parts) total += part.frame->vertices.size();
+  }
+  return total / frames;
+}
+
+template <class Pose>
+BenchSeries timeFrames(standee::CharacterInstance& instance, int repetitions, int frames, Pose pose,
+                       AllocationTally& tally) {
+  for (int f = 0; f < frames; ++f) instance.evaluate(pose(f, 0));  // warm-up: caches, every transition
+  BenchSeries series;
+  series.msPerFrame.reserve(static_cast<std::size_t>(repetitions));
+  for (int r = 0; r < repetitions; ++r) {
+    const long long before = standee::cli::allocationCount();
+    const auto start = BenchClock::now();
+    for (int f = 0; f < frames; ++f) {
+      const auto& frame = instance.evaluate(pose(f, r));
+      asm volatile("" : : "g"(&frame) : "memory");  // keep the result
+    }
+    const double ms = std::chrono::duration<double, std::milli>(BenchClock::now() - start).count();
+    tally.allocations += standee::cli::allocationCount() - before;
+    tally.frames += frames;
+    series.msPerFrame.push_back(ms / frames);
+  }
+  return series;
+}
+
+// Heap bytes in use (glibc's arenas and mmapped blocks).
+double heapBytesInUse() {
+  const struct mallinfo2 info = mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd);
+}
+
+// Copies what a project refers to (its JSON and every drawing and mask) into `folder`.
+standee::Expected<std::filesystem::path> copyProject(const std::filesystem::path& projectFile,
+                                                     const standee::Project& project,
+                                                     const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  const auto copy = [&](const std::string& relative) -> bool {
+    if (relative.empty()) return true;
+    const auto to = folder / relative;
+    std::filesystem::create_directories(to.parent_path(), ec);
+    return std::filesystem::copy_file(projectFile.parent_path() / relative, to,
+                                      std::filesystem::copy_options::overwrite_existing, ec);
+  };
+  for (const auto& part : project.parts) {
+    for (standee::View view : standee::kAllViews) {
+      const auto& pv = part.view(view);
+      if (pv.absent) continue;
+      if (!copy(pv.drawing) || !copy(pv.jointMasks[0]) || !copy(pv.jointMasks[1])) {
+        return standee::Error{standee::displayPath(projectFile), part.name,
+                              "cannot copy a drawing or mask: " + ec.message()};
+      }
+    }
+  }
+  const auto file = folder / projectFile.filename();
+  if (!std::filesystem::copy_file(projectFile, file, std::filesystem::copy_options::overwrite_existing, ec)) {
+    return standee::Error{standee::displayPath(projectFile), "", "cannot copy the project: " + ec.message()};
+  }
+  return file;
+}
+
+std::filesystem::path defaultBenchProject() {
+  const std::filesystem::path local = "projects/mannequin/mannequin.json";
+  std::error_code ec;
+  if (std::filesystem::exists(local, ec)) return local;
+  return std::filesystem::path(STANDEE_SOURCE_DIR) / local;
+}
+
+int runBench(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"--repetitions", "--frames", "--densities", "--crowd", "--json"}, parsed) ||
+      parsed.positional.size() > 1) {
+    std::fprintf(stderr,
+                 "usage: standee-cli bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] "
+                 "[--densities PX,PX,..|none] [--json OUT.json]\n");
+    return 2;
+  }
+  int repetitions = 5, frames = 720, crowd = 100;
+  if ((parsed.option("--repetitions") && !parsePositiveInt(*parsed.option("--repetitions"), repetitions)) ||
+      (parsed.option("--frames") && !parsePositiveInt(*parsed.option("--frames"), frames)) ||
+      (parsed.option("--crowd") && !parsePositiveInt(*parsed.option("--crowd"), crowd))) {
+    std::fprintf(stderr, "standee-cli bench: --repetitions, --frames and --crowd need positive integers\n");
+    return 2;
+  }
+  std::vector<double> densities = {16, 12, 8, 6, 4};
+  if (const std::string* list = parsed.option("--densities")) {
+    densities.clear();
+    if (*list != "none") {
+      std::stringstream in(*list);
+      for (std::string item; std::getline(in, item, ',');) {
+        char* end = nullptr;
+        const double edge = std::strtod(item.c_str(), &end);
+        if (end == item.c_str() || *end != '\0' || !(edge >= 2 && edge <= 1000)) {
+          std::fprintf(stderr, "standee-cli bench: --densities needs max-edge lengths in [2, 1000] px, or none\n");
+          return 2;
+        }
+        densities.push_back(edge);
+      }
+    }
+  }
+  const std::filesystem::path input =
+      parsed.positional.empty() ? defaultBenchProject() : std::filesystem::path(parsed.positional[0]);
+  const std::string* jsonPath = parsed.option("--json");
+  if (jsonPath && isInput(*jsonPath, {input})) return 1;
+  if (!standee::cli::allocationCounterWorks()) {
+    std::fprintf(stderr, "standee-cli bench: the allocation counter misses allocations; refusing to report\n");
+    return 1;
+  }
+  auto asset = standee::loadCharacter(input);
+  if (!asset) {
+    printDiagnostic("", asset.error());
+    return 1;
+  }
+  const standee::Project& project = asset->project;
+  int morphs = 0;
+  for (const auto& t : asset->transitions) morphs += t.kind == standee::TransitionKind::Morph;
+  nlohmann::ordered_json report;
+  report["input"] = input.generic_string();
+  report["parts"] = project.parts.size();
+  report["transitions"] = asset->transitions.size();
+  report["morphs"] = morphs;
+  report["repetitions"] = repetitions;
+  report["framesPerRepetition"] = frames;
+  report["threads"] = 1;
+  report["allocationCounter"] = standee::cli::countsMalloc() ? "operator new and malloc" : "operator new";
+  AllocationTally tally;
+
+  standee::CharacterInstance instance(*asset);
+  const double vertices = verticesPerFrame(instance, frames);
+  const BenchSeries orbit = timeFrames(
+      instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally);
+  const BenchSeries zones = timeFrames(
+      instance, repetitions, frames, [&](int f, int r) { return zonePose(project, f, frames, r); }, tally);
+
+  // Many characters sharing the asset, each with its own instance and pose.
+  const double heapBefore = heapBytesInUse();
+  std::vector<std::unique_ptr<standee::CharacterInstance>> many;
+  for (int i = 0; i < crowd; ++i) many.push_back(std::make_unique<standee::CharacterInstance>(*asset));
+  const double heapPerInstance = (heapBytesInUse() - heapBefore) / crowd;
+  const int crowdFrames = std::max(1, frames / 20);
+  auto crowdFrame = [&](int f, int r) {
+    for (int i = 0; i < crowd; ++i) {
+      standee::ViewAngles pose = orbitPose(f, crowdFrames, r);
+      pose.azimuthDeg += 360.0 * i / crowd;
+      const auto& frame = many[static_cast<std::size_t>(i)]->evaluate(pose);
+      asm volatile("" : : "g"(&frame) : "memory");
+    }
+  };
+  for (int f = 0; f < crowdFrames; ++f) crowdFrame(f, 0);
+  BenchSeries crowdSeries;
+  for (int r = 0; r < repetitions; ++r) {
+    const long long before = standee::cli::allocationCount();
+    const auto start = BenchClock::now();
+    for (int f = 0; f < crowdFrames; ++f) crowdFrame(f, r);
+    const double ms = std::chrono::duration<double, std::milli>(BenchClock::now() - start).count();
+    tally.allocations += standee::cli::allocationCount() - before;
+    tally.frames += static_cast<long long>(crowdFrames) * crowd;
+    crowdSeries.msPerFrame.push_back(ms / crowdFrames);
+  }
+  const std::size_t instanceBytes = many.empty() ? instance.bytes() : many.front()->bytes();
+  many.clear();
+
+  std::printf("bench %s: %zu parts, %zu transitions (%d morphs), %.0f vertices per frame (orbit mean)\n",
+              standee::displayPath(input).c_str(), project.parts.size(), asset->transitions.size(), morphs, vertices);
+  std::printf("  frame, orbit of %d poses, 1 thread:   median %.4f ms (min %.4f, max %.4f over %d repetitions)\n",
+              frames, orbit.medianMs(), orbit.minMs(), orbit.maxMs(), repetitions);
+  std::printf("  frame, inside the zones, 1 thread:   median %.4f ms (min %.4f, max %.4f)\n", zones.medianMs(),
+              zones.minMs(), zones.maxMs());
+  std::printf("  %d characters, one asset, 1 thread:  median %.3f ms per frame (%.4f ms per character)\n", crowd,
+              crowdSeries.medianMs(), crowdSeries.medianMs() / crowd);
+  std::printf("  heap allocations per frame:          %g (%lld in %lld frames after warm-up; counting %s)\n",
+              tally.perFrame(), tally.allocations, tally.frames,
+              standee::cli::countsMalloc() ? "operator new and malloc" : "operator new only (sanitizer build)");
+  std::printf(
+      "  memory: asset %.2f MB of transitions + %.2f MB of precomputed models; per instance %.1f kB "
+      "(measured heap %.1f kB)\n",
+      asset->transitionBytes() / 1048576.0, asset->modelBytes() / 1048576.0, instanceBytes / 1024.0,
+      heapPerInstance / 1024.0);
+  report["verticesPerFrame"] = vertices;
+  report["frameOrbit"] = orbit.json();
+  report["frameInZones"] = zones.json();
+  report["crowd"] = {{"characters", crowd}, {"frame", crowdSeries.json()}};
+  report["allocationsPerFrame"] = tally.perFrame();
+  report["allocations"] = tally.allocations;
+  report["measuredFrames"] = tally.frames;
+  report["memory"] = {{"assetTransitionBytes", asset->transitionBytes()},
+                      {"assetModelBytes", asset->modelBytes()},
+                      {"instanceBytes", instanceBytes},
+                      {"measuredHeapBytesPerInstance", heapPerInstance}};
+
+  // Cost against vertex count: the project rebuilt at several mesh densities.
+  report["density"] = nlohmann::ordered_json::array();
+  if (!densities.empty() && input.extension() != ".json") {
+    std::printf("  cost against vertices: needs a project (a package cannot be rebuilt); skipped\n");
+  } else if (!densities.empty()) {
+    auto loaded = standee::loadProject(input);
+    if (!loaded) {
+      printDiagnostic("", loaded.error());
+      return 1;
+    }
+    const auto scratch = std::filesystem::temp_directory_path() /
+                         ("standee-bench-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}()));
+    std::printf("  cost against vertices (rebuilt in %s):\n", scratch.generic_string().c_str());
+    std::vector<double> xs, ys;
+    for (double edge : densities) {
+      const auto folder = scratch / std::to_string(static_cast<int>(edge * 10));
+      auto file = copyProject(input, loaded->project, folder);
+      if (!file) {
+        printDiagnostic("", file.error());
+        continue;
+      }
+      standee::authoring::ProjectBuildParams params;
+      params.mesh.maxEdgePx = edge;
+      const auto start = BenchClock::now();
+      const auto build = standee::authoring::buildProject(loaded->project, *file, params);
+      const double buildS = std::chrono::duration<double>(BenchClock::now() - start).count();
+      for (const auto& error : build.errors) printDiagnostic("", error);
+      auto rebuilt = standee::loadBuiltCharacter(*file);
+      if (!rebuilt) {
+        printDiagnostic("", rebuilt.error());
+        continue;
+      }
+      standee::CharacterInstance density(*rebuilt);
+      const double v = verticesPerFrame(density, frames);
+      AllocationTally ignored;
+      const BenchSeries s = timeFrames(
+          density, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, ignored);
+      xs.push_back(v);
+      ys.push_back(s.medianMs());
+      std::printf("    max-edge %5.1f px: %7.0f vertices, median %.4f ms, %.1f ns per vertex (built in %.0f s)\n", edge,
+                  v, s.medianMs(), 1e6 * s.medianMs() / v, buildS);
+      report["density"].push_back(
+          {{"maxEdgePx", edge}, {"verticesPerFrame", v}, {"frame", s.json()}, {"buildSeconds", buildS}});
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(scratch, ec);
+    if (xs.size() >= 2) {
+      // Least-squares line ms = a + b * vertices, and how much of the variation it explains.
+      const double n = static_cast<double>(xs.size());
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (std::size_t i = 0; i < xs.size(); ++i) sx += xs[i], sy += ys[i], sxx += xs[i] * xs[i], sxy += xs[i] * ys[i];
+      const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n;
+      double ssRes = 0, ssTot = 0;
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        ssRes += (ys[i] - a - b * xs[i]) * (ys[i] - a - b * xs[i]);
+        ssTot += (ys[i] - sy / n) * (ys[i] - sy / n);
+      }
+      const double r2 = ssTot > 0 ? 1 - ssRes / ssTot : 1;
+      std::printf("    linear fit: %.4f ms + %.1f ns per vertex, R^2 %.4f\n", a, 1e6 * b, r2);
+      report["linearFit"] = {{"interceptMs", a}, {"nsPerVertex", 1e6 * b}, {"r2", r2}};
+    }
+  }
+  if (jsonPath) {
+    if (auto written = standee::authoring::writeFileAtomic(*jsonPath, report.dump(2) + "\n"); !written) {
+      printDiagnostic("", written.error());
+      return 1;
+    }
+  }
+  return 0;
+}
+
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"validate", "validate PROJECT.json",
@@ -931,6 +1248,18 @@ const std::vector<Command>& commands() {
        "to --size) on the CPU rasterizer, transparent, so it compares pixel by pixel with the\n"
        "mannequin's truth renders. --method snap shows the nearest view only.",
        runRender},
+      {"bench",
+       "bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] [--densities PX,..|none] [--json OUT]",
+       "Measures the runtime on a built project or a package (default: the mannequin sample), one\n"
+       "thread, and prints medians over --repetitions (default 5): the per-frame cost of the whole\n"
+       "character over an orbit of --frames poses (default 720) and inside the transition zones\n"
+       "(every part morphing), --crowd characters (default 100) sharing the asset, the heap\n"
+       "allocations per frame after warm-up (counted by this program's own operator new and malloc,\n"
+       "so the runtime's are included; must be 0), the memory of the asset and of one instance, and\n"
+       "the cost against vertex count: the project rebuilt in a temporary folder at each --densities\n"
+       "max-edge length (default 16,12,8,6,4 px; none skips it) with a least-squares line. --json writes\n"
+       "every figure.",
+       runBench},
       {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]",
        "Regenerates the quality report (docs/quality.md and its plots): the built mannequin at every\n"
        "--step degrees (default 1) against its true 3D render, per method (snap, cross-fade, linear,\n"

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/project_files.h"
@@ -22,7 +23,7 @@ bool contains(const std::string& text, const std::string& fragment) { return tex
 
 TEST(Cli, EveryCommandHasHelp) {
   for (const char* command : {"validate", "import", "mannequin", "mesh", "build", "interpolate", "interpolate-table",
-                              "propose-joints", "lambda"}) {
+                              "propose-joints", "lambda", "export", "render", "bench"}) {
     const auto result = cli(std::string(command) + " --help");
     EXPECT_EQ(result.exitCode, 0) << command;
     EXPECT_TRUE(contains(result.output, std::string("usage: standee-cli ") + command)) << result.output;
@@ -218,6 +219,49 @@ TEST(Cli, BuildWritesEveryTransitionAndReusesThemNextTime) {
   // The report never overwrites the project.
   EXPECT_NE(cli("build " + test::quoted(dir / "small.json") + " --report " + test::quoted(dir / "small.json")).exitCode,
             0);
+  EXPECT_TRUE(standee::loadProject(dir / "small.json").ok());
+}
+
+// bench on a small built project, few repetitions: the output format and 0 allocations (the
+// timings themselves are not tested).
+TEST(Cli, BenchPrintsMediansAndNoAllocations) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path(), 2, "small.json");
+  const std::string project = test::quoted(dir / "small.json");
+  const auto unbuilt = cli("bench " + project + " --densities none");
+  EXPECT_EQ(unbuilt.exitCode, 1);
+  EXPECT_TRUE(contains(unbuilt.output, "standee-cli build")) << unbuilt.output;
+  ASSERT_EQ(cli("build " + project).exitCode, 0);
+  EXPECT_EQ(cli("bench " + project + " --repetitions 0").exitCode, 2);
+  EXPECT_EQ(cli("bench " + project + " --densities 12,x").exitCode, 2);
+  const auto result = cli("bench " + project + " --repetitions 2 --frames 48 --crowd 3 --densities 12,8 --json " +
+                          test::quoted(dir / "bench.json"));
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const std::string& out = result.output;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(2 parts, 16 transitions \(\d+ morphs\), \d+ vertices per frame)")))
+      << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(orbit of 48 poses, 1 thread: +median \d+\.\d+ ms)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(inside the zones, 1 thread: +median \d+\.\d+ ms)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(3 characters, one asset, 1 thread: +median \d+\.\d+ ms)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(heap allocations per frame: +0 \(0 in \d+ frames)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(per instance \d+\.\d kB)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(max-edge +12\.0 px: +\d+ vertices, median \d+\.\d+ ms)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(max-edge +8\.0 px: +\d+ vertices)"))) << out;
+  EXPECT_TRUE(contains(out, "linear fit: ")) << out;
+  const auto report = nlohmann::json::parse(test::readText(dir / "bench.json"));
+  EXPECT_EQ(report["allocationsPerFrame"], 0.0);
+  EXPECT_EQ(report["allocations"], 0);
+  EXPECT_GT(report["measuredFrames"].get<long long>(), 0);
+  EXPECT_EQ(report["frameOrbit"]["repetitionsMs"].size(), 2u);
+  EXPECT_GT(report["frameOrbit"]["medianMs"].get<double>(), 0.0);
+  EXPECT_EQ(report["crowd"]["characters"], 3);
+  ASSERT_EQ(report["density"].size(), 2u);
+  EXPECT_LT(report["density"][0]["verticesPerFrame"].get<double>(),
+            report["density"][1]["verticesPerFrame"].get<double>());
+  EXPECT_TRUE(report.contains("linearFit"));
+  EXPECT_GT(report["memory"]["instanceBytes"].get<double>(), 0.0);
+  // The JSON never overwrites the input.
+  EXPECT_NE(cli("bench " + project + " --densities none --json " + project).exitCode, 0);
   EXPECT_TRUE(standee::loadProject(dir / "small.json").ok());
 }
 
