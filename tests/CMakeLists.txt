@@ -7,9 +7,9 @@ include(GoogleTest)
 
 set(STANDEE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# standee_add_test(NAME LABEL label SOURCES ... LIBS ...)
+# standee_add_test(NAME LABEL label SOURCES ... LIBS ... [PROPERTIES name value ...])
 function(standee_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} standee_options GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -17,7 +17,7 @@ function(standee_add_test name)
     STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STANDEE_TEST_DATA_DIR="${STANDEE_TEST_DATA_DIR}"
     STANDEE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
@@ -44,16 +44,32 @@ standee_add_test(authoring_test LABEL core
 
 standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring)
 
-# The C ABI from C: a package of the sample (fixture), then every entry point.
+# Fixture: a copy of the whole sample character, built and exported as a package, in this test run
+# (used by the C ABI test and the golden renders).
+add_test(NAME mannequin_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c_api/make_package.sh $<TARGET_FILE:standee-cli>
+                                        ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/c_api_data)
+set_tests_properties(mannequin_package PROPERTIES FIXTURES_SETUP mannequin_package LABELS app)
+
+# The C ABI from C: every entry point on the package.
 add_executable(c_api_test c_api/c_api_test.c)
 target_link_libraries(c_api_test PRIVATE standee_runtime standee_options)
 set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-add_test(NAME c_api_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c_api/make_package.sh $<TARGET_FILE:standee-cli>
-                                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/c_api_data)
-set_tests_properties(c_api_package PROPERTIES FIXTURES_SETUP c_api_package LABELS app)
 add_test(NAME c_api_test COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg)
-set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED c_api_package LABELS app)
+set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED mannequin_package LABELS app)
 add_dependencies(cli_test standee-cli)
+
+# Golden renders of the built mannequin (tests/data/golden/); `rebaseline_golden` rewrites them.
+standee_add_test(golden_test LABEL app SOURCES app/golden_test.cpp LIBS standee_runtime
+                 PROPERTIES FIXTURES_REQUIRED mannequin_package)
+target_compile_definitions(golden_test PRIVATE
+  STANDEE_GOLDEN_PROJECT="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.json")
+add_dependencies(golden_test standee-cli)
+add_custom_target(rebaseline_golden
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/rebaseline_golden.sh $<TARGET_FILE:standee-cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/golden_rebaseline
+  DEPENDS standee-cli
+  COMMENT "Re-baselining tests/data/golden/ from a fresh build of the mannequin"
+  VERBATIM)
 
 if(STANDEE_BUILD_GUI)
   # Runs the real programs in a virtual X server (xvfb-run); the test binary needs no display.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <thread>
@@ -184,6 +185,66 @@ TEST_F(BuiltCharacter, NothingJumpsAtTheZoneBoundaries) {
       EXPECT_LE(differingPixels(before, after), covered / 500 + 4) << viewName(v) << " at " << edge;
     }
   }
+}
+
+// Where a part's shown drawing sits on the canvas: every shown vertex is its drawing UV plus one
+// offset (the drawing's placement), so the part's position is that offset plus the parallax
+// shift. Returns false if the part shows no morph (fades and hidden parts are skipped); `spread`
+// is the largest deviation from a single offset (0 at a keyframe, up to float noise).
+bool shownOffset(const PartState& p, Vec2& offset, double& spread) {
+  const TransitionFrame& f = *p.frame;
+  if (f.layers.size() != 3 || f.layers[2].kind != LayerKind::Morph) return false;
+  const bool target = p.t >= 0.5;  // the drawing that dominates (t is 0 or about 1 here)
+  double sx = 0, sy = 0, n = 0;
+  std::vector<std::pair<double, double>> offsets;
+  for (int l : {target ? 1 : 0, 2}) {  // the shown margin layer and the morph
+    const TransitionLayer& layer = f.layers[static_cast<std::size_t>(l)];
+    for (int i = layer.firstIndex; i < layer.firstIndex + layer.indexCount; ++i) {
+      const TransitionVertex& v = f.vertices[f.indices[static_cast<std::size_t>(i)]];
+      const bool useTarget = target && l == 2;  // margins carry their own drawing's UV in both sets
+      const double ox = v.x - (useTarget ? v.u1 : v.u0), oy = v.y - (useTarget ? v.v1 : v.v0);
+      offsets.emplace_back(ox, oy);
+      sx += ox, sy += oy, n += 1;
+    }
+  }
+  offset = {sx / n + p.parallaxPx, sy / n};
+  spread = 0;
+  for (const auto& [ox, oy] : offsets) spread = std::max(spread, std::hypot(ox - sx / n, oy - sy / n));
+  return true;
+}
+
+TEST_F(BuiltCharacter, PartPositionsDoNotJumpAtTheZoneBoundaries) {
+  CharacterInstance before(*asset_), after(*asset_);
+  const double delta = asset_->project.settings.thresholdHalfWidthDeg;
+  int compared = 0;
+  for (View v : kAllViews) {
+    for (double edge : {viewCentreDegrees(v) + 22.5 - delta, viewCentreDegrees(v) + 22.5 + delta}) {
+      const auto& in = before.evaluate({edge - 1e-7, 0});
+      const auto& out = after.evaluate({edge + 1e-7, 0});
+      ASSERT_EQ(in.parts.size(), out.parts.size());
+      for (std::size_t i = 0; i < in.parts.size(); ++i) {
+        // Frames are sorted by draw order; find the same part on the other side.
+        const PartState& a = in.parts[i];
+        const PartState* b = nullptr;
+        for (const PartState& candidate : out.parts) {
+          if (candidate.part == a.part) b = &candidate;
+        }
+        ASSERT_NE(b, nullptr);
+        EXPECT_NEAR(a.parallaxPx, b->parallaxPx, 1e-5) << "part " << a.part << " at " << edge;
+        EXPECT_TRUE(a.t < 1e-5 || a.t > 1 - 1e-5) << a.t;
+        Vec2 oa, ob;
+        double spreadA = 0, spreadB = 0;
+        // (A part that is absent on one side is invisible there: its order does not matter.)
+        if (!shownOffset(a, oa, spreadA) || !shownOffset(*b, ob, spreadB)) continue;
+        EXPECT_EQ(a.drawOrder, b->drawOrder) << "part " << a.part << " at " << edge;
+        EXPECT_LT(spreadA, 1e-3) << "part " << a.part << " at " << edge;
+        EXPECT_LT(spreadB, 1e-3) << "part " << a.part << " at " << edge;
+        EXPECT_LT(std::hypot(oa.x - ob.x, oa.y - ob.y), 1e-3) << "part " << a.part << " at " << edge;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 40);
 }
 
 TEST_F(BuiltCharacter, CirclingTenTimesGivesTheSameBytes) {
