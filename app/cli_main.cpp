@@ -1070,6 +1070,14 @@ int runBench(const Args& args) {
   }
   const std::size_t instanceBytes = many.empty() ? instance.bytes() : many.front()->bytes();
   many.clear();
+  // Of which the draw data (one frame per part, sized for its largest transition); the rest is the
+  // evaluation scratch shared by all transitions.
+  std::size_t drawDataBytes = 0;
+  for (const auto& part : instance.evaluate({0, 0}).parts) {
+    drawDataBytes += part.frame->vertices.capacity() * sizeof(standee::TransitionVertex) +
+                     part.frame->indices.capacity() * sizeof(std::uint32_t) +
+                     part.frame->layers.capacity() * sizeof(standee::TransitionLayer);
+  }
 
   std::printf("bench %s: %zu parts, %zu transitions (%d morphs), %.0f vertices per frame (orbit mean)\n",
               standee::displayPath(input).c_str(), project.parts.size(), asset->transitions.size(), morphs, vertices);
@@ -1084,9 +1092,9 @@ int runBench(const Args& args) {
               standee::cli::countsMalloc() ? "operator new and malloc" : "operator new only (sanitizer build)");
   std::printf(
       "  memory: asset %.2f MB of transitions + %.2f MB of precomputed models; per instance %.1f kB "
-      "(measured heap %.1f kB)\n",
+      "(draw data %.1f kB, scratch and the rest %.1f kB; measured heap %.1f kB)\n",
       asset->transitionBytes() / 1048576.0, asset->modelBytes() / 1048576.0, instanceBytes / 1024.0,
-      heapPerInstance / 1024.0);
+      drawDataBytes / 1024.0, (instanceBytes - drawDataBytes) / 1024.0, heapPerInstance / 1024.0);
   report["verticesPerFrame"] = vertices;
   report["frameOrbit"] = orbit.json();
   report["frameInZones"] = zones.json();
@@ -1097,6 +1105,7 @@ int runBench(const Args& args) {
   report["memory"] = {{"assetTransitionBytes", asset->transitionBytes()},
                       {"assetModelBytes", asset->modelBytes()},
                       {"instanceBytes", instanceBytes},
+                      {"instanceDrawDataBytes", drawDataBytes},
                       {"measuredHeapBytesPerInstance", heapPerInstance}};
 
   // Cost against vertex count: the project rebuilt at several mesh densities.
