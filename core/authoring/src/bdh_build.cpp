@@ -93,6 +93,7 @@ Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::
 
 struct CageSetup {
   double offsetFraction = 0.0;
+  int refinement = 1;
   Eigen::VectorXcd cage;
   Eigen::VectorXcd samples, dense;
   std::vector<int> samplesOutline, denseOutline;
@@ -101,14 +102,16 @@ struct CageSetup {
   double partitionOfUnityError = 0.0;
 };
 
-Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, const BdhBuildParams& params) {
+Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, int refinement,
+                                const BdhBuildParams& params) {
   CageSetup c;
   c.offsetFraction = offsetFraction;
+  c.refinement = std::max(1, refinement);
   VirtualCageParams cageParams = params.cage;
   cageParams.offsetFraction = offsetFraction;
   auto cage = buildVirtualCage(d.outline, d.size, cageParams);
   if (!cage) return cage.error();
-  c.cage = std::move(*cage);
+  c.cage = c.refinement > 1 ? subdividePolygon(*cage, c.refinement) : std::move(*cage);
   const int n = static_cast<int>(c.cage.size());
   c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline);
   c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline);
@@ -138,19 +141,17 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, c
   return c;
 }
 
-KeyframeReport fitOn(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& target, double lambda,
-                     const BdhBuildParams& params) {
-  const CertifyParams& certify = params.certify;
+// Residual against the target and the certificate of `map` on the cage setup (analytic on the dense
+// boundary samples and at the vertices, and per triangle of the mapped mesh).
+KeyframeReport certifyOn(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& target, HarmonicMap map,
+                         const BdhBuildParams& params) {
   KeyframeReport report;
-  Eigen::VectorXcd targetA, targetB;
-  if (params.derivativeWeight > 0.0) vertexDerivatives(d.x, target, d.triangles, targetA, targetB);
-  report.map = fitHarmonicMap(c.atVertices.c, d.weights, target, c.eSamples, lambda, d.size, &c.atVertices.d, &targetA,
-                              &targetB, params.derivativeWeight);
+  report.map = std::move(map);
   const Eigen::VectorXcd fitted = evaluateHarmonicMap(c.atVertices.c, report.map);
   const Eigen::VectorXd error = (fitted - target).cwiseAbs();
   report.residual.max = error.maxCoeff() / d.size;
   report.residual.rms = std::sqrt(error.squaredNorm() / static_cast<double>(error.size())) / d.size;
-  report.certificate = certifyHarmonicMap(c.dDense, c.dense, c.atVertices.d, report.map, certify);
+  report.certificate = certifyHarmonicMap(c.dDense, c.dense, c.atVertices.d, report.map, params.certify);
   // The smooth map may be certified while its piecewise-linear restriction to a coarse mesh still
   // folds a triangle where sigma2 is close to 0: what the user sees is the mesh, so check it too.
   TriMesh2 working{fromComplex(d.x), d.triangles};
@@ -163,63 +164,245 @@ KeyframeReport fitOn(const WorkingDomain& d, const CageSetup& c, const Eigen::Ve
   return report;
 }
 
+// The least-squares fits of all targets on one cage: one normal matrix, one right-hand side per
+// target, one factorisation per regularisation weight.
+class CageFits {
+ public:
+  CageFits(const WorkingDomain& d, const CageSetup& c, const std::vector<Eigen::VectorXcd>& targets,
+           const std::vector<Eigen::VectorXcd>& targetA, const std::vector<Eigen::VectorXcd>& targetB,
+           const BdhBuildParams& params)
+      : system_(c.atVertices.c, d.weights, c.eSamples, d.size, &c.atVertices.d, params.derivativeWeight) {
+    const bool derivative = params.derivativeWeight > 0.0;
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      rhs_.push_back(system_.rhs(targets[k], derivative ? &targetA[k] : nullptr, derivative ? &targetB[k] : nullptr));
+    }
+  }
+  void factor(double lambda) { system_.factor(lambda); }
+  [[nodiscard]] HarmonicMap fit(std::size_t k) const { return system_.solve(rhs_[k]); }
+
+ private:
+  HarmonicFitSystem system_;
+  std::vector<Eigen::VectorXd> rhs_;
+};
+
+// Per-triangle distortion of the targets on the working domain, merged: the envelope the fits
+// should respect.
+DistortionStats inputEnvelope(const WorkingDomain& d, const std::vector<Eigen::VectorXcd>& targets) {
+  const TriMesh2 working{fromComplex(d.x), d.triangles};
+  DistortionStats e;
+  for (const Eigen::VectorXcd& y : targets) e.merge(triangleDistortion(working, fromComplex(y)));
+  return e;
+}
+
+// How far a fit's per-triangle distortion leaves the input envelope: k in absolute terms (it is
+// dimensionless), sigma1 and sigma2 relative. 0 inside, and when the inputs themselves fold.
+double envelopeExcess(const DistortionStats& fit, const DistortionStats& input) {
+  if (input.flipped > 0 || !(input.minSigma2 > 0.0) || !(input.maxSigma1 > 0.0)) return 0.0;
+  return std::max(
+      {0.0, fit.maxK - input.maxK, fit.maxSigma1 / input.maxSigma1 - 1.0, 1.0 - fit.minSigma2 / input.minSigma2});
+}
+
 struct SearchResult {
   CageSetup setup;
   std::vector<KeyframeReport> keyframes;
   double lambda = 0.0;
   int attempts = 0;
+  DistortionStats inputEnvelope;
 };
 
-// Tries cage offsets x regularisations until every target certifies. The Error reports the first
-// failure (the default setting), which is the most useful to the person who drew the keyframe.
+Error fitFailure(const WorkingDomain& d, const CageSetup& c, const MapCertificate& cert, const std::string& file) {
+  const int outlineIndex = cert.worstSample >= 0 ? c.denseOutline[static_cast<std::size_t>(cert.worstSample)] : 0;
+  return Error{file,
+               "boundary near " + formatPoint(toUser(cert.worstPoint, d.mirror)) + " (vertex " +
+                   std::to_string(d.loop[static_cast<std::size_t>(outlineIndex)]) + ")",
+               "the fitted harmonic map is not locally injective: " + cert.problem};
+}
+
+// The best similarity z -> alpha z + beta to the target (weighted least squares), as a harmonic map
+// on the cage (sum C_j = 1, sum C_j v_j = z). Empty if the target has no orientation-preserving
+// similarity part (alpha ~ 0, e.g. a mirror image).
+std::optional<HarmonicMap> bestSimilarity(const WorkingDomain& d, const CageSetup& c, const Eigen::VectorXcd& target) {
+  const Complex xm = d.weights.cast<Complex>().dot(d.x);  // dot() conjugates the first: weights are real
+  const Complex ym = d.weights.cast<Complex>().dot(target);
+  Complex cross(0.0, 0.0);
+  double spread = 0.0;
+  for (Eigen::Index v = 0; v < d.x.size(); ++v) {
+    cross += d.weights[v] * std::conj(d.x[v] - xm) * (target[v] - ym);
+    spread += d.weights[v] * std::norm(d.x[v] - xm);
+  }
+  if (!(spread > 0.0)) return std::nullopt;
+  const Complex alpha = cross / spread;
+  double targetSpread = 0.0;
+  for (Eigen::Index v = 0; v < d.x.size(); ++v) targetSpread += d.weights[v] * std::norm(target[v] - ym);
+  if (!(std::norm(alpha) * spread > 1e-6 * targetSpread)) return std::nullopt;
+  HarmonicMap g;
+  g.phi = alpha * c.cage.array() + (ym - alpha * xm);
+  g.psi = Eigen::VectorXcd::Zero(c.cage.size());
+  return g;
+}
+
+// Line search from the best similarity g towards the (uncertified) fit f: the largest certified
+// s in (0, 1) of f_s = (1 - s) g + s f found by bisection (the blend is linear in the harmonic
+// coefficients). Empty if g itself does not certify or no s > 0 does.
+std::optional<KeyframeReport> repairByLineSearch(const WorkingDomain& d, const CageSetup& c,
+                                                 const Eigen::VectorXcd& target, const HarmonicMap& fit,
+                                                 const BdhBuildParams& params) {
+  const std::optional<HarmonicMap> g = bestSimilarity(d, c, target);
+  if (!g) return std::nullopt;
+  auto blend = [&](double s) {
+    HarmonicMap m;
+    m.phi = (1.0 - s) * g->phi + s * fit.phi;
+    m.psi = (1.0 - s) * g->psi + s * fit.psi;
+    return certifyOn(d, c, target, std::move(m), params);
+  };
+  KeyframeReport best = blend(0.0);
+  if (!best.certificate.ok) return std::nullopt;
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < std::max(1, params.repairIterations); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    KeyframeReport trial = blend(mid);
+    if (trial.certificate.ok) {
+      lo = mid;
+      best = std::move(trial);
+    } else {
+      hi = mid;
+    }
+  }
+  if (lo == 0.0) return std::nullopt;
+  best.repaired = true;
+  best.repairBlend = lo;
+  return best;
+}
+
+// Tries cage refinements x offsets x regularisations until every target certifies within the input
+// envelope (or the envelope search is off), keeping the least excess; then, if nothing certified,
+// the line search. The Error reports the first failure (the default setting), which is the most
+// useful to the person who drew the keyframe, and what the repair reached.
 Expected<SearchResult> searchCertifiedFit(const WorkingDomain& d, const std::vector<Eigen::VectorXcd>& targets,
                                           const std::vector<std::string>& files, const BdhBuildParams& params) {
   std::optional<Error> firstError;
   int attempts = 0;
-  for (double offsetFraction : params.offsetFractions) {
-    auto setup = prepareCage(d, offsetFraction, params);
-    if (!setup) {
-      ++attempts;
-      if (!firstError) {
-        Error e = setup.error();
-        e.file = files[0];
-        firstError = e;
-      }
-      continue;
+  const DistortionStats envelope = inputEnvelope(d, targets);
+  std::optional<SearchResult> best;
+  double bestExcess = 0.0;
+  // Target derivatives (the derivative-fit term) do not depend on the cage.
+  std::vector<Eigen::VectorXcd> targetA(targets.size()), targetB(targets.size());
+  if (params.derivativeWeight > 0.0) {
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      vertexDerivatives(d.x, targets[k], d.triangles, targetA[k], targetB[k]);
     }
-    double lambda = params.regularization;
-    for (int retry = 0; retry <= params.regularizationRetries; ++retry, lambda *= 100.0) {
-      ++attempts;
-      std::vector<KeyframeReport> reports;
-      bool allOk = true;
-      for (std::size_t k = 0; k < targets.size(); ++k) {
-        reports.push_back(fitOn(d, *setup, targets[k], lambda, params));
-        const MapCertificate& cert = reports.back().certificate;
-        if (!cert.ok) {
-          allOk = false;
-          if (!firstError) {
-            const int outlineIndex =
-                cert.worstSample >= 0 ? setup->denseOutline[static_cast<std::size_t>(cert.worstSample)] : 0;
-            firstError = Error{files[k],
-                               "boundary near " + formatPoint(toUser(cert.worstPoint, d.mirror)) + " (vertex " +
-                                   std::to_string(d.loop[static_cast<std::size_t>(outlineIndex)]) + ")",
-                               "the fitted harmonic map is not locally injective: " + cert.problem};
-          }
-          break;
+  }
+  std::vector<int> refinements = params.cageRefinements;
+  if (refinements.empty()) refinements.push_back(1);
+  // Refinements after the first are reached when nothing certified yet or the envelope search
+  // goes on (the loop returns as soon as a fit is good enough).
+  for (const int refinement : refinements) {
+    for (double offsetFraction : params.offsetFractions) {
+      auto setup = prepareCage(d, offsetFraction, refinement, params);
+      if (!setup) {
+        ++attempts;
+        if (!firstError) {
+          Error e = setup.error();
+          e.file = files[0];
+          firstError = e;
         }
+        continue;
       }
-      if (allOk) {
-        SearchResult result;
-        result.setup = std::move(*setup);
-        result.keyframes = std::move(reports);
-        result.lambda = lambda;
-        result.attempts = attempts;
-        return result;
+      CageFits fits(d, *setup, targets, targetA, targetB, params);
+      double lambda = params.regularization;
+      for (int retry = 0; retry <= params.regularizationRetries; ++retry, lambda *= 100.0) {
+        ++attempts;
+        fits.factor(lambda);
+        std::vector<KeyframeReport> reports;
+        bool allOk = true;
+        double excess = 0.0;
+        for (std::size_t k = 0; k < targets.size(); ++k) {
+          reports.push_back(certifyOn(d, *setup, targets[k], fits.fit(k), params));
+          const MapCertificate& cert = reports.back().certificate;
+          if (!cert.ok) {
+            allOk = false;
+            if (!firstError) firstError = fitFailure(d, *setup, cert, files[k]);
+            break;
+          }
+          reports.back().envelopeExcess = envelopeExcess(cert.mesh, envelope);
+          excess = std::max(excess, reports.back().envelopeExcess);
+        }
+        if (!allOk) continue;
+        // The least regularised certified fit of this cage; a stronger lambda only smooths the
+        // target away (larger residual, distortion further from the inputs').
+        if (!best || excess < bestExcess) {
+          best = SearchResult{std::move(*setup), std::move(reports), lambda, 0, envelope};
+          bestExcess = excess;
+        }
+        break;
+      }
+      if (best && (params.envelopeTolerance < 0.0 || bestExcess <= params.envelopeTolerance)) {
+        best->attempts = attempts;
+        return std::move(*best);
       }
     }
   }
+  if (best) {
+    best->attempts = attempts;
+    return std::move(*best);
+  }
   Error e = firstError.value_or(Error{files[0], "", "no cage offset to try"});
-  e.what += " (no certified fit with " + std::to_string(attempts) + " cage offset / regularisation settings)";
+  e.what +=
+      " (no certified fit with " + std::to_string(attempts) + " cage offset / refinement / regularisation settings";
+  if (params.repairByLineSearch) {
+    // Line search on each offset's least regularised fit (first refinement): the candidate whose
+    // worst keyframe residual is smallest, if within repairMaxResidual.
+    std::optional<SearchResult> repaired;
+    double repairedResidual = 0.0;
+    double reached = -1.0;  // residual of the best blend found, even above the limit
+    double reachedBlend = 0.0;
+    bool anyBlend = false;
+    for (double offsetFraction : params.offsetFractions) {
+      auto setup = prepareCage(d, offsetFraction, refinements.front(), params);
+      if (!setup) continue;
+      CageFits fits(d, *setup, targets, targetA, targetB, params);
+      fits.factor(params.regularization);
+      std::vector<KeyframeReport> reports;
+      double residual = 0.0;
+      double blendUsed = 1.0;
+      bool ok = true;
+      for (std::size_t k = 0; k < targets.size(); ++k) {
+        const Eigen::VectorXcd& target = targets[k];
+        KeyframeReport report = certifyOn(d, *setup, target, fits.fit(k), params);
+        if (!report.certificate.ok) {
+          auto fixed = repairByLineSearch(d, *setup, target, report.map, params);
+          if (!fixed) {
+            ok = false;
+            break;
+          }
+          report = std::move(*fixed);
+          blendUsed = std::min(blendUsed, report.repairBlend);
+        }
+        report.envelopeExcess = envelopeExcess(report.certificate.mesh, envelope);
+        residual = std::max(residual, report.residual.max);
+        reports.push_back(std::move(report));
+      }
+      if (!ok) continue;
+      anyBlend = true;
+      if (reached < 0.0 || residual < reached) {
+        reached = residual;
+        reachedBlend = blendUsed;
+      }
+      if (residual <= params.repairMaxResidual && (!repaired || residual < repairedResidual)) {
+        repaired = SearchResult{std::move(*setup), std::move(reports), params.regularization, attempts, envelope};
+        repairedResidual = residual;
+      }
+    }
+    if (repaired) return std::move(*repaired);
+    if (anyBlend) {
+      e.what += "; the line search from the best similarity map certifies at most s = " + formatNumber(reachedBlend) +
+                " of the fit, which leaves a residual of " + formatNumber(reached) + " of the shape size (limit " +
+                formatNumber(params.repairMaxResidual) + ")";
+    } else {
+      e.what += "; the line search from the best similarity map certifies no blend";
+    }
+  }
+  e.what += ")";
   return e;
 }
 
@@ -276,7 +459,8 @@ void buildMetric(const WorkingDomain& d, const CageSetup& c, const Eigen::Vector
                  const Eigen::VectorXcd& aS1, const Eigen::VectorXcd& bS1, const Eigen::VectorXcd& l0,
                  const Eigen::VectorXcd& l1, const Eigen::VectorXcd* dl0, const Eigen::VectorXcd* dl1,
                  const BdhBuildParams& params, BdhTransition& t, BdhBuildReport& report) {
-  const int refine = std::max(1, params.metricRefinement);
+  // n' = metricRefinement x the unrefined cage: a cage already refined for the fit needs less.
+  const int refine = std::max(1, params.metricRefinement / c.refinement);
   const Eigen::VectorXcd refined = subdividePolygon(c.cage, refine);
   const Eigen::Index np = refined.size();
   const Eigen::Index m = c.samples.size();
@@ -479,24 +663,23 @@ void vertexDerivatives(const Eigen::VectorXcd& x, const Eigen::VectorXcd& y, con
   }
 }
 
-HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::VectorXcd& targets,
-                           const Eigen::MatrixXcd& e, double lambda, double size, const Eigen::MatrixXcd* d,
-                           const Eigen::VectorXcd* targetA, const Eigen::VectorXcd* targetB, double mu) {
+HarmonicFitSystem::HarmonicFitSystem(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights,
+                                     const Eigen::MatrixXcd& e, double size, const Eigen::MatrixXcd* d, double mu)
+    : c_(c), d_(mu > 0.0 ? d : nullptr), n_(c.cols()) {
   const Eigen::Index nv = c.rows();
-  const Eigen::Index n = c.cols();
-  STANDEE_ASSERT(weights.size() == nv && targets.size() == nv && e.cols() == n && size > 0.0,
-                 "standee::authoring::fitHarmonicMap(): inconsistent sizes");
+  const Eigen::Index n = n_;
+  STANDEE_ASSERT(weights.size() == nv && e.cols() == n && size > 0.0,
+                 "standee::authoring::HarmonicFitSystem: inconsistent sizes");
   // Unknowns x = [Re phi, Im phi, Re psi, Im psi]. With P = [Re C, -Im C] and Q = [Im C, Re C]:
   //   Re f = P [phi] + P [psi],  Im f = Q [phi] - Q [psi],
   // so the normal matrix has blocks G1 + G2 and G1 - G2 with G1 = P^T W P, G2 = Q^T W Q.
-  const Eigen::VectorXd sw = (weights / weights.sum()).cwiseSqrt() / size;
+  positionWeight_ = weights / weights.sum() / (size * size);
+  const Eigen::VectorXd sw = positionWeight_.cwiseSqrt();
   Eigen::MatrixXd p(nv, 2 * n), q(nv, 2 * n);
   p << c.real(), -c.imag();
   q << c.imag(), c.real();
   p = sw.asDiagonal() * p;
   q = sw.asDiagonal() * q;
-  const Eigen::VectorXd yr = sw.cwiseProduct(targets.real());
-  const Eigen::VectorXd yi = sw.cwiseProduct(targets.imag());
   Eigen::MatrixXd g1(2 * n, 2 * n), g2(2 * n, 2 * n);
   g1.setZero();
   g2.setZero();
@@ -504,54 +687,96 @@ HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& wei
   g2.selfadjointView<Eigen::Lower>().rankUpdate(q.transpose());
   g1 = g1.selfadjointView<Eigen::Lower>();
   g2 = g2.selfadjointView<Eigen::Lower>();
-  Eigen::MatrixXd normal(4 * n, 4 * n);
-  normal << g1 + g2, g1 - g2, g1 - g2, g1 + g2;
-  Eigen::VectorXd rhs(4 * n);
-  const Eigen::VectorXd pr = p.transpose() * yr;
-  const Eigen::VectorXd qi = q.transpose() * yi;
-  rhs << pr + qi, pr - qi;
-  // Second-derivative regulariser on the boundary samples, same form for phi and psi.
-  if (lambda > 0.0 && e.rows() > 0) {
+  normal_.resize(4 * n, 4 * n);
+  normal_ << g1 + g2, g1 - g2, g1 - g2, g1 + g2;
+  // Second-derivative regulariser on the boundary samples, same form for phi and psi (its weight
+  // lambda comes with solve()).
+  if (e.rows() > 0) {
     Eigen::MatrixXd re(e.rows(), 2 * n), se(e.rows(), 2 * n);
     re << e.real(), -e.imag();
     se << e.imag(), e.real();
-    const double scale = lambda * size * size / static_cast<double>(e.rows());
-    const Eigen::MatrixXd reg = scale * (re.transpose() * re + se.transpose() * se);
-    normal.topLeftCorner(2 * n, 2 * n) += reg;
-    normal.bottomRightCorner(2 * n, 2 * n) += reg;
+    regularizer_ = (size * size / static_cast<double>(e.rows())) * (re.transpose() * re + se.transpose() * se);
   }
   // Derivative term: |D phi - a|^2 is complex-linear in phi (no conjugate), so each block gets
   // R^T W R + S^T W S with R = [Re D, -Im D], S = [Im D, Re D].
-  if (mu > 0.0 && d && targetA && targetB) {
-    STANDEE_ASSERT(d->rows() == nv && d->cols() == n && targetA->size() == nv && targetB->size() == nv,
-                   "standee::authoring::fitHarmonicMap(): derivative term sizes");
-    const Eigen::VectorXd dw = (mu * weights / weights.sum()).cwiseSqrt();
+  if (d_) {
+    STANDEE_ASSERT(d_->rows() == nv && d_->cols() == n, "standee::authoring::HarmonicFitSystem: derivative sizes");
+    derivativeWeight_ = mu * weights / weights.sum();
+    const Eigen::VectorXd dw = derivativeWeight_.cwiseSqrt();
     Eigen::MatrixXd rd(nv, 2 * n), sd(nv, 2 * n);
-    rd << d->real(), -d->imag();
-    sd << d->imag(), d->real();
+    rd << d_->real(), -d_->imag();
+    sd << d_->imag(), d_->real();
     rd = dw.asDiagonal() * rd;
     sd = dw.asDiagonal() * sd;
     Eigen::MatrixXd gd = Eigen::MatrixXd::Zero(2 * n, 2 * n);
     gd.selfadjointView<Eigen::Lower>().rankUpdate(rd.transpose());
     gd.selfadjointView<Eigen::Lower>().rankUpdate(sd.transpose());
     gd = gd.selfadjointView<Eigen::Lower>();
-    normal.topLeftCorner(2 * n, 2 * n) += gd;
-    normal.bottomRightCorner(2 * n, 2 * n) += gd;
-    rhs.head(2 * n) +=
-        rd.transpose() * dw.cwiseProduct(targetA->real()) + sd.transpose() * dw.cwiseProduct(targetA->imag());
-    rhs.tail(2 * n) +=
-        rd.transpose() * dw.cwiseProduct(targetB->real()) + sd.transpose() * dw.cwiseProduct(targetB->imag());
+    normal_.topLeftCorner(2 * n, 2 * n) += gd;
+    normal_.bottomRightCorner(2 * n, 2 * n) += gd;
+  }
+}
+
+Eigen::VectorXd HarmonicFitSystem::rhs(const Eigen::VectorXcd& targets, const Eigen::VectorXcd* targetA,
+                                       const Eigen::VectorXcd* targetB) const {
+  const Eigen::Index n = n_;
+  STANDEE_ASSERT(targets.size() == c_.rows(), "standee::authoring::HarmonicFitSystem::rhs(): target size");
+  // P^T W Re y = [Re C^T u; -Im C^T u] and Q^T W Im y = [Im C^T v; Re C^T v], u = W Re y, v = W Im y.
+  const Eigen::VectorXcd cu = c_.transpose() * positionWeight_.cwiseProduct(targets.real()).cast<Complex>();
+  const Eigen::VectorXcd cv = c_.transpose() * positionWeight_.cwiseProduct(targets.imag()).cast<Complex>();
+  Eigen::VectorXd pr(2 * n), qi(2 * n);
+  pr << cu.real(), -cu.imag();
+  qi << cv.imag(), cv.real();
+  Eigen::VectorXd out(4 * n);
+  out << pr + qi, pr - qi;
+  if (d_ && targetA && targetB) {
+    STANDEE_ASSERT(targetA->size() == c_.rows() && targetB->size() == c_.rows(),
+                   "standee::authoring::HarmonicFitSystem::rhs(): derivative target sizes");
+    // R^T W Re t + S^T W Im t = [Re X + Im Y; -Im X + Re Y], X = D^T W Re t, Y = D^T W Im t.
+    const auto block = [&](const Eigen::VectorXcd& t) {
+      const Eigen::VectorXcd x = d_->transpose() * derivativeWeight_.cwiseProduct(t.real()).cast<Complex>();
+      const Eigen::VectorXcd y = d_->transpose() * derivativeWeight_.cwiseProduct(t.imag()).cast<Complex>();
+      Eigen::VectorXd r(2 * n);
+      r << x.real() + y.imag(), -x.imag() + y.real();
+      return r;
+    };
+    out.head(2 * n) += block(*targetA);
+    out.tail(2 * n) += block(*targetB);
+  }
+  return out;
+}
+
+void HarmonicFitSystem::factor(double lambda) {
+  const Eigen::Index n = n_;
+  Eigen::MatrixXd m = normal_;
+  if (lambda > 0.0 && regularizer_.size() > 0) {
+    m.topLeftCorner(2 * n, 2 * n) += lambda * regularizer_;
+    m.bottomRightCorner(2 * n, 2 * n) += lambda * regularizer_;
   }
   // Gauge psi_0 = 0: (phi + c, psi - conj(c)) is the same map (sum C_j = 1) and the regulariser
   // is blind to it too (sum E_j = 0), so a penalty on psi_0 selects psi_0 = 0 without bias.
-  const double gauge = normal.diagonal().mean();
-  normal(2 * n, 2 * n) += gauge;
-  normal(3 * n, 3 * n) += gauge;
-  const Eigen::VectorXd x = normal.ldlt().solve(rhs);
+  const double gauge = m.diagonal().mean();
+  m(2 * n, 2 * n) += gauge;
+  m(3 * n, 3 * n) += gauge;
+  ldlt_.compute(m);
+}
+
+HarmonicMap HarmonicFitSystem::solve(const Eigen::VectorXd& rhs) const {
+  const Eigen::Index n = n_;
+  const Eigen::VectorXd x = ldlt_.solve(rhs);
   HarmonicMap map;
   map.phi = x.segment(0, n).cast<Complex>() + Complex(0.0, 1.0) * x.segment(n, n).cast<Complex>();
   map.psi = x.segment(2 * n, n).cast<Complex>() + Complex(0.0, 1.0) * x.segment(3 * n, n).cast<Complex>();
   return map;
+}
+
+HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::VectorXcd& targets,
+                           const Eigen::MatrixXcd& e, double lambda, double size, const Eigen::MatrixXcd* d,
+                           const Eigen::VectorXcd* targetA, const Eigen::VectorXcd* targetB, double mu) {
+  const bool derivative = mu > 0.0 && d && targetA && targetB;
+  HarmonicFitSystem system(c, weights, e, size, derivative ? d : nullptr, derivative ? mu : 0.0);
+  system.factor(lambda);
+  return system.solve(system.rhs(targets, targetA, targetB));
 }
 
 MapCertificate certifyHarmonicMap(const Eigen::MatrixXcd& dSamples, const Eigen::VectorXcd& samples,
@@ -743,6 +968,8 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   }
   report.cageVertices = static_cast<int>(c.cage.size());
   report.cageOffsetFraction = c.offsetFraction;
+  report.cageRefinement = c.refinement;
+  report.inputEnvelope = found->inputEnvelope;
   report.regularization = found->lambda;
   report.attempts = found->attempts;
   report.keyframes[0] = std::move(found->keyframes[0]);

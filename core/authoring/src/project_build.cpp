@@ -20,7 +20,7 @@ namespace standee::authoring {
 namespace {
 
 // Bump when the meshing, correspondence or transition algorithms change what they produce.
-constexpr std::string_view kBuildCodeVersion = "transition-build-14";
+constexpr std::string_view kBuildCodeVersion = "transition-build-15";
 
 void hashImage(ContentHash& h, const Image& image) {
   h.add(static_cast<std::int64_t>(image.width)).add(static_cast<std::int64_t>(image.height));
@@ -38,7 +38,10 @@ void hashTransitionParams(ContentHash& h, const TransitionBuildParams& p) {
   h.add(static_cast<std::int64_t>(b.cage.targetVertices)).add(static_cast<std::int64_t>(b.cage.minVertices));
   h.add(static_cast<std::int64_t>(b.cage.maxVertices));
   for (double f : b.offsetFractions) h.add(f);
+  for (int r : b.cageRefinements) h.add(static_cast<std::int64_t>(r));
   h.add(b.regularization).add(b.derivativeWeight).add(static_cast<std::int64_t>(b.regularizationRetries));
+  h.add(b.envelopeTolerance).add(static_cast<std::int64_t>(b.repairByLineSearch)).add(b.repairMaxResidual);
+  h.add(static_cast<std::int64_t>(b.repairIterations));
   h.add(static_cast<std::int64_t>(b.samplesPerCageEdge)).add(static_cast<std::int64_t>(b.certifySamplesPerCageEdge));
   h.add(b.certify.maxK).add(b.certify.maxArgStep);
   h.add(static_cast<std::int64_t>(b.metricRefinement)).add(static_cast<std::int64_t>(b.metricDegree));

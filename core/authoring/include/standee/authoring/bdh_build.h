@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "standee/authoring/cauchy.h"
@@ -50,6 +51,31 @@ HarmonicMap fitHarmonicMap(const Eigen::MatrixXcd& c, const Eigen::VectorXd& wei
                            const Eigen::MatrixXcd& e, double lambda, double size, const Eigen::MatrixXcd* d = nullptr,
                            const Eigen::VectorXcd* targetA = nullptr, const Eigen::VectorXcd* targetB = nullptr,
                            double mu = 0.0);
+
+/// The normal equations of fitHarmonicMap() on one cage and domain, built once (the O(V n^2) part):
+/// each further target costs a right-hand side (O(V n)) and each regularisation weight one
+/// 4n x 4n factorisation. Keeps references to `c` and `d`, which must outlive it.
+class HarmonicFitSystem {
+ public:
+  /// `d` and `mu`: the derivative term (nullptr or mu = 0: positions only).
+  HarmonicFitSystem(const Eigen::MatrixXcd& c, const Eigen::VectorXd& weights, const Eigen::MatrixXcd& e, double size,
+                    const Eigen::MatrixXcd* d = nullptr, double mu = 0.0);
+  /// Right-hand side of a target (#V), with its derivatives if the system has the derivative term.
+  [[nodiscard]] Eigen::VectorXd rhs(const Eigen::VectorXcd& targets, const Eigen::VectorXcd* targetA = nullptr,
+                                    const Eigen::VectorXcd* targetB = nullptr) const;
+  /// Factors the system for regularisation weight lambda (and the gauge psi_0 = 0).
+  void factor(double lambda);
+  /// The fit for a right-hand side, with the last factor().
+  [[nodiscard]] HarmonicMap solve(const Eigen::VectorXd& rhs) const;
+
+ private:
+  const Eigen::MatrixXcd& c_;
+  const Eigen::MatrixXcd* d_;
+  Eigen::Index n_;
+  Eigen::VectorXd positionWeight_, derivativeWeight_;
+  Eigen::MatrixXd normal_, regularizer_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+};
 
 /// Per-vertex derivatives of the piecewise-linear map x -> y on the triangles (area-weighted mean
 /// of the incident triangles' f_z and conj(f_zbar)), #V each.
@@ -98,9 +124,28 @@ struct BdhBuildParams {
   /// Cage offsets (fractions of the shape size) tried in order until both keyframes certify
   /// (bdh.md pitfall 11: no single offset suits every shape).
   std::vector<double> offsetFractions = {0.005, 0.01, 0.003, 0.002};
-  double regularization = 1e-9;        ///< lambda of fitHarmonicMap; on failure retried x100 ...
-  double derivativeWeight = 1e-2;      ///< mu of fitHarmonicMap (0 = fit positions only).
-  int regularizationRetries = 3;       ///< ... this many times (stronger smoothing as a repair).
+  /// Cage refinements: every virtual cage edge split into this many (more coefficients, the same
+  /// cage). Tried in order, each over all offsets; later ones only by the envelope search below.
+  std::vector<int> cageRefinements = {1, 2};
+  double regularization = 1e-9;    ///< lambda of fitHarmonicMap; on failure retried x100 ...
+  double derivativeWeight = 1e-2;  ///< mu of fitHarmonicMap (0 = fit positions only).
+  int regularizationRetries = 3;   ///< ... this many times (stronger smoothing as a repair).
+  /// Envelope search. A certified fit can still overshoot the distortion of the mesh it fits (the
+  /// Cauchy basis ripples near the cage vertices when the cage edges are long against the offset).
+  /// Unless the fit's per-triangle k, sigma1, sigma2 stay within this (relative; k absolute) of the
+  /// envelope of the input meshes, the search goes on over the other cage offsets and refinements
+  /// and keeps the certified fit with the least excess (KeyframeReport::envelopeExcess). Negative:
+  /// the first certified fit. Inputs that fold have no envelope to respect and skip the search.
+  double envelopeTolerance = 0.005;
+  /// Repair by line search when no setting certifies (issue 4): f_s = (1 - s) g + s f, with g the
+  /// best similarity map z -> alpha z + beta to the target (locally injective; the identity up to
+  /// a rotation, scale and shift), s bisected from 1 down (repairIterations steps). The largest
+  /// certified s is kept if its fit residual (max, relative to the shape size) is at most
+  /// repairMaxResidual. Such a keyframe no longer reaches its target exactly: it is reported as
+  /// repaired (KeyframeReport::repaired, repairBlend, residual).
+  bool repairByLineSearch = true;
+  double repairMaxResidual = 0.02;
+  int repairIterations = 12;
   int samplesPerCageEdge = 20;         ///< Interpolation samples on the outline (rho, metric fit).
   int certifySamplesPerCageEdge = 64;  ///< Dense certification samples on the outline.
   CertifyParams certify;
@@ -121,13 +166,24 @@ struct KeyframeReport {
   HarmonicMap map;
   FitResidual residual;  ///< Against the input mesh.
   MapCertificate certificate;
+  /// Largest excess of certificate.mesh over the input meshes' per-triangle envelope (k absolute,
+  /// sigma1 and sigma2 relative; 0 inside it, or when the inputs fold).
+  double envelopeExcess = 0.0;
+  /// The least-squares fit did not certify in any setting: the map is the line-search blend
+  /// (1 - s) g + s f of the best similarity g and the fit f, with s = repairBlend < 1. It is
+  /// certified but only approximates the target (residual).
+  bool repaired = false;
+  double repairBlend = 1.0;
 };
 
 struct BdhBuildReport {
   int cageVertices = 0;
   double cageOffsetFraction = 0.0;
   double regularization = 0.0;
-  int attempts = 0;  ///< Cage offset / regularisation combinations tried.
+  int cageRefinement = 1;
+  int attempts = 0;  ///< Cage offset / refinement / regularisation combinations tried.
+  /// Per-triangle envelope of the input meshes (what the fits are compared with).
+  DistortionStats inputEnvelope;
   KeyframeReport keyframes[2];
   int turns = 0;         ///< Whole turns subtracted from keyframe 1's log (branch choice).
   int samples = 0;       ///< Interpolation samples.
@@ -147,8 +203,9 @@ struct BdhBuild {
 
 /// Builds a BDH transition on `domain` between the keyframe meshes y0 and y1 (#V x 2 each, same
 /// connectivity as domain; y0 may equal domain.vertices). Fits and certifies both keyframe maps,
-/// repairing by other cage offsets and stronger regularisation; if no setting certifies, returns
-/// an Error (file = fileY0 or fileY1, where = the boundary location, what = why).
+/// repairing by other cage offsets, refinements and stronger regularisation, then (if allowed) by
+/// the line search; if nothing certifies, returns an Error (file = fileY0 or fileY1, where = the
+/// boundary location of the first failure, what = which criterion fails and what was tried).
 Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::MatrixX2d& y0, const Eigen::MatrixX2d& y1,
                                       const BdhBuildParams& params, const std::string& fileY0 = "keyframe 0",
                                       const std::string& fileY1 = "keyframe 1");

@@ -52,6 +52,10 @@ struct TransitionBuildParams {
     // full extra circle; see the issue notes.)
     p.variant = BdhVariant::kEta;
     p.reproduceInputKeyframes = true;
+    // No line-search repair: a repaired keyframe only approximates the target joint, and with
+    // reproduceInputKeyframes its (larger) residual would be blended in linearly, outside what the
+    // certificate covers. A joint that no setting certifies stays a reported cross-fade.
+    p.repairByLineSearch = false;
     return p;
   }
 };
