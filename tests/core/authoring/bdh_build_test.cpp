@@ -73,6 +73,101 @@ TEST(FitKeyframe, ANonInjectiveTargetIsRefusedWithItsLocation) {
   ASSERT_FALSE(folded.ok());
   EXPECT_EQ(folded.error().file, "B.obj");
   EXPECT_NE(folded.error().what.find("not locally injective"), std::string::npos) << folded.error().message();
+  // The line-search repair was tried and says how far it got (too far from the crease to count).
+  EXPECT_NE(folded.error().what.find("line search"), std::string::npos) << folded.error().message();
+}
+
+// z + c z^2 (turned) has f_z = 0 at x0 = 1.09, just inside the blob's outline (radius 1.1 there):
+// the target folds there, and so does its harmonic fit. No regularisation retries, which would
+// smooth the fold away at a residual of ~8 % of the shape size.
+Eigen::MatrixX2d foldNearTheOutline(const TriMesh2& mesh) {
+  const double c = -0.5 / 1.09;
+  return mapped(mesh, [&](Complex z) { return std::exp(Complex(0.0, 0.5)) * (z + c * z * z); });
+}
+
+TEST(FitKeyframe, AFoldIsRepairedByTheLineSearchFromTheBestSimilarity) {
+  const TriMesh2 mesh = blob();
+  const Eigen::MatrixX2d target = foldNearTheOutline(mesh);
+  ASSERT_GT(triangleDistortion(mesh, target).flipped, 0);
+  BdhBuildParams params;
+  params.regularizationRetries = 0;
+  params.repairByLineSearch = false;
+  auto direct = fitKeyframe(mesh, target, params, "B.obj");
+  ASSERT_FALSE(direct.ok());
+  EXPECT_NE(direct.error().what.find("zero(s) inside"), std::string::npos) << direct.error().message();
+  EXPECT_NE(direct.error().where.find("boundary near"), std::string::npos) << direct.error().message();
+
+  params.repairByLineSearch = true;
+  auto repaired = fitKeyframe(mesh, target, params, "B.obj");
+  ASSERT_TRUE(repaired.ok()) << repaired.error().message();
+  const KeyframeReport& k = repaired->keyframe;
+  EXPECT_TRUE(k.repaired);
+  EXPECT_GT(k.repairBlend, 0.8);
+  EXPECT_LT(k.repairBlend, 1.0);
+  EXPECT_TRUE(k.certificate.ok) << k.certificate.problem;
+  EXPECT_EQ(k.certificate.winding, 0);
+  EXPECT_GT(k.certificate.boundary.minSigma2, 0.0);
+  EXPECT_GT(k.certificate.interior.minSigma2, 0.0);
+  EXPECT_EQ(k.certificate.mesh.flipped, 0);
+  // An approximation: bounded, but it does not reach the target.
+  EXPECT_LE(k.residual.max, params.repairMaxResidual);
+  EXPECT_GT(k.residual.max, 1e-3);
+
+  // With a tighter residual limit the repair is refused, and the error says what it reached.
+  params.repairMaxResidual = 1e-3;
+  auto refused = fitKeyframe(mesh, target, params, "B.obj");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().what.find("line search"), std::string::npos) << refused.error().message();
+  EXPECT_NE(refused.error().what.find("limit 0.001"), std::string::npos) << refused.error().message();
+}
+
+// The repaired keyframe drives a whole transition: reported as repaired with its residual, and the
+// frames stay fold-free and within the certified bounds.
+TEST(BdhBuild, ARepairedKeyframeIsReportedAndInterpolatesWithoutFolds) {
+  const TriMesh2 mesh = blob();
+  const Eigen::MatrixX2d target = foldNearTheOutline(mesh);
+  for (auto method : {InterpolationMethod::kBdhEta, InterpolationMethod::kBdhMetric}) {
+    InterpolationParams params;
+    params.bdh.regularizationRetries = 0;
+    auto built = makeInterpolator(mesh, target, method, params);
+    ASSERT_TRUE(built.ok()) << built.error().message();
+    ASSERT_TRUE(built->bdh.has_value());
+    EXPECT_FALSE(built->bdh->keyframes[0].repaired);
+    EXPECT_TRUE(built->bdh->keyframes[1].repaired);
+    EXPECT_LT(built->bdh->keyframes[1].repairBlend, 1.0);
+    auto& bdh = dynamic_cast<BdhInterpolator&>(*built->interpolator);
+    Eigen::MatrixX2d p(mesh.vertexCount(), 2);
+    for (int i = 0; i <= 20; ++i) {
+      bdh.evaluate(i / 20.0, p);
+      EXPECT_EQ(triangleDistortion(mesh, p).flipped, 0) << methodName(method) << " t=" << i / 20.0;
+      EXPECT_GE(bdh.lastFieldStats().samples.minSigma2, bdh.transition().boundSigma2 - 1e-9);
+    }
+    // t = 1 is the repaired map, off the target by its reported residual.
+    const double size = boundingBoxDiagonal(mesh.vertices);
+    EXPECT_NEAR(maxVertexDistance(p, target) / size, built->bdh->keyframes[1].residual.max, 1e-6);
+  }
+}
+
+// The fit of a harmonic target respects the input's envelope: on the bent bar the first certified
+// setting (48 cage vertices at 0.5 % offset, edges ~9 offsets long) overshoots the input's sigma1 by
+// > 2 % at the corners; the envelope search finds a setting within envelopeTolerance.
+TEST(BdhBuild, TheEnvelopeSearchKeepsAHarmonicFitWithinTheInputEnvelope) {
+  const ShapePair pair = makeShapePair("bent-bar", 3000);
+  BdhBuildParams params;
+  params.variant = BdhVariant::kNu;
+  params.envelopeTolerance = -1.0;  // first certified setting
+  auto first = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
+  ASSERT_TRUE(first.ok()) << first.error().message();
+  EXPECT_GT(first->report.keyframes[1].envelopeExcess, 0.02);
+  params.envelopeTolerance = BdhBuildParams{}.envelopeTolerance;
+  auto searched = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
+  ASSERT_TRUE(searched.ok()) << searched.error().message();
+  const BdhBuildReport& r = searched->report;
+  EXPECT_LE(r.keyframes[1].envelopeExcess, params.envelopeTolerance);
+  EXPECT_LE(r.keyframes[1].certificate.mesh.maxSigma1, (1.0 + params.envelopeTolerance) * r.inputEnvelope.maxSigma1);
+  EXPECT_GE(r.keyframes[1].certificate.mesh.minSigma2, (1.0 - params.envelopeTolerance) * r.inputEnvelope.minSigma2);
+  EXPECT_LE(r.keyframes[1].residual.max, first->report.keyframes[1].residual.max);
+  EXPECT_FALSE(r.keyframes[1].repaired);
 }
 
 class BdhVariants : public ::testing::TestWithParam<InterpolationMethod> {};

@@ -325,6 +325,10 @@ TEST(Transition, UncertifiableMapFallsBackWithTheReason) {
   EXPECT_EQ(built.report.kind, TransitionKind::CrossFade);
   EXPECT_FALSE(built.report.reason.empty());
   EXPECT_TRUE(validateTransition(built.data, "x").ok());
+  // View transitions do not accept line-search repairs: with reproduceInputKeyframes, a repaired
+  // keyframe's residual would be blended in outside what its certificate covers.
+  EXPECT_FALSE(TransitionBuildParams{}.bdh.repairByLineSearch);
+  EXPECT_TRUE(TransitionBuildParams{}.bdh.reproduceInputKeyframes);
 }
 
 TEST(Transition, CrossingPinsAreIgnoredWithAWarning) {
