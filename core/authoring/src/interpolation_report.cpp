@@ -8,6 +8,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "standee/runtime/file_io.h"
@@ -175,10 +176,16 @@ std::string sequenceReportJson(const SequenceReport& r) {
       keyframes.push_back({{"bounds", statsJson(k.certificate.boundary)},
                            {"interior", statsJson(k.certificate.interior)},
                            {"winding", k.certificate.winding},
+                           {"mesh", statsJson(k.certificate.mesh)},
+                           {"envelope_excess", k.envelopeExcess},
+                           {"repaired", k.repaired},
+                           {"repair_blend", k.repairBlend},
                            {"fit_residual", {{"max", k.residual.max}, {"rms", k.residual.rms}}}});
     }
     j["bdh"] = {{"cage_vertices", b.cageVertices},
                 {"cage_offset", b.cageOffsetFraction},
+                {"cage_refinement", b.cageRefinement},
+                {"input_envelope", statsJson(b.inputEnvelope)},
                 {"regularization", b.regularization},
                 {"attempts", b.attempts},
                 {"turns", b.turns},
@@ -371,7 +378,9 @@ std::string interpolationTableMarkdown(int vertices, int steps, const Interpolat
                 "dimensionless), max sigma1 <= 1.01 x envelope and min sigma2 >= 0.99 x envelope. BDH's endpoints "
                 "are its certified harmonic fits of the inputs (fit residual below each table), so every method is "
                 "also checked against its own endpoints: the frames 0 < t < 1 against the per-triangle envelope of "
-                "its own t = 0 and t = 1 frames. Timings are single runs inside this report; the benchmark "
+                "its own t = 0 and t = 1 frames. The *input endpoints* row is BDH as the view transitions use it "
+                "(reproduceInputKeyframes): t = 0 and t = 1 are the input meshes exactly and the fit residual is "
+                "blended in linearly. Timings are single runs inside this report; the benchmark "
                 "(standee_bench_bdh) gives medians.\n\n",
                 steps, steps);
   md += line;
@@ -397,19 +406,50 @@ std::string interpolationTableMarkdown(int vertices, int steps, const Interpolat
                   envelope.maxK, envelope.maxSigma1, envelope.minSigma2);
     md += line;
     std::string notes;
+    std::string outside;  // BDH rows outside the input envelope, and by how much
+    std::optional<KeyframeReport> metricFit;
+    int metricAttempts = 0;
+    // What leaves the envelope: "max k 0.170 > 0.160 + 0.01" etc.
+    auto violations = [](const DistortionStats& st, const DistortionStats& e) {
+      std::string v;
+      char text[160];
+      auto add = [&](const char* what) { v += v.empty() ? what : std::string(", ") + what; };
+      if (st.flipped > 0) {
+        std::snprintf(text, sizeof text, "%d flipped", st.flipped);
+        add(text);
+      }
+      if (st.maxK > e.maxK + 0.01) {
+        std::snprintf(text, sizeof text, "max k %.3f > %.3f + 0.01", st.maxK, e.maxK);
+        add(text);
+      }
+      if (st.maxSigma1 > 1.01 * e.maxSigma1) {
+        std::snprintf(text, sizeof text, "max sigma1 %.3f > 1.01 x %.3f", st.maxSigma1, e.maxSigma1);
+        add(text);
+      }
+      if (st.minSigma2 < 0.99 * e.minSigma2) {
+        std::snprintf(text, sizeof text, "min sigma2 %.3f < 0.99 x %.3f", st.minSigma2, e.minSigma2);
+        add(text);
+      }
+      return v;
+    };
     struct Row {
       const char* label;
       InterpolationMethod method;
       bool naiveAngles;
+      bool inputEndpoints;
     };
-    const Row rows[] = {
-        {"linear", InterpolationMethod::kLinear, false},  {"arap (principal angles)", InterpolationMethod::kArap, true},
-        {"arap", InterpolationMethod::kArap, false},      {"bdh-nu", InterpolationMethod::kBdhNu, false},
-        {"bdh-eta", InterpolationMethod::kBdhEta, false}, {"bdh (metric)", InterpolationMethod::kBdhMetric, false}};
+    const Row rows[] = {{"linear", InterpolationMethod::kLinear, false, false},
+                        {"arap (principal angles)", InterpolationMethod::kArap, true, false},
+                        {"arap", InterpolationMethod::kArap, false, false},
+                        {"bdh-nu", InterpolationMethod::kBdhNu, false, false},
+                        {"bdh-eta", InterpolationMethod::kBdhEta, false, false},
+                        {"bdh (metric)", InterpolationMethod::kBdhMetric, false, false},
+                        {"bdh (metric, input endpoints)", InterpolationMethod::kBdhMetric, false, true}};
     for (const Row& row : rows) {
       const InterpolationMethod method = row.method;
       InterpolationParams rowParams = params;
       rowParams.arap.consistentAngles = !row.naiveAngles;
+      rowParams.bdh.reproduceInputKeyframes = row.inputEndpoints;
       auto report = runInterpolationSequence(pair.a, pair.b, method, rowParams, steps);
       if (!report) {
         std::snprintf(line, sizeof line, "| %s | build failed: %s | | | | | | | |\n", row.label,
@@ -427,21 +467,55 @@ std::string interpolationTableMarkdown(int vertices, int steps, const Interpolat
                     s.flipped, s.maxK, s.maxSigma1, s.minSigma2, within(s, envelope) ? "yes" : "**no**",
                     within(report->overallInterior, ends) ? "yes" : "**no**", report->buildMilliseconds, frameMs);
       md += line;
-      if (report->bdh && method == InterpolationMethod::kBdhMetric) {
+      if (report->bdh && !within(s, envelope)) {
+        outside += std::string(outside.empty() ? "" : "; ") + row.label + ": " + violations(s, envelope);
+      }
+      if (report->bdh && method == InterpolationMethod::kBdhMetric && !row.inputEndpoints) {
         const BdhBuildReport& b = *report->bdh;
+        const KeyframeReport& k1 = b.keyframes[1];
         std::snprintf(line, sizeof line,
-                      "\nBDH keyframe maps: cage n = %d at offset %.3g of the shape size; keyframe 1 analytic bounds "
-                      "k %.3f, sigma1 %.3f, sigma2 %.3f (winding %d); fit residual max %.2e, rms %.2e of the shape "
-                      "size; metric basis n' = %d, %d t-segment(s), extension residual %.1e; raw integration error "
-                      "at the endpoints %.1e of the shape size (calibrated out).\n",
-                      b.cageVertices, b.cageOffsetFraction, b.keyframes[1].certificate.boundary.maxK,
-                      b.keyframes[1].certificate.boundary.maxSigma1, b.keyframes[1].certificate.boundary.minSigma2,
-                      b.keyframes[1].certificate.winding, b.keyframes[1].residual.max, b.keyframes[1].residual.rms,
-                      b.metricBasis, b.metricSegments, b.metricExtensionResidual, report->bdhRawEndpointError);
+                      "\nBDH keyframe maps: cage n = %d (refinement %d) at offset %.3g of the shape size, %d "
+                      "setting(s) tried; keyframe 1 analytic bounds k %.3f, sigma1 %.3f, sigma2 %.3f (winding %d), "
+                      "per triangle k %.3f, sigma1 %.3f, sigma2 %.3f (%s %.2g); fit "
+                      "residual max %.2e, rms %.2e of the shape size; metric basis n' = %d, %d t-segment(s), "
+                      "extension residual %.1e; raw integration error at the endpoints %.1e of the shape size "
+                      "(calibrated out).\n",
+                      b.cageVertices, b.cageRefinement, b.cageOffsetFraction, b.attempts, k1.certificate.boundary.maxK,
+                      k1.certificate.boundary.maxSigma1, k1.certificate.boundary.minSigma2, k1.certificate.winding,
+                      k1.certificate.mesh.maxK, k1.certificate.mesh.maxSigma1, k1.certificate.mesh.minSigma2,
+                      k1.envelopeExcess <= 0.0 ? "inside the input envelope, excess" : "input envelope exceeded by",
+                      k1.envelopeExcess, k1.residual.max, k1.residual.rms, b.metricBasis, b.metricSegments,
+                      b.metricExtensionResidual, report->bdhRawEndpointError);
         notes += line;
+        if (k1.repaired) {
+          std::snprintf(line, sizeof line,
+                        "\n**Keyframe 1 is a repaired approximation**: its fit is not locally injective, and the "
+                        "certified map is the line-search blend s = %.3f of it with the best similarity, %.2e of the "
+                        "shape size from the input.\n",
+                        k1.repairBlend, k1.residual.max);
+          notes += line;
+        }
+        metricFit = k1;
+        metricAttempts = b.attempts;
       }
     }
     md += notes;
+    if (!outside.empty()) {
+      md += "\nBDH outside the input envelope: " + outside + ".";
+      if (metricFit && metricFit->residual.max > 1e-3) {
+        const DistortionStats& m = metricFit->certificate.mesh;
+        std::snprintf(line, sizeof line,
+                      " Keyframe 1 is not harmonic: the closest certified harmonic map found (%d settings) is "
+                      "%.2e of the shape size (max; rms %.2e) from it, with per-triangle k %.3f, sigma1 %.3f, "
+                      "sigma2 %.3f against the input envelope's %.3f, %.3f, %.3f. BDH from the fits ends at that "
+                      "map, not at the input; with the input endpoints the residual is blended in linearly, which "
+                      "is not a harmonic map and not covered by the certificate.",
+                      metricAttempts, metricFit->residual.max, metricFit->residual.rms, m.maxK, m.maxSigma1,
+                      m.minSigma2, envelope.maxK, envelope.maxSigma1, envelope.minSigma2);
+        md += line;
+      }
+      md += "\n";
+    }
     md += "\n";
   }
   return md;
