@@ -56,6 +56,12 @@ struct TransitionBuildParams {
     // reproduceInputKeyframes its (larger) residual would be blended in linearly, outside what the
     // certificate covers. A joint that no setting certifies stays a reported cross-fade.
     p.repairByLineSearch = false;
+    // No envelope search: the frames end at the input meshes, and the build measures their own
+    // envelope excess (TransitionReport::envelopeExcess, with the least-squares fallback). On the
+    // mannequin the first certified fit already gives 0.00 % excess and 0 morph flips, the same as
+    // with the search, which only made the build slower (2.6 s to 3.1 s wall, slowest transition
+    // 49 ms to 520 ms, measured side by side).
+    p.envelopeTolerance = -1;
     return p;
   }
 };
