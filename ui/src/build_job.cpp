@@ -72,7 +72,8 @@ bool BuildJob::poll() {
   summary_ = workerSummary_;
   problem_ = workerProblem_;
   if (!problem_.empty()) return false;
-  instance_ = std::move(workerInstance_);  // the old instance goes before the asset it points to
+  for (auto& c : comparisons_) c.reset();  // instances go before the asset they point to
+  instance_ = std::move(workerInstance_);
   character_ = std::move(workerCharacter_);
   return true;
 }
@@ -100,6 +101,13 @@ Project withRigParameters(Project structure, const Project& parameters) {
 }
 
 }  // namespace
+
+CharacterInstance* BuildJob::instance(MorphMethod method) {
+  if (method == MorphMethod::Bdh || !character_) return instance_.get();
+  auto& slot = comparisons_[static_cast<std::size_t>(method)];
+  if (!slot) slot = std::make_unique<CharacterInstance>(*character_, morphFactoryFor(method));
+  return slot.get();
+}
 
 bool BuildJob::syncRigParameters(const Project& project) {
   if (!character_) return false;

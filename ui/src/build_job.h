@@ -3,6 +3,7 @@
 // preview. A build of an unchanged project only reads its cache, so it runs on every open.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -45,6 +46,9 @@ class BuildJob {
 
   [[nodiscard]] const CharacterAsset* character() const { return character_.get(); }
   [[nodiscard]] CharacterInstance* instance() { return instance_.get(); }
+  /// An instance of the built character whose joint parts morph with `method` (BDH: instance());
+  /// made on first use (ARAP factorizes every transition: a fraction of a second).
+  CharacterInstance* instance(MorphMethod method);
   /// Why there is no character (not built yet, the build failed or was cancelled), else empty.
   [[nodiscard]] const std::string& problem() const { return problem_; }
   /// Transitions that fell back to cross-fades in the last build, and its summary line.
@@ -60,6 +64,7 @@ class BuildJob {
   std::unique_ptr<CharacterInstance> workerInstance_;
   std::unique_ptr<CharacterAsset> character_;
   std::unique_ptr<CharacterInstance> instance_;
+  std::array<std::unique_ptr<CharacterInstance>, 3> comparisons_;  // by MorphMethod
   std::string problem_ = "not built yet";
   std::string summary_;
 };

@@ -38,6 +38,7 @@ struct EditorState {
   float brushHardness = 0.8f;
   bool parallax = true;  // preview toggles
   bool snapPreview = false;
+  MorphMethod previewMethod = MorphMethod::Bdh;
 };
 
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their

@@ -38,13 +38,6 @@ std::vector<MethodSpec> methods() {
   return out;
 }
 
-Eigen::MatrixX2d canvasPositions(const Eigen::MatrixX2d& uv, Vec2 placement) {
-  Eigen::MatrixX2d p = uv;
-  p.col(0).array() += placement.x;
-  p.col(1).array() += placement.y;
-  return p;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -164,20 +157,10 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   for (const MethodSpec& spec : methods()) {
     QualityCurve curve;
     curve.method = spec.name;
-    CharacterInstance::MorphFactory factory;
-    if (spec.method == Method::Linear || spec.method == Method::Arap) {
-      factory = [&curve, &spec](const TransitionData& d) -> std::unique_ptr<MeshInterpolator> {
-        const Eigen::MatrixX2d y0 = canvasPositions(d.morphUvSource, d.sourcePlacement);
-        const Eigen::MatrixX2d y1 = canvasPositions(d.morphUvTarget, d.targetPlacement);
-        if (spec.method == Method::Linear) return std::make_unique<LinearInterpolator>(y0, y1);
-        auto arap = ArapInterpolator::create(TriMesh2{y0, d.morphTriangles}, y1);
-        if (!arap) {
-          ++curve.fallbacks;
-          return nullptr;
-        }
-        return std::move(*arap);
-      };
-    }
+    const CharacterInstance::MorphFactory factory = morphFactoryFor(spec.method == Method::Linear ? MorphMethod::Linear
+                                                                    : spec.method == Method::Arap ? MorphMethod::Arap
+                                                                                                  : MorphMethod::Bdh,
+                                                                    &curve.fallbacks);
     CharacterInstance instance(spec.method == Method::CrossFade ? crossFade : *asset, factory);
     RigOptions options;
     options.parallax = spec.parallax;

@@ -16,7 +16,7 @@ void drawPreviewPanel(PanelContext& context) {
   EditorState& state = *context.state;
   const double azimuth = state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0);
   BuildJob* build = context.build;
-  CharacterInstance* rig = build && context.document ? build->instance() : nullptr;
+  CharacterInstance* rig = build && context.document ? build->instance(state.previewMethod) : nullptr;
   const CharacterFrame* frame = nullptr;
   if (rig) {
     RigOptions options;
@@ -57,7 +57,16 @@ void drawPreviewPanel(PanelContext& context) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Shift the parts by their λ as the camera turns (off: flat layers)");
   ImGui::SameLine();
   ImGui::Checkbox("nearest view only", &state.snapPreview);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Compare with snapping to the nearest view (no BDH morph)");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Compare with snapping to the nearest view (no morph)");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90);
+  const char* methods[] = {"BDH", "ARAP", "linear"};
+  int method = static_cast<int>(state.previewMethod);
+  if (ImGui::Combo("morph", &method, methods, 3)) state.previewMethod = static_cast<MorphMethod>(method);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "How the joint parts morph between views: BDH (the product), or ARAP and linear\n"
+        "vertex interpolation between the same two meshes, for comparison");
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const int width = std::max(16, static_cast<int>(avail.x));
   const int height = std::max(16, static_cast<int>(avail.y));
