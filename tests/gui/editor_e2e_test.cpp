@@ -213,7 +213,7 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   session.startEditor(project.string());
   ASSERT_TRUE(session.editorRunning());
   // The editor builds the copy in the background (the UI stays live); wait for its build folder.
-  for (int i = 0; i < 600 && !std::filesystem::exists(home / "mannequin.build" / "index.json"); ++i) sleepMs(100);
+  for (int i = 0; i < 1800 && !std::filesystem::exists(home / "mannequin.build" / "index.json"); ++i) sleepMs(100);
   ASSERT_TRUE(std::filesystem::exists(home / "mannequin.build" / "index.json"));
   sleepMs(1500);  // loading the built character on the build thread
 

@@ -12,6 +12,7 @@
 #include "key_presses.h"
 #include "recent_files.h"
 #include "standee/authoring/atomic_file.h"
+#include "standee/authoring/import_folder.h"
 #include "standee/authoring/mesh_build.h"
 #include "standee/authoring/package_export.h"
 #include "standee/render/gl.h"
@@ -22,10 +23,10 @@
 namespace standee::ui {
 namespace {
 
-enum class PathDialog { None, Open, SaveAs, Export };
+enum class PathDialog { None, Open, SaveAs, Export, Import };
 
 /// What to do once the artist has answered "save changes?".
-enum class Pending { None, Quit, New, Open };
+enum class Pending { None, Quit, New, Open, Import };
 
 std::string fileLabel(const authoring::EditDocument& document) {
   return document.path().empty() ? std::string("untitled") : document.path().filename().string();
@@ -51,6 +52,8 @@ struct Editor::Impl {
   PathDialog pathDialog = PathDialog::None;
   bool openPathPopup = false;
   char pathBuffer[1024] = {};
+  char importTarget[1024] = {};  // the project file an import writes
+  std::filesystem::path pendingImportTarget;
   std::string message;  // shown in a modal until dismissed
   std::string messageTitle;
   Pending pending = Pending::None;
@@ -103,6 +106,19 @@ struct Editor::Impl {
     return Done{};
   }
 
+  /// Imports the folder layout (DIR/<part>/<view>.png) into a new project and opens it.
+  void importNow(const std::filesystem::path& folder, const std::filesystem::path& target) {
+    auto imported = authoring::importFolder(folder, target);
+    if (!imported) {
+      showMessage("Cannot import", imported.error().message());
+      return;
+    }
+    if (openNow(target)) {
+      for (const Warning& w : imported->warnings)
+        otherProblems.push_back({"import", "warning: " + w.message(), -1, std::nullopt});
+    }
+  }
+
   void newNow() {
     adopt(std::make_unique<authoring::EditDocument>());
     if (std::filesystem::exists(recoveryFile())) recoveryOffer = recoveryFile();
@@ -130,6 +146,9 @@ struct Editor::Impl {
         break;
       case Pending::Open:
         (void)openNow(path);
+        break;
+      case Pending::Import:
+        importNow(path, pendingImportTarget);
         break;
       case Pending::None:
         break;
@@ -211,6 +230,9 @@ struct Editor::Impl {
   void askPath(PathDialog kind) {
     pathDialog = kind;
     openPathPopup = true;
+    if (kind == PathDialog::Import && importTarget[0] == 0)
+      std::snprintf(importTarget, sizeof importTarget, "%s",
+                    (std::filesystem::current_path() / "character.json").c_str());
     if (kind == PathDialog::Export && document && !document->path().empty()) {
       auto target = document->path();
       target.replace_extension(".stdpkg");
@@ -277,6 +299,11 @@ struct Editor::Impl {
     if (ImGui::BeginMenu("File")) {
       if (ImGui::MenuItem("New", "Ctrl+N")) actions.newProject();
       if (ImGui::MenuItem("Open...", "Ctrl+O")) actions.open();
+      if (ImGui::MenuItem("Import Folder...", "Ctrl+I")) askPath(PathDialog::Import);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "A folder of full-canvas layers DIR/<part>/<view>.png (+ .joint-<view>.png masks);\n"
+            "you can also drop a folder or a project file onto the window");
       if (ImGui::BeginMenu("Open Recent")) {
         const auto recent = loadRecentFiles();
         if (recent.empty()) ImGui::TextDisabled("(none)");
@@ -326,21 +353,48 @@ struct Editor::Impl {
       openPathPopup = false;
     }
     if (ImGui::BeginPopupModal("Choose file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-      const char* prompt = pathDialog == PathDialog::Open     ? "Open project (.json or .stdpkg is not editable):"
+      const char* prompt = pathDialog == PathDialog::Open     ? "Open project (.json):"
                            : pathDialog == PathDialog::SaveAs ? "Save the project as (.json; drawings are copied):"
+                           : pathDialog == PathDialog::Import ? "Import the folder (DIR/<part>/<view>.png):"
                                                               : "Export the character package to (.stdpkg):";
       ImGui::TextUnformatted(prompt);
       ImGui::SetNextItemWidth(560);
       if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
       const bool entered =
           ImGui::InputText("##path", pathBuffer, sizeof pathBuffer, ImGuiInputTextFlags_EnterReturnsTrue);
-      const char* verb = pathDialog == PathDialog::Open ? "Open" : pathDialog == PathDialog::SaveAs ? "Save" : "Export";
+      if (pathDialog == PathDialog::Import) {
+        ImGui::TextUnformatted("into the new project file (drawings are written beside it):");
+        ImGui::SetNextItemWidth(560);
+        ImGui::InputText("##target", importTarget, sizeof importTarget);
+        // What the import will find, before anything is written.
+        std::error_code ec;
+        int parts = 0, drawings = 0;
+        for (const auto& entry : std::filesystem::directory_iterator(pathBuffer, ec)) {
+          if (!entry.is_directory()) continue;
+          ++parts;
+          for (View v : kAllViews)
+            drawings += std::filesystem::exists(entry.path() / (std::string(viewName(v)) + ".png"));
+        }
+        if (ec)
+          ImGui::TextDisabled("(not a folder yet)");
+        else
+          ImGui::TextDisabled("%d part folder(s), %d of %d views drawn; missing views are marked absent", parts,
+                              drawings, parts * kViewCount);
+      }
+      const char* verb = pathDialog == PathDialog::Open     ? "Open"
+                         : pathDialog == PathDialog::SaveAs ? "Save"
+                         : pathDialog == PathDialog::Import ? "Import"
+                                                            : "Export";
       if (ImGui::Button(verb) || entered) {
         ImGui::CloseCurrentPopup();
         const std::filesystem::path path = pathBuffer;
         if (pathDialog == PathDialog::Open) guarded(Pending::Open, path);
         if (pathDialog == PathDialog::SaveAs) saveTo(path);
         if (pathDialog == PathDialog::Export) exportTo(path);
+        if (pathDialog == PathDialog::Import) {
+          pendingImportTarget = importTarget;
+          guarded(Pending::Import, path);
+        }
       }
       ImGui::SameLine();
       if (ImGui::Button("Cancel") || keys::pressedAny(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
@@ -416,6 +470,7 @@ struct Editor::Impl {
         ImGui::Separator();
         const char* rows[][2] = {{"Ctrl+N", "new project"},
                                  {"Ctrl+O", "open a project"},
+                                 {"Ctrl+I", "import a folder of layers (or drop it on the window)"},
                                  {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
                                  {"Ctrl+E", "export the character package"},
                                  {"Ctrl+Z", "undo"},
@@ -454,6 +509,7 @@ struct Editor::Impl {
     using keys::pressed;
     if (pressed(GLFW_KEY_N, true)) actions.newProject();
     if (pressed(GLFW_KEY_O, true)) actions.open();
+    if (pressed(GLFW_KEY_I, true)) askPath(PathDialog::Import);
     if (pressed(GLFW_KEY_S, true)) actions.save();
     if (pressed(GLFW_KEY_S, true, true)) actions.saveAs();
     if (pressed(GLFW_KEY_E, true)) actions.exportPackage();
@@ -523,6 +579,22 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   ImGui::GetStyle().WindowRounding = 0;
   ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
   keys::install(window.handle());
+  // Drag and drop: a project file opens, a folder is offered for import.
+  glfwSetWindowUserPointer(window.handle(), &impl);
+  glfwSetDropCallback(window.handle(), [](GLFWwindow* w, int count, const char** paths) {
+    if (count < 1) return;
+    auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
+    const std::filesystem::path dropped = paths[0];
+    if (std::filesystem::is_directory(dropped)) {
+      std::snprintf(self->pathBuffer, sizeof self->pathBuffer, "%s", dropped.c_str());
+      std::snprintf(self->importTarget, sizeof self->importTarget, "%s",
+                    (dropped.parent_path() / (dropped.filename().string() + ".json")).c_str());
+      self->pathDialog = PathDialog::Import;
+      self->openPathPopup = true;
+    } else {
+      self->guarded(Pending::Open, dropped);
+    }
+  });
   ImGui_ImplOpenGL3_Init("#version 330");
 
   impl.state.orbit.azimuthDeg = options.azimuthDeg;
