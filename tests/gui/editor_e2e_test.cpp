@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "screenshot_checks.h"
 #include "standee/runtime/image.h"
 #include "test_support.h"
 
@@ -169,23 +170,10 @@ class Session {
   pid_t xvfb_ = -1, editor_ = -1;
 };
 
-struct Region {
-  int x0, y0, x1, y1;
-};
-
-long long count(const Image& image, Region r, const std::function<bool(int, int, int)>& test) {
-  long long n = 0;
-  for (int y = std::max(0, r.y0); y < std::min(image.height, r.y1); ++y) {
-    for (int x = std::max(0, r.x0); x < std::min(image.width, r.x1); ++x) {
-      const std::uint8_t* p = image.pixel(x, y);
-      n += test(p[0], p[1], p[2]);
-    }
-  }
-  return n;
-}
-
-bool jointRed(int r, int g, int b) { return r > 170 && g < 150 && b < 150 && r > g + 60; }
-bool torsoTeal(int r, int g, int b) { return g > 60 && g > 2.2 * r && std::abs(g - b) < 0.35 * g; }
+using test::countPixels;
+using test::jointRed;
+using test::Region;
+using test::torsoTeal;
 
 int maskPixels(const Image& mask) {
   int n = 0;
@@ -220,26 +208,26 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   // Select the torso in the front view.
   session.click(kTorsoFrontX, kTorsoFrontY);
   const Image selected = session.screenshot("1-selected");
-  const long long redBefore = count(selected, kLeftDrawing, jointRed);
+  const long long redBefore = countPixels(selected, kLeftDrawing, jointRed);
   EXPECT_GT(redBefore, 20000) << "the torso's joint mask toward front_right, in red";
-  EXPECT_GT(count(selected, kLeftDrawing, torsoTeal), 300) << "the torso drawing under it";
+  EXPECT_GT(countPixels(selected, kLeftDrawing, torsoTeal), 300) << "the torso drawing under it";
 
   // Erase a band across the joint: one stroke.
   session.click(kEraserX, kEraserY);
   session.drag(450, 310, 620, 310);
   session.drag(450, 400, 620, 400);  // a second stroke: two undo steps
   const Image erased = session.screenshot("2-erased");
-  const long long redErased = count(erased, kLeftDrawing, jointRed);
+  const long long redErased = countPixels(erased, kLeftDrawing, jointRed);
   EXPECT_LT(redErased, redBefore - 1500) << "the band is no longer in the joint";
 
   // Undo both strokes, redo one.
   session.key("ctrl+z");
   session.key("ctrl+z");
   const Image undone = session.screenshot("3-undone");
-  EXPECT_NEAR(static_cast<double>(count(undone, kLeftDrawing, jointRed)), static_cast<double>(redBefore), 200.0);
+  EXPECT_NEAR(static_cast<double>(countPixels(undone, kLeftDrawing, jointRed)), static_cast<double>(redBefore), 200.0);
   session.key("ctrl+shift+z");
   const Image redone = session.screenshot("4-redone");
-  const long long redRedone = count(redone, kLeftDrawing, jointRed);
+  const long long redRedone = countPixels(redone, kLeftDrawing, jointRed);
   EXPECT_LT(redRedone, redBefore - 700);
   EXPECT_GT(redRedone, redErased + 300) << "only the first stroke is back";
 
@@ -253,7 +241,7 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   const Image front = session.screenshot("5-front");
   session.click(kAzimuthBarX0 + (kAzimuthBarX1 - kAzimuthBarX0) * 100 / 360, kAzimuthBarY);
   const Image side = session.screenshot("6-side");
-  EXPECT_LT(count(side, kPreview, torsoTeal), count(front, kPreview, torsoTeal) * 8 / 10)
+  EXPECT_LT(countPixels(side, kPreview, torsoTeal), countPixels(front, kPreview, torsoTeal) * 8 / 10)
       << "seen from the side the torso is narrower";
 
   // Save As a new file: Ctrl+Shift+S, the path, Enter.

@@ -14,32 +14,11 @@
 namespace standee::ui {
 namespace {
 
-/// A double edited with a drag widget: changes go to the history under `key` while the widget
-/// is held, and the gesture closes on release.
-bool dragValue(authoring::EditDocument& document, const char* label, const char* key, double value, double lo,
-               double hi, const char* format, const char* tooltip, const std::function<void(Project&, double)>& set,
-               float speed = 0.01f) {
-  double edited = value;
-  const bool changed =
-      ImGui::DragScalar(label, ImGuiDataType_Double, &edited, speed, &lo, &hi, format, ImGuiSliderFlags_AlwaysClamp);
-  if (tooltip && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tooltip);
-  if (changed && edited != value) {
-    authoring::editProject(
-        document, std::string("set ") + key,
-        [&](Project& p) {
-          set(p, edited);
-          return true;
-        },
-        key);
-  }
-  if (ImGui::IsItemDeactivated()) document.history().closeGesture();
-  return changed;
-}
-
-bool dragInt(authoring::EditDocument& document, const char* label, const std::string& key, int value,
-             const char* tooltip, const std::function<void(Project&, int)>& set) {
-  int edited = value;
-  const bool changed = ImGui::DragInt(label, &edited, 0.1f, -1000, 1000, "%d", ImGuiSliderFlags_AlwaysClamp);
+/// The history side of a drag widget: the edit goes to the history under `key` while the widget
+/// is held (one merged step, the preview follows live), and the gesture closes on release.
+template <class T>
+void commitDrag(authoring::EditDocument& document, const std::string& key, bool changed, T edited, T value,
+                const char* tooltip, const std::function<void(Project&, T)>& set) {
   if (tooltip && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tooltip);
   if (changed && edited != value) {
     authoring::editProject(
@@ -51,7 +30,22 @@ bool dragInt(authoring::EditDocument& document, const char* label, const std::st
         key);
   }
   if (ImGui::IsItemDeactivated()) document.history().closeGesture();
-  return changed;
+}
+
+void dragValue(authoring::EditDocument& document, const char* label, const std::string& key, double value, double lo,
+               double hi, const char* format, const char* tooltip, const std::function<void(Project&, double)>& set,
+               float speed = 0.01f) {
+  double edited = value;
+  const bool changed =
+      ImGui::DragScalar(label, ImGuiDataType_Double, &edited, speed, &lo, &hi, format, ImGuiSliderFlags_AlwaysClamp);
+  commitDrag(document, key, changed, edited, value, tooltip, set);
+}
+
+void dragInt(authoring::EditDocument& document, const char* label, const std::string& key, int value,
+             const char* tooltip, const std::function<void(Project&, int)>& set) {
+  int edited = value;
+  const bool changed = ImGui::DragInt(label, &edited, 0.1f, -1000, 1000, "%d", ImGuiSliderFlags_AlwaysClamp);
+  commitDrag(document, key, changed, edited, value, tooltip, set);
 }
 
 void overrideRow(authoring::EditDocument& document, std::size_t partIndex, const char* name, const char* key,
@@ -69,8 +63,8 @@ void overrideRow(authoring::EditDocument& document, std::size_t partIndex, const
   ImGui::SameLine();
   if (on) {
     ImGui::SetNextItemWidth(140);
-    dragValue(document, name, (std::string("part ") + key).c_str(), current.value_or(characterValue), lo, hi, "%.3f",
-              nullptr, [&](Project& p, double v) { field(p.parts[partIndex]) = v; });
+    dragValue(document, name, std::string("part ") + key, current.value_or(characterValue), lo, hi, "%.3f", nullptr,
+              [&](Project& p, double v) { field(p.parts[partIndex]) = v; });
   } else {
     ImGui::TextDisabled("%s %.3f (character)", name, characterValue);
   }
@@ -190,7 +184,7 @@ void drawInspectorPanel(PanelContext& context) {
         ImGui::TableSetColumnIndex(1);
         ImGui::SetNextItemWidth(-1);
         const std::string key = "lambda " + part.name + " " + std::string(viewName(view));
-        dragValue(document, "##lambda", key.c_str(), pv.lambda, -100, 100, "%.2f",
+        dragValue(document, "##lambda", key, pv.lambda, -100, 100, "%.2f",
                   "λ: nearer the viewer is larger; editing it marks it overridden", [&](Project& p, double v) {
                     PartView& target = p.parts[partIndex].view(view);
                     target.lambda = v;
