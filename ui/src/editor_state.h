@@ -39,6 +39,7 @@ struct EditorState {
   bool parallax = true;  // preview toggles
   bool snapPreview = false;
   MorphMethod previewMethod = MorphMethod::Bdh;
+  bool previewMargins = true;
 };
 
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their

@@ -279,7 +279,7 @@ void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std:
 
 void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
                                        const std::vector<Texture>& textures, const CharacterPlacement& placement,
-                                       const glm::mat4& viewProjection) {
+                                       const glm::mat4& viewProjection, bool margins) {
   // Billboard basis (eq. 1) and the xi-attenuated tilt: the plane's up axis leans back by tiltDeg
   // about its right axis, toward a camera above.
   const double a = placement.billboardAzimuthDeg * kDegree, tilt = placement.tiltDeg * kDegree;
@@ -336,6 +336,7 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
                 target ? static_cast<float>(target->height()) : 1.0f);
     for (const TransitionLayer& layer : f.layers) {
       if (!layer.visible()) continue;
+      if (!margins && (layer.kind == LayerKind::SourceMargin || layer.kind == LayerKind::TargetMargin)) continue;
       const bool usesSource = layer.kind != LayerKind::TargetMargin && layer.kind != LayerKind::TargetDrawing;
       const bool usesTarget = layer.kind != LayerKind::SourceMargin && layer.kind != LayerKind::SourceDrawing;
       if ((usesSource && !source && layer.kind != LayerKind::Morph) ||

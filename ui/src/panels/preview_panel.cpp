@@ -59,6 +59,9 @@ void drawPreviewPanel(PanelContext& context) {
   ImGui::Checkbox("nearest view only", &state.snapPreview);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Compare with snapping to the nearest view (no morph)");
   ImGui::SameLine();
+  ImGui::Checkbox("margins", &state.previewMargins);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the margins (off: the morphing joint parts alone)");
+  ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
   const char* methods[] = {"BDH", "ARAP", "linear"};
   int method = static_cast<int>(state.previewMethod);
@@ -82,7 +85,7 @@ void drawPreviewPanel(PanelContext& context) {
       if (frame) {
         placement.tiltDeg = build->character()->project.settings.xi * state.orbit.elevationDeg;
         context.renderer->drawCharacterFrame(*frame, build->character()->project, context.textures->drawings, placement,
-                                             viewProjection);
+                                             viewProjection, state.previewMargins);
       } else {
         buildSnapDrawList(context.document->project(), context.textures->drawingSizes, azimuth, *context.drawList);
         context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement, viewProjection);

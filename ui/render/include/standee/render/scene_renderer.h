@@ -92,8 +92,9 @@ class SceneRenderer {
   /// Draws a character frame of the rig (transitions, margin cuts, parallax), back to front.
   /// `textures` holds the project's drawings, indexed part * 8 + view; canvas pixels map to the
   /// plane through the project's anchor and pixelsPerUnit.
+  /// `margins` false leaves out the margin layers (the editor's toggle: the joint parts alone).
   void drawCharacterFrame(const CharacterFrame& frame, const Project& project, const std::vector<Texture>& textures,
-                          const CharacterPlacement& placement, const glm::mat4& viewProjection);
+                          const CharacterPlacement& placement, const glm::mat4& viewProjection, bool margins = true);
 
  private:
   SceneRenderer() = default;
