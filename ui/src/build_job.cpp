@@ -80,7 +80,7 @@ bool BuildJob::poll() {
 
 namespace {
 
-/// The project with every rig parameter taken from `parameters` (same parts assumed).
+/// The project with every rig parameter (and the image paths) taken from `parameters`.
 Project withRigParameters(Project structure, const Project& parameters) {
   structure.settings = parameters.settings;
   structure.depthUnitPx = parameters.depthUnitPx;
@@ -95,6 +95,10 @@ Project withRigParameters(Project structure, const Project& parameters) {
       pv.drawOrder = from.drawOrder;
       pv.drawOrderOverride = from.drawOrderOverride;
       pv.jointMaskProposed = from.jointMaskProposed;
+      // Paths are not structure: a staged build of unsaved edits names the same images
+      // differently, and a changed mask is caught by its revision, not its path.
+      pv.drawing = from.drawing;
+      pv.jointMasks = from.jointMasks;
     }
   }
   return structure;

@@ -19,6 +19,7 @@
 #include "standee/render/scene_renderer.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
 
 namespace standee::ui {
 namespace {
@@ -68,7 +69,8 @@ struct Editor::Impl {
   double lastAutosave = 0;
   std::uint64_t autosavedVersion = 0;
   std::uint64_t syncedRevision = ~std::uint64_t{0};
-  bool builtIsStale = false;  // edits the preview cannot show until they are saved and built
+  bool builtIsStale = false;  // edits the built character does not have yet (a staged build follows)
+  double lastEditTime = 0;    // of the last mask or pin edit: staged builds wait for a pause
   std::string title;
 
   // ---- Documents -------------------------------------------------------------------------------
@@ -178,11 +180,10 @@ struct Editor::Impl {
     removeRecovery();
     rememberRecentFile(document->path());
     autosavedVersion = document->history().version();
-    // The saved files are what the build reads: rebuild when the preview is behind.
-    if (builtIsStale || !build.character() || as) {
-      builtIsStale = false;
-      build.start(document->project(), document->path());
-    }
+    // The saved files are what the build reads (and export packages): build them. Unchanged
+    // transitions come from the cache, so this is quick when only parameters changed.
+    builtIsStale = false;
+    build.start(document->project(), document->path());
     return true;
   }
 
@@ -247,8 +248,70 @@ struct Editor::Impl {
     const bool masksChanged = textures.sync(*document), projectChanged = syncedRevision != document->projectRevision();
     if (projectChanged || masksChanged) {
       syncedRevision = document->projectRevision();
-      if (masksChanged || !build.syncRigParameters(document->project())) builtIsStale = build.character() != nullptr;
+      if (masksChanged || !build.syncRigParameters(document->project())) {
+        builtIsStale = build.character() != nullptr || build.running();
+        lastEditTime = glfwGetTime();
+      }
     }
+  }
+
+  /// The build reads files, so edits not saved yet are built from a staged copy: the project
+  /// and its unsaved masks in `.<stem>.editing/` beside the project (paths through "../"),
+  /// with its own build folder seeded from the project's (cache entries are keyed by content).
+  /// Runs once the artist pauses (0.4 s without a mask or pin edit, no button held).
+  void buildEditsWhenIdle(double now) {
+    if (!builtIsStale || !document || document->path().empty() || build.running()) return;
+    if (now - lastEditTime < 0.4 || ImGui::IsMouseDown(ImGuiMouseButton_Left)) return;
+    builtIsStale = false;
+    if (!document->dirty()) {
+      build.start(document->project(), document->path());
+      return;
+    }
+    const std::filesystem::path folder = document->path().parent_path();
+    const std::string stem = document->path().stem().string();
+    const std::filesystem::path staging = folder / ("." + stem + ".editing");
+    const std::filesystem::path stagedFile = staging / (stem + ".json");
+    Project staged = document->project();
+    std::error_code ec;
+    std::filesystem::create_directories(staging / "masks", ec);
+    for (std::size_t p = 0; p < staged.parts.size(); ++p) {
+      for (View view : kAllViews) {
+        PartView& pv = staged.parts[p].view(view);
+        if (pv.absent) continue;
+        pv.drawing = "../" + pv.drawing;
+        for (int s = 0; s < 2; ++s) {
+          std::string& mask = pv.jointMasks[static_cast<std::size_t>(s)];
+          if (mask.empty()) continue;
+          const auto& image = document->images(p, view).jointMasks[static_cast<std::size_t>(s)];
+          if (document->maskUnsaved(p, view, s) && image) {
+            const std::string staged_mask = "masks/" + mask;
+            std::filesystem::create_directories((staging / staged_mask).parent_path(), ec);
+            if (Status w = authoring::writeFileAtomic(staging / staged_mask, encodePng(*image)); !w) {
+              otherProblems.push_back({"build", "cannot stage an edited mask: " + w.error().message(), -1, {}});
+              return;
+            }
+            mask = staged_mask;
+          } else {
+            mask = "../" + mask;
+          }
+        }
+      }
+    }
+    if (Status w = authoring::writeFileAtomic(stagedFile, projectToJson(staged)); !w) {
+      otherProblems.push_back({"build", "cannot stage the edits: " + w.error().message(), -1, {}});
+      return;
+    }
+    // Seed the staged build cache with the project's: every entry is keyed by its inputs.
+    const auto cache = folder / (stem + ".build") / "transitions";
+    const auto stagedCache = staging / (stem + ".build") / "transitions";
+    if (std::filesystem::exists(cache, ec) && !std::filesystem::exists(stagedCache, ec)) {
+      std::filesystem::create_directories(stagedCache, ec);
+      for (const auto& entry : std::filesystem::directory_iterator(cache, ec)) {
+        std::filesystem::create_hard_link(entry.path(), stagedCache / entry.path().filename(), ec);
+        if (ec) std::filesystem::copy_file(entry.path(), stagedCache / entry.path().filename(), ec);
+      }
+    }
+    build.start(staged, stagedFile);
   }
 
   void autosave(double now) {
@@ -691,7 +754,7 @@ void Editor::frame() {
     ImGui::Begin("##stale", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                      ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs);
-    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Masks or pins changed: save (Ctrl+S) to rebuild the morphs");
+    ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "Masks or pins changed: the morphs rebuild when you pause");
     ImGui::End();
   }
 
@@ -702,6 +765,7 @@ void Editor::frame() {
   glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   impl.autosave(now);
+  impl.buildEditsWhenIdle(now);
   impl.updateTitle();
   keys::endFrame();
 }

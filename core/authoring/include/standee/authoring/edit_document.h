@@ -46,6 +46,12 @@ class EditDocument {
   [[nodiscard]] const History& history() const { return history_; }
   /// Unsaved changes: the content differs from what was loaded or last saved.
   [[nodiscard]] bool dirty() const { return history_.version() != savedVersion_; }
+  /// The mask differs from the one last loaded or saved (it exists only in memory).
+  [[nodiscard]] bool maskUnsaved(std::size_t part, View view, int slotIndex) const {
+    const std::size_t i = slot(part, view);
+    return images_[i].maskRevision[static_cast<std::size_t>(slotIndex)] !=
+           savedMaskRevision_[i][static_cast<std::size_t>(slotIndex)];
+  }
   /// Bumped on every change of the project data (not the masks): preview parameters, rebuilds.
   [[nodiscard]] std::uint64_t projectRevision() const { return projectRevision_; }
 
