@@ -231,6 +231,13 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   EXPECT_LT(redRedone, redBefore - 700);
   EXPECT_GT(redRedone, redErased + 300) << "only the first stroke is back";
 
+  // Unsaved strokes are built from a staged copy once the artist pauses: the preview follows.
+  EXPECT_TRUE(waitFor(
+      [&] { return std::filesystem::exists(home / ".mannequin.editing" / "mannequin.build" / "index.json"); }, 60000))
+      << "the staged build of the unsaved mask";
+  EXPECT_TRUE(std::filesystem::exists(home / ".mannequin.editing" / "masks" / "drawings" / "torso" /
+                                      "front.joint-front_right.png"));
+
   // ζ typed into its field (Ctrl+click turns the drag field into a text field).
   session.ctrlClick(kZetaX, kZetaY);
   session.key("ctrl+a");
