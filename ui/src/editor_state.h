@@ -40,6 +40,7 @@ struct EditorState {
   bool snapPreview = false;
   MorphMethod previewMethod = MorphMethod::Bdh;
   bool previewMargins = true;
+  bool previewHeat = false;
 };
 
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -279,7 +280,34 @@ void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std:
 
 void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
                                        const std::vector<Texture>& textures, const CharacterPlacement& placement,
-                                       const glm::mat4& viewProjection, bool margins) {
+                                       const glm::mat4& viewProjection) {
+  drawCharacterFrame(frame, project, textures, placement, viewProjection, FrameStyle{});
+}
+
+namespace {
+
+/// Conformal distortion k = |f_zbar| / |f_z| of the affine map of one triangle from its rest
+/// position (the source drawing's pixels) to now; infinity when it is flipped.
+float triangleDistortion(const TransitionVertex& a, const TransitionVertex& b, const TransitionVertex& c) {
+  const double e11 = b.u0 - a.u0, e12 = c.u0 - a.u0, e21 = b.v0 - a.v0, e22 = c.v0 - a.v0;
+  const double d11 = b.x - a.x, d12 = c.x - a.x, d21 = b.y - a.y, d22 = c.y - a.y;
+  const double det = e11 * e22 - e12 * e21;
+  if (std::abs(det) < 1e-12) return 0.0f;
+  // J = D E^-1.
+  const double i11 = e22 / det, i12 = -e12 / det, i21 = -e21 / det, i22 = e11 / det;
+  const double ja = d11 * i11 + d12 * i21, jb = d11 * i12 + d12 * i22;
+  const double jc = d21 * i11 + d22 * i21, jd = d21 * i12 + d22 * i22;
+  if (ja * jd - jb * jc <= 0) return std::numeric_limits<float>::infinity();
+  const double fz = std::hypot(ja + jd, jc - jb), fzbar = std::hypot(ja - jd, jc + jb);
+  return static_cast<float>(fzbar / fz);
+}
+
+}  // namespace
+
+void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
+                                       const std::vector<Texture>& textures, const CharacterPlacement& placement,
+                                       const glm::mat4& viewProjection, const FrameStyle& style) {
+  const bool margins = style.margins;
   // Billboard basis (eq. 1) and the xi-attenuated tilt: the plane's up axis leans back by tiltDeg
   // about its right axis, toward a camera above.
   const double a = placement.billboardAzimuthDeg * kDegree, tilt = placement.tiltDeg * kDegree;
@@ -350,6 +378,33 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
       glUniform1f(cut, layer.cutThreshold);
       glDrawElements(GL_TRIANGLES, layer.indexCount, GL_UNSIGNED_INT,
                      reinterpret_cast<void*>(static_cast<std::uintptr_t>(layer.firstIndex) * sizeof(std::uint32_t)));
+    }
+    if (style.distortionHeat) {
+      // The morph layer again, one flat-coloured copy of each triangle with its k in the m slot.
+      heatScratch_.clear();
+      for (const TransitionLayer& layer : f.layers) {
+        if (layer.kind != LayerKind::Morph || !layer.visible()) continue;
+        for (int i = layer.firstIndex; i + 2 < layer.firstIndex + layer.indexCount; i += 3) {
+          const TransitionVertex* v[3] = {&f.vertices[f.indices[static_cast<std::size_t>(i)]],
+                                          &f.vertices[f.indices[static_cast<std::size_t>(i) + 1]],
+                                          &f.vertices[f.indices[static_cast<std::size_t>(i) + 2]]};
+          const float k = triangleDistortion(*v[0], *v[1], *v[2]);
+          for (int corner = 0; corner < 3; ++corner) {
+            const std::size_t base =
+                static_cast<std::size_t>(f.indices[static_cast<std::size_t>(i + corner)]) * 8;  // into scratch_
+            heatScratch_.insert(heatScratch_.end(), {scratch_[base], scratch_[base + 1], scratch_[base + 2], 0.0f, 0.0f,
+                                                     0.0f, 0.0f, std::isinf(k) ? 1e9f : k});
+          }
+        }
+      }
+      if (!heatScratch_.empty()) {
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(heatScratch_.size() * sizeof(float)), heatScratch_.data(),
+                     GL_STREAM_DRAW);
+        glUniform1i(mode, 3);
+        glUniform1f(opacity, 0.75f);
+        glUniform1f(cut, 1e30f);
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(heatScratch_.size() / 8));
+      }
     }
   }
   glActiveTexture(GL_TEXTURE0);

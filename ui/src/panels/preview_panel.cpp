@@ -62,6 +62,12 @@ void drawPreviewPanel(PanelContext& context) {
   ImGui::Checkbox("margins", &state.previewMargins);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the margins (off: the morphing joint parts alone)");
   ImGui::SameLine();
+  ImGui::Checkbox("k", &state.previewHeat);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "Distortion heat map of the morphs: conformal distortion k per triangle\n"
+        "(green 0, yellow 0.25, red >= 0.5, magenta flipped)");
+  ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
   const char* methods[] = {"BDH", "ARAP", "linear"};
   int method = static_cast<int>(state.previewMethod);
@@ -84,8 +90,9 @@ void drawPreviewPanel(PanelContext& context) {
       placement.billboardAzimuthDeg = azimuth;
       if (frame) {
         placement.tiltDeg = build->character()->project.settings.xi * state.orbit.elevationDeg;
-        context.renderer->drawCharacterFrame(*frame, build->character()->project, context.textures->drawings, placement,
-                                             viewProjection, state.previewMargins);
+        context.renderer->drawCharacterFrame(
+            *frame, build->character()->project, context.textures->drawings, placement, viewProjection,
+            render::SceneRenderer::FrameStyle{state.previewMargins, state.previewHeat});
       } else {
         buildSnapDrawList(context.document->project(), context.textures->drawingSizes, azimuth, *context.drawList);
         context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement, viewProjection);

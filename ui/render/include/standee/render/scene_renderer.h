@@ -92,16 +92,24 @@ class SceneRenderer {
   /// Draws a character frame of the rig (transitions, margin cuts, parallax), back to front.
   /// `textures` holds the project's drawings, indexed part * 8 + view; canvas pixels map to the
   /// plane through the project's anchor and pixelsPerUnit.
-  /// `margins` false leaves out the margin layers (the editor's toggle: the joint parts alone).
+  /// Editor views of a frame.
+  struct FrameStyle {
+    bool margins = true;          ///< false: the margin layers are left out (the joint parts alone).
+    bool distortionHeat = false;  ///< The morphs' conformal distortion k per triangle over them.
+  };
   void drawCharacterFrame(const CharacterFrame& frame, const Project& project, const std::vector<Texture>& textures,
-                          const CharacterPlacement& placement, const glm::mat4& viewProjection, bool margins = true);
+                          const CharacterPlacement& placement, const glm::mat4& viewProjection);
+  void drawCharacterFrame(const CharacterFrame& frame, const Project& project, const std::vector<Texture>& textures,
+                          const CharacterPlacement& placement, const glm::mat4& viewProjection,
+                          const FrameStyle& style);
 
  private:
   SceneRenderer() = default;
   unsigned cardProgram_ = 0, groundProgram_ = 0, morphProgram_ = 0;
   unsigned cardVao_ = 0, cardVbo_ = 0, groundVao_ = 0, groundVbo_ = 0;
   unsigned morphVao_ = 0, morphVbo_ = 0, morphEbo_ = 0;
-  std::vector<float> scratch_;  // vertex staging, reused every frame
+  std::vector<float> scratch_;      // vertex staging, reused every frame
+  std::vector<float> heatScratch_;  // the distortion heat map's triangles
 };
 
 }  // namespace standee::render
