@@ -190,6 +190,7 @@ constexpr int kEraserX = 508, kEraserY = 85;
 constexpr int kZetaX = 88, kZetaY = 386;
 constexpr int kAzimuthBarX0 = 70, kAzimuthBarX1 = 850, kAzimuthBarY = 642;
 constexpr Region kPreview{875, 90, 1275, 445};
+constexpr int kHeatToggleX = 1205, kHeatToggleY = 79;
 
 TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   test::TempDir home;
@@ -250,6 +251,14 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   const Image side = session.screenshot("6-side");
   EXPECT_LT(countPixels(side, kPreview, torsoTeal), countPixels(front, kPreview, torsoTeal) * 8 / 10)
       << "seen from the side the torso is narrower";
+
+  // The distortion heat map over the morphs: mostly green (k near 0) on the mannequin.
+  const auto heatGreen = [](int r, int g, int b) { return g > 150 && r < 140 && b < 120 && g > r + 40; };
+  const long long greenBefore = countPixels(side, kPreview, heatGreen);
+  session.click(kHeatToggleX, kHeatToggleY);
+  const Image heat = session.screenshot("6b-heat");
+  EXPECT_GT(countPixels(heat, kPreview, heatGreen), greenBefore + 500) << "the k heat map is drawn";
+  session.click(kHeatToggleX, kHeatToggleY);
 
   // Save As a new file: Ctrl+Shift+S, the path, Enter.
   const auto saved = home / "saved" / "hero.json";
