@@ -180,6 +180,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       asset.transitions[slot] = std::move(*data);
     }
   }
+  asset.atlas = packAtlas(imageSizes(asset.drawings));
   asset.prepare();
   return asset;
 }
@@ -194,7 +195,7 @@ ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double
 }
 
 CharacterAsset::CharacterAsset(const CharacterAsset& other)
-    : project(other.project), drawings(other.drawings), transitions(other.transitions) {}
+    : project(other.project), drawings(other.drawings), transitions(other.transitions), atlas(other.atlas) {}
 
 CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
   if (this == &other) return *this;
@@ -202,7 +203,14 @@ CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
   project = other.project;
   drawings = other.drawings;
   transitions = other.transitions;
+  atlas = other.atlas;
   return *this;
+}
+
+std::size_t CharacterAsset::drawingBytes() const {
+  std::size_t total = 0;
+  for (const Image& image : drawings) total += image.rgba.capacity();
+  return total;
 }
 
 CharacterAsset::~CharacterAsset() = default;

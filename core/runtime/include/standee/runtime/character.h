@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "standee/runtime/atlas.h"
 #include "standee/runtime/expected.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/project.h"
@@ -27,6 +28,11 @@ struct CharacterAsset {
   Project project;
   std::vector<Image> drawings;              ///< part * 8 + view; empty where the part is absent.
   std::vector<TransitionData> transitions;  ///< part * 8 + from (from -> nextView(from)).
+  /// Where each drawing is in the character's texture atlas (rects: part * 8 + view, like
+  /// `drawings`). A package stores the pages; the loaders keep only the drawings (cropped from the
+  /// pages) and this layout, and atlasPage() composes a page again from the drawings when an
+  /// engine asks for one, so the pixels are held once. A project loaded from JSON is packed on load.
+  AtlasLayout atlas;
   /// The evaluation models of `transitions` (same order: BDH trees and calibrations, frame
   /// templates), read by every instance. Built by prepare(), which the loaders call. They read
   /// `transitions`: call prepare() again after editing them. A moved asset keeps its models; a
@@ -51,6 +57,13 @@ struct CharacterAsset {
   [[nodiscard]] const Image& drawing(int part, View view) const {
     return drawings[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
   }
+  [[nodiscard]] const AtlasRect& atlasRect(int part, View view) const {
+    return atlas.rects[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
+  }
+  /// Page `page` of the atlas (0 <= page < atlas.pages.size()), composed from `drawings`.
+  [[nodiscard]] Image atlasPage(int page) const { return composeAtlasPage(drawings, atlas, page); }
+  /// Heap bytes of the drawings' pixels.
+  [[nodiscard]] std::size_t drawingBytes() const;
   [[nodiscard]] const TransitionData& transition(int part, View from) const {
     return transitions[static_cast<std::size_t>(part * kViewCount + viewIndex(from))];
   }

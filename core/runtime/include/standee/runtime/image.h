@@ -33,6 +33,7 @@ struct Image {
 struct ImageSize {
   int width = 0;
   int height = 0;
+  bool operator==(const ImageSize&) const = default;
 };
 
 /// Reads the PNG header only. Refuses non-PNG data and sizes over the limits.
