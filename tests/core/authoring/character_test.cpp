@@ -367,6 +367,82 @@ TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
 namespace standee::authoring {
 namespace {
 
+std::uint32_t u32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, s.data() + at, 4);
+  return v;
+}
+
+std::string& entryNamed(std::vector<PackageEntry>& entries, const std::string& name) {
+  for (auto& e : entries) {
+    if (e.name == name) return e.bytes;
+  }
+  ADD_FAILURE() << "no entry " << name;
+  static std::string none;
+  return none;
+}
+
+// The first 33 bytes of a PNG: enough for probePng(), which is all the loader reads before its limits.
+std::string pngHeader(std::uint32_t width, std::uint32_t height) {
+  std::string out = "\x89PNG\r\n\x1a\n";
+  out += std::string("\0\0\0\x0dIHDR", 8);
+  for (std::uint32_t v : {width, height}) {
+    for (int shift = 24; shift >= 0; shift -= 8) out += static_cast<char>((v >> shift) & 0xff);
+  }
+  out += std::string("\x08\x06\0\0\0\0\0\0\0", 9);
+  return out;
+}
+
+bool overlapsWithPadding(const AtlasRect& a, const AtlasRect& b) {
+  return a.page == b.page && a.x < b.x + b.width + kAtlasPadding && b.x < a.x + a.width + kAtlasPadding &&
+         a.y < b.y + b.height + kAtlasPadding && b.y < a.y + a.height + kAtlasPadding;
+}
+
+TEST(Package, AtlasPackerIsDeterministicPaddedAndBounded) {
+  // Many drawings, more than one 4096 page; some absent; one larger than a page.
+  std::vector<ImageSize> sizes;
+  for (int i = 0; i < 300; ++i)
+    sizes.push_back(i % 7 == 3 ? ImageSize{} : ImageSize{40 + (i * 37) % 400, 30 + (i * 53) % 500});
+  sizes.push_back({5000, 100});
+  const AtlasLayout layout = packAtlas(sizes);
+  EXPECT_EQ(layout, packAtlas(sizes));
+  ASSERT_EQ(layout.rects.size(), sizes.size());
+  EXPECT_GE(layout.pages.size(), 3u);
+  std::int64_t drawn = 0, pages = 0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const AtlasRect& r = layout.rects[i];
+    if (sizes[i].width == 0) {
+      EXPECT_TRUE(r.empty());
+      continue;
+    }
+    ASSERT_FALSE(r.empty());
+    EXPECT_EQ(r.width, sizes[i].width);
+    EXPECT_EQ(r.height, sizes[i].height);
+    const ImageSize page = layout.pages[static_cast<std::size_t>(r.page)];
+    EXPECT_TRUE(r.x >= 0 && r.y >= 0 && r.x + r.width <= page.width && r.y + r.height <= page.height) << i;
+    if (sizes[i].width <= kAtlasMaxSide) {
+      EXPECT_LE(page.width, kAtlasMaxSide);
+      EXPECT_LE(page.height, kAtlasMaxSide);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!layout.rects[j].empty()) {
+        EXPECT_FALSE(overlapsWithPadding(r, layout.rects[j])) << i << " " << j;
+      }
+    }
+    drawn += std::int64_t{r.width} * r.height;
+  }
+  for (const ImageSize& p : layout.pages) pages += std::int64_t{p.width} * p.height;
+  EXPECT_GT(static_cast<double>(drawn) / static_cast<double>(pages), 0.6);  // not wasteful
+  // The oversize drawing has a page of its own, of its size; nothing at all gives no pages.
+  EXPECT_EQ(layout.pages[static_cast<std::size_t>(layout.rects.back().page)], (ImageSize{5000, 100}));
+  EXPECT_TRUE(packAtlas({}).pages.empty());
+  EXPECT_TRUE(packAtlas(std::vector<ImageSize>(2)).pages.empty());
+  // A few small drawings: one small page.
+  const AtlasLayout small = packAtlas({{10, 20}, {30, 5}, {7, 7}});
+  ASSERT_EQ(small.pages.size(), 1u);
+  EXPECT_LE(small.pages[0].width * small.pages[0].height, 64 * 32);
+}
+
 TEST(Package, EntryNamesCannotLeaveThePackage) {
   for (const char* ok : {"project.json", "drawings/0/front.png", "transitions/12/rear_left.sdt", "a-b_c.d"}) {
     EXPECT_TRUE(isSafePackageName(ok)) << ok;
@@ -398,23 +474,143 @@ TEST(Package, ExportedPackageShowsTheSamePictureAsTheProject) {
     EXPECT_TRUE(isSafePackageName(e.name));
     EXPECT_EQ(e.name.find("joint"), std::string::npos) << e.name;
   }
-  // A package missing one transition, or with a drawing swapped for one of another size, is refused.
+  // A package missing one transition, or whose atlas rectangle gives a drawing of another size, is refused.
   std::vector<PackageEntry> damaged = *entries;
   damaged.pop_back();
   EXPECT_FALSE(loadCharacterPackage(encodePackage(damaged), "p.stdpkg").ok());
   damaged = *entries;
-  for (auto& e : damaged) {
-    if (e.name == "drawings/0/front.png") {
-      const auto png = encodePng(Image(3, 3));
-      e.bytes.assign(png.begin(), png.end());
-    }
-  }
+  AtlasLayout smaller = fromPackage->atlas;
+  --smaller.rects[0].width;
+  entryNamed(damaged, kPackageAtlasTable) = encodeAtlasTable(smaller);
   auto swapped = loadCharacterPackage(encodePackage(damaged), "p.stdpkg");
   ASSERT_FALSE(swapped.ok());
   EXPECT_NE(swapped.error().what.find("another size"), std::string::npos) << swapped.error().message();
+  // The drawings are in atlas pages, the same every export, and the loaded drawings are the project's.
+  EXPECT_EQ(*bytes, *exportPackage(file));
+  EXPECT_EQ(fromPackage->drawings, fromProject->drawings);
+  EXPECT_EQ(fromPackage->atlas, fromProject->atlas);
+  ASSERT_EQ(fromPackage->atlas.pages.size(), 1u);
+  for (const auto& e : *entries) EXPECT_NE(e.name.rfind("drawings/", 0), 0u) << e.name;
   // Export refuses a project that was not built.
   test::TempDir other;
   EXPECT_FALSE(exportPackage(test::sampleCopy(other.path(), 0, "m.json")).ok());
+}
+
+TEST(Package, PreviousVersionWithOneImagePerDrawingStillLoads) {
+  test::TempDir dir;
+  const auto file = builtMannequin(dir, 4);
+  auto current = loadBuiltCharacter(file);
+  ASSERT_TRUE(current.ok());
+  auto entries = decodePackage(*exportPackage(file), "p.stdpkg");
+  ASSERT_TRUE(entries.ok());
+  // Version 1: the same project and transitions, one PNG per drawing under the name the project gives it.
+  auto project = parseProject(entryNamed(*entries, "project.json"), "project.json");
+  ASSERT_TRUE(project.ok());
+  std::vector<PackageEntry> v1;
+  for (const auto& e : *entries) {
+    if (e.name.rfind("atlas/", 0) != 0) v1.push_back(e);
+  }
+  for (std::size_t p = 0; p < project->project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project->project.parts[p].view(view);
+      if (pv.absent) continue;
+      const auto png = encodePng(current->drawing(static_cast<int>(p), view));
+      v1.push_back({pv.drawing, std::string(png.begin(), png.end())});
+    }
+  }
+  const std::string bytes = encodePackage(v1, 1);
+  ASSERT_EQ(bytes[8], 1);
+  auto old = loadCharacterPackage(bytes, "old.stdpkg");
+  ASSERT_TRUE(old.ok()) << old.error().message();
+  EXPECT_EQ(old->drawings, current->drawings);
+  EXPECT_EQ(old->atlas, current->atlas);  // packed on load, as for a project
+  CharacterInstance a(*old), b(*current);
+  for (double azimuth : {0.0, 22.5, 205.0}) {
+    EXPECT_EQ(render(a, old->project, azimuth).rgba, render(b, current->project, azimuth).rgba) << azimuth;
+  }
+  // A version-1 package missing a drawing is refused, naming it.
+  v1.pop_back();
+  auto missing = loadCharacterPackage(encodePackage(v1, 1), "old.stdpkg");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().what.find("not in the package"), std::string::npos) << missing.error().message();
+}
+
+TEST(Package, HostileAtlasTablesAndPagesAreRefusedNamingTheEntry) {
+  test::TempDir dir;
+  const auto file = builtMannequin(dir, 4);
+  auto bytes = exportPackage(file);
+  ASSERT_TRUE(bytes.ok());
+  auto good = decodePackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(good.ok());
+  auto asset = loadCharacterPackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(asset.ok());
+  const AtlasLayout& atlas = asset->atlas;
+  const std::string table = entryNamed(*good, kPackageAtlasTable);
+  auto refused = [&](const std::vector<PackageEntry>& entries, const std::string& entry, const std::string& words) {
+    auto loaded = loadCharacterPackage(encodePackage(entries), "p.stdpkg");
+    ASSERT_FALSE(loaded.ok()) << words;
+    EXPECT_EQ(loaded.error().file, "p.stdpkg");
+    EXPECT_EQ(loaded.error().where, entry) << loaded.error().message();
+    EXPECT_NE(loaded.error().what.find(words), std::string::npos) << loaded.error().message();
+  };
+  auto with = [&](const std::string& name, const std::string& value) {
+    std::vector<PackageEntry> entries = *good;
+    entryNamed(entries, name) = value;
+    return entries;
+  };
+  auto put32 = [](std::string s, std::size_t at, std::uint32_t v) {
+    std::memcpy(s.data() + at, &v, 4);
+    return s;
+  };
+  // The table: damaged header, newer version, absurd and mismatched counts, truncation.
+  refused(with(kPackageAtlasTable, "STDATLAS"), kPackageAtlasTable, "bad header");
+  refused(with(kPackageAtlasTable, put32(table, 8, 7)), kPackageAtlasTable, "version 7");
+  refused(with(kPackageAtlasTable, put32(table, 12, 0xffffffffu)), kPackageAtlasTable, "absurd atlas page count");
+  refused(with(kPackageAtlasTable, put32(table, 16, 0xffffffffu)), kPackageAtlasTable, "absurd rectangle count");
+  refused(with(kPackageAtlasTable, table.substr(0, table.size() - 3)), kPackageAtlasTable, "truncated");
+  refused(with(kPackageAtlasTable, table + "x"), kPackageAtlasTable, "unexpected bytes");
+  // Rectangles: outside the page, overflowing, naming a view that is absent or a part that does not
+  // exist, twice the same drawing, a drawing without one, a page that does not exist.
+  AtlasLayout bad = atlas;
+  bad.rects[0].x = atlas.pages[0].width - bad.rects[0].width + 1;
+  refused(with(kPackageAtlasTable, encodeAtlasTable(bad)), kPackageAtlasTable, "not inside page 0");
+  const std::size_t rect0 = 20;  // the first rectangle's record; fields part, view, page, x, y, w, h
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 12, 0xfffffff0u)), kPackageAtlasTable, "not inside");
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 20, 0)), kPackageAtlasTable, "not inside");
+  refused(with(kPackageAtlasTable, put32(table, rect0, 4)), kPackageAtlasTable, "does not have");
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 4, 8)), kPackageAtlasTable, "does not have");
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 8, 1)), kPackageAtlasTable, "no page 1");
+  std::size_t absentSlot = 0;
+  while (!atlas.rects[absentSlot].empty()) ++absentSlot;
+  bad = atlas;
+  std::swap(bad.rects[absentSlot], bad.rects[absentSlot - 1]);
+  refused(with(kPackageAtlasTable, encodeAtlasTable(bad)), kPackageAtlasTable, "absent in that view");
+  std::string twice = put32(table, 16, u32(table, 16) + 1) + table.substr(table.size() - 28);
+  refused(with(kPackageAtlasTable, twice), kPackageAtlasTable, "a second rectangle");
+  std::string fewer = put32(table, 16, u32(table, 16) - 1).substr(0, table.size() - 28);
+  refused(with(kPackageAtlasTable, fewer), kPackageAtlasTable, "no rectangle for part");
+  // Pages: missing, not a PNG, a page no drawing is on, over the size limits before any decoding.
+  std::vector<PackageEntry> entries = *good;
+  std::erase_if(entries, [](const PackageEntry& e) { return e.name == "atlas/0.png"; });
+  refused(entries, "atlas/0.png", "not in the package");
+  {
+    auto loaded = loadCharacterPackage(encodePackage(with("atlas/0.png", "not a png")), "p.stdpkg");
+    ASSERT_FALSE(loaded.ok());
+    EXPECT_NE(loaded.error().message().find("p.stdpkg:atlas/0.png"), std::string::npos) << loaded.error().message();
+  }
+  entries = with(kPackageAtlasTable, put32(table, 12, 2));
+  entries.push_back(PackageEntry{"atlas/1.png", entryNamed(entries, "atlas/0.png")});
+  refused(entries, "atlas/1.png", "a page no drawing is on");
+  // Nine pages each claiming 8192 x 4096 (128 MiB): over 1 GiB together, refused from their headers.
+  entries = with(kPackageAtlasTable, put32(table, 12, 9));
+  entryNamed(entries, "atlas/0.png") = pngHeader(8192, 4096);
+  for (int page = 1; page < 9; ++page)
+    entries.push_back(PackageEntry{packageAtlasPageName(page), pngHeader(8192, 4096)});
+  refused(entries, "atlas/8.png", "MiB decoded");
+  // And the package has to have a table.
+  entries = *good;
+  std::erase_if(entries, [](const PackageEntry& e) { return e.name == kPackageAtlasTable; });
+  refused(entries, kPackageAtlasTable, "no atlas table");
 }
 
 }  // namespace

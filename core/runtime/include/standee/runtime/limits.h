@@ -29,4 +29,9 @@ inline constexpr int kMaxCanvasSide = kMaxImageSide;
 inline constexpr std::uint64_t kMaxTransitionFileBytes = 256ull << 20;
 inline constexpr std::uint64_t kMaxTransitionArrayElements = 8ull << 20;
 
+/// Character packages: atlas pages (at most one per drawing), and all pages decoded together
+/// (checked from their PNG headers before any page is decoded).
+inline constexpr int kMaxAtlasPages = kMaxParts * 8;
+inline constexpr std::uint64_t kMaxAtlasDecodedBytes = 1ull << 30;
+
 }  // namespace standee::limits

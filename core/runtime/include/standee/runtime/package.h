@@ -4,9 +4,10 @@
 // leave the package (no absolute paths, no "..", a small character set), newer versions refused.
 //
 // Layout (little-endian): magic "STDPKG\0\1", u32 version, u32 entry count, then per entry:
-// u32 name length, the name (UTF-8), u64 size, the bytes. Entries: "project.json" (the
-// project, drawing paths relative to the package), "drawings/<part>/<view>.png",
-// "transitions/<part index>/<from view>.sdt".
+// u32 name length, the name (UTF-8), u64 size, the bytes. Entries (docs/format.md, "Character
+// packages"): "project.json" (the project), the drawings, "transitions/<part index>/<from
+// view>.sdt". Version 2 stores the drawings as atlas pages "atlas/<page>.png" and the table
+// "atlas/table.bin"; version 1 (still read) stored one "drawings/<part>/<view>.png" per drawing.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,10 @@
 
 namespace standee {
 
-inline constexpr std::uint32_t kPackageFormatVersion = 1;
+inline constexpr std::uint32_t kPackageFormatVersion = 2;
+/// The atlas table entry, and its own format version.
+inline constexpr const char* kPackageAtlasTable = "atlas/table.bin";
+inline constexpr std::uint32_t kAtlasTableVersion = 1;
 
 struct PackageEntry {
   std::string name;
@@ -30,11 +34,24 @@ struct PackageEntry {
 /// True if `name` is a safe entry name (relative, no "..", only [A-Za-z0-9_.-/], <= 256 bytes).
 bool isSafePackageName(std::string_view name);
 
-std::string encodePackage(const std::vector<PackageEntry>& entries);
+/// `version` is for tests that need a package of an older format.
+std::string encodePackage(const std::vector<PackageEntry>& entries, std::uint32_t version = kPackageFormatVersion);
 Expected<std::vector<PackageEntry>> decodePackage(std::string_view bytes, const std::string& file);
 
 /// Name of the transition entry of part `part` from `from`.
 std::string packageTransitionName(int part, View from);
+
+/// Name of atlas page `page`.
+std::string packageAtlasPageName(int page);
+/// The atlas table of a layout of `parts` parts (rects: part * 8 + view), and back. The reader
+/// checks counts against the table size, every index, and that each rect is inside its page
+/// (`pages`: the page sizes read from the pages' PNG headers); `presence` (part * 8 + view) says
+/// which part views must have exactly one rect, the others none.
+std::string encodeAtlasTable(const AtlasLayout& layout);
+Expected<AtlasLayout> decodeAtlasTable(std::string_view bytes, const std::vector<ImageSize>& pages,
+                                       const std::vector<bool>& presence, const std::string& file);
+/// The page count an atlas table claims (checked against the limits), read before the pages.
+Expected<std::uint32_t> atlasTablePageCount(std::string_view bytes, const std::string& file);
 
 /// The character in a package (bytes in memory; `file` names it in messages).
 Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std::string& file);
