@@ -42,6 +42,7 @@ static void checkNulls(void) {
   float ax = 0, ay = 0, ppu = 0, right[3], up[3];
   const char* name = NULL;
   StandeeImage image;
+  StandeeAtlasRect rect;
   StandeePart part;
   CHECK(standee_character_load_file(NULL, &character) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(strlen(standee_last_error()) > 0);
@@ -52,6 +53,9 @@ static void checkNulls(void) {
   CHECK(standee_character_part_name(NULL, 0, &name) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_character_drawing(NULL, 0, 0, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_character_canvas(NULL, &w, &h, &ax, &ay, &ppu) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_page_count(NULL, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_page(NULL, 0, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_rect(NULL, 0, 0, &rect) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_instance_create(NULL, &instance) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_instance_set_camera(NULL, 0, 0, 1) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_instance_set_angles(NULL, 0, 0) == STANDEE_ERROR_INVALID_ARGUMENT);
@@ -110,6 +114,64 @@ static void checkBadPackages(const unsigned char* good, size_t size) {
   CHECK(strstr(standee_last_error(), "unsafe") != NULL);
 }
 
+/* The atlas: pages within the size limit, every drawing's rectangle inside its page and holding
+ * exactly the drawing's pixels, absent parts without one, no two rectangles closer than the
+ * padding, and NULL or out-of-range arguments refused. */
+static void checkAtlas(StandeeCharacter* character, int32_t parts) {
+  int32_t pages = -1;
+  StandeeImage page, drawing;
+  StandeeAtlasRect rect;
+  CHECK(standee_character_atlas_page_count(character, &pages) == STANDEE_OK);
+  CHECK(pages >= 1 && pages <= 4);
+  CHECK(standee_character_atlas_page_count(character, NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_page(character, 0, NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_page(character, -1, &page) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_page(character, pages, &page) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_rect(character, 0, 0, NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_rect(character, parts, 0, &rect) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_rect(character, 0, -1, &rect) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_atlas_rect(character, 0, 8, &rect) == STANDEE_ERROR_INVALID_ARGUMENT);
+  for (int32_t i = 0; i < pages; ++i) {
+    CHECK(standee_character_atlas_page(character, i, &page) == STANDEE_OK);
+    CHECK(page.width > 0 && page.height > 0 && page.width <= 4096 && page.height <= 4096 && page.rgba != NULL);
+    const uint8_t* first = page.rgba;
+    CHECK(standee_character_atlas_page(character, i, &page) == STANDEE_OK && page.rgba == first); /* stable */
+  }
+  enum { kMaxRects = 19 * 8 };
+  StandeeAtlasRect seen[kMaxRects];
+  int seenCount = 0, absent = 0;
+  for (int32_t p = 0; p < parts; ++p) {
+    for (int32_t v = 0; v < 8; ++v) {
+      CHECK(standee_character_atlas_rect(character, p, v, &rect) == STANDEE_OK);
+      CHECK(standee_character_drawing(character, p, v, &drawing) == STANDEE_OK);
+      if (drawing.width == 0) {
+        CHECK(rect.page == -1 && rect.width == 0 && rect.height == 0);
+        ++absent;
+        continue;
+      }
+      CHECK(rect.page >= 0 && rect.page < pages);
+      CHECK(rect.width == drawing.width && rect.height == drawing.height);
+      if (rect.page < 0 || rect.page >= pages || rect.width != drawing.width || rect.height != drawing.height) continue;
+      CHECK(standee_character_atlas_page(character, rect.page, &page) == STANDEE_OK);
+      CHECK(rect.x >= 0 && rect.y >= 0 && rect.x + rect.width <= page.width && rect.y + rect.height <= page.height);
+      int same = 1;
+      for (int32_t y = 0; y < rect.height && same; ++y) {
+        same = memcmp(page.rgba + ((size_t)(rect.y + y) * (size_t)page.width + (size_t)rect.x) * 4,
+                      drawing.rgba + (size_t)y * (size_t)drawing.width * 4, (size_t)rect.width * 4) == 0;
+      }
+      CHECK(same);
+      for (int k = 0; k < seenCount; ++k) {
+        const StandeeAtlasRect* o = &seen[k];
+        const int apart = o->page != rect.page || rect.x >= o->x + o->width + 2 || o->x >= rect.x + rect.width + 2 ||
+                          rect.y >= o->y + o->height + 2 || o->y >= rect.y + rect.height + 2;
+        CHECK(apart);
+      }
+      if (seenCount < kMaxRects) seen[seenCount++] = rect;
+    }
+  }
+  CHECK(seenCount > 0 && absent > 0);
+}
+
 static void checkCharacter(StandeeCharacter* character) {
   int32_t parts = 0, w = 0, h = 0;
   float ax = 0, ay = 0, ppu = 0;
@@ -125,6 +187,7 @@ static void checkCharacter(StandeeCharacter* character) {
   CHECK(standee_character_drawing(character, -1, 0, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_character_canvas(character, &w, &h, &ax, &ay, &ppu) == STANDEE_OK);
   CHECK(w == 480 && h == 720 && ppu > 0 && ax > 0 && ay > 0);
+  checkAtlas(character, parts);
 
   StandeeInstance* instance = NULL;
   StandeePart part;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <numbers>
 #include <string>
@@ -13,6 +14,10 @@
 
 struct StandeeCharacter {
   standee::CharacterAsset asset;
+  // Atlas pages, composed from the drawings on first request (the asset keeps only the layout).
+  // Sized at load and never resized, so a composed page's pixels stay where they are.
+  mutable std::mutex pagesMutex;
+  mutable std::vector<standee::Image> pages;
 };
 
 struct StandeeInstance {
@@ -60,6 +65,7 @@ StandeeStatus loaded(standee::Expected<standee::CharacterAsset> asset, StandeeCh
   }
   auto character = std::make_unique<StandeeCharacter>();
   character->asset = std::move(*asset);
+  character->pages.resize(character->asset.atlas.pages.size());
   *out = character.release();
   return ok();
 }
@@ -117,6 +123,42 @@ StandeeStatus standee_character_drawing(const StandeeCharacter* character, int32
   out->width = image.width;
   out->height = image.height;
   out->rgba = image.rgba.empty() ? nullptr : image.rgba.data();
+  return ok();
+}
+
+StandeeStatus standee_character_atlas_page_count(const StandeeCharacter* character, int32_t* out) {
+  if (!character || !out) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_page_count: NULL argument");
+  }
+  *out = static_cast<int32_t>(character->asset.atlas.pages.size());
+  return ok();
+}
+
+StandeeStatus standee_character_atlas_page(const StandeeCharacter* character, int32_t page, StandeeImage* out) {
+  return guarded([&] {
+    if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_page: NULL argument");
+    if (page < 0 || page >= static_cast<int32_t>(character->pages.size())) {
+      return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_page: page index out of range");
+    }
+    const std::lock_guard lock(character->pagesMutex);
+    standee::Image& image = character->pages[static_cast<std::size_t>(page)];
+    if (image.empty()) image = character->asset.atlasPage(page);
+    out->width = image.width;
+    out->height = image.height;
+    out->rgba = image.rgba.data();
+    return ok();
+  });
+}
+
+StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                           StandeeAtlasRect* out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_rect: NULL argument");
+  if (part < 0 || part >= static_cast<int32_t>(character->asset.project.parts.size()) || view < 0 ||
+      view >= standee::kViewCount) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_rect: part or view out of range");
+  }
+  const standee::AtlasRect& r = character->asset.atlasRect(part, standee::viewAt(view));
+  *out = {r.page, r.x, r.y, r.width, r.height};
   return ok();
 }
 

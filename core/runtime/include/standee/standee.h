@@ -17,7 +17,7 @@
 extern "C" {
 #endif
 
-#define STANDEE_ABI_VERSION 1
+#define STANDEE_ABI_VERSION 2 /* 2: the atlas entry points */
 
 typedef enum StandeeStatus {
   STANDEE_OK = 0,
@@ -37,6 +37,16 @@ typedef struct StandeeImage {
   int32_t height;
   const uint8_t* rgba;
 } StandeeImage;
+
+/* Where a drawing is in the character's texture atlas: its page and its rectangle there
+ * (pixels, top-left origin). page = -1 (and a zero rectangle) when the part is absent. */
+typedef struct StandeeAtlasRect {
+  int32_t page;
+  int32_t x;
+  int32_t y;
+  int32_t width;
+  int32_t height;
+} StandeeAtlasRect;
 
 /* One vertex of a part's draw data: position (canvas pixels), UVs in the source and the target
  * drawing (pixels), margin coordinate m (fragments with m > the layer's cut threshold are
@@ -97,6 +107,15 @@ StandeeStatus standee_character_part_name(const StandeeCharacter* character, int
 /* A drawing; width = height = 0 when the part is absent in that view. */
 StandeeStatus standee_character_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
                                         StandeeImage* out);
+/* The texture atlas: every drawing of the character on a few RGBA pages (at most 4096 pixels a
+ * side, except a page holding a single larger drawing), 2 transparent pixels between drawings.
+ * A drawing's UVs in its own pixels (StandeeVertex u, v) become page pixels by adding the
+ * rectangle's x and y. A page's pixels are composed on the first call for that page and stay
+ * valid, unchanged, until the character is released; callable from several threads. */
+StandeeStatus standee_character_atlas_page_count(const StandeeCharacter* character, int32_t* out);
+StandeeStatus standee_character_atlas_page(const StandeeCharacter* character, int32_t page, StandeeImage* out);
+StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                           StandeeAtlasRect* out);
 /* Canvas size, and the canvas point that stands on the character's origin, and pixels per metre. */
 StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_t* width, int32_t* height,
                                        float* anchor_x, float* anchor_y, float* pixels_per_unit);
