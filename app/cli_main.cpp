@@ -486,6 +486,22 @@ int runInterpolateTable(const Args& args) {
   return 0;
 }
 
+// "1 atlas page (1024x1011)": the pages of a package just written, from their PNG headers.
+std::string atlasSummary(const std::string& package) {
+  auto entries = standee::decodePackage(package, "");
+  if (!entries) return "no atlas";
+  std::vector<std::string> sizes;
+  for (const standee::PackageEntry& e : *entries) {
+    if (e.name.rfind("atlas/", 0) != 0 || e.name == standee::kPackageAtlasTable) continue;
+    auto size =
+        standee::probePng(std::span(reinterpret_cast<const std::uint8_t*>(e.bytes.data()), e.bytes.size()), e.name);
+    if (size) sizes.push_back(std::to_string(size->width) + "x" + std::to_string(size->height));
+  }
+  std::string text = std::to_string(sizes.size()) + (sizes.size() == 1 ? " atlas page (" : " atlas pages (");
+  for (std::size_t i = 0; i < sizes.size(); ++i) text += (i ? ", " : "") + sizes[i];
+  return text + ")";
+}
+
 int runExport(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o"}, parsed) || parsed.positional.size() != 1 || !parsed.option("-o")) {
@@ -512,8 +528,9 @@ int runExport(const Args& args) {
     printDiagnostic("", written.error());
     return 1;
   }
-  std::printf("%s: %zu bytes, %zu parts, %zu transitions (%d rebuilt)\n", parsed.option("-o")->c_str(), package->size(),
-              loaded->project.parts.size(), build.transitions.size(), build.rebuilt);
+  std::printf("%s: %zu bytes, %zu parts, %s, %zu transitions (%d rebuilt)\n", parsed.option("-o")->c_str(),
+              package->size(), loaded->project.parts.size(), atlasSummary(*package).c_str(), build.transitions.size(),
+              build.rebuilt);
   return 0;
 }
 

@@ -157,7 +157,9 @@ StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, in
       view >= standee::kViewCount) {
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_rect: part or view out of range");
   }
-  const standee::AtlasRect& r = character->asset.atlasRect(part, standee::viewAt(view));
+  const std::size_t slot = static_cast<std::size_t>(part) * standee::kViewCount + static_cast<std::size_t>(view);
+  const auto& rects = character->asset.atlas.rects;
+  const standee::AtlasRect r = slot < rects.size() ? rects[slot] : standee::AtlasRect{};  // loaders fill them all
   *out = {r.page, r.x, r.y, r.width, r.height};
   return ok();
 }
