@@ -17,13 +17,14 @@ Error ioError(const std::filesystem::path& path, std::string_view step, int erro
   return Error{displayPath(path), "", std::string(step) + " failed: " + std::strerror(error)};
 }
 
-Status syncFolder(const std::filesystem::path& folder) {
+// Errors name the file being saved (not the folder, which may be empty for a relative path).
+Status syncFolder(const std::filesystem::path& path, const std::filesystem::path& folder) {
   const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return ioError(folder, "opening the folder to sync it", errno);
+  if (fd < 0) return ioError(path, "opening its folder to sync it (the new version is in place)", errno);
   const int rc = ::fsync(fd);
   const int syncErrno = errno;
   ::close(fd);
-  if (rc != 0) return ioError(folder, "syncing the folder", syncErrno);
+  if (rc != 0) return ioError(path, "syncing its folder (the new version is in place)", syncErrno);
   return Done{};
 }
 
@@ -77,7 +78,9 @@ Status writeFileAtomic(const std::filesystem::path& path, std::span<const std::u
     if (!pendingBackup.empty()) ::unlink(pendingBackup.c_str());
     return ioError(path, "replacing the file (rename)", renameErrno);
   }
-  if (Status synced = syncFolder(folder); !synced) return synced;
+  // The rename has happened: whatever the folder sync says, finish the backup rotation so that no
+  // pending link is left behind, then report.
+  Status synced = syncFolder(path, folder);
   if (!pendingBackup.empty()) {
     for (int i = options.keepBackups; i > 1; --i) {
       std::filesystem::rename(backupPath(path, i - 1), backupPath(path, i), ec);  // missing ones are fine
@@ -85,7 +88,7 @@ Status writeFileAtomic(const std::filesystem::path& path, std::span<const std::u
     std::filesystem::rename(pendingBackup, backupPath(path, 1), ec);
     if (ec) ::unlink(pendingBackup.c_str());
   }
-  return Done{};
+  return synced;
 }
 
 Status writeFileAtomic(const std::filesystem::path& path, std::string_view text, const AtomicWriteOptions& options) {
