@@ -9,6 +9,7 @@ packages=(
   libimgui-dev libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri
   libgtest-dev libbenchmark-dev
   xvfb xauth xdotool imagemagick fonts-dejavu-core
+  strace
 )
 
 missing=()
