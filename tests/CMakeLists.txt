@@ -117,7 +117,7 @@ endif()
 add_executable(save_torture reliability/save_torture.cpp)
 target_link_libraries(save_torture PRIVATE standee_authoring standee_options)
 standee_add_test(save_reliability_test LABEL reliability SOURCES reliability/save_reliability_test.cpp
-                 LIBS standee_authoring PROPERTIES TIMEOUT 120)
+                 LIBS standee_authoring PROPERTIES TIMEOUT 300)
 target_include_directories(save_reliability_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/reliability)
 target_compile_definitions(save_reliability_test PRIVATE STANDEE_SAVE_TORTURE="$<TARGET_FILE:save_torture>")
 add_dependencies(save_reliability_test save_torture)

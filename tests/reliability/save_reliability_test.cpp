@@ -265,8 +265,12 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
 
 // ---- Injected I/O failures (strace fault injection) --------------------------------------------
 
+// LeakSanitizer stops threads with ptrace at exit, which fails under strace: off for traced runs
+// (the ASan build's other checks stay on).
+const std::string kStrace = "ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" strace";
+
 bool straceWorks() {
-  return test::run("strace -qq -o /dev/null -e inject=write:error=ENOSPC:when=1000 true").exitCode == 0;
+  return test::run(kStrace + " -qq -o /dev/null -e inject=write:error=ENOSPC:when=1000 true").exitCode == 0;
 }
 
 struct Injection {
@@ -288,8 +292,8 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
     test::TempDir dir;
     test::TempDir traceDir;
     ASSERT_TRUE(writeFileAtomic(dir / kTarget, v.text[0]).ok());
-    const auto run = test::run("strace -qq -o " + test::quoted(traceDir / "trace") + " -e trace=openat " + kTorture +
-                               " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
+    const auto run = test::run(kStrace + " -qq -o " + test::quoted(traceDir / "trace") + " -e trace=openat " +
+                               kTorture + " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
     ASSERT_EQ(run.exitCode, 0) << run.output;
     std::istringstream trace(readBytes(traceDir / "trace"));
     std::string line;
@@ -329,7 +333,7 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
     test::TempDir dir;
     test::TempDir traceDir;
     ASSERT_TRUE(writeFileAtomic(dir / kTarget, v.text[0]).ok());
-    const auto run = test::run("strace -qq -o " + test::quoted(traceDir / "trace") + " -e trace=close,fsync " +
+    const auto run = test::run(kStrace + " -qq -o " + test::quoted(traceDir / "trace") + " -e trace=close,fsync " +
                                kTorture + " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
     ASSERT_EQ(run.exitCode, 0) << run.output;
     std::istringstream trace(readBytes(traceDir / "trace"));
@@ -367,7 +371,7 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
     std::map<std::string, std::string> before;
     for (const std::string& name : namesBefore) before[name] = readBytes(dir / name);
 
-    const auto run = test::run("strace -f -qq -o " + test::quoted(traceDir / "trace") + " -e trace=" + traced +
+    const auto run = test::run(kStrace + " -f -qq -o " + test::quoted(traceDir / "trace") + " -e trace=" + traced +
                                " -e inject=" + c.inject + " " + kTorture + " once " + test::quoted(target) + " " +
                                test::quoted(v.b()));
     const std::string trace = readBytes(traceDir / "trace");
