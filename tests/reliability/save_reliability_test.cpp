@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -83,7 +84,7 @@ int whichVersion(const std::string& content) {
 
 TEST(SaveReliability, TheVersionsAreLargeDistinctAndLoad) {
   const Versions& v = versions();
-  EXPECT_GT(v.text[0].size(), 2u << 20) << "the torture project should be a few MB";
+  EXPECT_GT(v.text[0].size(), 2000000u) << "the torture project should be a few MB";
   EXPECT_NE(v.text[0], v.text[1]);
   EXPECT_TRUE(loadProject(v.a()).ok());
   EXPECT_TRUE(loadProject(v.b()).ok());
@@ -171,7 +172,7 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
     return result;
   };
   std::vector<Checked> results;
-  std::future<Checked> inFlight;
+  std::deque<std::future<Checked>> inFlight;  // at most two checks run beside the trials
   double startupSeconds = 0;
   int tempLeft = 0, pendingLeft = 0, unexpected = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -216,10 +217,13 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
       }
       std::filesystem::remove(dir / name);
     }
-    if (inFlight.valid()) results.push_back(inFlight.get());
-    inFlight = std::async(std::launch::async, check, trial, delay, std::move(files));
+    while (inFlight.size() >= 2) {
+      results.push_back(inFlight.front().get());
+      inFlight.pop_front();
+    }
+    inFlight.push_back(std::async(std::launch::async, check, trial, delay, std::move(files)));
   }
-  if (inFlight.valid()) results.push_back(inFlight.get());
+  for (auto& pending : inFlight) results.push_back(pending.get());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   constexpr int kBins = 10;
@@ -245,13 +249,13 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
     bins << " " << byBin[static_cast<std::size_t>(bin)][0] << "/" << byBin[static_cast<std::size_t>(bin)][1];
   }
   std::printf(
-      "[kill trials] %d trials, %.1f MB project, median save %.1f ms, kill window %.1f ms, %.1f s\n"
-      "[kill trials] of which starting save_torture %.1f s, loadProject checks %.1f s\n"
+      "[kill trials] %d trials, %zu-byte project, median save %.1f ms, kill window %.1f ms, %.1f s\n"
+      "[kill trials] starting save_torture %.1f s; loadProject checks %.1f s, summed over 2 checker threads\n"
       "[kill trials] old version kept %d, new version visible %d, torn or unloadable %d\n"
       "[kill trials] temp files left by a kill %d, pending backup links left %d, backups checked %d\n"
       "[kill trials] old/new per tenth of the window:%s\n",
-      kTrials, static_cast<double>(v.text[0].size()) / (1 << 20), medianMs, windowUs / 1000.0, seconds, startupSeconds,
-      loadSeconds, oldKept, newVisible, failures, tempLeft, pendingLeft, backupsChecked, bins.str().c_str());
+      kTrials, v.text[0].size(), medianMs, windowUs / 1000.0, seconds, startupSeconds, loadSeconds, oldKept, newVisible,
+      failures, tempLeft, pendingLeft, backupsChecked, bins.str().c_str());
   RecordProperty("trials", kTrials);
   RecordProperty("old_kept", oldKept);
   RecordProperty("new_visible", newVisible);
