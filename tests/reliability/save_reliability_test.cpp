@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -174,7 +175,7 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
   std::vector<Checked> results;
   std::deque<std::future<Checked>> inFlight;  // at most two checks run beside the trials
   double startupSeconds = 0;
-  int tempLeft = 0, pendingLeft = 0, unexpected = 0;
+  int tempLeft = 0, pendingLeft = 0, unexpected = 0, insideSave = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int trial = 0; trial < kTrials; ++trial) {
     int fd = -1;
@@ -189,6 +190,11 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
+    // Whatever else it wrote: an 'e' means the first save had finished when the kill came.
+    char rest[64];
+    bool firstSaveDone = false;
+    for (ssize_t n = 0; (n = ::read(fd, rest, sizeof rest)) > 0;) firstSaveDone |= std::memchr(rest, 'e', n) != nullptr;
+    insideSave += firstSaveDone ? 0 : 1;
     ::close(fd);
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
         << "save_torture ended by itself (status " << status << ") in trial " << trial;
@@ -228,12 +234,13 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
 
   constexpr int kBins = 10;
   std::array<std::array<int, 2>, kBins> byBin{};  // per tenth of the window: [old kept, new visible]
-  int oldKept = 0, newVisible = 0, backupsChecked = 0, failures = unexpected;
+  int oldKept = 0, newVisible = 0, backupsChecked = 0, failures = unexpected, failedTrials = 0;
   double loadSeconds = 0;
   int before = 0;  // the target held version A before the first trial
   for (const Checked& result : results) {
     for (const std::string& problem : result.problems) ADD_FAILURE() << problem;
     failures += static_cast<int>(result.problems.size());
+    failedTrials += result.problems.empty() ? 0 : 1;
     backupsChecked += result.backups;
     loadSeconds += result.loadSeconds;
     if (result.after < 0) continue;
@@ -251,12 +258,15 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
   std::printf(
       "[kill trials] %d trials, %zu-byte project, median save %.1f ms, kill window %.1f ms, %.1f s\n"
       "[kill trials] starting save_torture %.1f s; loadProject checks %.1f s, summed over 2 checker threads\n"
-      "[kill trials] old version kept %d, new version visible %d, torn or unloadable %d\n"
+      "[kill trials] kills inside the first save %d, after it %d\n"
+      "[kill trials] old version kept %d, new version visible %d, failed trials %d (problems %d)\n"
       "[kill trials] temp files left by a kill %d, pending backup links left %d, backups checked %d\n"
       "[kill trials] old/new per tenth of the window:%s\n",
-      kTrials, v.text[0].size(), medianMs, windowUs / 1000.0, seconds, startupSeconds, loadSeconds, oldKept, newVisible,
-      failures, tempLeft, pendingLeft, backupsChecked, bins.str().c_str());
+      kTrials, v.text[0].size(), medianMs, windowUs / 1000.0, seconds, startupSeconds, loadSeconds, insideSave,
+      kTrials - insideSave, oldKept, newVisible, failedTrials, failures, tempLeft, pendingLeft, backupsChecked,
+      bins.str().c_str());
   RecordProperty("trials", kTrials);
+  RecordProperty("inside_save", insideSave);
   RecordProperty("old_kept", oldKept);
   RecordProperty("new_visible", newVisible);
   RecordProperty("failures", failures);
@@ -265,6 +275,7 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
   EXPECT_GT(oldKept, kTrials / 10);
   EXPECT_GT(newVisible, kTrials / 10);
   EXPECT_GT(tempLeft, 0) << "no kill landed while the temporary file existed";
+  EXPECT_GT(insideSave, kTrials / 2) << "most kills must land inside a save";
 }
 
 // ---- Injected I/O failures (strace fault injection) --------------------------------------------

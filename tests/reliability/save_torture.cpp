@@ -4,7 +4,8 @@
 //   save_torture measure <target> <a.json> <b.json> <n>  n saves alternating A/B; prints timings
 //   save_torture loop <target> <a.json> <b.json>        saves forever, alternating, starting with the
 //                                                      version the target does not hold; writes one
-//                                                      byte to stdout as each save starts
+//                                                      byte to stdout as each save starts ('A'
+//                                                      or 'B') and 'e' as it ends
 //   save_torture once <target> <source.json>            loadProject(source), saveProject(target)
 //
 // `measure` and `loop` write the reference bytes with writeFileAtomic and kProjectBackups, which is
@@ -88,6 +89,7 @@ int loop(const char* target, const char* a, const char* b) {
       std::fprintf(stderr, "%s\n", status.error().message().c_str());
       return 1;
     }
+    if (::write(STDOUT_FILENO, "e", 1) != 1) return 1;
     next = 1 - next;
   }
 }
