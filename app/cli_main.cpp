@@ -653,9 +653,17 @@ int runQuality(const Args& args) {
     return 1;
   }
   for (const auto& c : report->curves) {
-    std::printf("%-22s mean IoU %.4f  min IoU %.4f  colour %.4f  smoothness %.1f\n", c.method.c_str(), c.meanIoU,
-                c.minIoU, c.meanColourError, c.smoothness);
+    std::printf(
+        "%-22s mean IoU %.4f  min IoU %.4f  colour %.4f  smoothness %.1f  part IoU %.4f (worst %s %.4f)  "
+        "centroid %.2f / %.2f px  elevations",
+        c.method.c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU, c.worstPart.c_str(),
+        c.worstPartIoU, c.meanCentroidError, c.maxCentroidError);
+    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
+      std::printf(" %g: %.4f", report->elevations[e], c.elevationMeanIoU[e]);
+    }
+    std::printf("\n");
   }
+  std::printf("%.0f s (truth renders %.0f s)\n", report->milliseconds / 1000.0, report->truthMilliseconds / 1000.0);
   return 0;
 }
 

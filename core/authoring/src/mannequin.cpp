@@ -384,37 +384,67 @@ std::array<double, 2> mannequinAnchor(const MannequinParams& params) {
 }
 
 Image renderMannequinTruth(const Mannequin& mannequin, double azimuthDeg, double elevationDeg,
-                           const MannequinParams& params) {
+                           const MannequinParams& params, std::vector<TruthPartCoverage>* parts) {
   const Camera camera(azimuthDeg, elevationDeg, params);
   Image image(params.canvasWidth, params.canvasHeight);
-  std::vector<std::size_t> all(mannequin.parts.size());
+  const std::size_t n = mannequin.parts.size();
+  std::vector<std::size_t> all(n);
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const PixelRect bounds = screenBounds(mannequin, all, camera, params);
+  std::vector<long long> ownSamples(n, 0), frontSamples(n, 0);
+  std::vector<int> pixelHits(n, 0);
+  if (parts) {
+    parts->assign(n, {});
+    for (std::size_t i = 0; i < n; ++i) {
+      TruthPartCoverage& c = (*parts)[i];
+      c.rect = screenBounds(mannequin, {i}, camera, params);
+      c.alpha.assign(static_cast<std::size_t>(c.rect.width) * static_cast<std::size_t>(c.rect.height), 0);
+    }
+  }
   const int ss = params.supersample;
   const Vec3 direction = camera.toViewer * -1.0;
   for (int y = bounds.y; y < bounds.y + bounds.height; ++y) {
     for (int x = bounds.x; x < bounds.x + bounds.width; ++x) {
       std::array<double, 3> sum{};
       int hits = 0;
+      std::fill(pixelHits.begin(), pixelHits.end(), 0);
       for (int sy = 0; sy < ss; ++sy) {
         for (int sx = 0; sx < ss; ++sx) {
           const Vec3 o = camera.origin(x + (sx + 0.5) / ss, y + (sy + 0.5) / ss);
           Hit best;
-          const MannequinPart* bestPart = nullptr;
-          for (const MannequinPart& part : mannequin.parts) {
-            const Hit hit = castPart(part, o, direction);
+          std::size_t bestPart = n;
+          for (std::size_t i = 0; i < n; ++i) {
+            const Hit hit = castPart(mannequin.parts[i], o, direction);
+            if (hit.t < kInf) ++pixelHits[i];
             if (hit.t < best.t) {
               best = hit;
-              bestPart = &part;
+              bestPart = i;
             }
           }
-          if (!bestPart) continue;
-          const auto c = surfaceColour(*bestPart, best.point, best.normal, camera);
+          if (bestPart == n) continue;
+          ++frontSamples[bestPart];
+          const auto c = surfaceColour(mannequin.parts[bestPart], best.point, best.normal, camera);
           for (std::size_t k = 0; k < 3; ++k) sum[k] += c[k];
           ++hits;
         }
       }
       storePixel(image, x, y, sum, hits, ss * ss);
+      if (!parts) continue;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (pixelHits[i] == 0) continue;
+        ownSamples[i] += pixelHits[i];
+        TruthPartCoverage& c = (*parts)[i];
+        if (x < c.rect.x || y < c.rect.y || x >= c.rect.x + c.rect.width || y >= c.rect.y + c.rect.height) continue;
+        c.alpha[static_cast<std::size_t>(y - c.rect.y) * static_cast<std::size_t>(c.rect.width) +
+                static_cast<std::size_t>(x - c.rect.x)] =
+            static_cast<std::uint8_t>(std::lround(255.0 * pixelHits[i] / (ss * ss)));
+      }
+    }
+  }
+  if (parts) {
+    for (std::size_t i = 0; i < n; ++i) {
+      (*parts)[i].visibleFraction =
+          ownSamples[i] > 0 ? static_cast<double>(frontSamples[i]) / static_cast<double>(ownSamples[i]) : 0.0;
     }
   }
   return image;

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <numbers>
 #include <thread>
 
 #include "standee/authoring/atomic_file.h"
@@ -80,6 +82,68 @@ double meanChange(const Image& a, const Image& b) {
   return sum / static_cast<double>(a.rgba.size());
 }
 
+// A part's own silhouette (alpha >= 128) against its truth, and the distance between their
+// alpha-weighted centroids. `ours` and `truth` give alpha (0..1) at canvas pixels of `rect`.
+struct PartScore {
+  bool counted = false;  // we draw the part, or it is visible enough in the truth
+  double iou = 0;
+  bool centroid = false;  // both are non-empty
+  double centroidError = 0;
+};
+
+// The share of a part that must be visible in the truth for its absence to count as a miss (the
+// rule writeMannequinProject uses to mark a part absent in a view).
+constexpr double kCountedVisibleFraction = 0.03;
+
+bool solid(double alpha) { return std::lround(alpha * 255.0) >= 128; }
+
+template <class Ours, class Truth>
+PartScore scorePart(PixelRect rect, const Ours& ours, const Truth& truth, double truthVisibleFraction) {
+  std::size_t both = 0, either = 0, oursSolid = 0, truthSolid = 0;
+  double ow = 0, ox = 0, oy = 0, tw = 0, tx = 0, ty = 0;
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    for (int x = rect.x; x < rect.x + rect.width; ++x) {
+      const double a = ours(x, y), b = truth(x, y);
+      const bool s = solid(a), t = solid(b);
+      both += s && t;
+      either += s || t;
+      oursSolid += s;
+      truthSolid += t;
+      ow += a;
+      ox += a * (x + 0.5);
+      oy += a * (y + 0.5);
+      tw += b;
+      tx += b * (x + 0.5);
+      ty += b * (y + 0.5);
+    }
+  }
+  PartScore score;
+  score.counted = oursSolid > 0 || (truthSolid > 0 && truthVisibleFraction >= kCountedVisibleFraction);
+  score.iou = either ? static_cast<double>(both) / static_cast<double>(either) : 1.0;
+  if (ow > 0 && tw > 0) {
+    score.centroid = true;
+    score.centroidError = std::hypot(ox / ow - tx / tw, oy / ow - ty / tw);
+  }
+  return score;
+}
+
+PixelRect unite(PixelRect a, PixelRect b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  const int x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+void clearRect(RasterCanvas& canvas, PixelRect rect) {
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    float* row =
+        canvas.rgba.data() +
+        (static_cast<std::size_t>(y) * static_cast<std::size_t>(canvas.width) + static_cast<std::size_t>(rect.x)) * 4;
+    std::fill(row, row + static_cast<std::size_t>(rect.width) * 4, 0.f);
+  }
+}
+
 // A line plot of the curves (x: azimuth 0..360, y: [lo, hi]); sector boundaries are grey lines,
 // transition zones light bands.
 Image plot(const std::vector<const QualityCurve*>& curves, const std::vector<std::vector<double>>& values, double lo,
@@ -136,33 +200,135 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   if (project.parts.size() != mannequin.parts.size()) {
     return Error{displayPath(projectFile), "", "not the mannequin: the quality report compares with its 3D truth"};
   }
+  QualityReport report;
+  // The parts compared one by one (indices into the project and the mannequin, the same order).
+  std::vector<std::size_t> parts;
+  for (std::size_t i = 0; i < mannequin.parts.size(); ++i) {
+    const bool chosen = params.parts.empty() || std::find(params.parts.begin(), params.parts.end(),
+                                                          mannequin.parts[i].name) != params.parts.end();
+    if (chosen) {
+      parts.push_back(i);
+      report.partNames.push_back(mannequin.parts[i].name);
+    }
+  }
+  if (parts.size() != (params.parts.empty() ? mannequin.parts.size() : params.parts.size())) {
+    return Error{displayPath(projectFile), "", "unknown part name in the parts to compare"};
+  }
   std::vector<double> azimuths;
   for (double a = 0; a < 360.0 - 1e-9; a += params.stepDeg) azimuths.push_back(a);
-  // Truth renders, in parallel.
+  // The elevation grid: every k-th azimuth of the curves.
+  const std::size_t every =
+      static_cast<std::size_t>(std::max(1.0, std::round(params.elevationStepDeg / params.stepDeg)));
+  std::vector<std::size_t> elevationIndices;
+  for (std::size_t i = 0; i < azimuths.size(); i += every) elevationIndices.push_back(i);
+  report.elevations = params.elevations;
+  report.elevationStepDeg = static_cast<double>(every) * params.stepDeg;
+  report.elevationAzimuths = elevationIndices.size();
+  report.xi = project.settings.xi;
+  // Truth renders, in parallel: the curves' azimuths with each part's own coverage, then the
+  // elevation grid (elevation 0 reuses the curves' renders).
   std::vector<Image> truth(azimuths.size());
-  {
+  std::vector<std::vector<TruthPartCoverage>> truthParts(azimuths.size());
+  std::vector<std::vector<Image>> elevationTruth(params.elevations.size());
+  struct Job {
+    std::size_t elevation;  // index into params.elevations, or npos for the curves
+    std::size_t index;      // into azimuths / elevationIndices
+  };
+  constexpr std::size_t kCurves = static_cast<std::size_t>(-1);
+  std::vector<Job> jobs;
+  for (std::size_t i = 0; i < azimuths.size(); ++i) jobs.push_back({kCurves, i});
+  for (std::size_t e = 0; e < params.elevations.size(); ++e) {
+    if (params.elevations[e] == 0.0) continue;
+    elevationTruth[e].resize(elevationIndices.size());
+    for (std::size_t j = 0; j < elevationIndices.size(); ++j) jobs.push_back({e, j});
+  }
+  auto parallel = [&params](std::size_t count, const std::function<void(std::size_t)>& work) {
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
-      for (std::size_t i; (i = next++) < azimuths.size();) {
-        truth[i] = renderMannequinTruth(mannequin, azimuths[i], 0.0, mannequinParams);
-      }
+      for (std::size_t i; (i = next++) < count;) work(i);
     };
     std::vector<std::thread> threads;
     for (int t = 1; t < params.threads; ++t) threads.emplace_back(worker);
     worker();
     for (auto& t : threads) t.join();
+  };
+  parallel(jobs.size(), [&](std::size_t k) {
+    const Job& job = jobs[k];
+    if (job.elevation == kCurves) {
+      std::vector<TruthPartCoverage> coverage;
+      truth[job.index] = renderMannequinTruth(mannequin, azimuths[job.index], 0.0, mannequinParams, &coverage);
+      for (std::size_t p : parts) truthParts[job.index].push_back(std::move(coverage[p]));
+    } else {
+      elevationTruth[job.elevation][job.index] = renderMannequinTruth(
+          mannequin, azimuths[elevationIndices[job.index]], params.elevations[job.elevation], mannequinParams);
+    }
+  });
+  for (std::size_t e = 0; e < params.elevations.size(); ++e) {
+    if (params.elevations[e] != 0.0) continue;
+    for (std::size_t i : elevationIndices) elevationTruth[e].push_back(truth[i]);
   }
+  report.truthMilliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   // The cross-fade asset: every morph replaced by a cross-fade of the two drawings.
   CharacterAsset crossFade = *asset;
   for (TransitionData& d : crossFade.transitions) {
     if (d.kind == TransitionKind::Morph) d.kind = TransitionKind::CrossFade;
   }
   crossFade.prepare();
-  QualityReport report;
-  QualityCurve truthCurve;
-  truthCurve.method = "truth";
-  for (const MethodSpec& spec : methods()) {
-    QualityCurve curve;
+  const std::vector<MethodSpec> specs = methods();
+  report.curves.resize(specs.size());
+  const std::size_t partCount = parts.size();
+  // Per-part accumulation of one method (or of the truth against itself).
+  struct PartTotals {
+    std::vector<double> iouSum, centroidSum;
+    std::vector<int> iouCount, centroidCount;
+    explicit PartTotals(std::size_t n) : iouSum(n, 0), centroidSum(n, 0), iouCount(n, 0), centroidCount(n, 0) {}
+  };
+  auto addScore = [](QualityCurve& curve, PartTotals& totals, std::size_t k, const PartScore& score, double azimuth,
+                     const std::string& name, double& azimuthSum, int& azimuthCount) {
+    if (!score.counted) {
+      ++curve.skippedPairs;
+      return;
+    }
+    totals.iouSum[k] += score.iou;
+    ++totals.iouCount[k];
+    azimuthSum += score.iou;
+    ++azimuthCount;
+    if (!score.centroid) return;
+    totals.centroidSum[k] += score.centroidError;
+    ++totals.centroidCount[k];
+    if (score.centroidError > curve.maxCentroidError) {
+      curve.maxCentroidError = score.centroidError;
+      curve.maxCentroidPart = name;
+      curve.maxCentroidAzimuth = azimuth;
+    }
+  };
+  auto finishParts = [&report](QualityCurve& curve, const PartTotals& totals) {
+    double iou = 0, centroid = 0;
+    int iouPairs = 0;
+    curve.worstPartIoU = 2.0;
+    for (std::size_t k = 0; k < totals.iouSum.size(); ++k) {
+      const int n = totals.iouCount[k], m = totals.centroidCount[k];
+      curve.partIoU.push_back(n ? totals.iouSum[k] / n : -1.0);
+      curve.partCentroidError.push_back(m ? totals.centroidSum[k] / m : -1.0);
+      iou += totals.iouSum[k];
+      iouPairs += n;
+      centroid += totals.centroidSum[k];
+      curve.centroidPairs += m;
+      if (n && curve.partIoU.back() < curve.worstPartIoU) {
+        curve.worstPartIoU = curve.partIoU.back();
+        curve.worstPart = report.partNames[k];
+      }
+    }
+    if (curve.worstPart.empty()) curve.worstPartIoU = 0;
+    curve.partPairs = iouPairs;
+    curve.meanPartIoU = iouPairs ? iou / iouPairs : 0.0;
+    curve.meanCentroidError = curve.centroidPairs ? centroid / curve.centroidPairs : 0.0;
+  };
+  const double anchorY = project.anchor.y;
+  parallel(specs.size(), [&](std::size_t m) {
+    const MethodSpec& spec = specs[m];
+    QualityCurve& curve = report.curves[m];
     curve.method = spec.name;
     CharacterInstance::MorphFactory factory;
     if (spec.method == Method::Linear || spec.method == Method::Arap) {
@@ -182,10 +348,15 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     RigOptions options;
     options.parallax = spec.parallax;
     options.snap = spec.method == Method::Snap;
+    RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
+    RasterCanvas partCanvas(project.canvasWidth, project.canvasHeight);
+    PartTotals totals(partCount);
+    std::vector<const PartState*> byPart(mannequin.parts.size());
     Image previous;
     for (std::size_t i = 0; i < azimuths.size(); ++i) {
-      RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
-      rasterizeCharacter(instance.evaluate({azimuths[i], 0.0}, options), canvas);
+      std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
+      const CharacterFrame& frame = instance.evaluate({azimuths[i], 0.0}, options);
+      rasterizeCharacter(frame, canvas);
       Image shown = canvas.toImage();
       double iou = 0, colour = 0;
       compare(truth[i], shown, iou, colour);
@@ -194,14 +365,85 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
       curve.colourError.push_back(colour);
       curve.change.push_back(i > 0 ? meanChange(shown, previous) / params.stepDeg : 0.0);
       previous = std::move(shown);
+      // Each part alone.
+      std::fill(byPart.begin(), byPart.end(), nullptr);
+      for (const PartState& p : frame.parts) {
+        if (p.part >= 0 && static_cast<std::size_t>(p.part) < byPart.size())
+          byPart[static_cast<std::size_t>(p.part)] = &p;
+      }
+      double azimuthSum = 0;
+      int azimuthCount = 0;
+      for (std::size_t k = 0; k < partCount; ++k) {
+        const PartState* state = byPart[parts[k]];
+        const PixelRect drawn = state ? rasterizePart(*state, partCanvas) : PixelRect{};
+        const TruthPartCoverage& t = truthParts[i][k];
+        const PartScore score = scorePart(
+            unite(drawn, t.rect),
+            [&](int x, int y) {
+              return static_cast<double>(
+                  std::clamp(partCanvas.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(partCanvas.width) +
+                                              static_cast<std::size_t>(x)) *
+                                                 4 +
+                                             3],
+                             0.f, 1.f));
+            },
+            [&](int x, int y) { return t.at(x, y) / 255.0; }, t.visibleFraction);
+        addScore(curve, totals, k, score, azimuths[i], report.partNames[k], azimuthSum, azimuthCount);
+        clearRect(partCanvas, drawn);
+      }
+      curve.partIoUByAzimuth.push_back(azimuthCount ? azimuthSum / azimuthCount : 1.0);
     }
-    report.curves.push_back(std::move(curve));
-  }
+    finishParts(curve, totals);
+    // The elevations: the billboard tilted by ξ·e toward a camera at elevation e, seen
+    // orthographically, is the canvas scaled vertically by cos((1 - ξ)·e) about the anchor.
+    for (std::size_t e = 0; e < params.elevations.size(); ++e) {
+      const double c = std::cos((1.0 - project.settings.xi) * params.elevations[e] * std::numbers::pi / 180.0);
+      double sum = 0, lowest = 1.0, unscaled = 0;
+      for (std::size_t j = 0; j < elevationIndices.size(); ++j) {
+        const CharacterFrame& frame = instance.evaluate({azimuths[elevationIndices[j]], params.elevations[e]}, options);
+        std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
+        rasterizeCharacter(frame, canvas, Vec2{1.0, c}, Vec2{0.0, anchorY * (1.0 - c)});
+        double iou = 0, colour = 0;
+        compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
+        sum += iou;
+        lowest = std::min(lowest, iou);
+        std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
+        rasterizeCharacter(frame, canvas);
+        compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
+        unscaled += iou;
+      }
+      curve.elevationMeanIoUUnscaled.push_back(
+          elevationIndices.empty() ? 0.0 : unscaled / static_cast<double>(elevationIndices.size()));
+      curve.elevationMeanIoU.push_back(elevationIndices.empty() ? 0.0
+                                                                : sum / static_cast<double>(elevationIndices.size()));
+      curve.elevationMinIoU.push_back(lowest);
+    }
+  });
+  // The truth against itself: the yardstick of the change per degree, and a check of the per-part
+  // scoring (IoU 1, centroid error 0).
+  QualityCurve truthCurve;
+  truthCurve.method = "truth";
+  PartTotals truthTotals(partCount);
   for (std::size_t i = 0; i < azimuths.size(); ++i) {
     truthCurve.azimuth.push_back(azimuths[i]);
     truthCurve.iou.push_back(1.0);
     truthCurve.colourError.push_back(0.0);
     truthCurve.change.push_back(i > 0 ? meanChange(truth[i], truth[i - 1]) / params.stepDeg : 0.0);
+    double azimuthSum = 0;
+    int azimuthCount = 0;
+    for (std::size_t k = 0; k < partCount; ++k) {
+      const TruthPartCoverage& t = truthParts[i][k];
+      auto alpha = [&](int x, int y) { return t.at(x, y) / 255.0; };
+      addScore(truthCurve, truthTotals, k, scorePart(t.rect, alpha, alpha, t.visibleFraction), azimuths[i],
+               report.partNames[k], azimuthSum, azimuthCount);
+    }
+    truthCurve.partIoUByAzimuth.push_back(azimuthCount ? azimuthSum / azimuthCount : 1.0);
+  }
+  finishParts(truthCurve, truthTotals);
+  for (std::size_t e = 0; e < params.elevations.size(); ++e) {
+    truthCurve.elevationMeanIoU.push_back(1.0);
+    truthCurve.elevationMinIoU.push_back(1.0);
+    truthCurve.elevationMeanIoUUnscaled.push_back(1.0);
   }
   report.curves.push_back(std::move(truthCurve));
   for (QualityCurve& c : report.curves) {
@@ -227,6 +469,29 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   return report;
 }
 
+namespace {
+
+const QualityCurve* findCurve(const QualityReport& report, const std::string& method) {
+  for (const QualityCurve& c : report.curves) {
+    if (c.method == method) return &c;
+  }
+  return nullptr;
+}
+
+// "better than X (a vs b)" or "**not better** than X (a vs b)", higher or lower being better.
+std::string versus(double ours, const QualityCurve* other, double theirs, bool higherIsBetter, int decimals) {
+  if (!other) return "";
+  char a[64], b[64];
+  std::snprintf(a, sizeof a, "%.*f", decimals, ours);
+  std::snprintf(b, sizeof b, "%.*f", decimals, theirs);
+  const bool better = higherIsBetter ? ours > theirs : ours < theirs;
+  const bool same = std::string(a) == b;
+  std::string out = same ? "ties with " : better ? "beats " : "**does not beat** ";
+  return out + other->method + " (" + a + " vs " + b + ")";
+}
+
+}  // namespace
+
 Expected<std::string> writeQualityReport(const QualityReport& report, const std::filesystem::path& markdownFile,
                                          const QualityParams& params) {
   const std::string stem = markdownFile.stem().string();
@@ -237,17 +502,18 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
   std::vector<const QualityCurve*> chosen;
   for (const char* name :
        {"snap+parallax", "cross-fade+parallax", "linear+parallax", "arap+parallax", "bdh+parallax"}) {
-    for (const QualityCurve& c : report.curves) {
-      if (c.method == name) chosen.push_back(&c);
-    }
+    if (const QualityCurve* c = findCurve(report, name)) chosen.push_back(c);
   }
-  std::vector<std::vector<double>> iou, change;
-  double maxChange = 0;
+  std::vector<std::vector<double>> iou, change, partIoU;
+  double maxChange = 0, minPartIoU = 1.0;
   for (const QualityCurve* c : chosen) {
     iou.push_back(c->iou);
     change.push_back(c->change);
+    partIoU.push_back(c->partIoUByAzimuth);
     for (double v : c->change) maxChange = std::max(maxChange, v);
+    for (double v : c->partIoUByAzimuth) minPartIoU = std::min(minPartIoU, v);
   }
+  const double partLo = std::max(0.0, std::floor(minPartIoU * 20.0 - 1e-9) / 20.0);
   const double zone = 8.0;
   if (Status s = writeFileAtomic(folder / (stem + "_iou.png"), encodePng(plot(chosen, iou, 0.85, 1.0, zone))); !s) {
     return s.error();
@@ -257,33 +523,166 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
       !s) {
     return s.error();
   }
+  if (Status s = writeFileAtomic(folder / (stem + "_part_iou.png"),
+                                 encodePng(plot(chosen, partIoU, std::min(partLo, 0.95), 1.0, zone)));
+      !s) {
+    return s.error();
+  }
   std::string md;
-  char line[512];
+  char line[1024];
   md += "# Quality against the 3D truth\n\n";
   md += "Generated by `standee-cli quality projects/mannequin/mannequin.json -o docs/quality.md` (do not edit).\n";
   std::snprintf(line, sizeof line,
                 "The built mannequin at every %.3g° of azimuth (elevation 0, orthographic, the canvas 1:1) against "
-                "its true 3D render, %zu azimuths, %.0f s.\n\n",
+                "its true 3D render, %zu azimuths, and at elevations on a %.3g° azimuth grid (%zu azimuths each); "
+                "%.0f s in all, of which %.0f s truth renders (%d threads).\n\n",
                 params.stepDeg, report.curves.empty() ? std::size_t{0} : report.curves[0].azimuth.size(),
-                report.milliseconds / 1000.0);
+                report.elevationStepDeg, report.elevationAzimuths, report.milliseconds / 1000.0,
+                report.truthMilliseconds / 1000.0, params.threads);
   md += line;
   md +=
       "- **IoU**: silhouette (alpha ≥ 128) intersection over union with the truth.\n"
       "- **colour error**: mean absolute difference of premultiplied RGB (0..1) over the union of the two "
       "silhouettes.\n"
       "- **smoothness**: the largest picture change per degree divided by the truth's median change per "
-      "degree (a snap shows as a spike; the truth's own value is the reference).\n\n";
-  md += "| method | mean IoU | min IoU | mean colour error | smoothness (max change / truth median) |\n";
-  md += "|---|---|---|---|---|\n";
+      "degree (a snap shows as a spike; the truth's own value is the reference).\n"
+      "- **part IoU**: each part's own silhouette as we draw it (its layers rasterized alone, parallax "
+      "included) against the same part alone in the truth (the ray caster's hits on that part, whatever is in "
+      "front of it): occlusion is ignored on both sides, as a layer is drawn whole. A (part, azimuth) pair "
+      "counts when we draw the part or at least 3% of it is visible in the truth (the rule that marks a part "
+      "absent in a view); pairs of a part hidden in the truth that we do not draw are skipped. The mean is over "
+      "every counted pair; the worst part is the one with the lowest mean over its azimuths.\n"
+      "- **centroid error**: distance in canvas pixels between the alpha-weighted centroid of the part as we "
+      "draw it and in the truth (same per-part images), over the counted pairs where both are non-empty.\n\n";
+  md += "## Whole character and parts, elevation 0\n\n";
+  md +=
+      "| method | mean IoU | min IoU | mean colour error | smoothness | mean part IoU | worst part (its IoU) | "
+      "centroid error mean / max px (max at) |\n";
+  md += "|---|---|---|---|---|---|---|---|\n";
   for (const QualityCurve& c : report.curves) {
-    std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.1f |\n", c.method.c_str(), c.meanIoU, c.minIoU,
-                  c.meanColourError, c.smoothness);
+    std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.1f | %.4f | %s (%.4f) | %.2f / %.2f (%s, %g°) |\n",
+                  c.method.c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU,
+                  c.worstPart.c_str(), c.worstPartIoU, c.meanCentroidError, c.maxCentroidError,
+                  c.maxCentroidPart.empty() ? "-" : c.maxCentroidPart.c_str(), c.maxCentroidAzimuth);
     md += line;
   }
-  md += "\n![IoU against azimuth](" + stem + "_iou.png)\n\n";
+  if (!report.curves.empty()) {
+    std::snprintf(line, sizeof line,
+                  "\n%d (part, azimuth) pairs counted for bdh+parallax, %d skipped (hidden in the truth, not drawn).\n",
+                  findCurve(report, "bdh+parallax") ? findCurve(report, "bdh+parallax")->partPairs : 0,
+                  findCurve(report, "bdh+parallax") ? findCurve(report, "bdh+parallax")->skippedPairs : 0);
+    md += line;
+  }
+  // Where BDH with parallax stands against the baselines.
+  const QualityCurve* bdh = findCurve(report, "bdh+parallax");
+  const QualityCurve* snap = findCurve(report, "snap+parallax");
+  const QualityCurve* fade = findCurve(report, "cross-fade+parallax");
+  if (bdh && snap && fade) {
+    md += "\n## BDH with parallax against snap and cross-fade (both with parallax)\n\n";
+    md += "- smoothness: " + versus(bdh->smoothness, snap, snap->smoothness, false, 1) + "; " +
+          versus(bdh->smoothness, fade, fade->smoothness, false, 1) + ".\n";
+    md += "- mean IoU: " + versus(bdh->meanIoU, snap, snap->meanIoU, true, 4) + "; " +
+          versus(bdh->meanIoU, fade, fade->meanIoU, true, 4) + ".\n";
+    md += "- min IoU: " + versus(bdh->minIoU, snap, snap->minIoU, true, 4) + "; " +
+          versus(bdh->minIoU, fade, fade->minIoU, true, 4) + ".\n";
+    md += "- mean part IoU: " + versus(bdh->meanPartIoU, snap, snap->meanPartIoU, true, 4) + "; " +
+          versus(bdh->meanPartIoU, fade, fade->meanPartIoU, true, 4) + ".\n";
+    md += "- mean centroid error: " + versus(bdh->meanCentroidError, snap, snap->meanCentroidError, false, 2) + "; " +
+          versus(bdh->meanCentroidError, fade, fade->meanCentroidError, false, 2) + ".\n";
+    md += "- max centroid error: " + versus(bdh->maxCentroidError, snap, snap->maxCentroidError, false, 2) + "; " +
+          versus(bdh->maxCentroidError, fade, fade->maxCentroidError, false, 2) + ".\n";
+    for (std::size_t e = 0; e < report.elevations.size() && e < bdh->elevationMeanIoU.size(); ++e) {
+      std::snprintf(line, sizeof line, "- mean IoU at elevation %g°: ", report.elevations[e]);
+      md += line + versus(bdh->elevationMeanIoU[e], snap, snap->elevationMeanIoU[e], true, 4) + "; " +
+            versus(bdh->elevationMeanIoU[e], fade, fade->elevationMeanIoU[e], true, 4) + ".\n";
+    }
+    std::vector<std::string> belowSnap, belowFade;
+    for (std::size_t k = 0; k < report.partNames.size(); ++k) {
+      char a[32], b[32], c[32];
+      std::snprintf(a, sizeof a, "%.4f", bdh->partIoU[k]);
+      std::snprintf(b, sizeof b, "%.4f", snap->partIoU[k]);
+      std::snprintf(c, sizeof c, "%.4f", fade->partIoU[k]);
+      if (bdh->partIoU[k] < snap->partIoU[k] && std::string(a) != b) belowSnap.push_back(report.partNames[k]);
+      if (bdh->partIoU[k] < fade->partIoU[k] && std::string(a) != c) belowFade.push_back(report.partNames[k]);
+    }
+    auto list = [](const std::vector<std::string>& names) {
+      std::string out;
+      for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+      return out.empty() ? std::string("none") : out;
+    };
+    std::snprintf(line, sizeof line, "- parts whose mean IoU is lower than with snap+parallax: %zu of %zu (",
+                  belowSnap.size(), report.partNames.size());
+    md += line + list(belowSnap) + ").\n";
+    std::snprintf(line, sizeof line, "- parts whose mean IoU is lower than with cross-fade+parallax: %zu of %zu (",
+                  belowFade.size(), report.partNames.size());
+    md += line + list(belowFade) + ").\n";
+    md += "\n## Per part, elevation 0\n\n";
+    md +=
+        "Mean IoU over the azimuths where the part counts, and mean centroid error (pixels).\n\n"
+        "| part | IoU bdh+parallax | IoU snap+parallax | IoU cross-fade+parallax | centroid bdh+parallax | "
+        "centroid snap+parallax | centroid cross-fade+parallax |\n"
+        "|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < report.partNames.size(); ++k) {
+      std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.2f | %.2f | %.2f |\n",
+                    report.partNames[k].c_str(), bdh->partIoU[k], snap->partIoU[k], fade->partIoU[k],
+                    bdh->partCentroidError[k], snap->partCentroidError[k], fade->partCentroidError[k]);
+      md += line;
+    }
+  }
+  md += "\n## Elevations\n\n";
+  std::snprintf(line, sizeof line,
+                "Whole-character IoU at each elevation over the azimuths 0°, %g°, %g°, ... (%zu each; a coarser "
+                "step than the curves, to bound the run time: the truth renders are the slow part). Elevation 0 "
+                "uses the curves' truth renders at those azimuths.\n\n",
+                report.elevationStepDeg, 2 * report.elevationStepDeg, report.elevationAzimuths);
+  md += line;
+  std::snprintf(line, sizeof line,
+                "How we draw at elevation e: the billboard stands at the anchor (the character's origin, between "
+                "the feet), turned about y to face the camera (eq. 1) and tilted about its own x axis by ξ·e "
+                "toward the camera (ξ = %.3g here), so its up axis is u = y·cos(ξe) − n·sin(ξe) (n the horizontal "
+                "normal toward the viewer). The orthographic camera at elevation e has screen up "
+                "v = y·cos(e) − n·sin(e) and the same screen right. A canvas point at height h above the anchor "
+                "lands h·(u·v) = h·cos((1 − ξ)·e) above the anchor's image, and its x does not change: the "
+                "canvas scaled vertically by cos((1 − ξ)·e) about the anchor, y' = y_a + (y − y_a)·cos((1 − ξ)·e). "
+                "At e = 0 the scale is 1 and the elevation-0 column equals the curves at those azimuths. The "
+                "truth is the 3D mannequin ray-cast from that elevation (anchor at the same canvas point), so "
+                "the depth of the figure, which a flat billboard cannot show, costs IoU as e grows.\n\n",
+                report.xi);
+  md += line;
+  md += "| method |";
+  for (double e : report.elevations) {
+    std::snprintf(line, sizeof line, " mean IoU e = %g° | min IoU e = %g° |", e, e);
+    md += line;
+  }
+  md += "\n|---|";
+  for (std::size_t e = 0; e < report.elevations.size(); ++e) md += "---|---|";
+  md += "\n";
+  for (const QualityCurve& c : report.curves) {
+    md += "| " + c.method + " |";
+    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
+      std::snprintf(line, sizeof line, " %.4f | %.4f |", c.elevationMeanIoU[e], c.elevationMinIoU[e]);
+      md += line;
+    }
+    md += "\n";
+  }
+  if (bdh && bdh->elevationMeanIoUUnscaled.size() == report.elevations.size()) {
+    md += "\nCheck of the vertical scale: bdh+parallax drawn 1:1 instead (no scale) gets mean IoU";
+    for (std::size_t e = 0; e < report.elevations.size(); ++e) {
+      std::snprintf(line, sizeof line, "%s %.4f at %g° (scaled: %.4f)", e ? "," : "", bdh->elevationMeanIoUUnscaled[e],
+                    report.elevations[e], bdh->elevationMeanIoU[e]);
+      md += line;
+    }
+    md += ".\n";
+  }
+  md += "\n## Plots\n\n![IoU against azimuth](" + stem + "_iou.png)\n\n";
   md +=
       "IoU against azimuth (0°..360°; y from 0.85 to 1), with parallax: snap orange, cross-fade grey, linear "
       "magenta, ARAP blue, BDH green. Grey lines are the view centres, light bands the transition zones.\n\n";
+  md += "![Mean part IoU against azimuth](" + stem + "_part_iou.png)\n\n";
+  std::snprintf(line, sizeof line,
+                "Mean part IoU (over the counted parts) against azimuth, y from %.2f to 1, same colours.\n\n",
+                std::min(partLo, 0.95));
+  md += line;
   md += "![Change per degree against azimuth](" + stem + "_change.png)\n\n";
   md += "Picture change per degree against azimuth, same colours.\n";
   if (Status s = writeFileAtomic(markdownFile, md); !s) return s.error();

@@ -87,6 +87,11 @@ Image RasterCanvas::toImage() const {
 
 void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Image* target, RasterCanvas& canvas,
                     double scale, Vec2 offset) {
+  rasterizeFrame(frame, source, target, canvas, Vec2{scale, scale}, offset);
+}
+
+void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Image* target, RasterCanvas& canvas,
+                    Vec2 scale, Vec2 offset) {
   for (const TransitionLayer& layer : frame.layers) {
     if (!layer.visible()) continue;
     const bool usesTarget = layer.kind == LayerKind::TargetMargin || layer.kind == LayerKind::TargetDrawing;
@@ -96,7 +101,7 @@ void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Ima
       std::array<double, 2> p[3];
       for (int k = 0; k < 3; ++k) {
         t[k] = &frame.vertices[frame.indices[static_cast<std::size_t>(i + k)]];
-        p[k] = {scale * t[k]->x + offset.x, scale * t[k]->y + offset.y};
+        p[k] = {scale.x * t[k]->x + offset.x, scale.y * t[k]->y + offset.y};
       }
       fillTriangle(canvas, p[0], p[1], p[2], [&](int x, int y, double b0, double b1, double b2) {
         const double m = b0 * t[0]->m + b1 * t[1]->m + b2 * t[2]->m;
@@ -136,11 +141,38 @@ void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas
 }
 
 void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, double scale, Vec2 offset) {
-  for (const PartState& part : frame.parts) {
-    if (!part.frame) continue;
-    rasterizeFrame(*part.frame, part.source, part.target, canvas, scale,
-                   {offset.x + scale * part.parallaxPx, offset.y});
+  rasterizeCharacter(frame, canvas, Vec2{scale, scale}, offset);
+}
+
+void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 scale, Vec2 offset) {
+  for (const PartState& part : frame.parts) rasterizePart(part, canvas, scale, offset);
+}
+
+PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale, Vec2 offset) {
+  if (!part.frame) return {};
+  const Vec2 shifted{offset.x + scale.x * part.parallaxPx, offset.y};
+  rasterizeFrame(*part.frame, part.source, part.target, canvas, scale, shifted);
+  // Bounds of the visible layers' vertices, as fillTriangle bounds each triangle.
+  double minX = 0, minY = 0, maxX = 0, maxY = 0;
+  bool any = false;
+  for (const TransitionLayer& layer : part.frame->layers) {
+    if (!layer.visible()) continue;
+    for (int i = layer.firstIndex; i < layer.firstIndex + layer.indexCount; ++i) {
+      const TransitionVertex& v = part.frame->vertices[part.frame->indices[static_cast<std::size_t>(i)]];
+      const double x = scale.x * v.x + shifted.x, y = scale.y * v.y + shifted.y;
+      minX = any ? std::min(minX, x) : x;
+      maxX = any ? std::max(maxX, x) : x;
+      minY = any ? std::min(minY, y) : y;
+      maxY = any ? std::max(maxY, y) : y;
+      any = true;
+    }
   }
+  if (!any) return {};
+  const int x0 = std::clamp(static_cast<int>(std::floor(minX)), 0, canvas.width);
+  const int y0 = std::clamp(static_cast<int>(std::floor(minY)), 0, canvas.height);
+  const int x1 = std::clamp(static_cast<int>(std::ceil(maxX)) + 1, 0, canvas.width);
+  const int y1 = std::clamp(static_cast<int>(std::ceil(maxY)) + 1, 0, canvas.height);
+  return {x0, y0, x1 - x0, y1 - y0};
 }
 
 }  // namespace standee

@@ -334,6 +334,7 @@ TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   QualityParams params;
   params.stepDeg = 22.5;        // view centres and zone centres
   params.truthSupersample = 1;  // 9 times faster; edges differ a little from the drawings
+  params.elevations = {0.0};    // elevations: the test below
   auto report = measureQuality(dir.path() / "mannequin.json", params);
   ASSERT_TRUE(report.ok()) << report.error().message();
   const QualityCurve* bdh = nullptr;
@@ -359,6 +360,65 @@ TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   EXPECT_NE(md->find("| bdh+parallax |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_iou.png"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_change.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_part_iou.png"));
+  EXPECT_NE(md->find("## Per part"), std::string::npos);
+  EXPECT_NE(md->find("## Elevations"), std::string::npos);
+}
+
+// Per part, centroids and elevations, cheaply: a 45° step (the view centres), three parts.
+TEST(Quality, PartsCentroidsAndElevations) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path());
+  auto loaded = loadProject(dir.path() / "mannequin.json");
+  ASSERT_TRUE(loaded.ok());
+  ASSERT_TRUE(buildProject(loaded->project, dir.path() / "mannequin.json", {}).errors.empty());
+  QualityParams params;
+  params.stepDeg = 45.0;
+  params.truthSupersample = 1;
+  params.elevations = {0.0, 30.0};
+  params.elevationStepDeg = 90.0;
+  params.parts = {"torso", "head", "upper_leg_r"};
+  auto report = measureQuality(dir.path() / "mannequin.json", params);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  ASSERT_EQ(report->partNames.size(), 3u);
+  EXPECT_EQ(report->elevationAzimuths, 4u);
+  EXPECT_DOUBLE_EQ(report->elevationStepDeg, 90.0);
+  for (const QualityCurve& c : report->curves) {
+    ASSERT_EQ(c.partIoU.size(), 3u) << c.method;
+    ASSERT_EQ(c.partIoUByAzimuth.size(), 8u) << c.method;
+    ASSERT_EQ(c.elevationMeanIoU.size(), 2u) << c.method;
+    EXPECT_GT(c.partPairs, 0) << c.method;
+    EXPECT_GE(c.meanPartIoU, 0.0);
+    EXPECT_LE(c.meanPartIoU, 1.0);
+    EXPECT_GE(c.meanCentroidError, 0.0);
+    EXPECT_LE(c.meanCentroidError, c.maxCentroidError + 1e-12);
+    EXPECT_LT(c.maxCentroidError, 50.0) << c.method;
+    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
+      EXPECT_GT(c.elevationMinIoU[e], 0.5) << c.method;
+      EXPECT_LE(c.elevationMinIoU[e], c.elevationMeanIoU[e] + 1e-12);
+      EXPECT_LE(c.elevationMeanIoU[e], 1.0);
+    }
+    if (c.method == "truth") {
+      // The truth against itself: the scoring path gives exactly 1 and 0.
+      for (double v : c.partIoU) EXPECT_DOUBLE_EQ(v, 1.0);
+      EXPECT_DOUBLE_EQ(c.maxCentroidError, 0.0);
+      continue;
+    }
+    // Elevation 0 on the coarse grid is the curve at those azimuths (the vertical scale is 1).
+    double sum = 0;
+    for (std::size_t i = 0; i < c.iou.size(); i += 2) sum += c.iou[i];
+    EXPECT_NEAR(c.elevationMeanIoU[0], sum / 4.0, 1e-12) << c.method;
+    if (c.method == "bdh+parallax") {
+      // At the view centres every part is its drawing, which is the truth's own pixels.
+      for (std::size_t k = 0; k < c.partIoU.size(); ++k) EXPECT_GT(c.partIoU[k], 0.95) << report->partNames[k];
+      EXPECT_LT(c.meanCentroidError, 1.0);
+    }
+  }
+  auto md = writeQualityReport(*report, dir.path() / "quality.md", params);
+  ASSERT_TRUE(md.ok()) << md.error().message();
+  EXPECT_NE(md->find("| upper_leg_r |"), std::string::npos);
+  params.parts = {"no_such_part"};
+  EXPECT_FALSE(measureQuality(dir.path() / "mannequin.json", params).ok());
 }
 
 }  // namespace

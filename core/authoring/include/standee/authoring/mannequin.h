@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -61,10 +62,24 @@ Mannequin buildMannequin();
 /// Canvas point that the character's origin (between the feet, on the ground) projects to.
 std::array<double, 2> mannequinAnchor(const MannequinParams& params);
 
+/// One part's own coverage in a truth render, as if the other parts were not there (what the
+/// part's layer would show), for per-part comparisons.
+struct TruthPartCoverage {
+  PixelRect rect;                   ///< Canvas pixels the part can cover (holds every covered pixel).
+  std::vector<std::uint8_t> alpha;  ///< Coverage 0..255, rect.width * rect.height, row-major.
+  double visibleFraction = 0;       ///< Share of its covered samples in front of every other part.
+  [[nodiscard]] std::uint8_t at(int x, int y) const {
+    if (x < rect.x || y < rect.y || x >= rect.x + rect.width || y >= rect.y + rect.height) return 0;
+    return alpha[static_cast<std::size_t>(y - rect.y) * static_cast<std::size_t>(rect.width) +
+                 static_cast<std::size_t>(x - rect.x)];
+  }
+};
+
 /// The true 3D mannequin seen from azimuth/elevation (degrees, product.md §1), orthographic,
 /// mapping the canvas 1:1 (same scale and anchor as the drawings). Straight-alpha RGBA.
+/// With `parts`, also each part's own coverage (same rays: no extra casts), one per part.
 Image renderMannequinTruth(const Mannequin& mannequin, double azimuthDeg, double elevationDeg,
-                           const MannequinParams& params);
+                           const MannequinParams& params, std::vector<TruthPartCoverage>* parts = nullptr);
 
 /// One part drawn alone in a view (a full-canvas layer), with its two joint masks: pixels whose
 /// surface point is also visible in the neighbouring view ([0] toward k-1, [1] toward k+1).

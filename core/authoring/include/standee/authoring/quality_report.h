@@ -13,8 +13,15 @@ namespace standee::authoring {
 
 struct QualityParams {
   double stepDeg = 1.0;      ///< Azimuth step.
-  int threads = 2;           ///< Truth renders run in parallel (the ray caster is the slow part).
+  int threads = 2;           ///< Truth renders and methods run in parallel (the ray caster is the slow part).
   int truthSupersample = 3;  ///< Rays per pixel per axis of the truth (3 = as the drawings were made).
+  /// Elevations (degrees) of the whole-character IoU table, besides the azimuth curves at 0.
+  std::vector<double> elevations = {0.0, 15.0, 30.0};
+  /// Azimuth step at those elevations: rounded to a multiple of stepDeg (their azimuths are a
+  /// subset of the curves', so elevation 0 reuses the curves' truth renders).
+  double elevationStepDeg = 5.0;
+  /// Parts compared one by one (names; empty = every part).
+  std::vector<std::string> parts;
 };
 
 /// One method's curves over the azimuths.
@@ -28,11 +35,40 @@ struct QualityCurve {
   /// Largest change per degree divided by the truth's median change per degree.
   double smoothness = 0;
   int fallbacks = 0;  ///< Transitions this method could not build (shown with BDH instead).
+
+  // Per part (QualityReport::partNames order), each part's own layers against that part alone in
+  // the truth, occlusion ignored on both sides. A (part, azimuth) pair counts when we draw the
+  // part or it is at least 3% visible in the truth (the rule that marks a part absent in a view).
+  std::vector<double> partIoU;            ///< Mean IoU per part over the azimuths where it counts.
+  std::vector<double> partCentroidError;  ///< Mean centroid distance per part (pixels).
+  std::vector<double> partIoUByAzimuth;   ///< Mean over the counted parts, per azimuth.
+  double meanPartIoU = 0;                 ///< Mean over every counted (part, azimuth) pair.
+  std::string worstPart;                  ///< The part with the lowest mean IoU.
+  double worstPartIoU = 0;
+  int partPairs = 0;     ///< Counted (part, azimuth) pairs.
+  int skippedPairs = 0;  ///< Pairs not counted (hidden in the truth and not drawn).
+  /// Distance between the alpha-weighted centroids of the part as drawn and in the truth (canvas
+  /// pixels), over the counted pairs where both are non-empty.
+  double meanCentroidError = 0, maxCentroidError = 0;
+  std::string maxCentroidPart;
+  double maxCentroidAzimuth = 0;
+  int centroidPairs = 0;
+  /// Whole-character IoU per QualityParams::elevations entry (mean and min over that grid).
+  std::vector<double> elevationMeanIoU, elevationMinIoU;
+  /// The same mean without the vertical scale (the canvas drawn 1:1 at every elevation), as a
+  /// check of the tilt's derivation.
+  std::vector<double> elevationMeanIoUUnscaled;
 };
 
 struct QualityReport {
   std::vector<QualityCurve> curves;
+  std::vector<std::string> partNames;  ///< The parts compared one by one.
+  std::vector<double> elevations;      ///< Of the elevation table.
+  double elevationStepDeg = 0;         ///< Azimuth step actually used at the elevations.
+  std::size_t elevationAzimuths = 0;   ///< Azimuths per elevation.
+  double xi = 0;                       ///< ξ of the project (the tilt of the billboard).
   double milliseconds = 0;
+  double truthMilliseconds = 0;  ///< Of which truth renders.
 };
 
 /// Runs the comparison on a built mannequin project (`standee-cli mannequin`, then `build`).

@@ -27,6 +27,9 @@ struct RasterCanvas {
 /// the frame does not use them).
 void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Image* target, RasterCanvas& canvas,
                     double scale = 1.0, Vec2 offset = {});
+/// The same with separate x and y scales: x' = scale.x * x + offset.x, y' = scale.y * y + offset.y.
+void rasterizeFrame(const TransitionFrame& frame, const Image* source, const Image* target, RasterCanvas& canvas,
+                    Vec2 scale, Vec2 offset);
 
 /// Draws a whole drawing at its placement (the static view outside the zones, for comparisons).
 void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas, double scale = 1.0, Vec2 offset = {});
@@ -34,5 +37,14 @@ void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas
 /// Draws a character frame back to front, each part shifted by its parallax, canvas pixels
 /// mapped by x' = scale * x + offset (orthographic, elevation 0: the `render --ortho` picture).
 void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, double scale = 1.0, Vec2 offset = {});
+/// The same with separate x and y scales (the parallax shift is scaled by scale.x). A vertical
+/// scale of cos((1 - ξ)·e) about the anchor is the ξ-tilted billboard seen orthographically from
+/// elevation e.
+void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 scale, Vec2 offset);
+
+/// Draws one part of a character frame alone (its layers, shifted by its parallax), as
+/// rasterizeCharacter draws it. Returns the canvas rectangle it may have touched (clipped to the
+/// canvas; empty when the part draws nothing).
+PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale = {1.0, 1.0}, Vec2 offset = {});
 
 }  // namespace standee
