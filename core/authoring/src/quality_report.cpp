@@ -282,10 +282,12 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   struct PartTotals {
     std::vector<double> iouSum, centroidSum;
     std::vector<int> iouCount, centroidCount;
+    double noFadeSum = 0;
+    int noFadeCount = 0;
     explicit PartTotals(std::size_t n) : iouSum(n, 0), centroidSum(n, 0), iouCount(n, 0), centroidCount(n, 0) {}
   };
   auto addScore = [](QualityCurve& curve, PartTotals& totals, std::size_t k, const PartScore& score, double azimuth,
-                     const std::string& name, double& azimuthSum, int& azimuthCount) {
+                     const std::string& name, double& azimuthSum, int& azimuthCount, bool fade) {
     if (!score.counted) {
       ++curve.skippedPairs;
       return;
@@ -301,6 +303,12 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
       curve.maxCentroidError = score.centroidError;
       curve.maxCentroidPart = name;
       curve.maxCentroidAzimuth = azimuth;
+      curve.maxCentroidInFade = fade;
+    }
+    if (!fade) {
+      totals.noFadeSum += score.centroidError;
+      ++totals.noFadeCount;
+      curve.maxCentroidErrorNoFade = std::max(curve.maxCentroidErrorNoFade, score.centroidError);
     }
   };
   auto finishParts = [&report](QualityCurve& curve, const PartTotals& totals) {
@@ -324,6 +332,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     curve.partPairs = iouPairs;
     curve.meanPartIoU = iouPairs ? iou / iouPairs : 0.0;
     curve.meanCentroidError = curve.centroidPairs ? centroid / curve.centroidPairs : 0.0;
+    curve.meanCentroidErrorNoFade = totals.noFadeCount ? totals.noFadeSum / totals.noFadeCount : 0.0;
   };
   const double anchorY = project.anchor.y;
   parallel(specs.size(), [&](std::size_t m) {
@@ -344,7 +353,8 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
         return std::move(*arap);
       };
     }
-    CharacterInstance instance(spec.method == Method::CrossFade ? crossFade : *asset, factory);
+    const CharacterAsset& shownAsset = spec.method == Method::CrossFade ? crossFade : *asset;
+    CharacterInstance instance(shownAsset, factory);
     RigOptions options;
     options.parallax = spec.parallax;
     options.snap = spec.method == Method::Snap;
@@ -388,7 +398,10 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
                              0.f, 1.f));
             },
             [&](int x, int y) { return t.at(x, y) / 255.0; }, t.visibleFraction);
-        addScore(curve, totals, k, score, azimuths[i], report.partNames[k], azimuthSum, azimuthCount);
+        const TransitionKind kind =
+            state ? shownAsset.transition(state->part, state->from).kind : TransitionKind::Morph;
+        const bool fade = state && state->inZone && (kind == TransitionKind::FadeOut || kind == TransitionKind::FadeIn);
+        addScore(curve, totals, k, score, azimuths[i], report.partNames[k], azimuthSum, azimuthCount, fade);
         clearRect(partCanvas, drawn);
       }
       curve.partIoUByAzimuth.push_back(azimuthCount ? azimuthSum / azimuthCount : 1.0);
@@ -435,7 +448,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
       const TruthPartCoverage& t = truthParts[i][k];
       auto alpha = [&](int x, int y) { return t.at(x, y) / 255.0; };
       addScore(truthCurve, truthTotals, k, scorePart(t.rect, alpha, alpha, t.visibleFraction), azimuths[i],
-               report.partNames[k], azimuthSum, azimuthCount);
+               report.partNames[k], azimuthSum, azimuthCount, false);
     }
     truthCurve.partIoUByAzimuth.push_back(azimuthCount ? azimuthSum / azimuthCount : 1.0);
   }
@@ -589,6 +602,15 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
           versus(bdh->meanPartIoU, fade, fade->meanPartIoU, true, 4) + ".\n";
     md += "- mean centroid error: " + versus(bdh->meanCentroidError, snap, snap->meanCentroidError, false, 2) + "; " +
           versus(bdh->meanCentroidError, fade, fade->meanCentroidError, false, 2) + ".\n";
+    std::snprintf(line, sizeof line,
+                  "- outside fades (a part absent in one of the two views fades in place while the truth part keeps "
+                  "moving; a snap shows no part there): centroid error mean / max %.2f / %.2f px for bdh+parallax, "
+                  "%.2f / %.2f snap+parallax, %.2f / %.2f cross-fade+parallax; bdh+parallax's largest error overall "
+                  "is %s a fade.\n",
+                  bdh->meanCentroidErrorNoFade, bdh->maxCentroidErrorNoFade, snap->meanCentroidErrorNoFade,
+                  snap->maxCentroidErrorNoFade, fade->meanCentroidErrorNoFade, fade->maxCentroidErrorNoFade,
+                  bdh->maxCentroidInFade ? "in" : "not in");
+    md += line;
     md += "- max centroid error: " + versus(bdh->maxCentroidError, snap, snap->maxCentroidError, false, 2) + "; " +
           versus(bdh->maxCentroidError, fade, fade->maxCentroidError, false, 2) + ".\n";
     for (std::size_t e = 0; e < report.elevations.size() && e < bdh->elevationMeanIoU.size(); ++e) {

@@ -53,6 +53,9 @@ struct QualityCurve {
   std::string maxCentroidPart;
   double maxCentroidAzimuth = 0;
   int centroidPairs = 0;
+  bool maxCentroidInFade = false;  ///< The largest error is in a fade (the part absent in one view).
+  /// The same over the pairs outside fades (a fading part stays at its drawing; the truth moves on).
+  double meanCentroidErrorNoFade = 0, maxCentroidErrorNoFade = 0;
   /// Whole-character IoU per QualityParams::elevations entry (mean and min over that grid).
   std::vector<double> elevationMeanIoU, elevationMinIoU;
   /// The same mean without the vertical scale (the canvas drawn 1:1 at every elevation), as a
