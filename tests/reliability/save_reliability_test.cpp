@@ -297,6 +297,12 @@ struct Injection {
 };
 
 TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
+#if defined(__SANITIZE_ADDRESS__)
+  // strace injects into every write of the process, the sanitizer runtime's own included, which
+  // then aborts ("CHECK failed ... write_errno"): the save routine's failure paths are checked in
+  // the normal build, where nothing else writes.
+  GTEST_SKIP() << "not under AddressSanitizer: injected write errors abort the sanitizer runtime itself";
+#endif
   if (!straceWorks()) GTEST_SKIP() << "strace fault injection is not available here (scripts/deps.sh installs it)";
   const Versions& v = versions();
   const char* const traced = "write,fsync,close,rename,renameat,renameat2,link,linkat,unlink,unlinkat,openat";
