@@ -3,6 +3,8 @@
 // torn or mixed file matches neither.
 #pragma once
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "standee/runtime/limits.h"
@@ -33,6 +35,16 @@ inline Project largeProject(const Project& sample, int variant, int copies = 8, 
     last.pins.push_back(Pin{});
   }
   return project;
+}
+
+/// The whole file (empty if missing), read in one go: test::readText is too slow for MBs x 300.
+inline std::string readWholeFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return {};
+  std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return bytes;
 }
 
 }  // namespace standee::test

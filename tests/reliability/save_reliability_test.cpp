@@ -66,16 +66,6 @@ std::vector<std::string> listing(const std::filesystem::path& folder) {
   return names;
 }
 
-// The whole file (empty if missing), read in one go: test::readText is too slow for MBs x 300.
-std::string readBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return {};
-  std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
-  in.seekg(0);
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  return bytes;
-}
-
 // 0 for version A, 1 for version B, -1 for anything else (torn, mixed, missing).
 int whichVersion(const std::string& content) {
   if (content == versions().text[0]) return 0;
@@ -95,7 +85,7 @@ TEST(SaveReliability, TheVersionsAreLargeDistinctAndLoad) {
   auto loaded = loadProject(v.b());
   ASSERT_TRUE(loaded.ok());
   ASSERT_TRUE(saveProject(dir / kTarget, loaded->project).ok());
-  EXPECT_EQ(readBytes(dir / kTarget), v.text[1]);
+  EXPECT_EQ(test::readWholeFile(dir / kTarget), v.text[1]);
 }
 
 // Starts `save_torture loop` on `target`; returns its pid, the read end of its marker pipe in `fd`.
@@ -154,7 +144,7 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
   auto check = [&](int trial, double delay, std::vector<std::filesystem::path> files) {
     Checked result;
     result.delay = delay;
-    result.after = whichVersion(readBytes(files[0]));
+    result.after = whichVersion(test::readWholeFile(files[0]));
     if (result.after < 0) {
       result.problems.push_back("trial " + std::to_string(trial) + ": the file is neither version");
     }
@@ -164,7 +154,7 @@ TEST(SaveReliability, SigkillDuringSavesNeverLosesTheFile) {
     if (!loaded.ok()) result.problems.push_back("trial " + std::to_string(trial) + ": " + loaded.error().message());
     for (std::size_t i = 1; i < files.size(); ++i) {
       ++result.backups;
-      if (whichVersion(readBytes(files[i])) < 0) {
+      if (whichVersion(test::readWholeFile(files[i])) < 0) {
         result.problems.push_back("trial " + std::to_string(trial) + ": backup " + files[i].filename().string() +
                                   " is incomplete");
       }
@@ -316,7 +306,7 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
     const auto run = test::run(kStrace + " -qq -o " + test::quoted(traceDir / "trace") + " -e trace=openat " +
                                kTorture + " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
     ASSERT_EQ(run.exitCode, 0) << run.output;
-    std::istringstream trace(readBytes(traceDir / "trace"));
+    std::istringstream trace(test::readWholeFile(traceDir / "trace"));
     std::string line;
     for (int n = 1; std::getline(trace, line); ++n) {
       if (line.find(".tmp-") != std::string::npos) {
@@ -357,7 +347,7 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
     const auto run = test::run(kStrace + " -qq -o " + test::quoted(traceDir / "trace") + " -e trace=close,fsync " +
                                kTorture + " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
     ASSERT_EQ(run.exitCode, 0) << run.output;
-    std::istringstream trace(readBytes(traceDir / "trace"));
+    std::istringstream trace(test::readWholeFile(traceDir / "trace"));
     std::string line;
     int closes = 0;
     bool afterFsync = false;
@@ -390,12 +380,12 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
     }
     const std::vector<std::string> namesBefore = listing(dir.path());
     std::map<std::string, std::string> before;
-    for (const std::string& name : namesBefore) before[name] = readBytes(dir / name);
+    for (const std::string& name : namesBefore) before[name] = test::readWholeFile(dir / name);
 
     const auto run = test::run(kStrace + " -f -qq -o " + test::quoted(traceDir / "trace") + " -e trace=" + traced +
                                " -e inject=" + c.inject + " " + kTorture + " once " + test::quoted(target) + " " +
                                test::quoted(v.b()));
-    const std::string trace = readBytes(traceDir / "trace");
+    const std::string trace = test::readWholeFile(traceDir / "trace");
     ASSERT_NE(trace.find("(INJECTED)"), std::string::npos) << "the fault was not injected:\n" << run.output;
     ++injected;
 
@@ -407,13 +397,13 @@ TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
           << "the error must name the file: " << run.output;
       EXPECT_NE(run.output.find(c.step), std::string::npos) << "the error must name the step: " << run.output;
     }
-    const int now = whichVersion(readBytes(target));
+    const int now = whichVersion(test::readWholeFile(target));
     EXPECT_EQ(now, c.newVersionInPlace ? 1 : 0);
     EXPECT_TRUE(loadProject(target).ok());
     if (!c.newVersionInPlace) {
       // The old file and its backups are untouched, and no temporary file is left.
       EXPECT_EQ(listing(dir.path()), namesBefore);
-      for (const auto& [name, content] : before) EXPECT_EQ(readBytes(dir / name), content) << name;
+      for (const auto& [name, content] : before) EXPECT_EQ(test::readWholeFile(dir / name), content) << name;
     } else {
       for (const std::string& name : listing(dir.path())) {
         EXPECT_TRUE(name == kTarget || name.starts_with(kTarget + ".bak")) << "left behind: " << name;

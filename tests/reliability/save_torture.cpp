@@ -30,15 +30,6 @@ namespace {
 using standee::authoring::AtomicWriteOptions;
 using standee::authoring::kProjectBackups;
 
-std::string readAll(const char* path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return {};
-  std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
-  in.seekg(0);
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  return bytes;
-}
-
 int usage() {
   std::fputs("usage: save_torture make|measure|loop|once ... (see the source)\n", stderr);
   return 2;
@@ -60,7 +51,7 @@ int make(const char* sample, const char* a, const char* b) {
 }
 
 int measure(const char* target, const char* a, const char* b, int count) {
-  const std::string versions[2] = {readAll(a), readAll(b)};
+  const std::string versions[2] = {standee::test::readWholeFile(a), standee::test::readWholeFile(b)};
   std::vector<double> ms;
   for (int i = 0; i < count; ++i) {
     const auto start = std::chrono::steady_clock::now();
@@ -78,8 +69,8 @@ int measure(const char* target, const char* a, const char* b, int count) {
 }
 
 int loop(const char* target, const char* a, const char* b) {
-  const std::string versions[2] = {readAll(a), readAll(b)};
-  int next = readAll(target) == versions[0] ? 1 : 0;
+  const std::string versions[2] = {standee::test::readWholeFile(a), standee::test::readWholeFile(b)};
+  int next = standee::test::readWholeFile(target) == versions[0] ? 1 : 0;
   for (;;) {
     const char marker = static_cast<char>('A' + next);
     if (::write(STDOUT_FILENO, &marker, 1) != 1) return 1;
