@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <functional>
+#include <tuple>
 
 #include "editor_state.h"
 #include "key_presses.h"
@@ -47,6 +48,7 @@ struct Editor::Impl {
   BuildJob build;
   std::optional<authoring::AutoLambda> autoLambda;
   std::vector<Problem> loadProblems, buildProblems, otherProblems, problems;
+  std::tuple<const void*, const void*, bool, std::size_t, std::size_t, std::size_t> problemsKey{};
   EditorActions actions;
 
   // Dialogs.
@@ -87,6 +89,7 @@ struct Editor::Impl {
     autosavedVersion = document->history().version();
     builtIsStale = false;
     loadProblems.clear();
+    problemsKey = {};
     for (const Error& e : document->problems()) loadProblems.push_back({"load", e.message(), -1, std::nullopt});
     for (const Warning& w : document->warnings())
       loadProblems.push_back({"load", "warning: " + w.message(), -1, std::nullopt});
@@ -332,7 +335,13 @@ struct Editor::Impl {
     }
   }
 
+  /// Rebuilt only when one of its sources changed, not every frame.
   void collectProblems() {
+    const auto key = std::make_tuple(
+        static_cast<const void*>(document.get()), static_cast<const void*>(build.character()), build.running(),
+        std::hash<std::string>{}(build.problem()), loadProblems.size(), otherProblems.size());
+    if (key == problemsKey) return;
+    problemsKey = key;
     buildProblems.clear();
     if (document && !build.running() && !build.problem().empty() && build.problem() != "not built yet")
       buildProblems.push_back({"build", build.problem(), -1, std::nullopt});
