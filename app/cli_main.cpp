@@ -18,7 +18,8 @@
 #include "allocation_counter.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/auto_lambda.h"
-#include "standee/authoring/import_folder.h"
+#include "standee/authoring/edit_document.h"
+#include "standee/authoring/import_art.h"
 #include "standee/authoring/interpolation_report.h"
 #include "standee/authoring/mannequin.h"
 #include "standee/authoring/mesh_build.h"
@@ -26,6 +27,7 @@
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/authoring/quality_report.h"
+#include "standee/authoring/reimport.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
@@ -125,17 +127,81 @@ int runValidate(const Args& args) {
 
 int runImport(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o"}, parsed) || parsed.positional.size() != 1 || !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli import DIR -o PROJECT.json\n");
+  const char* usage =
+      "usage: standee-cli import SOURCE (-o NEW.json | --into PROJECT.json) [--names PATTERN] [--grid COLUMNS]\n"
+      "                          [--dry-run]\n";
+  if (!parseArgs(args, {"-o", "--into", "--names", "--grid"}, parsed, {"--dry-run"}) || parsed.positional.size() != 1 ||
+      (!parsed.option("-o") == !parsed.option("--into"))) {
+    std::fputs(usage, stderr);
     return 2;
   }
-  auto imported = standee::authoring::importFolder(parsed.positional[0], *parsed.option("-o"));
+  standee::authoring::ImportOptions options;
+  if (const auto* pattern = parsed.option("--names")) {
+    if (auto ok = standee::authoring::checkNamePattern(*pattern); !ok) {
+      printDiagnostic("", ok.error());
+      return 2;
+    }
+    options.namePattern = *pattern;
+  }
+  if (const auto* grid = parsed.option("--grid")) {
+    char* end = nullptr;
+    const long columns = std::strtol(grid->c_str(), &end, 10);
+    if (end == grid->c_str() || *end != 0 || columns < 1 || columns > 4096) {
+      std::fprintf(stderr, "standee-cli: --grid needs a number of columns (1-4096), not '%s'\n", grid->c_str());
+      return 2;
+    }
+    options.gridColumns = static_cast<int>(columns);
+  }
+  const std::filesystem::path source = parsed.positional[0];
+  auto art = standee::authoring::readArt(source, options);
+  if (!art) {
+    printDiagnostic("", art.error());
+    return 1;
+  }
+  for (const auto& w : art->warnings) printDiagnostic("warning: ", w);
+  std::printf("%s: %s, %zu parts, %d drawings, %d joint masks%s%s\n", source.c_str(),
+              std::string(standee::authoring::artFormatName(art->format)).c_str(), art->stack.parts.size(),
+              art->drawingsFound(), art->masksFound, art->patternUsed.empty() ? "" : ", names ",
+              art->patternUsed.c_str());
+  if (const auto* into = parsed.option("--into")) {
+    auto document = standee::authoring::EditDocument::load(*into);
+    if (!document) {
+      printDiagnostic("", document.error());
+      return 1;
+    }
+    auto plan = standee::authoring::planReimport(*document, *art);
+    if (!plan) {
+      printDiagnostic("", plan.error());
+      return 1;
+    }
+    for (const auto& w : plan->warnings) printDiagnostic("warning: ", w);
+    std::printf("re-import into %s: %s\n", into->c_str(), plan->summary().c_str());
+    if (parsed.flag("--dry-run")) return 0;
+    if (standee::Status applied = standee::authoring::applyReimport(*document, std::move(*plan)); !applied) {
+      printDiagnostic("", applied.error());
+      return 1;
+    }
+    if (standee::Status saved = document->save(); !saved) {
+      printDiagnostic("", saved.error());
+      return 1;
+    }
+    std::printf("saved %s\n", into->c_str());
+    return 0;
+  }
+  if (parsed.flag("--dry-run")) return 0;
+  const std::filesystem::path target = *parsed.option("-o");
+  std::error_code ec;
+  if (std::filesystem::exists(target, ec)) {
+    std::fprintf(stderr, "%s: already exists; to update its art keeping masks and settings use --into\n",
+                 target.c_str());
+    return 1;
+  }
+  auto imported = standee::authoring::importArt(source, target, options);
   if (!imported) {
     printDiagnostic("", imported.error());
     return 1;
   }
-  for (const auto& w : imported->warnings) printDiagnostic("warning: ", w);
-  std::printf("imported %zu parts into %s\n", imported->project.parts.size(), parsed.option("-o")->c_str());
+  std::printf("imported %zu parts into %s\n", imported->project.parts.size(), target.c_str());
   return 0;
 }
 
@@ -1211,11 +1277,19 @@ const std::vector<Command>& commands() {
        "\"FILE: where: what\" and exits 1 if there is any error, 0 otherwise. Warnings (unknown\n"
        "fields, empty joint masks) do not fail validation.",
        runValidate},
-      {"import", "import DIR -o PROJECT.json",
-       "Imports the folder layout DIR/<part>/<view>.png (full-canvas layers sharing one canvas\n"
-       "size) with optional joint masks DIR/<part>/<view>.joint-<neighbour>.png. Each layer is\n"
-       "trimmed and written to drawings/<part>/ beside PROJECT.json; a view without a drawing is\n"
-       "marked absent. Never overwrites an input file.",
+      {"import", "import SOURCE (-o NEW.json | --into PROJECT.json) [--names PATTERN] [--grid COLUMNS] [--dry-run]",
+       "Imports a character's art (formats and naming: docs/import.md). SOURCE is one of:\n"
+       "  DIR/<part>/<view>.png      full-canvas layers, optional <view>.joint-<neighbour>.png masks\n"
+       "  SHEET.png or DIR/*.png     grid sprite sheets, one per part (rows = the 8 views, columns =\n"
+       "                             frames; --grid COLUMNS, default square cells)\n"
+       "  ATLAS.json                 TexturePacker / Aseprite atlas (frames array or object, trimmed\n"
+       "                             and rotated frames); frame names say part and view\n"
+       "  FILE.ora                   OpenRaster (Krita, GIMP, MyPaint): layer paths say part and view\n"
+       "--names PATTERN maps names with {part} {view} {frame} {*} (default: tries \"{part}/{view}\" and\n"
+       "the usual separators). -o writes a new project (drawings trimmed into drawings/<part>/ beside\n"
+       "it; missing views marked absent). --into updates an existing project's art and keeps its\n"
+       "masks, pins, lambda, draw order and settings (masks and pins move with a drawing's trim).\n"
+       "--dry-run prints what would be imported and writes nothing. Never overwrites an input.",
        runImport},
       {"mannequin", "mannequin -o DIR",
        "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"

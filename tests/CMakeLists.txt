@@ -37,6 +37,7 @@ standee_add_test(authoring_test LABEL core
     core/authoring/auto_lambda_test.cpp
     core/authoring/contours_test.cpp
     core/authoring/edit_document_test.cpp
+    core/authoring/import_art_test.cpp
     core/authoring/import_folder_test.cpp
     core/authoring/mannequin_test.cpp
     core/authoring/project_files_test.cpp

@@ -10,7 +10,8 @@ add_library(standee_authoring STATIC
   src/history.cpp
   src/bdh_build.cpp
   src/cauchy.cpp
-  src/import_folder.cpp
+  src/import_art.cpp
+  src/import_ora.cpp
   src/interpolation_report.cpp
   src/layers.cpp
   src/mesh_build.cpp
@@ -19,7 +20,9 @@ add_library(standee_authoring STATIC
   src/project_build.cpp
   src/project_files.cpp
   src/quality_report.cpp
-  src/transition_build.cpp)
+  src/reimport.cpp
+  src/transition_build.cpp
+  src/zip_archive.cpp)
 target_include_directories(standee_authoring PUBLIC include)
 find_package(Threads REQUIRED)
 target_link_libraries(standee_authoring PUBLIC standee_runtime PRIVATE standee_options CGAL::CGAL Threads::Threads)

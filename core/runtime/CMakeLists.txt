@@ -4,6 +4,7 @@ add_library(standee_runtime STATIC
   src/atlas.cpp
   src/c_api.cpp
   src/character.cpp
+  src/deflate.cpp
   src/expected.cpp
   src/file_io.cpp
   src/frame.cpp

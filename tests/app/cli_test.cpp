@@ -140,6 +140,45 @@ TEST(Cli, ImportWritesAProjectThatValidates) {
   EXPECT_EQ(test::readText(dir / "art" / "blob" / "front.png"), input);
 }
 
+TEST(Cli, ImportIntoAnExistingProjectUpdatesItsArtAndDryRunWritesNothing) {
+  test::TempDir dir;
+  auto writeArt = [&](int shift) {
+    for (View view : kAllViews) {
+      Image layer(40, 60);
+      for (int y = 10; y < 50; ++y)
+        for (int x = 5 + shift; x < 25; ++x) {
+          layer.pixel(x, y)[0] = static_cast<std::uint8_t>(100 + shift);
+          layer.pixel(x, y)[3] = 255;
+        }
+      std::filesystem::create_directories(dir / "art" / "blob");
+      ASSERT_TRUE(
+          authoring::writeFileAtomic(dir / "art" / "blob" / (std::string(viewName(view)) + ".png"), encodePng(layer))
+              .ok());
+    }
+  };
+  writeArt(0);
+  const auto project = dir / "out" / "blob.json";
+  ASSERT_EQ(cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(project)).exitCode, 0);
+  // -o never replaces a project: it points to --into.
+  const auto again = cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(project));
+  EXPECT_EQ(again.exitCode, 1);
+  EXPECT_TRUE(contains(again.output, "--into")) << again.output;
+  writeArt(3);
+  const std::string before = test::readText(project);
+  const auto dry = cli("import " + test::quoted(dir / "art") + " --into " + test::quoted(project) + " --dry-run");
+  ASSERT_EQ(dry.exitCode, 0) << dry.output;
+  EXPECT_TRUE(contains(dry.output, "8 drawings updated")) << dry.output;
+  EXPECT_EQ(test::readText(project), before);
+  const auto into = cli("import " + test::quoted(dir / "art") + " --into " + test::quoted(project));
+  ASSERT_EQ(into.exitCode, 0) << into.output;
+  EXPECT_NE(test::readText(project), before);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "blob.json.bak1"));  // the old version is a backup
+  EXPECT_EQ(cli("validate " + test::quoted(project)).exitCode, 0);
+  // Bad options are usage errors.
+  EXPECT_EQ(cli("import " + test::quoted(dir / "art") + " -o x.json --names {part}").exitCode, 2);
+  EXPECT_EQ(cli("import " + test::quoted(dir / "art") + " -o x.json --grid zero").exitCode, 2);
+}
+
 TEST(Cli, MeshWritesAnObjAndAReport) {
   test::TempDir dir;
   const auto drawing = test::mannequinProject().parent_path() / "drawings" / "torso" / "front.png";

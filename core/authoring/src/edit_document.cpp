@@ -137,6 +137,13 @@ void EditDocument::setMask(std::size_t part, View view, int slotIndex, std::opti
   files.maskRevision[static_cast<std::size_t>(slotIndex)] = nextRevision();
 }
 
+void EditDocument::setDrawing(std::size_t part, View view, std::optional<Image> drawing) {
+  PartViewImages& files = images_[slot(part, view)];
+  files.drawing = std::move(drawing);
+  files.error.clear();
+  files.drawingRevision = nextRevision();
+}
+
 Status EditDocument::save() {
   if (path_.empty()) return Error{"", "save", "the project has no file yet: use Save As"};
   return writeTo(path_, false);

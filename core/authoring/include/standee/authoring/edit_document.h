@@ -21,6 +21,7 @@ struct PartViewImages {
   std::optional<Image> drawing;                    ///< nullopt: absent, or failed (see error).
   std::array<std::optional<Image>, 2> jointMasks;  ///< [0] toward k-1, [1] toward k+1; nullopt: not painted.
   std::array<std::uint64_t, 2> maskRevision{};     ///< Bumped on every change (textures, saving).
+  std::uint64_t drawingRevision = 0;               ///< Bumped when a re-import replaces the drawing.
   std::string error;                               ///< Why a file of this part-view failed to load.
 };
 
@@ -77,6 +78,10 @@ class EditDocument {
   /// Replaces a mask (nullopt removes it); bumps its revision.
   void setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask);
   PartViewImages& mutableImages(std::size_t part, View view) { return images_[slot(part, view)]; }
+  /// Replaces a drawing (its file is already on disk, named by the project); bumps its revision.
+  void setDrawing(std::size_t part, View view, std::optional<Image> drawing);
+  /// Fits the image slots to the project's parts after a command added or removed parts at the end.
+  void syncImageSlots() { resizeImages(); }
 
  private:
   static std::size_t slot(std::size_t part, View view) {

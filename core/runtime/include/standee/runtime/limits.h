@@ -34,4 +34,16 @@ inline constexpr std::uint64_t kMaxTransitionArrayElements = 8ull << 20;
 inline constexpr int kMaxAtlasPages = kMaxParts * 8;
 inline constexpr std::uint64_t kMaxAtlasDecodedBytes = 1ull << 30;
 
+/// Archives (OpenRaster files are zips): file size, entries, and each entry decoded (an entry is
+/// an image file or stack.xml, so the image file limit applies). Checked from the central
+/// directory before anything is decompressed.
+inline constexpr std::uint64_t kMaxArchiveFileBytes = 512ull << 20;
+inline constexpr int kMaxArchiveEntries = 4096;
+inline constexpr std::uint64_t kMaxArchiveEntryBytes = kMaxImageFileBytes;
+/// Sprite sheets and atlases: frames described by one atlas JSON.
+inline constexpr int kMaxAtlasFrames = 65536;
+/// Layers in one OpenRaster stack, and its nesting depth.
+inline constexpr int kMaxStackLayers = 4096;
+inline constexpr int kMaxStackDepth = 32;
+
 }  // namespace standee::limits
