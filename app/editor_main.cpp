@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -17,14 +18,16 @@ void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
                "               [--frames N] [--screenshot OUT.png] [--wait-build] [--bench-frames N]\n"
-               "               [--autosave-seconds S]\n\n"
+               "               [--autosave-seconds S] [--import ART]\n\n"
                "Opens the Standee editor. The project is built in the background (transitions for the\n"
                "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
                "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
                "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
                "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
                "frame time and the time from launch to the first frame. --autosave-seconds sets how often\n"
-               "unsaved work goes to the recovery file (default 60).\n");
+               "unsaved work goes to the recovery file (default 60). --import ART opens the import dialog\n"
+               "on ART (a layer folder, sprite sheet, atlas .json or OpenRaster .ora), as dropping it on the\n"
+               "window does.\n");
 }
 
 }  // namespace
@@ -68,6 +71,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "standee: --autosave-seconds needs a positive number\n");
         return 2;
       }
+    } else if (arg == "--import") {
+      options.importArt = std::filesystem::path(value());
     } else if (arg == "--select") {
       const std::string selection = value();
       const auto slash = selection.find('/');

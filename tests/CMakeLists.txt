@@ -76,7 +76,7 @@ if(STANDEE_BUILD_GUI)
   # Runs the real programs in a virtual X server (xvfb-run); the test binary needs no display.
   standee_add_test(gui_test LABEL gui SOURCES gui/gui_test.cpp LIBS standee_runtime)
   # Real input events (xdotool) into the real editor on its own Xvfb screen.
-  standee_add_test(editor_e2e_test LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_runtime
+  standee_add_test(editor_e2e_test LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_authoring
     PROPERTIES RUN_SERIAL TRUE)  # timing-sensitive: never beside another test
   add_dependencies(editor_e2e_test standee)
   add_dependencies(gui_test standee standee-viewer standee-cli)

@@ -20,6 +20,8 @@ target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL
 add_library(standee_ui STATIC
   src/build_job.cpp
   src/editor.cpp
+  src/file_browser.cpp
+  src/import_dialog.cpp
   src/key_presses.cpp
   src/recent_files.cpp
   src/textures.cpp

@@ -15,7 +15,10 @@
 #include <thread>
 
 #include "screenshot_checks.h"
+#include "standee/authoring/zip_archive.h"
+#include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
+#include "standee/runtime/project_json.h"
 #include "test_support.h"
 
 namespace standee {
@@ -327,6 +330,113 @@ TEST(EditorEndToEnd, AfterACrashTheAutosaveIsOfferedAndRestored) {
   EXPECT_FALSE(std::filesystem::exists(recovery)) << "saving removes the recovery file";
   session.key("ctrl+q");
   EXPECT_EQ(session.waitForExit(5000), 0);
+}
+
+// An OpenRaster file of three mannequin parts as Krita lays one out: a group per part, a layer
+// per view at its canvas offset. `headDrop` moves the head down that many pixels in every view.
+void writeMannequinOra(const std::filesystem::path& file, int headDrop) {
+  auto mannequin = loadProject(test::mannequinProject());
+  ASSERT_TRUE(mannequin.ok());
+  const auto folder = test::mannequinProject().parent_path();
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> files = {
+      {"mimetype", {'i', 'm', 'a', 'g', 'e', '/', 'o', 'p', 'e', 'n', 'r', 'a', 's', 't', 'e', 'r'}}};
+  std::string stack = "<?xml version=\"1.0\"?><image w=\"" + std::to_string(mannequin->project.canvasWidth) +
+                      "\" h=\"" + std::to_string(mannequin->project.canvasHeight) + "\"><stack>";
+  for (const char* name : {"head", "torso", "pelvis"}) {
+    const Part* part = mannequin->project.findPart(name);
+    ASSERT_NE(part, nullptr);
+    stack += "<stack name=\"" + std::string(name) + "\">";
+    for (View v : kAllViews) {
+      const PartView& pv = part->view(v);
+      if (pv.absent) continue;
+      const std::string src = "data/" + std::string(name) + "-" + std::string(viewName(v)) + ".png";
+      auto bytes = readFileBytes(folder / pv.drawing, 1 << 24);
+      ASSERT_TRUE(bytes.ok());
+      files.emplace_back(src, *bytes);
+      const int drop = std::string(name) == "head" ? headDrop : 0;
+      stack += "<layer name=\"" + std::string(viewName(v)) + "\" src=\"" + src + "\" x=\"" +
+               std::to_string(static_cast<int>(pv.placement.x)) + "\" y=\"" +
+               std::to_string(static_cast<int>(pv.placement.y) + drop) + "\"/>";
+    }
+    stack += "</stack>";
+  }
+  stack += "</stack></image>";
+  files.emplace_back("stack.xml", std::vector<std::uint8_t>(stack.begin(), stack.end()));
+  const auto zip = authoring::writeStoredZip(files);
+  std::filesystem::create_directories(file.parent_path());
+  test::writeText(file, std::string(zip.begin(), zip.end()));
+}
+
+long long differingPixels(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height) return -1;
+  long long n = 0;
+  for (std::size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+    n += std::abs(a.rgba[i] - b.rgba[i]) + std::abs(a.rgba[i + 1] - b.rgba[i + 1]) +
+             std::abs(a.rgba[i + 2] - b.rgba[i + 2]) >
+         30;
+  return n;
+}
+
+double headFrontY(const std::filesystem::path& project) {
+  auto loaded = loadProject(project);
+  if (!loaded.ok()) return -1;
+  const Part* head = loaded->project.findPart("head");
+  return head ? head->view(View::Front).placement.y : -1;
+}
+
+TEST(EditorEndToEnd, ImportAnOpenRasterFileThenReimportChangedArtAsOneUndoStep) {
+  test::TempDir home;
+  const auto art = home / "art" / "figure.ora";
+  const auto changed = home / "art" / "figure-v2.ora";
+  writeMannequinOra(art, 0);
+  writeMannequinOra(changed, 6);
+  const auto project = home / "art" / "figure.json";  // the dialog's default: beside the art
+  auto mannequin = loadProject(test::mannequinProject());
+  ASSERT_TRUE(mannequin.ok());
+  const double originalY = mannequin->project.findPart("head")->view(View::Front).placement.y;
+
+  Session session(home);
+  session.startEditor("--import " + art.string());  // as when the file is dropped on the window
+  sleepMs(1500);                                    // the preview reads the art after a pause
+  const Image preview = session.screenshot("import-preview");
+  EXPECT_FALSE(std::filesystem::exists(project)) << "the preview must not write anything";
+  session.key("Return");
+  ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(project); }, 10000)) << "import wrote no project";
+  auto imported = loadProject(project);
+  ASSERT_TRUE(imported.ok()) << imported.error().message();
+  EXPECT_EQ(imported->project.parts.size(), 3u);
+  EXPECT_EQ(headFrontY(project), originalY);
+  sleepMs(1500);  // the editor opens the new project and builds it
+  const Image opened = session.screenshot("import-opened");
+
+  // Re-import the changed art into the open project, then undo it.
+  session.key("ctrl+shift+i");
+  session.key("ctrl+a");
+  session.type(changed.string());
+  sleepMs(1500);
+  session.screenshot("reimport-preview");
+  session.key("Return");
+  sleepMs(800);
+  session.screenshot("reimported");
+  session.key("Return");  // dismiss the summary
+  session.key("ctrl+s");
+  ASSERT_TRUE(waitFor([&] { return headFrontY(project) == originalY + 6; }, 8000))
+      << "saved head y " << headFrontY(project) << ", expected " << originalY + 6;
+  session.key("ctrl+z");
+  session.key("ctrl+s");
+  EXPECT_TRUE(waitFor([&] { return headFrontY(project) == originalY; }, 8000))
+      << "after undo and save the head is at y " << headFrontY(project);
+  // The previous drawing files are still there (re-import writes new, content-named files).
+  auto after = loadProject(project);
+  ASSERT_TRUE(after.ok());
+  for (const Part& part : after->project.parts)
+    for (const PartView& pv : part.views)
+      if (!pv.absent) {
+        EXPECT_TRUE(std::filesystem::exists(project.parent_path() / pv.drawing)) << pv.drawing;
+      }
+  // The dialog was on screen, then the imported character stands in the preview.
+  EXPECT_GT(differingPixels(preview, opened), 10000);
+  EXPECT_GT(countPixels(opened, kPreview, torsoTeal), 200);
 }
 
 }  // namespace

@@ -10,12 +10,15 @@
 #include <tuple>
 
 #include "editor_state.h"
+#include "file_browser.h"
+#include "import_dialog.h"
 #include "key_presses.h"
 #include "recent_files.h"
 #include "standee/authoring/atomic_file.h"
-#include "standee/authoring/import_folder.h"
+#include "standee/authoring/import_art.h"
 #include "standee/authoring/mesh_build.h"
 #include "standee/authoring/package_export.h"
+#include "standee/authoring/reimport.h"
 #include "standee/render/gl.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/runtime/file_io.h"
@@ -25,7 +28,7 @@
 namespace standee::ui {
 namespace {
 
-enum class PathDialog { None, Open, SaveAs, Export, Import };
+enum class PathDialog { None, Open, SaveAs, Export };
 
 /// What to do once the artist has answered "save changes?".
 enum class Pending { None, Quit, New, Open, Import };
@@ -55,8 +58,8 @@ struct Editor::Impl {
   PathDialog pathDialog = PathDialog::None;
   bool openPathPopup = false;
   char pathBuffer[1024] = {};
-  char importTarget[1024] = {};  // the project file an import writes
-  std::filesystem::path pendingImportTarget;
+  ImportDialog importDialog;
+  ImportDialog::Choice pendingImport;
   std::string message;  // shown in a modal until dismissed
   std::string messageTitle;
   Pending pending = Pending::None;
@@ -111,17 +114,61 @@ struct Editor::Impl {
     return Done{};
   }
 
-  /// Imports the folder layout (DIR/<part>/<view>.png) into a new project and opens it.
-  void importNow(const std::filesystem::path& folder, const std::filesystem::path& target) {
-    auto imported = authoring::importFolder(folder, target);
+  /// Imports art (any source import_art.h reads) into a new project and opens it.
+  void importNow(const ImportDialog::Choice& choice) {
+    std::error_code ec;
+    if (std::filesystem::exists(choice.target, ec)) {
+      showMessage("Cannot import", displayPath(choice.target) +
+                                       " already exists: choose another project file, or open it and re-import "
+                                       "(File > Re-import Art) to update its drawings");
+      return;
+    }
+    auto imported = authoring::importArt(choice.source, choice.target, choice.options);
     if (!imported) {
       showMessage("Cannot import", imported.error().message());
       return;
     }
-    if (openNow(target)) {
+    if (openNow(choice.target)) {
       for (const Warning& w : imported->warnings)
         otherProblems.push_back({"import", "warning: " + w.message(), -1, std::nullopt});
     }
+  }
+
+  /// Replaces the open project's drawings with the art's, keeping the artist's work: one undo step.
+  void reimportNow(const ImportDialog::Choice& choice) {
+    if (!document) return;
+    auto art = authoring::readArt(choice.source, choice.options);
+    if (!art) {
+      showMessage("Cannot re-import", art.error().message());
+      return;
+    }
+    auto plan = authoring::planReimport(*document, *art);
+    if (!plan) {
+      showMessage("Cannot re-import", plan.error().message());
+      return;
+    }
+    const std::string summary = plan->summary();
+    std::vector<Warning> warnings = art->warnings;
+    warnings.insert(warnings.end(), plan->warnings.begin(), plan->warnings.end());
+    if (Status applied = authoring::applyReimport(*document, std::move(*plan)); !applied) {
+      showMessage("Cannot re-import", applied.error().message());
+      return;
+    }
+    for (const Warning& w : warnings) otherProblems.push_back({"import", "warning: " + w.message(), -1, std::nullopt});
+    showMessage("Re-imported", summary + ". Undo (Ctrl+Z) brings the previous art back.");
+  }
+
+  /// A dropped or chosen path: a project opens, art goes to the import dialog.
+  void openOrImport(const std::filesystem::path& path) {
+    std::error_code ec;
+    const bool project = std::filesystem::is_regular_file(path, ec) && path.extension() == ".json" &&
+                         !authoring::detectArtFormat(path).ok();
+    if (project) {
+      guarded(Pending::Open, path);
+      return;
+    }
+    // A .json that reads as an atlas, or any other art: preview it first.
+    importDialog.open(path, document.get(), document && !document->path().empty());
   }
 
   void newNow() {
@@ -153,7 +200,7 @@ struct Editor::Impl {
         (void)openNow(path);
         break;
       case Pending::Import:
-        importNow(path, pendingImportTarget);
+        importNow(pendingImport);
         break;
       case Pending::None:
         break;
@@ -234,9 +281,6 @@ struct Editor::Impl {
   void askPath(PathDialog kind) {
     pathDialog = kind;
     openPathPopup = true;
-    if (kind == PathDialog::Import && importTarget[0] == 0)
-      std::snprintf(importTarget, sizeof importTarget, "%s",
-                    (std::filesystem::current_path() / "character.json").c_str());
     if (kind == PathDialog::Export && document && !document->path().empty()) {
       auto target = document->path();
       target.replace_extension(".stdpkg");
@@ -371,11 +415,16 @@ struct Editor::Impl {
     if (ImGui::BeginMenu("File")) {
       if (ImGui::MenuItem("New", "Ctrl+N")) actions.newProject();
       if (ImGui::MenuItem("Open...", "Ctrl+O")) actions.open();
-      if (ImGui::MenuItem("Import Folder...", "Ctrl+I")) askPath(PathDialog::Import);
+      if (ImGui::MenuItem("Import Art...", "Ctrl+I")) importDialog.open({}, document.get(), false);
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
-            "A folder of full-canvas layers DIR/<part>/<view>.png (+ .joint-<view>.png masks);\n"
-            "you can also drop a folder or a project file onto the window");
+            "A new project from a layer folder DIR/<part>/<view>.png, sprite sheets, a JSON atlas\n"
+            "(TexturePacker, Aseprite) or an OpenRaster file (Krita, GIMP, MyPaint);\n"
+            "you can also drop art or a project file onto the window");
+      if (ImGui::MenuItem("Re-import Art...", "Ctrl+Shift+I", false, document && !document->path().empty()))
+        importDialog.open({}, document.get(), true);
+      if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Update the drawings from changed art, keeping masks, pins, lambda and settings");
       if (ImGui::BeginMenu("Open Recent")) {
         const auto recent = loadRecentFiles();
         if (recent.empty()) ImGui::TextDisabled("(none)");
@@ -420,6 +469,14 @@ struct Editor::Impl {
   }
 
   void drawDialogs() {
+    if (auto choice = importDialog.draw(document.get(), glfwGetTime())) {
+      if (choice->mode == ImportDialog::Mode::Reimport) {
+        reimportNow(*choice);
+      } else {
+        pendingImport = *choice;
+        guarded(Pending::Import, choice->source);
+      }
+    }
     if (openPathPopup) {
       ImGui::OpenPopup("Choose file");
       openPathPopup = false;
@@ -427,49 +484,25 @@ struct Editor::Impl {
     if (ImGui::BeginPopupModal("Choose file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       const char* prompt = pathDialog == PathDialog::Open     ? "Open project (.json):"
                            : pathDialog == PathDialog::SaveAs ? "Save the project as (.json; drawings are copied):"
-                           : pathDialog == PathDialog::Import ? "Import the folder (DIR/<part>/<view>.png):"
                                                               : "Export the character package to (.stdpkg):";
       ImGui::TextUnformatted(prompt);
       ImGui::SetNextItemWidth(560);
       if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
       const bool entered =
           ImGui::InputText("##path", pathBuffer, sizeof pathBuffer, ImGuiInputTextFlags_EnterReturnsTrue);
-      if (pathDialog == PathDialog::Import) {
-        ImGui::TextUnformatted("into the new project file (drawings are written beside it):");
-        ImGui::SetNextItemWidth(560);
-        ImGui::InputText("##target", importTarget, sizeof importTarget);
-        // What the import will find, before anything is written.
-        std::error_code ec;
-        int parts = 0, drawings = 0;
-        for (const auto& entry : std::filesystem::directory_iterator(pathBuffer, ec)) {
-          if (!entry.is_directory()) continue;
-          ++parts;
-          for (View v : kAllViews)
-            drawings += std::filesystem::exists(entry.path() / (std::string(viewName(v)) + ".png"));
-        }
-        if (ec)
-          ImGui::TextDisabled("(not a folder yet)");
-        else
-          ImGui::TextDisabled("%d part folder(s), %d of %d views drawn; missing views are marked absent", parts,
-                              drawings, parts * kViewCount);
-      }
-      const char* verb = pathDialog == PathDialog::Open     ? "Open"
-                         : pathDialog == PathDialog::SaveAs ? "Save"
-                         : pathDialog == PathDialog::Import ? "Import"
-                                                            : "Export";
-      if (ImGui::Button(verb) || entered) {
+      const std::vector<std::string> extensions =
+          pathDialog == PathDialog::Export ? std::vector<std::string>{".stdpkg"} : std::vector<std::string>{".json"};
+      const bool picked = drawFileBrowser("##files", pathBuffer, sizeof pathBuffer, extensions, false, 180).picked;
+      const char* verb = pathDialog == PathDialog::Open ? "Open" : pathDialog == PathDialog::SaveAs ? "Save" : "Export";
+      if (ImGui::Button(verb) || entered || picked) {
         ImGui::CloseCurrentPopup();
         const std::filesystem::path path = pathBuffer;
         if (pathDialog == PathDialog::Open) guarded(Pending::Open, path);
         if (pathDialog == PathDialog::SaveAs) saveTo(path);
         if (pathDialog == PathDialog::Export) exportTo(path);
-        if (pathDialog == PathDialog::Import) {
-          pendingImportTarget = importTarget;
-          guarded(Pending::Import, path);
-        }
       }
       ImGui::SameLine();
-      if (ImGui::Button("Cancel") || keys::pressedAny(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
+      if (ImGui::Button("Cancel") || keys::take(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
       ImGui::EndPopup();
     }
 
@@ -528,7 +561,7 @@ struct Editor::Impl {
       ImGui::TextUnformatted(messageTitle.c_str());
       ImGui::Separator();
       ImGui::TextUnformatted(message.c_str());
-      if (ImGui::Button("OK") || keys::pressedAny(GLFW_KEY_ENTER)) {
+      if (ImGui::Button("OK") || keys::take(GLFW_KEY_ENTER)) {
         message.clear();
         ImGui::CloseCurrentPopup();
       }
@@ -542,7 +575,8 @@ struct Editor::Impl {
         ImGui::Separator();
         const char* rows[][2] = {{"Ctrl+N", "new project"},
                                  {"Ctrl+O", "open a project"},
-                                 {"Ctrl+I", "import a folder of layers (or drop it on the window)"},
+                                 {"Ctrl+I", "import art: layer folder, sprite sheets, atlas, .ora (or drop it)"},
+                                 {"Ctrl+Shift+I", "re-import changed art, keeping masks, pins and settings"},
                                  {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
                                  {"Ctrl+E", "export the character package"},
                                  {"Ctrl+Z", "undo"},
@@ -581,7 +615,9 @@ struct Editor::Impl {
     using keys::pressed;
     if (pressed(GLFW_KEY_N, true)) actions.newProject();
     if (pressed(GLFW_KEY_O, true)) actions.open();
-    if (pressed(GLFW_KEY_I, true)) askPath(PathDialog::Import);
+    if (pressed(GLFW_KEY_I, true)) importDialog.open({}, document.get(), false);
+    if (pressed(GLFW_KEY_I, true, true) && document && !document->path().empty())
+      importDialog.open({}, document.get(), true);
     if (pressed(GLFW_KEY_S, true)) actions.save();
     if (pressed(GLFW_KEY_S, true, true)) actions.saveAs();
     if (pressed(GLFW_KEY_E, true)) actions.exportPackage();
@@ -651,21 +687,11 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   ImGui::GetStyle().WindowRounding = 0;
   ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
   keys::install(window.handle());
-  // Drag and drop: a project file opens, a folder is offered for import.
+  // Drag and drop: a project file opens; art (a folder, sheet, atlas or .ora) is previewed for import.
   glfwSetWindowUserPointer(window.handle(), &impl);
   glfwSetDropCallback(window.handle(), [](GLFWwindow* w, int count, const char** paths) {
     if (count < 1) return;
-    auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
-    const std::filesystem::path dropped = paths[0];
-    if (std::filesystem::is_directory(dropped)) {
-      std::snprintf(self->pathBuffer, sizeof self->pathBuffer, "%s", dropped.c_str());
-      std::snprintf(self->importTarget, sizeof self->importTarget, "%s",
-                    (dropped.parent_path() / (dropped.filename().string() + ".json")).c_str());
-      self->pathDialog = PathDialog::Import;
-      self->openPathPopup = true;
-    } else {
-      self->guarded(Pending::Open, dropped);
-    }
+    static_cast<Impl*>(glfwGetWindowUserPointer(w))->openOrImport(paths[0]);
   });
   ImGui_ImplOpenGL3_Init("#version 330");
 
@@ -681,6 +707,7 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
       if (options.waitForBuild) impl.build.wait();
     }
   }
+  if (options.importArt) impl.openOrImport(*options.importArt);
   impl.lastTime = impl.lastAutosave = glfwGetTime();
   return editor;
 }

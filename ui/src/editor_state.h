@@ -50,10 +50,11 @@ struct DocumentTextures {
   std::vector<std::array<render::Texture, 2>> masks;
   std::vector<std::array<std::uint64_t, 2>> maskRevisions;
   std::vector<std::array<int, 2>> drawingSizes;
+  std::vector<std::uint64_t> drawingRevisions;
   const authoring::EditDocument* uploadedFor = nullptr;
 
   /// Uploads what is new or changed since the last call (everything for another document).
-  /// Returns whether a mask changed.
+  /// Returns whether an image (a mask, or a drawing replaced by a re-import) changed.
   bool sync(const authoring::EditDocument& document);
   void clear() { *this = {}; }
 };

@@ -44,6 +44,13 @@ bool pressedAny(int key) {
   return false;
 }
 
+bool take(int key) {
+  auto& presses = queue();
+  const auto before = presses.size();
+  std::erase_if(presses, [&](const Press& p) { return p.key == key; });
+  return presses.size() != before;
+}
+
 void endFrame() { queue().clear(); }
 
 }  // namespace standee::ui::keys

@@ -14,6 +14,9 @@ void install(GLFWwindow* window);
 bool pressed(int key, bool ctrl = false, bool shift = false);
 /// Pressed with any modifiers.
 bool pressedAny(int key);
+/// Pressed with any modifiers; the press is consumed, so a dialog that opens later in the same
+/// frame (a message after Enter confirmed another one) does not see it too.
+bool take(int key);
 /// Forgets this frame's presses.
 void endFrame();
 

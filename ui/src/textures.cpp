@@ -13,6 +13,7 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
     masks.resize(count);
     maskRevisions.assign(count, {~std::uint64_t{0}, ~std::uint64_t{0}});
     drawingSizes.assign(count, {0, 0});
+    drawingRevisions.assign(count, 0);
     for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
       for (View view : kAllViews) {
         const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
@@ -20,6 +21,7 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
         if (!images.drawing) continue;
         drawings[i] = render::Texture(*images.drawing);
         drawingSizes[i] = {images.drawing->width, images.drawing->height};
+        drawingRevisions[i] = images.drawingRevision;
       }
     }
   }
@@ -27,6 +29,13 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
     for (View view : kAllViews) {
       const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
       const auto& images = document.images(part, view);
+      if (drawingRevisions[i] != images.drawingRevision) {
+        drawingRevisions[i] = images.drawingRevision;
+        masksChanged = true;
+        drawings[i] = images.drawing ? render::Texture(*images.drawing) : render::Texture();
+        drawingSizes[i] = images.drawing ? std::array<int, 2>{images.drawing->width, images.drawing->height}
+                                         : std::array<int, 2>{0, 0};
+      }
       for (std::size_t slot = 0; slot < 2; ++slot) {
         if (maskRevisions[i][slot] == images.maskRevision[slot]) continue;
         maskRevisions[i][slot] = images.maskRevision[slot];

@@ -322,6 +322,7 @@ Expected<ArtSet> readOpenRasterBytes(std::vector<std::uint8_t> bytes, const std:
   }
   // Decoded pixels of every layer together, from the PNG headers before anything is decoded.
   std::uint64_t decodedBytes = 0;
+  std::vector<std::string> hidden, blended;  // reported once each, with a few examples
   CanvasLayers canvas(*width, *height, fileName);
   // Bottom-most first: a part's first layer fixes its initial draw order.
   for (auto it = layers.rbegin(); it != layers.rend(); ++it) {
@@ -345,9 +346,8 @@ Expected<ArtSet> readOpenRasterBytes(std::vector<std::uint8_t> bytes, const std:
                    "its layers decode to more than " + std::to_string(limits::kMaxAtlasDecodedBytes >> 20) + " MiB"};
     auto image = decodePng(*png, fileName + ": " + layer.src);
     if (!image) return image.error();
-    if (layer.hidden) art.warnings.push_back({where, "", "is hidden in the file; imported anyway"});
-    if (layer.compositeOp != "svg:src-over")
-      art.warnings.push_back({where, "", "blend mode " + layer.compositeOp + " is ignored (imported as normal)"});
+    if (layer.hidden) hidden.push_back(layer.path);
+    if (layer.compositeOp != "svg:src-over") blended.push_back(layer.path + " (" + layer.compositeOp + ")");
     // Place it on the canvas, clipped; opacity scales alpha.
     Image placed(*width, *height);
     const int alphaScale = static_cast<int>(std::lround(layer.opacity * 255));
@@ -361,6 +361,19 @@ Expected<ArtSet> readOpenRasterBytes(std::vector<std::uint8_t> bytes, const std:
     }
     if (Status s = canvas.add(*name, std::move(placed), where); !s) return s.error();
   }
+  auto examples = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (std::size_t i = 0; i < std::min<std::size_t>(names.size(), 3); ++i)
+      text += (i ? ", \"" : "\"") + names[i] + "\"";
+    return names.size() > 3 ? text + "..." : text;
+  };
+  if (!hidden.empty())
+    art.warnings.push_back(
+        {fileName, "", std::to_string(hidden.size()) + " hidden layers imported anyway: " + examples(hidden)});
+  if (!blended.empty())
+    art.warnings.push_back(
+        {fileName, "",
+         std::to_string(blended.size()) + " layers with a blend mode imported as normal: " + examples(blended)});
   auto stack = canvas.finish(true, art.warnings, art.extraFrames, art.masksFound);
   if (!stack) return stack.error();
   art.stack = std::move(*stack);

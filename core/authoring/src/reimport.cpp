@@ -113,8 +113,11 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
       const PartViewImages* images = isNew ? nullptr : &document.images(index, view);
       const Vec2 newPlacement{static_cast<double>(layer->rect.x), static_cast<double>(layer->rect.y)};
       const bool hadDrawing = !pv.absent && images && images->drawing;
-      if (hadDrawing && *images->drawing == layer->drawing && pv.placement == newPlacement && !layer->jointMasks[0] &&
-          !layer->jointMasks[1]) {
+      auto sameMask = [&](std::size_t slot) {
+        return !layer->jointMasks[slot] || (images && images->jointMasks[slot] == layer->jointMasks[slot]);
+      };
+      if (hadDrawing && *images->drawing == layer->drawing && pv.placement == newPlacement && sameMask(0) &&
+          sameMask(1)) {
         ++plan.viewsUnchanged;
         continue;
       }
@@ -149,12 +152,12 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
       }
       for (std::size_t slot = 0; slot < 2; ++slot) {
         const View toward = slot == 0 ? previousView(view) : nextView(view);
-        if (layer->jointMasks[slot]) {
+        if (layer->jointMasks[slot] && !sameMask(slot)) {
           change.masksAfter[slot] = layer->jointMasks[slot];
           if (pv.jointMasks[slot].empty()) pv.jointMasks[slot] = jointMaskFileName(part.name, view, toward);
           pv.jointMaskProposed[slot] = false;
           ++plan.masksImported;
-        } else if (change.masksBefore[slot]) {
+        } else if (change.masksBefore[slot] && !layer->jointMasks[slot]) {
           int lost = 0;
           change.masksAfter[slot] =
               shiftMask(*change.masksBefore[slot], dx, dy, layer->drawing.width, layer->drawing.height, lost);

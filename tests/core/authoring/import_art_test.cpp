@@ -355,7 +355,8 @@ TEST(ImportArt, OpenRasterWrittenWithDeflateAsKritaDoes) {
   EXPECT_EQ(hat->rect, (PixelRect{5, 1, 6, 3}));
   bool hiddenWarned = false, sketchIgnored = false;
   for (const Warning& w : art->warnings) {
-    hiddenWarned = hiddenWarned || w.message().find("hidden") != std::string::npos;
+    hiddenWarned =
+        hiddenWarned || w.message().find("1 hidden layers imported anyway: \"body/front_right\"") != std::string::npos;
     sketchIgnored = sketchIgnored || w.message().find("sketch & notes") != std::string::npos;
   }
   EXPECT_TRUE(hiddenWarned);

@@ -21,6 +21,8 @@ struct EditorOptions {
   bool waitForBuild = false;    ///< Finish the character build before the first frame (scripts, tests).
   double autosaveSeconds = 60;  ///< Unsaved work goes to the recovery file this often.
   bool playOrbit = false;       ///< Start with the orbit playing (benchmarks).
+  /// Art to preview in the import dialog at start, as if dropped on the window.
+  std::optional<std::filesystem::path> importArt;
 };
 
 class Editor {
