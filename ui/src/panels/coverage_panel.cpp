@@ -46,6 +46,7 @@ void drawCoveragePanel(PanelContext& context) {
       if (ImGui::Selectable(part.name.c_str(), rowSelected, ImGuiSelectableFlags_None, ImVec2(0, cell))) {
         context.state->selectedPart = static_cast<int>(index);
       }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Select %s (Up/Down)", part.name.c_str());
       for (View view : kAllViews) {
         ImGui::TableSetColumnIndex(viewIndex(view) + 1);
         const PartView& pv = part.view(view);

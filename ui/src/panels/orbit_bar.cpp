@@ -19,6 +19,11 @@ void drawOrbitBar(PanelContext& context) {
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 420);
   float azimuth = static_cast<float>(state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0));
   if (ImGui::SliderFloat("##azimuth", &azimuth, 0.0f, 360.0f, "azimuth %.1f")) state.orbit.azimuthDeg = azimuth;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "Camera azimuth around the character (drag in the preview too). Red lines: view sector\n"
+        "boundaries; shaded: the transition zones (half-width delta) where neighbouring views morph.\n"
+        "Ctrl+click to type a value.");
   const ImVec2 barMin = ImGui::GetItemRectMin(), barMax = ImGui::GetItemRectMax();
   // Sector boundaries (red) and transition zones (shaded), under the slider. With δ <= 22.5°
   // no zone crosses 360°.
@@ -39,10 +44,13 @@ void drawOrbitBar(PanelContext& context) {
   ImGui::SetNextItemWidth(170);
   if (ImGui::SliderFloat("##elevation", &elevation, -60.0f, 80.0f, "elevation %.0f"))
     state.orbit.elevationDeg = elevation;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Camera elevation in degrees: the billboard tilts by xi times this (Ctrl+click to type)");
   ImGui::SameLine();
   float distance = static_cast<float>(state.orbit.distance);
   ImGui::SetNextItemWidth(170);
   if (ImGui::SliderFloat("##distance", &distance, 0.8f, 30.0f, "distance %.1f m")) state.orbit.distance = distance;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Camera distance in metres (the wheel in the preview zooms too)");
   ImGui::End();
 }
 

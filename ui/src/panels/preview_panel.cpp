@@ -43,11 +43,13 @@ void drawPreviewPanel(PanelContext& context) {
       ImGui::ProgressBar(build->progress(), ImVec2(140, 0), "building");
       ImGui::SameLine();
       if (ImGui::SmallButton("Cancel")) build->cancel();
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Stop the build; the preview keeps the last good build");
     } else if (!rig) {
       ImGui::SameLine();
       ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", build->problem().c_str());
       ImGui::SameLine();
       if (ImGui::SmallButton("Build")) context.actions->rebuild();
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Build the meshes and transitions (F5)");
     } else if (!build->summary().empty()) {
       ImGui::SameLine();
       ImGui::TextDisabled("%s", build->summary().c_str());

@@ -24,12 +24,14 @@ void drawProblemsPanel(PanelContext& context) {
         problem.message.rfind("warning", 0) == 0 ? ImVec4(1.0f, 0.8f, 0.4f, 1.0f) : ImVec4(1.0f, 0.5f, 0.4f, 1.0f);
     ImGui::PushStyleColor(ImGuiCol_Text, colour);
     const std::string line = "[" + problem.source + "] " + problem.message;
-    if (ImGui::Selectable(line.c_str(), false) && problem.part >= 0) {
+    const bool clicked = ImGui::Selectable(line.c_str(), false);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(problem.part >= 0 ? "%s\n\nClick to select its part and view" : "%s", problem.message.c_str());
+    if (clicked && problem.part >= 0) {
       context.state->selectedPart = problem.part;
       if (problem.view) context.state->selectedView = *problem.view;
     }
     ImGui::PopStyleColor();
-    if (ImGui::IsItemHovered() && problem.part >= 0) ImGui::SetTooltip("Click to select this part and view");
     ImGui::PopID();
   }
   ImGui::End();
