@@ -1,6 +1,7 @@
 # standee_runtime: what engines link. MIT-licensed (LICENSE beside this file).
 # May use Eigen, nlohmann_json and stb_image only: no CGAL, no GL, no ImGui (tests/arch checks).
 add_library(standee_runtime STATIC
+  src/animation.cpp
   src/atlas.cpp
   src/c_api.cpp
   src/character.cpp

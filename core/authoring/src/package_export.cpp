@@ -22,22 +22,31 @@ Expected<std::string> exportPackage(const std::filesystem::path& projectFile) {
     const auto png = encodePng(asset->atlasPage(static_cast<int>(page)));
     entries.push_back({packageAtlasPageName(static_cast<int>(page)), std::string(png.begin(), png.end())});
   }
+  // The drawings' names (by expanded part index: part names are the artist's and need not be
+  // safe file names); their pixels are in the atlas, not in entries of those names.
+  auto drawingName = [](int part, View view) {
+    return "drawings/" + std::to_string(part) + "/" + std::string(viewName(view)) + ".png";
+  };
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
       PartView& pv = project.parts[p].view(view);
       pv.jointMasks = {};
       pv.jointMaskProposed = {};
-      // The drawing's name (by index: part names are the artist's and need not be safe file
-      // names); its pixels are in the atlas, not in an entry of that name.
-      if (!pv.absent) pv.drawing = "drawings/" + std::to_string(p) + "/" + std::string(viewName(view)) + ".png";
-    }
-    for (View from : kAllViews) {
-      entries.push_back({packageTransitionName(static_cast<int>(p), from),
-                         encodeTransition(asset->transition(static_cast<int>(p), from))});
+      if (pv.absent) continue;
+      pv.drawing = drawingName(static_cast<int>(p), view);
+      for (std::size_t k = 0; k < pv.frames.size(); ++k) {
+        DrawingFrame& frame = pv.frames[k];
+        frame.jointMasks = {};
+        frame.jointMaskProposed = {};
+        frame.drawing = drawingName(asset->drawingLayout.partFor(static_cast<int>(p), static_cast<int>(k + 1)), view);
+      }
     }
   }
+  for (int p = 0; p < asset->expandedPartCount(); ++p) {
+    for (View from : kAllViews) entries.push_back({packageTransitionName(p, from), encodeTransition(asset->transition(p, from))});
+  }
   entries.front().bytes = projectToJson(project);
-  return encodePackage(entries);
+  return encodePackage(entries, packageVersionFor(project));
 }
 
 }  // namespace standee::authoring

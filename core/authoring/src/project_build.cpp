@@ -113,9 +113,13 @@ std::filesystem::path buildFolderFor(const std::filesystem::path& projectFile) {
   return projectFile.parent_path() / (projectFile.stem().string() + ".build");
 }
 
-ProjectBuild buildProject(const Project& project, const std::filesystem::path& projectFile,
+ProjectBuild buildProject(const Project& original, const std::filesystem::path& projectFile,
                           const ProjectBuildParams& params, const std::function<bool(int, int)>& progress) {
   const auto start = std::chrono::steady_clock::now();
+  // Drawing frames are built as parts of their own ("<part>#<k>", expandDrawingFrames): one
+  // transition per pair of drawings with the same index, cached like the rest.
+  const FrameExpansion expansion = expandDrawingFrames(original);
+  const Project& project = expansion.project;
   ProjectBuild out;
   const std::filesystem::path folder = buildFolderFor(projectFile);
   const std::filesystem::path projectFolder = projectFile.parent_path();

@@ -44,6 +44,27 @@ Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::
   return Done{};
 }
 
+// Moves the draw data by a clip pose about its pivot: p' = pivot + translation + R S (p - pivot),
+// R counter-clockwise on the canvas (y down), and multiplies the layers' opacity. Returns whether
+// it changed anything. No allocation.
+bool applyPose(const PartPose& pose, TransitionFrame& frame) {
+  const bool move = !pose.identityTransform();
+  const bool fade = pose.opacity != 1;
+  if (move) {
+    const double angle = pose.rotationDeg * kDegrees;
+    const double c = std::cos(angle), s = std::sin(angle);
+    for (TransitionVertex& v : frame.vertices) {
+      const double dx = (v.x - pose.pivotX) * pose.scaleX, dy = (v.y - pose.pivotY) * pose.scaleY;
+      v.x = static_cast<float>(pose.pivotX + pose.x + c * dx + s * dy);
+      v.y = static_cast<float>(pose.pivotY + pose.y - s * dx + c * dy);
+    }
+  }
+  if (fade) {
+    for (TransitionLayer& layer : frame.layers) layer.opacity *= static_cast<float>(pose.opacity);
+  }
+  return move || fade;
+}
+
 bool isHexKey(const std::string& key) {
   if (key.size() != 16) return false;
   for (char c : key) {
@@ -122,27 +143,31 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
     return Error{indexName, "/format/version",
                  "written by a newer Standee (build index " + std::to_string(version) + ")" + rebuild};
   }
+  // The frames of frame-by-frame animation are parts of their own for the build ("<part>#<k>").
+  const FrameExpansion expansion = expandDrawingFrames(project);
+  const std::vector<Part>& parts = expansion.project.parts;
+  asset.drawingLayout = expansion.layout;
   if (!index.contains("transitions") || !index["transitions"].is_array() ||
-      index["transitions"].size() > project.parts.size() * kViewCount) {
+      index["transitions"].size() > parts.size() * kViewCount) {
     return Error{indexName, "/transitions", "missing or too many entries"};
   }
   // (part name, from) -> entry.
-  std::vector<const nlohmann::json*> entries(project.parts.size() * kViewCount, nullptr);
+  std::vector<const nlohmann::json*> entries(parts.size() * kViewCount, nullptr);
   for (const auto& entry : index["transitions"]) {
     if (!entry.is_object()) continue;
     const std::string name = entry.value("part", "");
     const auto from = viewFromName(entry.value("from", ""));
     if (!from) continue;
-    for (std::size_t p = 0; p < project.parts.size(); ++p) {
-      if (project.parts[p].name == name) entries[p * kViewCount + static_cast<std::size_t>(viewIndex(*from))] = &entry;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      if (parts[p].name == name) entries[p * kViewCount + static_cast<std::size_t>(viewIndex(*from))] = &entry;
     }
   }
-  asset.drawings.resize(project.parts.size() * kViewCount);
-  asset.transitions.resize(project.parts.size() * kViewCount);
+  asset.drawings.resize(parts.size() * kViewCount);
+  asset.transitions.resize(parts.size() * kViewCount);
   std::map<std::string, std::string> fileHashes;
-  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+  for (std::size_t p = 0; p < parts.size(); ++p) {
     for (View view : kAllViews) {
-      const PartView& pv = project.parts[p].view(view);
+      const PartView& pv = parts[p].view(view);
       if (pv.absent) continue;
       auto image = loadPng(folder / pv.drawing);
       if (!image) return image.error();
@@ -151,10 +176,10 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
     for (View from : kAllViews) {
       const std::size_t slot = p * kViewCount + static_cast<std::size_t>(viewIndex(from));
       const std::string what =
-          project.parts[p].name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from)));
+          parts[p].name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from)));
       const nlohmann::json* entry = entries[slot];
       if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
-      auto inputs = transitionInputsHash(project, projectFile, static_cast<int>(p), from, &fileHashes);
+      auto inputs = transitionInputsHash(expansion.project, projectFile, static_cast<int>(p), from, &fileHashes);
       if (!inputs) return inputs.error();
       if (entry->value("inputs", "") != *inputs) {
         return Error{displayPath(projectFile), what,
@@ -195,12 +220,17 @@ ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double
 }
 
 CharacterAsset::CharacterAsset(const CharacterAsset& other)
-    : project(other.project), drawings(other.drawings), transitions(other.transitions), atlas(other.atlas) {}
+    : project(other.project),
+      drawingLayout(other.drawingLayout),
+      drawings(other.drawings),
+      transitions(other.transitions),
+      atlas(other.atlas) {}
 
 CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
   if (this == &other) return *this;
   models.clear();  // they read the transitions being replaced
   project = other.project;
+  drawingLayout = other.drawingLayout;
   drawings = other.drawings;
   transitions = other.transitions;
   atlas = other.atlas;
@@ -285,23 +315,37 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
     }
   }
   for (const auto& model : models_) model->reserve(scratch_);
-  // One frame per part, with room for the largest of its transitions' draw data.
+  // One frame per part, with room for the largest of its transitions' draw data (over all of its
+  // drawings).
   const std::size_t parts = asset.project.parts.size();
   frames_.resize(parts);
   frameSlots_.assign(parts, -1);
+  posed_.assign(parts, 0);
   for (std::size_t p = 0; p < parts; ++p) {
     std::size_t vertices = 0, indices = 0, layers = 0;
-    for (int from = 0; from < kViewCount; ++from) {
-      const TransitionFrame& t = models_[p * kViewCount + static_cast<std::size_t>(from)]->frameTemplate();
-      vertices = std::max(vertices, t.vertices.size());
-      indices = std::max(indices, t.indices.size());
-      layers = std::max(layers, t.layers.size());
+    const int drawings = static_cast<std::size_t>(p) < asset.drawingLayout.drawingCount.size()
+                             ? asset.drawingLayout.drawingCount[p]
+                             : 1;
+    for (int d = 0; d < drawings; ++d) {
+      const auto shown = static_cast<std::size_t>(asset.drawingLayout.partFor(static_cast<int>(p), d));
+      for (int from = 0; from < kViewCount; ++from) {
+        const TransitionFrame& t = models_[shown * kViewCount + static_cast<std::size_t>(from)]->frameTemplate();
+        vertices = std::max(vertices, t.vertices.size());
+        indices = std::max(indices, t.indices.size());
+        layers = std::max(layers, t.layers.size());
+      }
     }
     frames_[p].vertices.reserve(vertices);
     frames_[p].indices.reserve(indices);
     frames_[p].layers.reserve(layers);
   }
   frame_.parts.reserve(parts);
+  // Clip tracks by part index, resolved once (clips name their parts).
+  const auto& clips = asset.project.clips;
+  clipTracks_.assign(clips.size() * parts, nullptr);
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    for (std::size_t p = 0; p < parts; ++p) clipTracks_[c * parts + p] = clips[c].findPart(asset.project.parts[p].name);
+  }
 }
 
 CharacterInstance::~CharacterInstance() = default;
@@ -309,7 +353,8 @@ CharacterInstance::~CharacterInstance() = default;
 std::size_t CharacterInstance::bytes() const {
   std::size_t bytes = scratch_.bytes() + models_.capacity() * sizeof(models_[0]) +
                       morphs_.capacity() * sizeof(morphs_[0]) + frames_.capacity() * sizeof(TransitionFrame) +
-                      frameSlots_.capacity() * sizeof(int) + frame_.parts.capacity() * sizeof(PartState);
+                      frameSlots_.capacity() * sizeof(int) + frame_.parts.capacity() * sizeof(PartState) +
+                      posed_.capacity() + clipTracks_.capacity() * sizeof(clipTracks_[0]);
   for (const TransitionFrame& f : frames_) bytes += frameBytes(f);
   if (privateModels_) {
     for (const auto& m : models_) bytes += sizeof(TransitionModel) + m->bytes();
@@ -323,6 +368,9 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
   frame_.parts.clear();
   double a = std::isfinite(angles.azimuthDeg) ? angles.azimuthDeg - 360.0 * std::floor(angles.azimuthDeg / 360.0) : 0;
   if (a >= 360.0) a -= 360.0;
+  const bool playing = options.clip >= 0 && static_cast<std::size_t>(options.clip) < project.clips.size();
+  const double clipTime =
+      playing ? clipLocalTime(project.clips[static_cast<std::size_t>(options.clip)], options.clipTime) : 0.0;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
     const double zeta = part.overrides.zeta.value_or(project.settings.zeta);
@@ -354,22 +402,40 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     state.t = t;
     state.inZone = inZone;
     const View to = nextView(from);
-    const std::size_t slot = p * kViewCount + static_cast<std::size_t>(viewIndex(from));
+    // The clip pose of both views at the same clip time, blended by t; the drawing index (which
+    // of the part's drawings, hence which transition) is the blend's, so both views swap together.
+    PartPose pose;
+    if (playing) {
+      const PartTracks* tracks = clipTracks_[static_cast<std::size_t>(options.clip) * project.parts.size() + p];
+      if (tracks) pose = blendPoses(sampleViewPose(tracks, from, clipTime), sampleViewPose(tracks, to, clipTime), t);
+    }
+    state.pose = pose;
+    state.drawingPart = asset_.drawingLayout.partFor(static_cast<int>(p), pose.drawing);
+    const auto shown = static_cast<std::size_t>(state.drawingPart);
+    const std::size_t slot = shown * kViewCount + static_cast<std::size_t>(viewIndex(from));
     TransitionFrame& drawData = frames_[p];
     const TransitionModel& model = *models_[slot];
+    const TransitionFrame& empty = model.frameTemplate();
     if (frameSlots_[p] != static_cast<int>(slot)) {
       // Another transition: its template into the part's frame (within the reserved capacity, so
       // no allocation). evaluate() then overwrites everything that varies with t.
-      const TransitionFrame& empty = model.frameTemplate();
       drawData.vertices.assign(empty.vertices.begin(), empty.vertices.end());
       drawData.indices.assign(empty.indices.begin(), empty.indices.end());
       drawData.layers.assign(empty.layers.begin(), empty.layers.end());
       frameSlots_[p] = static_cast<int>(slot);
+    } else if (posed_[p]) {
+      // The last pose changed what evaluate() does not rewrite: quads of fades and cross-fades,
+      // and layer opacities.
+      if (model.data().kind != TransitionKind::Morph) {
+        std::copy(empty.vertices.begin(), empty.vertices.end(), drawData.vertices.begin());
+      }
+      std::copy(empty.layers.begin(), empty.layers.end(), drawData.layers.begin());
     }
     model.evaluate(t, scratch_, drawData, morphs_.empty() ? nullptr : morphs_[slot].get());
+    posed_[p] = applyPose(pose, drawData) ? 1 : 0;
     state.frame = &drawData;
-    const Image& source = asset_.drawing(static_cast<int>(p), from);
-    const Image& target = asset_.drawing(static_cast<int>(p), to);
+    const Image& source = asset_.drawing(state.drawingPart, from);
+    const Image& target = asset_.drawing(state.drawingPart, to);
     state.source = source.empty() ? nullptr : &source;
     state.target = target.empty() ? nullptr : &target;
     // Parallax, stateless: each view's shift at this azimuth, blended by t. With our azimuth

@@ -53,6 +53,8 @@ bool isSafePackageName(std::string_view name) {
   return true;
 }
 
+std::uint32_t packageVersionFor(const Project& project) { return project.animated() ? 3 : 2; }
+
 std::string encodePackage(const std::vector<PackageEntry>& entries, std::uint32_t version) {
   std::string out(kMagic, sizeof kMagic);
   put<std::uint32_t>(out, version);
@@ -239,8 +241,7 @@ std::span<const std::uint8_t> byteSpan(const std::string& s) {
 // them again). Limits first: the table's counts, then every page's size from its PNG header and
 // their total, before any page is decoded.
 Status loadAtlasDrawings(const std::function<const std::string*(const std::string&)>& entry, const std::string& file,
-                         CharacterAsset& asset) {
-  const Project& p = asset.project;
+                         const Project& p, CharacterAsset& asset) {
   const std::string* table = entry(kPackageAtlasTable);
   if (!table) return Error{file, kPackageAtlasTable, "the package has no atlas table"};
   auto pageCount = atlasTablePageCount(*table, file);
@@ -302,11 +303,18 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   if (!project) return project.error();
   CharacterAsset asset;
   asset.project = std::move(project->project);
-  const Project& p = asset.project;
+  if (asset.project.animated() && version < 3) {
+    return Error{file, "project.json", "clips or drawing frames in a package of format " + std::to_string(version) +
+                                           " (they need format 3)"};
+  }
+  // Drawings and transitions of every expanded part: the parts, then their frame parts.
+  FrameExpansion expansion = expandDrawingFrames(asset.project);
+  asset.drawingLayout = expansion.layout;
+  const Project& p = expansion.project;
   asset.drawings.resize(p.parts.size() * kViewCount);
   asset.transitions.resize(p.parts.size() * kViewCount);
   if (version >= 2) {
-    if (auto drawings = loadAtlasDrawings(entry, file, asset); !drawings) return drawings.error();
+    if (auto drawings = loadAtlasDrawings(entry, file, p, asset); !drawings) return drawings.error();
   }
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View view : kAllViews) {

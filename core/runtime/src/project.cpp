@@ -1,5 +1,8 @@
 #include "standee/runtime/project.h"
 
+#include <algorithm>
+#include <string>
+
 namespace standee {
 
 const Part* Project::findPart(std::string_view partName) const {
@@ -7,6 +10,75 @@ const Part* Project::findPart(std::string_view partName) const {
     if (part.name == partName) return &part;
   }
   return nullptr;
+}
+
+const Clip* Project::findClip(std::string_view clipName) const {
+  for (const Clip& clip : clips) {
+    if (clip.name == clipName) return &clip;
+  }
+  return nullptr;
+}
+
+bool Project::animated() const {
+  if (!clips.empty()) return true;
+  for (const Part& part : parts) {
+    for (const PartView& view : part.views) {
+      if (!view.frames.empty()) return true;
+    }
+  }
+  return false;
+}
+
+int DrawingLayout::partFor(int part, int drawing) const {
+  if (static_cast<std::size_t>(part) >= drawingCount.size()) return part;
+  const int count = drawingCount[static_cast<std::size_t>(part)];
+  drawing = std::clamp(drawing, 0, count - 1);
+  return drawing == 0 ? part : firstFramePart[static_cast<std::size_t>(part)] + drawing - 1;
+}
+
+FrameExpansion expandDrawingFrames(const Project& project) {
+  FrameExpansion out;
+  out.project = project;
+  out.project.clips.clear();
+  const std::size_t parts = project.parts.size();
+  out.layout.firstFramePart.assign(parts, -1);
+  out.layout.drawingCount.assign(parts, 1);
+  for (std::size_t p = 0; p < parts; ++p) {
+    const Part& part = project.parts[p];
+    int count = 1;
+    for (const PartView& view : part.views) count = std::max(count, view.drawingCount());
+    out.layout.drawingCount[p] = count;
+    if (count > 1) out.layout.firstFramePart[p] = static_cast<int>(out.project.parts.size());
+    for (int k = 1; k < count; ++k) {
+      Part frame;
+      frame.name = part.name + "#" + std::to_string(k);
+      frame.overrides = part.overrides;
+      for (View v : kAllViews) {
+        const PartView& original = part.view(v);
+        PartView& shown = frame.view(v);
+        shown = original;
+        shown.frames.clear();
+        if (original.absent) continue;
+        const int index = std::min(k, original.drawingCount() - 1);
+        if (index == 0) continue;
+        const DrawingFrame& d = original.frames[static_cast<std::size_t>(index - 1)];
+        shown.drawing = d.drawing;
+        shown.placement = d.placement;
+        shown.jointMasks = d.jointMasks;
+        shown.jointMaskProposed = d.jointMaskProposed;
+      }
+      for (const Pin& pin : part.pins) {
+        if (part.view(pin.views[0]).drawingCount() <= 1 && part.view(pin.views[1]).drawingCount() <= 1) {
+          frame.pins.push_back(pin);
+        }
+      }
+      out.project.parts.push_back(std::move(frame));
+    }
+  }
+  for (Part& part : out.project.parts) {
+    for (PartView& view : part.views) view.frames.clear();
+  }
+  return out;
 }
 
 CharacterSettings effectiveSettings(const Project& project, const Part& part) {

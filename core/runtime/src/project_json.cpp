@@ -1,4 +1,4 @@
-// Project JSON v1: reader with JSON-pointer diagnostics and canonical writer.
+// Project JSON v2: reader with JSON-pointer diagnostics and canonical writer.
 #include "standee/runtime/project_json.h"
 
 #include <cmath>
@@ -254,17 +254,9 @@ void readOverrides(Reader& reader, const Json& object, const std::string& path, 
   }
 }
 
-void readPartView(Reader& reader, const Json& object, const std::string& path, View view, PartView& out) {
-  out.absent = reader.boolean(object, path, "absent", false);
-  if (out.absent) {
-    reader.checkKeys(object, path, {"absent"});
-    return;
-  }
-  reader.checkKeys(object, path,
-                   {"absent", "drawing", "placement", "jointMasks", "proposedJointMasks", "lambda", "lambdaOverride",
-                    "drawOrder", "drawOrderOverride"});
-  out.drawing = reader.relativePath(object, path, "drawing", true);
-  out.placement = reader.point(object, path, "placement", true);
+// The joint masks of one drawing in `view` and which of them are proposals.
+void readJointMasks(Reader& reader, const Json& object, const std::string& path, View view,
+                    std::array<std::string, 2>& jointMasks, std::array<bool, 2>& jointMaskProposed) {
   if (const Json* masks = reader.object(object, path, "jointMasks", false)) {
     const std::string masksPath = child(path, "jointMasks");
     for (const auto& item : masks->items()) {
@@ -277,7 +269,7 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
                                                        std::string(viewName(previousView(view))) + " and " +
                                                        std::string(viewName(nextView(view))) + ")");
       } else {
-        out.jointMasks[static_cast<std::size_t>(jointSlotToward(view, *neighbour))] =
+        jointMasks[static_cast<std::size_t>(jointSlotToward(view, *neighbour))] =
             reader.relativePath(*masks, masksPath, item.key(), true);
       }
     }
@@ -292,14 +284,53 @@ void readPartView(Reader& reader, const Json& object, const std::string& path, V
         continue;
       }
       const auto slot = static_cast<std::size_t>(jointSlotToward(view, *neighbour));
-      if (out.jointMasks[slot].empty()) {
+      if (jointMasks[slot].empty()) {
         reader.error(child(proposedPath, i), "marks the joint mask toward '" + name.get<std::string>() +
                                                  "' as proposed, but there is no such mask in jointMasks");
         continue;
       }
-      out.jointMaskProposed[slot] = true;
+      jointMaskProposed[slot] = true;
     }
   }
+}
+
+void readFrames(Reader& reader, const Json& object, const std::string& path, View view, PartView& out) {
+  const Json* frames = reader.array(object, path, "frames", false);
+  if (!frames) return;
+  const std::string framesPath = child(path, "frames");
+  if (frames->size() + 1 > static_cast<std::size_t>(limits::kMaxDrawingsPerPartView)) {
+    reader.error(framesPath, "more than " + std::to_string(limits::kMaxDrawingsPerPartView) + " drawings");
+    return;
+  }
+  out.frames.resize(frames->size());
+  for (std::size_t i = 0; i < frames->size(); ++i) {
+    const Json& frame = (*frames)[i];
+    const std::string framePath = child(framesPath, i);
+    if (!frame.is_object()) {
+      reader.error(framePath, std::string("expected an object, found ") + typeName(frame));
+      continue;
+    }
+    reader.checkKeys(frame, framePath, {"drawing", "placement", "jointMasks", "proposedJointMasks"});
+    DrawingFrame& d = out.frames[i];
+    d.drawing = reader.relativePath(frame, framePath, "drawing", true);
+    d.placement = reader.point(frame, framePath, "placement", true);
+    readJointMasks(reader, frame, framePath, view, d.jointMasks, d.jointMaskProposed);
+  }
+}
+
+void readPartView(Reader& reader, const Json& object, const std::string& path, View view, PartView& out) {
+  out.absent = reader.boolean(object, path, "absent", false);
+  if (out.absent) {
+    reader.checkKeys(object, path, {"absent"});
+    return;
+  }
+  reader.checkKeys(object, path,
+                   {"absent", "drawing", "placement", "jointMasks", "proposedJointMasks", "lambda", "lambdaOverride",
+                    "drawOrder", "drawOrderOverride", "frames"});
+  out.drawing = reader.relativePath(object, path, "drawing", true);
+  out.placement = reader.point(object, path, "placement", true);
+  readJointMasks(reader, object, path, view, out.jointMasks, out.jointMaskProposed);
+  readFrames(reader, object, path, view, out);
   out.lambda = reader.number(object, path, "lambda", false, 0, -1e6, 1e6);
   out.lambdaOverride = reader.boolean(object, path, "lambdaOverride", false);
   out.drawOrder = static_cast<int>(reader.integer(object, path, "drawOrder", false, 0, -1000000, 1000000));
@@ -391,8 +422,194 @@ void readPart(Reader& reader, const Json& object, const std::string& path, Part&
   }
 }
 
+// [SECTION] Clips ---------------------------------------------------------------------------------
+
+// Value range of each channel's keys.
+std::pair<double, double> channelRange(Channel channel) {
+  switch (channel) {
+    case Channel::ScaleX:
+    case Channel::ScaleY:
+      return {-1e3, 1e3};
+    case Channel::Opacity:
+      return {0, 1};
+    case Channel::Drawing:
+      return {0, limits::kMaxDrawingsPerPartView - 1};
+    default:
+      return {-1e6, 1e6};
+  }
+}
+
+void readKeys(Reader& reader, const Json& keys, const std::string& path, Channel channel, double duration,
+              std::vector<Key>& out) {
+  if (!keys.is_array()) {
+    reader.error(path, std::string("expected an array of keys [time, value] or [time, value, \"step\"|\"linear\"|"
+                                   "\"smooth\"], found ") +
+                           typeName(keys));
+    return;
+  }
+  if (keys.size() > static_cast<std::size_t>(limits::kMaxKeysPerChannel)) {
+    reader.error(path, "more than " + std::to_string(limits::kMaxKeysPerChannel) + " keys");
+    return;
+  }
+  const auto [lo, hi] = channelRange(channel);
+  out.reserve(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const Json& k = keys[i];
+    const std::string keyPath = child(path, i);
+    if (!k.is_array() || k.size() < 2 || k.size() > 3) {
+      reader.error(keyPath, "expected a key [time, value] or [time, value, interpolation], found " + k.dump());
+      continue;
+    }
+    Key key;
+    key.time = reader.checkNumber(k[0], child(keyPath, std::size_t{0}), 0, 0, duration);
+    key.value = reader.checkNumber(k[1], child(keyPath, std::size_t{1}), channelRestValue(channel), lo, hi);
+    key.interpolation = channel == Channel::Drawing ? KeyInterpolation::Step : KeyInterpolation::Linear;
+    if (channel == Channel::Drawing && k[1].is_number() && !k[1].is_number_integer()) {
+      reader.error(child(keyPath, std::size_t{1}), "a drawing index is a whole number, found " + k[1].dump());
+    }
+    if (k.size() == 3) {
+      const auto interpolation = k[2].is_string() ? keyInterpolationFromName(k[2].get<std::string>()) : std::nullopt;
+      if (!interpolation) {
+        reader.error(child(keyPath, std::size_t{2}), "expected \"step\", \"linear\" or \"smooth\", found " + k[2].dump());
+      } else if (channel == Channel::Drawing && *interpolation != KeyInterpolation::Step) {
+        reader.error(child(keyPath, std::size_t{2}), "drawing indices step from key to key; they cannot be " +
+                                                          k[2].get<std::string>());
+      } else {
+        key.interpolation = *interpolation;
+      }
+    }
+    if (!out.empty() && !(key.time > out.back().time)) {
+      reader.error(child(keyPath, std::size_t{0}), "key times must increase (this key is not after the one before)");
+    }
+    out.push_back(key);
+  }
+}
+
+void readViewTrack(Reader& reader, const Json& object, const std::string& path, double duration, ViewTrack& track) {
+  if (!object.is_object()) {
+    reader.error(path, std::string("expected an object, found ") + typeName(object));
+    return;
+  }
+  reader.checkKeys(object, path, {"pivot", "sameAs", "mirrored", "channels"});
+  if (object.contains("pivot")) {
+    const Vec2 pivot = reader.point(object, path, "pivot", true);
+    track.pivotX = pivot.x;
+    track.pivotY = pivot.y;
+  }
+  if (object.contains("sameAs")) {
+    const std::string name = reader.string(object, path, "sameAs", true);
+    track.sharedFrom = viewFromName(name);
+    if (!track.sharedFrom) reader.error(child(path, "sameAs"), "'" + name + "' is not a view name");
+  }
+  track.mirrored = reader.boolean(object, path, "mirrored", false);
+  if (track.mirrored && !object.contains("sameAs")) {
+    reader.error(child(path, "mirrored"), "mirrored applies to a shared track; add \"sameAs\": VIEW");
+  }
+  if (const Json* channels = reader.object(object, path, "channels", false)) {
+    const std::string channelsPath = child(path, "channels");
+    if (object.contains("sameAs") && !channels->empty()) {
+      reader.error(channelsPath, "a track that is the same as another view's has no channels of its own");
+    }
+    for (const auto& item : channels->items()) {
+      const auto channel = channelFromName(item.key());
+      if (!channel) {
+        reader.error(child(channelsPath, item.key()),
+                     "'" + item.key() + "' is not a channel (x, y, rotation, scaleX, scaleY, opacity, drawing)");
+        continue;
+      }
+      readKeys(reader, item.value(), child(channelsPath, item.key()), *channel, duration, track.keys(*channel));
+    }
+  }
+}
+
+void readClip(Reader& reader, const Json& object, const std::string& path, const Project& project, Clip& clip) {
+  if (!object.is_object()) {
+    reader.error(path, std::string("expected an object, found ") + typeName(object));
+    return;
+  }
+  reader.checkKeys(object, path, {"name", "duration", "frameRate", "mode", "tracks"});
+  clip.name = reader.string(object, path, "name", true);
+  if (object.contains("name") && !validPartName(clip.name)) {
+    reader.error(child(path, "name"),
+                 "clip name '" + clip.name + "' must be non-empty and use only letters, digits, '_', '-' and '.'");
+  }
+  clip.duration = reader.number(object, path, "duration", true, 1, 0, 1e6, true);
+  clip.frameRate = reader.number(object, path, "frameRate", false, 0, 0, 1000);
+  if (object.contains("mode")) {
+    const std::string mode = reader.string(object, path, "mode", true);
+    if (auto m = clipModeFromName(mode)) {
+      clip.mode = *m;
+    } else {
+      reader.error(child(path, "mode"), "'" + mode + "' is not a clip mode (loop, ping_pong, once)");
+    }
+  }
+  const Json* tracks = reader.array(object, path, "tracks", false);
+  if (!tracks) return;
+  const std::string tracksPath = child(path, "tracks");
+  if (tracks->size() > static_cast<std::size_t>(limits::kMaxParts)) {
+    reader.error(tracksPath, "more than " + std::to_string(limits::kMaxParts) + " parts");
+    return;
+  }
+  clip.parts.resize(tracks->size());
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < tracks->size(); ++i) {
+    const Json& entry = (*tracks)[i];
+    const std::string entryPath = child(tracksPath, i);
+    PartTracks& part = clip.parts[i];
+    if (!entry.is_object()) {
+      reader.error(entryPath, std::string("expected an object, found ") + typeName(entry));
+      continue;
+    }
+    reader.checkKeys(entry, entryPath, {"part", "views"});
+    part.part = reader.string(entry, entryPath, "part", true);
+    const Part* target = project.findPart(part.part);
+    if (entry.contains("part") && !target) {
+      reader.error(child(entryPath, "part"), "no part is named '" + part.part + "'");
+    }
+    if (!part.part.empty() && !seen.insert(part.part).second) {
+      reader.error(child(entryPath, "part"), "a second track set for part '" + part.part + "' in this clip");
+    }
+    const Json* views = reader.object(entry, entryPath, "views", true);
+    if (!views) continue;
+    const std::string viewsPath = child(entryPath, "views");
+    for (const auto& item : views->items()) {
+      const auto view = viewFromName(item.key());
+      if (!view) {
+        reader.error(child(viewsPath, item.key()), "'" + item.key() + "' is not a view name");
+        continue;
+      }
+      readViewTrack(reader, item.value(), child(viewsPath, item.key()), clip.duration, part.view(*view));
+    }
+    // Sharing is one level deep, and drawing keys name drawings the view has.
+    for (View view : kAllViews) {
+      const ViewTrack& track = part.view(view);
+      const std::string trackPath = child(viewsPath, viewName(view));
+      if (track.sharedFrom) {
+        if (*track.sharedFrom == view) {
+          reader.error(child(trackPath, "sameAs"), "a view's track cannot be the same as itself");
+        } else if (part.view(*track.sharedFrom).sharedFrom) {
+          reader.error(child(trackPath, "sameAs"), "'" + std::string(viewName(*track.sharedFrom)) +
+                                                       "' shares another view's track itself; name that view instead");
+        }
+      }
+      if (!target) continue;
+      const int drawings = target->view(view).drawingCount();
+      const ViewTrack& keyed = track.sharedFrom ? part.view(*track.sharedFrom) : track;
+      for (const Key& key : keyed.keys(Channel::Drawing)) {
+        if (key.value >= drawings && !track.sharedFrom) {
+          reader.error(child(child(trackPath, "channels"), "drawing"),
+                       "drawing " + std::to_string(static_cast<int>(key.value)) + " at " + std::to_string(key.time) +
+                           " s, but part '" + part.part + "' has " + std::to_string(drawings) + " drawing" +
+                           (drawings == 1 ? "" : "s") + " in view '" + std::string(viewName(view)) + "'");
+          break;
+        }
+      }
+    }
+  }
+}
+
 void readProject(Reader& reader, const Json& root, Project& project) {
-  reader.checkKeys(root, "", {"format", "character", "parts"});
+  reader.checkKeys(root, "", {"format", "character", "parts", "clips"});
   if (const Json* character = reader.object(root, "", "character", true)) {
     const std::string path = "/character";
     reader.checkKeys(*character, path,
@@ -430,17 +647,105 @@ void readProject(Reader& reader, const Json& root, Project& project) {
     }
     if (!project.lambdaZeroPart.empty() && !names.contains(project.lambdaZeroPart))
       reader.error("/character/lambdaZeroPart", "no part is named '" + project.lambdaZeroPart + "'");
+    int frameParts = 0;
+    for (const Part& part : project.parts) {
+      int count = 1;
+      for (const PartView& view : part.views) count = std::max(count, view.drawingCount());
+      frameParts += count - 1;
+    }
+    if (frameParts > limits::kMaxFrameParts) {
+      reader.error("/parts", "more than " + std::to_string(limits::kMaxFrameParts) +
+                                 " drawing frames in all (counting, per part, its most in any view)");
+    }
+  }
+  if (const Json* clips = reader.array(root, "", "clips", false)) {
+    if (clips->size() > static_cast<std::size_t>(limits::kMaxClips)) {
+      reader.error("/clips", "more than " + std::to_string(limits::kMaxClips) + " clips");
+      return;
+    }
+    project.clips.resize(clips->size());
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < clips->size(); ++i) {
+      const std::string path = child(std::string("/clips"), i);
+      readClip(reader, (*clips)[i], path, project, project.clips[i]);
+      const std::string& name = project.clips[i].name;
+      if (!name.empty() && !names.insert(name).second) reader.error(path + "/name", "duplicate clip name '" + name + "'");
+    }
   }
 }
 
 Json pointJson(const Vec2& p) { return Json::array({p.x, p.y}); }
 
+// Joint masks in fixed order: toward the previous view, then toward the next.
+Json masksJson(View view, const std::array<std::string, 2>& masks) {
+  Json out = Json::object();
+  if (!masks[0].empty()) out[std::string(viewName(previousView(view)))] = masks[0];
+  if (!masks[1].empty()) out[std::string(viewName(nextView(view)))] = masks[1];
+  return out;
+}
+
+Json proposedJson(View view, const std::array<bool, 2>& proposed) {
+  Json out = Json::array();
+  if (proposed[0]) out.push_back(viewName(previousView(view)));
+  if (proposed[1]) out.push_back(viewName(nextView(view)));
+  return out;
+}
+
+Json clipJson(const Clip& clip) {
+  Json out;
+  out["name"] = clip.name;
+  out["duration"] = clip.duration;
+  if (clip.frameRate > 0) out["frameRate"] = clip.frameRate;
+  out["mode"] = std::string(clipModeName(clip.mode));
+  Json tracks = Json::array();
+  for (const PartTracks& part : clip.parts) {
+    Json views = Json::object();
+    for (View view : kAllViews) {
+      const ViewTrack& track = part.view(view);
+      if (track.empty() && track.pivotX == 0 && track.pivotY == 0) continue;
+      Json t;
+      t["pivot"] = Json::array({track.pivotX, track.pivotY});
+      if (track.sharedFrom) {
+        t["sameAs"] = std::string(viewName(*track.sharedFrom));
+        if (track.mirrored) t["mirrored"] = true;
+      } else {
+        Json channels = Json::object();
+        for (Channel c : kAllChannels) {
+          const std::vector<Key>& keys = track.keys(c);
+          if (keys.empty()) continue;
+          Json list = Json::array();
+          for (const Key& key : keys) {
+            Json k = Json::array({key.time, c == Channel::Drawing ? Json(static_cast<int>(key.value)) : Json(key.value)});
+            if (c != Channel::Drawing && key.interpolation != KeyInterpolation::Linear) {
+              k.push_back(std::string(keyInterpolationName(key.interpolation)));
+            }
+            list.push_back(std::move(k));
+          }
+          channels[std::string(channelName(c))] = std::move(list);
+        }
+        if (!channels.empty()) t["channels"] = std::move(channels);
+      }
+      views[std::string(viewName(view))] = std::move(t);
+    }
+    tracks.push_back({{"part", part.part}, {"views", std::move(views)}});
+  }
+  out["tracks"] = std::move(tracks);
+  return out;
+}
+
 }  // namespace
 
-std::span<const MigrationStep> projectMigrations() {
-  // Version 1 is the first format: no step yet. A v2 adds {1, &migrateV1ToV2} here.
-  return {};
-}
+namespace {
+
+// Version 2 only adds optional fields (clips, drawing frames): a version 1 document is a version 2
+// document as it is.
+Status migrateV1ToV2(nlohmann::ordered_json&) { return Done{}; }
+
+constexpr MigrationStep kMigrations[] = {{1, &migrateV1ToV2}};
+
+}  // namespace
+
+std::span<const MigrationStep> projectMigrations() { return kMigrations; }
 
 Status migrateDocument(nlohmann::ordered_json& document, int fromVersion, int toVersion,
                        std::span<const MigrationStep> steps, std::string_view fileName) {
@@ -545,7 +850,8 @@ Expected<LoadedProject> loadProject(const std::filesystem::path& path) {
 
 std::string projectToJson(const Project& project) {
   Json root;
-  root["format"] = {{"name", kProjectFormatName}, {"version", kProjectFormatVersion}};
+  // The oldest version that holds everything the project uses (docs/format.md).
+  root["format"] = {{"name", kProjectFormatName}, {"version", project.animated() ? kProjectFormatVersion : 1}};
   Json character;
   character["name"] = project.name;
   character["canvas"] = {{"width", project.canvasWidth}, {"height", project.canvasHeight}};
@@ -576,19 +882,26 @@ std::string projectToJson(const Project& project) {
       } else {
         v["drawing"] = pv.drawing;
         v["placement"] = pointJson(pv.placement);
-        Json masks = Json::object();
-        // Fixed order: toward the previous view, then toward the next.
-        if (!pv.jointMasks[0].empty()) masks[std::string(viewName(previousView(view)))] = pv.jointMasks[0];
-        if (!pv.jointMasks[1].empty()) masks[std::string(viewName(nextView(view)))] = pv.jointMasks[1];
-        if (!masks.empty()) v["jointMasks"] = std::move(masks);
-        Json proposed = Json::array();
-        if (pv.jointMaskProposed[0]) proposed.push_back(viewName(previousView(view)));
-        if (pv.jointMaskProposed[1]) proposed.push_back(viewName(nextView(view)));
-        if (!proposed.empty()) v["proposedJointMasks"] = std::move(proposed);
+        if (Json masks = masksJson(view, pv.jointMasks); !masks.empty()) v["jointMasks"] = std::move(masks);
+        if (Json proposed = proposedJson(view, pv.jointMaskProposed); !proposed.empty())
+          v["proposedJointMasks"] = std::move(proposed);
         v["lambda"] = pv.lambda;
         if (pv.lambdaOverride) v["lambdaOverride"] = true;
         v["drawOrder"] = pv.drawOrder;
         if (pv.drawOrderOverride) v["drawOrderOverride"] = true;
+        if (!pv.frames.empty()) {
+          Json frames = Json::array();
+          for (const DrawingFrame& d : pv.frames) {
+            Json f;
+            f["drawing"] = d.drawing;
+            f["placement"] = pointJson(d.placement);
+            if (Json masks = masksJson(view, d.jointMasks); !masks.empty()) f["jointMasks"] = std::move(masks);
+            if (Json proposed = proposedJson(view, d.jointMaskProposed); !proposed.empty())
+              f["proposedJointMasks"] = std::move(proposed);
+            frames.push_back(std::move(f));
+          }
+          v["frames"] = std::move(frames);
+        }
       }
       views[std::string(viewName(view))] = std::move(v);
     }
@@ -604,6 +917,11 @@ std::string projectToJson(const Project& project) {
     parts.push_back(std::move(partJson));
   }
   root["parts"] = std::move(parts);
+  if (!project.clips.empty()) {
+    Json clips = Json::array();
+    for (const Clip& clip : project.clips) clips.push_back(clipJson(clip));
+    root["clips"] = std::move(clips);
+  }
   return root.dump(2) + "\n";
 }
 

@@ -349,7 +349,7 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(f.indices.size() * sizeof(std::uint32_t)),
                  f.indices.data(), GL_STREAM_DRAW);
     const auto texture = [&](View view) -> const Texture* {
-      const auto index = static_cast<std::size_t>(drawingTextureIndex(part.part, view));
+      const auto index = static_cast<std::size_t>(drawingTextureIndex(part.drawingPart, view));
       return index < textures.size() && textures[index].id() != 0 ? &textures[index] : nullptr;
     };
     const Texture* source = texture(part.from);

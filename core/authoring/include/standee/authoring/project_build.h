@@ -35,7 +35,7 @@ struct BuiltTransition {
 };
 
 struct ProjectBuild {
-  std::vector<BuiltTransition> transitions;  ///< Part-major, from = front .. front_left.
+  std::vector<BuiltTransition> transitions;  ///< Expanded-part-major, from = front .. front_left.
   std::vector<Error> errors;                 ///< Drawings or masks that could not be read or meshed.
   std::vector<Warning> issues;               ///< Region and pin problems an artist should look at.
   bool cancelled = false;
@@ -47,7 +47,8 @@ struct ProjectBuild {
 /// `<folder>/<stem>.build` for `<folder>/<stem>.json`.
 std::filesystem::path buildFolderFor(const std::filesystem::path& projectFile);
 
-/// Builds every transition of the project. `progress(done, total)` is called from the calling
+/// Builds every transition of the project, with those of its drawing frames (parts
+/// project.parts.size() and up of expandDrawingFrames(project), named "<part>#<k>"). `progress(done, total)` is called from the calling
 /// thread; returning false cancels (the result then holds what was finished, and nothing already
 /// in the build folder is removed). A drawing that cannot be read or meshed is reported in
 /// `errors` and its transitions fall back to cross-fades (or fades), so the rest still builds.

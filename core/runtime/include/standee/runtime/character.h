@@ -26,6 +26,10 @@ namespace standee {
 /// Shared, read-only data of one character.
 struct CharacterAsset {
   Project project;
+  /// `drawings`, `transitions` and the atlas rects are indexed by expanded part * 8 + view: the
+  /// project's parts (drawing 0), then the frame parts of expandDrawingFrames() (drawing index
+  /// k >= 1 of a part that has frames). This says which expanded part holds which drawing index.
+  DrawingLayout drawingLayout;
   std::vector<Image> drawings;              ///< part * 8 + view; empty where the part is absent.
   std::vector<TransitionData> transitions;  ///< part * 8 + from (from -> nextView(from)).
   /// Where each drawing is in the character's texture atlas (rects: part * 8 + view, like
@@ -54,6 +58,8 @@ struct CharacterAsset {
   /// Heap bytes of `transitions` (the built data: BDH fields, meshes, margins).
   [[nodiscard]] std::size_t transitionBytes() const;
 
+  /// Parts with their frame parts (transitions.size() / 8).
+  [[nodiscard]] int expandedPartCount() const { return static_cast<int>(transitions.size() / kViewCount); }
   [[nodiscard]] const Image& drawing(int part, View view) const {
     return drawings[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
   }
@@ -98,6 +104,10 @@ ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double
 /// Where a part is in the current frame.
 struct PartState {
   int part = 0;
+  /// The expanded part whose drawings and transition this frame shows (== part for drawing 0):
+  /// the texture of view v is drawingTextureIndex(drawingPart, v).
+  int drawingPart = 0;
+  PartPose pose;  ///< The clip pose applied to `frame` (blended between the two views by t).
   View from = View::Front;  ///< The transition being shown (from -> nextView(from)).
   double t = 0;             ///< 0 outside a zone (the view `from` itself).
   bool inZone = false;
@@ -117,6 +127,10 @@ struct CharacterFrame {
 struct RigOptions {
   bool parallax = true;  ///< Shift parts by -(lambda/zeta) D sin(a - a_c), blended through zones.
   bool snap = false;     ///< Nearest view only, no transitions (baseline).
+  /// The clip playing (index into project.clips; -1 or out of range: none, the rest pose) and the
+  /// playback time in seconds since it started (clipLocalTime() wraps it).
+  int clip = -1;
+  double clipTime = 0;
 };
 
 class CharacterInstance {
@@ -144,6 +158,8 @@ class CharacterInstance {
   TransitionScratch scratch_;                              // one for all transitions, fits the largest
   std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
   std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)
+  std::vector<char> posed_;                  // per part: frames_ holds a clip pose (restore before the next)
+  std::vector<const PartTracks*> clipTracks_;  // clip * parts + part: the part's tracks, or null
   CharacterFrame frame_;
 };
 

@@ -21,6 +21,13 @@ inline constexpr int kMaxJsonDepth = 64;
 /// Counts in a project.
 inline constexpr int kMaxParts = 512;
 inline constexpr int kMaxPinsPerPart = 4096;
+/// Drawings of one part in one view (frame-by-frame animation), and frame parts in all (each is
+/// built and stored like a part: expandDrawingFrames()).
+inline constexpr int kMaxDrawingsPerPartView = 64;
+inline constexpr int kMaxFrameParts = 2048;
+/// Animation clips, and keys per channel of a track.
+inline constexpr int kMaxClips = 256;
+inline constexpr int kMaxKeysPerChannel = 100000;
 /// Longest accepted string in a project (names, paths).
 inline constexpr std::size_t kMaxStringBytes = 4096;
 /// Canvas side limit (same as images: a drawing cannot be larger than a canvas we could draw).

@@ -21,7 +21,12 @@
 
 namespace standee {
 
-inline constexpr std::uint32_t kPackageFormatVersion = 2;
+/// Version 3: the project may have clips and drawing frames; the entries of the frame parts
+/// (expandDrawingFrames) follow the parts' (part index = expanded part). A package without them
+/// is still written as version 2, which older readers load.
+inline constexpr std::uint32_t kPackageFormatVersion = 3;
+/// The version a package of this project is written in (2, or 3 when it is animated).
+std::uint32_t packageVersionFor(const Project& project);
 /// The atlas table entry, and its own format version.
 inline constexpr const char* kPackageAtlasTable = "atlas/table.bin";
 inline constexpr std::uint32_t kAtlasTableVersion = 1;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "standee/runtime/animation.h"
 #include "standee/runtime/views.h"
 
 namespace standee {
@@ -34,6 +35,17 @@ struct PartOverrides {
   bool operator==(const PartOverrides&) const = default;
 };
 
+/// A further drawing of a part in a view: one frame of a frame-by-frame animation (drawing index
+/// 1, 2, ...; index 0 is the PartView's own drawing). Each has its own mesh, joint masks and
+/// transitions (docs/animation.md).
+struct DrawingFrame {
+  std::string drawing;  ///< RGBA PNG, path relative to the project file.
+  Vec2 placement;       ///< Canvas position of the drawing's top-left pixel.
+  std::array<std::string, 2> jointMasks;  ///< As PartView::jointMasks; empty = not painted yet.
+  std::array<bool, 2> jointMaskProposed{};
+  bool operator==(const DrawingFrame&) const = default;
+};
+
 /// One part as drawn in one view.
 struct PartView {
   bool absent = false;  ///< Hidden in this view (behind the body): data, not an error.
@@ -48,6 +60,10 @@ struct PartView {
   bool lambdaOverride = false;     ///< The artist set λ by hand; automatic λ leaves it alone.
   int drawOrder = 0;               ///< Higher is drawn later (on top).
   bool drawOrderOverride = false;  ///< The artist pinned drawOrder; automatic λ leaves it alone.
+  /// Drawings 1, 2, ... of this part in this view (frames a clip's drawing track swaps to).
+  std::vector<DrawingFrame> frames;
+  /// How many drawings this part has in this view (0 when absent).
+  [[nodiscard]] int drawingCount() const { return absent ? 0 : 1 + static_cast<int>(frames.size()); }
   bool operator==(const PartView&) const = default;
 };
 
@@ -83,10 +99,34 @@ struct Project {
   std::string lambdaZeroPart;    ///< Automatic λ is 0 at this part's depth; empty = the character's axis.
   CharacterSettings settings;
   std::vector<Part> parts;
+  std::vector<Clip> clips;  ///< Animation clips (docs/animation.md).
 
   [[nodiscard]] const Part* findPart(std::string_view partName) const;
+  [[nodiscard]] const Clip* findClip(std::string_view clipName) const;
+  /// True if the project uses a feature of format version 2 (clips or drawing frames).
+  [[nodiscard]] bool animated() const;
   bool operator==(const Project&) const = default;
 };
+
+/// The project as the build and the runtime see it: its parts, then one part per further drawing
+/// index k >= 1 of a part that has frames, named "<part>#<k>" (a name no real part can have).
+/// In view v that part shows drawing min(k, count_v - 1) of the original (absent where the
+/// original is), so transitions exist for every pair of drawings with the same index, and a view
+/// with fewer drawings holds its last one. Its pins are the original's between views that both
+/// show drawing 0 (pins are in drawing pixels). Clips are not copied.
+/// Where each drawing index of each part is among the expanded parts.
+struct DrawingLayout {
+  std::vector<int> firstFramePart;  ///< Per original part: index of its "#1" part, or -1.
+  std::vector<int> drawingCount;    ///< Per original part: drawing indices in use (max over views, >= 1).
+  /// The expanded part that shows drawing index `drawing` (clamped to the part's count) of `part`.
+  /// An empty layout (a project without frames) maps every part to itself.
+  [[nodiscard]] int partFor(int part, int drawing) const;
+};
+struct FrameExpansion {
+  Project project;
+  DrawingLayout layout;
+};
+FrameExpansion expandDrawingFrames(const Project& project);
 
 /// Effective settings of a part: the character's values with the part's overrides applied.
 CharacterSettings effectiveSettings(const Project& project, const Part& part);

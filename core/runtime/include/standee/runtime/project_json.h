@@ -1,4 +1,4 @@
-// Project file format v1 (docs/format.md): parse with precise diagnostics, write canonically.
+// Project file format v2 (docs/format.md; v1 is still read): parse with precise diagnostics, write canonically.
 #pragma once
 
 #include <filesystem>
@@ -14,7 +14,9 @@
 namespace standee {
 
 inline constexpr std::string_view kProjectFormatName = "standee-project";
-inline constexpr int kProjectFormatVersion = 1;
+/// 2: clips and drawing frames (docs/animation.md). A project without them is still written as
+/// version 1, so older Standee builds keep reading it; one with them is written as 2.
+inline constexpr int kProjectFormatVersion = 2;
 
 /// Everything a parse found: errors make the project unusable, warnings do not.
 struct ProjectDiagnostics {
@@ -52,7 +54,7 @@ struct MigrationStep {
   Status (*apply)(nlohmann::ordered_json& document) = nullptr;
 };
 
-/// The project format's migration chain (empty while v1 is the only version).
+/// The project format's migration chain (1 -> 2: nothing to rewrite, version 2 only adds fields).
 std::span<const MigrationStep> projectMigrations();
 
 /// Runs the steps from `fromVersion` up to `toVersion`, updating format.version as it goes.
