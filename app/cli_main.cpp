@@ -141,8 +141,8 @@ int runImport(const Args& args) {
 
 int runMannequin(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o"}, parsed) || !parsed.positional.empty() || !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR\n");
+  if (!parseArgs(args, {"-o"}, parsed, {"--clips"}) || !parsed.positional.empty() || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR [--clips]\n");
     return 2;
   }
   const std::filesystem::path folder = *parsed.option("-o");
@@ -156,7 +156,29 @@ int runMannequin(const Args& args) {
     printDiagnostic("", written.error());
     return 1;
   }
+  if (parsed.flag("--clips")) {
+    if (standee::Status s = standee::authoring::addMannequinClips(folder / "mannequin.json"); !s) {
+      printDiagnostic("", s.error());
+      return 1;
+    }
+  }
   std::printf("wrote %s\n", (folder / "mannequin.json").c_str());
+  return 0;
+}
+
+// The animated test character from an existing mannequin project (what `mannequin --clips` adds).
+int runMannequinClips(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {}, parsed) || parsed.positional.size() != 1) {
+    std::fprintf(stderr, "usage: standee-cli mannequin-clips MANNEQUIN.json\n");
+    return 2;
+  }
+  const std::filesystem::path project = parsed.positional[0];
+  if (standee::Status s = standee::authoring::addMannequinClips(project); !s) {
+    printDiagnostic("", s.error());
+    return 1;
+  }
+  std::printf("%s: added the blink frames and the clips idle and walk\n", project.c_str());
   return 0;
 }
 
@@ -173,6 +195,31 @@ bool numberOption(const Parsed& parsed, std::string_view name, double lo, double
   }
   out = value;
   return true;
+}
+
+// --clip NAME [--time S]: the clip's index in `project` (-1 without --clip), or false (with a
+// message) for an unknown clip or a bad time.
+bool clipOptions(const Parsed& parsed, const standee::Project& project, standee::RigOptions& rig) {
+  const std::string* name = parsed.option("--clip");
+  if (!name) {
+    if (parsed.option("--time")) {
+      std::fprintf(stderr, "standee-cli: --time needs --clip NAME\n");
+      return false;
+    }
+    return true;
+  }
+  rig.clip = -1;
+  for (std::size_t i = 0; i < project.clips.size(); ++i) {
+    if (project.clips[i].name == *name) rig.clip = static_cast<int>(i);
+  }
+  if (rig.clip < 0) {
+    std::string known;
+    for (const auto& clip : project.clips) known += (known.empty() ? "" : ", ") + clip.name;
+    std::fprintf(stderr, "standee-cli: no clip named '%s' (the character has %s)\n", name->c_str(),
+                 known.empty() ? "no clips" : known.c_str());
+    return false;
+  }
+  return numberOption(parsed, "--time", -1e6, 1e6, rig.clipTime);
 }
 
 bool meshParams(const Parsed& parsed, standee::authoring::AlphaMeshParams& params) {
@@ -536,13 +583,15 @@ int runExport(const Args& args) {
 
 int runRender(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o", "--azimuth", "--elevation", "--size", "--method", "--fov", "--distance"}, parsed,
-                 {"--ortho", "--no-parallax", "--no-ground"}) ||
+  if (!parseArgs(args,
+                 {"-o", "--azimuth", "--elevation", "--size", "--method", "--fov", "--distance", "--clip", "--time"},
+                 parsed, {"--ortho", "--no-parallax", "--no-ground"}) ||
       parsed.positional.size() != 1 || !parsed.option("-o") || !parsed.option("--azimuth")) {
     std::fprintf(
         stderr,
         "usage: standee-cli render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] "
-        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] -o OUT.png\n");
+        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] [--clip NAME [--time S]] "
+        "-o OUT.png\n");
     return 2;
   }
   const bool ortho = parsed.flag("--ortho");
@@ -584,6 +633,7 @@ int runRender(const Args& args) {
     printDiagnostic("", asset.error());
     return 1;
   }
+  if (!clipOptions(parsed, asset->project, rig)) return 2;
   int width = ortho ? asset->project.canvasWidth : 512, height = ortho ? asset->project.canvasHeight : 512;
   if (const auto* size = parsed.option("--size")) {
     if (std::sscanf(size->c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 ||
@@ -1217,11 +1267,18 @@ const std::vector<Command>& commands() {
        "trimmed and written to drawings/<part>/ beside PROJECT.json; a view without a drawing is\n"
        "marked absent. Never overwrites an input file.",
        runImport},
-      {"mannequin", "mannequin -o DIR",
+      {"mannequin", "mannequin -o DIR [--clips]",
        "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"
        "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
-       "the same build writes byte-identical files.",
+       "the same build writes byte-identical files. --clips: the animated test character (as\n"
+       "mannequin-clips).",
        runMannequin},
+      {"mannequin-clips", "mannequin-clips MANNEQUIN.json",
+       "Turns a mannequin project into the animated test character (docs/animation.md): a closed-eye\n"
+       "drawing for both eyes in every view that draws them (masks propagated from the open eye and\n"
+       "marked proposed) and the clips idle (3 s: breathing, bob, blink by drawing swap) and walk\n"
+       "(1 s: legs and arms swinging, body bob) in all eight views. Rewrites the project file.",
+       runMannequinClips},
       {"mesh", "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] -o OUT.obj [--report R.json]",
        "Meshes one drawing from its alpha: marching-squares outline (holes kept, specks dropped,\n"
        "simplified within 0.5 px), then a CGAL constrained Delaunay triangulation with Delaunay\n"
@@ -1274,13 +1331,14 @@ const std::vector<Command>& commands() {
        runExport},
       {"render",
        "render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] [--fov DEG] [--distance M] "
-       "[--no-ground] [--method bdh|snap] [--no-parallax] -o OUT.png",
+       "[--no-ground] [--method bdh|snap] [--no-parallax] [--clip NAME [--time S]] -o OUT.png",
        "Renders the built character at an azimuth. By default as the scene shows it: OpenGL,\n"
        "perspective, the camera aimed at the middle of the canvas from --distance metres (default:\n"
        "the canvas fills 80 % of the height), on the ground, 512x512; needs a display (run under\n"
        "xvfb-run when headless). --ortho: elevation 0, orthographic, the canvas mapped 1:1 (scaled\n"
        "to --size) on the CPU rasterizer, transparent, so it compares pixel by pixel with the\n"
-       "mannequin's truth renders. --method snap shows the nearest view only.",
+       "mannequin's truth renders. --method snap shows the nearest view only. --clip NAME plays\n"
+       "that clip, posed at --time S seconds since it started (default 0).",
        runRender},
       {"bench",
        "bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] [--densities PX,..|none] [--json OUT]",

@@ -14,7 +14,9 @@ add_library(standee_authoring STATIC
   src/interpolation_report.cpp
   src/layers.cpp
   src/mesh_build.cpp
+  src/animation_authoring.cpp
   src/mannequin.cpp
+  src/mannequin_clips.cpp
   src/package_export.cpp
   src/project_build.cpp
   src/project_files.cpp

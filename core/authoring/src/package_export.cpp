@@ -43,7 +43,8 @@ Expected<std::string> exportPackage(const std::filesystem::path& projectFile) {
     }
   }
   for (int p = 0; p < asset->expandedPartCount(); ++p) {
-    for (View from : kAllViews) entries.push_back({packageTransitionName(p, from), encodeTransition(asset->transition(p, from))});
+    for (View from : kAllViews)
+      entries.push_back({packageTransitionName(p, from), encodeTransition(asset->transition(p, from))});
   }
   entries.front().bytes = projectToJson(project);
   return encodePackage(entries, packageVersionFor(project));

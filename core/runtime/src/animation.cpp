@@ -10,7 +10,7 @@ namespace {
 constexpr std::array<std::string_view, 3> kModeNames = {"loop", "ping_pong", "once"};
 constexpr std::array<std::string_view, 3> kInterpolationNames = {"step", "linear", "smooth"};
 constexpr std::array<std::string_view, kChannelCount> kChannelNames = {"x",      "y",       "rotation", "scaleX",
-                                                                      "scaleY", "opacity", "drawing"};
+                                                                       "scaleY", "opacity", "drawing"};
 
 template <class Enum, std::size_t N>
 std::optional<Enum> fromName(const std::array<std::string_view, N>& names, std::string_view name) {
@@ -90,8 +90,8 @@ double sampleChannel(const std::vector<Key>& keys, double time, double restValue
   if (!(time > keys.front().time)) return keys.front().value;
   if (time >= keys.back().time) return keys.back().value;
   // The last key at or before `time`.
-  const auto after = std::upper_bound(keys.begin(), keys.end(), time,
-                                      [](double value, const Key& key) { return value < key.time; });
+  const auto after =
+      std::upper_bound(keys.begin(), keys.end(), time, [](double value, const Key& key) { return value < key.time; });
   const Key& a = *(after - 1);
   const Key& b = *after;
   const double span = b.time - a.time;

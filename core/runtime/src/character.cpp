@@ -323,9 +323,8 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
   posed_.assign(parts, 0);
   for (std::size_t p = 0; p < parts; ++p) {
     std::size_t vertices = 0, indices = 0, layers = 0;
-    const int drawings = static_cast<std::size_t>(p) < asset.drawingLayout.drawingCount.size()
-                             ? asset.drawingLayout.drawingCount[p]
-                             : 1;
+    const int drawings =
+        static_cast<std::size_t>(p) < asset.drawingLayout.drawingCount.size() ? asset.drawingLayout.drawingCount[p] : 1;
     for (int d = 0; d < drawings; ++d) {
       const auto shown = static_cast<std::size_t>(asset.drawingLayout.partFor(static_cast<int>(p), d));
       for (int from = 0; from < kViewCount; ++from) {

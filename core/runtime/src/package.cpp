@@ -304,8 +304,8 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   CharacterAsset asset;
   asset.project = std::move(project->project);
   if (asset.project.animated() && version < 3) {
-    return Error{file, "project.json", "clips or drawing frames in a package of format " + std::to_string(version) +
-                                           " (they need format 3)"};
+    return Error{file, "project.json",
+                 "clips or drawing frames in a package of format " + std::to_string(version) + " (they need format 3)"};
   }
   // Drawings and transitions of every expanded part: the parts, then their frame parts.
   FrameExpansion expansion = expandDrawingFrames(asset.project);

@@ -470,10 +470,11 @@ void readKeys(Reader& reader, const Json& keys, const std::string& path, Channel
     if (k.size() == 3) {
       const auto interpolation = k[2].is_string() ? keyInterpolationFromName(k[2].get<std::string>()) : std::nullopt;
       if (!interpolation) {
-        reader.error(child(keyPath, std::size_t{2}), "expected \"step\", \"linear\" or \"smooth\", found " + k[2].dump());
+        reader.error(child(keyPath, std::size_t{2}),
+                     "expected \"step\", \"linear\" or \"smooth\", found " + k[2].dump());
       } else if (channel == Channel::Drawing && *interpolation != KeyInterpolation::Step) {
-        reader.error(child(keyPath, std::size_t{2}), "drawing indices step from key to key; they cannot be " +
-                                                          k[2].get<std::string>());
+        reader.error(child(keyPath, std::size_t{2}),
+                     "drawing indices step from key to key; they cannot be " + k[2].get<std::string>());
       } else {
         key.interpolation = *interpolation;
       }
@@ -669,7 +670,8 @@ void readProject(Reader& reader, const Json& root, Project& project) {
       const std::string path = child(std::string("/clips"), i);
       readClip(reader, (*clips)[i], path, project, project.clips[i]);
       const std::string& name = project.clips[i].name;
-      if (!name.empty() && !names.insert(name).second) reader.error(path + "/name", "duplicate clip name '" + name + "'");
+      if (!name.empty() && !names.insert(name).second)
+        reader.error(path + "/name", "duplicate clip name '" + name + "'");
     }
   }
 }
@@ -715,7 +717,8 @@ Json clipJson(const Clip& clip) {
           if (keys.empty()) continue;
           Json list = Json::array();
           for (const Key& key : keys) {
-            Json k = Json::array({key.time, c == Channel::Drawing ? Json(static_cast<int>(key.value)) : Json(key.value)});
+            Json k =
+                Json::array({key.time, c == Channel::Drawing ? Json(static_cast<int>(key.value)) : Json(key.value)});
             if (c != Channel::Drawing && key.interpolation != KeyInterpolation::Linear) {
               k.push_back(std::string(keyInterpolationName(key.interpolation)));
             }

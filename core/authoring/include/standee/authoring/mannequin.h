@@ -98,4 +98,12 @@ double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View vie
 /// view centre and sector boundary, depths.json). Parts hidden in a view are marked absent.
 Status writeMannequinProject(const std::filesystem::path& folder, const MannequinParams& params = {});
 
+/// The animated test character (docs/animation.md). Adds to the mannequin project `projectFile`
+/// (written by writeMannequinProject with the same `params`): a closed-eye drawing for both eyes
+/// in every view that draws them (their joint masks propagated from the open eye, proposed), and
+/// two clips in all eight views: "idle" (3 s loop: breathing, a bob, a blink as a drawing swap)
+/// and "walk" (1 s loop: legs and arms swinging about hips and shoulders, a body bob). The
+/// left-side views share the right-side views' tracks, mirrored. Rewrites the project file.
+Status addMannequinClips(const std::filesystem::path& projectFile, const MannequinParams& params = {});
+
 }  // namespace standee::authoring

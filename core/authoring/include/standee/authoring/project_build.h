@@ -48,10 +48,10 @@ struct ProjectBuild {
 std::filesystem::path buildFolderFor(const std::filesystem::path& projectFile);
 
 /// Builds every transition of the project, with those of its drawing frames (parts
-/// project.parts.size() and up of expandDrawingFrames(project), named "<part>#<k>"). `progress(done, total)` is called from the calling
-/// thread; returning false cancels (the result then holds what was finished, and nothing already
-/// in the build folder is removed). A drawing that cannot be read or meshed is reported in
-/// `errors` and its transitions fall back to cross-fades (or fades), so the rest still builds.
+/// project.parts.size() and up of expandDrawingFrames(project), named "<part>#<k>"). `progress(done, total)` is called
+/// from the calling thread; returning false cancels (the result then holds what was finished, and nothing already in
+/// the build folder is removed). A drawing that cannot be read or meshed is reported in `errors` and its transitions
+/// fall back to cross-fades (or fades), so the rest still builds.
 ProjectBuild buildProject(const Project& project, const std::filesystem::path& projectFile,
                           const ProjectBuildParams& params, const std::function<bool(int, int)>& progress = {});
 

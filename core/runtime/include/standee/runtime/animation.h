@@ -71,8 +71,8 @@ struct ViewTrack {
 
 /// The tracks of one part in one clip (a part the clip does not list stays at rest).
 struct PartTracks {
-  std::string part;                          ///< Part name.
-  std::array<ViewTrack, kViewCount> views;   ///< Indexed by viewIndex().
+  std::string part;                         ///< Part name.
+  std::array<ViewTrack, kViewCount> views;  ///< Indexed by viewIndex().
   ViewTrack& view(View v) { return views[static_cast<std::size_t>(viewIndex(v))]; }
   [[nodiscard]] const ViewTrack& view(View v) const { return views[static_cast<std::size_t>(viewIndex(v))]; }
   bool operator==(const PartTracks&) const = default;

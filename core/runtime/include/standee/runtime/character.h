@@ -107,7 +107,7 @@ struct PartState {
   /// The expanded part whose drawings and transition this frame shows (== part for drawing 0):
   /// the texture of view v is drawingTextureIndex(drawingPart, v).
   int drawingPart = 0;
-  PartPose pose;  ///< The clip pose applied to `frame` (blended between the two views by t).
+  PartPose pose;            ///< The clip pose applied to `frame` (blended between the two views by t).
   View from = View::Front;  ///< The transition being shown (from -> nextView(from)).
   double t = 0;             ///< 0 outside a zone (the view `from` itself).
   bool inZone = false;
@@ -158,7 +158,7 @@ class CharacterInstance {
   TransitionScratch scratch_;                              // one for all transitions, fits the largest
   std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
   std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)
-  std::vector<char> posed_;                  // per part: frames_ holds a clip pose (restore before the next)
+  std::vector<char> posed_;                    // per part: frames_ holds a clip pose (restore before the next)
   std::vector<const PartTracks*> clipTracks_;  // clip * parts + part: the part's tracks, or null
   CharacterFrame frame_;
 };

@@ -39,8 +39,8 @@ struct PartOverrides {
 /// 1, 2, ...; index 0 is the PartView's own drawing). Each has its own mesh, joint masks and
 /// transitions (docs/animation.md).
 struct DrawingFrame {
-  std::string drawing;  ///< RGBA PNG, path relative to the project file.
-  Vec2 placement;       ///< Canvas position of the drawing's top-left pixel.
+  std::string drawing;                    ///< RGBA PNG, path relative to the project file.
+  Vec2 placement;                         ///< Canvas position of the drawing's top-left pixel.
   std::array<std::string, 2> jointMasks;  ///< As PartView::jointMasks; empty = not painted yet.
   std::array<bool, 2> jointMaskProposed{};
   bool operator==(const DrawingFrame&) const = default;
