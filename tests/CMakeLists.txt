@@ -50,12 +50,20 @@ add_test(NAME mannequin_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c_api/make_p
                                         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/c_api_data)
 set_tests_properties(mannequin_package PROPERTIES FIXTURES_SETUP mannequin_package LABELS app)
 
+# Fixture: the animated mannequin (docs/animation.md), from the built copy above; its package.
+add_test(NAME animated_package
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/animation/make_animated_package.sh $<TARGET_FILE:standee-cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/c_api_data ${CMAKE_CURRENT_BINARY_DIR}/animated_data)
+set_tests_properties(animated_package PROPERTIES FIXTURES_REQUIRED mannequin_package FIXTURES_SETUP animated_package
+                                                 LABELS app)
+
 # The C ABI from C: every entry point on the package.
 add_executable(c_api_test c_api/c_api_test.c)
 target_link_libraries(c_api_test PRIVATE standee_runtime standee_options)
 set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-add_test(NAME c_api_test COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg)
-set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED mannequin_package LABELS app)
+add_test(NAME c_api_test COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg
+                                    ${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg)
+set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package" LABELS app)
 add_dependencies(cli_test standee-cli)
 
 # Golden renders of the built mannequin (tests/data/golden/); `rebaseline_golden` rewrites them.

@@ -1,6 +1,7 @@
 /* Exercises every entry point of the C ABI (standee/standee.h) from C: NULLs, bad indices,
  * missing and corrupt packages, and a real package from a file and from memory.
- * Usage: c_api_test PACKAGE.stdpkg. Exit status 0 when every check passes. */
+ * Usage: c_api_test PACKAGE.stdpkg [ANIMATED.stdpkg] (the second: the animated mannequin, for the
+ * clip and drawing-frame entry points). Exit status 0 when every check passes. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -63,6 +64,18 @@ static void checkNulls(void) {
   CHECK(standee_instance_part_count(NULL, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_instance_part(NULL, 0, &part) == STANDEE_ERROR_INVALID_ARGUMENT);
   CHECK(standee_instance_billboard(NULL, right, up) == STANDEE_ERROR_INVALID_ARGUMENT);
+  float duration = 0;
+  int32_t mode = 0;
+  StandeeAtlasRect frameRect;
+  CHECK(standee_character_clip_count(NULL, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_clip_info(NULL, 0, &name, &duration, &mode) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_find_clip(NULL, "walk", &count) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_drawing_count(NULL, 0, 0, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_frame_drawing(NULL, 0, 0, 0, &image) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_character_frame_atlas_rect(NULL, 0, 0, 0, &frameRect) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_clip(NULL, 0) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_clip_time(NULL, 0.0) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_part_drawing(NULL, 0, &count) == STANDEE_ERROR_INVALID_ARGUMENT);
   standee_character_release(NULL);
   standee_instance_release(NULL);
 }
@@ -226,9 +239,116 @@ static void checkCharacter(StandeeCharacter* character) {
   standee_instance_release(instance);
 }
 
+/* The position of the first vertex of the part named `name` in the current frame (x, y). */
+static int firstVertex(const StandeeCharacter* character, const StandeeInstance* instance, const char* name, float* x,
+                       float* y, int32_t* drawing, float* opacity) {
+  int32_t count = 0;
+  CHECK(standee_instance_part_count(instance, &count) == STANDEE_OK);
+  for (int32_t i = 0; i < count; ++i) {
+    StandeePart part;
+    const char* partName = NULL;
+    CHECK(standee_instance_part(instance, i, &part) == STANDEE_OK);
+    CHECK(standee_character_part_name(character, part.part, &partName) == STANDEE_OK);
+    if (strcmp(partName, name) != 0 || part.vertex_count == 0) continue;
+    *x = part.vertices[0].x;
+    *y = part.vertices[0].y;
+    *opacity = part.layer_count > 0 ? part.layers[part.layer_count - 1].opacity : 0.0f;
+    CHECK(standee_instance_part_drawing(instance, i, drawing) == STANDEE_OK);
+    return 1;
+  }
+  return 0;
+}
+
+/* Clips and drawing frames on the animated mannequin: list the clips, play one, see the limbs
+ * move and the eyes swap drawings, and the rest pose come back without a clip. */
+static void checkAnimated(const char* path) {
+  StandeeCharacter* character = NULL;
+  CHECK(standee_character_load_file(path, &character) == STANDEE_OK && character != NULL);
+  if (!character) return;
+  int32_t clips = 0, walk = -1, idle = -1, mode = -1;
+  CHECK(standee_character_clip_count(character, &clips) == STANDEE_OK && clips == 2);
+  CHECK(standee_character_find_clip(character, "walk", &walk) == STANDEE_OK);
+  CHECK(standee_character_find_clip(character, "idle", &idle) == STANDEE_OK && idle != walk);
+  CHECK(standee_character_find_clip(character, "dance", &mode) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(standee_last_error(), "dance") != NULL);
+  const char* name = NULL;
+  float duration = 0;
+  CHECK(standee_character_clip_info(character, walk, &name, &duration, &mode) == STANDEE_OK);
+  CHECK(name != NULL && strcmp(name, "walk") == 0 && fabsf(duration - 1.0f) < 1e-6f && mode == STANDEE_CLIP_LOOP);
+  CHECK(standee_character_clip_info(character, clips, &name, &duration, &mode) == STANDEE_ERROR_INVALID_ARGUMENT);
+  /* The eyes have two drawings in the front view (open, shut), the head one. */
+  int32_t parts = 0, eye = -1, head = -1, drawings = 0;
+  CHECK(standee_character_part_count(character, &parts) == STANDEE_OK);
+  for (int32_t p = 0; p < parts; ++p) {
+    CHECK(standee_character_part_name(character, p, &name) == STANDEE_OK);
+    if (strcmp(name, "eye_r") == 0) eye = p;
+    if (strcmp(name, "head") == 0) head = p;
+  }
+  CHECK(eye >= 0 && head >= 0);
+  CHECK(standee_character_drawing_count(character, eye, 0, &drawings) == STANDEE_OK && drawings == 2);
+  CHECK(standee_character_drawing_count(character, head, 0, &drawings) == STANDEE_OK && drawings == 1);
+  StandeeImage open, shut;
+  StandeeAtlasRect openRect, shutRect;
+  CHECK(standee_character_frame_drawing(character, eye, 0, 0, &open) == STANDEE_OK && open.rgba != NULL);
+  CHECK(standee_character_frame_drawing(character, eye, 0, 1, &shut) == STANDEE_OK && shut.rgba != NULL);
+  CHECK(open.rgba != shut.rgba && open.width == shut.width);
+  CHECK(standee_character_frame_atlas_rect(character, eye, 0, 0, &openRect) == STANDEE_OK && openRect.page >= 0);
+  CHECK(standee_character_frame_atlas_rect(character, eye, 0, 1, &shutRect) == STANDEE_OK && shutRect.page >= 0);
+  CHECK(openRect.x != shutRect.x || openRect.y != shutRect.y || openRect.page != shutRect.page);
+  CHECK(standee_character_frame_atlas_rect(character, eye, 0, -1, &shutRect) == STANDEE_ERROR_INVALID_ARGUMENT);
+
+  StandeeInstance* instance = NULL;
+  CHECK(standee_instance_create(character, &instance) == STANDEE_OK && instance != NULL);
+  if (!instance) {
+    standee_character_release(character);
+    return;
+  }
+  CHECK(standee_instance_set_clip(instance, clips) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_clip(instance, -2) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_clip_time(instance, NAN) == STANDEE_ERROR_INVALID_ARGUMENT);
+  float restX = 0, restY = 0, x0 = 0, y0 = 0, x5 = 0, y5 = 0, opacity = 0;
+  int32_t drawing = -1;
+  /* The side view: the walk swings the foot forward and back. */
+  CHECK(standee_instance_set_angles(instance, 90.0f, 0) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(firstVertex(character, instance, "foot_l", &restX, &restY, &drawing, &opacity));
+  CHECK(standee_instance_set_clip(instance, walk) == STANDEE_OK);
+  CHECK(standee_instance_set_clip_time(instance, 0.0) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(firstVertex(character, instance, "foot_l", &x0, &y0, &drawing, &opacity));
+  CHECK(standee_instance_set_clip_time(instance, 0.5) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(firstVertex(character, instance, "foot_l", &x5, &y5, &drawing, &opacity));
+  CHECK(fabsf(x0 - x5) > 20.0f); /* a 44 degree swing of a 0.9 m leg at 360 px/m */
+  CHECK(fabsf(x0 - restX) > 5.0f);
+  /* A whole cycle later: the same pose (a loop). */
+  CHECK(standee_instance_set_clip_time(instance, 1.5) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  float x15 = 0, y15 = 0;
+  CHECK(firstVertex(character, instance, "foot_l", &x15, &y15, &drawing, &opacity));
+  CHECK(fabsf(x15 - x5) < 1e-3f && fabsf(y15 - y5) < 1e-3f);
+  /* Idle in front: the eyes are shut (drawing 1) at 2.3 s, open at 1 s. */
+  CHECK(standee_instance_set_angles(instance, 0.0f, 0) == STANDEE_OK);
+  CHECK(standee_instance_set_clip(instance, idle) == STANDEE_OK);
+  CHECK(standee_instance_set_clip_time(instance, 2.3) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(firstVertex(character, instance, "eye_r", &x0, &y0, &drawing, &opacity) && drawing == 1);
+  CHECK(standee_instance_set_clip_time(instance, 1.0) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(firstVertex(character, instance, "eye_r", &x0, &y0, &drawing, &opacity) && drawing == 0);
+  /* No clip: the rest pose again, exactly. */
+  CHECK(standee_instance_set_angles(instance, 90.0f, 0) == STANDEE_OK);
+  CHECK(standee_instance_set_clip(instance, -1) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(firstVertex(character, instance, "foot_l", &x0, &y0, &drawing, &opacity));
+  CHECK(x0 == restX && y0 == restY && drawing == 0);
+  standee_instance_release(instance);
+  standee_character_release(character);
+}
+
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    fprintf(stderr, "usage: c_api_test PACKAGE.stdpkg\n");
+  if (argc != 2 && argc != 3) {
+    fprintf(stderr, "usage: c_api_test PACKAGE.stdpkg [ANIMATED.stdpkg]\n");
     return 2;
   }
   CHECK(standee_abi_version() == STANDEE_ABI_VERSION);
@@ -247,6 +367,7 @@ int main(int argc, char** argv) {
   if (fromMemory) checkCharacter(fromMemory);
   standee_character_release(fromFile);
   standee_character_release(fromMemory);
+  if (argc == 3) checkAnimated(argv[2]);
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   return failures ? 1 : 0;
 }

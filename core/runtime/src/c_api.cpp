@@ -24,6 +24,8 @@ struct StandeeInstance {
   const StandeeCharacter* character = nullptr;
   std::unique_ptr<standee::CharacterInstance> rig;
   standee::ViewAngles angles;
+  int clip = -1;
+  double clipTime = 0;
   bool updated = false;
   std::vector<StandeeLayer> layers;  // per part, flattened; sized at creation
   std::vector<int> layerStart;       // per frame part
@@ -178,6 +180,93 @@ StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_
   return ok();
 }
 
+StandeeStatus standee_character_clip_count(const StandeeCharacter* character, int32_t* out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_clip_count: NULL argument");
+  *out = static_cast<int32_t>(character->asset.project.clips.size());
+  return ok();
+}
+
+StandeeStatus standee_character_clip_info(const StandeeCharacter* character, int32_t clip, const char** name,
+                                          float* durationS, int32_t* mode) {
+  if (!character || !name || !durationS || !mode) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_clip_info: NULL argument");
+  }
+  const auto& clips = character->asset.project.clips;
+  if (clip < 0 || clip >= static_cast<int32_t>(clips.size())) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_clip_info: clip index out of range");
+  }
+  const standee::Clip& c = clips[static_cast<std::size_t>(clip)];
+  *name = c.name.c_str();
+  *durationS = static_cast<float>(c.duration);
+  *mode = static_cast<int32_t>(c.mode);
+  return ok();
+}
+
+StandeeStatus standee_character_find_clip(const StandeeCharacter* character, const char* name, int32_t* out) {
+  if (!character || !name || !out) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_find_clip: NULL argument");
+  }
+  const auto& clips = character->asset.project.clips;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    if (clips[i].name == name) {
+      *out = static_cast<int32_t>(i);
+      return ok();
+    }
+  }
+  return guarded([&] {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT,
+                std::string("standee_character_find_clip: no clip named '") + name + "'");
+  });
+}
+
+namespace {
+
+// The expanded part holding drawing `drawing` of (part, view), or -1 with the failure recorded.
+int framePart(const StandeeCharacter* character, int32_t part, int32_t view, int32_t drawing, const char* function) {
+  if (part < 0 || part >= static_cast<int32_t>(character->asset.project.parts.size()) || view < 0 ||
+      view >= standee::kViewCount || drawing < 0) {
+    fail(STANDEE_ERROR_INVALID_ARGUMENT, std::string(function) + ": part, view or drawing out of range");
+    return -1;
+  }
+  return character->asset.drawingLayout.partFor(part, drawing);
+}
+
+}  // namespace
+
+StandeeStatus standee_character_drawing_count(const StandeeCharacter* character, int32_t part, int32_t view,
+                                              int32_t* out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_drawing_count: NULL argument");
+  if (framePart(character, part, view, 0, "standee_character_drawing_count") < 0) return STANDEE_ERROR_INVALID_ARGUMENT;
+  *out = character->asset.project.parts[static_cast<std::size_t>(part)].view(standee::viewAt(view)).drawingCount();
+  return ok();
+}
+
+StandeeStatus standee_character_frame_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                              int32_t drawing, StandeeImage* out) {
+  if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_frame_drawing: NULL argument");
+  const int shown = framePart(character, part, view, drawing, "standee_character_frame_drawing");
+  if (shown < 0) return STANDEE_ERROR_INVALID_ARGUMENT;
+  const standee::Image& image = character->asset.drawing(shown, standee::viewAt(view));
+  out->width = image.width;
+  out->height = image.height;
+  out->rgba = image.rgba.empty() ? nullptr : image.rgba.data();
+  return ok();
+}
+
+StandeeStatus standee_character_frame_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                 int32_t drawing, StandeeAtlasRect* out) {
+  if (!character || !out) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_frame_atlas_rect: NULL argument");
+  }
+  const int shown = framePart(character, part, view, drawing, "standee_character_frame_atlas_rect");
+  if (shown < 0) return STANDEE_ERROR_INVALID_ARGUMENT;
+  const std::size_t slot = static_cast<std::size_t>(shown) * standee::kViewCount + static_cast<std::size_t>(view);
+  const auto& rects = character->asset.atlas.rects;
+  const standee::AtlasRect r = slot < rects.size() ? rects[slot] : standee::AtlasRect{};
+  *out = {r.page, r.x, r.y, r.width, r.height};
+  return ok();
+}
+
 StandeeStatus standee_instance_create(const StandeeCharacter* character, StandeeInstance** out) {
   return guarded([&] {
     if (!character || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_create: NULL argument");
@@ -213,9 +302,41 @@ StandeeStatus standee_instance_set_angles(StandeeInstance* instance, float azimu
   return ok();
 }
 
+StandeeStatus standee_instance_set_clip(StandeeInstance* instance, int32_t clip) {
+  if (!instance) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_clip: NULL instance");
+  if (clip < -1 || clip >= static_cast<int32_t>(instance->character->asset.project.clips.size())) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_clip: clip index out of range (-1: none)");
+  }
+  instance->clip = clip;
+  return ok();
+}
+
+StandeeStatus standee_instance_set_clip_time(StandeeInstance* instance, double seconds) {
+  if (!instance) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_clip_time: NULL instance");
+  if (!std::isfinite(seconds))
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_set_clip_time: not a finite time");
+  instance->clipTime = seconds;
+  return ok();
+}
+
+StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index, int32_t* drawing) {
+  if (!instance || !drawing)
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_drawing: NULL argument");
+  const auto& parts = instance->rig->frame().parts;
+  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size())) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT,
+                "standee_instance_part_drawing: index out of range (call update first)");
+  }
+  *drawing = parts[static_cast<std::size_t>(index)].pose.drawing;
+  return ok();
+}
+
 StandeeStatus standee_instance_update(StandeeInstance* instance) {
   if (!instance) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_update: NULL instance");
-  const standee::CharacterFrame& frame = instance->rig->evaluate(instance->angles);
+  standee::RigOptions options;
+  options.clip = instance->clip;
+  options.clipTime = instance->clipTime;
+  const standee::CharacterFrame& frame = instance->rig->evaluate(instance->angles, options);
   std::size_t next = 0;
   for (std::size_t i = 0; i < frame.parts.size(); ++i) {
     instance->layerStart[i] = static_cast<int>(next);

@@ -17,7 +17,7 @@
 extern "C" {
 #endif
 
-#define STANDEE_ABI_VERSION 2 /* 2: the atlas entry points */
+#define STANDEE_ABI_VERSION 3 /* 2: the atlas entry points; 3: clips and drawing frames */
 
 typedef enum StandeeStatus {
   STANDEE_OK = 0,
@@ -91,6 +91,12 @@ typedef struct StandeePart {
   int32_t layer_count;
 } StandeePart;
 
+typedef enum StandeeClipMode {
+  STANDEE_CLIP_LOOP = 0,      /* time wraps around the duration */
+  STANDEE_CLIP_PING_PONG = 1, /* forward, then backward */
+  STANDEE_CLIP_ONCE = 2       /* holds the last pose */
+} StandeeClipMode;
+
 /* The library's ABI version (STANDEE_ABI_VERSION it was built with). */
 int32_t standee_abi_version(void);
 /* Message of the last failure on this thread ("" if none). Valid until the next call. */
@@ -120,16 +126,41 @@ StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, in
 StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_t* width, int32_t* height,
                                        float* anchor_x, float* anchor_y, float* pixels_per_unit);
 
+/* Animation clips (docs/animation.md): a clip poses the parts (the draw data's vertices move, the
+ * layers' opacity fades) and swaps among the drawings of a part in a view (frame-by-frame art).
+ * Clip indices are 0 .. count - 1; the name is UTF-8, owned by the character. */
+StandeeStatus standee_character_clip_count(const StandeeCharacter* character, int32_t* out);
+StandeeStatus standee_character_clip_info(const StandeeCharacter* character, int32_t clip, const char** name,
+                                          float* duration_s, int32_t* mode /* StandeeClipMode */);
+/* The index of the clip with this name; STANDEE_ERROR_INVALID_ARGUMENT if there is none. */
+StandeeStatus standee_character_find_clip(const StandeeCharacter* character, const char* name, int32_t* out);
+/* How many drawings a part has in a view (1 + its frames; 0 when absent), and drawing `drawing`
+ * of them: its pixels and its atlas rectangle. Like the runtime, an index past the view's last
+ * drawing gives the last one. Drawing 0 is standee_character_drawing / _atlas_rect's. */
+StandeeStatus standee_character_drawing_count(const StandeeCharacter* character, int32_t part, int32_t view,
+                                              int32_t* out);
+StandeeStatus standee_character_frame_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                              int32_t drawing, StandeeImage* out);
+StandeeStatus standee_character_frame_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                 int32_t drawing, StandeeAtlasRect* out);
+
 StandeeStatus standee_instance_create(const StandeeCharacter* character, StandeeInstance** out);
 void standee_instance_release(StandeeInstance* instance);
 /* The camera, by position in the character's frame (the character at the origin facing +z). */
 StandeeStatus standee_instance_set_camera(StandeeInstance* instance, float x, float y, float z);
 /* Or directly by signed azimuth and elevation, degrees. */
 StandeeStatus standee_instance_set_angles(StandeeInstance* instance, float azimuth_deg, float elevation_deg);
-/* Evaluates the frame for the current camera. Allocates nothing. */
+/* The clip the instance plays (-1: none, the rest pose; the default) and the time in seconds since
+ * it started (wrapped, reflected or held by the clip's mode). Both apply from the next update. */
+StandeeStatus standee_instance_set_clip(StandeeInstance* instance, int32_t clip);
+StandeeStatus standee_instance_set_clip_time(StandeeInstance* instance, double seconds);
+/* Evaluates the frame for the current camera (and clip). Allocates nothing. */
 StandeeStatus standee_instance_update(StandeeInstance* instance);
 StandeeStatus standee_instance_part_count(const StandeeInstance* instance, int32_t* out);
 StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t index, StandeePart* out);
+/* The drawing index a part of the current frame shows (0 without a clip): the UVs of its draw
+ * data are in that drawing of the source and target views (standee_character_frame_atlas_rect). */
+StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index, int32_t* drawing);
 /* The plane of the current frame: world = origin + right * X + up * Y with X = (x + parallax - anchor_x) /
  * pixels_per_unit and Y = (anchor_y - y) / pixels_per_unit (3 floats each). */
 StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]);
