@@ -68,9 +68,10 @@ add_dependencies(cli_test standee-cli)
 
 # Golden renders of the built mannequin (tests/data/golden/); `rebaseline_golden` rewrites them.
 standee_add_test(golden_test LABEL app SOURCES app/golden_test.cpp LIBS standee_runtime
-                 PROPERTIES FIXTURES_REQUIRED mannequin_package)
+                 PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package")
 target_compile_definitions(golden_test PRIVATE
-  STANDEE_GOLDEN_PROJECT="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.json")
+  STANDEE_GOLDEN_PROJECT="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.json"
+  STANDEE_GOLDEN_ANIMATED="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
 add_dependencies(golden_test standee-cli)
 add_custom_target(rebaseline_golden
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/rebaseline_golden.sh $<TARGET_FILE:standee-cli> ${PROJECT_SOURCE_DIR}

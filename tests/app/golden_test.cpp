@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ namespace {
 
 const std::string kCli = test::quoted(test::binaryDir() / "app" / "standee-cli");
 const std::filesystem::path kProject = STANDEE_GOLDEN_PROJECT;
+const std::filesystem::path kAnimated = STANDEE_GOLDEN_ANIMATED;  // the animated mannequin's package
 const std::filesystem::path kGolden = std::filesystem::path(STANDEE_TEST_DATA_DIR) / "golden";
 const std::filesystem::path kOut = test::binaryDir() / "tests" / "golden_out";
 
@@ -41,12 +43,32 @@ std::vector<std::string> azimuths() {
   return out;
 }
 
-std::filesystem::path render(const std::string& azimuth, const std::string& name) {
+std::filesystem::path render(const std::string& azimuth, const std::string& name,
+                             const std::filesystem::path& character = kProject, const std::string& extra = "") {
   std::filesystem::create_directories(kOut);
   const auto out = kOut / name;
-  const auto result = test::run(kCli + " render " + test::quoted(kProject) + " --azimuth " + azimuth +
-                                " --ortho --size 256x256 -o " + test::quoted(out));
+  const auto result = test::run(kCli + " render " + test::quoted(character) + " --azimuth " + azimuth +
+                                " --ortho --size 256x256" + extra + " -o " + test::quoted(out));
   EXPECT_EQ(result.exitCode, 0) << result.output;
+  return out;
+}
+
+// The animated renders: "clip azimuth time" per line of tests/data/golden/animated.txt.
+struct AnimatedPose {
+  std::string clip, azimuth, time;
+  [[nodiscard]] std::string name() const { return "animated_" + clip + "_" + azimuth + "_" + time + ".png"; }
+};
+
+std::vector<AnimatedPose> animatedPoses() {
+  std::vector<AnimatedPose> out;
+  std::istringstream in(test::readText(kGolden / "animated.txt"));
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    AnimatedPose pose;
+    fields >> pose.clip >> pose.azimuth >> pose.time;
+    if (!pose.time.empty()) out.push_back(pose);
+  }
   return out;
 }
 
@@ -89,39 +111,81 @@ Comparison compare(const Image& expected, const Image& actual, Image& diff) {
   return c;
 }
 
+// Compares the render `out` with the golden image `name`; on failure writes the diff beside it.
+void expectMatchesGolden(const std::string& name, const std::filesystem::path& out) {
+  const auto goldenFile = kGolden / name;
+  auto golden = loadPng(goldenFile);
+  ASSERT_TRUE(golden.ok()) << golden.error().message() << " (re-baseline: see tests/README.md)";
+  auto actual = loadPng(out);
+  ASSERT_TRUE(actual.ok()) << actual.error().message();
+  ASSERT_EQ(actual->width, golden->width);
+  ASSERT_EQ(actual->height, golden->height);
+  int covered = 0;
+  for (std::size_t i = 3; i < actual->rgba.size(); i += 4) covered += actual->rgba[i] > 0;
+  EXPECT_GT(covered, 2000) << "the render is (nearly) empty";
+  Image diff;
+  const Comparison c = compare(*golden, *actual, diff);
+  const auto diffFile = kOut / (std::filesystem::path(name).stem().string() + ".diff.png");
+  std::error_code ec;
+  std::filesystem::remove(diffFile, ec);
+  const bool ok = c.differingFraction <= kMaxDifferingFraction && c.psnrDb >= kMinPsnrDb;
+  if (!ok) {
+    const auto png = encodePng(diff);
+    test::writeText(diffFile, std::string(png.begin(), png.end()));
+  }
+  EXPECT_TRUE(ok) << 100 * c.differingFraction << "% of the pixels differ by more than " << kChannelThreshold
+                  << " (at most " << 100 * kMaxDifferingFraction << "% allowed), PSNR " << c.psnrDb << " dB (at least "
+                  << kMinPsnrDb << "), largest channel difference " << c.maxChannelDifference
+                  << "\n  render: " << out.string() << "\n  golden: " << goldenFile.string()
+                  << "\n  diff:   " << diffFile.string() << "\n  re-baseline: see tests/README.md";
+}
+
 TEST(GoldenRender, MatchesTheGoldenImages) {
   const auto list = azimuths();
   ASSERT_GE(list.size(), 6u);
   for (const std::string& azimuth : list) {
     SCOPED_TRACE("azimuth " + azimuth);
     const std::string name = "mannequin_" + azimuth + ".png";
-    const auto goldenFile = kGolden / name;
-    auto golden = loadPng(goldenFile);
-    ASSERT_TRUE(golden.ok()) << golden.error().message() << " (re-baseline: see tests/README.md)";
-    const auto out = render(azimuth, name);
-    auto actual = loadPng(out);
-    ASSERT_TRUE(actual.ok()) << actual.error().message();
-    ASSERT_EQ(actual->width, golden->width);
-    ASSERT_EQ(actual->height, golden->height);
-    int covered = 0;
-    for (std::size_t i = 3; i < actual->rgba.size(); i += 4) covered += actual->rgba[i] > 0;
-    EXPECT_GT(covered, 2000) << "the render is (nearly) empty";
-    Image diff;
-    const Comparison c = compare(*golden, *actual, diff);
-    const auto diffFile = kOut / ("mannequin_" + azimuth + ".diff.png");
-    std::error_code ec;
-    std::filesystem::remove(diffFile, ec);
-    const bool ok = c.differingFraction <= kMaxDifferingFraction && c.psnrDb >= kMinPsnrDb;
-    if (!ok) {
-      const auto png = encodePng(diff);
-      test::writeText(diffFile, std::string(png.begin(), png.end()));
-    }
-    EXPECT_TRUE(ok) << 100 * c.differingFraction << "% of the pixels differ by more than " << kChannelThreshold
-                    << " (at most " << 100 * kMaxDifferingFraction << "% allowed), PSNR " << c.psnrDb
-                    << " dB (at least " << kMinPsnrDb << "), largest channel difference " << c.maxChannelDifference
-                    << "\n  render: " << out.string() << "\n  golden: " << goldenFile.string()
-                    << "\n  diff:   " << diffFile.string() << "\n  re-baseline: see tests/README.md";
+    expectMatchesGolden(name, render(azimuth, name));
   }
+}
+
+// Both clips of the animated mannequin played through full orbits: every sector and zones between
+// them, at clip times that swing the limbs both ways and shut the eyes (docs/animation.md).
+TEST(GoldenRender, ClipsMatchTheGoldenImagesThroughAnOrbit) {
+  const auto poses = animatedPoses();
+  ASSERT_GE(poses.size(), 24u);
+  std::set<std::string> clips, views;
+  for (const AnimatedPose& pose : poses) {
+    SCOPED_TRACE(pose.name());
+    clips.insert(pose.clip);
+    views.insert(std::to_string(static_cast<int>(std::floor((std::stod(pose.azimuth) + 22.5) / 45.0)) % 8));
+    expectMatchesGolden(pose.name(),
+                        render(pose.azimuth, pose.name(), kAnimated, " --clip " + pose.clip + " --time " + pose.time));
+  }
+  EXPECT_EQ(clips, (std::set<std::string>{"idle", "walk"}));
+  EXPECT_EQ(views.size(), 8u) << "the poses must cover every view";
+}
+
+// Without a clip the animated mannequin is the mannequin: frames and clips leave the rest pose alone.
+TEST(GoldenRender, AnimatedCharacterAtRestIsThePlainMannequin) {
+  for (const std::string azimuth : {"30", "100"}) {
+    const auto plain = render(azimuth, "rest_plain_" + azimuth + ".png");
+    const auto animated = render(azimuth, "rest_animated_" + azimuth + ".png", kAnimated);
+    EXPECT_EQ(test::readText(plain), test::readText(animated)) << azimuth;
+  }
+}
+
+// A clip changes the picture (the golden images would not notice a clip that does nothing if they
+// had been made that way).
+TEST(GoldenRender, AClipMovesTheCharacter) {
+  const auto rest = render("90", "walk_rest_90.png", kAnimated);
+  const auto posed = render("90", "walk_posed_90.png", kAnimated, " --clip walk --time 0.5");
+  auto a = loadPng(rest), b = loadPng(posed);
+  ASSERT_TRUE(a.ok() && b.ok());
+  Image diff;
+  const Comparison c = compare(*a, *b, diff);
+  EXPECT_GT(c.differingFraction, 0.02);
 }
 
 // The comparison itself: identical images pass, a part shifted by a few pixels fails.
@@ -151,6 +215,10 @@ TEST(GoldenRender, TheSamePoseGivesTheSameBytes) {
     EXPECT_GT(first.size(), 1000u);
     EXPECT_EQ(first, test::readText(b)) << azimuth;
   }
+  // A clip pose too, and a whole walk cycle later the same picture.
+  const auto c = render("200", "determinism_clip_a.png", kAnimated, " --clip walk --time 0.3");
+  const auto d = render("200", "determinism_clip_b.png", kAnimated, " --clip walk --time 1.3");
+  EXPECT_EQ(test::readText(c), test::readText(d));
   // And a full turn later the same picture (the rig carries no state, the azimuth wraps).
   EXPECT_EQ(test::readText(render("30", "determinism_a_30.png")), test::readText(render("390", "determinism_390.png")));
 }
