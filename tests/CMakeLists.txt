@@ -24,6 +24,7 @@ standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp
 
 standee_add_test(runtime_test LABEL core
   SOURCES
+    core/runtime/animation_test.cpp
     core/runtime/frame_test.cpp
     core/runtime/image_test.cpp
     core/runtime/project_json_test.cpp

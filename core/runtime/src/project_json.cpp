@@ -461,7 +461,9 @@ void readKeys(Reader& reader, const Json& keys, const std::string& path, Channel
       continue;
     }
     Key key;
+    const std::size_t errorsBefore = reader.diagnostics.errors.size();
     key.time = reader.checkNumber(k[0], child(keyPath, std::size_t{0}), 0, 0, duration);
+    const bool timeValid = reader.diagnostics.errors.size() == errorsBefore;
     key.value = reader.checkNumber(k[1], child(keyPath, std::size_t{1}), channelRestValue(channel), lo, hi);
     key.interpolation = channel == Channel::Drawing ? KeyInterpolation::Step : KeyInterpolation::Linear;
     if (channel == Channel::Drawing && k[1].is_number() && !k[1].is_number_integer()) {
@@ -479,7 +481,7 @@ void readKeys(Reader& reader, const Json& keys, const std::string& path, Channel
         key.interpolation = *interpolation;
       }
     }
-    if (!out.empty() && !(key.time > out.back().time)) {
+    if (timeValid && !out.empty() && !(key.time > out.back().time)) {
       reader.error(child(keyPath, std::size_t{0}), "key times must increase (this key is not after the one before)");
     }
     out.push_back(key);

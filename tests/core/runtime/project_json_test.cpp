@@ -29,6 +29,10 @@ class ProjectGenerator {
     const int parts = integer(0, 12);
     for (int i = 0; i < parts; ++i) p.parts.push_back(part("part_" + std::to_string(i) + "." + partWord()));
     if (!p.parts.empty() && coin()) p.lambdaZeroPart = p.parts[static_cast<std::size_t>(integer(0, parts - 1))].name;
+    if (!p.parts.empty() && integer(0, 2) == 0) {
+      const int clips = integer(1, 2);
+      for (int i = 0; i < clips; ++i) p.clips.push_back(clip(p, "clip_" + std::to_string(i) + "." + partWord()));
+    }
     return p;
   }
 
@@ -56,6 +60,19 @@ class ProjectGenerator {
       pv.lambdaOverride = coin();
       pv.drawOrder = integer(-50, 50);
       pv.drawOrderOverride = coin();
+      if (integer(0, 5) == 0) {
+        const int frames = integer(1, 3);
+        for (int k = 0; k < frames; ++k) {
+          DrawingFrame frame;
+          frame.drawing = "frames/" + part.name + "/" + std::to_string(k) + ".png";
+          frame.placement = point();
+          if (coin()) {
+            frame.jointMasks[1] = "frames/" + word() + ".png";
+            frame.jointMaskProposed[1] = coin();
+          }
+          pv.frames.push_back(frame);
+        }
+      }
     }
     const int pins = integer(0, 4);
     for (int i = 0; i < pins; ++i) {
@@ -63,6 +80,55 @@ class ProjectGenerator {
       part.pins.push_back({{a, coin() ? nextView(a) : previousView(a)}, {point(), point()}});
     }
     return part;
+  }
+
+  Clip clip(const Project& p, std::string name) {
+    Clip c;
+    c.name = std::move(name);
+    c.duration = real(0.1, 10);
+    c.frameRate = coin() ? 0 : real(1, 60);
+    c.mode = static_cast<ClipMode>(integer(0, 2));
+    for (const Part& part : p.parts) {
+      if (coin()) continue;
+      PartTracks tracks;
+      tracks.part = part.name;
+      for (View view : kAllViews) {
+        ViewTrack& track = tracks.view(view);
+        if (integer(0, 3) == 0) continue;  // at rest in this view
+        track.pivotX = real(-500, 500);
+        track.pivotY = real(-500, 500);
+        for (Channel channel : kAllChannels) {
+          if (coin()) continue;
+          const int drawings = part.view(view).drawingCount();
+          if (channel == Channel::Drawing && drawings < 2) continue;
+          double t = real(0, c.duration / 4);
+          const int keys = integer(1, 4);
+          for (int k = 0; k < keys && t <= c.duration; ++k) {
+            Key key;
+            key.time = t;
+            key.interpolation =
+                channel == Channel::Drawing ? KeyInterpolation::Step : static_cast<KeyInterpolation>(integer(0, 2));
+            key.value = channel == Channel::Drawing   ? integer(0, drawings - 1)
+                        : channel == Channel::Opacity ? real(0, 1)
+                                                      : real(-90, 90);
+            track.keys(channel).push_back(key);
+            t += 0.01 + real(0, c.duration / 4);
+          }
+        }
+      }
+      // Views 5..7 sometimes share 1..3's tracks (mirrored or not) when those have their own.
+      for (int v = 5; v < 8; ++v) {
+        const View source = viewAt(8 - v);
+        if (integer(0, 2) != 0) continue;
+        ViewTrack& track = tracks.view(viewAt(v));
+        track = ViewTrack{};
+        track.sharedFrom = source;
+        track.mirrored = coin();
+        track.pivotX = real(-500, 500);
+      }
+      c.parts.push_back(std::move(tracks));
+    }
+    return c;
   }
 
   std::string word() {
@@ -99,11 +165,24 @@ TEST(ProjectJsonProperty, LoadOfSaveIsIdentityAndResaveIsByteStable) {
 TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
   // The property above is only as good as its inputs: check they exercise every feature.
   bool absent = false, mask = false, pins = false, overrides = false, noParts = false, proposed = false,
-       zeroPart = false, pinnedOrder = false;
+       zeroPart = false, pinnedOrder = false, frames = false, clips = false, shared = false, mirrored = false,
+       drawingKeys = false, smooth = false;
   for (unsigned seed = 1; seed <= 300; ++seed) {
     const Project p = ProjectGenerator(seed).make();
     noParts = noParts || p.parts.empty();
     zeroPart = zeroPart || !p.lambdaZeroPart.empty();
+    clips = clips || !p.clips.empty();
+    for (const Clip& clip : p.clips) {
+      for (const PartTracks& tracks : clip.parts) {
+        for (const ViewTrack& track : tracks.views) {
+          shared = shared || (track.sharedFrom && !track.mirrored);
+          mirrored = mirrored || track.mirrored;
+          drawingKeys = drawingKeys || !track.keys(Channel::Drawing).empty();
+          for (const Key& key : track.keys(Channel::Rotation))
+            smooth = smooth || key.interpolation == KeyInterpolation::Smooth;
+        }
+      }
+    }
     for (const Part& part : p.parts) {
       pins = pins || !part.pins.empty();
       overrides = overrides || part.overrides.zeta.has_value();
@@ -112,10 +191,12 @@ TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
         mask = mask || !pv.jointMasks[1].empty();
         proposed = proposed || pv.jointMaskProposed[0];
         pinnedOrder = pinnedOrder || pv.drawOrderOverride;
+        frames = frames || !pv.frames.empty();
       }
     }
   }
   EXPECT_TRUE(absent && mask && pins && overrides && noParts && proposed && zeroPart && pinnedOrder);
+  EXPECT_TRUE(frames && clips && shared && mirrored && drawingKeys && smooth);
 }
 
 TEST(ProjectJson, TheBundledSampleRoundTripsByteForByte) {
@@ -323,7 +404,116 @@ TEST(Migration, AMissingStepOrAFailingStepIsAnError) {
   auto missing = migrateDocument(document, 1, 3, {}, "f.json");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().what.find("no migration from format version 1"), std::string::npos);
-  EXPECT_TRUE(projectMigrations().empty()) << "v1 is the first version; add a test per step when v2 arrives";
+  ASSERT_EQ(projectMigrations().size(), 1u);
+  EXPECT_EQ(projectMigrations()[0].fromVersion, 1);
+}
+
+// ---- version 2: clips and drawing frames (docs/animation.md) ---------------------------------
+
+// A project with one part that has two drawings in the front view, and a clip.
+nlohmann::ordered_json animatedJson() {
+  Project project = ProjectGenerator(7).make();
+  if (project.parts.empty()) project = ProjectGenerator(8).make();
+  Part& part = project.parts[0];
+  part.view(View::Front) = PartView{};
+  part.view(View::Front).drawing = "a.png";
+  part.view(View::Front).frames.push_back({"b.png", {3, 4}, {}, {}});
+  project.clips.clear();
+  Clip clip;
+  clip.name = "walk";
+  clip.duration = 2;
+  PartTracks tracks;
+  tracks.part = part.name;
+  tracks.view(View::Front).keys(Channel::Drawing) = {{0, 0, KeyInterpolation::Step}, {1, 1, KeyInterpolation::Step}};
+  tracks.view(View::Front).keys(Channel::Rotation) = {{0, 0, KeyInterpolation::Smooth}, {2, 30}};
+  clip.parts.push_back(tracks);
+  project.clips.push_back(clip);
+  return nlohmann::ordered_json::parse(projectToJson(project));
+}
+
+TEST(ProjectJsonVersion2, OnlyAnimatedProjectsAreWrittenAsVersion2) {
+  Project generated = ProjectGenerator(7).make();
+  generated.clips.clear();
+  for (Part& part : generated.parts) {
+    for (PartView& view : part.views) view.frames.clear();
+  }
+  const auto plain = nlohmann::ordered_json::parse(projectToJson(generated));
+  EXPECT_EQ(plain["format"]["version"], 1) << "a project without clips or frames stays readable by v1 readers";
+  EXPECT_EQ(animatedJson()["format"]["version"], 2);
+  // A version 1 file loads (migrated) and saves as version 1 again.
+  Project loaded;
+  ASSERT_TRUE(parseProjectDiagnostics(plain.dump(), "p.json", &loaded).ok());
+  EXPECT_FALSE(loaded.animated());
+  EXPECT_EQ(nlohmann::ordered_json::parse(projectToJson(loaded))["format"]["version"], 1);
+  Project animated;
+  const auto d = parseProjectDiagnostics(animatedJson().dump(), "p.json", &animated);
+  ASSERT_TRUE(d.ok()) << listed(d);
+  ASSERT_EQ(animated.clips.size(), 1u);
+  EXPECT_EQ(animated.parts[0].view(View::Front).drawingCount(), 2);
+}
+
+TEST(ProjectJsonVersion2, KeysMustIncreaseAndStayInTheClip) {
+  auto json = animatedJson();
+  auto& rotation = json["clips"][0]["tracks"][0]["views"]["front"]["channels"]["rotation"];
+  rotation.push_back({1.5, 10});  // before the last key (2 s)
+  rotation.push_back({3, 10});    // after the clip's end
+  const auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front/channels/rotation/2/0", "must increase")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front/channels/rotation/3/0", "is outside [0.0, 2.0]")) << listed(d);
+  EXPECT_FALSE(hasError(d, "/clips/0/tracks/0/views/front/channels/rotation/3/0", "must increase")) << listed(d);
+}
+
+TEST(ProjectJsonVersion2, DrawingKeysNameDrawingsTheViewHas) {
+  auto json = animatedJson();
+  auto& drawing = json["clips"][0]["tracks"][0]["views"]["front"]["channels"]["drawing"];
+  drawing[1][1] = 2;
+  auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front/channels/drawing", "has 2 drawings in view 'front'"))
+      << listed(d);
+  drawing[1][1] = 0.5;
+  d = parse(json);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front/channels/drawing/1/1", "whole number")) << listed(d);
+  drawing[1] = {1, 1, "linear"};
+  d = parse(json);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front/channels/drawing/1/2", "step")) << listed(d);
+}
+
+TEST(ProjectJsonVersion2, SharedTracksAreOneLevelDeep) {
+  auto json = animatedJson();
+  auto& views = json["clips"][0]["tracks"][0]["views"];
+  views["front_left"] = {{"sameAs", "front_right"}, {"mirrored", true}};
+  views["front_right"] = {{"sameAs", "front"}, {"mirrored", true}};
+  views["left"] = {{"sameAs", "left"}};
+  views["right"] = {{"mirrored", true}};
+  const auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front_left/sameAs", "shares another view's track")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/left/sameAs", "same as itself")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/right/mirrored", "sameAs")) << listed(d);
+  EXPECT_FALSE(hasError(d, "/clips/0/tracks/0/views/front_right/sameAs", "")) << listed(d);
+}
+
+TEST(ProjectJsonVersion2, ClipsNamePartsAndModesThatExist) {
+  auto json = animatedJson();
+  json["clips"][0]["tracks"][0]["part"] = "tentacle";
+  json["clips"][0]["mode"] = "bounce";
+  json["clips"][0]["duration"] = 0;
+  json["clips"].push_back(json["clips"][0]);
+  json["clips"][0]["tracks"][0]["views"]["front"]["channels"]["wobble"] = nlohmann::ordered_json::array();
+  const auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/part", "no part is named 'tentacle'")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/0/mode", "'bounce' is not a clip mode")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/0/duration", "outside (0")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/1/name", "duplicate clip name 'walk'")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/clips/0/tracks/0/views/front/channels/wobble", "not a channel")) << listed(d);
+}
+
+TEST(ProjectJsonVersion2, FramesNeedADrawingAndAPlacement) {
+  auto json = animatedJson();
+  json["parts"][0]["views"]["front"]["frames"][0].erase("placement");
+  json["parts"][0]["views"]["front"]["frames"].push_back({{"drawing", "/abs.png"}, {"placement", {0, 0}}});
+  const auto d = parse(json);
+  EXPECT_TRUE(hasError(d, "/parts/0/views/front/frames/0/placement", "missing required field")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/parts/0/views/front/frames/1/drawing", "relative")) << listed(d);
 }
 
 }  // namespace
