@@ -105,6 +105,8 @@ standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test
 standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
                  LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp LIBS standee_authoring)
+standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
+                 LIBS standee_authoring)
 
 # Benchmarks (Google Benchmark; not registered with CTest). Timing sanitized code means nothing,
 # so the sanitizer build skips them.

@@ -1,0 +1,348 @@
+// Animation end to end on a small animated mannequin (head, hair and both eyes, with the blink
+// frames and the clips of addMannequinClips): the authoring API, mask propagation, the build of
+// the frames' transitions, save/load and export/load round trips, and the runtime playing a clip
+// (drawing swaps in sync across two views, the rest pose untouched, no allocation).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "allocation_counter.h"
+#include "standee/authoring/animation_authoring.h"
+#include "standee/authoring/atomic_file.h"
+#include "standee/authoring/mannequin.h"
+#include "standee/authoring/package_export.h"
+#include "standee/authoring/project_build.h"
+#include "standee/authoring/project_files.h"
+#include "standee/runtime/character.h"
+#include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+// The first four parts of the mannequin (head, hair, eye_r, eye_l), animated and built.
+class AnimatedCharacter : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    file_ = new std::filesystem::path(test::sampleCopy(dir_->path(), 4, "small.json"));
+    ASSERT_TRUE(authoring::addMannequinClips(*file_).ok());
+    auto loaded = loadProject(*file_);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+    const auto build = authoring::buildProject(loaded->project, *file_, {});
+    ASSERT_TRUE(build.errors.empty()) << build.errors.front().message();
+    auto asset = loadBuiltCharacter(*file_);
+    ASSERT_TRUE(asset.ok()) << asset.error().message();
+    asset_ = new CharacterAsset(std::move(*asset));
+  }
+  static void TearDownTestSuite() {
+    delete asset_;
+    delete file_;
+    delete dir_;
+  }
+  static int partIndex(std::string_view name) {
+    for (std::size_t p = 0; p < asset_->project.parts.size(); ++p) {
+      if (asset_->project.parts[p].name == name) return static_cast<int>(p);
+    }
+    return -1;
+  }
+  static const PartState* stateOf(const CharacterFrame& frame, int part) {
+    for (const PartState& s : frame.parts) {
+      if (s.part == part) return &s;
+    }
+    return nullptr;
+  }
+  static int clipIndex(std::string_view name) {
+    for (std::size_t c = 0; c < asset_->project.clips.size(); ++c) {
+      if (asset_->project.clips[c].name == name) return static_cast<int>(c);
+    }
+    return -1;
+  }
+  static test::TempDir* dir_;
+  static std::filesystem::path* file_;
+  static CharacterAsset* asset_;
+};
+test::TempDir* AnimatedCharacter::dir_ = nullptr;
+std::filesystem::path* AnimatedCharacter::file_ = nullptr;
+CharacterAsset* AnimatedCharacter::asset_ = nullptr;
+
+TEST_F(AnimatedCharacter, FramesAreBuiltAsPartsOfTheirOwn) {
+  // 4 parts and 2 eye frame parts, 8 transitions each.
+  EXPECT_EQ(asset_->expandedPartCount(), 6);
+  EXPECT_EQ(asset_->transitions.size(), 48u);
+  const int eye = partIndex("eye_r");
+  ASSERT_GE(eye, 0);
+  const int shut = asset_->drawingLayout.partFor(eye, 1);
+  EXPECT_GE(shut, 4);
+  const PartView& front = asset_->project.parts[static_cast<std::size_t>(eye)].view(View::Front);
+  ASSERT_EQ(front.drawingCount(), 2);
+  // The shut drawing differs from the open one but has its silhouette.
+  const Image& open = asset_->drawing(eye, View::Front);
+  const Image& closed = asset_->drawing(shut, View::Front);
+  ASSERT_EQ(open.width, closed.width);
+  ASSERT_EQ(open.height, closed.height);
+  EXPECT_NE(open.rgba, closed.rgba);
+  for (std::size_t i = 3; i < open.rgba.size(); i += 4) ASSERT_EQ(open.rgba[i] > 0, closed.rgba[i] > 0);
+  // The frame's masks were propagated from the open eye's and await review.
+  for (int slot = 0; slot < 2; ++slot) {
+    EXPECT_FALSE(front.frames[0].jointMasks[static_cast<std::size_t>(slot)].empty());
+    EXPECT_TRUE(front.frames[0].jointMaskProposed[static_cast<std::size_t>(slot)]);
+  }
+  // The transitions of the frame part are built for the shut drawings.
+  EXPECT_EQ(asset_->transition(shut, View::Front).sourceWidth, closed.width);
+}
+
+TEST_F(AnimatedCharacter, PropagatedMasksFollowTheFrameAlpha) {
+  const PartView& front = asset_->project.parts[static_cast<std::size_t>(partIndex("eye_r"))].view(View::Front);
+  const std::filesystem::path folder = file_->parent_path();
+  auto mask0 = loadPng(folder / front.jointMasks[1]);
+  auto maskK = loadPng(folder / front.frames[0].jointMasks[1]);
+  auto frame = loadPng(folder / front.frames[0].drawing);
+  ASSERT_TRUE(mask0.ok() && maskK.ok() && frame.ok());
+  int set = 0, outside = 0, agree = 0, both = 0;
+  for (int y = 0; y < frame->height; ++y) {
+    for (int x = 0; x < frame->width; ++x) {
+      const bool k = maskK->alpha(x, y) >= authoring::kMaskAlphaThreshold;
+      set += k;
+      outside += k && frame->alpha(x, y) == 0;
+      if (frame->alpha(x, y) > 0) {
+        ++both;
+        agree += k == (mask0->alpha(x, y) >= authoring::kMaskAlphaThreshold);
+      }
+    }
+  }
+  EXPECT_GT(set, 0);
+  EXPECT_EQ(outside, 0) << "a mask pixel where the frame is transparent";
+  EXPECT_EQ(agree, both) << "same silhouette and placement: the same mask";
+}
+
+TEST_F(AnimatedCharacter, SaveLoadAndExportLoadKeepClipsAndFrames) {
+  const std::string text = test::readText(*file_);
+  auto loaded = parseProject(text, "small.json");
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(projectToJson(loaded->project), text);
+  EXPECT_EQ(loaded->project.clips, asset_->project.clips);
+  ASSERT_EQ(asset_->project.clips.size(), 2u);
+
+  auto bytes = authoring::exportPackage(*file_);
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message();
+  auto package = loadCharacterPackage(*bytes, "a.stdpkg");
+  ASSERT_TRUE(package.ok()) << package.error().message();
+  EXPECT_EQ(package->project.clips, asset_->project.clips);
+  EXPECT_EQ(package->drawingLayout.drawingCount, asset_->drawingLayout.drawingCount);
+  EXPECT_EQ(package->drawings, asset_->drawings);
+  EXPECT_EQ(package->atlas, asset_->atlas);
+  // Both play the clips identically.
+  CharacterInstance a(*asset_), b(*package);
+  for (int clip : {0, 1}) {
+    for (double azimuth : {0.0, 20.0, 67.5, 190.0, 300.0}) {
+      for (double time : {0.0, 0.4, 2.3}) {
+        RigOptions options;
+        options.clip = clip;
+        options.clipTime = time;
+        const CharacterFrame& fa = a.evaluate({azimuth, 0}, options);
+        const CharacterFrame& fb = b.evaluate({azimuth, 0}, options);
+        ASSERT_EQ(fa.parts.size(), fb.parts.size());
+        for (std::size_t i = 0; i < fa.parts.size(); ++i) {
+          EXPECT_EQ(fa.parts[i].drawingPart, fb.parts[i].drawingPart);
+          ASSERT_EQ(fa.parts[i].frame->vertices.size(), fb.parts[i].frame->vertices.size());
+          EXPECT_EQ(std::memcmp(fa.parts[i].frame->vertices.data(), fb.parts[i].frame->vertices.data(),
+                                fa.parts[i].frame->vertices.size() * sizeof(TransitionVertex)),
+                    0);
+        }
+      }
+    }
+  }
+  // An animated package claims format 3; one that says 2 is refused with the reason.
+  auto entries = decodePackage(*bytes, "a.stdpkg");
+  ASSERT_TRUE(entries.ok());
+  auto old = loadCharacterPackage(encodePackage(*entries, 2), "old.stdpkg");
+  ASSERT_FALSE(old.ok());
+  EXPECT_NE(old.error().what.find("format 3"), std::string::npos) << old.error().message();
+}
+
+TEST_F(AnimatedCharacter, DrawingSwapsInSyncAcrossTheTwoViewsOfAZone) {
+  CharacterInstance instance(*asset_);
+  const int eye = partIndex("eye_r"), idle = clipIndex("idle");
+  ASSERT_GE(idle, 0);
+  RigOptions options;
+  options.clip = idle;
+  for (double azimuth : {0.0, 22.5, 30.0, 337.5}) {
+    for (double time : {1.0, 2.3}) {
+      options.clipTime = time;
+      const PartState* s = stateOf(instance.evaluate({azimuth, 0}, options), eye);
+      ASSERT_NE(s, nullptr);
+      const bool shut = time > 2.2 && time < 2.4;
+      EXPECT_EQ(s->pose.drawing, shut ? 1 : 0) << azimuth << " " << time;
+      const int shown = asset_->drawingLayout.partFor(eye, shut ? 1 : 0);
+      EXPECT_EQ(s->drawingPart, shown);
+      // Both sides of the transition show that drawing index.
+      EXPECT_EQ(s->source, &asset_->drawing(shown, s->from));
+      EXPECT_EQ(s->target, &asset_->drawing(shown, nextView(s->from)));
+    }
+  }
+}
+
+TEST_F(AnimatedCharacter, NoClipIsTheRestPoseAndAClipRestoresIt) {
+  CharacterInstance fresh(*asset_), played(*asset_);
+  RigOptions walk;
+  walk.clip = clipIndex("walk");
+  for (double azimuth = 0; azimuth < 360; azimuth += 7.5) {
+    walk.clipTime = azimuth / 100.0;
+    played.evaluate({azimuth, 0}, walk);
+    const CharacterFrame& a = fresh.evaluate({azimuth, 0});
+    const CharacterFrame& b = played.evaluate({azimuth, 0});
+    ASSERT_EQ(a.parts.size(), b.parts.size());
+    for (std::size_t i = 0; i < a.parts.size(); ++i) {
+      const TransitionFrame &fa = *a.parts[i].frame, &fb = *b.parts[i].frame;
+      ASSERT_EQ(fa.vertices.size(), fb.vertices.size());
+      EXPECT_EQ(std::memcmp(fa.vertices.data(), fb.vertices.data(), fa.vertices.size() * sizeof(TransitionVertex)), 0)
+          << azimuth;
+      for (std::size_t l = 0; l < fa.layers.size(); ++l) EXPECT_EQ(fa.layers[l].opacity, fb.layers[l].opacity);
+    }
+  }
+}
+
+TEST_F(AnimatedCharacter, AClipMovesPartsAboutTheirPivot) {
+  CharacterInstance instance(*asset_);
+  RigOptions idle;
+  idle.clip = clipIndex("idle");
+  idle.clipTime = 1.5;  // the top of the breath: the head risen by 2 px
+  const int head = partIndex("head");
+  const CharacterFrame& rest = instance.evaluate({0, 0});
+  const float restY = stateOf(rest, head)->frame->vertices[0].y;
+  const float restX = stateOf(rest, head)->frame->vertices[0].x;
+  const PartState* posed = stateOf(instance.evaluate({0, 0}, idle), head);
+  EXPECT_NEAR(posed->frame->vertices[0].y, restY - 2.0f, 1e-3);
+  EXPECT_NEAR(posed->frame->vertices[0].x, restX, 1e-3);
+  EXPECT_DOUBLE_EQ(posed->pose.y, -2.0);
+}
+
+TEST_F(AnimatedCharacter, PlayingAClipDoesNotAllocate) {
+  CharacterInstance instance(*asset_);
+  RigOptions options;
+  for (int clip = 0; clip < 2; ++clip) {  // warm up every transition and drawing
+    options.clip = clip;
+    for (double a = 0; a < 360; a += 5) {
+      for (double time : {0.0, 0.5, 2.3}) {
+        options.clipTime = time;
+        instance.evaluate({a, 0}, options);
+      }
+    }
+  }
+  const long long before = test::gAllocations;
+  for (int clip = -1; clip < 2; ++clip) {
+    options.clip = clip;
+    for (double a = 0; a < 360; a += 0.5) {
+      options.clipTime = a / 97.0;
+      instance.evaluate({a, 2.0}, options);
+    }
+  }
+  EXPECT_EQ(test::gAllocations - before, 0);
+}
+
+TEST_F(AnimatedCharacter, ChangingAFrameDrawingMakesTheBuildStale) {
+  test::TempDir copy;
+  std::filesystem::copy(file_->parent_path(), copy.path(), std::filesystem::copy_options::recursive);
+  const auto file = copy.path() / file_->filename();
+  auto project = loadProject(file);
+  ASSERT_TRUE(project.ok());
+  const std::string frame =
+      project->project.parts[static_cast<std::size_t>(partIndex("eye_l"))].view(View::Front).frames[0].drawing;
+  auto image = loadPng(copy.path() / frame);
+  ASSERT_TRUE(image.ok());
+  image->pixel(image->width / 2, image->height / 2)[0] ^= 0x55;
+  ASSERT_TRUE(authoring::writeFileAtomic(copy.path() / frame, encodePng(*image)).ok());
+  auto stale = loadBuiltCharacter(file);
+  ASSERT_FALSE(stale.ok());
+  EXPECT_NE(stale.error().what.find("stale"), std::string::npos) << stale.error().message();
+  EXPECT_NE(stale.error().where.find("eye_l#1"), std::string::npos) << stale.error().message();
+}
+
+// ---- the authoring API on its own --------------------------------------------------------------
+
+TEST(AnimationAuthoring, KeysStayOrderedAndReplaceAtTheSameTime) {
+  Project project;
+  project.parts.push_back(Part{});
+  project.parts[0].name = "arm";
+  auto clip = authoring::addClip(project, "wave", 2.0);
+  ASSERT_TRUE(clip.ok());
+  EXPECT_EQ(*authoring::addClip(project, "wave", 5.0), *clip) << "the existing clip";
+  EXPECT_FALSE(authoring::addClip(project, "bad name!", 1.0).ok());
+  EXPECT_FALSE(authoring::addClip(project, "zero", 0.0).ok());
+  auto track = authoring::trackFor(project, **clip, "arm", View::Right, {10, 20});
+  ASSERT_TRUE(track.ok());
+  EXPECT_EQ((*track)->pivotX, 10);
+  EXPECT_FALSE(authoring::trackFor(project, **clip, "leg", View::Right).ok());
+  ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Rotation, {1.0, 30}).ok());
+  ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Rotation, {0.0, 0}).ok());
+  ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Rotation, {2.0, -30}).ok());
+  ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Rotation, {1.0, 45}).ok());
+  const auto& keys = (*track)->keys(Channel::Rotation);
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_EQ(keys[0].time, 0.0);
+  EXPECT_EQ(keys[1].value, 45.0);
+  EXPECT_EQ(keys[2].time, 2.0);
+  EXPECT_FALSE(authoring::setKey(**clip, **track, Channel::Rotation, {2.5, 0}).ok());
+  EXPECT_FALSE(authoring::setKey(**clip, **track, Channel::Opacity, {1.0, 1.5}).ok());
+  ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Drawing, {0.5, 1.4, KeyInterpolation::Smooth}).ok());
+  EXPECT_EQ((*track)->keys(Channel::Drawing)[0].value, 1.0);
+  EXPECT_EQ((*track)->keys(Channel::Drawing)[0].interpolation, KeyInterpolation::Step);
+  EXPECT_TRUE(authoring::removeKey(**track, Channel::Rotation, 1.0));
+  EXPECT_FALSE(authoring::removeKey(**track, Channel::Rotation, 1.0));
+  // The arm has one drawing in the right view: the drawing key is a problem the file would report.
+  project.parts[0].view(View::Right).drawing = "a.png";
+  const auto problems = authoring::animationProblems(project);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].what.find("has 1 drawing in view 'right'"), std::string::npos) << problems[0].message();
+  EXPECT_TRUE(authoring::removeKey(**track, Channel::Drawing, 0.5));
+  EXPECT_TRUE(authoring::animationProblems(project).empty());
+  // A mirrored share takes the mirror of the source's pivot about the anchor.
+  project.anchor = {100, 0};
+  ASSERT_TRUE(authoring::shareTrack(project, **clip, "arm", View::Left, View::Right, true).ok());
+  const ViewTrack& left = project.clips[0].parts[0].view(View::Left);
+  EXPECT_EQ(left.sharedFrom, View::Right);
+  EXPECT_TRUE(left.mirrored);
+  EXPECT_EQ(left.pivotX, 190);
+  EXPECT_FALSE(authoring::shareTrack(project, **clip, "arm", View::Rear, View::Left, false).ok())
+      << "Left shares already";
+  EXPECT_TRUE(authoring::removeClip(project, "wave"));
+  EXPECT_FALSE(authoring::removeClip(project, "wave"));
+}
+
+TEST(AnimationAuthoring, SettingDrawingsKeepsWhatDidNotChange) {
+  test::TempDir dir;
+  const auto file = test::sampleCopy(dir.path(), 3, "p.json");
+  auto loaded = loadProject(file);
+  ASSERT_TRUE(loaded.ok());
+  Project project = loaded->project;
+  const PartView before = project.parts[0].view(View::Front);
+  auto drawing0 = loadPng(dir.path() / before.drawing);
+  ASSERT_TRUE(drawing0.ok());
+  Image other = *drawing0;
+  other.pixel(other.width / 2, other.height / 2)[1] ^= 0x40;
+  ASSERT_TRUE(authoring::setPartViewDrawings(project, file, project.parts[0].name, View::Front,
+                                             {{*drawing0, before.placement}, {other, before.placement}})
+                  .ok());
+  const PartView& after = project.parts[0].view(View::Front);
+  EXPECT_EQ(after.drawing, before.drawing);
+  EXPECT_EQ(after.jointMasks, before.jointMasks) << "drawing 0 did not change: its masks stay";
+  ASSERT_EQ(after.frames.size(), 1u);
+  EXPECT_TRUE(after.frames[0].drawing.starts_with("frames/"));
+  auto written = loadPng(dir.path() / after.frames[0].drawing);
+  ASSERT_TRUE(written.ok());
+  EXPECT_EQ(written->rgba, other.rgba);
+  // The same call again names the same files (content-named: undo-safe).
+  Project again = project;
+  ASSERT_TRUE(authoring::setPartViewDrawings(again, file, project.parts[0].name, View::Front,
+                                             {{*drawing0, before.placement}, {other, before.placement}})
+                  .ok());
+  EXPECT_EQ(again, project);
+  EXPECT_FALSE(authoring::setPartViewDrawings(project, file, "nobody", View::Front, {{other, {}}}).ok());
+  EXPECT_FALSE(authoring::setPartViewDrawings(project, file, project.parts[0].name, View::Front, {}).ok());
+}
+
+}  // namespace
+}  // namespace standee
