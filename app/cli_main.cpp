@@ -990,15 +990,22 @@ double verticesPerFrame(standee::CharacterInstance& instance, int frames) {
 
 template <class Pose>
 BenchSeries timeFrames(standee::CharacterInstance& instance, int repetitions, int frames, Pose pose,
-                       AllocationTally& tally) {
-  for (int f = 0; f < frames; ++f) instance.evaluate(pose(f, 0));  // warm-up: caches, every transition
+                       AllocationTally& tally, const standee::RigOptions& baseOptions = {},
+                       double clipSecondsPerFrame = 0) {
+  // With a clip: frame f of repetition r plays it at (f + r * frames) * clipSecondsPerFrame.
+  standee::RigOptions options = baseOptions;
+  auto at = [&](int f, int r) -> const standee::RigOptions& {
+    options.clipTime = (f + static_cast<double>(r) * frames) * clipSecondsPerFrame;
+    return options;
+  };
+  for (int f = 0; f < frames; ++f) instance.evaluate(pose(f, 0), at(f, 0));  // warm-up: caches, every transition
   BenchSeries series;
   series.msPerFrame.reserve(static_cast<std::size_t>(repetitions));
   for (int r = 0; r < repetitions; ++r) {
     const long long before = standee::cli::allocationCount();
     const auto start = BenchClock::now();
     for (int f = 0; f < frames; ++f) {
-      const auto& frame = instance.evaluate(pose(f, r));
+      const auto& frame = instance.evaluate(pose(f, r), at(f, r));
       asm volatile("" : : "g"(&frame) : "memory");  // keep the result
     }
     const double ms = std::chrono::duration<double, std::milli>(BenchClock::now() - start).count();
@@ -1032,7 +1039,11 @@ standee::Expected<std::filesystem::path> copyProject(const std::filesystem::path
     for (standee::View view : standee::kAllViews) {
       const auto& pv = part.view(view);
       if (pv.absent) continue;
-      if (!copy(pv.drawing) || !copy(pv.jointMasks[0]) || !copy(pv.jointMasks[1])) {
+      bool copied = copy(pv.drawing) && copy(pv.jointMasks[0]) && copy(pv.jointMasks[1]);
+      for (const auto& frame : pv.frames) {
+        copied = copied && copy(frame.drawing) && copy(frame.jointMasks[0]) && copy(frame.jointMasks[1]);
+      }
+      if (!copied) {
         return standee::Error{standee::displayPath(projectFile), part.name,
                               "cannot copy a drawing or mask: " + ec.message()};
       }
@@ -1117,6 +1128,30 @@ int runBench(const Args& args) {
       instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally);
   const BenchSeries zones = timeFrames(
       instance, repetitions, frames, [&](int f, int r) { return zonePose(project, f, frames, r); }, tally);
+  // The same orbit with each clip playing (60 frames a second of clip time): the posed evaluation.
+  struct ClipSeries {
+    std::string name;
+    BenchSeries orbit, zones;
+  };
+  std::vector<ClipSeries> clipSeries;
+  for (std::size_t c = 0; c < project.clips.size(); ++c) {
+    standee::RigOptions playing;
+    playing.clip = static_cast<int>(c);
+    ClipSeries series{project.clips[c].name, {}, {}};
+    series.orbit = timeFrames(
+        instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally, playing, 1.0 / 60);
+    series.zones = timeFrames(
+        instance, repetitions, frames, [&](int f, int r) { return zonePose(project, f, frames, r); }, tally, playing,
+        1.0 / 60);
+    clipSeries.push_back(std::move(series));
+  }
+  // And without a clip again, right after: the baseline under the same conditions (a machine's
+  // load and clock drift between series; compare the clip figures with this one).
+  BenchSeries orbitAfter;
+  if (!clipSeries.empty()) {
+    orbitAfter = timeFrames(
+        instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally);
+  }
 
   // Many characters sharing the asset, each with its own instance and pose.
   const double heapBefore = heapBytesInUse();
@@ -1160,6 +1195,15 @@ int runBench(const Args& args) {
               frames, orbit.medianMs(), orbit.minMs(), orbit.maxMs(), repetitions);
   std::printf("  frame, inside the zones, 1 thread:   median %.4f ms (min %.4f, max %.4f)\n", zones.medianMs(),
               zones.minMs(), zones.maxMs());
+  if (!clipSeries.empty()) {
+    std::printf("  frame, orbit, no clip, measured again: median %.4f ms (min %.4f, max %.4f)\n", orbitAfter.medianMs(),
+                orbitAfter.minMs(), orbitAfter.maxMs());
+  }
+  for (const ClipSeries& c : clipSeries) {
+    std::printf("  frame, orbit, clip '%s' playing:%*s median %.4f ms (min %.4f, max %.4f); in the zones %.4f ms\n",
+                c.name.c_str(), static_cast<int>(std::max<std::size_t>(0, 6 - std::min<std::size_t>(6, c.name.size()))),
+                "", c.orbit.medianMs(), c.orbit.minMs(), c.orbit.maxMs(), c.zones.medianMs());
+  }
   std::printf("  %d characters, one asset, 1 thread:  median %.3f ms per frame (%.4f ms per character)\n", crowd,
               crowdSeries.medianMs(), crowdSeries.medianMs() / crowd);
   std::printf("  heap allocations per frame:          %g (%lld in %lld frames after warm-up; counting %s)\n",
@@ -1173,6 +1217,11 @@ int runBench(const Args& args) {
   report["verticesPerFrame"] = vertices;
   report["frameOrbit"] = orbit.json();
   report["frameInZones"] = zones.json();
+  report["clips"] = nlohmann::ordered_json::array();
+  if (!clipSeries.empty()) report["frameOrbitNoClipAfterClips"] = orbitAfter.json();
+  for (const ClipSeries& c : clipSeries) {
+    report["clips"].push_back({{"clip", c.name}, {"frameOrbit", c.orbit.json()}, {"frameInZones", c.zones.json()}});
+  }
   report["crowd"] = {{"characters", crowd}, {"frame", crowdSeries.json()}};
   report["allocationsPerFrame"] = tally.perFrame();
   report["allocations"] = tally.allocations;
