@@ -207,8 +207,8 @@ int runImport(const Args& args) {
 
 int runMannequin(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o"}, parsed) || !parsed.positional.empty() || !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR\n");
+  if (!parseArgs(args, {"-o"}, parsed, {"--clips"}) || !parsed.positional.empty() || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR [--clips]\n");
     return 2;
   }
   const std::filesystem::path folder = *parsed.option("-o");
@@ -222,7 +222,29 @@ int runMannequin(const Args& args) {
     printDiagnostic("", written.error());
     return 1;
   }
+  if (parsed.flag("--clips")) {
+    if (standee::Status s = standee::authoring::addMannequinClips(folder / "mannequin.json"); !s) {
+      printDiagnostic("", s.error());
+      return 1;
+    }
+  }
   std::printf("wrote %s\n", (folder / "mannequin.json").c_str());
+  return 0;
+}
+
+// The animated test character from an existing mannequin project (what `mannequin --clips` adds).
+int runMannequinClips(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {}, parsed) || parsed.positional.size() != 1) {
+    std::fprintf(stderr, "usage: standee-cli mannequin-clips MANNEQUIN.json\n");
+    return 2;
+  }
+  const std::filesystem::path project = parsed.positional[0];
+  if (standee::Status s = standee::authoring::addMannequinClips(project); !s) {
+    printDiagnostic("", s.error());
+    return 1;
+  }
+  std::printf("%s: added the blink frames and the clips idle and walk\n", project.c_str());
   return 0;
 }
 
@@ -239,6 +261,31 @@ bool numberOption(const Parsed& parsed, std::string_view name, double lo, double
   }
   out = value;
   return true;
+}
+
+// --clip NAME [--time S]: the clip's index in `project` (-1 without --clip), or false (with a
+// message) for an unknown clip or a bad time.
+bool clipOptions(const Parsed& parsed, const standee::Project& project, standee::RigOptions& rig) {
+  const std::string* name = parsed.option("--clip");
+  if (!name) {
+    if (parsed.option("--time")) {
+      std::fprintf(stderr, "standee-cli: --time needs --clip NAME\n");
+      return false;
+    }
+    return true;
+  }
+  rig.clip = -1;
+  for (std::size_t i = 0; i < project.clips.size(); ++i) {
+    if (project.clips[i].name == *name) rig.clip = static_cast<int>(i);
+  }
+  if (rig.clip < 0) {
+    std::string known;
+    for (const auto& clip : project.clips) known += (known.empty() ? "" : ", ") + clip.name;
+    std::fprintf(stderr, "standee-cli: no clip named '%s' (the character has %s)\n", name->c_str(),
+                 known.empty() ? "no clips" : known.c_str());
+    return false;
+  }
+  return numberOption(parsed, "--time", -1e6, 1e6, rig.clipTime);
 }
 
 bool meshParams(const Parsed& parsed, standee::authoring::AlphaMeshParams& params) {
@@ -602,13 +649,15 @@ int runExport(const Args& args) {
 
 int runRender(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o", "--azimuth", "--elevation", "--size", "--method", "--fov", "--distance"}, parsed,
-                 {"--ortho", "--no-parallax", "--no-ground"}) ||
+  if (!parseArgs(args,
+                 {"-o", "--azimuth", "--elevation", "--size", "--method", "--fov", "--distance", "--clip", "--time"},
+                 parsed, {"--ortho", "--no-parallax", "--no-ground"}) ||
       parsed.positional.size() != 1 || !parsed.option("-o") || !parsed.option("--azimuth")) {
     std::fprintf(
         stderr,
         "usage: standee-cli render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] "
-        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] -o OUT.png\n");
+        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] [--clip NAME [--time S]] "
+        "-o OUT.png\n");
     return 2;
   }
   const bool ortho = parsed.flag("--ortho");
@@ -650,6 +699,7 @@ int runRender(const Args& args) {
     printDiagnostic("", asset.error());
     return 1;
   }
+  if (!clipOptions(parsed, asset->project, rig)) return 2;
   int width = ortho ? asset->project.canvasWidth : 512, height = ortho ? asset->project.canvasHeight : 512;
   if (const auto* size = parsed.option("--size")) {
     if (std::sscanf(size->c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 ||
@@ -1006,15 +1056,22 @@ double verticesPerFrame(standee::CharacterInstance& instance, int frames) {
 
 template <class Pose>
 BenchSeries timeFrames(standee::CharacterInstance& instance, int repetitions, int frames, Pose pose,
-                       AllocationTally& tally) {
-  for (int f = 0; f < frames; ++f) instance.evaluate(pose(f, 0));  // warm-up: caches, every transition
+                       AllocationTally& tally, const standee::RigOptions& baseOptions = {},
+                       double clipSecondsPerFrame = 0) {
+  // With a clip: frame f of repetition r plays it at (f + r * frames) * clipSecondsPerFrame.
+  standee::RigOptions options = baseOptions;
+  auto at = [&](int f, int r) -> const standee::RigOptions& {
+    options.clipTime = (f + static_cast<double>(r) * frames) * clipSecondsPerFrame;
+    return options;
+  };
+  for (int f = 0; f < frames; ++f) instance.evaluate(pose(f, 0), at(f, 0));  // warm-up: caches, every transition
   BenchSeries series;
   series.msPerFrame.reserve(static_cast<std::size_t>(repetitions));
   for (int r = 0; r < repetitions; ++r) {
     const long long before = standee::cli::allocationCount();
     const auto start = BenchClock::now();
     for (int f = 0; f < frames; ++f) {
-      const auto& frame = instance.evaluate(pose(f, r));
+      const auto& frame = instance.evaluate(pose(f, r), at(f, r));
       asm volatile("" : : "g"(&frame) : "memory");  // keep the result
     }
     const double ms = std::chrono::duration<double, std::milli>(BenchClock::now() - start).count();
@@ -1048,7 +1105,11 @@ standee::Expected<std::filesystem::path> copyProject(const std::filesystem::path
     for (standee::View view : standee::kAllViews) {
       const auto& pv = part.view(view);
       if (pv.absent) continue;
-      if (!copy(pv.drawing) || !copy(pv.jointMasks[0]) || !copy(pv.jointMasks[1])) {
+      bool copied = copy(pv.drawing) && copy(pv.jointMasks[0]) && copy(pv.jointMasks[1]);
+      for (const auto& frame : pv.frames) {
+        copied = copied && copy(frame.drawing) && copy(frame.jointMasks[0]) && copy(frame.jointMasks[1]);
+      }
+      if (!copied) {
         return standee::Error{standee::displayPath(projectFile), part.name,
                               "cannot copy a drawing or mask: " + ec.message()};
       }
@@ -1133,6 +1194,30 @@ int runBench(const Args& args) {
       instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally);
   const BenchSeries zones = timeFrames(
       instance, repetitions, frames, [&](int f, int r) { return zonePose(project, f, frames, r); }, tally);
+  // The same orbit with each clip playing (60 frames a second of clip time): the posed evaluation.
+  struct ClipSeries {
+    std::string name;
+    BenchSeries orbit, zones;
+  };
+  std::vector<ClipSeries> clipSeries;
+  for (std::size_t c = 0; c < project.clips.size(); ++c) {
+    standee::RigOptions playing;
+    playing.clip = static_cast<int>(c);
+    ClipSeries series{project.clips[c].name, {}, {}};
+    series.orbit = timeFrames(
+        instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally, playing, 1.0 / 60);
+    series.zones = timeFrames(
+        instance, repetitions, frames, [&](int f, int r) { return zonePose(project, f, frames, r); }, tally, playing,
+        1.0 / 60);
+    clipSeries.push_back(std::move(series));
+  }
+  // And without a clip again, right after: the baseline under the same conditions (a machine's
+  // load and clock drift between series; compare the clip figures with this one).
+  BenchSeries orbitAfter;
+  if (!clipSeries.empty()) {
+    orbitAfter = timeFrames(
+        instance, repetitions, frames, [&](int f, int r) { return orbitPose(f, frames, r); }, tally);
+  }
 
   // Many characters sharing the asset, each with its own instance and pose.
   const double heapBefore = heapBytesInUse();
@@ -1176,6 +1261,15 @@ int runBench(const Args& args) {
               frames, orbit.medianMs(), orbit.minMs(), orbit.maxMs(), repetitions);
   std::printf("  frame, inside the zones, 1 thread:   median %.4f ms (min %.4f, max %.4f)\n", zones.medianMs(),
               zones.minMs(), zones.maxMs());
+  if (!clipSeries.empty()) {
+    std::printf("  frame, orbit, no clip, measured again: median %.4f ms (min %.4f, max %.4f)\n", orbitAfter.medianMs(),
+                orbitAfter.minMs(), orbitAfter.maxMs());
+  }
+  for (const ClipSeries& c : clipSeries) {
+    std::printf("  frame, orbit, clip '%s' playing:%*s median %.4f ms (min %.4f, max %.4f); in the zones %.4f ms\n",
+                c.name.c_str(), static_cast<int>(std::max<std::size_t>(0, 6 - std::min<std::size_t>(6, c.name.size()))),
+                "", c.orbit.medianMs(), c.orbit.minMs(), c.orbit.maxMs(), c.zones.medianMs());
+  }
   std::printf("  %d characters, one asset, 1 thread:  median %.3f ms per frame (%.4f ms per character)\n", crowd,
               crowdSeries.medianMs(), crowdSeries.medianMs() / crowd);
   std::printf("  heap allocations per frame:          %g (%lld in %lld frames after warm-up; counting %s)\n",
@@ -1189,6 +1283,11 @@ int runBench(const Args& args) {
   report["verticesPerFrame"] = vertices;
   report["frameOrbit"] = orbit.json();
   report["frameInZones"] = zones.json();
+  report["clips"] = nlohmann::ordered_json::array();
+  if (!clipSeries.empty()) report["frameOrbitNoClipAfterClips"] = orbitAfter.json();
+  for (const ClipSeries& c : clipSeries) {
+    report["clips"].push_back({{"clip", c.name}, {"frameOrbit", c.orbit.json()}, {"frameInZones", c.zones.json()}});
+  }
   report["crowd"] = {{"characters", crowd}, {"frame", crowdSeries.json()}};
   report["allocationsPerFrame"] = tally.perFrame();
   report["allocations"] = tally.allocations;
@@ -1291,11 +1390,18 @@ const std::vector<Command>& commands() {
        "masks, pins, lambda, draw order and settings (masks and pins move with a drawing's trim).\n"
        "--dry-run prints what would be imported and writes nothing. Never overwrites an input.",
        runImport},
-      {"mannequin", "mannequin -o DIR",
+      {"mannequin", "mannequin -o DIR [--clips]",
        "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"
        "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
-       "the same build writes byte-identical files.",
+       "the same build writes byte-identical files. --clips: the animated test character (as\n"
+       "mannequin-clips).",
        runMannequin},
+      {"mannequin-clips", "mannequin-clips MANNEQUIN.json",
+       "Turns a mannequin project into the animated test character (docs/animation.md): a closed-eye\n"
+       "drawing for both eyes in every view that draws them (masks propagated from the open eye and\n"
+       "marked proposed) and the clips idle (3 s: breathing, bob, blink by drawing swap) and walk\n"
+       "(1 s: legs and arms swinging, body bob) in all eight views. Rewrites the project file.",
+       runMannequinClips},
       {"mesh", "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] -o OUT.obj [--report R.json]",
        "Meshes one drawing from its alpha: marching-squares outline (holes kept, specks dropped,\n"
        "simplified within 0.5 px), then a CGAL constrained Delaunay triangulation with Delaunay\n"
@@ -1348,13 +1454,14 @@ const std::vector<Command>& commands() {
        runExport},
       {"render",
        "render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] [--fov DEG] [--distance M] "
-       "[--no-ground] [--method bdh|snap] [--no-parallax] -o OUT.png",
+       "[--no-ground] [--method bdh|snap] [--no-parallax] [--clip NAME [--time S]] -o OUT.png",
        "Renders the built character at an azimuth. By default as the scene shows it: OpenGL,\n"
        "perspective, the camera aimed at the middle of the canvas from --distance metres (default:\n"
        "the canvas fills 80 % of the height), on the ground, 512x512; needs a display (run under\n"
        "xvfb-run when headless). --ortho: elevation 0, orthographic, the canvas mapped 1:1 (scaled\n"
        "to --size) on the CPU rasterizer, transparent, so it compares pixel by pixel with the\n"
-       "mannequin's truth renders. --method snap shows the nearest view only.",
+       "mannequin's truth renders. --method snap shows the nearest view only. --clip NAME plays\n"
+       "that clip, posed at --time S seconds since it started (default 0).",
        runRender},
       {"bench",
        "bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] [--densities PX,..|none] [--json OUT]",
