@@ -159,9 +159,9 @@ int runImport(const Args& args) {
     return 1;
   }
   for (const auto& w : art->warnings) printDiagnostic("warning: ", w);
-  std::printf("%s: %s, %zu parts, %d drawings, %d joint masks%s%s\n", source.c_str(),
+  std::printf("%s: %s, %zu parts, %d drawings, %d further frames, %d joint masks%s%s\n", source.c_str(),
               std::string(standee::authoring::artFormatName(art->format)).c_str(), art->stack.parts.size(),
-              art->drawingsFound(), art->masksFound, art->patternUsed.empty() ? "" : ", names ",
+              art->drawingsFound(), art->extraFrames, art->masksFound, art->patternUsed.empty() ? "" : ", names ",
               art->patternUsed.c_str());
   if (const auto* into = parsed.option("--into")) {
     auto document = standee::authoring::EditDocument::load(*into);

@@ -97,10 +97,10 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
     ImGui::TextWrapped("%s", art_->error().message().c_str());
     ImGui::PopStyleColor();
   } else {
-    ImGui::Text("%s, canvas %dx%d: %zu parts, %d drawings, %d joint masks%s%s",
+    ImGui::Text("%s, canvas %dx%d: %zu parts, %d drawings (+%d frames), %d joint masks%s%s",
                 std::string(authoring::artFormatName(art->format)).c_str(), art->stack.canvasWidth,
-                art->stack.canvasHeight, art->stack.parts.size(), art->drawingsFound(), art->masksFound,
-                art->patternUsed.empty() ? "" : ", names ", art->patternUsed.c_str());
+                art->stack.canvasHeight, art->stack.parts.size(), art->drawingsFound(), art->extraFrames,
+                art->masksFound, art->patternUsed.empty() ? "" : ", names ", art->patternUsed.c_str());
     if (ImGui::BeginTable("##preview", kViewCount + 1,
                           ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit,
                           ImVec2(720, std::min(150.0f, 26.0f + 20.0f * static_cast<float>(art->stack.parts.size()))))) {
@@ -124,11 +124,15 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
           // Green: both joint masks come with the art; white: to be painted (or proposed) later.
           const int masks = layer->jointMasks[0].has_value() + layer->jointMasks[1].has_value();
           const ImVec4 colour = masks == 2 ? ImVec4(0.5f, 0.9f, 0.5f, 1.0f) : ImVec4(0.9f, 0.9f, 0.9f, 1.0f);
-          ImGui::TextColored(colour, "%dx%d", layer->drawing.width, layer->drawing.height);
+          const std::size_t frames = part.frames[static_cast<std::size_t>(viewIndex(v))].size();
+          if (frames > 0)
+            ImGui::TextColored(colour, "%dx%d+%zu", layer->drawing.width, layer->drawing.height, frames);
+          else
+            ImGui::TextColored(colour, "%dx%d", layer->drawing.width, layer->drawing.height);
           if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("%s: %dx%d at %d,%d on the canvas; %d of 2 joint masks imported",
+            ImGui::SetTooltip("%s: %dx%d at %d,%d on the canvas; %d of 2 joint masks imported; %zu further frames",
                               std::string(viewName(v)).c_str(), layer->drawing.width, layer->drawing.height,
-                              layer->rect.x, layer->rect.y, masks);
+                              layer->rect.x, layer->rect.y, masks, frames);
         }
       }
       ImGui::EndTable();

@@ -226,7 +226,7 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
   if (names.size() > static_cast<std::size_t>(limits::kMaxParts))
     return Error{sourceName_, "", "more than " + std::to_string(limits::kMaxParts) + " parts"};
   for (const std::string& partName : names) {
-    PartLayers layers{partName, {}};
+    PartLayers layers{partName, {}, {}};
     for (View view : kAllViews) {
       // Frames of this part-view must be 0..n-1 without a gap.
       int frameCount = 0;
@@ -262,15 +262,30 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
       std::array<int, 2> lost{};
       auto layer = trimLayer(*first.drawing, first.masks, &lost);
       if (!layer) {
+        if (frameCount > 1)
+          return Error{first.drawingSource, "", "frame 0 is fully transparent but later frames are drawn"};
         warnings.push_back({first.drawingSource, "", "drawing is fully transparent: the part is marked absent there"});
         continue;
       }
-      for (std::size_t slot = 0; slot < 2; ++slot) {
-        masksFound += first.masks[slot].has_value();
-        if (lost[slot] > 0) {
-          warnings.push_back({first.maskSources[slot], "",
-                              std::to_string(lost[slot]) + " mask pixels lie outside the drawing and were dropped"});
+      auto countMasks = [&](const Entry& entry, const std::array<int, 2>& dropped) {
+        for (std::size_t slot = 0; slot < 2; ++slot) {
+          masksFound += entry.masks[slot].has_value();
+          if (dropped[slot] > 0) {
+            warnings.push_back(
+                {entry.maskSources[slot], "",
+                 std::to_string(dropped[slot]) + " mask pixels lie outside the drawing and were dropped"});
+          }
         }
+      };
+      countMasks(first, lost);
+      // Frames 1..n-1: the drawings a clip's drawing track swaps to (docs/animation.md).
+      for (int frame = 1; frame < frameCount; ++frame) {
+        const Entry& entry = entries_.at({partName, viewIndex(view), frame});
+        std::array<int, 2> frameLost{};
+        auto trimmed = trimLayer(*entry.drawing, entry.masks, &frameLost);
+        if (!trimmed) return Error{entry.drawingSource, "", "frame " + std::to_string(frame) + " is fully transparent"};
+        countMasks(entry, frameLost);
+        layers.frames[static_cast<std::size_t>(viewIndex(view))].push_back(std::move(*trimmed));
       }
       layers.views[static_cast<std::size_t>(viewIndex(view))] = std::move(layer);
     }
@@ -281,12 +296,6 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
     stack.parts.push_back(std::move(layers));
   }
   if (stack.parts.empty()) return Error{sourceName_, "", "no drawing was found"};
-  if (extraFrames > 0) {
-    warnings.push_back({sourceName_, "",
-                        std::to_string(extraFrames) +
-                            " drawings beyond the first frame of their part and view were not imported: "
-                            "frame-by-frame drawings are not supported yet (they arrive with animation clips)"});
-  }
   return stack;
 }
 
@@ -323,14 +332,59 @@ Expected<ArtSet> readLayerFolder(const std::filesystem::path& folder) {
     if (ec) return Error{displayPath(partFolder), "", "cannot list the folder: " + ec.message()};
     std::sort(files.begin(), files.end());
     bool anyView = false;
+    // (file, what it is): <view>.png and its masks, and DIR/<part>/<view>/<n>.png frames.
+    std::vector<std::pair<std::filesystem::path, ArtName>> named;
     for (const auto& file : files) {
-      auto name = std::filesystem::is_regular_file(file, ec)
-                      ? matchArtName("{part}/{view}", partName + "/" + file.filename().string())
-                      : std::nullopt;
-      if (!name || !endsWithNoCase(file.filename().string(), ".png")) {
+      const std::string fileName = file.filename().string();
+      if (std::filesystem::is_directory(file, ec)) {
+        const auto view = viewNoCase(fileName);
+        if (!view) {
+          art.warnings.push_back({displayPath(file), "", "not a view folder, ignored"});
+          continue;
+        }
+        // Frames: PNGs whose names end in their number ("0.png", "walk_001.png"), numbered from
+        // 0 or 1; "<n>.joint-<view>.png" are their masks.
+        std::vector<std::pair<std::filesystem::path, ArtName>> frames;
+        int lowest = 1 << 30;
+        for (const auto& entry : std::filesystem::directory_iterator(file, ec)) {
+          std::string stem = entry.path().filename().string();
+          std::optional<View> toward;
+          if (!endsWithNoCase(stem, ".png") || !entry.is_regular_file()) {
+            art.warnings.push_back({displayPath(entry.path()), "", "not a frame drawing, ignored"});
+            continue;
+          }
+          stem.resize(stem.size() - 4);
+          if (const auto joint = stem.rfind(".joint-"); joint != std::string::npos) {
+            toward = viewNoCase(stem.substr(joint + 7));
+            stem.resize(joint);
+          }
+          std::size_t digits = stem.size();
+          while (digits > 0 && std::isdigit(static_cast<unsigned char>(stem[digits - 1]))) --digits;
+          if (digits == stem.size() || stem.size() - digits > 6 ||
+              (stem.find(".joint-") != std::string::npos && !toward)) {
+            art.warnings.push_back({displayPath(entry.path()), "", "not a frame drawing (no frame number), ignored"});
+            continue;
+          }
+          const int number = std::stoi(stem.substr(digits));
+          lowest = std::min(lowest, number);
+          frames.push_back({entry.path(), ArtName{partName, *view, number, toward}});
+        }
+        if (ec) return Error{displayPath(file), "", "cannot list the folder: " + ec.message()};
+        for (auto& [path, name] : frames) {
+          if (lowest == 1) name.frame -= 1;  // numbered from 1
+          named.emplace_back(path, name);
+        }
+        continue;
+      }
+      auto name = std::filesystem::is_regular_file(file, ec) ? matchArtName("{part}/{view}", partName + "/" + fileName)
+                                                             : std::nullopt;
+      if (!name || !endsWithNoCase(fileName, ".png")) {
         art.warnings.push_back({displayPath(file), "", "not a view drawing or joint mask, ignored"});
         continue;
       }
+      named.emplace_back(file, *name);
+    }
+    for (const auto& [file, name] : named) {
       auto image = loadPng(file);
       if (!image) return image.error();
       if (!layers) {
@@ -343,9 +397,9 @@ Expected<ArtSet> readLayerFolder(const std::filesystem::path& folder) {
                          displayPath(art.inputs.front()) + " is " + std::to_string(layers->canvasWidth()) + "x" +
                          std::to_string(layers->canvasHeight()) + "; every layer must share one canvas size"};
       }
-      if (Status added = layers->add(*name, std::move(*image), displayPath(file)); !added) return added.error();
+      if (Status added = layers->add(name, std::move(*image), displayPath(file)); !added) return added.error();
       art.inputs.push_back(file);
-      anyView = anyView || !name->jointToward;
+      anyView = anyView || !name.jointToward;
     }
     if (!anyView) return Error{displayPath(partFolder), "", "part has no drawing in any view"};
   }

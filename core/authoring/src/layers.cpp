@@ -40,6 +40,16 @@ std::string jointMaskFileName(std::string_view part, View view, View toward) {
          std::string(viewName(toward)) + ".png";
 }
 
+std::string frameFileName(std::string_view part, View view, int frame) {
+  return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + ".frame-" + std::to_string(frame) +
+         ".png";
+}
+
+std::string frameMaskFileName(std::string_view part, View view, int frame, View toward) {
+  return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + ".frame-" + std::to_string(frame) +
+         ".joint-" + std::string(viewName(toward)) + ".png";
+}
+
 Expected<Project> writeLayerStack(const LayerStack& stack, const std::filesystem::path& projectFolder,
                                   const std::string& characterName,
                                   const std::vector<std::filesystem::path>& protectedInputs) {
@@ -80,6 +90,21 @@ Expected<Project> writeLayerStack(const LayerStack& stack, const std::filesystem
         const View toward = slot == 0 ? previousView(view) : nextView(view);
         pv.jointMasks[slot] = jointMaskFileName(part.name, view, toward);
         planned.push_back({pv.jointMasks[slot], &*layer->jointMasks[slot]});
+      }
+      const auto& frames = layers.frames[static_cast<std::size_t>(viewIndex(view))];
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        const int frameIndex = static_cast<int>(k) + 1;
+        DrawingFrame frame;
+        frame.drawing = frameFileName(part.name, view, frameIndex);
+        frame.placement = {static_cast<double>(frames[k].rect.x), static_cast<double>(frames[k].rect.y)};
+        planned.push_back({frame.drawing, &frames[k].drawing});
+        for (std::size_t slot = 0; slot < 2; ++slot) {
+          if (!frames[k].jointMasks[slot]) continue;
+          const View toward = slot == 0 ? previousView(view) : nextView(view);
+          frame.jointMasks[slot] = frameMaskFileName(part.name, view, frameIndex, toward);
+          planned.push_back({frame.jointMasks[slot], &*frames[k].jointMasks[slot]});
+        }
+        pv.frames.push_back(std::move(frame));
       }
     }
     project.parts.push_back(std::move(part));

@@ -524,7 +524,7 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
   const Mannequin mannequin = buildMannequin();
   LayerStack stack{params.canvasWidth, params.canvasHeight, {}};
   for (std::size_t index = 0; index < mannequin.parts.size(); ++index) {
-    PartLayers layers{mannequin.parts[index].name, {}};
+    PartLayers layers{mannequin.parts[index].name, {}, {}};
     for (View view : kAllViews) {
       MannequinLayer layer = renderMannequinLayer(mannequin, index, view, params);
       if (layer.visibleFraction < kAbsentBelowVisibleFraction) continue;

@@ -11,10 +11,12 @@ namespace standee::authoring {
 namespace {
 
 /// `drawings/<part>/<view>-<hash>.png`: a new file per new content, never over an old one.
-std::string contentAddressedDrawing(std::string_view part, View view, const std::vector<std::uint8_t>& png) {
+std::string contentAddressedDrawing(std::string_view part, View view, const std::vector<std::uint8_t>& png,
+                                    std::string_view kind = "") {
   ContentHash hash;
   hash.add(png.data(), png.size());
-  return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + "-" + hash.hex().substr(0, 12) + ".png";
+  return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + std::string(kind) + "-" +
+         hash.hex().substr(0, 12) + ".png";
 }
 
 /// The mask moved by (dx, dy) drawing pixels onto a drawing of the new size; counts set pixels
@@ -60,9 +62,10 @@ double alphaOverlap(const Image& original, const Image& moved, int dx, int dy) {
 
 std::string ReimportPlan::summary() const {
   return std::to_string(viewsUpdated) + " drawings updated, " + std::to_string(viewsUnchanged) + " unchanged, " +
-         std::to_string(partsAdded) + " parts added, " + std::to_string(viewsKept) + " kept from before; " +
-         std::to_string(masksMoved) + " masks and " + std::to_string(pinsMoved) +
-         " pin ends moved with their drawing, " + std::to_string(masksImported) + " masks imported";
+         std::to_string(framesUpdated) + " frames new or changed, " + std::to_string(partsAdded) + " parts added, " +
+         std::to_string(viewsKept) + " kept from before; " + std::to_string(masksMoved) + " masks and " +
+         std::to_string(pinsMoved) + " pin ends moved with their drawing, " + std::to_string(masksImported) +
+         " masks imported";
 }
 
 Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& art) {
@@ -113,12 +116,59 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
       const PartViewImages* images = isNew ? nullptr : &document.images(index, view);
       const Vec2 newPlacement{static_cast<double>(layer->rect.x), static_cast<double>(layer->rect.y)};
       const bool hadDrawing = !pv.absent && images && images->drawing;
+      // Frames 1, 2, ...: the art's, keeping an existing frame (file, masks) whose pixels and
+      // placement are unchanged. Art without frames leaves the project's frames alone.
+      const auto& artFrames = layers.frames[static_cast<std::size_t>(viewIndex(view))];
+      bool framesChanged = false;
+      if (!artFrames.empty()) {
+        std::vector<DrawingFrame> frames;
+        for (std::size_t k = 0; k < artFrames.size(); ++k) {
+          const TrimmedLayer& frameArt = artFrames[k];
+          const Vec2 placement{static_cast<double>(frameArt.rect.x), static_cast<double>(frameArt.rect.y)};
+          if (k < pv.frames.size() && pv.frames[k].placement == placement && !frameArt.jointMasks[0] &&
+              !frameArt.jointMasks[1]) {
+            auto old = loadPng(document.path().parent_path() / pv.frames[k].drawing);
+            if (old && *old == frameArt.drawing) {
+              frames.push_back(pv.frames[k]);
+              continue;
+            }
+          }
+          DrawingFrame frame;
+          frame.placement = placement;
+          frame.drawing =
+              contentAddressedDrawing(part.name, view, encodePng(frameArt.drawing), ".frame-" + std::to_string(k + 1));
+          plan.newFiles.emplace_back(frame.drawing, frameArt.drawing);
+          for (std::size_t slot = 0; slot < 2; ++slot) {
+            if (!frameArt.jointMasks[slot]) continue;
+            const View toward = slot == 0 ? previousView(view) : nextView(view);
+            frame.jointMasks[slot] =
+                contentAddressedDrawing(part.name, view, encodePng(*frameArt.jointMasks[slot]),
+                                        ".frame-" + std::to_string(k + 1) + ".joint-" + std::string(viewName(toward)));
+            plan.newFiles.emplace_back(frame.jointMasks[slot], *frameArt.jointMasks[slot]);
+            ++plan.masksImported;
+          }
+          frames.push_back(std::move(frame));
+          ++plan.framesUpdated;
+        }
+        if (pv.frames.size() > artFrames.size()) {
+          plan.framesRemoved += static_cast<int>(pv.frames.size() - artFrames.size());
+          plan.warnings.push_back({projectName, where,
+                                   std::to_string(pv.frames.size() - artFrames.size()) +
+                                       " frames beyond the new art's are removed (undo brings them back)"});
+        }
+        framesChanged = frames != pv.frames;
+        pv.frames = std::move(frames);
+      } else if (!pv.frames.empty()) {
+        plan.warnings.push_back({projectName, where,
+                                 "the new art has no further frames here; the project's " +
+                                     std::to_string(pv.frames.size()) + " frames are kept"});
+      }
       auto sameMask = [&](std::size_t slot) {
         return !layer->jointMasks[slot] || (images && images->jointMasks[slot] == layer->jointMasks[slot]);
       };
       if (hadDrawing && *images->drawing == layer->drawing && pv.placement == newPlacement && sameMask(0) &&
           sameMask(1)) {
-        ++plan.viewsUnchanged;
+        if (!framesChanged) ++plan.viewsUnchanged;
         continue;
       }
       ArtSlotChange change;
@@ -134,7 +184,7 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
       if (!hadDrawing || !(*images->drawing == layer->drawing)) {
         auto png = encodePng(layer->drawing);
         pv.drawing = contentAddressedDrawing(part.name, view, png);
-        plan.newDrawingFiles.emplace_back(pv.drawing, layer->drawing);
+        plan.newFiles.emplace_back(pv.drawing, layer->drawing);
       }
       // Masks and pins live in drawing pixels. Where the art was edited in place on the canvas,
       // they keep their canvas position (shift by the change of the trim origin); where the whole
@@ -205,7 +255,7 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
 Status applyReimport(EditDocument& document, ReimportPlan plan) {
   const std::filesystem::path folder = document.path().parent_path();
   std::error_code ec;
-  for (const auto& [relative, image] : plan.newDrawingFiles) {
+  for (const auto& [relative, image] : plan.newFiles) {
     const auto target = folder / relative;
     if (std::filesystem::exists(target, ec)) continue;  // same content, same name
     std::filesystem::create_directories(target.parent_path(), ec);

@@ -10,6 +10,7 @@
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/document_commands.h"
 #include "standee/authoring/edit_document.h"
+#include "standee/authoring/project_files.h"
 #include "standee/authoring/reimport.h"
 #include "standee/authoring/zip_archive.h"
 #include "standee/runtime/file_io.h"
@@ -147,6 +148,10 @@ TEST(ImportArt, GridSheetsReadTheSameCharacterAsTheLayerFolder) {
   EXPECT_EQ(art->format, ArtFormat::GridSheets);
   expectSameStack(reference, art->stack, "grid");
   EXPECT_EQ(art->extraFrames, 2 * 8 + 2 * 7);  // columns 1 and 2 of every drawn row
+  for (const PartLayers& part : art->stack.parts)
+    for (View v : kAllViews)
+      EXPECT_EQ(part.frames[static_cast<std::size_t>(viewIndex(v))].size(),
+                part.views[static_cast<std::size_t>(viewIndex(v))] ? 2u : 0u);
   EXPECT_EQ(art->masksFound, 1);
   // Cells that are not square need the column count; a height that is not 8 rows is refused.
   auto square = readArt(dir / "sheets" / "body.png");
@@ -569,6 +574,79 @@ TEST(Reimport, UntitledDocumentIsRefused) {
   auto plan = planReimport(untitled, art);
   ASSERT_FALSE(plan.ok());
   EXPECT_NE(plan.error().message().find("save it first"), std::string::npos);
+}
+
+// ---- Frame-by-frame drawings -------------------------------------------------------------------------
+
+// A blink: three frames of the body's front view, the eye shut in the middle one.
+Image blinkFrame(int frame) {
+  Image image = bodyLayer(View::Front);
+  if (frame == 1) fillRect(image, 10, 12, 3, 3, {200, 50, 40, 255});
+  return image;
+}
+
+TEST(ImportArt, FrameFoldersBecomeDrawingFramesOfTheProject) {
+  test::TempDir dir;
+  makeLayerFolder(dir / "layers");
+  std::filesystem::remove(dir / "layers" / "body" / "front.png");
+  // Numbered from 1 with a prefix, as many exporters write them.
+  for (int k = 0; k < 3; ++k)
+    writePng(dir / "layers" / "body" / "front" / ("blink_00" + std::to_string(k + 1) + ".png"), blinkFrame(k));
+  writePng(dir / "layers" / "body" / "front" / "notes.png.txt", Image(1, 1));
+  auto art = readArt(dir / "layers");
+  ASSERT_TRUE(art.ok()) << art.error().message();
+  EXPECT_EQ(art->extraFrames, 2);
+  const auto projectFile = dir / "project" / "character.json";
+  ASSERT_TRUE(importArt(dir / "layers", projectFile).ok());
+  const auto validated = validateProjectFile(projectFile);
+  ASSERT_TRUE(validated.ok()) << validated.errors[0].message();
+  auto loaded = loadProject(projectFile);
+  ASSERT_TRUE(loaded.ok());
+  const PartView& front = loaded->project.parts[0].view(View::Front);
+  ASSERT_EQ(front.frames.size(), 2u);
+  EXPECT_EQ(front.drawingCount(), 3);
+  auto shut = loadPng(projectFile.parent_path() / front.frames[0].drawing);
+  ASSERT_TRUE(shut.ok());
+  EXPECT_TRUE(*shut == crop(blinkFrame(1), 8, 10, 14, 20));
+  // A gap in the numbering is an error naming the missing frame.
+  std::filesystem::remove(dir / "layers" / "body" / "front" / "blink_002.png");
+  auto gap = readArt(dir / "layers");
+  ASSERT_FALSE(gap.ok());
+  EXPECT_NE(gap.error().message().find("frame 1 is missing"), std::string::npos) << gap.error().message();
+}
+
+TEST(Reimport, ChangedFramesGetNewFilesAndUnchangedOnesKeepTheirs) {
+  test::TempDir dir;
+  makeLayerFolder(dir / "layers");
+  std::filesystem::remove(dir / "layers" / "body" / "front.png");
+  for (int k = 0; k < 3; ++k) writePng(dir / "layers" / "body" / "front" / (std::to_string(k) + ".png"), blinkFrame(k));
+  const auto projectFile = dir / "project" / "character.json";
+  ASSERT_TRUE(importArt(dir / "layers", projectFile).ok());
+  auto loaded = EditDocument::load(projectFile);
+  ASSERT_TRUE(loaded.ok());
+  EditDocument& document = *loaded;
+  const std::vector<DrawingFrame> before = document.project().parts[0].view(View::Front).frames;
+  // Frame 2 redrawn (the eye half open).
+  Image halfOpen = blinkFrame(2);
+  fillRect(halfOpen, 10, 13, 3, 1, {200, 50, 40, 255});
+  writePng(dir / "layers" / "body" / "front" / "2.png", halfOpen);
+  auto art = readArt(dir / "layers");
+  ASSERT_TRUE(art.ok());
+  auto plan = planReimport(document, *art);
+  ASSERT_TRUE(plan.ok()) << plan.error().message();
+  EXPECT_EQ(plan->framesUpdated, 1);
+  EXPECT_EQ(plan->viewsUpdated, 0);
+  ASSERT_TRUE(applyReimport(document, std::move(*plan)).ok());
+  const auto& after = document.project().parts[0].view(View::Front).frames;
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_EQ(after[0], before[0]);
+  EXPECT_NE(after[1].drawing, before[1].drawing);
+  auto redrawn = loadPng(projectFile.parent_path() / after[1].drawing);
+  ASSERT_TRUE(redrawn.ok());
+  EXPECT_TRUE(*redrawn == crop(halfOpen, 8, 10, 14, 20));
+  document.undo();
+  EXPECT_EQ(document.project().parts[0].view(View::Front).frames, before);
+  EXPECT_TRUE(std::filesystem::exists(projectFile.parent_path() / before[1].drawing));
 }
 
 }  // namespace

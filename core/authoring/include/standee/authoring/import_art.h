@@ -48,15 +48,15 @@ struct ArtName {
 /// Matches `name` (".png" and a ".joint-<view>" suffix removed first) against `pattern`.
 std::optional<ArtName> matchArtName(std::string_view pattern, std::string_view name);
 
-/// The art an import brings: the first frame of every part in every view, trimmed.
+/// The art an import brings: every drawing of every part in every view, trimmed (frame 0 in
+/// `views`, further frames of a frame-by-frame animation in `frames`).
 struct ArtSet {
   ArtFormat format = ArtFormat::LayerFolder;
   LayerStack stack;
   std::vector<Warning> warnings;
   std::vector<std::filesystem::path> inputs;  ///< Files read (an import never overwrites them).
   std::string patternUsed;                    ///< Atlases and OpenRaster: the pattern that named the entries.
-  /// Drawings found beyond each part-view's first frame. Not imported: frame-by-frame drawings
-  /// arrive with animation clips (issue 8); a warning says so.
+  /// Drawings beyond each part-view's frame 0 (frames 1, 2, ... of frame-by-frame animations).
   int extraFrames = 0;
   int masksFound = 0;
   [[nodiscard]] int drawingsFound() const;

@@ -23,6 +23,8 @@ struct TrimmedLayer {
 struct PartLayers {
   std::string name;
   std::array<std::optional<TrimmedLayer>, kViewCount> views;  ///< nullopt = absent in that view.
+  /// Further drawings (frames 1, 2, ... of a frame-by-frame animation) of each present view.
+  std::array<std::vector<TrimmedLayer>, kViewCount> frames;
 };
 
 struct LayerStack {
@@ -40,6 +42,9 @@ std::optional<TrimmedLayer> trimLayer(const Image& canvasLayer, const std::array
 /// Where the files of a project go, relative to the project file's folder.
 std::string drawingFileName(std::string_view part, View view);
 std::string jointMaskFileName(std::string_view part, View view, View toward);
+/// Frame k >= 1 of a part in a view, and its joint masks.
+std::string frameFileName(std::string_view part, View view, int frame);
+std::string frameMaskFileName(std::string_view part, View view, int frame, View toward);
 
 /// Writes every drawing and mask of the stack under `projectFolder` (creating folders, atomic
 /// writes) and returns the project that refers to them: placements from the trim rectangles,

@@ -25,12 +25,13 @@ struct ArtSlotChange {
 struct ReimportPlan {
   Project projectBefore, projectAfter;
   std::vector<ArtSlotChange> changes;
-  /// New drawing files to write before the step is applied: (path relative to the project, image).
-  /// Content-addressed names, so the files of the previous art stay for undo and backups.
-  std::vector<std::pair<std::string, Image>> newDrawingFiles;
+  /// New drawing (and frame mask) files to write before the step is applied: (path relative to
+  /// the project, image). Content-addressed names, so the files of the previous art stay for
+  /// undo and backups.
+  std::vector<std::pair<std::string, Image>> newFiles;
   std::vector<Warning> warnings;
   int partsAdded = 0, viewsUpdated = 0, viewsUnchanged = 0, viewsKept = 0, masksMoved = 0, masksImported = 0,
-      pinsMoved = 0;
+      pinsMoved = 0, framesUpdated = 0, framesRemoved = 0;
   [[nodiscard]] std::string summary() const;
 };
 
