@@ -293,6 +293,7 @@ struct Editor::Impl {
   void afterEdits() {
     if (!document) return;
     const bool masksChanged = textures.sync(*document), projectChanged = syncedRevision != document->projectRevision();
+    textures.syncFrames(build.character());
     if (projectChanged || masksChanged) {
       syncedRevision = document->projectRevision();
       if (masksChanged || !build.syncRigParameters(document->project())) {
@@ -575,6 +576,7 @@ struct Editor::Impl {
         ImGui::Separator();
         const char* rows[][2] = {{"Ctrl+N", "new project"},
                                  {"Ctrl+O", "open a project"},
+                                 {"K", "play / pause the clip chosen in the timeline"},
                                  {"Ctrl+I", "import art: layer folder, sprite sheets, atlas, .ora (or drop it)"},
                                  {"Ctrl+Shift+I", "re-import changed art, keeping masks, pins and settings"},
                                  {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
@@ -628,6 +630,7 @@ struct Editor::Impl {
     if (pressed(GLFW_KEY_F5)) actions.rebuild();
     if (!document) return;
     if (pressed(GLFW_KEY_SPACE)) state.playOrbit = !state.playOrbit;
+    if (pressed(GLFW_KEY_K)) state.playClip = !state.playClip;
     if (pressed(GLFW_KEY_LEFT)) state.selectedView = previousView(state.selectedView);
     if (pressed(GLFW_KEY_RIGHT)) state.selectedView = nextView(state.selectedView);
     const int parts = static_cast<int>(document->project().parts.size());
@@ -735,6 +738,7 @@ void Editor::frame() {
   const double now = glfwGetTime();
   const double dt = now - impl.lastTime;
   impl.lastTime = now;
+  if (impl.state.playClip) impl.state.clipTime += dt;
   if (impl.state.playOrbit) {
     impl.state.orbit.azimuthDeg += impl.state.orbitDegreesPerSecond * dt;
     if (impl.state.orbit.azimuthDeg >= 360) impl.state.orbit.azimuthDeg -= 360;

@@ -41,6 +41,11 @@ struct EditorState {
   MorphMethod previewMethod = MorphMethod::Bdh;
   bool previewMargins = true;
   bool previewHeat = false;
+  // Timeline: the clip playing in the preview (index into the built project's clips; -1: rest
+  // pose) and its playback time.
+  int clip = -1;
+  double clipTime = 0;
+  bool playClip = false;
 };
 
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their
@@ -52,10 +57,15 @@ struct DocumentTextures {
   std::vector<std::array<int, 2>> drawingSizes;
   std::vector<std::uint64_t> drawingRevisions;
   const authoring::EditDocument* uploadedFor = nullptr;
+  std::size_t documentSlots = 0;              // parts * 8 of the document; frame drawings follow
+  const CharacterAsset* framesFor = nullptr;  // the build whose frame drawings are uploaded
 
   /// Uploads what is new or changed since the last call (everything for another document).
   /// Returns whether an image (a mask, or a drawing replaced by a re-import) changed.
   bool sync(const authoring::EditDocument& document);
+  /// The drawing frames (drawing index >= 1, the build's expanded parts after the document's
+  /// parts) from the built character, which decoded them: the preview plays clips with them.
+  void syncFrames(const CharacterAsset* built);
   void clear() { *this = {}; }
 };
 

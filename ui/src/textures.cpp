@@ -5,10 +5,11 @@ namespace standee::ui {
 bool DocumentTextures::sync(const authoring::EditDocument& document) {
   const std::size_t count = document.project().parts.size() * kViewCount;
   bool masksChanged = false;
-  const bool fresh = uploadedFor != &document || drawings.size() != count;
-  if (uploadedFor != &document || drawings.size() != count) {
+  const bool fresh = uploadedFor != &document || documentSlots != count;
+  if (fresh) {
     clear();
     uploadedFor = &document;
+    documentSlots = count;
     drawings.resize(count);
     masks.resize(count);
     maskRevisions.assign(count, {~std::uint64_t{0}, ~std::uint64_t{0}});
@@ -45,6 +46,22 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
     }
   }
   return masksChanged;
+}
+
+void DocumentTextures::syncFrames(const CharacterAsset* built) {
+  if (built == framesFor) return;
+  framesFor = built;
+  drawings.resize(documentSlots);
+  drawingSizes.resize(documentSlots);
+  if (!built || built->drawings.size() <= documentSlots) return;
+  drawings.resize(built->drawings.size());
+  drawingSizes.resize(built->drawings.size(), {0, 0});
+  for (std::size_t i = documentSlots; i < built->drawings.size(); ++i) {
+    const Image& image = built->drawings[i];
+    if (image.empty()) continue;
+    drawings[i] = render::Texture(image);
+    drawingSizes[i] = {image.width, image.height};
+  }
 }
 
 }  // namespace standee::ui

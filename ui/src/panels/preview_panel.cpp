@@ -22,6 +22,8 @@ void drawPreviewPanel(PanelContext& context) {
     RigOptions options;
     options.parallax = state.parallax;
     options.snap = state.snapPreview;
+    options.clip = state.clip;
+    options.clipTime = state.clipTime;
     frame = &rig->evaluate({azimuth, state.orbit.elevationDeg}, options);
     const PartState* selected = nullptr;
     for (const PartState& p : frame->parts) {
