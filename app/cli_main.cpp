@@ -129,9 +129,9 @@ int runImport(const Args& args) {
   Parsed parsed;
   const char* usage =
       "usage: standee-cli import SOURCE (-o NEW.json | --into PROJECT.json) [--names PATTERN] [--grid COLUMNS]\n"
-      "                          [--dry-run]\n";
-  if (!parseArgs(args, {"-o", "--into", "--names", "--grid"}, parsed, {"--dry-run"}) || parsed.positional.size() != 1 ||
-      (!parsed.option("-o") == !parsed.option("--into"))) {
+      "                          [--fps N] [--dry-run]\n";
+  if (!parseArgs(args, {"-o", "--into", "--names", "--grid", "--fps"}, parsed, {"--dry-run"}) ||
+      parsed.positional.size() != 1 || (!parsed.option("-o") == !parsed.option("--into"))) {
     std::fputs(usage, stderr);
     return 2;
   }
@@ -151,6 +151,14 @@ int runImport(const Args& args) {
       return 2;
     }
     options.gridColumns = static_cast<int>(columns);
+  }
+  if (const auto* fps = parsed.option("--fps")) {
+    char* end = nullptr;
+    options.clipFrameRate = std::strtod(fps->c_str(), &end);
+    if (end == fps->c_str() || *end != 0 || !(options.clipFrameRate > 0 && options.clipFrameRate <= 240)) {
+      std::fprintf(stderr, "standee-cli: --fps needs a frame rate in (0, 240], not '%s'\n", fps->c_str());
+      return 2;
+    }
   }
   const std::filesystem::path source = parsed.positional[0];
   auto art = standee::authoring::readArt(source, options);
@@ -1384,8 +1392,10 @@ const std::vector<Command>& commands() {
        "  ATLAS.json                 TexturePacker / Aseprite atlas (frames array or object, trimmed\n"
        "                             and rotated frames); frame names say part and view\n"
        "  FILE.ora                   OpenRaster (Krita, GIMP, MyPaint): layer paths say part and view\n"
-       "--names PATTERN maps names with {part} {view} {frame} {*} (default: tries \"{part}/{view}\" and\n"
-       "the usual separators). -o writes a new project (drawings trimmed into drawings/<part>/ beside\n"
+       "--names PATTERN maps names with {part} {view} {frame} {clip} {*} (default: tries \"{part}/{view}\",\n"
+       "\"{part}/{view}/{clip}/{frame}\" and the usual separators); frames become drawing frames, and\n"
+       "each {clip} a looping clip stepping through its frames at --fps (default 12). -o writes a new project "
+       "(drawings trimmed into drawings/<part>/ beside\n"
        "it; missing views marked absent). --into updates an existing project's art and keeps its\n"
        "masks, pins, lambda, draw order and settings (masks and pins move with a drawing's trim).\n"
        "--dry-run prints what would be imported and writes nothing. Never overwrites an input.",

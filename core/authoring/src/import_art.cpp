@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "import_canvas_layers.h"
+#include "standee/authoring/animation_authoring.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
@@ -27,6 +28,12 @@ std::string_view artFormatName(ArtFormat format) {
       return "OpenRaster";
   }
   return "?";
+}
+
+int ImportedClip::frameCount() const {
+  int count = 0;
+  for (const Span& span : spans) count = std::max(count, span.count);
+  return count;
 }
 
 int ArtSet::drawingsFound() const {
@@ -66,6 +73,7 @@ struct Match {
   std::string part;
   std::optional<View> view;
   std::optional<int> frame;
+  std::string clip;
 };
 
 // Backtracking match of tokens[t..] against name[at..]. {part} tries the shortest run first, so
@@ -74,12 +82,12 @@ bool matchFrom(const std::vector<std::string>& tokens, std::size_t t, std::strin
                Match& out) {
   if (t == tokens.size()) return at == name.size();
   const std::string& token = tokens[t];
-  if (token == "{part}") {
+  if (token == "{part}" || token == "{clip}") {
     for (std::size_t end = at + 1; end <= name.size() && partChar(static_cast<unsigned char>(name[end - 1])); ++end) {
       const std::string_view run = name.substr(at, end - at);
       if (!validPartName(run)) continue;
       Match next = out;
-      next.part = std::string(run);
+      (token == "{part}" ? next.part : next.clip) = std::string(run);
       if (matchFrom(tokens, t + 1, name, end, next)) {
         out = std::move(next);
         return true;
@@ -128,20 +136,22 @@ bool matchFrom(const std::vector<std::string>& tokens, std::size_t t, std::strin
 Expected<std::vector<std::string>> checkNamePattern(std::string_view pattern) {
   std::vector<std::string> tokens;
   std::string literal;
-  int parts = 0, views = 0, frames = 0;
+  int parts = 0, views = 0, frames = 0, clips = 0;
   for (std::size_t i = 0; i < pattern.size();) {
     if (pattern[i] == '{') {
       const std::size_t close = pattern.find('}', i);
       if (close == std::string_view::npos)
         return Error{"", "name pattern", "'{' at " + std::to_string(i) + " is not closed"};
       const std::string token(pattern.substr(i, close - i + 1));
-      if (token != "{part}" && token != "{view}" && token != "{frame}" && token != "{*}")
-        return Error{"", "name pattern", "unknown placeholder " + token + " (use {part}, {view}, {frame} or {*})"};
+      if (token != "{part}" && token != "{view}" && token != "{frame}" && token != "{clip}" && token != "{*}")
+        return Error{"", "name pattern",
+                     "unknown placeholder " + token + " (use {part}, {view}, {frame}, {clip} or {*})"};
       if (!literal.empty()) tokens.push_back(std::move(literal));
       literal.clear();
       parts += token == "{part}";
       views += token == "{view}";
       frames += token == "{frame}";
+      clips += token == "{clip}";
       tokens.push_back(token);
       i = close + 1;
     } else {
@@ -152,7 +162,8 @@ Expected<std::vector<std::string>> checkNamePattern(std::string_view pattern) {
   if (parts != 1 || views != 1)
     return Error{"", "name pattern",
                  "'" + std::string(pattern) + "' must hold {part} and {view} exactly once ({frame} at most once)"};
-  if (frames > 1) return Error{"", "name pattern", "'" + std::string(pattern) + "' holds {frame} more than once"};
+  if (frames > 1 || clips > 1)
+    return Error{"", "name pattern", "'" + std::string(pattern) + "' holds {frame} or {clip} more than once"};
   return tokens;
 }
 
@@ -173,6 +184,7 @@ std::optional<ArtName> matchArtName(std::string_view pattern, std::string_view n
   result.part = match.part;
   result.view = *match.view;
   result.frame = match.frame.value_or(0);
+  result.clip = match.clip;
   return result;
 }
 
@@ -191,7 +203,7 @@ Status CanvasLayers::add(const ArtName& name, Image layer, const std::string& so
                      std::string(viewName(previousView(name.view))) + "' and '" +
                      std::string(viewName(nextView(name.view))) + "'"};
   }
-  Entry& entry = entries_[{name.part, viewIndex(name.view), name.frame}];
+  Entry& entry = entries_[{name.part, viewIndex(name.view), name.clip, name.frame}];
   if (entries_.size() > static_cast<std::size_t>(limits::kMaxParts) * kViewCount * 64)
     return Error{source, "", "too many drawings in one import"};
   if (!partOrder_.count(name.part)) partOrder_[name.part] = static_cast<int>(partOrder_.size());
@@ -204,8 +216,9 @@ Status CanvasLayers::add(const ArtName& name, Image layer, const std::string& so
   if (target) {
     return Error{source, "",
                  "names the same " + std::string(name.jointToward ? "joint mask" : "drawing") + " as " + from +
-                     " (part '" + name.part + "', view '" + std::string(viewName(name.view)) + "', frame " +
-                     std::to_string(name.frame) + ")"};
+                     " (part '" + name.part + "', view '" + std::string(viewName(name.view)) + "', " +
+                     (name.clip.empty() ? "" : "clip '" + name.clip + "', ") + "frame " + std::to_string(name.frame) +
+                     ")"};
   }
   target = std::move(layer);
   from = source;
@@ -213,7 +226,8 @@ Status CanvasLayers::add(const ArtName& name, Image layer, const std::string& so
 }
 
 Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warning>& warnings, int& extraFrames,
-                                          int& masksFound) const {
+                                          int& masksFound, std::vector<ImportedClip>* clips) const {
+  std::map<std::string, std::vector<ImportedClip::Span>> spans;
   LayerStack stack;
   stack.canvasWidth = canvasWidth_;
   stack.canvasHeight = canvasHeight_;
@@ -228,24 +242,38 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
   for (const std::string& partName : names) {
     PartLayers layers{partName, {}, {}};
     for (View view : kAllViews) {
-      // Frames of this part-view must be 0..n-1 without a gap.
-      int frameCount = 0;
-      auto it = entries_.lower_bound({partName, viewIndex(view), 0});
+      // The drawings of this part-view in order: the unnamed frames, then each named clip's,
+      // each run numbered 0..n-1 without a gap. A clip's run becomes its span of drawing indices.
+      std::vector<const Entry*> ordered;
+      auto it = entries_.lower_bound({partName, viewIndex(view), std::string(), 0});
+      std::string runClip;
+      int runLength = 0;
       for (; it != entries_.end() && std::get<0>(it->first) == partName && std::get<1>(it->first) == viewIndex(view);
            ++it) {
-        const int frame = std::get<2>(it->first);
-        if (frame != frameCount) {
+        const std::string& clip = std::get<2>(it->first);
+        const int frame = std::get<3>(it->first);
+        if (ordered.empty() || clip != runClip) {
+          if (clips && !runClip.empty() && runLength > 0)
+            spans[runClip].push_back({partName, view, static_cast<int>(ordered.size()) - runLength, runLength});
+          runClip = clip;
+          runLength = 0;
+        }
+        if (frame != runLength) {
           return Error{
-              sourceName_, partName + "/" + std::string(viewName(view)),
-              "frame " + std::to_string(frameCount) + " is missing (frames must be numbered from 0 without gaps)"};
+              sourceName_, partName + "/" + std::string(viewName(view)) + (clip.empty() ? "" : " clip " + clip),
+              "frame " + std::to_string(runLength) + " is missing (frames must be numbered from 0 without gaps)"};
         }
         if (!it->second.drawing) {
           const std::string& maskSource =
               it->second.maskSources[0].empty() ? it->second.maskSources[1] : it->second.maskSources[0];
           return Error{maskSource, "", "joint mask without a drawing of its part in that view and frame"};
         }
-        ++frameCount;
+        ordered.push_back(&it->second);
+        ++runLength;
       }
+      if (clips && !runClip.empty() && runLength > 0)
+        spans[runClip].push_back({partName, view, static_cast<int>(ordered.size()) - runLength, runLength});
+      const int frameCount = static_cast<int>(ordered.size());
       if (frameCount == 0) {
         if (folderLayout_) {
           warnings.push_back(
@@ -258,7 +286,7 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
         continue;
       }
       extraFrames += frameCount - 1;
-      const Entry& first = entries_.at({partName, viewIndex(view), 0});
+      const Entry& first = *ordered.front();
       std::array<int, 2> lost{};
       auto layer = trimLayer(*first.drawing, first.masks, &lost);
       if (!layer) {
@@ -280,7 +308,7 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
       countMasks(first, lost);
       // Frames 1..n-1: the drawings a clip's drawing track swaps to (docs/animation.md).
       for (int frame = 1; frame < frameCount; ++frame) {
-        const Entry& entry = entries_.at({partName, viewIndex(view), frame});
+        const Entry& entry = *ordered[static_cast<std::size_t>(frame)];
         std::array<int, 2> frameLost{};
         auto trimmed = trimLayer(*entry.drawing, entry.masks, &frameLost);
         if (!trimmed) return Error{entry.drawingSource, "", "frame " + std::to_string(frame) + " is fully transparent"};
@@ -296,6 +324,9 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
     stack.parts.push_back(std::move(layers));
   }
   if (stack.parts.empty()) return Error{sourceName_, "", "no drawing was found"};
+  if (clips) {
+    for (auto& [name, clipSpans] : spans) clips->push_back({name, std::move(clipSpans)});
+  }
   return stack;
 }
 
@@ -367,7 +398,7 @@ Expected<ArtSet> readLayerFolder(const std::filesystem::path& folder) {
           }
           const int number = std::stoi(stem.substr(digits));
           lowest = std::min(lowest, number);
-          frames.push_back({entry.path(), ArtName{partName, *view, number, toward}});
+          frames.push_back({entry.path(), ArtName{partName, *view, number, toward, {}}});
         }
         if (ec) return Error{displayPath(file), "", "cannot list the folder: " + ec.message()};
         for (auto& [path, name] : frames) {
@@ -472,7 +503,7 @@ Expected<ArtSet> readGridSheet(const Image& sheet, const std::string& partName, 
     for (int column = 0; column < shape->columns; ++column)
       if (!transparent(cropCell(sheet, column, row, shape->cellWidth, shape->cellHeight))) lastFrame = column;
     for (int column = 0; column <= lastFrame; ++column) {
-      ArtName name{partName, view, column, std::nullopt};
+      ArtName name{partName, view, column, std::nullopt, {}};
       Image cell = cropCell(sheet, column, row, shape->cellWidth, shape->cellHeight);
       const std::string where = fileName + " (row " + std::to_string(row + 1) + " " + std::string(viewName(view)) +
                                 ", column " + std::to_string(column + 1) + ")";
@@ -628,8 +659,13 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
     if (auto ok = checkNamePattern(options.namePattern); !ok) return Error{fileName, "", ok.error().what};
     patterns = {options.namePattern};
   } else {
-    patterns = {"{part}/{view}/{frame}", "{part}/{view}",         "{part}_{view}_{frame}",
-                "{part}_{view}",         "{part}-{view}-{frame}", "{part}-{view}"};
+    patterns = {"{part}/{view}/{clip}/{frame}",
+                "{part}/{view}/{frame}",
+                "{part}/{view}",
+                "{part}_{view}_{frame}",
+                "{part}_{view}",
+                "{part}-{view}-{frame}",
+                "{part}-{view}"};
   }
   std::string best;
   std::size_t bestCount = 0;
@@ -761,7 +797,7 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
     if (Status s = layers.add(p.name, std::move(canvas), fileName + " frame \"" + p.named->name + "\""); !s)
       return s.error();
   }
-  auto stack = layers.finish(false, art.warnings, art.extraFrames, art.masksFound);
+  auto stack = layers.finish(false, art.warnings, art.extraFrames, art.masksFound, &art.clips);
   if (!stack) return stack.error();
   art.stack = std::move(*stack);
   return art;
@@ -828,7 +864,29 @@ Expected<ArtSet> readArt(const std::filesystem::path& source, const ImportOption
 
 namespace {
 
-Expected<FolderImport> writeNewProject(Expected<ArtSet> art, const std::filesystem::path& projectFile) {
+/// Each clip the names spelled: looping at `frameRate`, stepping the drawing index of every
+/// part-view it covers through its span (a part-view with fewer frames holds its last).
+Status addImportedClips(Project& project, const std::vector<ImportedClip>& clips, double frameRate) {
+  if (!(frameRate > 0 && frameRate <= 240)) return Error{"", "clip frame rate", "must be in (0, 240] frames/s"};
+  for (const ImportedClip& imported : clips) {
+    const int frames = imported.frameCount();
+    auto clip = addClip(project, imported.name, frames / frameRate, ClipMode::Loop);
+    if (!clip) return clip.error();
+    (*clip)->frameRate = frameRate;
+    for (const ImportedClip::Span& span : imported.spans) {
+      auto track = trackFor(project, **clip, span.part, span.view);
+      if (!track) return track.error();
+      for (int i = 0; i < span.count; ++i) {
+        const Key key{i / frameRate, static_cast<double>(span.first + i), KeyInterpolation::Step};
+        if (Status set = setKey(**clip, **track, Channel::Drawing, key); !set) return set.error();
+      }
+    }
+  }
+  return Done{};
+}
+
+Expected<FolderImport> writeNewProject(Expected<ArtSet> art, const std::filesystem::path& projectFile,
+                                       double clipFrameRate = 12) {
   if (!art) return art.error();
   std::error_code ec;
   if (std::filesystem::exists(projectFile, ec)) {
@@ -852,6 +910,7 @@ Expected<FolderImport> writeNewProject(Expected<ArtSet> art, const std::filesyst
   if (bottom > 0) project->anchor.y = bottom;
   project->pixelsPerUnit = stack.canvasHeight / 2.0;
   project->depthUnitPx = stack.canvasHeight / 40.0;
+  if (Status made = addImportedClips(*project, art->clips, clipFrameRate); !made) return made.error();
   if (Status saved = writeFileAtomic(projectFile, projectToJson(*project)); !saved) return saved.error();
   FolderImport result;
   result.project = std::move(*project);
@@ -863,7 +922,7 @@ Expected<FolderImport> writeNewProject(Expected<ArtSet> art, const std::filesyst
 
 Expected<FolderImport> importArt(const std::filesystem::path& source, const std::filesystem::path& projectFile,
                                  const ImportOptions& options) {
-  return writeNewProject(readArt(source, options), projectFile);
+  return writeNewProject(readArt(source, options), projectFile, options.clipFrameRate);
 }
 
 Expected<FolderImport> importFolder(const std::filesystem::path& folder, const std::filesystem::path& projectFile) {

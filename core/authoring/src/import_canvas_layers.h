@@ -29,8 +29,8 @@ class CanvasLayers {
 
   /// Checks frames (0..n-1, no gaps, no mask without its drawing) and trims frame 0 of every
   /// part-view. Parts in name order, or in the order they were first added.
-  Expected<LayerStack> finish(bool partsInAddOrder, std::vector<Warning>& warnings, int& extraFrames,
-                              int& masksFound) const;
+  Expected<LayerStack> finish(bool partsInAddOrder, std::vector<Warning>& warnings, int& extraFrames, int& masksFound,
+                              std::vector<ImportedClip>* clips = nullptr) const;
 
  private:
   struct Entry {
@@ -42,7 +42,8 @@ class CanvasLayers {
   int canvasWidth_, canvasHeight_;
   std::string sourceName_;
   bool folderLayout_ = false;
-  std::map<std::tuple<std::string, int, int>, Entry> entries_;  // (part, view index, frame)
+  // (part, view index, clip, frame in the clip); the unnamed clip "" first.
+  std::map<std::tuple<std::string, int, std::string, int>, Entry> entries_;
   std::map<std::string, int> partOrder_;
 };
 

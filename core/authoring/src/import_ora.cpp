@@ -374,7 +374,7 @@ Expected<ArtSet> readOpenRasterBytes(std::vector<std::uint8_t> bytes, const std:
     art.warnings.push_back(
         {fileName, "",
          std::to_string(blended.size()) + " layers with a blend mode imported as normal: " + examples(blended)});
-  auto stack = canvas.finish(true, art.warnings, art.extraFrames, art.masksFound);
+  auto stack = canvas.finish(true, art.warnings, art.extraFrames, art.masksFound, &art.clips);
   if (!stack) return stack.error();
   art.stack = std::move(*stack);
   return art;

@@ -649,5 +649,60 @@ TEST(Reimport, ChangedFramesGetNewFilesAndUnchangedOnesKeepTheirs) {
   EXPECT_TRUE(std::filesystem::exists(projectFile.parent_path() / before[1].drawing));
 }
 
+TEST(ImportArt, ClipNamesBecomeClipsThatStepThroughTheirFrames) {
+  // An atlas of "body/<view>/<clip>/<frame>": an idle of 2 frames and a blink of 3 in the front
+  // view, one frame of each elsewhere.
+  test::TempDir dir;
+  Image sheet(kW * 5, kH * 8);
+  nlohmann::json frames = nlohmann::json::array();
+  for (View v : kAllViews) {
+    const int row = viewIndex(v);
+    std::vector<std::pair<std::string, int>> names = {{"idle", 0}};
+    if (v == View::Front) names = {{"idle", 0}, {"idle", 1}, {"blink", 0}, {"blink", 1}, {"blink", 2}};
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      Image cell = names[c].first == "blink" ? blinkFrame(names[c].second) : bodyLayer(v);
+      for (int y = 0; y < kH; ++y)
+        std::copy_n(cell.pixel(0, y), kW * 4, sheet.pixel(static_cast<int>(c) * kW, row * kH + y));
+      frames.push_back({{"filename", "body/" + std::string(viewName(v)) + "/" + names[c].first + "/" +
+                                         std::to_string(names[c].second)},
+                        {"frame", {{"x", static_cast<int>(c) * kW}, {"y", row * kH}, {"w", kW}, {"h", kH}}}});
+    }
+  }
+  writePng(dir / "sheet.png", sheet);
+  test::writeText(dir / "atlas.json", nlohmann::json({{"frames", frames}, {"meta", {{"image", "sheet.png"}}}}).dump());
+  auto art = readArt(dir / "atlas.json");
+  ASSERT_TRUE(art.ok()) << art.error().message();
+  EXPECT_EQ(art->patternUsed, "{part}/{view}/{clip}/{frame}");
+  ASSERT_EQ(art->clips.size(), 2u);
+  const auto projectFile = dir / "project" / "body.json";
+  ImportOptions options;
+  options.clipFrameRate = 10;
+  ASSERT_TRUE(importArt(dir / "atlas.json", projectFile, options).ok());
+  auto loaded = loadProject(projectFile);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  const Project& project = loaded->project;
+  // Drawing order in the front view: the clips by name, blink (3) then idle (2).
+  EXPECT_EQ(project.parts[0].view(View::Front).drawingCount(), 5);
+  const Clip* blink = project.findClip("blink");
+  const Clip* idle = project.findClip("idle");
+  ASSERT_NE(blink, nullptr);
+  ASSERT_NE(idle, nullptr);
+  EXPECT_DOUBLE_EQ(blink->duration, 0.3);
+  EXPECT_DOUBLE_EQ(idle->duration, 0.2);
+  const auto& blinkKeys = blink->findPart("body")->view(View::Front).keys(Channel::Drawing);
+  ASSERT_EQ(blinkKeys.size(), 3u);
+  EXPECT_EQ(blinkKeys[2].value, 2);
+  EXPECT_DOUBLE_EQ(blinkKeys[2].time, 0.2);
+  const auto& idleKeys = idle->findPart("body")->view(View::Front).keys(Channel::Drawing);
+  ASSERT_EQ(idleKeys.size(), 2u);
+  EXPECT_EQ(idleKeys[0].value, 3);  // after blink's three
+  // The shut-eye drawing is the one the blink shows at 0.1 s.
+  EXPECT_EQ(sampleChannel(blinkKeys, 0.1, 0), 1);
+  auto shut = loadPng(projectFile.parent_path() / project.parts[0].view(View::Front).frames[0].drawing);
+  ASSERT_TRUE(shut.ok());
+  EXPECT_TRUE(*shut == crop(blinkFrame(1), 8, 10, 14, 20));
+  EXPECT_TRUE(validateProjectFile(projectFile).ok());
+}
+
 }  // namespace
 }  // namespace standee::authoring

@@ -26,13 +26,16 @@ enum class ArtFormat { LayerFolder, GridSheets, Atlas, OpenRaster };
 std::string_view artFormatName(ArtFormat format);
 
 struct ImportOptions {
-  /// How atlas frame names and OpenRaster layer paths ("group/layer") name a part, a view and a
-  /// frame: placeholders {part} {view} {frame} and {*} (anything), the rest literal, e.g.
-  /// "{part}/{view}" or "{*} ({part}) {view}". Empty: the format's default patterns are tried and
-  /// the one that names the most entries wins. A ".joint-<view>" suffix marks a joint mask.
+  /// How atlas frame names and OpenRaster layer paths ("group/layer") name a part, a view, a
+  /// frame and a clip: placeholders {part} {view} {frame} {clip} and {*} (anything), the rest
+  /// literal, e.g. "{part}/{view}" or "{*} ({part}) {view}". Empty: the format's default patterns
+  /// are tried and the one that names the most entries wins. A ".joint-<view>" suffix marks a
+  /// joint mask.
   std::string namePattern;
   /// Grid sheets: frame columns per sheet. 0: square cells (cell side = sheet height / 8).
   int gridColumns = 0;
+  /// Frames named with a {clip} become clips that step through them at this rate (frames/s).
+  double clipFrameRate = 12;
 };
 
 /// Parses a name pattern; the error says what is wrong with it.
@@ -44,9 +47,23 @@ struct ArtName {
   View view = View::Front;
   int frame = 0;
   std::optional<View> jointToward;  ///< Set: the entry is the joint mask toward this view.
+  std::string clip;                 ///< Empty: not part of a named clip.
 };
 /// Matches `name` (".png" and a ".joint-<view>" suffix removed first) against `pattern`.
 std::optional<ArtName> matchArtName(std::string_view pattern, std::string_view name);
+
+/// A clip named by the art: in each part-view, the run of drawing indices it steps through.
+struct ImportedClip {
+  std::string name;
+  struct Span {
+    std::string part;
+    View view = View::Front;
+    int first = 0;  ///< Drawing index of the clip's frame 0 in that part-view.
+    int count = 0;
+  };
+  std::vector<Span> spans;
+  [[nodiscard]] int frameCount() const;
+};
 
 /// The art an import brings: every drawing of every part in every view, trimmed (frame 0 in
 /// `views`, further frames of a frame-by-frame animation in `frames`).
@@ -59,6 +76,9 @@ struct ArtSet {
   /// Drawings beyond each part-view's frame 0 (frames 1, 2, ... of frame-by-frame animations).
   int extraFrames = 0;
   int masksFound = 0;
+  /// Clips the names spelled ({clip}); a project import turns each into a clip that steps the
+  /// drawing index through its frames.
+  std::vector<ImportedClip> clips;
   [[nodiscard]] int drawingsFound() const;
 };
 
