@@ -7,13 +7,29 @@ standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp standee::render::shad
   ${PROJECT_SOURCE_DIR}/resources/shaders/ground.frag
   ${PROJECT_SOURCE_DIR}/resources/shaders/morph.vert
   ${PROJECT_SOURCE_DIR}/resources/shaders/morph.frag)
+# The viewer's scene: sky, lit props and ground, contact shadows, overlay text.
+standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp standee::render::viewer_shaders
+  ${PROJECT_SOURCE_DIR}/resources/shaders/sky.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/sky.frag
+  ${PROJECT_SOURCE_DIR}/resources/shaders/lit.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/lit.frag
+  ${PROJECT_SOURCE_DIR}/resources/shaders/shadow.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/shadow.frag
+  ${PROJECT_SOURCE_DIR}/resources/shaders/text.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/text.frag)
 
 add_library(standee_render STATIC
   render/src/offscreen.cpp
   render/src/scene_renderer.cpp
   render/src/run_options.cpp
   render/src/window.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
+  render/src/camera_path.cpp
+  render/src/environment_renderer.cpp
+  render/src/scene_file.cpp
+  render/src/text_overlay.cpp
+  render/src/view_target.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp)
 target_include_directories(standee_render PUBLIC render/include)
 target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL::GL PRIVATE standee_options)
 
