@@ -79,6 +79,14 @@ if(STANDEE_BUILD_GUI)
     PROPERTIES RUN_SERIAL TRUE)  # timing-sensitive: never beside another test
   add_dependencies(editor_e2e_test standee)
   add_dependencies(gui_test standee standee-viewer standee-cli)
+  # standee-viewer on scene files: goldens (tests/data/golden/viewer_*.png), stereo, paths, bad packages.
+  standee_add_test(viewer_scene_test LABEL gui SOURCES gui/viewer_scene_test.cpp LIBS standee_runtime
+                   PROPERTIES FIXTURES_REQUIRED mannequin_package)
+  target_compile_definitions(viewer_scene_test PRIVATE
+    STANDEE_VIEWER_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg")
+  add_dependencies(viewer_scene_test standee-viewer standee-cli)
+  # The viewer's files and eyes, headless (no GL calls).
+  standee_add_test(viewer_files_test LABEL core SOURCES ui/render/viewer_files_test.cpp LIBS standee_render)
 endif()
 
 find_program(CLANG_FORMAT clang-format)

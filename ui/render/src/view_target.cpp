@@ -61,14 +61,19 @@ void MonoWindowTarget::resize(int width, int height) {
   height_ = height;
 }
 
-EyeView MonoWindowTarget::begin(int /*index*/, const HeadPose& head) {
+EyeView MonoWindowTarget::begin(int index, const HeadPose& head) {
+  const EyeView view = eye(index, head);
+  bindViewport(view);
+  return view;
+}
+
+EyeView MonoWindowTarget::eye(int /*index*/, const HeadPose& head) const {
   EyeView eye;
   eye.view = head.view();
   eye.projection = perspective(verticalFovDeg_, width_, height_);
   eye.position = head.position;
   eye.width = width_;
   eye.height = height_;
-  bindViewport(eye);
   return eye;
 }
 
@@ -85,6 +90,12 @@ void SideBySideStereoTarget::resize(int width, int height) {
 }
 
 EyeView SideBySideStereoTarget::begin(int index, const HeadPose& head) {
+  const EyeView view = eye(index, head);
+  bindViewport(view);
+  return view;
+}
+
+EyeView SideBySideStereoTarget::eye(int index, const HeadPose& head) const {
   EyeView eye;
   const float side = index == 0 ? -0.5f : 0.5f;
   eye.position = head.position + head.right() * (side * static_cast<float>(ipd_));
@@ -94,7 +105,6 @@ EyeView SideBySideStereoTarget::begin(int index, const HeadPose& head) {
   eye.width = index == 0 ? half : width_ - half;
   eye.height = height_;
   eye.projection = perspective(verticalFovDeg_, eye.width, eye.height);
-  bindViewport(eye);
   return eye;
 }
 

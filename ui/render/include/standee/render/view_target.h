@@ -60,6 +60,8 @@ class MonoWindowTarget : public ViewTarget {
   MonoWindowTarget(int width, int height, double verticalFovDeg);
   void resize(int width, int height);
   [[nodiscard]] int eyeCount() const override { return 1; }
+  /// Eye `index` for `head`, without touching GL.
+  [[nodiscard]] EyeView eye(int index, const HeadPose& head) const;
   EyeView begin(int index, const HeadPose& head) override;
   void end(int index) override;
   [[nodiscard]] int width() const override { return width_; }
@@ -78,6 +80,8 @@ class SideBySideStereoTarget : public ViewTarget {
   SideBySideStereoTarget(int width, int height, double interpupillaryMetres, double verticalFovDeg);
   void resize(int width, int height);
   [[nodiscard]] int eyeCount() const override { return 2; }
+  /// Eye `index` (0 left, 1 right) for `head`, without touching GL.
+  [[nodiscard]] EyeView eye(int index, const HeadPose& head) const;
   EyeView begin(int index, const HeadPose& head) override;
   void end(int index) override;
   [[nodiscard]] int width() const override { return width_; }
