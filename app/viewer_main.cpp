@@ -255,6 +255,9 @@ bool pressedOnce(GLFWwindow* window, int key, std::map<int, bool>& down) {
   return once;
 }
 
+/// For display: -0.0 prints as "-0".
+double displayed(double v) { return std::abs(v) < 0.05 ? 0.0 : v; }
+
 double percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0;
   std::sort(values.begin(), values.end());
@@ -545,8 +548,9 @@ int main(int argc, char** argv) {
       std::snprintf(text, sizeof text, "FRAME %.2f MS   RUNTIME %.3f MS   %s   %s", lastFrameMs, runtimeThisFrame,
                     stereo ? "STEREO" : "MONO", modeName);
       lines.push_back({text, white});
-      std::snprintf(text, sizeof text, "HEAD %.1f %.1f %.1f  YAW %.0f  PITCH %.0f", head.position.x, head.position.y,
-                    head.position.z, head.yawDeg, head.pitchDeg);
+      std::snprintf(text, sizeof text, "HEAD %.1f %.1f %.1f  YAW %.0f  PITCH %.0f", displayed(head.position.x),
+                    displayed(head.position.y), displayed(head.position.z), displayed(head.yawDeg),
+                    displayed(head.pitchDeg));
       lines.push_back({text, dim});
       lines.push_back({"", dim});
       const std::size_t shown = std::min<std::size_t>(characters.size(), 14);
@@ -554,7 +558,7 @@ int main(int argc, char** argv) {
         const SceneCharacterState& c = characters[i];
         const bool focused = nav.focus == static_cast<int>(i);
         std::snprintf(text, sizeof text, "%c%2zu %-10.10s %6.3f MS  AZ %5.1f  %s", focused ? '>' : ' ', i,
-                      c.loaded->asset.project.name.c_str(), c.evaluateMs, c.angles.azimuthDeg,
+                      c.loaded->asset.project.name.c_str(), c.evaluateMs, displayed(c.angles.azimuthDeg),
                       describeFrame(c.instance->frame(), c.angles).c_str());
         lines.push_back({text, focused ? gold : white});
       }

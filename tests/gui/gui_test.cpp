@@ -86,6 +86,9 @@ TEST(ViewerGui, RefusesAProjectThatWasNotBuilt) {
   EXPECT_NE(result.output.find("standee-cli build"), std::string::npos) << result.output;
 }
 
+// The viewer's sky is a gradient (lighter at the horizon), not the editor preview's flat colour.
+bool viewerSky(int r, int g, int b) { return b > 150 && b > r + 25 && b > g + 5; }
+
 TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   test::TempDir dir;
   // The viewer shows built characters: build a copy of the sample first.
@@ -96,7 +99,7 @@ TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   const std::string project = test::quoted(dir.path() / "mannequin.json");
   const Image front = screenshotOf(kViewer, project + " --size 480x640 --azimuth 0 --elevation 0", dir);
   ASSERT_EQ(front.width, 480);
-  EXPECT_GT(countPixels(front, {0, 0, 480, 640}, sky), 10000);
+  EXPECT_GT(countPixels(front, {0, 0, 480, 640}, viewerSky), 10000);
   // From the front, the character's right arm (red) is on our left of its left arm (blue).
   EXPECT_LT(meanX(front, rightArmRed), meanX(front, leftArmBlue));
   const Image rear = screenshotOf(kViewer, project + " --size 480x640 --azimuth 180 --elevation 0", dir);
@@ -105,7 +108,8 @@ TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   // the view centres, give or take the morph.
   const Image between = screenshotOf(kViewer, project + " --size 480x640 --azimuth 22.5 --elevation 0", dir);
   const auto character = [&](const Image& image) {
-    return countPixels(image, {0, 0, 480, 640}, [](int r, int g, int b) { return !sky(r, g, b) && !(g > r && g > b); });
+    return countPixels(image, {0, 0, 480, 640},
+                       [](int r, int g, int b) { return !viewerSky(r, g, b) && !(g > r && g > b); });
   };
   EXPECT_GT(character(between), character(front) * 8 / 10);
   EXPECT_LT(character(between), character(front) * 12 / 10);
