@@ -16,7 +16,9 @@ standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp standee::rende
   ${PROJECT_SOURCE_DIR}/resources/shaders/shadow.vert
   ${PROJECT_SOURCE_DIR}/resources/shaders/shadow.frag
   ${PROJECT_SOURCE_DIR}/resources/shaders/text.vert
-  ${PROJECT_SOURCE_DIR}/resources/shaders/text.frag)
+  ${PROJECT_SOURCE_DIR}/resources/shaders/text.frag
+  ${PROJECT_SOURCE_DIR}/resources/shaders/terrain.vert
+  ${PROJECT_SOURCE_DIR}/resources/shaders/terrain.frag)
 
 add_library(standee_render STATIC
   render/src/offscreen.cpp

@@ -1,13 +1,12 @@
 #version 330 core
-// Sun (Lambert) plus hemisphere ambient, a contact darkening near the ground, surface detail per
-// material, and distance fog toward the horizon colour.
+// Props: sun (Lambert) plus hemisphere ambient, a contact darkening near the ground, surface
+// detail per material, and distance fog toward the horizon colour (terrain.frag is the ground).
 in vec3 vWorld;
 in vec3 vNormal;
 in vec3 vLocal;
 uniform vec3 uColour;
-uniform int uMaterial;  // 0 plain, 1 ground (texture), 2 wooden crate, 3 stone, 4 bark, 5 foliage
-uniform sampler2D uGroundTexture;
-uniform float uGroundTile;  // metres per texture repeat
+// MATERIAL (defined when the program is built, one program per material: llvmpipe runs every
+// branch of an if on a uniform): 0 plain, 1 wooden crate, 2 stone, 3 bark, 4 foliage.
 uniform vec3 uSunDirection;
 uniform vec3 uSunColour;
 uniform vec3 uSkyAmbient;
@@ -21,30 +20,37 @@ float hash(vec3 p) { return fract(sin(dot(p, vec3(12.9898, 78.233, 37.719))) * 4
 void main() {
   vec3 n = normalize(vNormal);
   vec3 albedo = uColour;
-  if (uMaterial == 1) {
-    albedo = uColour * texture(uGroundTexture, vWorld.xz / uGroundTile).rgb * 2.0;
-  } else if (uMaterial == 2) {
+#if MATERIAL == 1
+  {
     // Planks along the box's local y, a darker frame at the edges of each face.
     vec3 q = abs(vLocal);
     float edge = max(max(min(q.x, q.y) , min(q.y, q.z)), min(q.x, q.z));
     float frame = smoothstep(0.40, 0.43, edge);
     float plank = smoothstep(0.46, 0.5, abs(fract(vLocal.y * 4.0 + 0.5) - 0.5) * 2.0);
     albedo *= (1.0 - 0.25 * frame) * (1.0 - 0.18 * plank) * (0.92 + 0.08 * hash(floor(vLocal * 8.0)));
-  } else if (uMaterial == 3) {
+  }
+#elif MATERIAL == 2
+  {
     float course = smoothstep(0.46, 0.5, abs(fract(vWorld.y * 2.5) - 0.5));
     albedo *= (1.0 - 0.15 * course) * (0.94 + 0.06 * hash(floor(vWorld * 6.0)));
-  } else if (uMaterial == 4) {
+  }
+#elif MATERIAL == 3
+  {
     albedo *= 0.85 + 0.15 * sin(atan(vLocal.x, vLocal.z) * 14.0 + vLocal.y * 3.0);
-  } else if (uMaterial == 5) {
+  }
+#elif MATERIAL == 4
+  {
     // Soft clumps of needles: two slow waves around and along the cone, no per-cell noise.
     float around = atan(vLocal.x, vLocal.z);
     albedo *= 0.86 + 0.08 * sin(around * 9.0 + vLocal.y * 7.0) + 0.06 * sin(around * 23.0 - vLocal.y * 15.0);
   }
+#endif
   float sun = max(dot(n, uSunDirection), 0.0);
-  vec3 ambient = mix(uGroundAmbient, uSkyAmbient, 0.5 + 0.5 * n.y);
-  float contact = uMaterial == 1 ? 1.0 : mix(0.55, 1.0, smoothstep(0.0, 0.5, vWorld.y));
+  // Props get more of the sky than the ground does: their shaded sides would read as black.
+  vec3 ambient = 1.5 * mix(uGroundAmbient, uSkyAmbient, 0.5 + 0.5 * n.y);
+  float contact = mix(0.55, 1.0, smoothstep(0.0, 0.5, vWorld.y));
   vec3 colour = albedo * (uSunColour * sun + ambient) * contact;
   float distance = length(vWorld - uEye);
-  float fog = 1.0 - exp(-pow(distance / 70.0, 2.0));
+  float fog = 1.0 - exp(-distance * distance * (1.0 / 4900.0));  // no pow(): slow on llvmpipe
   outColour = vec4(mix(colour, uFogColour, clamp(fog, 0.0, 1.0)), 1.0);
 }

@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <numbers>
+#include <string>
 
 #include "gl_program.h"
 #include "standee/render/gl.h"
@@ -20,6 +21,8 @@ extern const char* const lit_vert;
 extern const char* const lit_frag;
 extern const char* const shadow_vert;
 extern const char* const shadow_frag;
+extern const char* const terrain_vert;
+extern const char* const terrain_frag;
 }  // namespace viewer_shaders
 
 namespace {
@@ -27,7 +30,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr float kGroundTileMetres = 3.0f;
 enum MeshId { kBox, kCylinder, kCone, kSphere, kGround };
-enum Material { kPlain = 0, kGroundMaterial = 1, kCrate = 2, kStone = 3, kBark = 4, kFoliage = 5 };
+enum Material { kPlain = 0, kCrate = 1, kStone = 2, kBark = 3, kFoliage = 4 };  // lit.frag's MATERIAL
 
 void push(std::vector<float>& out, glm::vec3 p, glm::vec3 n) { out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z}); }
 
@@ -91,13 +94,20 @@ std::vector<float> sphereMesh(int slices, int stacks) {
   return v;
 }
 
-std::vector<float> groundMesh(float size) {
+/// A square grid of `cells` x `cells` (the fog is interpolated across each cell).
+std::vector<float> groundMesh(float size, int cells) {
   std::vector<float> v;
-  const float h = size / 2;
+  const float step = size / static_cast<float>(cells), h = size / 2;
   const glm::vec3 up(0, 1, 0);
-  for (glm::vec3 p : {glm::vec3(-h, 0, -h), glm::vec3(-h, 0, h), glm::vec3(h, 0, h), glm::vec3(-h, 0, -h),
-                      glm::vec3(h, 0, h), glm::vec3(h, 0, -h)}) {
-    push(v, p, up);
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      const float x0 = -h + step * static_cast<float>(i), z0 = -h + step * static_cast<float>(j);
+      const float x1 = x0 + step, z1 = z0 + step;
+      for (glm::vec3 p : {glm::vec3(x0, 0, z0), glm::vec3(x0, 0, z1), glm::vec3(x1, 0, z1), glm::vec3(x0, 0, z0),
+                          glm::vec3(x1, 0, z1), glm::vec3(x1, 0, z0)}) {
+        push(v, p, up);
+      }
+    }
   }
   return v;
 }
@@ -164,9 +174,19 @@ Expected<std::unique_ptr<EnvironmentRenderer>> EnvironmentRenderer::create(const
   auto sky = gl_program::link(viewer_shaders::sky_vert, viewer_shaders::sky_frag, "sky shader");
   if (!sky) return sky.error();
   r->skyProgram_ = *sky;
-  auto lit = gl_program::link(viewer_shaders::lit_vert, viewer_shaders::lit_frag, "lit shader");
-  if (!lit) return lit.error();
-  r->litProgram_ = *lit;
+  // One program per material, MATERIAL defined after the #version line.
+  const std::string litSource = viewer_shaders::lit_frag;
+  const std::size_t afterVersion = litSource.find('\n') + 1;
+  for (int material = 0; material <= kFoliage; ++material) {
+    const std::string source = litSource.substr(0, afterVersion) + "#define MATERIAL " + std::to_string(material) +
+                               "\n" + litSource.substr(afterVersion);
+    auto lit = gl_program::link(viewer_shaders::lit_vert, source.c_str(), "lit shader");
+    if (!lit) return lit.error();
+    r->litPrograms_.push_back(*lit);
+  }
+  auto terrain = gl_program::link(viewer_shaders::terrain_vert, viewer_shaders::terrain_frag, "terrain shader");
+  if (!terrain) return terrain.error();
+  r->terrainProgram_ = *terrain;
   auto shadow = gl_program::link(viewer_shaders::shadow_vert, viewer_shaders::shadow_frag, "shadow shader");
   if (!shadow) return shadow.error();
   r->shadowProgram_ = *shadow;
@@ -176,7 +196,7 @@ Expected<std::unique_ptr<EnvironmentRenderer>> EnvironmentRenderer::create(const
   r->meshes_.push_back(r->upload(cylinderMesh(28, 1.0f)));
   r->meshes_.push_back(r->upload(cylinderMesh(28, 0.0f)));
   r->meshes_.push_back(r->upload(sphereMesh(24, 14)));
-  r->meshes_.push_back(r->upload(groundMesh(static_cast<float>(environment.groundSize))));
+  r->meshes_.push_back(r->upload(groundMesh(static_cast<float>(environment.groundSize), 64)));
 
   const float corners[] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
   glGenVertexArrays(1, &r->shadowVao_);
@@ -214,8 +234,9 @@ EnvironmentRenderer::~EnvironmentRenderer() {
   glDeleteVertexArrays(1, &skyVao_);
   glDeleteTextures(1, &groundTexture_);
   glDeleteProgram(skyProgram_);
-  glDeleteProgram(litProgram_);
+  for (unsigned program : litPrograms_) glDeleteProgram(program);
   glDeleteProgram(shadowProgram_);
+  glDeleteProgram(terrainProgram_);
 }
 
 EnvironmentRenderer::Mesh EnvironmentRenderer::upload(const std::vector<float>& positionsAndNormals) {
@@ -312,6 +333,26 @@ void EnvironmentRenderer::drawShadows(const EyeView& eye, const std::vector<Grou
   }
 }
 
+glm::vec3 EnvironmentRenderer::skyAmbient() const {
+  return glm::mix(environment_.skyZenith, environment_.skyHorizon, 0.5f) * 0.55f;
+}
+
+void EnvironmentRenderer::useLit(int material, const EyeView& eye) const {
+  const unsigned program = litPrograms_[static_cast<std::size_t>(material)];
+  const SceneEnvironment& env = environment_;
+  glUseProgram(program);
+  glUniformMatrix4fv(glGetUniformLocation(program, "uViewProjection"), 1, GL_FALSE,
+                     glm::value_ptr(eye.viewProjection()));
+  glUniform3fv(glGetUniformLocation(program, "uSunDirection"), 1, glm::value_ptr(env.sunDirection));
+  glUniform3f(glGetUniformLocation(program, "uSunColour"), 0.95f, 0.88f, 0.74f);
+  const glm::vec3 sky = skyAmbient();
+  glUniform3fv(glGetUniformLocation(program, "uSkyAmbient"), 1, glm::value_ptr(sky));
+  const glm::vec3 groundAmbient = env.groundColour * 0.35f;
+  glUniform3fv(glGetUniformLocation(program, "uGroundAmbient"), 1, glm::value_ptr(groundAmbient));
+  glUniform3fv(glGetUniformLocation(program, "uFogColour"), 1, glm::value_ptr(env.skyHorizon));
+  glUniform3fv(glGetUniformLocation(program, "uEye"), 1, glm::value_ptr(eye.position));
+}
+
 void EnvironmentRenderer::draw(const EyeView& eye, const std::vector<GroundShadow>& extra) const {
   // Sky: it covers every pixel, so it is the colour clear; depth is cleared separately.
   glDisable(GL_DEPTH_TEST);
@@ -333,30 +374,23 @@ void EnvironmentRenderer::draw(const EyeView& eye, const std::vector<GroundShado
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  glUseProgram(litProgram_);
-  glUniformMatrix4fv(glGetUniformLocation(litProgram_, "uViewProjection"), 1, GL_FALSE,
-                     glm::value_ptr(eye.viewProjection()));
-  glUniform3fv(glGetUniformLocation(litProgram_, "uSunDirection"), 1, glm::value_ptr(env.sunDirection));
-  glUniform3f(glGetUniformLocation(litProgram_, "uSunColour"), 0.95f, 0.88f, 0.74f);
-  const glm::vec3 skyAmbient = glm::mix(env.skyZenith, env.skyHorizon, 0.5f) * 0.55f;
-  glUniform3fv(glGetUniformLocation(litProgram_, "uSkyAmbient"), 1, glm::value_ptr(skyAmbient));
-  const glm::vec3 groundAmbient = env.groundColour * 0.35f;
-  glUniform3fv(glGetUniformLocation(litProgram_, "uGroundAmbient"), 1, glm::value_ptr(groundAmbient));
-  glUniform3fv(glGetUniformLocation(litProgram_, "uFogColour"), 1, glm::value_ptr(env.skyHorizon));
-  glUniform3fv(glGetUniformLocation(litProgram_, "uEye"), 1, glm::value_ptr(eye.position));
-  glUniform1i(glGetUniformLocation(litProgram_, "uGroundTexture"), 0);
-  glUniform1f(glGetUniformLocation(litProgram_, "uGroundTile"), kGroundTileMetres);
-  const GLint model = glGetUniformLocation(litProgram_, "uModel");
-  const GLint colour = glGetUniformLocation(litProgram_, "uColour");
-  const GLint material = glGetUniformLocation(litProgram_, "uMaterial");
 
   // Ground, then the shadows on it (blended, no depth write), then the props.
+  glUseProgram(terrainProgram_);
+  glUniformMatrix4fv(glGetUniformLocation(terrainProgram_, "uViewProjection"), 1, GL_FALSE,
+                     glm::value_ptr(eye.viewProjection()));
+  glUniform3fv(glGetUniformLocation(terrainProgram_, "uEye"), 1, glm::value_ptr(eye.position));
+  glUniform1f(glGetUniformLocation(terrainProgram_, "uGroundTile"), kGroundTileMetres);
+  glUniform1i(glGetUniformLocation(terrainProgram_, "uGroundTexture"), 0);
+  // The light of lit.frag for a surface facing up (contact darkening does not apply to the ground),
+  // with the texture's 0.5 midpoint and the tint folded in.
+  const glm::vec3 sunColour(0.95f, 0.88f, 0.74f);
+  const glm::vec3 light = sunColour * std::max(env.sunDirection.y, 0.0f) + skyAmbient();
+  const glm::vec3 litTint = env.groundColour * 2.0f * light;
+  glUniform3fv(glGetUniformLocation(terrainProgram_, "uLitTint"), 1, glm::value_ptr(litTint));
+  glUniform3fv(glGetUniformLocation(terrainProgram_, "uFogColour"), 1, glm::value_ptr(env.skyHorizon));
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, groundTexture_);
-  const glm::mat4 identity(1.0f);
-  glUniformMatrix4fv(model, 1, GL_FALSE, glm::value_ptr(identity));
-  glUniform3fv(colour, 1, glm::value_ptr(env.groundColour));
-  glUniform1i(material, kGroundMaterial);
   glBindVertexArray(meshes_[kGround].vao);
   glDrawArrays(GL_TRIANGLES, 0, meshes_[kGround].vertexCount);
 
@@ -370,11 +404,15 @@ void EnvironmentRenderer::draw(const EyeView& eye, const std::vector<GroundShado
   glDisable(GL_BLEND);
   glEnable(GL_CULL_FACE);
 
-  glUseProgram(litProgram_);
+  int current = -1;
   for (const Piece& piece : pieces_) {
-    glUniformMatrix4fv(model, 1, GL_FALSE, glm::value_ptr(piece.model));
-    glUniform3fv(colour, 1, glm::value_ptr(piece.colour));
-    glUniform1i(material, piece.material);
+    const unsigned program = litPrograms_[static_cast<std::size_t>(piece.material)];
+    if (piece.material != current) {
+      useLit(piece.material, eye);
+      current = piece.material;
+    }
+    glUniformMatrix4fv(glGetUniformLocation(program, "uModel"), 1, GL_FALSE, glm::value_ptr(piece.model));
+    glUniform3fv(glGetUniformLocation(program, "uColour"), 1, glm::value_ptr(piece.colour));
     const Mesh& mesh = meshes_[static_cast<std::size_t>(piece.mesh)];
     glBindVertexArray(mesh.vao);
     glDrawArrays(GL_TRIANGLES, 0, mesh.vertexCount);

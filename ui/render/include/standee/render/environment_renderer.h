@@ -53,9 +53,12 @@ class EnvironmentRenderer {
   Mesh upload(const std::vector<float>& positionsAndNormals);
   void addProp(const SceneProp& prop);
   void drawShadows(const EyeView& eye, const std::vector<GroundShadow>& shadows) const;
+  void useLit(int material, const EyeView& eye) const;
+  [[nodiscard]] glm::vec3 skyAmbient() const;
 
   SceneEnvironment environment_;
-  unsigned skyProgram_ = 0, litProgram_ = 0, shadowProgram_ = 0;
+  unsigned skyProgram_ = 0, shadowProgram_ = 0, terrainProgram_ = 0;
+  std::vector<unsigned> litPrograms_;  // one per material (lit.frag's MATERIAL)
   unsigned skyVao_ = 0, shadowVao_ = 0, shadowVbo_ = 0, groundTexture_ = 0;
   std::vector<Mesh> meshes_;  // kBox, kCylinder, kCone, kSphere, kGround
   std::vector<Piece> pieces_;
