@@ -354,22 +354,10 @@ void EnvironmentRenderer::useLit(int material, const EyeView& eye) const {
 }
 
 void EnvironmentRenderer::draw(const EyeView& eye, const std::vector<GroundShadow>& extra) const {
-  // Sky: it covers every pixel, so it is the colour clear; depth is cleared separately.
-  glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
   glClear(GL_DEPTH_BUFFER_BIT);
   glDisable(GL_BLEND);
-  glUseProgram(skyProgram_);
-  const glm::mat4 rotationOnly = glm::mat4(glm::mat3(eye.view));
-  const glm::mat4 inverse = glm::inverse(eye.projection * rotationOnly);
-  glUniformMatrix4fv(glGetUniformLocation(skyProgram_, "uInverseViewProjection"), 1, GL_FALSE, glm::value_ptr(inverse));
   const SceneEnvironment& env = environment_;
-  glUniform3fv(glGetUniformLocation(skyProgram_, "uZenith"), 1, glm::value_ptr(env.skyZenith));
-  glUniform3fv(glGetUniformLocation(skyProgram_, "uHorizon"), 1, glm::value_ptr(env.skyHorizon));
-  glUniform3fv(glGetUniformLocation(skyProgram_, "uSunDirection"), 1, glm::value_ptr(env.sunDirection));
-  glBindVertexArray(skyVao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
@@ -417,7 +405,22 @@ void EnvironmentRenderer::draw(const EyeView& eye, const std::vector<GroundShado
     glBindVertexArray(mesh.vao);
     glDrawArrays(GL_TRIANGLES, 0, mesh.vertexCount);
   }
+  // The sky last, at the far plane, only where nothing was drawn (depth still cleared): it is the
+  // colour clear without shading the pixels the ground and props cover.
   glDisable(GL_CULL_FACE);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glUseProgram(skyProgram_);
+  const glm::mat4 rotationOnly = glm::mat4(glm::mat3(eye.view));
+  const glm::mat4 inverse = glm::inverse(eye.projection * rotationOnly);
+  glUniformMatrix4fv(glGetUniformLocation(skyProgram_, "uInverseViewProjection"), 1, GL_FALSE, glm::value_ptr(inverse));
+  glUniform3fv(glGetUniformLocation(skyProgram_, "uZenith"), 1, glm::value_ptr(env.skyZenith));
+  glUniform3fv(glGetUniformLocation(skyProgram_, "uHorizon"), 1, glm::value_ptr(env.skyHorizon));
+  glUniform3fv(glGetUniformLocation(skyProgram_, "uSunDirection"), 1, glm::value_ptr(env.sunDirection));
+  glBindVertexArray(skyVao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
   glBindVertexArray(0);
 }
 

@@ -32,8 +32,8 @@ class EnvironmentRenderer {
   EnvironmentRenderer(const EnvironmentRenderer&) = delete;
   EnvironmentRenderer& operator=(const EnvironmentRenderer&) = delete;
 
-  /// Sky (clears colour and depth of the eye's viewport), ground, shadows (props' and `extra`),
-  /// then the props, depth-tested. Characters are drawn afterwards, back to front.
+  /// Clears the depth of the eye's viewport; ground, shadows (props' and `extra`), the props,
+  /// then the sky where nothing was drawn (so no colour clear is needed). Characters come after.
   void draw(const EyeView& eye, const std::vector<GroundShadow>& extra) const;
   /// The shadow of a character of this height whose feet are at `position`.
   [[nodiscard]] GroundShadow characterShadow(const glm::vec3& position, float height) const;
