@@ -110,6 +110,12 @@ TEST(SceneFile, TheShippedSampleSceneLoadsWithoutProblems) {
   const auto sample = test::sourceDir() / "projects" / "scenes" / "garden.json";
   EXPECT_TRUE(looksLikeSceneFile(sample));
   EXPECT_FALSE(looksLikeSceneFile(test::mannequinProject()));
+  test::TempDir dir;
+  test::writeText(dir / "typo.json", R"({"format": {"name": "standee-scen", "version": 1}, "characters": []})");
+  EXPECT_TRUE(looksLikeSceneFile(dir / "typo.json")) << "refused as a scene, with the format named";
+  auto typo = loadSceneFile(dir / "typo.json");
+  ASSERT_FALSE(typo.ok());
+  EXPECT_EQ(typo.error().where, "/format/name");
   auto load = loadSceneFile(sample);
   ASSERT_TRUE(load.ok()) << load.error().message();
   EXPECT_TRUE(load->problems.empty()) << load->problems.front().message();

@@ -151,6 +151,11 @@ bool looksLikeSceneFile(const std::filesystem::path& file) {
   if (!text) return false;
   auto root = json_reading::parse(*text, displayPath(file));
   if (!root || !root->is_object()) return false;
+  // A "characters" array also makes it a scene, so a scene with a mistyped format is refused by
+  // the scene reader with a message about its format, not read as a character project.
+  if (const auto characters = root->find("characters"); characters != root->end() && characters->is_array()) {
+    return true;
+  }
   const auto format = root->find("format");
   if (format == root->end() || !format->is_object()) return false;
   const auto name = format->find("name");

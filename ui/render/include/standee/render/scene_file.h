@@ -62,7 +62,8 @@ struct SceneLoad {
   std::vector<Error> problems;  ///< Entries left out (or fields ignored), each naming the file and the entry.
 };
 
-/// True when `file` is JSON whose format name is "standee-scene" (a cheap look, for dispatch).
+/// True when `file` is JSON whose format name is "standee-scene" or that holds a "characters"
+/// array (for dispatch between a scene and a single character).
 bool looksLikeSceneFile(const std::filesystem::path& file);
 
 /// Reads a scene file. Errors name the file; per-entry problems are in SceneLoad::problems.
