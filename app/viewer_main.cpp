@@ -178,6 +178,7 @@ struct LoadedAsset {
   standee::CharacterAsset asset;
   std::vector<render::Texture> textures;
   float height = 2, middle = 1;  // metres: canvas height, and its middle above the feet
+  float radius = 1.2f;           // of a sphere around the canvas middle that holds the card
 };
 
 struct SceneCharacterState {
@@ -213,6 +214,19 @@ void evaluateCharacters(std::vector<SceneCharacterState>& characters, const rend
     c.placement.position = c.spec.position;
     c.distance = glm::length(head.position - centre);
   }
+}
+
+/// False when the sphere is entirely outside the eye's frustum (planes from the matrix's rows).
+bool sphereInView(const glm::mat4& viewProjection, const glm::vec3& centre, float radius) {
+  const glm::mat4 m = glm::transpose(viewProjection);  // rows as columns
+  for (int axis = 0; axis < 3; ++axis) {
+    for (float side : {1.0f, -1.0f}) {
+      const glm::vec4 plane = m[3] + side * m[axis];
+      const float length = glm::length(glm::vec3(plane));
+      if (length > 0 && (glm::dot(glm::vec3(plane), centre) + plane.w) / length < -radius) return false;
+    }
+  }
+  return true;
 }
 
 std::string describeFrame(const standee::CharacterFrame& frame, const standee::ViewAngles& angles) {
@@ -320,6 +334,8 @@ int main(int argc, char** argv) {
         const double ppu = project.pixelsPerUnit > 0 ? project.pixelsPerUnit : 100.0;
         loaded->height = static_cast<float>(project.canvasHeight / ppu);
         loaded->middle = static_cast<float>((project.anchor.y - 0.5 * project.canvasHeight) / ppu);
+        // Half the canvas diagonal, plus room for parallax shifts and the tilt.
+        loaded->radius = static_cast<float>(0.5 * std::hypot(project.canvasWidth, project.canvasHeight) / ppu + 0.3);
         assets[key] = std::move(loaded);
       }
     }
@@ -525,6 +541,9 @@ int main(int argc, char** argv) {
       const glm::mat4 viewProjection = eye.viewProjection();
       for (std::size_t i : order) {
         const SceneCharacterState& c = characters[i];
+        // Evaluated for the head whatever the eye sees; drawn only where an eye can see it.
+        if (!sphereInView(viewProjection, c.spec.position + glm::vec3(0, c.loaded->middle, 0), c.loaded->radius))
+          continue;
         (*characterRenderer)
             ->drawCharacterFrame(c.instance->frame(), c.loaded->asset.project, c.loaded->textures, c.placement,
                                  viewProjection);
