@@ -1394,9 +1394,9 @@ const std::vector<Command>& commands() {
        "  FILE.ora                   OpenRaster (Krita, GIMP, MyPaint): layer paths say part and view\n"
        "--names PATTERN maps names with {part} {view} {frame} {clip} {*} (default: tries \"{part}/{view}\",\n"
        "\"{part}/{view}/{clip}/{frame}\" and the usual separators); frames become drawing frames, and\n"
-       "each {clip} a looping clip stepping through its frames at --fps (default 12). -o writes a new project "
-       "(drawings trimmed into drawings/<part>/ beside\n"
-       "it; missing views marked absent). --into updates an existing project's art and keeps its\n"
+       "each {clip} a looping clip stepping through its frames at --fps (default 12).\n"
+       "-o writes a new project (drawings trimmed into drawings/<part>/ beside it; missing views\n"
+       "marked absent). --into updates an existing project's art and keeps its\n"
        "masks, pins, lambda, draw order and settings (masks and pins move with a drawing's trim).\n"
        "--dry-run prints what would be imported and writes nothing. Never overwrites an input.",
        runImport},
