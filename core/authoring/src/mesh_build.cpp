@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "standee/authoring/animation_authoring.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/layers.h"
 #include "standee/runtime/file_io.h"
@@ -123,6 +124,15 @@ Expected<int> proposeMissingJointMasks(Project& project, const std::filesystem::
         pv.jointMaskProposed[slot] = true;
         ++proposed;
       }
+    }
+  }
+  // The other drawings of a part view (animation frames) get drawing 0's masks, re-fitted.
+  for (const Part& part : project.parts) {
+    for (View view : kAllViews) {
+      if (part.view(view).frames.empty()) continue;
+      auto frames = propagateFrameMasks(project, projectFile, part.name, view);
+      if (!frames) return frames.error();
+      proposed += *frames;
     }
   }
   return proposed;

@@ -1,5 +1,7 @@
 #include "standee/authoring/project_files.h"
 
+#include <optional>
+
 #include "standee/authoring/atomic_file.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
@@ -30,47 +32,59 @@ void checkProjectFiles(const Project& project, const std::filesystem::path& proj
       if (pv.absent) continue;
       ++present;
       const std::string where = partViewLabel(part, view);
-      const std::filesystem::path drawingPath = folder / pv.drawing;
-      auto image = loadPng(drawingPath);
-      if (!image) {
-        diagnostics.errors.push_back({image.error().file, where, image.error().what});
-        continue;
-      }
-      sizes[static_cast<std::size_t>(viewIndex(view))] = {image->width, image->height};
-      if (opaqueBounds(*image).empty()) {
-        diagnostics.errors.push_back(
-            {displayPath(drawingPath), where,
-             "drawing is fully transparent (mark the view absent if the part is hidden there)"});
-      }
-      if (pv.placement.x < 0 || pv.placement.y < 0 || pv.placement.x + image->width > project.canvasWidth ||
-          pv.placement.y + image->height > project.canvasHeight) {
-        diagnostics.errors.push_back(
-            {displayPath(drawingPath), where,
-             "drawing (" + std::to_string(image->width) + "x" + std::to_string(image->height) + " at " +
-                 std::to_string(pv.placement.x) + ", " + std::to_string(pv.placement.y) + ") extends outside the " +
-                 std::to_string(project.canvasWidth) + "x" + std::to_string(project.canvasHeight) + " canvas"});
-      }
-      for (int slot = 0; slot < 2; ++slot) {
-        const std::string& maskName = pv.jointMasks[static_cast<std::size_t>(slot)];
-        if (maskName.empty()) continue;
-        const View toward = slot == 0 ? previousView(view) : nextView(view);
-        const std::string maskWhere = where + ", joint mask toward '" + std::string(viewName(toward)) + "'";
-        const std::filesystem::path maskPath = folder / maskName;
-        auto mask = loadPng(maskPath);
-        if (!mask) {
-          diagnostics.errors.push_back({mask.error().file, maskWhere, mask.error().what});
-          continue;
+      // One drawing (0, or a frame) with its masks; its size, or none when it cannot be read.
+      auto checkDrawing = [&](const std::string& label, const std::string& drawing, Vec2 placement,
+                              const std::array<std::string, 2>& masks) -> std::optional<ImageSize> {
+        const std::filesystem::path drawingPath = folder / drawing;
+        auto image = loadPng(drawingPath);
+        if (!image) {
+          diagnostics.errors.push_back({image.error().file, label, image.error().what});
+          return std::nullopt;
         }
-        if (mask->width != image->width || mask->height != image->height) {
-          diagnostics.errors.push_back({displayPath(maskPath), maskWhere,
-                                        "mask is " + std::to_string(mask->width) + "x" + std::to_string(mask->height) +
-                                            " but its drawing is " + std::to_string(image->width) + "x" +
-                                            std::to_string(image->height)});
-          continue;
+        if (opaqueBounds(*image).empty()) {
+          diagnostics.errors.push_back(
+              {displayPath(drawingPath), label,
+               "drawing is fully transparent (mark the view absent if the part is hidden there)"});
         }
-        bool anySet = false;
-        for (std::size_t i = 3; i < mask->rgba.size() && !anySet; i += 4) anySet = mask->rgba[i] >= kMaskAlphaThreshold;
-        if (!anySet) diagnostics.warnings.push_back({displayPath(maskPath), maskWhere, "joint mask is empty"});
+        if (placement.x < 0 || placement.y < 0 || placement.x + image->width > project.canvasWidth ||
+            placement.y + image->height > project.canvasHeight) {
+          diagnostics.errors.push_back(
+              {displayPath(drawingPath), label,
+               "drawing (" + std::to_string(image->width) + "x" + std::to_string(image->height) + " at " +
+                   std::to_string(placement.x) + ", " + std::to_string(placement.y) + ") extends outside the " +
+                   std::to_string(project.canvasWidth) + "x" + std::to_string(project.canvasHeight) + " canvas"});
+        }
+        for (int slot = 0; slot < 2; ++slot) {
+          const std::string& maskName = masks[static_cast<std::size_t>(slot)];
+          if (maskName.empty()) continue;
+          const View toward = slot == 0 ? previousView(view) : nextView(view);
+          const std::string maskWhere = label + ", joint mask toward '" + std::string(viewName(toward)) + "'";
+          const std::filesystem::path maskPath = folder / maskName;
+          auto mask = loadPng(maskPath);
+          if (!mask) {
+            diagnostics.errors.push_back({mask.error().file, maskWhere, mask.error().what});
+            continue;
+          }
+          if (mask->width != image->width || mask->height != image->height) {
+            diagnostics.errors.push_back({displayPath(maskPath), maskWhere,
+                                          "mask is " + std::to_string(mask->width) + "x" +
+                                              std::to_string(mask->height) + " but its drawing is " +
+                                              std::to_string(image->width) + "x" + std::to_string(image->height)});
+            continue;
+          }
+          bool anySet = false;
+          for (std::size_t i = 3; i < mask->rgba.size() && !anySet; i += 4)
+            anySet = mask->rgba[i] >= kMaskAlphaThreshold;
+          if (!anySet) diagnostics.warnings.push_back({displayPath(maskPath), maskWhere, "joint mask is empty"});
+        }
+        return ImageSize{image->width, image->height};
+      };
+      if (auto size = checkDrawing(where, pv.drawing, pv.placement, pv.jointMasks)) {
+        sizes[static_cast<std::size_t>(viewIndex(view))] = *size;
+      }
+      for (std::size_t k = 0; k < pv.frames.size(); ++k) {
+        const DrawingFrame& frame = pv.frames[k];
+        checkDrawing(where + ", drawing " + std::to_string(k + 1), frame.drawing, frame.placement, frame.jointMasks);
       }
     }
     if (present == 0) {

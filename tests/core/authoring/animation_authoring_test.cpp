@@ -261,6 +261,23 @@ TEST_F(AnimatedCharacter, ChangingAFrameDrawingMakesTheBuildStale) {
   EXPECT_NE(stale.error().where.find("eye_l#1"), std::string::npos) << stale.error().message();
 }
 
+TEST_F(AnimatedCharacter, ValidateChecksTheFramesFiles) {
+  auto loaded = loadProject(*file_);
+  ASSERT_TRUE(loaded.ok());
+  ProjectDiagnostics clean;
+  authoring::checkProjectFiles(loaded->project, *file_, clean);
+  EXPECT_TRUE(clean.errors.empty()) << clean.errors.front().message();
+  Project broken = loaded->project;
+  DrawingFrame& frame = broken.parts[static_cast<std::size_t>(partIndex("eye_r"))].view(View::Right).frames[0];
+  frame.drawing = "frames/missing.png";
+  frame.placement.x = -3;
+  ProjectDiagnostics d;
+  authoring::checkProjectFiles(broken, *file_, d);
+  ASSERT_EQ(d.errors.size(), 1u);
+  EXPECT_NE(d.errors[0].file.find("missing.png"), std::string::npos) << d.errors[0].message();
+  EXPECT_EQ(d.errors[0].where, "part 'eye_r', view 'right', drawing 1") << d.errors[0].message();
+}
+
 // ---- the authoring API on its own --------------------------------------------------------------
 
 TEST(AnimationAuthoring, KeysStayOrderedAndReplaceAtTheSameTime) {

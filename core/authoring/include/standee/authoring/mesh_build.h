@@ -53,7 +53,8 @@ ProjectMeshes meshProject(const Project& project, const std::filesystem::path& p
 /// Writes a proposed joint mask for every unpainted joint whose neighbouring view has a drawing
 /// (the overlap of the two drawings on the canvas), as drawings/<part>/<view>.joint-<nb>.png
 /// beside the project, and records it in `project` marked as proposed. Returns how many were
-/// proposed. Painted masks are never touched; the caller saves the project.
+/// proposed. Painted masks are never touched; the caller saves the project. The frames of a part
+/// view (animation drawings) get drawing 0's masks re-fitted (propagateFrameMasks), also proposed.
 Expected<int> proposeMissingJointMasks(Project& project, const std::filesystem::path& projectFile);
 
 /// Wavefront OBJ of the mesh: `v x y 0` per vertex (drawing pixels), `f a b c` (1-based).
