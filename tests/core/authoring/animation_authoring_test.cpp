@@ -22,12 +22,19 @@
 namespace standee {
 namespace {
 
-// The first four parts of the mannequin (head, hair, eye_r, eye_l), animated and built.
+// The mannequin's eyes and mouth (small parts: a quick build; every test process builds its own),
+// animated and built.
 class AnimatedCharacter : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    file_ = new std::filesystem::path(test::sampleCopy(dir_->path(), 4, "small.json"));
+    file_ = new std::filesystem::path(test::sampleCopy(dir_->path(), 5, "small.json"));
+    auto sample = loadProject(*file_);
+    ASSERT_TRUE(sample.ok());
+    Project face = sample->project;
+    face.parts.erase(face.parts.begin(), face.parts.begin() + 2);  // head and hair
+    ASSERT_EQ(face.parts.front().name, "eye_r");
+    ASSERT_TRUE(authoring::writeFileAtomic(*file_, projectToJson(face)).ok());
     ASSERT_TRUE(authoring::addMannequinClips(*file_).ok());
     auto loaded = loadProject(*file_);
     ASSERT_TRUE(loaded.ok()) << loaded.error().message();
@@ -69,13 +76,13 @@ std::filesystem::path* AnimatedCharacter::file_ = nullptr;
 CharacterAsset* AnimatedCharacter::asset_ = nullptr;
 
 TEST_F(AnimatedCharacter, FramesAreBuiltAsPartsOfTheirOwn) {
-  // 4 parts and 2 eye frame parts, 8 transitions each.
-  EXPECT_EQ(asset_->expandedPartCount(), 6);
-  EXPECT_EQ(asset_->transitions.size(), 48u);
+  // 3 parts and 2 eye frame parts, 8 transitions each.
+  EXPECT_EQ(asset_->expandedPartCount(), 5);
+  EXPECT_EQ(asset_->transitions.size(), 40u);
   const int eye = partIndex("eye_r");
   ASSERT_GE(eye, 0);
   const int shut = asset_->drawingLayout.partFor(eye, 1);
-  EXPECT_GE(shut, 4);
+  EXPECT_GE(shut, 3);
   const PartView& front = asset_->project.parts[static_cast<std::size_t>(eye)].view(View::Front);
   ASSERT_EQ(front.drawingCount(), 2);
   // The shut drawing differs from the open one but has its silhouette.
@@ -209,8 +216,8 @@ TEST_F(AnimatedCharacter, AClipMovesPartsAboutTheirPivot) {
   CharacterInstance instance(*asset_);
   RigOptions idle;
   idle.clip = clipIndex("idle");
-  idle.clipTime = 1.5;  // the top of the breath: the head risen by 2 px
-  const int head = partIndex("head");
+  idle.clipTime = 1.5;  // the top of the breath: the face risen by 2 px
+  const int head = partIndex("mouth");
   const CharacterFrame& rest = instance.evaluate({0, 0});
   const float restY = stateOf(rest, head)->frame->vertices[0].y;
   const float restX = stateOf(rest, head)->frame->vertices[0].x;
