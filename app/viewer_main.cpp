@@ -23,9 +23,10 @@ namespace {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: standee-viewer PROJECT.json [--size WxH] [--azimuth DEG] [--elevation DEG]\n"
-               "                      [--orbit DEG_PER_S] [--frames N] [--screenshot OUT.png]\n\n"
+               "                      [--orbit DEG_PER_S] [--clip NAME] [--frames N] [--screenshot OUT.png]\n\n"
                "Shows the character standing in a 3D scene. Drag with the left mouse button to orbit,\n"
-               "wheel to zoom, O toggles the automatic orbit, Esc quits.\n");
+               "wheel to zoom, O toggles the automatic orbit, C plays the next animation clip (then\n"
+               "none), Esc quits. --clip plays that clip from the start.\n");
 }
 
 struct Scroll {
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
   run.window.title = "Standee viewer";
   standee::render::OrbitCamera camera;
   double orbitSpeed = 0;
-  std::string projectPath;
+  std::string projectPath, clipName;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto shared = standee::render::parseRunOption("standee-viewer", argc, argv, i, run);
@@ -61,6 +62,8 @@ int main(int argc, char** argv) {
       camera.elevationDeg = std::atof(value());
     } else if (arg == "--orbit") {
       orbitSpeed = std::atof(value());
+    } else if (arg == "--clip") {
+      clipName = value();
     } else if (!arg.empty() && arg[0] == '-') {
       std::fprintf(stderr, "standee-viewer: unknown option '%s'\n", arg.c_str());
       usage(stderr);
@@ -96,6 +99,16 @@ int main(int argc, char** argv) {
     if (!asset->drawings[i].empty()) textures[i] = standee::render::Texture(asset->drawings[i]);
   }
   standee::CharacterInstance character(*asset);
+  standee::RigOptions rig;
+  if (!clipName.empty()) {
+    for (std::size_t c = 0; c < project.clips.size(); ++c) {
+      if (project.clips[c].name == clipName) rig.clip = static_cast<int>(c);
+    }
+    if (rig.clip < 0) {
+      std::fprintf(stderr, "standee-viewer: %s has no clip named '%s'\n", projectPath.c_str(), clipName.c_str());
+      return 2;
+    }
+  }
 
   Scroll scroll;
   glfwSetWindowUserPointer(win.handle(), &scroll);
@@ -103,7 +116,8 @@ int main(int argc, char** argv) {
     static_cast<Scroll*>(glfwGetWindowUserPointer(w))->delta += dy;
   });
   double lastX = 0, lastY = 0, lastTime = glfwGetTime();
-  bool dragging = false, orbitKeyDown = false;
+  bool dragging = false, orbitKeyDown = false, clipKeyDown = false;
+  double clipStart = lastTime;
   for (int rendered = 0; !win.shouldClose(); ++rendered) {
     standee::render::Window::pollEvents();
     const double now = glfwGetTime();
@@ -127,6 +141,13 @@ int main(int argc, char** argv) {
     const bool orbitKey = glfwGetKey(win.handle(), GLFW_KEY_O) == GLFW_PRESS;
     if (orbitKey && !orbitKeyDown) orbitSpeed = orbitSpeed == 0 ? 30 : 0;
     orbitKeyDown = orbitKey;
+    const bool clipKey = glfwGetKey(win.handle(), GLFW_KEY_C) == GLFW_PRESS;
+    if (clipKey && !clipKeyDown && !project.clips.empty()) {
+      rig.clip = rig.clip + 1 < static_cast<int>(project.clips.size()) ? rig.clip + 1 : -1;
+      clipStart = now;
+    }
+    clipKeyDown = clipKey;
+    rig.clipTime = now - clipStart;
     if (glfwGetKey(win.handle(), GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
 
     const auto size = win.framebufferSize();
@@ -137,7 +158,7 @@ int main(int argc, char** argv) {
     (*renderer)->drawGround(viewProjection);
     const glm::vec3 eye = camera.eye();
     const standee::ViewAngles angles = standee::viewAnglesFrom(eye.x, eye.y - camera.target.y, eye.z);
-    const standee::CharacterFrame& frame = character.evaluate(angles);
+    const standee::CharacterFrame& frame = character.evaluate(angles, rig);
     (*renderer)->drawCharacterFrame(frame, project, textures, standee::render::placementFor(angles, project),
                                     viewProjection);
     if (run.frames >= 0 && rendered + 1 >= run.frames) {

@@ -83,7 +83,10 @@ add_custom_target(rebaseline_golden
 
 if(STANDEE_BUILD_GUI)
   # Runs the real programs in a virtual X server (xvfb-run); the test binary needs no display.
-  standee_add_test(gui_test LABEL gui SOURCES gui/gui_test.cpp LIBS standee_runtime)
+  standee_add_test(gui_test LABEL gui SOURCES gui/gui_test.cpp LIBS standee_runtime
+                   PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package")
+  target_compile_definitions(gui_test PRIVATE
+    STANDEE_ANIMATED_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
   # Real input events (xdotool) into the real editor on its own Xvfb screen.
   standee_add_test(editor_e2e_test LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_runtime
     PROPERTIES RUN_SERIAL TRUE)  # timing-sensitive: never beside another test

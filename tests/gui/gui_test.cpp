@@ -144,5 +144,41 @@ TEST(RenderGui, PerspectiveRenderIsTheSceneAndIsDeterministic) {
   EXPECT_NE(headless.output.find("xvfb-run"), std::string::npos) << headless.output;
 }
 
+// The OpenGL renderer draws the animated draw data and the frames' textures: the walk moves the
+// legs, the blink swaps the eyes' drawings (texture drawingTextureIndex(drawingPart, view)).
+TEST(RenderGui, ClipsPlayInTheOpenGLRenderer) {
+  test::TempDir dir;
+  const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
+  const std::string package = test::quoted(STANDEE_ANIMATED_PACKAGE);
+  auto render = [&](const std::string& args, const std::string& name) {
+    const auto out = dir / name;
+    const auto result = test::run("xvfb-run -a -s '-screen 0 640x480x24' " + cli + " render " + package +
+                                  " --size 320x400 " + args + " -o " + test::quoted(out));
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    auto image = loadPng(out);
+    EXPECT_TRUE(image.ok());
+    return image.ok() ? *image : Image{};
+  };
+  auto differing = [](const Image& a, const Image& b) {
+    int count = 0;
+    for (std::size_t i = 0; i < a.rgba.size() && a.rgba.size() == b.rgba.size(); i += 4) {
+      count += std::abs(int(a.rgba[i]) - int(b.rgba[i])) + std::abs(int(a.rgba[i + 1]) - int(b.rgba[i + 1])) +
+                   std::abs(int(a.rgba[i + 2]) - int(b.rgba[i + 2])) >
+               60;
+    }
+    return count;
+  };
+  const Image rest = render("--azimuth 90", "rest.png");
+  const Image walking = render("--azimuth 90 --clip walk --time 0.5", "walk.png");
+  EXPECT_GT(differing(rest, walking), 1500) << "the walk swings the limbs";
+  const Image open = render("--azimuth 0 --elevation 0 --clip idle --time 0.75", "open.png");
+  const Image shut = render("--azimuth 0 --elevation 0 --clip idle --time 2.25", "shut.png");
+  const Image openAgain = render("--azimuth 0 --elevation 0 --clip idle --time 0.75", "open2.png");
+  const int blink = differing(open, shut);
+  EXPECT_GT(blink, 5) << "the eyes' drawings swap";
+  EXPECT_LT(blink, 400) << "only the eyes change (the breath is symmetric about 1.5 s: 0.75 s and 2.25 s pose alike)";
+  EXPECT_EQ(differing(open, openAgain), 0);
+}
+
 }  // namespace
 }  // namespace standee

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -167,6 +168,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     View from, to;
   };
   std::vector<Job> jobs;
+  std::map<std::string, std::size_t> queuedByKey;               // key -> index of its job's transition
+  std::vector<std::pair<std::size_t, std::size_t>> duplicates;  // (transition, the transition it copies)
   std::set<std::size_t> neededMeshes;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View from : kAllViews) {
@@ -196,6 +199,16 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
           continue;
         }
       }
+      // A transition with the inputs of one already queued (a frame part between two views that
+      // show drawing 0, like its original) is built once and copied.
+      // (Frame parts only: a project without frames builds exactly as before.)
+      const bool framePart = p >= original.parts.size();
+      if (const auto queued = queuedByKey.find(built.key); framePart && queued != queuedByKey.end()) {
+        duplicates.emplace_back(out.transitions.size(), queued->second);
+        out.transitions.push_back(std::move(built));
+        continue;
+      }
+      queuedByKey.emplace(built.key, out.transitions.size());
       jobs.push_back({out.transitions.size(), built.part, from, to});
       for (View v : {from, to}) {
         if (drawings[drawingSlot(built.part, v)]) neededMeshes.insert(drawingSlot(built.part, v));
@@ -298,6 +311,17 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   });
   for (const Job& job : jobs) {
     if (finished[job.index]) ++out.rebuilt;
+  }
+  for (const auto& [index, copied] : duplicates) {
+    finished[index] = finished[copied];
+    if (!finished[index]) continue;
+    BuiltTransition& copy = out.transitions[index];
+    const BuiltTransition& source = out.transitions[copied];
+    copy.data = source.data;
+    copy.report = source.report;
+    copy.report.part = project.parts[static_cast<std::size_t>(copy.part)].name;
+    copy.reused = true;  // its cache entry is the original's
+    ++out.reused;
   }
   out.cancelled = cancel;
   if (out.cancelled) {

@@ -40,6 +40,8 @@ class AnimatedCharacter : public ::testing::Test {
     ASSERT_TRUE(loaded.ok()) << loaded.error().message();
     const auto build = authoring::buildProject(loaded->project, *file_, {});
     ASSERT_TRUE(build.errors.empty()) << build.errors.front().message();
+    rebuilt_ = build.rebuilt;
+    reused_ = build.reused;
     auto asset = loadBuiltCharacter(*file_);
     ASSERT_TRUE(asset.ok()) << asset.error().message();
     asset_ = new CharacterAsset(std::move(*asset));
@@ -70,7 +72,10 @@ class AnimatedCharacter : public ::testing::Test {
   static test::TempDir* dir_;
   static std::filesystem::path* file_;
   static CharacterAsset* asset_;
+  static int rebuilt_, reused_;
 };
+int AnimatedCharacter::rebuilt_ = 0;
+int AnimatedCharacter::reused_ = 0;
 test::TempDir* AnimatedCharacter::dir_ = nullptr;
 std::filesystem::path* AnimatedCharacter::file_ = nullptr;
 CharacterAsset* AnimatedCharacter::asset_ = nullptr;
@@ -79,6 +84,11 @@ TEST_F(AnimatedCharacter, FramesAreBuiltAsPartsOfTheirOwn) {
   // 3 parts and 2 eye frame parts, 8 transitions each.
   EXPECT_EQ(asset_->expandedPartCount(), 5);
   EXPECT_EQ(asset_->transitions.size(), 40u);
+  // A fresh build: the frame parts' transitions between two views where the eye is absent have
+  // the inputs of the eye's own (hidden both sides), so they are not built again (2 per eye; any
+  // other frame transition whose inputs equal an earlier one's is copied too).
+  EXPECT_EQ(rebuilt_ + reused_, 40);
+  EXPECT_GE(reused_, 4);
   const int eye = partIndex("eye_r");
   ASSERT_GE(eye, 0);
   const int shut = asset_->drawingLayout.partFor(eye, 1);
