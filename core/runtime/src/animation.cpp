@@ -92,6 +92,9 @@ double sampleChannel(const std::vector<Key>& keys, double time, double restValue
   // The last key at or before `time`.
   const auto after =
       std::upper_bound(keys.begin(), keys.end(), time, [](double value, const Key& key) { return value < key.time; });
+  // Keys out of order (a caller that edited them without setKey) must not read out of range.
+  if (after == keys.begin()) return keys.front().value;
+  if (after == keys.end()) return keys.back().value;
   const Key& a = *(after - 1);
   const Key& b = *after;
   const double span = b.time - a.time;
