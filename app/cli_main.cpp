@@ -1398,8 +1398,10 @@ const std::vector<Command>& commands() {
        "allocations per frame after warm-up (counted by this program's own operator new and malloc,\n"
        "so the runtime's are included; must be 0), the memory of the asset and of one instance, and\n"
        "the cost against vertex count: the project rebuilt in a temporary folder at each --densities\n"
-       "max-edge length (default 16,12,8,6,4 px; none skips it) with a least-squares line. --json writes\n"
-       "every figure.",
+       "max-edge length (default 16,12,8,6,4 px; none skips it) with a least-squares line. A character\n"
+       "with animation clips is also measured with each clip playing (orbit and zones, clip time at\n"
+       "60 frames a second), beside the orbit without a clip measured again right after. --json\n"
+       "writes every figure.",
        runBench},
       {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]",
        "Regenerates the quality report (docs/quality.md and its plots): the built mannequin at every\n"
