@@ -56,6 +56,7 @@ void usage(std::FILE* to) {
                "  --path FILE           replay a recorded head path (standee-camera-path JSON)\n"
                "  --record-path FILE    write the head path of this run on exit\n"
                "  --crowd N             replace the scene's characters by N copies of the first one (benchmarks)\n"
+               "  --clip NAME           every character plays this animation clip (else each its scene clip)\n"
                "  --overlay / --no-overlay   the frame-time overlay at start (default on, off with --screenshot)\n"
                "  --frames N            render N frames (simulated time, 1/60 s a frame) and exit\n"
                "  --screenshot OUT.png  save the last frame\n"
@@ -63,7 +64,7 @@ void usage(std::FILE* to) {
                "                        and the runtime's share\n\n"
                "Keys: M cycles orbit / walk / automatic orbit; Tab picks the next character to orbit; drag with\n"
                "the left mouse button to orbit or look, wheel to zoom; W A S D walk (Shift runs); F3 toggles\n"
-               "stereo; H toggles the overlay; Esc quits.\n");
+               "stereo; C plays the next animation clip (then none); H toggles the overlay; Esc quits.\n");
 }
 
 struct Options {
@@ -78,6 +79,7 @@ struct Options {
   double ipdMm = 63;
   std::string path, recordPath;
   int crowd = 0;
+  std::string clip;  // overrides every character's clip
   int overlay = -1;  // -1: default
   int benchFrames = 0;
 };
@@ -145,6 +147,12 @@ int parseOptions(int argc, char** argv, Options& o) {
       o.path = value();
     } else if (arg == "--record-path") {
       o.recordPath = value();
+    } else if (arg == "--clip") {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "standee-viewer: option '--clip' needs a value\n");
+        return 2;
+      }
+      o.clip = argv[++i];
     } else if (arg == "--crowd") {
       o.crowd = static_cast<int>(number(1, render::kMaxSceneCharacters));
     } else if (arg == "--overlay") {
@@ -187,6 +195,8 @@ struct SceneCharacterState {
   std::unique_ptr<standee::CharacterInstance> instance;
   render::CharacterPlacement placement;
   standee::ViewAngles angles;  // in the character's own frame (facing applied)
+  standee::RigOptions rig;     // the clip it plays (rig.clip; -1: rest pose) and its time
+  double clipStart = 0;        // scene time the clip started
   double evaluateMs = 0;
   float distance = 0;  // from the head, metres
 };
@@ -200,11 +210,12 @@ standee::ViewAngles anglesInCharacterFrame(const glm::vec3& head, const SceneCha
 }
 
 /// One evaluation per character for the head (centre eye), then the billboard that faces it.
-void evaluateCharacters(std::vector<SceneCharacterState>& characters, const render::HeadPose& head) {
+void evaluateCharacters(std::vector<SceneCharacterState>& characters, const render::HeadPose& head, double time) {
   for (SceneCharacterState& c : characters) {
     c.angles = anglesInCharacterFrame(head.position, c);
+    c.rig.clipTime = time - c.clipStart;
     const auto start = Clock::now();
-    c.instance->evaluate(c.angles);
+    c.instance->evaluate(c.angles, c.rig);
     c.evaluateMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     const glm::vec3 centre = c.spec.position + glm::vec3(0, c.loaded->middle, 0);
     const standee::ViewAngles world =
@@ -349,11 +360,15 @@ int main(int argc, char** argv) {
                    failed[key].c_str());
       continue;
     }
-    if (!spec.clip.empty()) {
-      std::fprintf(stderr, "standee-viewer: %s: %s: clip '%s' is not played: this runtime has no animation clips yet\n",
-                   standee::displayPath(scene.file).c_str(), spec.entry.c_str(), spec.clip.c_str());
+    render::SceneCharacter chosen = spec;
+    if (!options.clip.empty()) chosen.clip = options.clip;
+    if (!chosen.clip.empty() && !assets[key]->asset.project.findClip(chosen.clip)) {
+      std::fprintf(stderr, "standee-viewer: %s: %s: package '%s' has no clip '%s'; the character stands at rest\n",
+                   standee::displayPath(scene.file).c_str(), spec.entry.c_str(), spec.package.c_str(),
+                   chosen.clip.c_str());
+      chosen.clip.clear();
     }
-    placed.emplace_back(spec, assets[key].get());
+    placed.emplace_back(chosen, assets[key].get());
   }
   if (options.crowd > 0) {
     if (placed.empty()) {
@@ -401,6 +416,9 @@ int main(int argc, char** argv) {
     c.spec = spec;
     c.loaded = loaded;
     c.instance = std::make_unique<standee::CharacterInstance>(loaded->asset);
+    const auto& clips = loaded->asset.project.clips;
+    for (std::size_t k = 0; k < clips.size(); ++k)
+      if (clips[k].name == spec.clip) c.rig.clip = static_cast<int>(k);
     characters.push_back(std::move(c));
   }
 
@@ -462,6 +480,14 @@ int main(int argc, char** argv) {
     // ---- Input and the head pose.
     if (pressedOnce(w, GLFW_KEY_ESCAPE, keysDown)) break;
     if (pressedOnce(w, GLFW_KEY_H, keysDown)) showOverlay = !showOverlay;
+    if (pressedOnce(w, GLFW_KEY_C, keysDown)) {
+      // Every character to its next clip (after the last: the rest pose), from the start.
+      for (SceneCharacterState& c : characters) {
+        const int count = static_cast<int>(c.loaded->asset.project.clips.size());
+        c.rig.clip = c.rig.clip + 1 < count ? c.rig.clip + 1 : -1;
+        c.clipStart = time;
+      }
+    }
     if (pressedOnce(w, GLFW_KEY_F3, keysDown)) stereo = !stereo;
     if (pressedOnce(w, GLFW_KEY_TAB, keysDown) && !characters.empty()) {
       nav.focus = (nav.focus + 1) % static_cast<int>(characters.size());
@@ -516,7 +542,7 @@ int main(int argc, char** argv) {
     if (!options.recordPath.empty()) recorded.keys.push_back({time, head});
 
     // ---- The runtime: once per character for the head, shared by both eyes.
-    evaluateCharacters(characters, head);
+    evaluateCharacters(characters, head, time);
     double runtimeThisFrame = 0;
     for (const SceneCharacterState& c : characters) runtimeThisFrame += c.evaluateMs;
     std::vector<std::size_t> order(characters.size());

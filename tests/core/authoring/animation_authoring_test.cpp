@@ -22,17 +22,26 @@
 namespace standee {
 namespace {
 
-// The first four parts of the mannequin (head, hair, eye_r, eye_l), animated and built.
+// The mannequin's eyes and mouth (small parts: a quick build; every test process builds its own),
+// animated and built.
 class AnimatedCharacter : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    file_ = new std::filesystem::path(test::sampleCopy(dir_->path(), 4, "small.json"));
+    file_ = new std::filesystem::path(test::sampleCopy(dir_->path(), 5, "small.json"));
+    auto sample = loadProject(*file_);
+    ASSERT_TRUE(sample.ok());
+    Project face = sample->project;
+    face.parts.erase(face.parts.begin(), face.parts.begin() + 2);  // head and hair
+    ASSERT_EQ(face.parts.front().name, "eye_r");
+    ASSERT_TRUE(authoring::writeFileAtomic(*file_, projectToJson(face)).ok());
     ASSERT_TRUE(authoring::addMannequinClips(*file_).ok());
     auto loaded = loadProject(*file_);
     ASSERT_TRUE(loaded.ok()) << loaded.error().message();
     const auto build = authoring::buildProject(loaded->project, *file_, {});
     ASSERT_TRUE(build.errors.empty()) << build.errors.front().message();
+    rebuilt_ = build.rebuilt;
+    reused_ = build.reused;
     auto asset = loadBuiltCharacter(*file_);
     ASSERT_TRUE(asset.ok()) << asset.error().message();
     asset_ = new CharacterAsset(std::move(*asset));
@@ -63,19 +72,27 @@ class AnimatedCharacter : public ::testing::Test {
   static test::TempDir* dir_;
   static std::filesystem::path* file_;
   static CharacterAsset* asset_;
+  static int rebuilt_, reused_;
 };
+int AnimatedCharacter::rebuilt_ = 0;
+int AnimatedCharacter::reused_ = 0;
 test::TempDir* AnimatedCharacter::dir_ = nullptr;
 std::filesystem::path* AnimatedCharacter::file_ = nullptr;
 CharacterAsset* AnimatedCharacter::asset_ = nullptr;
 
 TEST_F(AnimatedCharacter, FramesAreBuiltAsPartsOfTheirOwn) {
-  // 4 parts and 2 eye frame parts, 8 transitions each.
-  EXPECT_EQ(asset_->expandedPartCount(), 6);
-  EXPECT_EQ(asset_->transitions.size(), 48u);
+  // 3 parts and 2 eye frame parts, 8 transitions each.
+  EXPECT_EQ(asset_->expandedPartCount(), 5);
+  EXPECT_EQ(asset_->transitions.size(), 40u);
+  // A fresh build: the frame parts' transitions between two views where the eye is absent have
+  // the inputs of the eye's own (hidden both sides), so they are not built again (2 per eye; any
+  // other frame transition whose inputs equal an earlier one's is copied too).
+  EXPECT_EQ(rebuilt_ + reused_, 40);
+  EXPECT_GE(reused_, 4);
   const int eye = partIndex("eye_r");
   ASSERT_GE(eye, 0);
   const int shut = asset_->drawingLayout.partFor(eye, 1);
-  EXPECT_GE(shut, 4);
+  EXPECT_GE(shut, 3);
   const PartView& front = asset_->project.parts[static_cast<std::size_t>(eye)].view(View::Front);
   ASSERT_EQ(front.drawingCount(), 2);
   // The shut drawing differs from the open one but has its silhouette.
@@ -209,8 +226,8 @@ TEST_F(AnimatedCharacter, AClipMovesPartsAboutTheirPivot) {
   CharacterInstance instance(*asset_);
   RigOptions idle;
   idle.clip = clipIndex("idle");
-  idle.clipTime = 1.5;  // the top of the breath: the head risen by 2 px
-  const int head = partIndex("head");
+  idle.clipTime = 1.5;  // the top of the breath: the face risen by 2 px
+  const int head = partIndex("mouth");
   const CharacterFrame& rest = instance.evaluate({0, 0});
   const float restY = stateOf(rest, head)->frame->vertices[0].y;
   const float restX = stateOf(rest, head)->frame->vertices[0].x;
@@ -259,6 +276,23 @@ TEST_F(AnimatedCharacter, ChangingAFrameDrawingMakesTheBuildStale) {
   ASSERT_FALSE(stale.ok());
   EXPECT_NE(stale.error().what.find("stale"), std::string::npos) << stale.error().message();
   EXPECT_NE(stale.error().where.find("eye_l#1"), std::string::npos) << stale.error().message();
+}
+
+TEST_F(AnimatedCharacter, ValidateChecksTheFramesFiles) {
+  auto loaded = loadProject(*file_);
+  ASSERT_TRUE(loaded.ok());
+  ProjectDiagnostics clean;
+  authoring::checkProjectFiles(loaded->project, *file_, clean);
+  EXPECT_TRUE(clean.errors.empty()) << clean.errors.front().message();
+  Project broken = loaded->project;
+  DrawingFrame& frame = broken.parts[static_cast<std::size_t>(partIndex("eye_r"))].view(View::Right).frames[0];
+  frame.drawing = "frames/missing.png";
+  frame.placement.x = -3;
+  ProjectDiagnostics d;
+  authoring::checkProjectFiles(broken, *file_, d);
+  ASSERT_EQ(d.errors.size(), 1u);
+  EXPECT_NE(d.errors[0].file.find("missing.png"), std::string::npos) << d.errors[0].message();
+  EXPECT_EQ(d.errors[0].where, "part 'eye_r', view 'right', drawing 1") << d.errors[0].message();
 }
 
 // ---- the authoring API on its own --------------------------------------------------------------
