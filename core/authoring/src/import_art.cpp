@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <queue>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -764,10 +765,21 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
     for (const Placed& p : placed) unique.emplace(p.rect, p.named);
     std::vector<std::pair<AtlasRect, const Named*>> rects(unique.begin(), unique.end());
     std::sort(rects.begin(), rects.end(), [](const auto& a, const auto& b) { return a.first.x < b.first.x; });
-    std::multimap<int, std::pair<AtlasRect, const Named*>> active;  // by y
-    for (const auto& [rect, named] : rects) {
-      for (auto it = active.begin(); it != active.end();) {
-        it = it->second.first.x + it->second.first.w <= rect.x ? active.erase(it) : std::next(it);
+    using Active = std::multimap<int, std::pair<AtlasRect, const Named*>>;  // by y
+    Active active;
+    // Right edges of the active rectangles, smallest first, to retire them in O(log n) each.
+    auto later = [](const std::pair<int, Active::iterator>& a, const std::pair<int, Active::iterator>& b) {
+      return a.first > b.first;
+    };
+    std::priority_queue<std::pair<int, Active::iterator>, std::vector<std::pair<int, Active::iterator>>,
+                        decltype(later)>
+        retiring(later);
+    for (const auto& entry : rects) {
+      const AtlasRect& rect = entry.first;  // (not a structured binding: clang 14 cannot capture those)
+      const Named* named = entry.second;
+      while (!retiring.empty() && retiring.top().first <= rect.x) {
+        active.erase(retiring.top().second);
+        retiring.pop();
       }
       auto after = active.lower_bound(rect.y);
       auto overlapsY = [&](const AtlasRect& o) { return o.y < rect.y + rect.h && rect.y < o.y + o.h; };
@@ -779,7 +791,7 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
         return Error{fileName, named->pointer,
                      "frame \"" + named->name + "\" overlaps frame \"" + other->name + "\" in the sheet"};
       }
-      active.emplace(rect.y, std::pair{rect, named});
+      retiring.emplace(rect.x + rect.w, active.emplace(rect.y, std::pair{rect, named}));
     }
   }
 
