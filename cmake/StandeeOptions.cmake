@@ -16,3 +16,14 @@ if(STANDEE_SANITIZE)
   # keeps the warning.
   target_compile_options(standee_options INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
+if(STANDEE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STANDEE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "-DCMAKE_C_COMPILER=clang-14")
+  endif()
+  # Every library the fuzz targets link is instrumented for coverage and checked by ASan + UBSan;
+  # the targets themselves add -fsanitize=fuzzer (libFuzzer's main).
+  target_compile_options(standee_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(standee_options INTERFACE -fsanitize=address,undefined)
+endif()

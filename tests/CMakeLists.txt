@@ -121,3 +121,13 @@ standee_add_test(save_reliability_test LABEL reliability SOURCES reliability/sav
 target_include_directories(save_reliability_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/reliability)
 target_compile_definitions(save_reliability_test PRIVATE STANDEE_SAVE_TORTURE="$<TARGET_FILE:save_torture>")
 add_dependencies(save_reliability_test save_torture)
+
+# Format evolution (issue 10, item 5): one committed sample per version of every format, migrated
+# and compared with its golden (tests/formats/README.md). `regenerate_format_samples` rewrites them.
+standee_add_test(format_evolution_test LABEL core SOURCES formats/format_evolution_test.cpp LIBS standee_authoring)
+add_executable(make_format_samples formats/make_format_samples.cpp)
+target_link_libraries(make_format_samples PRIVATE standee_authoring standee_options)
+add_custom_target(regenerate_format_samples
+  COMMAND make_format_samples ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/formats
+  COMMENT "Rewriting the format samples of tests/formats/ from the mannequin"
+  VERBATIM)

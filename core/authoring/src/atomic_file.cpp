@@ -1,6 +1,7 @@
 #include "standee/authoring/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -30,6 +31,36 @@ Status syncFolder(const std::filesystem::path& path, const std::filesystem::path
 
 std::filesystem::path backupPath(const std::filesystem::path& path, int index) {
   return std::filesystem::path(path.string() + ".bak" + std::to_string(index));
+}
+
+// The process id in `rest` ("PID" or "PID-RANDOM"), or 0 when it does not start with digits.
+pid_t leadingPid(std::string_view rest) {
+  pid_t pid = 0;
+  std::size_t i = 0;
+  for (; i < rest.size() && rest[i] >= '0' && rest[i] <= '9' && i < 9; ++i) pid = pid * 10 + (rest[i] - '0');
+  if (i == 0 || (i < rest.size() && rest[i] != '-')) return 0;
+  return pid;
+}
+
+bool processIsGone(pid_t pid) { return pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH; }
+
+// A save killed half-way leaves its temp file (.NAME.tmp-PID-RANDOM) or its pending backup link
+// (.NAME.bak-pending-PID) beside the file. Those of processes that no longer run are removed;
+// a live process's (another editor saving the same file) are left alone.
+void removeStaleLeftovers(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  const std::string temp = "." + path.filename().string() + ".tmp-";
+  const std::string pending = "." + path.filename().string() + ".bak-pending-";
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(folder.empty() ? "." : folder, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    for (const std::string& prefix : {temp, pending}) {
+      if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string_view rest = std::string_view(name).substr(prefix.size());
+      if (prefix == pending && rest.find('-') != std::string_view::npos) continue;
+      if (processIsGone(leadingPid(rest))) ::unlink(it->path().c_str());
+    }
+  }
 }
 
 }  // namespace
@@ -88,6 +119,7 @@ Status writeFileAtomic(const std::filesystem::path& path, std::span<const std::u
     std::filesystem::rename(pendingBackup, backupPath(path, 1), ec);
     if (ec) ::unlink(pendingBackup.c_str());
   }
+  removeStaleLeftovers(path, folder);
   return synced;
 }
 

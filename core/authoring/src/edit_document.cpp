@@ -13,7 +13,7 @@ namespace standee::authoring {
 namespace {
 
 constexpr const char* kRecoveryFormat = "standee-recovery";
-constexpr int kRecoveryVersion = 1;
+constexpr int kRecoveryVersion = kRecoveryFormatVersion;
 
 // A counter shared by every document: a revision number is never reused, even after undo.
 std::uint64_t nextRevision() {
@@ -224,10 +224,16 @@ Status EditDocument::writeRecovery(const std::filesystem::path& file) const {
 }
 
 Expected<EditDocument> EditDocument::loadRecovery(const std::filesystem::path& file) {
-  const std::string name = displayPath(file);
   auto text = readFileText(file, limits::kMaxRecoveryFileBytes);
   if (!text) return text.error();
-  nlohmann::json root = nlohmann::json::parse(*text, nullptr, false);
+  return parseRecovery(*text, file);
+}
+
+Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const std::filesystem::path& file) {
+  const std::string name = displayPath(file);
+  if (text.size() > limits::kMaxRecoveryFileBytes) return Error{name, "", "the recovery file is too large"};
+  if (jsonNestingDepth(text) > limits::kMaxJsonDepth) return Error{name, "", "JSON nesting is too deep"};
+  nlohmann::json root = nlohmann::json::parse(text, nullptr, false);
   if (root.is_discarded() || !root.is_object()) return Error{name, "", "not a recovery file (malformed JSON)"};
   const auto& format = root.value("format", nlohmann::json::object());
   if (format.value("name", "") != kRecoveryFormat) return Error{name, "/format", "not a Standee recovery file"};

@@ -111,6 +111,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   }
   auto text = readFileText(indexFile, limits::kMaxJsonFileBytes);
   if (!text) return text.error();
+  if (jsonNestingDepth(*text) > limits::kMaxJsonDepth) return Error{indexName, "", "JSON nesting is too deep"};
   const auto index = nlohmann::json::parse(*text, nullptr, false);
   if (index.is_discarded() || !index.is_object()) return Error{indexName, "", "not a JSON object"};
   const auto& format = index.value("format", nlohmann::json::object());

@@ -32,9 +32,9 @@ std::string child(const std::string& path, std::string_view key) { return path +
 std::string child(const std::string& path, std::size_t index) { return path + "/" + std::to_string(index); }
 std::string shown(const std::string& path) { return path.empty() ? std::string("/") : path; }
 
-// Deepest nesting of objects and arrays, found without parsing (so a hostile file cannot make the
-// recursive parser run out of stack).
-int nestingDepth(std::string_view text) {
+}  // namespace
+
+int jsonNestingDepth(std::string_view text) {
   int depth = 0;
   int deepest = 0;
   bool inString = false;
@@ -56,6 +56,8 @@ int nestingDepth(std::string_view text) {
   }
   return deepest;
 }
+
+namespace {
 
 const char* typeName(const Json& value) {
   if (value.is_null()) return "null";
@@ -467,7 +469,7 @@ ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::strin
     reader.error("", "JSON text is over the limit of " + std::to_string(limits::kMaxJsonFileBytes) + " bytes");
     return reader.diagnostics;
   }
-  if (nestingDepth(jsonText) > limits::kMaxJsonDepth) {
+  if (jsonNestingDepth(jsonText) > limits::kMaxJsonDepth) {
     reader.error("", "JSON nesting is deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels");
     return reader.diagnostics;
   }

@@ -155,10 +155,11 @@ void readMargin(Reader& r, MarginLayer& m) {
 
 }  // namespace
 
-std::string encodeTransition(const TransitionData& d) {
+std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
+  STANDEE_ASSERT(version >= 1 && version <= kTransitionFormatVersion, "standee::encodeTransition(): unknown version");
   Writer w;
   w.bytes.append(kMagic, sizeof kMagic);
-  w.scalar<std::uint32_t>(kTransitionFormatVersion);
+  w.scalar<std::uint32_t>(version);
   w.scalar<std::uint32_t>(static_cast<std::uint32_t>(d.kind));
   w.string(d.reason);
   for (double v : {d.sourcePlacement.x, d.sourcePlacement.y, d.targetPlacement.x, d.targetPlacement.y}) w.scalar(v);
@@ -168,7 +169,7 @@ std::string encodeTransition(const TransitionData& d) {
   w.matrix(d.morphUvTarget);
   const BdhTransition& b = d.bdh;
   w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.variant));
-  w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.integration));
+  if (version >= 2) w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.integration));
   w.scalar<std::uint8_t>(b.mirrorY ? 1 : 0);
   w.scalar<std::int32_t>(b.vertexCount);
   w.matrix(b.edges);
@@ -178,14 +179,16 @@ std::string encodeTransition(const TransitionData& d) {
   w.matrix(b.log1);
   w.matrix(b.second0);
   w.matrix(b.second1);
-  w.matrix(b.dlog0);
-  w.matrix(b.dlog1);
-  w.matrix(b.dsecond0);
-  w.matrix(b.dsecond1);
+  if (version >= 2) {
+    w.matrix(b.dlog0);
+    w.matrix(b.dlog1);
+    w.matrix(b.dsecond0);
+    w.matrix(b.dsecond1);
+  }
   w.scalar<std::int32_t>(b.segments);
   w.scalar<std::int32_t>(b.degree);
   w.matrix(b.logNodes);
-  w.matrix(b.dlogNodes);
+  if (version >= 2) w.matrix(b.dlogNodes);
   w.matrix(b.sampleLogAbs0);
   w.matrix(b.sampleLogAbs1);
   w.matrix(b.sampleSecond0);

@@ -1,11 +1,51 @@
 #include "standee/authoring/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "test_support.h"
 
 namespace standee::authoring {
 namespace {
+
+// The id of a process that has exited (and been reaped), so no process has it for now.
+pid_t deadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+TEST(AtomicWrite, TheNextSaveRemovesLeftoversOfKilledSavesOnly) {
+  test::TempDir dir;
+  ASSERT_TRUE(writeFileAtomic(dir / "p.json", std::string_view("old")).ok());
+  const std::string dead = std::to_string(deadPid());
+  // A process that is still running: a child waiting to be killed.
+  const pid_t alive = ::fork();
+  if (alive == 0) {
+    ::pause();
+    ::_exit(0);
+  }
+  const std::string live = std::to_string(alive);
+  const std::vector<std::string> stale = {".p.json.tmp-" + dead + "-12345", ".p.json.bak-pending-" + dead};
+  const std::vector<std::string> kept = {".p.json.tmp-" + live + "-777",        // a save of a running process
+                                         ".p.json.bak-pending-" + live,         // its pending backup
+                                         ".q.json.tmp-" + dead + "-1",          // another file's
+                                         ".p.json.tmp-notapid",                 // not ours
+                                         ".p.json.bak-pending-" + dead + "-x",  // not the pattern
+                                         "p.json.bak1"};
+  for (const auto& name : stale) test::writeText(dir / name, "stale copy");
+  for (const auto& name : kept) test::writeText(dir / name, "keep");
+  ASSERT_TRUE(writeFileAtomic(dir / "p.json", std::string_view("new")).ok());
+  ::kill(alive, SIGKILL);
+  ::waitpid(alive, nullptr, 0);
+  for (const auto& name : stale) EXPECT_FALSE(std::filesystem::exists(dir / name)) << name << " should be removed";
+  for (const auto& name : kept) EXPECT_EQ(test::readText(dir / name), "keep") << name << " should be kept";
+  EXPECT_EQ(test::readText(dir / "p.json"), "new");
+}
 
 TEST(AtomicWrite, WritesAndReplaces) {
   test::TempDir dir;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "standee/authoring/history.h"
@@ -15,6 +16,9 @@
 #include "standee/runtime/project.h"
 
 namespace standee::authoring {
+
+/// Version of the recovery file EditDocument::writeRecovery writes (newer ones are refused).
+inline constexpr int kRecoveryFormatVersion = 1;
 
 /// The images of one part in one view.
 struct PartViewImages {
@@ -68,6 +72,8 @@ class EditDocument {
   /// The document as a recovery file left it: the project file's images with the recovered
   /// project and masks on top, dirty. The recovery file names its project.
   static Expected<EditDocument> loadRecovery(const std::filesystem::path& file);
+  /// loadRecovery on the text of a recovery file already read (`file` names it in messages).
+  static Expected<EditDocument> parseRecovery(std::string_view text, const std::filesystem::path& file);
 
   // ---- For commands --------------------------------------------------------------------------
   Project& mutableProject() {

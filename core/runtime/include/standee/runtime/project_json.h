@@ -33,6 +33,11 @@ struct LoadedProject {
 /// Never throws. Versions newer than kProjectFormatVersion are refused; older ones migrated.
 ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::string_view fileName, Project* out);
 
+/// Deepest nesting of objects and arrays in JSON text, found without parsing: every JSON loader
+/// checks it against limits::kMaxJsonDepth first, so a hostile file cannot exhaust the stack of
+/// code that walks the parsed document recursively.
+int jsonNestingDepth(std::string_view text);
+
 /// parseProjectDiagnostics reduced to value-or-first-error.
 Expected<LoadedProject> parseProject(std::string_view jsonText, std::string_view fileName);
 

@@ -20,8 +20,9 @@ namespace standee {
 /// integrated by least squares).
 inline constexpr std::uint32_t kTransitionFormatVersion = 2;
 
-/// Encodes `data` (byte-stable: the same data gives the same bytes).
-std::string encodeTransition(const TransitionData& data);
+/// Encodes `data` (byte-stable: the same data gives the same bytes). `version` is for tests and
+/// format samples that need an older layout (1 drops the BDH field derivatives and integration).
+std::string encodeTransition(const TransitionData& data, std::uint32_t version = kTransitionFormatVersion);
 
 /// Decodes and validates; errors name `file` and say what is wrong (truncated, newer version...).
 Expected<TransitionData> decodeTransition(std::string_view bytes, const std::string& file);

@@ -1,0 +1,198 @@
+// Format evolution (issue 10, item 5; tests/formats/README.md): every version of every format
+// Standee reads has a committed sample here; each loads, migrates to the current form and matches
+// its golden; a file claiming a newer version is refused with a message that says so, and the
+// file is left byte for byte as it was.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "standee/authoring/edit_document.h"
+#include "standee/runtime/character.h"
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
+#include "standee/runtime/transition_io.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path samples() { return test::sourceDir() / "tests" / "formats"; }
+
+std::string sample(const std::string& name) {
+  const fs::path file = samples() / name;
+  EXPECT_TRUE(fs::exists(file)) << file << " is missing: every format version needs a sample (README.md there)";
+  return test::readText(file);
+}
+
+// The file is refused by `load`, the message says a newer Standee wrote it, and the file keeps
+// its bytes and its modification time.
+template <class Load>
+void expectNewerRefusedAndUntouched(const fs::path& file, const std::string& bytes, Load load) {
+  test::writeText(file, bytes);
+  const auto before = fs::last_write_time(file);
+  const std::string error = load(file);
+  EXPECT_FALSE(error.empty()) << file << " was accepted";
+  EXPECT_NE(error.find("newer Standee"), std::string::npos) << error;
+  EXPECT_NE(error.find(file.filename().string()), std::string::npos) << "the message names the file: " << error;
+  EXPECT_EQ(test::readText(file), bytes) << file << " was changed";
+  EXPECT_EQ(fs::last_write_time(file), before);
+}
+
+template <class T>
+std::string errorOf(const Expected<T>& result) {
+  return result ? std::string() : result.error().message();
+}
+
+std::string withU32At(std::string bytes, std::size_t at, std::uint32_t value) {
+  std::memcpy(bytes.data() + at, &value, 4);
+  return bytes;
+}
+
+// ---- project JSON ----------------------------------------------------------------------------
+
+TEST(FormatEvolution, EveryProjectVersionLoadsToItsGolden) {
+  ASSERT_EQ(kProjectFormatVersion, 1) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
+  // Version 1 is the current version: its canonical text is the sample itself.
+  const std::string v1 = sample("project/v1.json");
+  auto loaded = parseProject(v1, "v1.json");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  EXPECT_TRUE(loaded->warnings.empty());
+  EXPECT_EQ(projectToJson(loaded->project), v1);
+}
+
+TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {
+  test::TempDir dir;
+  auto json = nlohmann::ordered_json::parse(sample("project/v1.json"));
+  json["format"]["version"] = kProjectFormatVersion + 1;
+  const std::string newer = json.dump(2) + "\n";
+  expectNewerRefusedAndUntouched(dir / "newer.json", newer, [](const fs::path& f) { return errorOf(loadProject(f)); });
+  // The editor's open path too (it loads the images beside it as well).
+  expectNewerRefusedAndUntouched(dir / "newer.json", newer,
+                                 [](const fs::path& f) { return errorOf(authoring::EditDocument::load(f)); });
+}
+
+// ---- build data (transition files) -----------------------------------------------------------
+
+TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
+  ASSERT_EQ(kTransitionFormatVersion, 2u) << "a new transition version: add transition/vN.sdt and its golden";
+  const std::string v2 = sample("transition/v2.sdt");
+  auto current = decodeTransition(v2, "v2.sdt");
+  ASSERT_TRUE(current.ok()) << current.error().message();
+  EXPECT_EQ(encodeTransition(*current), v2) << "the current version re-encodes to its own bytes";
+  EXPECT_EQ(current->bdh.integration, BdhIntegration::kTree);
+  // Version 1 had no field derivatives: it loads with least-squares integration and otherwise
+  // the same data as the v2 sample (they are the same transition).
+  auto v1 = decodeTransition(sample("transition/v1.sdt"), "v1.sdt");
+  ASSERT_TRUE(v1.ok()) << v1.error().message();
+  EXPECT_EQ(v1->bdh.integration, BdhIntegration::kLeastSquares);
+  EXPECT_EQ(encodeTransition(*v1), sample("transition/v1.migrated.sdt"));
+  EXPECT_EQ(v1->morphTriangles, current->morphTriangles);
+  EXPECT_EQ(v1->bdh.log0, current->bdh.log0);
+  EXPECT_EQ(v1->bdh.keyframe1, current->bdh.keyframe1);
+  EXPECT_EQ(v1->bdh.dlog0.size(), 0);
+  // Both evaluate to the same end poses (the keyframes); in between, the integrations differ.
+  TransitionEvaluator a(*v1), b(*current);
+  TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
+  for (double t : {0.0, 1.0}) {
+    a.evaluate(t, fa);
+    b.evaluate(t, fb);
+    ASSERT_EQ(fa.vertices.size(), fb.vertices.size());
+    for (std::size_t i = 0; i < fa.vertices.size(); ++i) {
+      EXPECT_NEAR(fa.vertices[i].x, fb.vertices[i].x, 1e-6) << "t " << t << " vertex " << i;
+      EXPECT_NEAR(fa.vertices[i].y, fb.vertices[i].y, 1e-6) << "t " << t << " vertex " << i;
+    }
+  }
+}
+
+TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
+  test::TempDir dir;
+  const std::string newer = withU32At(sample("transition/v2.sdt"), 8, kTransitionFormatVersion + 1);
+  expectNewerRefusedAndUntouched(dir / "newer.sdt", newer, [](const fs::path& f) {
+    auto bytes = readFileText(f, 1u << 30);
+    return bytes ? errorOf(decodeTransition(*bytes, displayPath(f))) : bytes.error().message();
+  });
+}
+
+// ---- character packages ----------------------------------------------------------------------
+
+TEST(FormatEvolution, EveryPackageVersionLoadsToTheSameCharacter) {
+  ASSERT_EQ(kPackageFormatVersion, 2u) << "a new package version: add package/vN.stdpkg";
+  test::TempDir dir;
+  test::writeText(dir / "v1.stdpkg", sample("package/v1.stdpkg"));
+  test::writeText(dir / "v2.stdpkg", sample("package/v2.stdpkg"));
+  auto v1 = loadCharacter(dir / "v1.stdpkg");
+  auto v2 = loadCharacter(dir / "v2.stdpkg");
+  ASSERT_TRUE(v1.ok()) << v1.error().message();
+  ASSERT_TRUE(v2.ok()) << v2.error().message();
+  // Version 2 is the golden of the current form: version 1 (one PNG per drawing) migrates to it.
+  EXPECT_EQ(v1->project, v2->project);
+  EXPECT_EQ(v1->drawings, v2->drawings);
+  EXPECT_EQ(v1->atlas, v2->atlas) << "version 1 packs the atlas on load, as version 2 stored it";
+  ASSERT_EQ(v1->transitions.size(), v2->transitions.size());
+  for (std::size_t i = 0; i < v1->transitions.size(); ++i) {
+    EXPECT_EQ(encodeTransition(v1->transitions[i]), encodeTransition(v2->transitions[i])) << "transition " << i;
+  }
+  CharacterInstance a(*v1), b(*v2);
+  for (double azimuth : {0.0, 30.0, 200.0}) {
+    const CharacterFrame& fa = a.evaluate({azimuth, 5});
+    const CharacterFrame& fb = b.evaluate({azimuth, 5});
+    ASSERT_EQ(fa.parts.size(), fb.parts.size());
+    for (std::size_t p = 0; p < fa.parts.size(); ++p) {
+      EXPECT_EQ(fa.parts[p].t, fb.parts[p].t);
+      EXPECT_EQ(fa.parts[p].frame->vertices.size(), fb.parts[p].frame->vertices.size());
+    }
+  }
+}
+
+TEST(FormatEvolution, ANewerPackageIsRefusedAndLeftUntouched) {
+  test::TempDir dir;
+  const std::string newer = withU32At(sample("package/v2.stdpkg"), 8, kPackageFormatVersion + 1);
+  expectNewerRefusedAndUntouched(dir / "newer.stdpkg", newer,
+                                 [](const fs::path& f) { return errorOf(loadCharacter(f)); });
+}
+
+// ---- editor recovery file --------------------------------------------------------------------
+
+// A copy of the recovery sample pointing at a copy of the sample project (project/v1.json, with
+// the mannequin's drawings).
+fs::path recoverySetup(const test::TempDir& dir, const std::string& text) {
+  fs::copy(test::mannequinProject().parent_path() / "drawings", dir / "drawings", fs::copy_options::recursive);
+  test::writeText(dir / "sample.json", sample("project/v1.json"));
+  auto json = nlohmann::ordered_json::parse(text);
+  json["projectFile"] = (dir / "sample.json").string();
+  const fs::path file = dir / "sample.json.recovery.json";
+  test::writeText(file, json.dump() + "\n");
+  return file;
+}
+
+TEST(FormatEvolution, EveryRecoveryVersionRestoresItsGolden) {
+  ASSERT_EQ(authoring::kRecoveryFormatVersion, 1) << "a new recovery version: add recovery/vN.recovery.json";
+  test::TempDir dir;
+  const fs::path file = recoverySetup(dir, sample("recovery/v1.recovery.json"));
+  auto restored = authoring::EditDocument::loadRecovery(file);
+  ASSERT_TRUE(restored.ok()) << restored.error().message();
+  EXPECT_TRUE(restored->dirty());
+  EXPECT_EQ(projectToJson(restored->project()), sample("recovery/v1.migrated.json"));
+  const std::string maskPng = sample("recovery/v1.mask.png");
+  auto mask = decodePng({reinterpret_cast<const std::uint8_t*>(maskPng.data()), maskPng.size()}, "v1.mask.png");
+  ASSERT_TRUE(mask.ok());
+  const auto& restoredMask = restored->images(0, View::Front).jointMasks[0];
+  ASSERT_TRUE(restoredMask.has_value());
+  EXPECT_EQ(*restoredMask, *mask);
+  EXPECT_TRUE(restored->images(0, View::Front).drawing.has_value()) << "the drawings come from the project file";
+}
+
+TEST(FormatEvolution, ANewerRecoveryFileIsRefusedAndLeftUntouched) {
+  test::TempDir dir;
+  const fs::path file = recoverySetup(dir, sample("recovery/v1.recovery.json"));
+  auto json = nlohmann::ordered_json::parse(test::readText(file));
+  json["format"]["version"] = authoring::kRecoveryFormatVersion + 1;
+  expectNewerRefusedAndUntouched(file, json.dump() + "\n",
+                                 [](const fs::path& f) { return errorOf(authoring::EditDocument::loadRecovery(f)); });
+}
+
+}  // namespace
+}  // namespace standee

@@ -1,0 +1,131 @@
+// Writes the format samples of tests/formats/ (README.md there): one small file per version of
+// every format Standee reads, from the first part of the mannequin, and the goldens of what each
+// old version migrates to. Run by the `regenerate_format_samples` target; the samples are
+// committed, and only regenerated when a new version is added (old versions stay as they were).
+//
+//   make_format_samples SOURCE_DIR OUT_DIR
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "standee/authoring/edit_document.h"
+#include "standee/authoring/package_export.h"
+#include "standee/authoring/project_build.h"
+#include "standee/runtime/character.h"
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
+#include "standee/runtime/transition_io.h"
+
+namespace {
+
+using namespace standee;
+namespace fs = std::filesystem;
+
+[[noreturn]] void die(const std::string& message) {
+  std::fprintf(stderr, "make_format_samples: %s\n", message.c_str());
+  std::exit(1);
+}
+
+void write(const fs::path& file, const std::string& bytes) {
+  fs::create_directories(file.parent_path());
+  std::ofstream out(file, std::ios::binary);
+  out << bytes;
+  if (!out) die("cannot write " + file.string());
+  std::printf("%8zu bytes  %s\n", bytes.size(), file.c_str());
+}
+
+std::string asString(const std::vector<std::uint8_t>& bytes) { return {bytes.begin(), bytes.end()}; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) die("usage: make_format_samples SOURCE_DIR OUT_DIR");
+  const fs::path source = argv[1], out = argv[2];
+  const fs::path work = fs::temp_directory_path() / ("standee-format-samples-" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  fs::create_directories(work);
+  fs::copy(source / "projects/mannequin/drawings", work / "drawings", fs::copy_options::recursive);
+  auto mannequin = loadProject(source / "projects/mannequin/mannequin.json");
+  if (!mannequin) die(mannequin.error().message());
+  // The mouth alone: a small part (small samples fuzz fast) that has morphs and fades.
+  Project project = mannequin->project;
+  const Part* mouth = project.findPart("mouth");
+  if (!mouth) die("the mannequin has no mouth part");
+  project.parts = {*mouth};
+  if (!project.lambdaZeroPart.empty()) project.lambdaZeroPart = "mouth";
+  const fs::path projectFile = work / "sample.json";
+  write(projectFile, projectToJson(project));
+
+  // Project format v1 (the current one): the canonical text.
+  write(out / "project/v1.json", projectToJson(project));
+
+  // Build data: one transition file of each version, and what version 1 migrates to.
+  const auto build = authoring::buildProject(project, projectFile, {});
+  if (!build.errors.empty()) die(build.errors.front().message());
+  auto built = loadBuiltCharacter(projectFile);
+  if (!built) die(built.error().message());
+  const TransitionData* morph = nullptr;
+  for (const TransitionData& t : built->transitions) {
+    // A morph integrated along the tree (the v2 default), so v1's least squares shows the difference.
+    if (t.kind == TransitionKind::Morph && t.bdh.integration == BdhIntegration::kTree && !morph) morph = &t;
+  }
+  if (!morph) die("the sample part has no tree-integrated morph transition");
+  write(out / "transition/v2.sdt", encodeTransition(*morph, 2));
+  const std::string v1 = encodeTransition(*morph, 1);
+  write(out / "transition/v1.sdt", v1);
+  auto migrated = decodeTransition(v1, "v1.sdt");
+  if (!migrated) die(migrated.error().message());
+  write(out / "transition/v1.migrated.sdt", encodeTransition(*migrated));
+
+  // Packages: version 2 as exported, version 1 (one PNG per drawing, no atlas) of the same character.
+  auto package = authoring::exportPackage(projectFile);
+  if (!package) die(package.error().message());
+  write(out / "package/v2.stdpkg", *package);
+  auto entries = decodePackage(*package, "v2.stdpkg");
+  if (!entries) die(entries.error().message());
+  std::vector<PackageEntry> v1Entries;
+  const PackageEntry* projectEntry = nullptr;
+  for (const PackageEntry& e : *entries) {
+    if (e.name.rfind("atlas/", 0) != 0) v1Entries.push_back(e);
+    if (e.name == "project.json") projectEntry = &e;
+  }
+  if (!projectEntry) die("the package has no project.json");
+  auto packaged = parseProject(projectEntry->bytes, "project.json");
+  if (!packaged) die(packaged.error().message());
+  for (std::size_t p = 0; p < packaged->project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = packaged->project.parts[p].view(view);
+      if (!pv.absent) v1Entries.push_back({pv.drawing, asString(encodePng(built->drawing(static_cast<int>(p), view)))});
+    }
+  }
+  write(out / "package/v1.stdpkg", encodePackage(v1Entries, 1));
+
+  // Recovery file v1: the project with a changed ζ and one repainted joint mask. It names its
+  // project relative to the folder it is in (the test points it at a copy of the sample).
+  auto document = authoring::EditDocument::load(projectFile);
+  if (!document) die(document.error().message());
+  document->mutableProject().settings.zeta = 3.25;
+  const auto& front = document->images(0, View::Front).drawing;
+  if (!front) die("the sample part has no front drawing");
+  Image mask(front->width, front->height);
+  for (int y = 0; y < mask.height; ++y) {
+    for (int x = 0; x < mask.width / 2; ++x) mask.pixel(x, y)[3] = 255;
+  }
+  document->setMask(0, View::Front, 0, mask);
+  const fs::path recovery = work / "sample.json.recovery.json";
+  if (Status s = document->writeRecovery(recovery); !s) die(s.error().message());
+  std::string text = asString(*readFileBytes(recovery, 1u << 30));
+  const std::string absolute = "\"" + fs::absolute(projectFile).string() + "\"";
+  const auto at = text.find(absolute);
+  if (at == std::string::npos) die("the recovery file does not name its project");
+  text.replace(at, absolute.size(), "\"sample.json\"");
+  write(out / "recovery/v1.recovery.json", text);
+  write(out / "recovery/v1.migrated.json", projectToJson(document->project()));
+  write(out / "recovery/v1.mask.png", asString(encodePng(mask)));
+  fs::remove_all(work);
+  return 0;
+}
