@@ -131,3 +131,8 @@ add_custom_target(regenerate_format_samples
   COMMAND make_format_samples ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/formats
   COMMENT "Rewriting the format samples of tests/formats/ from the mannequin"
   VERBATIM)
+
+# Fuzzing (issue 10, item 3): the fuzz targets themselves build only with -DSTANDEE_FUZZ=ON and
+# clang (tests/fuzz, scripts/fuzz.sh); every input they crashed on is replayed here.
+standee_add_test(fuzz_regressions_test LABEL core SOURCES fuzz/fuzz_regressions_test.cpp LIBS standee_authoring)
+target_include_directories(fuzz_regressions_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)

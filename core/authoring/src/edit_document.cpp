@@ -6,6 +6,7 @@
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/file_io.h"
+#include "standee/runtime/json_fields.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
 
@@ -235,13 +236,17 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
   if (jsonNestingDepth(text) > limits::kMaxJsonDepth) return Error{name, "", "JSON nesting is too deep"};
   nlohmann::json root = nlohmann::json::parse(text, nullptr, false);
   if (root.is_discarded() || !root.is_object()) return Error{name, "", "not a recovery file (malformed JSON)"};
-  const auto& format = root.value("format", nlohmann::json::object());
-  if (format.value("name", "") != kRecoveryFormat) return Error{name, "/format", "not a Standee recovery file"};
-  if (format.value("version", 0) > kRecoveryVersion)
+  // Every field is read by type (json_fields): value() would throw on a field of another type.
+  const auto format = root.find("format");
+  if (format == root.end() || json_fields::string(*format, "name") != kRecoveryFormat)
+    return Error{name, "/format", "not a Standee recovery file"};
+  const auto version = json_fields::integer(*format, "version");
+  if (!version || *version < 1) return Error{name, "/format/version", "missing or not a positive integer"};
+  if (*version > kRecoveryVersion)
     return Error{name, "/format/version", "written by a newer Standee; update to restore it"};
   if (!root.contains("project") || !root["project"].is_string() || !root.contains("masks") || !root["masks"].is_array())
     return Error{name, "", "the recovery file is incomplete"};
-  const std::string projectFile = root.value("projectFile", "");
+  const std::string projectFile = json_fields::string(root, "projectFile");
   // The images on disk first (the recovered project may refer to masks it painted).
   EditDocument document;
   if (!projectFile.empty() && std::filesystem::exists(projectFile)) {
@@ -278,14 +283,22 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
     }
   }
   for (const auto& entry : root["masks"]) {
-    const Part* part = entry.is_object() ? out.project_.findPart(entry.value("part", "")) : nullptr;
-    const auto view = entry.is_object() ? viewFromName(entry.value("view", "")) : std::nullopt;
-    const int s = entry.is_object() ? entry.value("slot", -1) : -1;
-    const auto bytes = entry.is_object() ? base64Decode(entry.value("png", "")) : std::nullopt;
+    const Part* part = out.project_.findPart(json_fields::string(entry, "part"));
+    const auto view = viewFromName(json_fields::string(entry, "view"));
+    const int s = static_cast<int>(json_fields::integer(entry, "slot").value_or(-1));
+    const auto bytes = base64Decode(json_fields::string(entry, "png"));
     if (!part || !view || (s != 0 && s != 1) || !bytes) return Error{name, "/masks", "a mask entry is malformed"};
     auto mask = decodePng(*bytes, name);
     if (!mask) return mask.error();
     const auto p = static_cast<std::size_t>(part - out.project_.parts.data());
+    // A mask covers its drawing pixel for pixel (the editor paints both with one brush).
+    const auto& drawing = out.images_[slot(p, *view)].drawing;
+    if (drawing && (drawing->width != mask->width || drawing->height != mask->height)) {
+      return Error{name, "/masks",
+                   "the mask of " + part->name + " " + std::string(viewName(*view)) + " is " +
+                       std::to_string(mask->width) + "x" + std::to_string(mask->height) + ", its drawing " +
+                       std::to_string(drawing->width) + "x" + std::to_string(drawing->height)};
+    }
     out.setMask(p, *view, s, std::move(*mask));
   }
   // Nothing of this is saved: the masks' saved revisions stay 0 and the version differs.

@@ -12,7 +12,9 @@
 #include "standee/authoring/mesh_build.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
+#include "standee/runtime/json_fields.h"
 #include "standee/runtime/limits.h"
+#include "standee/runtime/project_json.h"
 #include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
@@ -97,13 +99,18 @@ std::optional<BuiltTransition> loadCached(const std::filesystem::path& folder, c
   auto data = decodeTransition(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()),
                                displayPath(entry.data));
   if (!data) return std::nullopt;  // a damaged cache entry is rebuilt, not trusted
+  if (jsonNestingDepth(*text) > limits::kMaxJsonDepth) return std::nullopt;
   const auto json = nlohmann::ordered_json::parse(*text, nullptr, false);
   if (json.is_discarded() || !json.is_object()) return std::nullopt;
   BuiltTransition built;
   built.key = key;
   built.reused = true;
   built.data = std::move(*data);
-  built.report = transitionReportFromJson(json);
+  try {
+    built.report = transitionReportFromJson(json);
+  } catch (const nlohmann::ordered_json::exception&) {
+    return std::nullopt;  // a field of the wrong type: rebuilt as well
+  }
   return built;
 }
 
@@ -375,8 +382,9 @@ nlohmann::ordered_json statsJson(const DistortionStats& s) {
 DistortionStats statsFromJson(const nlohmann::ordered_json& j) {
   DistortionStats s;
   if (!j.is_object()) return s;
-  s.count = j.value("count", 0);
-  s.flipped = j.value("flipped", 0);
+  // Integers by type: value() converts an out-of-range double to int with undefined behaviour.
+  s.count = static_cast<int>(json_fields::integer(j, "count").value_or(0));
+  s.flipped = static_cast<int>(json_fields::integer(j, "flipped").value_or(0));
   s.maxK = j.value("maxK", 0.0);
   s.maxSigma1 = j.value("maxSigma1", 0.0);
   if (j.contains("minSigma2") && j["minSigma2"].is_number()) s.minSigma2 = j["minSigma2"].get<double>();

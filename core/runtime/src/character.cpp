@@ -6,6 +6,7 @@
 
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/frame.h"
+#include "standee/runtime/json_fields.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/transition_io.h"
@@ -114,14 +115,16 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   if (jsonNestingDepth(*text) > limits::kMaxJsonDepth) return Error{indexName, "", "JSON nesting is too deep"};
   const auto index = nlohmann::json::parse(*text, nullptr, false);
   if (index.is_discarded() || !index.is_object()) return Error{indexName, "", "not a JSON object"};
-  const auto& format = index.value("format", nlohmann::json::object());
-  if (!format.is_object() || format.value("name", "") != kBuildIndexFormat) {
+  // Fields are read by type (json_fields): value() would throw on a field of another type.
+  const auto format = index.find("format");
+  if (format == index.end() || json_fields::string(*format, "name") != kBuildIndexFormat) {
     return Error{indexName, "/format", "not a Standee build index"};
   }
-  const int version = format.value("version", 0);
-  if (version > kBuildIndexVersion) {
+  const auto version = json_fields::integer(*format, "version");
+  if (!version) return Error{indexName, "/format/version", "missing or not an integer" + rebuild};
+  if (*version > kBuildIndexVersion) {
     return Error{indexName, "/format/version",
-                 "written by a newer Standee (build index " + std::to_string(version) + ")" + rebuild};
+                 "written by a newer Standee (build index " + std::to_string(*version) + ")" + rebuild};
   }
   if (!index.contains("transitions") || !index["transitions"].is_array() ||
       index["transitions"].size() > project.parts.size() * kViewCount) {
@@ -131,8 +134,8 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   std::vector<const nlohmann::json*> entries(project.parts.size() * kViewCount, nullptr);
   for (const auto& entry : index["transitions"]) {
     if (!entry.is_object()) continue;
-    const std::string name = entry.value("part", "");
-    const auto from = viewFromName(entry.value("from", ""));
+    const std::string name = json_fields::string(entry, "part");
+    const auto from = viewFromName(json_fields::string(entry, "from"));
     if (!from) continue;
     for (std::size_t p = 0; p < project.parts.size(); ++p) {
       if (project.parts[p].name == name) entries[p * kViewCount + static_cast<std::size_t>(viewIndex(*from))] = &entry;
@@ -157,11 +160,11 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
       auto inputs = transitionInputsHash(project, projectFile, static_cast<int>(p), from, &fileHashes);
       if (!inputs) return inputs.error();
-      if (entry->value("inputs", "") != *inputs) {
+      if (json_fields::string(*entry, "inputs") != *inputs) {
         return Error{displayPath(projectFile), what,
                      "the build data is stale (a drawing, mask, placement or pin changed)" + rebuild};
       }
-      const std::string key = entry->value("key", "");
+      const std::string key = json_fields::string(*entry, "key");
       if (!isHexKey(key)) return Error{indexName, what, "malformed transition key"};
       const std::filesystem::path dataFile = build / "transitions" / (key + ".sdt");
       auto bytes = readFileBytes(dataFile, limits::kMaxTransitionFileBytes);

@@ -307,6 +307,26 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   asset.transitions.resize(p.parts.size() * kViewCount);
   if (version >= 2) {
     if (auto drawings = loadAtlasDrawings(entry, file, asset); !drawings) return drawings.error();
+  } else {
+    // Version 1: one PNG per drawing. The same budget as the atlas pages, from the PNG headers,
+    // before any drawing is decoded.
+    std::uint64_t decodedBytes = 0;
+    for (const Part& part : p.parts) {
+      for (View view : kAllViews) {
+        const PartView& pv = part.view(view);
+        if (pv.absent) continue;
+        const std::string* png = entry(pv.drawing);
+        if (!png) return Error{file, pv.drawing, "a drawing the project names is not in the package"};
+        auto size = probePng(byteSpan(*png), file + ":" + pv.drawing);
+        if (!size) return size.error();
+        decodedBytes += std::uint64_t(size->width) * std::uint64_t(size->height) * 4;
+        if (decodedBytes > limits::kMaxAtlasDecodedBytes) {
+          return Error{file, pv.drawing,
+                       "the drawings together are over the limit of " +
+                           std::to_string(limits::kMaxAtlasDecodedBytes >> 20) + " MiB decoded"};
+        }
+      }
+    }
   }
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View view : kAllViews) {

@@ -493,6 +493,11 @@ ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::strin
                  "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
     reader.diagnostics.errors.back().where = "line " + std::to_string(line) + ", column " + std::to_string(column);
     return reader.diagnostics;
+  } catch (const Json::exception& e) {
+    // Not a syntax error: a number too large for a double (1e999) is refused by the parser with
+    // out_of_range (found by fuzzing; it used to escape as an exception).
+    reader.error("", std::string("malformed JSON: ") + e.what());
+    return reader.diagnostics;
   }
   if (!root.is_object()) {
     reader.error("", std::string("expected a JSON object at the top, found ") + typeName(root));

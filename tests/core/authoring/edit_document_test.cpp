@@ -298,6 +298,24 @@ TEST(EditDocument, BadRecoveryFilesAreNamed) {
   EXPECT_FALSE(EditDocument::loadRecovery(dir / "c.recovery.json").ok());
 }
 
+// Found by fuzzing: fields of another type threw out of the loader (nlohmann's value()), and a
+// version too large for an int was converted with undefined behaviour.
+TEST(EditDocument, RecoveryFieldsOfAnotherTypeAreRefusedNotThrown) {
+  const std::string project = R"("project":"{}","masks":[])";
+  for (const std::string& text : std::vector<std::string>{
+           R"({"format":2})", R"({"format":{"name":7}})", R"({"format":{"name":"standee-recovery","version":"1"}})",
+           R"({"format":{"name":"standee-recovery","version":1.5e32},)" + project + "}",
+           R"({"format":{"name":"standee-recovery","version":122222222222222222222222222222222},)" + project + "}",
+           R"({"format":{"name":"standee-recovery","version":1},"projectFile":3,)" + project + "}",
+           R"({"format":{"name":"standee-recovery","version":1},"project":"{}","masks":[{"part":1,"slot":"x"}]})"}) {
+    SCOPED_TRACE(text);
+    Expected<EditDocument> loaded = Error{"", "", "not run"};
+    EXPECT_NO_THROW(loaded = EditDocument::parseRecovery(text, "r.recovery.json"));
+    ASSERT_FALSE(loaded.ok());
+    EXPECT_EQ(loaded.error().file, "r.recovery.json");
+  }
+}
+
 TEST(EditDocument, UntitledDocumentsNeedSaveAs) {
   EditDocument doc;
   EXPECT_TRUE(doc.path().empty());

@@ -252,6 +252,22 @@ TEST(ProjectJsonErrors, MalformedJsonGivesLineAndColumn) {
   EXPECT_NE(d.errors[0].what.find("malformed JSON"), std::string::npos) << d.errors[0].message();
 }
 
+// Found by fuzzing: the parser refuses a number beyond a double's range with out_of_range, which
+// escaped the loader (only syntax errors were caught).
+TEST(ProjectJsonErrors, NumberBeyondADoubleIsAnErrorNotAnException) {
+  std::string text = sampleJson().dump(2);
+  const auto at = text.find("\"zeta\": ");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 8, "1e999, \"was\": ");
+  for (const std::string& input : {std::string("1e999"), text}) {
+    ProjectDiagnostics d;
+    EXPECT_NO_THROW(d = parseProjectDiagnostics(input, "p.json", nullptr));
+    ASSERT_EQ(d.errors.size(), 1u);
+    EXPECT_NE(d.errors[0].what.find("malformed JSON"), std::string::npos) << d.errors[0].message();
+    EXPECT_EQ(d.errors[0].file, "p.json");
+  }
+}
+
 TEST(ProjectJsonErrors, DeepNestingIsRefusedBeforeParsing) {
   const std::string text = std::string(100000, '[') + std::string(100000, ']');
   const auto d = parseProjectDiagnostics(text, "p.json", nullptr);
