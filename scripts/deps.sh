@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   xvfb xauth xdotool imagemagick fonts-dejavu-core
   strace
+  valgrind clang-14 libclang-rt-14-dev
 )
 
 missing=()

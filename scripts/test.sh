@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # One command: install what is missing, build, and run every test — first the normal build
-# (core, app and GUI tests; GUI tests start their own virtual X server), then the whole suite
-# again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# (core, app and GUI tests; GUI tests start their own virtual X server) and valgrind memcheck on
+# the C ABI sample, then the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer,
+# the instance threads test under ThreadSanitizer, and a short run of every fuzz target
+# (docs/reliability.md §3, §4).
 #   ./scripts/test.sh            everything
 #   STANDEE_SKIP_SANITIZERS=1 ./scripts/test.sh   the normal build only (quicker, local use)
+#   STANDEE_FUZZ_SECONDS=N       seconds per fuzz target (default 20; 0 skips fuzzing)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${STANDEE_JOBS:-2}
@@ -14,6 +17,11 @@ cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTANDEE_BU
 cmake --build "$root/build" -j"$jobs"
 echo "== tests"
 ctest --test-dir "$root/build" --output-on-failure -j"$jobs"
+# The runtime alone, through its C ABI, on the whole mannequin package the tests just exported:
+# no invalid access, no use of uninitialised memory, no leak.
+echo "== valgrind memcheck: the C ABI sample (c_api_test) on the mannequin package"
+valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+  "$root/build/tests/c_api_test" "$root/build/tests/c_api_data/mannequin.stdpkg"
 
 if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
   echo "== build (ASan + UBSan)"
@@ -30,4 +38,16 @@ if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
   # GUI label only; every other ASan and UBSan check stays on.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs" -L gui
+  # The runtime and the test only (no CGAL): instances of one package on four threads.
+  echo "== build (ThreadSanitizer): instance_threads_test"
+  cmake -S "$root" -B "$root/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTANDEE_TSAN=ON -DSTANDEE_BUILD_TESTS=ON \
+    -DSTANDEE_BUILD_GUI=OFF -DSTANDEE_BUILD_BENCHMARKS=OFF > /dev/null
+  cmake --build "$root/build-tsan" -j"$jobs" --target instance_threads_test
+  echo "== instance_threads_test under ThreadSanitizer"
+  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 "$root/build-tsan/tests/instance_threads_test"
+
+  fuzz_seconds=${STANDEE_FUZZ_SECONDS:-20}
+  if [[ "$fuzz_seconds" != "0" ]]; then
+    "$root/scripts/fuzz.sh" "$fuzz_seconds"
+  fi
 fi

@@ -22,6 +22,12 @@ endfunction()
 
 standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
 
+# Instances of one package on four threads (C++ and C ABI); also built and run under
+# ThreadSanitizer by scripts/test.sh (-DSTANDEE_TSAN=ON, this target only).
+find_package(Threads REQUIRED)
+standee_add_test(instance_threads_test LABEL core SOURCES core/runtime/instance_threads_test.cpp
+                 LIBS standee_runtime Threads::Threads)
+
 standee_add_test(runtime_test LABEL core
   SOURCES
     core/runtime/frame_test.cpp
