@@ -63,7 +63,8 @@ set(json_dict ${CMAKE_CURRENT_SOURCE_DIR}/json.dict)
 standee_add_fuzzer(fuzz_project_json SOURCE fuzz_project_json.cpp LIBS standee_runtime DICT ${json_dict}
   SEEDS ${formats}/project/*.json ${PROJECT_SOURCE_DIR}/projects/mannequin/mannequin.json)
 standee_add_fuzzer(fuzz_png SOURCE fuzz_png.cpp LIBS standee_runtime
-  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/png/*.png ${PROJECT_SOURCE_DIR}/projects/mannequin/drawings/head/*.png)
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/png/*.png ${PROJECT_SOURCE_DIR}/tests/data/png/*.png
+        ${PROJECT_SOURCE_DIR}/projects/mannequin/drawings/head/*.png)
 standee_add_fuzzer(fuzz_package SOURCE fuzz_package.cpp LIBS standee_runtime
   SEEDS ${formats}/package/*.stdpkg)
 standee_add_fuzzer(fuzz_transition SOURCE fuzz_transition.cpp LIBS standee_runtime

@@ -64,8 +64,8 @@ Expected<Image> decodePng(std::span<const std::uint8_t> bytes, std::string_view 
   int width = 0;
   int height = 0;
   const char* reason = nullptr;
-  std::unique_ptr<unsigned char, PngFree> data(
-      detail::pngDecode(bytes.data(), static_cast<int>(bytes.size()), &width, &height, &reason));
+  std::unique_ptr<unsigned char, PngFree> data(detail::pngDecode(bytes.data(), static_cast<int>(bytes.size()),
+                                                                 size->width, size->height, &width, &height, &reason));
   if (!data) {
     return Error{std::string(fileName), "", std::string("corrupt PNG: ") + (reason ? reason : "decoder failed")};
   }

@@ -1,6 +1,7 @@
 #include "standee/runtime/image.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include "standee/runtime/limits.h"
 #include "test_support.h"
@@ -65,6 +66,35 @@ TEST(Png, RefusesDecodedSizeOverTheLimitEvenWhenSidesAreAllowed) {
   auto probed = probePng(bytes, "big.png");
   ASSERT_FALSE(probed.ok());
   EXPECT_NE(probed.error().what.find("MiB"), std::string::npos) << probed.error().message();
+}
+
+long peakRssKb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// Small files that claim far more memory than they carry (tests/data/png/make_hostile_pngs.py):
+// each is refused with an error naming it, and refusing it does not touch the memory it claims.
+// (ctest runs every test in its own process, so the peak RSS starts low.)
+TEST(Png, HostileFilesAreRefusedWithoutTheMemoryTheyClaim) {
+  const std::filesystem::path folder = test::sourceDir() / "tests" / "data" / "png";
+  const std::pair<const char*, const char*> cases[] = {
+      {"bomb_16x16_inflates_64mib.png", "inflates to more than"},
+      {"claims_20000x20000.png", "20000x20000"},
+      {"claims_8192x4096_tiny.png", "corrupt PNG"},
+      {"truncated_idat_16bit_interlaced.png", "corrupt PNG"},
+  };
+  for (const auto& [name, reason] : cases) {
+    SCOPED_TRACE(name);
+    const long before = peakRssKb();
+    auto decoded = loadPng(folder / name);
+    const long grownKb = peakRssKb() - before;
+    EXPECT_LT(grownKb, 32 * 1024) << "loading " << name << " grew the peak RSS by " << grownKb << " KB";
+    ASSERT_FALSE(decoded.ok());
+    EXPECT_NE(decoded.error().file.find(name), std::string::npos) << decoded.error().message();
+    EXPECT_NE(decoded.error().what.find(reason), std::string::npos) << decoded.error().message();
+  }
 }
 
 TEST(Png, CorruptDataIsAnErrorNotACrash) {
