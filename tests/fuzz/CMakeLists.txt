@@ -48,11 +48,15 @@ function(standee_add_fuzzer name)
 endfunction()
 
 # The authoring loaders, without the meshing and building code (and CGAL) the fuzz build needs
-# none of.
-set(STANDEE_FUZZ_AUTHORING_SOURCES atomic_file document_commands edit_document history import_folder layers
-                                   project_files)
-list(TRANSFORM STANDEE_FUZZ_AUTHORING_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/core/authoring/src/)
-list(TRANSFORM STANDEE_FUZZ_AUTHORING_SOURCES APPEND .cpp)
+# none of. Sources that do not exist (yet, or any more) are skipped.
+set(STANDEE_FUZZ_AUTHORING_SOURCES)
+foreach(name atomic_file document_commands edit_document history import_art import_folder import_ora layers
+             project_files reimport zip_archive)
+  set(source ${PROJECT_SOURCE_DIR}/core/authoring/src/${name}.cpp)
+  if(EXISTS ${source})
+    list(APPEND STANDEE_FUZZ_AUTHORING_SOURCES ${source})
+  endif()
+endforeach()
 add_library(standee_fuzz_authoring STATIC ${STANDEE_FUZZ_AUTHORING_SOURCES})
 target_include_directories(standee_fuzz_authoring PUBLIC ${PROJECT_SOURCE_DIR}/core/authoring/include)
 target_link_libraries(standee_fuzz_authoring PUBLIC standee_runtime PRIVATE standee_options)
@@ -71,3 +75,13 @@ standee_add_fuzzer(fuzz_transition SOURCE fuzz_transition.cpp LIBS standee_runti
   SEEDS ${formats}/transition/*.sdt)
 standee_add_fuzzer(fuzz_recovery SOURCE fuzz_recovery.cpp LIBS standee_fuzz_authoring DICT ${json_dict}
   SEEDS ${formats}/recovery/*.recovery.json)
+
+# The importers of sprite sheets, JSON atlases and OpenRaster files (core/authoring/import_art.h).
+if(EXISTS ${PROJECT_SOURCE_DIR}/core/authoring/include/standee/authoring/import_art.h)
+  standee_add_fuzzer(fuzz_ora SOURCE fuzz_ora.cpp LIBS standee_fuzz_authoring
+    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/ora/*.ora ${PROJECT_SOURCE_DIR}/tests/data/import/*.ora)
+  standee_add_fuzzer(fuzz_atlas SOURCE fuzz_atlas.cpp LIBS standee_fuzz_authoring DICT ${json_dict}
+    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/atlas/*.json)
+  standee_add_fuzzer(fuzz_grid_sheet SOURCE fuzz_grid_sheet.cpp LIBS standee_fuzz_authoring
+    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/grid_sheet/*)
+endif()
