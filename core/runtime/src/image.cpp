@@ -20,6 +20,32 @@ bool hasPngSignature(std::span<const std::uint8_t> bytes) {
   return bytes.size() >= kPngSignature.size() && std::equal(kPngSignature.begin(), kPngSignature.end(), bytes.begin());
 }
 
+std::uint32_t be32(const std::uint8_t* at) {
+  return (std::uint32_t{at[0]} << 24) | (std::uint32_t{at[1]} << 16) | (std::uint32_t{at[2]} << 8) |
+         std::uint32_t{at[3]};
+}
+
+// The PNG without its empty IDAT chunks (they carry nothing), or empty when it has none. stb_image
+// copies an empty first IDAT with memcpy(nullptr, ..., 0), undefined behaviour found by fuzzing.
+// The walk stops at the first chunk that does not fit: stb reports that one itself.
+std::vector<std::uint8_t> withoutEmptyIdat(std::span<const std::uint8_t> bytes) {
+  std::vector<std::uint8_t> out;
+  std::size_t at = kPngSignature.size();
+  std::size_t copied = 0;  // bytes[0, copied) are in `out`, or nothing when out is empty
+  while (bytes.size() - at >= 12) {
+    const std::uint32_t length = be32(bytes.data() + at);
+    if (length > bytes.size() - at - 12) break;
+    if (length == 0 && std::memcmp(bytes.data() + at + 4, "IDAT", 4) == 0) {
+      out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(copied),
+                 bytes.begin() + static_cast<std::ptrdiff_t>(at));
+      copied = at + 12;
+    }
+    at += 12 + length;
+  }
+  if (copied > 0) out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(copied), bytes.end());
+  return out;
+}
+
 struct PngFree {
   void operator()(unsigned char* data) const { detail::pngFree(data); }
 };
@@ -32,12 +58,8 @@ Expected<ImageSize> probePng(std::span<const std::uint8_t> bytes, std::string_vi
   // The IHDR chunk is first and fixed: width and height are big-endian at bytes 16..23.
   if (bytes.size() < 33) return Error{name, "", "PNG file is truncated (no complete header)"};
   if (std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) return Error{name, "", "PNG file has no IHDR header chunk"};
-  auto be32 = [&](std::size_t at) {
-    return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
-           (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
-  };
-  const std::uint32_t width = be32(16);
-  const std::uint32_t height = be32(20);
+  const std::uint32_t width = be32(bytes.data() + 16);
+  const std::uint32_t height = be32(bytes.data() + 20);
   if (width == 0 || height == 0) return Error{name, "", "PNG header claims an empty image"};
   if (width > static_cast<std::uint32_t>(limits::kMaxImageSide) ||
       height > static_cast<std::uint32_t>(limits::kMaxImageSide)) {
@@ -61,6 +83,8 @@ Expected<Image> decodePng(std::span<const std::uint8_t> bytes, std::string_view 
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     return Error{std::string(fileName), "", "PNG file too large"};
   }
+  const std::vector<std::uint8_t> filtered = withoutEmptyIdat(bytes);
+  if (!filtered.empty()) bytes = filtered;
   int width = 0;
   int height = 0;
   const char* reason = nullptr;

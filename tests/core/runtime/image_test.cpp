@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <cstring>
+
 #include "standee/runtime/limits.h"
 #include "test_support.h"
 
@@ -95,6 +97,26 @@ TEST(Png, HostileFilesAreRefusedWithoutTheMemoryTheyClaim) {
     EXPECT_NE(decoded.error().file.find(name), std::string::npos) << decoded.error().message();
     EXPECT_NE(decoded.error().what.find(reason), std::string::npos) << decoded.error().message();
   }
+}
+
+// Found by fuzzing: stb_image copied an empty first IDAT chunk with memcpy(nullptr, ..., 0). Empty
+// IDAT chunks carry nothing: the image decodes as if they were not there.
+TEST(Png, EmptyIdatChunksAreSkipped) {
+  const Image image = gradient(9, 5);
+  const auto bytes = encodePng(image);
+  // Insert an empty IDAT chunk (length 0, type, the CRC of the type) before the first IDAT.
+  const std::uint8_t empty[12] = {0, 0, 0, 0, 'I', 'D', 'A', 'T', 0x35, 0xaf, 0x06, 0x1e};
+  std::size_t idat = 8;
+  while (std::memcmp(bytes.data() + idat + 4, "IDAT", 4) != 0) {
+    idat += 12 + (std::size_t{bytes[idat]} << 24 | std::size_t{bytes[idat + 1]} << 16 |
+                  std::size_t{bytes[idat + 2]} << 8 | bytes[idat + 3]);
+  }
+  std::vector<std::uint8_t> patched(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(idat));
+  for (int copies = 0; copies < 2; ++copies) patched.insert(patched.end(), empty, empty + 12);
+  patched.insert(patched.end(), bytes.begin() + static_cast<std::ptrdiff_t>(idat), bytes.end());
+  auto decoded = decodePng(patched, "empty-idat.png");
+  ASSERT_TRUE(decoded.ok()) << decoded.error().message();
+  EXPECT_EQ(*decoded, image);
 }
 
 TEST(Png, CorruptDataIsAnErrorNotACrash) {
