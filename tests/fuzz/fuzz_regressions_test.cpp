@@ -25,6 +25,18 @@
 #define LLVMFuzzerTestOneInput fuzzRecovery
 #include "fuzz_recovery.cpp"
 #undef LLVMFuzzerTestOneInput
+#if __has_include("standee/authoring/import_art.h")
+#define STANDEE_HAS_IMPORTERS 1
+#define LLVMFuzzerTestOneInput fuzzOra
+#include "fuzz_ora.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzAtlas
+#include "fuzz_atlas.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzGridSheet
+#include "fuzz_grid_sheet.cpp"
+#undef LLVMFuzzerTestOneInput
+#endif
 // clang-format on
 
 namespace standee {
@@ -52,6 +64,23 @@ TEST(FuzzRegressions, Png) { replay("fuzz_png", &fuzzPng); }
 TEST(FuzzRegressions, Package) { replay("fuzz_package", &fuzzPackage); }
 TEST(FuzzRegressions, Transition) { replay("fuzz_transition", &fuzzTransition); }
 TEST(FuzzRegressions, Recovery) { EXPECT_GE(replay("fuzz_recovery", &fuzzRecovery), 2); }
+#ifdef STANDEE_HAS_IMPORTERS
+TEST(FuzzRegressions, Importers) {
+  replay("fuzz_ora", &fuzzOra);
+  replay("fuzz_atlas", &fuzzAtlas);
+  replay("fuzz_grid_sheet", &fuzzGridSheet);
+  // Their seeds must pass too (see below).
+  const std::filesystem::path seeds = test::sourceDir() / "tests" / "fuzz" / "seeds";
+  for (const auto& [folder, harness] : std::vector<std::pair<std::string, Harness>>{
+           {"ora", &fuzzOra}, {"atlas", &fuzzAtlas}, {"grid_sheet", &fuzzGridSheet}}) {
+    for (const auto& entry : std::filesystem::directory_iterator(seeds / folder)) {
+      SCOPED_TRACE(entry.path().string());
+      const std::string bytes = test::readText(entry.path());
+      EXPECT_EQ(harness(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), 0);
+    }
+  }
+}
+#endif
 
 // The seeds go through the harnesses too: a harness whose property fails on our own files would
 // make every fuzz run report a crash at once.
