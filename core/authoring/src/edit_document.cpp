@@ -163,7 +163,7 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
         auto bytes = readFileBytes(oldFolder / pv.drawing, limits::kMaxImageFileBytes);
         if (!bytes) return bytes.error();
         const auto target = folder / pv.drawing;
-        if (std::filesystem::exists(target)) {
+        if (std::filesystem::exists(target, ec)) {  // non-throwing: the name comes from the file
           auto existing = readFileBytes(target, limits::kMaxImageFileBytes);
           if (existing && *existing == *bytes) continue;
           return Error{displayPath(target), "", "a different file is already there; choose an empty folder"};
@@ -249,7 +249,9 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
   const std::string projectFile = json_fields::string(root, "projectFile");
   // The images on disk first (the recovered project may refer to masks it painted).
   EditDocument document;
-  if (!projectFile.empty() && std::filesystem::exists(projectFile)) {
+  // The non-throwing overload: a hostile name (too long, say) must not throw out of the loader.
+  std::error_code ec;
+  if (!projectFile.empty() && std::filesystem::exists(projectFile, ec)) {
     auto onDisk = load(projectFile);
     if (onDisk) document = std::move(*onDisk);
   }

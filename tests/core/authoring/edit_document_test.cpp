@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "standee/authoring/document_commands.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/project_json.h"
@@ -296,6 +298,20 @@ TEST(EditDocument, BadRecoveryFilesAreNamed) {
   test::writeText(dir / "c.recovery.json",
                   R"({"format":{"name":"standee-recovery","version":1},"project":"{}","masks":[]})");
   EXPECT_FALSE(EditDocument::loadRecovery(dir / "c.recovery.json").ok());
+}
+
+// Found by fuzzing: a project file name the file system refuses (a component over 255 bytes)
+// made std::filesystem::exists throw out of the loader.
+TEST(EditDocument, RecoveryNamingAnImpossibleProjectFileDoesNotThrow) {
+  const std::string longName(300, 'a');
+  const std::string text = R"({"format":{"name":"standee-recovery","version":1},"projectFile":")" + longName +
+                           R"(.json","project":)" + nlohmann::json(test::readText(test::mannequinProject())).dump() +
+                           R"(,"masks":[]})";
+  Expected<EditDocument> loaded = Error{"", "", "not run"};
+  EXPECT_NO_THROW(loaded = EditDocument::parseRecovery(text, "r.recovery.json"));
+  // The project itself is fine: it is restored, its drawings reported missing.
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  EXPECT_FALSE(loaded->problems().empty());
 }
 
 // Found by fuzzing: fields of another type threw out of the loader (nlohmann's value()), and a
