@@ -25,26 +25,43 @@ std::uint32_t be32(const std::uint8_t* at) {
          std::uint32_t{at[3]};
 }
 
-// The PNG without its empty IDAT chunks (they carry nothing), or empty when it has none. stb_image
-// copies an empty first IDAT with memcpy(nullptr, ..., 0), undefined behaviour found by fuzzing.
-// The walk stops at the first chunk that does not fit: stb reports that one itself.
-std::vector<std::uint8_t> withoutEmptyIdat(std::span<const std::uint8_t> bytes) {
-  std::vector<std::uint8_t> out;
+// What a walk over the chunks finds, without decoding. The walk stops at the first chunk that
+// does not fit (stb reports that one itself).
+struct PngChunks {
+  std::uint64_t idatBytes = 0;     ///< Compressed image data, all IDAT chunks together.
+  std::vector<std::uint8_t> copy;  ///< The PNG without its empty IDAT chunks; empty when it has none.
+};
+
+// Empty IDAT chunks carry nothing, but stb_image copies an empty first one with
+// memcpy(nullptr, ..., 0), undefined behaviour found by fuzzing: they are dropped.
+PngChunks walkChunks(std::span<const std::uint8_t> bytes) {
+  PngChunks out;
   std::size_t at = kPngSignature.size();
-  std::size_t copied = 0;  // bytes[0, copied) are in `out`, or nothing when out is empty
-  while (bytes.size() - at >= 12) {
+  std::size_t copied = 0;  // bytes[0, copied) are in out.copy, or nothing while it is empty
+  // stb reads a chunk's length and type (8 bytes), its data, then its CRC: an empty IDAT is
+  // dropped even when its CRC is cut off (stb would copy it before finding that out).
+  while (bytes.size() - at >= 8) {
     const std::uint32_t length = be32(bytes.data() + at);
-    if (length > bytes.size() - at - 12) break;
-    if (length == 0 && std::memcmp(bytes.data() + at + 4, "IDAT", 4) == 0) {
-      out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(copied),
-                 bytes.begin() + static_cast<std::ptrdiff_t>(at));
-      copied = at + 12;
+    const bool idat = std::memcmp(bytes.data() + at + 4, "IDAT", 4) == 0;
+    if (idat && length == 0) {
+      out.copy.insert(out.copy.end(), bytes.begin() + static_cast<std::ptrdiff_t>(copied),
+                      bytes.begin() + static_cast<std::ptrdiff_t>(at));
+      copied = std::min(at + 12, bytes.size());
+      at = copied;
+      continue;
     }
+    if (bytes.size() - at < 12 || length > bytes.size() - at - 12) break;
+    if (idat) out.idatBytes += length;
     at += 12 + length;
   }
-  if (copied > 0) out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(copied), bytes.end());
+  if (copied > 0) out.copy.insert(out.copy.end(), bytes.begin() + static_cast<std::ptrdiff_t>(copied), bytes.end());
   return out;
 }
+
+// Deflate cannot expand data by more than about 1032 to 1: image data this short cannot fill the
+// rows the header claims (at least one bit a pixel and a filter byte a row), so the PNG is refused
+// before stb allocates those rows.
+constexpr std::uint64_t kMaxDeflateRatio = 1100;
 
 struct PngFree {
   void operator()(unsigned char* data) const { detail::pngFree(data); }
@@ -83,8 +100,15 @@ Expected<Image> decodePng(std::span<const std::uint8_t> bytes, std::string_view 
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     return Error{std::string(fileName), "", "PNG file too large"};
   }
-  const std::vector<std::uint8_t> filtered = withoutEmptyIdat(bytes);
-  if (!filtered.empty()) bytes = filtered;
+  const PngChunks chunks = walkChunks(bytes);
+  const std::uint64_t minRowBytes =
+      std::uint64_t(size->height) * (1 + (std::uint64_t(size->width) + 7) / 8);  // 1 bit a pixel
+  if (chunks.idatBytes * kMaxDeflateRatio + 1024 < minRowBytes) {
+    return Error{std::string(fileName), "",
+                 "corrupt PNG: " + std::to_string(chunks.idatBytes) + " bytes of image data cannot hold " +
+                     std::to_string(size->width) + "x" + std::to_string(size->height) + " pixels"};
+  }
+  if (!chunks.copy.empty()) bytes = chunks.copy;
   int width = 0;
   int height = 0;
   const char* reason = nullptr;

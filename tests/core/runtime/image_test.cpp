@@ -84,7 +84,7 @@ TEST(Png, HostileFilesAreRefusedWithoutTheMemoryTheyClaim) {
   const std::pair<const char*, const char*> cases[] = {
       {"bomb_16x16_inflates_64mib.png", "inflates to more than"},
       {"claims_20000x20000.png", "20000x20000"},
-      {"claims_8192x4096_tiny.png", "corrupt PNG"},
+      {"claims_8192x4096_tiny.png", "cannot hold 8192x4096 pixels"},
       {"truncated_idat_16bit_interlaced.png", "corrupt PNG"},
   };
   for (const auto& [name, reason] : cases) {
@@ -117,6 +117,12 @@ TEST(Png, EmptyIdatChunksAreSkipped) {
   auto decoded = decodePng(patched, "empty-idat.png");
   ASSERT_TRUE(decoded.ok()) << decoded.error().message();
   EXPECT_EQ(*decoded, image);
+  // Found by fuzzing the sheet importer: an empty IDAT whose CRC is cut off at the end of the file.
+  std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(idat));
+  cut.insert(cut.end(), empty, empty + 11);
+  auto refused = decodePng(cut, "cut.png");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().what.find("corrupt PNG"), std::string::npos) << refused.error().message();
 }
 
 TEST(Png, CorruptDataIsAnErrorNotACrash) {
