@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "standee/authoring/document_commands.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/project_json.h"
@@ -296,6 +298,38 @@ TEST(EditDocument, BadRecoveryFilesAreNamed) {
   test::writeText(dir / "c.recovery.json",
                   R"({"format":{"name":"standee-recovery","version":1},"project":"{}","masks":[]})");
   EXPECT_FALSE(EditDocument::loadRecovery(dir / "c.recovery.json").ok());
+}
+
+// Found by fuzzing: a project file name the file system refuses (a component over 255 bytes)
+// made std::filesystem::exists throw out of the loader.
+TEST(EditDocument, RecoveryNamingAnImpossibleProjectFileDoesNotThrow) {
+  const std::string longName(300, 'a');
+  const std::string text = R"({"format":{"name":"standee-recovery","version":1},"projectFile":")" + longName +
+                           R"(.json","project":)" + nlohmann::json(test::readText(test::mannequinProject())).dump() +
+                           R"(,"masks":[]})";
+  Expected<EditDocument> loaded = Error{"", "", "not run"};
+  EXPECT_NO_THROW(loaded = EditDocument::parseRecovery(text, "r.recovery.json"));
+  // The project itself is fine: it is restored, its drawings reported missing.
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  EXPECT_FALSE(loaded->problems().empty());
+}
+
+// Found by fuzzing: fields of another type threw out of the loader (nlohmann's value()), and a
+// version too large for an int was converted with undefined behaviour.
+TEST(EditDocument, RecoveryFieldsOfAnotherTypeAreRefusedNotThrown) {
+  const std::string project = R"("project":"{}","masks":[])";
+  for (const std::string& text : std::vector<std::string>{
+           R"({"format":2})", R"({"format":{"name":7}})", R"({"format":{"name":"standee-recovery","version":"1"}})",
+           R"({"format":{"name":"standee-recovery","version":1.5e32},)" + project + "}",
+           R"({"format":{"name":"standee-recovery","version":122222222222222222222222222222222},)" + project + "}",
+           R"({"format":{"name":"standee-recovery","version":1},"projectFile":3,)" + project + "}",
+           R"({"format":{"name":"standee-recovery","version":1},"project":"{}","masks":[{"part":1,"slot":"x"}]})"}) {
+    SCOPED_TRACE(text);
+    Expected<EditDocument> loaded = Error{"", "", "not run"};
+    EXPECT_NO_THROW(loaded = EditDocument::parseRecovery(text, "r.recovery.json"));
+    ASSERT_FALSE(loaded.ok());
+    EXPECT_EQ(loaded.error().file, "r.recovery.json");
+  }
 }
 
 TEST(EditDocument, UntitledDocumentsNeedSaveAs) {

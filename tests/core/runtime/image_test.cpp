@@ -1,6 +1,9 @@
 #include "standee/runtime/image.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <cstring>
 
 #include "standee/runtime/limits.h"
 #include "test_support.h"
@@ -65,6 +68,61 @@ TEST(Png, RefusesDecodedSizeOverTheLimitEvenWhenSidesAreAllowed) {
   auto probed = probePng(bytes, "big.png");
   ASSERT_FALSE(probed.ok());
   EXPECT_NE(probed.error().what.find("MiB"), std::string::npos) << probed.error().message();
+}
+
+long peakRssKb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// Small files that claim far more memory than they carry (tests/data/png/make_hostile_pngs.py):
+// each is refused with an error naming it, and refusing it does not touch the memory it claims.
+// (ctest runs every test in its own process, so the peak RSS starts low.)
+TEST(Png, HostileFilesAreRefusedWithoutTheMemoryTheyClaim) {
+  const std::filesystem::path folder = test::sourceDir() / "tests" / "data" / "png";
+  const std::pair<const char*, const char*> cases[] = {
+      {"bomb_16x16_inflates_64mib.png", "inflates to more than"},
+      {"claims_20000x20000.png", "20000x20000"},
+      {"claims_8192x4096_tiny.png", "cannot hold 8192x4096 pixels"},
+      {"truncated_idat_16bit_interlaced.png", "corrupt PNG"},
+  };
+  for (const auto& [name, reason] : cases) {
+    SCOPED_TRACE(name);
+    const long before = peakRssKb();
+    auto decoded = loadPng(folder / name);
+    const long grownKb = peakRssKb() - before;
+    EXPECT_LT(grownKb, 32 * 1024) << "loading " << name << " grew the peak RSS by " << grownKb << " KB";
+    ASSERT_FALSE(decoded.ok());
+    EXPECT_NE(decoded.error().file.find(name), std::string::npos) << decoded.error().message();
+    EXPECT_NE(decoded.error().what.find(reason), std::string::npos) << decoded.error().message();
+  }
+}
+
+// Found by fuzzing: stb_image copied an empty first IDAT chunk with memcpy(nullptr, ..., 0). Empty
+// IDAT chunks carry nothing: the image decodes as if they were not there.
+TEST(Png, EmptyIdatChunksAreSkipped) {
+  const Image image = gradient(9, 5);
+  const auto bytes = encodePng(image);
+  // Insert an empty IDAT chunk (length 0, type, the CRC of the type) before the first IDAT.
+  const std::uint8_t empty[12] = {0, 0, 0, 0, 'I', 'D', 'A', 'T', 0x35, 0xaf, 0x06, 0x1e};
+  std::size_t idat = 8;
+  while (std::memcmp(bytes.data() + idat + 4, "IDAT", 4) != 0) {
+    idat += 12 + (std::size_t{bytes[idat]} << 24 | std::size_t{bytes[idat + 1]} << 16 |
+                  std::size_t{bytes[idat + 2]} << 8 | bytes[idat + 3]);
+  }
+  std::vector<std::uint8_t> patched(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(idat));
+  for (int copies = 0; copies < 2; ++copies) patched.insert(patched.end(), empty, empty + 12);
+  patched.insert(patched.end(), bytes.begin() + static_cast<std::ptrdiff_t>(idat), bytes.end());
+  auto decoded = decodePng(patched, "empty-idat.png");
+  ASSERT_TRUE(decoded.ok()) << decoded.error().message();
+  EXPECT_EQ(*decoded, image);
+  // Found by fuzzing the sheet importer: an empty IDAT whose CRC is cut off at the end of the file.
+  std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(idat));
+  cut.insert(cut.end(), empty, empty + 11);
+  auto refused = decodePng(cut, "cut.png");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().what.find("corrupt PNG"), std::string::npos) << refused.error().message();
 }
 
 TEST(Png, CorruptDataIsAnErrorNotACrash) {
