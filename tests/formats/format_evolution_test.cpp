@@ -54,13 +54,24 @@ std::string withU32At(std::string bytes, std::size_t at, std::uint32_t value) {
 // ---- project JSON ----------------------------------------------------------------------------
 
 TEST(FormatEvolution, EveryProjectVersionLoadsToItsGolden) {
-  ASSERT_EQ(kProjectFormatVersion, 1) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
-  // Version 1 is the current version: its canonical text is the sample itself.
-  const std::string v1 = sample("project/v1.json");
-  auto loaded = parseProject(v1, "v1.json");
-  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
-  EXPECT_TRUE(loaded->warnings.empty());
-  EXPECT_EQ(projectToJson(loaded->project), v1);
+  ASSERT_EQ(kProjectFormatVersion, 2) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
+  // Version 2 only adds clips and drawing frames; a project without them is still written as
+  // version 1, so the v1 sample is its own golden and v2 (animated) re-writes to itself.
+  for (const char* name : {"project/v1.json", "project/v2.json"}) {
+    SCOPED_TRACE(name);
+    const std::string text = sample(name);
+    auto loaded = parseProject(text, name);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+    EXPECT_TRUE(loaded->warnings.empty());
+    EXPECT_EQ(projectToJson(loaded->project), text);
+  }
+  auto v2 = parseProject(sample("project/v2.json"), "v2.json");
+  ASSERT_TRUE(v2.ok());
+  ASSERT_NE(v2->project.findClip("talk"), nullptr);
+  EXPECT_EQ(v2->project.parts[0].view(View::Front).drawingCount(), 2);
+  auto v1 = parseProject(sample("project/v1.json"), "v1.json");
+  ASSERT_TRUE(v1.ok());
+  EXPECT_FALSE(v1->project.animated());
 }
 
 TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {
@@ -119,7 +130,9 @@ TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
 // ---- character packages ----------------------------------------------------------------------
 
 TEST(FormatEvolution, EveryPackageVersionLoadsToTheSameCharacter) {
-  ASSERT_EQ(kPackageFormatVersion, 2u) << "a new package version: add package/vN.stdpkg";
+  ASSERT_EQ(kPackageFormatVersion, 3u) << "a new package version: add package/vN.stdpkg";
+  // Version 3 carries clips and frame parts and is written only for animated projects (see
+  // EveryAnimatedPackageVersionLoads); versions 1 and 2 of a plain character load alike.
   test::TempDir dir;
   test::writeText(dir / "v1.stdpkg", sample("package/v1.stdpkg"));
   test::writeText(dir / "v2.stdpkg", sample("package/v2.stdpkg"));
@@ -145,6 +158,26 @@ TEST(FormatEvolution, EveryPackageVersionLoadsToTheSameCharacter) {
       EXPECT_EQ(fa.parts[p].frame->vertices.size(), fb.parts[p].frame->vertices.size());
     }
   }
+}
+
+TEST(FormatEvolution, EveryAnimatedPackageVersionLoads) {
+  test::TempDir dir;
+  test::writeText(dir / "v3.stdpkg", sample("package/v3.stdpkg"));
+  auto v3 = loadCharacter(dir / "v3.stdpkg");
+  ASSERT_TRUE(v3.ok()) << v3.error().message();
+  const Clip* talk = v3->project.findClip("talk");
+  ASSERT_NE(talk, nullptr);
+  EXPECT_EQ(v3->project.parts[0].view(View::Front).drawingCount(), 2);
+  EXPECT_EQ(v3->expandedPartCount(), 2) << "the mouth and its frame part";
+  // It plays: the clip swaps to the open mouth at 0.25 s.
+  CharacterInstance instance(*v3);
+  RigOptions rig;
+  rig.clip = 0;
+  rig.clipTime = 0.3;
+  const CharacterFrame& frame = instance.evaluate({0.0, 0.0}, rig);
+  ASSERT_EQ(frame.parts.size(), 1u);
+  EXPECT_EQ(frame.parts[0].pose.drawing, 1);
+  EXPECT_EQ(frame.parts[0].drawingPart, v3->drawingLayout.partFor(0, 1));
 }
 
 TEST(FormatEvolution, ANewerPackageIsRefusedAndLeftUntouched) {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "standee/authoring/animation_authoring.h"
 #include "standee/authoring/edit_document.h"
 #include "standee/authoring/package_export.h"
 #include "standee/authoring/project_build.h"
@@ -126,6 +127,43 @@ int main(int argc, char** argv) {
   write(out / "recovery/v1.recovery.json", text);
   write(out / "recovery/v1.migrated.json", projectToJson(document->project()));
   write(out / "recovery/v1.mask.png", asString(encodePng(mask)));
+
+  // Project v2 and package v3 (issue 8): the same mouth with a second drawing in the front view
+  // (the mouth open: its lower half dropped by two pixels) and a clip "talk" that swaps to it and
+  // nods the mouth. Written only by animated projects; plain ones stay v1 / v2.
+  {
+    Project animated = project;
+    const PartView& mouthFront = animated.parts[0].view(View::Front);
+    auto closed = loadPng(work / mouthFront.drawing);
+    if (!closed) die(closed.error().message());
+    Image open(closed->width, closed->height + 2);
+    for (int y = 0; y < closed->height; ++y) {
+      const int to = y < closed->height / 2 ? y : y + 2;
+      std::copy_n(closed->pixel(0, y), static_cast<std::size_t>(closed->width) * 4, open.pixel(0, to));
+    }
+    const Vec2 place = mouthFront.placement;
+    if (Status s = authoring::setPartViewDrawings(animated, projectFile, "mouth", View::Front,
+                                                  {{*closed, place}, {open, place}});
+        !s)
+      die(s.error().message());
+    auto clip = authoring::addClip(animated, "talk", 0.5, ClipMode::Loop);
+    if (!clip) die(clip.error().message());
+    auto track = authoring::trackFor(animated, **clip, "mouth", View::Front, {place.x + closed->width / 2.0, place.y});
+    if (!track) die(track.error().message());
+    for (auto [time, value] : {std::pair{0.0, 0.0}, std::pair{0.25, 1.0}}) {
+      if (Status k = authoring::setKey(**clip, **track, Channel::Drawing, {time, value, KeyInterpolation::Step}); !k)
+        die(k.error().message());
+    }
+    if (Status k = authoring::setKey(**clip, **track, Channel::Rotation, {0.25, 4.0, KeyInterpolation::Smooth}); !k)
+      die(k.error().message());
+    write(projectFile, projectToJson(animated));
+    write(out / "project/v2.json", projectToJson(animated));
+    const auto animatedBuild = authoring::buildProject(animated, projectFile, {});
+    if (!animatedBuild.errors.empty()) die(animatedBuild.errors.front().message());
+    auto animatedPackage = authoring::exportPackage(projectFile);
+    if (!animatedPackage) die(animatedPackage.error().message());
+    write(out / "package/v3.stdpkg", *animatedPackage);
+  }
   fs::remove_all(work);
   return 0;
 }
