@@ -801,7 +801,9 @@ void Editor::frame() {
   ImGui::Render();
   const auto size = impl.window->framebufferSize();
   render::RenderTarget::bindDefault(size[0], size[1]);
-  glClearColor(0.11f, 0.11f, 0.12f, 1.0f);
+  // The panels draw no background (layout.h): the clear is their background.
+  const ImVec4 background = ImGui::GetStyleColorVec4(ImGuiCol_WindowBg);
+  glClearColor(background.x, background.y, background.z, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   impl.autosave(now);

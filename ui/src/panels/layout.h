@@ -51,8 +51,12 @@ inline void placeInSlot(Slot slot) {
   ImGui::SetNextWindowSize(extent);
 }
 
+/// The panels tile the screen, so their backgrounds are not drawn: the frame is cleared to the
+/// window colour instead (on Mesa's software renderer every blended, textured background pixel
+/// costs shader time; a clear is a memset). Popups and tooltips keep theirs.
 inline constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                                ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+                                                ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                                ImGuiWindowFlags_NoBackground;
 
 inline ImTextureID textureId(unsigned id) { return reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(id)); }
 
