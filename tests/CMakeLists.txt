@@ -101,9 +101,10 @@ if(STANDEE_BUILD_GUI)
   add_dependencies(gui_test standee standee-viewer standee-cli)
   # standee-viewer on scene files: goldens (tests/data/golden/viewer_*.png), stereo, paths, bad packages.
   standee_add_test(viewer_scene_test LABEL gui SOURCES gui/viewer_scene_test.cpp LIBS standee_runtime
-                   PROPERTIES FIXTURES_REQUIRED mannequin_package)
+                   PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package")
   target_compile_definitions(viewer_scene_test PRIVATE
-    STANDEE_VIEWER_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg")
+    STANDEE_VIEWER_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg"
+    STANDEE_VIEWER_ANIMATED_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
   add_dependencies(viewer_scene_test standee-viewer standee-cli)
   # The viewer's files and eyes, headless (no GL calls).
   standee_add_test(viewer_files_test LABEL core SOURCES ui/render/viewer_files_test.cpp LIBS standee_render)

@@ -233,6 +233,35 @@ TEST(ViewerScene, APathReplaysTheSameFramesEveryTime) {
   EXPECT_NE(bad.output.find("bad.json: /keys/1/time: times must increase"), std::string::npos) << bad.output;
 }
 
+TEST(ViewerScene, EachCharacterPlaysItsSceneClipTheSameWayEveryRun) {
+  // The animated mannequin walking, seen from a fixed camera: frames at different times differ
+  // (the legs swing), the same frame twice gives the same bytes, and without a clip it stands.
+  test::TempDir dir;
+  const std::string animated = STANDEE_VIEWER_ANIMATED_PACKAGE;
+  auto scene = [&](const std::string& clip) {
+    const auto file = dir / ("scene-" + (clip.empty() ? std::string("rest") : clip) + ".json");
+    const std::string clipField = clip.empty() ? std::string() : ", \"clip\": \"" + clip + "\"";
+    test::writeText(file, sceneText("", "{\"package\": \"" + animated + "\", \"position\": [0, 0], \"facing\": 0" +
+                                            clipField + "}"));
+    return test::quoted(file) + " --size 320x240 --mode orbit --orbit 0 --azimuth 90 --distance 4";
+  };
+  const ViewerRun early = viewer(scene("walk") + " --frames 10", dir, "walk10.png");
+  const ViewerRun later = viewer(scene("walk") + " --frames 25", dir, "walk25.png");
+  const ViewerRun again = viewer(scene("walk") + " --frames 25", dir, "walk25b.png");
+  ASSERT_EQ(early.exitCode, 0) << early.output;
+  EXPECT_NE(test::readText(dir / "walk10.png"), test::readText(dir / "walk25.png")) << "the walk moves the legs";
+  EXPECT_EQ(test::readText(dir / "walk25.png"), test::readText(dir / "walk25b.png")) << "playback is deterministic";
+  const ViewerRun rest10 = viewer(scene("") + " --frames 10", dir, "rest10.png");
+  const ViewerRun rest25 = viewer(scene("") + " --frames 25", dir, "rest25.png");
+  ASSERT_EQ(rest10.exitCode, 0) << rest10.output;
+  EXPECT_EQ(test::readText(dir / "rest10.png"), test::readText(dir / "rest25.png")) << "no clip: it stands still";
+  // A clip the package lacks is named, and the character stands at rest.
+  const ViewerRun missing = viewer(scene("dance") + " --frames 10", dir, "dance.png");
+  ASSERT_EQ(missing.exitCode, 0) << missing.output;
+  EXPECT_NE(missing.output.find("has no clip 'dance'"), std::string::npos) << missing.output;
+  EXPECT_EQ(test::readText(dir / "dance.png"), test::readText(dir / "rest10.png"));
+}
+
 TEST(ViewerScene, AMissingOrCorruptPackageIsNamedAndTheRestOfTheSceneLoads) {
   test::TempDir dir;
   test::writeText(dir / "corrupt.stdpkg", "STDPKG\0\1 not really a package");
