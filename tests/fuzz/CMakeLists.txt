@@ -50,7 +50,7 @@ endfunction()
 # The authoring loaders, without the meshing and building code (and CGAL) the fuzz build needs
 # none of. Sources that do not exist (yet, or any more) are skipped.
 set(STANDEE_FUZZ_AUTHORING_SOURCES)
-foreach(name atomic_file document_commands edit_document history import_art import_folder import_ora layers
+foreach(name animation_authoring atomic_file document_commands edit_document history import_art import_folder import_ora layers
              project_files reimport zip_archive)
   set(source ${PROJECT_SOURCE_DIR}/core/authoring/src/${name}.cpp)
   if(EXISTS ${source})
