@@ -86,20 +86,6 @@ Image refitMask(const Image& drawing0, Vec2 placement0, const Image& mask0, cons
   return out;
 }
 
-std::pair<double, double> channelLimits(Channel channel) {
-  switch (channel) {
-    case Channel::ScaleX:
-    case Channel::ScaleY:
-      return {-1e3, 1e3};
-    case Channel::Opacity:
-      return {0, 1};
-    case Channel::Drawing:
-      return {0, limits::kMaxDrawingsPerPartView - 1};
-    default:
-      return {-1e6, 1e6};
-  }
-}
-
 bool validName(std::string_view name) {
   if (name.empty() || name == "." || name == "..") return false;
   return std::all_of(name.begin(), name.end(),
@@ -250,7 +236,7 @@ Status setKey(const Clip& clip, ViewTrack& track, Channel channel, Key key) {
                      std::to_string(clip.duration) + " s)"};
   }
   key.time = std::min(key.time, clip.duration);
-  const auto [lo, hi] = channelLimits(channel);
+  const auto [lo, hi] = channelValueRange(channel);
   if (!std::isfinite(key.value) || key.value < lo || key.value > hi) {
     return Error{
         "", where,

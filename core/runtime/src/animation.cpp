@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "standee/runtime/limits.h"
+
 namespace standee {
 
 namespace {
@@ -34,6 +36,20 @@ std::optional<KeyInterpolation> keyInterpolationFromName(std::string_view name) 
 }
 std::string_view channelName(Channel channel) { return kChannelNames[static_cast<std::size_t>(channel)]; }
 std::optional<Channel> channelFromName(std::string_view name) { return fromName<Channel>(kChannelNames, name); }
+
+std::pair<double, double> channelValueRange(Channel channel) {
+  switch (channel) {
+    case Channel::ScaleX:
+    case Channel::ScaleY:
+      return {-1e3, 1e3};
+    case Channel::Opacity:
+      return {0, 1};
+    case Channel::Drawing:
+      return {0, limits::kMaxDrawingsPerPartView - 1};
+    default:
+      return {-1e6, 1e6};
+  }
+}
 
 double channelRestValue(Channel channel) {
   switch (channel) {

@@ -426,21 +426,6 @@ void readPart(Reader& reader, const Json& object, const std::string& path, Part&
 
 // [SECTION] Clips ---------------------------------------------------------------------------------
 
-// Value range of each channel's keys.
-std::pair<double, double> channelRange(Channel channel) {
-  switch (channel) {
-    case Channel::ScaleX:
-    case Channel::ScaleY:
-      return {-1e3, 1e3};
-    case Channel::Opacity:
-      return {0, 1};
-    case Channel::Drawing:
-      return {0, limits::kMaxDrawingsPerPartView - 1};
-    default:
-      return {-1e6, 1e6};
-  }
-}
-
 void readKeys(Reader& reader, const Json& keys, const std::string& path, Channel channel, double duration,
               std::vector<Key>& out) {
   if (!keys.is_array()) {
@@ -453,7 +438,7 @@ void readKeys(Reader& reader, const Json& keys, const std::string& path, Channel
     reader.error(path, "more than " + std::to_string(limits::kMaxKeysPerChannel) + " keys");
     return;
   }
-  const auto [lo, hi] = channelRange(channel);
+  const auto [lo, hi] = channelValueRange(channel);
   out.reserve(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const Json& k = keys[i];

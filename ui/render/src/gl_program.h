@@ -1,4 +1,4 @@
-// Compiling and linking a GLSL program, for the viewer's renderers (environment, overlay).
+// Compiling and linking a GLSL program, for every renderer here (scene, environment, overlay).
 #pragma once
 
 #include <string>

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "gl_program.h"
 #include "standee/render/gl.h"
 
 namespace standee::render {
@@ -23,46 +24,6 @@ extern const char* const morph_frag;
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-
-Expected<unsigned> compile(GLenum type, const char* source, const char* name) {
-  const GLuint shader = glCreateShader(type);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-    glDeleteShader(shader);
-    return Error{name, "shader", std::string("does not compile: ") + log};
-  }
-  return shader;
-}
-
-Expected<unsigned> link(const char* vertex, const char* fragment, const char* name) {
-  auto vs = compile(GL_VERTEX_SHADER, vertex, name);
-  if (!vs) return vs.error();
-  auto fs = compile(GL_FRAGMENT_SHADER, fragment, name);
-  if (!fs) {
-    glDeleteShader(*vs);
-    return fs.error();
-  }
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, *vs);
-  glAttachShader(program, *fs);
-  glLinkProgram(program);
-  glDeleteShader(*vs);
-  glDeleteShader(*fs);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    glDeleteProgram(program);
-    return Error{name, "shader", std::string("does not link: ") + log};
-  }
-  return program;
-}
 
 }  // namespace
 
@@ -157,13 +118,13 @@ glm::mat4 OrbitCamera::projection(float aspect) const {
 // ---- SceneRenderer -------------------------------------------------------------------------
 Expected<std::unique_ptr<SceneRenderer>> SceneRenderer::create() {
   std::unique_ptr<SceneRenderer> renderer(new SceneRenderer());
-  auto card = link(shaders::card_vert, shaders::card_frag, "card shader");
+  auto card = gl_program::link(shaders::card_vert, shaders::card_frag, "card shader");
   if (!card) return card.error();
   renderer->cardProgram_ = *card;
-  auto ground = link(shaders::ground_vert, shaders::ground_frag, "ground shader");
+  auto ground = gl_program::link(shaders::ground_vert, shaders::ground_frag, "ground shader");
   if (!ground) return ground.error();
   renderer->groundProgram_ = *ground;
-  auto morph = link(shaders::morph_vert, shaders::morph_frag, "morph shader");
+  auto morph = gl_program::link(shaders::morph_vert, shaders::morph_frag, "morph shader");
   if (!morph) return morph.error();
   renderer->morphProgram_ = *morph;
   glGenVertexArrays(1, &renderer->morphVao_);

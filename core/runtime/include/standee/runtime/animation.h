@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "standee/runtime/views.h"
@@ -43,6 +44,8 @@ std::string_view channelName(Channel channel);
 std::optional<Channel> channelFromName(std::string_view name);
 /// The value of a channel with no keys (the rest pose).
 double channelRestValue(Channel channel);
+/// The values a channel's keys may take (loading refuses others, authoring too).
+std::pair<double, double> channelValueRange(Channel channel);
 
 struct Key {
   double time = 0;  ///< Clip seconds, in [0, duration]; strictly increasing within a channel.
