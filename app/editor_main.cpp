@@ -17,6 +17,7 @@ namespace {
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
+               "               [--clip NAME] [--time SECONDS]\n"
                "               [--frames N] [--screenshot OUT.png] [--wait-build] [--bench-frames N]\n"
                "               [--autosave-seconds S] [--import ART]\n\n"
                "Opens the Standee editor. The project is built in the background (transitions for the\n"
@@ -27,7 +28,8 @@ void usage(std::FILE* to) {
                "frame time and the time from launch to the first frame. --autosave-seconds sets how often\n"
                "unsaved work goes to the recovery file (default 60). --import ART opens the import dialog\n"
                "on ART (a layer folder, sprite sheet, atlas .json or OpenRaster .ora), as dropping it on the\n"
-               "window does.\n");
+               "window does. --clip NAME chooses a clip in the timeline (its keys are edited there), at\n"
+               "--time SECONDS.\n");
 }
 
 }  // namespace
@@ -73,6 +75,10 @@ int main(int argc, char** argv) {
       }
     } else if (arg == "--import") {
       options.importArt = std::filesystem::path(value());
+    } else if (arg == "--clip") {
+      options.clip = value();
+    } else if (arg == "--time") {
+      options.clipTime = std::atof(value());
     } else if (arg == "--select") {
       const std::string selection = value();
       const auto slash = selection.find('/');

@@ -48,6 +48,7 @@ add_library(standee_ui STATIC
   src/panels/inspector_panel.cpp
   src/panels/orbit_bar.cpp
   src/panels/preview_panel.cpp
-  src/panels/problems_panel.cpp)
+  src/panels/problems_panel.cpp
+  src/panels/timeline.cpp)
 target_include_directories(standee_ui PUBLIC include PRIVATE src)
 target_link_libraries(standee_ui PUBLIC standee_authoring standee_render standee_imgui_backends PRIVATE standee_options)

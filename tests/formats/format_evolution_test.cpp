@@ -191,9 +191,10 @@ TEST(FormatEvolution, ANewerPackageIsRefusedAndLeftUntouched) {
 
 // A copy of the recovery sample pointing at a copy of the sample project (project/v1.json, with
 // the mannequin's drawings).
-fs::path recoverySetup(const test::TempDir& dir, const std::string& text) {
+fs::path recoverySetup(const test::TempDir& dir, const std::string& text,
+                       const std::string& project = "project/v1.json") {
   fs::copy(test::mannequinProject().parent_path() / "drawings", dir / "drawings", fs::copy_options::recursive);
-  test::writeText(dir / "sample.json", sample("project/v1.json"));
+  test::writeText(dir / "sample.json", sample(project));
   auto json = nlohmann::ordered_json::parse(text);
   json["projectFile"] = (dir / "sample.json").string();
   const fs::path file = dir / "sample.json.recovery.json";
@@ -202,7 +203,7 @@ fs::path recoverySetup(const test::TempDir& dir, const std::string& text) {
 }
 
 TEST(FormatEvolution, EveryRecoveryVersionRestoresItsGolden) {
-  ASSERT_EQ(authoring::kRecoveryFormatVersion, 1) << "a new recovery version: add recovery/vN.recovery.json";
+  ASSERT_EQ(authoring::kRecoveryFormatVersion, 2) << "a new recovery version: add recovery/vN.recovery.json";
   test::TempDir dir;
   const fs::path file = recoverySetup(dir, sample("recovery/v1.recovery.json"));
   auto restored = authoring::EditDocument::loadRecovery(file);
@@ -216,6 +217,32 @@ TEST(FormatEvolution, EveryRecoveryVersionRestoresItsGolden) {
   ASSERT_TRUE(restoredMask.has_value());
   EXPECT_EQ(*restoredMask, *mask);
   EXPECT_TRUE(restored->images(0, View::Front).drawing.has_value()) << "the drawings come from the project file";
+}
+
+TEST(FormatEvolution, RecoveryV2RestoresAMaskPaintedOnAFrame) {
+  test::TempDir dir;
+  const fs::path file = recoverySetup(dir, sample("recovery/v2.recovery.json"), "project/v2.json");
+  auto project = parseProject(sample("project/v2.json"), "v2.json");
+  ASSERT_TRUE(project.ok());
+  const PartView& mouth = project->project.parts[0].view(View::Front);
+  ASSERT_EQ(mouth.drawingCount(), 2);
+  fs::create_directories((dir / mouth.drawingFile(1)).parent_path());
+  test::writeText(dir / mouth.drawingFile(1), sample("recovery/v2.frame.png"));
+  auto restored = authoring::EditDocument::loadRecovery(file);
+  ASSERT_TRUE(restored.ok()) << restored.error().message();
+  EXPECT_TRUE(restored->dirty());
+  EXPECT_EQ(projectToJson(restored->project()), sample("recovery/v2.migrated.json"));
+  EXPECT_FALSE(restored->project().parts[0].view(View::Front).jointMasksOf(1)[0].empty());
+  const std::string maskPng = sample("recovery/v2.mask.png");
+  auto mask = decodePng({reinterpret_cast<const std::uint8_t*>(maskPng.data()), maskPng.size()}, "v2.mask.png");
+  ASSERT_TRUE(mask.ok());
+  const auto& onFrame = restored->images(0, View::Front, 1).jointMasks[0];
+  ASSERT_TRUE(onFrame.has_value()) << "the mask belongs to drawing 1";
+  EXPECT_EQ(*onFrame, *mask);
+  EXPECT_FALSE(restored->images(0, View::Front, 0).jointMasks[0].has_value() &&
+               *restored->images(0, View::Front, 0).jointMasks[0] == *mask)
+      << "drawing 0 keeps its own mask";
+  EXPECT_TRUE(restored->maskUnsaved(0, View::Front, 0, 1));
 }
 
 TEST(FormatEvolution, ANewerRecoveryFileIsRefusedAndLeftUntouched) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "standee/authoring/animation_authoring.h"
+#include "standee/authoring/document_commands.h"
 #include "standee/authoring/edit_document.h"
 #include "standee/authoring/package_export.h"
 #include "standee/authoring/project_build.h"
@@ -163,6 +164,26 @@ int main(int argc, char** argv) {
     auto animatedPackage = authoring::exportPackage(projectFile);
     if (!animatedPackage) die(animatedPackage.error().message());
     write(out / "package/v3.stdpkg", *animatedPackage);
+
+    // Recovery file v2: the animated project with a joint mask painted on its second drawing
+    // (the open mouth), which a v1 file cannot name. The frame's drawing is a sample of its own.
+    auto animatedDocument = authoring::EditDocument::load(projectFile);
+    if (!animatedDocument) die(animatedDocument.error().message());
+    authoring::MaskStroke stroke(*animatedDocument, 0, View::Front, 0, 1);
+    if (!stroke.dab(open.width / 2.0, open.height / 2.0, open.width / 3.0, 1.0, false))
+      die("the frame mask stroke missed the open mouth");
+    const Image frameMask = stroke.mask();
+    if (!stroke.commit(*animatedDocument, "paint joint")) die("the frame mask stroke changed nothing");
+    const fs::path frameRecovery = work / "sample.json.recovery.json";
+    if (Status s = animatedDocument->writeRecovery(frameRecovery); !s) die(s.error().message());
+    std::string frameText = asString(*readFileBytes(frameRecovery, 1u << 30));
+    const auto named = frameText.find(absolute);
+    if (named == std::string::npos) die("the recovery file does not name its project");
+    frameText.replace(named, absolute.size(), "\"sample.json\"");
+    write(out / "recovery/v2.recovery.json", frameText);
+    write(out / "recovery/v2.migrated.json", projectToJson(animatedDocument->project()));
+    write(out / "recovery/v2.mask.png", asString(encodePng(frameMask)));
+    write(out / "recovery/v2.frame.png", asString(encodePng(open)));
   }
   fs::remove_all(work);
   return 0;

@@ -85,6 +85,8 @@ Project withRigParameters(Project structure, const Project& parameters) {
   structure.settings = parameters.settings;
   structure.depthUnitPx = parameters.depthUnitPx;
   structure.lambdaZeroPart = parameters.lambdaZeroPart;
+  // Clips are evaluated per frame from their keys (nothing of them is built).
+  structure.clips = parameters.clips;
   for (std::size_t p = 0; p < structure.parts.size() && p < parameters.parts.size(); ++p) {
     structure.parts[p].overrides = parameters.parts[p].overrides;
     for (std::size_t v = 0; v < structure.parts[p].views.size(); ++v) {
@@ -117,7 +119,13 @@ bool BuildJob::syncRigParameters(const Project& project) {
   if (!character_) return false;
   if (character_->project.parts.size() != project.parts.size()) return false;
   if (withRigParameters(project, character_->project) != character_->project) return false;
+  const bool clipsChanged = character_->project.clips != project.clips;
   character_->project = withRigParameters(character_->project, project);
+  if (clipsChanged) {
+    if (instance_) instance_->resolveClips();
+    for (auto& comparison : comparisons_)
+      if (comparison) comparison->resolveClips();
+  }
   return true;
 }
 

@@ -39,7 +39,8 @@ class BuildJob {
   void wait();
 
   /// Copies what the rig reads every frame and needs no rebuild (ζ, ξ, δ, D, λ, draw order,
-  /// overrides) from `project` into the built character, so the preview follows edits at once.
+  /// overrides, the clips) from `project` into the built character, so the preview follows edits
+  /// at once.
   /// Returns false when anything else differs (drawings, masks, pins, absence): then the
   /// built character is stale until the next build.
   bool syncRigParameters(const Project& project);

@@ -326,21 +326,26 @@ struct Editor::Impl {
       for (View view : kAllViews) {
         PartView& pv = staged.parts[p].view(view);
         if (pv.absent) continue;
-        pv.drawing = "../" + pv.drawing;
-        for (int s = 0; s < 2; ++s) {
-          std::string& mask = pv.jointMasks[static_cast<std::size_t>(s)];
-          if (mask.empty()) continue;
-          const auto& image = document->images(p, view).jointMasks[static_cast<std::size_t>(s)];
-          if (document->maskUnsaved(p, view, s) && image) {
-            const std::string staged_mask = "masks/" + mask;
-            std::filesystem::create_directories((staging / staged_mask).parent_path(), ec);
-            if (Status w = authoring::writeFileAtomic(staging / staged_mask, encodePng(*image)); !w) {
-              otherProblems.push_back({"build", "cannot stage an edited mask: " + w.error().message(), -1, {}});
-              return;
+        for (int k = 0; k < pv.drawingCount(); ++k) {
+          if (k == 0)
+            pv.drawing = "../" + pv.drawing;
+          else
+            pv.frames[static_cast<std::size_t>(k - 1)].drawing = "../" + pv.drawingFile(k);
+          for (int s = 0; s < 2; ++s) {
+            std::string& mask = pv.jointMasksOf(k)[static_cast<std::size_t>(s)];
+            if (mask.empty()) continue;
+            const auto& image = document->images(p, view, k).jointMasks[static_cast<std::size_t>(s)];
+            if (document->maskUnsaved(p, view, s, k) && image) {
+              const std::string staged_mask = "masks/" + mask;
+              std::filesystem::create_directories((staging / staged_mask).parent_path(), ec);
+              if (Status w = authoring::writeFileAtomic(staging / staged_mask, encodePng(*image)); !w) {
+                otherProblems.push_back({"build", "cannot stage an edited mask: " + w.error().message(), -1, {}});
+                return;
+              }
+              mask = staged_mask;
+            } else {
+              mask = "../" + mask;
             }
-            mask = staged_mask;
-          } else {
-            mask = "../" + mask;
           }
         }
       }
@@ -707,6 +712,13 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
         if (impl.document->project().parts[i].name == options.selectPart) impl.state.selectedPart = static_cast<int>(i);
       }
       if (options.selectView) impl.state.selectedView = *options.selectView;
+      const auto& clips = impl.document->project().clips;
+      for (std::size_t i = 0; i < clips.size(); ++i) {
+        if (clips[i].name == options.clip) impl.state.clip = static_cast<int>(i);
+      }
+      if (!options.clip.empty() && impl.state.clip < 0)
+        impl.showMessage("No such clip", "The project has no clip named '" + options.clip + "'.");
+      impl.state.clipTime = options.clipTime;
       if (options.waitForBuild) impl.build.wait();
     }
   }

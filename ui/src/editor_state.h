@@ -41,11 +41,18 @@ struct EditorState {
   MorphMethod previewMethod = MorphMethod::Bdh;
   bool previewMargins = true;
   bool previewHeat = false;
-  // Timeline: the clip playing in the preview (index into the built project's clips; -1: rest
-  // pose) and its playback time.
+  // Timeline: the clip shown (index into the project's clips, which the built character's follow;
+  // -1: rest pose), its playback time, and the selected key (of the selected part's track in the
+  // selected view).
   int clip = -1;
   double clipTime = 0;
   bool playClip = false;
+  std::optional<Channel> keyChannel;
+  double keyTime = 0;
+  // The drawing of the selected part the canvas shows (0: the view's own; k >= 1: frame k); the
+  // timeline sets it to the clip's drawing at the clip time.
+  int selectedDrawing = 0;
+  bool showFrameOnion = false;  // the previous and next drawings, tinted, behind the one shown
 };
 
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their
@@ -59,6 +66,18 @@ struct DocumentTextures {
   const authoring::EditDocument* uploadedFor = nullptr;
   std::size_t documentSlots = 0;              // parts * 8 of the document; frame drawings follow
   const CharacterAsset* framesFor = nullptr;  // the build whose frame drawings are uploaded
+  /// The document's frames (drawing k >= 1) for the canvas, with their masks: part * 8 + view, then
+  /// k - 1. (The preview draws frames from the build, above: the build's expanded parts.)
+  struct Frame {
+    render::Texture drawing;
+    std::array<render::Texture, 2> masks;
+    std::uint64_t drawingRevision = ~std::uint64_t{0};
+    std::array<std::uint64_t, 2> maskRevisions{~std::uint64_t{0}, ~std::uint64_t{0}};
+  };
+  std::vector<std::vector<Frame>> frames;
+  /// The texture of drawing `k` of a part in a view, and of its mask in `slot` (0 when none).
+  [[nodiscard]] unsigned drawingTexture(std::size_t part, View view, int k) const;
+  [[nodiscard]] unsigned maskTexture(std::size_t part, View view, int k, int slot) const;
 
   /// Uploads what is new or changed since the last call (everything for another document).
   /// Returns whether an image (a mask, or a drawing replaced by a re-import) changed.
@@ -100,6 +119,12 @@ void drawCoveragePanel(PanelContext& context);
 void drawCanvasPanel(PanelContext& context);
 void drawPreviewPanel(PanelContext& context);
 void drawOrbitBar(PanelContext& context);
+/// The clip timeline (in the orbit bar's window, below it): clips, play, scrub and the keys of the
+/// selected part's track; returns the height it used.
+float drawTimeline(PanelContext& context, float x, float y, float width);
+/// The inspector's clip section: the clip's settings, the track of the selected part in the
+/// selected view, and its channel values at the clip time with their keys.
+void drawClipInspector(PanelContext& context);
 void drawInspectorPanel(PanelContext& context);
 void drawProblemsPanel(PanelContext& context);
 

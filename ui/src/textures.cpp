@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "editor_state.h"
 
 namespace standee::ui {
@@ -45,7 +47,45 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
       }
     }
   }
+  // The document's frames (the canvas shows and paints them).
+  frames.resize(count);
+  for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
+    for (View view : kAllViews) {
+      const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+      const int drawingsHeld = std::max(1, document.project().parts[part].view(view).drawingCount());
+      frames[i].resize(static_cast<std::size_t>(drawingsHeld - 1));
+      for (int k = 1; k < drawingsHeld; ++k) {
+        Frame& frame = frames[i][static_cast<std::size_t>(k - 1)];
+        const auto& images = document.images(part, view, k);
+        if (frame.drawingRevision != images.drawingRevision) {
+          frame.drawingRevision = images.drawingRevision;
+          frame.drawing = images.drawing ? render::Texture(*images.drawing) : render::Texture();
+        }
+        for (std::size_t slot = 0; slot < 2; ++slot) {
+          if (frame.maskRevisions[slot] == images.maskRevision[slot]) continue;
+          frame.maskRevisions[slot] = images.maskRevision[slot];
+          masksChanged = masksChanged || !fresh;
+          frame.masks[slot] = images.jointMasks[slot] ? render::Texture(*images.jointMasks[slot]) : render::Texture();
+        }
+      }
+    }
+  }
   return masksChanged;
+}
+
+unsigned DocumentTextures::drawingTexture(std::size_t part, View view, int k) const {
+  const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+  if (k == 0) return i < documentSlots && i < drawings.size() ? drawings[i].id() : 0;
+  if (i >= frames.size() || k < 1 || static_cast<std::size_t>(k) > frames[i].size()) return 0;
+  return frames[i][static_cast<std::size_t>(k - 1)].drawing.id();
+}
+
+unsigned DocumentTextures::maskTexture(std::size_t part, View view, int k, int slot) const {
+  const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+  const auto s = static_cast<std::size_t>(slot);
+  if (k == 0) return i < masks.size() ? masks[i][s].id() : 0;
+  if (i >= frames.size() || k < 1 || static_cast<std::size_t>(k) > frames[i].size()) return 0;
+  return frames[i][static_cast<std::size_t>(k - 1)].masks[s].id();
 }
 
 void DocumentTextures::syncFrames(const CharacterAsset* built) {

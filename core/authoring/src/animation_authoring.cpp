@@ -48,8 +48,9 @@ bool maskSet(const Image& mask, int x, int y) {
   return x >= 0 && y >= 0 && x < mask.width && y < mask.height && mask.alpha(x, y) >= kMaskAlphaThreshold;
 }
 
-// The mask of drawing 0 carried over to `frame` through the canvas (see propagateFrameMasks).
-Image refitMask(const Image& drawing0, Vec2 placement0, const Image& mask0, const Image& frame, Vec2 placement) {
+}  // namespace
+
+Image refitFrameMask(const Image& drawing0, Vec2 placement0, const Image& mask0, const Image& frame, Vec2 placement) {
   Image out(frame.width, frame.height);
   const int dx = static_cast<int>(std::lround(placement.x - placement0.x));
   const int dy = static_cast<int>(std::lround(placement.y - placement0.y));
@@ -85,6 +86,8 @@ Image refitMask(const Image& drawing0, Vec2 placement0, const Image& mask0, cons
   }
   return out;
 }
+
+namespace {
 
 bool validName(std::string_view name) {
   if (name.empty() || name == "." || name == "..") return false;
@@ -170,7 +173,7 @@ Expected<int> propagateFrameMasks(Project& project, const std::filesystem::path&
       if (!frame.jointMasks[s].empty() && !frame.jointMaskProposed[s]) continue;  // the artist's
       auto image = loadPng(folder / frame.drawing);
       if (!image) return image.error();
-      const Image mask = refitMask(*drawing0, pv.placement, *mask0, *image, frame.placement);
+      const Image mask = refitFrameMask(*drawing0, pv.placement, *mask0, *image, frame.placement);
       auto written = writeContentNamed(
           projectFile,
           "frames/" + part->name + "/" + std::string(viewName(view)) + "/joint-" + std::string(viewName(toward)), mask);
@@ -264,6 +267,28 @@ bool removeKey(ViewTrack& track, Channel channel, double time) {
   if (it == keys.end()) return false;
   keys.erase(it);
   return true;
+}
+
+const Key* findKey(const ViewTrack& track, Channel channel, double time) {
+  for (const Key& k : track.keys(channel)) {
+    if (std::abs(k.time - time) <= kTimeEpsilon) return &k;
+  }
+  return nullptr;
+}
+
+Status moveKey(const Clip& clip, ViewTrack& track, Channel channel, double from, double to) {
+  const Key* key = findKey(track, channel, from);
+  const std::string where = "clip '" + clip.name + "' channel " + std::string(channelName(channel));
+  if (!key) return Error{"", where, "no key at " + std::to_string(from) + " s"};
+  if (std::abs(to - from) <= kTimeEpsilon) return Done{};
+  if (findKey(track, channel, to)) return Error{"", where, "another key is at " + std::to_string(to) + " s"};
+  Key moved = *key;
+  moved.time = to;
+  ViewTrack trial = track;  // the track is left as it was when the new time is refused
+  removeKey(trial, channel, from);
+  if (Status s = setKey(clip, trial, channel, moved); !s) return s;
+  track = std::move(trial);
+  return Done{};
 }
 
 Status shareTrack(Project& project, Clip& clip, std::string_view part, View view, View source, bool mirrored) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "standee/authoring/animation_authoring.h"
 #include "standee/authoring/layers.h"
 
 namespace standee::authoring {
@@ -32,13 +33,31 @@ bool editProject(EditDocument& document, std::string label, const std::function<
   return true;
 }
 
+// ---- Mask files ----------------------------------------------------------------------------------
+
+namespace {
+
+/// The file a mask painted in the editor is saved to: drawing 0's by part and view, a frame's
+/// beside its drawing (frame drawings are named by their content, so a replaced frame's masks do
+/// not take the old frame's file).
+std::string paintedMaskFileName(const std::string& part, View view, const PartView& pv, int drawing, int slot) {
+  const View toward = slot == 0 ? previousView(view) : nextView(view);
+  if (drawing == 0) return jointMaskFileName(part, view, toward);
+  std::string stem = pv.drawingFile(drawing);
+  if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".png") == 0) stem.resize(stem.size() - 4);
+  return stem + ".joint-" + std::string(viewName(toward)) + ".png";
+}
+
+}  // namespace
+
 // ---- PaintMask ---------------------------------------------------------------------------------
 
-PaintMask::PaintMask(std::string label, std::size_t part, View view, int slot, bool created, Pixels pixels,
+PaintMask::PaintMask(std::string label, std::size_t part, View view, int drawing, int slot, bool created, Pixels pixels,
                      Project projectBefore, Project projectAfter)
     : label_(std::move(label)),
       part_(part),
       view_(view),
+      drawing_(drawing),
       slot_(slot),
       created_(created),
       pixels_(std::move(pixels)),
@@ -46,10 +65,11 @@ PaintMask::PaintMask(std::string label, std::size_t part, View view, int slot, b
       projectAfter_(std::move(projectAfter)) {}
 
 void PaintMask::put(EditDocument& document, const Image& crop, bool afterState) {
-  const auto& current = document.images(part_, view_).jointMasks[static_cast<std::size_t>(slot_)];
-  const Image* drawing = document.images(part_, view_).drawing ? &*document.images(part_, view_).drawing : nullptr;
+  const DrawingImages& images = document.images(part_, view_, drawing_);
+  const auto& current = images.jointMasks[static_cast<std::size_t>(slot_)];
+  const Image* drawing = images.drawing ? &*images.drawing : nullptr;
   if (!afterState && created_) {
-    document.setMask(part_, view_, slot_, std::nullopt);
+    document.setMask(part_, view_, slot_, std::nullopt, drawing_);
     return;
   }
   Image mask =
@@ -58,7 +78,7 @@ void PaintMask::put(EditDocument& document, const Image& crop, bool afterState) 
   for (int y = 0; y < r.height; ++y) {
     std::copy_n(crop.pixel(0, y), static_cast<std::size_t>(r.width) * 4, mask.pixel(r.x, r.y + y));
   }
-  document.setMask(part_, view_, slot_, std::move(mask));
+  document.setMask(part_, view_, slot_, std::move(mask), drawing_);
 }
 
 void PaintMask::apply(EditDocument& document) {
@@ -73,9 +93,9 @@ void PaintMask::revert(EditDocument& document) {
 
 // ---- MaskStroke --------------------------------------------------------------------------------
 
-MaskStroke::MaskStroke(const EditDocument& document, std::size_t part, View view, int slot)
-    : part_(part), view_(view), slot_(slot) {
-  const PartViewImages& images = document.images(part, view);
+MaskStroke::MaskStroke(const EditDocument& document, std::size_t part, View view, int slot, int drawing)
+    : part_(part), view_(view), slot_(slot), drawingIndex_(drawing) {
+  const DrawingImages& images = document.images(part, view, drawing);
   drawing_ = images.drawing ? &*images.drawing : nullptr;
   const auto& mask = images.jointMasks[static_cast<std::size_t>(slot)];
   created_ = !mask.has_value();
@@ -193,16 +213,72 @@ bool MaskStroke::commit(EditDocument& document, const std::string& label) {
   Project after = before;
   PartView& pv = after.parts[part_].view(view_);
   const auto s = static_cast<std::size_t>(slot_);
-  if (pv.jointMasks[s].empty())
-    pv.jointMasks[s] =
-        jointMaskFileName(after.parts[part_].name, view_, s == 0 ? previousView(view_) : nextView(view_));
-  pv.jointMaskProposed[s] = false;  // painting over a proposal accepts it
-  document.apply(std::make_unique<PaintMask>(label, part_, view_, slot_, created_, std::move(pixels), std::move(before),
-                                             std::move(after)));
+  if (pv.jointMasksOf(drawingIndex_)[s].empty())
+    pv.jointMasksOf(drawingIndex_)[s] = paintedMaskFileName(after.parts[part_].name, view_, pv, drawingIndex_, slot_);
+  pv.jointMaskProposedOf(drawingIndex_)[s] = false;  // painting over a proposal accepts it
+  document.apply(std::make_unique<PaintMask>(label, part_, view_, drawingIndex_, slot_, created_, std::move(pixels),
+                                             std::move(before), std::move(after)));
   dirty_ = {};
   original_ = working_;
   created_ = false;
   return true;
+}
+
+}  // namespace standee::authoring
+
+namespace standee::authoring {
+
+// ---- ReplaceMasks ------------------------------------------------------------------------------
+
+ReplaceMasks::ReplaceMasks(std::string label, std::vector<Change> changes, Project projectBefore, Project projectAfter)
+    : label_(std::move(label)),
+      changes_(std::move(changes)),
+      projectBefore_(std::move(projectBefore)),
+      projectAfter_(std::move(projectAfter)) {}
+
+void ReplaceMasks::apply(EditDocument& document) {
+  document.mutableProject() = projectAfter_;
+  document.syncImageSlots();
+  for (const Change& c : changes_) document.setMask(c.part, c.view, c.slot, c.after, c.drawing);
+}
+
+void ReplaceMasks::revert(EditDocument& document) {
+  document.mutableProject() = projectBefore_;
+  document.syncImageSlots();
+  for (const Change& c : changes_) document.setMask(c.part, c.view, c.slot, c.before, c.drawing);
+}
+
+int proposeFrameMasks(EditDocument& document, std::size_t part, View view) {
+  const Project& project = document.project();
+  if (part >= project.parts.size()) return 0;
+  const PartView& pv = project.parts[part].view(view);
+  const DrawingImages& first = document.images(part, view, 0);
+  if (pv.absent || pv.frames.empty() || !first.drawing) return 0;
+  Project after = project;
+  PartView& changed = after.parts[part].view(view);
+  std::vector<ReplaceMasks::Change> changes;
+  for (int slot = 0; slot < 2; ++slot) {
+    const auto s = static_cast<std::size_t>(slot);
+    const auto& mask0 = first.jointMasks[s];
+    if (!mask0 || mask0->width != first.drawing->width || mask0->height != first.drawing->height) continue;
+    for (int k = 1; k < pv.drawingCount(); ++k) {
+      if (!pv.jointMasksOf(k)[s].empty() && !pv.jointMaskProposedOf(k)[s]) continue;  // the artist's
+      const DrawingImages& frame = document.images(part, view, k);
+      if (!frame.drawing) continue;
+      Image mask = refitFrameMask(*first.drawing, pv.placement, *mask0, *frame.drawing, pv.drawingPlacement(k));
+      if (frame.jointMasks[s] && frame.jointMasks[s]->width == mask.width && frame.jointMasks[s]->rgba == mask.rgba)
+        continue;
+      if (changed.jointMasksOf(k)[s].empty())
+        changed.jointMasksOf(k)[s] = paintedMaskFileName(project.parts[part].name, view, pv, k, slot);
+      changed.jointMaskProposedOf(k)[s] = true;
+      changes.push_back({part, view, k, slot, frame.jointMasks[s], std::move(mask)});
+    }
+  }
+  if (changes.empty()) return 0;
+  const int count = static_cast<int>(changes.size());
+  document.apply(
+      std::make_unique<ReplaceMasks>("propagate joint masks to frames", std::move(changes), project, std::move(after)));
+  return count;
 }
 
 }  // namespace standee::authoring

@@ -91,7 +91,47 @@ EditDocument::EditDocument() {
 
 void EditDocument::resizeImages() {
   images_.resize(project_.parts.size() * kViewCount);
-  savedMaskRevision_.resize(images_.size());
+  savedMasks_.resize(images_.size());
+  for (std::size_t p = 0; p < project_.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const std::size_t i = slot(p, view);
+      const PartView& pv = project_.parts[p].view(view);
+      // An absent view keeps what it had (undoing the absence shows it again); a view with fewer
+      // drawings sets the unsaved masks of the dropped ones aside for an undo.
+      const auto count = static_cast<std::size_t>(pv.absent ? std::max<std::size_t>(1, images_[i].size())
+                                                            : static_cast<std::size_t>(pv.drawingCount()));
+      for (std::size_t k = count; k < images_[i].size(); ++k) {
+        for (std::size_t s = 0; s < 2; ++s) {
+          const DrawingImages& d = images_[i][k];
+          if (d.jointMasks[s] && !d.maskFiles[s].empty() &&
+              maskUnsaved(p, view, static_cast<int>(s), static_cast<int>(k)))
+            setAside_[d.maskFiles[s]] = *d.jointMasks[s];
+        }
+      }
+      images_[i].resize(count);
+      savedMasks_[i].resize(count);
+    }
+  }
+}
+
+const DrawingImages& EditDocument::images(std::size_t part, View view, int drawing) const {
+  static const DrawingImages kNone;
+  const std::size_t i = slot(part, view);
+  if (i >= images_.size() || drawing < 0 || static_cast<std::size_t>(drawing) >= images_[i].size()) return kNone;
+  return images_[i][static_cast<std::size_t>(drawing)];
+}
+
+DrawingImages& EditDocument::mutableImages(std::size_t part, View view, int drawing) {
+  return images_[slot(part, view)].at(static_cast<std::size_t>(drawing));
+}
+
+bool EditDocument::maskUnsaved(std::size_t part, View view, int slotIndex, int drawing) const {
+  const std::size_t i = slot(part, view);
+  if (i >= images_.size() || drawing < 0 || static_cast<std::size_t>(drawing) >= images_[i].size()) return false;
+  const auto k = static_cast<std::size_t>(drawing), s = static_cast<std::size_t>(slotIndex);
+  const DrawingImages& d = images_[i][k];
+  const SavedMask& saved = savedMasks_[i][k][s];
+  return d.maskRevision[s] != saved.revision || (d.jointMasks[s] && d.maskFiles[s] != saved.file);
 }
 
 Expected<EditDocument> EditDocument::load(const std::filesystem::path& path) {
@@ -101,48 +141,88 @@ Expected<EditDocument> EditDocument::load(const std::filesystem::path& path) {
   document.path_ = path;
   document.project_ = std::move(loaded->project);
   document.warnings_ = std::move(loaded->warnings);
-  document.resizeImages();
-  const std::filesystem::path folder = path.parent_path();
-  for (std::size_t index = 0; index < document.project_.parts.size(); ++index) {
-    for (View view : kAllViews) {
-      const PartView& pv = document.project_.parts[index].view(view);
-      PartViewImages& files = document.images_[slot(index, view)];
-      if (pv.absent) continue;
-      auto drawing = loadPng(folder / pv.drawing);
-      if (!drawing) {
-        files.error = drawing.error().message();
-        document.problems_.push_back(drawing.error());
-        continue;
-      }
-      files.drawing = std::move(*drawing);
-      for (std::size_t s = 0; s < 2; ++s) {
-        if (pv.jointMasks[s].empty()) continue;
-        auto mask = loadPng(folder / pv.jointMasks[s]);
-        if (!mask) {
-          files.error = mask.error().message();
-          document.problems_.push_back(mask.error());
-          continue;
-        }
-        files.jointMasks[s] = std::move(*mask);
-        files.maskRevision[s] = nextRevision();
-      }
-      document.savedMaskRevision_[slot(index, view)] = files.maskRevision;
-    }
-  }
+  document.reconcileImages();  // reads every image; a file that fails is named in problems()
   return document;
 }
 
-void EditDocument::setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask) {
-  PartViewImages& files = images_[slot(part, view)];
-  files.jointMasks[static_cast<std::size_t>(slotIndex)] = std::move(mask);
-  files.maskRevision[static_cast<std::size_t>(slotIndex)] = nextRevision();
+void EditDocument::reconcileImages() {
+  resizeImages();
+  const std::filesystem::path folder = path_.parent_path();
+  auto read = [&](const std::string& file, DrawingImages& d) -> std::optional<Image> {
+    if (path_.empty() || file.empty()) return std::nullopt;
+    auto image = loadPng(folder / file);
+    if (image) return std::move(*image);
+    d.error = image.error().message();
+    problems_.push_back(image.error());
+    return std::nullopt;
+  };
+  for (std::size_t p = 0; p < project_.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project_.parts[p].view(view);
+      if (pv.absent) continue;
+      const std::size_t i = slot(p, view);
+      for (int k = 0; k < pv.drawingCount(); ++k) {
+        DrawingImages& d = images_[i][static_cast<std::size_t>(k)];
+        if (d.drawingFile != pv.drawingFile(k) || (!d.drawing && d.error.empty())) {
+          d.drawingFile = pv.drawingFile(k);
+          d.error.clear();
+          d.drawing = read(d.drawingFile, d);
+          d.drawingRevision = nextRevision();
+          if (!d.drawing) continue;  // its masks stay unread: nothing to paint them on
+        }
+        for (std::size_t s = 0; s < 2; ++s) {
+          const std::string& name = pv.jointMasksOf(k)[s];
+          if (d.maskFiles[s] == name) continue;
+          if (d.jointMasks[s] && !d.maskFiles[s].empty() && maskUnsaved(p, view, static_cast<int>(s), k))
+            setAside_[d.maskFiles[s]] = *d.jointMasks[s];
+          d.maskFiles[s] = name;
+          d.jointMasks[s].reset();
+          d.maskRevision[s] = nextRevision();
+          if (name.empty()) continue;
+          if (auto kept = setAside_.find(name); kept != setAside_.end()) {
+            d.jointMasks[s] = std::move(kept->second);  // unsaved: its revision is new
+            setAside_.erase(kept);
+          } else if ((d.jointMasks[s] = read(name, d))) {
+            savedMasks_[i][static_cast<std::size_t>(k)][s] = {d.maskRevision[s], name};  // as on disk
+          }
+        }
+      }
+    }
+  }
+}
+
+void EditDocument::apply(std::unique_ptr<Command> command) {
+  history_.apply(*this, std::move(command));
+  reconcileImages();
+}
+
+bool EditDocument::undo() {
+  const bool undone = history_.undo(*this);
+  if (undone) reconcileImages();
+  return undone;
+}
+
+bool EditDocument::redo() {
+  const bool redone = history_.redo(*this);
+  if (redone) reconcileImages();
+  return redone;
+}
+
+void EditDocument::setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask, int drawing) {
+  DrawingImages& files = mutableImages(part, view, drawing);
+  const auto s = static_cast<std::size_t>(slotIndex);
+  files.jointMasks[s] = std::move(mask);
+  files.maskRevision[s] = nextRevision();
+  const PartView& pv = project_.parts[part].view(view);
+  files.maskFiles[s] = drawing < pv.drawingCount() || (pv.absent && drawing == 0) ? pv.jointMasksOf(drawing)[s] : "";
 }
 
 void EditDocument::setDrawing(std::size_t part, View view, std::optional<Image> drawing) {
-  PartViewImages& files = images_[slot(part, view)];
+  DrawingImages& files = mutableImages(part, view);
   files.drawing = std::move(drawing);
   files.error.clear();
   files.drawingRevision = nextRevision();
+  files.drawingFile = project_.parts[part].view(view).drawing;
 }
 
 Status EditDocument::save() {
@@ -166,37 +246,48 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
   if (copyFiles && !path_.empty()) {
     for (const Part& part : project_.parts) {
       for (const PartView& pv : part.views) {
-        if (pv.absent || pv.drawing.empty()) continue;
-        auto bytes = readFileBytes(oldFolder / pv.drawing, limits::kMaxImageFileBytes);
-        if (!bytes) return bytes.error();
-        const auto target = folder / pv.drawing;
-        if (std::filesystem::exists(target, ec)) {  // non-throwing: the name comes from the file
-          auto existing = readFileBytes(target, limits::kMaxImageFileBytes);
-          if (existing && *existing == *bytes) continue;
-          return Error{displayPath(target), "", "a different file is already there; choose an empty folder"};
+        for (int k = 0; k < pv.drawingCount(); ++k) {
+          const std::string& file = pv.drawingFile(k);
+          if (file.empty()) continue;
+          auto bytes = readFileBytes(oldFolder / file, limits::kMaxImageFileBytes);
+          if (!bytes) return bytes.error();
+          const auto target = folder / file;
+          if (std::filesystem::exists(target, ec)) {  // non-throwing: the name comes from the file
+            auto existing = readFileBytes(target, limits::kMaxImageFileBytes);
+            if (existing && *existing == *bytes) continue;
+            return Error{displayPath(target), "", "a different file is already there; choose an empty folder"};
+          }
+          std::filesystem::create_directories(target.parent_path(), ec);
+          if (Status s = writeFileAtomic(target, *bytes); !s) return s;
         }
-        std::filesystem::create_directories(target.parent_path(), ec);
-        if (Status s = writeFileAtomic(target, *bytes); !s) return s;
       }
     }
   }
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
       const PartView& pv = project_.parts[p].view(view);
-      const PartViewImages& files = images_[slot(p, view)];
-      for (std::size_t s = 0; s < 2; ++s) {
-        if (pv.absent || pv.jointMasks[s].empty() || !files.jointMasks[s]) continue;
-        if (!copyFiles && files.maskRevision[s] == savedMaskRevision_[slot(p, view)][s]) continue;
-        const auto target = folder / pv.jointMasks[s];
-        std::filesystem::create_directories(target.parent_path(), ec);
-        if (Status st = writeFileAtomic(target, encodePng(*files.jointMasks[s]), {kProjectBackups}); !st) return st;
+      for (int k = 0; k < pv.drawingCount(); ++k) {
+        const DrawingImages& files = images_[slot(p, view)][static_cast<std::size_t>(k)];
+        for (std::size_t s = 0; s < 2; ++s) {
+          const std::string& name = pv.jointMasksOf(k)[s];
+          if (name.empty() || !files.jointMasks[s]) continue;
+          if (!copyFiles && !maskUnsaved(p, view, static_cast<int>(s), k)) continue;
+          const auto target = folder / name;
+          std::filesystem::create_directories(target.parent_path(), ec);
+          if (Status st = writeFileAtomic(target, encodePng(*files.jointMasks[s]), {kProjectBackups}); !st) return st;
+        }
       }
     }
   }
   if (Status s = saveProject(path, project_); !s) return s;
   path_ = path;
   savedVersion_ = history_.version();
-  for (std::size_t i = 0; i < images_.size(); ++i) savedMaskRevision_[i] = images_[i].maskRevision;
+  for (std::size_t i = 0; i < images_.size(); ++i) {
+    for (std::size_t k = 0; k < images_[i].size(); ++k) {
+      for (std::size_t s = 0; s < 2; ++s)
+        savedMasks_[i][k][s] = {images_[i][k].maskRevision[s], images_[i][k].maskFiles[s]};
+    }
+  }
   return Done{};
 }
 
@@ -214,18 +305,24 @@ Status EditDocument::writeRecovery(const std::filesystem::path& file) const {
   root["projectFile"] = path_.empty() ? std::string() : std::filesystem::absolute(path_, ec).string();
   root["project"] = projectToJson(project_);
   nlohmann::json masks = nlohmann::json::array();
+  bool frameMasks = false;
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
-      const PartViewImages& files = images_[slot(p, view)];
-      for (std::size_t s = 0; s < 2; ++s) {
-        if (!files.jointMasks[s] || files.maskRevision[s] == savedMaskRevision_[slot(p, view)][s]) continue;
-        masks.push_back({{"part", project_.parts[p].name},
-                         {"view", viewName(view)},
-                         {"slot", s},
-                         {"png", base64Encode(encodePng(*files.jointMasks[s]))}});
+      const auto& drawings = images_[slot(p, view)];
+      for (std::size_t k = 0; k < drawings.size(); ++k) {
+        for (std::size_t s = 0; s < 2; ++s) {
+          if (!drawings[k].jointMasks[s] || !maskUnsaved(p, view, static_cast<int>(s), static_cast<int>(k))) continue;
+          nlohmann::json entry = {{"part", project_.parts[p].name}, {"view", viewName(view)}, {"slot", s}};
+          // Version 2 names the drawing of a frame's mask; a file without frame masks stays version 1.
+          if (k > 0) entry["drawing"] = k;
+          frameMasks = frameMasks || k > 0;
+          entry["png"] = base64Encode(encodePng(*drawings[k].jointMasks[s]));
+          masks.push_back(std::move(entry));
+        }
       }
     }
   }
+  root["format"]["version"] = frameMasks ? kRecoveryVersion : 1;
   root["masks"] = std::move(masks);
   std::filesystem::create_directories(file.parent_path(), ec);
   return writeFileAtomic(file, root.dump() + "\n");
@@ -268,49 +365,49 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
   out.path_ = projectFile;
   out.project_ = std::move(recovered->project);
   out.resizeImages();
-  const std::filesystem::path folder = std::filesystem::path(projectFile).parent_path();
+  // The images of the project on disk where the recovered project names the same drawing; the
+  // rest is read from the files the recovered project names.
   for (std::size_t p = 0; p < out.project_.parts.size(); ++p) {
     const Part& part = out.project_.parts[p];
     const Part* before = document.project_.findPart(part.name);
-    const auto beforeIndex = before ? static_cast<std::size_t>(before - document.project_.parts.data()) : 0;
+    if (!before) continue;
+    const auto beforeIndex = static_cast<std::size_t>(before - document.project_.parts.data());
     for (View view : kAllViews) {
       const PartView& pv = part.view(view);
-      PartViewImages& files = out.images_[slot(p, view)];
-      if (pv.absent) continue;
-      if (before && before->view(view).drawing == pv.drawing && !before->view(view).absent) {
-        files = document.images_[slot(beforeIndex, view)];
-      } else if (!projectFile.empty()) {
-        auto drawing = loadPng(folder / pv.drawing);
-        if (drawing)
-          files.drawing = std::move(*drawing);
-        else
-          out.problems_.push_back(drawing.error());
-      }
-      for (std::size_t s = 0; s < 2; ++s) {
-        if (pv.jointMasks[s].empty()) files.jointMasks[s].reset();
+      if (pv.absent || before->view(view).absent || before->view(view).drawing != pv.drawing) continue;
+      const auto& onDisk = document.images_[slot(beforeIndex, view)];
+      auto& files = out.images_[slot(p, view)];
+      for (std::size_t k = 0; k < files.size() && k < onDisk.size(); ++k) {
+        files[k] = onDisk[k];
+        out.savedMasks_[slot(p, view)][k] = document.savedMasks_[slot(beforeIndex, view)][k];
       }
     }
   }
+  out.reconcileImages();
   for (const auto& entry : root["masks"]) {
     const Part* part = out.project_.findPart(json_fields::string(entry, "part"));
     const auto view = viewFromName(json_fields::string(entry, "view"));
     const int s = static_cast<int>(json_fields::integer(entry, "slot").value_or(-1));
+    const auto k = json_fields::integer(entry, "drawing").value_or(0);
     const auto bytes = base64Decode(json_fields::string(entry, "png"));
-    if (!part || !view || (s != 0 && s != 1) || !bytes) return Error{name, "/masks", "a mask entry is malformed"};
+    if (!part || !view || (s != 0 && s != 1) || !bytes || k < 0 || k >= part->view(*view).drawingCount())
+      return Error{name, "/masks", "a mask entry is malformed"};
     auto mask = decodePng(*bytes, name);
     if (!mask) return mask.error();
     const auto p = static_cast<std::size_t>(part - out.project_.parts.data());
+    const int drawingIndex = static_cast<int>(k);
     // A mask covers its drawing pixel for pixel (the editor paints both with one brush).
-    const auto& drawing = out.images_[slot(p, *view)].drawing;
+    const auto& drawing = out.images(p, *view, drawingIndex).drawing;
     if (drawing && (drawing->width != mask->width || drawing->height != mask->height)) {
       return Error{name, "/masks",
-                   "the mask of " + part->name + " " + std::string(viewName(*view)) + " is " +
+                   "the mask of " + part->name + " " + std::string(viewName(*view)) +
+                       (drawingIndex > 0 ? " drawing " + std::to_string(drawingIndex) : std::string()) + " is " +
                        std::to_string(mask->width) + "x" + std::to_string(mask->height) + ", its drawing " +
                        std::to_string(drawing->width) + "x" + std::to_string(drawing->height)};
     }
-    out.setMask(p, *view, s, std::move(*mask));
+    out.setMask(p, *view, s, std::move(*mask), drawingIndex);
   }
-  // Nothing of this is saved: the masks' saved revisions stay 0 and the version differs.
+  // Not saved: the recovered masks have new revisions and the version differs.
   out.savedVersion_ = ~std::uint64_t{0};
   return out;
 }

@@ -113,7 +113,7 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
         }
         continue;
       }
-      const PartViewImages* images = isNew ? nullptr : &document.images(index, view);
+      const DrawingImages* images = isNew ? nullptr : &document.images(index, view);
       const Vec2 newPlacement{static_cast<double>(layer->rect.x), static_cast<double>(layer->rect.y)};
       const bool hadDrawing = !pv.absent && images && images->drawing;
       // Frames 1, 2, ...: the art's, keeping an existing frame (file, masks) whose pixels and

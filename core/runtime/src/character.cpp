@@ -343,11 +343,17 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
     frames_[p].layers.reserve(layers);
   }
   frame_.parts.reserve(parts);
-  // Clip tracks by part index, resolved once (clips name their parts).
-  const auto& clips = asset.project.clips;
+  resolveClips();
+}
+
+void CharacterInstance::resolveClips() {
+  // Clip tracks by part index, resolved once per change of the clips (clips name their parts).
+  const std::size_t parts = asset_.project.parts.size();
+  const auto& clips = asset_.project.clips;
   clipTracks_.assign(clips.size() * parts, nullptr);
   for (std::size_t c = 0; c < clips.size(); ++c) {
-    for (std::size_t p = 0; p < parts; ++p) clipTracks_[c * parts + p] = clips[c].findPart(asset.project.parts[p].name);
+    for (std::size_t p = 0; p < parts; ++p)
+      clipTracks_[c * parts + p] = clips[c].findPart(asset_.project.parts[p].name);
   }
 }
 
@@ -371,7 +377,8 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
   frame_.parts.clear();
   double a = std::isfinite(angles.azimuthDeg) ? angles.azimuthDeg - 360.0 * std::floor(angles.azimuthDeg / 360.0) : 0;
   if (a >= 360.0) a -= 360.0;
-  const bool playing = options.clip >= 0 && static_cast<std::size_t>(options.clip) < project.clips.size();
+  const bool playing = options.clip >= 0 && static_cast<std::size_t>(options.clip) < project.clips.size() &&
+                       (static_cast<std::size_t>(options.clip) + 1) * project.parts.size() <= clipTracks_.size();
   const double clipTime =
       playing ? clipLocalTime(project.clips[static_cast<std::size_t>(options.clip)], options.clipTime) : 0.0;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {

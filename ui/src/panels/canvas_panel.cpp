@@ -21,6 +21,7 @@ namespace {
 struct Side {
   std::size_t part = 0;
   View view = View::Front;
+  int drawing = 0;  // which of the part's drawings in this view (0: its own, k: frame k)
   View toward = View::Front;
   int slot = 0;  // the mask of `view` toward `toward`
   ImVec2 origin;
@@ -86,7 +87,10 @@ const TransitionData* builtTransition(const PanelContext& context, const Side& s
   const CharacterAsset* built = context.build ? context.build->character() : nullptr;
   if (!built || side.part >= built->project.parts.size()) return nullptr;
   isSource = nextView(side.view) == side.toward;
-  const TransitionData& t = built->transition(static_cast<int>(side.part), isSource ? side.view : side.toward);
+  // Drawing k of the part has its transitions in the build's expanded part for k.
+  const int shown = built->drawingLayout.partFor(static_cast<int>(side.part), side.drawing);
+  if (shown < 0 || shown >= built->expandedPartCount()) return nullptr;
+  const TransitionData& t = built->transition(shown, isSource ? side.view : side.toward);
   return t.kind == TransitionKind::Morph ? &t : nullptr;
 }
 
@@ -135,6 +139,41 @@ void drawToolbar(EditorState& state) {
   }
 }
 
+/// The drawings of the selected part in the selected view (the frames of a frame-by-frame
+/// animation): which one the canvas shows, its onion skin, and proposing masks for the frames.
+void drawFrameRow(authoring::EditDocument& document, EditorState& state, std::size_t partIndex, View view,
+                  int drawingCount) {
+  ImGui::TextUnformatted("drawing");
+  for (int k = 0; k < drawingCount; ++k) {
+    ImGui::SameLine();
+    const bool shown = state.selectedDrawing == k;
+    if (shown) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+    if (ImGui::SmallButton(std::to_string(k).c_str())) state.selectedDrawing = k;
+    if (shown) ImGui::PopStyleColor();
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(k == 0 ? "The view's own drawing" : "Frame %d of a frame-by-frame animation (, and . step)", k);
+  }
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!io.WantTextInput && !io.KeyCtrl) {
+    if (keys::pressed(GLFW_KEY_COMMA)) state.selectedDrawing = std::max(0, state.selectedDrawing - 1);
+    if (keys::pressed(GLFW_KEY_PERIOD)) state.selectedDrawing = std::min(drawingCount - 1, state.selectedDrawing + 1);
+  }
+  ImGui::SameLine(0, 16);
+  ImGui::Checkbox("frame onion skin", &state.showFrameOnion);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the previous drawing (red) and the next one (green) faintly (O)");
+  if (!io.WantTextInput && !io.KeyCtrl && keys::pressed(GLFW_KEY_O)) state.showFrameOnion = !state.showFrameOnion;
+  ImGui::SameLine();
+  const Part& part = document.project().parts[partIndex];
+  ImGui::BeginDisabled(part.view(view).frames.empty());
+  if (ImGui::SmallButton("Propagate masks")) authoring::proposeFrameMasks(document, partIndex, view);
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip(
+        "Re-fit drawing 0's joint masks in %s to its other drawings, marked for review (masks painted\n"
+        "on a frame are kept). One undo step.",
+        std::string(viewName(view)).c_str());
+}
+
 }  // namespace
 
 void drawCanvasPanel(PanelContext& context) {
@@ -164,22 +203,28 @@ void drawCanvasPanel(PanelContext& context) {
   ImGui::SameLine();
   if (ImGui::ArrowButton("##pairRight", ImGuiDir_Right)) state.paintSlot = 1;
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Pair with the next view (k+1)");
+  // The drawing shown: the one chosen (or the clip's at the clip time) in the selected view; a view
+  // with fewer drawings shows its last, as the build pairs them (expandDrawingFrames).
+  const int drawingCount = std::max(part.view(view).drawingCount(), part.view(neighbour).drawingCount());
+  state.selectedDrawing = std::clamp(state.selectedDrawing, 0, std::max(0, drawingCount - 1));
+  auto drawingIn = [&](View v) {
+    return std::clamp(state.selectedDrawing, 0, std::max(0, part.view(v).drawingCount() - 1));
+  };
   for (int slot = 0; slot < 2; ++slot) {
-    const bool proposed = !part.view(slot == 0 ? view : neighbour).absent &&
-                          part.view(slot == 0 ? view : neighbour)
-                              .jointMaskProposed[static_cast<std::size_t>(
-                                  jointSlotToward(slot == 0 ? view : neighbour, slot == 0 ? neighbour : view))];
-    if (!proposed) continue;
     const View owner = slot == 0 ? view : neighbour;
     const View toward = slot == 0 ? neighbour : view;
     const int maskSlot = jointSlotToward(owner, toward);
+    const int ownerDrawing = drawingIn(owner);
+    const bool proposed = !part.view(owner).absent &&
+                          part.view(owner).jointMaskProposedOf(ownerDrawing)[static_cast<std::size_t>(maskSlot)];
+    if (!proposed) continue;
     ImGui::SameLine(0, 16);
     ImGui::PushID(slot);
     ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s: automatic joint", std::string(viewName(owner)).c_str());
     ImGui::SameLine();
     if (ImGui::SmallButton("Accept")) {
       authoring::editProject(document, "accept joint proposal", [&](Project& p) {
-        p.parts[partIndex].view(owner).jointMaskProposed[static_cast<std::size_t>(maskSlot)] = false;
+        p.parts[partIndex].view(owner).jointMaskProposedOf(ownerDrawing)[static_cast<std::size_t>(maskSlot)] = false;
         return true;
       });
     }
@@ -187,12 +232,12 @@ void drawCanvasPanel(PanelContext& context) {
     ImGui::SameLine();
     if (ImGui::SmallButton("Reject")) {
       // Rejecting clears the proposal to paint it by hand: an empty mask, one undo step.
-      authoring::MaskStroke clear(document, partIndex, owner, maskSlot);
+      authoring::MaskStroke clear(document, partIndex, owner, maskSlot, ownerDrawing);
       clear.clearAll();
       if (!clear.commit(document, "reject joint proposal")) {
         // Already empty: rejecting only drops the proposal mark.
         authoring::editProject(document, "reject joint proposal", [&](Project& p) {
-          p.parts[partIndex].view(owner).jointMaskProposed[static_cast<std::size_t>(maskSlot)] = false;
+          p.parts[partIndex].view(owner).jointMaskProposedOf(ownerDrawing)[static_cast<std::size_t>(maskSlot)] = false;
           return true;
         });
       }
@@ -201,15 +246,16 @@ void drawCanvasPanel(PanelContext& context) {
     ImGui::PopID();
   }
   drawToolbar(state);
+  if (drawingCount > 1) drawFrameRow(document, state, partIndex, view, drawingCount);
 
   std::array<Side, 2> sides;
-  sides[0] = {partIndex, view, neighbour, jointSlotToward(view, neighbour), {}, {}, 0, 0, false};
-  sides[1] = {partIndex, neighbour, view, jointSlotToward(neighbour, view), {}, {}, 0, 0, false};
+  sides[0] = {partIndex, view, drawingIn(view), neighbour, jointSlotToward(view, neighbour), {}, {}, 0, 0, false};
+  sides[1] = {partIndex, neighbour, drawingIn(neighbour), view, jointSlotToward(neighbour, view), {}, {}, 0, 0, false};
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float half = (avail.x - 12) / 2;
   float fit = 1e9f;
   for (Side& side : sides) {
-    const auto& images = document.images(side.part, side.view);
+    const auto& images = document.images(side.part, side.view, side.drawing);
     if (part.view(side.view).absent || !images.drawing) continue;
     side.width = images.drawing->width;
     side.height = images.drawing->height;
@@ -233,37 +279,45 @@ void drawCanvasPanel(PanelContext& context) {
     if (!side.valid) {
       draw->AddText(ImVec2(left + 8, cursor.y + 8), IM_COL32(160, 160, 160, 255),
                     part.view(side.view).absent ? "absent in this view (hidden behind the body)"
-                                                : document.images(side.part, side.view).error.c_str());
+                                                : document.images(side.part, side.view, side.drawing).error.c_str());
       continue;
     }
-    const std::size_t texture = static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(side.part), side.view));
+    const unsigned texture = context.textures->drawingTexture(side.part, side.view, side.drawing);
     const ImVec2 end(side.origin.x + side.size.x, side.origin.y + side.size.y);
     drawCheckerboard(draw, side.origin, side.size);
+    // A drawing placed on the shared canvas, relative to this side's drawing.
+    auto drawPlaced = [&](View otherView, int otherDrawing, ImU32 tint) {
+      const auto& other = document.images(side.part, otherView, otherDrawing);
+      const unsigned id = context.textures->drawingTexture(side.part, otherView, otherDrawing);
+      if (!other.drawing || id == 0) return;
+      const Vec2 a = part.view(side.view).drawingPlacement(side.drawing);
+      const Vec2 b = part.view(otherView).drawingPlacement(otherDrawing);
+      const ImVec2 o = side.toScreen(b.x - a.x, b.y - a.y, zoom);
+      draw->AddImage(textureId(id), o,
+                     ImVec2(o.x + static_cast<float>(other.drawing->width) * zoom,
+                            o.y + static_cast<float>(other.drawing->height) * zoom),
+                     ImVec2(0, 0), ImVec2(1, 1), tint);
+    };
     if (state.showOnionSkin) {
-      // The other drawing where it sits on the shared canvas.
-      const Side& other = sides[static_cast<std::size_t>(1 - i)];
-      if (other.valid) {
-        const Vec2 a = part.view(side.view).placement, b = part.view(other.view).placement;
-        const ImVec2 o = side.toScreen(b.x - a.x, b.y - a.y, zoom);
-        const std::size_t otherTexture =
-            static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(other.part), other.view));
-        draw->AddImage(
-            textureId(context.textures->drawings[otherTexture].id()), o,
-            ImVec2(o.x + static_cast<float>(other.width) * zoom, o.y + static_cast<float>(other.height) * zoom),
-            ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, 70));
-      }
+      const Side& other = sides[static_cast<std::size_t>(1 - i)];  // the other view, faint
+      if (other.valid) drawPlaced(other.view, other.drawing, IM_COL32(255, 255, 255, 70));
     }
-    draw->AddImage(textureId(context.textures->drawings[texture].id()), side.origin, end);
+    if (state.showFrameOnion) {
+      // The previous drawing reddish, the next one greenish, as animators' light tables show them.
+      const int count = part.view(side.view).drawingCount();
+      if (side.drawing > 0) drawPlaced(side.view, side.drawing - 1, IM_COL32(255, 120, 110, 110));
+      if (side.drawing + 1 < count) drawPlaced(side.view, side.drawing + 1, IM_COL32(120, 255, 140, 110));
+    }
+    draw->AddImage(textureId(texture), side.origin, end);
     if (state.showMargins) {
-      draw->AddImage(textureId(context.textures->drawings[texture].id()), side.origin, end, ImVec2(0, 0), ImVec2(1, 1),
-                     IM_COL32(60, 110, 255, 90));
+      draw->AddImage(textureId(texture), side.origin, end, ImVec2(0, 0), ImVec2(1, 1), IM_COL32(60, 110, 255, 90));
     }
     const ActiveStroke& active = activeStroke();
-    const render::Texture& mask = active.stroke && active.side == i
-                                      ? active.preview
-                                      : context.textures->masks[texture][static_cast<std::size_t>(side.slot)];
-    if (state.showJointToward[0] && mask.id() != 0) {
-      draw->AddImage(textureId(mask.id()), side.origin, end, ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, 130));
+    const unsigned mask = active.stroke && active.side == i
+                              ? active.preview.id()
+                              : context.textures->maskTexture(side.part, side.view, side.drawing, side.slot);
+    if (state.showJointToward[0] && mask != 0) {
+      draw->AddImage(textureId(mask), side.origin, end, ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, 130));
     }
     if (state.showWireframe) {
       bool isSource = false;
@@ -282,13 +336,16 @@ void drawCanvasPanel(PanelContext& context) {
         draw->AddLine(side.toScreen(0, y, zoom), side.toScreen(side.width, y, zoom), IM_COL32(0, 0, 0, 50));
     }
     draw->AddRect(side.origin, end, IM_COL32(200, 200, 200, 120));
-    draw->AddText(ImVec2(side.origin.x, side.origin.y - 16), IM_COL32(220, 220, 220, 255),
-                  (std::string(viewName(side.view)) + ", joint toward " + std::string(viewName(side.toward))).c_str());
+    const std::string caption = std::string(viewName(side.view)) +
+                                (drawingCount > 1 ? " drawing " + std::to_string(side.drawing) : std::string()) +
+                                ", joint toward " + std::string(viewName(side.toward));
+    draw->AddText(ImVec2(side.origin.x, side.origin.y - 16), IM_COL32(220, 220, 220, 255), caption.c_str());
   }
 
   // Pins between the pair (points in drawing pixels of each side).
-  std::vector<std::pair<int, std::array<Vec2, 2>>> pins;  // pin index, points on side 0 / side 1
-  for (std::size_t p = 0; p < part.pins.size(); ++p) {
+  std::vector<std::pair<int, std::array<Vec2, 2>>> pins;                  // pin index, points on side 0 / side 1
+  const bool pinsShown = sides[0].drawing == 0 && sides[1].drawing == 0;  // pins are in drawing 0's pixels
+  for (std::size_t p = 0; pinsShown && p < part.pins.size(); ++p) {
     const Pin& pin = part.pins[p];
     if (pin.views[0] == view && pin.views[1] == neighbour) pins.push_back({static_cast<int>(p), pin.points});
     if (pin.views[0] == neighbour && pin.views[1] == view)
@@ -341,7 +398,7 @@ void drawCanvasPanel(PanelContext& context) {
     const bool erase = state.tool == Tool::Eraser;
     if (hovered && hoveredSide >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
       const Side& side = sides[static_cast<std::size_t>(hoveredSide)];
-      active.stroke.emplace(document, side.part, side.view, side.slot);
+      active.stroke.emplace(document, side.part, side.view, side.slot, side.drawing);
       active.side = hoveredSide;
       const Vec2 p = drawingPoint(hoveredSide);
       active.stroke->dab(p.x, p.y, state.brushRadius, state.brushHardness, erase);
@@ -362,12 +419,12 @@ void drawCanvasPanel(PanelContext& context) {
   } else if (state.tool == Tool::Fill) {
     if (hovered && hoveredSide >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
       const Side& side = sides[static_cast<std::size_t>(hoveredSide)];
-      authoring::MaskStroke fill(document, side.part, side.view, side.slot);
+      authoring::MaskStroke fill(document, side.part, side.view, side.slot, side.drawing);
       const Vec2 p = drawingPoint(hoveredSide);
       if (fill.fill(static_cast<int>(p.x), static_cast<int>(p.y), io.KeyShift))
         fill.commit(document, io.KeyShift ? "clear joint region" : "fill joint region");
     }
-  } else if (state.tool == Tool::Pin) {
+  } else if (state.tool == Tool::Pin && pinsShown) {
     PinEdit& edit = pinEdit();
     auto nearestEnd = [&](int& pinIndex, int& end) {
       float best = 8;

@@ -50,7 +50,7 @@ void drawCoveragePanel(PanelContext& context) {
       for (View view : kAllViews) {
         ImGui::TableSetColumnIndex(viewIndex(view) + 1);
         const PartView& pv = part.view(view);
-        const authoring::PartViewImages& files = document.images(index, view);
+        const authoring::DrawingImages& files = document.images(index, view);
         const std::size_t texture = static_cast<std::size_t>(drawingTextureIndex(static_cast<int>(index), view));
         ImVec4 colour;
         if (pv.absent) {

@@ -230,6 +230,7 @@ void drawInspectorPanel(PanelContext& context) {
     }
     ImGui::TextDisabled("%zu correspondence pin(s)", part.pins.size());
   }
+  drawClipInspector(context);
   ImGui::End();
 }
 

@@ -10,12 +10,19 @@ namespace standee::ui {
 
 enum class Slot { Coverage, Inspector, Canvas, Preview, Problems, OrbitBar };
 
+/// The height of the orbit bar at the bottom: it grows to hold the timeline's key rows while a
+/// clip is chosen (the orbit bar sets it; the other panels follow from the next frame).
+inline float& orbitBarHeight() {
+  static float height = 96;
+  return height;
+}
+
 /// Positions the next window in its slot (call before ImGui::Begin).
 inline void placeInSlot(Slot slot) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   const ImVec2 origin = viewport->WorkPos;
   const ImVec2 size = viewport->WorkSize;
-  const float orbitHeight = 96;
+  const float orbitHeight = std::min(orbitBarHeight(), size.y * 0.45f);
   const float leftWidth = std::max(380.0f, size.x * 0.33f);
   const float rightWidth = size.x * 0.32f;
   const float top = origin.y, bottom = origin.y + size.y - orbitHeight;

@@ -18,6 +18,8 @@ struct EditorOptions {
   double azimuthDeg = 20;                        ///< Initial orbit azimuth of the preview.
   std::string selectPart;                        ///< Initially selected part (by name), if any.
   std::optional<View> selectView;
+  std::string clip;             ///< The clip chosen in the timeline at start (by name), if any.
+  double clipTime = 0;          ///< Its time, seconds.
   bool waitForBuild = false;    ///< Finish the character build before the first frame (scripts, tests).
   double autosaveSeconds = 60;  ///< Unsaved work goes to the recovery file this often.
   bool playOrbit = false;       ///< Start with the orbit playing (benchmarks).

@@ -40,6 +40,10 @@ Status setPartViewDrawings(Project& project, const std::filesystem::path& projec
 Expected<int> propagateFrameMasks(Project& project, const std::filesystem::path& projectFile, std::string_view part,
                                   View view);
 
+/// The mask of drawing 0 (`mask0`, drawn at `placement0`) carried over to a frame drawn at
+/// `placement`, by the rule of propagateFrameMasks(); frame-sized.
+Image refitFrameMask(const Image& drawing0, Vec2 placement0, const Image& mask0, const Image& frame, Vec2 placement);
+
 /// The clip named `name`, added (empty, with this duration and mode) if there is none.
 /// Errors: an invalid name, a non-positive duration, or too many clips.
 Expected<Clip*> addClip(Project& project, std::string_view name, double duration, ClipMode mode = ClipMode::Loop);
@@ -56,6 +60,13 @@ Expected<ViewTrack*> trackFor(Project& project, Clip& clip, std::string_view par
 Status setKey(const Clip& clip, ViewTrack& track, Channel channel, Key key);
 /// Removes the key at `time` (within 1e-9 s); false if there was none.
 bool removeKey(ViewTrack& track, Channel channel, double time);
+
+/// The key at `time` (within 1e-9 s), or null.
+const Key* findKey(const ViewTrack& track, Channel channel, double time);
+/// Moves the key at `from` to `to`, keeping its value and interpolation and the keys in time order.
+/// Errors (the track unchanged) when there is no key at `from`, another key is at `to`, or `to` is
+/// outside the clip.
+Status moveKey(const Clip& clip, ViewTrack& track, Channel channel, double from, double to);
 
 /// Makes `view`'s track of `part` the same as `source`'s, mirrored or not; a mirrored view's pivot is
 /// `source`'s reflected about the character's anchor (x' = 2 anchor.x - x). `source` must have a

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "standee/authoring/edit_document.h"
 #include "standee/runtime/image.h"
@@ -42,7 +43,7 @@ class PaintMask final : public Command {
     PixelRect rect;
     Image before, after;  ///< rect-sized crops
   };
-  PaintMask(std::string label, std::size_t part, View view, int slot, bool created, Pixels pixels,
+  PaintMask(std::string label, std::size_t part, View view, int drawing, int slot, bool created, Pixels pixels,
             Project projectBefore, Project projectAfter);
   [[nodiscard]] std::string label() const override { return label_; }
   void apply(EditDocument& document) override;
@@ -53,18 +54,46 @@ class PaintMask final : public Command {
   std::string label_;
   std::size_t part_;
   View view_;
+  int drawing_;
   int slot_;
   bool created_;
   Pixels pixels_;
   Project projectBefore_, projectAfter_;
 };
 
+/// Whole masks replaced at once, with the project data before and after (masks proposed for the
+/// frames of a part view, say). nullopt: no mask.
+class ReplaceMasks final : public Command {
+ public:
+  struct Change {
+    std::size_t part = 0;
+    View view = View::Front;
+    int drawing = 0;
+    int slot = 0;
+    std::optional<Image> before, after;
+  };
+  ReplaceMasks(std::string label, std::vector<Change> changes, Project projectBefore, Project projectAfter);
+  [[nodiscard]] std::string label() const override { return label_; }
+  void apply(EditDocument& document) override;
+  void revert(EditDocument& document) override;
+
+ private:
+  std::string label_;
+  std::vector<Change> changes_;
+  Project projectBefore_, projectAfter_;
+};
+
+/// Re-fits the joint masks of drawing 0 of `part` in `view` to its frames, as
+/// propagateFrameMasks() does on files, but on the document's images: one undo step, the masks
+/// marked proposed and written on the next save. Returns how many masks were proposed.
+int proposeFrameMasks(EditDocument& document, std::size_t part, View view);
+
 /// A gesture on a mask in progress (a brush stroke from press to release): edits a working copy,
 /// then commit() turns what changed into one PaintMask step. The mask is created (drawing-sized,
 /// empty) when the slot has none.
 class MaskStroke {
  public:
-  MaskStroke(const EditDocument& document, std::size_t part, View view, int slot);
+  MaskStroke(const EditDocument& document, std::size_t part, View view, int slot, int drawing = 0);
   /// Paints a round dab at drawing pixel (x, y): `radius` in pixels, `hardness` in [0, 1] (the
   /// share of the radius at full strength), erase or paint. Returns false outside the drawing.
   bool dab(double x, double y, double radius, double hardness, bool erase);
@@ -86,6 +115,7 @@ class MaskStroke {
   std::size_t part_;
   View view_;
   int slot_;
+  int drawingIndex_;
   bool created_;
   Image original_, working_;
   const Image* drawing_ = nullptr;

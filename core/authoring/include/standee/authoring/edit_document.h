@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,15 +19,20 @@
 namespace standee::authoring {
 
 /// Version of the recovery file EditDocument::writeRecovery writes (newer ones are refused).
-inline constexpr int kRecoveryFormatVersion = 1;
+/// 2: a mask entry may name the frame it belongs to ("drawing"); files without one stay 1.
+inline constexpr int kRecoveryFormatVersion = 2;
 
-/// The images of one part in one view.
-struct PartViewImages {
+/// The images of one drawing of a part in one view: drawing 0 (the view's own) or frame k >= 1.
+struct DrawingImages {
   std::optional<Image> drawing;                    ///< nullopt: absent, or failed (see error).
   std::array<std::optional<Image>, 2> jointMasks;  ///< [0] toward k-1, [1] toward k+1; nullopt: not painted.
   std::array<std::uint64_t, 2> maskRevision{};     ///< Bumped on every change (textures, saving).
-  std::uint64_t drawingRevision = 0;               ///< Bumped when a re-import replaces the drawing.
-  std::string error;                               ///< Why a file of this part-view failed to load.
+  std::uint64_t drawingRevision = 0;               ///< Bumped when the drawing is replaced.
+  std::string error;                               ///< Why a file of this drawing failed to load.
+  /// The project's file names these images are of. A command that renames them without setting
+  /// the images (a re-import's frames, an undo) makes the document load the files it now names.
+  std::string drawingFile;
+  std::array<std::string, 2> maskFiles;
 };
 
 class EditDocument {
@@ -39,24 +45,22 @@ class EditDocument {
 
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }  ///< Empty: untitled.
   [[nodiscard]] const Project& project() const { return project_; }
-  [[nodiscard]] const PartViewImages& images(std::size_t part, View view) const { return images_[slot(part, view)]; }
+  /// The images of drawing `drawing` of a part in a view (an empty set past its drawings).
+  [[nodiscard]] const DrawingImages& images(std::size_t part, View view, int drawing = 0) const;
   [[nodiscard]] const std::vector<Error>& problems() const { return problems_; }
   [[nodiscard]] const std::vector<Warning>& warnings() const { return warnings_; }
 
   // ---- Changes: through commands only ------------------------------------------------------
-  void apply(std::unique_ptr<Command> command) { history_.apply(*this, std::move(command)); }
-  bool undo() { return history_.undo(*this); }
-  bool redo() { return history_.redo(*this); }
+  // After each, the images follow the file names the project now gives (reconcileImages).
+  void apply(std::unique_ptr<Command> command);
+  bool undo();
+  bool redo();
   [[nodiscard]] History& history() { return history_; }
   [[nodiscard]] const History& history() const { return history_; }
   /// Unsaved changes: the content differs from what was loaded or last saved.
   [[nodiscard]] bool dirty() const { return history_.version() != savedVersion_; }
   /// The mask differs from the one last loaded or saved (it exists only in memory).
-  [[nodiscard]] bool maskUnsaved(std::size_t part, View view, int slotIndex) const {
-    const std::size_t i = slot(part, view);
-    return images_[i].maskRevision[static_cast<std::size_t>(slotIndex)] !=
-           savedMaskRevision_[i][static_cast<std::size_t>(slotIndex)];
-  }
+  [[nodiscard]] bool maskUnsaved(std::size_t part, View view, int slotIndex, int drawing = 0) const;
   /// Bumped on every change of the project data (not the masks): preview parameters, rebuilds.
   [[nodiscard]] std::uint64_t projectRevision() const { return projectRevision_; }
 
@@ -81,13 +85,18 @@ class EditDocument {
     ++projectRevision_;
     return project_;
   }
-  /// Replaces a mask (nullopt removes it); bumps its revision.
-  void setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask);
-  PartViewImages& mutableImages(std::size_t part, View view) { return images_[slot(part, view)]; }
-  /// Replaces a drawing (its file is already on disk, named by the project); bumps its revision.
+  /// Replaces a mask of drawing `drawing` (nullopt removes it); bumps its revision. The mask is
+  /// of the file the project names for it now.
+  void setMask(std::size_t part, View view, int slotIndex, std::optional<Image> mask, int drawing = 0);
+  DrawingImages& mutableImages(std::size_t part, View view, int drawing = 0);
+  /// Replaces drawing 0 (its file is already on disk, named by the project); bumps its revision.
   void setDrawing(std::size_t part, View view, std::optional<Image> drawing);
-  /// Fits the image slots to the project's parts after a command added or removed parts at the end.
+  /// Fits the image slots to the project's parts and drawings after a command changed them.
   void syncImageSlots() { resizeImages(); }
+  /// Loads the files the project names where they differ from the images held (frames a
+  /// re-import replaced, masks an undo renamed); an image painted in memory that a rename drops
+  /// is kept aside, by file name, for an undo that names it again. Called after every command.
+  void reconcileImages();
 
  private:
   static std::size_t slot(std::size_t part, View view) {
@@ -95,11 +104,17 @@ class EditDocument {
   }
   void resizeImages();
   Status writeTo(const std::filesystem::path& path, bool copyDrawings);
+  /// A mask's last saved state: its revision and file (a mask is written again when either differs).
+  struct SavedMask {
+    std::uint64_t revision = 0;
+    std::string file;
+  };
 
   std::filesystem::path path_;
   Project project_;
-  std::vector<PartViewImages> images_;
-  std::vector<std::array<std::uint64_t, 2>> savedMaskRevision_;
+  std::vector<std::vector<DrawingImages>> images_;                 // slot(part, view), then drawing index
+  std::vector<std::vector<std::array<SavedMask, 2>>> savedMasks_;  // same shape
+  std::map<std::string, Image> setAside_;  // unsaved masks a command's rename dropped, by file name
   std::vector<Error> problems_;
   std::vector<Warning> warnings_;
   History history_;

@@ -147,6 +147,9 @@ class CharacterInstance {
   /// (and the draw data it points to) stays valid until the next evaluate().
   const CharacterFrame& evaluate(const ViewAngles& angles, const RigOptions& options = {});
   [[nodiscard]] const CharacterFrame& frame() const { return frame_; }
+  /// Call after the asset's project.clips changed (an editor editing keys): the instance resolves
+  /// each clip's tracks once, by part name, and would otherwise read the old clips. Allocates.
+  void resolveClips();
   /// Heap bytes of this instance's own state (scratch, draw data, private models if any).
   [[nodiscard]] std::size_t bytes() const;
 

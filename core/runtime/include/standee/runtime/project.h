@@ -64,7 +64,22 @@ struct PartView {
   std::vector<DrawingFrame> frames;
   /// How many drawings this part has in this view (0 when absent).
   [[nodiscard]] int drawingCount() const { return absent ? 0 : 1 + static_cast<int>(frames.size()); }
+  // Drawing `k` (0: this view's own drawing, k >= 1: frames[k - 1]); 0 <= k < 1 + frames.size().
+  [[nodiscard]] const std::string& drawingFile(int k) const { return k == 0 ? drawing : frame(k).drawing; }
+  [[nodiscard]] Vec2 drawingPlacement(int k) const { return k == 0 ? placement : frame(k).placement; }
+  [[nodiscard]] const std::array<std::string, 2>& jointMasksOf(int k) const {
+    return k == 0 ? jointMasks : frame(k).jointMasks;
+  }
+  std::array<std::string, 2>& jointMasksOf(int k) { return k == 0 ? jointMasks : frame(k).jointMasks; }
+  [[nodiscard]] const std::array<bool, 2>& jointMaskProposedOf(int k) const {
+    return k == 0 ? jointMaskProposed : frame(k).jointMaskProposed;
+  }
+  std::array<bool, 2>& jointMaskProposedOf(int k) { return k == 0 ? jointMaskProposed : frame(k).jointMaskProposed; }
   bool operator==(const PartView&) const = default;
+
+ private:
+  [[nodiscard]] const DrawingFrame& frame(int k) const { return frames[static_cast<std::size_t>(k - 1)]; }
+  DrawingFrame& frame(int k) { return frames[static_cast<std::size_t>(k - 1)]; }
 };
 
 /// Index into PartView::jointMasks for the mask toward a neighbour of `view`.
