@@ -10,6 +10,8 @@
 #include "allocation_counter.h"
 #include "standee/authoring/animation_authoring.h"
 #include "standee/authoring/atomic_file.h"
+#include "standee/authoring/document_commands.h"
+#include "standee/authoring/edit_document.h"
 #include "standee/authoring/mannequin.h"
 #include "standee/authoring/package_export.h"
 #include "standee/authoring/project_build.h"
@@ -344,6 +346,186 @@ TEST(AnimationAuthoring, KeysStayOrderedAndReplaceAtTheSameTime) {
       << "Left shares already";
   EXPECT_TRUE(authoring::removeClip(project, "wave"));
   EXPECT_FALSE(authoring::removeClip(project, "wave"));
+}
+
+TEST(AnimationAuthoring, MovingAKeyKeepsItsValueAndRefusesATakenTime) {
+  Project project;
+  project.parts.push_back(Part{});
+  project.parts[0].name = "arm";
+  auto clip = authoring::addClip(project, "wave", 2.0);
+  ASSERT_TRUE(clip.ok());
+  auto track = authoring::trackFor(project, **clip, "arm", View::Front);
+  ASSERT_TRUE(track.ok());
+  ViewTrack& t = **track;
+  ASSERT_TRUE(authoring::setKey(**clip, t, Channel::Rotation, {0.5, 30, KeyInterpolation::Smooth}).ok());
+  ASSERT_TRUE(authoring::setKey(**clip, t, Channel::Rotation, {1.0, -10}).ok());
+  ASSERT_TRUE(authoring::moveKey(**clip, t, Channel::Rotation, 0.5, 1.5).ok());
+  const auto& keys = t.keys(Channel::Rotation);
+  ASSERT_EQ(keys.size(), 2u) << "moved, not copied";
+  EXPECT_EQ(keys[0].time, 1.0);
+  EXPECT_EQ(keys[1].time, 1.5) << "the keys stay in time order";
+  EXPECT_EQ(keys[1].value, 30);
+  EXPECT_EQ(keys[1].interpolation, KeyInterpolation::Smooth);
+  const ViewTrack before = t;
+  EXPECT_FALSE(authoring::moveKey(**clip, t, Channel::Rotation, 1.5, 1.0).ok()) << "another key is there";
+  EXPECT_FALSE(authoring::moveKey(**clip, t, Channel::Rotation, 1.5, 2.5).ok()) << "outside the clip";
+  EXPECT_FALSE(authoring::moveKey(**clip, t, Channel::Rotation, 0.25, 0.75).ok()) << "no key at 0.25";
+  EXPECT_EQ(t, before) << "a refused move leaves the track as it was";
+  ASSERT_NE(authoring::findKey(t, Channel::Rotation, 1.5), nullptr);
+  EXPECT_EQ(authoring::findKey(t, Channel::Rotation, 0.5), nullptr);
+}
+
+TEST_F(AnimatedCharacter, AClipAddedAfterTheInstanceWasMadePlaysOnceResolved) {
+  CharacterAsset asset = *asset_;
+  asset.prepare();
+  CharacterInstance instance(asset);
+  const int eye = partIndex("eye_r");
+  ASSERT_GE(eye, 0);
+  // A nod of the right eye in the front view, in a clip of its own (the clips vector grows, so the
+  // instance's resolved tracks would point at the old one).
+  auto clip = authoring::addClip(asset.project, "nod", 1.0);
+  ASSERT_TRUE(clip.ok());
+  auto track = authoring::trackFor(asset.project, **clip, "eye_r", View::Front, {100, 100});
+  ASSERT_TRUE(track.ok());
+  ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Y, {0.0, 12.0}).ok());
+  const int nod = static_cast<int>(asset.project.clips.size()) - 1;
+  RigOptions options;
+  options.clip = nod;
+  options.clipTime = 0.5;
+  const ViewAngles front{0, 0};
+  const PartState* unresolved = stateOf(instance.evaluate(front, options), eye);
+  ASSERT_NE(unresolved, nullptr);
+  EXPECT_EQ(unresolved->pose.y, 0) << "not resolved yet: the rest pose, and no read past the old clips";
+  instance.resolveClips();
+  const PartState* resolved = stateOf(instance.evaluate(front, options), eye);
+  ASSERT_NE(resolved, nullptr);
+  EXPECT_EQ(resolved->pose.y, 12.0);
+}
+
+// The editor's document on a copy of the animated character (Save As to a new folder copies the
+// frame drawings too).
+authoring::EditDocument animatedDocumentCopy(const std::filesystem::path& from, const test::TempDir& dir) {
+  auto document = authoring::EditDocument::load(from);
+  EXPECT_TRUE(document.ok()) << document.error().message();
+  EXPECT_TRUE(document->problems().empty()) << document->problems().front().message();
+  EXPECT_TRUE(document->saveAs(dir / "copy" / "animated.json").ok());
+  return std::move(*document);
+}
+
+TEST_F(AnimatedCharacter, TheDocumentPaintsSavesAndReloadsAFrameMask) {
+  test::TempDir dir;
+  authoring::EditDocument document = animatedDocumentCopy(*file_, dir);
+  const auto eye = static_cast<std::size_t>(partIndex("eye_r"));
+  const PartView& front = document.project().parts[eye].view(View::Front);
+  ASSERT_EQ(front.drawingCount(), 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "copy" / front.drawingFile(1))) << "Save As copied the frame";
+  const auto& frame = document.images(eye, View::Front, 1);
+  ASSERT_TRUE(frame.drawing.has_value()) << "the document holds the frame's drawing";
+  EXPECT_FALSE(document.images(eye, View::Front, 2).drawing.has_value()) << "past the drawings: nothing";
+  const Image mask0 = *document.images(eye, View::Front, 0).jointMasks[1];
+
+  // A stroke on frame 1 toward front_right. The mannequin's frame masks are proposals: painting
+  // over one accepts it (the proposed mask is the stroke's starting point).
+  authoring::MaskStroke stroke(document, eye, View::Front, 1, 1);
+  ASSERT_TRUE(stroke.dab(frame.drawing->width / 2.0, frame.drawing->height / 2.0, 3, 1, true));
+  const Image painted = stroke.mask();
+  ASSERT_TRUE(stroke.commit(document, "erase joint"));
+  EXPECT_EQ(*document.images(eye, View::Front, 1).jointMasks[1], painted);
+  EXPECT_EQ(*document.images(eye, View::Front, 0).jointMasks[1], mask0) << "drawing 0's mask is its own";
+  EXPECT_FALSE(document.project().parts[eye].view(View::Front).jointMaskProposedOf(1)[1]) << "accepted";
+  EXPECT_TRUE(document.maskUnsaved(eye, View::Front, 1, 1));
+  EXPECT_FALSE(document.maskUnsaved(eye, View::Front, 1, 0));
+  ASSERT_TRUE(document.undo());
+  EXPECT_NE(*document.images(eye, View::Front, 1).jointMasks[1], painted);
+  EXPECT_TRUE(document.project().parts[eye].view(View::Front).jointMaskProposedOf(1)[1]) << "a proposal again";
+  ASSERT_TRUE(document.redo());
+  ASSERT_TRUE(document.save().ok());
+  EXPECT_FALSE(document.maskUnsaved(eye, View::Front, 1, 1));
+  const std::string maskFile = document.project().parts[eye].view(View::Front).jointMasksOf(1)[1];
+  auto written = loadPng(dir / "copy" / maskFile);
+  ASSERT_TRUE(written.ok()) << written.error().message();
+  EXPECT_EQ(*written, painted);
+  auto reloaded = authoring::EditDocument::load(dir / "copy" / "animated.json");
+  ASSERT_TRUE(reloaded.ok());
+  EXPECT_EQ(*reloaded->images(eye, View::Front, 1).jointMasks[1], painted);
+  EXPECT_FALSE(reloaded->maskUnsaved(eye, View::Front, 1, 1));
+}
+
+TEST_F(AnimatedCharacter, TheFirstStrokeOnAnUnpaintedFrameNamesItsMaskBesideTheFrame) {
+  test::TempDir dir;
+  authoring::EditDocument document = animatedDocumentCopy(*file_, dir);
+  const auto eye = static_cast<std::size_t>(partIndex("eye_r"));
+  // The frame's masks dropped (one step), then a first stroke creates the file entry.
+  ASSERT_TRUE(authoring::editProject(document, "drop frame masks", [&](Project& p) {
+    p.parts[eye].view(View::Front).frames[0].jointMasks = {};
+    p.parts[eye].view(View::Front).frames[0].jointMaskProposed = {};
+    return true;
+  }));
+  EXPECT_FALSE(document.images(eye, View::Front, 1).jointMasks[0].has_value()) << "the images follow the names";
+  const auto& frame = *document.images(eye, View::Front, 1).drawing;
+  authoring::MaskStroke stroke(document, eye, View::Front, 0, 1);
+  ASSERT_TRUE(stroke.dab(frame.width / 2.0, frame.height / 2.0, 4, 1, false));
+  ASSERT_TRUE(stroke.commit(document, "paint joint"));
+  const PartView& front = document.project().parts[eye].view(View::Front);
+  std::string expected = front.drawingFile(1);
+  expected = expected.substr(0, expected.size() - 4) + ".joint-front_left.png";
+  EXPECT_EQ(front.jointMasksOf(1)[0], expected);
+  ASSERT_TRUE(document.undo());
+  EXPECT_TRUE(document.project().parts[eye].view(View::Front).jointMasksOf(1)[0].empty());
+  EXPECT_FALSE(document.images(eye, View::Front, 1).jointMasks[0].has_value());
+  // Undoing the drop reads the proposal from its file again.
+  ASSERT_TRUE(document.undo());
+  EXPECT_TRUE(document.images(eye, View::Front, 1).jointMasks[0].has_value());
+}
+
+TEST_F(AnimatedCharacter, ProposingFrameMasksIsOneUndoStepOnTheDocument) {
+  test::TempDir dir;
+  authoring::EditDocument document = animatedDocumentCopy(*file_, dir);
+  const auto eye = static_cast<std::size_t>(partIndex("eye_r"));
+  EXPECT_EQ(authoring::proposeFrameMasks(document, eye, View::Front), 0) << "the proposals are current already";
+  // Repaint drawing 0's mask toward front_left (clear it), then propose again.
+  authoring::MaskStroke clear(document, eye, View::Front, 0);
+  clear.clearAll();
+  ASSERT_TRUE(clear.commit(document, "clear joint"));
+  const Image before = *document.images(eye, View::Front, 1).jointMasks[0];
+  const std::size_t steps = document.history().undoSteps();
+  EXPECT_EQ(authoring::proposeFrameMasks(document, eye, View::Front), 1) << "one frame, one slot changed";
+  EXPECT_EQ(document.history().undoSteps(), steps + 1);
+  const PartView& front = document.project().parts[eye].view(View::Front);
+  const Image expected =
+      authoring::refitFrameMask(*document.images(eye, View::Front, 0).drawing, front.placement,
+                                *document.images(eye, View::Front, 0).jointMasks[0],
+                                *document.images(eye, View::Front, 1).drawing, front.drawingPlacement(1));
+  EXPECT_EQ(*document.images(eye, View::Front, 1).jointMasks[0], expected);
+  EXPECT_TRUE(front.jointMaskProposedOf(1)[0]);
+  EXPECT_TRUE(document.maskUnsaved(eye, View::Front, 0, 1)) << "written on the next save";
+  ASSERT_TRUE(document.undo());
+  EXPECT_EQ(*document.images(eye, View::Front, 1).jointMasks[0], before);
+}
+
+TEST_F(AnimatedCharacter, AnUnsavedFrameMaskThatAStepDropsComesBackWithUndo) {
+  test::TempDir dir;
+  authoring::EditDocument document = animatedDocumentCopy(*file_, dir);
+  const auto eye = static_cast<std::size_t>(partIndex("eye_r"));
+  const auto& frame = *document.images(eye, View::Front, 1).drawing;
+  authoring::MaskStroke stroke(document, eye, View::Front, 1, 1);
+  ASSERT_TRUE(stroke.dab(frame.width / 2.0, frame.height / 2.0, 3, 1, true));
+  const Image painted = stroke.mask();
+  ASSERT_TRUE(stroke.commit(document, "erase joint"));
+  // A step that removes the frames (a re-import of art without them would), then its undo.
+  ASSERT_TRUE(authoring::editProject(document, "drop the frames", [&](Project& p) {
+    p.parts[eye].view(View::Front).frames.clear();
+    return true;
+  }));
+  EXPECT_FALSE(document.images(eye, View::Front, 1).drawing.has_value());
+  ASSERT_TRUE(document.undo());
+  ASSERT_TRUE(document.images(eye, View::Front, 1).jointMasks[1].has_value());
+  EXPECT_EQ(*document.images(eye, View::Front, 1).jointMasks[1], painted) << "the painting, not the file";
+  EXPECT_TRUE(document.maskUnsaved(eye, View::Front, 1, 1));
+  ASSERT_TRUE(document.save().ok());
+  auto written = loadPng(dir / "copy" / document.project().parts[eye].view(View::Front).jointMasksOf(1)[1]);
+  ASSERT_TRUE(written.ok());
+  EXPECT_EQ(*written, painted);
 }
 
 TEST(AnimationAuthoring, SettingDrawingsKeepsWhatDidNotChange) {

@@ -339,7 +339,11 @@ void drawCanvasPanel(PanelContext& context) {
     const std::string caption = std::string(viewName(side.view)) +
                                 (drawingCount > 1 ? " drawing " + std::to_string(side.drawing) : std::string()) +
                                 ", joint toward " + std::string(viewName(side.toward));
-    draw->AddText(ImVec2(side.origin.x, side.origin.y - 16), IM_COL32(220, 220, 220, 255), caption.c_str());
+    // Clipped to this side's half: the two captions sit side by side.
+    draw->PushClipRect(ImVec2(left, side.origin.y - 18), ImVec2(left + half, side.origin.y), true);
+    draw->AddText(ImVec2(std::max(left, side.origin.x), side.origin.y - 16), IM_COL32(220, 220, 220, 255),
+                  caption.c_str());
+    draw->PopClipRect();
   }
 
   // Pins between the pair (points in drawing pixels of each side).

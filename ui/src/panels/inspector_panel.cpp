@@ -89,6 +89,8 @@ void drawInspectorPanel(PanelContext& context) {
   const Project& project = document.project();
   EditorState& state = *context.state;
 
+  // While a clip is chosen in the timeline, its keys come first (animating is what the artist is doing).
+  drawClipInspector(context);
   if (ImGui::CollapsingHeader("Character", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::SetNextItemWidth(160);
     dragValue(document, "zeta", "zeta", project.settings.zeta, 0.05, 20.0, "%.3f",
@@ -230,7 +232,6 @@ void drawInspectorPanel(PanelContext& context) {
     }
     ImGui::TextDisabled("%zu correspondence pin(s)", part.pins.size());
   }
-  drawClipInspector(context);
   ImGui::End();
 }
 
