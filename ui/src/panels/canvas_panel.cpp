@@ -210,6 +210,7 @@ void drawCanvasPanel(PanelContext& context) {
   auto drawingIn = [&](View v) {
     return std::clamp(state.selectedDrawing, 0, std::max(0, part.view(v).drawingCount() - 1));
   };
+  bool anyProposal = false;
   for (int slot = 0; slot < 2; ++slot) {
     const View owner = slot == 0 ? view : neighbour;
     const View toward = slot == 0 ? neighbour : view;
@@ -218,7 +219,9 @@ void drawCanvasPanel(PanelContext& context) {
     const bool proposed = !part.view(owner).absent &&
                           part.view(owner).jointMaskProposedOf(ownerDrawing)[static_cast<std::size_t>(maskSlot)];
     if (!proposed) continue;
-    ImGui::SameLine(0, 16);
+    // On a line of their own under the pair (they do not fit beside it at 1280 px).
+    if (anyProposal) ImGui::SameLine(0, 16);
+    anyProposal = true;
     ImGui::PushID(slot);
     ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1.0f), "%s: automatic joint", std::string(viewName(owner)).c_str());
     ImGui::SameLine();
