@@ -324,6 +324,7 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
   const std::size_t parts = asset.project.parts.size();
   frames_.resize(parts);
   frameSlots_.assign(parts, -1);
+  frameTimes_.assign(parts, -1.0);
   posed_.assign(parts, 0);
   for (std::size_t p = 0; p < parts; ++p) {
     std::size_t vertices = 0, indices = 0, layers = 0;
@@ -362,8 +363,9 @@ CharacterInstance::~CharacterInstance() = default;
 std::size_t CharacterInstance::bytes() const {
   std::size_t bytes = scratch_.bytes() + models_.capacity() * sizeof(models_[0]) +
                       morphs_.capacity() * sizeof(morphs_[0]) + frames_.capacity() * sizeof(TransitionFrame) +
-                      frameSlots_.capacity() * sizeof(int) + frame_.parts.capacity() * sizeof(PartState) +
-                      posed_.capacity() + clipTracks_.capacity() * sizeof(clipTracks_[0]);
+                      frameSlots_.capacity() * sizeof(int) + frameTimes_.capacity() * sizeof(double) +
+                      frame_.parts.capacity() * sizeof(PartState) + posed_.capacity() +
+                      clipTracks_.capacity() * sizeof(clipTracks_[0]);
   for (const TransitionFrame& f : frames_) bytes += frameBytes(f);
   if (privateModels_) {
     for (const auto& m : models_) bytes += sizeof(TransitionModel) + m->bytes();
@@ -433,6 +435,7 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
       drawData.indices.assign(empty.indices.begin(), empty.indices.end());
       drawData.layers.assign(empty.layers.begin(), empty.layers.end());
       frameSlots_[p] = static_cast<int>(slot);
+      frameTimes_[p] = -1.0;
     } else if (posed_[p]) {
       // The last pose changed what evaluate() does not rewrite: quads of fades and cross-fades,
       // and layer opacities.
@@ -441,7 +444,12 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
       }
       std::copy(empty.layers.begin(), empty.layers.end(), drawData.layers.begin());
     }
-    model.evaluate(t, scratch_, drawData, morphs_.empty() ? nullptr : morphs_[slot].get());
+    // The same transition at the same t, not posed since: the draw data is what evaluate() would
+    // write again (it is a pure function of t), so a still camera costs nothing.
+    if (posed_[p] || frameTimes_[p] != t) {
+      model.evaluate(t, scratch_, drawData, morphs_.empty() ? nullptr : morphs_[slot].get());
+      frameTimes_[p] = t;
+    }
     posed_[p] = applyPose(pose, drawData) ? 1 : 0;
     state.frame = &drawData;
     const Image& source = asset_.drawing(state.drawingPart, from);

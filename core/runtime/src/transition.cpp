@@ -263,6 +263,18 @@ TransitionModel::TransitionModel(const TransitionData& data) : data_(data), temp
   for (Eigen::Index i = 0; i < data_.morphOutline.size(); ++i) {
     outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = static_cast<int>(i);
   }
+  TransitionScratch scratch;
+  reserve(scratch);
+  TransitionFrame frame = template_;
+  for (int key = 0; key < 2; ++key) {
+    computePositions(key, scratch, frame, nullptr);
+    auto& positions = keyPositions_[static_cast<std::size_t>(key)];
+    positions.resize(frame.vertices.size() * 2);
+    for (std::size_t v = 0; v < frame.vertices.size(); ++v) {
+      positions[2 * v] = frame.vertices[v].x;
+      positions[2 * v + 1] = frame.vertices[v].y;
+    }
+  }
 }
 
 void TransitionModel::reserve(TransitionScratch& s) const {
@@ -283,7 +295,8 @@ std::size_t TransitionModel::bytes() const {
   const std::size_t frame = template_.vertices.capacity() * sizeof(TransitionVertex) +
                             template_.indices.capacity() * sizeof(std::uint32_t) +
                             template_.layers.capacity() * sizeof(TransitionLayer);
-  return frame + outlineIndex_.capacity() * sizeof(int) + (bdh_ ? sizeof(BdhModel) + bdh_->bytes() : 0);
+  return frame + outlineIndex_.capacity() * sizeof(int) + (bdh_ ? sizeof(BdhModel) + bdh_->bytes() : 0) +
+         (keyPositions_[0].capacity() + keyPositions_[1].capacity()) * sizeof(float);
 }
 
 std::size_t TransitionScratch::bytes() const {
@@ -344,45 +357,62 @@ void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
   }
 }
 
-void TransitionModel::evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame,
-                               MeshInterpolator* morph) const {
+void TransitionModel::computePositions(double t, TransitionScratch& scratch, TransitionFrame& frame,
+                                       MeshInterpolator* morph) const {
+  const TransitionData& d = data_;
+  const int nv = d.morphVertexCount();
+  STANDEE_ASSERT(scratch.morph.rows() >= nv && frame.vertices.size() == template_.vertices.size(),
+                 "standee::TransitionModel::evaluate(): scratch not reserved or frame not from this model");
+  auto positions = scratch.morph.topRows(nv);
+  if (t == 0.0 || t == 1.0) {
+    // The keyframes themselves (the interpolators reproduce them exactly).
+    const Eigen::MatrixX2d& uv = t == 0.0 ? d.morphUvSource : d.morphUvTarget;
+    const Vec2 placement = t == 0.0 ? d.sourcePlacement : d.targetPlacement;
+    positions.col(0) = uv.col(0).array() + placement.x;
+    positions.col(1) = uv.col(1).array() + placement.y;
+  } else if (morph) {
+    morph->evaluate(t, positions);
+  } else {
+    bdh_->evaluate(t, scratch.bdh, positions);
+  }
+  placeMargin(0, scratch);
+  placeMargin(1, scratch);
+  for (int v = 0; v < nv; ++v) {
+    frame.vertices[static_cast<std::size_t>(v)].x = static_cast<float>(positions(v, 0));
+    frame.vertices[static_cast<std::size_t>(v)].y = static_cast<float>(positions(v, 1));
+  }
+  int base = nv;
+  for (int layer = 0; layer < 2; ++layer) {
+    const Eigen::MatrixX2d& p = scratch.margins[layer];
+    const int count = (layer == 0 ? d.sourceMargin : d.targetMargin).vertexCount();
+    for (int v = 0; v < count; ++v) {
+      frame.vertices[static_cast<std::size_t>(base + v)].x = static_cast<float>(p(v, 0));
+      frame.vertices[static_cast<std::size_t>(base + v)].y = static_cast<float>(p(v, 1));
+    }
+    base += count;
+  }
+}
+
+void TransitionModel::evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph,
+                               bool fillScratch) const {
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
   frame.t = t;
   const auto tf = static_cast<float>(t);
   const TransitionData& d = data_;
   switch (d.kind) {
     case TransitionKind::Morph: {
-      const int nv = d.morphVertexCount();
-      STANDEE_ASSERT(scratch.morph.rows() >= nv && frame.vertices.size() == template_.vertices.size(),
-                     "standee::TransitionModel::evaluate(): scratch not reserved or frame not from this model");
-      auto positions = scratch.morph.topRows(nv);
-      if (t == 0.0 || t == 1.0) {
-        // The keyframes themselves (the interpolators reproduce them exactly): no integration
-        // outside the zones, where every part sits at t = 0.
-        const Eigen::MatrixX2d& uv = t == 0.0 ? d.morphUvSource : d.morphUvTarget;
-        const Vec2 placement = t == 0.0 ? d.sourcePlacement : d.targetPlacement;
-        positions.col(0) = uv.col(0).array() + placement.x;
-        positions.col(1) = uv.col(1).array() + placement.y;
-      } else if (morph) {
-        morph->evaluate(t, positions);
-      } else {
-        bdh_->evaluate(t, scratch.bdh, positions);
-      }
-      placeMargin(0, scratch);
-      placeMargin(1, scratch);
-      for (int v = 0; v < nv; ++v) {
-        frame.vertices[static_cast<std::size_t>(v)].x = static_cast<float>(positions(v, 0));
-        frame.vertices[static_cast<std::size_t>(v)].y = static_cast<float>(positions(v, 1));
-      }
-      int base = nv;
-      for (int layer = 0; layer < 2; ++layer) {
-        const Eigen::MatrixX2d& p = scratch.margins[layer];
-        const int count = (layer == 0 ? d.sourceMargin : d.targetMargin).vertexCount();
-        for (int v = 0; v < count; ++v) {
-          frame.vertices[static_cast<std::size_t>(base + v)].x = static_cast<float>(p(v, 0));
-          frame.vertices[static_cast<std::size_t>(base + v)].y = static_cast<float>(p(v, 1));
+      STANDEE_ASSERT(frame.vertices.size() == template_.vertices.size(),
+                     "standee::TransitionModel::evaluate(): the frame is not from this model");
+      if ((t == 0.0 || t == 1.0) && !morph && !fillScratch) {
+        // A keyframe (the interpolators reproduce them exactly; outside the zones every part
+        // sits at t = 0): the positions computed at construction.
+        const std::vector<float>& key = keyPositions_[t == 0.0 ? 0 : 1];
+        for (std::size_t v = 0; v < frame.vertices.size(); ++v) {
+          frame.vertices[v].x = key[2 * v];
+          frame.vertices[v].y = key[2 * v + 1];
         }
-        base += count;
+      } else {
+        computePositions(t, scratch, frame, morph);
       }
       frame.layers[0].cutThreshold = 1.f - tf;  // source margin disappears
       frame.layers[1].cutThreshold = tf;        // target margin appears
@@ -427,7 +457,7 @@ TransitionEvaluator::TransitionEvaluator(std::shared_ptr<const TransitionModel> 
 TransitionEvaluator::~TransitionEvaluator() = default;
 
 void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
-  model_->evaluate(t, scratch_, frame, morph_.get());
+  model_->evaluate(t, scratch_, frame, morph_.get(), true);  // morphPositions() and marginPositions() read it
 }
 
 }  // namespace standee

@@ -275,6 +275,26 @@ TEST_F(BuiltCharacter, TwoInstancesOfOneAssetGiveIdenticalFrames) {
   EXPECT_EQ(interleavedA.h, ha);
 }
 
+TEST_F(BuiltCharacter, AStillCameraInAZoneKeepsTheFrameAFreshInstanceComputes) {
+  // An instance does not evaluate a transition again at the t it holds (a still camera); what it
+  // keeps must be what a fresh instance computes, also after another view and back.
+  const ViewAngles inZone{22.5 + 3.0, 2.0};
+  CharacterInstance still(*asset_);
+  FrameHash once, twice, afterDetour, fresh;
+  once.frame(*asset_, still.evaluate(inZone));
+  twice.frame(*asset_, still.evaluate(inZone));
+  still.evaluate({200.0, 2.0});
+  afterDetour.frame(*asset_, still.evaluate(inZone));
+  CharacterInstance other(*asset_);
+  fresh.frame(*asset_, other.evaluate(inZone));
+  EXPECT_EQ(twice.h, once.h);
+  EXPECT_EQ(afterDetour.h, once.h);
+  EXPECT_EQ(fresh.h, once.h);
+  bool morphing = false;
+  for (const PartState& s : still.evaluate(inZone).parts) morphing = morphing || (s.inZone && s.t > 0 && s.t < 1);
+  EXPECT_TRUE(morphing) << "the pose is inside a zone";
+}
+
 TEST_F(BuiltCharacter, InstancesOnTwoThreadsMatchOneThread) {
   CharacterInstance reference(*asset_);
   const std::uint64_t expected = orbitHash(*asset_, reference);

@@ -161,6 +161,7 @@ class CharacterInstance {
   TransitionScratch scratch_;                              // one for all transitions, fits the largest
   std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
   std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)
+  std::vector<double> frameTimes_;                         // per part: the t frames_ was evaluated at (-1: none)
   std::vector<char> posed_;                    // per part: frames_ holds a clip pose (restore before the next)
   std::vector<const PartTracks*> clipTracks_;  // clip * parts + part: the part's tracks, or null
   CharacterFrame frame_;

@@ -17,6 +17,7 @@
 // Frame: canvas pixels (x right, y down), the frame of the project.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -147,7 +148,10 @@ class TransitionModel {
   /// using `scratch` (reserved for this model). `morph`, if not null, replaces the BDH morph: any
   /// MeshInterpolator on the same mesh from the rest positions to the t = 1 positions (the
   /// baselines of the quality report; it is the caller's, per instance). No allocation.
-  void evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph = nullptr) const;
+  /// At t = 0 and t = 1 the positions computed at construction are copied and `scratch` is not
+  /// written, unless `fillScratch` (callers that read the scratch's positions).
+  void evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph = nullptr,
+                bool fillScratch = false) const;
   /// The BDH model of a Morph; null otherwise.
   [[nodiscard]] const BdhModel* bdh() const { return bdh_.get(); }
   /// Heap bytes of the precomputed data and the template (not counting the TransitionData).
@@ -155,11 +159,17 @@ class TransitionModel {
 
  private:
   void placeMargin(int layer, TransitionScratch& scratch) const;
+  /// The morph and margin positions at t into frame.vertices, computed (the morph, then the
+  /// margins that hang from it).
+  void computePositions(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph) const;
 
   const TransitionData& data_;
   std::unique_ptr<const BdhModel> bdh_;
   std::vector<int> outlineIndex_;  // morph vertex -> position in morphOutline, or -1
   TransitionFrame template_;
+  /// Every vertex's (x, y) at t = 0 and t = 1 (a Morph): the keyframes are where every part sits
+  /// outside the zones, so they are computed once, here, and copied per frame.
+  std::array<std::vector<float>, 2> keyPositions_;
 };
 
 /// Evaluation of one transition on its own: a model (its own or a shared one) and its own scratch.
