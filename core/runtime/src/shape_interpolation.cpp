@@ -563,6 +563,8 @@ void BdhModel::reserve(BdhScratch& s) const {
   const Complex zero(0.0, 0.0);
   if (s.blend_.size() < nv) s.blend_.assign(nv, LogBlend{zero, zero, zero, zero});
   if (s.p_.size() < nv) s.p_.assign(nv, zero);
+  if (data_.useRho && s.samples_.size() < static_cast<std::size_t>(data_.sampleLogAbs0.size()))
+    s.samples_.assign(static_cast<std::size_t>(data_.sampleLogAbs0.size()), 0.0);
   if (integration_ == BdhIntegration::kTree) {
     if (s.nodeA_.size() < nv) s.nodeA_.assign(nv, zero);
     if (s.fields_.size() < nv) s.fields_.assign(nv, Fields{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()});
@@ -584,7 +586,8 @@ std::size_t BdhModel::bytes() const {
 
 std::size_t BdhScratch::bytes() const {
   return blend_.capacity() * sizeof(LogBlend) + fields_.capacity() * sizeof(Fields) +
-         (nodeA_.capacity() + a_.capacity() + b_.capacity() + p_.capacity() + work_.capacity()) * sizeof(Complex);
+         (nodeA_.capacity() + a_.capacity() + b_.capacity() + p_.capacity() + work_.capacity()) * sizeof(Complex) +
+         samples_.capacity() * sizeof(double);
 }
 
 std::pair<double, double> BdhModel::sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange,
@@ -600,18 +603,33 @@ std::pair<double, double> BdhModel::sampleFactors(Eigen::Index s, double w0, dou
   return {std::exp(logAbs), std::sqrt(std::norm(q))};  // |q|: hypot's care for overflow is not needed here
 }
 
-double BdhModel::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const {
+double BdhModel::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount,
+                            BdhScratch& scratch) const {
+  // The three bounds at every boundary sample, as whole-array expressions (Eigen vectorises the
+  // exp and the arithmetic; the per-sample loop with a scalar exp was a quarter of a frame):
+  // rho <= K a / b, (S1 - a) / b and (a - S2) / b with b = q a (nu) or q / a (eta, metric).
   const double w0 = 1.0 - w1;
-  const bool nu = data_.variant == BdhVariant::kNu;
-  double rho = 1.0;
   const Eigen::Index ns = data_.sampleLogAbs0.size();
-  for (Eigen::Index s = 0; s < ns; ++s) {
-    const auto [a, q] = sampleFactors(s, w0, w1, lagrange, firstNode, nodeCount);
-    const double b = nu ? q * a : q / a;
-    if (b <= 0.0) continue;
-    rho = std::min(rho, data_.boundK * a / b);
-    rho = std::min(rho, (data_.boundSigma1 - a) / b);
-    rho = std::min(rho, (a - data_.boundSigma2) / b);
+  if (ns == 0) return 1.0;
+  Eigen::Map<Eigen::ArrayXd> a(scratch.samples_.data(), ns);
+  if (data_.variant == BdhVariant::kMetric) {
+    const Eigen::Map<const Eigen::VectorXd> weights(lagrange, nodeCount);
+    a.matrix().noalias() = data_.sampleLogAbsNodes.middleCols(firstNode, nodeCount) * weights;
+  } else {
+    a = w0 * data_.sampleLogAbs0.array() + w1 * data_.sampleLogAbs1.array();
+  }
+  a = a.exp();
+  const auto re = w0 * data_.sampleSecond0.real().array() + w1 * data_.sampleSecond1.real().array();
+  const auto im = w0 * data_.sampleSecond0.imag().array() + w1 * data_.sampleSecond1.imag().array();
+  const auto q = (re * re + im * im).sqrt();
+  // Samples where b = 0 bound nothing.
+  double rho = 1.0;
+  if (data_.variant == BdhVariant::kNu) {
+    const auto bound = (data_.boundK * a).min(data_.boundSigma1 - a).min(a - data_.boundSigma2) / (q * a);
+    rho = (q > 0.0).select(bound, 1.0).minCoeff();
+  } else {
+    const auto bound = (data_.boundK * a).min(data_.boundSigma1 - a).min(a - data_.boundSigma2) * a / q;
+    rho = (q > 0.0).select(bound, 1.0).minCoeff();
   }
   return std::clamp(rho, 0.0, 1.0);
 }
@@ -626,7 +644,7 @@ BdhModel::Frame BdhModel::prepareFrame(double t, BdhScratch& scratch) const {
       chebyshevLobattoWeights(data_.segments, 2, f.w1, f.dlagrange, f.firstDerivative);
     }
   }
-  f.rho = data_.useRho ? computeRho(f.w1, f.lagrange, f.firstNode, f.nodeCount) : 1.0;
+  f.rho = data_.useRho ? computeRho(f.w1, f.lagrange, f.firstNode, f.nodeCount, scratch) : 1.0;
   scratch.lastT_ = f.w1;
   scratch.lastRho_ = f.rho;
   return f;

@@ -243,6 +243,7 @@ class BdhScratch {
   std::vector<std::complex<double>> a_, b_;  // fields by vertex (kLeastSquares)
   std::vector<std::complex<double>> p_;      // raw positions of the frame, by slot
   std::vector<std::complex<double>> work_;   // the least-squares solve
+  std::vector<double> samples_;              // |f_z| at the boundary samples (rho)
   double lastT_ = 0.0;
   double lastRho_ = 1.0;
 };
@@ -319,7 +320,7 @@ class BdhModel {
   void vertexFields(const BdhScratch& scratch, Eigen::VectorXcd& a, Eigen::VectorXcd& b) const;
   /// Analytic field statistics of the last frame of `scratch` (a, b from vertexFields()).
   BdhFieldStats fieldStats(const BdhScratch& scratch, const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) const;
-  double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount) const;
+  double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount, BdhScratch& scratch) const;
   /// |f_z| and |eta| (unscaled) at boundary sample s for time weights w0, w1 (+ metric nodes).
   std::pair<double, double> sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange, int firstNode,
                                           int nodeCount) const;
