@@ -8,6 +8,9 @@ include(GoogleTest)
 set(STANDEE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # standee_add_test(NAME LABEL label SOURCES ... LIBS ... [PROPERTIES name value ...])
+# A property value is one word: gtest_discover_tests flattens the list, so "a;b" would set a to a
+# and take b for the next property's name (a test needing both fixtures requires animated_package,
+# whose setup requires mannequin_package: ctest adds and orders both).
 function(standee_add_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -76,7 +79,7 @@ add_dependencies(cli_test standee-cli)
 
 # Golden renders of the built mannequin (tests/data/golden/); `rebaseline_golden` rewrites them.
 standee_add_test(golden_test LABEL app SOURCES app/golden_test.cpp LIBS standee_runtime
-                 PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package")
+                 PROPERTIES FIXTURES_REQUIRED animated_package)
 target_compile_definitions(golden_test PRIVATE
   STANDEE_GOLDEN_PROJECT="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.json"
   STANDEE_GOLDEN_ANIMATED="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
@@ -91,17 +94,17 @@ add_custom_target(rebaseline_golden
 if(STANDEE_BUILD_GUI)
   # Runs the real programs in a virtual X server (xvfb-run); the test binary needs no display.
   standee_add_test(gui_test LABEL gui SOURCES gui/gui_test.cpp LIBS standee_runtime
-                   PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package")
+                   PROPERTIES FIXTURES_REQUIRED animated_package)
   target_compile_definitions(gui_test PRIVATE
     STANDEE_ANIMATED_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
   # Real input events (xdotool) into the real editor on its own Xvfb screen.
   standee_add_test(editor_e2e_test LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_authoring
     PROPERTIES RUN_SERIAL TRUE)  # timing-sensitive: never beside another test
-  add_dependencies(editor_e2e_test standee)
+  add_dependencies(editor_e2e_test standee standee-cli)
   add_dependencies(gui_test standee standee-viewer standee-cli)
   # standee-viewer on scene files: goldens (tests/data/golden/viewer_*.png), stereo, paths, bad packages.
   standee_add_test(viewer_scene_test LABEL gui SOURCES gui/viewer_scene_test.cpp LIBS standee_runtime
-                   PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package")
+                   PROPERTIES FIXTURES_REQUIRED animated_package)
   target_compile_definitions(viewer_scene_test PRIVATE
     STANDEE_VIEWER_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg"
     STANDEE_VIEWER_ANIMATED_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")

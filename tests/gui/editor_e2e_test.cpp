@@ -7,10 +7,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -119,7 +122,9 @@ class Session {
     sleepMs(250);
   }
   /// Press, move in steps (one frame each), release: a drag the editor sees as one gesture.
-  void drag(int x0, int y0, int x1, int y1, int steps = 12) {
+  /// `holdMs`: how long the button stays down at the end (a slow frame then still sees the mouse
+  /// at the end point before the release).
+  void drag(int x0, int y0, int x1, int y1, int steps = 12, int holdMs = 0) {
     xdotool("mousemove " + std::to_string(x0) + " " + std::to_string(y0));
     sleepMs(150);
     xdotool("mousedown 1");
@@ -129,7 +134,15 @@ class Session {
               std::to_string(y0 + (y1 - y0) * i / steps));
       sleepMs(60);
     }
+    sleepMs(holdMs);
     xdotool("mouseup 1");
+    sleepMs(300);
+  }
+  /// Two clicks 120 ms apart, inside Dear ImGui's double-click time (0.3 s).
+  void doubleClick(int x, int y) {
+    xdotool("mousemove " + std::to_string(x) + " " + std::to_string(y));
+    sleepMs(150);
+    xdotool("click --repeat 2 --delay 120 1");
     sleepMs(300);
   }
   /// Presses a chord ("ctrl+shift+s") and holds it for a while, as a person does.
@@ -437,6 +450,286 @@ TEST(EditorEndToEnd, ImportAnOpenRasterFileThenReimportChangedArtAsOneUndoStep) 
   // The dialog was on screen, then the imported character stands in the preview.
   EXPECT_GT(differingPixels(preview, opened), 10000);
   EXPECT_GT(countPixels(opened, kPreview, torsoTeal), 200);
+}
+
+// ---- The clip timeline and the masks of drawing frames -------------------------------------------
+
+// With a clip chosen the orbit bar holds the timeline and is 205 px tall at 1280x720 (orbit_bar.cpp
+// and timeline.cpp: padding 8, the azimuth slider 19, its sector marks and labels 10 + 18, the clip
+// row 19, 4, the ruler 14, seven channel rows of 15, padding 8), so it starts at y 515 and the
+// panels above are shorter than in the tests above. The dopesheet's time runs from x 78 (window x
+// + 8 + the 70 px of row labels) to x 1256 (window x + width - 8 - 16).
+constexpr int kTimeX0 = 78, kTimeX1 = 1256;
+constexpr int kRulerTop = 593, kRulerHeight = 14, kRowHeight = 15;
+constexpr int kRotationRow = 2;  // x, y, rotation, scale x, scale y, opacity, drawing
+constexpr double kIdleSeconds = 3.0, kIdleFrameRate = 24.0;
+// The canvas then: the drawing row's "1" button, and the left drawing of the pair (eye_l front,
+// 15x12 px, at zoom 14); its last two columns are outside the frame's joint toward front_right.
+constexpr int kDrawing1X = 522, kDrawing1Y = 132;
+constexpr Region kLeftEye{430, 243, 640, 411};
+constexpr Region kLeftEyeRightEdge{600, 243, 640, 411};
+constexpr int kAwayX = 1100, kAwayY = 480;  // the problems panel: no tooltip over what is checked
+
+int timelineX(double seconds) {
+  return static_cast<int>(std::lround(kTimeX0 + seconds / kIdleSeconds * (kTimeX1 - kTimeX0)));
+}
+int rowCentreY(int row) { return kRulerTop + kRulerHeight + kRowHeight * row + kRowHeight / 2; }
+bool playheadRed(int r, int g, int b) { return test::near(r, g, b, 255, 90, 70, 40); }
+bool selectedKeyWhite(int r, int g, int b) { return r > 235 && g > 235 && b > 235; }
+bool keyBlue(int r, int g, int b) { return test::near(r, g, b, 120, 200, 255, 40); }
+
+long long differingPixelsIn(const Image& a, const Image& b, Region r) {
+  if (a.width != b.width || a.height != b.height) return -1;
+  long long n = 0;
+  for (int y = std::max(0, r.y0); y < std::min(a.height, r.y1); ++y)
+    for (int x = std::max(0, r.x0); x < std::min(a.width, r.x1); ++x) {
+      const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
+      n += std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 30;
+    }
+  return n;
+}
+
+/// The saved project as JSON (null when it cannot be read or parsed).
+nlohmann::json savedJson(const std::filesystem::path& project) {
+  try {
+    return nlohmann::json::parse(test::readText(project));
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
+/// The keys (time, value) of one channel of a part's track in a view of a clip, as saved; nullopt
+/// when the file cannot be read or has no such clip (docs/format.md: clips → tracks → views →
+/// channels → [time, value, interpolation?]).
+std::optional<std::vector<std::array<double, 2>>> savedKeys(const std::filesystem::path& project,
+                                                            const std::string& clip, const std::string& part,
+                                                            const std::string& view, const std::string& channel) {
+  const nlohmann::json json = savedJson(project);
+  if (!json.is_object()) return std::nullopt;
+  try {
+    for (const auto& c : json.value("clips", nlohmann::json::array())) {
+      if (c.value("name", "") != clip) continue;
+      std::vector<std::array<double, 2>> keys;
+      for (const auto& track : c.value("tracks", nlohmann::json::array())) {
+        if (track.value("part", "") != part || !track["views"].contains(view)) continue;
+        const auto channels = track["views"][view].value("channels", nlohmann::json::object());
+        for (const auto& key : channels.value(channel, nlohmann::json::array()))
+          keys.push_back({key.at(0).get<double>(), key.at(1).get<double>()});
+      }
+      return keys;
+    }
+  } catch (const nlohmann::json::exception&) {
+  }
+  return std::nullopt;
+}
+
+/// A part's view in the project JSON (null when there is none).
+nlohmann::json partViewJson(const nlohmann::json& project, const std::string& part, const std::string& view) {
+  if (!project.is_object()) return nullptr;
+  for (const auto& p : project.value("parts", nlohmann::json::array()))
+    if (p.value("name", "") == part && p.contains("views") && p["views"].contains(view)) return p["views"][view];
+  return nullptr;
+}
+
+// The animated mannequin (docs/animation.md): keys added, moved, deleted and brought back in the
+// timeline, and a mask painted on the eye's blink frame, each with real input; then the saved files.
+TEST(EditorEndToEnd, TimelineKeysAndFrameMasksAreCommandsAndSave) {
+  test::TempDir home;
+  const auto project = test::sampleCopy(home.path());
+  const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
+  const auto clips = test::run(cli + " mannequin-clips " + test::quoted(project));
+  ASSERT_EQ(clips.exitCode, 0) << clips.output;
+  const auto built = test::run(cli + " build " + test::quoted(project));  // the editor opens it built
+  ASSERT_EQ(built.exitCode, 0) << built.output;
+
+  auto rotationKeys = [&] { return savedKeys(project, "idle", "eye_l", "front", "rotation"); };
+  ASSERT_TRUE(rotationKeys().has_value()) << "the animated mannequin has the clip idle";
+  ASSERT_TRUE(rotationKeys()->empty()) << "eye_l front has no rotation key in idle to begin with";
+  // Frame 1 of eye_l front (the shut eye) and its masks as mannequin-clips propagated them: files
+  // named by their content, proposed for review.
+  const nlohmann::json eyeFront = partViewJson(savedJson(project), "eye_l", "front");
+  ASSERT_TRUE(eyeFront.is_object());
+  ASSERT_EQ(eyeFront.value("frames", nlohmann::json::array()).size(), 1u) << eyeFront.dump();
+  const nlohmann::json frame = eyeFront["frames"][0];
+  const std::string frameDrawing = frame.value("drawing", "");
+  const std::string proposal = frame["jointMasks"].value("front_right", "");
+  const std::string otherProposal = frame["jointMasks"].value("front_left", "");
+  ASSERT_FALSE(proposal.empty()) << frame.dump();
+  ASSERT_FALSE(otherProposal.empty()) << frame.dump();
+  ASSERT_EQ(frame["proposedJointMasks"], nlohmann::json::array({"front_left", "front_right"})) << frame.dump();
+  const std::string proposalBytes = test::readText(home / proposal);
+  const std::string otherProposalBytes = test::readText(home / otherProposal);
+  const auto proposalMask = loadPng(home / proposal);
+  ASSERT_TRUE(proposalMask.ok());
+  const std::string drawing0Masks[2] = {test::readText(home / "drawings" / "eye_l" / "front.joint-front_right.png"),
+                                        test::readText(home / "drawings" / "eye_l" / "front.joint-front_left.png")};
+  ASSERT_FALSE(drawing0Masks[0].empty());
+  ASSERT_FALSE(drawing0Masks[1].empty());
+
+  Session session(home);
+  session.startEditor(project.string() + " --select eye_l/front --clip idle --time 0 --wait-build");
+  ASSERT_TRUE(session.editorRunning());
+  const int rotationY = rowCentreY(kRotationRow);
+  const int at1 = timelineX(1.0), at2 = timelineX(2.0), atHalf = timelineX(0.5);
+  // The pixels of a key diamond (radius 5) in the rotation row at x, and of the playhead in the ruler.
+  auto keyPixels = [&](const Image& image, int x, const std::function<bool(int, int, int)>& colour) {
+    return countPixels(image, {x - 6, rotationY - 6, x + 7, rotationY + 7}, colour);
+  };
+  auto anyKeyPixels = [&](const Image& image, int x) {
+    return keyPixels(image, x, selectedKeyWhite) + keyPixels(image, x, keyBlue);
+  };
+  auto playheadPixels = [&](const Image& image, int x) {
+    return countPixels(image, {x - 2, kRulerTop, x + 3, kRulerTop + kRulerHeight}, playheadRed);
+  };
+  auto away = [&] { session.xdotool("mousemove " + std::to_string(kAwayX) + " " + std::to_string(kAwayY)); };
+  // Screenshots until `ready` holds (the editor works at its own pace), at most `ms`.
+  auto screenUntil = [&](const std::string& name, const std::function<bool(const Image&)>& ready, int ms) {
+    Image image = session.screenshot(name);
+    for (int waited = 0; !ready(image) && waited < ms; waited += 600) image = session.screenshot(name);
+    return image;
+  };
+  auto saveAndWaitFor = [&](const std::vector<double>& times, const std::string& what) {
+    session.key("ctrl+s");
+    const bool saved = waitFor(
+        [&] {
+          const auto keys = rotationKeys();
+          if (!keys || keys->size() != times.size()) return false;
+          for (std::size_t i = 0; i < times.size(); ++i)
+            if (std::abs((*keys)[i][0] - times[i]) > 1e-9 || (*keys)[i][1] != 0.0) return false;
+          return true;
+        },
+        10000);
+    std::string got;
+    if (const auto keys = rotationKeys())
+      for (const auto& k : *keys) got += " [" + std::to_string(k[0]) + ", " + std::to_string(k[1]) + "]";
+    EXPECT_TRUE(saved) << what << ": the saved rotation keys of eye_l front in idle are" << got;
+  };
+
+  away();
+  const Image opened = screenUntil(
+      "timeline-1-opened", [&](const Image& image) { return playheadPixels(image, kTimeX0) > 8; }, 30000);
+  ASSERT_GT(playheadPixels(opened, kTimeX0), 8) << "the timeline shows clip idle at 0 s (timeline-1-opened.png)";
+  EXPECT_EQ(anyKeyPixels(opened, at1), 0);
+
+  // Double-click the rotation row at 1 s: a key there with the channel's value (its rest, 0),
+  // selected (white); the clicks scrub the playhead there too. (A double-click lost to a slow
+  // frame is two scrubs: tried again.)
+  Image added;
+  for (int attempt = 0; attempt < 3 && keyPixels(added, at1, selectedKeyWhite) <= 10; ++attempt) {
+    session.doubleClick(at1, rotationY);
+    away();
+    added = screenUntil(
+        "timeline-2-added", [&](const Image& image) { return keyPixels(image, at1, selectedKeyWhite) > 10; }, 3000);
+  }
+  ASSERT_GT(keyPixels(added, at1, selectedKeyWhite), 10) << "a selected key at 1 s (timeline-2-added.png)";
+  EXPECT_GT(playheadPixels(added, at1), 8);
+
+  // Drag it to 2 s: it moves (snapped to the 24 fps grid), it is not copied.
+  session.drag(at1, rotationY, at2, rotationY, 12, 400);
+  away();
+  const Image moved = screenUntil(
+      "timeline-3-moved", [&](const Image& image) { return keyPixels(image, at2, selectedKeyWhite) > 10; }, 3000);
+  EXPECT_GT(keyPixels(moved, at2, selectedKeyWhite), 10) << "the key at 2 s (timeline-3-moved.png)";
+  EXPECT_EQ(anyKeyPixels(moved, at1), 0) << "no key left at 1 s";
+  EXPECT_GT(playheadPixels(moved, at2), 8) << "the playhead follows the key";
+  saveAndWaitFor({2.0}, "after the drag");
+  if (const auto keys = rotationKeys(); keys && keys->size() == 1) {
+    const double frames = (*keys)[0][0] * kIdleFrameRate;
+    EXPECT_NEAR(frames, std::round(frames), 1e-6) << "on the clip's frame grid";
+  }
+
+  // Click the ruler (deselects, scrubs to 0.5 s), click the key (selects it, the playhead jumps to
+  // it), Delete: gone. Ctrl+Z brings it back in one step; one more undoes the whole drag; redo.
+  session.click(atHalf, kRulerTop + kRulerHeight / 2);
+  away();
+  const Image deselected = screenUntil(
+      "timeline-4-deselected", [&](const Image& image) { return keyPixels(image, at2, keyBlue) > 10; }, 3000);
+  EXPECT_GT(keyPixels(deselected, at2, keyBlue), 10) << "the key, not selected (blue)";
+  EXPECT_GT(playheadPixels(deselected, atHalf), 8);
+  session.click(at2, rotationY);
+  away();
+  const Image reselected = screenUntil(
+      "timeline-5-selected", [&](const Image& image) { return keyPixels(image, at2, selectedKeyWhite) > 10; }, 3000);
+  EXPECT_GT(keyPixels(reselected, at2, selectedKeyWhite), 10);
+  EXPECT_GT(playheadPixels(reselected, at2), 8);
+  session.key("Delete");
+  const Image deleted = screenUntil(
+      "timeline-6-deleted", [&](const Image& image) { return anyKeyPixels(image, at2) == 0; }, 3000);
+  EXPECT_EQ(anyKeyPixels(deleted, at2), 0) << "Delete removed the selected key";
+  saveAndWaitFor({}, "after Delete");
+  session.key("ctrl+z");
+  saveAndWaitFor({2.0}, "after Delete and Ctrl+Z");
+  session.key("ctrl+z");
+  saveAndWaitFor({1.0}, "after a second Ctrl+Z (the drag is one step)");
+  session.key("ctrl+shift+z");
+  saveAndWaitFor({2.0}, "after redo");
+  const Image keyed = session.screenshot("timeline-7-redone");
+  EXPECT_GT(keyPixels(keyed, at2, keyBlue), 10) << "the key is back at 2 s";
+
+  // The canvas: show drawing 1 (the shut eye), paint one stroke down the right edge of the left
+  // drawing, where the frame's proposed joint toward front_right is empty.
+  session.click(kDrawing1X, kDrawing1Y);
+  away();
+  const Image frame1 = screenUntil(
+      "timeline-8-frame1", [&](const Image& image) { return differingPixelsIn(keyed, image, kLeftEye) > 5000; }, 3000);
+  EXPECT_GT(differingPixelsIn(keyed, frame1, kLeftEye), 5000) << "the canvas shows another drawing";
+  const long long redBefore = countPixels(frame1, kLeftEyeRightEdge, jointRed);
+  const int edgeX = kLeftEye.x1 - 14;  // the middle of the drawing's last column (zoom 14)
+  session.drag(edgeX, kLeftEye.y0 + 27, edgeX, kLeftEye.y1 - 21, 12, 300);
+  away();
+  const Image painted = screenUntil(
+      "timeline-9-painted",
+      [&](const Image& image) { return countPixels(image, kLeftEyeRightEdge, jointRed) > redBefore + 1500; }, 3000);
+  EXPECT_GT(countPixels(painted, kLeftEyeRightEdge, jointRed), redBefore + 1500)
+      << "the stroke shows in red over the frame's right edge (timeline-9-painted.png)";
+  EXPECT_LT(differingPixelsIn(frame1, painted, {652, 243, 862, 411}), 300) << "the right drawing is untouched";
+
+  // Saved: painting over the proposal accepted it and gave it a file of its own beside the frame's
+  // drawing; the proposal's content-named file, the other slot and drawing 0's masks are untouched.
+  const std::string paintedName = frameDrawing.substr(0, frameDrawing.size() - 4) + ".joint-front_right.png";
+  session.key("ctrl+s");
+  auto savedFrame = [&] {
+    const nlohmann::json view = partViewJson(savedJson(project), "eye_l", "front");
+    return view.is_object() && view.contains("frames") && view["frames"].size() == 1 ? view["frames"][0]
+                                                                                     : nlohmann::json();
+  };
+  EXPECT_TRUE(waitFor(
+      [&] { return savedFrame().is_object() && savedFrame()["jointMasks"].value("front_right", "") == paintedName; },
+      10000))
+      << savedFrame().dump();
+  const nlohmann::json savedFrame1 = savedFrame();
+  ASSERT_TRUE(savedFrame1.is_object());
+  EXPECT_EQ(savedFrame1.value("drawing", ""), frameDrawing);
+  EXPECT_EQ(savedFrame1["jointMasks"].value("front_left", ""), otherProposal);
+  EXPECT_EQ(savedFrame1.value("proposedJointMasks", nlohmann::json::array()), nlohmann::json::array({"front_left"}))
+      << "painting accepted the proposal toward front_right only";
+  EXPECT_EQ(test::readText(home / proposal), proposalBytes) << "the content-named proposal is not rewritten";
+  const auto mask = loadPng(home / paintedName);
+  ASSERT_TRUE(mask.ok()) << paintedName;
+  ASSERT_EQ(mask->width, proposalMask->width);
+  ASSERT_EQ(mask->height, proposalMask->height);
+  int gained = 0, lost = 0;
+  for (int y = 0; y < mask->height; ++y)
+    for (int x = 0; x < mask->width; ++x) {
+      gained += mask->alpha(x, y) >= 128 && proposalMask->alpha(x, y) < 128;
+      lost += mask->alpha(x, y) < 128 && proposalMask->alpha(x, y) >= 128;
+    }
+  EXPECT_GT(gained, 15) << "the stroke's pixels are in the saved mask";
+  EXPECT_EQ(lost, 0) << "a brush only adds";
+  EXPECT_EQ(proposalMask->alpha(mask->width - 1, mask->height / 2), 0);
+  EXPECT_EQ(mask->alpha(mask->width - 1, mask->height / 2), 255) << "the right edge, where the stroke went";
+  EXPECT_EQ(test::readText(home / otherProposal), otherProposalBytes);
+  EXPECT_EQ(test::readText(home / "drawings" / "eye_l" / "front.joint-front_right.png"), drawing0Masks[0])
+      << "drawing 0's mask is unchanged";
+  EXPECT_EQ(test::readText(home / "drawings" / "eye_l" / "front.joint-front_left.png"), drawing0Masks[1]);
+  const auto keys = rotationKeys();
+  ASSERT_TRUE(keys.has_value());
+  EXPECT_EQ(keys->size(), 1u) << "the keys are saved with the mask";
+
+  // Quit: everything is saved, so it closes without asking and leaves no recovery file.
+  session.key("ctrl+q");
+  EXPECT_EQ(session.waitForExit(5000), 0);
+  EXPECT_FALSE(std::filesystem::exists(home / "state" / "standee")) << "no recovery file after a clean exit";
 }
 
 }  // namespace

@@ -48,6 +48,17 @@ std::string paintedMaskFileName(const std::string& part, View view, const PartVi
   return stem + ".joint-" + std::string(viewName(toward)) + ".png";
 }
 
+/// The file a mask painted or re-fitted in the editor is saved to. Drawing 0's: the one the
+/// project names, or the usual name. A frame's: always the name beside its drawing, as the other
+/// files a frame's masks name are named by their content (propagateFrameMasks, re-import): frames
+/// with the same mask pixels share one, and an existing name is taken to hold those pixels, so
+/// other pixels must never be written there.
+std::string maskFileToWrite(const std::string& part, View view, const PartView& pv, int drawing, int slot) {
+  const std::string& named = pv.jointMasksOf(drawing)[static_cast<std::size_t>(slot)];
+  if (drawing == 0 && !named.empty()) return named;
+  return paintedMaskFileName(part, view, pv, drawing, slot);
+}
+
 }  // namespace
 
 // ---- PaintMask ---------------------------------------------------------------------------------
@@ -213,8 +224,7 @@ bool MaskStroke::commit(EditDocument& document, const std::string& label) {
   Project after = before;
   PartView& pv = after.parts[part_].view(view_);
   const auto s = static_cast<std::size_t>(slot_);
-  if (pv.jointMasksOf(drawingIndex_)[s].empty())
-    pv.jointMasksOf(drawingIndex_)[s] = paintedMaskFileName(after.parts[part_].name, view_, pv, drawingIndex_, slot_);
+  pv.jointMasksOf(drawingIndex_)[s] = maskFileToWrite(after.parts[part_].name, view_, pv, drawingIndex_, slot_);
   pv.jointMaskProposedOf(drawingIndex_)[s] = false;  // painting over a proposal accepts it
   document.apply(std::make_unique<PaintMask>(label, part_, view_, drawingIndex_, slot_, created_, std::move(pixels),
                                              std::move(before), std::move(after)));
@@ -268,8 +278,7 @@ int proposeFrameMasks(EditDocument& document, std::size_t part, View view) {
       Image mask = refitFrameMask(*first.drawing, pv.placement, *mask0, *frame.drawing, pv.drawingPlacement(k));
       if (frame.jointMasks[s] && frame.jointMasks[s]->width == mask.width && frame.jointMasks[s]->rgba == mask.rgba)
         continue;
-      if (changed.jointMasksOf(k)[s].empty())
-        changed.jointMasksOf(k)[s] = paintedMaskFileName(project.parts[part].name, view, pv, k, slot);
+      changed.jointMasksOf(k)[s] = maskFileToWrite(project.parts[part].name, view, pv, k, slot);
       changed.jointMaskProposedOf(k)[s] = true;
       changes.push_back({part, view, k, slot, frame.jointMasks[s], std::move(mask)});
     }
