@@ -686,7 +686,7 @@ TEST(EditorEndToEnd, TimelineKeysAndFrameMasksAreCommandsAndSave) {
 
   // Saved: painting over the proposal accepted it and gave it a file of its own beside the frame's
   // drawing; the proposal's content-named file, the other slot and drawing 0's masks are untouched.
-  const std::string paintedName = frameDrawing.substr(0, frameDrawing.size() - 4) + ".joint-front_right.png";
+  const std::string paintedName = frameDrawing.substr(0, frameDrawing.size() - 4) + ".frame-1.joint-front_right.png";
   session.key("ctrl+s");
   auto savedFrame = [&] {
     const nlohmann::json view = partViewJson(savedJson(project), "eye_l", "front");

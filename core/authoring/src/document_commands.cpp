@@ -38,14 +38,15 @@ bool editProject(EditDocument& document, std::string label, const std::function<
 namespace {
 
 /// The file a mask painted in the editor is saved to: drawing 0's by part and view, a frame's
-/// beside its drawing (frame drawings are named by their content, so a replaced frame's masks do
-/// not take the old frame's file).
+/// beside its drawing with the frame's index (frame drawings are named by their content, so a
+/// replaced frame's masks do not take the old frame's file, and two frames that repeat one drawing
+/// still have masks of their own).
 std::string paintedMaskFileName(const std::string& part, View view, const PartView& pv, int drawing, int slot) {
   const View toward = slot == 0 ? previousView(view) : nextView(view);
   if (drawing == 0) return jointMaskFileName(part, view, toward);
   std::string stem = pv.drawingFile(drawing);
   if (stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".png") == 0) stem.resize(stem.size() - 4);
-  return stem + ".joint-" + std::string(viewName(toward)) + ".png";
+  return stem + ".frame-" + std::to_string(drawing) + ".joint-" + std::string(viewName(toward)) + ".png";
 }
 
 /// The file a mask painted or re-fitted in the editor is saved to. Drawing 0's: the one the

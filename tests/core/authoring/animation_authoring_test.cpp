@@ -468,7 +468,7 @@ TEST_F(AnimatedCharacter, TheFirstStrokeOnAnUnpaintedFrameNamesItsMaskBesideTheF
   ASSERT_TRUE(stroke.commit(document, "paint joint"));
   const PartView& front = document.project().parts[eye].view(View::Front);
   std::string expected = front.drawingFile(1);
-  expected = expected.substr(0, expected.size() - 4) + ".joint-front_left.png";
+  expected = expected.substr(0, expected.size() - 4) + ".frame-1.joint-front_left.png";
   EXPECT_EQ(front.jointMasksOf(1)[0], expected);
   ASSERT_TRUE(document.undo());
   EXPECT_TRUE(document.project().parts[eye].view(View::Front).jointMasksOf(1)[0].empty());
