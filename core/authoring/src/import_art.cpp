@@ -191,7 +191,7 @@ std::optional<ArtName> matchArtName(std::string_view pattern, std::string_view n
 
 // ---- Canvas layers -> art set ---------------------------------------------------------------------
 
-Status CanvasLayers::add(const ArtName& name, Image layer, const std::string& source) {
+Status CanvasLayers::add(const ArtName& name, Image layer, const std::string& source, double seconds) {
   if (layer.width != canvasWidth_ || layer.height != canvasHeight_) {
     return Error{source, "",
                  "layer is " + std::to_string(layer.width) + "x" + std::to_string(layer.height) +
@@ -223,12 +223,14 @@ Status CanvasLayers::add(const ArtName& name, Image layer, const std::string& so
   }
   target = std::move(layer);
   from = source;
+  if (!name.jointToward && seconds > 0) entry.seconds = seconds;
   return Done{};
 }
 
 Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warning>& warnings, int& extraFrames,
                                           int& masksFound, std::vector<ImportedClip>* clips) const {
   std::map<std::string, std::vector<ImportedClip::Span>> spans;
+  std::map<std::string, std::vector<double>> clipSeconds;  // per clip frame: the first duration named
   LayerStack stack;
   stack.canvasWidth = canvasWidth_;
   stack.canvasHeight = canvasHeight_;
@@ -268,6 +270,21 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
           const std::string& maskSource =
               it->second.maskSources[0].empty() ? it->second.maskSources[1] : it->second.maskSources[0];
           return Error{maskSource, "", "joint mask without a drawing of its part in that view and frame"};
+        }
+        if (clips && !clip.empty() && it->second.seconds > 0) {
+          std::vector<double>& seconds = clipSeconds[clip];
+          if (seconds.size() <= static_cast<std::size_t>(frame))
+            seconds.resize(static_cast<std::size_t>(frame) + 1, 0.0);
+          double& known = seconds[static_cast<std::size_t>(frame)];
+          if (known == 0) {
+            known = it->second.seconds;
+          } else if (std::abs(known - it->second.seconds) > 1e-6) {
+            warnings.push_back({it->second.drawingSource, "",
+                                "lasts " + std::to_string(std::lround(it->second.seconds * 1000)) + " ms but frame " +
+                                    std::to_string(frame) + " of clip '" + clip + "' lasts " +
+                                    std::to_string(std::lround(known * 1000)) + " ms in another view or part; " +
+                                    "the clip uses the first"});
+          }
         }
         ordered.push_back(&it->second);
         ++runLength;
@@ -326,7 +343,7 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
   }
   if (stack.parts.empty()) return Error{sourceName_, "", "no drawing was found"};
   if (clips) {
-    for (auto& [name, clipSpans] : spans) clips->push_back({name, std::move(clipSpans)});
+    for (auto& [name, clipSpans] : spans) clips->push_back({name, std::move(clipSpans), clipSeconds[name]});
   }
   return stack;
 }
@@ -697,6 +714,7 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
     AtlasRect rect;    // in the sheet
     AtlasRect sprite;  // where it sits in the source canvas (w, h = unrotated size)
     bool rotated = false;
+    double seconds = 0;  // Aseprite's "duration" (milliseconds in the file), 0 when absent
   };
   std::vector<Placed> placed;
   int canvasWidth = 0, canvasHeight = 0;
@@ -753,7 +771,18 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
                        std::to_string(canvasHeight) +
                        "; export every layer from one canvas (with trimming, sourceSize keeps it)"};
     }
-    placed.push_back({&f, *name, inSheet, sprite, rotated});
+    // Aseprite gives each frame its duration in milliseconds; a clip made of these frames keeps it.
+    double seconds = 0;
+    if (const auto duration = f.frame->find("duration"); duration != f.frame->end()) {
+      const double ms = duration->is_number() ? duration->get<double>() : -1.0;
+      if (!(ms > 0 && ms <= 600000)) {
+        return Error{
+            fileName, f.pointer + "/duration",
+            "frame \"" + f.name + "\": the duration must be a positive number of milliseconds (at most 600000)"};
+      }
+      seconds = ms / 1000.0;
+    }
+    placed.push_back({&f, *name, inSheet, sprite, rotated, seconds});
   }
 
   // Frames may share a rectangle (packers alias identical sprites) but must not partly overlap.
@@ -806,7 +835,7 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
         std::copy_n(sheet->pixel(ix, iy), 4, canvas.pixel(p.sprite.x + sx, p.sprite.y + sy));
       }
     }
-    if (Status s = layers.add(p.name, std::move(canvas), fileName + " frame \"" + p.named->name + "\""); !s)
+    if (Status s = layers.add(p.name, std::move(canvas), fileName + " frame \"" + p.named->name + "\"", p.seconds); !s)
       return s.error();
   }
   auto stack = layers.finish(false, art.warnings, art.extraFrames, art.masksFound, &art.clips);
@@ -876,20 +905,32 @@ Expected<ArtSet> readArt(const std::filesystem::path& source, const ImportOption
 
 namespace {
 
-/// Each clip the names spelled: looping at `frameRate`, stepping the drawing index of every
-/// part-view it covers through its span (a part-view with fewer frames holds its last).
+/// Each clip the names spelled: looping, stepping the drawing index of every part-view it covers
+/// through its span (a part-view with fewer frames holds its last). Frame i starts at i /
+/// `frameRate`, or, when the art gave every frame a duration, where the durations before it end
+/// (the clip then has no frame grid unless they are all equal).
 Status addImportedClips(Project& project, const std::vector<ImportedClip>& clips, double frameRate) {
   if (!(frameRate > 0 && frameRate <= 240)) return Error{"", "clip frame rate", "must be in (0, 240] frames/s"};
   for (const ImportedClip& imported : clips) {
     const int frames = imported.frameCount();
-    auto clip = addClip(project, imported.name, frames / frameRate, ClipMode::Loop);
+    const bool timed = frames > 0 && imported.frameSeconds.size() >= static_cast<std::size_t>(frames) &&
+                       std::all_of(imported.frameSeconds.begin(), imported.frameSeconds.begin() + frames,
+                                   [](double s) { return s > 0; });
+    std::vector<double> start(static_cast<std::size_t>(frames) + 1, 0.0);
+    bool even = true;
+    for (int i = 0; i < frames; ++i) {
+      const double length = timed ? imported.frameSeconds[static_cast<std::size_t>(i)] : 1.0 / frameRate;
+      start[static_cast<std::size_t>(i) + 1] = start[static_cast<std::size_t>(i)] + length;
+      even = even && std::abs(length - (timed ? imported.frameSeconds[0] : 1.0 / frameRate)) <= 1e-9;
+    }
+    auto clip = addClip(project, imported.name, start.back(), ClipMode::Loop);
     if (!clip) return clip.error();
-    (*clip)->frameRate = frameRate;
+    (*clip)->frameRate = !timed ? frameRate : even ? 1.0 / imported.frameSeconds[0] : 0.0;
     for (const ImportedClip::Span& span : imported.spans) {
       auto track = trackFor(project, **clip, span.part, span.view);
       if (!track) return track.error();
       for (int i = 0; i < span.count; ++i) {
-        const Key key{i / frameRate, static_cast<double>(span.first + i), KeyInterpolation::Step};
+        const Key key{start[static_cast<std::size_t>(i)], static_cast<double>(span.first + i), KeyInterpolation::Step};
         if (Status set = setKey(**clip, **track, Channel::Drawing, key); !set) return set.error();
       }
     }

@@ -25,7 +25,8 @@ class CanvasLayers {
 
   /// A canvas-sized drawing or joint mask; `source` names it in errors. Refuses a second layer
   /// for the same part, view, frame and kind, and a mask toward a view that is not a neighbour.
-  Status add(const ArtName& name, Image layer, const std::string& source);
+  /// `seconds` > 0: how long the frame shows (an Aseprite frame's duration); 0: not said.
+  Status add(const ArtName& name, Image layer, const std::string& source, double seconds = 0);
 
   /// Checks frames (0..n-1, no gaps, no mask without its drawing) and trims frame 0 of every
   /// part-view. Parts in name order, or in the order they were first added.
@@ -38,6 +39,7 @@ class CanvasLayers {
     std::array<std::optional<Image>, 2> masks;
     std::string drawingSource;
     std::array<std::string, 2> maskSources;
+    double seconds = 0;
   };
   int canvasWidth_, canvasHeight_;
   std::string sourceName_;

@@ -704,5 +704,61 @@ TEST(ImportArt, ClipNamesBecomeClipsThatStepThroughTheirFrames) {
   EXPECT_TRUE(validateProjectFile(projectFile).ok());
 }
 
+TEST(ImportArt, AsepriteFrameDurationsTimeTheClip) {
+  // Aseprite's frames carry "duration" (ms): a walk of 100, 100, 200 ms keeps that timing, a nod
+  // of equal 80 ms frames gets a 12.5 frames/s grid; a bad duration names its frame.
+  test::TempDir dir;
+  Image sheet(kW * 5, kH * 8);
+  auto atlas = [&](const std::vector<std::pair<std::string, double>>& frontFrames) {
+    nlohmann::json frames = nlohmann::json::array();
+    for (View v : kAllViews) {
+      const int row = viewIndex(v);
+      for (std::size_t c = 0; c < frontFrames.size(); ++c) {
+        if (v != View::Front && c > 0) break;
+        const Image cell = bodyLayer(v);
+        for (int y = 0; y < kH; ++y)
+          std::copy_n(cell.pixel(0, y), kW * 4, sheet.pixel(static_cast<int>(c) * kW, row * kH + y));
+        const std::string& clip = frontFrames[c].first;
+        int index = 0;
+        for (std::size_t before = 0; before < c; ++before) index += frontFrames[before].first == clip;
+        nlohmann::json frame = {
+            {"filename", "body/" + std::string(viewName(v)) + "/" + clip + "/" + std::to_string(index)},
+            {"frame", {{"x", static_cast<int>(c) * kW}, {"y", row * kH}, {"w", kW}, {"h", kH}}}};
+        if (frontFrames[c].second != 0) frame["duration"] = frontFrames[c].second;
+        frames.push_back(frame);
+      }
+    }
+    writePng(dir / "sheet.png", sheet);
+    test::writeText(dir / "atlas.json",
+                    nlohmann::json({{"frames", frames}, {"meta", {{"image", "sheet.png"}}}}).dump());
+  };
+  atlas({{"walk", 100}, {"walk", 100}, {"walk", 200}, {"nod", 80}, {"nod", 80}});
+  const auto projectFile = dir / "project" / "body.json";
+  auto imported = importArt(dir / "atlas.json", projectFile);
+  ASSERT_TRUE(imported.ok()) << imported.error().message();
+  auto loaded = loadProject(projectFile);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  const Clip* walk = loaded->project.findClip("walk");
+  const Clip* nod = loaded->project.findClip("nod");
+  ASSERT_NE(walk, nullptr);
+  ASSERT_NE(nod, nullptr);
+  EXPECT_DOUBLE_EQ(walk->duration, 0.4);
+  EXPECT_EQ(walk->frameRate, 0) << "uneven frames: no grid";
+  const auto& walkKeys = walk->findPart("body")->view(View::Front).keys(Channel::Drawing);
+  ASSERT_EQ(walkKeys.size(), 3u);
+  EXPECT_DOUBLE_EQ(walkKeys[1].time, 0.1);
+  EXPECT_DOUBLE_EQ(walkKeys[2].time, 0.2);
+  EXPECT_DOUBLE_EQ(nod->duration, 0.16);
+  EXPECT_DOUBLE_EQ(nod->frameRate, 12.5);
+  // (The other views hold walk's frame 0 only, with the same 100 ms: the durations agree.)
+  EXPECT_TRUE(std::none_of(imported->warnings.begin(), imported->warnings.end(),
+                           [](const Warning& w) { return w.what.find("lasts") != std::string::npos; }));
+  atlas({{"walk", 100}, {"walk", -5}});
+  auto bad = readArt(dir / "atlas.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().where.find("/duration"), std::string::npos) << bad.error().message();
+  EXPECT_NE(bad.error().what.find("body/front/walk/1"), std::string::npos) << bad.error().message();
+}
+
 }  // namespace
 }  // namespace standee::authoring

@@ -62,6 +62,9 @@ struct ImportedClip {
     int count = 0;
   };
   std::vector<Span> spans;
+  /// How long each of the clip's frames shows, seconds, when the art says (Aseprite's per-frame
+  /// durations); empty or 0 where it does not: the frames then step at the import's frame rate.
+  std::vector<double> frameSeconds;
   [[nodiscard]] int frameCount() const;
 };
 
