@@ -101,6 +101,14 @@ Project withRigParameters(Project structure, const Project& parameters) {
       // differently, and a changed mask is caught by its revision, not its path.
       pv.drawing = from.drawing;
       pv.jointMasks = from.jointMasks;
+      // The same for the frames (a staged build names them through "../" or its masks folder).
+      if (pv.frames.size() == from.frames.size()) {
+        for (std::size_t k = 0; k < pv.frames.size(); ++k) {
+          pv.frames[k].drawing = from.frames[k].drawing;
+          pv.frames[k].jointMasks = from.frames[k].jointMasks;
+          pv.frames[k].jointMaskProposed = from.frames[k].jointMaskProposed;
+        }
+      }
     }
   }
   return structure;
@@ -119,13 +127,11 @@ bool BuildJob::syncRigParameters(const Project& project) {
   if (!character_) return false;
   if (character_->project.parts.size() != project.parts.size()) return false;
   if (withRigParameters(project, character_->project) != character_->project) return false;
-  const bool clipsChanged = character_->project.clips != project.clips;
   character_->project = withRigParameters(character_->project, project);
-  if (clipsChanged) {
-    if (instance_) instance_->resolveClips();
-    for (auto& comparison : comparisons_)
-      if (comparison) comparison->resolveClips();
-  }
+  // The assignment replaced the clips' storage, which the instances resolved their tracks into.
+  if (instance_) instance_->resolveClips();
+  for (auto& comparison : comparisons_)
+    if (comparison) comparison->resolveClips();
   return true;
 }
 

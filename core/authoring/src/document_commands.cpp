@@ -220,6 +220,10 @@ void MaskStroke::clearAll() {
 
 bool MaskStroke::commit(EditDocument& document, const std::string& label) {
   if (dirty_.empty()) return false;
+  // A step undone while the stroke was held may have removed its part or drawing: nothing to paint.
+  if (part_ >= document.project().parts.size() ||
+      static_cast<std::size_t>(drawingIndex_) > document.project().parts[part_].view(view_).frames.size())
+    return false;
   PaintMask::Pixels pixels{dirty_, crop(original_, dirty_), crop(working_, dirty_)};
   Project before = document.project();
   Project after = before;

@@ -96,10 +96,10 @@ void EditDocument::resizeImages() {
     for (View view : kAllViews) {
       const std::size_t i = slot(p, view);
       const PartView& pv = project_.parts[p].view(view);
-      // An absent view keeps what it had (undoing the absence shows it again); a view with fewer
-      // drawings sets the unsaved masks of the dropped ones aside for an undo.
-      const auto count = static_cast<std::size_t>(pv.absent ? std::max<std::size_t>(1, images_[i].size())
-                                                            : static_cast<std::size_t>(pv.drawingCount()));
+      // One slot per drawing the view lists, also while it is absent (undoing the absence shows
+      // them again); a view with fewer drawings sets the unsaved masks of the dropped ones aside
+      // for an undo.
+      const std::size_t count = 1 + pv.frames.size();
       for (std::size_t k = count; k < images_[i].size(); ++k) {
         for (std::size_t s = 0; s < 2; ++s) {
           const DrawingImages& d = images_[i][k];
@@ -214,7 +214,7 @@ void EditDocument::setMask(std::size_t part, View view, int slotIndex, std::opti
   files.jointMasks[s] = std::move(mask);
   files.maskRevision[s] = nextRevision();
   const PartView& pv = project_.parts[part].view(view);
-  files.maskFiles[s] = drawing < pv.drawingCount() || (pv.absent && drawing == 0) ? pv.jointMasksOf(drawing)[s] : "";
+  files.maskFiles[s] = static_cast<std::size_t>(drawing) <= pv.frames.size() ? pv.jointMasksOf(drawing)[s] : "";
 }
 
 void EditDocument::setDrawing(std::size_t part, View view, std::optional<Image> drawing) {
@@ -246,10 +246,12 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
   if (copyFiles && !path_.empty()) {
     for (const Part& part : project_.parts) {
       for (const PartView& pv : part.views) {
-        for (int k = 0; k < pv.drawingCount(); ++k) {
+        // Every drawing the view lists, also while it is absent (undoing the absence shows it).
+        for (int k = 0; k <= static_cast<int>(pv.frames.size()); ++k) {
           const std::string& file = pv.drawingFile(k);
           if (file.empty()) continue;
           auto bytes = readFileBytes(oldFolder / file, limits::kMaxImageFileBytes);
+          if (!bytes && pv.absent) continue;  // an absent view's drawing may never have existed
           if (!bytes) return bytes.error();
           const auto target = folder / file;
           if (std::filesystem::exists(target, ec)) {  // non-throwing: the name comes from the file
@@ -265,8 +267,10 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
   }
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
+      // Every mask the project names, also in an absent view (undoing the absence shows it).
       const PartView& pv = project_.parts[p].view(view);
-      for (int k = 0; k < pv.drawingCount(); ++k) {
+      const auto& held = images_[slot(p, view)];
+      for (int k = 0; k <= static_cast<int>(pv.frames.size()) && k < static_cast<int>(held.size()); ++k) {
         const DrawingImages& files = images_[slot(p, view)][static_cast<std::size_t>(k)];
         for (std::size_t s = 0; s < 2; ++s) {
           const std::string& name = pv.jointMasksOf(k)[s];
@@ -390,7 +394,8 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
     const int s = static_cast<int>(json_fields::integer(entry, "slot").value_or(-1));
     const auto k = json_fields::integer(entry, "drawing").value_or(0);
     const auto bytes = base64Decode(json_fields::string(entry, "png"));
-    if (!part || !view || (s != 0 && s != 1) || !bytes || k < 0 || k >= part->view(*view).drawingCount())
+    if (!part || !view || (s != 0 && s != 1) || !bytes || k < 0 ||
+        k > static_cast<std::int64_t>(part->view(*view).frames.size()))
       return Error{name, "/masks", "a mask entry is malformed"};
     auto mask = decodePng(*bytes, name);
     if (!mask) return mask.error();

@@ -611,6 +611,8 @@ double BdhModel::computeRho(double w1, const double* lagrange, int firstNode, in
   const double w0 = 1.0 - w1;
   const Eigen::Index ns = data_.sampleLogAbs0.size();
   if (ns == 0) return 1.0;
+  STANDEE_ASSERT(scratch.samples_.size() >= static_cast<std::size_t>(ns),
+                 "standee::BdhModel::evaluate(): scratch not reserved for this model");
   Eigen::Map<Eigen::ArrayXd> a(scratch.samples_.data(), ns);
   if (data_.variant == BdhVariant::kMetric) {
     const Eigen::Map<const Eigen::VectorXd> weights(lagrange, nodeCount);
@@ -631,7 +633,8 @@ double BdhModel::computeRho(double w1, const double* lagrange, int firstNode, in
     const auto bound = (data_.boundK * a).min(data_.boundSigma1 - a).min(a - data_.boundSigma2) * a / q;
     rho = (q > 0.0).select(bound, 1.0).minCoeff();
   }
-  return std::clamp(rho, 0.0, 1.0);
+  // A NaN (an overflowing |f_z|, which a certified map never has) scales the anisotropy away.
+  return rho >= 0.0 ? std::min(rho, 1.0) : 0.0;
 }
 
 BdhModel::Frame BdhModel::prepareFrame(double t, BdhScratch& scratch) const {

@@ -285,6 +285,34 @@ TEST(EditDocument, RecoveryRestoresUnsavedProjectAndMasks) {
   EXPECT_EQ(*reloaded->images(2, View::Front).jointMasks[1], *doc.images(2, View::Front).jointMasks[1]);
 }
 
+TEST(EditDocument, AMaskPaintedInAViewMadeAbsentIsRecoveredAndSaved) {
+  // Paint, mark the view absent, autosave: the recovery file must restore (the mask too), and a
+  // save must write the mask, so that undoing the absence after reopening shows it.
+  test::TempDir dir;
+  EditDocument doc = sample(dir);
+  MaskStroke stroke(doc, 2, View::Front, 1);
+  ASSERT_TRUE(stroke.dab(12, 12, 6, 1, false));
+  ASSERT_TRUE(stroke.commit(doc, "paint joint"));
+  const Image painted = *doc.images(2, View::Front).jointMasks[1];
+  ASSERT_TRUE(editProject(doc, "absent", [](Project& p) {
+    p.parts[2].view(View::Front).absent = true;
+    return true;
+  }));
+  const auto file = doc.recoveryPath(dir.path());
+  ASSERT_TRUE(doc.writeRecovery(file).ok());
+  auto restored = EditDocument::loadRecovery(file);
+  ASSERT_TRUE(restored.ok()) << restored.error().message();
+  ASSERT_TRUE(restored->images(2, View::Front).jointMasks[1].has_value());
+  EXPECT_EQ(*restored->images(2, View::Front).jointMasks[1], painted);
+  ASSERT_TRUE(doc.save().ok());
+  const std::string maskFile = doc.project().parts[2].view(View::Front).jointMasks[1];
+  auto written = loadPng(doc.path().parent_path() / maskFile);
+  ASSERT_TRUE(written.ok());
+  EXPECT_EQ(*written, painted) << "saved although the view is absent";
+  ASSERT_TRUE(doc.undo());
+  EXPECT_EQ(*doc.images(2, View::Front).jointMasks[1], painted);
+}
+
 TEST(EditDocument, BadRecoveryFilesAreNamed) {
   test::TempDir dir;
   test::writeText(dir / "a.recovery.json", "{not json");

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <tuple>
 
 #include "../editor_state.h"
 #include "../key_presses.h"
@@ -221,6 +222,11 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
     return ImGui::GetItemRectMax().y - y;
   }
   const auto sel = selection(context);
+  if (!sel) {  // a clip but no parts yet
+    ImGui::SameLine();
+    ImGui::TextDisabled("Import art to animate its parts");
+    return ImGui::GetItemRectMax().y - y;
+  }
   const Project& project = document.project();
   const Part& part = project.parts[sel->part];
   ImGui::SameLine();
@@ -405,9 +411,9 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
     }
   }
   // The canvas shows the drawing the clip shows at this time (until a drawing is picked there).
-  static double shownAt = -1;
-  if (sel->time != shownAt) {
-    shownAt = sel->time;
+  static std::tuple<double, std::size_t, View> shownAt{-1.0, 0, View::Front};
+  if (std::tuple(sel->time, sel->part, sel->view) != shownAt) {
+    shownAt = {sel->time, sel->part, sel->view};
     state.selectedDrawing = static_cast<int>(sampleViewPose(clip->findPart(part.name), sel->view, sel->time).drawing);
   }
   return bottom - y;
@@ -445,9 +451,10 @@ void drawClipInspector(PanelContext& context) {
     if (project.findClip(next)) {
       std::snprintf(name, sizeof name, "%s", clip.name.c_str());
     } else {
+      const std::size_t problemsBefore = authoring::animationProblems(project).size();
       authoring::editProject(document, "rename clip", [&](Project& p) {
         p.clips[clipIndex].name = next;
-        return authoring::animationProblems(p).empty();
+        return authoring::animationProblems(p).size() <= problemsBefore;  // a valid name
       });
     }
   }
