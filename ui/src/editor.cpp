@@ -327,10 +327,7 @@ struct Editor::Impl {
         PartView& pv = staged.parts[p].view(view);
         if (pv.absent) continue;
         for (int k = 0; k < pv.drawingCount(); ++k) {
-          if (k == 0)
-            pv.drawing = "../" + pv.drawing;
-          else
-            pv.frames[static_cast<std::size_t>(k - 1)].drawing = "../" + pv.drawingFile(k);
+          pv.drawingFile(k) = "../" + pv.drawingFile(k);
           for (int s = 0; s < 2; ++s) {
             std::string& mask = pv.jointMasksOf(k)[static_cast<std::size_t>(s)];
             if (mask.empty()) continue;

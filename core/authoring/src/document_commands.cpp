@@ -281,8 +281,7 @@ int proposeFrameMasks(EditDocument& document, std::size_t part, View view) {
       const DrawingImages& frame = document.images(part, view, k);
       if (!frame.drawing) continue;
       Image mask = refitFrameMask(*first.drawing, pv.placement, *mask0, *frame.drawing, pv.drawingPlacement(k));
-      if (frame.jointMasks[s] && frame.jointMasks[s]->width == mask.width && frame.jointMasks[s]->rgba == mask.rgba)
-        continue;
+      if (frame.jointMasks[s] && *frame.jointMasks[s] == mask) continue;
       changed.jointMasksOf(k)[s] = maskFileToWrite(project.parts[part].name, view, pv, k, slot);
       changed.jointMaskProposedOf(k)[s] = true;
       changes.push_back({part, view, k, slot, frame.jointMasks[s], std::move(mask)});

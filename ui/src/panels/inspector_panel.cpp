@@ -8,45 +8,12 @@
 #include <cstdio>
 
 #include "../editor_state.h"
+#include "edit_widgets.h"
 #include "layout.h"
 #include "standee/authoring/document_commands.h"
 
 namespace standee::ui {
 namespace {
-
-/// The history side of a drag widget: the edit goes to the history under `key` while the widget
-/// is held (one merged step, the preview follows live), and the gesture closes on release.
-template <class T>
-void commitDrag(authoring::EditDocument& document, const std::string& key, bool changed, T edited, T value,
-                const char* tooltip, const std::function<void(Project&, T)>& set) {
-  if (tooltip && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tooltip);
-  if (changed && edited != value) {
-    authoring::editProject(
-        document, "set " + key,
-        [&](Project& p) {
-          set(p, edited);
-          return true;
-        },
-        key);
-  }
-  if (ImGui::IsItemDeactivated()) document.history().closeGesture();
-}
-
-void dragValue(authoring::EditDocument& document, const char* label, const std::string& key, double value, double lo,
-               double hi, const char* format, const char* tooltip, const std::function<void(Project&, double)>& set,
-               float speed = 0.01f) {
-  double edited = value;
-  const bool changed =
-      ImGui::DragScalar(label, ImGuiDataType_Double, &edited, speed, &lo, &hi, format, ImGuiSliderFlags_AlwaysClamp);
-  commitDrag(document, key, changed, edited, value, tooltip, set);
-}
-
-void dragInt(authoring::EditDocument& document, const char* label, const std::string& key, int value,
-             const char* tooltip, const std::function<void(Project&, int)>& set) {
-  int edited = value;
-  const bool changed = ImGui::DragInt(label, &edited, 0.1f, -1000, 1000, "%d", ImGuiSliderFlags_AlwaysClamp);
-  commitDrag(document, key, changed, edited, value, tooltip, set);
-}
 
 void overrideRow(authoring::EditDocument& document, std::size_t partIndex, const char* name, const char* key,
                  double characterValue, double lo, double hi, std::optional<double>& (*field)(Part&),

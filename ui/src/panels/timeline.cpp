@@ -15,6 +15,7 @@
 
 #include "../editor_state.h"
 #include "../key_presses.h"
+#include "edit_widgets.h"
 #include "layout.h"
 #include "standee/authoring/animation_authoring.h"
 #include "standee/authoring/document_commands.h"
@@ -459,35 +460,23 @@ void drawClipInspector(PanelContext& context) {
     }
   }
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Letters, digits, '_', '-' and '.'; engines ask for clips by name");
-  double duration = clip.duration;
-  const double minDuration = 0.05, maxDuration = 600;
   ImGui::SetNextItemWidth(160);
-  if (ImGui::DragScalar("duration (s)", ImGuiDataType_Double, &duration, 0.01f, &minDuration, &maxDuration, "%.2f",
-                        ImGuiSliderFlags_AlwaysClamp) &&
-      duration != clip.duration) {
-    // Keys past the new end would be outside the clip: the duration cannot go below the last key.
-    double lastKey = 0;
-    for (const PartTracks& tracks : clip.parts)
-      for (const ViewTrack& track : tracks.views)
-        for (const auto& keys : track.channels)
-          if (!keys.empty()) lastKey = std::max(lastKey, keys.back().time);
-    const double next = std::max(duration, lastKey);
-    editClip(
-        "set clip duration", [&](Clip& c) { c.duration = next; }, "clip duration");
-  }
-  if (ImGui::IsItemDeactivated()) document.history().closeGesture();
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Seconds; it cannot be shorter than the last key");
-  double frameRate = clip.frameRate;
-  const double minRate = 0, maxRate = 120;
+  dragValue(document, "duration (s)", "clip duration", clip.duration, 0.05, 600, "%.2f",
+            "Seconds; it cannot be shorter than the last key", [&](Project& p, double duration) {
+              // Keys past the new end would be outside the clip: the duration stops at the last key.
+              Clip& c = p.clips[clipIndex];
+              double lastKey = 0;
+              for (const PartTracks& tracks : c.parts)
+                for (const ViewTrack& track : tracks.views)
+                  for (const auto& keys : track.channels)
+                    if (!keys.empty()) lastKey = std::max(lastKey, keys.back().time);
+              c.duration = std::max(duration, lastKey);
+            });
   ImGui::SetNextItemWidth(160);
-  if (ImGui::DragScalar("frame rate", ImGuiDataType_Double, &frameRate, 0.1f, &minRate, &maxRate, "%.1f",
-                        ImGuiSliderFlags_AlwaysClamp) &&
-      frameRate != clip.frameRate)
-    editClip(
-        "set clip frame rate", [&](Clip& c) { c.frameRate = frameRate; }, "clip frame rate");
-  if (ImGui::IsItemDeactivated()) document.history().closeGesture();
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Frames per second the clip time is held on (sprite timing); 0: continuous");
+  dragValue(
+      document, "frame rate", "clip frame rate", clip.frameRate, 0, 120, "%.1f",
+      "Frames per second the clip time is held on (sprite timing); 0: continuous",
+      [&](Project& p, double frameRate) { p.clips[clipIndex].frameRate = frameRate; }, 0.1f);
   ImGui::SetNextItemWidth(160);
   if (ImGui::BeginCombo("playback", std::string(clipModeName(clip.mode)).c_str())) {
     for (ClipMode mode : {ClipMode::Loop, ClipMode::PingPong, ClipMode::Once}) {

@@ -66,6 +66,7 @@ struct PartView {
   [[nodiscard]] int drawingCount() const { return absent ? 0 : 1 + static_cast<int>(frames.size()); }
   // Drawing `k` (0: this view's own drawing, k >= 1: frames[k - 1]); 0 <= k < 1 + frames.size().
   [[nodiscard]] const std::string& drawingFile(int k) const { return k == 0 ? drawing : frame(k).drawing; }
+  std::string& drawingFile(int k) { return k == 0 ? drawing : frame(k).drawing; }
   [[nodiscard]] Vec2 drawingPlacement(int k) const { return k == 0 ? placement : frame(k).placement; }
   [[nodiscard]] const std::array<std::string, 2>& jointMasksOf(int k) const {
     return k == 0 ? jointMasks : frame(k).jointMasks;
