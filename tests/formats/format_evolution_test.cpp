@@ -88,22 +88,29 @@ TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {
 // ---- build data (transition files) -----------------------------------------------------------
 
 TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
-  ASSERT_EQ(kTransitionFormatVersion, 2u) << "a new transition version: add transition/vN.sdt and its golden";
-  const std::string v2 = sample("transition/v2.sdt");
-  auto current = decodeTransition(v2, "v2.sdt");
+  ASSERT_EQ(kTransitionFormatVersion, 3u) << "a new transition version: add transition/vN.sdt and its golden";
+  const std::string v3 = sample("transition/v3.sdt");
+  auto current = decodeTransition(v3, "v3.sdt");
   ASSERT_TRUE(current.ok()) << current.error().message();
-  EXPECT_EQ(encodeTransition(*current), v2) << "the current version re-encodes to its own bytes";
-  EXPECT_EQ(current->bdh.integration, BdhIntegration::kTree);
+  EXPECT_EQ(encodeTransition(*current), v3) << "the current version re-encodes to its own bytes";
+  EXPECT_EQ(current->pieces[0].bdh.integration, BdhIntegration::kTree);
+  // Version 2 held one morph piece and no fades: it loads as one piece covering the morph.
+  auto v2 = decodeTransition(sample("transition/v2.sdt"), "v2.sdt");
+  ASSERT_TRUE(v2.ok()) << v2.error().message();
+  ASSERT_EQ(v2->pieces.size(), 1u);
+  EXPECT_EQ(v2->pieces[0].vertexCount, v2->morphVertexCount());
+  EXPECT_EQ(v2->pieces[0].outlineCount, v2->morphOutline.size());
+  EXPECT_EQ(encodeTransition(*v2), sample("transition/v2.migrated.sdt"));
   // Version 1 had no field derivatives: it loads with least-squares integration and otherwise
   // the same data as the v2 sample (they are the same transition).
   auto v1 = decodeTransition(sample("transition/v1.sdt"), "v1.sdt");
   ASSERT_TRUE(v1.ok()) << v1.error().message();
-  EXPECT_EQ(v1->bdh.integration, BdhIntegration::kLeastSquares);
+  EXPECT_EQ(v1->pieces[0].bdh.integration, BdhIntegration::kLeastSquares);
   EXPECT_EQ(encodeTransition(*v1), sample("transition/v1.migrated.sdt"));
   EXPECT_EQ(v1->morphTriangles, current->morphTriangles);
-  EXPECT_EQ(v1->bdh.log0, current->bdh.log0);
-  EXPECT_EQ(v1->bdh.keyframe1, current->bdh.keyframe1);
-  EXPECT_EQ(v1->bdh.dlog0.size(), 0);
+  EXPECT_EQ(v1->pieces[0].bdh.log0, current->pieces[0].bdh.log0);
+  EXPECT_EQ(v1->pieces[0].bdh.keyframe1, current->pieces[0].bdh.keyframe1);
+  EXPECT_EQ(v1->pieces[0].bdh.dlog0.size(), 0);
   // Both evaluate to the same end poses (the keyframes); in between, the integrations differ.
   TransitionEvaluator a(*v1), b(*current);
   TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
@@ -120,7 +127,7 @@ TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
 
 TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
   test::TempDir dir;
-  const std::string newer = withU32At(sample("transition/v2.sdt"), 8, kTransitionFormatVersion + 1);
+  const std::string newer = withU32At(sample("transition/v3.sdt"), 8, kTransitionFormatVersion + 1);
   expectNewerRefusedAndUntouched(dir / "newer.sdt", newer, [](const fs::path& f) {
     auto bytes = readFileText(f, 1u << 30);
     return bytes ? errorOf(decodeTransition(*bytes, displayPath(f))) : bytes.error().message();

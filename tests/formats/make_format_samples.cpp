@@ -73,15 +73,18 @@ int main(int argc, char** argv) {
   const TransitionData* morph = nullptr;
   for (const TransitionData& t : built->transitions) {
     // A morph integrated along the tree (the v2 default), so v1's least squares shows the difference.
-    if (t.kind == TransitionKind::Morph && t.bdh.integration == BdhIntegration::kTree && !morph) morph = &t;
+    if (t.kind == TransitionKind::Morph && t.pieces[0].bdh.integration == BdhIntegration::kTree && !morph) morph = &t;
   }
   if (!morph) die("the sample part has no tree-integrated morph transition");
-  write(out / "transition/v2.sdt", encodeTransition(*morph, 2));
-  const std::string v1 = encodeTransition(*morph, 1);
-  write(out / "transition/v1.sdt", v1);
-  auto migrated = decodeTransition(v1, "v1.sdt");
-  if (!migrated) die(migrated.error().message());
-  write(out / "transition/v1.migrated.sdt", encodeTransition(*migrated));
+  write(out / "transition/v3.sdt", encodeTransition(*morph, 3));
+  for (std::uint32_t version : {1u, 2u}) {
+    const std::string old = encodeTransition(*morph, version);
+    const std::string name = "transition/v" + std::to_string(version);
+    write(out / (name + ".sdt"), old);
+    auto migrated = decodeTransition(old, name + ".sdt");
+    if (!migrated) die(migrated.error().message());
+    write(out / (name + ".migrated.sdt"), encodeTransition(*migrated));
+  }
 
   // Packages: version 2 as exported, version 1 (one PNG per drawing, no atlas) of the same character.
   auto package = authoring::exportPackage(projectFile);

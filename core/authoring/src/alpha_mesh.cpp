@@ -379,15 +379,13 @@ double minAngleDeg(Vec2 a, Vec2 b, Vec2 c) {
   return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)}) * 180.0 / kPi;
 }
 
-Image proposeJointMask(const Image& drawing, Vec2 placement, const Image& neighbour, Vec2 neighbourPlacement) {
+Image proposeJointMask(const Image& drawing) {
+  // Every pixel with any paint: a superset of the mesh, so the accepted mask keeps the whole
+  // drawing as the joint (no sliver of margin along an antialiased edge).
   Image mask(drawing.width, drawing.height);
-  const int dx = static_cast<int>(std::lround(placement.x - neighbourPlacement.x));
-  const int dy = static_cast<int>(std::lround(placement.y - neighbourPlacement.y));
   for (int y = 0; y < drawing.height; ++y) {
     for (int x = 0; x < drawing.width; ++x) {
-      const int nx = x + dx, ny = y + dy;
-      if (drawing.alpha(x, y) == 0 || nx < 0 || ny < 0 || nx >= neighbour.width || ny >= neighbour.height) continue;
-      if (neighbour.alpha(nx, ny) == 0) continue;
+      if (drawing.alpha(x, y) == 0) continue;
       std::uint8_t* p = mask.pixel(x, y);
       p[0] = 255;
       p[3] = 255;

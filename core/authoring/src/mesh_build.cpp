@@ -43,16 +43,16 @@ Expected<PartViewMesh> meshPartView(const Project& project, const std::filesyste
   entry.view = view;
   std::array<std::optional<Image>, 2> masks;
   for (std::size_t s = 0; s < 2; ++s) {
-    if (!pv.jointMasks[s].empty()) {
+    if (!pv.jointMasks[s].empty() && !pv.jointMaskProposed[s]) {
       auto mask = loadPng(folder / pv.jointMasks[s]);
       if (!mask) return mask.error();
       masks[s] = std::move(*mask);
-      entry.maskProposed[s] = pv.jointMaskProposed[s];
     } else {
+      // Unpainted, or only proposed (derived again, so an older proposal never stands in for a
+      // painted mask): the automatic joint is the whole drawing, its pieces matched to the
+      // neighbour's by the transition build (proposeJointMask).
       const View neighbour = s == 0 ? previousView(view) : nextView(view);
-      const auto& other = drawings[drawingSlot(p, neighbour)];
-      if (!other) continue;  // absent neighbour: nothing to join, the part fades there
-      masks[s] = proposeJointMask(*drawing, pv.placement, *other, part.view(neighbour).placement);
+      if (!drawings[drawingSlot(p, neighbour)]) continue;  // absent neighbour: the part fades there
       entry.maskProposed[s] = true;
     }
   }
@@ -109,9 +109,7 @@ Expected<int> proposeMissingJointMasks(Project& project, const std::filesystem::
           if (!loaded) return loaded.error();
           drawing = std::move(*loaded);
         }
-        auto neighbourDrawing = loadPng(folder / other.drawing);
-        if (!neighbourDrawing) return neighbourDrawing.error();
-        const Image mask = proposeJointMask(*drawing, pv.placement, *neighbourDrawing, other.placement);
+        const Image mask = proposeJointMask(*drawing);
         const std::string relative = jointMaskFileName(part.name, view, neighbour);
         std::error_code ec;
         std::filesystem::create_directories((folder / relative).parent_path(), ec);

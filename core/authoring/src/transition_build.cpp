@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <queue>
 #include <set>
 #include <tuple>
@@ -21,10 +22,15 @@ using Complex = std::complex<double>;
 // [SECTION] Working meshes ----------------------------------------------------------------------
 
 // One drawing's mesh for one transition side, in canvas pixels, refined as the build goes.
+// Triangle groups: a joint piece (>= 0), a margin, or a piece that has no partner and fades.
+constexpr int kMarginGroup = -1;
+constexpr int kFadeGroup = -2;
+
 struct WorkMesh {
   std::vector<Complex> position;
   std::vector<std::array<int, 3>> triangles;
   std::vector<bool> joint;    // per triangle
+  std::vector<int> group;     // per triangle: joint piece (labelJointPieces), kMarginGroup or kFadeGroup
   std::vector<double> cut;    // per vertex: margin coordinate
   std::vector<int> loop;      // joint outline, vertex indices, interior on the left
   std::vector<double> param;  // arc-length parameter in [0, 1) of each loop vertex
@@ -38,6 +44,7 @@ WorkMesh workMesh(const TransitionSide& side) {
   for (const Vec2& v : mesh.vertices) w.position.emplace_back(v.x + side.placement.x, v.y + side.placement.y);
   w.triangles = mesh.triangles;
   w.joint.resize(w.triangles.size(), true);
+  w.group.assign(w.triangles.size(), kMarginGroup);
   w.cut.assign(w.position.size(), 0.0);
   if (split.hasMask) {
     for (std::size_t f = 0; f < w.triangles.size(); ++f) w.joint[f] = split.triangleRegion[f] == Region::Joint;
@@ -46,14 +53,15 @@ WorkMesh workMesh(const TransitionSide& side) {
   return w;
 }
 
-// Compacts the triangles selected by `keep` into a TriMesh2; `toLocal` maps mesh vertices to the
-// submesh's (-1 = unused), `toGlobal` the reverse.
-TriMesh2 submesh(const WorkMesh& w, bool wantJoint, std::vector<int>& toLocal, std::vector<int>& toGlobal) {
+// Compacts the triangles of `group` (or, with kAnyJoint, every joint triangle) into a TriMesh2;
+// `toLocal` maps mesh vertices to the submesh's (-1 = unused), `toGlobal` the reverse.
+constexpr int kAnyJoint = -100;
+TriMesh2 submesh(const WorkMesh& w, int group, std::vector<int>& toLocal, std::vector<int>& toGlobal) {
   toLocal.assign(w.position.size(), -1);
   toGlobal.clear();
   std::vector<std::array<int, 3>> kept;
   for (std::size_t f = 0; f < w.triangles.size(); ++f) {
-    if (w.joint[f] != wantJoint) continue;
+    if (group == kAnyJoint ? !w.joint[f] : w.group[f] != group) continue;
     std::array<int, 3> t = w.triangles[f];
     for (int& v : t) {
       if (toLocal[static_cast<std::size_t>(v)] < 0) {
@@ -187,6 +195,7 @@ void fillJointHoles(WorkMesh& w) {
         for (const auto& t : pieces) {
           w.triangles.push_back(t);
           w.joint.push_back(true);
+          w.group.push_back(kMarginGroup);  // labelled with its piece by labelJointPieces()
         }
         changed = true;
         continue;
@@ -209,18 +218,47 @@ void fillJointHoles(WorkMesh& w) {
   }
 }
 
-// Finds the joint outline of `w` (the joint must be a topological disk once the drawing's holes
-// are filled). Fills loop and param.
-Status findJointLoop(WorkMesh& w, const std::string& label) {
+// Labels the joint's pieces (triangles connected through their vertices, once the drawing's
+// holes are filled) 0, 1, ... in the group of every joint triangle; returns how many.
+int labelJointPieces(WorkMesh& w) {
   fillJointHoles(w);
+  std::vector<int> parent(w.position.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {
+      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+      v = parent[static_cast<std::size_t>(v)];
+    }
+    return v;
+  };
+  for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+    if (!w.joint[f]) continue;
+    const auto& t = w.triangles[f];
+    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
+    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
+  }
+  std::map<int, int> pieceOfRoot;
+  for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+    if (!w.joint[f]) {
+      w.group[f] = kMarginGroup;
+      continue;
+    }
+    const auto [it, added] = pieceOfRoot.try_emplace(find(w.triangles[f][0]), static_cast<int>(pieceOfRoot.size()));
+    w.group[f] = it->second;
+  }
+  return static_cast<int>(pieceOfRoot.size());
+}
+
+// Finds the outline of joint piece `piece` of `w`, which must be a topological disk. Fills loop,
+// param and perimeter.
+Status pieceLoop(WorkMesh& w, int piece, const std::string& label) {
   std::vector<int> toLocal, toGlobal;
-  const TriMesh2 joint = submesh(w, true, toLocal, toGlobal);
+  const TriMesh2 joint = submesh(w, piece, toLocal, toGlobal);
   if (joint.triangleCount() == 0) return Error{label, "joint", "the joint region is empty"};
   auto disk = checkDiskMesh(joint, label);
   if (!disk) {
-    return Error{
-        label, "joint",
-        "the joint region is not one piece without holes (" + disk.error().what + "); paint it as one solid region"};
+    return Error{label, "joint",
+                 "a piece of the joint region is not a disk (" + disk.error().what + "); paint it as one solid region"};
   }
   if (*disk < 0) return Error{label, "joint", "the joint mesh is inverted"};
   w.loop.clear();
@@ -452,6 +490,7 @@ void splitLoopEdges(WorkMesh& w, std::map<std::size_t, std::vector<std::pair<dou
         if (v != a && v != b) apex = v;
       }
       const bool joint = w.joint[static_cast<std::size_t>(f)];
+      const int group = w.group[static_cast<std::size_t>(f)];
       index(f, false);
       std::vector<int> path = chain;
       if (!forward) std::reverse(path.begin(), path.end());
@@ -464,6 +503,7 @@ void splitLoopEdges(WorkMesh& w, std::map<std::size_t, std::vector<std::pair<dou
           g = static_cast<int>(w.triangles.size());
           w.triangles.push_back(piece);
           w.joint.push_back(joint);
+          w.group.push_back(group);
         }
         index(g, true);
       }
@@ -698,13 +738,15 @@ void untangle(const TriMesh2& domain, Eigen::MatrixX2d& y, const std::vector<boo
   }
 }
 
-// The margin layer of `w` (its non-joint triangles); glue[v] = morph vertex or -1. `outline`
-// lists the morph outline vertices and `reference` their positions at this layer's keyframe.
-MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std::vector<int>& morphVertexOf,
+// The margin layer of `w` (its triangles of `group`: kMarginGroup, or kFadeGroup for the pieces
+// with no partner, which are not cut but fade); glue[v] = morph vertex or -1. `outline` lists the
+// morph outline vertices and `reference` their positions at this layer's keyframe.
+MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, int group, const std::vector<int>& morphVertexOf,
                         const std::vector<int>& outline, const Eigen::MatrixX2d& reference) {
   MarginLayer layer;
   std::vector<int> toLocal, toGlobal;
-  const TriMesh2 margin = submesh(w, false, toLocal, toGlobal);
+  const bool fade = group == kFadeGroup;
+  const TriMesh2 margin = submesh(w, group, toLocal, toGlobal);
   int n = margin.vertexCount();
   layer.rest = margin.vertices;
   layer.uv = margin.vertices;
@@ -717,8 +759,8 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
   layer.anchorWeights = Eigen::MatrixXd::Zero(n, kMarginAnchors);
   for (int v = 0; v < n; ++v) {
     const int g = toGlobal[static_cast<std::size_t>(v)];
-    layer.cut[v] = std::clamp(w.cut[static_cast<std::size_t>(g)], 0.0, 1.0);
-    layer.glue[v] = morphVertexOf[static_cast<std::size_t>(g)];
+    layer.cut[v] = fade ? 0.0 : std::clamp(w.cut[static_cast<std::size_t>(g)], 0.0, 1.0);
+    layer.glue[v] = fade ? -1 : morphVertexOf[static_cast<std::size_t>(g)];
     if (layer.glue[v] >= 0) {
       layer.cut[v] = 0.0;
       layer.anchors(v, 0) = layer.glue[v];
@@ -728,8 +770,8 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
   }
   // A margin triangle whose corners all have m = 0 (an ear between two seam edges) would show in
   // full as soon as its margin starts to appear (or until it has gone): give it a centre vertex
-  // with m > 0 so it grows from the seam like the rest of the margin.
-  {
+  // with m > 0 so it grows from the seam like the rest of the margin. (A fading piece is not cut.)
+  if (!fade) {
     std::vector<std::array<int, 3>> tris(static_cast<std::size_t>(layer.triangles.rows()));
     for (Eigen::Index f = 0; f < layer.triangles.rows(); ++f) {
       tris[static_cast<std::size_t>(f)] = {layer.triangles(f, 0), layer.triangles(f, 1), layer.triangles(f, 2)};
@@ -826,25 +868,32 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, const std
 // [SECTION] Statistics --------------------------------------------------------------------------
 
 // Largest distance from the morph outline between two glued vertices to the margin edge joining
-// them (0 when the margin edge is a morph edge, as the refinement makes it).
+// them (0 when the margin edge is a morph edge, as the refinement makes it). `pieces` are the
+// morph pieces (their outline ranges in `outline`).
 double seamGap(const MarginLayer& layer, const Eigen::MatrixX2d& marginPositions, const Eigen::MatrixX2d& morph,
-               const std::vector<int>& loop, const std::vector<int>& loopIndex) {
+               const TransitionData& d, const std::vector<int>& outlinePosition) {
   double gap = 0;
-  const auto n = static_cast<int>(loop.size());
   for (Eigen::Index f = 0; f < layer.triangles.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int a = layer.triangles(f, k), b = layer.triangles(f, (k + 1) % 3);
       const int ga = layer.glue[a], gb = layer.glue[b];
       if (ga < 0 || gb < 0) continue;
-      const int ia = loopIndex[static_cast<std::size_t>(ga)], ib = loopIndex[static_cast<std::size_t>(gb)];
+      const int ia = outlinePosition[static_cast<std::size_t>(ga)], ib = outlinePosition[static_cast<std::size_t>(gb)];
       if (ia < 0 || ib < 0) continue;
+      // Both on one piece's loop: walk the shorter way between them.
+      const MorphPiece* piece = nullptr;
+      for (const MorphPiece& p : d.pieces) {
+        if (ia >= p.firstOutline && ia < p.firstOutline + p.outlineCount) piece = &p;
+      }
+      if (!piece || ib < piece->firstOutline || ib >= piece->firstOutline + piece->outlineCount) continue;
+      const int n = piece->outlineCount, first = piece->firstOutline;
       const int forward = ((ib - ia) % n + n) % n;
       const int steps = std::min(forward, n - forward);
       if (steps <= 1) continue;
       const int dir = forward <= n - forward ? 1 : -1;
       const Complex pa(marginPositions(a, 0), marginPositions(a, 1)), pb(marginPositions(b, 0), marginPositions(b, 1));
       for (int s = 1; s < steps; ++s) {
-        const int v = loop[static_cast<std::size_t>(((ia + dir * s) % n + n) % n)];
+        const int v = d.morphOutline[first + (((ia - first) + dir * s) % n + n) % n];
         const Complex p(morph(v, 0), morph(v, 1));
         const double len2 = std::norm(pb - pa);
         const double u = len2 > 0 ? std::clamp(((p - pa) * std::conj(pb - pa)).real() / len2, 0.0, 1.0) : 0.0;
@@ -855,13 +904,16 @@ double seamGap(const MarginLayer& layer, const Eigen::MatrixX2d& marginPositions
   return gap;
 }
 
-void measure(TransitionBuild& build, const TriMesh2& domain, const std::vector<int>& loop,
-             const TransitionBuildParams& params) {
+void measure(TransitionBuild& build, const TriMesh2& domain, const TransitionBuildParams& params) {
   TransitionReport& r = build.report;
-  TransitionEvaluator evaluator(build.data);
+  const TransitionData& d = build.data;
+  TransitionEvaluator evaluator(d);
   TransitionFrame frame = evaluator.makeFrame();
-  std::vector<int> loopIndex(static_cast<std::size_t>(domain.vertexCount()), -1);
-  for (std::size_t i = 0; i < loop.size(); ++i) loopIndex[static_cast<std::size_t>(loop[i])] = static_cast<int>(i);
+  std::vector<int> outlinePosition(static_cast<std::size_t>(domain.vertexCount()), -1);
+  for (Eigen::Index i = 0; i < d.morphOutline.size(); ++i) {
+    outlinePosition[static_cast<std::size_t>(d.morphOutline[i])] = static_cast<int>(i);
+  }
+  const MarginLayer* layers[4] = {&d.sourceMargin, &d.targetMargin, &d.sourceFade, &d.targetFade};
   const int steps = std::max(1, params.statisticsSteps);
   for (int i = 0; i <= steps; ++i) {
     const double t = static_cast<double>(i) / steps;
@@ -870,10 +922,13 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const std::vector<i
     if (i == 0 || i == steps) r.meshEnvelope.merge(morph);
     r.sampled.merge(morph);
     int flipped = morph.flipped;
-    for (int layer = 0; layer < 2; ++layer) {
-      const MarginLayer& m = layer == 0 ? build.data.sourceMargin : build.data.targetMargin;
-      const float threshold = frame.layers[static_cast<std::size_t>(layer)].cutThreshold;
-      if (m.triangles.rows() == 0 || threshold <= 0) continue;
+    for (int layer = 0; layer < 4; ++layer) {
+      const MarginLayer& m = *layers[layer];
+      if (m.triangles.rows() == 0) continue;
+      // Layers 0, 1 are the margins (frame layers 0, 1); 2, 3 the fades (frame layers 3, 4).
+      const TransitionLayer& shown = frame.layers[static_cast<std::size_t>(layer < 2 ? layer : layer + 1)];
+      const float threshold = shown.cutThreshold;
+      if (threshold <= 0 || shown.opacity <= 0) continue;
       // Flipped margin triangles count where they can be seen: not entirely cut away at this t.
       const Eigen::MatrixX2d& p = evaluator.marginPositions(layer);
       for (Eigen::Index f = 0; f < m.triangles.rows(); ++f) {
@@ -883,7 +938,7 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const std::vector<i
         const double after = signedTriangleArea(p, m.triangles, static_cast<int>(f));
         if (before * after <= 0) ++flipped;
       }
-      r.seamGapPx = std::max(r.seamGapPx, seamGap(m, p, evaluator.morphPositions(), loop, loopIndex));
+      if (layer < 2) r.seamGapPx = std::max(r.seamGapPx, seamGap(m, p, evaluator.morphPositions(), d, outlinePosition));
     }
     r.flippedTriangles = std::max(r.flippedTriangles, flipped);
     if (flipped > 0) ++r.flippedFrames;
@@ -902,6 +957,268 @@ void fillDrawings(TransitionData& d, const TransitionSide& source, const Transit
   d.sourceHeight = source.height;
   d.targetWidth = target.width;
   d.targetHeight = target.height;
+}
+
+// [SECTION] Pieces ------------------------------------------------------------------------------
+
+// Where a joint piece sits on the canvas and how big it is (area-weighted over its triangles).
+struct PieceShape {
+  Complex centroid;
+  double area = 0;
+  double top = std::numeric_limits<double>::infinity(), bottom = -std::numeric_limits<double>::infinity();
+};
+
+std::vector<PieceShape> pieceShapes(const WorkMesh& w, int pieces) {
+  std::vector<PieceShape> out(static_cast<std::size_t>(pieces));
+  for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+    if (w.group[f] < 0) continue;
+    PieceShape& p = out[static_cast<std::size_t>(w.group[f])];
+    const auto& t = w.triangles[f];
+    const Complex a = w.position[static_cast<std::size_t>(t[0])], b = w.position[static_cast<std::size_t>(t[1])],
+                  c = w.position[static_cast<std::size_t>(t[2])];
+    const double area = std::abs(0.5 * cross(b - a, c - a));
+    p.area += area;
+    p.centroid += area * (a + b + c) / 3.0;
+    for (const Complex& q : {a, b, c}) {
+      p.top = std::min(p.top, q.imag());
+      p.bottom = std::max(p.bottom, q.imag());
+    }
+  }
+  for (PieceShape& p : out) {
+    if (p.area > 0) p.centroid /= p.area;
+  }
+  return out;
+}
+
+// Minimum-cost assignment of an n x n cost matrix (Kuhn 1955, with potentials; O(n^3)): the
+// column of each row.
+std::vector<int> assignment(const std::vector<std::vector<double>>& cost) {
+  const std::size_t n = cost.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(n + 1, 0), v(n + 1, 0);
+  std::vector<std::size_t> p(n + 1, 0), way(n + 1, 0);
+  for (std::size_t i = 1; i <= n; ++i) {
+    p[0] = i;
+    std::size_t j0 = 0;
+    std::vector<double> minv(n + 1, inf);
+    std::vector<bool> used(n + 1, false);
+    do {
+      used[j0] = true;
+      const std::size_t i0 = p[j0];
+      double delta = inf;
+      std::size_t j1 = 0;
+      for (std::size_t j = 1; j <= n; ++j) {
+        if (used[j]) continue;
+        const double c = cost[i0 - 1][j - 1] - u[i0] - v[j];
+        if (c < minv[j]) {
+          minv[j] = c;
+          way[j] = j0;
+        }
+        if (minv[j] < delta) {
+          delta = minv[j];
+          j1 = j;
+        }
+      }
+      for (std::size_t j = 0; j <= n; ++j) {
+        if (used[j]) {
+          u[p[j]] += delta;
+          v[j] -= delta;
+        } else {
+          minv[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (p[j0] != 0);
+    do {
+      const std::size_t j1 = way[j0];
+      p[j0] = p[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  std::vector<int> column(n, -1);
+  for (std::size_t j = 1; j <= n; ++j) {
+    if (p[j] > 0) column[p[j] - 1] = static_cast<int>(j - 1);
+  }
+  return column;
+}
+
+// Matches the joint pieces of the source to those of the target (real-art.md §1.2-1.3): the cost
+// of a pair is its residual against where a 45° turn about the vertical axis puts the source
+// piece (depth unknown, so x is loose and y tight), its area change beyond what foreshortening
+// explains and its change of height; a pair costing more than the gate does not match, and a
+// piece without a partner (or too small to match: a speck) fades. One piece on each side always
+// matches. Returns the target piece of each source piece (-1: none).
+std::vector<int> matchPieces(const std::vector<PieceShape>& a, const std::vector<PieceShape>& b, double heightPx) {
+  constexpr double kGate = 25.0;
+  const double total = [&] {
+    double sum = 0;
+    for (const auto* side : {&a, &b}) {
+      for (const PieceShape& p : *side) sum += p.area;
+    }
+    return sum;
+  }();
+  auto speck = [&](const PieceShape& p) { return p.area < std::max(12.0, 0.0025 * total); };
+  double top = std::numeric_limits<double>::infinity(), bottom = -top;
+  Complex centre;
+  for (const auto* side : {&a, &b}) {
+    for (const PieceShape& p : *side) {
+      top = std::min(top, p.top);
+      bottom = std::max(bottom, p.bottom);
+      centre += p.area * p.centroid;
+    }
+  }
+  centre /= std::max(total, 1e-12);
+  const double h = heightPx > 0 ? heightPx : std::max(bottom - top, 1.0);
+  const double turn = std::numbers::pi / 4;
+  const double depth = 0.25 * h;  // half the character's width in the side view, roughly
+  const double sigmaY = 0.03 * h;
+  const double sigmaX = std::sqrt(sigmaY * sigmaY + depth * depth * std::sin(turn) * std::sin(turn) / 3.0);
+  const std::size_t na = a.size(), nb = b.size(), n = na + nb;
+  const double forbidden = 1e9;
+  // One piece on each side (a one-part sprite, a painted joint): nothing to choose from, so it
+  // morphs wherever the artist placed the two drawings.
+  if (na == 1 && nb == 1) return {0};
+  std::vector<std::vector<double>> cost(n, std::vector<double>(n, forbidden));
+  for (std::size_t i = 0; i < na; ++i) {
+    for (std::size_t j = 0; j < nb; ++j) {
+      if (speck(a[i]) || speck(b[j])) continue;
+      const double predictedX = centre.real() + (a[i].centroid.real() - centre.real()) * std::cos(turn);
+      const double dx = (b[j].centroid.real() - predictedX) / sigmaX;
+      const double dy = (b[j].centroid.imag() - a[i].centroid.imag()) / sigmaY;
+      const double areaChange = std::max(0.0, std::abs(std::log(b[j].area / a[i].area)) - 0.35) / 0.2;
+      const double heightChange =
+          std::log(std::max(b[j].bottom - b[j].top, 1.0) / std::max(a[i].bottom - a[i].top, 1.0)) / 0.1;
+      const double c = dx * dx + dy * dy + areaChange * areaChange + heightChange * heightChange;
+      if (c <= kGate) cost[i][j] = c;
+    }
+    cost[i][nb + i] = kGate;  // drop source piece i
+  }
+  for (std::size_t j = 0; j < nb; ++j) cost[na + j][j] = kGate;  // insert target piece j
+  for (std::size_t i = na; i < n; ++i) {
+    for (std::size_t j = nb; j < n; ++j) cost[i][j] = 0;
+  }
+  const std::vector<int> column = assignment(cost);
+  std::vector<int> partner(na, -1);
+  for (std::size_t i = 0; i < na; ++i) {
+    const int j = column[i];
+    if (j >= 0 && static_cast<std::size_t>(j) < nb && cost[i][static_cast<std::size_t>(j)] < forbidden) partner[i] = j;
+  }
+  return partner;
+}
+
+// An outline loop of one piece (WorkMesh::loop, param, perimeter), kept while other pieces refine.
+struct PieceLoop {
+  std::vector<int> loop;
+  std::vector<double> param;
+  double perimeter = 0;
+};
+
+void useLoop(WorkMesh& w, const PieceLoop& l) {
+  w.loop = l.loop;
+  w.param = l.param;
+  w.perimeter = l.perimeter;
+}
+
+// Keyframe 1 of a morph piece: the outline on its matched target points (`target1` where
+// `onOutline`), the interior by the harmonic extension (cotangent weights) of the outline
+// correspondence; when that folds, the interior of the certified harmonic fit, Tutte's embedding,
+// a local untangling and edge flips of outline ears are tried (they may flip `domain`'s edges).
+Expected<Eigen::MatrixX2d> keyframeOnto(TriMesh2& domain, const std::vector<Complex>& target1,
+                                        const std::vector<bool>& onOutline, const TransitionBuildParams& params,
+                                        const std::string& fileTarget) {
+  const int nv = domain.vertexCount();
+  std::vector<std::array<int, 3>> localTriangles(static_cast<std::size_t>(domain.triangleCount()));
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    localTriangles[static_cast<std::size_t>(f)] = {domain.triangles(f, 0), domain.triangles(f, 1),
+                                                   domain.triangles(f, 2)};
+  }
+  std::vector<Complex> rest(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v)
+    rest[static_cast<std::size_t>(v)] = Complex(domain.vertices(v, 0), domain.vertices(v, 1));
+  const std::vector<Complex> filled = harmonicFill(rest, localTriangles, target1, onOutline);
+  Eigen::MatrixX2d y1 = fromComplex(Eigen::Map<const Eigen::VectorXcd>(filled.data(), nv));
+  auto setInterior = [&](const std::vector<Complex>& values) {
+    for (int v = 0; v < nv; ++v) {
+      if (onOutline[static_cast<std::size_t>(v)]) continue;
+      y1(v, 0) = values[static_cast<std::size_t>(v)].real();
+      y1(v, 1) = values[static_cast<std::size_t>(v)].imag();
+    }
+  };
+  if (triangleDistortion(domain, y1).flipped == 0) return y1;
+  // The discrete harmonic extension folds (a concave target, or a coarse mesh): take the interior
+  // from the certified harmonic fit, which is locally injective, keeping the exact outline; and
+  // failing that, Tutte's embedding.
+  auto fit = fitKeyframe(domain, y1, params.bdh, fileTarget);
+  if (fit) {
+    Eigen::VectorXcd fitted = evaluateHarmonicMap(fit->cAtVertices, fit->keyframe.map);
+    if (fit->mirrored) fitted = fitted.conjugate();
+    setInterior(std::vector<Complex>(fitted.begin(), fitted.end()));
+  }
+  if (!fit || triangleDistortion(domain, y1).flipped > 0) {
+    setInterior(harmonicFill(rest, localTriangles, target1, onOutline, true));
+  }
+  untangle(domain, y1, onOutline);
+  flipFolds(domain, y1);
+  if (const int flipped = triangleDistortion(domain, y1).flipped; flipped > 0) {
+    return Error{fileTarget, "joint",
+                 "no fold-free map onto the target joint was found (" + std::to_string(flipped) +
+                     " triangles fold; the two joint outlines may correspond badly: add pins)"};
+  }
+  return y1;
+}
+
+// One matched pair of pieces, built: its morph domain (the refined source piece), keyframe 1,
+// BDH data and the morph vertex of every source and target vertex on it.
+struct PieceMorph {
+  TriMesh2 domain;
+  Eigen::MatrixX2d y1;
+  std::vector<int> loop;      // local vertices
+  std::vector<int> ofSource;  // source WorkMesh vertex -> local vertex (-1)
+  std::vector<int> ofTarget;  // target WorkMesh vertex -> local vertex (-1)
+  BdhBuild bdh;
+};
+
+Expected<PieceMorph> buildPieceMorph(WorkMesh& s, WorkMesh& t, int sourcePiece, const std::vector<TransitionPin>& pins,
+                                     const TransitionSide& source, const TransitionSide& target,
+                                     const TransitionBuildParams& params, std::vector<Warning>& warnings) {
+  const CyclicMap map = correspondence(s, t, pins, source, target, params.alignmentSamples, warnings);
+  const std::vector<Match> matches = matchOutlines(s, t, map, params.snapFraction);
+  PieceMorph piece;
+  std::vector<int> toGlobal;
+  piece.domain = submesh(s, sourcePiece, piece.ofSource, toGlobal);
+  const int nv = piece.domain.vertexCount();
+  std::vector<Complex> target1(static_cast<std::size_t>(nv));
+  std::vector<bool> onOutline(static_cast<std::size_t>(nv), false);
+  piece.ofTarget.assign(t.position.size(), -1);
+  for (const Match& m : matches) {
+    const int v = piece.ofSource[static_cast<std::size_t>(m.source)];
+    if (v < 0) return Error{source.label, "joint", "an outline point is not on the joint mesh"};
+    target1[static_cast<std::size_t>(v)] = t.position[static_cast<std::size_t>(m.target)];
+    onOutline[static_cast<std::size_t>(v)] = true;
+    piece.ofTarget[static_cast<std::size_t>(m.target)] = v;
+    piece.loop.push_back(v);
+  }
+  const std::string fileTarget = target.label + " (joint toward " + source.label + ")";
+  auto y1 = keyframeOnto(piece.domain, target1, onOutline, params, fileTarget);
+  if (!y1) return y1.error();
+  piece.y1 = std::move(*y1);
+  auto bdh = buildBdhTransition(piece.domain, piece.domain.vertices, piece.y1, params.bdh, source.label, fileTarget);
+  if (!bdh) return bdh.error();
+  piece.bdh = std::move(*bdh);
+  return piece;
+}
+
+// Squared distance from p to the nearest point of a loop of `w`.
+double distanceToLoop(const WorkMesh& w, const PieceLoop& l, Complex p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < l.loop.size(); ++k) {
+    const Complex a = w.position[static_cast<std::size_t>(l.loop[k])];
+    const Complex b = w.position[static_cast<std::size_t>(l.loop[(k + 1) % l.loop.size()])];
+    const double len2 = std::norm(b - a);
+    const double u = len2 > 0 ? std::clamp(((p - a) * std::conj(b - a)).real() / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::norm(a + u * (b - a) - p));
+  }
+  return best;
 }
 
 }  // namespace
@@ -924,78 +1241,125 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   if (!source.mesh && !target.mesh) return finish(TransitionKind::Hidden, "");
   if (!target.mesh) return finish(TransitionKind::FadeOut, "");
   if (!source.mesh) return finish(TransitionKind::FadeIn, "");
-  auto fallback = [&](const Error& why) { return finish(TransitionKind::CrossFade, why.message()); };
-
-  WorkMesh s = workMesh(source), t = workMesh(target);
-  if (Status found = findJointLoop(s, source.label); !found) return fallback(found.error());
-  if (Status found = findJointLoop(t, target.label); !found) return fallback(found.error());
-  const CyclicMap map = correspondence(s, t, pins, source, target, params.alignmentSamples, r.warnings);
-  const std::vector<Match> matches = matchOutlines(s, t, map, params.snapFraction);
-
-  // The morph domain: the refined source joint. Keyframe 1: outline on the target's outline,
-  // interior by the harmonic extension (cotangent weights) of the outline correspondence.
-  std::vector<int> toLocal, toGlobal;
-  TriMesh2 domain = submesh(s, true, toLocal, toGlobal);
-  const int nv = domain.vertexCount();
-  std::vector<std::array<int, 3>> localTriangles(static_cast<std::size_t>(domain.triangleCount()));
-  for (int f = 0; f < domain.triangleCount(); ++f) {
-    localTriangles[static_cast<std::size_t>(f)] = {domain.triangles(f, 0), domain.triangles(f, 1),
-                                                   domain.triangles(f, 2)};
-  }
-  std::vector<Complex> rest(static_cast<std::size_t>(nv)), target1(static_cast<std::size_t>(nv));
-  for (int v = 0; v < nv; ++v)
-    rest[static_cast<std::size_t>(v)] = Complex(domain.vertices(v, 0), domain.vertices(v, 1));
-  std::vector<bool> onOutline(static_cast<std::size_t>(nv), false);
-  std::vector<int> morphOfTarget(t.position.size(), -1);
-  std::vector<int> loop;
-  for (const Match& m : matches) {
-    const int v = toLocal[static_cast<std::size_t>(m.source)];
-    if (v < 0) return fallback(Error{source.label, "joint", "an outline point is not on the joint mesh"});
-    target1[static_cast<std::size_t>(v)] = t.position[static_cast<std::size_t>(m.target)];
-    onOutline[static_cast<std::size_t>(v)] = true;
-    morphOfTarget[static_cast<std::size_t>(m.target)] = v;
-    loop.push_back(v);
-  }
-  target1 = harmonicFill(rest, localTriangles, target1, onOutline);
-  Eigen::MatrixX2d y1 = fromComplex(Eigen::Map<const Eigen::VectorXcd>(target1.data(), nv));
-  const std::string fileTarget = target.label + " (joint toward " + source.label + ")";
-  const std::string fileSource = source.label;
-  auto setInterior = [&](const std::vector<Complex>& values) {
-    for (int v = 0; v < nv; ++v) {
-      if (onOutline[static_cast<std::size_t>(v)]) continue;
-      y1(v, 0) = values[static_cast<std::size_t>(v)].real();
-      y1(v, 1) = values[static_cast<std::size_t>(v)].imag();
-    }
+  auto fallback = [&](const Error& why) {
+    d.pieces.clear();
+    return finish(TransitionKind::CrossFade, why.message());
   };
-  if (triangleDistortion(domain, y1).flipped > 0) {
-    // The discrete harmonic extension folds (a concave target, or a coarse mesh): take the interior
-    // from the certified harmonic fit, which is locally injective, keeping the exact outline; and
-    // failing that, Tutte's embedding.
-    auto fit = fitKeyframe(domain, y1, params.bdh, fileTarget);
-    if (fit) {
-      Eigen::VectorXcd fitted = evaluateHarmonicMap(fit->cAtVertices, fit->keyframe.map);
-      if (fit->mirrored) fitted = fitted.conjugate();
-      setInterior(std::vector<Complex>(fitted.begin(), fitted.end()));
-    }
-    if (!fit || triangleDistortion(domain, y1).flipped > 0) {
-      setInterior(harmonicFill(rest, localTriangles, target1, onOutline, true));
-    }
-    untangle(domain, y1, onOutline);
-    flipFolds(domain, y1);
-    if (triangleDistortion(domain, y1).flipped > 0) {
-      return fallback(Error{fileTarget, "joint",
-                            "no fold-free map onto the target joint was found (" +
-                                std::to_string(triangleDistortion(domain, y1).flipped) +
-                                " triangles fold; the two joint outlines may correspond badly: add pins)"});
-    }
-  }
-  auto bdh = buildBdhTransition(domain, domain.vertices, y1, params.bdh, fileSource, fileTarget);
-  if (!bdh) return fallback(bdh.error());
-  r.certified = true;
-  r.residual = bdh->report.keyframes[1].residual;
-  r.envelope = bdh->report.keyframes[0].certificate.boundary;
-  r.envelope.merge(bdh->report.keyframes[1].certificate.boundary);
 
+  // The joint of each side as pieces (a drawing of both legs has two), matched across the turn.
+  WorkMesh s = workMesh(source), t = workMesh(target);
+  const int sourcePieces = labelJointPieces(s), targetPieces = labelJointPieces(t);
+  if (sourcePieces == 0) return fallback(Error{source.label, "joint", "the joint region is empty"});
+  if (targetPieces == 0) return fallback(Error{target.label, "joint", "the joint region is empty"});
+  const std::vector<int> partner =
+      matchPieces(pieceShapes(s, sourcePieces), pieceShapes(t, targetPieces), params.characterHeightPx);
+  std::vector<bool> targetMatched(static_cast<std::size_t>(targetPieces), false);
+  std::vector<PieceLoop> sourceLoops(static_cast<std::size_t>(sourcePieces)),
+      targetLoops(static_cast<std::size_t>(targetPieces));
+  std::vector<int> matchedSources;
+  for (int i = 0; i < sourcePieces; ++i) {
+    const int j = partner[static_cast<std::size_t>(i)];
+    if (j < 0) continue;
+    if (Status found = pieceLoop(s, i, source.label); !found) return fallback(found.error());
+    if (Status found = pieceLoop(t, j, target.label); !found) return fallback(found.error());
+    sourceLoops[static_cast<std::size_t>(i)] = {s.loop, s.param, s.perimeter};
+    targetLoops[static_cast<std::size_t>(j)] = {t.loop, t.param, t.perimeter};
+    targetMatched[static_cast<std::size_t>(j)] = true;
+    matchedSources.push_back(i);
+  }
+  if (matchedSources.empty()) {
+    return fallback(Error{source.label, "pieces",
+                          "no piece of the drawing matches a piece of " + target.label +
+                              " (they differ too much in place, size or height)"});
+  }
+  // Unpartnered pieces fade; say so (it is a fallback for that piece).
+  auto fadePieces = [&](WorkMesh& w, int pieces, const std::vector<bool>& kept, const TransitionSide& side,
+                        const char* verb) {
+    int faded = 0;
+    for (std::size_t f = 0; f < w.triangles.size(); ++f) {
+      const int g = w.group[f];
+      if (g >= 0 && !kept[static_cast<std::size_t>(g)]) w.group[f] = kFadeGroup;
+    }
+    for (int k = 0; k < pieces; ++k) faded += kept[static_cast<std::size_t>(k)] ? 0 : 1;
+    if (faded > 0) {
+      r.warnings.push_back(
+          {side.label, "pieces", std::to_string(faded) + " of its " + std::to_string(pieces) + " pieces " + verb});
+    }
+    return faded;
+  };
+  std::vector<bool> sourceMatched(static_cast<std::size_t>(sourcePieces), false);
+  for (int i : matchedSources) sourceMatched[static_cast<std::size_t>(i)] = true;
+  r.fadingPieces = fadePieces(s, sourcePieces, sourceMatched, source, "have no partner and fade out") +
+                   fadePieces(t, targetPieces, targetMatched, target, "have no partner and fade in");
+
+  // Pins belong to the matched piece whose source outline is nearest.
+  std::vector<std::vector<TransitionPin>> piecePins(static_cast<std::size_t>(sourcePieces));
+  for (const TransitionPin& pin : pins) {
+    const Complex p(pin.source.x + source.placement.x, pin.source.y + source.placement.y);
+    int best = matchedSources.front();
+    for (int i : matchedSources) {
+      if (distanceToLoop(s, sourceLoops[static_cast<std::size_t>(i)], p) <
+          distanceToLoop(s, sourceLoops[static_cast<std::size_t>(best)], p)) {
+        best = i;
+      }
+    }
+    piecePins[static_cast<std::size_t>(best)].push_back(pin);
+  }
+
+  // Each matched pair morphs on its own.
+  std::vector<PieceMorph> morphs;
+  for (int i : matchedSources) {
+    useLoop(s, sourceLoops[static_cast<std::size_t>(i)]);
+    useLoop(t, targetLoops[static_cast<std::size_t>(partner[static_cast<std::size_t>(i)])]);
+    auto piece = buildPieceMorph(s, t, i, piecePins[static_cast<std::size_t>(i)], source, target, params, r.warnings);
+    if (!piece) {
+      if (matchedSources.size() == 1) return fallback(piece.error());
+      Error why = piece.error();
+      why.what = "piece " + std::to_string(morphs.size() + 1) + " of " + std::to_string(matchedSources.size()) + ": " +
+                 why.what;
+      return fallback(why);
+    }
+    morphs.push_back(std::move(*piece));
+  }
+
+  // The morph: every piece, one after the other.
+  int nv = 0, nf = 0, outline = 0;
+  for (const PieceMorph& m : morphs) {
+    nv += m.domain.vertexCount();
+    nf += m.domain.triangleCount();
+    outline += static_cast<int>(m.loop.size());
+  }
+  TriMesh2 domain;
+  domain.vertices.resize(nv, 2);
+  domain.triangles.resize(nf, 3);
+  Eigen::MatrixX2d y1(nv, 2);
+  d.morphOutline.resize(outline);
+  std::vector<int> morphOfSource(s.position.size(), -1), morphOfTarget(t.position.size(), -1);
+  int vertexBase = 0, triangleBase = 0, outlineBase = 0;
+  r.certified = true;
+  for (PieceMorph& m : morphs) {
+    const int n = m.domain.vertexCount();
+    domain.vertices.middleRows(vertexBase, n) = m.domain.vertices;
+    domain.triangles.middleRows(triangleBase, m.domain.triangleCount()) = m.domain.triangles.array() + vertexBase;
+    y1.middleRows(vertexBase, n) = m.y1;
+    for (std::size_t k = 0; k < m.loop.size(); ++k)
+      d.morphOutline[outlineBase + static_cast<int>(k)] = m.loop[k] + vertexBase;
+    for (std::size_t g = 0; g < m.ofSource.size(); ++g) {
+      if (m.ofSource[g] >= 0) morphOfSource[g] = m.ofSource[g] + vertexBase;
+    }
+    for (std::size_t g = 0; g < m.ofTarget.size(); ++g) {
+      if (m.ofTarget[g] >= 0) morphOfTarget[g] = m.ofTarget[g] + vertexBase;
+    }
+    const BdhBuildReport& b = m.bdh.report;
+    r.residual.max = std::max(r.residual.max, b.keyframes[1].residual.max);
+    r.residual.rms = std::max(r.residual.rms, b.keyframes[1].residual.rms);
+    r.envelope.merge(b.keyframes[0].certificate.boundary);
+    r.envelope.merge(b.keyframes[1].certificate.boundary);
+    d.pieces.push_back({vertexBase, n, outlineBase, static_cast<int>(m.loop.size()), std::move(m.bdh.transition)});
+    vertexBase += n;
+    triangleBase += m.domain.triangleCount();
+    outlineBase += static_cast<int>(m.loop.size());
+  }
   d.morphTriangles = domain.triangles;
   d.morphUvSource = domain.vertices;
   d.morphUvSource.col(0).array() -= source.placement.x;
@@ -1003,32 +1367,46 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   d.morphUvTarget = y1;
   d.morphUvTarget.col(0).array() -= target.placement.x;
   d.morphUvTarget.col(1).array() -= target.placement.y;
-  d.bdh = std::move(bdh->transition);
-  std::vector<int> morphOfSource(s.position.size(), -1);
-  for (std::size_t g = 0; g < toLocal.size(); ++g) morphOfSource[g] = toLocal[g];
-  d.morphOutline = Eigen::Map<const Eigen::VectorXi>(loop.data(), static_cast<Eigen::Index>(loop.size()));
-  d.sourceMargin = marginLayer(s, source, morphOfSource, loop, domain.vertices);
-  d.targetMargin = marginLayer(t, target, morphOfTarget, loop, y1);
+  const std::vector<int> outlineVertices(d.morphOutline.data(), d.morphOutline.data() + d.morphOutline.size());
+  d.sourceMargin = marginLayer(s, source, kMarginGroup, morphOfSource, outlineVertices, domain.vertices);
+  d.targetMargin = marginLayer(t, target, kMarginGroup, morphOfTarget, outlineVertices, y1);
+  d.sourceFade = marginLayer(s, source, kFadeGroup, morphOfSource, outlineVertices, domain.vertices);
+  d.targetFade = marginLayer(t, target, kFadeGroup, morphOfTarget, outlineVertices, y1);
+  r.morphPieces = static_cast<int>(d.pieces.size());
   r.morphVertices = nv;
   r.morphTriangles = domain.triangleCount();
   r.marginVertices = d.sourceMargin.vertexCount() + d.targetMargin.vertexCount();
   finish(TransitionKind::Morph, "");
-  measure(build, domain, loop, params);
+  measure(build, domain, params);
   // The tree integration is fast but, on a coarse mesh with strong distortion, less accurate than
   // edge least squares: if its frames leave the keyframe envelope or fold, keep least squares when
   // that does better.
-  if (d.bdh.integration == BdhIntegration::kTree && (r.envelopeExcess > 0.005 || r.flippedTriangles > 0)) {
+  if (d.pieces.front().bdh.integration == BdhIntegration::kTree &&
+      (r.envelopeExcess > 0.005 || r.flippedTriangles > 0)) {
     TransitionBuild alternative = build;
-    alternative.data.bdh.integration = BdhIntegration::kLeastSquares;
+    for (MorphPiece& piece : alternative.data.pieces) piece.bdh.integration = BdhIntegration::kLeastSquares;
     alternative.report = build.report;
     alternative.report.meshEnvelope = {};
     alternative.report.sampled = {};
     alternative.report.flippedTriangles = 0;
     alternative.report.flippedFrames = 0;
     alternative.report.seamGapPx = 0;
-    measure(alternative, domain, loop, params);
+    measure(alternative, domain, params);
     const auto score = [](const TransitionReport& x) { return std::pair(x.flippedTriangles, x.envelopeExcess); };
     if (score(alternative.report) < score(build.report)) build = std::move(alternative);
+  }
+  // A morph whose sampled frames fold is not kept: the picture would tear where the user looks.
+  if (build.report.flippedTriangles > 0) {
+    const TransitionReport measured = build.report;
+    TransitionBuild folded;
+    fillDrawings(folded.data, source, target);
+    folded.report = measured;
+    folded.report.certified = false;
+    folded.data.kind = folded.report.kind = TransitionKind::CrossFade;
+    folded.data.reason = folded.report.reason = source.label + ": morph: the certified morph still folds " +
+                                                std::to_string(measured.flippedTriangles) + " triangles at " +
+                                                std::to_string(measured.flippedFrames) + " of the sampled frames";
+    return folded;
   }
   return build;
 }

@@ -293,8 +293,10 @@ std::size_t CharacterAsset::transitionBytes() const {
   std::size_t bytes = transitions.capacity() * sizeof(TransitionData);
   for (const TransitionData& d : transitions) {
     bytes += d.reason.capacity() + matrixBytes(d.morphTriangles) + matrixBytes(d.morphUvSource) +
-             matrixBytes(d.morphUvTarget) + bdhBytes(d.bdh) + matrixBytes(d.morphOutline) +
-             marginBytes(d.sourceMargin) + marginBytes(d.targetMargin);
+             matrixBytes(d.morphUvTarget) + matrixBytes(d.morphOutline) + marginBytes(d.sourceMargin) +
+             marginBytes(d.targetMargin) + marginBytes(d.sourceFade) + marginBytes(d.targetFade) +
+             d.pieces.capacity() * sizeof(MorphPiece);
+    for (const MorphPiece& piece : d.pieces) bytes += bdhBytes(piece.bdh);
   }
   return bytes;
 }

@@ -117,6 +117,7 @@ Status checkMargin(const MarginLayer& m, const std::vector<bool>& onOutline, con
                    const std::string& where) {
   auto bad = [&](const std::string& what) { return Error{file, where, what}; };
   const int n = m.vertexCount();
+  if (n == 0 && m.triangles.rows() == 0) return Done{};  // no such layer
   const int morphVertices = static_cast<int>(onOutline.size());
   if (m.uv.rows() != n || m.cut.size() != n || m.glue.size() != n || m.anchors.rows() != n ||
       m.anchors.cols() != kMarginAnchors || m.anchorWeights.rows() != n || m.anchorWeights.cols() != kMarginAnchors) {
@@ -161,18 +162,41 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
       !allFinite(d.morphUvSource) || !allFinite(d.morphUvTarget)) {
     return Error{file, "morph", "the morph mesh is malformed"};
   }
-  if (Status s = checkBdh(d.bdh, nv, file); !s) return s;
+  if (d.pieces.empty() || d.pieces.size() > static_cast<std::size_t>(nv)) {
+    return Error{file, "morph", "the morph has no pieces"};
+  }
+  // The pieces partition the morph vertices and the outline in order; each outline loop stays
+  // within its piece's vertices.
   std::vector<bool> onOutline(static_cast<std::size_t>(nv), false);
-  if (d.morphOutline.size() < 3) return Error{file, "morph", "the morph outline has fewer than 3 vertices"};
-  for (Eigen::Index i = 0; i < d.morphOutline.size(); ++i) {
-    const int v = d.morphOutline[i];
-    if (v < 0 || v >= nv || onOutline[static_cast<std::size_t>(v)]) {
-      return Error{file, "morph", "the morph outline is malformed"};
+  int vertexEnd = 0;
+  Eigen::Index outlineEnd = 0;
+  for (std::size_t k = 0; k < d.pieces.size(); ++k) {
+    const MorphPiece& piece = d.pieces[k];
+    const std::string where = "morph piece " + std::to_string(k);
+    if (piece.firstVertex != vertexEnd || piece.vertexCount < 3 || piece.vertexCount > nv - vertexEnd ||
+        piece.firstOutline != outlineEnd || piece.outlineCount < 3 ||
+        piece.outlineCount > d.morphOutline.size() - outlineEnd) {
+      return Error{file, where, "the pieces do not partition the morph"};
     }
-    onOutline[static_cast<std::size_t>(v)] = true;
+    if (Status s = checkBdh(piece.bdh, piece.vertexCount, file); !s) return s;
+    for (Eigen::Index i = piece.firstOutline; i < piece.firstOutline + piece.outlineCount; ++i) {
+      const int v = d.morphOutline[i];
+      if (v < piece.firstVertex || v >= piece.firstVertex + piece.vertexCount ||
+          onOutline[static_cast<std::size_t>(v)]) {
+        return Error{file, where, "the morph outline is malformed"};
+      }
+      onOutline[static_cast<std::size_t>(v)] = true;
+    }
+    vertexEnd += piece.vertexCount;
+    outlineEnd += piece.outlineCount;
+  }
+  if (vertexEnd != nv || outlineEnd != d.morphOutline.size()) {
+    return Error{file, "morph", "the pieces do not partition the morph"};
   }
   if (Status s = checkMargin(d.sourceMargin, onOutline, file, "source margin"); !s) return s;
   if (Status s = checkMargin(d.targetMargin, onOutline, file, "target margin"); !s) return s;
+  if (Status s = checkMargin(d.sourceFade, onOutline, file, "source fade"); !s) return s;
+  if (Status s = checkMargin(d.targetFade, onOutline, file, "target fade"); !s) return s;
   return Done{};
 }
 
@@ -210,8 +234,10 @@ TransitionFrame frameTemplateOf(const TransitionData& d) {
   switch (d.kind) {
     case TransitionKind::Morph: {
       const int nv = d.morphVertexCount();
-      const int ns = d.sourceMargin.vertexCount(), nt = d.targetMargin.vertexCount();
-      f.vertices.resize(static_cast<std::size_t>(nv + ns + nt));
+      const MarginLayer* layers[4] = {&d.sourceMargin, &d.targetMargin, &d.sourceFade, &d.targetFade};
+      int total = nv;
+      for (const MarginLayer* m : layers) total += m->vertexCount();
+      f.vertices.resize(static_cast<std::size_t>(total));
       // Static attributes: UVs and margin coordinates.
       for (int v = 0; v < nv; ++v) {
         f.vertices[static_cast<std::size_t>(v)] = {0.f,
@@ -222,18 +248,25 @@ TransitionFrame frameTemplateOf(const TransitionData& d) {
                                                    static_cast<float>(d.morphUvTarget(v, 1)),
                                                    0.f};
       }
-      const MarginLayer* layers[2] = {&d.sourceMargin, &d.targetMargin};
-      int base = nv;
-      for (const MarginLayer* m : layers) {
+      std::array<std::uint32_t, 4> base{};
+      std::uint32_t next = static_cast<std::uint32_t>(nv);
+      for (std::size_t l = 0; l < 4; ++l) {
+        const MarginLayer* m = layers[l];
+        base[l] = next;
         for (int v = 0; v < m->vertexCount(); ++v) {
           const float u = static_cast<float>(m->uv(v, 0)), w = static_cast<float>(m->uv(v, 1));
-          f.vertices[static_cast<std::size_t>(base + v)] = {0.f, 0.f, u, w, u, w, static_cast<float>(m->cut[v])};
+          f.vertices[next + static_cast<std::uint32_t>(v)] = {0.f, 0.f, u, w, u, w, static_cast<float>(m->cut[v])};
         }
-        base += m->vertexCount();
+        next += static_cast<std::uint32_t>(m->vertexCount());
       }
-      appendTriangles(f, LayerKind::SourceMargin, d.sourceMargin.triangles, static_cast<std::uint32_t>(nv));
-      appendTriangles(f, LayerKind::TargetMargin, d.targetMargin.triangles, static_cast<std::uint32_t>(nv + ns));
+      appendTriangles(f, LayerKind::SourceMargin, d.sourceMargin.triangles, base[0]);
+      appendTriangles(f, LayerKind::TargetMargin, d.targetMargin.triangles, base[1]);
       appendTriangles(f, LayerKind::Morph, d.morphTriangles, 0);
+      // Unpartnered pieces, when there are any: layers 3 and 4 (their opacity fades them).
+      if (d.sourceFade.triangles.rows() > 0 || d.targetFade.triangles.rows() > 0) {
+        appendTriangles(f, LayerKind::SourceMargin, d.sourceFade.triangles, base[2]);
+        appendTriangles(f, LayerKind::TargetMargin, d.targetFade.triangles, base[3]);
+      }
       break;
     }
     case TransitionKind::CrossFade:
@@ -256,12 +289,17 @@ TransitionFrame frameTemplateOf(const TransitionData& d) {
 
 TransitionModel::TransitionModel(const TransitionData& data) : data_(data), template_(frameTemplateOf(data)) {
   if (data_.kind != TransitionKind::Morph) return;
-  bdh_ = std::make_unique<const BdhModel>(data_.bdh);
-  STANDEE_ASSERT(bdh_->vertexCount() == data_.morphVertexCount(),
-                 "standee::TransitionModel(): the BDH data has another vertex count");
   outlineIndex_.assign(static_cast<std::size_t>(data_.morphVertexCount()), -1);
-  for (Eigen::Index i = 0; i < data_.morphOutline.size(); ++i) {
-    outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = static_cast<int>(i);
+  outlinePiece_.assign(static_cast<std::size_t>(data_.morphOutline.size()), 0);
+  for (std::size_t k = 0; k < data_.pieces.size(); ++k) {
+    const MorphPiece& piece = data_.pieces[k];
+    bdh_.push_back(std::make_unique<const BdhModel>(piece.bdh));
+    STANDEE_ASSERT(bdh_.back()->vertexCount() == piece.vertexCount,
+                   "standee::TransitionModel(): the BDH data has another vertex count");
+    for (int i = piece.firstOutline; i < piece.firstOutline + piece.outlineCount; ++i) {
+      outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = i;
+      outlinePiece_[static_cast<std::size_t>(i)] = static_cast<int>(k);
+    }
   }
   TransitionScratch scratch;
   reserve(scratch);
@@ -277,36 +315,53 @@ TransitionModel::TransitionModel(const TransitionData& data) : data_(data), temp
   }
 }
 
+const MarginLayer& TransitionModel::layerData(int layer) const {
+  switch (layer) {
+    case 0:
+      return data_.sourceMargin;
+    case 1:
+      return data_.targetMargin;
+    case 2:
+      return data_.sourceFade;
+    default:
+      return data_.targetFade;
+  }
+}
+
 void TransitionModel::reserve(TransitionScratch& s) const {
   if (data_.kind != TransitionKind::Morph) return;
   auto grow = [](Eigen::MatrixX2d& m, Eigen::Index rows) {
     if (m.rows() < rows) m = Eigen::MatrixX2d::Zero(rows, 2);
   };
   grow(s.morph, data_.morphVertexCount());
-  grow(s.margins[0], data_.sourceMargin.vertexCount());
-  grow(s.margins[1], data_.targetMargin.vertexCount());
+  for (int layer = 0; layer < 4; ++layer) grow(s.margins[layer], layerData(layer).vertexCount());
   if (s.similarity.size() < static_cast<std::size_t>(data_.morphOutline.size())) {
     s.similarity.assign(static_cast<std::size_t>(data_.morphOutline.size()), Complex(1.0, 0.0));
   }
-  bdh_->reserve(s.bdh);
+  for (const auto& model : bdh_) model->reserve(s.bdh);
 }
 
 std::size_t TransitionModel::bytes() const {
   const std::size_t frame = template_.vertices.capacity() * sizeof(TransitionVertex) +
                             template_.indices.capacity() * sizeof(std::uint32_t) +
                             template_.layers.capacity() * sizeof(TransitionLayer);
-  return frame + outlineIndex_.capacity() * sizeof(int) + (bdh_ ? sizeof(BdhModel) + bdh_->bytes() : 0) +
+  std::size_t models = 0;
+  for (const auto& model : bdh_) models += sizeof(BdhModel) + model->bytes();
+  return frame + (outlineIndex_.capacity() + outlinePiece_.capacity()) * sizeof(int) + models +
          (keyPositions_[0].capacity() + keyPositions_[1].capacity()) * sizeof(float);
 }
 
 std::size_t TransitionScratch::bytes() const {
-  return static_cast<std::size_t>(morph.size() + margins[0].size() + margins[1].size()) * sizeof(double) +
-         similarity.capacity() * sizeof(Complex) + bdh.bytes();
+  std::size_t margin = 0;
+  for (const auto& m : margins) margin += static_cast<std::size_t>(m.size());
+  return (static_cast<std::size_t>(morph.size()) + margin) * sizeof(double) + similarity.capacity() * sizeof(Complex) +
+         bdh.bytes();
 }
 
 void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
-  const bool atEnd = layer == 1;  // reference keyframe: 0 for the source layer, 1 for the target layer
-  const MarginLayer& m = atEnd ? data_.targetMargin : data_.sourceMargin;
+  // Reference keyframe: 0 for the source layers (margin, fade), 1 for the target layers.
+  const bool atEnd = layer % 2 == 1;
+  const MarginLayer& m = layerData(layer);
   if (m.vertexCount() == 0) return;
   const Eigen::MatrixX2d& morph = scratch.morph;
   Eigen::MatrixX2d& positions = scratch.margins[layer];
@@ -316,12 +371,15 @@ void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
   const Vec2 placement = atEnd ? data_.targetPlacement : data_.sourcePlacement;
   auto reference = [&](int v) { return Complex(keyUv(v, 0) + placement.x, keyUv(v, 1) + placement.y); };
   auto current = [&](int v) { return Complex(morph(v, 0), morph(v, 1)); };
-  // Local similarity of the outline at each outline vertex, from its two neighbours.
-  const Eigen::Index n = data_.morphOutline.size();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const int prev = data_.morphOutline[(i + n - 1) % n], next = data_.morphOutline[(i + 1) % n];
-    const Complex dr = reference(next) - reference(prev);
-    similarity[i] = std::norm(dr) > 1e-18 ? (current(next) - current(prev)) / dr : Complex(1.0, 0.0);
+  // Local similarity of the outline at each outline vertex, from its two neighbours on its
+  // piece's loop.
+  for (const MorphPiece& piece : data_.pieces) {
+    const int n = piece.outlineCount, first = piece.firstOutline;
+    for (int i = 0; i < n; ++i) {
+      const int prev = data_.morphOutline[first + (i + n - 1) % n], next = data_.morphOutline[first + (i + 1) % n];
+      const Complex dr = reference(next) - reference(prev);
+      similarity[first + i] = std::norm(dr) > 1e-18 ? (current(next) - current(prev)) / dr : Complex(1.0, 0.0);
+    }
   }
   for (int v = 0; v < m.vertexCount(); ++v) {
     if (m.glue[v] >= 0) {
@@ -373,18 +431,19 @@ void TransitionModel::computePositions(double t, TransitionScratch& scratch, Tra
   } else if (morph) {
     morph->evaluate(t, positions);
   } else {
-    bdh_->evaluate(t, scratch.bdh, positions);
+    for (std::size_t k = 0; k < d.pieces.size(); ++k) {
+      bdh_[k]->evaluate(t, scratch.bdh, positions.middleRows(d.pieces[k].firstVertex, d.pieces[k].vertexCount));
+    }
   }
-  placeMargin(0, scratch);
-  placeMargin(1, scratch);
+  for (int layer = 0; layer < 4; ++layer) placeMargin(layer, scratch);
   for (int v = 0; v < nv; ++v) {
     frame.vertices[static_cast<std::size_t>(v)].x = static_cast<float>(positions(v, 0));
     frame.vertices[static_cast<std::size_t>(v)].y = static_cast<float>(positions(v, 1));
   }
   int base = nv;
-  for (int layer = 0; layer < 2; ++layer) {
+  for (int layer = 0; layer < 4; ++layer) {
     const Eigen::MatrixX2d& p = scratch.margins[layer];
-    const int count = (layer == 0 ? d.sourceMargin : d.targetMargin).vertexCount();
+    const int count = layerData(layer).vertexCount();
     for (int v = 0; v < count; ++v) {
       frame.vertices[static_cast<std::size_t>(base + v)].x = static_cast<float>(p(v, 0));
       frame.vertices[static_cast<std::size_t>(base + v)].y = static_cast<float>(p(v, 1));
@@ -417,6 +476,10 @@ void TransitionModel::evaluate(double t, TransitionScratch& scratch, TransitionF
       frame.layers[0].cutThreshold = 1.f - tf;  // source margin disappears
       frame.layers[1].cutThreshold = tf;        // target margin appears
       frame.layers[2].blend = tf;
+      if (frame.layers.size() == 5) {
+        frame.layers[3].opacity = 1.f - tf;  // unpartnered source pieces fade out
+        frame.layers[4].opacity = tf;        // unpartnered target pieces fade in
+      }
       break;
     }
     case TransitionKind::CrossFade:
@@ -452,6 +515,8 @@ TransitionEvaluator::TransitionEvaluator(std::shared_ptr<const TransitionModel> 
   model_->reserve(scratch_);
   scratch_.margins[0] = model_->data().sourceMargin.rest;
   scratch_.margins[1] = model_->data().targetMargin.rest;
+  scratch_.margins[2] = model_->data().sourceFade.rest;
+  scratch_.margins[3] = model_->data().targetFade.rest;
 }
 
 TransitionEvaluator::~TransitionEvaluator() = default;

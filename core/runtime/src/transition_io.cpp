@@ -153,21 +153,7 @@ void readMargin(Reader& r, MarginLayer& m) {
   r.matrix(m.anchorWeights);
 }
 
-}  // namespace
-
-std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
-  STANDEE_ASSERT(version >= 1 && version <= kTransitionFormatVersion, "standee::encodeTransition(): unknown version");
-  Writer w;
-  w.bytes.append(kMagic, sizeof kMagic);
-  w.scalar<std::uint32_t>(version);
-  w.scalar<std::uint32_t>(static_cast<std::uint32_t>(d.kind));
-  w.string(d.reason);
-  for (double v : {d.sourcePlacement.x, d.sourcePlacement.y, d.targetPlacement.x, d.targetPlacement.y}) w.scalar(v);
-  for (int v : {d.sourceWidth, d.sourceHeight, d.targetWidth, d.targetHeight}) w.scalar<std::int32_t>(v);
-  w.matrix(d.morphTriangles);
-  w.matrix(d.morphUvSource);
-  w.matrix(d.morphUvTarget);
-  const BdhTransition& b = d.bdh;
+void writeBdh(Writer& w, const BdhTransition& b, std::uint32_t version) {
   w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.variant));
   if (version >= 2) w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.integration));
   w.scalar<std::uint8_t>(b.mirrorY ? 1 : 0);
@@ -198,44 +184,9 @@ std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
   for (double v : {b.boundK, b.boundSigma1, b.boundSigma2}) w.scalar(v);
   w.matrix(b.keyframe0);
   w.matrix(b.keyframe1);
-  w.matrix(d.morphOutline);
-  writeMargin(w, d.sourceMargin);
-  writeMargin(w, d.targetMargin);
-  return std::move(w.bytes);
 }
 
-Expected<TransitionData> decodeTransition(std::string_view bytes, const std::string& file) {
-  if (bytes.size() < sizeof kMagic + 4 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-    return Error{file, "header", "not a Standee transition file"};
-  }
-  Reader r(bytes.substr(sizeof kMagic), file);
-  const auto version = r.scalar<std::uint32_t>();
-  if (version > kTransitionFormatVersion) {
-    return Error{file, "header",
-                 "written by a newer Standee (transition format " + std::to_string(version) +
-                     ", this one reads up to " + std::to_string(kTransitionFormatVersion) +
-                     "); rebuild the project or update Standee"};
-  }
-  if (version < 1) return Error{file, "header", "unknown transition format version 0"};
-  TransitionData d;
-  r.at("drawings");
-  const auto kind = r.scalar<std::uint32_t>();
-  if (kind > static_cast<std::uint32_t>(TransitionKind::Hidden)) return Error{file, "kind", "unknown transition kind"};
-  d.kind = static_cast<TransitionKind>(kind);
-  d.reason = r.string();
-  d.sourcePlacement.x = r.scalar<double>();
-  d.sourcePlacement.y = r.scalar<double>();
-  d.targetPlacement.x = r.scalar<double>();
-  d.targetPlacement.y = r.scalar<double>();
-  d.sourceWidth = r.scalar<std::int32_t>();
-  d.sourceHeight = r.scalar<std::int32_t>();
-  d.targetWidth = r.scalar<std::int32_t>();
-  d.targetHeight = r.scalar<std::int32_t>();
-  r.at("morph");
-  r.matrix(d.morphTriangles);
-  r.matrix(d.morphUvSource);
-  r.matrix(d.morphUvTarget);
-  BdhTransition& b = d.bdh;
+Status readBdh(Reader& r, BdhTransition& b, std::uint32_t version, const std::string& file) {
   const auto variant = r.scalar<std::uint32_t>();
   if (variant > static_cast<std::uint32_t>(BdhVariant::kMetric)) return Error{file, "morph", "unknown BDH variant"};
   b.variant = static_cast<BdhVariant>(variant);
@@ -278,11 +229,109 @@ Expected<TransitionData> decodeTransition(std::string_view bytes, const std::str
   b.boundSigma2 = r.scalar<double>();
   r.matrix(b.keyframe0);
   r.matrix(b.keyframe1);
+  return Done{};
+}
+
+}  // namespace
+
+std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
+  STANDEE_ASSERT(version >= 1 && version <= kTransitionFormatVersion, "standee::encodeTransition(): unknown version");
+  Writer w;
+  w.bytes.append(kMagic, sizeof kMagic);
+  w.scalar<std::uint32_t>(version);
+  w.scalar<std::uint32_t>(static_cast<std::uint32_t>(d.kind));
+  w.string(d.reason);
+  for (double v : {d.sourcePlacement.x, d.sourcePlacement.y, d.targetPlacement.x, d.targetPlacement.y}) w.scalar(v);
+  for (int v : {d.sourceWidth, d.sourceHeight, d.targetWidth, d.targetHeight}) w.scalar<std::int32_t>(v);
+  w.matrix(d.morphTriangles);
+  w.matrix(d.morphUvSource);
+  w.matrix(d.morphUvTarget);
+  if (version >= 3) {
+    w.scalar<std::uint32_t>(static_cast<std::uint32_t>(d.pieces.size()));
+    for (const MorphPiece& piece : d.pieces) {
+      for (int v : {piece.firstVertex, piece.vertexCount, piece.firstOutline, piece.outlineCount}) {
+        w.scalar<std::int32_t>(v);
+      }
+      writeBdh(w, piece.bdh, version);
+    }
+  } else {
+    STANDEE_ASSERT(d.pieces.size() <= 1, "standee::encodeTransition(): versions before 3 hold one morph piece");
+    writeBdh(w, d.pieces.empty() ? BdhTransition{} : d.pieces[0].bdh, version);
+  }
+  w.matrix(d.morphOutline);
+  writeMargin(w, d.sourceMargin);
+  writeMargin(w, d.targetMargin);
+  if (version >= 3) {
+    writeMargin(w, d.sourceFade);
+    writeMargin(w, d.targetFade);
+  }
+  return std::move(w.bytes);
+}
+
+Expected<TransitionData> decodeTransition(std::string_view bytes, const std::string& file) {
+  if (bytes.size() < sizeof kMagic + 4 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+    return Error{file, "header", "not a Standee transition file"};
+  }
+  Reader r(bytes.substr(sizeof kMagic), file);
+  const auto version = r.scalar<std::uint32_t>();
+  if (version > kTransitionFormatVersion) {
+    return Error{file, "header",
+                 "written by a newer Standee (transition format " + std::to_string(version) +
+                     ", this one reads up to " + std::to_string(kTransitionFormatVersion) +
+                     "); rebuild the project or update Standee"};
+  }
+  if (version < 1) return Error{file, "header", "unknown transition format version 0"};
+  TransitionData d;
+  r.at("drawings");
+  const auto kind = r.scalar<std::uint32_t>();
+  if (kind > static_cast<std::uint32_t>(TransitionKind::Hidden)) return Error{file, "kind", "unknown transition kind"};
+  d.kind = static_cast<TransitionKind>(kind);
+  d.reason = r.string();
+  d.sourcePlacement.x = r.scalar<double>();
+  d.sourcePlacement.y = r.scalar<double>();
+  d.targetPlacement.x = r.scalar<double>();
+  d.targetPlacement.y = r.scalar<double>();
+  d.sourceWidth = r.scalar<std::int32_t>();
+  d.sourceHeight = r.scalar<std::int32_t>();
+  d.targetWidth = r.scalar<std::int32_t>();
+  d.targetHeight = r.scalar<std::int32_t>();
+  r.at("morph");
+  r.matrix(d.morphTriangles);
+  r.matrix(d.morphUvSource);
+  r.matrix(d.morphUvTarget);
+  if (version >= 3) {
+    const auto pieces = r.scalar<std::uint32_t>();
+    if (!r.failed() && pieces > limits::kMaxTransitionArrayElements) {
+      return Error{file, "morph", "an absurd number of morph pieces (" + std::to_string(pieces) + ")"};
+    }
+    for (std::uint32_t k = 0; k < pieces && !r.failed(); ++k) {
+      MorphPiece piece;
+      piece.firstVertex = r.scalar<std::int32_t>();
+      piece.vertexCount = r.scalar<std::int32_t>();
+      piece.firstOutline = r.scalar<std::int32_t>();
+      piece.outlineCount = r.scalar<std::int32_t>();
+      if (Status s = readBdh(r, piece.bdh, version, file); !s) return s.error();
+      d.pieces.push_back(std::move(piece));
+    }
+  } else {
+    // One piece, the whole morph (its outline is read below); other kinds stored an empty one.
+    MorphPiece piece;
+    if (Status s = readBdh(r, piece.bdh, version, file); !s) return s.error();
+    piece.vertexCount = static_cast<int>(d.morphUvSource.rows());
+    if (d.kind == TransitionKind::Morph) d.pieces.push_back(std::move(piece));
+  }
   r.matrix(d.morphOutline);
+  if (version < 3 && d.pieces.size() == 1) d.pieces[0].outlineCount = static_cast<int>(d.morphOutline.size());
   r.at("source margin");
   readMargin(r, d.sourceMargin);
   r.at("target margin");
   readMargin(r, d.targetMargin);
+  if (version >= 3) {
+    r.at("source fade");
+    readMargin(r, d.sourceFade);
+    r.at("target fade");
+    readMargin(r, d.targetFade);
+  }
   if (r.failed()) return r.error();
   if (!r.atEnd()) return Error{file, "end", "unexpected bytes after the transition data"};
   if (Status valid = validateTransition(d, file); !valid) return valid.error();

@@ -320,16 +320,21 @@ TEST(AlphaMeshProperty, NoisyArtAndNoisyMasksNeverBreakTheMesher) {
   }
 }
 
-TEST(JointProposal, OverlapOfThePlacedNeighbour) {
+TEST(JointProposal, TheWholeDrawingEveryPaintedPixel) {
+  // Two pieces and a faint antialiased rim: the proposal is every painted pixel, so meshing with
+  // it as the mask keeps the whole drawing as the joint.
   const Image drawing = test::paint(
-      20, 10, [](double, double) { return true; }, false);
-  const Image neighbour = test::paint(
-      20, 10, [](double, double) { return true; }, false);
-  // The neighbour sits 8 px further right on the canvas: overlap is our x >= 8.
-  const Image proposal = proposeJointMask(drawing, {100, 50}, neighbour, {108, 50});
-  EXPECT_EQ(proposal.alpha(7, 5), 0);
-  EXPECT_EQ(proposal.alpha(8, 5), 255);
-  EXPECT_EQ(proposal.alpha(19, 9), 255);
+      30, 10, [](double x, double) { return x < 10 || x >= 20; }, false);
+  Image rimmed = drawing;
+  rimmed.pixel(10, 5)[3] = 20;
+  const Image proposal = proposeJointMask(rimmed);
+  EXPECT_EQ(proposal.alpha(5, 5), 255);
+  EXPECT_EQ(proposal.alpha(25, 5), 255);
+  EXPECT_EQ(proposal.alpha(10, 5), 255);
+  EXPECT_EQ(proposal.alpha(15, 5), 0);
+  auto meshed = meshDrawing(rimmed, {&proposal, &proposal}, {}, "two pieces");
+  ASSERT_TRUE(meshed.ok()) << meshed.error().message();
+  for (Region region : meshed->mesh.regions[0].triangleRegion) EXPECT_EQ(region, Region::Joint);
 }
 
 }  // namespace

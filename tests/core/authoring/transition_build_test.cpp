@@ -292,13 +292,14 @@ TEST(Transition, AbsentViewsFadeInsteadOfFailing) {
 TEST(Transition, BadMasksFallBackToAReportedCrossFade) {
   const Image body = ellipse(120, 120, 50, 50);
   const Drawing target = makeDrawing(body, mask(120, 120, [](double x, double) { return x < 80; }), 0, {0, 0});
-  // A joint in two pieces.
+  // A joint in two pieces, neither like the target's one piece (other heights and places): no
+  // pair to morph, said with the drawing's name.
   const Drawing split =
-      makeDrawing(body, mask(120, 120, [](double x, double y) { return x > 40 && (y < 45 || y > 75); }), 1, {0, 0});
+      makeDrawing(body, mask(120, 120, [](double x, double y) { return x > 40 && (y < 25 || y > 95); }), 1, {0, 0});
   const TransitionBuild a = buildTransition(side(split, 1, "arm/front"), side(target, 0, "arm/front_right"), {}, {});
   EXPECT_EQ(a.report.kind, TransitionKind::CrossFade);
   EXPECT_NE(a.report.reason.find("arm/front"), std::string::npos) << a.report.reason;
-  EXPECT_NE(a.report.reason.find("not one piece"), std::string::npos) << a.report.reason;
+  EXPECT_NE(a.report.reason.find("no piece"), std::string::npos) << a.report.reason;
   // An empty joint.
   const Drawing empty = makeDrawing(body, mask(120, 120, [](double, double) { return false; }), 1, {0, 0});
   const TransitionBuild b = buildTransition(side(empty, 1, "arm/front"), side(target, 0, "arm/front_right"), {}, {});
@@ -311,6 +312,111 @@ TEST(Transition, BadMasksFallBackToAReportedCrossFade) {
   ASSERT_EQ(frame.layers.size(), 2u);
   EXPECT_FLOAT_EQ(frame.layers[0].opacity, 0.5f);
   EXPECT_FLOAT_EQ(frame.layers[1].opacity, 0.5f);
+}
+
+// Centroid of the opaque pixels of a render (alpha-weighted) in the columns [x0, x1).
+Vec2 alphaCentroid(const Image& image, int x0 = 0, int x1 = 1 << 30) {
+  double sx = 0, sy = 0, sum = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x) {
+      const double a = image.alpha(x, y);
+      sx += a * x;
+      sy += a * y;
+      sum += a;
+    }
+  }
+  return sum > 0 ? Vec2{sx / sum, sy / sum} : Vec2{-1, -1};
+}
+
+TEST(TransitionPieces, TwoLegsInOneDrawingMorphEachOntoItsPartnerEvenWhenTheySwapSides) {
+  // A long and a short leg, side by side; after the turn they have swapped sides (the short one
+  // passed in front). Each is matched by its height, not by its place, and morphs on its own.
+  auto legs = [](double longX, double shortX) {
+    return paint(140, 130, [=](double x, double y) {
+      const bool longLeg = std::hypot((x - longX) / 9, (y - 65) / 55) <= 1;
+      const bool shortLeg = std::hypot((x - shortX) / 9, (y - 85) / 35) <= 1;
+      return longLeg || shortLeg;
+    });
+  };
+  const Image a = legs(55, 85), b = legs(84, 58);
+  const Drawing source = makeDrawing(a, std::nullopt, 1, {0, 0});
+  const Drawing target = makeDrawing(b, std::nullopt, 0, {0, 0});
+  const TransitionBuild built = buildTransition(side(source, 1, "legs/front"), side(target, 0, "legs/front_right"), {},
+                                                TransitionBuildParams{.characterHeightPx = 130});
+  ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
+  EXPECT_TRUE(built.report.certified);
+  EXPECT_EQ(built.report.morphPieces, 2);
+  EXPECT_EQ(built.report.fadingPieces, 0);
+  EXPECT_EQ(built.report.flippedTriangles, 0);
+  ASSERT_EQ(built.data.pieces.size(), 2u);
+  EXPECT_TRUE(validateTransition(built.data, "legs").ok());
+  // Each piece ends on the leg of its own height: its t = 1 outline spans the target leg's rows.
+  TransitionEvaluator evaluator(built.data);
+  TransitionFrame frame = evaluator.makeFrame();
+  evaluator.evaluate(1.0, frame);
+  for (const MorphPiece& piece : built.data.pieces) {
+    double top = 1e9, bottom = -1e9, sumX = 0;
+    for (int v = piece.firstVertex; v < piece.firstVertex + piece.vertexCount; ++v) {
+      top = std::min(top, evaluator.morphPositions()(v, 1));
+      bottom = std::max(bottom, evaluator.morphPositions()(v, 1));
+      sumX += evaluator.morphPositions()(v, 0);
+    }
+    const double meanX = sumX / piece.vertexCount;
+    const bool isLong = top < 30;
+    EXPECT_NEAR(meanX, isLong ? 84 : 58, 3) << "a leg ended on the other leg";
+    EXPECT_NEAR(bottom, 120, 1);
+  }
+  // Both endpoints are the drawings themselves.
+  int wrong = 0;
+  evaluator.evaluate(0.0, frame);
+  EXPECT_LE(compareWithDrawing(render(frame, &a, &b, 140, 130), a, {0, 0}, wrong), 3);
+  EXPECT_EQ(wrong, 0);
+  evaluator.evaluate(1.0, frame);
+  EXPECT_LE(compareWithDrawing(render(frame, &a, &b, 140, 130), b, {0, 0}, wrong), 3);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(TransitionPieces, ASwordWithNoPartnerFadesOutAndMovesWithTheBody) {
+  // A body with a sword beside it, turning to a view where the sword is hidden; the body moves
+  // 24 px to the right. The sword is not matched: it fades and rides on the body meanwhile.
+  auto body = [](double x0) {
+    return [=](double x, double y) { return std::hypot((x - x0) / 22, (y - 60) / 45) <= 1; };
+  };
+  const auto bodyA = body(60);
+  const Image a =
+      paint(200, 130, [&](double x, double y) { return bodyA(x, y) || (x > 100 && x < 108 && y > 20 && y < 100); });
+  const Image b = paint(200, 130, body(84));
+  const Drawing source = makeDrawing(a, std::nullopt, 1, {0, 0});
+  const Drawing target = makeDrawing(b, std::nullopt, 0, {0, 0});
+  const TransitionBuild built = buildTransition(side(source, 1, "hero/front"), side(target, 0, "hero/front_right"), {},
+                                                TransitionBuildParams{.characterHeightPx = 130});
+  ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
+  EXPECT_EQ(built.report.morphPieces, 1);
+  EXPECT_EQ(built.report.fadingPieces, 1);
+  ASSERT_FALSE(built.report.warnings.empty());
+  EXPECT_NE(built.report.warnings.front().message().find("fade out"), std::string::npos);
+  EXPECT_GT(built.data.sourceFade.triangles.rows(), 0);
+  EXPECT_EQ(built.data.targetFade.triangles.rows(), 0);
+  TransitionEvaluator evaluator(built.data);
+  TransitionFrame frame = evaluator.makeFrame();
+  ASSERT_EQ(frame.layers.size(), 5u);
+  // Half-way: the sword is drawn at half opacity, and has moved about half the body's shift.
+  evaluator.evaluate(0.5, frame);
+  EXPECT_FLOAT_EQ(frame.layers[3].opacity, 0.5f);
+  const Image half = render(frame, &a, &b, 200, 130);
+  const Vec2 sword = alphaCentroid(half, 112, 200);
+  EXPECT_NEAR(sword.x, 104 + 12, 4) << "the sword stood still while the body turned";
+  int faint = 0;
+  for (int y = 30; y < 90; ++y) {
+    const int alpha = half.alpha(static_cast<int>(std::lround(sword.x)), y);
+    faint += alpha > 90 && alpha < 170;
+  }
+  EXPECT_GT(faint, 40) << "the sword is not half transparent";
+  // At t = 0 it is the drawing itself.
+  int wrong = 0;
+  evaluator.evaluate(0.0, frame);
+  EXPECT_LE(compareWithDrawing(render(frame, &a, &b, 200, 130), a, {0, 0}, wrong), 3);
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(Transition, UncertifiableMapFallsBackWithTheReason) {

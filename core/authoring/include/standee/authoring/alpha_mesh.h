@@ -71,9 +71,10 @@ Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Im
 /// Smallest angle of a triangle, degrees.
 double minAngleDeg(Vec2 a, Vec2 b, Vec2 c);
 
-/// A proposed joint mask for a drawing that has none painted: the pixels where it overlaps the
-/// neighbouring view's drawing once both are placed on the canvas (product.md §2.1; the artist
-/// accepts or repaints it). Same size as `drawing`, red where set.
-Image proposeJointMask(const Image& drawing, Vec2 placement, const Image& neighbour, Vec2 neighbourPlacement);
+/// The automatic joint mask of a drawing that has none painted: the whole drawing (every painted
+/// pixel), whose pieces the transition build matches to the neighbouring view's (real-art.md
+/// §1.4; the overlap of the two placed drawings, proposed before, splits into pieces on real art).
+/// Same size as `drawing`, red where set; the artist accepts or repaints it.
+Image proposeJointMask(const Image& drawing);
 
 }  // namespace standee::authoring

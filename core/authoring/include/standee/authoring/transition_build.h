@@ -1,10 +1,13 @@
 // View transitions (product.md §2.1 steps 3-4, §2.3, §2.4; paper §3, Algorithm 1): from the
 // meshes of two neighbouring drawings of a part to the runtime's TransitionData, with a report.
 //
-// The morph domain is the source drawing's joint region (toward the target view). Its outline is
-// matched to the target's joint outline by arc length with the best cyclic offset (shapes centred
-// and scaled alike), optionally pinned by the artist. Both meshes are then refined on the joint
-// outline so that the two outlines have the same vertices one to one: every target outline vertex
+// The morph domain is the source drawing's joint region (toward the target view): one or more
+// pieces (connected parts, such as both legs in one drawing; without a painted mask the whole
+// drawing is the joint, so its pieces are the drawing's). Pieces are matched to the target's
+// across the 45° turn (place, area, height); each matched pair is its own morph, and a piece with
+// no partner rides on the morph and fades. Each outline is matched to its partner's by arc length
+// with the best cyclic offset (shapes centred and scaled alike), optionally pinned by the artist. Both meshes are then
+// refined on the joint outline so that the two outlines have the same vertices one to one: every target outline vertex
 // is a morph vertex at t = 1 and every source outline vertex one at t = 0. So t = 0 and t = 1
 // reproduce the two drawings, and the margins of both drawings share the morph's seam vertices
 // (no crack or overlap for any t). The keyframe map is fitted and certified by the BDH engine;
@@ -76,6 +79,8 @@ struct TransitionReport {
   std::string reason;  ///< Why it is not a morph (fallbacks), empty otherwise.
   std::vector<Warning> warnings;
   int morphVertices = 0, morphTriangles = 0, marginVertices = 0;
+  int morphPieces = 0;           ///< Matched pairs of joint pieces, each its own morph.
+  int fadingPieces = 0;          ///< Pieces of either drawing with no partner: they fade (listed in warnings).
   FitResidual residual;          ///< Keyframe 1 fit, relative to the joint size.
   DistortionStats envelope;      ///< Keyframe bounds (both certified maps on the dense boundary samples).
   DistortionStats meshEnvelope;  ///< Per triangle at t = 0 and t = 1 (what the frames are compared with).

@@ -9,7 +9,9 @@
 //  * Morph: the joint region of the source drawing morphs (BDH) onto the joint region of the
 //    target drawing; the source's margins ride on it and are cut where m > 1 - t, the target's
 //    margins are glued to it and shown where m <= t. Joint vertices carry UVs into both drawings
-//    and the fragment cross-dissolves by t.
+//    and the fragment cross-dissolves by t. The joint may be several pieces (both legs in one
+//    drawing), each a disk with its own BDH data (MorphPiece); a piece of either drawing with no
+//    partner in the other rides on the morph like a margin and fades (sourceFade, targetFade).
 //  * CrossFade: the fallback when no certified morph exists (reported by the build, never silent).
 //  * FadeOut / FadeIn: the part is absent in the target / source view.
 //  * Hidden: absent in both.
@@ -56,6 +58,16 @@ struct MarginLayer {
   [[nodiscard]] int vertexCount() const { return static_cast<int>(rest.rows()); }
 };
 
+/// One piece of a morph: a disk of the morph mesh with its own BDH interpolation. Its vertices
+/// are the rows [firstVertex, firstVertex + vertexCount) of the morph arrays, its outline the
+/// entries [firstOutline, firstOutline + outlineCount) of morphOutline (one closed loop); its BDH
+/// data indexes its vertices from 0.
+struct MorphPiece {
+  int firstVertex = 0, vertexCount = 0;
+  int firstOutline = 0, outlineCount = 0;
+  BdhTransition bdh;  ///< Domain = the piece's rest positions in canvas pixels.
+};
+
 /// Everything the runtime needs for one transition of one part.
 struct TransitionData {
   TransitionKind kind = TransitionKind::Hidden;
@@ -63,14 +75,19 @@ struct TransitionData {
   // The two drawings (for fades, cross-fades and the quads outside the zones).
   Vec2 sourcePlacement, targetPlacement;
   int sourceWidth = 0, sourceHeight = 0, targetWidth = 0, targetHeight = 0;
-  // Morph only.
+  // Morph only. The arrays hold every piece, one after the other.
   Eigen::MatrixX3i morphTriangles;  ///< Domain triangles (same orientation as the drawing mesh).
   Eigen::MatrixX2d morphUvSource;   ///< #V source drawing pixels (= rest position - source placement).
   Eigen::MatrixX2d morphUvTarget;   ///< #V target drawing pixels (= t = 1 position - target placement).
-  BdhTransition bdh;                ///< Domain = morph rest positions in canvas pixels.
-  Eigen::VectorXi morphOutline;     ///< Morph outline vertices in order (interior on the left).
-  MarginLayer sourceMargin;         ///< Disappearing margins (source drawing).
-  MarginLayer targetMargin;         ///< Appearing margins (target drawing).
+  std::vector<MorphPiece> pieces;   ///< At least one; they partition the morph vertices in order.
+  /// Each piece's outline loop in order (interior on the left), the pieces one after the other.
+  Eigen::VectorXi morphOutline;
+  MarginLayer sourceMargin;  ///< Disappearing margins (source drawing).
+  MarginLayer targetMargin;  ///< Appearing margins (target drawing).
+  /// Pieces of the source (target) drawing with no partner in the other view: they ride on the
+  /// morph like margins (cut 0) and fade out (in) with opacity 1 - t (t). Usually empty.
+  MarginLayer sourceFade;
+  MarginLayer targetFade;
 
   [[nodiscard]] int morphVertexCount() const { return static_cast<int>(morphUvSource.rows()); }
 };
@@ -118,8 +135,9 @@ Status validateTransition(const TransitionData& data, const std::string& file);
 /// local similarities, the BDH scratch. One per instance or thread; TransitionModel::reserve() it
 /// for every model it will evaluate (it then fits the largest). Holds nothing between frames.
 struct TransitionScratch {
-  Eigen::MatrixX2d morph;                        ///< Top #V rows: morph positions of the last evaluation.
-  Eigen::MatrixX2d margins[2];                   ///< Top rows: margin positions (0 = source, 1 = target).
+  Eigen::MatrixX2d morph;  ///< Top #V rows: morph positions of the last evaluation.
+  /// Top rows: margin positions (0 = source, 1 = target margin, 2 = source, 3 = target fade).
+  Eigen::MatrixX2d margins[4];
   std::vector<std::complex<double>> similarity;  ///< Per outline position: local similarity a_j.
   BdhScratch bdh;
   /// Heap bytes held.
@@ -152,8 +170,10 @@ class TransitionModel {
   /// written, unless `fillScratch` (callers that read the scratch's positions).
   void evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph = nullptr,
                 bool fillScratch = false) const;
-  /// The BDH model of a Morph; null otherwise.
-  [[nodiscard]] const BdhModel* bdh() const { return bdh_.get(); }
+  /// The BDH model of a Morph's piece (null if not a Morph or out of range).
+  [[nodiscard]] const BdhModel* bdh(std::size_t piece = 0) const {
+    return piece < bdh_.size() ? bdh_[piece].get() : nullptr;
+  }
   /// Heap bytes of the precomputed data and the template (not counting the TransitionData).
   [[nodiscard]] std::size_t bytes() const;
 
@@ -163,9 +183,13 @@ class TransitionModel {
   /// margins that hang from it).
   void computePositions(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph) const;
 
+  /// The margin layer with index `layer` (0 source margin, 1 target margin, 2 source fade, 3 target fade).
+  [[nodiscard]] const MarginLayer& layerData(int layer) const;
+
   const TransitionData& data_;
-  std::unique_ptr<const BdhModel> bdh_;
-  std::vector<int> outlineIndex_;  // morph vertex -> position in morphOutline, or -1
+  std::vector<std::unique_ptr<const BdhModel>> bdh_;  // per piece
+  std::vector<int> outlinePiece_;                     // morph outline position -> piece
+  std::vector<int> outlineIndex_;                     // morph vertex -> position in morphOutline, or -1
   TransitionFrame template_;
   /// Every vertex's (x, y) at t = 0 and t = 1 (a Morph): the keyframes are where every part sits
   /// outside the zones, so they are computed once, here, and copied per frame.

@@ -17,8 +17,9 @@
 namespace standee {
 
 /// 2: the BDH field derivatives of the tree integration (version 1 files still load and are
-/// integrated by least squares).
-inline constexpr std::uint32_t kTransitionFormatVersion = 2;
+/// integrated by least squares). 3: a morph of several pieces, each with its own BDH data, and
+/// the fade layers of unpartnered pieces (version 1 and 2 files load as one piece, no fades).
+inline constexpr std::uint32_t kTransitionFormatVersion = 3;
 
 /// Encodes `data` (byte-stable: the same data gives the same bytes). `version` is for tests and
 /// format samples that need an older layout (1 drops the BDH field derivatives and integration).
