@@ -7,6 +7,7 @@ add_library(standee_authoring STATIC
   src/contours.cpp
   src/document_commands.cpp
   src/edit_document.cpp
+  src/fold_free_map.cpp
   src/history.cpp
   src/bdh_build.cpp
   src/cauchy.cpp

@@ -1,0 +1,87 @@
+// A fold-free piecewise-linear map of a disk mesh onto a target polygon with a prescribed
+// one-to-one outline correspondence (real-art.md §4.3, route A): the harmonic extension when it
+// does not fold, else the PL homeomorphism through a common convex polygon, sampled at the
+// vertices and, where the sampling folds, untangled with the foldover-free energy of Garanzha et
+// al. (2021) with the outline fixed. No CGAL: Eigen and the standard library.
+//
+// Frame: any, as stored; the domain's triangles must all have positive signed area in it, and its
+// outline loop runs with the interior on the left (standee::boundaryLoop). The target outline must
+// be a simple polygon of the same orientation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "standee/runtime/expected.h"
+#include "standee/runtime/mesh2.h"
+
+namespace standee::authoring {
+
+/// How foldFreeMap() found its map.
+enum class FoldFreeMethod {
+  kHarmonic,       ///< Cotangent harmonic extension of the outline (0 flips as solved).
+  kConvexPolygon,  ///< PL homeomorphism through a common convex polygon, 0 flips as sampled.
+  kUntangled,      ///< The convex-polygon map, folds removed by the foldover-free energy.
+};
+
+/// "harmonic", "convex-polygon" or "untangled".
+const char* foldFreeMethodName(FoldFreeMethod method);
+
+struct FoldFreeMapParams {
+  double deadlineMs = 300.0;     ///< Whole call; the untangler gives up when it is reached.
+  bool tryHarmonic = true;       ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
+  bool untangle = true;          ///< Step 3 (off only to show what it does).
+  int maxOuterIterations = 60;   ///< Untangler: epsilon updates.
+  int maxInnerIterations = 300;  ///< Untangler: L-BFGS iterations per epsilon.
+  double theta = 1.0 / 128.0;    ///< Weight of the area term against the conformal term.
+};
+
+struct FoldFreeMapReport {
+  FoldFreeMethod method = FoldFreeMethod::kHarmonic;
+  int harmonicFlips = -1;       ///< Flipped triangles of the harmonic extension (-1: not tried).
+  int flipsBeforeUntangle = 0;  ///< Flipped triangles of the convex-polygon map as sampled (after splits).
+  int splitChords = 0;          ///< Chords (interior edges joining two outline vertices) split.
+  int flipped = 0;              ///< Flipped triangles of the result (0 on success).
+  double minDet = 0.0;          ///< Smallest det J (target area / source area) over the triangles.
+  int outerIterations = 0;      ///< Untangler epsilon updates.
+  int lbfgsIterations = 0;      ///< Untangler L-BFGS iterations, all solves.
+  double milliseconds = 0.0;
+};
+
+/// The result. When `refined` is false, `domain` is a copy of the input. When it is true, the
+/// untangler needed more freedom than the input connectivity has (a chord maps to a straight
+/// segment between two fixed outline points, which may leave a concave target): `domain` keeps
+/// every input vertex at its index with its rest position, appends the new vertices (midpoints of
+/// the split chords, rest positions in domain.vertices), and replaces the triangles. The outline
+/// loop is unchanged (new vertices are interior).
+struct FoldFreeMap {
+  TriMesh2 domain;
+  bool refined = false;
+  Eigen::MatrixX2d target;  ///< domain.vertexCount() x 2; loop vertices exactly at their targets.
+  FoldFreeMapReport report;
+};
+
+/// Maps `domain` onto the polygon `loopTargets` (row k: the target of vertex loop[k]).
+/// Errors (file: `file`, where "joint"): a malformed domain or loop, a loop target polygon that is
+/// degenerate, self-intersecting or wrongly oriented, or no fold-free map within the deadline
+/// (with the number of triangles that still fold).
+Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>& loop,
+                                  const Eigen::MatrixX2d& loopTargets, const FoldFreeMapParams& params = {},
+                                  const std::string& file = "");
+
+/// The cotangent harmonic extension of values fixed where `fixed` is set (weights clamped below at
+/// a small positive value, as transition_build's keyframe fill). #V x 2.
+Eigen::MatrixX2d harmonicExtension(const TriMesh2& domain, const Eigen::MatrixX2d& values,
+                                   const std::vector<bool>& fixed);
+
+/// Per-vertex differentials of the PL map domain.vertices -> target (area-weighted over the
+/// incident triangles, real-art.md §4.5 step 4): a = f_z and b = conj(f_zbar), #V each.
+struct VertexDifferentials {
+  Eigen::VectorXcd a;
+  Eigen::VectorXcd b;
+};
+VertexDifferentials vertexDifferentials(const TriMesh2& domain, const Eigen::MatrixX2d& target);
+
+}  // namespace standee::authoring

@@ -1,0 +1,160 @@
+// Fold-free maps onto concave targets (issue 17 item 4, real-art.md §4.3 route A): the harmonic
+// extension where it works, the convex-polygon homeomorphism and the untangler where it folds,
+// the exact outline, the refined domain's contract, and clear errors for bad target outlines.
+#include "standee/authoring/fold_free_map.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "fold_free_shapes.h"
+
+namespace standee::authoring {
+namespace {
+
+using test::DiskDomain;
+using test::Outline;
+
+Eigen::MatrixX2d targetsOn(const DiskDomain& d, const Outline& outline) {
+  return test::onOutline(outline, test::loopArcLength(d));
+}
+
+// Everything a caller relies on: 0 flips, loop vertices exactly at their targets, and, when
+// refined, the input vertices kept at their indices and rest positions and the loop unchanged.
+void expectFoldFree(const DiskDomain& d, const Eigen::MatrixX2d& targets, const FoldFreeMap& map) {
+  EXPECT_EQ(triangleDistortion(map.domain, map.target).flipped, 0);
+  EXPECT_EQ(map.report.flipped, 0);
+  EXPECT_GT(map.report.minDet, 0.0);
+  ASSERT_EQ(map.target.rows(), map.domain.vertexCount());
+  for (std::size_t k = 0; k < d.loop.size(); ++k) {
+    EXPECT_EQ(map.target(d.loop[k], 0), targets(static_cast<Eigen::Index>(k), 0));
+    EXPECT_EQ(map.target(d.loop[k], 1), targets(static_cast<Eigen::Index>(k), 1));
+  }
+  ASSERT_GE(map.domain.vertexCount(), d.mesh.vertexCount());
+  EXPECT_EQ(map.refined, map.domain.vertexCount() > d.mesh.vertexCount());
+  EXPECT_TRUE(map.domain.vertices.topRows(d.mesh.vertexCount()) == d.mesh.vertices);
+  for (int f = 0; f < map.domain.triangleCount(); ++f) {
+    EXPECT_GT(signedTriangleArea(map.domain.vertices, map.domain.triangles, f), 0.0);
+  }
+  std::vector<int> loop = boundaryLoop(map.domain.triangles, map.domain.vertexCount());
+  ASSERT_EQ(loop.size(), d.loop.size());
+  std::rotate(loop.begin(), std::find(loop.begin(), loop.end(), d.loop[0]), loop.end());
+  EXPECT_EQ(loop, d.loop);
+}
+
+TEST(FoldFreeMap, ConvexTargetKeepsTheHarmonicExtension) {
+  const DiskDomain d = test::meshedDisc(40, 8);
+  ASSERT_GT(d.mesh.triangleCount(), 50);
+  Outline ellipse;
+  test::appendArc(ellipse, {0, 0}, 1, 0, 2 * std::numbers::pi, 200);
+  for (auto& p : ellipse) p = Eigen::Vector2d(90 * p.x(), 30 * p.y());
+  const Eigen::MatrixX2d targets = targetsOn(d, ellipse);
+  auto map = foldFreeMap(d.mesh, d.loop, targets);
+  ASSERT_TRUE(map) << map.error().message();
+  EXPECT_EQ(map->report.method, FoldFreeMethod::kHarmonic);
+  EXPECT_FALSE(map->refined);
+  expectFoldFree(d, targets, *map);
+  Eigen::MatrixX2d fixedValues = d.mesh.vertices;
+  std::vector<bool> fixed(static_cast<std::size_t>(d.mesh.vertexCount()), false);
+  for (std::size_t k = 0; k < d.loop.size(); ++k) {
+    fixedValues.row(d.loop[k]) = targets.row(static_cast<Eigen::Index>(k));
+    fixed[static_cast<std::size_t>(d.loop[k])] = true;
+  }
+  EXPECT_LT(maxVertexDistance(map->target, harmonicExtension(d.mesh, fixedValues, fixed)), 1e-9);
+}
+
+// The concave targets on which today's keyframe (the harmonic extension) folds.
+struct ConcaveCase {
+  const char* name;
+  Outline outline;
+};
+
+class ConcaveTarget : public ::testing::TestWithParam<int> {};
+
+std::vector<ConcaveCase> concaveCases() {
+  return {{"C-shape", test::cShape()}, {"star", test::star()}, {"thin limb", test::lollipop()}};
+}
+
+TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
+  const ConcaveCase c = concaveCases()[static_cast<std::size_t>(GetParam())];
+  const DiskDomain d = test::meshedDisc(40, 5);
+  ASSERT_GT(d.mesh.triangleCount(), 300);
+  const Eigen::MatrixX2d targets = targetsOn(d, c.outline);
+  FoldFreeMapParams params;
+  params.deadlineMs = 5000;  // the result, not the speed (a loaded test machine)
+  auto map = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_TRUE(map) << c.name << ": " << map.error().message();
+  EXPECT_GT(map->report.harmonicFlips, 0) << c.name;
+  EXPECT_NE(map->report.method, FoldFreeMethod::kHarmonic) << c.name;
+  expectFoldFree(d, targets, *map);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2));
+
+TEST(FoldFreeMap, WithoutTheUntanglerTheSampledMapFolds) {
+  const DiskDomain d = test::meshedDisc(40, 5);
+  const Eigen::MatrixX2d targets = targetsOn(d, test::lollipop());
+  FoldFreeMapParams params;
+  params.deadlineMs = 5000;
+  params.untangle = false;
+  auto map = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_FALSE(map);
+  EXPECT_NE(map.error().what.find("triangles fold"), std::string::npos) << map.error().message();
+  params.untangle = true;
+  auto untangled = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_TRUE(untangled) << untangled.error().message();
+  EXPECT_EQ(untangled->report.method, FoldFreeMethod::kUntangled);
+  EXPECT_GT(untangled->report.flipsBeforeUntangle, 0);
+  expectFoldFree(d, targets, *untangled);
+}
+
+TEST(FoldFreeMap, SelfIntersectingTargetIsAnError) {
+  const DiskDomain d = test::meshedDisc(30, 8);
+  Outline eight;  // a figure eight: one lobe counterclockwise, the other clockwise
+  for (int k = 0; k < 200; ++k) {
+    const double t = 2 * std::numbers::pi * k / 200;
+    eight.emplace_back(60 * std::sin(t), 30 * std::sin(2 * t));
+  }
+  auto map = foldFreeMap(d.mesh, d.loop, targetsOn(d, eight), {}, "torso/front");
+  ASSERT_FALSE(map);
+  EXPECT_EQ(map.error().file, "torso/front");
+  EXPECT_NE(map.error().what.find("target outline self-intersects"), std::string::npos) << map.error().message();
+}
+
+TEST(FoldFreeMap, ClockwiseTargetAndBadLoopsAreErrors) {
+  const DiskDomain d = test::meshedDisc(30, 8);
+  Outline reversed = test::star();
+  std::reverse(reversed.begin(), reversed.end());
+  auto wrongWay = foldFreeMap(d.mesh, d.loop, targetsOn(d, reversed));
+  ASSERT_FALSE(wrongWay);
+  EXPECT_NE(wrongWay.error().what.find("wrong way round"), std::string::npos) << wrongWay.error().message();
+  const Eigen::MatrixX2d targets = targetsOn(d, test::star());
+  auto tooFew = foldFreeMap(d.mesh, d.loop, targets.topRows(targets.rows() - 1));
+  ASSERT_FALSE(tooFew);
+  EXPECT_NE(tooFew.error().what.find("targets"), std::string::npos) << tooFew.error().message();
+  std::vector<int> twice = d.loop;
+  twice[1] = twice[0];
+  auto repeated = foldFreeMap(d.mesh, twice, targets);
+  ASSERT_FALSE(repeated);
+  EXPECT_NE(repeated.error().what.find("twice"), std::string::npos) << repeated.error().message();
+}
+
+TEST(FoldFreeMap, VertexDifferentialsOfAnAffineMapAreItsOwn) {
+  const DiskDomain d = test::meshedDisc(30, 8);
+  const std::complex<double> a(1.5, 0.5), b(0.25, -0.1);
+  Eigen::MatrixX2d target(d.mesh.vertexCount(), 2);
+  for (int v = 0; v < d.mesh.vertexCount(); ++v) {
+    const std::complex<double> z(d.mesh.vertices(v, 0), d.mesh.vertices(v, 1));
+    const std::complex<double> w = a * z + b * std::conj(z);  // f_z = a, f_zbar = b
+    target.row(v) << w.real(), w.imag();
+  }
+  const VertexDifferentials diff = vertexDifferentials(d.mesh, target);
+  ASSERT_EQ(diff.a.size(), d.mesh.vertexCount());
+  for (int v = 0; v < d.mesh.vertexCount(); ++v) {
+    EXPECT_LT(std::abs(diff.a[v] - a), 1e-9);
+    EXPECT_LT(std::abs(diff.b[v] - std::conj(b)), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace standee::authoring
