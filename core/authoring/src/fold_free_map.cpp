@@ -409,39 +409,31 @@ double chi(double d, double eps) {
 // triangle. Unknowns: the free vertices' positions.
 class UntangleEnergy {
  public:
-  UntangleEnergy(const TriMesh2& domain, const std::vector<bool>& fixed, double targetArea, double theta)
-      : triangles_(domain.triangles), theta_(theta) {
-    const int nv = domain.vertexCount();
-    freeIndex_.assign(static_cast<std::size_t>(nv), -1);
-    for (int v = 0; v < nv; ++v) {
-      if (!fixed[static_cast<std::size_t>(v)]) freeIndex_[static_cast<std::size_t>(v)] = freeCount_++;
-    }
-    // Reference shapes: the source triangles scaled to the target's total area; slivers (aspect
-    // ratio > 10) replaced by equilateral triangles of their area, which the energy tolerates.
-    double sourceArea = 0;
-    for (int f = 0; f < domain.triangleCount(); ++f)
-      sourceArea += signedTriangleArea(domain.vertices, domain.triangles, f);
-    const double scale = std::sqrt(targetArea / sourceArea);
-    for (int f = 0; f < domain.triangleCount(); ++f) {
-      const Point x0 = domain.vertices.row(domain.triangles(f, 0)).transpose() * scale;
-      Point e1 = domain.vertices.row(domain.triangles(f, 1)).transpose() * scale - x0;
-      Point e2 = domain.vertices.row(domain.triangles(f, 2)).transpose() * scale - x0;
-      const double area = 0.5 * cross(e1, e2);
-      const double longest = std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()});
-      if (longest / (2.0 * area) > 10.0) {
-        const double side = std::sqrt(4.0 * area / std::sqrt(3.0));
-        e1 = Point(side, 0);
-        e2 = Point(0.5 * side, 0.5 * std::sqrt(3.0) * side);
-      }
-      Eigen::Matrix2d r;
-      r << e1, e2;
-      inverse_.push_back(r.inverse());
-      area_.push_back(area);
-    }
+  // `reference[f]`: the edge vectors (columns) of triangle f's reference shape; `weight[f]` its
+  // share of the integral.
+  UntangleEnergy(const Eigen::MatrixX3i& triangles, const std::vector<Eigen::Matrix2d>& reference,
+                 std::vector<double> weight, double theta)
+      : triangles_(triangles), theta_(theta), area_(std::move(weight)) {
+    for (const Eigen::Matrix2d& r : reference) inverse_.push_back(r.inverse());
   }
 
+  // The unknowns: the vertices where `isFree` is set; only triangles touching one change.
+  void setFree(const std::vector<bool>& isFree) {
+    freeIndex_.assign(isFree.size(), -1);
+    freeCount_ = 0;
+    for (std::size_t v = 0; v < isFree.size(); ++v) {
+      if (isFree[v]) freeIndex_[v] = freeCount_++;
+    }
+    active_.clear();
+    for (Eigen::Index f = 0; f < triangles_.rows(); ++f) {
+      if (freeIndex_[static_cast<std::size_t>(triangles_(f, 0))] >= 0 ||
+          freeIndex_[static_cast<std::size_t>(triangles_(f, 1))] >= 0 ||
+          freeIndex_[static_cast<std::size_t>(triangles_(f, 2))] >= 0) {
+        active_.push_back(f);
+      }
+    }
+  }
   [[nodiscard]] int freeCount() const { return freeCount_; }
-  [[nodiscard]] int freeIndex(int v) const { return freeIndex_[static_cast<std::size_t>(v)]; }
 
   // Writes the free unknowns of y into x and back.
   void gather(const Eigen::MatrixX2d& y, Eigen::VectorXd& x) const {
@@ -467,11 +459,13 @@ class UntangleEnergy {
     return x * inverse_[static_cast<std::size_t>(f)];
   }
 
-  // Smallest det J and the number of triangles with det J <= 0.
-  std::pair<double, int> detStats(const Eigen::MatrixX2d& y) const {
+  // Smallest det J and the number of triangles with det J <= 0, over the active triangles or all.
+  std::pair<double, int> detStats(const Eigen::MatrixX2d& y, bool all = false) const {
     double smallest = std::numeric_limits<double>::infinity();
     int inverted = 0;
-    for (Eigen::Index f = 0; f < triangles_.rows(); ++f) {
+    const Eigen::Index count = all ? triangles_.rows() : static_cast<Eigen::Index>(active_.size());
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const Eigen::Index f = all ? k : active_[static_cast<std::size_t>(k)];
       const double d = jacobian(y, f).determinant();
       smallest = std::min(smallest, d);
       inverted += d <= 0;
@@ -481,11 +475,13 @@ class UntangleEnergy {
 
   // Energy at y (all positions); adds its gradient with respect to the free unknowns to `gradient`
   // when given (sized 2 * freeCount, zeroed by the caller).
-  double value(const Eigen::MatrixX2d& y, double eps, Eigen::VectorXd* gradient) const {
+  double value(const Eigen::MatrixX2d& y, double eps, Eigen::VectorXd* gradient, int* inverted = nullptr) const {
     double energy = 0;
-    for (Eigen::Index f = 0; f < triangles_.rows(); ++f) {
+    if (inverted) *inverted = 0;
+    for (const Eigen::Index f : active_) {
       const Eigen::Matrix2d j = jacobian(y, f);
       const double d = j.determinant();
+      if (inverted && d <= 0) ++*inverted;
       const double c = chi(d, eps);
       const double numerator = (1.0 - theta_) * j.squaredNorm() + theta_ * (1.0 + d * d);
       const double a = area_[static_cast<std::size_t>(f)];
@@ -514,13 +510,15 @@ class UntangleEnergy {
   double theta_;
   std::vector<int> freeIndex_;
   int freeCount_ = 0;
+  std::vector<Eigen::Index> active_;
   std::vector<Eigen::Matrix2d> inverse_;
   std::vector<double> area_;
 };
 
 // Limited-memory BFGS (Nocedal & Wright, alg. 7.4 and 7.5) with a backtracking Armijo line search,
 // on a fixed epsilon. Returns the iterations made; stops at the deadline.
-int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps, int maxIterations,
+// `stopWhenValid`: return as soon as no active triangle is inverted.
+int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps, int maxIterations, bool stopWhenValid,
                   Clock::time_point deadline) {
   constexpr int kMemory = 8;
   Eigen::VectorXd x, g = Eigen::VectorXd::Zero(2 * energy.freeCount());
@@ -528,7 +526,8 @@ int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps,
   double e = energy.value(y, eps, &g);
   std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> history;  // (s, y) pairs
   Eigen::MatrixX2d trial = y;
-  int iteration = 0;
+  std::deque<double> recent{e};
+  int iteration = 0, inverted = 1;
   for (; iteration < maxIterations && Clock::now() < deadline; ++iteration) {
     // Two-loop recursion: direction = -H g.
     Eigen::VectorXd q = g;
@@ -562,7 +561,7 @@ int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps,
       xTrial = x + step * direction;
       energy.scatter(xTrial, trial);
       gTrial.setZero();
-      trialEnergy = energy.value(trial, eps, &gTrial);
+      trialEnergy = energy.value(trial, eps, &gTrial, &inverted);
       if (std::isfinite(trialEnergy) && trialEnergy <= e + 1e-4 * step * slope) {
         accepted = true;
         break;
@@ -574,11 +573,13 @@ int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps,
       history.emplace_back(std::move(s), std::move(dy));
       if (static_cast<int>(history.size()) > kMemory) history.pop_front();
     }
-    const double decrease = e - trialEnergy;
     x = std::move(xTrial);
     g = gTrial;
     e = trialEnergy;
-    if (decrease <= 1e-12 * std::abs(e) || g.lpNorm<Eigen::Infinity>() <= 1e-10 * std::max(1.0, std::abs(e))) {
+    // Converged when five iterations together gain less than a relative 1e-7.
+    recent.push_back(e);
+    if (recent.size() > 6) recent.pop_front();
+    if ((stopWhenValid && inverted == 0) || (recent.size() == 6 && recent.front() - e <= 1e-7 * std::abs(e))) {
       ++iteration;
       break;
     }
@@ -589,31 +590,21 @@ int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps,
 
 struct UntangleOutcome {
   bool success = false;
+  Clock::time_point foldFree;
+  bool smoothingConverged = false;
   std::string why;
   int outer = 0;
   int inner = 0;
 };
 
-// Untangles y (fixed vertices stay) with the epsilon schedule of Garanzha et al.: after each solve,
-// sigma = max(1 - E/E_prev, 0.1), mu = (1 - sigma) chi(detmin, eps), eps <- 2 sqrt(mu (mu - detmin))
-// if detmin < mu, else 1e-9; stop when detmin > 0 and |dE|/E < 1e-5. Fails fast (real-art.md
-// §4.3): the inverted count not halved after the first solve, or still > 0 after five with detmin
-// flat for two, or the deadline.
-UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed, Eigen::MatrixX2d& y,
-                         const FoldFreeMapParams& params, Clock::time_point deadline) {
-  UntangleOutcome outcome;
-  // Work on the target scaled into a box of about 10 units.
-  const Eigen::RowVector2d low = y.colwise().minCoeff(), high = y.colwise().maxCoeff();
-  const Eigen::RowVector2d centre = 0.5 * (low + high);
-  const double scale = 10.0 / std::max((high - low).maxCoeff(), 1e-300);
-  Eigen::MatrixX2d z = (y.rowwise() - centre) * scale;
-  double targetArea = 0;
-  for (int f = 0; f < domain.triangleCount(); ++f) targetArea += signedTriangleArea(z, domain.triangles, f);
-  if (!(targetArea > 0)) {
-    outcome.why = "the target outline encloses no area";
-    return outcome;
-  }
-  const UntangleEnergy energy(domain, fixed, targetArea, params.theta);
+// One run of the epsilon schedule of Garanzha et al. on the energy's current unknowns: after each
+// solve, sigma = max(1 - E/E_prev, 0.1), mu = (1 - sigma) chi(detmin, eps), eps <- 2 sqrt(mu (mu -
+// detmin)) if detmin < mu, else 1e-9; stop when detmin > 0 and |dE|/E < 1e-5. Fails fast
+// (real-art.md §4.3): the inverted count not halved by the first solve, or still > 0 after five
+// with detmin flat for two, or the deadline. `stopWhenValid`: stop at the first detmin > 0 (the
+// untangling; the smoothing runs to convergence). Returns the inverted count left (active triangles).
+int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFreeMapParams& params,
+                Clock::time_point deadline, bool stopWhenValid, UntangleOutcome& outcome) {
   auto [detMin, inverted] = energy.detStats(z);
   const int initialInverted = inverted;
   double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detMin, 0.0), 2));
@@ -625,12 +616,12 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
       break;
     }
     const double ePrevious = e;
-    outcome.inner += minimizeLbfgs(energy, z, eps, params.maxInnerIterations, deadline);
+    outcome.inner += minimizeLbfgs(energy, z, eps, params.maxInnerIterations, stopWhenValid, deadline);
     ++outcome.outer;
     e = energy.value(z, eps, nullptr);
     std::tie(detMin, inverted) = energy.detStats(z);
     detHistory.push_back(detMin);
-    if (detMin > 0 && std::abs(ePrevious - e) / e < 1e-5) break;
+    if (detMin > 0 && (stopWhenValid || std::abs(ePrevious - e) / e < 1e-5)) break;
     const double sigma = std::max(1.0 - e / ePrevious, 0.1);
     const double mu = (1.0 - sigma) * chi(detMin, eps);
     eps = detMin < mu ? 2.0 * std::sqrt(mu * (mu - detMin)) : 1e-9;
@@ -646,8 +637,148 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
       break;
     }
   }
+  return inverted;
+}
+
+// Untangles y (fixed vertices stay), first on the vertices within a few rings of the folded
+// triangles (most of the map is fine; a small problem converges in a few milliseconds), widening
+// the region when that is not enough, then, with the time left, smooths the whole map with the same
+// energy (its barrier keeps the map fold-free; lower distortion suits the BDH fit).
+UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed, Eigen::MatrixX2d& y,
+                         const FoldFreeMapParams& params, Clock::time_point deadline) {
+  UntangleOutcome outcome;
+  const int nv = domain.vertexCount();
+  // Work on the target scaled into a box of about 10 units.
+  const Eigen::RowVector2d low = y.colwise().minCoeff(), high = y.colwise().maxCoeff();
+  const Eigen::RowVector2d centre = 0.5 * (low + high);
+  const double scale = 10.0 / std::max((high - low).maxCoeff(), 1e-300);
+  Eigen::MatrixX2d z = (y.rowwise() - centre) * scale;
+  double targetArea = 0;
+  for (int f = 0; f < domain.triangleCount(); ++f) targetArea += signedTriangleArea(z, domain.triangles, f);
+  if (!(targetArea > 0)) {
+    outcome.why = "the target outline encloses no area";
+    return outcome;
+  }
+  // Reference shapes for the smoothing: the source triangles at the sampled map's local area
+  // scale (mean of its vertices' ratios of incident |target| to source areas); one global scale
+  // would leave the parts of a concave target that the map compresses a hundredfold with dets far
+  // below epsilon. Slivers (aspect ratio > 10) become equilateral triangles of their area.
+  const int nf = domain.triangleCount();
+  double sourceArea = 0;
+  for (int f = 0; f < nf; ++f) sourceArea += signedTriangleArea(domain.vertices, domain.triangles, f);
+  const double meanAreaScale = targetArea / sourceArea;
+  Eigen::VectorXd mapped = Eigen::VectorXd::Zero(nv), rest = Eigen::VectorXd::Zero(nv);
+  for (int f = 0; f < nf; ++f) {
+    const double a = std::abs(signedTriangleArea(z, domain.triangles, f)),
+                 b = signedTriangleArea(domain.vertices, domain.triangles, f);
+    for (int k = 0; k < 3; ++k) {
+      mapped[domain.triangles(f, k)] += a;
+      rest[domain.triangles(f, k)] += b;
+    }
+  }
+  auto edges = [&](const Eigen::MatrixX2d& p, int f) {
+    Eigen::Matrix2d e;
+    const Eigen::RowVector2d p0 = p.row(domain.triangles(f, 0));
+    e << (p.row(domain.triangles(f, 1)) - p0).transpose(), (p.row(domain.triangles(f, 2)) - p0).transpose();
+    return e;
+  };
+  std::vector<Eigen::Matrix2d> sourceReference(static_cast<std::size_t>(nf)), mapReference;
+  std::vector<double> weight(static_cast<std::size_t>(nf));
+  for (int f = 0; f < nf; ++f) {
+    double areaScale = meanAreaScale;
+    if (params.localAreaScale) {
+      double sum = 0;
+      for (int k = 0; k < 3; ++k) sum += mapped[domain.triangles(f, k)] / rest[domain.triangles(f, k)];
+      areaScale = std::max(sum / 3.0, 1e-6 * meanAreaScale);
+    }
+    Eigen::Matrix2d e = edges(domain.vertices, f) * std::sqrt(areaScale);
+    const double area = 0.5 * e.determinant();
+    const double longest =
+        std::max({e.col(0).squaredNorm(), e.col(1).squaredNorm(), (e.col(1) - e.col(0)).squaredNorm()});
+    if (longest / (2.0 * area) > 10.0) {
+      const double side = std::sqrt(4.0 * area / std::sqrt(3.0));
+      e << side, 0.5 * side, 0, 0.5 * std::sqrt(3.0) * side;
+    }
+    sourceReference[static_cast<std::size_t>(f)] = e;
+    weight[static_cast<std::size_t>(f)] = 0.5 * edges(domain.vertices, f).determinant() * meanAreaScale;
+  }
+  // Reference shapes for the untangling: the sampled map's own triangles where they are not
+  // folded (J = I there: a well-conditioned problem that only repairs the folds), the source
+  // shapes on the folded ones.
+  mapReference = sourceReference;
+  if (params.mapReference) {
+    for (int f = 0; f < nf; ++f) {
+      if (signedTriangleArea(z, domain.triangles, f) > 0) mapReference[static_cast<std::size_t>(f)] = edges(z, f);
+    }
+  }
+  UntangleEnergy energy(domain.triangles, mapReference, weight, params.theta);
+  std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(nv));
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      neighbours[static_cast<std::size_t>(domain.triangles(f, k))].push_back(domain.triangles(f, (k + 1) % 3));
+      neighbours[static_cast<std::size_t>(domain.triangles(f, (k + 1) % 3))].push_back(domain.triangles(f, k));
+    }
+  }
+  std::vector<bool> everyFree(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) everyFree[static_cast<std::size_t>(v)] = !fixed[static_cast<std::size_t>(v)];
+  for (int rings = params.untangleRings;; rings *= 2) {
+    // The region: vertices within `rings` edges of a folded triangle (a breadth-first search).
+    std::vector<int> depth(static_cast<std::size_t>(nv), -1);
+    std::vector<int> frontier;
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      if (signedTriangleArea(z, domain.triangles, f) > 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int v = domain.triangles(f, k);
+        if (depth[static_cast<std::size_t>(v)] < 0) frontier.push_back(v);
+        depth[static_cast<std::size_t>(v)] = 0;
+      }
+    }
+    if (frontier.empty()) break;
+    for (int d = 1; d <= rings && !frontier.empty(); ++d) {
+      std::vector<int> next;
+      for (int v : frontier) {
+        for (int u : neighbours[static_cast<std::size_t>(v)]) {
+          if (depth[static_cast<std::size_t>(u)] >= 0) continue;
+          depth[static_cast<std::size_t>(u)] = d;
+          next.push_back(u);
+        }
+      }
+      frontier = std::move(next);
+    }
+    std::vector<bool> isFree(static_cast<std::size_t>(nv));
+    bool whole = true;
+    for (int v = 0; v < nv; ++v) {
+      isFree[static_cast<std::size_t>(v)] =
+          everyFree[static_cast<std::size_t>(v)] && depth[static_cast<std::size_t>(v)] >= 0;
+      whole = whole && isFree[static_cast<std::size_t>(v)] == everyFree[static_cast<std::size_t>(v)];
+    }
+    energy.setFree(isFree);
+    const Eigen::MatrixX2d before = z;
+    outcome.why.clear();
+    runSchedule(energy, z, params, deadline, true, outcome);
+    if (energy.detStats(z, true).second == 0) break;
+    if (whole || Clock::now() >= deadline) {
+      if (outcome.why.empty()) outcome.why = "the untangler stopped with folds left";
+      y = (z / scale).rowwise() + centre;
+      return outcome;
+    }
+    if (!whole && energy.detStats(z, true).second > energy.detStats(before, true).second) z = before;
+  }
+  outcome.success = true;
+  outcome.foldFree = Clock::now();
+  outcome.why.clear();
+  if (params.smooth && Clock::now() < deadline) {
+    const Eigen::MatrixX2d valid = z;
+    UntangleEnergy smoothEnergy(domain.triangles, sourceReference, weight, params.theta);
+    smoothEnergy.setFree(everyFree);
+    UntangleOutcome smoothing;
+    runSchedule(smoothEnergy, z, params, deadline, false, smoothing);
+    outcome.outer += smoothing.outer;
+    outcome.inner += smoothing.inner;
+    outcome.smoothingConverged = smoothing.why.empty();
+    if (smoothEnergy.detStats(z, true).second > 0) z = valid;  // never trade validity for smoothness
+  }
   y = (z / scale).rowwise() + centre;  // the caller restores the fixed rows exactly
-  outcome.success = energy.detStats(z).second == 0;
   return outcome;
 }
 
@@ -761,7 +892,9 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
   result.domain = domain;
   FoldFreeMapReport& report = result.report;
   auto finish = [&]() -> Expected<FoldFreeMap> {
-    report.flipped = triangleDistortion(result.domain, result.target).flipped;
+    report.distortion = triangleDistortion(result.domain, result.target);
+    report.flipped = report.distortion.flipped;
+    if (report.foldFreeMs == 0.0 && report.flipped == 0) report.foldFreeMs = elapsedMs(start);
     report.minDet = minDetOf(result.domain, result.target);
     report.milliseconds = elapsedMs(start);
     if (report.flipped > 0) {
@@ -821,6 +954,8 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
   const UntangleOutcome outcome = untangle(result.domain, onOutline, result.target, params, deadline);
   report.outerIterations = outcome.outer;
   report.lbfgsIterations = outcome.inner;
+  report.smoothingConverged = outcome.smoothingConverged;
+  if (outcome.success) report.foldFreeMs = std::chrono::duration<double, std::milli>(outcome.foldFree - start).count();
   for (std::size_t k = 0; k < n; ++k) result.target.row(loop[k]) = target[k].transpose();  // exact, not rescaled
   auto done = finish();
   if (!done && !outcome.why.empty()) {

@@ -30,9 +30,15 @@ enum class FoldFreeMethod {
 const char* foldFreeMethodName(FoldFreeMethod method);
 
 struct FoldFreeMapParams {
-  double deadlineMs = 300.0;     ///< Whole call; the untangler gives up when it is reached.
-  bool tryHarmonic = true;       ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
-  bool untangle = true;          ///< Step 3 (off only to show what it does).
+  double deadlineMs = 300.0;  ///< Whole call; the untangler gives up when it is reached.
+  bool tryHarmonic = true;    ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
+  bool untangle = true;       ///< Step 3 (off only to show what it does).
+  bool smooth = true;         ///< After untangling, lower the whole map's distortion until the deadline.
+  /// Smoothing reference triangles at the sampled map's local area scale (else at the mean scale).
+  bool localAreaScale = true;
+  /// Untangling reference triangles: the sampled map's own unfolded triangles (else the source's).
+  bool mapReference = true;
+  int untangleRings = 4;         ///< First untangling region: vertices this many edges from a fold.
   int maxOuterIterations = 60;   ///< Untangler: epsilon updates.
   int maxInnerIterations = 300;  ///< Untangler: L-BFGS iterations per epsilon.
   double theta = 1.0 / 128.0;    ///< Weight of the area term against the conformal term.
@@ -40,14 +46,17 @@ struct FoldFreeMapParams {
 
 struct FoldFreeMapReport {
   FoldFreeMethod method = FoldFreeMethod::kHarmonic;
-  int harmonicFlips = -1;       ///< Flipped triangles of the harmonic extension (-1: not tried).
-  int flipsBeforeUntangle = 0;  ///< Flipped triangles of the convex-polygon map as sampled (after splits).
-  int splitChords = 0;          ///< Chords (interior edges joining two outline vertices) split.
-  int flipped = 0;              ///< Flipped triangles of the result (0 on success).
-  double minDet = 0.0;          ///< Smallest det J (target area / source area) over the triangles.
-  int outerIterations = 0;      ///< Untangler epsilon updates.
-  int lbfgsIterations = 0;      ///< Untangler L-BFGS iterations, all solves.
-  double milliseconds = 0.0;
+  int harmonicFlips = -1;           ///< Flipped triangles of the harmonic extension (-1: not tried).
+  int flipsBeforeUntangle = 0;      ///< Flipped triangles of the convex-polygon map as sampled (after splits).
+  int splitChords = 0;              ///< Chords (interior edges joining two outline vertices) split.
+  int flipped = 0;                  ///< Flipped triangles of the result (0 on success).
+  double minDet = 0.0;              ///< Smallest det J (target area / source area) over the triangles.
+  DistortionStats distortion;       ///< Of the result (maxK, minSigma2 relative to the domain).
+  int outerIterations = 0;          ///< Untangler epsilon updates (untangling and smoothing).
+  int lbfgsIterations = 0;          ///< Untangler L-BFGS iterations, all solves.
+  double foldFreeMs = 0.0;          ///< Time from the call until the map was first fold-free.
+  bool smoothingConverged = false;  ///< The smoothing after untangling converged before the deadline.
+  double milliseconds = 0.0;        ///< The whole call.
 };
 
 /// The result. When `refined` is false, `domain` is a copy of the input. When it is true, the

@@ -1,0 +1,54 @@
+// Fold-free map cost (Google Benchmark; not part of the test suite): a meshed disc mapped onto
+// concave outlines by arc length, at about 1k and 5k triangles.
+//   build/tests/standee_bench_fold_free [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
+// Counters: triangles, harmonicFlips (the harmonic extension), flipsBefore (the convex-polygon map
+// as sampled, after chord splits), chords (split), flipped (result), outer/lbfgs (untangler
+// iterations), minDet, maxK, foldFreeMs (until the map was first fold-free), smoothed (the smoothing
+// converged before the deadline), ok (1 when a fold-free map was found within the deadline).
+#include <benchmark/benchmark.h>
+
+#include "fold_free_shapes.h"
+#include "standee/authoring/fold_free_map.h"
+
+namespace {
+
+using standee::authoring::foldFreeMap;
+using standee::authoring::FoldFreeMapParams;
+
+void mapOnto(benchmark::State& state, const standee::test::Outline& outline) {
+  // Arg 0: 0 for about 1k triangles, 1 for about 5k. Arg 1: smoothing after untangling on (1) or off.
+  const standee::test::DiskDomain d =
+      state.range(0) == 0 ? standee::test::meshedDisc(40, 4.8) : standee::test::meshedDisc(60, 3.2);
+  const Eigen::MatrixX2d targets = standee::test::onOutline(outline, standee::test::loopArcLength(d));
+  FoldFreeMapParams params;
+  params.smooth = state.range(1) != 0;
+  for (auto _ : state) {
+    auto map = foldFreeMap(d.mesh, d.loop, targets, params);
+    benchmark::DoNotOptimize(map);
+    state.counters["ok"] = map ? 1 : 0;
+    if (!map) continue;
+    const auto& r = map->report;
+    state.counters["harmonicFlips"] = r.harmonicFlips;
+    state.counters["flipsBefore"] = r.flipsBeforeUntangle;
+    state.counters["chords"] = r.splitChords;
+    state.counters["flipped"] = r.flipped;
+    state.counters["outer"] = r.outerIterations;
+    state.counters["lbfgs"] = r.lbfgsIterations;
+    state.counters["minDet"] = r.minDet;
+    state.counters["maxK"] = r.distortion.maxK;
+    state.counters["foldFreeMs"] = r.foldFreeMs;
+    state.counters["smoothed"] = r.smoothingConverged;
+  }
+  state.counters["triangles"] = d.mesh.triangleCount();
+}
+
+void BM_CShape(benchmark::State& state) { mapOnto(state, standee::test::cShape()); }
+void BM_Star(benchmark::State& state) { mapOnto(state, standee::test::star()); }
+void BM_ThinLimb(benchmark::State& state) { mapOnto(state, standee::test::lollipop()); }
+BENCHMARK(BM_CShape)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Star)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThinLimb)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
