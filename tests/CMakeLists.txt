@@ -126,6 +126,8 @@ standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp L
 standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
 standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
                  LIBS standee_authoring)
+standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fold_free_map_test.cpp
+                 LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
                  LIBS standee_authoring)
@@ -140,6 +142,9 @@ if(STANDEE_BUILD_BENCHMARKS)
   target_link_libraries(standee_bench_meshing PRIVATE standee_authoring standee_options benchmark::benchmark)
   target_include_directories(standee_bench_meshing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(standee_bench_meshing PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(standee_bench_fold_free bench/fold_free_bench.cpp)
+  target_link_libraries(standee_bench_fold_free PRIVATE standee_authoring standee_options benchmark::benchmark)
+  target_include_directories(standee_bench_fold_free PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   add_executable(standee_bench_runtime bench/runtime_bench.cpp)
   target_link_libraries(standee_bench_runtime PRIVATE standee_authoring standee_options benchmark::benchmark)
   target_include_directories(standee_bench_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
