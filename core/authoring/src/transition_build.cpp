@@ -1,5 +1,7 @@
 #include "standee/authoring/transition_build.h"
 
+#include "standee/authoring/fold_free_map.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -604,140 +606,6 @@ std::vector<Match> matchOutlines(WorkMesh& s, WorkMesh& t, const CyclicMap& map,
   return matches;
 }
 
-// [SECTION] Laplacians --------------------------------------------------------------------------
-
-// Cotangent Laplacian entries (i, j, w) with L = sum over edges w (e_i - e_j)(e_i - e_j)^T.
-std::vector<Eigen::Triplet<double>> cotanLaplacian(const std::vector<Complex>& p,
-                                                   const std::vector<std::array<int, 3>>& triangles) {
-  std::vector<Eigen::Triplet<double>> out;
-  for (const auto& t : triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const int i = t[static_cast<std::size_t>(k)], j = t[static_cast<std::size_t>((k + 1) % 3)],
-                o = t[static_cast<std::size_t>((k + 2) % 3)];
-      const Complex a = p[static_cast<std::size_t>(i)] - p[static_cast<std::size_t>(o)];
-      const Complex b = p[static_cast<std::size_t>(j)] - p[static_cast<std::size_t>(o)];
-      const double cross = std::abs(a.real() * b.imag() - a.imag() * b.real());
-      // Clamped at a small positive value: obtuse slivers would otherwise make the weights of a
-      // refined outline fan negative, and the Dirichlet solves lose their maximum principle.
-      const double w = 0.5 * std::max((a * std::conj(b)).real() / std::max(cross, 1e-12), 1e-3);
-      out.emplace_back(i, i, w);
-      out.emplace_back(j, j, w);
-      out.emplace_back(i, j, -w);
-      out.emplace_back(j, i, -w);
-    }
-  }
-  return out;
-}
-
-// Harmonic extension: values fixed where `fixed` is set, Laplace elsewhere: cotangent weights
-// (close to the continuous harmonic map), or uniform weights (Tutte's embedding, which never folds
-// onto a convex outline).
-std::vector<Complex> harmonicFill(const std::vector<Complex>& rest, const std::vector<std::array<int, 3>>& triangles,
-                                  std::vector<Complex> values, const std::vector<bool>& fixed, bool uniform = false) {
-  const int n = static_cast<int>(rest.size());
-  std::vector<int> rank(static_cast<std::size_t>(n), -1);
-  int free = 0;
-  for (int v = 0; v < n; ++v) {
-    if (!fixed[static_cast<std::size_t>(v)]) rank[static_cast<std::size_t>(v)] = free++;
-  }
-  if (free == 0) return values;
-  std::vector<Eigen::Triplet<double>> ff;
-  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(free);
-  std::vector<Eigen::Triplet<double>> laplacian = cotanLaplacian(rest, triangles);
-  if (uniform) {
-    for (auto& e : laplacian) e = Eigen::Triplet<double>(e.row(), e.col(), e.row() == e.col() ? 0.5 : -0.5);
-  }
-  for (const auto& e : laplacian) {
-    const int r = rank[static_cast<std::size_t>(e.row())], c = rank[static_cast<std::size_t>(e.col())];
-    if (r < 0) continue;
-    if (c >= 0) {
-      ff.emplace_back(r, c, e.value());
-    } else {
-      rhs[r] -= e.value() * values[static_cast<std::size_t>(e.col())];
-    }
-  }
-  Eigen::SparseMatrix<double> m(free, free);
-  m.setFromTriplets(ff.begin(), ff.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(m);
-  if (solver.info() != Eigen::Success) return values;
-  const Eigen::VectorXd re = solver.solve(rhs.real().eval()), im = solver.solve(rhs.imag().eval());
-  for (int v = 0; v < n; ++v) {
-    const int r = rank[static_cast<std::size_t>(v)];
-    if (r >= 0) values[static_cast<std::size_t>(v)] = Complex(re[r], im[r]);
-  }
-  return values;
-}
-
-// Flips interior edges of folded triangles where both new triangles are positive at rest and at
-// t = 1 (an outline "ear" whose corner turns the other way in the target). Returns the flips made.
-int flipFolds(TriMesh2& domain, const Eigen::MatrixX2d& y) {
-  int flips = 0;
-  auto positive = [&](const Eigen::MatrixX2d& p, int a, int b, int c) {
-    const double ax = p(b, 0) - p(a, 0), ay = p(b, 1) - p(a, 1), bx = p(c, 0) - p(a, 0), by = p(c, 1) - p(a, 1);
-    return ax * by - ay * bx > 0;
-  };
-  for (int round = 0; round < 8; ++round) {
-    std::map<std::pair<int, int>, int> triangleOf;
-    for (int f = 0; f < domain.triangleCount(); ++f) {
-      for (int k = 0; k < 3; ++k) triangleOf[{domain.triangles(f, k), domain.triangles(f, (k + 1) % 3)}] = f;
-    }
-    bool changed = false;
-    for (int f = 0; f < domain.triangleCount() && !changed; ++f) {
-      if (signedTriangleArea(y, domain.triangles, f) > 0) continue;
-      for (int k = 0; k < 3 && !changed; ++k) {
-        const int a = domain.triangles(f, k), b = domain.triangles(f, (k + 1) % 3),
-                  c = domain.triangles(f, (k + 2) % 3);
-        const auto it = triangleOf.find({b, a});
-        if (it == triangleOf.end()) continue;
-        const int g = it->second;
-        int d = -1;
-        for (int j = 0; j < 3; ++j) {
-          if (domain.triangles(g, j) != a && domain.triangles(g, j) != b) d = domain.triangles(g, j);
-        }
-        if (!positive(domain.vertices, a, d, c) || !positive(domain.vertices, b, c, d) || !positive(y, a, d, c) ||
-            !positive(y, b, c, d)) {
-          continue;
-        }
-        domain.triangles.row(f) << a, d, c;
-        domain.triangles.row(g) << b, c, d;
-        ++flips;
-        changed = true;
-      }
-    }
-    if (!changed) break;
-  }
-  return flips;
-}
-
-// Local repair of a few folded triangles (tiny ones where a seam meets the outline, an interior
-// vertex a fraction of a pixel from it): the interior vertices of folded triangles move to the
-// centroid of their neighbours, a few rounds, keeping the outline fixed.
-void untangle(const TriMesh2& domain, Eigen::MatrixX2d& y, const std::vector<bool>& fixed) {
-  std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(domain.vertexCount()));
-  for (int f = 0; f < domain.triangleCount(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      neighbours[static_cast<std::size_t>(domain.triangles(f, k))].push_back(domain.triangles(f, (k + 1) % 3));
-    }
-  }
-  for (int round = 0; round < 50; ++round) {
-    std::vector<int> moving;
-    for (int f = 0; f < domain.triangleCount(); ++f) {
-      if (signedTriangleArea(domain.vertices, domain.triangles, f) * signedTriangleArea(y, domain.triangles, f) > 0) {
-        continue;
-      }
-      for (int k = 0; k < 3; ++k) {
-        if (!fixed[static_cast<std::size_t>(domain.triangles(f, k))]) moving.push_back(domain.triangles(f, k));
-      }
-    }
-    if (moving.empty()) return;
-    for (int v : moving) {
-      Eigen::RowVector2d mean = Eigen::RowVector2d::Zero();
-      for (int u : neighbours[static_cast<std::size_t>(v)]) mean += y.row(u);
-      y.row(v) = mean / static_cast<double>(neighbours[static_cast<std::size_t>(v)].size());
-    }
-  }
-}
-
 // The margin layer of `w` (its triangles of `group`: kMarginGroup, or kFadeGroup for the pieces
 // with no partner, which are not cut but fade); glue[v] = morph vertex or -1. `outline` lists the
 // morph outline vertices and `reference` their positions at this layer's keyframe.
@@ -1119,52 +987,20 @@ void useLoop(WorkMesh& w, const PieceLoop& l) {
   w.perimeter = l.perimeter;
 }
 
-// Keyframe 1 of a morph piece: the outline on its matched target points (`target1` where
-// `onOutline`), the interior by the harmonic extension (cotangent weights) of the outline
-// correspondence; when that folds, the interior of the certified harmonic fit, Tutte's embedding,
-// a local untangling and edge flips of outline ears are tried (they may flip `domain`'s edges).
-Expected<Eigen::MatrixX2d> keyframeOnto(TriMesh2& domain, const std::vector<Complex>& target1,
-                                        const std::vector<bool>& onOutline, const TransitionBuildParams& params,
-                                        const std::string& fileTarget) {
-  const int nv = domain.vertexCount();
-  std::vector<std::array<int, 3>> localTriangles(static_cast<std::size_t>(domain.triangleCount()));
-  for (int f = 0; f < domain.triangleCount(); ++f) {
-    localTriangles[static_cast<std::size_t>(f)] = {domain.triangles(f, 0), domain.triangles(f, 1),
-                                                   domain.triangles(f, 2)};
+// Keyframe 1 of a morph piece: the outline on its matched target points (row k of `loopTargets`
+// for vertex loop[k]), the interior a fold-free map (fold_free_map.h: the harmonic extension of
+// the outline correspondence where it does not fold, else a PL homeomorphism through a common
+// convex polygon, untangled). The untangler may split chords: `domain` then gains interior vertices.
+Expected<Eigen::MatrixX2d> keyframeOnto(TriMesh2& domain, const std::vector<int>& loop,
+                                        const Eigen::MatrixX2d& loopTargets, const std::string& fileTarget) {
+  auto map = foldFreeMap(domain, loop, loopTargets, {}, fileTarget);
+  if (!map) {
+    Error why = map.error();
+    why.what += " (the two joint outlines may correspond badly: add pins)";
+    return why;
   }
-  std::vector<Complex> rest(static_cast<std::size_t>(nv));
-  for (int v = 0; v < nv; ++v)
-    rest[static_cast<std::size_t>(v)] = Complex(domain.vertices(v, 0), domain.vertices(v, 1));
-  const std::vector<Complex> filled = harmonicFill(rest, localTriangles, target1, onOutline);
-  Eigen::MatrixX2d y1 = fromComplex(Eigen::Map<const Eigen::VectorXcd>(filled.data(), nv));
-  auto setInterior = [&](const std::vector<Complex>& values) {
-    for (int v = 0; v < nv; ++v) {
-      if (onOutline[static_cast<std::size_t>(v)]) continue;
-      y1(v, 0) = values[static_cast<std::size_t>(v)].real();
-      y1(v, 1) = values[static_cast<std::size_t>(v)].imag();
-    }
-  };
-  if (triangleDistortion(domain, y1).flipped == 0) return y1;
-  // The discrete harmonic extension folds (a concave target, or a coarse mesh): take the interior
-  // from the certified harmonic fit, which is locally injective, keeping the exact outline; and
-  // failing that, Tutte's embedding.
-  auto fit = fitKeyframe(domain, y1, params.bdh, fileTarget);
-  if (fit) {
-    Eigen::VectorXcd fitted = evaluateHarmonicMap(fit->cAtVertices, fit->keyframe.map);
-    if (fit->mirrored) fitted = fitted.conjugate();
-    setInterior(std::vector<Complex>(fitted.begin(), fitted.end()));
-  }
-  if (!fit || triangleDistortion(domain, y1).flipped > 0) {
-    setInterior(harmonicFill(rest, localTriangles, target1, onOutline, true));
-  }
-  untangle(domain, y1, onOutline);
-  flipFolds(domain, y1);
-  if (const int flipped = triangleDistortion(domain, y1).flipped; flipped > 0) {
-    return Error{fileTarget, "joint",
-                 "no fold-free map onto the target joint was found (" + std::to_string(flipped) +
-                     " triangles fold; the two joint outlines may correspond badly: add pins)"};
-  }
-  return y1;
+  if (map->refined) domain = std::move(map->domain);
+  return std::move(map->target);
 }
 
 // One matched pair of pieces, built: its morph domain (the refined source piece), keyframe 1,
@@ -1186,20 +1022,18 @@ Expected<PieceMorph> buildPieceMorph(WorkMesh& s, WorkMesh& t, int sourcePiece, 
   PieceMorph piece;
   std::vector<int> toGlobal;
   piece.domain = submesh(s, sourcePiece, piece.ofSource, toGlobal);
-  const int nv = piece.domain.vertexCount();
-  std::vector<Complex> target1(static_cast<std::size_t>(nv));
-  std::vector<bool> onOutline(static_cast<std::size_t>(nv), false);
+  Eigen::MatrixX2d loopTargets(static_cast<Eigen::Index>(matches.size()), 2);
   piece.ofTarget.assign(t.position.size(), -1);
   for (const Match& m : matches) {
     const int v = piece.ofSource[static_cast<std::size_t>(m.source)];
     if (v < 0) return Error{source.label, "joint", "an outline point is not on the joint mesh"};
-    target1[static_cast<std::size_t>(v)] = t.position[static_cast<std::size_t>(m.target)];
-    onOutline[static_cast<std::size_t>(v)] = true;
+    const Complex q = t.position[static_cast<std::size_t>(m.target)];
+    loopTargets.row(static_cast<Eigen::Index>(piece.loop.size())) << q.real(), q.imag();
     piece.ofTarget[static_cast<std::size_t>(m.target)] = v;
     piece.loop.push_back(v);
   }
   const std::string fileTarget = target.label + " (joint toward " + source.label + ")";
-  auto y1 = keyframeOnto(piece.domain, target1, onOutline, params, fileTarget);
+  auto y1 = keyframeOnto(piece.domain, piece.loop, loopTargets, fileTarget);
   if (!y1) return y1.error();
   piece.y1 = std::move(*y1);
   auto bdh = buildBdhTransition(piece.domain, piece.domain.vertices, piece.y1, params.bdh, source.label, fileTarget);
