@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libstb-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libimgui-dev libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri
   libgtest-dev libbenchmark-dev
-  xvfb xauth xdotool imagemagick fonts-dejavu-core
+  xvfb xauth xdotool imagemagick fonts-dejavu-core jq
   strace
   valgrind clang-14 libclang-rt-14-dev
 )

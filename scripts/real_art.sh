@@ -117,7 +117,7 @@ place() {
   read -r sheet x y w h ox oy <<< "$7"
   mkdir -p "$(dirname "$out")"
   convert -size "${cw}x${ch}" xc:none \( "$dir/$sheet" -crop "${w}x${h}+${x}+${y}" +repage \) \
-    -geometry "+$((ax + ox))+$((ay + oy))" -composite -define png:color-type=6 "$out"
+    -geometry "+$((ax + ox))+$((ay + oy))" -composite -strip -define png:color-type=6 "$out"
 }
 
 # composite OUT LAYER...: the layers (same canvas) drawn in the order given.
@@ -125,7 +125,7 @@ composite() {
   local out=$1
   shift
   mkdir -p "$(dirname "$out")"
-  convert "$1" "${@:2}" -background none -flatten -define png:color-type=6 "$out"
+  convert "$1" "${@:2}" -background none -flatten -strip -define png:color-type=6 "$out"
 }
 
 # The view or truth azimuth, in tenths of a degree, of Tux's direction index (22.5° steps).
