@@ -27,6 +27,7 @@
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/authoring/quality_report.h"
+#include "standee/authoring/real_art_report.h"
 #include "standee/authoring/reimport.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
@@ -808,6 +809,69 @@ int runQuality(const Args& args) {
   return 0;
 }
 
+int runRealArt(const Args& args) {
+  Parsed parsed;
+  const char* usage = "usage: standee-cli real-art PROJECT.json... [--truth STEM=DIR]... -o PAGE.md\n";
+  if (!parseArgs(args, {"-o", "--truth"}, parsed) || parsed.positional.empty() || !parsed.option("-o")) {
+    std::fputs(usage, stderr);
+    return 2;
+  }
+  std::vector<standee::authoring::RealArtCharacter> characters;
+  std::vector<std::filesystem::path> inputs;
+  for (const std::string& project : parsed.positional) {
+    characters.push_back({project, {}});
+    inputs.emplace_back(project);
+  }
+  for (const auto& [key, value] : parsed.options) {
+    if (key != "--truth") continue;
+    const auto equals = value.find('=');
+    auto named = characters.end();
+    if (equals != std::string::npos) {
+      named = std::find_if(characters.begin(), characters.end(),
+                           [&](const auto& c) { return c.project.stem().string() == value.substr(0, equals); });
+    }
+    if (named == characters.end()) {
+      std::fprintf(stderr,
+                   "standee-cli real-art: --truth %s: needs STEM=DIR, STEM a project's file name without .json\n",
+                   value.c_str());
+      return 2;
+    }
+    named->truth = value.substr(equals + 1);
+  }
+  if (isInput(*parsed.option("-o"), inputs)) return 1;
+  const standee::authoring::RealArtParams params;
+  auto report = standee::authoring::measureRealArt(characters, params);
+  if (!report) {
+    printDiagnostic("", report.error());
+    return 1;
+  }
+  if (auto written = standee::authoring::writeRealArtPage(*report, *parsed.option("-o"), params); !written) {
+    printDiagnostic("", written.error());
+    return 1;
+  }
+  for (const auto& c : report->characters) {
+    double worst = -1;
+    for (double g : c.ghosting[0]) worst = std::max(worst, g);
+    std::printf("%-16s %d of %d transitions morph; mid-turn ghosting as built max %.3f", c.name.c_str(), c.morphs,
+                c.presentTransitions, worst);
+    const auto whole = std::find(c.truthRows.begin(), c.truthRows.end(), "whole");
+    if (whole != c.truthRows.end()) {
+      const auto row = static_cast<std::size_t>(whole - c.truthRows.begin());
+      for (std::size_t m = 0; m < c.iou.size(); ++m) {
+        double sum = 0;
+        int n = 0;
+        for (double v : c.iou[m][row]) {
+          if (v >= 0) sum += v, ++n;
+        }
+        std::printf("; whole IoU %s %.3f", standee::authoring::kRealArtMethods[m].c_str(), n ? sum / n : 0.0);
+      }
+    }
+    std::printf("\n");
+  }
+  std::printf("%s written (%.1f s)\n", parsed.option("-o")->c_str(), report->milliseconds / 1000.0);
+  return 0;
+}
+
 int runTransitionStrip(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o", "--part", "--from", "--frames", "--scale"}, parsed, {"--wire"}) ||
@@ -1492,6 +1556,14 @@ const std::vector<Command>& commands() {
        "--step degrees (default 1) against its true 3D render, per method (snap, cross-fade, linear,\n"
        "ARAP, BDH, each with and without parallax): silhouette IoU, colour error, smoothness.",
        runQuality},
+      {"real-art", "real-art PROJECT.json... [--truth STEM=DIR]... -o PAGE.md",
+       "Writes the real-art page (docs/real_art.md; scripts/real_art_measure.sh --page runs it on the\n"
+       "converted freedroidrpg characters) and its pictures beside it: per built character a turn\n"
+       "strip every 5 degrees across two transition zones (as built, cross-fade, snap, all with\n"
+       "parallax) and the mid-turn ghosting of real-art.md section 7 at the 8 zone centres. --truth\n"
+       "STEM=DIR gives the project STEM.json held-out in-between drawings, DIR/<part>/<deg>.png and\n"
+       "DIR/whole/<deg>.png at the zone centres (22.5, 67.5, ...), compared by silhouette IoU.",
+       runRealArt},
       {"transition-strip",
        "transition-strip PROJECT.json --part NAME --from VIEW [--frames N] [--scale S] [--wire] -o OUT.png",
        "Builds the project (reusing its build folder) and draws one part's transition from VIEW to\n"

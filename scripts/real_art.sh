@@ -58,7 +58,7 @@ set -euo pipefail
 
 cache=${STANDEE_ART_CACHE:-$HOME/.cache/standee/real-art}
 margin=2
-droids=(123 302 420 614 red_guard)
+droids=(123 302 614 red_guard)
 tux_parts=(head:head/iso_head torso:torso/iso_torso feet:feet/iso_feet weaponarm:weaponarm/iso_weaponarm
   weapon:weapon/iso_sword shield:shield/iso_standard_shield)
 tux_phase=24

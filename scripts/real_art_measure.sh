@@ -6,11 +6,14 @@
 # flipped triangles at every sampled t, the fallback reasons (shortened: names and numbers dropped),
 # build wall time, the slowest transition and the slowest failing one.
 #
-#   scripts/real_art_measure.sh [--cli PATH] [--work DIR] [--propose-joints] [CHARACTER_DIR...]
+#   scripts/real_art_measure.sh [--cli PATH] [--work DIR] [--propose-joints] [--page PAGE.md] [CHARACTER_DIR...]
 #
 #   --cli PATH          standee-cli to run (default: build/app/standee-cli of this checkout)
 #   --work DIR          where projects and reports go (default: a new temporary folder; kept)
 #   --propose-joints    also run `standee-cli propose-joints` before building
+#   --page PAGE.md      then write the real-art page from the built characters (`standee-cli real-art`;
+#                       docs/real_art.md is this page): turn strips, mid-turn ghosting, and IoU against
+#                       the truth folder NAME-truth beside a character's folder where there is one
 #   CHARACTER_DIR       layer folders (default: every character scripts/real_art.sh converted,
 #                       converting them first if needed)
 #
@@ -20,6 +23,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cli=$root/build/app/standee-cli
 work=""
 propose=0
+page=""
 characters=()
 while (($#)); do
   case $1 in
@@ -34,6 +38,10 @@ while (($#)); do
     --propose-joints)
       propose=1
       shift
+      ;;
+    --page)
+      page=$2
+      shift 2
       ;;
     -h | --help)
       sed -n '2,/^set -euo/p' "$0" | sed '$d'
@@ -68,8 +76,9 @@ fi
 mkdir -p "$work"
 
 echo "standee-cli: $cli (checkout $(git -C "$(dirname "$cli")" log -1 --format='%h %cd' --date=iso 2>/dev/null || echo '?')); work folder: $work"
-echo "machine: $(nproc) cores; build with the default thread count; no cache (fresh projects)"
+echo "machine: $(nproc) cores, load average $(cut -d" " -f1-3 /proc/loadavg) (other builds slow the timings); build with the default thread count; no cache (fresh projects)"
 reports=()
+page_args=()
 for dir in "${characters[@]}"; do
   name=$(basename "$dir")
   rm -rf "${work:?}/$name"
@@ -94,6 +103,8 @@ for dir in "${characters[@]}"; do
   jq --arg name "$name" --argjson wall "$(((end - start) / 1000000))" \
     '{name: $name, commandMilliseconds: $wall} + .' "$work/$name/report.json" > "$work/$name/tagged.json"
   reports+=("$work/$name/tagged.json")
+  page_args+=("$project")
+  if [[ -d "$dir-truth" ]]; then page_args+=(--truth "$name=$dir-truth"); fi
 done
 ((${#reports[@]})) || {
   echo "no character was measured"
@@ -135,3 +146,7 @@ jq -r -s '
   histogram([.[] | rows[]]),
   "  fades (a view absent): \([.[] | .transitions[] | select(.kind == "fade")] | length)"
 ' "${reports[@]}"
+if [[ -n $page ]]; then
+  echo "== $page"
+  "$cli" real-art "${page_args[@]}" -o "$page"
+fi

@@ -127,6 +127,7 @@ standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test
 standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
                  LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp LIBS standee_authoring)
+standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/real_art_report_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
                  LIBS standee_authoring)
 

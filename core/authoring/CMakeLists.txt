@@ -22,6 +22,7 @@ add_library(standee_authoring STATIC
   src/project_build.cpp
   src/project_files.cpp
   src/quality_report.cpp
+  src/real_art_report.cpp
   src/reimport.cpp
   src/transition_build.cpp
   src/zip_archive.cpp)

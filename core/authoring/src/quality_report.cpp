@@ -9,6 +9,7 @@
 #include <numbers>
 #include <thread>
 
+#include "silhouette_scores.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/mannequin.h"
 #include "standee/runtime/character.h"
@@ -18,6 +19,13 @@
 namespace standee::authoring {
 
 namespace {
+
+using scores::clearRect;
+using scores::compare;
+using scores::PartScore;
+using scores::premultiplied;
+using scores::scorePart;
+using scores::unite;
 
 enum class Method { Snap, CrossFade, Linear, Arap, Bdh };
 
@@ -46,95 +54,12 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Premultiplied channel value (0..1).
-double premultiplied(const Image& image, std::size_t pixel, int channel) {
-  const std::uint8_t* p = image.rgba.data() + pixel * 4;
-  return channel == 3 ? p[3] / 255.0 : p[channel] / 255.0 * p[3] / 255.0;
-}
-
-void compare(const Image& truth, const Image& shown, double& iou, double& colour) {
-  std::size_t both = 0, either = 0;
-  double error = 0;
-  for (std::size_t i = 0; i < truth.rgba.size() / 4; ++i) {
-    const bool t = truth.rgba[i * 4 + 3] >= 128, s = shown.rgba[i * 4 + 3] >= 128;
-    both += t && s;
-    either += t || s;
-    if (t || s) {
-      for (int c = 0; c < 3; ++c) error += std::abs(premultiplied(truth, i, c) - premultiplied(shown, i, c)) / 3.0;
-    }
-  }
-  iou = either ? static_cast<double>(both) / static_cast<double>(either) : 1.0;
-  colour = either ? error / static_cast<double>(either) : 0.0;
-}
-
 double meanChange(const Image& a, const Image& b) {
   double sum = 0;
   for (std::size_t i = 0; i < a.rgba.size() / 4; ++i) {
     for (int c = 0; c < 4; ++c) sum += std::abs(premultiplied(a, i, c) - premultiplied(b, i, c));
   }
   return sum / static_cast<double>(a.rgba.size());
-}
-
-// A part's own silhouette (alpha >= 128) against its truth, and the distance between their
-// alpha-weighted centroids. `ours` and `truth` give alpha (0..1) at canvas pixels of `rect`.
-struct PartScore {
-  bool counted = false;  // we draw the part, or it is visible enough in the truth
-  double iou = 0;
-  bool centroid = false;  // both are non-empty
-  double centroidError = 0;
-};
-
-// The share of a part that must be visible in the truth for its absence to count as a miss (the
-// rule writeMannequinProject uses to mark a part absent in a view).
-constexpr double kCountedVisibleFraction = 0.03;
-
-bool solid(double alpha) { return std::lround(alpha * 255.0) >= 128; }
-
-template <class Ours, class Truth>
-PartScore scorePart(PixelRect rect, const Ours& ours, const Truth& truth, double truthVisibleFraction) {
-  std::size_t both = 0, either = 0, oursSolid = 0, truthSolid = 0;
-  double ow = 0, ox = 0, oy = 0, tw = 0, tx = 0, ty = 0;
-  for (int y = rect.y; y < rect.y + rect.height; ++y) {
-    for (int x = rect.x; x < rect.x + rect.width; ++x) {
-      const double a = ours(x, y), b = truth(x, y);
-      const bool s = solid(a), t = solid(b);
-      both += s && t;
-      either += s || t;
-      oursSolid += s;
-      truthSolid += t;
-      ow += a;
-      ox += a * (x + 0.5);
-      oy += a * (y + 0.5);
-      tw += b;
-      tx += b * (x + 0.5);
-      ty += b * (y + 0.5);
-    }
-  }
-  PartScore score;
-  score.counted = oursSolid > 0 || (truthSolid > 0 && truthVisibleFraction >= kCountedVisibleFraction);
-  score.iou = either ? static_cast<double>(both) / static_cast<double>(either) : 1.0;
-  if (ow > 0 && tw > 0) {
-    score.centroid = true;
-    score.centroidError = std::hypot(ox / ow - tx / tw, oy / ow - ty / tw);
-  }
-  return score;
-}
-
-PixelRect unite(PixelRect a, PixelRect b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
-  const int x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
-  return {x0, y0, x1 - x0, y1 - y0};
-}
-
-void clearRect(RasterCanvas& canvas, PixelRect rect) {
-  for (int y = rect.y; y < rect.y + rect.height; ++y) {
-    float* row =
-        canvas.rgba.data() +
-        (static_cast<std::size_t>(y) * static_cast<std::size_t>(canvas.width) + static_cast<std::size_t>(rect.x)) * 4;
-    std::fill(row, row + static_cast<std::size_t>(rect.width) * 4, 0.f);
-  }
 }
 
 // A line plot of the curves (x: azimuth 0..360, y: [lo, hi]); sector boundaries are grey lines,
@@ -263,11 +188,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   report.truthMilliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   // The cross-fade asset: every morph replaced by a cross-fade of the two drawings.
-  CharacterAsset crossFade = *asset;
-  for (TransitionData& d : crossFade.transitions) {
-    if (d.kind == TransitionKind::Morph) d.kind = TransitionKind::CrossFade;
-  }
-  crossFade.prepare();
+  const CharacterAsset crossFade = scores::crossFadeEverywhere(*asset);
   const std::vector<MethodSpec> specs = methods();
   report.curves.resize(specs.size());
   const std::size_t partCount = parts.size();
@@ -371,15 +292,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
         const PixelRect drawn = state ? rasterizePart(*state, partCanvas) : PixelRect{};
         const TruthPartCoverage& t = truthParts[i][k];
         const PartScore score = scorePart(
-            unite(drawn, t.rect),
-            [&](int x, int y) {
-              return static_cast<double>(
-                  std::clamp(partCanvas.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(partCanvas.width) +
-                                              static_cast<std::size_t>(x)) *
-                                                 4 +
-                                             3],
-                             0.f, 1.f));
-            },
+            unite(drawn, t.rect), [&](int x, int y) { return scores::canvasAlpha(partCanvas, x, y); },
             [&](int x, int y) { return t.at(x, y) / 255.0; }, t.visibleFraction);
         const TransitionKind kind =
             state ? shownAsset.transition(state->part, state->from).kind : TransitionKind::Morph;
