@@ -23,7 +23,7 @@ bool contains(const std::string& text, const std::string& fragment) { return tex
 
 TEST(Cli, EveryCommandHasHelp) {
   for (const char* command : {"validate", "import", "mannequin", "mesh", "build", "interpolate", "interpolate-table",
-                              "propose-joints", "lambda", "export", "render", "bench"}) {
+                              "propose-joints", "lambda", "export", "render", "bench", "real-art"}) {
     const auto result = cli(std::string(command) + " --help");
     EXPECT_EQ(result.exitCode, 0) << command;
     EXPECT_TRUE(contains(result.output, std::string("usage: standee-cli ") + command)) << result.output;
@@ -315,6 +315,23 @@ TEST(Cli, RenderRefusesAProjectThatWasNotBuilt) {
   EXPECT_TRUE(contains(result.output, "has not been built")) << result.output;
   EXPECT_TRUE(contains(result.output, "standee-cli build")) << result.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+}
+
+TEST(Cli, RealArtNamesBadTruthArgumentsAndUnbuiltProjects) {
+  test::TempDir dir;
+  std::filesystem::copy(test::mannequinProject().parent_path() / "drawings", dir / "drawings",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(test::mannequinProject(), dir / "m.json");
+  const std::string page = test::quoted(dir / "page.md");
+  const auto noStem =
+      cli("real-art " + test::quoted(dir / "m.json") + " --truth other=" + test::quoted(dir / "truth") + " -o " + page);
+  EXPECT_EQ(noStem.exitCode, 2);
+  EXPECT_TRUE(contains(noStem.output, "needs STEM=DIR")) << noStem.output;
+  const auto unbuilt = cli("real-art " + test::quoted(dir / "m.json") + " -o " + page);
+  EXPECT_EQ(unbuilt.exitCode, 1);
+  EXPECT_TRUE(contains(unbuilt.output, "standee-cli build")) << unbuilt.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "page.md"));
+  EXPECT_EQ(cli("real-art -o " + page).exitCode, 2);
 }
 
 TEST(Cli, InterpolateWritesEveryStepAndRefusesNonInjectiveInput) {
