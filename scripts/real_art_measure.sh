@@ -75,7 +75,11 @@ fi
 [[ -n $work ]] || work=$(mktemp -d /tmp/standee-real-art.XXXXXX)
 mkdir -p "$work"
 
-echo "standee-cli: $cli (checkout $(git -C "$(dirname "$cli")" log -1 --format='%h %cd' --date=iso 2>/dev/null || echo '?')); work folder: $work"
+checkout=$(git -C "$(dirname "$cli")" log -1 --format='%h %cd' --date=iso 2>/dev/null || echo '?')
+if [[ -n $(git -C "$(dirname "$cli")" status --porcelain --untracked-files=no 2>/dev/null) ]]; then
+  checkout+=" + uncommitted changes"
+fi
+echo "standee-cli: $cli (checkout $checkout, binary of $(date -u -r "$cli" '+%F %T UTC')); work folder: $work"
 echo "machine: $(nproc) cores, load average $(cut -d" " -f1-3 /proc/loadavg) (other builds slow the timings); build with the default thread count; no cache (fresh projects)"
 reports=()
 page_args=()
