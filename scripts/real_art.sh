@@ -8,6 +8,7 @@
 #
 #   scripts/real_art.sh [convert] [OUT]   convert (default OUT: $STANDEE_ART_CACHE/converted)
 #   scripts/real_art.sh contact [OUT]     contact sheets of every direction, for checking the convention
+#                                         (OUT/contact; directions.png is the one docs/real_art.md shows)
 #   scripts/real_art.sh list [OUT]        the converted character folders, one a line
 #
 #   STANDEE_ART_CACHE   cache folder (default ~/.cache/standee/real-art); holds the .deb and its
@@ -215,6 +216,45 @@ label() { # label IN OUT TEXT
   fi
 }
 
+# The small sheet docs/real_art.md shows: Tux's 16 directions and 4 of the red guard's 8 at 1x, each
+# labelled with the game's index and what Standee makes of it (a view, or a zone centre's azimuth).
+directions() {
+  local out=$1 tmp=$2 r az name cw ch ax ay
+  local -a tiles=()
+  read -r cw ch ax ay < <(for r in $(seq 0 15); do
+    for entry in "${tux_parts[@]}"; do
+      sprite "$(graphics_dir)/tux_motion_parts/1hmelee/${entry#*:}/atlas.txt" \
+        "$(printf 'tux_rot_%02d_phase_%02d.png' "$r" "$tux_phase")"
+    done
+  done | canvas_for)
+  for r in $(seq 0 15); do
+    local layers=()
+    for part in $(tux_order "$r"); do
+      for entry in "${tux_parts[@]}"; do
+        [[ ${entry%%:*} == "$part" ]] || continue
+        place "$tmp/dp.$part.$r.png" "$cw" "$ch" "$ax" "$ay" "$(graphics_dir)/tux_motion_parts/1hmelee/${entry#*:}" \
+          "$(sprite "$(graphics_dir)/tux_motion_parts/1hmelee/${entry#*:}/atlas.txt" \
+            "$(printf 'tux_rot_%02d_phase_%02d.png' "$r" "$tux_phase")")"
+        layers+=("$tmp/dp.$part.$r.png")
+      done
+    done
+    convert -size "${cw}x${ch}" xc:white "${layers[@]}" -flatten "$tmp/small.$r.png"
+    az=$(tux_azimuth_tenths "$r")
+    if ((az % 450 == 0)); then name=$(view_of_azimuth_tenths "$az"); else name="$(tenths_name "$az")°"; fi
+    label "$tmp/small.$r.png" "$tmp/dir.$r.png" "$(printf %02d "$r") $name"
+    tiles+=("$tmp/dir.$r.png")
+  done
+  local dir="$(graphics_dir)/droids/red_guard" guard=()
+  for r in 0 2 4 6; do
+    place "$tmp/g.$r.png" "$cw" 124 "$ax" 108 "$dir" "$(sprite "$dir/atlas.txt" "$(printf 'enemy_rot_%02d_stand-00.png' "$r")")"
+    convert "$tmp/g.$r.png" -background white -flatten "$tmp/gw.$r.png"
+    label "$tmp/gw.$r.png" "$tmp/gl.$r.png" "$(printf %02d "$r") ${views[r]}"
+    guard+=("$tmp/gl.$r.png")
+  done
+  convert \( "${tiles[@]:0:8}" +append \) \( "${tiles[@]:8:8}" +append \) \( "${guard[@]}" +append \) \
+    -background white -append -strip PNG8:"$out/contact/directions.png" # a palette: small enough for docs
+}
+
 contact() {
   local out=$1 tmp g r part item entry
   tmp=$(mktemp -d)
@@ -250,6 +290,7 @@ contact() {
     done
     convert "${tiles[@]}" +append "$out/contact/droid-$droid.png"
   done
+  directions "$out" "$tmp"
   rm -rf "$tmp"
   echo "contact sheets in $out/contact"
 }

@@ -152,5 +152,10 @@ jq -r -s '
 ' "${reports[@]}"
 if [[ -n $page ]]; then
   echo "== $page"
+  # The contact sheet of the direction convention, shown on the page (made from the converted art).
+  if "$root/scripts/real_art.sh" contact "$(dirname "${characters[0]}")" > /dev/null; then
+    mkdir -p "$(dirname "$page")"
+    cp "$(dirname "${characters[0]}")/contact/directions.png" "${page%.md}_directions.png"
+  fi
   "$cli" real-art "${page_args[@]}" -o "$page"
 fi

@@ -377,6 +377,11 @@ Expected<std::string> writeRealArtPage(const RealArtReport& report, const std::f
       "`front`, `rot_04` `right` (the sword arm near the viewer), `rot_08` `rear`, `rot_12` `left`; the odd "
       "indices are the zone centres 22.5°, 67.5°, … and serve as true in-between drawings. The game's camera "
       "looks down at about 30°, not at elevation 0.\n\n";
+  if (std::filesystem::exists(folder / (stem + "_directions.png"), ec)) {
+    md += "![The game's direction indices and the views they become](" + stem +
+          "_directions.png)\n\nTux's 16 directions and four of the red guard's 8, labelled with the game's index and "
+          "the view or zone-centre azimuth it becomes (`scripts/real_art.sh contact`).\n\n";
+  }
   md +=
       "- **ghosting** (real-art.md §7): G = the share of the silhouette (α > 0.15) that is semi-transparent "
       "(0.15 < α < 0.85) away from a 1.5 px band around the α = ½ outline; the figure is G at the zone centre "

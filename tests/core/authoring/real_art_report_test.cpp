@@ -139,6 +139,12 @@ TEST(RealArtReport, MeasuresGhostingAndIoUAgainstTheTruthAndDrawsTheStrips) {
   auto strip = loadPng(dir / "docs" / "real_art_box.png");
   ASSERT_TRUE(strip.ok());
   EXPECT_EQ(*strip, box.strip);
+  // The contact sheet of the direction convention is shown when it lies beside the page.
+  EXPECT_EQ(page->find("real_art_directions.png"), std::string::npos);
+  writePng(dir / "docs" / "real_art_directions.png", Image(4, 4));
+  page = writeRealArtPage(*report, dir / "docs" / "real_art.md", params);
+  ASSERT_TRUE(page.ok());
+  EXPECT_NE(page->find("(real_art_directions.png)"), std::string::npos);
 }
 
 TEST(RealArtReport, RefusesMissingOrMismatchedTruth) {
