@@ -244,7 +244,8 @@ directions() {
     label "$tmp/small.$r.png" "$tmp/dir.$r.png" "$(printf %02d "$r") $name"
     tiles+=("$tmp/dir.$r.png")
   done
-  local dir="$(graphics_dir)/droids/red_guard" guard=()
+  local dir guard=()
+  dir="$(graphics_dir)/droids/red_guard"
   for r in 0 2 4 6; do
     place "$tmp/g.$r.png" "$cw" 124 "$ax" 108 "$dir" "$(sprite "$dir/atlas.txt" "$(printf 'enemy_rot_%02d_stand-00.png' "$r")")"
     convert "$tmp/g.$r.png" -background white -flatten "$tmp/gw.$r.png"
@@ -280,7 +281,8 @@ contact() {
   convert \( "${tiles[@]:0:8}" +append \) \( "${tiles[@]:8:8}" +append \) -append "$out/contact/tux.png"
   local droid
   for droid in "${droids[@]}"; do
-    local dir="$(graphics_dir)/droids/$droid"
+    local dir
+    dir="$(graphics_dir)/droids/$droid"
     tiles=()
     for r in $(seq 0 7); do
       place "$tmp/d.$r.png" 160 200 80 170 "$dir" "$(sprite "$dir/atlas.txt" "$(printf 'enemy_rot_%02d_stand-00.png' "$r")")"
