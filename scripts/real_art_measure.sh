@@ -117,6 +117,7 @@ done
 
 # One row per character and a total; "present" = both views drawn (kind morph or cross-fade).
 jq -r -s '
+  # The rule of shortenedReason (core/authoring/.../real_art_report.h), which the page uses.
   def short: sub("^[^ ]+ \\(joint toward [^)]*\\): "; "") | sub("^[^ ]+/[a-z_]+: "; "")
              | gsub("[0-9]+(\\.[0-9]+)?"; "N") | gsub("[A-Za-z0-9_.-]+/[a-z_]+"; "PART/VIEW");
   def ms: (. * 10 | round) / 10;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <regex>
 
 #include "silhouette_scores.h"
 #include "standee/authoring/atomic_file.h"
@@ -136,6 +137,16 @@ Expected<RealArtCharacterReport> measureCharacter(const RealArtCharacter& charac
       if (kind == TransitionKind::FadeIn || kind == TransitionKind::FadeOut) ++report.fades;
     }
   }
+  std::map<std::string, int> reasons;
+  for (int part = 0; part < parts; ++part) {
+    for (View from : kAllViews) {
+      const TransitionData& data = asset->transition(part, from);
+      if (data.kind == TransitionKind::CrossFade) ++reasons[shortenedReason(data.reason)];
+    }
+  }
+  report.fallbackReasons.assign(reasons.begin(), reasons.end());
+  std::stable_sort(report.fallbackReasons.begin(), report.fallbackReasons.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
   for (int k = 0; k < kViewCount; ++k) report.zoneCentres.push_back(45.0 * k + 22.5);
 
   // Truth: the part folders that exist, then the whole character.
@@ -271,6 +282,16 @@ Expected<RealArtCharacterReport> measureCharacter(const RealArtCharacter& charac
 
 }  // namespace
 
+std::string shortenedReason(std::string_view reason) {
+  static const std::regex kJointPrefix(R"(^\S+ \(joint toward [^)]*\): )"), kDrawingPrefix(R"(^\S+/[a-z_]+: )"),
+      kNumber(R"([0-9]+(\.[0-9]+)?)");
+  std::string text(reason);
+  text = std::regex_replace(text, kJointPrefix, "", std::regex_constants::format_first_only);
+  text = std::regex_replace(text, kDrawingPrefix, "", std::regex_constants::format_first_only);
+  text = std::regex_replace(text, kNumber, "N");
+  return text.empty() ? std::string("(no reason given)") : text;
+}
+
 double ghostingShare(const Image& picture) {
   const int w = picture.width, h = picture.height;
   if (w <= 0 || h <= 0) return 0.0;
@@ -400,6 +421,13 @@ Expected<std::string> writeRealArtPage(const RealArtReport& report, const std::f
                   c.canvasHeight, c.presentTransitions, c.morphs, meanAndMax(c.ghosting[0]).c_str(),
                   meanAndMax(c.ghosting[1]).c_str(), meanAndMax(c.ghosting[2]).c_str());
     md += line;
+  }
+  md += "\n## Why transitions fall back\n\nThe build's reasons for each cross-fade, names and numbers dropped.\n\n";
+  md += "| character | cross-fades | reason |\n|---|---|---|\n";
+  for (const RealArtCharacterReport& c : report.characters) {
+    for (const auto& [reason, count] : c.fallbackReasons) {
+      md += "| " + c.name + " | " + std::to_string(count) + " | " + reason + " |\n";
+    }
   }
   for (const RealArtCharacterReport& c : report.characters) {
     if (c.truthRows.empty()) continue;

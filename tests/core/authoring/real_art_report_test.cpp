@@ -61,6 +61,16 @@ TEST(RealArtGhosting, ACrossFadeOfTwoOffsetShapesGhostsWhereTheyDiffer) {
   EXPECT_LE(g, 2.0 / 3.0);
 }
 
+TEST(RealArtReport, ShortenedReasonsDropNamesAndNumbers) {
+  EXPECT_EQ(
+      shortenedReason("feet/left (joint toward feet/rear_left): joint: no fold-free map onto the target joint was "
+                      "found (94 triangles fold; add pins)"),
+      "joint: no fold-free map onto the target joint was found (N triangles fold; add pins)");
+  EXPECT_EQ(shortenedReason("shield/front: joint: the joint region is empty"), "joint: the joint region is empty");
+  EXPECT_EQ(shortenedReason("outline near (12.5, 40): too close"), "outline near (N, N): too close");
+  EXPECT_EQ(shortenedReason(""), "(no reason given)");
+}
+
 // A box turning: wide in front and rear, narrow at the sides, on its own canvas.
 int boxWidth(double azimuthDeg) {
   const double a = azimuthDeg * std::numbers::pi / 180.0;
@@ -121,6 +131,7 @@ TEST(RealArtReport, MeasuresGhostingAndIoUAgainstTheTruthAndDrawsTheStrips) {
   // Cross-fading boxes of different widths ghosts at every zone centre; the morphs and the nearest
   // view do not.
   EXPECT_EQ(box.morphs, 8);
+  EXPECT_TRUE(box.fallbackReasons.empty());
   for (std::size_t z = 0; z < 8; ++z) {
     EXPECT_GT(box.ghosting[1][z], 0.05) << z;
     EXPECT_LT(box.ghosting[0][z], 0.05) << z;

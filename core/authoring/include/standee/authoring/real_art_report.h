@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "standee/runtime/expected.h"
@@ -38,6 +40,8 @@ struct RealArtCharacterReport {
   int canvasWidth = 0, canvasHeight = 0;
   /// Transitions of the build between two drawn views, how many morph, and fades (a view absent).
   int presentTransitions = 0, morphs = 0, fades = 0;
+  /// The cross-fades' reasons, shortened (shortenedReason), with their counts, most frequent first.
+  std::vector<std::pair<std::string, int>> fallbackReasons;
   std::vector<double> zoneCentres;  ///< 22.5°, 67.5°, ... 337.5°
   /// [method][zone]: ghosting at the zone centre minus the larger of the two view centres'.
   std::vector<std::vector<double>> ghosting;
@@ -61,6 +65,11 @@ struct RealArtReport {
 /// the other side of ½), G = |{x ∉ B : 0.15 < α < 0.85}| / |{x : α > 0.15}| (0 for an empty
 /// picture). A cross-fade of two disjoint opaque silhouettes gives about |A △ B| / |A ∪ B|.
 double ghostingShare(const Image& picture);
+
+/// A fallback reason without the names and numbers that differ between transitions, so that equal
+/// causes count together: the leading "part/view (joint toward part/view): " or "part/view: " is
+/// dropped and every number becomes N.
+std::string shortenedReason(std::string_view reason);
 
 /// Measures the characters (each must be built: `standee-cli build`).
 Expected<RealArtReport> measureRealArt(const std::vector<RealArtCharacter>& characters, const RealArtParams& params);
