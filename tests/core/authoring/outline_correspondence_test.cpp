@@ -1,0 +1,357 @@
+// Outline correspondence that follows the shapes (issue 17, item 3; real-art.md §2-3): registration,
+// landmarks, cyclic DTW against the arc-length baseline, bounded slopes, pins.
+#include "standee/authoring/outline_correspondence.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+namespace standee::authoring {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kPi = std::numbers::pi;
+
+// Appends the segment a -> b (b excluded) in steps of at most `step`.
+void segment(std::vector<Vec2>& out, Vec2 a, Vec2 b, double step = 1.5) {
+  const int count = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / step)));
+  for (int k = 0; k < count; ++k) out.push_back({a.x + (b.x - a.x) * k / count, a.y + (b.y - a.y) * k / count});
+}
+
+// Appends an arc about c from angle a0 to a1 (a1 excluded).
+void arc(std::vector<Vec2>& out, Vec2 c, double r, double a0, double a1, double step = 1.5) {
+  const int count = std::max(2, static_cast<int>(std::ceil(std::abs(a1 - a0) * r / step)));
+  for (int k = 0; k < count; ++k) {
+    const double a = a0 + (a1 - a0) * k / count;
+    out.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+}
+
+// A hand: a palm with four fingers of different lengths and rounded notches between them, and a
+// thumb on the left, counter-clockwise (positive shoelace area).
+std::vector<Vec2> hand() {
+  std::vector<Vec2> out;
+  segment(out, {0, 0}, {100, 0});
+  segment(out, {100, 0}, {100, 80});
+  segment(out, {100, 80}, {98, 80});
+  const double centres[4] = {88, 64, 40, 16}, lengths[4] = {45, 62, 56, 38};
+  for (int f = 0; f < 4; ++f) {
+    const double x = centres[f], top = 80 + lengths[f];
+    segment(out, {x + 10, 80}, {x + 10, top});
+    arc(out, {x, top}, 10, 0, kPi);
+    segment(out, {x - 10, top}, {x - 10, 80});
+    if (f < 3) arc(out, {x - 12, 80}, 2, 0, -kPi);  // the notch dips below the finger bases
+  }
+  segment(out, {6, 80}, {0, 80});
+  segment(out, {0, 80}, {0, 62});
+  // The thumb, pointing out to the upper left.
+  segment(out, {0, 62}, {-34, 84});
+  arc(out, {-38, 76}, 9, 1.1, 1.1 + kPi);
+  segment(out, {-42, 68}, {0, 36});
+  segment(out, {0, 36}, {0, 0});
+  return out;
+}
+
+// A five-pointed star (tips at radius 100, notches at 42), densified, counter-clockwise.
+std::vector<Vec2> star(int pointsPerEdge = 24) {
+  std::vector<Vec2> corners;
+  for (int k = 0; k < 10; ++k) {
+    const double a = kPi / 2 + k * kPi / 5, r = k % 2 == 0 ? 100 : 42;
+    corners.push_back({200 + r * std::cos(a), 200 + r * std::sin(a)});
+  }
+  std::vector<Vec2> out;
+  const double edge = std::hypot(corners[0].x - corners[1].x, corners[0].y - corners[1].y);
+  // Slightly under edge / pointsPerEdge, so that every edge gets exactly pointsPerEdge points.
+  for (int k = 0; k < 10; ++k) {
+    segment(out, corners[static_cast<std::size_t>(k)], corners[static_cast<std::size_t>((k + 1) % 10)],
+            edge / pointsPerEdge * 1.0001);
+  }
+  return out;
+}
+
+std::vector<double> arcParams(const std::vector<Vec2>& ring) {
+  std::vector<double> cumulative(ring.size() + 1, 0.0);
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const Vec2 a = ring[k], b = ring[(k + 1) % ring.size()];
+    cumulative[k + 1] = cumulative[k] + std::hypot(b.x - a.x, b.y - a.y);
+  }
+  std::vector<double> u(ring.size());
+  for (std::size_t k = 0; k < ring.size(); ++k) u[k] = cumulative[k] / cumulative.back();
+  return u;
+}
+
+double cyclicError(double a, double b) {
+  const double d = std::abs(a - b) - std::floor(std::abs(a - b));
+  return std::min(d, 1 - d);
+}
+
+// A copy of `ring` mapped by an affine map, its points renumbered from `start`: target point k is
+// the image of source point (k + start) mod n, which gives the true correspondence.
+struct Moved {
+  std::vector<Vec2> ring;
+  int start = 0;
+};
+
+Moved affineCopy(const std::vector<Vec2>& ring, double angleDeg, double sx, double sy, Vec2 shift, int start) {
+  const Complex turn = std::polar(1.0, angleDeg * kPi / 180);
+  Moved m;
+  m.start = start;
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const Vec2 p = ring[(k + static_cast<std::size_t>(start)) % ring.size()];
+    const Complex q = turn * Complex(sx * p.x, sy * p.y);
+    m.ring.push_back({q.real() + shift.x, q.imag() + shift.y});
+  }
+  return m;
+}
+
+// Mean and max error, in outline parameter, of `map` against the true vertex correspondence.
+template <class Map>
+std::pair<double, double> mapError(const std::vector<Vec2>& source, const Moved& target, Map map) {
+  const std::vector<double> u = arcParams(source), w = arcParams(target.ring);
+  const std::size_t n = source.size();
+  double sum = 0, worst = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t targetIndex = (k + n - static_cast<std::size_t>(target.start)) % n;
+    const double e = cyclicError(map(u[k]), w[targetIndex]);
+    sum += e;
+    worst = std::max(worst, e);
+  }
+  return {sum / static_cast<double>(n), worst};
+}
+
+// Today's correspondence (transition_build.cpp's bestShift): arc length with the best cyclic shift
+// after centring and scaling both outlines to unit RMS radius.
+double bestShiftBaseline(const std::vector<Vec2>& s, const std::vector<Vec2>& t, int samples = 256) {
+  const auto sampleRing = [&](const std::vector<Vec2>& ring) {
+    const std::vector<double> u = arcParams(ring);
+    std::vector<Complex> out;
+    std::size_t k = 0;
+    for (int i = 0; i < samples; ++i) {
+      const double x = (i + 0.5) / samples;
+      while (k + 1 < ring.size() && u[k + 1] <= x) ++k;
+      const double u1 = k + 1 < ring.size() ? u[k + 1] : 1.0;
+      const double f = (x - u[k]) / (u1 - u[k]);
+      const Vec2 a = ring[k], b = ring[(k + 1) % ring.size()];
+      out.emplace_back(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y));
+    }
+    Complex mean;
+    for (Complex z : out) mean += z;
+    mean /= static_cast<double>(samples);
+    double rms = 0;
+    for (Complex& z : out) rms += std::norm(z -= mean);
+    for (Complex& z : out) z /= std::sqrt(rms / samples);
+    return out;
+  };
+  const std::vector<Complex> a = sampleRing(s), b = sampleRing(t);
+  int best = 0;
+  double bestCost = 1e300;
+  for (int j = 0; j < samples; ++j) {
+    double cost = 0;
+    for (int i = 0; i < samples; ++i)
+      cost += std::norm(a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>((i + j) % samples)]);
+    if (cost < bestCost) bestCost = cost, best = j;
+  }
+  return static_cast<double>(best) / samples;
+}
+
+// The knots form a monotone circle map with slopes in [lo, hi] (CyclicMap's contract).
+void expectMonotoneBounded(const OutlineKnots& k, double lo, double hi) {
+  ASSERT_FALSE(k.u.empty());
+  ASSERT_EQ(k.u.size(), k.w.size());
+  EXPECT_GE(k.u.front(), 0.0);
+  EXPECT_LT(k.u.back(), 1.0);
+  EXPECT_GE(k.w.front(), 0.0);
+  EXPECT_LT(k.w.front(), 1.0);
+  for (std::size_t i = 0; i < k.u.size(); ++i) {
+    const bool last = i + 1 == k.u.size();
+    const double du = (last ? k.u[0] + 1 : k.u[i + 1]) - k.u[i];
+    const double dw = (last ? k.w[0] + 1 : k.w[i + 1]) - k.w[i];
+    ASSERT_GT(du, 0) << "knot " << i;
+    ASSERT_GT(dw, 0) << "knot " << i;
+    EXPECT_GE(dw / du, lo - 1e-9) << "segment " << i;
+    EXPECT_LE(dw / du, hi + 1e-9) << "segment " << i;
+  }
+}
+
+TEST(OutlineCorrespondence, RecoversTheTrueMapOfARotatedStretchedShiftedHand) {
+  const std::vector<Vec2> source = hand();
+  const Moved target = affineCopy(source, 7.0, 1.35, 0.85, {412, -37}, static_cast<int>(source.size() / 3));
+  const auto result = correspondOutlines(source, target.ring);
+  ASSERT_TRUE(result.ok()) << result.error().message();
+  expectMonotoneBounded(result->knots, 1.0 / 3.0, 3.0);
+  const auto [mean, worst] = mapError(source, target, [&](double u) { return result->knots.apply(u); });
+  const double shift = bestShiftBaseline(source, target.ring);
+  const auto [baseMean, baseWorst] = mapError(source, target, [&](double u) { return u + shift; });
+  // One sample of 256 is 0.0039 of the outline.
+  EXPECT_LT(mean, 0.003);
+  EXPECT_LT(worst, 0.012);
+  EXPECT_LT(mean, 0.35 * baseMean) << "baseline mean " << baseMean << ", max " << baseWorst;
+  EXPECT_FALSE(result->lowConfidence) << result->meanCost;
+  // The proposed pins: fingertips and notches, each target point the source point's true image.
+  EXPECT_GE(result->landmarks.size(), 8u);
+  const Complex turn = std::polar(1.0, 7.0 * kPi / 180);
+  for (const OutlineLandmarkMatch& l : result->landmarks) {
+    const Complex image = turn * Complex(1.35 * l.source.x, 0.85 * l.source.y) + Complex(412, -37);
+    EXPECT_LT(std::abs(image - Complex(l.target.x, l.target.y)), 4.0) << "landmark at u " << l.u;
+    EXPECT_NEAR(result->knots.apply(l.u), l.w, 1e-12);
+  }
+}
+
+TEST(OutlineCorrespondence, RecoversTheTrueMapOfAStretchedStarWithUnevenVertices) {
+  // Vertices dense on some edges and sparse on others: arc length does not care, vertex counts would.
+  std::vector<Vec2> source;
+  const std::vector<Vec2> corners = [] {
+    std::vector<Vec2> c;
+    for (int k = 0; k < 10; ++k) {
+      const double a = kPi / 2 + k * kPi / 5 + (k == 3 ? 0.15 : 0.0), r = k % 2 == 0 ? (k == 4 ? 120 : 100) : 42;
+      c.push_back({200 + r * std::cos(a), 200 + r * std::sin(a)});
+    }
+    return c;
+  }();
+  for (int k = 0; k < 10; ++k)
+    segment(source, corners[static_cast<std::size_t>(k)], corners[static_cast<std::size_t>((k + 1) % 10)],
+            k % 3 == 0 ? 0.7 : 9.0);
+  const Moved target = affineCopy(source, -5.0, 0.8, 1.2, {-90, 60}, 7);
+  const auto result = correspondOutlines(source, target.ring);
+  ASSERT_TRUE(result.ok()) << result.error().message();
+  expectMonotoneBounded(result->knots, 1.0 / 3.0, 3.0);
+  const auto [mean, worst] = mapError(source, target, [&](double u) { return result->knots.apply(u); });
+  const double shift = bestShiftBaseline(source, target.ring);
+  const auto [baseMean, baseWorst] = mapError(source, target, [&](double u) { return u + shift; });
+  EXPECT_LT(mean, 0.003);
+  EXPECT_LT(worst, 0.012);
+  EXPECT_LT(mean, 0.35 * baseMean) << "baseline mean " << baseMean << ", max " << baseWorst;
+}
+
+TEST(OutlineCorrespondence, ARevealedSideGivesAMonotoneSlopeBoundedClosingMap) {
+  // A torso seen from the side, then turned: its right side grows to ten times its width, more than
+  // the registration's aspect bound absorbs.
+  std::vector<Vec2> source;
+  segment(source, {0, 0}, {60, 0});
+  segment(source, {60, 0}, {60, 100});
+  arc(source, {45, 100}, 15, 0, kPi / 2);  // a shoulder
+  segment(source, {45, 115}, {10, 115});
+  arc(source, {10, 105}, 10, kPi / 2, kPi);
+  segment(source, {0, 105}, {0, 0});
+  std::vector<Vec2> target;
+  for (const Vec2& p : source) target.push_back({p.x < 45 ? p.x : 45 + 10 * (p.x - 45), p.y});
+  OutlineCorrespondenceParams unclamped;
+  unclamped.minSlope = unclamped.maxSlope = 0;
+  const auto raw = correspondOutlines(source, target, unclamped);
+  ASSERT_TRUE(raw.ok()) << raw.error().message();
+  // Without the bounds the warp stalls along the revealed side (the case that folds keyframes) ...
+  double steepest = 0;
+  for (std::size_t i = 0; i < raw->knots.u.size(); ++i) {
+    const bool last = i + 1 == raw->knots.u.size();
+    steepest = std::max(steepest, ((last ? raw->knots.w[0] + 1 : raw->knots.w[i + 1]) - raw->knots.w[i]) /
+                                      ((last ? raw->knots.u[0] + 1 : raw->knots.u[i + 1]) - raw->knots.u[i]));
+  }
+  EXPECT_GT(steepest, 3.0);
+  // ... with them the map is a bounded circle homeomorphism.
+  const auto result = correspondOutlines(source, target);
+  ASSERT_TRUE(result.ok()) << result.error().message();
+  expectMonotoneBounded(result->knots, 1.0 / 3.0, 3.0);
+  EXPECT_GE(result->knots.u.size(), 32u);
+}
+
+TEST(OutlineCorrespondence, LandmarksAreSignedTipsAndNotchesOfAStar) {
+  const std::vector<Vec2> ring = star();
+  const std::vector<double> u = arcParams(ring);
+  const std::size_t perEdge = ring.size() / 10;
+  for (bool reversed : {false, true}) {
+    std::vector<Vec2> input = ring;
+    if (reversed) std::reverse(input.begin(), input.end());
+    const auto landmarks = findOutlineLandmarks(input);
+    ASSERT_TRUE(landmarks.ok()) << landmarks.error().message();
+    ASSERT_EQ(landmarks->size(), 10u) << (reversed ? "clockwise" : "counter-clockwise");
+    for (std::size_t c = 0; c < 10; ++c) {
+      // Corner c of the star and where it lies on the (possibly reversed) outline.
+      const double corner = reversed ? 1.0 - u[c * perEdge] : u[c * perEdge];
+      const auto nearest = std::min_element(landmarks->begin(), landmarks->end(), [&](const auto& a, const auto& b) {
+        return cyclicError(a.u, corner) < cyclicError(b.u, corner);
+      });
+      EXPECT_LT(cyclicError(nearest->u, corner), 0.006) << "corner " << c;
+      EXPECT_EQ(nearest->sign, c % 2 == 0 ? 1 : -1) << "corner " << c << (reversed ? " (clockwise)" : "");
+      EXPECT_GE(nearest->scaleCount, 2);
+    }
+  }
+}
+
+TEST(OutlineCorrespondence, ATipNeverMatchesANotch) {
+  // A star and a copy whose point 0 moved by one notch: the shift search lands on tips, not notches.
+  const std::vector<Vec2> source = star();
+  const Moved target = affineCopy(source, 0, 1.0, 1.0, {0, 0}, static_cast<int>(source.size() / 10));
+  const auto result = correspondOutlines(source, target.ring);
+  ASSERT_TRUE(result.ok()) << result.error().message();
+  EXPECT_EQ(result->landmarks.size(), 10u);
+  for (const OutlineLandmarkMatch& l : result->landmarks) {
+    EXPECT_LT(std::hypot(l.source.x - l.target.x, l.source.y - l.target.y), 2.0);
+  }
+}
+
+TEST(OutlineCorrespondence, PinsAreHonouredExactly) {
+  const std::vector<Vec2> source = hand();
+  const Moved target = affineCopy(source, 0, 1.2, 0.9, {10, 5}, 40);
+  // Three pins, one of them well away from the shapes' own match (the artist knows better).
+  const std::vector<OutlinePin> pins{{0.9, 0.31}, {0.12, 0.55}, {0.5, 0.07}};
+  const auto result = correspondOutlines(source, target.ring, {}, pins);
+  ASSERT_TRUE(result.ok()) << result.error().message();
+  expectMonotoneBounded(result->knots, 0.0, 1e9);
+  for (const OutlinePin& pin : pins) {
+    const auto it = std::find(result->knots.u.begin(), result->knots.u.end(), pin.u);
+    ASSERT_NE(it, result->knots.u.end()) << "pin at u " << pin.u << " is not a knot";
+    const double w = result->knots.w[static_cast<std::size_t>(it - result->knots.u.begin())];
+    EXPECT_NEAR(w - std::floor(w), pin.w, 1e-12);
+    EXPECT_NEAR(result->knots.apply(pin.u), pin.w, 1e-12);
+  }
+}
+
+TEST(OutlineCorrespondence, RegistrationRecoversUprightScalesAndRotations) {
+  const std::vector<Vec2> source = hand();
+  const Moved upright = affineCopy(source, 0, 1.3, 0.9, {50, 20}, 11);
+  const auto r = registerOutlines(source, upright.ring);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ(r->rotation, 0.0);
+  EXPECT_NEAR(r->scaleX, 1.3, 0.02);
+  EXPECT_NEAR(r->scaleY, 0.9, 0.02);
+  EXPECT_NEAR(r->translation.x, 50, 2.0);
+  EXPECT_NEAR(r->translation.y, 20, 2.0);
+  // Turned by 40 degrees: principal axes differ, so a similarity (never a reflection).
+  const Moved turned = affineCopy(source, 40, 1.1, 1.1, {-30, 70}, 0);
+  const auto s = registerOutlines(source, turned.ring);
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_NEAR(s->rotation * 180 / kPi, 40, 1.0);
+  EXPECT_NEAR(s->scaleX, 1.1, 0.02);
+  EXPECT_EQ(s->scaleX, s->scaleY);
+}
+
+TEST(OutlineCorrespondence, BadInputIsNamed) {
+  const std::vector<Vec2> good = hand();
+  const std::vector<Vec2> two{{0, 0}, {1, 1}};
+  auto r = correspondOutlines(two, good);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().where, "source outline");
+  std::vector<Vec2> reversed = good;
+  std::reverse(reversed.begin(), reversed.end());
+  r = correspondOutlines(good, reversed);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().what.find("opposite"), std::string::npos);
+  const std::vector<Vec2> line{{0, 0}, {10, 0}, {20, 0}};
+  r = correspondOutlines(good, line);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().what.find("no area"), std::string::npos);
+  const std::vector<OutlinePin> crossing{{0.1, 0.5}, {0.3, 0.2}, {0.6, 0.9}};
+  r = correspondOutlines(good, good, {}, crossing);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().what.find("cross"), std::string::npos);
+  const std::vector<OutlinePin> close{{0.1, 0.1}, {0.101, 0.4}};
+  r = correspondOutlines(good, good, {}, close);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().where, "pins");
+}
+
+}  // namespace
+}  // namespace standee::authoring
