@@ -183,7 +183,16 @@ Features describe(std::vector<Complex> position, int orientation, const OutlineC
         const double w = f.turning[static_cast<std::size_t>(((i + d) % n + n) % n)][static_cast<std::size_t>(s)];
         if ((v > 0 ? w > v : w < v) || (w == v && d < 0)) peak = false;
       }
-      if (peak) candidates[static_cast<std::size_t>(s)].push_back({i, s, v > 0 ? 1 : -1, v});
+      if (!peak) continue;
+      // A round tip wider than the window has a plateau of turning: take its middle.
+      const auto near = [&](int k) {
+        return std::abs(f.turning[static_cast<std::size_t>(((k % n) + n) % n)][static_cast<std::size_t>(s)]) >=
+               0.97 * std::abs(v);
+      };
+      int left = 0, right = 0;
+      while (left < window && near(i - left - 1)) ++left;
+      while (right < window && near(i + right + 1)) ++right;
+      candidates[static_cast<std::size_t>(s)].push_back({((i + (right - left) / 2) % n + n) % n, s, v > 0 ? 1 : -1, v});
     }
   }
   f.landmark.assign(static_cast<std::size_t>(n), 0);
@@ -524,14 +533,10 @@ double eigenRatio(const Outline& o) {
   return mean - spread > 0 ? (mean + spread) / (mean - spread) : kInf;
 }
 
-// Keeps scaleX / scaleY within the bounds, preserving their product.
+// Keeps scaleX / scaleY within the bounds by changing scaleX: heights are what a turn about the
+// vertical axis keeps, widths what it changes.
 void clampAspect(OutlineRegistration& t, const OutlineCorrespondenceParams& params) {
-  const double ratio = t.scaleX / t.scaleY;
-  const double clamped = std::clamp(ratio, params.minAspect, params.maxAspect);
-  if (clamped == ratio) return;
-  const double product = t.scaleX * t.scaleY;
-  t.scaleX = std::sqrt(product * clamped);
-  t.scaleY = std::sqrt(product / clamped);
+  t.scaleX = std::clamp(t.scaleX, params.minAspect * t.scaleY, params.maxAspect * t.scaleY);
 }
 
 // The moments' guesses. Upright first (per-axis second moments); a similarity only when the target's
@@ -724,7 +729,9 @@ struct Knot {
   enum Kind { kPath, kLandmark, kPin };  // priority order
   double u, w;
   Kind kind;
-  int sign;  // of a landmark pair
+  int sign;     // of a landmark pair
+  int row = 0;  // the path cell: source sample and (shifted) target sample
+  int column = 0;
 };
 
 }  // namespace
@@ -804,10 +811,14 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
     const auto [i, j] = path.cells[k];
     const int ls = solution.source.landmark[static_cast<std::size_t>(i)];
     const int lt = p.target_.landmark[static_cast<std::size_t>((j + path.shift) % m)];
-    Knot knot{p.sourceOffset + static_cast<double>(i) / n, p.targetOffset + static_cast<double>(j + path.shift) / m,
-              Knot::kPath, 0};
+    Knot knot{p.sourceOffset + static_cast<double>(i) / n,
+              p.targetOffset + static_cast<double>(j + path.shift) / m,
+              Knot::kPath,
+              0,
+              i,
+              j};
     if (nextPin < p.pins.size() && p.pins[nextPin].i == i && p.pins[nextPin].j == j) {
-      knot = {p.pinValues[nextPin].u, p.pinValues[nextPin].w, Knot::kPin, 0};
+      knot = {p.pinValues[nextPin].u, p.pinValues[nextPin].w, Knot::kPin, 0, i, j};
       ++nextPin;
     } else if (ls != 0 && ls == lt) {
       knot.kind = Knot::kLandmark;
@@ -821,6 +832,20 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
     }
     knots.push_back(knot);
     lastRow = i;
+  }
+
+  // Path knots to sub-sample precision: the vertex of the parabola through the costs of the cell and
+  // its two neighbours in the target direction.
+  if (params.subsampleKnots) {
+    const CostGrid grid = costGrid(solution.source, p.target_, p.radius, params);
+    for (Knot& knot : knots) {
+      if (knot.kind != Knot::kPath) continue;
+      const int jt = (knot.column + path.shift) % m;
+      const double before = grid.at(knot.row, (jt + m - 1) % m), here = grid.at(knot.row, jt),
+                   after = grid.at(knot.row, (jt + 1) % m);
+      const double curvature = before - 2 * here + after;
+      if (curvature > 0) knot.w += std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) / m;
+    }
   }
 
   // Bounded slopes, one turn in all; pins stay where they are. Runs between fixed knots (knot 0

@@ -46,7 +46,8 @@ struct OutlineCorrespondenceParams {
   int coarseCandidates = 3;      ///< Best shifts of the coarse all-shift search refined at full resolution.
 
   // Output (real-art.md §3.3).
-  int knotSpacing = 4;  ///< Every this many diagonal DTW steps becomes a knot (plus landmarks and pins).
+  bool subsampleKnots = true;  ///< Knots between target samples where the cost is least (parabolic fit).
+  int knotSpacing = 4;         ///< Every this many diagonal DTW steps becomes a knot (plus landmarks and pins).
   double minSlope = 1.0 / 3.0, maxSlope = 3.0;  ///< Bounds of dw/du on every knot segment (0 and 0: unclamped).
   double lowConfidenceCost = 0.25;              ///< Mean DTW cost per sample above this: lowConfidence.
 
