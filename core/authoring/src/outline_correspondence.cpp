@@ -438,7 +438,7 @@ struct Problem {
   const Outline* source = nullptr;
   const Outline* target = nullptr;
   std::vector<Complex> sourceSamples;  // smoothed, untransformed
-  Features target_;
+  Features targetFeatures;
   double sourceOffset = 0, targetOffset = 0;  // parameters of sample 0
   std::vector<PinCell> pins;                  // empty: shift search
   std::vector<OutlinePin> pinValues;          // exact, in path order (unwrapped w)
@@ -457,7 +457,7 @@ Features registeredSource(const Problem& p, const OutlineRegistration& t, const 
 // refined in a band at full resolution; with `previous` (a refinement round) only a band around it.
 Path solve(const Problem& p, const Features& source, const OutlineCorrespondenceParams& params,
            const Path* previous = nullptr) {
-  const CostGrid fine = costGrid(source, p.target_, p.radius, params);
+  const CostGrid fine = costGrid(source, p.targetFeatures, p.radius, params);
   const int n = fine.n, m = fine.m;
   const auto fineWarp = [&](int shift, const Band& band) {
     return warp(fine, ((shift % m) + m) % m, band, params.maxStallRun, params.stallPenalty);
@@ -487,10 +487,10 @@ Path solve(const Problem& p, const Features& source, const OutlineCorrespondence
   int implied = 0;
   double nearest = kInf;
   for (int j = 0; j < m; ++j) {
-    const double d = std::norm(source.position[0] - p.target_.position[static_cast<std::size_t>(j)]);
+    const double d = std::norm(source.position[0] - p.targetFeatures.position[static_cast<std::size_t>(j)]);
     if (d < nearest) nearest = d, implied = j;
   }
-  const Features cs = subsample(source, kCoarseFactor), ct = subsample(p.target_, kCoarseFactor);
+  const Features cs = subsample(source, kCoarseFactor), ct = subsample(p.targetFeatures, kCoarseFactor);
   const CostGrid coarse = costGrid(cs, ct, p.radius, params);
   std::vector<Path> coarsePaths;
   for (int s = 0; s < coarse.m; ++s)
@@ -513,13 +513,20 @@ Path solve(const Problem& p, const Features& source, const OutlineCorrespondence
     keep(fineWarp(sc * kCoarseFactor, bandAround(cp, kCoarseFactor, 0, n, m, halfWidth)));
     if (best.cost < before) bestCoarse = sc;
   }
-  // The fine shifts around the winner's.
-  if (bestCoarse >= 0) {
-    for (int delta = -kCoarseFactor / 2; delta < kCoarseFactor / 2; ++delta) {
-      if (delta == 0) continue;
-      keep(fineWarp(bestCoarse * kCoarseFactor + delta, bandAround(coarsePaths[static_cast<std::size_t>(bestCoarse)],
-                                                                   kCoarseFactor, delta, n, m, halfWidth)));
+  // A coarse path steeper than the step limits allow (a poor registration) leaves no limited path in
+  // its band: the limits give way (the output's slope bounds still hold).
+  if (bestCoarse < 0) {
+    for (int sc : chosen) {
+      const Band band = bandAround(coarsePaths[static_cast<std::size_t>(sc)], kCoarseFactor, 0, n, m, halfWidth);
+      keep(warp(fine, sc * kCoarseFactor % m, band, 0, params.stallPenalty));
     }
+    return best;
+  }
+  // The fine shifts around the winner's.
+  const Path& winner = coarsePaths[static_cast<std::size_t>(bestCoarse)];
+  for (int delta = -kCoarseFactor / 2; delta < kCoarseFactor / 2; ++delta) {
+    if (delta != 0)
+      keep(fineWarp(bestCoarse * kCoarseFactor + delta, bandAround(winner, kCoarseFactor, delta, n, m, halfWidth)));
   }
   return best;
 }
@@ -542,8 +549,12 @@ void clampAspect(OutlineRegistration& t, const OutlineCorrespondenceParams& para
 // The moments' guesses. Upright first (per-axis second moments); a similarity only when the target's
 // principal axis differs from the upright guess's prediction of it (an anisotropic scale turns axes
 // too) by more than the threshold. A similarity has two guesses: the axis angle is known up to 180°.
-std::vector<OutlineRegistration> momentGuesses(const Outline& s, const Outline& t,
-                                               const OutlineCorrespondenceParams& params) {
+struct Guesses {
+  std::vector<OutlineRegistration> starts;
+  bool similarity = false;
+};
+
+Guesses momentGuesses(const Outline& s, const Outline& t, const OutlineCorrespondenceParams& params) {
   const auto place = [&](OutlineRegistration r) {
     const Vec2 moved = r.apply(toVec2(s.centroid));
     r.translation = {t.centroid.real() - moved.x, t.centroid.imag() - moved.y};
@@ -563,22 +574,23 @@ std::vector<OutlineRegistration> momentGuesses(const Outline& s, const Outline& 
       std::abs(axisGap) > params.rotationThresholdDeg * std::numbers::pi / 180) {
     const double turn = std::remainder(principalAngle(t) - principalAngle(s), std::numbers::pi);
     const double scale = std::sqrt(std::abs(t.area / s.area));
-    return {place({scale, scale, turn, {}}), place({scale, scale, turn + (turn > 0 ? -1 : 1) * std::numbers::pi, {}})};
+    return {{place({scale, scale, turn, {}}), place({scale, scale, turn + (turn > 0 ? -1 : 1) * std::numbers::pi, {}})},
+            true};
   }
-  return {place(upright)};
+  return {{place(upright)}, false};
 }
 
 // Closed-form refit from the path's diagonal pairs: the trimmed share with the smallest residuals,
-// pulled toward the prior's scales.
-OutlineRegistration refit(const Problem& p, const Path& path, const OutlineRegistration& current,
-                          const OutlineRegistration& prior, const OutlineCorrespondenceParams& params) {
-  const int m = static_cast<int>(p.target_.position.size());
+// damped toward the current estimate. Keeps the current model (upright or similarity).
+OutlineRegistration refit(const Problem& p, const Path& path, const OutlineRegistration& current, bool similarity,
+                          const OutlineCorrespondenceParams& params) {
+  const int m = static_cast<int>(p.targetFeatures.position.size());
   std::vector<std::pair<Complex, Complex>> pairs;
   for (std::size_t k = 0; k < path.cells.size(); ++k) {
     if (!path.diagonal[k]) continue;
     const auto [i, j] = path.cells[k];
     pairs.emplace_back(p.sourceSamples[static_cast<std::size_t>(i)],
-                       p.target_.position[static_cast<std::size_t>((j + path.shift) % m)]);
+                       p.targetFeatures.position[static_cast<std::size_t>((j + path.shift) % m)]);
   }
   if (pairs.size() < 8) return current;
   std::vector<std::pair<double, std::size_t>> residual;
@@ -593,9 +605,9 @@ OutlineRegistration refit(const Problem& p, const Path& path, const OutlineRegis
   ms /= static_cast<double>(residual.size());
   mt /= static_cast<double>(residual.size());
   OutlineRegistration r = current;
-  const double pull = params.priorPull;
-  if (prior.rotation != 0) {
-    // Complex Procrustes (Umeyama 1991) toward the prior similarity.
+  const double pull = params.refitDamping;
+  if (similarity) {
+    // Complex Procrustes (Umeyama 1991).
     Complex cross;
     double spread = 0;
     for (const auto& [res, k] : residual) {
@@ -603,7 +615,7 @@ OutlineRegistration refit(const Problem& p, const Path& path, const OutlineRegis
       spread += std::norm(pairs[k].first - ms);
     }
     if (!(spread > 0)) return current;
-    const Complex a = (cross + pull * spread * std::polar(prior.scaleX, prior.rotation)) / ((1 + pull) * spread);
+    const Complex a = (cross + pull * spread * std::polar(current.scaleX, current.rotation)) / ((1 + pull) * spread);
     if (!(std::abs(a) > 0)) return current;
     r.scaleX = r.scaleY = std::abs(a);
     r.rotation = std::arg(a);
@@ -615,8 +627,8 @@ OutlineRegistration refit(const Problem& p, const Path& path, const OutlineRegis
       syy += a.imag() * a.imag(), syt += a.imag() * b.imag();
     }
     if (!(sxx > 0 && syy > 0)) return current;
-    const double sx = (sxt + pull * sxx * prior.scaleX) / ((1 + pull) * sxx);
-    const double sy = (syt + pull * syy * prior.scaleY) / ((1 + pull) * syy);
+    const double sx = (sxt + pull * sxx * current.scaleX) / ((1 + pull) * sxx);
+    const double sy = (syt + pull * syy * current.scaleY) / ((1 + pull) * syy);
     if (!(sx > 0 && sy > 0)) return current;  // never a reflection
     r.scaleX = sx, r.scaleY = sy, r.rotation = 0;
     clampAspect(r, params);
@@ -672,19 +684,20 @@ Expected<Problem> prepare(const Outline& s, const Outline& t, const OutlineCorre
     if (p.pins.size() > 1 && (n - p.pins.back().i < 2 || n - p.pins.back().j < 2)) return Error{"", "pins", tooClose};
   }
   p.sourceSamples = resample(s, n, p.sourceOffset, params);
-  p.target_ = describe(resample(t, n, p.targetOffset, params), t.orientation(), params);
+  p.targetFeatures = describe(resample(t, n, p.targetOffset, params), t.orientation(), params);
   return p;
 }
 
 Solution solveRegistered(const Problem& p, const OutlineCorrespondenceParams& params) {
   std::optional<Solution> best;
-  for (const OutlineRegistration& guess : momentGuesses(*p.source, *p.target, params)) {
+  const auto [starts, similarity] = momentGuesses(*p.source, *p.target, params);
+  for (const OutlineRegistration& guess : starts) {
     Solution s;
     s.registration = guess;
     s.source = registeredSource(p, guess, params);
     s.path = solve(p, s.source, params);
     for (int round = 0; round < params.registrationRounds && !s.path.cells.empty(); ++round) {
-      const OutlineRegistration next = refit(p, s.path, s.registration, guess, params);
+      const OutlineRegistration next = refit(p, s.path, s.registration, similarity, params);
       Features moved = registeredSource(p, next, params);
       Path path = solve(p, moved, params, &s.path);
       if (path.cells.empty()) break;
@@ -810,7 +823,7 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
   for (std::size_t k = 0; k < path.cells.size(); ++k) {
     const auto [i, j] = path.cells[k];
     const int ls = solution.source.landmark[static_cast<std::size_t>(i)];
-    const int lt = p.target_.landmark[static_cast<std::size_t>((j + path.shift) % m)];
+    const int lt = p.targetFeatures.landmark[static_cast<std::size_t>((j + path.shift) % m)];
     Knot knot{p.sourceOffset + static_cast<double>(i) / n,
               p.targetOffset + static_cast<double>(j + path.shift) / m,
               Knot::kPath,
@@ -837,7 +850,7 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
   // Path knots to sub-sample precision: the vertex of the parabola through the costs of the cell and
   // its two neighbours in the target direction.
   if (params.subsampleKnots) {
-    const CostGrid grid = costGrid(solution.source, p.target_, p.radius, params);
+    const CostGrid grid = costGrid(solution.source, p.targetFeatures, p.radius, params);
     for (Knot& knot : knots) {
       if (knot.kind != Knot::kPath) continue;
       const int jt = (knot.column + path.shift) % m;
@@ -848,9 +861,11 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
     }
   }
 
-  // Bounded slopes, one turn in all; pins stay where they are. Runs between fixed knots (knot 0
-  // and the pins) keep their total.
-  if (params.maxSlope > 0) {
+  // Bounded slopes (strictly increasing at least), one turn in all; pins stay where they are. Runs
+  // between fixed knots (knot 0 and the pins) keep their total.
+  {
+    const bool bounded = params.maxSlope > 0;
+    const double lo = bounded ? params.minSlope : 1e-6, hi = bounded ? params.maxSlope : 1e6;
     const std::size_t count = knots.size();
     const auto uAt = [&](std::size_t k) { return k < count ? knots[k].u : knots[0].u + 1.0; };
     const auto wAt = [&](std::size_t k) { return k < count ? knots[k].w : knots[0].w + 1.0; };
@@ -863,7 +878,7 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
       const std::size_t begin = fixed[r], end = fixed[r + 1];
       std::vector<double> du, dw;
       for (std::size_t k = begin; k < end; ++k) du.push_back(uAt(k + 1) - uAt(k)), dw.push_back(wAt(k + 1) - wAt(k));
-      clampSlopes(dw, du, wAt(end) - wAt(begin), params.minSlope, params.maxSlope);
+      clampSlopes(dw, du, wAt(end) - wAt(begin), lo, hi);
       for (std::size_t k = begin; k + 1 < end; ++k) knots[k + 1].w = knots[k].w + dw[k - begin];
     }
   }

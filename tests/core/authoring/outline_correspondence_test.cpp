@@ -8,6 +8,8 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <random>
+#include <string>
 
 namespace standee::authoring {
 namespace {
@@ -311,8 +313,38 @@ TEST(OutlineCorrespondence, LandmarksAreSignedTipsAndNotchesOfAStar) {
   }
 }
 
-TEST(OutlineCorrespondence, ATipNeverMatchesANotch) {
-  // A star and a copy whose point 0 moved by one notch: the shift search lands on tips, not notches.
+// A square with round corners of radius r (side 277), counter-clockwise.
+std::vector<Vec2> roundedSquare(double r) {
+  const double side = 277;
+  std::vector<Vec2> out;
+  const Vec2 centres[4] = {{side - r, r}, {side - r, side - r}, {r, side - r}, {r, r}};
+  for (int k = 0; k < 4; ++k) {
+    const Vec2 c = centres[k];
+    const double a = -kPi / 2 + k * kPi / 2;
+    const Vec2 from{c.x + r * std::cos(a), c.y + r * std::sin(a)};
+    const Vec2 previousEnd = [&] {
+      const Vec2 pc = centres[(k + 3) % 4];
+      return Vec2{pc.x + r * std::cos(a), pc.y + r * std::sin(a)};
+    }();
+    segment(out, previousEnd, from);
+    arc(out, c, r, a, a + kPi / 2);
+  }
+  return out;
+}
+
+TEST(OutlineCorrespondence, GentleBendsAreNoLandmarks) {
+  // Corners turning 90° over 10 % of the outline reach the threshold at the coarsest scale only.
+  const auto gentle = findOutlineLandmarks(roundedSquare(64));
+  ASSERT_TRUE(gentle.ok()) << gentle.error().message();
+  EXPECT_TRUE(gentle->empty()) << gentle->size() << " landmarks";
+  const auto sharp = findOutlineLandmarks(roundedSquare(4));
+  ASSERT_TRUE(sharp.ok()) << sharp.error().message();
+  ASSERT_EQ(sharp->size(), 4u);
+  for (const OutlineLandmark& l : *sharp) EXPECT_EQ(l.sign, 1);
+}
+
+TEST(OutlineCorrespondence, CongruentStarsPairEveryLandmark) {
+  // A star and a copy whose point 0 moved by one notch: every tip and notch is proposed as a pin.
   const std::vector<Vec2> source = star();
   const Moved target = affineCopy(source, 0, 1.0, 1.0, {0, 0}, static_cast<int>(source.size() / 10));
   const auto result = correspondOutlines(source, target.ring);
@@ -359,6 +391,65 @@ TEST(OutlineCorrespondence, RegistrationRecoversUprightScalesAndRotations) {
   EXPECT_NEAR(s->rotation * 180 / kPi, 40, 1.0);
   EXPECT_NEAR(s->scaleX, 1.1, 0.02);
   EXPECT_EQ(s->scaleX, s->scaleY);
+}
+
+TEST(OutlineCorrespondence, RegistrationIgnoresARevealedArm) {
+  // The arm fools the moments (wider, shifted); the trimmed refits alternating with the warp do not.
+  OutlineCorrespondenceParams momentsOnly;
+  momentsOnly.registrationRounds = 0;
+  const auto guess = registerOutlines(torso(0), torso(50), momentsOnly);
+  ASSERT_TRUE(guess.ok()) << guess.error().message();
+  EXPECT_GT(guess->scaleX, 1.3);
+  const auto r = registerOutlines(torso(0), torso(50));
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_NEAR(r->scaleX, 1.0, 0.05);
+  EXPECT_NEAR(r->scaleY, 1.0, 0.03);
+  EXPECT_LT(std::hypot(r->translation.x, r->translation.y), 2.0);
+}
+
+// A random star-shaped blob: radius 60 (1 + a sum of random harmonics), points at random angles.
+std::vector<Vec2> randomBlob(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double amplitude[9], phase[9];
+  for (int k = 2; k <= 8; ++k) amplitude[k] = 0.25 * unit(rng) / k * 2, phase[k] = 2 * kPi * unit(rng);
+  const int count = 40 + static_cast<int>(400 * unit(rng));
+  std::vector<double> angles;
+  for (int i = 0; i < count; ++i) angles.push_back(2 * kPi * unit(rng));
+  std::sort(angles.begin(), angles.end());
+  angles.erase(std::unique(angles.begin(), angles.end()), angles.end());
+  std::vector<Vec2> out;
+  for (double a : angles) {
+    double r = 1;
+    for (int k = 2; k <= 8; ++k) r += amplitude[k] * std::cos(k * a + phase[k]);
+    out.push_back({60 * std::max(0.2, r) * std::cos(a), 60 * std::max(0.2, r) * std::sin(a)});
+  }
+  return out;
+}
+
+TEST(OutlineCorrespondence, AnyTwoOutlinesGiveABoundedCircleMap) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const std::vector<Vec2> source = randomBlob(rng);
+    // Every other trial an unrelated shape, else a turned, stretched, shifted copy.
+    const Moved target = trial % 2 == 0 ? Moved{randomBlob(rng), 0}
+                                        : affineCopy(source, 40 * unit(rng) - 20, 0.6 + unit(rng),
+                                                     0.8 + 0.4 * unit(rng), {300 * unit(rng), 300 * unit(rng)},
+                                                     static_cast<int>(unit(rng) * static_cast<double>(source.size())));
+    std::vector<OutlinePin> pins;
+    if (trial % 3 == 0) {  // one to three pins in a consistent order
+      const int count = 1 + trial % 4 % 3;
+      const double w0 = unit(rng);
+      for (int k = 0; k < count; ++k)
+        pins.push_back({(k + 0.5 * unit(rng)) / count, w0 + (k + 0.5 * unit(rng)) / count});
+      for (OutlinePin& pin : pins) pin.w -= std::floor(pin.w);
+    }
+    const auto result = correspondOutlines(source, target.ring, {}, pins);
+    ASSERT_TRUE(result.ok()) << result.error().message();
+    expectMonotoneBounded(result->knots, pins.empty() ? 1.0 / 3.0 : 0.0, pins.empty() ? 3.0 : 1e9);
+    for (const OutlinePin& pin : pins) EXPECT_NEAR(result->knots.apply(pin.u), pin.w, 1e-12);
+  }
 }
 
 TEST(OutlineCorrespondence, BadInputIsNamed) {

@@ -48,16 +48,17 @@ struct OutlineCorrespondenceParams {
   // Output (real-art.md §3.3).
   bool subsampleKnots = true;  ///< Knots between target samples where the cost is least (parabolic fit).
   int knotSpacing = 4;         ///< Every this many diagonal DTW steps becomes a knot (plus landmarks and pins).
-  double minSlope = 1.0 / 3.0, maxSlope = 3.0;  ///< Bounds of dw/du on every knot segment (0 and 0: unclamped).
-  double lowConfidenceCost = 0.25;              ///< Mean DTW cost per sample above this: lowConfidence.
+  /// Bounds of dw/du on every knot segment (maxSlope 0: none beyond strictly increasing).
+  double minSlope = 1.0 / 3.0, maxSlope = 3.0;
+  double lowConfidenceCost = 0.25;  ///< Mean DTW cost per sample above this: lowConfidence.
 
   // Registration (real-art.md §2).
-  int registrationRounds = 2;               ///< Refinements alternating DTW and the closed-form fit (0: moments only).
+  int registrationRounds = 3;               ///< Refinements alternating DTW and the closed-form fit (0: moments only).
   double rotationThresholdDeg = 15;         ///< Rotation only when the principal axes differ by more than this ...
   double principalAxisMinRatio = 1.3;       ///< ... and both are trusted (eigenvalue ratio above this).
   double minAspect = 0.5, maxAspect = 2.0;  ///< Bounds of scaleX / scaleY (upright model).
   double trimFraction = 0.75;               ///< Share of DTW pairs (smallest residuals) the fit uses.
-  double priorPull = 0.1;                   ///< Tikhonov weight pulling the fitted scales toward the moments' guess.
+  double refitDamping = 0.1;  ///< Tikhonov weight pulling each refit's scales toward the previous estimate.
 };
 
 /// Registers `source` onto `target`: a guess from area moments, refined by alternating the DTW of
