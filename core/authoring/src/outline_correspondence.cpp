@@ -255,18 +255,35 @@ struct CostGrid {
   }
 };
 
-CostGrid costGrid(const Features& s, const Features& t, double radius, const OutlineCorrespondenceParams& params) {
+struct Band;
+
+// The cost of every cell, or (with `band`, in columns shifted by `shift`) of the band's cells and
+// one more on each side; the others are infinite.
+CostGrid costGrid(const Features& s, const Features& t, double radius, const OutlineCorrespondenceParams& params,
+                  const Band* band = nullptr, int shift = 0);
+
+// Per row i, the allowed shifted target columns [lo, hi].
+struct Band {
+  std::vector<int> lo, hi;
+};
+
+CostGrid costGrid(const Features& s, const Features& t, double radius, const OutlineCorrespondenceParams& params,
+                  const Band* band, int shift) {
   CostGrid c;
   c.n = static_cast<int>(s.position.size());
   c.m = static_cast<int>(t.position.size());
-  c.values.resize(static_cast<std::size_t>(c.n) * static_cast<std::size_t>(c.m));
+  c.values.assign(static_cast<std::size_t>(c.n) * static_cast<std::size_t>(c.m), kInf);
   const double r2 = 1.0 / (radius * radius), pi2 = 1.0 / (std::numbers::pi * std::numbers::pi);
-  std::size_t k = 0;
   for (int i = 0; i < c.n; ++i) {
     const Complex p = s.position[static_cast<std::size_t>(i)], a = s.tangent[static_cast<std::size_t>(i)];
     const auto& ta = s.turning[static_cast<std::size_t>(i)];
     const int la = s.landmark[static_cast<std::size_t>(i)];
-    for (int j = 0; j < c.m; ++j, ++k) {
+    const int first = band ? band->lo[static_cast<std::size_t>(i)] - 1 + shift : 0;
+    const int count =
+        band ? std::min(c.m, band->hi[static_cast<std::size_t>(i)] - band->lo[static_cast<std::size_t>(i)] + 3) : c.m;
+    for (int step = 0; step < count; ++step) {
+      const int j = ((first + step) % c.m + c.m) % c.m;
+      const std::size_t k = static_cast<std::size_t>(i) * static_cast<std::size_t>(c.m) + static_cast<std::size_t>(j);
       const Complex b = t.tangent[static_cast<std::size_t>(j)];
       const auto& tb = t.turning[static_cast<std::size_t>(j)];
       double turning = 0;
@@ -283,11 +300,6 @@ CostGrid costGrid(const Features& s, const Features& t, double radius, const Out
   }
   return c;
 }
-
-// Per row i, the allowed shifted target columns [lo, hi].
-struct Band {
-  std::vector<int> lo, hi;
-};
 
 Band fullBand(int n, int m) {
   return {std::vector<int>(static_cast<std::size_t>(n), 0), std::vector<int>(static_cast<std::size_t>(n), m - 1)};
@@ -455,33 +467,46 @@ Features registeredSource(const Problem& p, const OutlineRegistration& t, const 
 // The best closed warping path of the registered source onto the target. Without pins: all shifts
 // at a quarter of the resolution (no step limit there), the best few and the registration's own
 // refined in a band at full resolution; with `previous` (a refinement round) only a band around it.
-Path solve(const Problem& p, const Features& source, const OutlineCorrespondenceParams& params,
-           const Path* previous = nullptr) {
-  const CostGrid fine = costGrid(source, p.targetFeatures, p.radius, params);
-  const int n = fine.n, m = fine.m;
+struct Warped {
+  Path path;
+  CostGrid grid;  // the costs it was found with
+};
+
+Warped solve(const Problem& p, const Features& source, const OutlineCorrespondenceParams& params,
+             const Path* previous = nullptr, bool finalRound = true) {
+  const int n = static_cast<int>(source.position.size()), m = static_cast<int>(p.targetFeatures.position.size());
+  const int halfWidth = std::max(2, n / 16);
+  std::optional<Band> around;
+  if (previous != nullptr && !previous->cells.empty() && p.pins.empty()) {
+    around = bandAround(*previous, 1, 0, n, m, halfWidth + 2);  // covers the bands of shifts ±1
+  }
+  Warped out;
+  out.grid =
+      costGrid(source, p.targetFeatures, p.radius, params, around ? &*around : nullptr, around ? previous->shift : 0);
+  const CostGrid& fine = out.grid;
   const auto fineWarp = [&](int shift, const Band& band) {
     return warp(fine, ((shift % m) + m) % m, band, params.maxStallRun, params.stallPenalty);
   };
+  Path& best = out.path;
   if (!p.pins.empty()) {
-    Path path = fineWarp(0, pinBand(p.pins, n, m));
+    best = fineWarp(0, pinBand(p.pins, n, m));
     // Pins steeper than the step limits allow: the limits give way.
-    if (path.cells.empty() && params.maxStallRun > 0)
-      path = warp(fine, 0, pinBand(p.pins, n, m), 0, params.stallPenalty);
-    return path;
+    if (best.cells.empty() && params.maxStallRun > 0)
+      best = warp(fine, 0, pinBand(p.pins, n, m), 0, params.stallPenalty);
+    return out;
   }
-  const int halfWidth = std::max(2, n / 16);
-  Path best;
   const auto keep = [&](Path path) {
     if (path.cost < best.cost) best = std::move(path);
   };
-  if (previous != nullptr && !previous->cells.empty()) {
-    for (int delta = -1; delta <= 1; ++delta)
+  if (around) {  // a refinement round: the previous shift (and its neighbours in the last round)
+    for (int delta = finalRound ? -1 : 0; delta <= (finalRound ? 1 : 0); ++delta) {
       keep(fineWarp(previous->shift + delta, bandAround(*previous, 1, delta, n, m, halfWidth)));
-    return best;
+    }
+    return out;
   }
   if (n < 32 * kCoarseFactor) {  // small problems: every shift at full resolution
     for (int s = 0; s < m; ++s) keep(fineWarp(s, fullBand(n, m)));
-    return best;
+    return out;
   }
   // The shift the registration implies: the target sample nearest to source sample 0.
   int implied = 0;
@@ -520,7 +545,7 @@ Path solve(const Problem& p, const Features& source, const OutlineCorrespondence
       const Band band = bandAround(coarsePaths[static_cast<std::size_t>(sc)], kCoarseFactor, 0, n, m, halfWidth);
       keep(warp(fine, sc * kCoarseFactor % m, band, 0, params.stallPenalty));
     }
-    return best;
+    return out;
   }
   // The fine shifts around the winner's.
   const Path& winner = coarsePaths[static_cast<std::size_t>(bestCoarse)];
@@ -528,7 +553,7 @@ Path solve(const Problem& p, const Features& source, const OutlineCorrespondence
     if (delta != 0)
       keep(fineWarp(bestCoarse * kCoarseFactor + delta, bandAround(winner, kCoarseFactor, delta, n, m, halfWidth)));
   }
-  return best;
+  return out;
 }
 
 // [SECTION] Registration -------------------------------------------------------------------------
@@ -642,6 +667,7 @@ struct Solution {
   OutlineRegistration registration;
   Features source;  // registered
   Path path;
+  CostGrid grid;  // the costs the path was found with
 };
 
 Expected<Problem> prepare(const Outline& s, const Outline& t, const OutlineCorrespondenceParams& params,
@@ -695,15 +721,18 @@ Solution solveRegistered(const Problem& p, const OutlineCorrespondenceParams& pa
     Solution s;
     s.registration = guess;
     s.source = registeredSource(p, guess, params);
-    s.path = solve(p, s.source, params);
+    Warped first = solve(p, s.source, params);
+    s.path = std::move(first.path);
+    s.grid = std::move(first.grid);
     for (int round = 0; round < params.registrationRounds && !s.path.cells.empty(); ++round) {
       const OutlineRegistration next = refit(p, s.path, s.registration, similarity, params);
       Features moved = registeredSource(p, next, params);
-      Path path = solve(p, moved, params, &s.path);
-      if (path.cells.empty()) break;
+      Warped refined = solve(p, moved, params, &s.path, round + 1 == params.registrationRounds);
+      if (refined.path.cells.empty()) break;
       s.registration = next;
       s.source = std::move(moved);
-      s.path = std::move(path);
+      s.path = std::move(refined.path);
+      s.grid = std::move(refined.grid);
     }
     const auto mean = [](const Solution& x) {
       return x.path.cost / static_cast<double>(std::max<std::size_t>(1, x.path.cells.size()));
@@ -850,14 +879,15 @@ Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source,
   // Path knots to sub-sample precision: the vertex of the parabola through the costs of the cell and
   // its two neighbours in the target direction.
   if (params.subsampleKnots) {
-    const CostGrid grid = costGrid(solution.source, p.targetFeatures, p.radius, params);
+    const CostGrid& grid = solution.grid;
     for (Knot& knot : knots) {
       if (knot.kind != Knot::kPath) continue;
       const int jt = (knot.column + path.shift) % m;
       const double before = grid.at(knot.row, (jt + m - 1) % m), here = grid.at(knot.row, jt),
                    after = grid.at(knot.row, (jt + 1) % m);
       const double curvature = before - 2 * here + after;
-      if (curvature > 0) knot.w += std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) / m;
+      if (std::isfinite(curvature) && curvature > 0)
+        knot.w += std::clamp(0.5 * (before - after) / curvature, -0.5, 0.5) / m;
     }
   }
 
