@@ -128,6 +128,8 @@ standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transit
                  LIBS standee_authoring)
 standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fold_free_map_test.cpp
                  LIBS standee_authoring)
+standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/outline_correspondence_test.cpp
+                 LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp LIBS standee_authoring)
 standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/real_art_report_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
@@ -146,6 +148,9 @@ if(STANDEE_BUILD_BENCHMARKS)
   add_executable(standee_bench_fold_free bench/fold_free_bench.cpp)
   target_link_libraries(standee_bench_fold_free PRIVATE standee_authoring standee_options benchmark::benchmark)
   target_include_directories(standee_bench_fold_free PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  add_executable(standee_bench_correspondence bench/correspondence_bench.cpp)
+  target_link_libraries(standee_bench_correspondence PRIVATE standee_authoring standee_options benchmark::benchmark)
+  target_include_directories(standee_bench_correspondence PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   add_executable(standee_bench_runtime bench/runtime_bench.cpp)
   target_link_libraries(standee_bench_runtime PRIVATE standee_authoring standee_options benchmark::benchmark)
   target_include_directories(standee_bench_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
