@@ -1,6 +1,7 @@
 #include "standee/authoring/transition_build.h"
 
 #include "standee/authoring/fold_free_map.h"
+#include "standee/authoring/outline_correspondence.h"
 
 #include <algorithm>
 #include <chrono>
@@ -428,6 +429,32 @@ CyclicMap correspondence(const WorkMesh& s, const WorkMesh& t, const std::vector
                           "the pins cross each other (their order differs between the two drawings); they are "
                           "ignored and the automatic correspondence is used"});
     }
+  }
+  // The outlines' features (tips, notches, turning) matched by cyclic DTW after registering one
+  // onto the other (outline_correspondence.h); usable pins are hard knots of that match.
+  auto outline = [](const WorkMesh& w) {
+    std::vector<Vec2> points;
+    for (int v : w.loop)
+      points.push_back(
+          {w.position[static_cast<std::size_t>(v)].real(), w.position[static_cast<std::size_t>(v)].imag()});
+    return points;
+  };
+  std::vector<OutlinePin> hard;
+  if (usable) {
+    for (const auto& [u, w] : knots) hard.push_back({u, w});
+  }
+  OutlineCorrespondenceParams params;
+  params.samples = samples;
+  auto matched = correspondOutlines(outline(s), outline(t), params, hard);
+  if (matched) {
+    if (matched->lowConfidence) {
+      warnings.push_back(
+          {source.label, "correspondence",
+           "the outlines toward " + target.label + " match poorly (they differ much in shape); pins may help"});
+    }
+    map.u = std::move(matched->knots.u);
+    map.w = std::move(matched->knots.w);
+    return map;
   }
   if (usable) {
     for (const auto& [u, w] : knots) {
