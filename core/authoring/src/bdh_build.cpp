@@ -981,6 +981,46 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   return build;
 }
 
+// [SECTION] Interpolation of a PL map's own differentials ---------------------------------------
+
+Expected<BdhTransition> buildPlDifferentialsTransition(const TriMesh2& domain, const Eigen::MatrixX2d& y1,
+                                                       const std::string& file) {
+  auto prepared = prepareDomain(domain, file);
+  if (!prepared) return prepared.error();
+  const WorkingDomain& d = *prepared;
+  const int nv = domain.vertexCount();
+  if (y1.rows() != nv || y1.cols() != 2) return Error{file, "keyframe", "the keyframe has another vertex count"};
+  Eigen::VectorXcd target1 = toComplex(y1);
+  if (d.mirror) target1 = target1.conjugate();
+  Eigen::VectorXcd a1, b1;
+  vertexDerivatives(d.x, target1, d.triangles, a1, b1);
+  if (!a1.allFinite() || !b1.allFinite() || (a1.cwiseAbs().array() <= 0.0).any()) {
+    return Error{file, "keyframe", "the keyframe collapses a vertex neighbourhood (f_z = 0)"};
+  }
+  BdhTransition t;
+  t.variant = BdhVariant::kNu;
+  t.integration = BdhIntegration::kLeastSquares;
+  t.mirrorY = d.mirror;
+  t.vertexCount = nv;
+  t.edges = d.edges;
+  t.edgeDelta.resize(d.edges.rows());
+  for (Eigen::Index e = 0; e < d.edges.rows(); ++e) t.edgeDelta[e] = d.x[d.edges(e, 1)] - d.x[d.edges(e, 0)];
+  t.vertexWeight = d.weights;
+  t.keyframe0 = d.x;
+  t.keyframe1 = target1;
+  // Keyframe 0 is the identity (log 0, nu 0); keyframe 1's log is continuous over the edges, on
+  // the branch of the smallest mean rotation.
+  t.log0 = Eigen::VectorXcd::Zero(nv);
+  t.second0 = Eigen::VectorXcd::Zero(nv);
+  t.log1 = continuousLog(a1, d.edges, d.loop.front());
+  const double meanTurn = d.weights.dot(t.log1.imag()) / (2.0 * kPi);
+  t.log1.array() -= Complex(0.0, 2.0 * kPi * std::round(meanTurn));
+  t.second1 = b1.cwiseQuotient(a1);
+  // No boundary samples: nothing for rho to bound (the blend keeps |nu_t| <= |nu_1| < 1 anyway).
+  t.useRho = false;
+  return t;
+}
+
 // [SECTION] Factory -----------------------------------------------------------------------------
 
 Expected<InterpolatorBuild> makeInterpolator(const TriMesh2& a, const Eigen::MatrixX2d& b, InterpolationMethod method,

@@ -1038,8 +1038,19 @@ struct PieceMorph {
   std::vector<int> loop;      // local vertices
   std::vector<int> ofSource;  // source WorkMesh vertex -> local vertex (-1)
   std::vector<int> ofTarget;  // target WorkMesh vertex -> local vertex (-1)
-  BdhBuild bdh;
+  BdhBuild bdh;               // certified BDH, when the fit certified
+  bool certified = false;
+  std::string uncertified;  // why not (then bdh.transition interpolates the keyframe's own differentials)
 };
+
+// The interpolation of the piece's PL keyframe's own differentials in place of its BDH data.
+Status useOwnDifferentials(PieceMorph& piece, const std::string& file) {
+  auto own = buildPlDifferentialsTransition(piece.domain, piece.y1, file);
+  if (!own) return own.error();
+  piece.bdh.transition = std::move(*own);
+  piece.certified = false;
+  return Done{};
+}
 
 Expected<PieceMorph> buildPieceMorph(WorkMesh& s, WorkMesh& t, int sourcePiece, const std::vector<TransitionPin>& pins,
                                      const TransitionSide& source, const TransitionSide& target,
@@ -1064,8 +1075,15 @@ Expected<PieceMorph> buildPieceMorph(WorkMesh& s, WorkMesh& t, int sourcePiece, 
   if (!y1) return y1.error();
   piece.y1 = std::move(*y1);
   auto bdh = buildBdhTransition(piece.domain, piece.domain.vertices, piece.y1, params.bdh, source.label, fileTarget);
-  if (!bdh) return bdh.error();
-  piece.bdh = std::move(*bdh);
+  if (bdh) {
+    piece.bdh = std::move(*bdh);
+    piece.certified = true;
+    return piece;
+  }
+  // No certified harmonic fit (real-art.md §4.5): the fold-free keyframe's own differentials
+  // interpolate instead; the caller measures the frames and says so.
+  piece.uncertified = bdh.error().message();
+  if (Status own = useOwnDifferentials(piece, fileTarget); !own) return own.error();
   return piece;
 }
 
@@ -1211,11 +1229,18 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     for (std::size_t g = 0; g < m.ofTarget.size(); ++g) {
       if (m.ofTarget[g] >= 0) morphOfTarget[g] = m.ofTarget[g] + vertexBase;
     }
-    const BdhBuildReport& b = m.bdh.report;
-    r.residual.max = std::max(r.residual.max, b.keyframes[1].residual.max);
-    r.residual.rms = std::max(r.residual.rms, b.keyframes[1].residual.rms);
-    r.envelope.merge(b.keyframes[0].certificate.boundary);
-    r.envelope.merge(b.keyframes[1].certificate.boundary);
+    if (m.certified) {
+      const BdhBuildReport& b = m.bdh.report;
+      r.residual.max = std::max(r.residual.max, b.keyframes[1].residual.max);
+      r.residual.rms = std::max(r.residual.rms, b.keyframes[1].residual.rms);
+      r.envelope.merge(b.keyframes[0].certificate.boundary);
+      r.envelope.merge(b.keyframes[1].certificate.boundary);
+    } else {
+      r.certified = false;
+      r.warnings.push_back({source.label, "morph",
+                            "no certified BDH fit (" + m.uncertified +
+                                "); the fold-free keyframe's own differentials interpolate instead"});
+    }
     d.pieces.push_back({vertexBase, n, outlineBase, static_cast<int>(m.loop.size()), std::move(m.bdh.transition)});
     vertexBase += n;
     triangleBase += m.domain.triangleCount();
@@ -1239,6 +1264,16 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   r.marginVertices = d.sourceMargin.vertexCount() + d.targetMargin.vertexCount();
   finish(TransitionKind::Morph, "");
   measure(build, domain, params);
+  auto remeasured = [&](TransitionBuild alternative) {
+    alternative.report.meshEnvelope = {};
+    alternative.report.sampled = {};
+    alternative.report.flippedTriangles = 0;
+    alternative.report.flippedFrames = 0;
+    alternative.report.seamGapPx = 0;
+    measure(alternative, domain, params);
+    return alternative;
+  };
+  const auto score = [](const TransitionReport& x) { return std::pair(x.flippedTriangles, x.envelopeExcess); };
   // The tree integration is fast but, on a coarse mesh with strong distortion, less accurate than
   // edge least squares: if its frames leave the keyframe envelope or fold, keep least squares when
   // that does better.
@@ -1246,15 +1281,29 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
       (r.envelopeExcess > 0.005 || r.flippedTriangles > 0)) {
     TransitionBuild alternative = build;
     for (MorphPiece& piece : alternative.data.pieces) piece.bdh.integration = BdhIntegration::kLeastSquares;
-    alternative.report = build.report;
-    alternative.report.meshEnvelope = {};
-    alternative.report.sampled = {};
-    alternative.report.flippedTriangles = 0;
-    alternative.report.flippedFrames = 0;
-    alternative.report.seamGapPx = 0;
-    measure(alternative, domain, params);
-    const auto score = [](const TransitionReport& x) { return std::pair(x.flippedTriangles, x.envelopeExcess); };
+    alternative = remeasured(std::move(alternative));
     if (score(alternative.report) < score(build.report)) build = std::move(alternative);
+  }
+  // Certified keyframes can still fold in between: the fit's residual toward the exact keyframe is
+  // blended in outside the certificate (real-art.md §4.5). Then the fold-free keyframes' own
+  // differentials, when their frames fold less.
+  if (build.report.flippedTriangles > 0 && build.report.certified) {
+    TransitionBuild alternative = build;
+    bool rebuilt = true;
+    for (std::size_t k = 0; k < morphs.size() && rebuilt; ++k) {
+      rebuilt = useOwnDifferentials(morphs[k], source.label).ok();
+      if (rebuilt) alternative.data.pieces[k].bdh = std::move(morphs[k].bdh.transition);
+    }
+    if (rebuilt) {
+      alternative.report.certified = false;
+      alternative = remeasured(std::move(alternative));
+      if (score(alternative.report) < score(build.report)) {
+        alternative.report.warnings.push_back(
+            {source.label, "morph",
+             "the certified BDH frames fold; the fold-free keyframe's own differentials interpolate instead"});
+        build = std::move(alternative);
+      }
+    }
   }
   // A morph whose sampled frames fold is not kept: the picture would tear where the user looks.
   if (build.report.flippedTriangles > 0) {
@@ -1264,7 +1313,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     folded.report = measured;
     folded.report.certified = false;
     folded.data.kind = folded.report.kind = TransitionKind::CrossFade;
-    folded.data.reason = folded.report.reason = source.label + ": morph: the certified morph still folds " +
+    folded.data.reason = folded.report.reason = source.label + ": morph: the morph still folds " +
                                                 std::to_string(measured.flippedTriangles) + " triangles at " +
                                                 std::to_string(measured.flippedFrames) + " of the sampled frames";
     return folded;

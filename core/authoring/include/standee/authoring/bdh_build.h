@@ -222,6 +222,16 @@ struct KeyframeFit {
 Expected<KeyframeFit> fitKeyframe(const TriMesh2& domain, const Eigen::MatrixX2d& target, const BdhBuildParams& params,
                                   const std::string& file = "keyframe");
 
+/// The interpolation of a fold-free PL keyframe's own differentials (real-art.md §4.5 step 4;
+/// the BDH release's general-map mode): per vertex a = f_z and b = conj(f_zbar) of the map
+/// domain -> y1 (area-weighted over the incident triangles), keyframe 0 the identity, blended by
+/// the nu variant (a_t = exp(t log a), nu_t = t b/a) and integrated by edge least squares. Not a
+/// certified BDH map: every frame keeps |nu_t| < 1 at the vertices, but the blend is not
+/// integrable, so the caller measures the sampled frames. The endpoints are exact (keyframe0 =
+/// the domain, keyframe1 = y1). Errors name `file`.
+Expected<BdhTransition> buildPlDifferentialsTransition(const TriMesh2& domain, const Eigen::MatrixX2d& y1,
+                                                       const std::string& file);
+
 // [SECTION] Interpolator factory ----------------------------------------------------------------
 
 struct InterpolationParams {
