@@ -381,10 +381,10 @@ bool parsePositiveInt(const std::string& text, int& value);
 int runBuild(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"--report", "--max-edge", "--min-angle", "--alpha-threshold", "--threads"}, parsed,
-                 {"--no-cache"}) ||
+                 {"--no-cache", "--strict"}) ||
       parsed.positional.size() != 1) {
     std::fprintf(stderr,
-                 "usage: standee-cli build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] "
+                 "usage: standee-cli build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--min-angle DEG] "
                  "[--threads N] [--no-cache]\n");
     return 2;
   }
@@ -412,6 +412,8 @@ int runBuild(const Args& args) {
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   for (const auto& issue : build.issues) printDiagnostic("warning: ", issue);
   for (const auto& error : build.errors) printDiagnostic("", error);
+  const auto fallbackIssues = standee::authoring::buildFallbacks(build);
+  for (const auto& fallback : fallbackIssues) printDiagnostic("warning: ", fallback);
   int morphs = 0, fallbacks = 0, fades = 0, flipped = 0;
   double worstGap = 0, worstExcess = 0, worstMs = 0, totalMs = 0;
   nlohmann::ordered_json report;
@@ -421,12 +423,7 @@ int runBuild(const Args& args) {
   for (const auto& t : build.transitions) {
     const auto& r = t.report;
     if (r.kind == standee::TransitionKind::Morph) ++morphs;
-    if (r.kind == standee::TransitionKind::CrossFade) {
-      ++fallbacks;
-      std::fprintf(stderr, "warning: %s %s -> %s falls back to a cross-fade: %s\n", r.part.c_str(),
-                   std::string(standee::viewName(r.from)).c_str(), std::string(standee::viewName(r.to)).c_str(),
-                   r.reason.c_str());
-    }
+    if (r.kind == standee::TransitionKind::CrossFade) ++fallbacks;
     if (r.kind == standee::TransitionKind::FadeIn || r.kind == standee::TransitionKind::FadeOut) ++fades;
     flipped = std::max(flipped, r.flippedTriangles);
     worstGap = std::max(worstGap, r.seamGap1024Px);
@@ -451,6 +448,31 @@ int runBuild(const Args& args) {
                        {"maxEnvelopeExcess", worstExcess},
                        {"maxTransitionMilliseconds", worstMs},
                        {"wallMilliseconds", build.milliseconds}};
+  // Everything an artist should look at, with the drawing it concerns ("part/view" as in the
+  // transitions; a drawing frame's part is "<part>#<k>").
+  const auto located = [&](const standee::authoring::BuildIssue& issue) {
+    nlohmann::ordered_json entry;
+    entry["message"] = issue.message();
+    if (issue.part >= 0) {
+      entry["drawing"] = issue.file;
+      entry["view"] = std::string(standee::viewName(issue.view));
+    }
+    return entry;
+  };
+  report["fallbacks"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0, f = 0; i < build.transitions.size(); ++i) {
+    const auto& r = build.transitions[i].report;
+    if (r.kind != standee::TransitionKind::CrossFade) continue;
+    report["fallbacks"].push_back({{"part", r.part},
+                                   {"from", std::string(standee::viewName(r.from))},
+                                   {"to", std::string(standee::viewName(r.to))},
+                                   {"reason", r.reason},
+                                   {"message", fallbackIssues[f++].message()}});
+  }
+  report["issues"] = nlohmann::ordered_json::array();
+  for (const auto& issue : build.issues) report["issues"].push_back(located(issue));
+  report["errors"] = nlohmann::ordered_json::array();
+  for (const auto& error : build.errors) report["errors"].push_back(error.message());
   std::printf(
       "%zu transitions: %d morphs, %d cross-fades, %d fades; %d rebuilt, %d reused; max %d flipped triangles, "
       "seam gap %.3f px at 1024 px, envelope excess %.2f%%; slowest transition %.0f ms, %.0f ms of transition "
@@ -463,7 +485,15 @@ int runBuild(const Args& args) {
       return 1;
     }
   }
-  return build.errors.empty() && !build.cancelled ? 0 : 1;
+  if (!build.errors.empty() || build.cancelled) return 1;
+  if (parsed.flag("--strict") && !fallbackIssues.empty()) {
+    std::fprintf(stderr,
+                 "standee-cli build: --strict: %zu transition%s between two drawn views fell back to a "
+                 "cross-fade\n",
+                 fallbackIssues.size(), fallbackIssues.size() == 1 ? "" : "s");
+    return 3;
+  }
+  return 0;
 }
 
 bool parsePositiveInt(const std::string& text, int& value) {
@@ -1421,11 +1451,18 @@ const std::vector<Command>& commands() {
        "region of every triangle and the margin coordinate of every vertex. --alpha-threshold N\n"
        "(default 128) sets what counts as opaque.",
        runMesh},
-      {"build", "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] [--threads N] [--no-cache]",
+      {"build",
+       "build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--min-angle DEG] [--threads N] [--no-cache]",
        "Meshes every drawing of the project with its joint masks (an unpainted mask is replaced by\n"
-       "a proposal: the overlap with the neighbouring view on the canvas). Prints a summary and the\n"
-       "region problems found; --report writes per-drawing statistics. Exit 1 if a drawing cannot\n"
-       "be meshed. (Keyframe maps and transitions join this command with the issues that own them.)",
+       "a proposal: the overlap with the neighbouring view on the canvas) and builds every view\n"
+       "transition (a certified morph, or a cross-fade with the reason; a fade where one view is\n"
+       "absent), cached in PROJECT.build/ by content. Prints one \"warning: FILE: where: what\" line\n"
+       "per region or pin problem and per cross-fade (with its reason), then a summary: how many\n"
+       "transitions morph, cross-fade and fade. --report writes every transition's figures, every\n"
+       "cross-fade with its reason (\"fallbacks\"), every warning (\"issues\") and error.\n"
+       "Exit 0: built; 1: a drawing or mask could not be read or meshed (the rest still builds),\n"
+       "or a file could not be written; 2: bad usage; 3: --strict and a transition between two\n"
+       "drawn views is a cross-fade instead of a morph.",
        runBuild},
       {"propose-joints", "propose-joints PROJECT.json",
        "Proposes a joint mask for every unpainted joint whose neighbouring view has a drawing: the\n"

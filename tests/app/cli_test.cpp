@@ -261,6 +261,60 @@ TEST(Cli, BuildWritesEveryTransitionAndReusesThemNextTime) {
   EXPECT_TRUE(standee::loadProject(dir / "small.json").ok());
 }
 
+// A transition forced to fall back: the head's painted joint mask of front toward front_right
+// erased, so nothing of the front drawing carries over (a region warning and a cross-fade).
+TEST(Cli, BuildStrictRefusesACrossFadeAndTheReportGivesEveryReasonAndWarning) {
+  test::TempDir dir;
+  const auto project = test::sampleCopy(dir.path(), 1, "head.json");
+  const std::string projectArg = test::quoted(project);
+  // The untouched head morphs everywhere: --strict passes.
+  const auto clean = cli("build " + projectArg + " --strict --no-cache");
+  ASSERT_EQ(clean.exitCode, 0) << clean.output;
+  EXPECT_TRUE(contains(clean.output, "8 morphs, 0 cross-fades")) << clean.output;
+
+  const auto maskFile = dir / "drawings" / "head" / "front.joint-front_right.png";
+  auto mask = standee::loadPng(maskFile);
+  ASSERT_TRUE(mask.ok());
+  for (std::size_t i = 3; i < mask->rgba.size(); i += 4) mask->rgba[i] = 0;
+  ASSERT_TRUE(standee::authoring::writeFileAtomic(maskFile, standee::encodePng(*mask)).ok());
+
+  const std::string fallbackLine = "warning: head/front: transition to front_right: no certified morph, a cross-fade: ";
+  const std::string regionLine = "warning: head/front: joint toward the next view: the joint region is empty";
+  const auto lenient = cli("build " + projectArg + " --report " + test::quoted(dir / "r.json"));
+  EXPECT_EQ(lenient.exitCode, 0) << lenient.output;
+  EXPECT_TRUE(contains(lenient.output, "7 morphs, 1 cross-fades")) << lenient.output;
+  EXPECT_TRUE(contains(lenient.output, fallbackLine)) << lenient.output;
+  EXPECT_TRUE(contains(lenient.output, regionLine)) << lenient.output;
+
+  const auto report = nlohmann::json::parse(test::readText(dir / "r.json"));
+  ASSERT_EQ(report["fallbacks"].size(), 1u) << report.dump(2);
+  const auto& fallback = report["fallbacks"][0];
+  EXPECT_EQ(fallback["part"], "head");
+  EXPECT_EQ(fallback["from"], "front");
+  EXPECT_EQ(fallback["to"], "front_right");
+  EXPECT_FALSE(fallback["reason"].get<std::string>().empty());
+  bool regionIssue = false;
+  for (const auto& issue : report["issues"]) {
+    regionIssue = regionIssue || (issue["drawing"] == "head/front" && issue["view"] == "front" &&
+                                  contains(issue["message"].get<std::string>(), "the joint region is empty"));
+  }
+  EXPECT_TRUE(regionIssue) << report["issues"].dump(2);
+  EXPECT_TRUE(report["errors"].empty());
+  int entriesWithReason = 0;
+  for (const auto& t : report["transitions"]) entriesWithReason += t["kind"] == "cross-fade" && t.contains("reason");
+  EXPECT_EQ(entriesWithReason, 1);
+
+  // --strict: the same lines and summary, then exit 3. The build is reused from the cache, and
+  // the drawing's region warning still comes with it.
+  const auto strict = cli("build " + projectArg + " --strict");
+  EXPECT_EQ(strict.exitCode, 3) << strict.output;
+  EXPECT_TRUE(contains(strict.output, "0 rebuilt, 8 reused")) << strict.output;
+  EXPECT_TRUE(contains(strict.output, "7 morphs, 1 cross-fades")) << strict.output;
+  EXPECT_TRUE(contains(strict.output, fallbackLine)) << strict.output;
+  EXPECT_TRUE(contains(strict.output, regionLine)) << strict.output;
+  EXPECT_TRUE(contains(strict.output, "--strict: 1 transition between two drawn views fell back")) << strict.output;
+}
+
 // bench on a small built project, few repetitions: the output format and 0 allocations (the
 // timings themselves are not tested).
 TEST(Cli, BenchPrintsMediansAndNoAllocations) {

@@ -115,6 +115,39 @@ std::optional<BuiltTransition> loadCached(const std::filesystem::path& folder, c
   return built;
 }
 
+// A drawing's region problems, cached by its drawing key so that a build that reuses every
+// transition of the drawing still reports them.
+std::filesystem::path drawingIssuesFile(const std::filesystem::path& folder, const std::string& key) {
+  return folder / "drawings" / (key + ".json");
+}
+
+std::string drawingIssuesJson(const std::vector<Warning>& issues) {
+  nlohmann::ordered_json json;
+  json["issues"] = nlohmann::ordered_json::array();
+  for (const Warning& w : issues) json["issues"].push_back({{"file", w.file}, {"where", w.where}, {"what", w.what}});
+  return json.dump(2) + "\n";
+}
+
+std::optional<std::vector<Warning>> loadDrawingIssues(const std::filesystem::path& folder, const std::string& key) {
+  const std::filesystem::path file = drawingIssuesFile(folder, key);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return std::nullopt;
+  auto text = readFileText(file, limits::kMaxJsonFileBytes);
+  if (!text || jsonNestingDepth(*text) > limits::kMaxJsonDepth) return std::nullopt;
+  const auto json = nlohmann::ordered_json::parse(*text, nullptr, false);
+  if (json.is_discarded() || !json.is_object() || !json.contains("issues") || !json["issues"].is_array())
+    return std::nullopt;
+  std::vector<Warning> issues;
+  for (const auto& w : json["issues"]) {
+    if (!w.is_object()) return std::nullopt;  // damaged: the drawing is meshed again
+    const auto field = [&](const char* name) {
+      return w.contains(name) && w[name].is_string() ? w[name].get<std::string>() : std::string();
+    };
+    issues.push_back({field("file"), field("where"), field("what")});
+  }
+  return issues;
+}
+
 }  // namespace
 
 std::filesystem::path buildFolderFor(const std::filesystem::path& projectFile) {
@@ -224,6 +257,15 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     }
   }
 
+  // Drawings whose transitions are all reused: their region problems from the cache, or meshed
+  // again for them.
+  std::vector<std::optional<std::vector<Warning>>> cachedIssues(slots);
+  for (std::size_t slot = 0; slot < slots; ++slot) {
+    if (drawingKey[slot].empty() || neededMeshes.count(slot)) continue;
+    if (params.useCache) cachedIssues[slot] = loadDrawingIssues(folder, drawingKey[slot]);
+    if (!cachedIssues[slot]) neededMeshes.insert(slot);
+  }
+
   // Work: meshes first, then transitions, on `threads` workers; progress from this thread.
   std::vector<std::optional<PartViewMesh>> meshes(slots);
   std::vector<std::optional<Error>> meshErrors(slots);
@@ -262,9 +304,13 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       meshErrors[slot] = meshed.error();
     }
   });
-  for (std::size_t slot : meshList) {
-    if (meshes[slot]) {
-      for (const Warning& issue : meshes[slot]->result.issues) out.issues.push_back(issue);
+  for (std::size_t slot = 0; slot < slots; ++slot) {
+    const std::vector<Warning>* issues = meshes[slot]         ? &meshes[slot]->result.issues
+                                         : cachedIssues[slot] ? &*cachedIssues[slot]
+                                                              : nullptr;
+    if (issues) {
+      for (const Warning& issue : *issues)
+        out.issues.push_back({issue, static_cast<int>(slot / kViewCount), kAllViews[slot % kViewCount]});
     }
     if (meshErrors[slot]) out.errors.push_back(*meshErrors[slot]);
   }
@@ -340,7 +386,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     out.transitions = std::move(kept);
   }
   for (const BuiltTransition& b : out.transitions) {
-    for (const Warning& w : b.report.warnings) out.issues.push_back(w);
+    for (const Warning& w : b.report.warnings) out.issues.push_back({w, b.part, b.from});
   }
 
   if (params.writeCache) {
@@ -359,6 +405,16 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       if (Status s = writeFileAtomic(entry.report, transitionReportJson(b.report).dump(2) + "\n"); !s) {
         out.errors.push_back(s.error());
       }
+    }
+    std::filesystem::create_directories(folder / "drawings", ec);
+    std::set<std::string> liveDrawings;
+    for (std::size_t slot = 0; slot < slots; ++slot) {
+      if (drawingKey[slot].empty()) continue;
+      const std::filesystem::path file = drawingIssuesFile(folder, drawingKey[slot]);
+      liveDrawings.insert(file.filename().string());
+      if (!meshes[slot]) continue;
+      if (Status s = writeFileAtomic(file, drawingIssuesJson(meshes[slot]->result.issues)); !s)
+        out.errors.push_back(s.error());
     }
     // The index the runtime reads: which file holds each transition, and the hash of the inputs
     // the runtime can check for staleness. Written last, and only for a complete build.
@@ -387,10 +443,29 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
         const bool ours = name.ends_with(".sdt") || name.ends_with(".json");
         if (ours && !live.count(name)) std::filesystem::remove(file.path(), ec);
       }
+      for (const auto& file : std::filesystem::directory_iterator(folder / "drawings", ec)) {
+        const std::string name = file.path().filename().string();
+        if (name.ends_with(".json") && !liveDrawings.count(name)) std::filesystem::remove(file.path(), ec);
+      }
     }
   }
   out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+std::vector<BuildIssue> buildFallbacks(const ProjectBuild& build) {
+  std::vector<BuildIssue> fallbacks;
+  for (const BuiltTransition& b : build.transitions) {
+    if (b.report.kind != TransitionKind::CrossFade) continue;
+    BuildIssue issue;
+    issue.file = b.report.part + "/" + std::string(viewName(b.from));
+    issue.where = "transition to " + std::string(viewName(b.to));
+    issue.what = "no certified morph, a cross-fade: " + (b.report.reason.empty() ? "no reason given" : b.report.reason);
+    issue.part = b.part;
+    issue.view = b.from;
+    fallbacks.push_back(std::move(issue));
+  }
+  return fallbacks;
 }
 
 // [SECTION] Reports -----------------------------------------------------------------------------

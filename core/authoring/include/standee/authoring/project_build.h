@@ -34,10 +34,19 @@ struct BuiltTransition {
   TransitionReport report;
 };
 
+/// A region or pin problem an artist should look at, with the drawing it concerns (a
+/// transition's warning: its source drawing). The Warning names that drawing as "part/view".
+struct BuildIssue : Warning {
+  int part = -1;  ///< Index among expandDrawingFrames(project).project.parts; -1: no drawing.
+  View view = View::Front;
+};
+
 struct ProjectBuild {
   std::vector<BuiltTransition> transitions;  ///< Expanded-part-major, from = front .. front_left.
   std::vector<Error> errors;                 ///< Drawings or masks that could not be read or meshed.
-  std::vector<Warning> issues;               ///< Region and pin problems an artist should look at.
+  /// Every drawing's region problems (also of drawings whose transitions were all reused: they
+  /// are cached beside the transitions), then every transition's warnings.
+  std::vector<BuildIssue> issues;
   bool cancelled = false;
   int rebuilt = 0;
   int reused = 0;
@@ -54,6 +63,11 @@ std::filesystem::path buildFolderFor(const std::filesystem::path& projectFile);
 /// fall back to cross-fades (or fades), so the rest still builds.
 ProjectBuild buildProject(const Project& project, const std::filesystem::path& projectFile,
                           const ProjectBuildParams& params, const std::function<bool(int, int)>& progress = {});
+
+/// The transitions between two present drawings that did not become morphs (cross-fades), one
+/// issue each on its source drawing: "part/from: transition to TO: no certified morph, a
+/// cross-fade: REASON". What `build --strict` refuses and the editor's problems panel lists.
+std::vector<BuildIssue> buildFallbacks(const ProjectBuild& build);
 
 /// The `build --report` entry of one transition, and back (for cached transitions).
 nlohmann::ordered_json transitionReportJson(const TransitionReport& report);
