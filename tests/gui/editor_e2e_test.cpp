@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "screenshot_checks.h"
+#include "standee/authoring/atomic_file.h"
 #include "standee/authoring/zip_archive.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
@@ -395,6 +396,87 @@ double headFrontY(const std::filesystem::path& project) {
   if (!loaded.ok()) return -1;
   const Part* head = loaded->project.findPart("head");
   return head ? head->view(View::Front).placement.y : -1;
+}
+
+// Layout at 1280x720: the problems panel (under the preview) and the coverage matrix's torso row.
+constexpr Region kProblems{872, 476, 1280, 624};
+constexpr Region kTorsoRow{kTorsoFrontX - 14, 259, 420, 284};  // its view cells
+// The problems panel's text colours: errors and cross-fades, warnings.
+bool problemRed(int r, int g, int b) { return test::near(r, g, b, 255, 128, 102, 60); }
+bool warningAmber(int r, int g, int b) { return test::near(r, g, b, 255, 204, 102, 60); }
+bool highlightWhite(int r, int g, int b) { return r > 245 && g > 245 && b > 245; }
+
+/// The y of the middle of every panel row with text of the colour class, top to bottom.
+std::vector<int> rowsOf(const Image& image, Region r, const std::function<bool(int, int, int)>& colour) {
+  std::vector<int> rows;
+  int first = -1;
+  for (int y = r.y0; y <= r.y1; ++y) {
+    const bool text = y < r.y1 && countPixels(image, {r.x0, y, r.x1, y + 1}, colour) >= 3;
+    if (text && first < 0) first = y;
+    if (!text && first >= 0) {
+      rows.push_back((first + y - 1) / 2);
+      first = -1;
+    }
+  }
+  return rows;
+}
+
+TEST(EditorEndToEnd, TheProblemsPanelListsEveryBuildWarningAndCrossFadeAndSelectsItsDrawing) {
+  test::TempDir home;
+  // Six parts of the sample (head .. torso), with the torso's painted joint mask of the right view
+  // toward rear_right erased: the mesh reports an empty joint region and that transition falls
+  // back to a cross-fade. Built by standee-cli first (which --strict refuses): the editor then
+  // only reads the build folder, and must still show the drawing's region warning.
+  const auto project = test::sampleCopy(home.path(), 6, "six.json");
+  const auto maskFile = home / "drawings" / "torso" / "right.joint-rear_right.png";
+  auto mask = loadPng(maskFile);
+  ASSERT_TRUE(mask.ok());
+  for (std::size_t i = 3; i < mask->rgba.size(); i += 4) mask->rgba[i] = 0;
+  ASSERT_TRUE(authoring::writeFileAtomic(maskFile, encodePng(*mask)).ok());
+  const auto cli = test::run(test::quoted(test::binaryDir() / "app" / "standee-cli") + " build " +
+                             test::quoted(project) + " --strict");
+  ASSERT_EQ(cli.exitCode, 3) << cli.output;
+
+  Session session(home);
+  session.startEditor(project.string() + " --wait-build");
+  ASSERT_TRUE(session.editorRunning());
+  const Image listed = session.screenshot("problems-1-listed");
+  // Errors and cross-fades first (red), then every drawing's region warnings in drawing order
+  // (amber): the sample's own two (eyes) and the torso's, last.
+  const std::vector<int> crossFadeRows = rowsOf(listed, kProblems, problemRed);
+  const std::vector<int> warningRows = rowsOf(listed, kProblems, warningAmber);
+  EXPECT_EQ(crossFadeRows.size(), 1u) << "the cross-fade torso right -> rear_right, in red (problems-1-listed.png)";
+  ASSERT_GE(warningRows.size(), 1u) << "the torso's empty joint region, a warning in amber (problems-1-listed.png)";
+  EXPECT_TRUE(crossFadeRows.empty() || crossFadeRows.back() < warningRows.front())
+      << "cross-fades are listed before the warnings";
+  // The head (part 0, front) is selected at the start: no torso in the canvas, no highlight in
+  // the torso's row of the coverage matrix.
+  const long long tealBefore = countPixels(listed, kLeftDrawing, torsoTeal);
+  const long long whiteBefore = countPixels(listed, kTorsoRow, highlightWhite);
+
+  // Clicking the torso's warning selects the torso in its right view.
+  session.click(kProblems.x0 + 60, warningRows.back());
+  session.xdotool("mousemove 640 700");  // away from the panels: no tooltip over the screenshot
+  const Image selected = session.screenshot("problems-2-selected");
+  EXPECT_GT(countPixels(selected, kLeftDrawing, torsoTeal), tealBefore + 300)
+      << "the canvas shows the torso (problems-2-selected.png)";
+  EXPECT_GT(countPixels(selected, kTorsoRow, highlightWhite), whiteBefore + 40)
+      << "the torso's cell is highlighted in the coverage matrix";
+  // ... in the right view's column (two cells right of the front's).
+  double sumX = 0;
+  long long white = 0;
+  for (int y = kTorsoRow.y0; y < kTorsoRow.y1; ++y) {
+    for (int x = kTorsoRow.x0; x < kTorsoRow.x1; ++x) {
+      const std::uint8_t* p = selected.pixel(x, y);
+      if (highlightWhite(p[0], p[1], p[2])) {
+        sumX += x;
+        ++white;
+      }
+    }
+  }
+  EXPECT_GT(white > 0 ? sumX / static_cast<double>(white) : 0.0, kTorsoFrontX + 40.0) << "not the front cell";
+  session.key("ctrl+q");
+  EXPECT_EQ(session.waitForExit(5000), 0);
 }
 
 TEST(EditorEndToEnd, ImportAnOpenRasterFileThenReimportChangedArtAsOneUndoStep) {

@@ -1,11 +1,44 @@
 #include "build_job.h"
 
 #include <cstdio>
+#include <tuple>
 
 #include "standee/authoring/project_build.h"
 #include "standee/runtime/character.h"
 
 namespace standee::ui {
+namespace {
+
+/// The build's errors and issues and its cross-fades, located in the document's parts (the build
+/// sees a drawing frame as a part of its own, "<part>#<k>").
+std::vector<BuildFinding> findingsOf(const authoring::ProjectBuild& build, const Project& project) {
+  const DrawingLayout layout = expandDrawingFrames(project).layout;
+  std::vector<std::pair<int, int>> documentPart;  // expanded part -> (part, drawing)
+  for (std::size_t p = 0; p < project.parts.size(); ++p) documentPart.emplace_back(static_cast<int>(p), 0);
+  for (std::size_t p = 0; p < layout.firstFramePart.size(); ++p) {
+    if (layout.firstFramePart[p] < 0) continue;
+    for (int k = 1; k < layout.drawingCount[p]; ++k) {
+      const auto expanded = static_cast<std::size_t>(layout.firstFramePart[p] + k - 1);
+      if (documentPart.size() <= expanded) documentPart.resize(expanded + 1, {-1, 0});
+      documentPart[expanded] = {static_cast<int>(p), k};
+    }
+  }
+  std::vector<BuildFinding> findings;
+  for (const Error& e : build.errors) findings.push_back({BuildFinding::Kind::Error, e.message()});
+  const auto add = [&](BuildFinding::Kind kind, const authoring::BuildIssue& issue) {
+    BuildFinding finding{kind, issue.message()};
+    if (issue.part >= 0 && static_cast<std::size_t>(issue.part) < documentPart.size()) {
+      std::tie(finding.part, finding.drawing) = documentPart[static_cast<std::size_t>(issue.part)];
+      finding.view = issue.view;
+    }
+    findings.push_back(std::move(finding));
+  };
+  for (const auto& fallback : authoring::buildFallbacks(build)) add(BuildFinding::Kind::CrossFade, fallback);
+  for (const auto& issue : build.issues) add(BuildFinding::Kind::Warning, issue);
+  return findings;
+}
+
+}  // namespace
 
 void BuildJob::start(const Project& project, const std::filesystem::path& projectFile) {
   stop();
@@ -49,6 +82,7 @@ void BuildJob::start(const Project& project, const std::filesystem::path& projec
       std::lock_guard lock(mutex_);
       workerSummary_ = line;
       workerProblem_ = std::move(problem);
+      workerFindings_ = findingsOf(build, project);
       workerCharacter_ = std::move(character);
       workerInstance_ = std::move(instance);
     }
@@ -71,6 +105,8 @@ bool BuildJob::poll() {
   std::lock_guard lock(mutex_);
   summary_ = workerSummary_;
   problem_ = workerProblem_;
+  findings_ = std::move(workerFindings_);
+  ++findingsVersion_;
   if (!problem_.empty()) return false;
   for (auto& c : comparisons_) c.reset();  // instances go before the asset they point to
   instance_ = std::move(workerInstance_);

@@ -11,11 +11,23 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "standee/runtime/character.h"
 #include "standee/runtime/project.h"
 
 namespace standee::ui {
+
+/// Something the last finished build found that the artist should look at, with the drawing it
+/// concerns in the document's terms.
+struct BuildFinding {
+  enum class Kind { Error, Warning, CrossFade };
+  Kind kind = Kind::Warning;
+  std::string message;
+  int part = -1;  ///< The document's part, -1: none.
+  View view = View::Front;
+  int drawing = 0;  ///< The drawing index (k >= 1: a drawing frame).
+};
 
 class BuildJob {
  public:
@@ -54,6 +66,16 @@ class BuildJob {
   [[nodiscard]] const std::string& problem() const { return problem_; }
   /// Transitions that fell back to cross-fades in the last build, and its summary line.
   [[nodiscard]] const std::string& summary() const { return summary_; }
+  /// Everything the last finished build reported: its errors, every drawing's region problems,
+  /// every transition's warnings, and every cross-fade with its reason.
+  [[nodiscard]] const std::vector<BuildFinding>& findings() const { return findings_; }
+  /// Changes whenever the findings do (a build finished, or they were cleared).
+  [[nodiscard]] int findingsVersion() const { return findingsVersion_; }
+  /// Forgets the findings (another document was opened).
+  void clearFindings() {
+    findings_.clear();
+    ++findingsVersion_;
+  }
 
  private:
   std::thread worker_;
@@ -61,6 +83,8 @@ class BuildJob {
   std::atomic<int> done_{0}, total_{1};
   std::mutex mutex_;  // guards the worker's results below until poll() takes them
   std::string workerProblem_, workerSummary_;
+  std::vector<BuildFinding> workerFindings_, findings_;
+  int findingsVersion_ = 0;
   std::unique_ptr<CharacterAsset> workerCharacter_;
   std::unique_ptr<CharacterInstance> workerInstance_;
   std::unique_ptr<CharacterAsset> character_;

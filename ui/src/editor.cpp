@@ -5,6 +5,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <tuple>
@@ -51,7 +52,7 @@ struct Editor::Impl {
   BuildJob build;
   std::optional<authoring::AutoLambda> autoLambda;
   std::vector<Problem> loadProblems, buildProblems, otherProblems, problems;
-  std::tuple<const void*, const void*, bool, std::size_t, std::size_t, std::size_t> problemsKey{};
+  std::tuple<const void*, int, bool, std::size_t, std::size_t, std::size_t> problemsKey{};
   EditorActions actions;
 
   // Dialogs.
@@ -84,6 +85,7 @@ struct Editor::Impl {
 
   void adopt(std::unique_ptr<authoring::EditDocument> next) {
     build.stop();
+    build.clearFindings();
     textures.clear();
     document = std::move(next);
     state.selectedPart = 0;
@@ -352,9 +354,11 @@ struct Editor::Impl {
       return;
     }
     // Seed the staged build cache with the project's: every entry is keyed by its inputs.
-    const auto cache = folder / (stem + ".build") / "transitions";
-    const auto stagedCache = staging / (stem + ".build") / "transitions";
-    if (std::filesystem::exists(cache, ec) && !std::filesystem::exists(stagedCache, ec)) {
+    // (The transitions, and the drawings' region problems.)
+    for (const char* kind : {"transitions", "drawings"}) {
+      const auto cache = folder / (stem + ".build") / kind;
+      const auto stagedCache = staging / (stem + ".build") / kind;
+      if (!std::filesystem::exists(cache, ec) || std::filesystem::exists(stagedCache, ec)) continue;
       std::filesystem::create_directories(stagedCache, ec);
       for (const auto& entry : std::filesystem::directory_iterator(cache, ec)) {
         std::filesystem::create_hard_link(entry.path(), stagedCache / entry.path().filename(), ec);
@@ -384,29 +388,27 @@ struct Editor::Impl {
 
   /// Rebuilt only when one of its sources changed, not every frame.
   void collectProblems() {
-    const auto key = std::make_tuple(
-        static_cast<const void*>(document.get()), static_cast<const void*>(build.character()), build.running(),
-        std::hash<std::string>{}(build.problem()), loadProblems.size(), otherProblems.size());
+    const auto key =
+        std::make_tuple(static_cast<const void*>(document.get()), build.findingsVersion(), build.running(),
+                        std::hash<std::string>{}(build.problem()), loadProblems.size(), otherProblems.size());
     if (key == problemsKey) return;
     problemsKey = key;
     buildProblems.clear();
-    if (document && !build.running() && !build.problem().empty() && build.problem() != "not built yet")
+    if (!document) {
+      problems.clear();
+      return;
+    }
+    const auto& findings = build.findings();
+    const bool problemListed = std::any_of(findings.begin(), findings.end(),
+                                           [&](const BuildFinding& f) { return f.message == build.problem(); });
+    if (!build.running() && !build.problem().empty() && build.problem() != "not built yet" && !problemListed)
       buildProblems.push_back({"build", build.problem(), -1, std::nullopt});
-    if (const auto* character = build.character(); character && document) {
-      for (std::size_t i = 0; i < character->transitions.size(); ++i) {
-        const auto& t = character->transitions[i];
-        if (t.kind != TransitionKind::CrossFade) continue;
-        const int part = static_cast<int>(i / kViewCount);
-        const View from = viewAt(static_cast<int>(i % kViewCount));
-        const std::string name = static_cast<std::size_t>(part) < character->project.parts.size()
-                                     ? character->project.parts[part].name
-                                     : "?";
-        buildProblems.push_back(
-            {"build",
-             name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from))) +
-                 ": no certified morph, shown as a cross-fade" + (t.reason.empty() ? "" : " (" + t.reason + ")"),
-             part, from});
-      }
+    // Errors first, then the cross-fades, then the warnings (as the build reports them).
+    for (const BuildFinding& f : findings) {
+      const std::string prefix = f.kind == BuildFinding::Kind::Warning ? "warning: " : "";
+      const bool located = f.part >= 0 && static_cast<std::size_t>(f.part) < document->project().parts.size();
+      buildProblems.push_back({"build", prefix + f.message, located ? f.part : -1,
+                               located ? std::optional<View>(f.view) : std::nullopt, f.drawing});
     }
     problems.clear();
     for (const auto* list : {&loadProblems, &buildProblems, &otherProblems})

@@ -94,6 +94,7 @@ struct Problem {
   std::string message;
   int part = -1;
   std::optional<View> view;
+  int drawing = 0;  // the drawing of the part it concerns (k >= 1: a drawing frame)
 };
 
 /// Verbs of the editor that panels may call (menus, buttons); implemented by the editor.

@@ -30,6 +30,7 @@ void drawProblemsPanel(PanelContext& context) {
     if (clicked && problem.part >= 0) {
       context.state->selectedPart = problem.part;
       if (problem.view) context.state->selectedView = *problem.view;
+      context.state->selectedDrawing = problem.drawing;
     }
     ImGui::PopStyleColor();
     ImGui::PopID();
