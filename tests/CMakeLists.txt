@@ -126,6 +126,7 @@ standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp L
 standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
 standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
                  LIBS standee_authoring)
+standee_add_test(project_build_test LABEL core SOURCES core/authoring/project_build_test.cpp LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
                  LIBS standee_authoring)
