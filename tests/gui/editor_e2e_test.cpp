@@ -440,7 +440,12 @@ TEST(EditorEndToEnd, TheProblemsPanelListsEveryBuildWarningAndCrossFadeAndSelect
   Session session(home);
   session.startEditor(project.string() + " --wait-build");
   ASSERT_TRUE(session.editorRunning());
-  const Image listed = session.screenshot("problems-1-listed");
+  // (On a loaded machine the first frames may come late: look until the warnings are there.)
+  Image listed = session.screenshot("problems-1-listed");
+  for (int i = 0; i < 30 && rowsOf(listed, kProblems, warningAmber).empty(); ++i) {
+    sleepMs(300);
+    listed = session.screenshot("problems-1-listed");
+  }
   // Errors and cross-fades first (red), then every drawing's region warnings in drawing order
   // (amber): the sample's own two (eyes) and the torso's, last.
   const std::vector<int> crossFadeRows = rowsOf(listed, kProblems, problemRed);
@@ -457,7 +462,11 @@ TEST(EditorEndToEnd, TheProblemsPanelListsEveryBuildWarningAndCrossFadeAndSelect
   // Clicking the torso's warning selects the torso in its right view.
   session.click(kProblems.x0 + 60, warningRows.back());
   session.xdotool("mousemove 640 700");  // away from the panels: no tooltip over the screenshot
-  const Image selected = session.screenshot("problems-2-selected");
+  Image selected = session.screenshot("problems-2-selected");
+  for (int i = 0; i < 10 && countPixels(selected, kLeftDrawing, torsoTeal) <= tealBefore + 300; ++i) {
+    sleepMs(300);
+    selected = session.screenshot("problems-2-selected");
+  }
   EXPECT_GT(countPixels(selected, kLeftDrawing, torsoTeal), tealBefore + 300)
       << "the canvas shows the torso (problems-2-selected.png)";
   EXPECT_GT(countPixels(selected, kTorsoRow, highlightWhite), whiteBefore + 40)
