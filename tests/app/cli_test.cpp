@@ -313,6 +313,8 @@ TEST(Cli, BuildStrictRefusesACrossFadeAndTheReportGivesEveryReasonAndWarning) {
   EXPECT_TRUE(contains(strict.output, fallbackLine)) << strict.output;
   EXPECT_TRUE(contains(strict.output, regionLine)) << strict.output;
   EXPECT_TRUE(contains(strict.output, "--strict: 1 transition between two drawn views fell back")) << strict.output;
+  const auto help = cli("build --help");
+  EXPECT_TRUE(contains(help.output, "[--strict]") && contains(help.output, "3: --strict")) << help.output;
 }
 
 // bench on a small built project, few repetitions: the output format and 0 allocations (the
