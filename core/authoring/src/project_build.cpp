@@ -258,11 +258,16 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   }
 
   // Drawings whose transitions are all reused: their region problems from the cache, or meshed
-  // again for them.
+  // again for them. Keyed by the drawing and its label too (the problems name the part).
+  std::vector<std::string> issuesKey(slots);
   std::vector<std::optional<std::vector<Warning>>> cachedIssues(slots);
   for (std::size_t slot = 0; slot < slots; ++slot) {
-    if (drawingKey[slot].empty() || neededMeshes.count(slot)) continue;
-    if (params.useCache) cachedIssues[slot] = loadDrawingIssues(folder, drawingKey[slot]);
+    if (drawingKey[slot].empty()) continue;
+    const std::string label =
+        project.parts[slot / kViewCount].name + "/" + std::string(viewName(kAllViews[slot % kViewCount]));
+    issuesKey[slot] = ContentHash().addString(drawingKey[slot]).addString(label).hex();
+    if (neededMeshes.count(slot)) continue;
+    if (params.useCache) cachedIssues[slot] = loadDrawingIssues(folder, issuesKey[slot]);
     if (!cachedIssues[slot]) neededMeshes.insert(slot);
   }
 
@@ -409,8 +414,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     std::filesystem::create_directories(folder / "drawings", ec);
     std::set<std::string> liveDrawings;
     for (std::size_t slot = 0; slot < slots; ++slot) {
-      if (drawingKey[slot].empty()) continue;
-      const std::filesystem::path file = drawingIssuesFile(folder, drawingKey[slot]);
+      if (issuesKey[slot].empty()) continue;
+      const std::filesystem::path file = drawingIssuesFile(folder, issuesKey[slot]);
       liveDrawings.insert(file.filename().string());
       if (!meshes[slot]) continue;
       if (Status s = writeFileAtomic(file, drawingIssuesJson(meshes[slot]->result.issues)); !s)

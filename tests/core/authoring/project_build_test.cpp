@@ -78,6 +78,14 @@ TEST(ProjectBuildReport, IssuesNameTheirDrawingAndAReusedBuildStillReportsThem) 
   // Without the cache folder, the same.
   std::filesystem::remove_all(drawings);
   EXPECT_EQ(emptyJointIssues(buildProject(head.project, head.file, {})).size(), 1u);
+  // A renamed part reuses its transitions, and its problems name it by its new name.
+  Project renamed = head.project;
+  renamed.parts[0].name = "skull";
+  const ProjectBuild afterRename = buildProject(renamed, head.file, {});
+  EXPECT_EQ(afterRename.reused, 8);
+  const auto renamedIssues = emptyJointIssues(afterRename);
+  ASSERT_EQ(renamedIssues.size(), 1u);
+  EXPECT_EQ(renamedIssues[0]->file, "skull/front");
 }
 
 TEST(ProjectBuildReport, EveryCrossFadeIsAFallbackWithItsReason) {
