@@ -1,6 +1,8 @@
 #include "build_job.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <tuple>
 
 #include "standee/authoring/project_build.h"
@@ -10,10 +12,11 @@ namespace standee::ui {
 namespace {
 
 /// The build's errors and issues and its cross-fades, located in the document's parts (the build
-/// sees a drawing frame as a part of its own, "<part>#<k>").
+/// sees a drawing frame as a part of its own, "<part>#<k>", which shows the part's drawing 0 in
+/// views with fewer drawings: what it reports there again is listed once).
 std::vector<BuildFinding> findingsOf(const authoring::ProjectBuild& build, const Project& project) {
   const DrawingLayout layout = expandDrawingFrames(project).layout;
-  std::vector<std::pair<int, int>> documentPart;  // expanded part -> (part, drawing)
+  std::vector<std::pair<int, int>> documentPart;  // expanded part -> (part, frame index k)
   for (std::size_t p = 0; p < project.parts.size(); ++p) documentPart.emplace_back(static_cast<int>(p), 0);
   for (std::size_t p = 0; p < layout.firstFramePart.size(); ++p) {
     if (layout.firstFramePart[p] < 0) continue;
@@ -25,11 +28,18 @@ std::vector<BuildFinding> findingsOf(const authoring::ProjectBuild& build, const
   }
   std::vector<BuildFinding> findings;
   for (const Error& e : build.errors) findings.push_back({BuildFinding::Kind::Error, e.message()});
+  std::set<std::tuple<int, int, int, std::string, std::string>> listed;  // part, view, drawing, where, what
   const auto add = [&](BuildFinding::Kind kind, const authoring::BuildIssue& issue) {
     BuildFinding finding{kind, issue.message()};
     if (issue.part >= 0 && static_cast<std::size_t>(issue.part) < documentPart.size()) {
-      std::tie(finding.part, finding.drawing) = documentPart[static_cast<std::size_t>(issue.part)];
-      finding.view = issue.view;
+      const auto [part, k] = documentPart[static_cast<std::size_t>(issue.part)];
+      if (part >= 0) {
+        finding.part = part;
+        finding.view = issue.view;
+        finding.drawing =
+            std::min(k, project.parts[static_cast<std::size_t>(part)].view(issue.view).drawingCount() - 1);
+        if (!listed.emplace(part, viewIndex(issue.view), finding.drawing, issue.where, issue.what).second) return;
+      }
     }
     findings.push_back(std::move(finding));
   };
