@@ -115,8 +115,8 @@ std::optional<BuiltTransition> loadCached(const std::filesystem::path& folder, c
   return built;
 }
 
-// A drawing's region problems, cached by its drawing key so that a build that reuses every
-// transition of the drawing still reports them.
+// A drawing's region problems, cached by its drawing key and label so that a build that reuses
+// every transition of the drawing still reports them.
 std::filesystem::path drawingIssuesFile(const std::filesystem::path& folder, const std::string& key) {
   return folder / "drawings" / (key + ".json");
 }
@@ -258,11 +258,22 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   }
 
   // Drawings whose transitions are all reused: their region problems from the cache, or meshed
-  // again for them. Keyed by the drawing and its label too (the problems name the part).
+  // again for them. Keyed by the drawing and its label too (the problems name the part). A frame
+  // part's view that shows drawing 0 again reports nothing of its own.
+  std::vector<bool> repeatsDrawing0(slots, false);
+  for (std::size_t p = 0; p < original.parts.size(); ++p) {
+    for (int k = 1; k < expansion.layout.drawingCount[p]; ++k) {
+      const int frame = expansion.layout.firstFramePart[p] + k - 1;
+      for (View view : kAllViews) {
+        const std::size_t slot = drawingSlot(frame, view);
+        repeatsDrawing0[slot] = drawingKey[slot] == drawingKey[drawingSlot(static_cast<int>(p), view)];
+      }
+    }
+  }
   std::vector<std::string> issuesKey(slots);
   std::vector<std::optional<std::vector<Warning>>> cachedIssues(slots);
   for (std::size_t slot = 0; slot < slots; ++slot) {
-    if (drawingKey[slot].empty()) continue;
+    if (drawingKey[slot].empty() || repeatsDrawing0[slot]) continue;
     const std::string label =
         project.parts[slot / kViewCount].name + "/" + std::string(viewName(kAllViews[slot % kViewCount]));
     issuesKey[slot] = ContentHash().addString(drawingKey[slot]).addString(label).hex();
@@ -313,7 +324,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     const std::vector<Warning>* issues = meshes[slot]         ? &meshes[slot]->result.issues
                                          : cachedIssues[slot] ? &*cachedIssues[slot]
                                                               : nullptr;
-    if (issues) {
+    if (issues && !repeatsDrawing0[slot]) {
       for (const Warning& issue : *issues)
         out.issues.push_back({issue, static_cast<int>(slot / kViewCount), kAllViews[slot % kViewCount]});
     }
