@@ -436,6 +436,16 @@ TEST(EditorEndToEnd, TheProblemsPanelListsEveryBuildWarningAndCrossFadeAndSelect
   const auto cli = test::run(test::quoted(test::binaryDir() / "app" / "standee-cli") + " build " +
                              test::quoted(project) + " --strict");
   ASSERT_EQ(cli.exitCode, 3) << cli.output;
+  ASSERT_TRUE(cli.output.find("warning: torso/right: transition to rear_right: no certified morph") !=
+              std::string::npos)
+      << cli.output;
+  // What the build reported: each cross-fade and each other warning is one line of the panel.
+  std::size_t crossFades = 0, warnings = 0;
+  std::istringstream lines(cli.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("warning: ", 0) != 0) continue;
+    ++(line.find(": no certified morph, a cross-fade: ") != std::string::npos ? crossFades : warnings);
+  }
 
   Session session(home);
   session.startEditor(project.string() + " --wait-build");
@@ -450,8 +460,9 @@ TEST(EditorEndToEnd, TheProblemsPanelListsEveryBuildWarningAndCrossFadeAndSelect
   // (amber): the sample's own two (eyes) and the torso's, last.
   const std::vector<int> crossFadeRows = rowsOf(listed, kProblems, problemRed);
   const std::vector<int> warningRows = rowsOf(listed, kProblems, warningAmber);
-  EXPECT_EQ(crossFadeRows.size(), 1u) << "the cross-fade torso right -> rear_right, in red (problems-1-listed.png)";
-  ASSERT_GE(warningRows.size(), 1u) << "the torso's empty joint region, a warning in amber (problems-1-listed.png)";
+  EXPECT_EQ(crossFadeRows.size(), crossFades) << "every cross-fade, in red (problems-1-listed.png)";
+  ASSERT_EQ(warningRows.size(), warnings) << "every warning, in amber (problems-1-listed.png)";
+  ASSERT_GE(warningRows.size(), 1u);
   EXPECT_TRUE(crossFadeRows.empty() || crossFadeRows.back() < warningRows.front())
       << "cross-fades are listed before the warnings";
   // The head (part 0, front) is selected at the start: no torso in the canvas, no highlight in
