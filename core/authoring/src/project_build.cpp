@@ -527,6 +527,18 @@ nlohmann::ordered_json transitionReportJson(const TransitionReport& r) {
   j["morphVertices"] = r.morphVertices;
   j["morphTriangles"] = r.morphTriangles;
   j["marginVertices"] = r.marginVertices;
+  if (!r.pieces.empty() || r.fadingPieces > 0) {
+    j["pieces"] = nlohmann::ordered_json::array();
+    for (const PieceReport& p : r.pieces) {
+      j["pieces"].push_back({{"vertices", p.vertices},
+                             {"triangles", p.triangles},
+                             {"keyframe", p.keyframe},
+                             {"interpolation", p.interpolation},
+                             {"certified", p.certified},
+                             {"milliseconds", p.milliseconds}});
+    }
+    j["fadingPieces"] = r.fadingPieces;
+  }
   j["fitResidual"] = {{"max", r.residual.max}, {"rms", r.residual.rms}};
   j["keyframeEnvelope"] = statsJson(r.envelope);
   j["meshEnvelope"] = statsJson(r.meshEnvelope);
@@ -561,6 +573,15 @@ TransitionReport transitionReportFromJson(const nlohmann::ordered_json& j) {
   r.morphVertices = j.value("morphVertices", 0);
   r.morphTriangles = j.value("morphTriangles", 0);
   r.marginVertices = j.value("marginVertices", 0);
+  if (j.contains("pieces") && j["pieces"].is_array()) {
+    for (const auto& p : j["pieces"]) {
+      if (!p.is_object()) continue;
+      r.pieces.push_back({p.value("vertices", 0), p.value("triangles", 0), p.value("keyframe", ""),
+                          p.value("interpolation", ""), p.value("certified", false), p.value("milliseconds", 0.0)});
+    }
+    r.morphPieces = static_cast<int>(r.pieces.size());
+    r.fadingPieces = j.value("fadingPieces", 0);
+  }
   if (j.contains("fitResidual") && j["fitResidual"].is_object()) {
     r.residual.max = j["fitResidual"].value("max", 0.0);
     r.residual.rms = j["fitResidual"].value("rms", 0.0);

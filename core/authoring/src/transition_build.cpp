@@ -1018,16 +1018,16 @@ void useLoop(WorkMesh& w, const PieceLoop& l) {
 // for vertex loop[k]), the interior a fold-free map (fold_free_map.h: the harmonic extension of
 // the outline correspondence where it does not fold, else a PL homeomorphism through a common
 // convex polygon, untangled). The untangler may split chords: `domain` then gains interior vertices.
-Expected<Eigen::MatrixX2d> keyframeOnto(TriMesh2& domain, const std::vector<int>& loop,
-                                        const Eigen::MatrixX2d& loopTargets, const std::string& fileTarget) {
+Expected<FoldFreeMap> keyframeOnto(TriMesh2& domain, const std::vector<int>& loop, const Eigen::MatrixX2d& loopTargets,
+                                   const std::string& fileTarget) {
   auto map = foldFreeMap(domain, loop, loopTargets, {}, fileTarget);
   if (!map) {
     Error why = map.error();
     why.what += " (the two joint outlines may correspond badly: add pins)";
     return why;
   }
-  if (map->refined) domain = std::move(map->domain);
-  return std::move(map->target);
+  if (map->refined) domain = map->domain;
+  return map;
 }
 
 // One matched pair of pieces, built: its morph domain (the refined source piece), keyframe 1,
@@ -1041,6 +1041,7 @@ struct PieceMorph {
   BdhBuild bdh;               // certified BDH, when the fit certified
   bool certified = false;
   std::string uncertified;  // why not (then bdh.transition interpolates the keyframe's own differentials)
+  PieceReport report;
 };
 
 // The interpolation of the piece's PL keyframe's own differentials in place of its BDH data.
@@ -1048,7 +1049,8 @@ Status useOwnDifferentials(PieceMorph& piece, const std::string& file) {
   auto own = buildPlDifferentialsTransition(piece.domain, piece.y1, file);
   if (!own) return own.error();
   piece.bdh.transition = std::move(*own);
-  piece.certified = false;
+  piece.certified = piece.report.certified = false;
+  piece.report.interpolation = "own-differentials";
   return Done{};
 }
 
@@ -1071,19 +1073,31 @@ Expected<PieceMorph> buildPieceMorph(WorkMesh& s, WorkMesh& t, int sourcePiece, 
     piece.loop.push_back(v);
   }
   const std::string fileTarget = target.label + " (joint toward " + source.label + ")";
-  auto y1 = keyframeOnto(piece.domain, piece.loop, loopTargets, fileTarget);
-  if (!y1) return y1.error();
-  piece.y1 = std::move(*y1);
+  const auto start = std::chrono::steady_clock::now();
+  auto keyframe = keyframeOnto(piece.domain, piece.loop, loopTargets, fileTarget);
+  if (!keyframe) return keyframe.error();
+  piece.y1 = std::move(keyframe->target);
+  piece.report.keyframe = foldFreeMethodName(keyframe->report.method);
+  piece.report.vertices = piece.domain.vertexCount();
+  piece.report.triangles = piece.domain.triangleCount();
+  auto finished = [&](bool certified) {
+    piece.certified = certified;
+    piece.report.certified = certified;
+    piece.report.interpolation = certified ? "bdh" : "own-differentials";
+    piece.report.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
   auto bdh = buildBdhTransition(piece.domain, piece.domain.vertices, piece.y1, params.bdh, source.label, fileTarget);
   if (bdh) {
     piece.bdh = std::move(*bdh);
-    piece.certified = true;
+    finished(true);
     return piece;
   }
   // No certified harmonic fit (real-art.md §4.5): the fold-free keyframe's own differentials
   // interpolate instead; the caller measures the frames and says so.
   piece.uncertified = bdh.error().message();
   if (Status own = useOwnDifferentials(piece, fileTarget); !own) return own.error();
+  finished(false);
   return piece;
 }
 
@@ -1241,6 +1255,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
                             "no certified BDH fit (" + m.uncertified +
                                 "); the fold-free keyframe's own differentials interpolate instead"});
     }
+    r.pieces.push_back(m.report);
     d.pieces.push_back({vertexBase, n, outlineBase, static_cast<int>(m.loop.size()), std::move(m.bdh.transition)});
     vertexBase += n;
     triangleBase += m.domain.triangleCount();
@@ -1296,6 +1311,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     }
     if (rebuilt) {
       alternative.report.certified = false;
+      for (std::size_t k = 0; k < morphs.size(); ++k) alternative.report.pieces[k] = morphs[k].report;
       alternative = remeasured(std::move(alternative));
       if (score(alternative.report) < score(build.report)) {
         alternative.report.warnings.push_back(

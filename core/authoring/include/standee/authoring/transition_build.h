@@ -69,6 +69,15 @@ struct TransitionBuildParams {
   }
 };
 
+/// One morph piece of a transition (a matched pair of joint pieces).
+struct PieceReport {
+  int vertices = 0, triangles = 0;
+  std::string keyframe;       ///< How keyframe 1 was made fold-free: "harmonic", "convex-polygon", "untangled".
+  std::string interpolation;  ///< "bdh" (a certified fit) or "own-differentials" (the keyframe's own).
+  bool certified = false;
+  double milliseconds = 0;
+};
+
 /// Per transition: what the build did and measured (the `build --report` entry).
 struct TransitionReport {
   std::string part;
@@ -79,7 +88,8 @@ struct TransitionReport {
   std::string reason;  ///< Why it is not a morph (fallbacks), empty otherwise.
   std::vector<Warning> warnings;
   int morphVertices = 0, morphTriangles = 0, marginVertices = 0;
-  int morphPieces = 0;           ///< Matched pairs of joint pieces, each its own morph.
+  int morphPieces = 0;  ///< Matched pairs of joint pieces, each its own morph (listed in `pieces`).
+  std::vector<PieceReport> pieces;
   int fadingPieces = 0;          ///< Pieces of either drawing with no partner: they fade (listed in warnings).
   FitResidual residual;          ///< Keyframe 1 fit, relative to the joint size.
   DistortionStats envelope;      ///< Keyframe bounds (both certified maps on the dense boundary samples).
