@@ -105,6 +105,30 @@ std::vector<Complex> resample(const Outline& o, int n, double offset, const Outl
   return smooth;
 }
 
+Status checkParams(const OutlineCorrespondenceParams& p) {
+  const auto bad = [](const std::string& what) { return Error{"", "outline correspondence parameters", what}; };
+  if (p.samples < 32 || p.samples > 1024 || p.samples % kCoarseFactor != 0) {
+    return bad("the sample count must be a multiple of 4 between 32 and 1024");
+  }
+  for (double h : p.scales) {
+    if (!(h > 0 && h < 0.25)) return bad("the turning scales must lie between 0 and 0.25 of the outline");
+  }
+  if (p.landmarkMinScales < 1 || p.landmarkMinScales > 3) return bad("landmarkMinScales must be 1, 2 or 3");
+  if (p.maxStallRun < 0 || p.maxStallRun > 16) return bad("maxStallRun must be between 0 and 16");
+  if (p.maxSlope > 0 && !(p.minSlope > 0 && p.minSlope <= 1 && p.maxSlope >= 1)) {
+    return bad("the slope bounds must satisfy 0 < minSlope <= 1 <= maxSlope");
+  }
+  if (!(p.minAspect > 0 && p.minAspect <= p.maxAspect))
+    return bad("the aspect bounds must satisfy 0 < minAspect <= maxAspect");
+  if (!(p.trimFraction > 0 && p.trimFraction <= 1)) return bad("trimFraction must lie in (0, 1]");
+  if (p.registrationRounds < 0 || p.registrationRounds > 20) return bad("registrationRounds must be between 0 and 20");
+  for (double w : {p.weightTangent, p.weightTurning, p.landmarkBonus, p.landmarkPenalty, p.stallPenalty,
+                   p.smoothingFraction, p.smoothingMinPx, p.refitDamping}) {
+    if (!(w >= 0 && std::isfinite(w))) return bad("weights, penalties and smoothing must be finite and not negative");
+  }
+  return Done{};
+}
+
 // [SECTION] Descriptors and landmarks -----------------------------------------------------------
 
 // Per sample: position, tangent direction, windowed turning at the three scales (signed so that
@@ -154,7 +178,7 @@ Features describe(std::vector<Complex> position, int orientation, const OutlineC
   f.turning.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     for (int s = 0; s < 3; ++s) {
-      const double h = params.scales[s] * n;
+      const double h = params.scales[static_cast<std::size_t>(s)] * n;
       f.turning[static_cast<std::size_t>(i)][static_cast<std::size_t>(s)] =
           orientation * (thetaAt(i + h) - thetaAt(i - h));
     }
@@ -173,7 +197,7 @@ Features describe(std::vector<Complex> position, int orientation, const OutlineC
   };
   std::array<std::vector<Candidate>, 3> candidates;
   for (int s = 0; s < 3; ++s) {
-    const int window = std::max(1, static_cast<int>(std::lround(2 * params.scales[s] * n)));
+    const int window = std::max(1, static_cast<int>(std::lround(2 * params.scales[static_cast<std::size_t>(s)] * n)));
     for (int i = 0; i < n; ++i) {
       const double v = f.turning[static_cast<std::size_t>(i)][static_cast<std::size_t>(s)];
       if (std::abs(v) < threshold) continue;
@@ -204,7 +228,8 @@ Features describe(std::vector<Complex> position, int orientation, const OutlineC
       int scaleCount = 1;
       for (int other = 0; other < 3; ++other) {
         if (other == s) continue;
-        const int reach = std::max(1, static_cast<int>(std::lround(2 * params.scales[std::max(s, other)] * n)));
+        const int reach = std::max(
+            1, static_cast<int>(std::lround(2 * params.scales[static_cast<std::size_t>(std::max(s, other))] * n)));
         for (const Candidate& o : candidates[static_cast<std::size_t>(other)]) {
           if (o.sign == c.sign && cyclicDistance(o.index, c.index) <= reach) {
             ++scaleCount;
@@ -213,7 +238,8 @@ Features describe(std::vector<Complex> position, int orientation, const OutlineC
         }
       }
       if (scaleCount < params.landmarkMinScales) continue;
-      const int suppress = std::max(1, static_cast<int>(std::lround(2 * params.scales[s] * n)));
+      const int suppress =
+          std::max(1, static_cast<int>(std::lround(2 * params.scales[static_cast<std::size_t>(s)] * n)));
       bool duplicate = false;
       for (const auto& [index, sign] : accepted)
         duplicate = duplicate || (sign == c.sign && cyclicDistance(index, c.index) <= suppress);
@@ -672,9 +698,7 @@ struct Solution {
 
 Expected<Problem> prepare(const Outline& s, const Outline& t, const OutlineCorrespondenceParams& params,
                           std::span<const OutlinePin> pins) {
-  if (params.samples < 32 || params.samples > 4096 || params.samples % kCoarseFactor != 0) {
-    return Error{"", "outline correspondence", "the sample count must be a multiple of 4 between 32 and 4096"};
-  }
+  if (auto valid = checkParams(params); !valid) return valid.error();
   if (s.orientation() != t.orientation()) {
     return Error{"", "outline correspondence",
                  "the two outlines run opposite ways round (one clockwise, one counter-clockwise)"};
@@ -813,9 +837,7 @@ Expected<std::vector<OutlineLandmark>> findOutlineLandmarks(std::span<const Vec2
                                                             const OutlineCorrespondenceParams& params) {
   auto o = makeOutline(outline, "the");
   if (!o) return o.error();
-  if (params.samples < 32 || params.samples > 4096) {
-    return Error{"", "outline landmarks", "the sample count must be between 32 and 4096"};
-  }
+  if (auto valid = checkParams(params); !valid) return valid.error();
   const Features f = describe(resample(*o, params.samples, 0.0, params), o->orientation(), params);
   std::vector<OutlineLandmark> out;
   for (int i = 0; i < params.samples; ++i) {

@@ -6,9 +6,14 @@
 //
 // Outlines are closed point lists (no repeated end point) in one frame, e.g. canvas pixels, both
 // running the same way round. An outline parameter is normalised arc length along the polyline as
-// given, from point 0: u in [0, 1), as WorkMesh::param in transition_build.cpp.
+// given, from point 0: u in [0, 1), as WorkMesh::param in transition_build.cpp. So with the loop
+// points of two WorkMeshes (s.position[s.loop[k]] as Vec2, canvas pixels) and the artist's pins
+// projected onto both loops ({project(s, p).first, project(t, q).first}), the result's knots.u and
+// knots.w are a CyclicMap as they are; its landmark matches are proposed pins in canvas pixels
+// (subtract each side's placement for TransitionPin).
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -29,12 +34,12 @@ struct OutlineRegistration {
 };
 
 struct OutlineCorrespondenceParams {
-  int samples = 256;                ///< Resampling of each outline (uniform in arc length); a multiple of 4, >= 32.
+  int samples = 256;  ///< Resampling of each outline (uniform in arc length); a multiple of 4 in [32, 1024].
   double smoothingFraction = 0.01;  ///< Periodic Gaussian smoothing, sigma = max(smoothingMinPx, this × length).
   double smoothingMinPx = 2.0;
-  double scales[3] = {0.01, 0.02, 0.04};  ///< Half-windows h of the windowed turning, fractions of the length.
-  double landmarkMinTurningDeg = 50;      ///< A landmark turns at least this much within ±h ...
-  int landmarkMinScales = 2;              ///< ... at this many of the three scales.
+  std::array<double, 3> scales{0.01, 0.02, 0.04};  ///< Half-windows h of the windowed turning, fractions of the length.
+  double landmarkMinTurningDeg = 50;               ///< A landmark turns at least this much within ±h ...
+  int landmarkMinScales = 2;                       ///< ... at this many of the three scales.
 
   // DTW cost (real-art.md §3.2): |T(p) - q|²/R² + wθ(1 - cos Δθ) + wτ(Δτ/π)² - bonus or + penalty.
   double weightTangent = 0.5;
@@ -109,9 +114,12 @@ struct OutlineCorrespondence {
   bool lowConfidence = false;  ///< meanCost above params.lowConfidenceCost: consider pins or a cross-fade.
 };
 
-/// The correspondence source -> target. Without pins: registration, cyclic DTW with a coarse-to-fine
-/// shift search. With pins: each pin is a knot exactly (u_k == pin.u, w_k == pin.w mod 1), the DTW runs
-/// between them, no shift search. Pins must keep their order on both outlines; errors name the problem.
+/// The correspondence source -> target (it registers the outlines itself: its `registration` is
+/// registerOutlines' result). Without pins: cyclic DTW with a coarse-to-fine shift search. With pins:
+/// each pin is a knot exactly (u_k == pin.u mod 1, w_k == pin.w mod 1) and the DTW runs between them,
+/// no shift search; a pin segment steeper than the slope bounds keeps its own slope. Errors (bad
+/// outlines or parameters, outlines running opposite ways, pins crossing each other or closer than
+/// 2/samples of an outline) name the problem; any two valid outlines without pins give a map.
 Expected<OutlineCorrespondence> correspondOutlines(std::span<const Vec2> source, std::span<const Vec2> target,
                                                    const OutlineCorrespondenceParams& params = {},
                                                    std::span<const OutlinePin> pins = {});
