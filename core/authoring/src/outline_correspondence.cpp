@@ -281,20 +281,15 @@ struct CostGrid {
   }
 };
 
-struct Band;
-
-// The cost of every cell, or (with `band`, in columns shifted by `shift`) of the band's cells and
-// one more on each side; the others are infinite.
-CostGrid costGrid(const Features& s, const Features& t, double radius, const OutlineCorrespondenceParams& params,
-                  const Band* band = nullptr, int shift = 0);
-
 // Per row i, the allowed shifted target columns [lo, hi].
 struct Band {
   std::vector<int> lo, hi;
 };
 
+// The cost of every cell, or (with `band`, in columns shifted by `shift`) of the band's cells and
+// one more on each side; the others are infinite.
 CostGrid costGrid(const Features& s, const Features& t, double radius, const OutlineCorrespondenceParams& params,
-                  const Band* band, int shift) {
+                  const Band* band = nullptr, int shift = 0) {
   CostGrid c;
   c.n = static_cast<int>(s.position.size());
   c.m = static_cast<int>(t.position.size());
