@@ -608,7 +608,7 @@ Guesses momentGuesses(const Outline& s, const Outline& t, const OutlineCorrespon
   };
   OutlineRegistration upright;
   upright.scaleX = std::sqrt(std::max(t.mu20, 1e-12) / std::max(s.mu20, 1e-12));
-  upright.scaleY = std::sqrt(std::max(t.mu02, 1e-12) / std::max(s.mu02, 1e-12));
+  upright.scaleY = params.keepHeight ? 1.0 : std::sqrt(std::max(t.mu02, 1e-12) / std::max(s.mu02, 1e-12));
   clampAspect(upright, params);
   Outline predicted;
   predicted.mu20 = upright.scaleX * upright.scaleX * s.mu20;
@@ -674,7 +674,7 @@ OutlineRegistration refit(const Problem& p, const Path& path, const OutlineRegis
     }
     if (!(sxx > 0 && syy > 0)) return current;
     const double sx = (sxt + pull * sxx * current.scaleX) / ((1 + pull) * sxx);
-    const double sy = (syt + pull * syy * current.scaleY) / ((1 + pull) * syy);
+    const double sy = params.keepHeight ? 1.0 : (syt + pull * syy * current.scaleY) / ((1 + pull) * syy);
     if (!(sx > 0 && sy > 0)) return current;  // never a reflection
     r.scaleX = sx, r.scaleY = sy, r.rotation = 0;
     clampAspect(r, params);

@@ -325,6 +325,24 @@ TEST(OutlineCorrespondence, RegistrationRecoversUprightScalesAndRotations) {
   EXPECT_EQ(s->scaleX, s->scaleY);
 }
 
+TEST(OutlineCorrespondence, RegistrationCanKeepHeights) {
+  // A hand widened unevenly (wider toward the right), as high, shifted. With keepHeight only scaleX
+  // and the shifts are fitted; a free fit also scales y (the uneven widening weights rows unevenly).
+  const std::vector<Vec2> source = hand();
+  std::vector<Vec2> target;
+  for (const Vec2& p : source) target.push_back({1.3 * p.x + 0.002 * p.x * p.x + 40, p.y - 12});
+  OutlineCorrespondenceParams keep;
+  keep.keepHeight = true;
+  const auto r = registerOutlines(source, target, keep);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ(r->scaleY, 1.0);
+  EXPECT_NEAR(r->translation.y, -12, 0.5);
+  EXPECT_GT(r->scaleX, 1.3);
+  const auto free = registerOutlines(source, target);
+  ASSERT_TRUE(free.ok()) << free.error().message();
+  EXPECT_GT(std::abs(free->scaleY - 1.0), 0.005);
+}
+
 TEST(OutlineCorrespondence, RegistrationIgnoresARevealedArm) {
   // The arm fools the moments (wider, shifted); the trimmed refits alternating with the warp do not.
   OutlineCorrespondenceParams momentsOnly;

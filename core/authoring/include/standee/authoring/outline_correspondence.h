@@ -62,8 +62,11 @@ struct OutlineCorrespondenceParams {
   double rotationThresholdDeg = 15;         ///< Rotation only when the principal axes differ by more than this ...
   double principalAxisMinRatio = 1.3;       ///< ... and both are trusted (eigenvalue ratio above this).
   double minAspect = 0.5, maxAspect = 2.0;  ///< Bounds of scaleX / scaleY (upright model).
-  double trimFraction = 0.75;               ///< Share of DTW pairs (smallest residuals) the fit uses.
-  double refitDamping = 0.1;  ///< Tikhonov weight pulling each refit's scales toward the previous estimate.
+  /// Upright model with scaleY = 1 (only the shifts and scaleX fitted): a turn about the vertical
+  /// axis keeps every height (real-art.md §1.2) when both outlines are in one canvas frame.
+  bool keepHeight = false;
+  double trimFraction = 0.75;  ///< Share of DTW pairs (smallest residuals) the fit uses.
+  double refitDamping = 0.1;   ///< Tikhonov weight pulling each refit's scales toward the previous estimate.
 };
 
 /// Registers `source` onto `target`: a guess from area moments, refined by alternating the DTW of
