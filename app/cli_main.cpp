@@ -1517,10 +1517,11 @@ const std::vector<Command>& commands() {
        runMesh},
       {"build",
        "build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--min-angle DEG] [--threads N] [--no-cache]",
-       "Meshes every drawing of the project with its joint masks (an unpainted mask is replaced by\n"
-       "a proposal: the overlap with the neighbouring view on the canvas) and builds every view\n"
-       "transition (a certified morph, or a cross-fade with the reason; a fade where one view is\n"
-       "absent), cached in PROJECT.build/ by content. Prints one \"warning: FILE: where: what\" line\n"
+       "Meshes every drawing of the project with its joint masks (where a mask is unpainted or only\n"
+       "proposed, the whole drawing is the joint: its pieces are matched to the neighbouring view's\n"
+       "and each pair morphs, a piece with no partner fades) and builds every view transition (a\n"
+       "morph, or a cross-fade with the reason; a fade where one view is absent), cached in\n"
+       "PROJECT.build/ by content. Prints one \"warning: FILE: where: what\" line\n"
        "per region or pin problem and per cross-fade (with its reason), then a summary: how many\n"
        "transitions morph, cross-fade and fade. --report writes every transition's figures, every\n"
        "cross-fade with its reason (\"fallbacks\"), every warning (\"issues\") and error.\n"
@@ -1530,7 +1531,8 @@ const std::vector<Command>& commands() {
        runBuild},
       {"propose-joints", "propose-joints PROJECT.json",
        "Proposes a joint mask for every unpainted joint whose neighbouring view has a drawing: the\n"
-       "overlap of the two drawings on the canvas. Writes drawings/<part>/<view>.joint-<nb>.png and\n"
+       "automatic joint the build uses, the whole drawing (its pieces are matched to the\n"
+       "neighbour's when it is built). Writes drawings/<part>/<view>.joint-<nb>.png and\n"
        "marks each as proposed in the project (\"proposedJointMasks\"), for the artist to accept or\n"
        "repaint; painted masks are never touched. Saves the project (with backups).",
        runProposeJoints},
