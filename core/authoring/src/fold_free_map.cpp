@@ -631,8 +631,7 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
       break;
     }
     const std::size_t h = detHistory.size();
-    if (outer >= 4 && inverted > 0 &&
-        std::abs(detHistory[h - 1] - detHistory[h - 3]) <= 1e-6 * std::max(1.0, std::abs(detHistory[h - 3]))) {
+    if (outer >= 4 && inverted > 0 && detHistory[h - 1] - detHistory[h - 3] <= 0.01 * std::abs(detHistory[h - 3])) {
       outcome.why = "the smallest determinant stalled";
       break;
     }
@@ -648,6 +647,15 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
                          const FoldFreeMapParams& params, Clock::time_point deadline) {
   UntangleOutcome outcome;
   const int nv = domain.vertexCount();
+  // A folded triangle with every corner on the outline cannot be repaired by moving the interior.
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    if (fixed[static_cast<std::size_t>(domain.triangles(f, 0))] &&
+        fixed[static_cast<std::size_t>(domain.triangles(f, 1))] &&
+        fixed[static_cast<std::size_t>(domain.triangles(f, 2))] && signedTriangleArea(y, domain.triangles, f) <= 0) {
+      outcome.why = "triangle " + std::to_string(f) + " has its three corners on the outline and folds";
+      return outcome;
+    }
+  }
   // Work on the target scaled into a box of about 10 units.
   const Eigen::RowVector2d low = y.colwise().minCoeff(), high = y.colwise().maxCoeff();
   const Eigen::RowVector2d centre = 0.5 * (low + high);
@@ -702,16 +710,19 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
     sourceReference[static_cast<std::size_t>(f)] = e;
     weight[static_cast<std::size_t>(f)] = 0.5 * edges(domain.vertices, f).determinant() * meanAreaScale;
   }
-  // Reference shapes for the untangling: the sampled map's own triangles where they are not
-  // folded (J = I there: a well-conditioned problem that only repairs the folds), the source
-  // shapes on the folded ones.
-  mapReference = sourceReference;
+  // Reference shapes for the untangling: first the sampled map's own triangles where they are not
+  // folded (J = I there: a well-conditioned problem that only repairs the folds; the source shapes
+  // on the folded ones), then, where that stalls (a repair that must move vertices far), the
+  // source shapes.
+  std::vector<UntangleEnergy> energies;
   if (params.mapReference) {
+    mapReference = sourceReference;
     for (int f = 0; f < nf; ++f) {
       if (signedTriangleArea(z, domain.triangles, f) > 0) mapReference[static_cast<std::size_t>(f)] = edges(z, f);
     }
+    energies.emplace_back(domain.triangles, mapReference, weight, params.theta);
   }
-  UntangleEnergy energy(domain.triangles, mapReference, weight, params.theta);
+  energies.emplace_back(domain.triangles, sourceReference, weight, params.theta);
   std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(nv));
   for (int f = 0; f < domain.triangleCount(); ++f) {
     for (int k = 0; k < 3; ++k) {
@@ -752,27 +763,39 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
           everyFree[static_cast<std::size_t>(v)] && depth[static_cast<std::size_t>(v)] >= 0;
       whole = whole && isFree[static_cast<std::size_t>(v)] == everyFree[static_cast<std::size_t>(v)];
     }
-    energy.setFree(isFree);
-    const Eigen::MatrixX2d before = z;
-    outcome.why.clear();
-    runSchedule(energy, z, params, deadline, true, outcome);
-    if (energy.detStats(z, true).second == 0) break;
+    bool untangled = false;
+    for (UntangleEnergy& energy : energies) {
+      energy.setFree(isFree);
+      const Eigen::MatrixX2d before = z;
+      const int invertedBefore = energy.detStats(z, true).second;
+      outcome.why.clear();
+      runSchedule(energy, z, params, deadline, true, outcome);
+      const int invertedAfter = energy.detStats(z, true).second;
+      if (invertedAfter == 0) {
+        untangled = true;
+        break;
+      }
+      if (invertedAfter > invertedBefore) z = before;
+      if (Clock::now() >= deadline) break;
+    }
+    if (untangled) break;
     if (whole || Clock::now() >= deadline) {
       if (outcome.why.empty()) outcome.why = "the untangler stopped with folds left";
       y = (z / scale).rowwise() + centre;
       return outcome;
     }
-    if (!whole && energy.detStats(z, true).second > energy.detStats(before, true).second) z = before;
   }
   outcome.success = true;
   outcome.foldFree = Clock::now();
   outcome.why.clear();
-  if (params.smooth && Clock::now() < deadline) {
+  const Clock::time_point smoothingEnd =
+      std::min(deadline, Clock::now() + std::chrono::microseconds(static_cast<long long>(params.smoothingMs * 1000.0)));
+  if (params.smoothingMs > 0 && Clock::now() < smoothingEnd) {
     const Eigen::MatrixX2d valid = z;
-    UntangleEnergy smoothEnergy(domain.triangles, sourceReference, weight, params.theta);
+    UntangleEnergy& smoothEnergy = energies.back();
     smoothEnergy.setFree(everyFree);
     UntangleOutcome smoothing;
-    runSchedule(smoothEnergy, z, params, deadline, false, smoothing);
+    runSchedule(smoothEnergy, z, params, smoothingEnd, false, smoothing);
     outcome.outer += smoothing.outer;
     outcome.inner += smoothing.inner;
     outcome.smoothingConverged = smoothing.why.empty();
@@ -941,7 +964,7 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
   if (report.flipsBeforeUntangle == 0 || !params.untangle) return finish();
 
   // (3) Untangle, on a connectivity without chords.
-  report.splitChords = splitChords(result.domain, onOutline);
+  report.splitChords = params.splitChords ? splitChords(result.domain, onOutline) : 0;
   if (report.splitChords > 0) {
     result.refined = true;
     onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()), false);

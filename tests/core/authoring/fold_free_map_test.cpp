@@ -108,6 +108,45 @@ TEST(FoldFreeMap, WithoutTheUntanglerTheSampledMapFolds) {
   expectFoldFree(d, targets, *untangled);
 }
 
+// A disc mesh with an ear: a bump vertex b on the outline whose only triangle is (k, b, k+1),
+// so the edge (k, k+1) is a chord. The target pushes b inward (a notch): that triangle folds for
+// every position of the interior, so the chord must be split.
+TEST(FoldFreeMap, EarOnANotchIsRepairedBySplittingItsChord) {
+  DiskDomain d = test::meshedDisc(40, 8);
+  Eigen::MatrixX2d circle = targetsOn(d, [] {
+    Outline c;
+    test::appendArc(c, {0, 0}, 50, 0, 2 * std::numbers::pi, 400);
+    return c;
+  }());
+  const std::size_t k = 5;
+  const int a = d.loop[k], c = d.loop[k + 1];
+  const Eigen::RowVector2d mid = 0.5 * (d.mesh.vertices.row(a) + d.mesh.vertices.row(c));
+  const Eigen::RowVector2d edge = d.mesh.vertices.row(c) - d.mesh.vertices.row(a);
+  const Eigen::RowVector2d outward(edge.y(), -edge.x());  // right of a -> c: outside
+  const int b = d.mesh.vertexCount();
+  d.mesh.vertices.conservativeResize(b + 1, 2);
+  d.mesh.vertices.row(b) = mid + 0.4 * outward;
+  d.mesh.triangles.conservativeResize(d.mesh.triangleCount() + 1, 3);
+  d.mesh.triangles.row(d.mesh.triangleCount() - 1) << a, b, c;
+  d.loop.insert(d.loop.begin() + static_cast<std::ptrdiff_t>(k + 1), b);
+  Eigen::MatrixX2d targets(circle.rows() + 1, 2);
+  targets.topRows(k + 1) = circle.topRows(k + 1);
+  targets.bottomRows(circle.rows() - k - 1) = circle.bottomRows(circle.rows() - k - 1);
+  const Eigen::RowVector2d targetMid = 0.5 * (circle.row(k) + circle.row(k + 1));
+  targets.row(k + 1) = 0.6 * targetMid;  // deep inside: a notch
+  FoldFreeMapParams params;
+  params.deadlineMs = 5000;
+  auto map = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_TRUE(map) << map.error().message();
+  EXPECT_TRUE(map->refined);
+  EXPECT_GE(map->report.splitChords, 1);
+  expectFoldFree(d, targets, *map);
+  params.splitChords = false;
+  auto unsplit = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_FALSE(unsplit);
+  EXPECT_NE(unsplit.error().what.find("triangles fold"), std::string::npos) << unsplit.error().message();
+}
+
 TEST(FoldFreeMap, SelfIntersectingTargetIsAnError) {
   const DiskDomain d = test::meshedDisc(30, 8);
   Outline eight;  // a figure eight: one lobe counterclockwise, the other clockwise

@@ -33,7 +33,10 @@ struct FoldFreeMapParams {
   double deadlineMs = 300.0;  ///< Whole call; the untangler gives up when it is reached.
   bool tryHarmonic = true;    ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
   bool untangle = true;       ///< Step 3 (off only to show what it does).
-  bool smooth = true;         ///< After untangling, lower the whole map's distortion until the deadline.
+  bool splitChords = true;    ///< Before untangling, split chords (off only to show what it does).
+  /// After untangling, lower the whole map's distortion for at most this long (and never past
+  /// the deadline); 0 = no smoothing. It stops earlier when it converges.
+  double smoothingMs = 100.0;
   /// Smoothing reference triangles at the sampled map's local area scale (else at the mean scale).
   bool localAreaScale = true;
   /// Untangling reference triangles: the sampled map's own unfolded triangles (else the source's).
