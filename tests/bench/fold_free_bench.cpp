@@ -45,9 +45,14 @@ void mapOnto(benchmark::State& state, const standee::test::Outline& outline) {
 void BM_CShape(benchmark::State& state) { mapOnto(state, standee::test::cShape()); }
 void BM_Star(benchmark::State& state) { mapOnto(state, standee::test::star()); }
 void BM_ThinLimb(benchmark::State& state) { mapOnto(state, standee::test::lollipop()); }
+void BM_MeshedCreature(benchmark::State& state) {
+  static const standee::test::Outline creature = standee::test::creatureOutline();
+  mapOnto(state, creature);
+}
 BENCHMARK(BM_CShape)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Star)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThinLimb)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshedCreature)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

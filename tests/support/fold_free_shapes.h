@@ -22,11 +22,11 @@ struct DiskDomain {
   std::vector<int> loop;
 };
 
-inline DiskDomain meshedDisc(double radius, double maxEdgePx) {
+/// A CGAL mesh of a drawing (one piece without holes) as a TriMesh2 with its outline loop.
+inline DiskDomain meshedDrawing(const Image& drawing, double maxEdgePx) {
   authoring::AlphaMeshParams params;
   params.maxEdgePx = maxEdgePx;
-  const int size = static_cast<int>(2 * radius + 8);
-  auto meshed = authoring::meshDrawing(disc(size, radius), {nullptr, nullptr}, params, "disc");
+  auto meshed = authoring::meshDrawing(drawing, {nullptr, nullptr}, params, "drawing");
   DiskDomain d;
   if (!meshed) return d;
   const auto& m = meshed->mesh;
@@ -40,6 +40,10 @@ inline DiskDomain meshedDisc(double radius, double maxEdgePx) {
   }
   d.loop = boundaryLoop(d.mesh.triangles, d.mesh.vertexCount());
   return d;
+}
+
+inline DiskDomain meshedDisc(double radius, double maxEdgePx) {
+  return meshedDrawing(disc(static_cast<int>(2 * radius + 8), radius), maxEdgePx);
 }
 
 /// A closed polyline (positive signed area), densely sampled.
@@ -82,6 +86,21 @@ inline Outline lollipop(double length = 150, double width = 10) {
   out.emplace_back(30 * std::cos(alpha) + length, -h);
   out.emplace_back(30 * std::cos(alpha) + length, h);
   appendArc(out, {0, 0}, 30, alpha, 2 * std::numbers::pi - alpha, 100);
+  return out;
+}
+
+/// The outline of a drawing as CGAL meshes it (what a transition's target joint outline is): a
+/// creature 120 px wide with two legs 60 px long and a gap between them, and a tail.
+inline Outline creatureOutline() {
+  const Image creature = paint(160, 140, [](double x, double y) {
+    const bool body = std::hypot((x - 70) / 50, (y - 45) / 30) <= 1;
+    const bool legs = y > 40 && y < 125 && ((x > 30 && x < 50) || (x > 90 && x < 110));
+    const bool tail = y > 35 && y < 45 && x > 100 && x < 155;
+    return body || legs || tail;
+  });
+  const DiskDomain d = meshedDrawing(creature, 6);
+  Outline out;
+  for (int v : d.loop) out.emplace_back(d.mesh.vertices(v, 0), d.mesh.vertices(v, 1));
   return out;
 }
 

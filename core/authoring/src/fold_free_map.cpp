@@ -598,11 +598,11 @@ struct UntangleOutcome {
 };
 
 // One run of the epsilon schedule of Garanzha et al. on the energy's current unknowns: after each
-// solve, sigma = max(1 - E/E_prev, 0.1), mu = (1 - sigma) chi(detmin, eps), eps <- 2 sqrt(mu (mu -
-// detmin)) if detmin < mu, else 1e-9; stop when detmin > 0 and |dE|/E < 1e-5. Fails fast
-// (real-art.md §4.3): the inverted count not halved by the first solve, or still > 0 after five
-// with detmin flat for two, or the deadline. `stopWhenValid`: stop at the first detmin > 0 (the
-// untangling; the smoothing runs to convergence). Returns the inverted count left (active triangles).
+// solve, sigma = max(1 - E/E_prev, minSigma) (0.1 in the reference code), mu = (1 - sigma) chi(detmin, eps), eps <- 2
+// sqrt(mu (mu - detmin)) if detmin < mu, else 1e-9; stop when detmin > 0 and |dE|/E < 1e-5. Fails fast (real-art.md
+// §4.3): the inverted count not halved by the first solve, or still > 0 after five with detmin flat for two, or the
+// deadline. `stopWhenValid`: stop at the first detmin > 0 (the untangling; the smoothing runs to convergence). Returns
+// the inverted count left (active triangles).
 int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFreeMapParams& params,
                 Clock::time_point deadline, bool stopWhenValid, UntangleOutcome& outcome) {
   auto [detMin, inverted] = energy.detStats(z);
@@ -622,7 +622,7 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
     std::tie(detMin, inverted) = energy.detStats(z);
     detHistory.push_back(detMin);
     if (detMin > 0 && (stopWhenValid || std::abs(ePrevious - e) / e < 1e-5)) break;
-    const double sigma = std::max(1.0 - e / ePrevious, 0.1);
+    const double sigma = std::max(1.0 - e / ePrevious, params.minSigma);
     const double mu = (1.0 - sigma) * chi(detMin, eps);
     eps = detMin < mu ? 2.0 * std::sqrt(mu * (mu - detMin)) : 1e-9;
     e = energy.value(z, eps, nullptr);  // the next solve's reference, on the new epsilon
@@ -718,7 +718,8 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
   if (params.mapReference) {
     mapReference = sourceReference;
     for (int f = 0; f < nf; ++f) {
-      if (signedTriangleArea(z, domain.triangles, f) > 0) mapReference[static_cast<std::size_t>(f)] = edges(z, f);
+      if (signedTriangleArea(z, domain.triangles, f) <= 0) continue;
+      mapReference[static_cast<std::size_t>(f)] = edges(z, f);
     }
     energies.emplace_back(domain.triangles, mapReference, weight, params.theta);
   }

@@ -72,7 +72,10 @@ struct ConcaveCase {
 class ConcaveTarget : public ::testing::TestWithParam<int> {};
 
 std::vector<ConcaveCase> concaveCases() {
-  return {{"C-shape", test::cShape()}, {"star", test::star()}, {"thin limb", test::lollipop()}};
+  return {{"C-shape", test::cShape()},
+          {"star", test::star()},
+          {"thin limb", test::lollipop()},
+          {"meshed creature", test::creatureOutline()}};
 }
 
 TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
@@ -89,7 +92,7 @@ TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
   expectFoldFree(d, targets, *map);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2));
+INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2, 3));
 
 TEST(FoldFreeMap, WithoutTheUntanglerTheSampledMapFolds) {
   const DiskDomain d = test::meshedDisc(40, 5);

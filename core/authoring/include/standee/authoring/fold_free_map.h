@@ -41,10 +41,13 @@ struct FoldFreeMapParams {
   bool localAreaScale = true;
   /// Untangling reference triangles: the sampled map's own unfolded triangles (else the source's).
   bool mapReference = true;
-  int untangleRings = 4;         ///< First untangling region: vertices this many edges from a fold.
+  int untangleRings = 2;         ///< First untangling region: vertices this many edges from a fold.
   int maxOuterIterations = 60;   ///< Untangler: epsilon updates.
-  int maxInnerIterations = 300;  ///< Untangler: L-BFGS iterations per epsilon.
-  double theta = 1.0 / 128.0;    ///< Weight of the area term against the conformal term.
+  int maxInnerIterations = 100;  ///< Untangler: L-BFGS iterations per epsilon.
+  /// Untangler: smallest sigma of the epsilon update. The reference code's 0.1 shrinks epsilon by
+  /// about 5 % per solve when the energy barely changes (a nearly valid start); 0.5 by about 30 %.
+  double minSigma = 0.5;
+  double theta = 1.0 / 128.0;  ///< Weight of the area term against the conformal term.
 };
 
 struct FoldFreeMapReport {
