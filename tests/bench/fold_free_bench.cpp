@@ -52,6 +52,11 @@ void BM_MeshedCreature(benchmark::State& state) {
 BENCHMARK(BM_CShape)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Star)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThinLimb)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+void BM_MeshedHorseshoe(benchmark::State& state) {
+  static const standee::test::Outline horseshoe = standee::test::horseshoeOutline();
+  mapOnto(state, horseshoe);
+}
+BENCHMARK(BM_MeshedHorseshoe)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshedCreature)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace

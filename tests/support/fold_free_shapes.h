@@ -104,6 +104,19 @@ inline Outline creatureOutline() {
   return out;
 }
 
+/// transition_build_test's fallback case: a thin horseshoe (ring 40-55 px, open at the bottom),
+/// outlined as CGAL meshes it.
+inline Outline horseshoeOutline() {
+  const Image horseshoe = paint(120, 120, [](double x, double y) {
+    const double r = std::hypot(x - 60, y - 60);
+    return r < 55 && r > 40 && !(y > 60 && std::abs(x - 60) < 12);
+  });
+  const DiskDomain d = meshedDrawing(horseshoe, 12);
+  Outline out;
+  for (int v : d.loop) out.emplace_back(d.mesh.vertices(v, 0), d.mesh.vertices(v, 1));
+  return out;
+}
+
 /// Points on the closed outline at normalised arc lengths `u` (in [0, 1)), starting from
 /// outline point 0.
 inline Eigen::MatrixX2d onOutline(const Outline& outline, const std::vector<double>& u) {

@@ -597,14 +597,16 @@ struct UntangleOutcome {
   int inner = 0;
 };
 
-// One run of the epsilon schedule of Garanzha et al. on the energy's current unknowns: after each
-// solve, sigma = max(1 - E/E_prev, minSigma) (0.1 in the reference code), mu = (1 - sigma) chi(detmin, eps), eps <- 2
-// sqrt(mu (mu - detmin)) if detmin < mu, else 1e-9; stop when detmin > 0 and |dE|/E < 1e-5. Fails fast (real-art.md
-// §4.3): the inverted count not halved by the first solve, or still > 0 after five with detmin flat for two, or the
-// deadline. `stopWhenValid`: stop at the first detmin > 0 (the untangling; the smoothing runs to convergence). Returns
-// the inverted count left (active triangles).
+// One run of the epsilon schedule of Garanzha et al. on the energy's current unknowns. After
+// each solve: sigma = max(1 - E/E_prev, minSigma) (0.1 in the reference code),
+// mu = (1 - sigma) chi(detmin, eps), eps <- 2 sqrt(mu (mu - detmin)) if detmin < mu, else 1e-9;
+// stop when detmin > 0 and |dE|/E < 1e-5 (or, with `stopWhenValid`, at the first detmin > 0: the
+// untangling; the smoothing runs to convergence). Fails fast (real-art.md §4.3): the inverted
+// count not halved by the first solve (with `requireHalving`: on a region, which then grows; the
+// whole mesh, the last resort, keeps going), or still > 0 after five solves with detmin flat for
+// two, or the deadline. Returns the inverted count left (active triangles).
 int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFreeMapParams& params,
-                Clock::time_point deadline, bool stopWhenValid, UntangleOutcome& outcome) {
+                Clock::time_point deadline, bool stopWhenValid, bool requireHalving, UntangleOutcome& outcome) {
   auto [detMin, inverted] = energy.detStats(z);
   const int initialInverted = inverted;
   double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detMin, 0.0), 2));
@@ -626,7 +628,7 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
     const double mu = (1.0 - sigma) * chi(detMin, eps);
     eps = detMin < mu ? 2.0 * std::sqrt(mu * (mu - detMin)) : 1e-9;
     e = energy.value(z, eps, nullptr);  // the next solve's reference, on the new epsilon
-    if (outer == 0 && inverted > 2 && 2 * inverted > initialInverted) {
+    if (requireHalving && outer == 0 && inverted > 2 && 2 * inverted > initialInverted) {
       outcome.why = "the first solve did not halve the folds";
       break;
     }
@@ -770,7 +772,7 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
       const Eigen::MatrixX2d before = z;
       const int invertedBefore = energy.detStats(z, true).second;
       outcome.why.clear();
-      runSchedule(energy, z, params, deadline, true, outcome);
+      runSchedule(energy, z, params, deadline, true, !whole, outcome);
       const int invertedAfter = energy.detStats(z, true).second;
       if (invertedAfter == 0) {
         untangled = true;
@@ -796,7 +798,7 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
     UntangleEnergy& smoothEnergy = energies.back();
     smoothEnergy.setFree(everyFree);
     UntangleOutcome smoothing;
-    runSchedule(smoothEnergy, z, params, smoothingEnd, false, smoothing);
+    runSchedule(smoothEnergy, z, params, smoothingEnd, false, false, smoothing);
     outcome.outer += smoothing.outer;
     outcome.inner += smoothing.inner;
     outcome.smoothingConverged = smoothing.why.empty();
@@ -902,6 +904,23 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
     if (!(signedTriangleArea(domain.vertices, domain.triangles, f) > 0)) {
       return fail("mesh triangle " + std::to_string(f) + " is not positively oriented");
     }
+  }
+  {
+    // The loop must be the mesh's whole boundary, in order, interior on the left: its edges are
+    // exactly the directed edges without a twin.
+    std::set<std::pair<int, int>> directed;
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      for (int k = 0; k < 3; ++k) directed.insert({domain.triangles(f, k), domain.triangles(f, (k + 1) % 3)});
+    }
+    std::size_t boundaryEdges = 0;
+    for (const auto& [a, b] : directed) boundaryEdges += directed.count({b, a}) == 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const int a = loop[k], b = loop[(k + 1) % n];
+      if (!directed.count({a, b}) || directed.count({b, a})) {
+        return fail("the outline loop is not the mesh's boundary in order (at loop point " + std::to_string(k) + ")");
+      }
+    }
+    if (boundaryEdges != n) return fail("the mesh's boundary is not one loop (it has holes or several pieces)");
   }
   std::vector<Point> source(n), target(n);
   for (std::size_t k = 0; k < n; ++k) {

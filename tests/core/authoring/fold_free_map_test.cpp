@@ -75,7 +75,8 @@ std::vector<ConcaveCase> concaveCases() {
   return {{"C-shape", test::cShape()},
           {"star", test::star()},
           {"thin limb", test::lollipop()},
-          {"meshed creature", test::creatureOutline()}};
+          {"meshed creature", test::creatureOutline()},
+          {"meshed horseshoe", test::horseshoeOutline()}};
 }
 
 TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
@@ -92,7 +93,7 @@ TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
   expectFoldFree(d, targets, *map);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2, 3, 4));
 
 TEST(FoldFreeMap, WithoutTheUntanglerTheSampledMapFolds) {
   const DiskDomain d = test::meshedDisc(40, 5);
@@ -174,6 +175,11 @@ TEST(FoldFreeMap, ClockwiseTargetAndBadLoopsAreErrors) {
   auto tooFew = foldFreeMap(d.mesh, d.loop, targets.topRows(targets.rows() - 1));
   ASSERT_FALSE(tooFew);
   EXPECT_NE(tooFew.error().what.find("targets"), std::string::npos) << tooFew.error().message();
+  std::vector<int> backwards(d.loop.rbegin(), d.loop.rend());
+  auto reversedLoop = foldFreeMap(d.mesh, backwards, targets);
+  ASSERT_FALSE(reversedLoop);
+  EXPECT_NE(reversedLoop.error().what.find("not the mesh's boundary"), std::string::npos)
+      << reversedLoop.error().message();
   std::vector<int> twice = d.loop;
   twice[1] = twice[0];
   auto repeated = foldFreeMap(d.mesh, twice, targets);
