@@ -623,7 +623,7 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
     e = energy.value(z, eps, nullptr);
     std::tie(detMin, inverted) = energy.detStats(z);
     detHistory.push_back(detMin);
-    if (detMin > 0 && (stopWhenValid || std::abs(ePrevious - e) / e < 1e-5)) break;
+    if (detMin > 0 && (stopWhenValid || std::abs(ePrevious - e) / e < 1e-5)) return inverted;
     const double sigma = std::max(1.0 - e / ePrevious, params.minSigma);
     const double mu = (1.0 - sigma) * chi(detMin, eps);
     eps = detMin < mu ? 2.0 * std::sqrt(mu * (mu - detMin)) : 1e-9;
@@ -638,6 +638,7 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
       break;
     }
   }
+  if (outcome.why.empty()) outcome.why = "the iterations ran out";
   return inverted;
 }
 
@@ -981,19 +982,20 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
   result.target = sample(domain, onOutline);
   report.method = FoldFreeMethod::kConvexPolygon;
   report.flipsBeforeUntangle = triangleDistortion(domain, result.target).flipped;
-  if (report.flipsBeforeUntangle == 0 || !params.untangle) return finish();
+  if (!params.untangle) return finish();
 
-  // (3) Untangle, on a connectivity without chords.
-  report.splitChords = params.splitChords ? splitChords(result.domain, onOutline) : 0;
-  if (report.splitChords > 0) {
-    result.refined = true;
-    onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()), false);
-    fixedValues.conservativeResize(result.domain.vertexCount(), 2);
-    result.target = sample(result.domain, onOutline);
-    report.flipsBeforeUntangle = triangleDistortion(result.domain, result.target).flipped;
-    if (report.flipsBeforeUntangle == 0) return finish();
+  // (3) Untangle, on a connectivity without chords (a map without folds only gets smoothed).
+  if (report.flipsBeforeUntangle > 0) {
+    report.splitChords = params.splitChords ? splitChords(result.domain, onOutline) : 0;
+    if (report.splitChords > 0) {
+      result.refined = true;
+      onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()), false);
+      fixedValues.conservativeResize(result.domain.vertexCount(), 2);
+      result.target = sample(result.domain, onOutline);
+      report.flipsBeforeUntangle = triangleDistortion(result.domain, result.target).flipped;
+    }
   }
-  report.method = FoldFreeMethod::kUntangled;
+  if (report.flipsBeforeUntangle > 0) report.method = FoldFreeMethod::kUntangled;
   const UntangleOutcome outcome = untangle(result.domain, onOutline, result.target, params, deadline);
   report.outerIterations = outcome.outer;
   report.lbfgsIterations = outcome.inner;

@@ -22,8 +22,8 @@ namespace standee::authoring {
 /// How foldFreeMap() found its map.
 enum class FoldFreeMethod {
   kHarmonic,       ///< Cotangent harmonic extension of the outline (0 flips as solved).
-  kConvexPolygon,  ///< PL homeomorphism through a common convex polygon, 0 flips as sampled.
-  kUntangled,      ///< The convex-polygon map, folds removed by the foldover-free energy.
+  kConvexPolygon,  ///< PL homeomorphism through a common convex polygon, 0 flips as sampled (then smoothed).
+  kUntangled,      ///< The convex-polygon map, folds removed by the foldover-free energy (then smoothed).
 };
 
 /// "harmonic", "convex-polygon" or "untangled".
