@@ -588,6 +588,8 @@ int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps,
   return iteration;
 }
 
+constexpr const char* kNotHalved = "the first solve did not halve the folds";
+
 struct UntangleOutcome {
   bool success = false;
   Clock::time_point foldFree;
@@ -629,7 +631,7 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
     eps = detMin < mu ? 2.0 * std::sqrt(mu * (mu - detMin)) : 1e-9;
     e = energy.value(z, eps, nullptr);  // the next solve's reference, on the new epsilon
     if (requireHalving && outer == 0 && inverted > 2 && 2 * inverted > initialInverted) {
-      outcome.why = "the first solve did not halve the folds";
+      outcome.why = kNotHalved;
       break;
     }
     const std::size_t h = detHistory.size();
@@ -780,7 +782,8 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
         break;
       }
       if (invertedAfter > invertedBefore) z = before;
-      if (Clock::now() >= deadline) break;
+      // Folds that one solve could not halve call for a wider region rather than another energy.
+      if (Clock::now() >= deadline || outcome.why == kNotHalved) break;
     }
     if (untangled) break;
     if (whole || Clock::now() >= deadline) {
