@@ -762,13 +762,18 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
       }
       frontier = std::move(next);
     }
+    // A region holding most of the free vertices costs nearly what the whole mesh costs and
+    // constrains more: take the whole mesh then.
     std::vector<bool> isFree(static_cast<std::size_t>(nv));
-    bool whole = true;
+    int inRegion = 0, freeTotal = 0;
     for (int v = 0; v < nv; ++v) {
       isFree[static_cast<std::size_t>(v)] =
           everyFree[static_cast<std::size_t>(v)] && depth[static_cast<std::size_t>(v)] >= 0;
-      whole = whole && isFree[static_cast<std::size_t>(v)] == everyFree[static_cast<std::size_t>(v)];
+      inRegion += isFree[static_cast<std::size_t>(v)];
+      freeTotal += everyFree[static_cast<std::size_t>(v)];
     }
+    const bool whole = 2 * inRegion > freeTotal;
+    if (whole) isFree = everyFree;
     bool untangled = false;
     for (UntangleEnergy& energy : energies) {
       energy.setFree(isFree);
