@@ -7,6 +7,8 @@
 // converged before the deadline), ok (1 when a fold-free map was found within the deadline).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "fold_free_shapes.h"
 #include "standee/authoring/fold_free_map.h"
 
@@ -58,6 +60,44 @@ void BM_MeshedHorseshoe(benchmark::State& state) {
 }
 BENCHMARK(BM_MeshedHorseshoe)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshedCreature)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// 72 maps: four random blobs (meshed by CGAL) onto six concave outlines, each with three starting
+// points of the arc-length correspondence, default parameters (300 ms deadline). Arg: 0 for about
+// 1.5k triangles, 1 for about 5k. Counters: ok (maps found), slowestFoldFreeMs, meanMs.
+void BM_BlobSweep(benchmark::State& state) {
+  const std::vector<standee::test::Outline> outlines = {
+      standee::test::cShape(),          standee::test::star(),
+      standee::test::lollipop(),        standee::test::horseshoeOutline(),
+      standee::test::creatureOutline(), standee::test::star(7, 20)};
+  std::vector<standee::test::DiskDomain> blobs;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    blobs.push_back(standee::test::meshedDrawing(standee::test::blob(120, seed), state.range(0) == 0 ? 4.0 : 2.2));
+  }
+  for (auto _ : state) {
+    int ok = 0, count = 0;
+    double slowest = 0, total = 0;
+    for (const auto& d : blobs) {
+      for (const auto& outline : outlines) {
+        for (int shift = 0; shift < 3; ++shift) {
+          standee::test::Outline o = outline;
+          std::rotate(o.begin(), o.begin() + static_cast<std::ptrdiff_t>(o.size() * shift / 3), o.end());
+          auto map = foldFreeMap(d.mesh, d.loop, standee::test::onOutline(o, standee::test::loopArcLength(d)));
+          ++count;
+          if (!map) continue;
+          ++ok;
+          slowest = std::max(slowest, map->report.foldFreeMs);
+          total += map->report.milliseconds;
+        }
+      }
+    }
+    state.counters["ok"] = ok;
+    state.counters["maps"] = count;
+    state.counters["slowestFoldFreeMs"] = slowest;
+    state.counters["meanMs"] = total / std::max(ok, 1);
+  }
+  state.counters["triangles"] = blobs[0].mesh.triangleCount();
+}
+BENCHMARK(BM_BlobSweep)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
