@@ -476,30 +476,42 @@ class UntangleEnergy {
   // Energy at y (all positions); adds its gradient with respect to the free unknowns to `gradient`
   // when given (sized 2 * freeCount, zeroed by the caller).
   double value(const Eigen::MatrixX2d& y, double eps, Eigen::VectorXd* gradient, int* inverted = nullptr) const {
+    // Scalar 2x2 algebra (the hot loop of the untangler): J = [y1 - y0, y2 - y0] R^-1.
     double energy = 0;
     if (inverted) *inverted = 0;
+    const double eps2 = eps * eps;
     for (const Eigen::Index f : active_) {
-      const Eigen::Matrix2d j = jacobian(y, f);
-      const double d = j.determinant();
+      const int i0 = triangles_(f, 0), i1 = triangles_(f, 1), i2 = triangles_(f, 2);
+      const double ax = y(i1, 0) - y(i0, 0), ay = y(i1, 1) - y(i0, 1);
+      const double bx = y(i2, 0) - y(i0, 0), by = y(i2, 1) - y(i0, 1);
+      const Eigen::Matrix2d& r = inverse_[static_cast<std::size_t>(f)];
+      const double j00 = ax * r(0, 0) + bx * r(1, 0), j01 = ax * r(0, 1) + bx * r(1, 1);
+      const double j10 = ay * r(0, 0) + by * r(1, 0), j11 = ay * r(0, 1) + by * r(1, 1);
+      const double d = j00 * j11 - j01 * j10;
       if (inverted && d <= 0) ++*inverted;
-      const double c = chi(d, eps);
-      const double numerator = (1.0 - theta_) * j.squaredNorm() + theta_ * (1.0 + d * d);
+      const double root = std::sqrt(eps2 + d * d);
+      const double c = d > 0 ? 0.5 * (d + root) : eps2 / (2.0 * (root - d));  // chi(d, eps)
+      const double frobenius = j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11;
+      const double numerator = (1.0 - theta_) * frobenius + theta_ * (1.0 + d * d);
       const double a = area_[static_cast<std::size_t>(f)];
       energy += a * numerator / c;
       if (!gradient) continue;
-      Eigen::Matrix2d cofactor;  // d det / dJ
-      cofactor << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
-      const double chiSlope = c / std::sqrt(eps * eps + d * d);
-      const Eigen::Matrix2d dj = a * ((2.0 * (1.0 - theta_) * j + 2.0 * theta_ * d * cofactor) / c -
-                                      numerator * chiSlope / (c * c) * cofactor);
-      const Eigen::Matrix2d dx =
-          dj * inverse_[static_cast<std::size_t>(f)].transpose();  // columns: d/d(y1-y0), d/d(y2-y0)
-      const std::array<Point, 3> perVertex{-dx.col(0) - dx.col(1), dx.col(0), dx.col(1)};
-      for (int k = 0; k < 3; ++k) {
-        const int i = freeIndex_[static_cast<std::size_t>(triangles_(f, k))];
+      // dE/dJ = a [(2 (1 - theta) J + 2 theta d cof J) / c - numerator chi' / c² cof J], with
+      // chi' = c / root and cof J = d det / dJ.
+      const double shape = a * 2.0 * (1.0 - theta_) / c;
+      const double volume = a * (2.0 * theta_ * d / c - numerator / (c * root));
+      const double g00 = shape * j00 + volume * j11, g01 = shape * j01 - volume * j10;
+      const double g10 = shape * j10 - volume * j01, g11 = shape * j11 + volume * j00;
+      // dE/d(y1 - y0) and dE/d(y2 - y0): the columns of dE/dJ R^-T.
+      const double d1x = g00 * r(0, 0) + g01 * r(0, 1), d1y = g10 * r(0, 0) + g11 * r(0, 1);
+      const double d2x = g00 * r(1, 0) + g01 * r(1, 1), d2y = g10 * r(1, 0) + g11 * r(1, 1);
+      const std::array<std::array<double, 2>, 3> perVertex{{{-d1x - d2x, -d1y - d2y}, {d1x, d1y}, {d2x, d2y}}};
+      const std::array<int, 3> corner{i0, i1, i2};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const int i = freeIndex_[static_cast<std::size_t>(corner[k])];
         if (i < 0) continue;
-        (*gradient)[2 * i] += perVertex[static_cast<std::size_t>(k)].x();
-        (*gradient)[2 * i + 1] += perVertex[static_cast<std::size_t>(k)].y();
+        (*gradient)[2 * i] += perVertex[k][0];
+        (*gradient)[2 * i + 1] += perVertex[k][1];
       }
     }
     return energy;
