@@ -7,6 +7,8 @@
 // converged before the deadline), ok (1 when a fold-free map was found within the deadline).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "fold_free_shapes.h"
 #include "standee/authoring/fold_free_map.h"
 
@@ -21,7 +23,7 @@ void mapOnto(benchmark::State& state, const standee::test::Outline& outline) {
       state.range(0) == 0 ? standee::test::meshedDisc(40, 4.8) : standee::test::meshedDisc(60, 3.2);
   const Eigen::MatrixX2d targets = standee::test::onOutline(outline, standee::test::loopArcLength(d));
   FoldFreeMapParams params;
-  params.smooth = state.range(1) != 0;
+  params.smoothingMs = state.range(1) != 0 ? 300.0 : 0.0;
   for (auto _ : state) {
     auto map = foldFreeMap(d.mesh, d.loop, targets, params);
     benchmark::DoNotOptimize(map);
@@ -45,9 +47,57 @@ void mapOnto(benchmark::State& state, const standee::test::Outline& outline) {
 void BM_CShape(benchmark::State& state) { mapOnto(state, standee::test::cShape()); }
 void BM_Star(benchmark::State& state) { mapOnto(state, standee::test::star()); }
 void BM_ThinLimb(benchmark::State& state) { mapOnto(state, standee::test::lollipop()); }
+void BM_MeshedCreature(benchmark::State& state) {
+  static const standee::test::Outline creature = standee::test::creatureOutline();
+  mapOnto(state, creature);
+}
 BENCHMARK(BM_CShape)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Star)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThinLimb)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+void BM_MeshedHorseshoe(benchmark::State& state) {
+  static const standee::test::Outline horseshoe = standee::test::horseshoeOutline();
+  mapOnto(state, horseshoe);
+}
+BENCHMARK(BM_MeshedHorseshoe)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshedCreature)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// 72 maps: four random blobs (meshed by CGAL) onto six concave outlines, each with three starting
+// points of the arc-length correspondence, default parameters (300 ms deadline). Arg: 0 for about
+// 1.5k triangles, 1 for about 5k. Counters: ok (maps found), slowestFoldFreeMs, meanMs.
+void BM_BlobSweep(benchmark::State& state) {
+  const std::vector<standee::test::Outline> outlines = {
+      standee::test::cShape(),          standee::test::star(),
+      standee::test::lollipop(),        standee::test::horseshoeOutline(),
+      standee::test::creatureOutline(), standee::test::star(7, 20)};
+  std::vector<standee::test::DiskDomain> blobs;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    blobs.push_back(standee::test::meshedDrawing(standee::test::blob(120, seed), state.range(0) == 0 ? 4.0 : 2.2));
+  }
+  for (auto _ : state) {
+    int ok = 0, count = 0;
+    double slowest = 0, total = 0;
+    for (const auto& d : blobs) {
+      for (const auto& outline : outlines) {
+        for (int shift = 0; shift < 3; ++shift) {
+          standee::test::Outline o = outline;
+          std::rotate(o.begin(), o.begin() + static_cast<std::ptrdiff_t>(o.size() * shift / 3), o.end());
+          auto map = foldFreeMap(d.mesh, d.loop, standee::test::onOutline(o, standee::test::loopArcLength(d)));
+          ++count;
+          if (!map) continue;
+          ++ok;
+          slowest = std::max(slowest, map->report.foldFreeMs);
+          total += map->report.milliseconds;
+        }
+      }
+    }
+    state.counters["ok"] = ok;
+    state.counters["maps"] = count;
+    state.counters["slowestFoldFreeMs"] = slowest;
+    state.counters["meanMs"] = total / std::max(ok, 1);
+  }
+  state.counters["triangles"] = blobs[0].mesh.triangleCount();
+}
+BENCHMARK(BM_BlobSweep)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

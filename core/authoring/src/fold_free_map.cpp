@@ -476,30 +476,42 @@ class UntangleEnergy {
   // Energy at y (all positions); adds its gradient with respect to the free unknowns to `gradient`
   // when given (sized 2 * freeCount, zeroed by the caller).
   double value(const Eigen::MatrixX2d& y, double eps, Eigen::VectorXd* gradient, int* inverted = nullptr) const {
+    // Scalar 2x2 algebra (the hot loop of the untangler): J = [y1 - y0, y2 - y0] R^-1.
     double energy = 0;
     if (inverted) *inverted = 0;
+    const double eps2 = eps * eps;
     for (const Eigen::Index f : active_) {
-      const Eigen::Matrix2d j = jacobian(y, f);
-      const double d = j.determinant();
+      const int i0 = triangles_(f, 0), i1 = triangles_(f, 1), i2 = triangles_(f, 2);
+      const double ax = y(i1, 0) - y(i0, 0), ay = y(i1, 1) - y(i0, 1);
+      const double bx = y(i2, 0) - y(i0, 0), by = y(i2, 1) - y(i0, 1);
+      const Eigen::Matrix2d& r = inverse_[static_cast<std::size_t>(f)];
+      const double j00 = ax * r(0, 0) + bx * r(1, 0), j01 = ax * r(0, 1) + bx * r(1, 1);
+      const double j10 = ay * r(0, 0) + by * r(1, 0), j11 = ay * r(0, 1) + by * r(1, 1);
+      const double d = j00 * j11 - j01 * j10;
       if (inverted && d <= 0) ++*inverted;
-      const double c = chi(d, eps);
-      const double numerator = (1.0 - theta_) * j.squaredNorm() + theta_ * (1.0 + d * d);
+      const double root = std::sqrt(eps2 + d * d);
+      const double c = d > 0 ? 0.5 * (d + root) : eps2 / (2.0 * (root - d));  // chi(d, eps)
+      const double frobenius = j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11;
+      const double numerator = (1.0 - theta_) * frobenius + theta_ * (1.0 + d * d);
       const double a = area_[static_cast<std::size_t>(f)];
       energy += a * numerator / c;
       if (!gradient) continue;
-      Eigen::Matrix2d cofactor;  // d det / dJ
-      cofactor << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
-      const double chiSlope = c / std::sqrt(eps * eps + d * d);
-      const Eigen::Matrix2d dj = a * ((2.0 * (1.0 - theta_) * j + 2.0 * theta_ * d * cofactor) / c -
-                                      numerator * chiSlope / (c * c) * cofactor);
-      const Eigen::Matrix2d dx =
-          dj * inverse_[static_cast<std::size_t>(f)].transpose();  // columns: d/d(y1-y0), d/d(y2-y0)
-      const std::array<Point, 3> perVertex{-dx.col(0) - dx.col(1), dx.col(0), dx.col(1)};
-      for (int k = 0; k < 3; ++k) {
-        const int i = freeIndex_[static_cast<std::size_t>(triangles_(f, k))];
+      // dE/dJ = a [(2 (1 - theta) J + 2 theta d cof J) / c - numerator chi' / c² cof J], with
+      // chi' = c / root and cof J = d det / dJ.
+      const double shape = a * 2.0 * (1.0 - theta_) / c;
+      const double volume = a * (2.0 * theta_ * d / c - numerator / (c * root));
+      const double g00 = shape * j00 + volume * j11, g01 = shape * j01 - volume * j10;
+      const double g10 = shape * j10 - volume * j01, g11 = shape * j11 + volume * j00;
+      // dE/d(y1 - y0) and dE/d(y2 - y0): the columns of dE/dJ R^-T.
+      const double d1x = g00 * r(0, 0) + g01 * r(0, 1), d1y = g10 * r(0, 0) + g11 * r(0, 1);
+      const double d2x = g00 * r(1, 0) + g01 * r(1, 1), d2y = g10 * r(1, 0) + g11 * r(1, 1);
+      const std::array<std::array<double, 2>, 3> perVertex{{{-d1x - d2x, -d1y - d2y}, {d1x, d1y}, {d2x, d2y}}};
+      const std::array<int, 3> corner{i0, i1, i2};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const int i = freeIndex_[static_cast<std::size_t>(corner[k])];
         if (i < 0) continue;
-        (*gradient)[2 * i] += perVertex[static_cast<std::size_t>(k)].x();
-        (*gradient)[2 * i + 1] += perVertex[static_cast<std::size_t>(k)].y();
+        (*gradient)[2 * i] += perVertex[k][0];
+        (*gradient)[2 * i + 1] += perVertex[k][1];
       }
     }
     return energy;
@@ -588,6 +600,8 @@ int minimizeLbfgs(const UntangleEnergy& energy, Eigen::MatrixX2d& y, double eps,
   return iteration;
 }
 
+constexpr const char* kNotHalved = "the first solve did not halve the folds";
+
 struct UntangleOutcome {
   bool success = false;
   Clock::time_point foldFree;
@@ -597,14 +611,16 @@ struct UntangleOutcome {
   int inner = 0;
 };
 
-// One run of the epsilon schedule of Garanzha et al. on the energy's current unknowns: after each
-// solve, sigma = max(1 - E/E_prev, 0.1), mu = (1 - sigma) chi(detmin, eps), eps <- 2 sqrt(mu (mu -
-// detmin)) if detmin < mu, else 1e-9; stop when detmin > 0 and |dE|/E < 1e-5. Fails fast
-// (real-art.md §4.3): the inverted count not halved by the first solve, or still > 0 after five
-// with detmin flat for two, or the deadline. `stopWhenValid`: stop at the first detmin > 0 (the
-// untangling; the smoothing runs to convergence). Returns the inverted count left (active triangles).
+// One run of the epsilon schedule of Garanzha et al. on the energy's current unknowns. After
+// each solve: sigma = max(1 - E/E_prev, minSigma) (0.1 in the reference code),
+// mu = (1 - sigma) chi(detmin, eps), eps <- 2 sqrt(mu (mu - detmin)) if detmin < mu, else 1e-9;
+// stop when detmin > 0 and |dE|/E < 1e-5 (or, with `stopWhenValid`, at the first detmin > 0: the
+// untangling; the smoothing runs to convergence). Fails fast (real-art.md §4.3): the inverted
+// count not halved by the first solve (with `requireHalving`: on a region, which then grows; the
+// whole mesh, the last resort, keeps going), or still > 0 after five solves with detmin flat for
+// two, or the deadline. Returns the inverted count left (active triangles).
 int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFreeMapParams& params,
-                Clock::time_point deadline, bool stopWhenValid, UntangleOutcome& outcome) {
+                Clock::time_point deadline, bool stopWhenValid, bool requireHalving, UntangleOutcome& outcome) {
   auto [detMin, inverted] = energy.detStats(z);
   const int initialInverted = inverted;
   double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detMin, 0.0), 2));
@@ -621,22 +637,22 @@ int runSchedule(const UntangleEnergy& energy, Eigen::MatrixX2d& z, const FoldFre
     e = energy.value(z, eps, nullptr);
     std::tie(detMin, inverted) = energy.detStats(z);
     detHistory.push_back(detMin);
-    if (detMin > 0 && (stopWhenValid || std::abs(ePrevious - e) / e < 1e-5)) break;
-    const double sigma = std::max(1.0 - e / ePrevious, 0.1);
+    if (detMin > 0 && (stopWhenValid || std::abs(ePrevious - e) / e < 1e-5)) return inverted;
+    const double sigma = std::max(1.0 - e / ePrevious, params.minSigma);
     const double mu = (1.0 - sigma) * chi(detMin, eps);
     eps = detMin < mu ? 2.0 * std::sqrt(mu * (mu - detMin)) : 1e-9;
     e = energy.value(z, eps, nullptr);  // the next solve's reference, on the new epsilon
-    if (outer == 0 && inverted > 2 && 2 * inverted > initialInverted) {
-      outcome.why = "the first solve did not halve the folds";
+    if (requireHalving && outer == 0 && inverted > 2 && 2 * inverted > initialInverted) {
+      outcome.why = kNotHalved;
       break;
     }
     const std::size_t h = detHistory.size();
-    if (outer >= 4 && inverted > 0 &&
-        std::abs(detHistory[h - 1] - detHistory[h - 3]) <= 1e-6 * std::max(1.0, std::abs(detHistory[h - 3]))) {
+    if (outer >= 4 && inverted > 0 && detHistory[h - 1] - detHistory[h - 3] <= 0.01 * std::abs(detHistory[h - 3])) {
       outcome.why = "the smallest determinant stalled";
       break;
     }
   }
+  if (outcome.why.empty()) outcome.why = "the iterations ran out";
   return inverted;
 }
 
@@ -648,6 +664,15 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
                          const FoldFreeMapParams& params, Clock::time_point deadline) {
   UntangleOutcome outcome;
   const int nv = domain.vertexCount();
+  // A folded triangle with every corner on the outline cannot be repaired by moving the interior.
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    if (fixed[static_cast<std::size_t>(domain.triangles(f, 0))] &&
+        fixed[static_cast<std::size_t>(domain.triangles(f, 1))] &&
+        fixed[static_cast<std::size_t>(domain.triangles(f, 2))] && signedTriangleArea(y, domain.triangles, f) <= 0) {
+      outcome.why = "triangle " + std::to_string(f) + " has its three corners on the outline and folds";
+      return outcome;
+    }
+  }
   // Work on the target scaled into a box of about 10 units.
   const Eigen::RowVector2d low = y.colwise().minCoeff(), high = y.colwise().maxCoeff();
   const Eigen::RowVector2d centre = 0.5 * (low + high);
@@ -702,16 +727,20 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
     sourceReference[static_cast<std::size_t>(f)] = e;
     weight[static_cast<std::size_t>(f)] = 0.5 * edges(domain.vertices, f).determinant() * meanAreaScale;
   }
-  // Reference shapes for the untangling: the sampled map's own triangles where they are not
-  // folded (J = I there: a well-conditioned problem that only repairs the folds), the source
-  // shapes on the folded ones.
-  mapReference = sourceReference;
+  // Reference shapes for the untangling: first the sampled map's own triangles where they are not
+  // folded (J = I there: a well-conditioned problem that only repairs the folds; the source shapes
+  // on the folded ones), then, where that stalls (a repair that must move vertices far), the
+  // source shapes.
+  std::vector<UntangleEnergy> energies;
   if (params.mapReference) {
+    mapReference = sourceReference;
     for (int f = 0; f < nf; ++f) {
-      if (signedTriangleArea(z, domain.triangles, f) > 0) mapReference[static_cast<std::size_t>(f)] = edges(z, f);
+      if (signedTriangleArea(z, domain.triangles, f) <= 0) continue;
+      mapReference[static_cast<std::size_t>(f)] = edges(z, f);
     }
+    energies.emplace_back(domain.triangles, mapReference, weight, params.theta);
   }
-  UntangleEnergy energy(domain.triangles, mapReference, weight, params.theta);
+  energies.emplace_back(domain.triangles, sourceReference, weight, params.theta);
   std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(nv));
   for (int f = 0; f < domain.triangleCount(); ++f) {
     for (int k = 0; k < 3; ++k) {
@@ -745,34 +774,52 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
       }
       frontier = std::move(next);
     }
+    // A region holding most of the free vertices costs nearly what the whole mesh costs and
+    // constrains more: take the whole mesh then.
     std::vector<bool> isFree(static_cast<std::size_t>(nv));
-    bool whole = true;
+    int inRegion = 0, freeTotal = 0;
     for (int v = 0; v < nv; ++v) {
       isFree[static_cast<std::size_t>(v)] =
           everyFree[static_cast<std::size_t>(v)] && depth[static_cast<std::size_t>(v)] >= 0;
-      whole = whole && isFree[static_cast<std::size_t>(v)] == everyFree[static_cast<std::size_t>(v)];
+      inRegion += isFree[static_cast<std::size_t>(v)];
+      freeTotal += everyFree[static_cast<std::size_t>(v)];
     }
-    energy.setFree(isFree);
-    const Eigen::MatrixX2d before = z;
-    outcome.why.clear();
-    runSchedule(energy, z, params, deadline, true, outcome);
-    if (energy.detStats(z, true).second == 0) break;
+    const bool whole = 2 * inRegion > freeTotal;
+    if (whole) isFree = everyFree;
+    bool untangled = false;
+    for (UntangleEnergy& energy : energies) {
+      energy.setFree(isFree);
+      const Eigen::MatrixX2d before = z;
+      const int invertedBefore = energy.detStats(z, true).second;
+      outcome.why.clear();
+      runSchedule(energy, z, params, deadline, true, !whole, outcome);
+      const int invertedAfter = energy.detStats(z, true).second;
+      if (invertedAfter == 0) {
+        untangled = true;
+        break;
+      }
+      if (invertedAfter > invertedBefore) z = before;
+      // Folds that one solve could not halve call for a wider region rather than another energy.
+      if (Clock::now() >= deadline || outcome.why == kNotHalved) break;
+    }
+    if (untangled) break;
     if (whole || Clock::now() >= deadline) {
       if (outcome.why.empty()) outcome.why = "the untangler stopped with folds left";
       y = (z / scale).rowwise() + centre;
       return outcome;
     }
-    if (!whole && energy.detStats(z, true).second > energy.detStats(before, true).second) z = before;
   }
   outcome.success = true;
   outcome.foldFree = Clock::now();
   outcome.why.clear();
-  if (params.smooth && Clock::now() < deadline) {
+  const Clock::time_point smoothingEnd =
+      std::min(deadline, Clock::now() + std::chrono::microseconds(static_cast<long long>(params.smoothingMs * 1000.0)));
+  if (params.smoothingMs > 0 && Clock::now() < smoothingEnd) {
     const Eigen::MatrixX2d valid = z;
-    UntangleEnergy smoothEnergy(domain.triangles, sourceReference, weight, params.theta);
+    UntangleEnergy& smoothEnergy = energies.back();
     smoothEnergy.setFree(everyFree);
     UntangleOutcome smoothing;
-    runSchedule(smoothEnergy, z, params, deadline, false, smoothing);
+    runSchedule(smoothEnergy, z, params, smoothingEnd, false, false, smoothing);
     outcome.outer += smoothing.outer;
     outcome.inner += smoothing.inner;
     outcome.smoothingConverged = smoothing.why.empty();
@@ -879,6 +926,23 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
       return fail("mesh triangle " + std::to_string(f) + " is not positively oriented");
     }
   }
+  {
+    // The loop must be the mesh's whole boundary, in order, interior on the left: its edges are
+    // exactly the directed edges without a twin.
+    std::set<std::pair<int, int>> directed;
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      for (int k = 0; k < 3; ++k) directed.insert({domain.triangles(f, k), domain.triangles(f, (k + 1) % 3)});
+    }
+    std::size_t boundaryEdges = 0;
+    for (const auto& [a, b] : directed) boundaryEdges += directed.count({b, a}) == 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const int a = loop[k], b = loop[(k + 1) % n];
+      if (!directed.count({a, b}) || directed.count({b, a})) {
+        return fail("the outline loop is not the mesh's boundary in order (at loop point " + std::to_string(k) + ")");
+      }
+    }
+    if (boundaryEdges != n) return fail("the mesh's boundary is not one loop (it has holes or several pieces)");
+  }
   std::vector<Point> source(n), target(n);
   for (std::size_t k = 0; k < n; ++k) {
     source[k] = domain.vertices.row(loop[k]).transpose();
@@ -938,19 +1002,20 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
   result.target = sample(domain, onOutline);
   report.method = FoldFreeMethod::kConvexPolygon;
   report.flipsBeforeUntangle = triangleDistortion(domain, result.target).flipped;
-  if (report.flipsBeforeUntangle == 0 || !params.untangle) return finish();
+  if (!params.untangle) return finish();
 
-  // (3) Untangle, on a connectivity without chords.
-  report.splitChords = splitChords(result.domain, onOutline);
-  if (report.splitChords > 0) {
-    result.refined = true;
-    onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()), false);
-    fixedValues.conservativeResize(result.domain.vertexCount(), 2);
-    result.target = sample(result.domain, onOutline);
-    report.flipsBeforeUntangle = triangleDistortion(result.domain, result.target).flipped;
-    if (report.flipsBeforeUntangle == 0) return finish();
+  // (3) Untangle, on a connectivity without chords (a map without folds only gets smoothed).
+  if (report.flipsBeforeUntangle > 0) {
+    report.splitChords = params.splitChords ? splitChords(result.domain, onOutline) : 0;
+    if (report.splitChords > 0) {
+      result.refined = true;
+      onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()), false);
+      fixedValues.conservativeResize(result.domain.vertexCount(), 2);
+      result.target = sample(result.domain, onOutline);
+      report.flipsBeforeUntangle = triangleDistortion(result.domain, result.target).flipped;
+    }
   }
-  report.method = FoldFreeMethod::kUntangled;
+  if (report.flipsBeforeUntangle > 0) report.method = FoldFreeMethod::kUntangled;
   const UntangleOutcome outcome = untangle(result.domain, onOutline, result.target, params, deadline);
   report.outerIterations = outcome.outer;
   report.lbfgsIterations = outcome.inner;

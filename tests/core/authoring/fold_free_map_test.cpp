@@ -72,7 +72,11 @@ struct ConcaveCase {
 class ConcaveTarget : public ::testing::TestWithParam<int> {};
 
 std::vector<ConcaveCase> concaveCases() {
-  return {{"C-shape", test::cShape()}, {"star", test::star()}, {"thin limb", test::lollipop()}};
+  return {{"C-shape", test::cShape()},
+          {"star", test::star()},
+          {"thin limb", test::lollipop()},
+          {"meshed creature", test::creatureOutline()},
+          {"meshed horseshoe", test::horseshoeOutline()}};
 }
 
 TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
@@ -89,7 +93,7 @@ TEST_P(ConcaveTarget, UntanglesWhatTheHarmonicExtensionFolds) {
   expectFoldFree(d, targets, *map);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2));
+INSTANTIATE_TEST_SUITE_P(Shapes, ConcaveTarget, ::testing::Values(0, 1, 2, 3, 4));
 
 TEST(FoldFreeMap, WithoutTheUntanglerTheSampledMapFolds) {
   const DiskDomain d = test::meshedDisc(40, 5);
@@ -106,6 +110,45 @@ TEST(FoldFreeMap, WithoutTheUntanglerTheSampledMapFolds) {
   EXPECT_EQ(untangled->report.method, FoldFreeMethod::kUntangled);
   EXPECT_GT(untangled->report.flipsBeforeUntangle, 0);
   expectFoldFree(d, targets, *untangled);
+}
+
+// A disc mesh with an ear: a bump vertex b on the outline whose only triangle is (k, b, k+1),
+// so the edge (k, k+1) is a chord. The target pushes b inward (a notch): that triangle folds for
+// every position of the interior, so the chord must be split.
+TEST(FoldFreeMap, EarOnANotchIsRepairedBySplittingItsChord) {
+  DiskDomain d = test::meshedDisc(40, 8);
+  Eigen::MatrixX2d circle = targetsOn(d, [] {
+    Outline c;
+    test::appendArc(c, {0, 0}, 50, 0, 2 * std::numbers::pi, 400);
+    return c;
+  }());
+  const std::size_t k = 5;
+  const int a = d.loop[k], c = d.loop[k + 1];
+  const Eigen::RowVector2d mid = 0.5 * (d.mesh.vertices.row(a) + d.mesh.vertices.row(c));
+  const Eigen::RowVector2d edge = d.mesh.vertices.row(c) - d.mesh.vertices.row(a);
+  const Eigen::RowVector2d outward(edge.y(), -edge.x());  // right of a -> c: outside
+  const int b = d.mesh.vertexCount();
+  d.mesh.vertices.conservativeResize(b + 1, 2);
+  d.mesh.vertices.row(b) = mid + 0.4 * outward;
+  d.mesh.triangles.conservativeResize(d.mesh.triangleCount() + 1, 3);
+  d.mesh.triangles.row(d.mesh.triangleCount() - 1) << a, b, c;
+  d.loop.insert(d.loop.begin() + static_cast<std::ptrdiff_t>(k + 1), b);
+  Eigen::MatrixX2d targets(circle.rows() + 1, 2);
+  targets.topRows(k + 1) = circle.topRows(k + 1);
+  targets.bottomRows(circle.rows() - k - 1) = circle.bottomRows(circle.rows() - k - 1);
+  const Eigen::RowVector2d targetMid = 0.5 * (circle.row(k) + circle.row(k + 1));
+  targets.row(k + 1) = 0.6 * targetMid;  // deep inside: a notch
+  FoldFreeMapParams params;
+  params.deadlineMs = 5000;
+  auto map = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_TRUE(map) << map.error().message();
+  EXPECT_TRUE(map->refined);
+  EXPECT_GE(map->report.splitChords, 1);
+  expectFoldFree(d, targets, *map);
+  params.splitChords = false;
+  auto unsplit = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_FALSE(unsplit);
+  EXPECT_NE(unsplit.error().what.find("triangles fold"), std::string::npos) << unsplit.error().message();
 }
 
 TEST(FoldFreeMap, SelfIntersectingTargetIsAnError) {
@@ -132,6 +175,11 @@ TEST(FoldFreeMap, ClockwiseTargetAndBadLoopsAreErrors) {
   auto tooFew = foldFreeMap(d.mesh, d.loop, targets.topRows(targets.rows() - 1));
   ASSERT_FALSE(tooFew);
   EXPECT_NE(tooFew.error().what.find("targets"), std::string::npos) << tooFew.error().message();
+  std::vector<int> backwards(d.loop.rbegin(), d.loop.rend());
+  auto reversedLoop = foldFreeMap(d.mesh, backwards, targets);
+  ASSERT_FALSE(reversedLoop);
+  EXPECT_NE(reversedLoop.error().what.find("not the mesh's boundary"), std::string::npos)
+      << reversedLoop.error().message();
   std::vector<int> twice = d.loop;
   twice[1] = twice[0];
   auto repeated = foldFreeMap(d.mesh, twice, targets);

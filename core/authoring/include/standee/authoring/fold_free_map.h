@@ -22,8 +22,8 @@ namespace standee::authoring {
 /// How foldFreeMap() found its map.
 enum class FoldFreeMethod {
   kHarmonic,       ///< Cotangent harmonic extension of the outline (0 flips as solved).
-  kConvexPolygon,  ///< PL homeomorphism through a common convex polygon, 0 flips as sampled.
-  kUntangled,      ///< The convex-polygon map, folds removed by the foldover-free energy.
+  kConvexPolygon,  ///< PL homeomorphism through a common convex polygon, 0 flips as sampled (then smoothed).
+  kUntangled,      ///< The convex-polygon map, folds removed by the foldover-free energy (then smoothed).
 };
 
 /// "harmonic", "convex-polygon" or "untangled".
@@ -33,15 +33,21 @@ struct FoldFreeMapParams {
   double deadlineMs = 300.0;  ///< Whole call; the untangler gives up when it is reached.
   bool tryHarmonic = true;    ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
   bool untangle = true;       ///< Step 3 (off only to show what it does).
-  bool smooth = true;         ///< After untangling, lower the whole map's distortion until the deadline.
+  bool splitChords = true;    ///< Before untangling, split chords (off only to show what it does).
+  /// After untangling, lower the whole map's distortion for at most this long (and never past
+  /// the deadline); 0 = no smoothing. It stops earlier when it converges.
+  double smoothingMs = 100.0;
   /// Smoothing reference triangles at the sampled map's local area scale (else at the mean scale).
   bool localAreaScale = true;
   /// Untangling reference triangles: the sampled map's own unfolded triangles (else the source's).
   bool mapReference = true;
-  int untangleRings = 4;         ///< First untangling region: vertices this many edges from a fold.
+  int untangleRings = 2;         ///< First untangling region: vertices this many edges from a fold.
   int maxOuterIterations = 60;   ///< Untangler: epsilon updates.
-  int maxInnerIterations = 300;  ///< Untangler: L-BFGS iterations per epsilon.
-  double theta = 1.0 / 128.0;    ///< Weight of the area term against the conformal term.
+  int maxInnerIterations = 100;  ///< Untangler: L-BFGS iterations per epsilon.
+  /// Untangler: smallest sigma of the epsilon update. The reference code's 0.1 shrinks epsilon by
+  /// about 5 % per solve when the energy barely changes (a nearly valid start); 0.5 by about 30 %.
+  double minSigma = 0.5;
+  double theta = 1.0 / 128.0;  ///< Weight of the area term against the conformal term.
 };
 
 struct FoldFreeMapReport {
