@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <queue>
 
@@ -1005,6 +1006,24 @@ Expected<BdhTransition> buildPlDifferentialsTransition(const TriMesh2& domain, c
   t.edges = d.edges;
   t.edgeDelta.resize(d.edges.rows());
   for (Eigen::Index e = 0; e < d.edges.rows(); ++e) t.edgeDelta[e] = d.x[d.edges(e, 1)] - d.x[d.edges(e, 0)];
+  // Cotangent weights (clamped positive, as the harmonic extension's): the edge least squares is
+  // then the area-weighted fit of the gradient to the blended differentials (real-art.md §4.5).
+  t.edgeWeight.resize(d.edges.rows());
+  {
+    std::map<std::pair<int, int>, double> cotangent;
+    for (Eigen::Index f = 0; f < d.triangles.rows(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const int i = d.triangles(f, k), j = d.triangles(f, (k + 1) % 3), o = d.triangles(f, (k + 2) % 3);
+        const Complex u = d.x[i] - d.x[o], v = d.x[j] - d.x[o];
+        const double area2 = std::abs(u.real() * v.imag() - u.imag() * v.real());
+        cotangent[{std::min(i, j), std::max(i, j)}] += 0.5 * (u * std::conj(v)).real() / std::max(area2, 1e-12);
+      }
+    }
+    for (Eigen::Index e = 0; e < d.edges.rows(); ++e) {
+      const auto it = cotangent.find({std::min(d.edges(e, 0), d.edges(e, 1)), std::max(d.edges(e, 0), d.edges(e, 1))});
+      t.edgeWeight[e] = std::max(it == cotangent.end() ? 0.0 : it->second, 1e-3);
+    }
+  }
   t.vertexWeight = d.weights;
   t.keyframe0 = d.x;
   t.keyframe1 = target1;

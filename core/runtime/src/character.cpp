@@ -274,12 +274,12 @@ std::size_t marginBytes(const MarginLayer& m) {
 }
 
 std::size_t bdhBytes(const BdhTransition& b) {
-  return matrixBytes(b.edges) + matrixBytes(b.edgeDelta) + matrixBytes(b.vertexWeight) + matrixBytes(b.log0) +
-         matrixBytes(b.log1) + matrixBytes(b.second0) + matrixBytes(b.second1) + matrixBytes(b.dlog0) +
-         matrixBytes(b.dlog1) + matrixBytes(b.dsecond0) + matrixBytes(b.dsecond1) + matrixBytes(b.logNodes) +
-         matrixBytes(b.dlogNodes) + matrixBytes(b.sampleLogAbs0) + matrixBytes(b.sampleLogAbs1) +
-         matrixBytes(b.sampleSecond0) + matrixBytes(b.sampleSecond1) + matrixBytes(b.sampleLogAbsNodes) +
-         matrixBytes(b.keyframe0) + matrixBytes(b.keyframe1);
+  return matrixBytes(b.edges) + matrixBytes(b.edgeDelta) + matrixBytes(b.edgeWeight) + matrixBytes(b.vertexWeight) +
+         matrixBytes(b.log0) + matrixBytes(b.log1) + matrixBytes(b.second0) + matrixBytes(b.second1) +
+         matrixBytes(b.dlog0) + matrixBytes(b.dlog1) + matrixBytes(b.dsecond0) + matrixBytes(b.dsecond1) +
+         matrixBytes(b.logNodes) + matrixBytes(b.dlogNodes) + matrixBytes(b.sampleLogAbs0) +
+         matrixBytes(b.sampleLogAbs1) + matrixBytes(b.sampleSecond0) + matrixBytes(b.sampleSecond1) +
+         matrixBytes(b.sampleLogAbsNodes) + matrixBytes(b.keyframe0) + matrixBytes(b.keyframe1);
 }
 
 std::size_t frameBytes(const TransitionFrame& f) {

@@ -407,12 +407,15 @@ BdhModel::BdhModel(const BdhTransition& transition) : data_(transition) {
     std::vector<SparseSpdSolver::Entry> entries;
     entries.reserve(static_cast<std::size_t>(data_.edges.rows()) + static_cast<std::size_t>(nv));
     std::vector<double> degree(static_cast<std::size_t>(nv), 0.0);
+    STANDEE_ASSERT(data_.edgeWeight.size() == 0 || data_.edgeWeight.size() == data_.edges.rows(),
+                   "standee::BdhModel(): malformed transition (edge weights)");
     for (Eigen::Index e = 0; e < data_.edges.rows(); ++e) {
       const int s = data_.edges(e, 0);
       const int d = data_.edges(e, 1);
-      degree[static_cast<std::size_t>(s)] += 1.0;
-      degree[static_cast<std::size_t>(d)] += 1.0;
-      if (s > 0 && d > 0) entries.push_back({std::max(s, d) - 1, std::min(s, d) - 1, -1.0});
+      const double w = data_.edgeWeight.size() > 0 ? data_.edgeWeight[e] : 1.0;
+      degree[static_cast<std::size_t>(s)] += w;
+      degree[static_cast<std::size_t>(d)] += w;
+      if (s > 0 && d > 0) entries.push_back({std::max(s, d) - 1, std::min(s, d) - 1, -w});
     }
     for (int v = 1; v < nv; ++v) entries.push_back({v - 1, v - 1, degree[static_cast<std::size_t>(v)]});
     const bool factored = solver_.factor(nv - 1, entries);
@@ -839,10 +842,12 @@ Complex BdhModel::integrateLeastSquares(const Frame& f, BdhScratch& scratch) con
   const int* edge0 = data_.edges.data();
   const int* edge1 = data_.edges.data() + ne;
   const Complex* delta = data_.edgeDelta.data();
+  const double* edgeWeight = data_.edgeWeight.size() > 0 ? data_.edgeWeight.data() : nullptr;
   for (Eigen::Index e = 0; e < ne; ++e) {
     const int s = edge0[e];
     const int d = edge1[e];
-    const double dx = delta[e].real(), dy = delta[e].imag();
+    const double w = edgeWeight ? edgeWeight[e] : 1.0;
+    const double dx = w * delta[e].real(), dy = w * delta[e].imag();
     const double sar = a[s].real() + a[d].real(), sai = a[s].imag() + a[d].imag();
     const double sbr = b[s].real() + b[d].real(), sbi = b[s].imag() + b[d].imag();
     const double gr = 0.5 * ((sar * dx - sai * dy) + (sbr * dx - sbi * dy));

@@ -103,6 +103,10 @@ Status checkBdh(const BdhTransition& b, int vertexCount, const std::string& file
     if (b.edges(e, 0) == b.edges(e, 1)) return bad("an edge joins a vertex to itself");
   }
   if (!connected(b.edges, nv)) return bad("the morph mesh is not connected");
+  if (b.edgeWeight.size() != 0 &&
+      (b.edgeWeight.size() != b.edges.rows() || !b.edgeWeight.allFinite() || b.edgeWeight.minCoeff() <= 0.0)) {
+    return bad("the edge weights are malformed");
+  }
   if (!allFinite(b.edgeDelta) || !allFinite(b.vertexWeight) || !allFinite(b.log0) || !allFinite(b.log1) ||
       !allFinite(b.second0) || !allFinite(b.second1) || !allFinite(b.logNodes) || !allFinite(b.sampleLogAbs0) ||
       !allFinite(b.sampleLogAbs1) || !allFinite(b.sampleSecond0) || !allFinite(b.sampleSecond1) ||

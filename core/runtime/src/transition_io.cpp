@@ -160,6 +160,7 @@ void writeBdh(Writer& w, const BdhTransition& b, std::uint32_t version) {
   w.scalar<std::int32_t>(b.vertexCount);
   w.matrix(b.edges);
   w.matrix(b.edgeDelta);
+  if (version >= 3) w.matrix(b.edgeWeight);
   w.matrix(b.vertexWeight);
   w.matrix(b.log0);
   w.matrix(b.log1);
@@ -203,6 +204,7 @@ Status readBdh(Reader& r, BdhTransition& b, std::uint32_t version, const std::st
   b.vertexCount = r.scalar<std::int32_t>();
   r.matrix(b.edges);
   r.matrix(b.edgeDelta);
+  if (version >= 3) r.matrix(b.edgeWeight);
   r.matrix(b.vertexWeight);
   r.matrix(b.log0);
   r.matrix(b.log1);

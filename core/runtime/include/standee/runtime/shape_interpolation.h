@@ -160,8 +160,11 @@ struct BdhTransition {
   BdhIntegration integration = BdhIntegration::kTree;
   bool mirrorY = false;
   int vertexCount = 0;
-  Eigen::MatrixX2i edges;        ///< #E x 2 unique mesh edges (s, e).
-  Eigen::VectorXcd edgeDelta;    ///< #E domain edge vectors X_e - X_s.
+  Eigen::MatrixX2i edges;      ///< #E x 2 unique mesh edges (s, e).
+  Eigen::VectorXcd edgeDelta;  ///< #E domain edge vectors X_e - X_s.
+  /// #E positive weights of the edges in the least-squares integration (cotangent weights make it
+  /// the area-weighted gradient fit), or empty: every edge weighs 1.
+  Eigen::VectorXd edgeWeight;
   Eigen::VectorXd vertexWeight;  ///< #V lumped area weights (sum 1), for the centroid.
 
   // Per vertex (#V). nu and eta: l_t = (1 - t) log0 + t log1. second = nu_i = b_i / a_i (kNu)
