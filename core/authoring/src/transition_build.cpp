@@ -225,20 +225,12 @@ void fillJointHoles(WorkMesh& w) {
 // holes are filled) 0, 1, ... in the group of every joint triangle; returns how many.
 int labelJointPieces(WorkMesh& w) {
   fillJointHoles(w);
-  std::vector<int> parent(w.position.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
-      v = parent[static_cast<std::size_t>(v)];
-    }
-    return v;
-  };
+  DisjointSets sets(static_cast<int>(w.position.size()));
   for (std::size_t f = 0; f < w.triangles.size(); ++f) {
     if (!w.joint[f]) continue;
     const auto& t = w.triangles[f];
-    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
-    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
+    sets.unite(t[0], t[1]);
+    sets.unite(t[1], t[2]);
   }
   std::map<int, int> pieceOfRoot;
   for (std::size_t f = 0; f < w.triangles.size(); ++f) {
@@ -246,7 +238,8 @@ int labelJointPieces(WorkMesh& w) {
       w.group[f] = kMarginGroup;
       continue;
     }
-    const auto [it, added] = pieceOfRoot.try_emplace(find(w.triangles[f][0]), static_cast<int>(pieceOfRoot.size()));
+    const auto [it, added] =
+        pieceOfRoot.try_emplace(sets.find(w.triangles[f][0]), static_cast<int>(pieceOfRoot.size()));
     w.group[f] = it->second;
   }
   return static_cast<int>(pieceOfRoot.size());

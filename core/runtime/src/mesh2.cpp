@@ -235,4 +235,24 @@ double maxVertexDistance(const Eigen::MatrixX2d& a, const Eigen::MatrixX2d& b) {
   return (a - b).rowwise().norm().maxCoeff();
 }
 
+DisjointSets::DisjointSets(int count) : parent_(static_cast<std::size_t>(std::max(count, 0))) {
+  std::iota(parent_.begin(), parent_.end(), 0);
+}
+
+int DisjointSets::find(int v) {
+  while (parent_[static_cast<std::size_t>(v)] != v) {
+    parent_[static_cast<std::size_t>(v)] = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(v)])];
+    v = parent_[static_cast<std::size_t>(v)];
+  }
+  return v;
+}
+
+bool DisjointSets::unite(int a, int b) {
+  a = find(a);
+  b = find(b);
+  if (a == b) return false;
+  parent_[static_cast<std::size_t>(a)] = b;
+  return true;
+}
+
 }  // namespace standee

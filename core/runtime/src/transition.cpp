@@ -40,23 +40,9 @@ bool trianglesInRange(const Eigen::MatrixX3i& triangles, int count) {
 
 // True if the edges connect all `count` vertices.
 bool connected(const Eigen::MatrixX2i& edges, int count) {
-  std::vector<int> parent(static_cast<std::size_t>(count));
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
-      v = parent[static_cast<std::size_t>(v)];
-    }
-    return v;
-  };
+  DisjointSets sets(count);
   int pieces = count;
-  for (Eigen::Index e = 0; e < edges.rows(); ++e) {
-    const int a = find(edges(e, 0)), b = find(edges(e, 1));
-    if (a != b) {
-      parent[static_cast<std::size_t>(a)] = b;
-      --pieces;
-    }
-  }
+  for (Eigen::Index e = 0; e < edges.rows(); ++e) pieces -= sets.unite(edges(e, 0), edges(e, 1)) ? 1 : 0;
   return pieces == 1;
 }
 

@@ -85,4 +85,18 @@ DistortionStats triangleDistortion(const TriMesh2& source, const Eigen::MatrixX2
 /// Largest vertex distance between two position sets (#V x 2 each).
 double maxVertexDistance(const Eigen::MatrixX2d& a, const Eigen::MatrixX2d& b);
 
+/// Union-find over the integers [0, count) (path halving): which vertices a set of edges or
+/// triangles connects.
+class DisjointSets {
+ public:
+  explicit DisjointSets(int count);
+  /// The representative of v's set.
+  int find(int v);
+  /// Joins the sets of a and b; false if they were one already.
+  bool unite(int a, int b);
+
+ private:
+  std::vector<int> parent_;
+};
+
 }  // namespace standee
