@@ -829,6 +829,7 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const TransitionBui
       if (layer < 2) r.seamGapPx = std::max(r.seamGapPx, seamGap(m, p, evaluator.morphPositions(), d, outlinePosition));
     }
     r.flippedTriangles = std::max(r.flippedTriangles, flipped);
+    r.flippedMorphTriangles = std::max(r.flippedMorphTriangles, morph.flipped);
     if (flipped > 0) ++r.flippedFrames;
   }
   const DistortionStats& e = r.meshEnvelope;
@@ -1276,6 +1277,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     alternative.report.meshEnvelope = {};
     alternative.report.sampled = {};
     alternative.report.flippedTriangles = 0;
+    alternative.report.flippedMorphTriangles = 0;
     alternative.report.flippedFrames = 0;
     alternative.report.seamGapPx = 0;
     measure(alternative, domain, params);
@@ -1322,9 +1324,10 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     folded.report = measured;
     folded.report.certified = false;
     folded.data.kind = folded.report.kind = TransitionKind::CrossFade;
-    folded.data.reason = folded.report.reason = source.label + ": morph: the morph still folds " +
-                                                std::to_string(measured.flippedTriangles) + " triangles at " +
-                                                std::to_string(measured.flippedFrames) + " of the sampled frames";
+    folded.data.reason = folded.report.reason =
+        source.label + ": morph: the morph still folds " + std::to_string(measured.flippedTriangles) + " triangles (" +
+        std::to_string(measured.flippedMorphTriangles) + " of the morph, the others of margins or " +
+        "fading pieces) at " + std::to_string(measured.flippedFrames) + " of the sampled frames";
     return folded;
   }
   return build;

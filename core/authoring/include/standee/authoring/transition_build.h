@@ -90,17 +90,18 @@ struct TransitionReport {
   int morphVertices = 0, morphTriangles = 0, marginVertices = 0;
   int morphPieces = 0;  ///< Matched pairs of joint pieces, each its own morph (listed in `pieces`).
   std::vector<PieceReport> pieces;
-  int fadingPieces = 0;          ///< Pieces of either drawing with no partner: they fade (listed in warnings).
-  FitResidual residual;          ///< Keyframe 1 fit, relative to the joint size.
-  DistortionStats envelope;      ///< Keyframe bounds (both certified maps on the dense boundary samples).
-  DistortionStats meshEnvelope;  ///< Per triangle at t = 0 and t = 1 (what the frames are compared with).
-  DistortionStats sampled;       ///< Per triangle of the morph over all sampled t.
-  int flippedTriangles = 0;      ///< Largest number of flipped morph or margin triangles at any sampled t.
-  int flippedFrames = 0;         ///< Sampled t with at least one flip.
-  double envelopeExcess = 0;     ///< Largest relative excess of the sampled k, sigma1, 1/sigma2 over meshEnvelope.
-  double seamGapPx = 0;          ///< Largest gap between a margin's seam edge and the morph outline (canvas px).
-  double seamGap1024Px = 0;      ///< The same at 1024 px character height.
-  double milliseconds = 0;       ///< Build time (correspondence, refinement, fit, precompute), not the statistics.
+  int fadingPieces = 0;           ///< Pieces of either drawing with no partner: they fade (listed in warnings).
+  FitResidual residual;           ///< Keyframe 1 fit, relative to the joint size.
+  DistortionStats envelope;       ///< Keyframe bounds (both certified maps on the dense boundary samples).
+  DistortionStats meshEnvelope;   ///< Per triangle at t = 0 and t = 1 (what the frames are compared with).
+  DistortionStats sampled;        ///< Per triangle of the morph over all sampled t.
+  int flippedTriangles = 0;       ///< Largest number of flipped morph or margin triangles at any sampled t.
+  int flippedMorphTriangles = 0;  ///< The same for the morph's own triangles alone.
+  int flippedFrames = 0;          ///< Sampled t with at least one flip.
+  double envelopeExcess = 0;      ///< Largest relative excess of the sampled k, sigma1, 1/sigma2 over meshEnvelope.
+  double seamGapPx = 0;           ///< Largest gap between a margin's seam edge and the morph outline (canvas px).
+  double seamGap1024Px = 0;       ///< The same at 1024 px character height.
+  double milliseconds = 0;        ///< Build time (correspondence, refinement, fit, precompute), not the statistics.
 };
 
 struct TransitionBuild {
