@@ -824,11 +824,17 @@ int runQuality(const Args& args) {
     printDiagnostic("", written.error());
     return 1;
   }
+  for (const auto& b : report->builds) {
+    std::printf(
+        "build %s: %d joint masks, %d transitions, %d morphs (%d certified), %d cross-fades, %d fades, %.1f s\n",
+        b.variant.empty() ? "as is" : b.variant.c_str(), b.jointMasks, b.transitions, b.morphs, b.certifiedMorphs,
+        b.crossFades, b.fades, b.milliseconds / 1000.0);
+  }
   for (const auto& c : report->curves) {
     std::printf(
-        "%-22s mean IoU %.4f  min IoU %.4f  colour %.4f  smoothness %.1f  part IoU %.4f (worst %s %.4f)  "
+        "%-40s mean IoU %.4f  min IoU %.4f  colour %.4f  smoothness %.1f  part IoU %.4f (worst %s %.4f)  "
         "centroid %.2f / %.2f px  elevations",
-        c.method.c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU, c.worstPart.c_str(),
+        c.label().c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU, c.worstPart.c_str(),
         c.worstPartIoU, c.meanCentroidError, c.maxCentroidError);
     for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
       std::printf(" %g: %.4f", report->elevations[e], c.elevationMeanIoU[e]);
@@ -1190,40 +1196,6 @@ double heapBytesInUse() {
   return static_cast<double>(info.uordblks + info.hblkhd);
 }
 
-// Copies what a project refers to (its JSON and every drawing and mask) into `folder`.
-standee::Expected<std::filesystem::path> copyProject(const std::filesystem::path& projectFile,
-                                                     const standee::Project& project,
-                                                     const std::filesystem::path& folder) {
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  const auto copy = [&](const std::string& relative) -> bool {
-    if (relative.empty()) return true;
-    const auto to = folder / relative;
-    std::filesystem::create_directories(to.parent_path(), ec);
-    return std::filesystem::copy_file(projectFile.parent_path() / relative, to,
-                                      std::filesystem::copy_options::overwrite_existing, ec);
-  };
-  for (const auto& part : project.parts) {
-    for (standee::View view : standee::kAllViews) {
-      const auto& pv = part.view(view);
-      if (pv.absent) continue;
-      bool copied = copy(pv.drawing) && copy(pv.jointMasks[0]) && copy(pv.jointMasks[1]);
-      for (const auto& frame : pv.frames) {
-        copied = copied && copy(frame.drawing) && copy(frame.jointMasks[0]) && copy(frame.jointMasks[1]);
-      }
-      if (!copied) {
-        return standee::Error{standee::displayPath(projectFile), part.name,
-                              "cannot copy a drawing or mask: " + ec.message()};
-      }
-    }
-  }
-  const auto file = folder / projectFile.filename();
-  if (!std::filesystem::copy_file(projectFile, file, std::filesystem::copy_options::overwrite_existing, ec)) {
-    return standee::Error{standee::displayPath(projectFile), "", "cannot copy the project: " + ec.message()};
-  }
-  return file;
-}
-
 std::filesystem::path defaultBenchProject() {
   const std::filesystem::path local = "projects/mannequin/mannequin.json";
   std::error_code ec;
@@ -1416,7 +1388,7 @@ int runBench(const Args& args) {
     std::vector<double> xs, ys;
     for (double edge : densities) {
       const auto folder = scratch / std::to_string(static_cast<int>(edge * 10));
-      auto file = copyProject(input, loaded->project, folder);
+      auto file = standee::authoring::copyProject(loaded->project, input, folder);
       if (!file) {
         printDiagnostic("", file.error());
         continue;

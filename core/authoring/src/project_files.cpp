@@ -13,6 +13,33 @@ Status saveProject(const std::filesystem::path& path, const Project& project) {
   return writeFileAtomic(path, projectToJson(project), AtomicWriteOptions{.keepBackups = kProjectBackups});
 }
 
+Expected<std::filesystem::path> copyProject(const Project& project, const std::filesystem::path& projectFile,
+                                            const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  const auto copy = [&](const std::string& relative) -> bool {
+    if (relative.empty()) return true;
+    const auto to = folder / relative;
+    std::filesystem::create_directories(to.parent_path(), ec);
+    return std::filesystem::copy_file(projectFile.parent_path() / relative, to,
+                                      std::filesystem::copy_options::overwrite_existing, ec);
+  };
+  for (const Part& part : project.parts) {
+    for (View view : kAllViews) {
+      const PartView& pv = part.view(view);
+      if (pv.absent) continue;
+      bool copied = copy(pv.drawing) && copy(pv.jointMasks[0]) && copy(pv.jointMasks[1]);
+      for (const DrawingFrame& frame : pv.frames) {
+        copied = copied && copy(frame.drawing) && copy(frame.jointMasks[0]) && copy(frame.jointMasks[1]);
+      }
+      if (!copied) return Error{displayPath(projectFile), part.name, "cannot copy a drawing or mask: " + ec.message()};
+    }
+  }
+  const auto file = folder / projectFile.filename();
+  if (Status s = writeFileAtomic(file, projectToJson(project)); !s) return s.error();
+  return file;
+}
+
 namespace {
 
 std::string partViewLabel(const Part& part, View view) {

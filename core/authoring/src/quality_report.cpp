@@ -7,11 +7,14 @@
 #include <cstdio>
 #include <functional>
 #include <numbers>
+#include <random>
 #include <thread>
 
 #include "silhouette_scores.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/mannequin.h"
+#include "standee/authoring/project_build.h"
+#include "standee/authoring/project_files.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/software_raster.h"
@@ -33,6 +36,7 @@ struct MethodSpec {
   Method method;
   bool parallax;
   std::string name;
+  std::size_t variant = 0;  // into QualityParams::variants
 };
 
 std::vector<MethodSpec> methods() {
@@ -46,6 +50,82 @@ std::vector<MethodSpec> methods() {
     out.push_back({m, true, name + "+parallax"});
   }
   return out;
+}
+
+// A scratch folder under the system's temporary folder, removed with its contents.
+class ScratchFolder {
+ public:
+  ScratchFolder()
+      : path_(std::filesystem::temp_directory_path() /
+              ("standee-quality-" + std::to_string(std::random_device{}()) + "-" +
+               std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()))) {}
+  ~ScratchFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+int jointMaskCount(const Project& project) {
+  int count = 0;
+  for (const Part& part : project.parts) {
+    for (const PartView& pv : part.views) {
+      for (int k = 0; k < pv.drawingCount(); ++k) {
+        for (const std::string& mask : pv.jointMasksOf(k)) count += mask.empty() ? 0 : 1;
+      }
+    }
+  }
+  return count;
+}
+
+// The variant's project: a copy of `project` changed as the variant says.
+Project variantProject(const Project& project, const QualityVariant& variant) {
+  Project out = project;
+  if (!variant.clearJointMasks) return out;
+  for (Part& part : out.parts) {
+    for (PartView& pv : part.views) {
+      for (int k = 0; k < pv.drawingCount(); ++k) {
+        pv.jointMasksOf(k) = {};
+        pv.jointMaskProposedOf(k) = {};
+      }
+    }
+  }
+  return out;
+}
+
+// Builds the variant in `folder` (a copy of the project's files) as `standee-cli build` does and
+// loads it as the runtime does; `summary` gets what became of its transitions.
+Expected<CharacterAsset> buildVariant(const Project& project, const std::filesystem::path& projectFile,
+                                      const QualityVariant& variant, const std::filesystem::path& folder, int threads,
+                                      QualityBuildSummary& summary) {
+  const Project changed = variantProject(project, variant);
+  auto file = copyProject(changed, projectFile, folder);
+  if (!file) return file.error();
+  ProjectBuildParams buildParams;
+  buildParams.threads = threads;
+  const ProjectBuild build = buildProject(changed, *file, buildParams);
+  if (!build.errors.empty()) return build.errors.front();
+  summary.variant = variant.name;
+  summary.description = variant.description;
+  summary.milliseconds = build.milliseconds;
+  for (const BuiltTransition& t : build.transitions) {
+    const TransitionReport& r = t.report;
+    ++summary.transitions;
+    if (r.kind == TransitionKind::Morph) ++summary.morphs;
+    if (r.kind == TransitionKind::Morph && r.certified) ++summary.certifiedMorphs;
+    if (r.kind == TransitionKind::CrossFade) ++summary.crossFades;
+    if (r.kind == TransitionKind::FadeIn || r.kind == TransitionKind::FadeOut) ++summary.fades;
+    summary.maxFlippedTriangles = std::max(summary.maxFlippedTriangles, r.flippedTriangles);
+  }
+  auto asset = loadBuiltCharacter(*file);
+  if (!asset) return asset.error();
+  summary.jointMasks = jointMaskCount(asset->project);
+  return asset;
 }
 
 double median(std::vector<double> v) {
@@ -107,15 +187,22 @@ Image plot(const std::vector<const QualityCurve*>& curves, const std::vector<std
 
 }  // namespace
 
+std::vector<QualityVariant> defaultQualityVariants() {
+  return {{"", "the project as painted", false, {}},
+          {"automatic joints",
+           "the same project with every joint mask deleted (painted and proposed), so the build derives each joint "
+           "itself: the path of art with no painted masks",
+           true,
+           {"cross-fade+parallax", "bdh+parallax"}}};
+}
+
 Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile, const QualityParams& params) {
   const auto start = std::chrono::steady_clock::now();
-  auto asset = loadBuiltCharacter(projectFile);
-  if (!asset) return asset.error();
-  const Project& project = asset->project;
-  const MannequinParams mannequinParams{project.canvasWidth, project.canvasHeight, project.pixelsPerUnit,
-                                        std::max(1, params.truthSupersample)};
+  if (params.variants.empty()) return Error{displayPath(projectFile), "", "no build to score (no variants)"};
+  auto loaded = loadProject(projectFile);
+  if (!loaded) return loaded.error();
   const Mannequin mannequin = buildMannequin();
-  if (project.parts.size() != mannequin.parts.size()) {
+  if (loaded->project.parts.size() != mannequin.parts.size()) {
     return Error{displayPath(projectFile), "", "not the mannequin: the quality report compares with its 3D truth"};
   }
   QualityReport report;
@@ -132,6 +219,23 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   if (parts.size() != (params.parts.empty() ? mannequin.parts.size() : params.parts.size())) {
     return Error{displayPath(projectFile), "", "unknown part name in the parts to compare"};
   }
+  // Each variant built in its own scratch folder (removed at the end; the assets are in memory).
+  std::vector<CharacterAsset> assets;
+  {
+    const ScratchFolder scratch;
+    for (std::size_t v = 0; v < params.variants.size(); ++v) {
+      QualityBuildSummary summary;
+      auto asset = buildVariant(loaded->project, projectFile, params.variants[v], scratch.path() / std::to_string(v),
+                                params.threads, summary);
+      if (!asset) return asset.error();
+      assets.push_back(std::move(*asset));
+      report.builds.push_back(std::move(summary));
+    }
+  }
+  const auto truthStart = std::chrono::steady_clock::now();
+  const Project& project = assets.front().project;
+  const MannequinParams mannequinParams{project.canvasWidth, project.canvasHeight, project.pixelsPerUnit,
+                                        std::max(1, params.truthSupersample)};
   std::vector<double> azimuths;
   for (double a = 0; a < 360.0 - 1e-9; a += params.stepDeg) azimuths.push_back(a);
   // The elevation grid: every k-th azimuth of the curves.
@@ -186,10 +290,19 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     for (std::size_t i : elevationIndices) elevationTruth[e].push_back(truth[i]);
   }
   report.truthMilliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  // The cross-fade asset: every morph replaced by a cross-fade of the two drawings.
-  const CharacterAsset crossFade = scores::crossFadeEverywhere(*asset);
-  const std::vector<MethodSpec> specs = methods();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - truthStart).count();
+  // The cross-fade assets: every morph replaced by a cross-fade of the two drawings.
+  std::vector<CharacterAsset> crossFades;
+  for (const CharacterAsset& asset : assets) crossFades.push_back(scores::crossFadeEverywhere(asset));
+  std::vector<MethodSpec> specs;
+  for (std::size_t v = 0; v < params.variants.size(); ++v) {
+    const std::vector<std::string>& chosen = params.variants[v].methods;
+    for (MethodSpec spec : methods()) {
+      if (!chosen.empty() && std::find(chosen.begin(), chosen.end(), spec.name) == chosen.end()) continue;
+      spec.variant = v;
+      specs.push_back(spec);
+    }
+  }
   report.curves.resize(specs.size());
   const std::size_t partCount = parts.size();
   // Per-part accumulation of one method (or of the truth against itself).
@@ -253,11 +366,13 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     const MethodSpec& spec = specs[m];
     QualityCurve& curve = report.curves[m];
     curve.method = spec.name;
+    curve.variant = params.variants[spec.variant].name;
     const CharacterInstance::MorphFactory factory = morphFactoryFor(spec.method == Method::Linear ? MorphMethod::Linear
                                                                     : spec.method == Method::Arap ? MorphMethod::Arap
                                                                                                   : MorphMethod::Bdh,
                                                                     &curve.fallbacks);
-    const CharacterAsset& shownAsset = spec.method == Method::CrossFade ? crossFade : *asset;
+    const CharacterAsset& shownAsset =
+        spec.method == Method::CrossFade ? crossFades[spec.variant] : assets[spec.variant];
     CharacterInstance instance(shownAsset, factory);
     RigOptions options;
     options.parallax = spec.parallax;
@@ -380,9 +495,10 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
 
 namespace {
 
-const QualityCurve* findCurve(const QualityReport& report, const std::string& method) {
+// The curve of `method` on the build of `variant` ("" = the project as it is).
+const QualityCurve* findCurve(const QualityReport& report, const std::string& method, const std::string& variant = "") {
   for (const QualityCurve& c : report.curves) {
-    if (c.method == method) return &c;
+    if (c.method == method && c.variant == variant) return &c;
   }
   return nullptr;
 }
@@ -444,11 +560,15 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
   std::snprintf(line, sizeof line,
                 "The built mannequin at every %.3g° of azimuth (elevation 0, orthographic, the canvas 1:1) against "
                 "its true 3D render, %zu azimuths, and at elevations on a %.3g° azimuth grid (%zu azimuths each); "
-                "%.0f s in all, of which %.0f s truth renders (%d threads).\n\n",
+                "%.0f s in all, of which %.0f s truth renders (%d threads).",
                 params.stepDeg, report.curves.empty() ? std::size_t{0} : report.curves[0].azimuth.size(),
                 report.elevationStepDeg, report.elevationAzimuths, report.milliseconds / 1000.0,
                 report.truthMilliseconds / 1000.0, params.threads);
   md += line;
+  for (const QualityBuildSummary& b : report.builds) {
+    if (!b.variant.empty()) md += " Rows ending in \", " + b.variant + "\" score " + b.description + " (see Builds).";
+  }
+  md += "\n\n";
   md +=
       "- **IoU**: silhouette (alpha ≥ 128) intersection over union with the truth.\n"
       "- **colour error**: mean absolute difference of premultiplied RGB (0..1) over the union of the two "
@@ -470,7 +590,7 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
   md += "|---|---|---|---|---|---|---|---|\n";
   for (const QualityCurve& c : report.curves) {
     std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.1f | %.4f | %s (%.4f) | %.2f / %.2f (%s, %g°) |\n",
-                  c.method.c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU,
+                  c.label().c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU,
                   c.worstPart.c_str(), c.worstPartIoU, c.meanCentroidError, c.maxCentroidError,
                   c.maxCentroidPart.empty() ? "-" : c.maxCentroidPart.c_str(), c.maxCentroidAzimuth);
     md += line;
@@ -481,6 +601,40 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
                   findCurve(report, "bdh+parallax") ? findCurve(report, "bdh+parallax")->partPairs : 0,
                   findCurve(report, "bdh+parallax") ? findCurve(report, "bdh+parallax")->skippedPairs : 0);
     md += line;
+  }
+  // The builds the rows score, and the variants against the first build.
+  if (!report.builds.empty()) {
+    md += "\n## Builds: painted and automatic joints\n\n";
+    md +=
+        "Each row is scored on a fresh build of its project in a scratch folder, made by the build's own code "
+        "(as `standee-cli build`) and loaded as the runtime loads it; the project's own files are not touched. ";
+    for (const QualityBuildSummary& b : report.builds) {
+      md += b.variant.empty() ? "Rows without a suffix: " + b.description + ". "
+                              : "Rows ending in \", " + b.variant + "\": " + b.description + ". ";
+    }
+    md +=
+        "\n\n| build | joint masks | transitions | morphs | certified morphs | cross-fades | fades | max flipped "
+        "triangles | build s |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const QualityBuildSummary& b : report.builds) {
+      std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %.1f |\n",
+                    b.variant.empty() ? "(no suffix)" : b.variant.c_str(), b.jointMasks, b.transitions, b.morphs,
+                    b.certifiedMorphs, b.crossFades, b.fades, b.maxFlippedTriangles, b.milliseconds / 1000.0);
+      md += line;
+    }
+    const QualityCurve* reference = findCurve(report, "bdh+parallax", report.builds.front().variant);
+    for (std::size_t v = 1; v < report.builds.size(); ++v) {
+      const QualityCurve* other = findCurve(report, "bdh+parallax", report.builds[v].variant);
+      if (!reference || !other) continue;
+      std::snprintf(line, sizeof line,
+                    "\n%s against %s: mean IoU %.4f vs %.4f (%+.4f), min IoU %.4f vs %.4f (%+.4f), smoothness %.2f vs "
+                    "%.2f (%+.2f), mean part IoU %.4f vs %.4f (%+.4f).\n",
+                    other->label().c_str(), reference->label().c_str(), other->meanIoU, reference->meanIoU,
+                    other->meanIoU - reference->meanIoU, other->minIoU, reference->minIoU,
+                    other->minIoU - reference->minIoU, other->smoothness, reference->smoothness,
+                    other->smoothness - reference->smoothness, other->meanPartIoU, reference->meanPartIoU,
+                    other->meanPartIoU - reference->meanPartIoU);
+      md += line;
+    }
   }
   // Where BDH with parallax stands against the baselines.
   const QualityCurve* bdh = findCurve(report, "bdh+parallax");
@@ -576,7 +730,7 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
   for (std::size_t e = 0; e < report.elevations.size(); ++e) md += "---|---|";
   md += "\n";
   for (const QualityCurve& c : report.curves) {
-    md += "| " + c.method + " |";
+    md += "| " + c.label() + " |";
     for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
       std::snprintf(line, sizeof line, " %.4f | %.4f |", c.elevationMeanIoU[e], c.elevationMinIoU[e]);
       md += line;

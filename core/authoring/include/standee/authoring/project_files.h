@@ -22,6 +22,12 @@ Status saveProject(const std::filesystem::path& path, const Project& project);
 void checkProjectFiles(const Project& project, const std::filesystem::path& projectFile,
                        ProjectDiagnostics& diagnostics);
 
+/// Writes `project` as `folder/<projectFile's name>` beside copies of every drawing and joint mask
+/// it refers to (paths relative to `projectFile`'s folder), so that it can be built and loaded
+/// elsewhere without touching the original. Returns the new project file.
+Expected<std::filesystem::path> copyProject(const Project& project, const std::filesystem::path& projectFile,
+                                            const std::filesystem::path& folder);
+
 /// Parse + file checks: what `standee-cli validate` runs.
 ProjectDiagnostics validateProjectFile(const std::filesystem::path& projectFile);
 

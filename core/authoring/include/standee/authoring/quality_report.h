@@ -11,6 +11,22 @@
 
 namespace standee::authoring {
 
+/// One build of the character the report scores: the project as it is, or a copy changed as data.
+/// Every build is made in a scratch folder with the build's own code (buildProject), loaded as
+/// the runtime loads it, and scored against the same truth at the same azimuths; the project's
+/// own files are left alone.
+struct QualityVariant {
+  std::string name;         ///< Shown after its curves' method ("bdh+parallax, automatic joints"); "" = as is.
+  std::string description;  ///< What it is, for the report's text.
+  /// Every joint mask removed (painted and proposed): the build derives each joint itself (the
+  /// automatic path, docs/transitions.md "Build").
+  bool clearJointMasks = false;
+  std::vector<std::string> methods;  ///< Methods scored on it ("bdh+parallax", ...); empty = every method.
+};
+
+/// The variants of docs/quality.md: the mannequin as painted, and with its joint masks deleted.
+std::vector<QualityVariant> defaultQualityVariants();
+
 struct QualityParams {
   double stepDeg = 1.0;      ///< Azimuth step.
   int threads = 2;           ///< Truth renders and methods run in parallel (the ray caster is the slow part).
@@ -22,11 +38,16 @@ struct QualityParams {
   double elevationStepDeg = 5.0;
   /// Parts compared one by one (names; empty = every part).
   std::vector<std::string> parts;
+  /// The builds scored; the first one's methods are the reference of the comparisons and plots.
+  std::vector<QualityVariant> variants = defaultQualityVariants();
 };
 
 /// One method's curves over the azimuths.
 struct QualityCurve {
-  std::string method;  ///< "snap", "cross-fade", "linear", "arap", "bdh", each with "+parallax" or not.
+  std::string method;   ///< "snap", "cross-fade", "linear", "arap", "bdh", each with "+parallax" or not.
+  std::string variant;  ///< QualityVariant::name of the build it scores ("" = the project as it is).
+  /// The method, then the variant after a comma when there is one.
+  [[nodiscard]] std::string label() const { return variant.empty() ? method : method + ", " + variant; }
   std::vector<double> azimuth;
   std::vector<double> iou;          ///< Silhouette IoU against the truth (alpha >= 128).
   std::vector<double> colourError;  ///< Mean absolute RGB difference (0..1) over the union of both silhouettes.
@@ -63,18 +84,28 @@ struct QualityCurve {
   std::vector<double> elevationMeanIoUUnscaled;
 };
 
+/// What the build of one variant made of its transitions (TransitionReport per transition).
+struct QualityBuildSummary {
+  std::string variant, description;
+  int jointMasks = 0;  ///< Joint masks the built project refers to (painted or proposed).
+  int transitions = 0, morphs = 0, certifiedMorphs = 0, crossFades = 0, fades = 0;
+  int maxFlippedTriangles = 0;  ///< Largest TransitionReport::flippedTriangles over its transitions.
+  double milliseconds = 0;      ///< Wall time of the build.
+};
+
 struct QualityReport {
-  std::vector<QualityCurve> curves;
-  std::vector<std::string> partNames;  ///< The parts compared one by one.
-  std::vector<double> elevations;      ///< Of the elevation table.
-  double elevationStepDeg = 0;         ///< Azimuth step actually used at the elevations.
-  std::size_t elevationAzimuths = 0;   ///< Azimuths per elevation.
-  double xi = 0;                       ///< ξ of the project (the tilt of the billboard).
+  std::vector<QualityCurve> curves;         ///< Variant-major (QualityParams::variants order), then the truth.
+  std::vector<QualityBuildSummary> builds;  ///< One per QualityParams::variants entry.
+  std::vector<std::string> partNames;       ///< The parts compared one by one.
+  std::vector<double> elevations;           ///< Of the elevation table.
+  double elevationStepDeg = 0;              ///< Azimuth step actually used at the elevations.
+  std::size_t elevationAzimuths = 0;        ///< Azimuths per elevation.
+  double xi = 0;                            ///< ξ of the project (the tilt of the billboard).
   double milliseconds = 0;
   double truthMilliseconds = 0;  ///< Of which truth renders.
 };
 
-/// Runs the comparison on a built mannequin project (`standee-cli mannequin`, then `build`).
+/// Runs the comparison on a mannequin project (`standee-cli mannequin`), each variant built afresh.
 Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile, const QualityParams& params);
 
 /// Writes `markdown` (the report) and its plots (PNG, beside it: `<stem>_iou.png`,
