@@ -15,6 +15,7 @@
 #include "standee/authoring/project_build.h"
 #include "standee/authoring/project_files.h"
 #include "standee/authoring/quality_report.h"
+#include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/software_raster.h"
@@ -347,10 +348,7 @@ namespace {
 // which are the truth's own pixels; and parallax brings the in-between azimuths closer.
 TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   test::TempDir dir;
-  test::sampleCopy(dir.path());
-  auto loaded = loadProject(dir.path() / "mannequin.json");
-  ASSERT_TRUE(loaded.ok());
-  ASSERT_TRUE(buildProject(loaded->project, dir.path() / "mannequin.json", {}).errors.empty());
+  test::sampleCopy(dir.path());  // measureQuality builds it (in a scratch folder)
   QualityParams params;
   params.stepDeg = 22.5;        // view centres and zone centres
   params.truthSupersample = 1;  // 9 times faster; edges differ a little from the drawings
@@ -388,10 +386,7 @@ TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
 // Per part, centroids and elevations, cheaply: a 45° step (the view centres), three parts.
 TEST(Quality, PartsCentroidsAndElevations) {
   test::TempDir dir;
-  test::sampleCopy(dir.path());
-  auto loaded = loadProject(dir.path() / "mannequin.json");
-  ASSERT_TRUE(loaded.ok());
-  ASSERT_TRUE(buildProject(loaded->project, dir.path() / "mannequin.json", {}).errors.empty());
+  test::sampleCopy(dir.path());  // measureQuality builds it (in a scratch folder)
   QualityParams params;
   params.stepDeg = 45.0;
   params.truthSupersample = 1;
@@ -439,6 +434,55 @@ TEST(Quality, PartsCentroidsAndElevations) {
   EXPECT_NE(md->find("| upper_leg_r |"), std::string::npos);
   params.parts = {"no_such_part"};
   EXPECT_FALSE(measureQuality(dir.path() / "mannequin.json", params).ok());
+}
+
+// The automatic path as a row: the mannequin with every joint mask deleted, built afresh (the
+// project's own files untouched) and scored like the painted build.
+TEST(Quality, AutomaticJointsRowScoresABuildWithoutMasks) {
+  test::TempDir dir;
+  const auto file = test::sampleCopy(dir.path());
+  const auto projectBefore = readFileText(file, 1 << 24);
+  ASSERT_TRUE(projectBefore.ok());
+  QualityParams params;
+  params.stepDeg = 45.0;  // the view centres
+  params.truthSupersample = 1;
+  params.elevations = {0.0};
+  params.parts = {"torso", "upper_leg_r"};
+  params.variants = defaultQualityVariants();
+  ASSERT_EQ(params.variants.size(), 2u);
+  params.variants[0].methods = {"bdh+parallax"};
+  auto report = measureQuality(file, params);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  ASSERT_EQ(report->builds.size(), 2u);
+  const QualityBuildSummary& painted = report->builds[0];
+  const QualityBuildSummary& automatic = report->builds[1];
+  EXPECT_GT(painted.jointMasks, 0);
+  EXPECT_EQ(automatic.jointMasks, 0);  // its build has no mask: the joints are the build's own
+  EXPECT_EQ(automatic.transitions, painted.transitions);
+  EXPECT_GT(automatic.morphs, 0);
+  EXPECT_LE(automatic.certifiedMorphs, automatic.morphs);
+  EXPECT_LE(automatic.morphs + automatic.crossFades + automatic.fades, automatic.transitions);  // and hidden
+  const QualityCurve* bdh = nullptr;
+  const QualityCurve* bdhAutomatic = nullptr;
+  for (const QualityCurve& c : report->curves) {
+    if (c.method == "bdh+parallax" && c.variant.empty()) bdh = &c;
+    if (c.method == "bdh+parallax" && c.variant == automatic.variant) bdhAutomatic = &c;
+  }
+  ASSERT_TRUE(bdh && bdhAutomatic);
+  EXPECT_EQ(bdhAutomatic->label(), "bdh+parallax, automatic joints");
+  ASSERT_EQ(bdhAutomatic->iou.size(), bdh->iou.size());
+  ASSERT_EQ(bdhAutomatic->partIoU.size(), 2u);
+  for (std::size_t i = 0; i < bdhAutomatic->iou.size(); ++i) {
+    EXPECT_GT(bdhAutomatic->iou[i], 0.98) << bdhAutomatic->azimuth[i];  // at the view centres: the drawings
+  }
+  EXPECT_GT(bdhAutomatic->partPairs, 0);
+  // The project is left alone: no build folder beside it, the same JSON.
+  EXPECT_FALSE(std::filesystem::exists(buildFolderFor(file)));
+  EXPECT_EQ(*readFileText(file, 1 << 24), *projectBefore);
+  auto md = writeQualityReport(*report, dir.path() / "quality.md", params);
+  ASSERT_TRUE(md.ok()) << md.error().message();
+  EXPECT_NE(md->find("| bdh+parallax, automatic joints |"), std::string::npos);
+  EXPECT_NE(md->find("| automatic joints | 0 |"), std::string::npos);
 }
 
 }  // namespace
