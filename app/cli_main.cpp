@@ -1561,9 +1561,10 @@ const std::vector<Command>& commands() {
        "writes every figure.",
        runBench},
       {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]",
-       "Regenerates the quality report (docs/quality.md and its plots): the built mannequin at every\n"
-       "--step degrees (default 1) against its true 3D render, per method (snap, cross-fade, linear,\n"
-       "ARAP, BDH, each with and without parallax): silhouette IoU, colour error, smoothness.",
+       "Regenerates the quality report (docs/quality.md and its plots): the mannequin, built afresh in a\n"
+       "scratch folder, at every --step degrees (default 1) against its true 3D render, per method\n"
+       "(snap, cross-fade, linear, ARAP, BDH, each with and without parallax): silhouette IoU, colour\n"
+       "error, smoothness; and the same mannequin with its joint masks deleted (the automatic path).",
        runQuality},
       {"real-art", "real-art PROJECT.json... [--truth STEM=DIR]... -o PAGE.md",
        "Writes the real-art page (docs/real_art.md; scripts/real_art_measure.sh --page runs it on the\n"
