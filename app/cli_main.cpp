@@ -307,6 +307,22 @@ bool meshParams(const Parsed& parsed, standee::authoring::AlphaMeshParams& param
   return true;
 }
 
+// mesh's own options: --outline outward|centred, --spill PX.
+bool meshOutlineParams(const Parsed& parsed, standee::authoring::AlphaMeshParams& params) {
+  using standee::authoring::OutlineMode;
+  if (const std::string* outline = parsed.option("--outline")) {
+    if (*outline == "outward") {
+      params.contour.mode = OutlineMode::Outward;
+    } else if (*outline == "centred") {
+      params.contour.mode = OutlineMode::Centred;
+    } else {
+      std::fprintf(stderr, "standee-cli: --outline expects outward or centred, got '%s'\n", outline->c_str());
+      return false;
+    }
+  }
+  return numberOption(parsed, "--spill", 0, 0.99, params.contour.outwardSpillPx);
+}
+
 // Refuses to write over an input file.
 bool isSameFile(const std::filesystem::path& candidate, const std::vector<std::filesystem::path>& inputs);
 
@@ -319,16 +335,17 @@ bool isInput(const std::filesystem::path& output, const std::vector<std::filesys
 int runMesh(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args,
-                 {"-o", "--joint", "--joint-previous", "--max-edge", "--min-angle", "--alpha-threshold", "--report"},
+                 {"-o", "--joint", "--joint-previous", "--max-edge", "--min-angle", "--alpha-threshold", "--report",
+                  "--outline", "--spill"},
                  parsed) ||
       parsed.positional.size() != 1 || !parsed.option("-o")) {
     std::fprintf(stderr,
-                 "usage: standee-cli mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] -o OUT.obj "
-                 "[--report R.json]\n");
+                 "usage: standee-cli mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] "
+                 "[--outline outward|centred] [--spill PX] -o OUT.obj [--report R.json]\n");
     return 2;
   }
   standee::authoring::AlphaMeshParams params;
-  if (!meshParams(parsed, params)) return 2;
+  if (!meshParams(parsed, params) || !meshOutlineParams(parsed, params)) return 2;
   const std::filesystem::path imagePath = parsed.positional[0];
   std::vector<std::filesystem::path> inputs{imagePath};
   auto image = standee::loadPng(imagePath);
@@ -371,8 +388,11 @@ int runMesh(const Args& args) {
     }
   }
   const auto& s = meshed->stats;
-  std::printf("%s: %d vertices, %d triangles, min angle %.1f deg, outline within %.2f px\n", out.c_str(), s.vertices,
-              s.triangles, s.minAngleDeg, s.outlineDistancePx);
+  std::printf(
+      "%s: %d vertices, %d triangles, min angle %.1f deg (5th percentile %.1f), outline within %.2f px, "
+      "cover %.2f %% (%d of %d opaque pixels uncovered), spill %.2f %%\n",
+      out.c_str(), s.vertices, s.triangles, s.minAngleDeg, s.minAngleP5Deg, s.outlineDistancePx, 100 * s.cover,
+      s.uncoveredPixels, s.opaquePixels, 100 * s.spill);
   return 0;
 }
 
@@ -1412,14 +1432,20 @@ const std::vector<Command>& commands() {
        "marked proposed) and the clips idle (3 s: breathing, bob, blink by drawing swap) and walk\n"
        "(1 s: legs and arms swinging, body bob) in all eight views. Rewrites the project file.",
        runMannequinClips},
-      {"mesh", "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] -o OUT.obj [--report R.json]",
-       "Meshes one drawing from its alpha: marching-squares outline (holes kept, specks dropped,\n"
-       "simplified within 0.5 px), then a CGAL constrained Delaunay triangulation with Delaunay\n"
-       "refinement (min angle, default 25; max edge in px, default 12). --joint MASK.png (toward the\n"
-       "next view) and --joint-previous MASK.png split the mesh into joint and margin regions along\n"
-       "constrained seams. Writes OUT.obj (drawing pixels); --report writes statistics, issues, the\n"
-       "region of every triangle and the margin coordinate of every vertex. --alpha-threshold N\n"
-       "(default 128) sets what counts as opaque.",
+      {"mesh",
+       "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] [--outline outward|centred] [--spill PX] "
+       "-o OUT.obj [--report R.json]",
+       "Meshes one drawing from its alpha: an outline around every pixel at least as opaque as the\n"
+       "threshold (holes kept, specks under 4 px² dropped, simplified outward: it spills at most\n"
+       "--spill px, default 0.75, past those pixels; --outline centred: the marching-squares outline\n"
+       "through the edge pixels, simplified within 0.5 px), then a CGAL constrained Delaunay\n"
+       "triangulation with Delaunay refinement (min angle, default 25; max edge in px, default 12).\n"
+       "--joint MASK.png (toward the next view) and --joint-previous MASK.png split the mesh into joint\n"
+       "and margin regions along constrained seams. Writes OUT.obj (drawing pixels); prints and\n"
+       "--report writes statistics (cover: share of the opaque pixels whose square the mesh covers;\n"
+       "spill: share of the mesh's area over pixels that are not; the 5th-percentile min angle),\n"
+       "issues, the region of every triangle and the margin coordinate of every vertex.\n"
+       "--alpha-threshold N (default 128) sets what counts as opaque.",
        runMesh},
       {"build", "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] [--threads N] [--no-cache]",
        "Meshes every drawing of the project with its joint masks (an unpainted mask is replaced by\n"

@@ -15,6 +15,7 @@ add_library(standee_authoring STATIC
   src/interpolation_report.cpp
   src/layers.cpp
   src/mesh_build.cpp
+  src/mesh_cover.cpp
   src/animation_authoring.cpp
   src/mannequin.cpp
   src/mannequin_clips.cpp

@@ -337,11 +337,26 @@ PlanarGraph buildPlanarGraph(const std::vector<const Ring*>& outline, const std:
   return graph;
 }
 
-// Inside test of the joint raster (drawing opaque and mask set) at a point.
+// Inside test of the joint raster (drawing opaque and mask set) at a point. A point of the
+// outward outline's rim, over a pixel below the threshold, takes the mask of the nearest opaque
+// pixel beside it: masks are painted on the art's pixels, and the rim belongs to them.
 bool jointAt(const Image& drawing, const Image& mask, int threshold, Vec2 p) {
-  const int x = std::clamp(static_cast<int>(std::floor(p.x)), 0, drawing.width - 1);
-  const int y = std::clamp(static_cast<int>(std::floor(p.y)), 0, drawing.height - 1);
-  return drawing.alpha(x, y) >= threshold && mask.alpha(x, y) >= 128;
+  const int px = static_cast<int>(std::floor(p.x)), py = static_cast<int>(std::floor(p.y));
+  int bestX = -1, bestY = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int y = py - 1; y <= py + 1; ++y) {
+    for (int x = px - 1; x <= px + 1; ++x) {
+      if (x < 0 || y < 0 || x >= drawing.width || y >= drawing.height || drawing.alpha(x, y) < threshold) continue;
+      const double dx = std::max({x - p.x, 0.0, p.x - (x + 1)}), dy = std::max({y - p.y, 0.0, p.y - (y + 1)});
+      const double d = dx * dx + dy * dy;
+      if (d < best) {
+        best = d;
+        bestX = x;
+        bestY = y;
+      }
+    }
+  }
+  return bestX >= 0 && mask.alpha(bestX, bestY) >= 128;
 }
 
 // Connected components of triangles, joining neighbours for which `joins(f, g)` holds.
@@ -436,7 +451,10 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
   const std::vector<ContourComponent> contours = traceAlphaContours(drawing, params.contour);
   if (contours.empty())
     return Error{label, "", "drawing has no opaque pixels (alpha >= " + std::to_string(threshold) + ")"};
-  const std::vector<Ring> exactOutline = traceAlphaRings(drawing, threshold);
+  // The exact edge the outline follows: the pixel squares' edges, or the marching-squares level set.
+  const std::vector<Ring> exactOutline = params.contour.mode == OutlineMode::Outward
+                                             ? tracePixelRings(drawing, threshold)
+                                             : traceAlphaRings(drawing, threshold);
 
   MeshResult result;
   std::vector<const Ring*> outline;
@@ -481,6 +499,7 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
     }
     ContourParams jointParams = params.contour;
     jointParams.alphaThreshold = 128;
+    jointParams.mode = OutlineMode::Centred;
     // Exact contours: seams are told from the outline on the exact geometry, then simplified.
     jointParams.maxDeviationPx = 0;
     if (!withSeams) continue;
@@ -785,6 +804,17 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
     }
   }
   stats.outlineDistancePx = ringsHausdorffDistance(boundary, exactOutline);
+  std::vector<double> angles;
+  angles.reserve(static_cast<std::size_t>(faceCount));
+  for (int f = 0; f < faceCount; ++f) angles.push_back(minAngleDeg(vertexOf(f, 0), vertexOf(f, 1), vertexOf(f, 2)));
+  const auto p5 = angles.begin() + static_cast<std::ptrdiff_t>(0.05 * static_cast<double>(faceCount - 1));
+  std::nth_element(angles.begin(), p5, angles.end());
+  stats.minAngleP5Deg = *p5;
+  const MeshCover cover = measureCover(mesh, drawing, threshold);
+  stats.opaquePixels = cover.opaquePixels;
+  stats.uncoveredPixels = cover.uncoveredPixels;
+  stats.cover = cover.cover;
+  stats.spill = cover.spill;
   return result;
 }
 

@@ -194,6 +194,40 @@ Ring keptRing(const Simplified& s) {
   return ring;
 }
 
+// Repair: while simplified edges cross, `restore(s, a, b, round)` puts back original points of
+// each crossing span (kept indices a -> b, cyclic) and says whether it changed anything.
+template <class Restore>
+std::vector<Ring> repairCrossings(std::vector<Simplified>& simplified, Restore&& restore) {
+  for (int round = 0; round < 64; ++round) {
+    std::vector<Ring> current;
+    for (const auto& s : simplified) current.push_back(keptRing(s));
+    std::vector<const Ring*> pointers;
+    for (const auto& r : current) pointers.push_back(&r);
+    const SegmentGrid grid(segmentsOf(pointers), 8.0);
+    const auto crossing = intersections(grid, pointers);
+    if (crossing.empty()) return current;
+    bool changed = false;
+    for (auto [i, j] : crossing) {
+      for (int segmentIndex : {i, j}) {
+        const auto& segment = grid.segments()[static_cast<std::size_t>(segmentIndex)];
+        Simplified& s = simplified[static_cast<std::size_t>(segment.ring)];
+        // Map the simplified segment back to its original span.
+        std::vector<int> keptIndices;
+        for (std::size_t k = 0; k < s.kept.size(); ++k) {
+          if (s.kept[k]) keptIndices.push_back(static_cast<int>(k));
+        }
+        const int a = keptIndices[static_cast<std::size_t>(segment.index)];
+        const int b = keptIndices[(static_cast<std::size_t>(segment.index) + 1) % keptIndices.size()];
+        if (restore(s, a, b, round)) changed = true;
+      }
+    }
+    if (!changed) return current;  // original rings themselves touch; nothing more to restore
+  }
+  std::vector<Ring> current;
+  for (const auto& s : simplified) current.push_back(keptRing(s));
+  return current;
+}
+
 std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxTolerance) {
   std::vector<Simplified> simplified;
   for (const Ring* ring : rings) {
@@ -233,40 +267,403 @@ std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxT
       break;
     }
   }
-  // Repair: while simplified edges cross, put back the farthest original point of each crossing span.
-  for (int round = 0; round < 64; ++round) {
-    std::vector<Ring> current;
-    for (const auto& s : simplified) current.push_back(keptRing(s));
-    std::vector<const Ring*> pointers;
-    for (const auto& r : current) pointers.push_back(&r);
-    const SegmentGrid grid(segmentsOf(pointers), 8.0);
-    const auto crossing = intersections(grid, pointers);
-    if (crossing.empty()) return current;
-    bool changed = false;
-    for (auto [i, j] : crossing) {
-      for (int segmentIndex : {i, j}) {
-        const auto& segment = grid.segments()[static_cast<std::size_t>(segmentIndex)];
-        Simplified& s = simplified[static_cast<std::size_t>(segment.ring)];
-        // Map the simplified segment back to its original span.
-        std::vector<int> keptIndices;
-        for (std::size_t k = 0; k < s.kept.size(); ++k) {
-          if (s.kept[k]) keptIndices.push_back(static_cast<int>(k));
-        }
-        const int a = keptIndices[static_cast<std::size_t>(segment.index)];
-        const int b = keptIndices[(static_cast<std::size_t>(segment.index) + 1) % keptIndices.size()];
-        auto [index, distance] = farthestInSpan(*s.original, a, b);
-        (void)distance;
-        if (index >= 0 && !s.kept[static_cast<std::size_t>(index)]) {
-          s.kept[static_cast<std::size_t>(index)] = true;
-          changed = true;
+  // Put back the farthest original point of each crossing span.
+  return repairCrossings(simplified, [](Simplified& s, int a, int b, int) {
+    auto [index, distance] = farthestInSpan(*s.original, a, b);
+    (void)distance;
+    if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
+    s.kept[static_cast<std::size_t>(index)] = true;
+    return true;
+  });
+}
+
+// ---- outward outlines (OutlineMode::Outward) ----------------------------------------------------
+
+// S after cleaning: the piece (8-connected component) of every pixel, -1 outside S.
+struct PixelPieces {
+  int width = 0, height = 0;
+  std::vector<int> piece;
+
+  [[nodiscard]] int at(int x, int y) const {
+    return x < 0 || y < 0 || x >= width || y >= height
+               ? -1
+               : piece[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+  }
+  [[nodiscard]] bool inside(int x, int y) const { return at(x, y) >= 0; }
+};
+
+// Labels connected pixels for which `member` holds (8- or 4-connected); returns the label of
+// every pixel (-1 where not a member) and the pixel count of every label.
+template <class Member>
+std::vector<int> labelPixels(int w, int h, bool eightConnected, Member&& member, std::vector<int>& counts) {
+  std::vector<int> label(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
+  auto index = [w](int x, int y) {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+  };
+  std::vector<std::pair<int, int>> stack;
+  for (int y0 = 0; y0 < h; ++y0) {
+    for (int x0 = 0; x0 < w; ++x0) {
+      if (label[index(x0, y0)] >= 0 || !member(x0, y0)) continue;
+      const int next = static_cast<int>(counts.size());
+      counts.push_back(0);
+      label[index(x0, y0)] = next;
+      stack.emplace_back(x0, y0);
+      while (!stack.empty()) {
+        const auto [x, y] = stack.back();
+        stack.pop_back();
+        ++counts.back();
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dx == 0 && dy == 0) || (!eightConnected && dx != 0 && dy != 0)) continue;
+            const int nx = x + dx, ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h || label[index(nx, ny)] >= 0 || !member(nx, ny)) continue;
+            label[index(nx, ny)] = next;
+            stack.emplace_back(nx, ny);
+          }
         }
       }
     }
-    if (!changed) return current;  // original rings themselves touch; nothing more to restore
   }
-  std::vector<Ring> current;
-  for (const auto& s : simplified) current.push_back(keptRing(s));
-  return current;
+  return label;
+}
+
+PixelPieces cleanedPieces(const Image& image, int threshold, double minAreaPx) {
+  const int w = image.width, h = image.height;
+  PixelPieces out{w, h, {}};
+  std::vector<int> counts;
+  std::vector<int> label = labelPixels(
+      w, h, true, [&](int x, int y) { return image.alpha(x, y) >= threshold; }, counts);
+  // Specks out; the remaining pieces numbered densely.
+  std::vector<int> renumber(counts.size(), -1);
+  int pieces = 0;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (counts[k] >= minAreaPx) renumber[k] = pieces++;
+  }
+  for (int& l : label) l = l >= 0 ? renumber[static_cast<std::size_t>(l)] : -1;
+  // Pin-holes in: transparent 4-connected regions off the image border smaller than minAreaPx
+  // become part of the piece around them.
+  std::vector<int> holeCounts;
+  const std::vector<int> holes = labelPixels(
+      w, h, false,
+      [&](int x, int y) {
+        return label[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] < 0;
+      },
+      holeCounts);
+  std::vector<bool> open(holeCounts.size(), false);  // touches the border: the outside, not a hole
+  for (int x = 0; x < w; ++x) {
+    for (int y : {0, h - 1}) {
+      const int l = holes[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (l >= 0) open[static_cast<std::size_t>(l)] = true;
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x : {0, w - 1}) {
+      const int l = holes[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (l >= 0) open[static_cast<std::size_t>(l)] = true;
+    }
+  }
+  std::vector<int> holePiece(holeCounts.size(), -1);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int l = holes[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (l < 0 || open[static_cast<std::size_t>(l)] || holeCounts[static_cast<std::size_t>(l)] >= minAreaPx) continue;
+      if (holePiece[static_cast<std::size_t>(l)] < 0) {
+        for (auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < w && ny < h) {
+            const int p =
+                label[static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nx)];
+            if (p >= 0) holePiece[static_cast<std::size_t>(l)] = p;
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    if (holes[i] >= 0 && holePiece[static_cast<std::size_t>(holes[i])] >= 0)
+      label[i] = holePiece[static_cast<std::size_t>(holes[i])];
+  }
+  out.piece = std::move(label);
+  return out;
+}
+
+// One ring of S's outline along the pixel edges: its corners, and at a corner where two pixels
+// of S touch diagonally, the direction (unit steps, summed) into the transparent pixel the ring
+// turns around there (zero elsewhere).
+struct PixelRing {
+  Ring ring;
+  std::vector<Vec2> pinchOutward;
+  int piece = -1;
+};
+
+// Crack following with the inside on the left; at a corner where two inside pixels touch only
+// diagonally the ring turns right, which joins them (8-connectivity of the inside, 4 of the rest).
+// `pieceAt(x, y)` is the piece of a pixel, -1 outside (and off the image).
+template <class PieceAt>
+std::vector<PixelRing> traceCracks(int w, int h, PieceAt&& pieceAt) {
+  // Directions 0: +x, 1: +y, 2: -x, 3: -y. Lattice point (x, y), 0 <= x <= w, 0 <= y <= h.
+  static constexpr int kDx[4] = {1, 0, -1, 0}, kDy[4] = {0, 1, 0, -1};
+  auto inside = [&](int x, int y) { return pieceAt(x, y) >= 0; };
+  const std::size_t stride = static_cast<std::size_t>(w) + 1;
+  auto id = [stride](int x, int y) { return static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x); };
+  std::vector<std::uint8_t> outgoing(stride * (static_cast<std::size_t>(h) + 1), 0), visited(outgoing.size(), 0);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      if (!inside(i, j)) continue;
+      if (!inside(i, j - 1)) outgoing[id(i, j)] |= 1 << 0;          // top edge, +x
+      if (!inside(i + 1, j)) outgoing[id(i + 1, j)] |= 1 << 1;      // right edge, +y
+      if (!inside(i, j + 1)) outgoing[id(i + 1, j + 1)] |= 1 << 2;  // bottom edge, -x
+      if (!inside(i - 1, j)) outgoing[id(i, j + 1)] |= 1 << 3;      // left edge, -y
+    }
+  }
+  std::vector<PixelRing> rings;
+  for (int y0 = 0; y0 <= h; ++y0) {
+    for (int x0 = 0; x0 <= w; ++x0) {
+      for (int d0 = 0; d0 < 4; ++d0) {
+        if (!(outgoing[id(x0, y0)] & (1 << d0)) || (visited[id(x0, y0)] & (1 << d0))) continue;
+        PixelRing ring;
+        // The pixel on the left of the first edge: the ring's piece.
+        static constexpr int kLeftX[4] = {0, -1, -1, 0}, kLeftY[4] = {0, 0, -1, -1};
+        ring.piece = pieceAt(x0 + kLeftX[d0], y0 + kLeftY[d0]);
+        int x = x0, y = y0, d = d0;
+        visited[id(x, y)] |= static_cast<std::uint8_t>(1 << d);
+        while (true) {
+          x += kDx[d];
+          y += kDy[d];
+          const std::uint8_t out = outgoing[id(x, y)];
+          int e = -1;
+          bool pinch = false;
+          for (int c = 0; c < 4; ++c) {
+            if (out == (1 << c)) e = c;
+          }
+          if (e < 0) {  // two ways on: the right turn (numerically cross(d, e) < 0) joins the pixels
+            pinch = true;
+            for (int c = 0; c < 4; ++c) {
+              if ((out & (1 << c)) && kDx[d] * kDy[c] - kDy[d] * kDx[c] < 0) e = c;
+            }
+          }
+          if (e < 0) break;  // cannot happen on a closed boundary; stop safely
+          if (e != d) {
+            ring.ring.points.push_back({static_cast<double>(x), static_cast<double>(y)});
+            // Right of a direction (dx, dy) is (dy, -dx): the transparent pixel turned around.
+            ring.pinchOutward.push_back(
+                pinch ? Vec2{static_cast<double>(kDy[d] + kDy[e]), static_cast<double>(-kDx[d] - kDx[e])} : Vec2{});
+          }
+          if (x == x0 && y == y0 && e == d0) break;
+          visited[id(x, y)] |= static_cast<std::uint8_t>(1 << e);
+          d = e;
+        }
+        if (ring.ring.points.size() >= 3) rings.push_back(std::move(ring));
+      }
+    }
+  }
+  return rings;
+}
+
+// How far the corners of a piece's outline pass into the transparent pixels beside a diagonal
+// contact (along each axis): the neck there is 2 x sqrt(2) x this wide before simplification.
+constexpr double kPinchOpeningPx = 0.25;
+
+// The corridor an outward edge must keep to (OutlineMode::Outward in contours.h).
+class OutwardCorridor {
+ public:
+  OutwardCorridor(const PixelPieces& pieces, double spill)
+      : pieces_(pieces), spill_(spill), window_(std::max(1, static_cast<int>(std::ceil(1.25 * spill)))) {}
+
+  // The edge a -> b of a ring of `piece` that replaces the ring's points strictly between first
+  // and last (cyclic indices into `ring`).
+  [[nodiscard]] bool admits(const Ring& ring, int first, int last, int piece) const {
+    const auto& pts = ring.points;
+    const int n = static_cast<int>(pts.size());
+    const Vec2 a = pts[static_cast<std::size_t>(first)], b = pts[static_cast<std::size_t>(last)];
+    const Vec2 ab = b - a;
+    for (int i = (first + 1) % n; i != last; i = (i + 1) % n) {
+      const Vec2 p = pts[static_cast<std::size_t>(i)];
+      if (cross(ab, p - a) < -1e-9 || pointSegmentDistance(p, a, b) > 2 * spill_) return false;
+    }
+    return !entersInside(a, b) && withinSpill(a, b, piece);
+  }
+
+ private:
+  // True when some part of a -> b lies in the interior of S: the edge is cut at every pixel
+  // line, and each piece is inside one pixel (or runs along an edge between two).
+  [[nodiscard]] bool entersInside(Vec2 a, Vec2 b) const {
+    std::vector<double> cuts{0.0, 1.0};
+    auto addCuts = [&](double from, double to) {
+      if (from == to) return;
+      for (double k = std::ceil(std::min(from, to)); k <= std::max(from, to); k += 1.0)
+        cuts.push_back((k - from) / (to - from));
+    };
+    addCuts(a.x, b.x);
+    addCuts(a.y, b.y);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      if (cuts[k + 1] - cuts[k] < 1e-12) continue;
+      const double t = (cuts[k] + cuts[k + 1]) / 2;
+      const Vec2 m{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t};
+      const bool onColumnLine = m.x == std::round(m.x), onRowLine = m.y == std::round(m.y);
+      const int i = static_cast<int>(std::floor(m.x)), j = static_cast<int>(std::floor(m.y));
+      if (onColumnLine && onRowLine) continue;
+      if (onColumnLine) {
+        if (pieces_.inside(i - 1, j) && pieces_.inside(i, j)) return true;
+      } else if (onRowLine) {
+        if (pieces_.inside(i, j - 1) && pieces_.inside(i, j)) return true;
+      } else if (pieces_.inside(i, j)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  [[nodiscard]] bool withinSpill(Vec2 a, Vec2 b, int piece) const {
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.25)));
+    for (int s = 0; s <= samples; ++s) {
+      const double t = static_cast<double>(s) / samples;
+      const Vec2 q{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t};
+      double own = std::numeric_limits<double>::infinity(), other = own;
+      const int qi = static_cast<int>(std::floor(q.x)), qj = static_cast<int>(std::floor(q.y));
+      for (int j = qj - window_; j <= qj + window_; ++j) {
+        for (int i = qi - window_; i <= qi + window_; ++i) {
+          const int p = pieces_.at(i, j);
+          if (p < 0) continue;
+          const double dx = std::max({i - q.x, 0.0, q.x - (i + 1)}), dy = std::max({j - q.y, 0.0, q.y - (j + 1)});
+          const double d = std::hypot(dx, dy);
+          (p == piece ? own : other) = std::min(p == piece ? own : other, d);
+        }
+      }
+      if (own > spill_) return false;
+      if (std::isfinite(other) && own > 0.45 * (own + other)) return false;
+    }
+    return true;
+  }
+
+  const PixelPieces& pieces_;
+  double spill_;
+  int window_;  // pixels searched around a point: every square within 1.25 x the spill
+};
+
+// Keeps points of the span first -> last (kept indices, cyclic) until every edge is admitted,
+// splitting at the farthest point like Douglas-Peucker. Edges between neighbouring points always
+// are (they run along S's edges or into the transparent pixels at a contact).
+bool keepUntilAdmitted(Simplified& s, int first, int last, int piece, const OutwardCorridor& corridor) {
+  bool changed = false;
+  std::vector<std::pair<int, int>> stack{{first, last}};
+  while (!stack.empty()) {
+    const auto [from, to] = stack.back();
+    stack.pop_back();
+    if (corridor.admits(*s.original, from, to, piece)) continue;
+    const auto [index, distance] = farthestInSpan(*s.original, from, to);
+    (void)distance;
+    if (index < 0) continue;
+    s.kept[static_cast<std::size_t>(index)] = true;
+    changed = true;
+    stack.emplace_back(from, index);
+    stack.emplace_back(index, to);
+  }
+  return changed;
+}
+
+// Greedy outward simplification of one ring: from each kept point, the farthest point reachable
+// by an admitted edge (a few failures tolerated before giving up on a longer one).
+Simplified simplifyOutward(const Ring& ring, int piece, const OutwardCorridor& corridor) {
+  const int n = static_cast<int>(ring.points.size());
+  Simplified s{&ring, std::vector<bool>(ring.points.size(), false)};
+  s.kept[0] = true;
+  constexpr int kMaxSpan = 96, kFailuresTolerated = 2;
+  int at = 0;
+  while (at < n) {
+    int best = at + 1, failures = 0;
+    for (int k = 2; k <= kMaxSpan && at + k <= n && failures <= kFailuresTolerated; ++k) {
+      if (corridor.admits(ring, at, (at + k) % n, piece)) {
+        best = at + k;
+        failures = 0;
+      } else {
+        ++failures;
+      }
+    }
+    if (best >= n) break;
+    s.kept[static_cast<std::size_t>(best)] = true;
+    at = best;
+  }
+  // A ring needs three points (it always has them: S's area lies on one side of every edge).
+  for (int i = 0; std::count(s.kept.begin(), s.kept.end(), true) < 3 && i < n; ++i)
+    s.kept[static_cast<std::size_t>(i)] = true;
+  return s;
+}
+
+std::vector<ContourComponent> traceOutwardContours(const Image& image, const ContourParams& params) {
+  const PixelPieces pieces = cleanedPieces(image, params.alphaThreshold, params.minAreaPx);
+  std::vector<PixelRing> traced =
+      traceCracks(pieces.width, pieces.height, [&](int x, int y) { return pieces.at(x, y); });
+  // Open the diagonal contacts into necks.
+  for (PixelRing& r : traced) {
+    for (std::size_t i = 0; i < r.ring.points.size(); ++i) {
+      r.ring.points[i].x += kPinchOpeningPx * r.pinchOutward[i].x;
+      r.ring.points[i].y += kPinchOpeningPx * r.pinchOutward[i].y;
+    }
+  }
+  // Every piece has one outer ring (positive area) and its holes.
+  std::vector<int> outerOf;
+  std::vector<std::vector<int>> holesOf;
+  for (std::size_t k = 0; k < traced.size(); ++k) {
+    const auto piece = static_cast<std::size_t>(traced[k].piece);
+    if (piece >= outerOf.size()) {
+      outerOf.resize(piece + 1, -1);
+      holesOf.resize(piece + 1);
+    }
+    if (signedArea(traced[k].ring) > 0) {
+      outerOf[piece] = static_cast<int>(k);
+    } else {
+      holesOf[piece].push_back(static_cast<int>(k));
+    }
+  }
+  std::vector<const Ring*> all;
+  std::vector<int> pieceOfRing;
+  for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {
+    if (outerOf[piece] < 0) continue;
+    all.push_back(&traced[static_cast<std::size_t>(outerOf[piece])].ring);
+    for (int k : holesOf[piece]) all.push_back(&traced[static_cast<std::size_t>(k)].ring);
+    pieceOfRing.insert(pieceOfRing.end(), 1 + holesOf[piece].size(), static_cast<int>(piece));
+  }
+  const OutwardCorridor corridor(pieces, params.outwardSpillPx);
+  std::vector<Simplified> simplified;
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    simplified.push_back(params.outwardSpillPx > 0
+                             ? simplifyOutward(*all[r], pieceOfRing[r], corridor)
+                             : Simplified{all[r], std::vector<bool>(all[r]->points.size(), true)});
+  }
+  // Rings that would cross get points back until they do not (the traced rings are simple and
+  // disjoint, so this ends); late rounds restore whole spans.
+  const std::vector<Ring> rings = repairCrossings(simplified, [&](Simplified& s, int a, int b, int round) {
+    const int piece = pieceOfRing[static_cast<std::size_t>(&s - simplified.data())];
+    const int n = static_cast<int>(s.kept.size());
+    bool changed = false;
+    if (round >= 16) {
+      for (int i = (a + 1) % n; i != b; i = (i + 1) % n) {
+        changed = changed || !s.kept[static_cast<std::size_t>(i)];
+        s.kept[static_cast<std::size_t>(i)] = true;
+      }
+      return changed;
+    }
+    const auto [index, distance] = farthestInSpan(*s.original, a, b);
+    (void)distance;
+    if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
+    s.kept[static_cast<std::size_t>(index)] = true;
+    keepUntilAdmitted(s, a, index, piece, corridor);
+    keepUntilAdmitted(s, index, b, piece, corridor);
+    return true;
+  });
+  std::vector<ContourComponent> components;
+  std::size_t next = 0;
+  for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {
+    if (outerOf[piece] < 0) continue;
+    ContourComponent component;
+    component.outer = rings[next++];
+    for (std::size_t h = 0; h < holesOf[piece].size(); ++h) component.holes.push_back(rings[next++]);
+    components.push_back(std::move(component));
+  }
+  return components;
 }
 
 }  // namespace
@@ -365,7 +762,18 @@ std::vector<Ring> traceAlphaRings(const Image& image, int alphaThreshold) {
   return rings;
 }
 
+std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold) {
+  std::vector<Ring> rings;
+  for (PixelRing& r : traceCracks(image.width, image.height, [&](int x, int y) {
+         return x >= 0 && y >= 0 && x < image.width && y < image.height && image.alpha(x, y) >= alphaThreshold ? 0 : -1;
+       })) {
+    rings.push_back(std::move(r.ring));
+  }
+  return rings;
+}
+
 std::vector<ContourComponent> traceAlphaContours(const Image& image, const ContourParams& params) {
+  if (params.mode == OutlineMode::Outward) return traceOutwardContours(image, params);
   std::vector<Ring> rings = traceAlphaRings(image, params.alphaThreshold);
   std::vector<Ring> outers, holes;
   for (Ring& ring : rings) {

@@ -158,6 +158,11 @@ nlohmann::ordered_json meshReport(const MeshResult& result) {
   report["degenerateTriangles"] = s.degenerateTriangles;
   report["invertedTriangles"] = s.invertedTriangles;
   report["outlineDistancePx"] = s.outlineDistancePx;
+  report["minAngleP5Deg"] = s.minAngleP5Deg;
+  report["opaquePixels"] = s.opaquePixels;
+  report["uncoveredPixels"] = s.uncoveredPixels;
+  report["cover"] = s.cover;
+  report["spill"] = s.spill;
   report["issues"] = nlohmann::ordered_json::array();
   for (const Warning& w : result.issues) report["issues"].push_back(w.message());
   static const char* names[] = {"joint", "margin_left", "margin_right"};

@@ -3,7 +3,10 @@
 // §2.3). GUI-free; Params in, plain data out.
 //
 // Frame: drawing pixels (x right, y down), as in contours.h. Triangles have positive signed area
-// in that frame. Vertices on the outline lie on the simplified alpha contour.
+// in that frame. Vertices on the outline lie on the simplified alpha contour: by default the
+// outward outline (OutlineMode::Outward), so the mesh covers the whole square of every pixel at
+// least as opaque as the threshold, with a thin rim over transparent pixels (cover and spill in
+// MeshStats).
 #pragma once
 
 #include <array>
@@ -18,7 +21,8 @@
 namespace standee::authoring {
 
 struct AlphaMeshParams {
-  ContourParams contour;    ///< Outline extraction (threshold, speck area, simplification).
+  /// Outline extraction (threshold, speck area, simplification): outward by default.
+  ContourParams contour{.mode = OutlineMode::Outward};
   double minAngleDeg = 25;  ///< Delaunay refinement angle bound (CGAL terminates reliably up to ~30°).
   double maxEdgePx = 12;    ///< Longest edge allowed inside the mesh, pixels (density); 0 = no bound.
 };
@@ -52,7 +56,27 @@ struct MeshStats {
   int degenerateTriangles = 0;   ///< |area| < 1e-9 px².
   int invertedTriangles = 0;     ///< Non-positive area.
   double outlineDistancePx = 0;  ///< Hausdorff distance, mesh outline vs exact alpha contour.
+  double minAngleP5Deg = 0;      ///< 5th percentile of the triangles' smallest angles.
+  // Cover and spill (measureCover), "opaque" meaning alpha >= the contour threshold.
+  int opaquePixels = 0;     ///< Pixels at least as opaque as the threshold.
+  int uncoveredPixels = 0;  ///< Of those, pixels whose square the mesh does not wholly cover.
+  double cover = 0;         ///< 1 - uncoveredPixels / opaquePixels (1 when there are none).
+  double spill = 0;         ///< Share of the mesh's area over pixels below the threshold or off the image.
 };
+
+/// Cover and spill of a mesh over a drawing, by rasterising its triangles exactly (each clipped
+/// against every pixel square it touches): a pixel with alpha >= alphaThreshold is covered when
+/// the triangles cover at least 99.9 % of its square (the rest is floating-point slack on an
+/// outline that runs along the pixel edges); spill is the triangles' area over pixels below the
+/// threshold or off the image, divided by the mesh's area. Fills those fields of MeshStats.
+struct MeshCover {
+  int opaquePixels = 0;
+  int uncoveredPixels = 0;
+  double cover = 1;
+  double spill = 0;
+  double meshArea = 0;  ///< px²
+};
+MeshCover measureCover(const DrawingMesh& mesh, const Image& drawing, int alphaThreshold);
 
 struct MeshResult {
   DrawingMesh mesh;

@@ -1,5 +1,6 @@
-// Contours of an image's alpha: marching squares with sub-pixel edges, grouped into components
-// with holes, cleaned of specks and simplified without self-intersection.
+// Contours of an image's alpha, grouped into components with holes, cleaned of specks and
+// simplified without self-intersection: either marching squares with sub-pixel edges (centred on
+// the threshold) or the outline of the pixel squares themselves, simplified outward only.
 //
 // Coordinates are drawing pixels: x to the right, y down, pixel (i, j) covering [i, i+1) x [j, j+1)
 // with its sample at the centre (i + 0.5, j + 0.5). Orientation is the sign of the shoelace area
@@ -8,6 +9,7 @@
 // meshes, BDH — uses the same (x, y) frame.)
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -28,10 +30,39 @@ struct ContourComponent {
   std::vector<Ring> holes;
 };
 
+/// Where an outline runs relative to the pixels at least as opaque as the threshold.
+enum class OutlineMode : std::uint8_t {
+  /// Marching squares through the pixel centres at the threshold, simplified within maxDeviationPx
+  /// on both sides: the outline runs through the edge pixels, so part of each is left out (a
+  /// convex staircase corner loses 1/8 px², a one-pixel diagonal line about half its area).
+  Centred,
+  /// Around S, the union of the closed pixel squares with alpha >= threshold, simplified outward
+  /// only (real-art.md §6): every pixel square of S lies inside the outline, which spills at most
+  /// outwardSpillPx past S. S is first cleaned: pieces (8-connected: pixels touching at a corner
+  /// belong together) smaller than minAreaPx are dropped, holes (4-connected) smaller than it are
+  /// filled. A piece's outline runs along the pixel edges (outer rings CCW, holes CW); where two
+  /// of its pixels touch only at a corner it passes 0.25 px into the transparent pixels beside the
+  /// corner, so the piece is one ring with a neck instead of a ring touching itself. Each edge of
+  /// the simplified ring
+  ///  - stays out of S's interior (it may run along S's edges and touch its corners),
+  ///  - has every point within outwardSpillPx of its own piece (sampled every 0.25 px) and, where
+  ///    another piece is near, within 0.45 x the distance between the two pieces, so the outlines
+  ///    of neighbouring pieces keep apart,
+  ///  - replaces a stretch of S's outline that lies on S's side of it and within twice
+  ///    outwardSpillPx of it (the inner corners of a staircase of any slope lie within 1 px of its
+  ///    outer line; a notch deeper than that is followed, not bridged).
+  /// Rings stay simple and disjoint (points restored where they would cross); holes shrink.
+  Outward,
+};
+
 struct ContourParams {
   int alphaThreshold = 128;     ///< A pixel is inside where alpha >= this (1..255).
   double minAreaPx = 4.0;       ///< Components and holes smaller than this (px²) are dropped.
-  double maxDeviationPx = 0.5;  ///< Simplification tolerance; 0 keeps every marching-squares point.
+  double maxDeviationPx = 0.5;  ///< Centred: simplification tolerance; 0 keeps every marching-squares point.
+  OutlineMode mode = OutlineMode::Centred;
+  /// Outward: how far the outline may run past the pixel squares; S's own outline may lie up to
+  /// twice that inside it. 0 keeps the pixel edges exactly.
+  double outwardSpillPx = 0.75;
 };
 
 /// Signed shoelace area of a ring (positive = CCW in the stored frame).
@@ -41,8 +72,14 @@ double signedArea(const Ring& ring);
 /// rings CCW, holes CW, ambiguous saddles resolved by the cell's mean.
 std::vector<Ring> traceAlphaRings(const Image& image, int alphaThreshold);
 
-/// The full pipeline: trace, drop specks and pin-holes, group holes into their outer rings,
-/// simplify within maxDeviationPx while keeping every ring simple and rings disjoint.
+/// The outline of S (the union of the closed pixel squares with alpha >= threshold) along the
+/// pixel edges, corners only (no cleaning, no simplification): outer rings CCW, holes CW, pixels
+/// that touch at a corner joined there (the ring passes that corner twice).
+std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold);
+
+/// The full pipeline: trace (params.mode), drop specks and pin-holes, group holes into their outer
+/// rings, simplify (within maxDeviationPx, or outward) while keeping every ring simple and rings
+/// disjoint.
 std::vector<ContourComponent> traceAlphaContours(const Image& image, const ContourParams& params = {});
 
 /// True when no two edges of the given rings cross or touch (adjacent edges of a ring excepted).
