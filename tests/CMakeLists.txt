@@ -50,6 +50,7 @@ standee_add_test(authoring_test LABEL core
     core/authoring/import_art_test.cpp
     core/authoring/import_folder_test.cpp
     core/authoring/mannequin_test.cpp
+    core/authoring/outward_outline_test.cpp
     core/authoring/project_files_test.cpp
   LIBS standee_authoring)
 

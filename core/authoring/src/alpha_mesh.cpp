@@ -133,9 +133,11 @@ std::vector<Vec2> simplifyPolyline(const std::vector<Vec2>& points, double toler
 
 // Open polylines of the joint region's boundary that run through the inside of the drawing
 // (the seams between joint and margins), each end pushed a little past the outline so the
-// triangulation splits the outline exactly where the seam meets it.
+// triangulation splits the outline exactly where the seam meets it. The mesh outline may run up
+// to `outlineSpillPx` outside `exactOutline` (outward outlines): the ends are pushed past that too.
 std::vector<std::vector<Vec2>> seamPolylines(const std::vector<ContourComponent>& jointContours,
-                                             const std::vector<Ring>& exactOutline) {
+                                             const std::vector<Ring>& exactOutline, double outlineSpillPx) {
+  const double overshoot = 1.5 + outlineSpillPx;
   std::vector<const Ring*> outlinePointers;
   for (const Ring& r : exactOutline) outlinePointers.push_back(&r);
   // Nearest point of the drawing's exact edge, and its distance.
@@ -203,9 +205,11 @@ std::vector<std::vector<Vec2>> seamPolylines(const std::vector<ContourComponent>
         auto squaredEnd = [&](Vec2 end, Vec2 neighbour) {
           const auto [distance, foot] = nearestOnOutline(end);
           const Vec2 straight = extend(neighbour, end, distance + 1.5);
-          if (!insideShape(straight, outlinePointers) && nearestOnOutline(straight).first > 0.5) return straight;
-          if (distance <= 0.25) return extend(neighbour, end, 1.5);
-          return insideShape(end, outlinePointers) ? extend(end, foot, 1.5) : extend(foot, end, 1.5);
+          if (!insideShape(straight, outlinePointers) && nearestOnOutline(straight).first > 0.5) {
+            return extend(neighbour, end, distance + overshoot);
+          }
+          if (distance <= 0.25) return extend(neighbour, end, overshoot);
+          return insideShape(end, outlinePointers) ? extend(end, foot, overshoot) : extend(foot, end, overshoot);
         };
         chain.front() = squaredEnd(chain.front(), chain[1]);
         chain.back() = squaredEnd(chain.back(), chain[chain.size() - 2]);
@@ -264,7 +268,25 @@ PlanarGraph buildPlanarGraph(const std::vector<const Ring*>& outline, const std:
         Piece& q = pieces[static_cast<std::size_t>(j)];
         const double rx = p.b.x - p.a.x, ry = p.b.y - p.a.y, sx = q.b.x - q.a.x, sy = q.b.y - q.a.y;
         const double denominator = rx * sy - ry * sx;
-        if (std::abs(denominator) < 1e-12) continue;  // parallel: no single crossing
+        if (std::abs(denominator) < 1e-12) {
+          // Parallel. Collinear and overlapping (a seam along a pixel edge the outline follows
+          // too, or two masks' seams on one line): split each at the other's end points, so the
+          // overlap becomes shared pieces (dropped or merged below) instead of overlapping
+          // constraints, which the mesher cannot take.
+          const double qpx = q.a.x - p.a.x, qpy = q.a.y - p.a.y;
+          if (std::abs(qpx * ry - qpy * rx) > 1e-9 * std::max(1.0, std::hypot(rx, ry))) continue;
+          auto splitAt = [](Piece& piece, Vec2 at) {
+            const double dx = piece.b.x - piece.a.x, dy = piece.b.y - piece.a.y, length2 = dx * dx + dy * dy;
+            const double t = length2 > 0 ? ((at.x - piece.a.x) * dx + (at.y - piece.a.y) * dy) / length2 : 0.0;
+            const double endT = 0.05 / std::max(1e-12, std::sqrt(length2));
+            if (t > endT && t < 1 - endT) piece.splits.emplace_back(t, at);
+          };
+          splitAt(p, q.a);
+          splitAt(p, q.b);
+          splitAt(q, p.a);
+          splitAt(q, p.b);
+          continue;
+        }
         const double qpx = q.a.x - p.a.x, qpy = q.a.y - p.a.y;
         const double t = (qpx * sy - qpy * sx) / denominator;
         const double u = (qpx * ry - qpy * rx) / denominator;
@@ -282,6 +304,18 @@ PlanarGraph buildPlanarGraph(const std::vector<const Ring*>& outline, const std:
       }
     }
   }
+  auto onOutlineEdge = [&](Vec2 m) {
+    for (const Ring* ring : outline) {
+      const auto& pts = ring->points;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Vec2 a = pts[i], b = pts[(i + 1) % pts.size()];
+        const double dx = b.x - a.x, dy = b.y - a.y, length2 = dx * dx + dy * dy;
+        const double t = length2 > 0 ? std::clamp(((m.x - a.x) * dx + (m.y - a.y) * dy) / length2, 0.0, 1.0) : 0.0;
+        if (std::hypot(m.x - a.x - dx * t, m.y - a.y - dy * t) < 1e-9) return true;
+      }
+    }
+    return false;
+  };
   PlanarGraph graph;
   std::vector<bool> seamSegment;
   std::map<std::pair<double, double>, int> index;
@@ -299,8 +333,10 @@ PlanarGraph buildPlanarGraph(const std::vector<const Ring*>& outline, const std:
     for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
       const Vec2 a = chain[k], b = chain[k + 1];
       if (a.x == b.x && a.y == b.y) continue;
-      // A seam piece outside the drawing is the stub that reached past the outline.
+      // A seam piece outside the drawing is the stub that reached past the outline; one along
+      // the outline adds nothing.
       if (piece.seam && !insideShape({(a.x + b.x) / 2, (a.y + b.y) / 2}, outline)) continue;
+      if (piece.seam && onOutlineEdge({(a.x + b.x) / 2, (a.y + b.y) / 2})) continue;
       const int ia = pointIndex(a), ib = pointIndex(b);
       if (seen.insert({std::min(ia, ib), std::max(ia, ib)}).second) {
         graph.segments.push_back({ia, ib});
@@ -503,7 +539,9 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
     // Exact contours: seams are told from the outline on the exact geometry, then simplified.
     jointParams.maxDeviationPx = 0;
     if (!withSeams) continue;
-    for (auto& seam : seamPolylines(traceAlphaContours(jointRaster[s], jointParams), exactOutline)) {
+    for (auto& seam :
+         seamPolylines(traceAlphaContours(jointRaster[s], jointParams), exactOutline,
+                       params.contour.mode == OutlineMode::Outward ? params.contour.outwardSpillPx : 0.0)) {
       seams.push_back(std::move(seam));
     }
   }

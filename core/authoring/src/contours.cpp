@@ -2,6 +2,7 @@
 #include "standee/authoring/contours.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -110,14 +111,16 @@ std::vector<SegmentGrid::Segment> segmentsOf(const std::vector<const Ring*>& rin
   return segments;
 }
 
-// Pairs of intersecting segments (as indices into grid.segments()), adjacent ring edges excepted.
-std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const std::vector<const Ring*>& rings) {
+// Pairs of intersecting segments (as indices into grid.segments()), adjacent ring edges excepted;
+// with a clearance, segments closer than it count too.
+std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const std::vector<const Ring*>& rings,
+                                               double clearance = 0) {
   std::vector<std::pair<int, int>> found;
   const auto& segments = grid.segments();
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const auto& s = segments[i];
-    grid.near(std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y),
-              [&](int j) {
+    grid.near(std::min(s.a.x, s.b.x) - clearance, std::min(s.a.y, s.b.y) - clearance,
+              std::max(s.a.x, s.b.x) + clearance, std::max(s.a.y, s.b.y) + clearance, [&](int j) {
                 if (j <= static_cast<int>(i)) return;
                 const auto& t = segments[static_cast<std::size_t>(j)];
                 if (s.ring == t.ring) {
@@ -125,7 +128,11 @@ std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const st
                   const int gap = std::abs(s.index - t.index);
                   if (gap == 1 || gap == n - 1) return;  // neighbours share an endpoint
                 }
-                if (segmentsIntersect(s.a, s.b, t.a, t.b)) found.emplace_back(static_cast<int>(i), j);
+                const bool close =
+                    clearance > 0 &&
+                    std::min({pointSegmentDistance(s.a, t.a, t.b), pointSegmentDistance(s.b, t.a, t.b),
+                              pointSegmentDistance(t.a, s.a, s.b), pointSegmentDistance(t.b, s.a, s.b)}) < clearance;
+                if (close || segmentsIntersect(s.a, s.b, t.a, t.b)) found.emplace_back(static_cast<int>(i), j);
               });
   }
   std::sort(found.begin(), found.end());
@@ -152,6 +159,7 @@ bool pointInRing(Vec2 p, const Ring& ring) {
 struct Simplified {
   const Ring* original;
   std::vector<bool> kept;
+  std::vector<Vec2> shift;  // where set (outward outlines): kept point i sits at original i + shift i
 };
 
 // Farthest original point strictly between kept indices a and b (cyclic), and its distance.
@@ -189,7 +197,9 @@ void douglasPeucker(const Ring& ring, int a, int b, double tolerance, std::vecto
 Ring keptRing(const Simplified& s) {
   Ring ring;
   for (std::size_t i = 0; i < s.kept.size(); ++i) {
-    if (s.kept[i]) ring.points.push_back(s.original->points[i]);
+    if (!s.kept[i]) continue;
+    const Vec2 p = s.original->points[i];
+    ring.points.push_back(s.shift.empty() ? p : Vec2{p.x + s.shift[i].x, p.y + s.shift[i].y});
   }
   return ring;
 }
@@ -197,14 +207,14 @@ Ring keptRing(const Simplified& s) {
 // Repair: while simplified edges cross, `restore(s, a, b, round)` puts back original points of
 // each crossing span (kept indices a -> b, cyclic) and says whether it changed anything.
 template <class Restore>
-std::vector<Ring> repairCrossings(std::vector<Simplified>& simplified, Restore&& restore) {
+std::vector<Ring> repairCrossings(std::vector<Simplified>& simplified, Restore&& restore, double clearance = 0) {
   for (int round = 0; round < 64; ++round) {
     std::vector<Ring> current;
     for (const auto& s : simplified) current.push_back(keptRing(s));
     std::vector<const Ring*> pointers;
     for (const auto& r : current) pointers.push_back(&r);
     const SegmentGrid grid(segmentsOf(pointers), 8.0);
-    const auto crossing = intersections(grid, pointers);
+    const auto crossing = intersections(grid, pointers, clearance);
     if (crossing.empty()) return current;
     bool changed = false;
     for (auto [i, j] : crossing) {
@@ -237,7 +247,7 @@ std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxT
     for (double tolerance = maxTolerance;; tolerance /= 2) {
       const auto& pts = ring->points;
       const int n = static_cast<int>(pts.size());
-      Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0)};
+      Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0), {}};
       if (tolerance > 0) {
         // Anchors: point 0 and the point farthest from it.
         int far = 0;
@@ -387,12 +397,13 @@ PixelPieces cleanedPieces(const Image& image, int threshold, double minAreaPx) {
   return out;
 }
 
-// One ring of S's outline along the pixel edges: its corners, and at a corner where two pixels
-// of S touch diagonally, the direction (unit steps, summed) into the transparent pixel the ring
-// turns around there (zero elsewhere).
+// One ring of S's outline along the pixel edges: its corners; at each the miter, the sum of the
+// outward normals of its two edges (components +-1: diagonally away from S, into the transparent
+// pixel beside a reflex corner); and whether two pixels of S touch only diagonally there.
 struct PixelRing {
   Ring ring;
-  std::vector<Vec2> pinchOutward;
+  std::vector<Vec2> miter;
+  std::vector<bool> pinch;
   int piece = -1;
 };
 
@@ -445,9 +456,9 @@ std::vector<PixelRing> traceCracks(int w, int h, PieceAt&& pieceAt) {
           if (e < 0) break;  // cannot happen on a closed boundary; stop safely
           if (e != d) {
             ring.ring.points.push_back({static_cast<double>(x), static_cast<double>(y)});
-            // Right of a direction (dx, dy) is (dy, -dx): the transparent pixel turned around.
-            ring.pinchOutward.push_back(
-                pinch ? Vec2{static_cast<double>(kDy[d] + kDy[e]), static_cast<double>(-kDx[d] - kDx[e])} : Vec2{});
+            // Right of a direction (dx, dy) is (dy, -dx): away from S.
+            ring.miter.push_back({static_cast<double>(kDy[d] + kDy[e]), static_cast<double>(-kDx[d] - kDx[e])});
+            ring.pinch.push_back(pinch);
           }
           if (x == x0 && y == y0 && e == d0) break;
           visited[id(x, y)] |= static_cast<std::uint8_t>(1 << e);
@@ -460,9 +471,24 @@ std::vector<PixelRing> traceCracks(int w, int h, PieceAt&& pieceAt) {
   return rings;
 }
 
-// How far the corners of a piece's outline pass into the transparent pixels beside a diagonal
-// contact (along each axis): the neck there is 2 x sqrt(2) x this wide before simplification.
-constexpr double kPinchOpeningPx = 0.25;
+// Where an outward outline's corners may sit: the lattice corner pushed out along its miter by
+// one of these (px along each axis; a convex corner then lies t x sqrt(2) from S, a reflex one t).
+// Points off the lattice let an edge pass outside a staircase's outermost corners and run on
+// straight across several steps. A corner where pixels touch diagonally is never at 0 (the ring
+// would touch itself there): its base is the middle offset, a neck 2 x sqrt(2) x 0.2 px wide.
+constexpr std::array<double, 3> kCornerOffsets = {0.0, 0.2, 0.4};
+
+// Edges of outward rings keep at least this far apart (else corners are put back): nearly
+// touching constraints are what breaks a floating-point mesher.
+constexpr double kRingClearancePx = 0.05;
+
+int baseOffset(const PixelRing& r, int corner) { return r.pinch[static_cast<std::size_t>(corner)] ? 1 : 0; }
+
+Vec2 cornerShift(const PixelRing& r, int corner, int offset) {
+  const Vec2 m = r.miter[static_cast<std::size_t>(corner)];
+  const double t = kCornerOffsets[static_cast<std::size_t>(offset)];
+  return {m.x * t, m.y * t};
+}
 
 // The corridor an outward edge must keep to (OutlineMode::Outward in contours.h).
 class OutwardCorridor {
@@ -470,16 +496,18 @@ class OutwardCorridor {
   OutwardCorridor(const PixelPieces& pieces, double spill)
       : pieces_(pieces), spill_(spill), window_(std::max(1, static_cast<int>(std::ceil(1.25 * spill)))) {}
 
-  // The edge a -> b of a ring of `piece` that replaces the ring's points strictly between first
-  // and last (cyclic indices into `ring`).
-  [[nodiscard]] bool admits(const Ring& ring, int first, int last, int piece) const {
+  // The edge a -> b of a ring of `piece` from near its corner `first` to near `last` (cyclic
+  // indices into the lattice ring `ring`), replacing the corners in between.
+  [[nodiscard]] bool admits(const Ring& ring, int first, Vec2 a, int last, Vec2 b, int piece) const {
     const auto& pts = ring.points;
     const int n = static_cast<int>(pts.size());
-    const Vec2 a = pts[static_cast<std::size_t>(first)], b = pts[static_cast<std::size_t>(last)];
     const Vec2 ab = b - a;
-    for (int i = (first + 1) % n; i != last; i = (i + 1) % n) {
+    // S's outline from corner first to corner last (the end corners too: the edge must not cut
+    // between a shifted end point and its own corner) lies on S's side, within twice the spill.
+    for (int i = first;; i = (i + 1) % n) {
       const Vec2 p = pts[static_cast<std::size_t>(i)];
       if (cross(ab, p - a) < -1e-9 || pointSegmentDistance(p, a, b) > 2 * spill_) return false;
+      if (i == last) break;
     }
     return !entersInside(a, b) && withinSpill(a, b, piece);
   }
@@ -544,51 +572,89 @@ class OutwardCorridor {
 };
 
 // Keeps points of the span first -> last (kept indices, cyclic) until every edge is admitted,
-// splitting at the farthest point like Douglas-Peucker. Edges between neighbouring points always
-// are (they run along S's edges or into the transparent pixels at a contact).
-bool keepUntilAdmitted(Simplified& s, int first, int last, int piece, const OutwardCorridor& corridor) {
-  bool changed = false;
+// splitting at the farthest point like Douglas-Peucker; restored corners sit at their base.
+void keepUntilAdmitted(Simplified& s, const PixelRing& r, int first, int last, const OutwardCorridor& corridor) {
   std::vector<std::pair<int, int>> stack{{first, last}};
+  auto at = [&](int k) {
+    const Vec2 p = s.original->points[static_cast<std::size_t>(k)], d = s.shift[static_cast<std::size_t>(k)];
+    return Vec2{p.x + d.x, p.y + d.y};
+  };
   while (!stack.empty()) {
     const auto [from, to] = stack.back();
     stack.pop_back();
-    if (corridor.admits(*s.original, from, to, piece)) continue;
+    if (corridor.admits(*s.original, from, at(from), to, at(to), r.piece)) continue;
     const auto [index, distance] = farthestInSpan(*s.original, from, to);
     (void)distance;
     if (index < 0) continue;
     s.kept[static_cast<std::size_t>(index)] = true;
-    changed = true;
+    s.shift[static_cast<std::size_t>(index)] = cornerShift(r, index, baseOffset(r, index));
     stack.emplace_back(from, index);
     stack.emplace_back(index, to);
   }
-  return changed;
 }
 
-// Greedy outward simplification of one ring: from each kept point, the farthest point reachable
-// by an admitted edge (a few failures tolerated before giving up on a longer one).
-Simplified simplifyOutward(const Ring& ring, int piece, const OutwardCorridor& corridor) {
+// Outward simplification of one ring: the fewest admitted edges from corner 0 round to it again
+// (ties: the least total offset, i.e. the least spill), over the corners at each of their
+// offsets (a shortest path in a DAG, Imai & Iri 1988). Spans are tried up to kMaxSpan corners,
+// and stop after a few lengths that no offset admits.
+Simplified simplifyOutward(const PixelRing& r, const OutwardCorridor& corridor) {
+  const Ring& ring = r.ring;
   const int n = static_cast<int>(ring.points.size());
-  Simplified s{&ring, std::vector<bool>(ring.points.size(), false)};
-  s.kept[0] = true;
-  constexpr int kMaxSpan = 96, kFailuresTolerated = 2;
-  int at = 0;
-  while (at < n) {
-    int best = at + 1, failures = 0;
-    for (int k = 2; k <= kMaxSpan && at + k <= n && failures <= kFailuresTolerated; ++k) {
-      if (corridor.admits(ring, at, (at + k) % n, piece)) {
-        best = at + k;
-        failures = 0;
-      } else {
-        ++failures;
+  constexpr int kOffsets = static_cast<int>(kCornerOffsets.size());
+  constexpr int kMaxSpan = 64, kFailuresTolerated = 2;
+  struct Best {
+    int links = std::numeric_limits<int>::max();
+    double offsetSum = 0;
+    int from = -1, fromOffset = -1;
+  };
+  std::vector<Best> best(static_cast<std::size_t>(n + 1) * kOffsets);
+  auto state = [](int corner, int offset) {
+    return static_cast<std::size_t>(corner) * kOffsets + static_cast<std::size_t>(offset);
+  };
+  const int start = baseOffset(r, 0);
+  auto position = [&](int corner, int offset) {
+    const Vec2 p = ring.points[static_cast<std::size_t>(corner % n)], d = cornerShift(r, corner % n, offset);
+    return Vec2{p.x + d.x, p.y + d.y};
+  };
+  best[state(0, start)].links = 0;
+  for (int k = 0; k < n; ++k) {
+    for (int o = 0; o < kOffsets; ++o) {
+      const Best here = best[state(k, o)];
+      if (here.links == std::numeric_limits<int>::max()) continue;
+      const Vec2 a = position(k, o);
+      int failures = 0;
+      // (Never all the way round: an edge from a corner back to itself.)
+      for (int j = k + 1; j <= std::min({n, k + kMaxSpan, k + n - 1}) && failures <= kFailuresTolerated; ++j) {
+        bool any = false;
+        const int first = j == n ? start : baseOffset(r, j % n), last = j == n ? start : kOffsets - 1;
+        for (int o2 = first; o2 <= last; ++o2) {
+          if (!corridor.admits(ring, k, a, j % n, position(j, o2), r.piece)) continue;
+          any = true;
+          Best& there = best[state(j, o2)];
+          const double sum = here.offsetSum + kCornerOffsets[static_cast<std::size_t>(o2)];
+          if (here.links + 1 < there.links || (here.links + 1 == there.links && sum < there.offsetSum)) {
+            there = {here.links + 1, sum, k, o};
+          }
+        }
+        failures = any ? 0 : failures + 1;
       }
     }
-    if (best >= n) break;
-    s.kept[static_cast<std::size_t>(best)] = true;
-    at = best;
   }
-  // A ring needs three points (it always has them: S's area lies on one side of every edge).
-  for (int i = 0; std::count(s.kept.begin(), s.kept.end(), true) < 3 && i < n; ++i)
-    s.kept[static_cast<std::size_t>(i)] = true;
+  Simplified s{&ring, std::vector<bool>(ring.points.size(), false), std::vector<Vec2>(ring.points.size())};
+  for (int k = 0; k < n; ++k) s.shift[static_cast<std::size_t>(k)] = cornerShift(r, k, baseOffset(r, k));
+  if (best[state(n, start)].links < 3 || best[state(n, start)].links == std::numeric_limits<int>::max()) {
+    // No admitted path (a spill too small for the corners' offsets; or fewer than three edges,
+    // which cannot hold S's area): the outline of S itself.
+    std::fill(s.kept.begin(), s.kept.end(), true);
+    return s;
+  }
+  for (int k = n, o = start; k > 0;) {
+    const Best& b = best[state(k, o)];
+    s.kept[static_cast<std::size_t>(k % n)] = true;
+    s.shift[static_cast<std::size_t>(k % n)] = cornerShift(r, k % n, o);
+    o = b.fromOffset;
+    k = b.from;
+  }
   return s;
 }
 
@@ -596,13 +662,6 @@ std::vector<ContourComponent> traceOutwardContours(const Image& image, const Con
   const PixelPieces pieces = cleanedPieces(image, params.alphaThreshold, params.minAreaPx);
   std::vector<PixelRing> traced =
       traceCracks(pieces.width, pieces.height, [&](int x, int y) { return pieces.at(x, y); });
-  // Open the diagonal contacts into necks.
-  for (PixelRing& r : traced) {
-    for (std::size_t i = 0; i < r.ring.points.size(); ++i) {
-      r.ring.points[i].x += kPinchOpeningPx * r.pinchOutward[i].x;
-      r.ring.points[i].y += kPinchOpeningPx * r.pinchOutward[i].y;
-    }
-  }
   // Every piece has one outer ring (positive area) and its holes.
   std::vector<int> outerOf;
   std::vector<std::vector<int>> holesOf;
@@ -618,42 +677,55 @@ std::vector<ContourComponent> traceOutwardContours(const Image& image, const Con
       holesOf[piece].push_back(static_cast<int>(k));
     }
   }
-  std::vector<const Ring*> all;
-  std::vector<int> pieceOfRing;
+  std::vector<const PixelRing*> all;
   for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {
     if (outerOf[piece] < 0) continue;
-    all.push_back(&traced[static_cast<std::size_t>(outerOf[piece])].ring);
-    for (int k : holesOf[piece]) all.push_back(&traced[static_cast<std::size_t>(k)].ring);
-    pieceOfRing.insert(pieceOfRing.end(), 1 + holesOf[piece].size(), static_cast<int>(piece));
+    all.push_back(&traced[static_cast<std::size_t>(outerOf[piece])]);
+    for (int k : holesOf[piece]) all.push_back(&traced[static_cast<std::size_t>(k)]);
   }
   const OutwardCorridor corridor(pieces, params.outwardSpillPx);
   std::vector<Simplified> simplified;
-  for (std::size_t r = 0; r < all.size(); ++r) {
-    simplified.push_back(params.outwardSpillPx > 0
-                             ? simplifyOutward(*all[r], pieceOfRing[r], corridor)
-                             : Simplified{all[r], std::vector<bool>(all[r]->points.size(), true)});
-  }
-  // Rings that would cross get points back until they do not (the traced rings are simple and
-  // disjoint, so this ends); late rounds restore whole spans.
-  const std::vector<Ring> rings = repairCrossings(simplified, [&](Simplified& s, int a, int b, int round) {
-    const int piece = pieceOfRing[static_cast<std::size_t>(&s - simplified.data())];
-    const int n = static_cast<int>(s.kept.size());
-    bool changed = false;
-    if (round >= 16) {
-      for (int i = (a + 1) % n; i != b; i = (i + 1) % n) {
-        changed = changed || !s.kept[static_cast<std::size_t>(i)];
-        s.kept[static_cast<std::size_t>(i)] = true;
-      }
-      return changed;
+  for (const PixelRing* r : all) {
+    if (params.outwardSpillPx > 0) {
+      simplified.push_back(simplifyOutward(*r, corridor));
+      continue;
     }
-    const auto [index, distance] = farthestInSpan(*s.original, a, b);
-    (void)distance;
-    if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
-    s.kept[static_cast<std::size_t>(index)] = true;
-    keepUntilAdmitted(s, a, index, piece, corridor);
-    keepUntilAdmitted(s, index, b, piece, corridor);
-    return true;
-  });
+    Simplified exact{&r->ring, std::vector<bool>(r->ring.points.size(), true),
+                     std::vector<Vec2>(r->ring.points.size())};
+    for (std::size_t k = 0; k < exact.shift.size(); ++k) {
+      exact.shift[k] = cornerShift(*r, static_cast<int>(k), baseOffset(*r, static_cast<int>(k)));
+    }
+    simplified.push_back(std::move(exact));
+  }
+  // Rings that would cross get corners back until they do not; late rounds put whole spans back
+  // at their base offsets (the rings of S's outline, necks opened, are simple and disjoint).
+  const std::vector<Ring> rings = repairCrossings(
+      simplified,
+      [&](Simplified& s, int a, int b, int round) {
+        const PixelRing& r = *all[static_cast<std::size_t>(&s - simplified.data())];
+        const int n = static_cast<int>(s.kept.size());
+        if (round >= 16) {
+          bool changed = false;
+          for (int i = a;; i = (i + 1) % n) {
+            const Vec2 base = cornerShift(r, i, baseOffset(r, i));
+            Vec2& shift = s.shift[static_cast<std::size_t>(i)];
+            changed = changed || !s.kept[static_cast<std::size_t>(i)] || shift.x != base.x || shift.y != base.y;
+            s.kept[static_cast<std::size_t>(i)] = true;
+            shift = base;
+            if (i == b) break;
+          }
+          return changed;
+        }
+        const auto [index, distance] = farthestInSpan(*s.original, a, b);
+        (void)distance;
+        if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
+        s.kept[static_cast<std::size_t>(index)] = true;
+        s.shift[static_cast<std::size_t>(index)] = cornerShift(r, index, baseOffset(r, index));
+        keepUntilAdmitted(s, r, a, index, corridor);
+        keepUntilAdmitted(s, r, index, b, corridor);
+        return true;
+      },
+      kRingClearancePx);
   std::vector<ContourComponent> components;
   std::size_t next = 0;
   for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {

@@ -42,7 +42,10 @@ void expectQuality(const MeshResult& result, const AlphaMeshParams& params, cons
   EXPECT_EQ(result.stats.invertedTriangles, 0) << what;
   EXPECT_EQ(result.stats.degenerateTriangles, 0) << what;
   EXPECT_GE(result.stats.minAngleDeg, params.minAngleDeg - 1e-6) << what;
-  EXPECT_LE(result.stats.outlineDistancePx, 1.0) << what;
+  // The outward outline runs at most the spill past the pixel squares, whose own outline lies
+  // at most twice that inside it.
+  EXPECT_LE(result.stats.outlineDistancePx, 2 * params.contour.outwardSpillPx + 1e-6) << what;
+  EXPECT_EQ(result.stats.uncoveredPixels, 0) << what;
   for (int f = 0; f < result.stats.triangles; ++f) EXPECT_GT(area(result.mesh, f), 0) << what;
 }
 
@@ -54,7 +57,10 @@ TEST(AlphaMesh, DiscMeetsTheQualityBoundsAndTheDensity) {
   expectQuality(*meshed, params, "disc");
   double total = 0;
   for (int f = 0; f < meshed->stats.triangles; ++f) total += area(meshed->mesh, f);
-  EXPECT_NEAR(total, std::numbers::pi * 30 * 30, 0.02 * std::numbers::pi * 30 * 30);
+  // Every pixel at least half opaque is covered, plus a rim thinner than 3/4 px on average.
+  EXPECT_NEAR(meshed->stats.opaquePixels, std::numbers::pi * 30 * 30, 0.02 * std::numbers::pi * 30 * 30);
+  EXPECT_GE(total, meshed->stats.opaquePixels);
+  EXPECT_LE(total, meshed->stats.opaquePixels + 0.75 * 2 * std::numbers::pi * 30);
   // Edges respect the density bound (within the refinement's own slack on constrained edges).
   double longest = 0;
   for (const auto& t : meshed->mesh.triangles) {
@@ -226,10 +232,10 @@ TEST(AlphaMeshProperty, RandomBlobsWithRandomMasks) {
     const Image maskImage = test::mask(96, 96, [=](double x, double y) { return x + 0.3 * (y - 48) < cut + 20; });
     auto meshed = meshDrawing(drawing, {nullptr, &maskImage}, params, "blob");
     ASSERT_TRUE(meshed.ok()) << "seed " << seed << ": " << meshed.error().message();
-    // Refinement keeps 25° everywhere except at the input angles where a seam meets the outline
+    // Refinement keeps 25° everywhere except near the input angles where a seam meets the outline
     // (the mask's own geometry): there the angle is whatever the painted edge makes.
     EXPECT_EQ(meshed->stats.invertedTriangles, 0);
-    EXPECT_LE(meshed->stats.outlineDistancePx, 1.0);
+    EXPECT_LE(meshed->stats.outlineDistancePx, 2 * params.contour.outwardSpillPx + 1e-6);
     const RegionSplit& split = meshed->mesh.regions[1];
     std::vector<bool> boundary(meshed->mesh.vertices.size(), false);
     {
@@ -245,12 +251,20 @@ TEST(AlphaMeshProperty, RandomBlobsWithRandomMasks) {
           boundary[static_cast<std::size_t>(edge.first)] = boundary[static_cast<std::size_t>(edge.second)] = true;
       }
     }
+    // Junctions: where a seam meets the outline. The outline runs along pixel edges, which a
+    // slanted seam may meet at a grazing angle; refinement cannot widen that input angle, and the
+    // triangles beside it (within 3 px) inherit some of it.
+    std::vector<Vec2> junctions;
+    for (std::size_t v = 0; v < meshed->mesh.vertices.size(); ++v) {
+      if (split.seamVertex[v] && boundary[v]) junctions.push_back(meshed->mesh.vertices[v]);
+    }
     for (int f = 0; f < meshed->stats.triangles; ++f) {
       const auto& t = meshed->mesh.triangles[static_cast<std::size_t>(f)];
       bool atJunction = false;
-      for (int k : t)
-        atJunction =
-            atJunction || (split.seamVertex[static_cast<std::size_t>(k)] && boundary[static_cast<std::size_t>(k)]);
+      for (int k : t) {
+        const Vec2 p = meshed->mesh.vertices[static_cast<std::size_t>(k)];
+        for (Vec2 j : junctions) atJunction = atJunction || std::hypot(p.x - j.x, p.y - j.y) < 3.0;
+      }
       const Vec2 a = meshed->mesh.vertices[static_cast<std::size_t>(t[0])],
                  b = meshed->mesh.vertices[static_cast<std::size_t>(t[1])],
                  c = meshed->mesh.vertices[static_cast<std::size_t>(t[2])];

@@ -62,7 +62,7 @@ struct ContourParams {
   OutlineMode mode = OutlineMode::Centred;
   /// Outward: how far the outline may run past the pixel squares; S's own outline may lie up to
   /// twice that inside it. 0 keeps the pixel edges exactly.
-  double outwardSpillPx = 0.75;
+  double outwardSpillPx = 0.95;
 };
 
 /// Signed shoelace area of a ring (positive = CCW in the stored frame).
