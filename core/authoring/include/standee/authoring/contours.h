@@ -40,18 +40,20 @@ enum class OutlineMode : std::uint8_t {
   /// only (real-art.md §6): every pixel square of S lies inside the outline, which spills at most
   /// outwardSpillPx past S. S is first cleaned: pieces (8-connected: pixels touching at a corner
   /// belong together) smaller than minAreaPx are dropped, holes (4-connected) smaller than it are
-  /// filled. A piece's outline runs along the pixel edges (outer rings CCW, holes CW); where two
-  /// of its pixels touch only at a corner it passes 0.25 px into the transparent pixels beside the
-  /// corner, so the piece is one ring with a neck instead of a ring touching itself. Each edge of
-  /// the simplified ring
+  /// filled. A piece's outline is traced along the pixel edges (outer rings CCW, holes CW); its
+  /// corners may then sit where they are or pushed out diagonally, away from S, by 0.2 or 0.4 px
+  /// along each axis (a corner where two pixels touch only diagonally always at least 0.2: the
+  /// piece is one ring with a neck there, not a ring touching itself). Of the rings through kept
+  /// corners whose every edge
   ///  - stays out of S's interior (it may run along S's edges and touch its corners),
   ///  - has every point within outwardSpillPx of its own piece (sampled every 0.25 px) and, where
-  ///    another piece is near, within 0.45 x the distance between the two pieces, so the outlines
-  ///    of neighbouring pieces keep apart,
-  ///  - replaces a stretch of S's outline that lies on S's side of it and within twice
-  ///    outwardSpillPx of it (the inner corners of a staircase of any slope lie within 1 px of its
-  ///    outer line; a notch deeper than that is followed, not bridged).
-  /// Rings stay simple and disjoint (points restored where they would cross); holes shrink.
+  ///    another piece is near, within 0.45 x the distance to that piece, so the outlines of
+  ///    neighbouring pieces keep apart,
+  ///  - replaces a stretch of S's outline (its end corners included) that lies on S's side of the
+  ///    edge and within twice outwardSpillPx of it (a notch deeper than that is followed, not
+  ///    bridged),
+  /// the one with the fewest edges is taken (then the least total offset). Rings stay simple,
+  /// disjoint and 0.05 px apart (corners restored where they would not); holes shrink.
   Outward,
 };
 
@@ -61,7 +63,10 @@ struct ContourParams {
   double maxDeviationPx = 0.5;  ///< Centred: simplification tolerance; 0 keeps every marching-squares point.
   OutlineMode mode = OutlineMode::Centred;
   /// Outward: how far the outline may run past the pixel squares; S's own outline may lie up to
-  /// twice that inside it. 0 keeps the pixel edges exactly.
+  /// twice that inside it. 0 keeps the pixel edges exactly. The outer line of a staircase of slope
+  /// 1:n runs up to n/sqrt(n²+1) px from S (0.71, 0.89, 0.95 for n = 1, 2, 3): 0.95 lets those
+  /// and smooth anti-aliased edges become long straight edges (at 0.75, 1:2 and 1:3 steps stay
+  /// steps, and a smooth 1x edge keeps twice the vertices).
   double outwardSpillPx = 0.95;
 };
 
