@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <unordered_map>
 
 namespace standee::authoring {
@@ -475,12 +476,16 @@ std::vector<PixelRing> traceCracks(int w, int h, PieceAt&& pieceAt) {
 // one of these (px along each axis; a convex corner then lies t x sqrt(2) from S, a reflex one t).
 // Points off the lattice let an edge pass outside a staircase's outermost corners and run on
 // straight across several steps. A corner where pixels touch diagonally is never at 0 (the ring
-// would touch itself there): its base is the middle offset, a neck 2 x sqrt(2) x 0.2 px wide.
-constexpr std::array<double, 3> kCornerOffsets = {0.0, 0.2, 0.4};
+// would touch itself there): its base is 0.05, a neck 2 x sqrt(2) x 0.05 px wide (wider necks
+// cost a one-pixel diagonal line a rim of 2 x the offset per pixel).
+constexpr std::array<double, 4> kCornerOffsets = {0.0, 0.05, 0.2, 0.4};
 
 // Edges of outward rings keep at least this far apart (else corners are put back): nearly
 // touching constraints are what breaks a floating-point mesher.
 constexpr double kRingClearancePx = 0.05;
+
+// The largest share of a piece's outline area over pixels outside S (issue 17: at most 10 %).
+constexpr double kMaxSpillShare = 0.08;
 
 int baseOffset(const PixelRing& r, int corner) { return r.pinch[static_cast<std::size_t>(corner)] ? 1 : 0; }
 
@@ -683,49 +688,82 @@ std::vector<ContourComponent> traceOutwardContours(const Image& image, const Con
     all.push_back(&traced[static_cast<std::size_t>(outerOf[piece])]);
     for (int k : holesOf[piece]) all.push_back(&traced[static_cast<std::size_t>(k)]);
   }
-  const OutwardCorridor corridor(pieces, params.outwardSpillPx);
-  std::vector<Simplified> simplified;
-  for (const PixelRing* r : all) {
-    if (params.outwardSpillPx > 0) {
-      simplified.push_back(simplifyOutward(*r, corridor));
-      continue;
-    }
-    Simplified exact{&r->ring, std::vector<bool>(r->ring.points.size(), true),
-                     std::vector<Vec2>(r->ring.points.size())};
-    for (std::size_t k = 0; k < exact.shift.size(); ++k) {
-      exact.shift[k] = cornerShift(*r, static_cast<int>(k), baseOffset(*r, static_cast<int>(k)));
-    }
-    simplified.push_back(std::move(exact));
+  std::vector<int> pieceOfRing;
+  for (const PixelRing* r : all) pieceOfRing.push_back(r->piece);
+  std::vector<double> piecePixels(outerOf.size(), 0.0);
+  for (int p : pieces.piece) {
+    if (p >= 0) piecePixels[static_cast<std::size_t>(p)] += 1;
   }
-  // Rings that would cross get corners back until they do not; late rounds put whole spans back
-  // at their base offsets (the rings of S's outline, necks opened, are simple and disjoint).
-  const std::vector<Ring> rings = repairCrossings(
-      simplified,
-      [&](Simplified& s, int a, int b, int round) {
-        const PixelRing& r = *all[static_cast<std::size_t>(&s - simplified.data())];
-        const int n = static_cast<int>(s.kept.size());
-        if (round >= 16) {
-          bool changed = false;
-          for (int i = a;; i = (i + 1) % n) {
-            const Vec2 base = cornerShift(r, i, baseOffset(r, i));
-            Vec2& shift = s.shift[static_cast<std::size_t>(i)];
-            changed = changed || !s.kept[static_cast<std::size_t>(i)] || shift.x != base.x || shift.y != base.y;
-            s.kept[static_cast<std::size_t>(i)] = true;
-            shift = base;
-            if (i == b) break;
+  // The spill, then half of it, a quarter, and none: a piece whose rim would take more than
+  // kMaxSpillShare of its area (a one-pixel diagonal line: its covering ribbon is twice its area)
+  // is simplified again with the next.
+  constexpr int kLevels = 4;
+  std::vector<std::unique_ptr<OutwardCorridor>> corridors;
+  for (int level = 0; level < kLevels; ++level) {
+    corridors.push_back(std::make_unique<OutwardCorridor>(
+        pieces, level == kLevels - 1 ? 0.0 : params.outwardSpillPx / static_cast<double>(1 << level)));
+  }
+  std::vector<int> levelOf(all.size(), params.outwardSpillPx > 0 ? 0 : kLevels - 1);
+  auto simplifyRing = [&](std::size_t k) {
+    const PixelRing& r = *all[k];
+    if (levelOf[k] < kLevels - 1) return simplifyOutward(r, *corridors[static_cast<std::size_t>(levelOf[k])]);
+    Simplified exact{&r.ring, std::vector<bool>(r.ring.points.size(), true), std::vector<Vec2>(r.ring.points.size())};
+    for (std::size_t i = 0; i < exact.shift.size(); ++i) {
+      exact.shift[i] = cornerShift(r, static_cast<int>(i), baseOffset(r, static_cast<int>(i)));
+    }
+    return exact;
+  };
+  std::vector<Simplified> simplified;
+  for (std::size_t k = 0; k < all.size(); ++k) simplified.push_back(simplifyRing(k));
+  std::vector<Ring> rings;
+  for (int attempt = 0;; ++attempt) {
+    // Rings that would cross get corners back until they do not; late rounds put whole spans
+    // back at their base offsets (the rings of S's outline, necks opened, are simple and disjoint).
+    rings = repairCrossings(
+        simplified,
+        [&](Simplified& s, int a, int b, int round) {
+          const auto k = static_cast<std::size_t>(&s - simplified.data());
+          const PixelRing& r = *all[k];
+          const int n = static_cast<int>(s.kept.size());
+          if (round >= 16) {
+            bool changed = false;
+            for (int i = a;; i = (i + 1) % n) {
+              const Vec2 base = cornerShift(r, i, baseOffset(r, i));
+              Vec2& shift = s.shift[static_cast<std::size_t>(i)];
+              changed = changed || !s.kept[static_cast<std::size_t>(i)] || shift.x != base.x || shift.y != base.y;
+              s.kept[static_cast<std::size_t>(i)] = true;
+              shift = base;
+              if (i == b) break;
+            }
+            return changed;
           }
-          return changed;
-        }
-        const auto [index, distance] = farthestInSpan(*s.original, a, b);
-        (void)distance;
-        if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
-        s.kept[static_cast<std::size_t>(index)] = true;
-        s.shift[static_cast<std::size_t>(index)] = cornerShift(r, index, baseOffset(r, index));
-        keepUntilAdmitted(s, r, a, index, corridor);
-        keepUntilAdmitted(s, r, index, b, corridor);
-        return true;
-      },
-      kRingClearancePx);
+          const auto [index, distance] = farthestInSpan(*s.original, a, b);
+          (void)distance;
+          if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
+          s.kept[static_cast<std::size_t>(index)] = true;
+          s.shift[static_cast<std::size_t>(index)] = cornerShift(r, index, baseOffset(r, index));
+          const OutwardCorridor& corridor = *corridors[static_cast<std::size_t>(levelOf[k])];
+          keepUntilAdmitted(s, r, a, index, corridor);
+          keepUntilAdmitted(s, r, index, b, corridor);
+          return true;
+        },
+        kRingClearancePx);
+    std::vector<double> pieceArea(outerOf.size(), 0.0);
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      pieceArea[static_cast<std::size_t>(pieceOfRing[k])] += signedArea(rings[k]);
+    }
+    bool again = false;
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      const auto piece = static_cast<std::size_t>(pieceOfRing[k]);
+      if (levelOf[k] == kLevels - 1 || pieceArea[piece] - piecePixels[piece] <= kMaxSpillShare * pieceArea[piece]) {
+        continue;
+      }
+      ++levelOf[k];
+      simplified[k] = simplifyRing(k);
+      again = true;
+    }
+    if (!again) break;
+  }
   std::vector<ContourComponent> components;
   std::size_t next = 0;
   for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {

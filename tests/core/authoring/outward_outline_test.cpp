@@ -107,6 +107,16 @@ TEST(OutwardOutline, ChestAt1xAnd4xIsCoveredWithAThinRim) {
   }
 }
 
+TEST(OutwardOutline, AThinDiagonalKeepsItsRimWithinTheBudget) {
+  // A sword blade one pixel wide at 45° (and a thicker grip): the ribbon of straight edges around
+  // its pixels would be twice its area, so its outline keeps closer to the pixel edges.
+  std::vector<std::string> rows;
+  for (int i = 0; i < 30; ++i) rows.push_back(std::string(static_cast<std::size_t>(i), '.') + (i < 26 ? "X" : "XXX"));
+  auto meshed = meshDrawing(pixelArt(rows, 1), {nullptr, nullptr}, AlphaMeshParams{}, "blade");
+  ASSERT_TRUE(meshed.ok()) << meshed.error().message();
+  expectCoverAndQuality(*meshed, "blade");
+}
+
 TEST(OutwardOutline, TheCentredOutlineLeavesTheChestsEdgePixelsOut) {
   // What the issue measured, and what the cover figure must see: the marching-squares outline
   // through the edge pixels erodes the dark outline of 1x art.

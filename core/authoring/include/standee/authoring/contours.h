@@ -41,9 +41,9 @@ enum class OutlineMode : std::uint8_t {
   /// outwardSpillPx past S. S is first cleaned: pieces (8-connected: pixels touching at a corner
   /// belong together) smaller than minAreaPx are dropped, holes (4-connected) smaller than it are
   /// filled. A piece's outline is traced along the pixel edges (outer rings CCW, holes CW); its
-  /// corners may then sit where they are or pushed out diagonally, away from S, by 0.2 or 0.4 px
-  /// along each axis (a corner where two pixels touch only diagonally always at least 0.2: the
-  /// piece is one ring with a neck there, not a ring touching itself). Of the rings through kept
+  /// corners may then sit where they are or pushed out diagonally, away from S, by 0.05, 0.2 or
+  /// 0.4 px along each axis (a corner where two pixels touch only diagonally always at least 0.05:
+  /// the piece is one ring with a neck there, not a ring touching itself). Of the rings through kept
   /// corners whose every edge
   ///  - stays out of S's interior (it may run along S's edges and touch its corners),
   ///  - has every point within outwardSpillPx of its own piece (sampled every 0.25 px) and, where
@@ -53,7 +53,9 @@ enum class OutlineMode : std::uint8_t {
   ///    edge and within twice outwardSpillPx of it (a notch deeper than that is followed, not
   ///    bridged),
   /// the one with the fewest edges is taken (then the least total offset). Rings stay simple,
-  /// disjoint and 0.05 px apart (corners restored where they would not); holes shrink.
+  /// disjoint and 0.05 px apart (corners restored where they would not); holes shrink. A piece
+  /// whose outline would spill over more than 8 % of its area (thin diagonal lines) is simplified
+  /// again with half the spill, a quarter, then none (the pixel edges).
   Outward,
 };
 
