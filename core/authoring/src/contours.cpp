@@ -636,7 +636,10 @@ Simplified simplifyOutward(const PixelRing& r, const OutwardCorridor& corridor) 
           if (!corridor.admits(ring, k, a, j % n, position(j, o2), r.piece)) continue;
           any = true;
           Best& there = best[state(j, o2)];
-          const double sum = here.offsetSum + kCornerOffsets[static_cast<std::size_t>(o2)];
+          // Spill costs; at a diagonal contact a neck 0.57 px wide (offset 0.2) costs least,
+          // narrower ones make needle triangles.
+          const double t = kCornerOffsets[static_cast<std::size_t>(o2)];
+          const double sum = here.offsetSum + (r.pinch[static_cast<std::size_t>(j % n)] ? std::abs(t - 0.2) : t);
           if (here.links + 1 < there.links || (here.links + 1 == there.links && sum < there.offsetSum)) {
             there = {here.links + 1, sum, k, o};
           }
