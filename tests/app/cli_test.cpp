@@ -192,7 +192,19 @@ TEST(Cli, MeshWritesAnObjAndAReport) {
   const auto report = nlohmann::json::parse(test::readText(dir / "torso.json"));
   EXPECT_EQ(report["invertedTriangles"], 0);
   EXPECT_GE(report["minAngleDeg"].get<double>(), 20.0);
-  EXPECT_LE(report["outlineDistancePx"].get<double>(), 1.0);
+  // The outward outline: within the default spill (0.95 px) of the pixels, theirs within twice it.
+  EXPECT_LE(report["outlineDistancePx"].get<double>(), 1.9 + 1e-6);
+  EXPECT_EQ(report["uncoveredPixels"], 0);
+  EXPECT_EQ(report["cover"].get<double>(), 1.0);
+  EXPECT_LE(report["spill"].get<double>(), 0.10);
+  EXPECT_GE(report["minAngleP5Deg"].get<double>(), 20.0);
+  EXPECT_TRUE(contains(result.output, "cover 100.00 %")) << result.output;
+  // The centred outline leaves part of the edge pixels out; an unknown outline is a usage error.
+  const auto centred = cli("mesh " + test::quoted(drawing) + " --outline centred -o " + test::quoted(dir / "c.obj") +
+                           " --report " + test::quoted(dir / "c.json"));
+  ASSERT_EQ(centred.exitCode, 0) << centred.output;
+  EXPECT_GT(nlohmann::json::parse(test::readText(dir / "c.json"))["uncoveredPixels"].get<int>(), 0);
+  EXPECT_EQ(cli("mesh " + test::quoted(drawing) + " --outline inward -o " + test::quoted(dir / "c.obj")).exitCode, 2);
   EXPECT_EQ(report["towardNext"]["triangleRegion"].size(), report["triangles"].get<std::size_t>());
   bool anyMargin = false;
   for (const auto& region : report["towardNext"]["triangleRegion"]) anyMargin = anyMargin || region != "joint";
