@@ -487,9 +487,10 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
   const std::vector<ContourComponent> contours = traceAlphaContours(drawing, params.contour);
   if (contours.empty())
     return Error{label, "", "drawing has no opaque pixels (alpha >= " + std::to_string(threshold) + ")"};
-  // The exact edge the outline follows: the pixel squares' edges, or the marching-squares level set.
+  // The exact edge the outline follows: the pixel squares' edges (specks dropped, as the outline
+  // does), or the marching-squares level set.
   const std::vector<Ring> exactOutline = params.contour.mode == OutlineMode::Outward
-                                             ? tracePixelRings(drawing, threshold)
+                                             ? tracePixelRings(drawing, threshold, params.contour.minAreaPx)
                                              : traceAlphaRings(drawing, threshold);
 
   MeshResult result;

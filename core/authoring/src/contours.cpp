@@ -875,11 +875,10 @@ std::vector<Ring> traceAlphaRings(const Image& image, int alphaThreshold) {
   return rings;
 }
 
-std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold) {
+std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold, double minAreaPx) {
+  const PixelPieces pieces = cleanedPieces(image, alphaThreshold, minAreaPx);
   std::vector<Ring> rings;
-  for (PixelRing& r : traceCracks(image.width, image.height, [&](int x, int y) {
-         return x >= 0 && y >= 0 && x < image.width && y < image.height && image.alpha(x, y) >= alphaThreshold ? 0 : -1;
-       })) {
+  for (PixelRing& r : traceCracks(pieces.width, pieces.height, [&](int x, int y) { return pieces.at(x, y); })) {
     rings.push_back(std::move(r.ring));
   }
   return rings;

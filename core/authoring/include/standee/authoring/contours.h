@@ -80,9 +80,10 @@ double signedArea(const Ring& ring);
 std::vector<Ring> traceAlphaRings(const Image& image, int alphaThreshold);
 
 /// The outline of S (the union of the closed pixel squares with alpha >= threshold) along the
-/// pixel edges, corners only (no cleaning, no simplification): outer rings CCW, holes CW, pixels
-/// that touch at a corner joined there (the ring passes that corner twice).
-std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold);
+/// pixel edges, corners only (no simplification): outer rings CCW, holes CW, pixels that touch at
+/// a corner joined there (the ring passes that corner twice). Pieces and holes smaller than
+/// minAreaPx (px²) are dropped and filled first, as in OutlineMode::Outward.
+std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold, double minAreaPx = 0);
 
 /// The full pipeline: trace (params.mode), drop specks and pin-holes, group holes into their outer
 /// rings, simplify (within maxDeviationPx, or outward) while keeping every ring simple and rings
