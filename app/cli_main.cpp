@@ -400,8 +400,9 @@ bool parsePositiveInt(const std::string& text, int& value);
 
 int runBuild(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"--report", "--max-edge", "--min-angle", "--alpha-threshold", "--threads"}, parsed,
-                 {"--no-cache"}) ||
+  if (!parseArgs(args,
+                 {"--report", "--max-edge", "--min-angle", "--alpha-threshold", "--threads", "--outline", "--spill"},
+                 parsed, {"--no-cache"}) ||
       parsed.positional.size() != 1) {
     std::fprintf(stderr,
                  "usage: standee-cli build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] "
@@ -409,7 +410,7 @@ int runBuild(const Args& args) {
     return 2;
   }
   standee::authoring::ProjectBuildParams params;
-  if (!meshParams(parsed, params.mesh)) return 2;
+  if (!meshParams(parsed, params.mesh) || !meshOutlineParams(parsed, params.mesh)) return 2;
   if (const std::string* threads = parsed.option("--threads")) {
     if (!parsePositiveInt(*threads, params.threads)) {
       std::fprintf(stderr, "standee-cli build: --threads needs a positive integer\n");
@@ -1447,11 +1448,16 @@ const std::vector<Command>& commands() {
        "issues, the region of every triangle and the margin coordinate of every vertex.\n"
        "--alpha-threshold N (default 128) sets what counts as opaque.",
        runMesh},
-      {"build", "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] [--threads N] [--no-cache]",
+      {"build",
+       "build PROJECT.json [--report R.json] [--max-edge PX] [--min-angle DEG] [--outline centred|outward] [--spill "
+       "PX] "
+       "[--threads N] [--no-cache]",
        "Meshes every drawing of the project with its joint masks (an unpainted mask is replaced by\n"
        "a proposal: the overlap with the neighbouring view on the canvas). Prints a summary and the\n"
        "region problems found; --report writes per-drawing statistics. Exit 1 if a drawing cannot\n"
-       "be meshed. (Keyframe maps and transitions join this command with the issues that own them.)",
+       "be meshed. --outline outward meshes around every half-opaque pixel as `mesh` does (the build\n"
+       "keeps the centred outline by default for now). (Keyframe maps and transitions join this\n"
+       "command with the issues that own them.)",
        runBuild},
       {"propose-joints", "propose-joints PROJECT.json",
        "Proposes a joint mask for every unpainted joint whose neighbouring view has a drawing: the\n"

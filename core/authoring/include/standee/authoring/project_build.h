@@ -17,7 +17,11 @@
 namespace standee::authoring {
 
 struct ProjectBuildParams {
-  AlphaMeshParams mesh;
+  /// The build keeps the centred outline for now: on the mannequin, outward outlines (spill
+  /// 0.95 px) turn 36 of its 126 certified morphs into cross-fades (keyframe fits fold on 1-3
+  /// triangles along the stepped outlines) and leave a 5.3 px seam gap on one transition. Switch
+  /// to OutlineMode::Outward once transitions morph as well on them (issue 17 items 4 and 6).
+  AlphaMeshParams mesh{.contour = {.mode = OutlineMode::Centred}};
   TransitionBuildParams transition;
   int threads = 2;         ///< Worker threads (the machines we target have two cores).
   bool useCache = true;    ///< Reuse cached transitions whose inputs are unchanged.
