@@ -60,9 +60,9 @@ Expected<int> proposeMissingJointMasks(Project& project, const std::filesystem::
 /// Wavefront OBJ of the mesh: `v x y 0` per vertex (drawing pixels), `f a b c` (1-based).
 std::string meshToObj(const DrawingMesh& mesh);
 
-/// JSON report of a mesh: statistics (MeshStats, including cover and spill), issues, and per side the region of every
-/// triangle
-/// ("joint", "margin_left", "margin_right") and the margin coordinate of every vertex.
+/// JSON report of a mesh: statistics (MeshStats, including cover and spill), issues, and per side
+/// the region of every triangle ("joint", "margin_left", "margin_right") and the margin
+/// coordinate of every vertex.
 nlohmann::ordered_json meshReport(const MeshResult& result);
 
 }  // namespace standee::authoring
