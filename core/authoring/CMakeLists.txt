@@ -17,6 +17,7 @@ add_library(standee_authoring STATIC
   src/layers.cpp
   src/mesh_build.cpp
   src/outline_correspondence.cpp
+  src/mesh_cover.cpp
   src/animation_authoring.cpp
   src/mannequin.cpp
   src/mannequin_clips.cpp

@@ -2,8 +2,10 @@
 #include "standee/authoring/contours.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <unordered_map>
 
 namespace standee::authoring {
@@ -110,14 +112,16 @@ std::vector<SegmentGrid::Segment> segmentsOf(const std::vector<const Ring*>& rin
   return segments;
 }
 
-// Pairs of intersecting segments (as indices into grid.segments()), adjacent ring edges excepted.
-std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const std::vector<const Ring*>& rings) {
+// Pairs of intersecting segments (as indices into grid.segments()), adjacent ring edges excepted;
+// with a clearance, segments closer than it count too.
+std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const std::vector<const Ring*>& rings,
+                                               double clearance = 0) {
   std::vector<std::pair<int, int>> found;
   const auto& segments = grid.segments();
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const auto& s = segments[i];
-    grid.near(std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y),
-              [&](int j) {
+    grid.near(std::min(s.a.x, s.b.x) - clearance, std::min(s.a.y, s.b.y) - clearance,
+              std::max(s.a.x, s.b.x) + clearance, std::max(s.a.y, s.b.y) + clearance, [&](int j) {
                 if (j <= static_cast<int>(i)) return;
                 const auto& t = segments[static_cast<std::size_t>(j)];
                 if (s.ring == t.ring) {
@@ -125,7 +129,11 @@ std::vector<std::pair<int, int>> intersections(const SegmentGrid& grid, const st
                   const int gap = std::abs(s.index - t.index);
                   if (gap == 1 || gap == n - 1) return;  // neighbours share an endpoint
                 }
-                if (segmentsIntersect(s.a, s.b, t.a, t.b)) found.emplace_back(static_cast<int>(i), j);
+                const bool close =
+                    clearance > 0 &&
+                    std::min({pointSegmentDistance(s.a, t.a, t.b), pointSegmentDistance(s.b, t.a, t.b),
+                              pointSegmentDistance(t.a, s.a, s.b), pointSegmentDistance(t.b, s.a, s.b)}) < clearance;
+                if (close || segmentsIntersect(s.a, s.b, t.a, t.b)) found.emplace_back(static_cast<int>(i), j);
               });
   }
   std::sort(found.begin(), found.end());
@@ -152,6 +160,7 @@ bool pointInRing(Vec2 p, const Ring& ring) {
 struct Simplified {
   const Ring* original;
   std::vector<bool> kept;
+  std::vector<Vec2> shift;  // where set (outward outlines): kept point i sits at original i + shift i
 };
 
 // Farthest original point strictly between kept indices a and b (cyclic), and its distance.
@@ -189,9 +198,45 @@ void douglasPeucker(const Ring& ring, int a, int b, double tolerance, std::vecto
 Ring keptRing(const Simplified& s) {
   Ring ring;
   for (std::size_t i = 0; i < s.kept.size(); ++i) {
-    if (s.kept[i]) ring.points.push_back(s.original->points[i]);
+    if (!s.kept[i]) continue;
+    const Vec2 p = s.original->points[i];
+    ring.points.push_back(s.shift.empty() ? p : Vec2{p.x + s.shift[i].x, p.y + s.shift[i].y});
   }
   return ring;
+}
+
+// Repair: while simplified edges cross, `restore(s, a, b, round)` puts back original points of
+// each crossing span (kept indices a -> b, cyclic) and says whether it changed anything.
+template <class Restore>
+std::vector<Ring> repairCrossings(std::vector<Simplified>& simplified, Restore&& restore, double clearance = 0) {
+  for (int round = 0; round < 64; ++round) {
+    std::vector<Ring> current;
+    for (const auto& s : simplified) current.push_back(keptRing(s));
+    std::vector<const Ring*> pointers;
+    for (const auto& r : current) pointers.push_back(&r);
+    const SegmentGrid grid(segmentsOf(pointers), 8.0);
+    const auto crossing = intersections(grid, pointers, clearance);
+    if (crossing.empty()) return current;
+    bool changed = false;
+    for (auto [i, j] : crossing) {
+      for (int segmentIndex : {i, j}) {
+        const auto& segment = grid.segments()[static_cast<std::size_t>(segmentIndex)];
+        Simplified& s = simplified[static_cast<std::size_t>(segment.ring)];
+        // Map the simplified segment back to its original span.
+        std::vector<int> keptIndices;
+        for (std::size_t k = 0; k < s.kept.size(); ++k) {
+          if (s.kept[k]) keptIndices.push_back(static_cast<int>(k));
+        }
+        const int a = keptIndices[static_cast<std::size_t>(segment.index)];
+        const int b = keptIndices[(static_cast<std::size_t>(segment.index) + 1) % keptIndices.size()];
+        if (restore(s, a, b, round)) changed = true;
+      }
+    }
+    if (!changed) return current;  // original rings themselves touch; nothing more to restore
+  }
+  std::vector<Ring> current;
+  for (const auto& s : simplified) current.push_back(keptRing(s));
+  return current;
 }
 
 std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxTolerance) {
@@ -203,7 +248,7 @@ std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxT
     for (double tolerance = maxTolerance;; tolerance /= 2) {
       const auto& pts = ring->points;
       const int n = static_cast<int>(pts.size());
-      Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0)};
+      Simplified s{ring, std::vector<bool>(pts.size(), tolerance <= 0), {}};
       if (tolerance > 0) {
         // Anchors: point 0 and the point farthest from it.
         int far = 0;
@@ -233,40 +278,505 @@ std::vector<Ring> simplifyAll(const std::vector<const Ring*>& rings, double maxT
       break;
     }
   }
-  // Repair: while simplified edges cross, put back the farthest original point of each crossing span.
-  for (int round = 0; round < 64; ++round) {
-    std::vector<Ring> current;
-    for (const auto& s : simplified) current.push_back(keptRing(s));
-    std::vector<const Ring*> pointers;
-    for (const auto& r : current) pointers.push_back(&r);
-    const SegmentGrid grid(segmentsOf(pointers), 8.0);
-    const auto crossing = intersections(grid, pointers);
-    if (crossing.empty()) return current;
-    bool changed = false;
-    for (auto [i, j] : crossing) {
-      for (int segmentIndex : {i, j}) {
-        const auto& segment = grid.segments()[static_cast<std::size_t>(segmentIndex)];
-        Simplified& s = simplified[static_cast<std::size_t>(segment.ring)];
-        // Map the simplified segment back to its original span.
-        std::vector<int> keptIndices;
-        for (std::size_t k = 0; k < s.kept.size(); ++k) {
-          if (s.kept[k]) keptIndices.push_back(static_cast<int>(k));
-        }
-        const int a = keptIndices[static_cast<std::size_t>(segment.index)];
-        const int b = keptIndices[(static_cast<std::size_t>(segment.index) + 1) % keptIndices.size()];
-        auto [index, distance] = farthestInSpan(*s.original, a, b);
-        (void)distance;
-        if (index >= 0 && !s.kept[static_cast<std::size_t>(index)]) {
-          s.kept[static_cast<std::size_t>(index)] = true;
-          changed = true;
+  // Put back the farthest original point of each crossing span.
+  return repairCrossings(simplified, [](Simplified& s, int a, int b, int) {
+    auto [index, distance] = farthestInSpan(*s.original, a, b);
+    (void)distance;
+    if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
+    s.kept[static_cast<std::size_t>(index)] = true;
+    return true;
+  });
+}
+
+// ---- outward outlines (OutlineMode::Outward) ----------------------------------------------------
+
+// S after cleaning: the piece (8-connected component) of every pixel, -1 outside S.
+struct PixelPieces {
+  int width = 0, height = 0;
+  std::vector<int> piece;
+
+  [[nodiscard]] int at(int x, int y) const {
+    return x < 0 || y < 0 || x >= width || y >= height
+               ? -1
+               : piece[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+  }
+  [[nodiscard]] bool inside(int x, int y) const { return at(x, y) >= 0; }
+};
+
+// Labels connected pixels for which `member` holds (8- or 4-connected); returns the label of
+// every pixel (-1 where not a member) and the pixel count of every label.
+template <class Member>
+std::vector<int> labelPixels(int w, int h, bool eightConnected, Member&& member, std::vector<int>& counts) {
+  std::vector<int> label(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), -1);
+  auto index = [w](int x, int y) {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+  };
+  std::vector<std::pair<int, int>> stack;
+  for (int y0 = 0; y0 < h; ++y0) {
+    for (int x0 = 0; x0 < w; ++x0) {
+      if (label[index(x0, y0)] >= 0 || !member(x0, y0)) continue;
+      const int next = static_cast<int>(counts.size());
+      counts.push_back(0);
+      label[index(x0, y0)] = next;
+      stack.emplace_back(x0, y0);
+      while (!stack.empty()) {
+        const auto [x, y] = stack.back();
+        stack.pop_back();
+        ++counts.back();
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dx == 0 && dy == 0) || (!eightConnected && dx != 0 && dy != 0)) continue;
+            const int nx = x + dx, ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h || label[index(nx, ny)] >= 0 || !member(nx, ny)) continue;
+            label[index(nx, ny)] = next;
+            stack.emplace_back(nx, ny);
+          }
         }
       }
     }
-    if (!changed) return current;  // original rings themselves touch; nothing more to restore
   }
-  std::vector<Ring> current;
-  for (const auto& s : simplified) current.push_back(keptRing(s));
-  return current;
+  return label;
+}
+
+PixelPieces cleanedPieces(const Image& image, int threshold, double minAreaPx) {
+  const int w = image.width, h = image.height;
+  PixelPieces out{w, h, {}};
+  std::vector<int> counts;
+  std::vector<int> label = labelPixels(
+      w, h, true, [&](int x, int y) { return image.alpha(x, y) >= threshold; }, counts);
+  // Specks out; the remaining pieces numbered densely.
+  std::vector<int> renumber(counts.size(), -1);
+  int pieces = 0;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (counts[k] >= minAreaPx) renumber[k] = pieces++;
+  }
+  for (int& l : label) l = l >= 0 ? renumber[static_cast<std::size_t>(l)] : -1;
+  // Pin-holes in: transparent 4-connected regions off the image border smaller than minAreaPx
+  // become part of the piece around them.
+  std::vector<int> holeCounts;
+  const std::vector<int> holes = labelPixels(
+      w, h, false,
+      [&](int x, int y) {
+        return label[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] < 0;
+      },
+      holeCounts);
+  std::vector<bool> open(holeCounts.size(), false);  // touches the border: the outside, not a hole
+  for (int x = 0; x < w; ++x) {
+    for (int y : {0, h - 1}) {
+      const int l = holes[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (l >= 0) open[static_cast<std::size_t>(l)] = true;
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x : {0, w - 1}) {
+      const int l = holes[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (l >= 0) open[static_cast<std::size_t>(l)] = true;
+    }
+  }
+  std::vector<int> holePiece(holeCounts.size(), -1);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int l = holes[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (l < 0 || open[static_cast<std::size_t>(l)] || holeCounts[static_cast<std::size_t>(l)] >= minAreaPx) continue;
+      if (holePiece[static_cast<std::size_t>(l)] < 0) {
+        for (auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < w && ny < h) {
+            const int p =
+                label[static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nx)];
+            if (p >= 0) holePiece[static_cast<std::size_t>(l)] = p;
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    if (holes[i] >= 0 && holePiece[static_cast<std::size_t>(holes[i])] >= 0)
+      label[i] = holePiece[static_cast<std::size_t>(holes[i])];
+  }
+  out.piece = std::move(label);
+  return out;
+}
+
+// One ring of S's outline along the pixel edges: its corners; at each the miter, the sum of the
+// outward normals of its two edges (components +-1: diagonally away from S, into the transparent
+// pixel beside a reflex corner); and whether two pixels of S touch only diagonally there.
+struct PixelRing {
+  Ring ring;
+  std::vector<Vec2> miter;
+  std::vector<bool> pinch;
+  int piece = -1;
+};
+
+// Crack following with the inside on the left; at a corner where two inside pixels touch only
+// diagonally the ring turns right, which joins them (8-connectivity of the inside, 4 of the rest).
+// `pieceAt(x, y)` is the piece of a pixel, -1 outside (and off the image).
+template <class PieceAt>
+std::vector<PixelRing> traceCracks(int w, int h, PieceAt&& pieceAt) {
+  // Directions 0: +x, 1: +y, 2: -x, 3: -y. Lattice point (x, y), 0 <= x <= w, 0 <= y <= h.
+  static constexpr int kDx[4] = {1, 0, -1, 0}, kDy[4] = {0, 1, 0, -1};
+  auto inside = [&](int x, int y) { return pieceAt(x, y) >= 0; };
+  const std::size_t stride = static_cast<std::size_t>(w) + 1;
+  auto id = [stride](int x, int y) { return static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x); };
+  std::vector<std::uint8_t> outgoing(stride * (static_cast<std::size_t>(h) + 1), 0), visited(outgoing.size(), 0);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      if (!inside(i, j)) continue;
+      if (!inside(i, j - 1)) outgoing[id(i, j)] |= 1 << 0;          // top edge, +x
+      if (!inside(i + 1, j)) outgoing[id(i + 1, j)] |= 1 << 1;      // right edge, +y
+      if (!inside(i, j + 1)) outgoing[id(i + 1, j + 1)] |= 1 << 2;  // bottom edge, -x
+      if (!inside(i - 1, j)) outgoing[id(i, j + 1)] |= 1 << 3;      // left edge, -y
+    }
+  }
+  std::vector<PixelRing> rings;
+  for (int y0 = 0; y0 <= h; ++y0) {
+    for (int x0 = 0; x0 <= w; ++x0) {
+      for (int d0 = 0; d0 < 4; ++d0) {
+        if (!(outgoing[id(x0, y0)] & (1 << d0)) || (visited[id(x0, y0)] & (1 << d0))) continue;
+        PixelRing ring;
+        // The pixel on the left of the first edge: the ring's piece.
+        static constexpr int kLeftX[4] = {0, -1, -1, 0}, kLeftY[4] = {0, 0, -1, -1};
+        ring.piece = pieceAt(x0 + kLeftX[d0], y0 + kLeftY[d0]);
+        int x = x0, y = y0, d = d0;
+        visited[id(x, y)] |= static_cast<std::uint8_t>(1 << d);
+        while (true) {
+          x += kDx[d];
+          y += kDy[d];
+          const std::uint8_t out = outgoing[id(x, y)];
+          int e = -1;
+          bool pinch = false;
+          for (int c = 0; c < 4; ++c) {
+            if (out == (1 << c)) e = c;
+          }
+          if (e < 0) {  // two ways on: the right turn (numerically cross(d, e) < 0) joins the pixels
+            pinch = true;
+            for (int c = 0; c < 4; ++c) {
+              if ((out & (1 << c)) && kDx[d] * kDy[c] - kDy[d] * kDx[c] < 0) e = c;
+            }
+          }
+          if (e < 0) break;  // cannot happen on a closed boundary; stop safely
+          if (e != d) {
+            ring.ring.points.push_back({static_cast<double>(x), static_cast<double>(y)});
+            // Right of a direction (dx, dy) is (dy, -dx): away from S.
+            ring.miter.push_back({static_cast<double>(kDy[d] + kDy[e]), static_cast<double>(-kDx[d] - kDx[e])});
+            ring.pinch.push_back(pinch);
+          }
+          if (x == x0 && y == y0 && e == d0) break;
+          visited[id(x, y)] |= static_cast<std::uint8_t>(1 << e);
+          d = e;
+        }
+        if (ring.ring.points.size() >= 3) rings.push_back(std::move(ring));
+      }
+    }
+  }
+  return rings;
+}
+
+// Where an outward outline's corners may sit: the lattice corner pushed out along its miter by
+// one of these (px along each axis; a convex corner then lies t x sqrt(2) from S, a reflex one t).
+// Points off the lattice let an edge pass outside a staircase's outermost corners and run on
+// straight across several steps. A corner where pixels touch diagonally is never at 0 (the ring
+// would touch itself there): its base is 0.05, a neck 2 x sqrt(2) x 0.05 px wide (wider necks
+// cost a one-pixel diagonal line a rim of 2 x the offset per pixel).
+constexpr std::array<double, 4> kCornerOffsets = {0.0, 0.05, 0.2, 0.4};
+
+// Edges of outward rings keep at least this far apart (else corners are put back): nearly
+// touching constraints are what breaks a floating-point mesher.
+constexpr double kRingClearancePx = 0.05;
+
+// The largest share of a piece's outline area over pixels outside S (issue 17: at most 10 %).
+constexpr double kMaxSpillShare = 0.08;
+
+int baseOffset(const PixelRing& r, int corner) { return r.pinch[static_cast<std::size_t>(corner)] ? 1 : 0; }
+
+Vec2 cornerShift(const PixelRing& r, int corner, int offset) {
+  const Vec2 m = r.miter[static_cast<std::size_t>(corner)];
+  const double t = kCornerOffsets[static_cast<std::size_t>(offset)];
+  return {m.x * t, m.y * t};
+}
+
+// The corridor an outward edge must keep to (OutlineMode::Outward in contours.h).
+class OutwardCorridor {
+ public:
+  OutwardCorridor(const PixelPieces& pieces, double spill)
+      : pieces_(pieces), spill_(spill), window_(std::max(1, static_cast<int>(std::ceil(1.25 * spill)))) {}
+
+  // The edge a -> b of a ring of `piece` from near its corner `first` to near `last` (cyclic
+  // indices into the lattice ring `ring`), replacing the corners in between.
+  [[nodiscard]] bool admits(const Ring& ring, int first, Vec2 a, int last, Vec2 b, int piece) const {
+    const auto& pts = ring.points;
+    const int n = static_cast<int>(pts.size());
+    const Vec2 ab = b - a;
+    // S's outline from corner first to corner last (the end corners too: the edge must not cut
+    // between a shifted end point and its own corner) lies on S's side, within twice the spill.
+    for (int i = first;; i = (i + 1) % n) {
+      const Vec2 p = pts[static_cast<std::size_t>(i)];
+      if (cross(ab, p - a) < -1e-9 || pointSegmentDistance(p, a, b) > 2 * spill_) return false;
+      if (i == last) break;
+    }
+    return !entersInside(a, b) && withinSpill(a, b, piece);
+  }
+
+ private:
+  // True when some part of a -> b lies in the interior of S: the edge is cut at every pixel
+  // line, and each piece is inside one pixel (or runs along an edge between two).
+  [[nodiscard]] bool entersInside(Vec2 a, Vec2 b) const {
+    std::vector<double> cuts{0.0, 1.0};
+    auto addCuts = [&](double from, double to) {
+      if (from == to) return;
+      for (double k = std::ceil(std::min(from, to)); k <= std::max(from, to); k += 1.0)
+        cuts.push_back((k - from) / (to - from));
+    };
+    addCuts(a.x, b.x);
+    addCuts(a.y, b.y);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      if (cuts[k + 1] - cuts[k] < 1e-12) continue;
+      const double t = (cuts[k] + cuts[k + 1]) / 2;
+      const Vec2 m{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t};
+      const bool onColumnLine = m.x == std::round(m.x), onRowLine = m.y == std::round(m.y);
+      const int i = static_cast<int>(std::floor(m.x)), j = static_cast<int>(std::floor(m.y));
+      if (onColumnLine && onRowLine) continue;
+      if (onColumnLine) {
+        if (pieces_.inside(i - 1, j) && pieces_.inside(i, j)) return true;
+      } else if (onRowLine) {
+        if (pieces_.inside(i, j - 1) && pieces_.inside(i, j)) return true;
+      } else if (pieces_.inside(i, j)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  [[nodiscard]] bool withinSpill(Vec2 a, Vec2 b, int piece) const {
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.25)));
+    for (int s = 0; s <= samples; ++s) {
+      const double t = static_cast<double>(s) / samples;
+      const Vec2 q{a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t};
+      double own = std::numeric_limits<double>::infinity(), other = own;
+      const int qi = static_cast<int>(std::floor(q.x)), qj = static_cast<int>(std::floor(q.y));
+      for (int j = qj - window_; j <= qj + window_; ++j) {
+        for (int i = qi - window_; i <= qi + window_; ++i) {
+          const int p = pieces_.at(i, j);
+          if (p < 0) continue;
+          const double dx = std::max({i - q.x, 0.0, q.x - (i + 1)}), dy = std::max({j - q.y, 0.0, q.y - (j + 1)});
+          const double d = std::hypot(dx, dy);
+          (p == piece ? own : other) = std::min(p == piece ? own : other, d);
+        }
+      }
+      if (own > spill_) return false;
+      if (std::isfinite(other) && own > 0.45 * (own + other)) return false;
+    }
+    return true;
+  }
+
+  const PixelPieces& pieces_;
+  double spill_;
+  int window_;  // pixels searched around a point: every square within 1.25 x the spill
+};
+
+// Keeps points of the span first -> last (kept indices, cyclic) until every edge is admitted,
+// splitting at the farthest point like Douglas-Peucker; restored corners sit at their base.
+void keepUntilAdmitted(Simplified& s, const PixelRing& r, int first, int last, const OutwardCorridor& corridor) {
+  std::vector<std::pair<int, int>> stack{{first, last}};
+  auto at = [&](int k) {
+    const Vec2 p = s.original->points[static_cast<std::size_t>(k)], d = s.shift[static_cast<std::size_t>(k)];
+    return Vec2{p.x + d.x, p.y + d.y};
+  };
+  while (!stack.empty()) {
+    const auto [from, to] = stack.back();
+    stack.pop_back();
+    if (corridor.admits(*s.original, from, at(from), to, at(to), r.piece)) continue;
+    const auto [index, distance] = farthestInSpan(*s.original, from, to);
+    (void)distance;
+    if (index < 0) continue;
+    s.kept[static_cast<std::size_t>(index)] = true;
+    s.shift[static_cast<std::size_t>(index)] = cornerShift(r, index, baseOffset(r, index));
+    stack.emplace_back(from, index);
+    stack.emplace_back(index, to);
+  }
+}
+
+// Outward simplification of one ring: the fewest admitted edges from corner 0 round to it again
+// (ties: the least total offset, i.e. the least spill), over the corners at each of their
+// offsets (a shortest path in a DAG, Imai & Iri 1988). Spans are tried up to kMaxSpan corners,
+// and stop after a few lengths that no offset admits.
+Simplified simplifyOutward(const PixelRing& r, const OutwardCorridor& corridor) {
+  const Ring& ring = r.ring;
+  const int n = static_cast<int>(ring.points.size());
+  constexpr int kOffsets = static_cast<int>(kCornerOffsets.size());
+  constexpr int kMaxSpan = 64, kFailuresTolerated = 2;
+  struct Best {
+    int links = std::numeric_limits<int>::max();
+    double offsetSum = 0;
+    int from = -1, fromOffset = -1;
+  };
+  std::vector<Best> best(static_cast<std::size_t>(n + 1) * kOffsets);
+  auto state = [](int corner, int offset) {
+    return static_cast<std::size_t>(corner) * kOffsets + static_cast<std::size_t>(offset);
+  };
+  const int start = baseOffset(r, 0);
+  auto position = [&](int corner, int offset) {
+    const Vec2 p = ring.points[static_cast<std::size_t>(corner % n)], d = cornerShift(r, corner % n, offset);
+    return Vec2{p.x + d.x, p.y + d.y};
+  };
+  best[state(0, start)].links = 0;
+  for (int k = 0; k < n; ++k) {
+    for (int o = 0; o < kOffsets; ++o) {
+      const Best here = best[state(k, o)];
+      if (here.links == std::numeric_limits<int>::max()) continue;
+      const Vec2 a = position(k, o);
+      int failures = 0;
+      // (Never all the way round: an edge from a corner back to itself.)
+      for (int j = k + 1; j <= std::min({n, k + kMaxSpan, k + n - 1}) && failures <= kFailuresTolerated; ++j) {
+        bool any = false;
+        const int first = j == n ? start : baseOffset(r, j % n), last = j == n ? start : kOffsets - 1;
+        for (int o2 = first; o2 <= last; ++o2) {
+          if (!corridor.admits(ring, k, a, j % n, position(j, o2), r.piece)) continue;
+          any = true;
+          Best& there = best[state(j, o2)];
+          // Spill costs; at a diagonal contact a neck 0.57 px wide (offset 0.2) costs least,
+          // narrower ones make needle triangles.
+          const double t = kCornerOffsets[static_cast<std::size_t>(o2)];
+          const double sum = here.offsetSum + (r.pinch[static_cast<std::size_t>(j % n)] ? std::abs(t - 0.2) : t);
+          if (here.links + 1 < there.links || (here.links + 1 == there.links && sum < there.offsetSum)) {
+            there = {here.links + 1, sum, k, o};
+          }
+        }
+        failures = any ? 0 : failures + 1;
+      }
+    }
+  }
+  Simplified s{&ring, std::vector<bool>(ring.points.size(), false), std::vector<Vec2>(ring.points.size())};
+  for (int k = 0; k < n; ++k) s.shift[static_cast<std::size_t>(k)] = cornerShift(r, k, baseOffset(r, k));
+  if (best[state(n, start)].links < 3 || best[state(n, start)].links == std::numeric_limits<int>::max()) {
+    // No admitted path (a spill too small for the corners' offsets; or fewer than three edges,
+    // which cannot hold S's area): the outline of S itself.
+    std::fill(s.kept.begin(), s.kept.end(), true);
+    return s;
+  }
+  for (int k = n, o = start; k > 0;) {
+    const Best& b = best[state(k, o)];
+    s.kept[static_cast<std::size_t>(k % n)] = true;
+    s.shift[static_cast<std::size_t>(k % n)] = cornerShift(r, k % n, o);
+    o = b.fromOffset;
+    k = b.from;
+  }
+  return s;
+}
+
+std::vector<ContourComponent> traceOutwardContours(const Image& image, const ContourParams& params) {
+  const PixelPieces pieces = cleanedPieces(image, params.alphaThreshold, params.minAreaPx);
+  std::vector<PixelRing> traced =
+      traceCracks(pieces.width, pieces.height, [&](int x, int y) { return pieces.at(x, y); });
+  // Every piece has one outer ring (positive area) and its holes.
+  std::vector<int> outerOf;
+  std::vector<std::vector<int>> holesOf;
+  for (std::size_t k = 0; k < traced.size(); ++k) {
+    const auto piece = static_cast<std::size_t>(traced[k].piece);
+    if (piece >= outerOf.size()) {
+      outerOf.resize(piece + 1, -1);
+      holesOf.resize(piece + 1);
+    }
+    if (signedArea(traced[k].ring) > 0) {
+      outerOf[piece] = static_cast<int>(k);
+    } else {
+      holesOf[piece].push_back(static_cast<int>(k));
+    }
+  }
+  std::vector<const PixelRing*> all;
+  for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {
+    if (outerOf[piece] < 0) continue;
+    all.push_back(&traced[static_cast<std::size_t>(outerOf[piece])]);
+    for (int k : holesOf[piece]) all.push_back(&traced[static_cast<std::size_t>(k)]);
+  }
+  std::vector<int> pieceOfRing;
+  for (const PixelRing* r : all) pieceOfRing.push_back(r->piece);
+  std::vector<double> piecePixels(outerOf.size(), 0.0);
+  for (int p : pieces.piece) {
+    if (p >= 0) piecePixels[static_cast<std::size_t>(p)] += 1;
+  }
+  // The spill, then half of it, a quarter, and none: a piece whose rim would take more than
+  // kMaxSpillShare of its area (a one-pixel diagonal line: its covering ribbon is twice its area)
+  // is simplified again with the next.
+  constexpr int kLevels = 4;
+  std::vector<std::unique_ptr<OutwardCorridor>> corridors;
+  for (int level = 0; level < kLevels; ++level) {
+    corridors.push_back(std::make_unique<OutwardCorridor>(
+        pieces, level == kLevels - 1 ? 0.0 : params.outwardSpillPx / static_cast<double>(1 << level)));
+  }
+  std::vector<int> levelOf(all.size(), params.outwardSpillPx > 0 ? 0 : kLevels - 1);
+  auto simplifyRing = [&](std::size_t k) {
+    const PixelRing& r = *all[k];
+    if (levelOf[k] < kLevels - 1) return simplifyOutward(r, *corridors[static_cast<std::size_t>(levelOf[k])]);
+    Simplified exact{&r.ring, std::vector<bool>(r.ring.points.size(), true), std::vector<Vec2>(r.ring.points.size())};
+    for (std::size_t i = 0; i < exact.shift.size(); ++i) {
+      exact.shift[i] = cornerShift(r, static_cast<int>(i), baseOffset(r, static_cast<int>(i)));
+    }
+    return exact;
+  };
+  std::vector<Simplified> simplified;
+  for (std::size_t k = 0; k < all.size(); ++k) simplified.push_back(simplifyRing(k));
+  std::vector<Ring> rings;
+  for (int attempt = 0;; ++attempt) {
+    // Rings that would cross get corners back until they do not; late rounds put whole spans
+    // back at their base offsets (the rings of S's outline, necks opened, are simple and disjoint).
+    rings = repairCrossings(
+        simplified,
+        [&](Simplified& s, int a, int b, int round) {
+          const auto k = static_cast<std::size_t>(&s - simplified.data());
+          const PixelRing& r = *all[k];
+          const int n = static_cast<int>(s.kept.size());
+          if (round >= 16) {
+            bool changed = false;
+            for (int i = a;; i = (i + 1) % n) {
+              const Vec2 base = cornerShift(r, i, baseOffset(r, i));
+              Vec2& shift = s.shift[static_cast<std::size_t>(i)];
+              changed = changed || !s.kept[static_cast<std::size_t>(i)] || shift.x != base.x || shift.y != base.y;
+              s.kept[static_cast<std::size_t>(i)] = true;
+              shift = base;
+              if (i == b) break;
+            }
+            return changed;
+          }
+          const auto [index, distance] = farthestInSpan(*s.original, a, b);
+          (void)distance;
+          if (index < 0 || s.kept[static_cast<std::size_t>(index)]) return false;
+          s.kept[static_cast<std::size_t>(index)] = true;
+          s.shift[static_cast<std::size_t>(index)] = cornerShift(r, index, baseOffset(r, index));
+          const OutwardCorridor& corridor = *corridors[static_cast<std::size_t>(levelOf[k])];
+          keepUntilAdmitted(s, r, a, index, corridor);
+          keepUntilAdmitted(s, r, index, b, corridor);
+          return true;
+        },
+        kRingClearancePx);
+    std::vector<double> pieceArea(outerOf.size(), 0.0);
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      pieceArea[static_cast<std::size_t>(pieceOfRing[k])] += signedArea(rings[k]);
+    }
+    bool again = false;
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      const auto piece = static_cast<std::size_t>(pieceOfRing[k]);
+      if (levelOf[k] == kLevels - 1 || pieceArea[piece] - piecePixels[piece] <= kMaxSpillShare * pieceArea[piece]) {
+        continue;
+      }
+      ++levelOf[k];
+      simplified[k] = simplifyRing(k);
+      again = true;
+    }
+    if (!again) break;
+  }
+  std::vector<ContourComponent> components;
+  std::size_t next = 0;
+  for (std::size_t piece = 0; piece < outerOf.size(); ++piece) {
+    if (outerOf[piece] < 0) continue;
+    ContourComponent component;
+    component.outer = rings[next++];
+    for (std::size_t h = 0; h < holesOf[piece].size(); ++h) component.holes.push_back(rings[next++]);
+    components.push_back(std::move(component));
+  }
+  return components;
 }
 
 }  // namespace
@@ -365,7 +875,17 @@ std::vector<Ring> traceAlphaRings(const Image& image, int alphaThreshold) {
   return rings;
 }
 
+std::vector<Ring> tracePixelRings(const Image& image, int alphaThreshold, double minAreaPx) {
+  const PixelPieces pieces = cleanedPieces(image, alphaThreshold, minAreaPx);
+  std::vector<Ring> rings;
+  for (PixelRing& r : traceCracks(pieces.width, pieces.height, [&](int x, int y) { return pieces.at(x, y); })) {
+    rings.push_back(std::move(r.ring));
+  }
+  return rings;
+}
+
 std::vector<ContourComponent> traceAlphaContours(const Image& image, const ContourParams& params) {
+  if (params.mode == OutlineMode::Outward) return traceOutwardContours(image, params);
   std::vector<Ring> rings = traceAlphaRings(image, params.alphaThreshold);
   std::vector<Ring> outers, holes;
   for (Ring& ring : rings) {
