@@ -608,6 +608,49 @@ int runInterpolateTable(const Args& args) {
   return 0;
 }
 
+int runShapePair(const Args& args) {
+  constexpr const char* kUsage = "usage: standee-cli shape-pair NAME -o DIR [--vertices N]\n";
+  Parsed parsed;
+  if (!parseArgs(args, {"-o", "--vertices"}, parsed) || parsed.positional.size() != 1 || !parsed.option("-o")) {
+    std::fprintf(stderr, "%s", kUsage);
+    return 2;
+  }
+  std::vector<std::string> names = standee::authoring::shapePairNames();
+  for (const std::string& n : standee::authoring::animalPairNames()) names.push_back(n);
+  const std::string& name = parsed.positional[0];
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "standee-cli: unknown shape pair '%s' (known: %s)\n%s", name.c_str(), known.c_str(), kUsage);
+    return 2;
+  }
+  int vertices = 5000;
+  if (const auto* v = parsed.option("--vertices"); v && !parsePositiveInt(*v, vertices)) {
+    std::fprintf(stderr, "standee-cli: --vertices needs a positive integer\n");
+    return 2;
+  }
+  const standee::authoring::ShapePair pair = standee::authoring::makeShapePair(name, vertices);
+  const std::filesystem::path folder = *parsed.option("-o");
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const standee::TriMesh2 b{pair.b, pair.a.triangles};
+  for (const auto& [file, mesh] : {std::pair{"a.obj", &pair.a}, std::pair{"b.obj", &b}}) {
+    const std::string comment = "standee-cli shape-pair " + name + ": " + pair.description;
+    if (auto written = standee::authoring::writeFileAtomic(folder / file, standee::authoring::objText(*mesh, comment));
+        !written) {
+      printDiagnostic("", written.error());
+      return 1;
+    }
+  }
+  std::printf("%s: %d vertices, %d triangles -> %s/a.obj, b.obj\n", name.c_str(), pair.a.vertexCount(),
+              pair.a.triangleCount(), folder.c_str());
+  return 0;
+}
+
 // "1 atlas page (1024x1011)": the pages of a package just written, from their PNG headers.
 std::string atlasSummary(const std::string& package) {
   auto entries = standee::decodePackage(package, "");
@@ -1521,6 +1564,11 @@ const std::vector<Command>& commands() {
        "pairs (bent bar, snake, star with a twisted arm, stretched blob) under every method, with\n"
        "flipped triangles, max k, max sigma1 and min sigma2 against the inputs' envelope.",
        runInterpolateTable},
+      {"shape-pair", "shape-pair NAME -o DIR [--vertices N]",
+       "Writes one generated keyframe pair of the interpolation table as DIR/a.obj and DIR/b.obj\n"
+       "(same connectivity), for `interpolate`: bent-bar, snake-curl, star-twist, blob-stretch, and\n"
+       "the animal look-alikes of the BDH examples, quadruped and elephant-gaps (about N vertices).",
+       runShapePair},
       {"export", "export PROJECT.json -o PACKAGE.stdpkg",
        "Builds the project if anything changed, then writes its character package: the project,\n"
        "its drawings and the built transitions in one file the runtime loads (from a path or from\n"

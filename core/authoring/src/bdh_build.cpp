@@ -109,16 +109,20 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, i
   c.refinement = std::max(1, refinement);
   VirtualCageParams cageParams = params.cage;
   cageParams.offsetFraction = offsetFraction;
-  auto cage = buildVirtualCage(d.outline, d.size, cageParams);
+  Eigen::VectorXd outlineOffsets;
+  auto cage = buildVirtualCage(d.outline, d.size, cageParams, &outlineOffsets);
   if (!cage) return cage.error();
   c.cage = c.refinement > 1 ? subdividePolygon(*cage, c.refinement) : std::move(*cage);
   const int n = static_cast<int>(c.cage.size());
   c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline);
   c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline);
-  // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4).
-  const double offset = offsetFraction * d.size;
+  // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4): a fifth of
+  // the local offset (smaller in narrow gaps, real-art.md §5).
+  const Eigen::Index outlineSize = d.outline.size();
   for (Eigen::Index s = 0; s < c.dense.size(); ++s) {
-    if (distanceToPolygon(c.cage, c.dense[s]) < 0.2 * offset) {
+    const Eigen::Index i = c.denseOutline[static_cast<std::size_t>(s)];
+    const double localOffset = std::min(outlineOffsets[i], outlineOffsets[(i + 1) % outlineSize]);
+    if (distanceToPolygon(c.cage, c.dense[s]) < 0.2 * localOffset) {
       return Error{"", "outline near " + formatPoint(toUser(c.dense[s], d.mirror)),
                    "the virtual cage passes too close to the outline"};
     }

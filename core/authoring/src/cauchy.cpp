@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 
 namespace standee::authoring {
@@ -29,52 +30,28 @@ bool segmentsIntersect(Complex a, Complex b, Complex c, Complex d) {
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
 }
 
-void douglasPeucker(const Eigen::VectorXcd& p, int first, int last, double tolerance, std::vector<bool>& keep) {
-  // Chain first..last (indices modulo n, last may exceed n - 1).
+// Chain first..last (indices modulo n, last may exceed n - 1): keeps the vertex farthest from the
+// chord relative to its own tolerance while any exceeds it.
+void douglasPeucker(const Eigen::VectorXcd& p, int first, int last, const Eigen::VectorXd& tolerance,
+                    std::vector<bool>& keep) {
   const int n = static_cast<int>(p.size());
   double worst = -1.0;
   int worstIndex = -1;
   for (int k = first + 1; k < last; ++k) {
-    const double d = segmentDistance(p[k % n], p[first % n], p[last % n]);
+    const double d = segmentDistance(p[k % n], p[first % n], p[last % n]) / tolerance[k % n];
     if (d > worst) {
       worst = d;
       worstIndex = k;
     }
   }
-  if (worstIndex < 0 || worst <= tolerance) return;
+  if (worstIndex < 0 || worst <= 1.0) return;
   keep[static_cast<std::size_t>(worstIndex % n)] = true;
   douglasPeucker(p, first, worstIndex, tolerance, keep);
   douglasPeucker(p, worstIndex, last, tolerance, keep);
 }
 
-}  // namespace
-
-double polygonSignedArea(const Eigen::VectorXcd& polygon) {
-  double twice = 0.0;
-  const Eigen::Index n = polygon.size();
-  for (Eigen::Index i = 0; i < n; ++i) twice += cross(polygon[i], polygon[(i + 1) % n]);
-  return 0.5 * twice;
-}
-
-bool isSimplePolygon(const Eigen::VectorXcd& polygon) {
-  const Eigen::Index n = polygon.size();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-      if (segmentsIntersect(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) return false;
-    }
-  }
-  return true;
-}
-
-double distanceToPolygon(const Eigen::VectorXcd& polygon, Complex z) {
-  double best = std::numeric_limits<double>::infinity();
-  const Eigen::Index n = polygon.size();
-  for (Eigen::Index i = 0; i < n; ++i) best = std::min(best, segmentDistance(z, polygon[i], polygon[(i + 1) % n]));
-  return best;
-}
-
-std::vector<int> simplifyClosedPolygon(const Eigen::VectorXcd& polygon, double tolerance) {
+// simplifyClosedPolygon() with a tolerance per vertex (#n, positive).
+std::vector<int> simplifyWithTolerances(const Eigen::VectorXcd& polygon, const Eigen::VectorXd& tolerance) {
   const int n = static_cast<int>(polygon.size());
   std::vector<int> kept;
   if (n <= 3) {
@@ -109,6 +86,125 @@ std::vector<int> simplifyClosedPolygon(const Eigen::VectorXcd& polygon, double t
     std::sort(kept.begin(), kept.end());
   }
   return kept;
+}
+
+}  // namespace
+
+double polygonSignedArea(const Eigen::VectorXcd& polygon) {
+  double twice = 0.0;
+  const Eigen::Index n = polygon.size();
+  for (Eigen::Index i = 0; i < n; ++i) twice += cross(polygon[i], polygon[(i + 1) % n]);
+  return 0.5 * twice;
+}
+
+bool isSimplePolygon(const Eigen::VectorXcd& polygon) {
+  const Eigen::Index n = polygon.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      if (segmentsIntersect(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) return false;
+    }
+  }
+  return true;
+}
+
+double distanceToPolygon(const Eigen::VectorXcd& polygon, Complex z) {
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Index n = polygon.size();
+  for (Eigen::Index i = 0; i < n; ++i) best = std::min(best, segmentDistance(z, polygon[i], polygon[(i + 1) % n]));
+  return best;
+}
+
+std::vector<int> simplifyClosedPolygon(const Eigen::VectorXcd& polygon, double tolerance) {
+  return simplifyWithTolerances(polygon, Eigen::VectorXd::Constant(polygon.size(), tolerance));
+}
+
+Eigen::VectorXd featureBoundedOffsets(const Eigen::VectorXcd& ccwOutline, double maxOffset, double minOffset) {
+  const Eigen::Index n = ccwOutline.size();
+  const Complex minusI(0.0, -1.0);
+  // Arc length at each vertex (for the window that excludes the vertex's own neighbourhood).
+  Eigen::VectorXd arc(n);
+  double perimeter = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    arc[i] = perimeter;
+    perimeter += std::abs(ccwOutline[(i + 1) % n] - ccwOutline[i]);
+  }
+  const double window = 2.0 * maxOffset;
+  Eigen::VectorXd d(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Complex v = ccwOutline[i];
+    const Complex prev = ccwOutline[(i + n - 1) % n], next = ccwOutline[(i + 1) % n];
+    Complex normal = minusI * (next - prev);  // outward vertex normal (interior on the left)
+    if (std::abs(normal) > 0.0) normal /= std::abs(normal);
+    double h = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      // Arc distance from vertex i to edge j (j .. j + 1), the shorter way round the loop.
+      const double along = std::fabs(arc[j] - arc[i]);
+      const double alongNext = std::fabs((j + 1 < n ? arc[j + 1] : perimeter) - arc[i]);
+      const double arcDistance =
+          std::min({along, perimeter - along, alongNext, perimeter - alongNext});
+      if (arcDistance < window) continue;
+      const Complex a = ccwOutline[j], b = ccwOutline[(j + 1) % n];
+      const Complex ab = b - a;
+      const double len2 = std::norm(ab);
+      const double s = len2 > 0.0 ? std::clamp((std::conj(ab) * (v - a)).real() / len2, 0.0, 1.0) : 0.0;
+      const Complex q = a + s * ab;
+      if ((std::conj(normal) * (q - v)).real() <= 0.0) continue;  // behind the vertex: not across a gap
+      h = std::min(h, std::abs(q - v));
+    }
+    d[i] = std::clamp(0.4 * h, minOffset, maxOffset);
+  }
+  // Smooth along the outline (two passes each way): the offset changes no faster than half the
+  // distance travelled, so neighbouring offset edges stay nearly parallel.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Index j = (i + n - 1) % n;
+      d[i] = std::min(d[i], d[j] + 0.5 * std::abs(ccwOutline[i] - ccwOutline[j]));
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      const Eigen::Index j = (i + 1) % n;
+      d[i] = std::min(d[i], d[j] + 0.5 * std::abs(ccwOutline[i] - ccwOutline[j]));
+    }
+  }
+  return d;
+}
+
+Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::VectorXd& distances) {
+  const Eigen::Index n = ccwPolygon.size();
+  std::vector<Complex> out;
+  out.reserve(static_cast<std::size_t>(n) * 2);
+  const Complex minusI(0.0, -1.0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index ip = (i + n - 1) % n, in = (i + 1) % n;
+    const Complex prev = ccwPolygon[ip];
+    const Complex cur = ccwPolygon[i];
+    const Complex next = ccwPolygon[in];
+    // Outward normals of the two edges (the interior of a CCW polygon is on the left) and their
+    // offsets.
+    const Complex n0 = minusI * (cur - prev) / std::abs(cur - prev);
+    const Complex n1 = minusI * (next - cur) / std::abs(next - cur);
+    const double e0 = std::min(distances[ip], distances[i]);
+    const double e1 = std::min(distances[i], distances[in]);
+    const double dot = (std::conj(n0) * n1).real();
+    const double det = cross(n0, n1);
+    const bool convex = cross(cur - prev, next - cur) > 0.0;
+    // x with x . n0 = e0 and x . n1 = e1 (Cramer); nearly parallel edges: the mean normal.
+    Complex x;
+    if (std::fabs(det) < 1e-9) {
+      x = 0.5 * (e0 + e1) * (n0 + n1) / std::max(std::abs(n0 + n1), 1e-12);
+    } else {
+      x = Complex(e0 * n1.imag() - e1 * n0.imag(), n0.real() * e1 - n1.real() * e0) / det;
+    }
+    if (convex && (std::abs(x) > 2.0 * std::max(e0, e1) || 1.0 + dot < 0.125)) {
+      out.push_back(cur + e0 * n0);
+      out.push_back(cur + e1 * n1);
+    } else {
+      out.push_back(cur + x);
+    }
+  }
+  Eigen::VectorXcd result(static_cast<Eigen::Index>(out.size()));
+  for (std::size_t i = 0; i < out.size(); ++i) result[static_cast<Eigen::Index>(i)] = out[i];
+  return result;
 }
 
 Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, double distance) {
@@ -149,15 +245,16 @@ Eigen::VectorXcd subdividePolygon(const Eigen::VectorXcd& polygon, int factor) {
   return out;
 }
 
-Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, double shapeSize,
-                                            const VirtualCageParams& params) {
-  if (outline.size() < 3) return Error{"", "outline", "outline has fewer than 3 vertices"};
-  const double offset = params.offsetFraction * shapeSize;
-  if (!(offset > 0.0)) return Error{"", "outline", "cage offset must be positive"};
-  // Tolerance: at most offset/2, so the simplified outline offset by `offset` still clears the
-  // true outline by about offset/2; lowered (bisection) to keep up to targetVertices of detail.
-  double hi = 0.5 * offset;
-  std::vector<int> kept = simplifyClosedPolygon(outline, hi);
+namespace {
+
+// One attempt of buildVirtualCage() with the offset `offsets` (#P) at the outline vertices.
+Expected<Eigen::VectorXcd> cageAtOffsets(const Eigen::VectorXcd& outline, const Eigen::VectorXd& offsets,
+                                         bool uniform, const VirtualCageParams& params) {
+  // Tolerance: at most half the local offset, so the simplified outline offset by it still clears
+  // the true outline by about half of it; lowered (bisection on the scale) to keep up to
+  // targetVertices of detail.
+  double hi = 0.5;
+  std::vector<int> kept = simplifyWithTolerances(outline, hi * offsets);
   if (static_cast<int>(kept.size()) > params.maxVertices) {
     return Error{"", "outline",
                  "outline is too detailed for a virtual cage at offset " + std::to_string(params.offsetFraction) +
@@ -165,14 +262,14 @@ Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, dou
                      std::to_string(params.maxVertices) + ")"};
   }
   if (static_cast<int>(kept.size()) < params.targetVertices) {
-    double lo = offset / 64.0;
-    std::vector<int> fine = simplifyClosedPolygon(outline, lo);
+    double lo = 1.0 / 64.0;
+    std::vector<int> fine = simplifyWithTolerances(outline, lo * offsets);
     if (static_cast<int>(fine.size()) <= params.targetVertices) {
       kept = fine;
     } else {
       for (int iteration = 0; iteration < 20; ++iteration) {
         const double mid = 0.5 * (lo + hi);
-        std::vector<int> trial = simplifyClosedPolygon(outline, mid);
+        std::vector<int> trial = simplifyWithTolerances(outline, mid * offsets);
         if (static_cast<int>(trial.size()) <= params.targetVertices) {
           hi = mid;
           kept = std::move(trial);
@@ -183,9 +280,13 @@ Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, dou
     }
   }
   Eigen::VectorXcd simplified(static_cast<Eigen::Index>(kept.size()));
-  for (std::size_t i = 0; i < kept.size(); ++i) simplified[static_cast<Eigen::Index>(i)] = outline[kept[i]];
-  if (polygonSignedArea(simplified) <= 0.0) simplified.reverseInPlace();
-  Eigen::VectorXcd cage = offsetPolygon(simplified, offset);
+  Eigen::VectorXd simplifiedOffsets(static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    simplified[static_cast<Eigen::Index>(i)] = outline[kept[i]];
+    simplifiedOffsets[static_cast<Eigen::Index>(i)] = offsets[kept[i]];
+  }
+  Eigen::VectorXcd cage =
+      uniform ? offsetPolygon(simplified, offsets[0]) : offsetPolygon(simplified, simplifiedOffsets);
   // Subdivide the longest edges: more coefficients (expressiveness) without moving the cage.
   while (cage.size() < params.minVertices) {
     Eigen::Index longest = 0;
@@ -208,6 +309,41 @@ Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, dou
                      std::to_string(params.offsetFraction) + " of the shape size)"};
   }
   return cage;
+}
+
+}  // namespace
+
+Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, double shapeSize,
+                                            const VirtualCageParams& params, Eigen::VectorXd* outlineOffsets) {
+  if (outline.size() < 3) return Error{"", "outline", "outline has fewer than 3 vertices"};
+  const double offset = params.offsetFraction * shapeSize;
+  if (!(offset > 0.0)) return Error{"", "outline", "cage offset must be positive"};
+  Eigen::VectorXcd ccw = outline;
+  const bool reversed = polygonSignedArea(ccw) <= 0.0;
+  if (reversed) ccw.reverseInPlace();
+  auto report = [&](const Eigen::VectorXd& offsets) {
+    if (!outlineOffsets) return;
+    *outlineOffsets = offsets;
+    if (reversed) outlineOffsets->reverseInPlace();
+  };
+  if (!params.boundByFeatureSize) {
+    const Eigen::VectorXd offsets = Eigen::VectorXd::Constant(ccw.size(), offset);
+    report(offsets);
+    return cageAtOffsets(ccw, offsets, true, params);
+  }
+  // The next strategy when the bounded cage still crosses itself (real-art.md §5): a smaller d0.
+  std::optional<Error> first;
+  for (const double scale : {1.0, 0.5, 0.25}) {
+    const double minOffset = std::min(params.minOffsetFraction * shapeSize, scale * offset);
+    const Eigen::VectorXd offsets = featureBoundedOffsets(ccw, scale * offset, minOffset);
+    auto cage = cageAtOffsets(ccw, offsets, false, params);
+    if (cage) {
+      report(offsets);
+      return cage;
+    }
+    if (!first) first = cage.error();
+  }
+  return *first;
 }
 
 CauchyMatrices cauchyCoordinates(const Eigen::VectorXcd& cage, const Eigen::VectorXcd& points, unsigned parts) {

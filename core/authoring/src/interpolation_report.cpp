@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "standee/authoring/alpha_mesh.h"
 #include "standee/runtime/file_io.h"
 
 namespace standee::authoring {
@@ -289,7 +290,175 @@ Eigen::MatrixX2d mapVertices(const Eigen::MatrixX2d& v, const std::function<Comp
   return out;
 }
 
+// [SECTION] Animal look-alikes (the BDH paper's examples: thin legs, tails, narrow gaps) -------
+
+// Signed distances (world units, y up) of the primitives the animals are drawn with.
+double capsuleDistance(Complex z, Complex a, Complex b, double radius) {
+  const Complex ab = b - a;
+  const double s = std::clamp((std::conj(ab) * (z - a)).real() / std::norm(ab), 0.0, 1.0);
+  return std::abs(z - (a + s * ab)) - radius;
+}
+
+double roundedBoxDistance(Complex z, Complex lo, Complex hi, double radius) {
+  const Complex centre = 0.5 * (lo + hi);
+  const double qx = std::abs(z.real() - centre.real()) - 0.5 * (hi.real() - lo.real()) + radius;
+  const double qy = std::abs(z.imag() - centre.imag()) - 0.5 * (hi.imag() - lo.imag()) + radius;
+  return std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0) - radius;
+}
+
+// The shape (signed distance < 0 inside) rasterised at `pixelsPerUnit` (anti-aliased alpha) and
+// meshed by meshDrawing, as a drawing would be, with edges of about the length that gives
+// `vertices` vertices. Returned in world units, y up, CCW.
+TriMesh2 meshShape(const std::function<double(Complex)>& distance, Complex lo, Complex hi, double pixelsPerUnit,
+                   int vertices) {
+  const int width = static_cast<int>(std::ceil((hi.real() - lo.real()) * pixelsPerUnit)) + 8;
+  const int height = static_cast<int>(std::ceil((hi.imag() - lo.imag()) * pixelsPerUnit)) + 8;
+  Image image(width, height);
+  double areaPx = 0.0;
+  auto world = [&](double px, double py) {
+    return Complex(lo.real() + (px - 4.0) / pixelsPerUnit, hi.imag() - (py - 4.0) / pixelsPerUnit);
+  };
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const double coverage = std::clamp(0.5 - distance(world(x + 0.5, y + 0.5)) * pixelsPerUnit, 0.0, 1.0);
+      std::uint8_t* p = image.pixel(x, y);
+      p[0] = p[1] = p[2] = 128;
+      p[3] = static_cast<std::uint8_t>(std::lround(255.0 * coverage));
+      areaPx += coverage;
+    }
+  }
+  AlphaMeshParams params;
+  params.contour.maxDeviationPx = 0.25;
+  // Equilateral triangles of edge e: about areaPx / (0.866 e^2) vertices; the refinement to 25
+  // degrees adds about as many again.
+  params.maxEdgePx = std::max(2.0, std::sqrt(areaPx / (0.43 * std::max(vertices, 100))));
+  auto meshed = meshDrawing(image, {nullptr, nullptr}, params, "animal");
+  STANDEE_ASSERT(static_cast<bool>(meshed), "standee::authoring::makeShapePair(): the animal did not mesh");
+  const DrawingMesh& m = meshed->mesh;
+  TriMesh2 mesh;
+  mesh.vertices.resize(static_cast<Eigen::Index>(m.vertices.size()), 2);
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const Complex z = world(m.vertices[v].x, m.vertices[v].y);
+    mesh.vertices.row(static_cast<Eigen::Index>(v)) << z.real(), z.imag();
+  }
+  // Positive in the pixel frame (y down) is negative in y up: swap two corners.
+  mesh.triangles.resize(static_cast<Eigen::Index>(m.triangles.size()), 3);
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    mesh.triangles.row(static_cast<Eigen::Index>(f)) << m.triangles[f][0], m.triangles[f][2], m.triangles[f][1];
+  }
+  return mesh;
+}
+
+// A limb bent along its axis: from `base` along the unit `axis`, the axis turns by
+// angle * smoothstep((s - start) / ramp) at arc length s, and each point keeps its distance n from
+// the axis: f = base + axis (c(s) + i n exp(i theta(s))), c' = exp(i theta). The stretch along the
+// axis is 1 - n theta'(s), so a thin limb bends with little distortion (a bounded-distortion map,
+// fold-free while |n| theta' < 1). Points with s <= start are not moved.
+struct Limb {
+  Complex base;
+  Complex axis;
+  double angle = 0.0;
+  double ramp = 1.0;
+  double start = 0.0;
+  std::function<bool(Complex)> contains;  // which points of the shape belong to the limb
+
+  [[nodiscard]] double theta(double s) const {
+    const double u = std::clamp((s - start) / ramp, 0.0, 1.0);
+    return angle * u * u * (3.0 - 2.0 * u);
+  }
+  [[nodiscard]] Complex bend(Complex z) const {
+    const Complex local = std::conj(axis) * (z - base);
+    const double s = local.real(), n = local.imag();
+    if (s <= start) return z;
+    const Complex i(0.0, 1.0);
+    const Complex along = start + simpson([&](Complex u) { return std::exp(i * theta(u.real())); }, start, s, 24);
+    return base + axis * (along + i * n * std::exp(i * theta(s)));
+  }
+};
+
+Eigen::MatrixX2d bendLimbs(const Eigen::MatrixX2d& v, const std::vector<Limb>& limbs) {
+  return mapVertices(v, [&](Complex z) {
+    for (const Limb& limb : limbs) {
+      if (limb.contains(z)) return limb.bend(z);
+    }
+    return z;
+  });
+}
+
+// Thin-legged quadruped with a long tail (the giraffe / raptor / cat of the BDH examples): body
+// 2 x 0.6, four legs 0.1 wide and 1 long, a 0.9 long tail 0.07 wide, a neck and head.
+ShapePair quadrupedPair(int vertices) {
+  ShapePair pair;
+  const Complex down(0.0, -1.0), left(-1.0, 0.0);
+  const double legX[4] = {-0.8, -0.55, 0.55, 0.8};
+  auto distance = [&](Complex z) {
+    double d = roundedBoxDistance(z, {-1.0, 0.0}, {1.0, 0.6}, 0.12);
+    for (double x : legX) d = std::min(d, capsuleDistance(z, {x, 0.05}, {x, -0.95}, 0.05));
+    d = std::min(d, capsuleDistance(z, {-0.95, 0.45}, {-1.9, 0.45}, 0.035));
+    d = std::min(d, capsuleDistance(z, {0.8, 0.4}, {1.35, 1.3}, 0.09));
+    d = std::min(d, capsuleDistance(z, {1.3, 1.35}, {1.75, 1.2}, 0.12));
+    return d;
+  };
+  pair.a = meshShape(distance, {-1.95, -1.01}, {1.9, 1.5}, 160.0, vertices);
+  // Front legs swing forward, hind legs back (so neighbours part), the tail curls up by ~115 degrees.
+  const double swing[4] = {-0.5, -0.35, 0.35, 0.5};
+  std::vector<Limb> limbs;
+  for (int k = 0; k < 4; ++k) {
+    const double x = legX[k];
+    limbs.push_back({{x, 0.0}, down, swing[k], 0.35, 0.0, [x](Complex z) {
+                       return z.imag() < 0.0 && std::abs(z.real() - x) < 0.12;
+                     }});
+  }
+  limbs.push_back({{-1.0, 0.45}, left, -2.0, 0.9, 0.0, [](Complex z) { return z.real() < -1.0; }});
+  pair.b = bendLimbs(pair.a.vertices, limbs);
+  pair.description =
+      "quadruped drawn as an image and meshed (meshDrawing): legs 0.1 wide swing by 20-29 degrees, the 0.9 long "
+      "tail curls up by 115 degrees";
+  return pair;
+}
+
+// Elephant with narrow gaps (0.02 of a 3.3-wide shape, under twice the default cage offset): two
+// pairs of legs whose members nearly touch, a tail hanging close to the rump, a trunk.
+ShapePair elephantPair(int vertices) {
+  ShapePair pair;
+  const double gap = 0.02, legWidth = 0.3;
+  const double legX[4] = {-0.95, -0.95 + legWidth + gap, 0.95 - legWidth - gap, 0.95};
+  const Complex down(0.0, -1.0);
+  auto distance = [&](Complex z) {
+    double d = roundedBoxDistance(z, {-1.2, 0.0}, {1.2, 1.0}, 0.2);
+    for (double x : legX) {
+      d = std::min(d, roundedBoxDistance(z, {x - 0.5 * legWidth, -0.8}, {x + 0.5 * legWidth, 0.1}, 0.04));
+    }
+    d = std::min(d, capsuleDistance(z, {1.35, 0.8}, {1.36, 0.81}, 0.45));                 // head
+    d = std::min(d, capsuleDistance(z, {1.55, 0.45}, {1.62, -0.7}, 0.08));                // trunk
+    d = std::min(d, capsuleDistance(z, {-1.1, 0.85}, {-1.25, 0.85}, 0.03));               // tail root
+    d = std::min(d, capsuleDistance(z, {-1.25, 0.85}, {-1.25, 0.15}, 0.03));              // tail
+    return std::max(d, -capsuleDistance(z, {-1.2 - 0.5 * gap, 0.78}, {-1.2 - 0.5 * gap, 0.0}, 0.5 * gap));
+  };
+  pair.a = meshShape(distance, {-1.32, -0.82}, {1.85, 1.3}, 160.0, vertices);
+  std::vector<Limb> limbs;
+  for (int k = 0; k < 4; ++k) {
+    const double x = legX[k];
+    const double angle = k < 2 ? -0.25 : 0.25;  // each pair bends the same way: its gap stays open
+    limbs.push_back({{x, 0.0}, down, angle, 0.45, 0.0, [x, legWidth](Complex z) {
+                       return z.imag() < 0.0 && z.real() < 1.2 && std::abs(z.real() - x) < 0.5 * legWidth + 0.011;
+                     }});
+  }
+  limbs.push_back({{1.56, 0.3}, (Complex(1.62, -0.7) - Complex(1.55, 0.45)) / std::abs(Complex(0.07, -1.15)), 1.1,
+                   0.8, 0.05, [](Complex z) { return z.real() > 1.2 && z.imag() < 0.3; }});
+  limbs.push_back({{-1.25, 0.75}, down, -0.6, 0.5, 0.0,
+                   [gap](Complex z) { return z.real() < -1.2 - 0.5 * gap && z.imag() < 0.75; }});
+  pair.b = bendLimbs(pair.a.vertices, limbs);
+  pair.description =
+      "elephant drawn as an image and meshed (meshDrawing), with 0.02-wide gaps between the legs of each pair and "
+      "between tail and rump: the leg pairs bend by 14 degrees, the trunk curls forward by 63 degrees, the tail "
+      "swings out by 34 degrees";
+  return pair;
+}
+
 }  // namespace
+
+std::vector<std::string> animalPairNames() { return {"quadruped", "elephant-gaps"}; }
 
 std::vector<std::string> shapePairNames() { return {"bent-bar", "snake-curl", "star-twist", "blob-stretch"}; }
 
@@ -360,6 +529,12 @@ ShapePair makeShapePair(std::string_view name, int vertices) {
       return std::exp(i * 2.2) * w;
     });
     pair.description = "blob stretched 3x along x with a bend, turned by 126 degrees";
+  } else if (name == "quadruped") {
+    pair = quadrupedPair(vertices);
+    pair.name = std::string(name);
+  } else if (name == "elephant-gaps") {
+    pair = elephantPair(vertices);
+    pair.name = std::string(name);
   } else {
     STANDEE_ASSERT(false, "standee::authoring::makeShapePair(): unknown pair name");
   }
@@ -384,7 +559,9 @@ std::string interpolationTableMarkdown(int vertices, int steps, const Interpolat
                 "(standee_bench_bdh) gives medians.\n\n",
                 steps, steps);
   md += line;
-  for (const std::string& name : shapePairNames()) {
+  std::vector<std::string> names = shapePairNames();
+  for (const std::string& name : animalPairNames()) names.push_back(name);
+  for (const std::string& name : names) {
     const ShapePair pair = makeShapePair(name, vertices);
     std::snprintf(line, sizeof line, "## %s\n\n%s; %d vertices, %d triangles.\n\n", name.c_str(),
                   pair.description.c_str(), pair.a.vertexCount(), pair.a.triangleCount());

@@ -40,18 +40,37 @@ Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, double distan
 /// Splits every edge into `factor` equal parts (n * factor vertices, the original ones kept).
 Eigen::VectorXcd subdividePolygon(const Eigen::VectorXcd& polygon, int factor);
 
+/// Outward offset distance at each vertex of a CCW outline, bounded by the exterior local feature
+/// size (real-art.md §5): h_i = distance from vertex i to the nearest outline edge that lies in its
+/// outward half-plane beyond an arc-length window of 2 maxOffset (half the gap of a notch is h/2),
+/// d_i = clamp(0.4 h_i, minOffset, maxOffset), then smoothed so d_i <= d_j + 0.5 |v_i - v_j| along
+/// the outline. Offsetting each side of a gap of width g by at most 0.4 g keeps the fronts apart.
+Eigen::VectorXd featureBoundedOffsets(const Eigen::VectorXcd& ccwOutline, double maxOffset, double minOffset);
+
+/// Outward offset of a CCW polygon with a distance per vertex: edge i -> i+1 moves out by
+/// min(d_i, d_{i+1}), each vertex at the intersection of its two offset edges; convex corners whose
+/// miter is longer than 2 x the larger edge offset are bevelled (two vertices).
+Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::VectorXd& distances);
+
 struct VirtualCageParams {
   double offsetFraction = 0.005;  ///< Offset as a fraction of the shape size (bbox diagonal).
+  /// Bound the offset by the exterior local feature size (featureBoundedOffsets()), so outlines with
+  /// gaps or notches narrower than twice the offset still get a simple cage. Off: one uniform offset.
+  bool boundByFeatureSize = true;
+  double minOffsetFraction = 0.0005;  ///< Smallest offset in narrow gaps, fraction of the shape size.
   int targetVertices = 64;        ///< Aim for at most this many cage vertices (simplified outline).
   int minVertices = 48;           ///< Subdivide long cage edges up to this many vertices.
   int maxVertices = 256;          ///< Refuse outlines that need more (at tolerance offset / 2).
 };
 
-/// Builds the virtual cage around a CCW outline (#P): simplify (tolerance <= offset / 2, chosen to
-/// give about targetVertices), offset outward by offsetFraction * shapeSize, subdivide to at least
-/// minVertices. The result is CCW and simple, or an Error (where = "outline").
+/// Builds the virtual cage around a CCW outline (#P): simplify (tolerance <= offset / 2 at each
+/// vertex, chosen to give about targetVertices), offset outward by offsetFraction * shapeSize
+/// (bounded by the local feature size if params.boundByFeatureSize; if that cage still
+/// self-intersects, retried at half and a quarter of the offset), subdivide to at least
+/// minVertices. The result is CCW and simple, or an Error (where = "outline"). `outlineOffsets`
+/// (optional) receives the offset used at each outline vertex (#P), for clearance checks.
 Expected<Eigen::VectorXcd> buildVirtualCage(const Eigen::VectorXcd& outline, double shapeSize,
-                                            const VirtualCageParams& params);
+                                            const VirtualCageParams& params, Eigen::VectorXd* outlineOffsets = nullptr);
 
 /// Which matrices cauchyCoordinates() computes.
 enum CauchyPart : unsigned { kCauchyC = 1u, kCauchyD = 2u, kCauchyE = 4u };

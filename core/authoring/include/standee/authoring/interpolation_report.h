@@ -75,7 +75,12 @@ struct ShapePair {
 
 /// Names of the generated pairs: "bent-bar", "snake-curl", "star-twist", "blob-stretch".
 std::vector<std::string> shapePairNames();
-/// Builds a pair with about `vertices` vertices. Precondition: a name from shapePairNames().
+/// Look-alikes of the BDH paper's examples, drawn as images and meshed like drawings (meshDrawing),
+/// the limbs bent by smooth bounded-distortion maps: "quadruped" (thin legs, long tail),
+/// "elephant-gaps" (narrow gaps between legs and between tail and rump). Not in shapePairNames().
+std::vector<std::string> animalPairNames();
+/// Builds a pair with about `vertices` vertices. Precondition: a name from shapePairNames() or
+/// animalPairNames().
 ShapePair makeShapePair(std::string_view name, int vertices);
 
 /// Markdown of docs/interpolation.md: every pair x every method, flipped triangles, max k, max
