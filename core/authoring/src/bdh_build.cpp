@@ -71,7 +71,10 @@ Expected<WorkingDomain> prepareDomain(const TriMesh2& domain, const std::string&
 
 // Points along the closed outline, about `total` of them spread by arc length, always including the
 // outline vertices. outlineIndex[s] = index (in the outline) of the start of the edge sample s is on.
-Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::vector<int>& outlineIndex) {
+// With `maxSpacing` (#outline, optional), edge i gets samples at most maxSpacing[i] apart (denser
+// where the cage comes close: bdh.md §1.4, sampling must follow the local offset).
+Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::vector<int>& outlineIndex,
+                               const Eigen::VectorXd* maxSpacing = nullptr) {
   const Eigen::Index n = outline.size();
   double perimeter = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) perimeter += std::abs(outline[(i + 1) % n] - outline[i]);
@@ -80,7 +83,8 @@ Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::
   for (Eigen::Index i = 0; i < n; ++i) {
     const Complex a = outline[i];
     const Complex b = outline[(i + 1) % n];
-    const int pieces = std::max(1, static_cast<int>(std::lround(std::abs(b - a) / perimeter * total)));
+    int pieces = std::max(1, static_cast<int>(std::lround(std::abs(b - a) / perimeter * total)));
+    if (maxSpacing) pieces = std::max(pieces, static_cast<int>(std::ceil(std::abs(b - a) / (*maxSpacing)[i])));
     for (int k = 0; k < pieces; ++k) {
       points.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
       outlineIndex.push_back(static_cast<int>(i));
@@ -114,14 +118,20 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, i
   if (!cage) return cage.error();
   c.cage = c.refinement > 1 ? subdividePolygon(*cage, c.refinement) : std::move(*cage);
   const int n = static_cast<int>(c.cage.size());
-  c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline);
-  c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline);
+  // Sample spacing at most a quarter of the local offset for the interpolation samples (rho and
+  // the metric fit) and an eighth for the certification (real-art.md §5, conditioning).
+  const Eigen::Index outlineSize = d.outline.size();
+  Eigen::VectorXd edgeOffset(outlineSize);
+  for (Eigen::Index i = 0; i < outlineSize; ++i) {
+    edgeOffset[i] = std::min(outlineOffsets[i], outlineOffsets[(i + 1) % outlineSize]);
+  }
+  const Eigen::VectorXd sampleSpacing = 0.25 * edgeOffset, denseSpacing = 0.125 * edgeOffset;
+  c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline, &sampleSpacing);
+  c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline, &denseSpacing);
   // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4): a fifth of
   // the local offset (smaller in narrow gaps, real-art.md §5).
-  const Eigen::Index outlineSize = d.outline.size();
   for (Eigen::Index s = 0; s < c.dense.size(); ++s) {
-    const Eigen::Index i = c.denseOutline[static_cast<std::size_t>(s)];
-    const double localOffset = std::min(outlineOffsets[i], outlineOffsets[(i + 1) % outlineSize]);
+    const double localOffset = edgeOffset[c.denseOutline[static_cast<std::size_t>(s)]];
     if (distanceToPolygon(c.cage, c.dense[s]) < 0.2 * localOffset) {
       return Error{"", "outline near " + formatPoint(toUser(c.dense[s], d.mirror)),
                    "the virtual cage passes too close to the outline"};

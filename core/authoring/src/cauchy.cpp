@@ -141,8 +141,7 @@ Eigen::VectorXd featureBoundedOffsets(const Eigen::VectorXcd& ccwOutline, double
       // Arc distance from vertex i to edge j (j .. j + 1), the shorter way round the loop.
       const double along = std::fabs(arc[j] - arc[i]);
       const double alongNext = std::fabs((j + 1 < n ? arc[j + 1] : perimeter) - arc[i]);
-      const double arcDistance =
-          std::min({along, perimeter - along, alongNext, perimeter - alongNext});
+      const double arcDistance = std::min({along, perimeter - along, alongNext, perimeter - alongNext});
       if (arcDistance < window) continue;
       const Complex a = ccwOutline[j], b = ccwOutline[(j + 1) % n];
       const Complex ab = b - a;
@@ -169,22 +168,24 @@ Eigen::VectorXd featureBoundedOffsets(const Eigen::VectorXcd& ccwOutline, double
   return d;
 }
 
-Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::VectorXd& distances) {
+Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::VectorXd& edgeDistances,
+                               std::vector<Eigen::Index>* firstOfVertex) {
   const Eigen::Index n = ccwPolygon.size();
+  if (firstOfVertex) firstOfVertex->assign(static_cast<std::size_t>(n), 0);
   std::vector<Complex> out;
   out.reserve(static_cast<std::size_t>(n) * 2);
   const Complex minusI(0.0, -1.0);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index ip = (i + n - 1) % n, in = (i + 1) % n;
+    const Eigen::Index ip = (i + n - 1) % n;
     const Complex prev = ccwPolygon[ip];
     const Complex cur = ccwPolygon[i];
-    const Complex next = ccwPolygon[in];
+    const Complex next = ccwPolygon[(i + 1) % n];
     // Outward normals of the two edges (the interior of a CCW polygon is on the left) and their
     // offsets.
     const Complex n0 = minusI * (cur - prev) / std::abs(cur - prev);
     const Complex n1 = minusI * (next - cur) / std::abs(next - cur);
-    const double e0 = std::min(distances[ip], distances[i]);
-    const double e1 = std::min(distances[i], distances[in]);
+    const double e0 = edgeDistances[ip];
+    const double e1 = edgeDistances[i];
     const double dot = (std::conj(n0) * n1).real();
     const double det = cross(n0, n1);
     const bool convex = cross(cur - prev, next - cur) > 0.0;
@@ -195,6 +196,7 @@ Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::
     } else {
       x = Complex(e0 * n1.imag() - e1 * n0.imag(), n0.real() * e1 - n1.real() * e0) / det;
     }
+    if (firstOfVertex) (*firstOfVertex)[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(out.size());
     if (convex && (std::abs(x) > 2.0 * std::max(e0, e1) || 1.0 + dot < 0.125)) {
       out.push_back(cur + e0 * n0);
       out.push_back(cur + e1 * n1);
@@ -247,9 +249,51 @@ Eigen::VectorXcd subdividePolygon(const Eigen::VectorXcd& polygon, int factor) {
 
 namespace {
 
+// A short edge between reflex corners (the bottom of a V notch) whose offset turns backwards makes
+// a swallowtail loop in the offset. Drops its reflex end vertex (the chord bridges the notch, so
+// the polygon only grows) and gives the merged edge the smaller offset, until no edge turns back.
+void removeSwallowtails(Eigen::VectorXcd& polygon, Eigen::VectorXd& edgeOffsets) {
+  const Complex minusI(0.0, -1.0);
+  auto reflex = [&](Eigen::Index i) {
+    const Eigen::Index n = polygon.size();
+    return cross(polygon[i] - polygon[(i + n - 1) % n], polygon[(i + 1) % n] - polygon[i]) < 0.0;
+  };
+  for (bool changed = true; changed && polygon.size() > 3;) {
+    changed = false;
+    const Eigen::Index n = polygon.size();
+    std::vector<Eigen::Index> first;
+    const Eigen::VectorXcd offset = offsetPolygon(polygon, edgeOffsets, &first);
+    auto lastOf = [&](Eigen::Index i) {
+      return i + 1 < n ? first[static_cast<std::size_t>(i + 1)] - 1 : offset.size() - 1;
+    };
+    for (Eigen::Index i = 0; i < n && !changed; ++i) {
+      const Eigen::Index j = (i + 1) % n;
+      const Complex along = polygon[j] - polygon[i];
+      const Complex moved = offset[first[static_cast<std::size_t>(j)]] - offset[lastOf(i)];
+      if ((std::conj(along) * moved).real() > 0.0) continue;
+      const Eigen::Index drop = reflex(j) ? j : (reflex(i) ? i : -1);
+      if (drop < 0) continue;
+      // The edges before and after `drop` merge; the merged edge keeps the smaller offset.
+      const Eigen::Index before = (drop + n - 1) % n;
+      const double merged = std::min(edgeOffsets[before], edgeOffsets[drop]);
+      Eigen::VectorXcd p(n - 1);
+      Eigen::VectorXd e(n - 1);
+      for (Eigen::Index a = 0, b = 0; a < n; ++a) {
+        if (a == drop) continue;
+        p[b] = polygon[a];
+        e[b] = a == before ? merged : edgeOffsets[a];
+        ++b;
+      }
+      polygon = std::move(p);
+      edgeOffsets = std::move(e);
+      changed = true;
+    }
+  }
+}
+
 // One attempt of buildVirtualCage() with the offset `offsets` (#P) at the outline vertices.
-Expected<Eigen::VectorXcd> cageAtOffsets(const Eigen::VectorXcd& outline, const Eigen::VectorXd& offsets,
-                                         bool uniform, const VirtualCageParams& params) {
+Expected<Eigen::VectorXcd> cageAtOffsets(const Eigen::VectorXcd& outline, const Eigen::VectorXd& offsets, bool uniform,
+                                         const VirtualCageParams& params) {
   // Tolerance: at most half the local offset, so the simplified outline offset by it still clears
   // the true outline by about half of it; lowered (bisection on the scale) to keep up to
   // targetVertices of detail.
@@ -279,14 +323,21 @@ Expected<Eigen::VectorXcd> cageAtOffsets(const Eigen::VectorXcd& outline, const 
       }
     }
   }
+  // Each simplified edge moves out by the smallest offset along the outline chain it replaces (a
+  // long edge may pass a narrow gap between its end vertices).
+  const Eigen::Index n = outline.size();
   Eigen::VectorXcd simplified(static_cast<Eigen::Index>(kept.size()));
-  Eigen::VectorXd simplifiedOffsets(static_cast<Eigen::Index>(kept.size()));
+  Eigen::VectorXd edgeOffsets(static_cast<Eigen::Index>(kept.size()));
   for (std::size_t i = 0; i < kept.size(); ++i) {
     simplified[static_cast<Eigen::Index>(i)] = outline[kept[i]];
-    simplifiedOffsets[static_cast<Eigen::Index>(i)] = offsets[kept[i]];
+    const Eigen::Index from = kept[i];
+    const Eigen::Index to = i + 1 < kept.size() ? kept[i + 1] : kept[0] + n;
+    double smallest = offsets[from];
+    for (Eigen::Index k = from; k <= to; ++k) smallest = std::min(smallest, offsets[k % n]);
+    edgeOffsets[static_cast<Eigen::Index>(i)] = smallest;
   }
-  Eigen::VectorXcd cage =
-      uniform ? offsetPolygon(simplified, offsets[0]) : offsetPolygon(simplified, simplifiedOffsets);
+  if (!uniform) removeSwallowtails(simplified, edgeOffsets);
+  Eigen::VectorXcd cage = uniform ? offsetPolygon(simplified, offsets[0]) : offsetPolygon(simplified, edgeOffsets);
   // Subdivide the longest edges: more coefficients (expressiveness) without moving the cage.
   while (cage.size() < params.minVertices) {
     Eigen::Index longest = 0;

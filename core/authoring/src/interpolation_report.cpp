@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "standee/authoring/alpha_mesh.h"
+#include "standee/authoring/bdh_build.h"
 #include "standee/runtime/file_io.h"
 
 namespace standee::authoring {
@@ -385,6 +386,29 @@ Eigen::MatrixX2d bendLimbs(const Eigen::MatrixX2d& v, const std::vector<Limb>& l
   });
 }
 
+// The keyframe as the BDH paper's are: a harmonic map (its deformer authors them on a cage), here
+// the certified harmonic map closest to `target` on a fine cage (about 200 vertices at offset 0.003,
+// bounded by the local feature size), sampled at the vertices. Interpolating it tests the
+// interpolation, not how well a coarser cage fits a non-harmonic bend.
+Eigen::MatrixX2d harmonicKeyframe(const TriMesh2& a, const Eigen::MatrixX2d& target) {
+  BdhBuildParams params;
+  params.offsetFractions = {0.003};
+  params.cageRefinements = {1};
+  params.cage.targetVertices = 200;
+  params.cage.minVertices = 200;
+  params.cage.maxVertices = 400;
+  params.envelopeTolerance = -1.0;
+  params.repairByLineSearch = false;
+  auto fit = fitKeyframe(a, target, params, "animal keyframe");
+  STANDEE_ASSERT(static_cast<bool>(fit), "standee::authoring::makeShapePair(): the animal keyframe did not fit");
+  Eigen::VectorXcd y = evaluateHarmonicMap(fit->cAtVertices, fit->keyframe.map);
+  if (fit->mirrored) y = y.conjugate();
+  Eigen::MatrixX2d out(y.size(), 2);
+  out.col(0) = y.real();
+  out.col(1) = y.imag();
+  return out;
+}
+
 // Thin-legged quadruped with a long tail (the giraffe / raptor / cat of the BDH examples): body
 // 2 x 0.6, four legs 0.1 wide and 1 long, a 0.9 long tail 0.07 wide, a neck and head.
 ShapePair quadrupedPair(int vertices) {
@@ -410,10 +434,11 @@ ShapePair quadrupedPair(int vertices) {
                      }});
   }
   limbs.push_back({{-1.0, 0.45}, left, -2.0, 0.9, 0.0, [](Complex z) { return z.real() < -1.0; }});
-  pair.b = bendLimbs(pair.a.vertices, limbs);
+  pair.b = harmonicKeyframe(pair.a, bendLimbs(pair.a.vertices, limbs));
   pair.description =
       "quadruped drawn as an image and meshed (meshDrawing): legs 0.1 wide swing by 20-29 degrees, the 0.9 long "
-      "tail curls up by 115 degrees";
+      "tail curls up by 115 degrees (keyframe: the harmonic map closest to that bend, as the BDH examples' "
+      "keyframes are harmonic)";
   return pair;
 }
 
@@ -429,10 +454,10 @@ ShapePair elephantPair(int vertices) {
     for (double x : legX) {
       d = std::min(d, roundedBoxDistance(z, {x - 0.5 * legWidth, -0.8}, {x + 0.5 * legWidth, 0.1}, 0.04));
     }
-    d = std::min(d, capsuleDistance(z, {1.35, 0.8}, {1.36, 0.81}, 0.45));                 // head
-    d = std::min(d, capsuleDistance(z, {1.55, 0.45}, {1.62, -0.7}, 0.08));                // trunk
-    d = std::min(d, capsuleDistance(z, {-1.1, 0.85}, {-1.25, 0.85}, 0.03));               // tail root
-    d = std::min(d, capsuleDistance(z, {-1.25, 0.85}, {-1.25, 0.15}, 0.03));              // tail
+    d = std::min(d, capsuleDistance(z, {1.35, 0.8}, {1.36, 0.81}, 0.45));     // head
+    d = std::min(d, capsuleDistance(z, {1.55, 0.45}, {1.62, -0.7}, 0.08));    // trunk
+    d = std::min(d, capsuleDistance(z, {-1.1, 0.85}, {-1.25, 0.85}, 0.03));   // tail root
+    d = std::min(d, capsuleDistance(z, {-1.25, 0.85}, {-1.25, 0.15}, 0.03));  // tail
     return std::max(d, -capsuleDistance(z, {-1.2 - 0.5 * gap, 0.78}, {-1.2 - 0.5 * gap, 0.0}, 0.5 * gap));
   };
   pair.a = meshShape(distance, {-1.32, -0.82}, {1.85, 1.3}, 160.0, vertices);
@@ -444,15 +469,20 @@ ShapePair elephantPair(int vertices) {
                        return z.imag() < 0.0 && z.real() < 1.2 && std::abs(z.real() - x) < 0.5 * legWidth + 0.011;
                      }});
   }
-  limbs.push_back({{1.56, 0.3}, (Complex(1.62, -0.7) - Complex(1.55, 0.45)) / std::abs(Complex(0.07, -1.15)), 1.1,
-                   0.8, 0.05, [](Complex z) { return z.real() > 1.2 && z.imag() < 0.3; }});
-  limbs.push_back({{-1.25, 0.75}, down, -0.6, 0.5, 0.0,
-                   [gap](Complex z) { return z.real() < -1.2 - 0.5 * gap && z.imag() < 0.75; }});
-  pair.b = bendLimbs(pair.a.vertices, limbs);
+  limbs.push_back({{1.56, 0.3},
+                   (Complex(1.62, -0.7) - Complex(1.55, 0.45)) / std::abs(Complex(0.07, -1.15)),
+                   1.1,
+                   0.8,
+                   0.05,
+                   [](Complex z) { return z.real() > 1.2 && z.imag() < 0.3; }});
+  limbs.push_back({{-1.25, 0.75}, down, -0.6, 0.5, 0.0, [gap](Complex z) {
+                     return z.real() < -1.2 - 0.5 * gap && z.imag() < 0.75;
+                   }});
+  pair.b = harmonicKeyframe(pair.a, bendLimbs(pair.a.vertices, limbs));
   pair.description =
       "elephant drawn as an image and meshed (meshDrawing), with 0.02-wide gaps between the legs of each pair and "
       "between tail and rump: the leg pairs bend by 14 degrees, the trunk curls forward by 63 degrees, the tail "
-      "swings out by 34 degrees";
+      "swings out by 34 degrees (keyframe: the harmonic map closest to that bend)";
   return pair;
 }
 

@@ -47,10 +47,12 @@ Eigen::VectorXcd subdividePolygon(const Eigen::VectorXcd& polygon, int factor);
 /// the outline. Offsetting each side of a gap of width g by at most 0.4 g keeps the fronts apart.
 Eigen::VectorXd featureBoundedOffsets(const Eigen::VectorXcd& ccwOutline, double maxOffset, double minOffset);
 
-/// Outward offset of a CCW polygon with a distance per vertex: edge i -> i+1 moves out by
-/// min(d_i, d_{i+1}), each vertex at the intersection of its two offset edges; convex corners whose
-/// miter is longer than 2 x the larger edge offset are bevelled (two vertices).
-Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::VectorXd& distances);
+/// Outward offset of a CCW polygon with a distance per edge: edge i -> i+1 moves out by
+/// edgeDistances[i], each vertex at the intersection of its two offset edges; convex corners whose
+/// miter is longer than 2 x the larger edge offset are bevelled (two vertices). `firstOfVertex`
+/// (optional) receives, per polygon vertex, the index of its first offset vertex.
+Eigen::VectorXcd offsetPolygon(const Eigen::VectorXcd& ccwPolygon, const Eigen::VectorXd& edgeDistances,
+                               std::vector<Eigen::Index>* firstOfVertex = nullptr);
 
 struct VirtualCageParams {
   double offsetFraction = 0.005;  ///< Offset as a fraction of the shape size (bbox diagonal).
@@ -58,9 +60,9 @@ struct VirtualCageParams {
   /// gaps or notches narrower than twice the offset still get a simple cage. Off: one uniform offset.
   bool boundByFeatureSize = true;
   double minOffsetFraction = 0.0005;  ///< Smallest offset in narrow gaps, fraction of the shape size.
-  int targetVertices = 64;        ///< Aim for at most this many cage vertices (simplified outline).
-  int minVertices = 48;           ///< Subdivide long cage edges up to this many vertices.
-  int maxVertices = 256;          ///< Refuse outlines that need more (at tolerance offset / 2).
+  int targetVertices = 64;            ///< Aim for at most this many cage vertices (simplified outline).
+  int minVertices = 48;               ///< Subdivide long cage edges up to this many vertices.
+  int maxVertices = 256;              ///< Refuse outlines that need more (at tolerance offset / 2).
 };
 
 /// Builds the virtual cage around a CCW outline (#P): simplify (tolerance <= offset / 2 at each
