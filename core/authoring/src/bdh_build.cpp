@@ -126,8 +126,11 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, i
     edgeOffset[i] = std::min(outlineOffsets[i], outlineOffsets[(i + 1) % outlineSize]);
   }
   const Eigen::VectorXd sampleSpacing = 0.25 * edgeOffset, denseSpacing = 0.125 * edgeOffset;
-  c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline, &sampleSpacing);
-  c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline, &denseSpacing);
+  const bool local = params.sampleByLocalOffset;
+  c.samples =
+      sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline, local ? &sampleSpacing : nullptr);
+  c.dense =
+      sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline, local ? &denseSpacing : nullptr);
   // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4): a fifth of
   // the local offset (smaller in narrow gaps, real-art.md §5).
   for (Eigen::Index s = 0; s < c.dense.size(); ++s) {

@@ -563,4 +563,36 @@ TEST(MakeInterpolator, RejectsMismatchedMeshes) {
   EXPECT_EQ(built.error().file, "B.obj");
 }
 
+// The animal look-alikes of the BDH examples (interpolation_report.h): the elephant's gaps between
+// its legs and between tail and rump are under twice the cage offset, so a uniform offset cage is
+// refused; the feature-bounded one builds, and every variant keeps 0 flips and the bounds of the
+// issue (#17 item 5) against the envelope of its own endpoint maps at every step (the metric
+// variant's harmonic extension only with samples spaced by the local cage offset:
+// BdhBuildParams::sampleByLocalOffset).
+TEST(BdhAnimals, NarrowGapsBuildAndEveryVariantStaysInItsBounds) {
+  for (const std::string& name : animalPairNames()) {
+    const ShapePair pair = makeShapePair(name, 1000);
+    for (const InterpolationMethod method :
+         {InterpolationMethod::kBdhMetric, InterpolationMethod::kBdhEta, InterpolationMethod::kBdhNu}) {
+      auto report = runInterpolationSequence(pair.a, pair.b, method, {}, 10);
+      ASSERT_TRUE(report.ok()) << name << ": " << report.error().message();
+      DistortionStats ends = report->steps.front().triangles;
+      ends.merge(report->steps.back().triangles);
+      const DistortionStats& inside = report->overallInterior;
+      EXPECT_EQ(report->overall.flipped, 0) << name << " " << methodName(method);
+      EXPECT_LE(inside.maxK, 1.01 * ends.maxK + 0.005) << name << " " << methodName(method);
+      EXPECT_GE(inside.minSigma2, 0.99 * ends.minSigma2) << name << " " << methodName(method);
+    }
+  }
+}
+
+TEST(BdhAnimals, AUniformOffsetCageIsRefusedInTheElephantsGaps) {
+  const ShapePair pair = makeShapePair("elephant-gaps", 1000);
+  InterpolationParams params;
+  params.bdh.cage.boundByFeatureSize = false;
+  auto built = makeInterpolator(pair.a, pair.b, InterpolationMethod::kBdhNu, params);
+  ASSERT_FALSE(built.ok());
+  EXPECT_NE(built.error().message().find("self-intersects"), std::string::npos) << built.error().message();
+}
+
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <numbers>
 
 namespace {
@@ -86,6 +88,55 @@ TEST(VirtualCage, EnclosesTheOutlineAtTheRequestedOffset) {
   double nearest = 1e9;
   for (int j = 0; j < n; ++j) nearest = std::min(nearest, distanceToPolygon(*cage, outline[j]));
   EXPECT_GT(nearest, 0.2 * params.offsetFraction * size);
+}
+
+// A comb: two prongs (0.9 and 1 long) with a gap of 0.01 between them, under twice the offset (0.005 of the
+// size, 0.0075). A uniform offset crosses itself in the gap; the offset bounded by the local
+// feature size (real-art.md §5) gives a simple cage that follows the gap and clears the outline.
+TEST(VirtualCage, ANarrowGapGetsACageBoundedByTheLocalFeatureSize) {
+  const double gap = 0.01;
+  const std::vector<Complex> corners = {{0.0, 0.0},
+                                        {0.6, 0.0},
+                                        {0.6, 0.9},
+                                        {0.3 + 0.5 * gap, 0.9},
+                                        {0.3 + 0.5 * gap, 0.3},
+                                        {0.3 - 0.5 * gap, 0.3},
+                                        {0.3 - 0.5 * gap, 1.0},
+                                        {0.0, 1.0}};
+  // Densely resampled, as an outline from a mesh is.
+  std::vector<Complex> points;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Complex a = corners[i], b = corners[(i + 1) % corners.size()];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(b - a) / 0.004)));
+    for (int k = 0; k < pieces; ++k) points.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
+  }
+  Eigen::VectorXcd outline(static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) outline[static_cast<Eigen::Index>(i)] = points[i];
+  const double size = std::abs(Complex(0.6, 1.0));
+  VirtualCageParams params;
+  params.offsetFraction = 0.005;
+  params.boundByFeatureSize = false;
+  EXPECT_FALSE(buildVirtualCage(outline, size, params).ok());
+  params.boundByFeatureSize = true;
+  Eigen::VectorXd offsets;
+  auto cage = buildVirtualCage(outline, size, params, &offsets);
+  ASSERT_TRUE(cage.ok()) << cage.error().message();
+  EXPECT_GT(polygonSignedArea(*cage), 0.0);
+  EXPECT_TRUE(isSimplePolygon(*cage));
+  ASSERT_EQ(offsets.size(), outline.size());
+  EXPECT_LE(offsets.maxCoeff(), params.offsetFraction * size * (1.0 + 1e-12));
+  EXPECT_LE(offsets.minCoeff(), 0.4 * gap + 1e-12);             // narrowed in the gap ...
+  EXPECT_EQ(offsets.maxCoeff(), params.offsetFraction * size);  // ... and full elsewhere
+  const CauchyMatrices m = cauchyCoordinates(*cage, outline, kCauchyC);
+  EXPECT_LT(cauchyPartitionOfUnityError(m.c), 1e-9);  // every outline point strictly inside
+  // The cage follows the gap (no bridge): a point in the gap, halfway down, lies outside it.
+  Eigen::VectorXcd inGap(1);
+  inGap << Complex(0.3, 0.65);
+  EXPECT_NEAR(cauchyPartitionOfUnityError(cauchyCoordinates(*cage, inGap, kCauchyC).c), 1.0, 1e-9);
+  for (Eigen::Index j = 0; j < outline.size(); ++j) {
+    const double local = std::min(offsets[j], offsets[(j + 1) % outline.size()]);
+    EXPECT_GT(distanceToPolygon(*cage, outline[j]), 0.2 * local) << j;
+  }
 }
 
 TEST(VirtualCage, OffsetMovesEveryEdgeOutward) {

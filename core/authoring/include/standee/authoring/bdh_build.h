@@ -146,7 +146,11 @@ struct BdhBuildParams {
   bool repairByLineSearch = true;
   double repairMaxResidual = 0.02;
   int repairIterations = 12;
-  int samplesPerCageEdge = 20;         ///< Interpolation samples on the outline (rho, metric fit).
+  int samplesPerCageEdge = 20;  ///< Interpolation samples on the outline (rho, metric fit).
+  /// Also space the samples by the local cage offset (at most 1/4 of it for the interpolation
+  /// samples, 1/8 for the certification): in a narrow gap the cage comes close and the fields
+  /// vary fast (bdh.md §1.4). Off: by arc length only.
+  bool sampleByLocalOffset = true;
   int certifySamplesPerCageEdge = 64;  ///< Dense certification samples on the outline.
   CertifyParams certify;
   int metricRefinement = 4;           ///< Harmonic-extension basis = cage subdivided this many times.
