@@ -1561,7 +1561,8 @@ const std::vector<Command>& commands() {
        runInterpolate},
       {"interpolate-table", "interpolate-table -o FILE.md [--vertices N] [--steps N]",
        "Regenerates the interpolation quality table (docs/interpolation.md): the generated test\n"
-       "pairs (bent bar, snake, star with a twisted arm, stretched blob) under every method, with\n"
+       "pairs (bent bar, snake, star with a twisted arm, stretched blob, and the animal look-alikes of\n"
+       "the BDH examples: a thin-legged quadruped, an elephant with narrow gaps) under every method, with\n"
        "flipped triangles, max k, max sigma1 and min sigma2 against the inputs' envelope.",
        runInterpolateTable},
       {"shape-pair", "shape-pair NAME -o DIR [--vertices N]",
