@@ -1556,6 +1556,9 @@ const std::vector<Command>& commands() {
        "--report, a JSON report: per step the flipped triangles, max k, max sigma1, min sigma2 and the\n"
        "milliseconds of the evaluation; for BDH also the keyframe bounds and the fit residual.\n"
        "Methods: bdh (metric variant, default), bdh-eta, bdh-nu, arap (Alexa 2000), linear.\n"
+       "BDH's t = 0 and t = 1 are A and B exactly when its harmonic fits are close enough for the\n"
+       "residual to be blended in safely (residual Jacobian <= half the inputs' min sigma2), else\n"
+       "the certified fits.\n"
        "A keyframe whose harmonic fit is not locally injective is refused with its location.\n"
        "Never overwrites an input file.",
        runInterpolate},

@@ -907,13 +907,19 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   t.edgeDelta.resize(d.edges.rows());
   for (Eigen::Index e = 0; e < d.edges.rows(); ++e) t.edgeDelta[e] = d.x[d.edges(e, 1)] - d.x[d.edges(e, 0)];
   t.vertexWeight = d.weights;
-  if (params.reproduceInputKeyframes) {
-    t.keyframe0 = target0;
-    t.keyframe1 = target1;
-  } else {
-    t.keyframe0 = evaluateHarmonicMap(c.atVertices.c, map0);
-    t.keyframe1 = evaluateHarmonicMap(c.atVertices.c, map1);
+  const Eigen::VectorXcd fit0 = evaluateHarmonicMap(c.atVertices.c, map0);
+  const Eigen::VectorXcd fit1 = evaluateHarmonicMap(c.atVertices.c, map1);
+  {
+    const TriMesh2 working{fromComplex(d.x), d.triangles};
+    report.residualJacobian = std::max(triangleDistortion(working, fromComplex(target0 - fit0)).maxSigma1,
+                                       triangleDistortion(working, fromComplex(target1 - fit1)).maxSigma1);
   }
+  const DistortionStats& inputs = found->inputEnvelope;
+  report.reproducesInputs = params.reproduceInputKeyframes ||
+                            (params.reproduceInputsBelow > 0.0 && inputs.flipped == 0 && inputs.minSigma2 > 0.0 &&
+                             report.residualJacobian <= params.reproduceInputsBelow * inputs.minSigma2);
+  t.keyframe0 = report.reproducesInputs ? target0 : fit0;
+  t.keyframe1 = report.reproducesInputs ? target1 : fit1;
 
   const Eigen::VectorXcd a0 = c.atVertices.d * map0.phi;
   const Eigen::VectorXcd b0 = c.atVertices.d * map0.psi;

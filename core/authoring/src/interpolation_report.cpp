@@ -191,6 +191,8 @@ std::string sequenceReportJson(const SequenceReport& r) {
                 {"regularization", b.regularization},
                 {"attempts", b.attempts},
                 {"turns", b.turns},
+                {"reproduces_inputs", b.reproducesInputs},
+                {"residual_jacobian", b.residualJacobian},
                 {"samples", b.samples},
                 {"dense_samples", b.denseSamples},
                 {"metric_basis", b.metricBasis},
@@ -657,6 +659,7 @@ std::string interpolationTableMarkdown(int vertices, int steps, const Interpolat
       InterpolationParams rowParams = params;
       rowParams.arap.consistentAngles = !row.naiveAngles;
       rowParams.bdh.reproduceInputKeyframes = row.inputEndpoints;
+      if (!row.inputEndpoints) rowParams.bdh.reproduceInputsBelow = 0.0;  // the fits' own endpoints
       auto report = runInterpolationSequence(pair.a, pair.b, method, rowParams, steps);
       if (!report) {
         std::snprintf(line, sizeof line, "| %s | build failed: %s | | | | | | | |\n", row.label,

@@ -339,6 +339,7 @@ TEST(BdhIntegration, TreeIsMoreAccurateThanLeastSquares) {
     const double size = boundingBoxDiagonal(pair.a.vertices);
     BdhBuildParams params;
     params.variant = BdhVariant::kNu;
+    params.reproduceInputsBelow = 0.0;  // the reference integrates the fits' fields, endpoints included
     auto built = buildBdhTransition(pair.a, pair.a.vertices, pair.b, params);
     ASSERT_TRUE(built.ok()) << built.error().message();
     ASSERT_FALSE(built->transition.mirrorY);
@@ -565,25 +566,44 @@ TEST(MakeInterpolator, RejectsMismatchedMeshes) {
 
 // The animal look-alikes of the BDH examples (interpolation_report.h): the elephant's gaps between
 // its legs and between tail and rump are under twice the cage offset, so a uniform offset cage is
-// refused; the feature-bounded one builds, and every variant keeps 0 flips and the bounds of the
-// issue (#17 item 5) against the envelope of its own endpoint maps at every step (the metric
-// variant's harmonic extension only with samples spaced by the local cage offset:
-// BdhBuildParams::sampleByLocalOffset).
-TEST(BdhAnimals, NarrowGapsBuildAndEveryVariantStaysInItsBounds) {
+// refused; the feature-bounded one builds. Every variant then holds the bounds of issue #17 item 5
+// against the input keyframes at every step: 0 flips, max k <= 1.01 max k + 0.005, min sigma2 >=
+// 0.99 min sigma2, t = 1 within 1e-3 of B's size. That needs the endpoints calibrated to the inputs
+// when the fits are close (BdhBuildParams::reproduceInputsBelow; the fits alone leave the envelope
+// by their residual).
+TEST(BdhAnimals, NarrowGapsBuildAndEveryVariantStaysInTheInputsBounds) {
   for (const std::string& name : animalPairNames()) {
     const ShapePair pair = makeShapePair(name, 1000);
     for (const InterpolationMethod method :
          {InterpolationMethod::kBdhMetric, InterpolationMethod::kBdhEta, InterpolationMethod::kBdhNu}) {
       auto report = runInterpolationSequence(pair.a, pair.b, method, {}, 10);
       ASSERT_TRUE(report.ok()) << name << ": " << report.error().message();
-      DistortionStats ends = report->steps.front().triangles;
-      ends.merge(report->steps.back().triangles);
-      const DistortionStats& inside = report->overallInterior;
-      EXPECT_EQ(report->overall.flipped, 0) << name << " " << methodName(method);
-      EXPECT_LE(inside.maxK, 1.01 * ends.maxK + 0.005) << name << " " << methodName(method);
-      EXPECT_GE(inside.minSigma2, 0.99 * ends.minSigma2) << name << " " << methodName(method);
+      const DistortionStats& inputs = report->inputEnvelope;
+      const DistortionStats& frames = report->overall;
+      const std::string what = name + " " + std::string(methodName(method));
+      EXPECT_EQ(frames.flipped, 0) << what;
+      EXPECT_LE(frames.maxK, 1.01 * inputs.maxK + 0.005) << what;
+      EXPECT_GE(frames.minSigma2, 0.99 * inputs.minSigma2) << what;
+      EXPECT_LE(report->endpointError1, 1e-3) << what;
     }
   }
+}
+
+// The metric variant's harmonic extension of log|f_z| in the elephant's narrow gaps, where the
+// cage comes close: with samples spaced by arc length only it overshoots (k 0.35 against the
+// endpoints' 0.08); spaced by the local offset (BdhBuildParams::sampleByLocalOffset) it stays
+// within the envelope of its own endpoint fits.
+TEST(BdhAnimals, MetricSamplesFollowTheLocalCageOffset) {
+  const ShapePair pair = makeShapePair("elephant-gaps", 1500);
+  InterpolationParams params;
+  params.bdh.reproduceInputsBelow = 0.0;  // the fits' endpoints: the interpolation alone
+  auto report = runInterpolationSequence(pair.a, pair.b, InterpolationMethod::kBdhMetric, params, 10);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  DistortionStats ends = report->steps.front().triangles;
+  ends.merge(report->steps.back().triangles);
+  EXPECT_EQ(report->overall.flipped, 0);
+  EXPECT_LE(report->overallInterior.maxK, 1.01 * ends.maxK + 0.005);
+  EXPECT_GE(report->overallInterior.minSigma2, 0.99 * ends.minSigma2);
 }
 
 TEST(BdhAnimals, AUniformOffsetCageIsRefusedInTheElephantsGaps) {

@@ -164,6 +164,12 @@ struct BdhBuildParams {
   /// t = 0 and t = 1 reproduce the inputs exactly (the fit residual is blended out linearly; the
   /// view transitions need this to meet the drawings and margins exactly).
   bool reproduceInputKeyframes = false;
+  /// Calibrate to the inputs also when the fits are close enough for it to be safe: the residuals
+  /// r = input - fit have max per-triangle |J_r|_2 at most this fraction of the inputs' min sigma2,
+  /// so the calibrated frames (J + (1 - t) J_r0 + t J_r1) keep sigma2 > 0 with margin by Weyl's
+  /// inequality (real-art.md §4.5 step 3). t = 0 and t = 1 then meet the inputs exactly, and the
+  /// frames stay in the inputs' envelope rather than the fits'. 0: only reproduceInputKeyframes.
+  double reproduceInputsBelow = 0.5;
 };
 
 struct KeyframeReport {
@@ -189,10 +195,13 @@ struct BdhBuildReport {
   /// Per-triangle envelope of the input meshes (what the fits are compared with).
   DistortionStats inputEnvelope;
   KeyframeReport keyframes[2];
-  int turns = 0;         ///< Whole turns subtracted from keyframe 1's log (branch choice).
-  int samples = 0;       ///< Interpolation samples.
-  int denseSamples = 0;  ///< Certification samples.
-  int metricBasis = 0;   ///< n' (metric).
+  int turns = 0;  ///< Whole turns subtracted from keyframe 1's log (branch choice).
+  /// Endpoints calibrated to the inputs (reproduceInputKeyframes, or reproduceInputsBelow held).
+  bool reproducesInputs = false;
+  double residualJacobian = 0.0;  ///< max per-triangle |J_r|_2 of the fit residuals.
+  int samples = 0;                ///< Interpolation samples.
+  int denseSamples = 0;           ///< Certification samples.
+  int metricBasis = 0;            ///< n' (metric).
   int metricSegments = 0;
   double metricExtensionResidual = 0.0;  ///< max |Re H[r] - r| over samples and nodes (log|a| units).
   double metricTimeError = 0.0;          ///< Max error of the t-interpolation of the boundary data.
