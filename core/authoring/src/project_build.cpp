@@ -40,6 +40,8 @@ void hashTransitionParams(ContentHash& h, const TransitionBuildParams& p) {
   h.add(static_cast<std::int64_t>(b.variant));
   h.add(static_cast<std::int64_t>(b.cage.targetVertices)).add(static_cast<std::int64_t>(b.cage.minVertices));
   h.add(static_cast<std::int64_t>(b.cage.maxVertices));
+  h.add(static_cast<std::int64_t>(b.cage.boundByFeatureSize)).add(b.cage.minOffsetFraction);
+  h.add(static_cast<std::int64_t>(b.sampleByLocalOffset)).add(b.reproduceInputsBelow);
   for (double f : b.offsetFractions) h.add(f);
   for (int r : b.cageRefinements) h.add(static_cast<std::int64_t>(r));
   h.add(b.regularization).add(b.derivativeWeight).add(static_cast<std::int64_t>(b.regularizationRetries));
