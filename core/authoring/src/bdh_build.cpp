@@ -72,7 +72,10 @@ Expected<WorkingDomain> prepareDomain(const TriMesh2& domain, const std::string&
 
 // Points along the closed outline, about `total` of them spread by arc length, always including the
 // outline vertices. outlineIndex[s] = index (in the outline) of the start of the edge sample s is on.
-Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::vector<int>& outlineIndex) {
+// With `maxSpacing` (#outline, optional), edge i gets samples at most maxSpacing[i] apart (denser
+// where the cage comes close: bdh.md §1.4, sampling must follow the local offset).
+Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::vector<int>& outlineIndex,
+                               const Eigen::VectorXd* maxSpacing = nullptr) {
   const Eigen::Index n = outline.size();
   double perimeter = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) perimeter += std::abs(outline[(i + 1) % n] - outline[i]);
@@ -81,7 +84,8 @@ Eigen::VectorXcd sampleOutline(const Eigen::VectorXcd& outline, int total, std::
   for (Eigen::Index i = 0; i < n; ++i) {
     const Complex a = outline[i];
     const Complex b = outline[(i + 1) % n];
-    const int pieces = std::max(1, static_cast<int>(std::lround(std::abs(b - a) / perimeter * total)));
+    int pieces = std::max(1, static_cast<int>(std::lround(std::abs(b - a) / perimeter * total)));
+    if (maxSpacing) pieces = std::max(pieces, static_cast<int>(std::ceil(std::abs(b - a) / (*maxSpacing)[i])));
     for (int k = 0; k < pieces; ++k) {
       points.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
       outlineIndex.push_back(static_cast<int>(i));
@@ -110,16 +114,29 @@ Expected<CageSetup> prepareCage(const WorkingDomain& d, double offsetFraction, i
   c.refinement = std::max(1, refinement);
   VirtualCageParams cageParams = params.cage;
   cageParams.offsetFraction = offsetFraction;
-  auto cage = buildVirtualCage(d.outline, d.size, cageParams);
+  Eigen::VectorXd outlineOffsets;
+  auto cage = buildVirtualCage(d.outline, d.size, cageParams, &outlineOffsets);
   if (!cage) return cage.error();
   c.cage = c.refinement > 1 ? subdividePolygon(*cage, c.refinement) : std::move(*cage);
   const int n = static_cast<int>(c.cage.size());
-  c.samples = sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline);
-  c.dense = sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline);
-  // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4).
-  const double offset = offsetFraction * d.size;
+  // Sample spacing at most a quarter of the local offset for the interpolation samples (rho and
+  // the metric fit) and an eighth for the certification (real-art.md §5, conditioning).
+  const Eigen::Index outlineSize = d.outline.size();
+  Eigen::VectorXd edgeOffset(outlineSize);
+  for (Eigen::Index i = 0; i < outlineSize; ++i) {
+    edgeOffset[i] = std::min(outlineOffsets[i], outlineOffsets[(i + 1) % outlineSize]);
+  }
+  const Eigen::VectorXd sampleSpacing = 0.25 * edgeOffset, denseSpacing = 0.125 * edgeOffset;
+  const bool local = params.sampleByLocalOffset;
+  c.samples =
+      sampleOutline(d.outline, params.samplesPerCageEdge * n, c.samplesOutline, local ? &sampleSpacing : nullptr);
+  c.dense =
+      sampleOutline(d.outline, params.certifySamplesPerCageEdge * n, c.denseOutline, local ? &denseSpacing : nullptr);
+  // Every sample must keep a clear distance from the cage's singularities (bdh.md §1.4): a fifth of
+  // the local offset (smaller in narrow gaps, real-art.md §5).
   for (Eigen::Index s = 0; s < c.dense.size(); ++s) {
-    if (distanceToPolygon(c.cage, c.dense[s]) < 0.2 * offset) {
+    const double localOffset = edgeOffset[c.denseOutline[static_cast<std::size_t>(s)]];
+    if (distanceToPolygon(c.cage, c.dense[s]) < 0.2 * localOffset) {
       return Error{"", "outline near " + formatPoint(toUser(c.dense[s], d.mirror)),
                    "the virtual cage passes too close to the outline"};
     }
@@ -891,13 +908,19 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
   t.edgeDelta.resize(d.edges.rows());
   for (Eigen::Index e = 0; e < d.edges.rows(); ++e) t.edgeDelta[e] = d.x[d.edges(e, 1)] - d.x[d.edges(e, 0)];
   t.vertexWeight = d.weights;
-  if (params.reproduceInputKeyframes) {
-    t.keyframe0 = target0;
-    t.keyframe1 = target1;
-  } else {
-    t.keyframe0 = evaluateHarmonicMap(c.atVertices.c, map0);
-    t.keyframe1 = evaluateHarmonicMap(c.atVertices.c, map1);
+  const Eigen::VectorXcd fit0 = evaluateHarmonicMap(c.atVertices.c, map0);
+  const Eigen::VectorXcd fit1 = evaluateHarmonicMap(c.atVertices.c, map1);
+  {
+    const TriMesh2 working{fromComplex(d.x), d.triangles};
+    report.residualJacobian = std::max(triangleDistortion(working, fromComplex(target0 - fit0)).maxSigma1,
+                                       triangleDistortion(working, fromComplex(target1 - fit1)).maxSigma1);
   }
+  const DistortionStats& inputs = found->inputEnvelope;
+  report.reproducesInputs = params.reproduceInputKeyframes ||
+                            (params.reproduceInputsBelow > 0.0 && inputs.flipped == 0 && inputs.minSigma2 > 0.0 &&
+                             report.residualJacobian <= params.reproduceInputsBelow * inputs.minSigma2);
+  t.keyframe0 = report.reproducesInputs ? target0 : fit0;
+  t.keyframe1 = report.reproducesInputs ? target1 : fit1;
 
   const Eigen::VectorXcd a0 = c.atVertices.d * map0.phi;
   const Eigen::VectorXcd b0 = c.atVertices.d * map0.psi;
