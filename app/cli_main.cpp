@@ -214,6 +214,14 @@ int runImport(const Args& args) {
   return 0;
 }
 
+// Creates an output folder (and its parents); says why on stderr when it cannot.
+bool createOutputFolder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
+  return !ec;
+}
+
 int runMannequin(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o"}, parsed, {"--clips"}) || !parsed.positional.empty() || !parsed.option("-o")) {
@@ -221,12 +229,7 @@ int runMannequin(const Args& args) {
     return 2;
   }
   const std::filesystem::path folder = *parsed.option("-o");
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
-    return 1;
-  }
+  if (!createOutputFolder(folder)) return 1;
   if (auto written = standee::authoring::writeMannequinProject(folder); !written) {
     printDiagnostic("", written.error());
     return 1;
@@ -602,12 +605,7 @@ int runInterpolate(const Args& args) {
     printDiagnostic("", report.error());
     return 1;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
-    return 1;
-  }
+  if (!createOutputFolder(folder)) return 1;
   standee::TriMesh2 frame{Eigen::MatrixX2d(), a->triangles};
   for (std::size_t i = 0; i < frames.size(); ++i) {
     frame.vertices = frames[i];
@@ -682,12 +680,7 @@ int runShapePair(const Args& args) {
   }
   const standee::authoring::ShapePair pair = standee::authoring::makeShapePair(name, vertices);
   const std::filesystem::path folder = *parsed.option("-o");
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
-    return 1;
-  }
+  if (!createOutputFolder(folder)) return 1;
   const standee::TriMesh2 b{pair.b, pair.a.triangles};
   for (const auto& [file, mesh] : {std::pair{"a.obj", &pair.a}, std::pair{"b.obj", &b}}) {
     const std::string comment = "standee-cli shape-pair " + name + ": " + pair.description;
