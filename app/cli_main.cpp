@@ -303,6 +303,7 @@ bool clipOptions(const Parsed& parsed, const standee::Project& project, standee:
 bool meshParams(const Parsed& parsed, standee::authoring::AlphaMeshParams& params) {
   double threshold = params.contour.alphaThreshold;
   if (!numberOption(parsed, "--max-edge", 0, 1e5, params.maxEdgePx) ||
+      !numberOption(parsed, "--edges-across", 0, 1000, params.edgesAcross) ||
       !numberOption(parsed, "--min-angle", 1, 33, params.minAngleDeg) ||
       !numberOption(parsed, "--alpha-threshold", 1, 255, threshold)) {
     return false;
@@ -339,13 +340,14 @@ bool isInput(const std::filesystem::path& output, const std::vector<std::filesys
 int runMesh(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args,
-                 {"-o", "--joint", "--joint-previous", "--max-edge", "--min-angle", "--alpha-threshold", "--report",
-                  "--outline", "--spill"},
+                 {"-o", "--joint", "--joint-previous", "--max-edge", "--edges-across", "--min-angle",
+                  "--alpha-threshold", "--report", "--outline", "--spill"},
                  parsed) ||
       parsed.positional.size() != 1 || !parsed.option("-o")) {
-    std::fprintf(stderr,
-                 "usage: standee-cli mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] "
-                 "[--outline outward|centred] [--spill PX] -o OUT.obj [--report R.json]\n");
+    std::fprintf(
+        stderr,
+        "usage: standee-cli mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--edges-across N] [--min-angle DEG] "
+        "[--outline outward|centred] [--spill PX] -o OUT.obj [--report R.json]\n");
     return 2;
   }
   standee::authoring::AlphaMeshParams params;
@@ -405,12 +407,14 @@ bool parsePositiveInt(const std::string& text, int& value);
 int runBuild(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args,
-                 {"--report", "--max-edge", "--min-angle", "--alpha-threshold", "--threads", "--outline", "--spill"},
+                 {"--report", "--max-edge", "--edges-across", "--min-angle", "--alpha-threshold", "--threads",
+                  "--outline", "--spill"},
                  parsed, {"--no-cache", "--strict"}) ||
       parsed.positional.size() != 1) {
-    std::fprintf(stderr,
-                 "usage: standee-cli build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--min-angle DEG] "
-                 "[--outline centred|outward] [--spill PX] [--threads N] [--no-cache]\n");
+    std::fprintf(
+        stderr,
+        "usage: standee-cli build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--edges-across N] "
+        "[--min-angle DEG] [--outline centred|outward] [--spill PX] [--threads N] [--no-cache]\n");
     return 2;
   }
   standee::authoring::ProjectBuildParams params;
@@ -1452,6 +1456,7 @@ int runBench(const Args& args) {
       }
       standee::authoring::ProjectBuildParams params;
       params.mesh.maxEdgePx = edge;
+      params.mesh.edgesAcross = 0;  // the same density on every part
       const auto start = BenchClock::now();
       const auto build = standee::authoring::buildProject(loaded->project, *file, params);
       const double buildS = std::chrono::duration<double>(BenchClock::now() - start).count();
@@ -1536,13 +1541,16 @@ const std::vector<Command>& commands() {
        "(1 s: legs and arms swinging, body bob) in all eight views. Rewrites the project file.",
        runMannequinClips},
       {"mesh",
-       "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--min-angle DEG] [--outline outward|centred] [--spill PX] "
-       "-o OUT.obj [--report R.json]",
+       "mesh IMAGE.png [--joint MASK.png] [--max-edge PX] [--edges-across N] [--min-angle DEG] [--outline "
+       "outward|centred]\n"
+       "      [--spill PX] -o OUT.obj [--report R.json]",
        "Meshes one drawing from its alpha: an outline around every pixel at least as opaque as the\n"
        "threshold (holes kept, specks under 4 px² dropped, simplified outward: it spills at most\n"
        "--spill px, default 0.75, past those pixels; --outline centred: the marching-squares outline\n"
        "through the edge pixels, simplified within 0.5 px), then a CGAL constrained Delaunay\n"
-       "triangulation with Delaunay refinement (min angle, default 25; max edge in px, default 12).\n"
+       "triangulation with Delaunay refinement (min angle, default 25; max edge in px, default 12, and\n"
+       "in a small drawing at most the side of its opaque area over --edges-across, default 10, but not\n"
+       "under 2 px; --edges-across 0: the max edge alone).\n"
        "--joint MASK.png (toward the next view) and --joint-previous MASK.png split the mesh into joint\n"
        "and margin regions along constrained seams. Writes OUT.obj (drawing pixels); prints and\n"
        "--report writes statistics (cover: share of the opaque pixels whose square the mesh covers;\n"
@@ -1551,8 +1559,8 @@ const std::vector<Command>& commands() {
        "--alpha-threshold N (default 128) sets what counts as opaque.",
        runMesh},
       {"build",
-       "build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--min-angle DEG] [--outline centred|outward]\n"
-       "      [--spill PX] [--threads N] [--no-cache]",
+       "build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--edges-across N] [--min-angle DEG]\n"
+       "      [--outline centred|outward] [--spill PX] [--threads N] [--no-cache]",
        "Meshes every drawing of the project with its joint masks (where a mask is unpainted or only\n"
        "proposed, the whole drawing is the joint: its pieces are matched to the neighbouring view's\n"
        "and each pair morphs, a piece with no partner fades) and builds every view transition (a\n"
@@ -1564,7 +1572,8 @@ const std::vector<Command>& commands() {
        "Exit 0: built; 1: a drawing or mask could not be read or meshed (the rest still builds),\n"
        "or a file could not be written; 2: bad usage; 3: --strict and a transition between two\n"
        "drawn views is a cross-fade instead of a morph. --outline outward meshes around every\n"
-       "half-opaque pixel as `mesh` does (the build keeps the centred outline by default for now).",
+       "half-opaque pixel as `mesh` does (the build keeps the centred outline by default for now).\n"
+       "--max-edge, --edges-across and --min-angle set the meshes' density as for `mesh`.",
        runBuild},
       {"propose-joints", "propose-joints PROJECT.json",
        "Proposes a joint mask for every unpainted joint whose neighbouring view has a drawing: the\n"

@@ -23,7 +23,7 @@ void mapOnto(benchmark::State& state, const standee::test::Outline& outline) {
       state.range(0) == 0 ? standee::test::meshedDisc(40, 4.8) : standee::test::meshedDisc(60, 3.2);
   const Eigen::MatrixX2d targets = standee::test::onOutline(outline, standee::test::loopArcLength(d));
   FoldFreeMapParams params;
-  params.smoothingMs = state.range(1) != 0 ? 300.0 : 0.0;
+  params.smoothingOuterIterations = state.range(1) != 0 ? params.smoothingOuterIterations : 0;
   for (auto _ : state) {
     auto map = foldFreeMap(d.mesh, d.loop, targets, params);
     benchmark::DoNotOptimize(map);

@@ -450,6 +450,12 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
                                           const AlphaMeshParams& params, const std::string& label, bool withSeams);
 }  // namespace
 
+double effectiveMaxEdgePx(const AlphaMeshParams& params, double opaqueAreaPx) {
+  if (params.edgesAcross <= 0) return params.maxEdgePx;
+  const double relative = std::max(params.minEdgePx, std::sqrt(std::max(opaqueAreaPx, 0.0)) / params.edgesAcross);
+  return params.maxEdgePx > 0 ? std::min(params.maxEdgePx, relative) : relative;
+}
+
 Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Image*, 2>& jointMasks,
                                  const AlphaMeshParams& params, const std::string& label) {
   // CGAL reports violated preconditions by throwing; no exception may leave the core API.
@@ -561,12 +567,13 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
   // (many times what the area and density need); past it we say so instead of hanging.
   double opaqueArea = 0;
   for (std::size_t i = 3; i < drawing.rgba.size(); i += 4) opaqueArea += drawing.rgba[i] >= threshold ? 1.0 : 0.0;
-  const double edge = params.maxEdgePx > 0 ? params.maxEdgePx : std::sqrt(std::max(1.0, opaqueArea));
+  const double maxEdge = effectiveMaxEdgePx(params, opaqueArea);
+  const double edge = maxEdge > 0 ? maxEdge : std::sqrt(std::max(1.0, opaqueArea));
   const auto budget = static_cast<std::size_t>(40.0 * opaqueArea / (edge * edge) +
                                                20.0 * static_cast<double>(graph.points.size()) + 20000.0);
   Mesher mesher(cdt);
   const double bound = std::pow(std::sin(std::clamp(params.minAngleDeg, 1.0, 33.0) * kPi / 180.0), 2);
-  mesher.set_criteria(Criteria(bound, params.maxEdgePx > 0 ? params.maxEdgePx : 0.0));
+  mesher.set_criteria(Criteria(bound, maxEdge));
   mesher.set_seeds(seeds.begin(), seeds.end(), false);
   mesher.init();
   std::size_t refinementPoints = 0;

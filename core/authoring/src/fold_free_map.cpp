@@ -812,14 +812,15 @@ UntangleOutcome untangle(const TriMesh2& domain, const std::vector<bool>& fixed,
   outcome.success = true;
   outcome.foldFree = Clock::now();
   outcome.why.clear();
-  const Clock::time_point smoothingEnd =
-      std::min(deadline, Clock::now() + std::chrono::microseconds(static_cast<long long>(params.smoothingMs * 1000.0)));
-  if (params.smoothingMs > 0 && Clock::now() < smoothingEnd) {
+  if (params.smoothingOuterIterations > 0 && params.smoothingInnerIterations > 0 && Clock::now() < deadline) {
     const Eigen::MatrixX2d valid = z;
     UntangleEnergy& smoothEnergy = energies.back();
     smoothEnergy.setFree(everyFree);
     UntangleOutcome smoothing;
-    runSchedule(smoothEnergy, z, params, smoothingEnd, false, false, smoothing);
+    FoldFreeMapParams budget = params;
+    budget.maxOuterIterations = params.smoothingOuterIterations;
+    budget.maxInnerIterations = params.smoothingInnerIterations;
+    runSchedule(smoothEnergy, z, budget, deadline, false, false, smoothing);
     outcome.outer += smoothing.outer;
     outcome.inner += smoothing.inner;
     outcome.smoothingConverged = smoothing.why.empty();
@@ -850,6 +851,11 @@ const char* foldFreeMethodName(FoldFreeMethod method) {
       return "untangled";
   }
   return "?";
+}
+
+bool triangulatePolygon(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& polygon,
+                        std::vector<std::array<int, 3>>& out) {
+  return clipEars(points, polygon, out);
 }
 
 Eigen::MatrixX2d harmonicExtension(const TriMesh2& domain, const Eigen::MatrixX2d& values,

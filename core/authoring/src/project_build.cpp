@@ -23,7 +23,7 @@ namespace standee::authoring {
 namespace {
 
 // Bump when the meshing, correspondence or transition algorithms change what they produce.
-constexpr std::string_view kBuildCodeVersion = "transition-build-19";
+constexpr std::string_view kBuildCodeVersion = "transition-build-20";
 
 void hashImage(ContentHash& h, const Image& image) {
   h.add(static_cast<std::int64_t>(image.width)).add(static_cast<std::int64_t>(image.height));
@@ -33,7 +33,7 @@ void hashImage(ContentHash& h, const Image& image) {
 void hashMeshParams(ContentHash& h, const AlphaMeshParams& p) {
   h.add(static_cast<std::int64_t>(p.contour.alphaThreshold)).add(p.contour.minAreaPx).add(p.contour.maxDeviationPx);
   h.add(static_cast<std::int64_t>(p.contour.mode)).add(p.contour.outwardSpillPx);
-  h.add(p.minAngleDeg).add(p.maxEdgePx);
+  h.add(p.minAngleDeg).add(p.maxEdgePx).add(p.edgesAcross).add(p.minEdgePx);
 }
 
 void hashTransitionParams(ContentHash& h, const TransitionBuildParams& p) {

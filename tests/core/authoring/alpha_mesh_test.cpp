@@ -49,6 +49,18 @@ void expectQuality(const MeshResult& result, const AlphaMeshParams& params, cons
   for (int f = 0; f < result.stats.triangles; ++f) EXPECT_GT(area(result.mesh, f), 0) << what;
 }
 
+double longestEdge(const DrawingMesh& mesh) {
+  double longest = 0;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 a = mesh.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+      const Vec2 b = mesh.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])];
+      longest = std::max(longest, std::hypot(b.x - a.x, b.y - a.y));
+    }
+  }
+  return longest;
+}
+
 TEST(AlphaMesh, DiscMeetsTheQualityBoundsAndTheDensity) {
   AlphaMeshParams params;
   params.maxEdgePx = 6;
@@ -62,17 +74,33 @@ TEST(AlphaMesh, DiscMeetsTheQualityBoundsAndTheDensity) {
   EXPECT_GE(total, meshed->stats.opaquePixels);
   EXPECT_LE(total, meshed->stats.opaquePixels + 0.75 * 2 * std::numbers::pi * 30);
   // Edges respect the density bound (within the refinement's own slack on constrained edges).
-  double longest = 0;
-  for (const auto& t : meshed->mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const Vec2 a = meshed->mesh.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
-      const Vec2 b = meshed->mesh.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])];
-      longest = std::max(longest, std::hypot(b.x - a.x, b.y - a.y));
-    }
-  }
-  EXPECT_LE(longest, params.maxEdgePx * 1.01);
+  EXPECT_LE(longestEdge(meshed->mesh), params.maxEdgePx * 1.01);
   // Without a mask the whole mesh is one joint.
   for (Region r : meshed->mesh.regions[1].triangleRegion) EXPECT_EQ(r, Region::Joint);
+}
+
+TEST(AlphaMesh, SmallDrawingsGetProportionallyFinerMeshes) {
+  AlphaMeshParams params;  // max edge 12 px, 10 edges across, not under 2 px
+  EXPECT_DOUBLE_EQ(effectiveMaxEdgePx(params, 400.0 * 400.0), 12.0);
+  EXPECT_DOUBLE_EQ(effectiveMaxEdgePx(params, 50.0 * 50.0), 5.0);
+  EXPECT_DOUBLE_EQ(effectiveMaxEdgePx(params, 10.0 * 10.0), 2.0);
+  AlphaMeshParams absolute = params;
+  absolute.edgesAcross = 0;
+  EXPECT_DOUBLE_EQ(effectiveMaxEdgePx(absolute, 50.0 * 50.0), 12.0);
+
+  // A foot-sized drawing (radius 15 px, about 27 px across its area): 12 px edges would leave it
+  // two or three triangles across.
+  const Image foot = test::disc(40, 15);
+  auto fine = meshDrawing(foot, {nullptr, nullptr}, params, "foot");
+  auto coarse = meshDrawing(foot, {nullptr, nullptr}, absolute, "foot");
+  ASSERT_TRUE(fine.ok()) << fine.error().message();
+  ASSERT_TRUE(coarse.ok()) << coarse.error().message();
+  expectQuality(*fine, params, "foot");
+  const double bound = effectiveMaxEdgePx(params, fine->stats.opaquePixels);
+  EXPECT_LT(bound, 3.0);
+  EXPECT_LE(longestEdge(fine->mesh), bound * 1.01);
+  EXPECT_GT(longestEdge(coarse->mesh), bound * 1.5);
+  EXPECT_GT(fine->stats.vertices, 3 * coarse->stats.vertices);
 }
 
 TEST(AlphaMesh, HolesStayHolesAndComponentsStaySeparate) {

@@ -187,6 +187,30 @@ TEST(FoldFreeMap, ClockwiseTargetAndBadLoopsAreErrors) {
   EXPECT_NE(repeated.error().what.find("twice"), std::string::npos) << repeated.error().message();
 }
 
+// A hole's outline traced from pixels has runs of points collinear up to rounding: no triangle of
+// its fill may be flat (checkDiskMesh refuses those, which cross-faded two real-art transitions).
+TEST(TriangulatePolygon, NearlyCollinearRunsGiveNoFlatTriangle) {
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i <= 10; ++i) points.emplace_back(i, (i % 3 == 1) ? 1e-11 : 0.0);  // bottom, nearly straight
+  for (int i = 1; i <= 4; ++i) points.emplace_back(10, i);
+  for (int i = 9; i >= 0; --i) points.emplace_back(i, 4 - ((i % 4 == 2) ? 1e-11 : 0.0));  // top
+  for (int i = 3; i >= 1; --i) points.emplace_back(0, i);
+  std::vector<int> polygon(points.size());
+  for (std::size_t k = 0; k < polygon.size(); ++k) polygon[k] = static_cast<int>(k);
+  std::vector<std::array<int, 3>> triangles;
+  ASSERT_TRUE(triangulatePolygon(points, polygon, triangles));
+  ASSERT_EQ(triangles.size(), points.size() - 2);
+  double total = 0;
+  for (const auto& t : triangles) {
+    const Eigen::Vector2d u = points[static_cast<std::size_t>(t[1])] - points[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector2d v = points[static_cast<std::size_t>(t[2])] - points[static_cast<std::size_t>(t[0])];
+    const double area = 0.5 * (u.x() * v.y() - u.y() * v.x());
+    EXPECT_GT(area, 1e-3) << t[0] << " " << t[1] << " " << t[2];
+    total += area;
+  }
+  EXPECT_NEAR(total, 40.0, 1e-6);
+}
+
 TEST(FoldFreeMap, VertexDifferentialsOfAnAffineMapAreItsOwn) {
   const DiskDomain d = test::meshedDisc(30, 8);
   const std::complex<double> a(1.5, 0.5), b(0.25, -0.1);

@@ -25,7 +25,17 @@ struct AlphaMeshParams {
   ContourParams contour{.mode = OutlineMode::Outward};
   double minAngleDeg = 25;  ///< Delaunay refinement angle bound (CGAL terminates reliably up to ~30°).
   double maxEdgePx = 12;    ///< Longest edge allowed inside the mesh, pixels (density); 0 = no bound.
+  /// Small drawings get proportionally finer meshes: the longest edge is also at most the side of
+  /// the drawing's opaque area (sqrt, pixels) over this, but not below minEdgePx; 0 = maxEdgePx
+  /// alone. A 20-pixel foot at 12 px would be two triangles across, too coarse for a morph to
+  /// follow the turn (effectiveMaxEdgePx()).
+  double edgesAcross = 10;
+  double minEdgePx = 2;
 };
+
+/// The longest edge the mesher allows in a drawing with `opaqueAreaPx` opaque pixels (maxEdgePx,
+/// edgesAcross and minEdgePx); 0 = no bound.
+double effectiveMaxEdgePx(const AlphaMeshParams& params, double opaqueAreaPx);
 
 /// Which region of one transition a triangle belongs to (paper fig. 6: joint red, margins blue).
 /// Left/right are along the drawing's x axis, relative to the joint.

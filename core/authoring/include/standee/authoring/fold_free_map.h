@@ -9,6 +9,7 @@
 // be a simple polygon of the same orientation.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,13 +31,17 @@ enum class FoldFreeMethod {
 const char* foldFreeMethodName(FoldFreeMethod method);
 
 struct FoldFreeMapParams {
-  double deadlineMs = 300.0;  ///< Whole call; the untangler gives up when it is reached.
-  bool tryHarmonic = true;    ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
-  bool untangle = true;       ///< Step 3 (off only to show what it does).
-  bool splitChords = true;    ///< Before untangling, split chords (off only to show what it does).
-  /// After untangling, lower the whole map's distortion for at most this long (and never past
-  /// the deadline); 0 = no smoothing. It stops earlier when it converges.
-  double smoothingMs = 100.0;
+  /// Whole call, a guard only: the iteration budgets below end the work first on any ordinary
+  /// machine, so the result does not depend on the machine's speed or load.
+  double deadlineMs = 2000.0;
+  bool tryHarmonic = true;  ///< Step 1: keep the cotangent harmonic extension if it has 0 flips.
+  bool untangle = true;     ///< Step 3 (off only to show what it does).
+  bool splitChords = true;  ///< Before untangling, split chords (off only to show what it does).
+  /// After untangling, lower the whole map's distortion: at most this many epsilon updates of
+  /// smoothingInnerIterations L-BFGS iterations each (never past the deadline); 0 = no smoothing.
+  /// It stops earlier when it converges.
+  int smoothingOuterIterations = 8;
+  int smoothingInnerIterations = 50;
   /// Smoothing reference triangles at the sampled map's local area scale (else at the mean scale).
   bool localAreaScale = true;
   /// Untangling reference triangles: the sampled map's own unfolded triangles (else the source's).
@@ -85,6 +90,13 @@ struct FoldFreeMap {
 Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>& loop,
                                   const Eigen::MatrixX2d& loopTargets, const FoldFreeMapParams& params = {},
                                   const std::string& file = "");
+
+/// Triangulates the simple counterclockwise polygon points[polygon[0]], points[polygon[1]], ...
+/// without new points, clipping the best-shaped ear each time (collinearity with a relative
+/// tolerance, so no triangle is flat). Appends triangles of indices into `points`; false if no ear
+/// is found (a degenerate or self-touching polygon).
+bool triangulatePolygon(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& polygon,
+                        std::vector<std::array<int, 3>>& out);
 
 /// The cotangent harmonic extension of values fixed where `fixed` is set (weights clamped below at
 /// a small positive value, as transition_build's keyframe fill). #V x 2.
