@@ -88,12 +88,35 @@ TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {
 // ---- build data (transition files) -----------------------------------------------------------
 
 TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
-  ASSERT_EQ(kTransitionFormatVersion, 3u) << "a new transition version: add transition/vN.sdt and its golden";
+  ASSERT_EQ(kTransitionFormatVersion, 4u) << "a new transition version: add transition/vN.sdt and its golden";
+  // Version 4 adds ARAP pieces; a transition without one is still written as version 3, so the
+  // v3 sample re-encodes to its own bytes.
+  const std::string v4 = sample("transition/v4.sdt");
+  auto arap = decodeTransition(v4, "v4.sdt");
+  ASSERT_TRUE(arap.ok()) << arap.error().message();
+  EXPECT_EQ(encodeTransition(*arap), v4) << "the current version re-encodes to its own bytes";
+  ASSERT_FALSE(arap->pieces.empty());
+  EXPECT_EQ(arap->pieces[0].interpolation, PieceInterpolation::kArap);
   const std::string v3 = sample("transition/v3.sdt");
   auto current = decodeTransition(v3, "v3.sdt");
   ASSERT_TRUE(current.ok()) << current.error().message();
-  EXPECT_EQ(encodeTransition(*current), v3) << "the current version re-encodes to its own bytes";
+  EXPECT_EQ(encodeTransition(*current), v3) << "version 3 data re-encodes to its own bytes";
   EXPECT_EQ(current->pieces[0].bdh.integration, BdhIntegration::kTree);
+  EXPECT_EQ(current->pieces[0].interpolation, PieceInterpolation::kBdh);
+  {
+    // The same morph either way: both end on the keyframes (the morph UVs).
+    TransitionEvaluator a(*arap), b(*current);
+    TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
+    for (double t : {0.0, 1.0}) {
+      a.evaluate(t, fa);
+      b.evaluate(t, fb);
+      ASSERT_EQ(fa.vertices.size(), fb.vertices.size());
+      for (std::size_t i = 0; i < fa.vertices.size(); ++i) {
+        EXPECT_NEAR(fa.vertices[i].x, fb.vertices[i].x, 1e-6) << "t " << t << " vertex " << i;
+        EXPECT_NEAR(fa.vertices[i].y, fb.vertices[i].y, 1e-6) << "t " << t << " vertex " << i;
+      }
+    }
+  }
   // Version 2 held one morph piece and no fades: it loads as one piece covering the morph.
   auto v2 = decodeTransition(sample("transition/v2.sdt"), "v2.sdt");
   ASSERT_TRUE(v2.ok()) << v2.error().message();
@@ -127,7 +150,7 @@ TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
 
 TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
   test::TempDir dir;
-  const std::string newer = withU32At(sample("transition/v3.sdt"), 8, kTransitionFormatVersion + 1);
+  const std::string newer = withU32At(sample("transition/v4.sdt"), 8, kTransitionFormatVersion + 1);
   expectNewerRefusedAndUntouched(dir / "newer.sdt", newer, [](const fs::path& f) {
     auto bytes = readFileText(f, 1u << 30);
     return bytes ? errorOf(decodeTransition(*bytes, displayPath(f))) : bytes.error().message();

@@ -77,6 +77,18 @@ int main(int argc, char** argv) {
   }
   if (!morph) die("the sample part has no tree-integrated morph transition");
   write(out / "transition/v3.sdt", encodeTransition(*morph, 3));
+  // Version 4: the committed version 3 sample with its pieces interpolated by ARAP (no BDH
+  // data), so the two samples are one transition.
+  auto v3 = readFileText(source / "tests/formats/transition/v3.sdt", std::uint64_t{1} << 30);
+  if (!v3) die(v3.error().message());
+  auto committed = decodeTransition(*v3, "v3.sdt");
+  if (!committed) die(committed.error().message());
+  TransitionData arap = *committed;
+  for (MorphPiece& piece : arap.pieces) {
+    piece.interpolation = PieceInterpolation::kArap;
+    piece.bdh = {};
+  }
+  write(out / "transition/v4.sdt", encodeTransition(arap, 4));
   for (std::uint32_t version : {1u, 2u}) {
     const std::string old = encodeTransition(*morph, version);
     const std::string name = "transition/v" + std::to_string(version);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -91,35 +92,6 @@ TriMesh2 submesh(const WorkMesh& w, int group, std::vector<int>& toLocal, std::v
 
 double cross(Complex a, Complex b) { return a.real() * b.imag() - a.imag() * b.real(); }
 
-// Ear-clipping triangulation of a simple polygon given CCW (positive area); appends triangles of
-// vertex indices. Returns false if the polygon is not simple enough to clip.
-bool earClip(const std::vector<Complex>& position, std::vector<int> polygon, std::vector<std::array<int, 3>>& out) {
-  auto at = [&](int v) { return position[static_cast<std::size_t>(v)]; };
-  while (polygon.size() > 3) {
-    const std::size_t n = polygon.size();
-    bool clipped = false;
-    for (std::size_t i = 0; i < n && !clipped; ++i) {
-      const int a = polygon[(i + n - 1) % n], b = polygon[i], c = polygon[(i + 1) % n];
-      const Complex pa = at(a), pb = at(b), pc = at(c);
-      if (cross(pb - pa, pc - pa) <= 1e-12) continue;  // reflex or flat
-      bool empty = true;
-      for (std::size_t j = 0; j < n && empty; ++j) {
-        const int v = polygon[j];
-        if (v == a || v == b || v == c) continue;
-        const Complex p = at(v);
-        empty = !(cross(pb - pa, p - pa) >= 0 && cross(pc - pb, p - pb) >= 0 && cross(pa - pc, p - pc) >= 0);
-      }
-      if (!empty) continue;
-      out.push_back({a, b, c});
-      polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-    }
-    if (!clipped) return false;
-  }
-  if (polygon.size() == 3) out.push_back({polygon[0], polygon[1], polygon[2]});
-  return true;
-}
-
 // Boundary loops of the triangles selected by `keep` (interior on the left); false if a vertex
 // has two outgoing boundary edges (regions touching at a point).
 bool boundaryLoops(const WorkMesh& w, const std::vector<bool>& keep, std::vector<std::vector<int>>& loops) {
@@ -193,8 +165,10 @@ void fillJointHoles(WorkMesh& w) {
       }
       if (seeds.empty()) {
         std::vector<int> polygon(loop.rbegin(), loop.rend());
+        std::vector<Eigen::Vector2d> points(w.position.size());
+        for (std::size_t v = 0; v < points.size(); ++v) points[v] = {w.position[v].real(), w.position[v].imag()};
         std::vector<std::array<int, 3>> pieces;
-        if (!earClip(w.position, polygon, pieces)) continue;
+        if (!triangulatePolygon(points, polygon, pieces)) continue;
         for (const auto& t : pieces) {
           w.triangles.push_back(t);
           w.joint.push_back(true);
@@ -733,6 +707,35 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, int group
       }
     }
   }
+  // A fading piece (touching no seam) moves as one: every vertex of it takes the same anchors and
+  // weights, those of the outline vertices nearest the piece, so its motion is one similarity
+  // (sum of w_j a_j) and none of its triangles can fold, however the outline turns around it.
+  if (fade) {
+    DisjointSets pieces(n);
+    for (Eigen::Index f = 0; f < layer.triangles.rows(); ++f) {
+      pieces.unite(layer.triangles(f, 0), layer.triangles(f, 1));
+      pieces.unite(layer.triangles(f, 0), layer.triangles(f, 2));
+    }
+    std::map<int, std::vector<double>> distance;  // piece -> distance to every outline vertex
+    for (int v = 0; v < n; ++v) {
+      auto& d = distance[pieces.find(v)];
+      if (d.empty()) d.assign(outline.size(), std::numeric_limits<double>::infinity());
+      const Complex x(layer.rest(v, 0), layer.rest(v, 1));
+      for (std::size_t i = 0; i < outline.size(); ++i) {
+        const Complex o(reference(outline[i], 0), reference(outline[i], 1));
+        d[i] = std::min(d[i], std::abs(o - x));
+      }
+    }
+    for (int v = 0; v < n; ++v) {
+      const std::vector<double>& d = distance[pieces.find(v)];
+      auto& nearest = found[static_cast<std::size_t>(v)];
+      nearest.clear();
+      for (std::size_t i = 0; i < outline.size(); ++i) nearest.emplace_back(d[i], outline[i]);
+      const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
+      std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
+      nearest.resize(k);
+    }
+  }
   for (int v = 0; v < n; ++v) {
     if (layer.glue[v] >= 0) continue;
     std::vector<std::pair<double, int>> nearest = found[static_cast<std::size_t>(v)];
@@ -1250,7 +1253,8 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
                                 "); the fold-free keyframe's own differentials interpolate instead"});
     }
     r.pieces.push_back(m.report);
-    d.pieces.push_back({vertexBase, n, outlineBase, static_cast<int>(m.loop.size()), std::move(m.bdh.transition)});
+    d.pieces.push_back({vertexBase, n, outlineBase, static_cast<int>(m.loop.size()), PieceInterpolation::kBdh,
+                        std::move(m.bdh.transition)});
     vertexBase += n;
     triangleBase += m.domain.triangleCount();
     outlineBase += static_cast<int>(m.loop.size());
@@ -1314,6 +1318,28 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
              "the certified BDH frames fold; the fold-free keyframe's own differentials interpolate instead"});
         build = std::move(alternative);
       }
+    }
+  }
+  // Still folding: ARAP between the fold-free keyframes (per-triangle rotations and stretches, one
+  // solve per frame) follows a sharply creased keyframe where blending differentials per vertex
+  // smears the crease; on real art it is fold-free on most pairs where the others fold.
+  if (build.report.flippedTriangles > 0) {
+    TransitionBuild alternative = build;
+    alternative.report.certified = false;
+    for (std::size_t k = 0; k < morphs.size(); ++k) {
+      MorphPiece& piece = alternative.data.pieces[k];
+      piece.interpolation = PieceInterpolation::kArap;
+      piece.bdh = {};  // its keyframes are the morph UVs: the rest positions and the fold-free map
+      alternative.report.pieces[k].interpolation = "arap";
+      alternative.report.pieces[k].certified = false;
+    }
+    alternative = remeasured(std::move(alternative));
+    if (score(alternative.report) < score(build.report)) {
+      alternative.report.warnings.push_back(
+          {source.label, "morph",
+           "neither certified BDH frames nor the fold-free keyframe's own differentials stay fold-free; ARAP "
+           "interpolates the fold-free keyframe instead (not certified)"});
+      build = std::move(alternative);
     }
   }
   // A morph whose sampled frames fold is not kept: the picture would tear where the user looks.

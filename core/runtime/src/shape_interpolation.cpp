@@ -179,10 +179,9 @@ int nearestTurns(const Eigen::VectorXd& angle, const Eigen::VectorXd& weight) {
 
 // [SECTION] ARAP --------------------------------------------------------------------------------
 
-Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMesh2& keyframe0,
-                                                                     const Eigen::MatrixX2d& keyframe1,
-                                                                     const ArapParams& params,
-                                                                     const std::string& file) {
+Expected<std::unique_ptr<const ArapModel>> ArapModel::create(const TriMesh2& keyframe0,
+                                                             const Eigen::MatrixX2d& keyframe1,
+                                                             const ArapParams& params, const std::string& file) {
   auto sign = checkDiskMesh(keyframe0, file);
   if (!sign) return sign.error();
   const int nv = keyframe0.vertexCount();
@@ -193,7 +192,7 @@ Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMe
                      std::to_string(keyframe1.rows()) + ")"};
   }
   if (!keyframe1.allFinite()) return Error{file, "keyframe 1", "a vertex coordinate is not a finite number"};
-  std::unique_ptr<ArapInterpolator> arap(new ArapInterpolator());
+  std::unique_ptr<ArapModel> arap(new ArapModel());
   arap->vertexCount_ = nv;
   arap->triangles_ = keyframe0.triangles;
   arap->theta_.resize(nf);
@@ -272,16 +271,30 @@ Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMe
   if (!arap->solver_.factor(nv - 1, entries)) {
     return Error{file, "", "the ARAP system is singular (degenerate triangles?)"};
   }
-  arap->rhs_ = Eigen::VectorXcd::Zero(nv);
-  arap->work_.assign(static_cast<std::size_t>(nv - 1), Complex(0.0, 0.0));
-  return arap;
+  return std::unique_ptr<const ArapModel>(std::move(arap));
 }
 
-void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) {
+void ArapModel::reserve(ArapScratch& scratch) const {
+  if (scratch.rhs_.size() < static_cast<std::size_t>(vertexCount_)) {
+    scratch.rhs_.assign(static_cast<std::size_t>(vertexCount_), Complex(0.0, 0.0));
+    scratch.work_.assign(static_cast<std::size_t>(vertexCount_), Complex(0.0, 0.0));
+  }
+}
+
+std::size_t ArapModel::bytes() const {
+  return static_cast<std::size_t>(triangles_.size()) * sizeof(int) +
+         static_cast<std::size_t>(theta_.size() + stretchReal_.size() + vertexWeight_.size()) * sizeof(double) +
+         static_cast<std::size_t>(stretchConj_.size() + areaU_.size()) * sizeof(Complex) +
+         static_cast<std::size_t>(solver_.factorNonZeros()) * 2 * (sizeof(int) + sizeof(double));
+}
+
+void ArapModel::evaluate(double t, ArapScratch& scratch, Eigen::Ref<Eigen::MatrixX2d> positions) const {
   STANDEE_ASSERT(positions.rows() == vertexCount_ && positions.cols() == 2,
-                 "standee::ArapInterpolator::evaluate(): positions must be #V x 2");
+                 "standee::ArapModel::evaluate(): positions must be #V x 2");
+  STANDEE_ASSERT(scratch.rhs_.size() >= static_cast<std::size_t>(vertexCount_),
+                 "standee::ArapModel::evaluate(): the scratch was not reserved for this model");
   t = std::clamp(t, 0.0, 1.0);
-  Complex* rhs = rhs_.data();
+  Complex* rhs = scratch.rhs_.data();
   std::fill(rhs, rhs + vertexCount_, Complex(0.0, 0.0));
   const Eigen::Index nf = triangles_.rows();
   for (Eigen::Index f = 0; f < nf; ++f) {
@@ -303,7 +316,7 @@ void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions
     }
   }
   rhs[0] = Complex(0.0, 0.0);
-  solver_.solveInPlace(rhs + 1, work_.data());
+  solver_.solveInPlace(rhs + 1, scratch.work_.data());
   Complex centroid(0.0, 0.0);
   for (int v = 0; v < vertexCount_; ++v) centroid += vertexWeight_[v] * rhs[v];
   const Complex shift = (1.0 - t) * centroid0_ + t * centroid1_ - centroid;
@@ -312,6 +325,22 @@ void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions
     positions(v, 0) = p.real();
     positions(v, 1) = p.imag();
   }
+}
+
+Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMesh2& keyframe0,
+                                                                     const Eigen::MatrixX2d& keyframe1,
+                                                                     const ArapParams& params,
+                                                                     const std::string& file) {
+  auto model = ArapModel::create(keyframe0, keyframe1, params, file);
+  if (!model) return model.error();
+  std::unique_ptr<ArapInterpolator> arap(new ArapInterpolator());
+  arap->model_ = std::move(*model);
+  arap->model_->reserve(arap->scratch_);
+  return arap;
+}
+
+void ArapInterpolator::evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) {
+  model_->evaluate(t, scratch_, positions);
 }
 
 // [SECTION] BDH ---------------------------------------------------------------------------------

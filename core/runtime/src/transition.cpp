@@ -168,7 +168,15 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
         piece.outlineCount > d.morphOutline.size() - outlineEnd) {
       return Error{file, where, "the pieces do not partition the morph"};
     }
-    if (Status s = checkBdh(piece.bdh, piece.vertexCount, file); !s) return s;
+    if (piece.interpolation == PieceInterpolation::kBdh) {
+      if (Status s = checkBdh(piece.bdh, piece.vertexCount, file); !s) return s;
+    } else if (piece.interpolation == PieceInterpolation::kArap) {
+      // What ArapModel::create() needs: a disk mesh at t = 0 and finite positions at t = 1.
+      auto disk = checkDiskMesh(morphPieceMesh(d, piece, 0), file);
+      if (!disk) return Error{file, where, "the ARAP piece is not a disk mesh (" + disk.error().what + ")"};
+    } else {
+      return Error{file, where, "unknown piece interpolation"};
+    }
     for (Eigen::Index i = piece.firstOutline; i < piece.firstOutline + piece.outlineCount; ++i) {
       const int v = d.morphOutline[i];
       if (v < piece.firstVertex || v >= piece.firstVertex + piece.vertexCount ||
@@ -188,6 +196,27 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
   if (Status s = checkMargin(d.sourceFade, onOutline, file, "source fade"); !s) return s;
   if (Status s = checkMargin(d.targetFade, onOutline, file, "target fade"); !s) return s;
   return Done{};
+}
+
+TriMesh2 morphPieceMesh(const TransitionData& data, const MorphPiece& piece, int key) {
+  const Eigen::MatrixX2d& uv = key == 0 ? data.morphUvSource : data.morphUvTarget;
+  const Vec2 placement = key == 0 ? data.sourcePlacement : data.targetPlacement;
+  TriMesh2 mesh;
+  mesh.vertices = uv.middleRows(piece.firstVertex, piece.vertexCount);
+  mesh.vertices.col(0).array() += placement.x;
+  mesh.vertices.col(1).array() += placement.y;
+  // The piece's triangles are those on its first vertex's range (a triangle reaching another
+  // piece keeps an index out of range, which checkDiskMesh() refuses).
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index f = 0; f < data.morphTriangles.rows(); ++f) {
+    const int v = data.morphTriangles(f, 0);
+    if (v >= piece.firstVertex && v < piece.firstVertex + piece.vertexCount) rows.push_back(f);
+  }
+  mesh.triangles.resize(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    mesh.triangles.row(static_cast<Eigen::Index>(i)) = data.morphTriangles.row(rows[i]).array() - piece.firstVertex;
+  }
+  return mesh;
 }
 
 // [SECTION] Evaluation --------------------------------------------------------------------------
@@ -283,9 +312,17 @@ TransitionModel::TransitionModel(const TransitionData& data) : data_(data), temp
   outlinePiece_.assign(static_cast<std::size_t>(data_.morphOutline.size()), 0);
   for (std::size_t k = 0; k < data_.pieces.size(); ++k) {
     const MorphPiece& piece = data_.pieces[k];
-    bdh_.push_back(std::make_unique<const BdhModel>(piece.bdh));
-    STANDEE_ASSERT(bdh_.back()->vertexCount() == piece.vertexCount,
-                   "standee::TransitionModel(): the BDH data has another vertex count");
+    if (piece.interpolation == PieceInterpolation::kArap) {
+      auto arap = ArapModel::create(morphPieceMesh(data_, piece, 0), morphPieceMesh(data_, piece, 1).vertices);
+      STANDEE_ASSERT(arap.ok(), "standee::TransitionModel(): an ARAP piece is not a disk mesh");
+      arap_.push_back(std::move(*arap));
+      bdh_.push_back(nullptr);
+    } else {
+      bdh_.push_back(std::make_unique<const BdhModel>(piece.bdh));
+      arap_.push_back(nullptr);
+      STANDEE_ASSERT(bdh_.back()->vertexCount() == piece.vertexCount,
+                     "standee::TransitionModel(): the BDH data has another vertex count");
+    }
     for (int i = piece.firstOutline; i < piece.firstOutline + piece.outlineCount; ++i) {
       outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = i;
       outlinePiece_[static_cast<std::size_t>(i)] = static_cast<int>(k);
@@ -328,7 +365,12 @@ void TransitionModel::reserve(TransitionScratch& s) const {
   if (s.similarity.size() < static_cast<std::size_t>(data_.morphOutline.size())) {
     s.similarity.assign(static_cast<std::size_t>(data_.morphOutline.size()), Complex(1.0, 0.0));
   }
-  for (const auto& model : bdh_) model->reserve(s.bdh);
+  for (const auto& model : bdh_) {
+    if (model) model->reserve(s.bdh);
+  }
+  for (const auto& model : arap_) {
+    if (model) model->reserve(s.arap);
+  }
 }
 
 std::size_t TransitionModel::bytes() const {
@@ -336,7 +378,8 @@ std::size_t TransitionModel::bytes() const {
                             template_.indices.capacity() * sizeof(std::uint32_t) +
                             template_.layers.capacity() * sizeof(TransitionLayer);
   std::size_t models = 0;
-  for (const auto& model : bdh_) models += sizeof(BdhModel) + model->bytes();
+  for (const auto& model : bdh_) models += model ? sizeof(BdhModel) + model->bytes() : 0;
+  for (const auto& model : arap_) models += model ? sizeof(ArapModel) + model->bytes() : 0;
   return frame + (outlineIndex_.capacity() + outlinePiece_.capacity()) * sizeof(int) + models +
          (keyPositions_[0].capacity() + keyPositions_[1].capacity()) * sizeof(float);
 }
@@ -345,7 +388,7 @@ std::size_t TransitionScratch::bytes() const {
   std::size_t margin = 0;
   for (const auto& m : margins) margin += static_cast<std::size_t>(m.size());
   return (static_cast<std::size_t>(morph.size()) + margin) * sizeof(double) + similarity.capacity() * sizeof(Complex) +
-         bdh.bytes();
+         bdh.bytes() + arap.bytes();
 }
 
 void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
@@ -422,7 +465,12 @@ void TransitionModel::computePositions(double t, TransitionScratch& scratch, Tra
     morph->evaluate(t, positions);
   } else {
     for (std::size_t k = 0; k < d.pieces.size(); ++k) {
-      bdh_[k]->evaluate(t, scratch.bdh, positions.middleRows(d.pieces[k].firstVertex, d.pieces[k].vertexCount));
+      auto rows = positions.middleRows(d.pieces[k].firstVertex, d.pieces[k].vertexCount);
+      if (bdh_[k]) {
+        bdh_[k]->evaluate(t, scratch.bdh, rows);
+      } else {
+        arap_[k]->evaluate(t, scratch.arap, rows);
+      }
     }
   }
   for (int layer = 0; layer < 4; ++layer) placeMargin(layer, scratch);

@@ -236,7 +236,15 @@ Status readBdh(Reader& r, BdhTransition& b, std::uint32_t version, const std::st
 
 }  // namespace
 
+std::uint32_t transitionFormatVersionFor(const TransitionData& d) {
+  for (const MorphPiece& piece : d.pieces) {
+    if (piece.interpolation != PieceInterpolation::kBdh) return 4;
+  }
+  return 3;
+}
+
 std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
+  if (version == 0) version = transitionFormatVersionFor(d);
   STANDEE_ASSERT(version >= 1 && version <= kTransitionFormatVersion, "standee::encodeTransition(): unknown version");
   Writer w;
   w.bytes.append(kMagic, sizeof kMagic);
@@ -253,6 +261,13 @@ std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
     for (const MorphPiece& piece : d.pieces) {
       for (int v : {piece.firstVertex, piece.vertexCount, piece.firstOutline, piece.outlineCount}) {
         w.scalar<std::int32_t>(v);
+      }
+      if (version >= 4) {
+        w.scalar<std::uint8_t>(static_cast<std::uint8_t>(piece.interpolation));
+        if (piece.interpolation == PieceInterpolation::kArap) continue;  // its keyframes are the morph UVs
+      } else {
+        STANDEE_ASSERT(piece.interpolation == PieceInterpolation::kBdh,
+                       "standee::encodeTransition(): versions before 4 hold BDH pieces only");
       }
       writeBdh(w, piece.bdh, version);
     }
@@ -312,7 +327,16 @@ Expected<TransitionData> decodeTransition(std::string_view bytes, const std::str
       piece.vertexCount = r.scalar<std::int32_t>();
       piece.firstOutline = r.scalar<std::int32_t>();
       piece.outlineCount = r.scalar<std::int32_t>();
-      if (Status s = readBdh(r, piece.bdh, version, file); !s) return s.error();
+      if (version >= 4) {
+        const auto interpolation = r.scalar<std::uint8_t>();
+        if (interpolation > static_cast<std::uint8_t>(PieceInterpolation::kArap)) {
+          return Error{file, "morph", "unknown piece interpolation " + std::to_string(interpolation)};
+        }
+        piece.interpolation = static_cast<PieceInterpolation>(interpolation);
+      }
+      if (piece.interpolation == PieceInterpolation::kBdh) {
+        if (Status s = readBdh(r, piece.bdh, version, file); !s) return s.error();
+      }
       d.pieces.push_back(std::move(piece));
     }
   } else {

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <new>
 
+#include <Eigen/Dense>
+
 #include "allocation_counter.h"
 #include "shapes.h"
 #include "standee/authoring/atomic_file.h"
@@ -419,8 +421,50 @@ TEST(TransitionPieces, ASwordWithNoPartnerFadesOutAndMovesWithTheBody) {
   EXPECT_EQ(wrong, 0);
 }
 
-TEST(Transition, UncertifiableMapFallsBackWithTheReason) {
-  // A disc onto a thin horseshoe: the harmonic extension of the outline correspondence folds.
+TEST(TransitionPieces, AFadingPieceMovesAsOneWhileTheBodyTurnsUnderIt) {
+  // The body narrows as it turns (22 px to 11 px half-width), so the outline's local similarity
+  // differs from one outline vertex to the next; the sword fading beside it must still move as
+  // one rigid (similar) copy of itself, or its triangles shear and fold.
+  auto body = [](double x0, double rx) {
+    return [=](double x, double y) { return std::hypot((x - x0) / rx, (y - 60) / 45) <= 1; };
+  };
+  const auto bodyA = body(60, 22);
+  const Image a =
+      paint(200, 130, [&](double x, double y) { return bodyA(x, y) || (x > 100 && x < 108 && y > 20 && y < 100); });
+  const Image b = paint(200, 130, body(84, 11));
+  const Drawing source = makeDrawing(a, std::nullopt, 1, {0, 0});
+  const Drawing target = makeDrawing(b, std::nullopt, 0, {0, 0});
+  const TransitionBuild built = buildTransition(side(source, 1, "hero/front"), side(target, 0, "hero/right"), {},
+                                                TransitionBuildParams{.characterHeightPx = 130});
+  ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
+  ASSERT_EQ(built.report.fadingPieces, 1);
+  EXPECT_EQ(built.report.flippedTriangles, 0);
+  const MarginLayer& sword = built.data.sourceFade;
+  ASSERT_GT(sword.vertexCount(), 3);
+  TransitionEvaluator evaluator(built.data);
+  TransitionFrame frame = evaluator.makeFrame();
+  for (double t : {0.25, 0.5, 0.75}) {
+    evaluator.evaluate(t, frame);
+    const Eigen::MatrixX2d& p = evaluator.marginPositions(2);
+    // Least-squares similarity p = A x + B (complex A, B) from the rest positions.
+    Eigen::MatrixXcd m(sword.vertexCount(), 2);
+    Eigen::VectorXcd q(sword.vertexCount());
+    for (int v = 0; v < sword.vertexCount(); ++v) {
+      m(v, 0) = std::complex<double>(sword.rest(v, 0), sword.rest(v, 1));
+      m(v, 1) = 1.0;
+      q[v] = std::complex<double>(p(v, 0), p(v, 1));
+    }
+    const Eigen::VectorXcd fit = m.colPivHouseholderQr().solve(q);
+    EXPECT_LT((m * fit - q).cwiseAbs().maxCoeff(), 1e-6) << "t " << t << ": the sword does not move as one";
+    EXPECT_GT(std::abs(fit[0]), 0.5) << t;
+  }
+}
+
+TEST(Transition, AnUncertifiableMapMorphsByArapAndSaysSo) {
+  // A disc onto a thin horseshoe: the harmonic extension of the outline correspondence folds, so
+  // keyframe 1 is untangled; no BDH fit of it certifies, and interpolating its own differentials
+  // folds where the map creases. ARAP between the fold-free keyframes (per-triangle rotations)
+  // does not: the piece morphs by ARAP, uncertified, and the warnings say why.
   const Drawing disc = makeDrawing(ellipse(120, 120, 50, 50), std::nullopt, 1, {0, 0});
   const Image horseshoe = paint(120, 120, [](double x, double y) {
     const double r = std::hypot(x - 60, y - 60);
@@ -428,9 +472,43 @@ TEST(Transition, UncertifiableMapFallsBackWithTheReason) {
   });
   const Drawing target = makeDrawing(horseshoe, std::nullopt, 0, {0, 0});
   const TransitionBuild built = buildTransition(side(disc, 1, "p/front"), side(target, 0, "p/front_right"), {}, {});
-  EXPECT_EQ(built.report.kind, TransitionKind::CrossFade);
-  EXPECT_FALSE(built.report.reason.empty());
-  EXPECT_TRUE(validateTransition(built.data, "x").ok());
+  ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
+  EXPECT_FALSE(built.report.certified);
+  EXPECT_EQ(built.report.flippedTriangles, 0);
+  ASSERT_EQ(built.report.pieces.size(), 1u);
+  EXPECT_EQ(built.report.pieces[0].keyframe, "untangled");
+  EXPECT_EQ(built.report.pieces[0].interpolation, "arap");
+  ASSERT_EQ(built.data.pieces.size(), 1u);
+  EXPECT_EQ(built.data.pieces[0].interpolation, PieceInterpolation::kArap);
+  auto warned = [&](const std::string& fragment) {
+    return std::any_of(built.report.warnings.begin(), built.report.warnings.end(),
+                       [&](const Warning& w) { return w.what.find(fragment) != std::string::npos; });
+  };
+  EXPECT_TRUE(warned("no certified BDH fit"));
+  EXPECT_TRUE(warned("ARAP interpolates"));
+  // Its file is version 4 (an ARAP piece) and loads to the same frames.
+  ASSERT_TRUE(validateTransition(built.data, "x").ok());
+  EXPECT_EQ(transitionFormatVersionFor(built.data), 4u);
+  const std::string bytes = encodeTransition(built.data);
+  auto decoded = decodeTransition(bytes, "t.sdt");
+  ASSERT_TRUE(decoded.ok()) << decoded.error().message();
+  EXPECT_EQ(encodeTransition(*decoded), bytes);
+  TransitionEvaluator a(built.data), b(*decoded);
+  TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
+  a.evaluate(0.4, fa);
+  const long long before = test::gAllocations;
+  b.evaluate(0.4, fb);
+  b.evaluate(0.6, fb);
+  b.evaluate(0.4, fb);
+  EXPECT_EQ(test::gAllocations - before, 0);
+  EXPECT_EQ(std::memcmp(fa.vertices.data(), fb.vertices.data(), fa.vertices.size() * sizeof(TransitionVertex)), 0);
+  // The ends are the drawings.
+  for (const auto& [t, drawing] : {std::pair{0.0, &disc.image}, std::pair{1.0, &target.image}}) {
+    b.evaluate(t, fb);
+    int wrong = 0;
+    EXPECT_LE(compareWithDrawing(render(fb, &disc.image, &target.image, 120, 120), *drawing, {0, 0}, wrong), 3) << t;
+    EXPECT_EQ(wrong, 0) << t;
+  }
   // View transitions do not accept line-search repairs: with reproduceInputKeyframes, a repaired
   // keyframe's residual would be blended in outside what its certificate covers.
   EXPECT_FALSE(TransitionBuildParams{}.bdh.repairByLineSearch);

@@ -72,8 +72,10 @@ struct TransitionBuildParams {
 /// One morph piece of a transition (a matched pair of joint pieces).
 struct PieceReport {
   int vertices = 0, triangles = 0;
-  std::string keyframe;       ///< How keyframe 1 was made fold-free: "harmonic", "convex-polygon", "untangled".
-  std::string interpolation;  ///< "bdh" (a certified fit) or "own-differentials" (the keyframe's own).
+  std::string keyframe;  ///< How keyframe 1 was made fold-free: "harmonic", "convex-polygon", "untangled".
+  /// "bdh" (a certified fit), "own-differentials" (the keyframe's own) or "arap" (ARAP between
+  /// the keyframes, when both others fold).
+  std::string interpolation;
   bool certified = false;
   double milliseconds = 0;
 };

@@ -99,24 +99,51 @@ struct ArapParams {
   int extraTurns = 0;
 };
 
+class ArapModel;
+
+/// Per-frame working memory of ARAP evaluation (the right-hand side and the solve). One per
+/// instance or thread; ArapModel::reserve() grows it to the largest model it serves. Opaque.
+class ArapScratch {
+ public:
+  [[nodiscard]] std::size_t bytes() const {
+    return (rhs_.capacity() + work_.capacity()) * sizeof(std::complex<double>);
+  }
+
+ private:
+  friend class ArapModel;
+  std::vector<std::complex<double>> rhs_;   // #V
+  std::vector<std::complex<double>> work_;  // #V - 1
+};
+
 /// ARAP interpolation (Alexa, Cohen-Or, Levin 2000): each triangle's Jacobian A = R(theta) S is
 /// blended as R(t theta)((1 - t) I + t S) and the positions are the area-weighted least-squares
 /// fit of those Jacobians (one prefactored sparse solve per frame). Translation: the area-weighted
-/// centroid moves linearly between the keyframes' centroids. Keyframe 0 is the domain.
-class ArapInterpolator final : public MeshInterpolator {
+/// centroid moves linearly between the keyframes' centroids. Keyframe 0 is the domain. t = 0 and
+/// t = 1 give the keyframes (their Jacobians are integrable).
+///
+/// The precomputed, immutable part: every method is const, so one model serves any number of
+/// instances on any number of threads, each bringing its own ArapScratch (as BdhModel).
+class ArapModel {
  public:
   /// `keyframe0` gives the connectivity and keyframe-0 positions; `keyframe1` is #V x 2.
   /// Fails (Error naming `file`) if keyframe0 is not a usable disk mesh.
-  static Expected<std::unique_ptr<ArapInterpolator>> create(const TriMesh2& keyframe0,
-                                                            const Eigen::MatrixX2d& keyframe1,
-                                                            const ArapParams& params = {},
-                                                            const std::string& file = "keyframe 0");
-  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
-  [[nodiscard]] int vertexCount() const override { return vertexCount_; }
-  [[nodiscard]] InterpolationMethod method() const override { return InterpolationMethod::kArap; }
+  static Expected<std::unique_ptr<const ArapModel>> create(const TriMesh2& keyframe0, const Eigen::MatrixX2d& keyframe1,
+                                                           const ArapParams& params = {},
+                                                           const std::string& file = "keyframe 0");
+  ArapModel(const ArapModel&) = delete;
+  ArapModel& operator=(const ArapModel&) = delete;
+
+  /// Grows `scratch` to fit this model (no-op if it already does). Allocates.
+  void reserve(ArapScratch& scratch) const;
+  /// Writes the #V x 2 positions at time t into `positions`, using `scratch` (reserved for this
+  /// model). No heap allocation; thread-safe for distinct scratches.
+  void evaluate(double t, ArapScratch& scratch, Eigen::Ref<Eigen::MatrixX2d> positions) const;
+  [[nodiscard]] int vertexCount() const { return vertexCount_; }
+  /// Heap bytes of the precomputed data.
+  [[nodiscard]] std::size_t bytes() const;
 
  private:
-  ArapInterpolator() = default;
+  ArapModel() = default;
   int vertexCount_ = 0;
   Eigen::MatrixX3i triangles_;
   Eigen::VectorXd theta_;                                         // #F unwrapped rotation angle of keyframe 0 -> 1
@@ -125,9 +152,25 @@ class ArapInterpolator final : public MeshInterpolator {
   Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 3> areaU_;  // area * conj(i e_k) / 4A
   Eigen::VectorXd vertexWeight_;                                  // #V lumped area weights, sum 1
   std::complex<double> centroid0_, centroid1_;
-  SparseSpdSolver solver_;                  // pinned vertex 0
-  Eigen::VectorXcd rhs_;                    // scratch, #V
-  std::vector<std::complex<double>> work_;  // scratch of the solve, #V - 1
+  SparseSpdSolver solver_;  // pinned vertex 0
+};
+
+/// ARAP interpolation as a MeshInterpolator: one ArapModel with its own scratch.
+class ArapInterpolator final : public MeshInterpolator {
+ public:
+  /// As ArapModel::create().
+  static Expected<std::unique_ptr<ArapInterpolator>> create(const TriMesh2& keyframe0,
+                                                            const Eigen::MatrixX2d& keyframe1,
+                                                            const ArapParams& params = {},
+                                                            const std::string& file = "keyframe 0");
+  void evaluate(double t, Eigen::Ref<Eigen::MatrixX2d> positions) override;
+  [[nodiscard]] int vertexCount() const override { return model_->vertexCount(); }
+  [[nodiscard]] InterpolationMethod method() const override { return InterpolationMethod::kArap; }
+
+ private:
+  ArapInterpolator() = default;
+  std::unique_ptr<const ArapModel> model_;
+  ArapScratch scratch_;
 };
 
 /// Largest number of Chebyshev nodes per metric segment (degree + 1).

@@ -58,14 +58,21 @@ struct MarginLayer {
   [[nodiscard]] int vertexCount() const { return static_cast<int>(rest.rows()); }
 };
 
-/// One piece of a morph: a disk of the morph mesh with its own BDH interpolation. Its vertices
-/// are the rows [firstVertex, firstVertex + vertexCount) of the morph arrays, its outline the
-/// entries [firstOutline, firstOutline + outlineCount) of morphOutline (one closed loop); its BDH
-/// data indexes its vertices from 0.
+/// How a morph piece moves between its keyframes.
+enum class PieceInterpolation : std::uint8_t {
+  kBdh = 0,   ///< Its BDH data (certified, or the keyframe's own differentials).
+  kArap = 1,  ///< ARAP between its keyframes (the morph UVs plus placements): no BDH data.
+};
+
+/// One piece of a morph: a disk of the morph mesh with its own interpolation. Its vertices
+/// are the rows [firstVertex, firstVertex + vertexCount) of the morph arrays, its triangles the
+/// morph triangles on them, its outline the entries [firstOutline, firstOutline + outlineCount)
+/// of morphOutline (one closed loop); its BDH data indexes its vertices from 0.
 struct MorphPiece {
   int firstVertex = 0, vertexCount = 0;
   int firstOutline = 0, outlineCount = 0;
-  BdhTransition bdh;  ///< Domain = the piece's rest positions in canvas pixels.
+  PieceInterpolation interpolation = PieceInterpolation::kBdh;
+  BdhTransition bdh;  ///< kBdh: domain = the piece's rest positions in canvas pixels. kArap: empty.
 };
 
 /// Everything the runtime needs for one transition of one part.
@@ -77,7 +84,7 @@ struct TransitionData {
   int sourceWidth = 0, sourceHeight = 0, targetWidth = 0, targetHeight = 0;
   // Morph only. The arrays hold every piece, one after the other.
   Eigen::MatrixX3i morphTriangles;  ///< Domain triangles (same orientation as the drawing mesh).
-  Eigen::MatrixX2d morphUvSource;   ///< #V source drawing pixels (= rest position - source placement).
+  Eigen::MatrixX2d morphUvSource;   ///< #V source drawing pixels (= position at t = 0 - source placement).
   Eigen::MatrixX2d morphUvTarget;   ///< #V target drawing pixels (= t = 1 position - target placement).
   std::vector<MorphPiece> pieces;   ///< At least one; they partition the morph vertices in order.
   /// Each piece's outline loop in order (interior on the left), the pieces one after the other.
@@ -91,6 +98,10 @@ struct TransitionData {
 
   [[nodiscard]] int morphVertexCount() const { return static_cast<int>(morphUvSource.rows()); }
 };
+
+/// The mesh of one morph piece at keyframe `key` (0: t = 0, 1: t = 1), in canvas pixels, its
+/// vertices indexed from 0.
+TriMesh2 morphPieceMesh(const TransitionData& data, const MorphPiece& piece, int key);
 
 /// What one layer of a part's draw data is.
 enum class LayerKind : std::uint8_t {
@@ -140,6 +151,7 @@ struct TransitionScratch {
   Eigen::MatrixX2d margins[4];
   std::vector<std::complex<double>> similarity;  ///< Per outline position: local similarity a_j.
   BdhScratch bdh;
+  ArapScratch arap;
   /// Heap bytes held.
   [[nodiscard]] std::size_t bytes() const;
 };
@@ -170,7 +182,7 @@ class TransitionModel {
   /// written, unless `fillScratch` (callers that read the scratch's positions).
   void evaluate(double t, TransitionScratch& scratch, TransitionFrame& frame, MeshInterpolator* morph = nullptr,
                 bool fillScratch = false) const;
-  /// The BDH model of a Morph's piece (null if not a Morph or out of range).
+  /// The BDH model of a Morph's piece (null if not a Morph, out of range or an ARAP piece).
   [[nodiscard]] const BdhModel* bdh(std::size_t piece = 0) const {
     return piece < bdh_.size() ? bdh_[piece].get() : nullptr;
   }
@@ -187,9 +199,10 @@ class TransitionModel {
   [[nodiscard]] const MarginLayer& layerData(int layer) const;
 
   const TransitionData& data_;
-  std::vector<std::unique_ptr<const BdhModel>> bdh_;  // per piece
-  std::vector<int> outlinePiece_;                     // morph outline position -> piece
-  std::vector<int> outlineIndex_;                     // morph vertex -> position in morphOutline, or -1
+  std::vector<std::unique_ptr<const BdhModel>> bdh_;    // per piece (null: an ARAP piece)
+  std::vector<std::unique_ptr<const ArapModel>> arap_;  // per piece (null: a BDH piece)
+  std::vector<int> outlinePiece_;                       // morph outline position -> piece
+  std::vector<int> outlineIndex_;                       // morph vertex -> position in morphOutline, or -1
   TransitionFrame template_;
   /// Every vertex's (x, y) at t = 0 and t = 1 (a Morph): the keyframes are where every part sits
   /// outside the zones, so they are computed once, here, and copied per frame.

@@ -19,11 +19,17 @@ namespace standee {
 /// 2: the BDH field derivatives of the tree integration (version 1 files still load and are
 /// integrated by least squares). 3: a morph of several pieces, each with its own BDH data, and
 /// the fade layers of unpartnered pieces (version 1 and 2 files load as one piece, no fades).
-inline constexpr std::uint32_t kTransitionFormatVersion = 3;
+/// 4: a piece may interpolate by ARAP (no BDH data).
+inline constexpr std::uint32_t kTransitionFormatVersion = 4;
 
-/// Encodes `data` (byte-stable: the same data gives the same bytes). `version` is for tests and
-/// format samples that need an older layout (1 drops the BDH field derivatives and integration).
-std::string encodeTransition(const TransitionData& data, std::uint32_t version = kTransitionFormatVersion);
+/// The oldest version that holds `data`: 4 with an ARAP piece, else 3 (so readers of version 3
+/// keep reading every transition that needs nothing newer).
+std::uint32_t transitionFormatVersionFor(const TransitionData& data);
+
+/// Encodes `data` (byte-stable: the same data gives the same bytes) in `version`, by default
+/// transitionFormatVersionFor(data). An older `version` is for tests and format samples (1 drops
+/// the BDH field derivatives and integration).
+std::string encodeTransition(const TransitionData& data, std::uint32_t version = 0);
 
 /// Decodes and validates; errors name `file` and say what is wrong (truncated, newer version...).
 Expected<TransitionData> decodeTransition(std::string_view bytes, const std::string& file);
