@@ -348,32 +348,24 @@ class ConvexPolygonMap {
 
 // [SECTION] Chords ------------------------------------------------------------------------------
 
-// Splits every chord (interior edge with both ends on the outline; ears' inner edges are chords)
-// at its midpoint: the segment between two fixed outline points may leave a concave target, and
-// no interior motion can repair that. New vertices are appended; returns how many.
-int splitChords(TriMesh2& domain, const std::vector<bool>& onOutline) {
+// Splits each of `edges` (vertex pairs, each once) at its midpoint, in both triangles on it.
+// New vertices are appended to the domain (rest: the midpoint) and, when given, to `target` (the
+// midpoint of the edge's current image, where a PL map puts it).
+void splitEdges(TriMesh2& domain, const std::vector<std::pair<int, int>>& edges, Eigen::MatrixX2d* target) {
   std::vector<Triangle> triangles(static_cast<std::size_t>(domain.triangleCount()));
   for (int f = 0; f < domain.triangleCount(); ++f) {
     triangles[static_cast<std::size_t>(f)] = {domain.triangles(f, 0), domain.triangles(f, 1), domain.triangles(f, 2)};
   }
-  std::set<std::pair<int, int>> directed;
-  for (const Triangle& t : triangles) {
-    for (int k = 0; k < 3; ++k)
-      directed.insert({t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]});
-  }
-  std::vector<std::pair<int, int>> chords;
-  for (const auto& [a, b] : directed) {
-    if (a < b && onOutline[static_cast<std::size_t>(a)] && onOutline[static_cast<std::size_t>(b)] &&
-        directed.count({b, a})) {
-      chords.emplace_back(a, b);
-    }
-  }
-  std::vector<Point> added;
   const int base = domain.vertexCount();
-  for (const auto& [a, b] : chords) {
-    const int m = base + static_cast<int>(added.size());
-    added.push_back(0.5 * (domain.vertices.row(a) + domain.vertices.row(b)).transpose());
-    // The two triangles on the chord now (earlier splits may have replaced the originals).
+  const auto added = static_cast<Eigen::Index>(edges.size());
+  domain.vertices.conservativeResize(base + added, 2);
+  if (target) target->conservativeResize(base + added, 2);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto [a, b] = edges[e];
+    const int m = base + static_cast<int>(e);
+    domain.vertices.row(m) = 0.5 * (domain.vertices.row(a) + domain.vertices.row(b));
+    if (target) target->row(m) = 0.5 * (target->row(a) + target->row(b));
+    // The triangles on the edge now (earlier splits may have replaced the originals).
     for (std::size_t f = 0, count = triangles.size(); f < count; ++f) {
       Triangle& t = triangles[f];
       for (int k = 0; k < 3; ++k) {
@@ -387,14 +379,48 @@ int splitChords(TriMesh2& domain, const std::vector<bool>& onOutline) {
       }
     }
   }
-  domain.vertices.conservativeResize(base + static_cast<Eigen::Index>(added.size()), 2);
-  for (std::size_t k = 0; k < added.size(); ++k) domain.vertices.row(base + static_cast<Eigen::Index>(k)) = added[k];
   domain.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
   for (std::size_t f = 0; f < triangles.size(); ++f) {
     for (int k = 0; k < 3; ++k)
       domain.triangles(static_cast<Eigen::Index>(f), k) = triangles[f][static_cast<std::size_t>(k)];
   }
+}
+
+// Splits every chord (interior edge with both ends on the outline; ears' inner edges are chords)
+// at its midpoint: the segment between two fixed outline points may leave a concave target, and
+// no interior motion can repair that. New vertices are appended; returns how many.
+int splitChords(TriMesh2& domain, const std::vector<bool>& onOutline) {
+  std::set<std::pair<int, int>> directed;
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    for (int k = 0; k < 3; ++k) directed.insert({domain.triangles(f, k), domain.triangles(f, (k + 1) % 3)});
+  }
+  std::vector<std::pair<int, int>> chords;
+  for (const auto& [a, b] : directed) {
+    if (a < b && onOutline[static_cast<std::size_t>(a)] && onOutline[static_cast<std::size_t>(b)] &&
+        directed.count({b, a})) {
+      chords.emplace_back(a, b);
+    }
+  }
+  splitEdges(domain, chords, nullptr);
   return static_cast<int>(chords.size());
+}
+
+// Where the untangler stalls, the connectivity around the folds may admit no fold-free map (a
+// fan of too few triangles at an outline vertex whose target angle is wide): splits every
+// interior edge (not both ends on the outline) of the folded triangles, the new vertices at the
+// midpoints of the current map. Returns how many edges were split.
+int splitAroundFolds(TriMesh2& domain, const std::vector<bool>& onOutline, Eigen::MatrixX2d& target) {
+  std::set<std::pair<int, int>> edges;
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    if (signedTriangleArea(target, domain.triangles, f) > 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int a = domain.triangles(f, k), b = domain.triangles(f, (k + 1) % 3);
+      if (onOutline[static_cast<std::size_t>(a)] && onOutline[static_cast<std::size_t>(b)]) continue;
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  splitEdges(domain, {edges.begin(), edges.end()}, &target);
+  return static_cast<int>(edges.size());
 }
 
 // [SECTION] Foldover-free untangling (Garanzha et al. 2021) --------------------------------------
@@ -1022,9 +1048,21 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
     }
   }
   if (report.flipsBeforeUntangle > 0) report.method = FoldFreeMethod::kUntangled;
-  const UntangleOutcome outcome = untangle(result.domain, onOutline, result.target, params, deadline);
+  UntangleOutcome outcome = untangle(result.domain, onOutline, result.target, params, deadline);
   report.outerIterations = outcome.outer;
   report.lbfgsIterations = outcome.inner;
+  // Stalled with folds left: more freedom where they are, then untangle again from there.
+  for (int round = 0; round < params.refinementRounds && !outcome.success && Clock::now() < deadline; ++round) {
+    const int split = splitAroundFolds(result.domain, onOutline, result.target);
+    if (split == 0) break;
+    report.splitAroundFolds += split;
+    result.refined = true;
+    onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()), false);
+    fixedValues.conservativeResize(result.domain.vertexCount(), 2);
+    outcome = untangle(result.domain, onOutline, result.target, params, deadline);
+    report.outerIterations += outcome.outer;
+    report.lbfgsIterations += outcome.inner;
+  }
   report.smoothingConverged = outcome.smoothingConverged;
   if (outcome.success) report.foldFreeMs = std::chrono::duration<double, std::milli>(outcome.foldFree - start).count();
   for (std::size_t k = 0; k < n; ++k) result.target.row(loop[k]) = target[k].transpose();  // exact, not rescaled

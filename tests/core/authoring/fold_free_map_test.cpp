@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <string>
 
 #include "fold_free_shapes.h"
 
@@ -185,6 +187,39 @@ TEST(FoldFreeMap, ClockwiseTargetAndBadLoopsAreErrors) {
   auto repeated = foldFreeMap(d.mesh, twice, targets);
   ASSERT_FALSE(repeated);
   EXPECT_NE(repeated.error().what.find("twice"), std::string::npos) << repeated.error().message();
+}
+
+// A real pair the untangler stalls on with the input connectivity (tests/data/real_art): splitting
+// the folded triangles' interior edges and untangling again finds a fold-free map.
+TEST(FoldFreeMap, AStallOnRealArtIsUntangledAfterSplittingAroundTheFolds) {
+  std::ifstream in(std::string(STANDEE_TEST_DATA_DIR) + "/real_art/droid-123_right_to_rear_right.keyframe");
+  ASSERT_TRUE(in) << "missing test data";
+  std::string line;
+  while (in.peek() == '#') std::getline(in, line);
+  int nv = 0, nf = 0, n = 0;
+  in >> nv >> nf >> n;
+  DiskDomain d;
+  d.mesh.vertices.resize(nv, 2);
+  d.mesh.triangles.resize(nf, 3);
+  for (int v = 0; v < nv; ++v) in >> d.mesh.vertices(v, 0) >> d.mesh.vertices(v, 1);
+  for (int f = 0; f < nf; ++f) in >> d.mesh.triangles(f, 0) >> d.mesh.triangles(f, 1) >> d.mesh.triangles(f, 2);
+  Eigen::MatrixX2d targets(n, 2);
+  d.loop.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) in >> d.loop[static_cast<std::size_t>(k)] >> targets(k, 0) >> targets(k, 1);
+  ASSERT_TRUE(in) << "truncated test data";
+
+  FoldFreeMapParams without;
+  without.refinementRounds = 0;
+  auto stalled = foldFreeMap(d.mesh, d.loop, targets, without, "droid");
+  ASSERT_FALSE(stalled.ok()) << "the pair no longer stalls without refinement: pick another";
+  EXPECT_NE(stalled.error().what.find("stalled"), std::string::npos) << stalled.error().what;
+
+  auto map = foldFreeMap(d.mesh, d.loop, targets, {}, "droid");
+  ASSERT_TRUE(map.ok()) << map.error().message();
+  EXPECT_EQ(map->report.method, FoldFreeMethod::kUntangled);
+  EXPECT_GT(map->report.splitAroundFolds, 0);
+  EXPECT_TRUE(map->refined);
+  expectFoldFree(d, targets, *map);
 }
 
 // A hole's outline traced from pixels has runs of points collinear up to rounding: no triangle of

@@ -46,6 +46,9 @@ struct FoldFreeMapParams {
   bool localAreaScale = true;
   /// Untangling reference triangles: the sampled map's own unfolded triangles (else the source's).
   bool mapReference = true;
+  /// When the untangler stalls with folds left: split the folded triangles' interior edges and
+  /// untangle again, at most this many times (0 = never).
+  int refinementRounds = 2;
   int untangleRings = 2;         ///< First untangling region: vertices this many edges from a fold.
   int maxOuterIterations = 60;   ///< Untangler: epsilon updates.
   int maxInnerIterations = 100;  ///< Untangler: L-BFGS iterations per epsilon.
@@ -60,6 +63,7 @@ struct FoldFreeMapReport {
   int harmonicFlips = -1;           ///< Flipped triangles of the harmonic extension (-1: not tried).
   int flipsBeforeUntangle = 0;      ///< Flipped triangles of the convex-polygon map as sampled (after splits).
   int splitChords = 0;              ///< Chords (interior edges joining two outline vertices) split.
+  int splitAroundFolds = 0;         ///< Interior edges of folded triangles split after a stall.
   int flipped = 0;                  ///< Flipped triangles of the result (0 on success).
   double minDet = 0.0;              ///< Smallest det J (target area / source area) over the triangles.
   DistortionStats distortion;       ///< Of the result (maxK, minSigma2 relative to the domain).
@@ -72,10 +76,11 @@ struct FoldFreeMapReport {
 
 /// The result. When `refined` is false, `domain` is a copy of the input. When it is true, the
 /// untangler needed more freedom than the input connectivity has (a chord maps to a straight
-/// segment between two fixed outline points, which may leave a concave target): `domain` keeps
-/// every input vertex at its index with its rest position, appends the new vertices (midpoints of
-/// the split chords, rest positions in domain.vertices), and replaces the triangles. The outline
-/// loop is unchanged (new vertices are interior).
+/// segment between two fixed outline points, which may leave a concave target; or it stalled
+/// with folds left): `domain` keeps every input vertex at its index with its rest position,
+/// appends the new vertices (midpoints of the split chords and of the folded triangles' interior
+/// edges, rest positions in domain.vertices), and replaces the triangles. The outline loop is
+/// unchanged (new vertices are interior).
 struct FoldFreeMap {
   TriMesh2 domain;
   bool refined = false;
