@@ -1209,9 +1209,8 @@ standee::ViewAngles orbitPose(int frame, int frames, int repetition) {
 
 // A pose inside a transition zone of every part (all parts morphing): the expensive case.
 standee::ViewAngles zonePose(const standee::Project& project, int frame, int frames, int repetition) {
-  const double delta = project.settings.thresholdHalfWidthDeg;
   const double u = std::fmod((frame + 0.5) / frames * 7.0 + 0.13 * repetition, 1.0);  // spread over each zone
-  return {45.0 * (frame % standee::kViewCount) + 22.5 - delta + 2 * delta * u, 0.0};
+  return {standee::zoneAzimuth(standee::viewAt(frame), standee::narrowestZoneHalfWidthDeg(project), u), 0.0};
 }
 
 // Average vertices evaluated per frame over an orbit (what the cost should be linear in).

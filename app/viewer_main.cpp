@@ -249,7 +249,7 @@ std::string describeFrame(const standee::CharacterFrame& frame, const standee::V
                   std::string(standee::viewName(standee::nextView(part.from))).c_str(), part.t);
     return text;
   }
-  return std::string(standee::viewName(standee::nearestView(angles.azimuthDeg))) + " T 0";
+  return std::string(standee::viewName(standee::sectorView(angles.azimuthDeg))) + " T 0";
 }
 
 // ---- Navigation ----------------------------------------------------------------------------

@@ -77,10 +77,10 @@ BENCHMARK(BM_CharacterFrame)->Arg(12)->Arg(6)->Arg(4)->Unit(benchmark::kMicrosec
 void BM_CharacterFrameInZones(benchmark::State& state) {
   const CharacterAsset& asset = mannequinAt(static_cast<double>(state.range(0)));
   CharacterInstance instance(asset);
-  const double delta = asset.project.settings.thresholdHalfWidthDeg;
+  const double delta = narrowestZoneHalfWidthDeg(asset.project);
   int k = 0;
   for (auto _ : state) {
-    const double a = 45.0 * (k % 8) + 22.5 - delta + 2 * delta * ((k * 7919) % 1000) / 1000.0;
+    const double a = zoneAzimuth(viewAt(k), delta, ((k * 7919) % 1000) / 1000.0);
     benchmark::DoNotOptimize(instance.evaluate({a, 0}).parts.data());
     ++k;
   }

@@ -161,12 +161,12 @@ Image plot(const std::vector<const QualityCurve*>& curves, const std::vector<std
     p[1] = c[1];
     p[2] = c[2];
   };
-  for (int k = 0; k < 8; ++k) {
-    const double b = 45.0 * k + 22.5;
-    for (int x = static_cast<int>(xOf(b - zoneHalfWidth)); x <= static_cast<int>(xOf(b + zoneHalfWidth)); ++x) {
+  for (View view : kAllViews) {
+    const ZoneBounds zone = zoneBounds(view, zoneHalfWidth);
+    for (int x = static_cast<int>(xOf(zone.first)); x <= static_cast<int>(xOf(zone.last)); ++x) {
       for (int y = pad; y < h - pad; ++y) set(x, y, {236, 240, 248});
     }
-    for (int y = pad; y < h - pad; ++y) set(static_cast<int>(xOf(45.0 * k)), y, {200, 200, 200});
+    for (int y = pad; y < h - pad; ++y) set(static_cast<int>(xOf(viewCentreDegrees(view))), y, {200, 200, 200});
   }
   const std::array<std::array<std::uint8_t, 3>, 5> palette = {
       {{230, 120, 20}, {150, 150, 150}, {200, 40, 160}, {40, 140, 220}, {20, 150, 60}}};

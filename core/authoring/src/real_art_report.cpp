@@ -147,7 +147,7 @@ Expected<RealArtCharacterReport> measureCharacter(const RealArtCharacter& charac
   report.fallbackReasons.assign(reasons.begin(), reasons.end());
   std::stable_sort(report.fallbackReasons.begin(), report.fallbackReasons.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
-  for (int k = 0; k < kViewCount; ++k) report.zoneCentres.push_back(45.0 * k + 22.5);
+  for (View view : kAllViews) report.zoneCentres.push_back(zoneBounds(view, kMaxZoneHalfWidthDeg).boundary);
 
   // Truth: the part folders that exist, then the whole character.
   std::vector<int> truthParts;                                 // project part index per row, -1 for "whole"
@@ -206,7 +206,7 @@ Expected<RealArtCharacterReport> measureCharacter(const RealArtCharacter& charac
   for (std::size_t m = 0; m < shown.size(); ++m) {
     Renderer renderer(shown[m]);
     std::vector<double> atView;
-    for (int k = 0; k < kViewCount; ++k) atView.push_back(ghostingShare(renderer.whole(45.0 * k)));
+    for (View view : kAllViews) atView.push_back(ghostingShare(renderer.whole(viewCentreDegrees(view))));
     for (std::size_t zone = 0; zone < report.zoneCentres.size(); ++zone) {
       const double centre = report.zoneCentres[zone];
       const double g = ghostingShare(renderer.whole(centre));

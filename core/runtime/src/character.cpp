@@ -379,42 +379,23 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
   const Project& project = asset_.project;
   frame_.angles = angles;
   frame_.parts.clear();
-  double a = std::isfinite(angles.azimuthDeg) ? angles.azimuthDeg - 360.0 * std::floor(angles.azimuthDeg / 360.0) : 0;
-  if (a >= 360.0) a -= 360.0;
+  const double a = wrapAzimuthDegrees(angles.azimuthDeg);
   const bool playing = options.clip >= 0 && static_cast<std::size_t>(options.clip) < project.clips.size() &&
                        (static_cast<std::size_t>(options.clip) + 1) * project.parts.size() <= clipTracks_.size();
   const double clipTime =
       playing ? clipLocalTime(project.clips[static_cast<std::size_t>(options.clip)], options.clipTime) : 0.0;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
-    const double zeta = part.overrides.zeta.value_or(project.settings.zeta);
-    const double delta =
-        std::clamp(part.overrides.thresholdHalfWidthDeg.value_or(project.settings.thresholdHalfWidthDeg), 1e-6, 22.5);
+    const CharacterSettings settings = effectiveSettings(project, part);
+    const double zeta = settings.zeta;
     PartState state;
     state.part = static_cast<int>(p);
-    // Sector of view k: [45k - 22.5, 45k + 22.5). Zone around the boundary b = 45k + 22.5.
-    const int k = static_cast<int>(std::floor((a + 22.5) / 45.0)) % kViewCount;
-    const double centre = 45.0 * k;
-    double offset = a - centre;  // in [-22.5, 22.5)
-    if (offset >= 180.0) offset -= 360.0;
-    if (offset < -180.0) offset += 360.0;
-    View from = viewAt(k);
-    double t = 0;
-    bool inZone = false;
-    if (!options.snap) {
-      if (offset > 22.5 - delta) {  // zone toward k+1
-        t = (offset - (22.5 - delta)) / (2 * delta);
-        inZone = true;
-      } else if (offset < -22.5 + delta) {  // zone toward k-1: the transition k-1 -> k
-        from = viewAt(k - 1);
-        t = (offset + 22.5 + delta) / (2 * delta);
-        inZone = true;
-      }
-    }
-    t = std::clamp(t, 0.0, 1.0);
+    const ZoneSample zone = sampleZone(angles.azimuthDeg, settings.thresholdHalfWidthDeg);
+    const View from = options.snap ? zone.view : zone.from;
+    const double t = options.snap ? 0.0 : zone.t;
     state.from = from;
     state.t = t;
-    state.inZone = inZone;
+    state.inZone = !options.snap && zone.inZone;
     const View to = nextView(from);
     // The clip pose of both views at the same clip time, blended by t; the drawing index (which
     // of the part's drawings, hence which transition) is the blend's, so both views swap together.

@@ -14,15 +14,10 @@ double signedAzimuthDeg(double viewerX, double viewerZ, double characterX, doubl
   return degrees;
 }
 
-View nearestView(double azimuthDeg) {
-  const double wrapped = azimuthDeg - 360.0 * std::floor(azimuthDeg / 360.0);
-  return viewAt(static_cast<int>(std::floor((wrapped + 22.5) / 45.0)));
-}
-
 void buildSnapDrawList(const Project& project, const std::vector<std::array<int, 2>>& drawingSizes, double azimuthDeg,
                        std::vector<DrawItem>& out) {
   out.clear();
-  const View view = nearestView(azimuthDeg);
+  const View view = sectorView(azimuthDeg);
   const double scale = 1.0 / project.pixelsPerUnit;
   for (std::size_t index = 0; index < project.parts.size(); ++index) {
     const PartView& pv = project.parts[index].view(view);

@@ -89,4 +89,13 @@ CharacterSettings effectiveSettings(const Project& project, const Part& part) {
   return settings;
 }
 
+double narrowestZoneHalfWidthDeg(const Project& project) {
+  double narrowest = project.settings.thresholdHalfWidthDeg;
+  if (!project.parts.empty()) narrowest = effectiveSettings(project, project.parts.front()).thresholdHalfWidthDeg;
+  for (const Part& part : project.parts) {
+    narrowest = std::min(narrowest, effectiveSettings(project, part).thresholdHalfWidthDeg);
+  }
+  return narrowest;
+}
+
 }  // namespace standee

@@ -243,8 +243,8 @@ bool validPartName(const std::string& name) {
 void readSettingsInto(Reader& reader, const Json& object, const std::string& path, CharacterSettings& settings) {
   settings.zeta = reader.number(object, path, "zeta", false, settings.zeta, 0, 1e6, true);
   settings.xi = reader.number(object, path, "xi", false, settings.xi, 0, 1);
-  settings.thresholdHalfWidthDeg =
-      reader.number(object, path, "thresholdHalfWidthDeg", false, settings.thresholdHalfWidthDeg, 0, 22.5, true);
+  settings.thresholdHalfWidthDeg = reader.number(object, path, "thresholdHalfWidthDeg", false,
+                                                 settings.thresholdHalfWidthDeg, 0, kMaxZoneHalfWidthDeg, true);
 }
 
 void readOverrides(Reader& reader, const Json& object, const std::string& path, PartOverrides& overrides) {
@@ -252,7 +252,8 @@ void readOverrides(Reader& reader, const Json& object, const std::string& path, 
   if (object.contains("zeta")) overrides.zeta = reader.number(object, path, "zeta", true, 1, 0, 1e6, true);
   if (object.contains("xi")) overrides.xi = reader.number(object, path, "xi", true, 0, 0, 1);
   if (object.contains("thresholdHalfWidthDeg")) {
-    overrides.thresholdHalfWidthDeg = reader.number(object, path, "thresholdHalfWidthDeg", true, 8, 0, 22.5, true);
+    overrides.thresholdHalfWidthDeg =
+        reader.number(object, path, "thresholdHalfWidthDeg", true, 8, 0, kMaxZoneHalfWidthDeg, true);
   }
 }
 

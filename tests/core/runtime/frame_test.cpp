@@ -28,13 +28,13 @@ TEST(SignedAzimuth, TellsLeftFromRight) {
 TEST(SignedAzimuth, IsRelativeToTheCharacterPosition) { EXPECT_NEAR(signedAzimuthDeg(10 - 2, 4, 10, 4), 90, 1e-12); }
 
 TEST(NearestView, SectorsAreCentredOnTheViews) {
-  EXPECT_EQ(nearestView(0), View::Front);
-  EXPECT_EQ(nearestView(22.4), View::Front);
-  EXPECT_EQ(nearestView(22.6), View::FrontRight);
-  EXPECT_EQ(nearestView(359), View::Front);
-  EXPECT_EQ(nearestView(337.4), View::FrontLeft);
-  EXPECT_EQ(nearestView(-10), View::Front);
-  EXPECT_EQ(nearestView(720 + 90), View::Right);
+  EXPECT_EQ(sectorView(0), View::Front);
+  EXPECT_EQ(sectorView(22.4), View::Front);
+  EXPECT_EQ(sectorView(22.6), View::FrontRight);
+  EXPECT_EQ(sectorView(359), View::Front);
+  EXPECT_EQ(sectorView(337.4), View::FrontLeft);
+  EXPECT_EQ(sectorView(-10), View::Front);
+  EXPECT_EQ(sectorView(720 + 90), View::Right);
 }
 
 Project twoPartProject() {

@@ -69,8 +69,8 @@ void drawInspectorPanel(PanelContext& context) {
               [](Project& p, double v) { p.settings.xi = v; });
     ImGui::SetNextItemWidth(160);
     dragValue(
-        document, "delta (deg)", "delta", project.settings.thresholdHalfWidthDeg, 0.5, 22.5, "%.2f",
-        "δ: half-width of each transition zone around a sector boundary, degrees",
+        document, "delta (deg)", "delta", project.settings.thresholdHalfWidthDeg, kMinEditableZoneHalfWidthDeg,
+        kMaxZoneHalfWidthDeg, "%.2f", "δ: half-width of each transition zone around a sector boundary, degrees",
         [](Project& p, double v) { p.settings.thresholdHalfWidthDeg = v; }, 0.05f);
     ImGui::SetNextItemWidth(160);
     dragValue(
@@ -127,8 +127,8 @@ void drawInspectorPanel(PanelContext& context) {
   if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
     overrideRow(document, partIndex, "zeta", "zeta", project.settings.zeta, 0.05, 20, zetaOf, part.overrides.zeta);
     overrideRow(document, partIndex, "xi", "xi", project.settings.xi, 0, 1, xiOf, part.overrides.xi);
-    overrideRow(document, partIndex, "delta", "delta", project.settings.thresholdHalfWidthDeg, 0.5, 22.5, deltaOf,
-                part.overrides.thresholdHalfWidthDeg);
+    overrideRow(document, partIndex, "delta", "delta", project.settings.thresholdHalfWidthDeg,
+                kMinEditableZoneHalfWidthDeg, kMaxZoneHalfWidthDeg, deltaOf, part.overrides.thresholdHalfWidthDeg);
     const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit;
     if (ImGui::BeginTable("views", 5, flags)) {
       ImGui::TableSetupColumn("view");

@@ -35,10 +35,11 @@ void drawOrbitBar(PanelContext& context) {
   auto xAt = [&](double degrees) { return barMin.x + static_cast<float>(degrees / 360.0) * (barMax.x - barMin.x); };
   const float y0 = barMax.y + 2, y1 = barMax.y + 10;
   for (View view : kAllViews) {
-    const double boundary = viewCentreDegrees(view) + 22.5;
-    draw->AddRectFilled(ImVec2(xAt(boundary - delta), y0), ImVec2(xAt(std::min(360.0, boundary + delta)), y1),
+    const ZoneBounds zone = zoneBounds(view, delta);
+    draw->AddRectFilled(ImVec2(xAt(zone.first), y0), ImVec2(xAt(std::min(360.0, zone.last)), y1),
                         IM_COL32(230, 160, 60, 140));
-    draw->AddLine(ImVec2(xAt(boundary), y0 - 2), ImVec2(xAt(boundary), y1 + 2), IM_COL32(230, 60, 50, 255), 2);
+    draw->AddLine(ImVec2(xAt(zone.boundary), y0 - 2), ImVec2(xAt(zone.boundary), y1 + 2), IM_COL32(230, 60, 50, 255),
+                  2);
     draw->AddText(ImVec2(xAt(viewCentreDegrees(view)) + 2, y1), IM_COL32(200, 200, 200, 255),
                   std::string(viewName(view)).c_str());
   }

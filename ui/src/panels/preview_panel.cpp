@@ -33,11 +33,11 @@ void drawPreviewPanel(PanelContext& context) {
       ImGui::Text("azimuth %.1f deg, %s -> %s, t = %.2f", azimuth, std::string(viewName(selected->from)).c_str(),
                   std::string(viewName(nextView(selected->from))).c_str(), selected->t);
     } else {
-      ImGui::Text("azimuth %.1f deg, view %s", azimuth, std::string(viewName(nearestView(azimuth))).c_str());
+      ImGui::Text("azimuth %.1f deg, view %s", azimuth, std::string(viewName(sectorView(azimuth))).c_str());
     }
   } else {
     ImGui::Text("azimuth %.1f deg, view %s (nearest view only)", azimuth,
-                std::string(viewName(nearestView(azimuth))).c_str());
+                std::string(viewName(sectorView(azimuth))).c_str());
   }
   if (build && context.document) {
     if (build->running()) {

@@ -15,9 +15,6 @@ namespace standee {
 /// (the paper's arccos cannot tell them apart). Only the ground-plane components are used.
 double signedAzimuthDeg(double viewerX, double viewerZ, double characterX = 0, double characterZ = 0);
 
-/// The view whose sector holds the azimuth (sectors are 45° wide, centred on the views).
-View nearestView(double azimuthDeg);
-
 /// A vertex on the billboard plane: (x, y) in world units from the character's anchor, y up;
 /// (u, v) in the drawing, 0..1, v down.
 struct PlaneVertex {

@@ -23,7 +23,7 @@ struct Vec2 {
 struct CharacterSettings {
   double zeta = 1.0;                   ///< ζ: balances how far one λ unit moves a part (> 0).
   double xi = 0.3;                     ///< ξ: attenuation of the billboard tilt about x, in [0, 1].
-  double thresholdHalfWidthDeg = 8.0;  ///< δ: half-width of each transition zone, degrees, (0, 22.5].
+  double thresholdHalfWidthDeg = 8.0;  ///< δ: half-width of each transition zone, degrees, (0, kMaxZoneHalfWidthDeg].
   bool operator==(const CharacterSettings&) const = default;
 };
 
@@ -146,5 +146,9 @@ FrameExpansion expandDrawingFrames(const Project& project);
 
 /// Effective settings of a part: the character's values with the part's overrides applied.
 CharacterSettings effectiveSettings(const Project& project, const Part& part);
+
+/// The narrowest effective zone half-width δ over the parts (the character's δ without parts): an
+/// azimuth inside that zone around a boundary is inside every part's zone there.
+double narrowestZoneHalfWidthDeg(const Project& project);
 
 }  // namespace standee

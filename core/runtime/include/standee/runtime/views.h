@@ -39,4 +39,39 @@ inline constexpr bool areNeighbours(View a, View b) { return nextView(a) == b ||
 /// Centre azimuth of the view's sector, degrees in [0, 360).
 inline constexpr double viewCentreDegrees(View view) { return 45.0 * viewIndex(view); }
 
+// [SECTION] Sectors and transition zones (product.md §2.1) ------------------------------------
+// View k's sector is [45k - 22.5, 45k + 22.5). Around each sector boundary b = 45k + 22.5 lies the
+// transition zone [b - δ, b + δ] from view k to k+1, with t = (azimuth - (b - δ)) / 2δ. These are
+// the only places the rule is written.
+
+/// δ, the zone half-width in degrees: settings and files hold any value in (0, kMaxZoneHalfWidthDeg]
+/// (22.5: the zones touch and every azimuth is in one).
+inline constexpr double kMaxZoneHalfWidthDeg = 22.5;
+/// The smallest δ the editor's widgets offer (narrower zones are a snap to the eye).
+inline constexpr double kMinEditableZoneHalfWidthDeg = 0.5;
+
+/// Azimuth wrapped into [0, 360); 0 for a value that is not finite.
+double wrapAzimuthDegrees(double azimuthDeg);
+
+/// The view whose sector holds the azimuth (the nearest view).
+View sectorView(double azimuthDeg);
+
+/// Where an azimuth falls for zone half-width δ (clamped into (0, kMaxZoneHalfWidthDeg]).
+struct ZoneSample {
+  View view = View::Front;  ///< The sector's view.
+  bool inZone = false;      ///< Inside the transition zone from `from` to nextView(from).
+  View from = View::Front;  ///< The transition's first view; `view` outside a zone.
+  double t = 0.0;           ///< Its t in [0, 1]; 0 outside a zone.
+};
+ZoneSample sampleZone(double azimuthDeg, double halfWidthDeg);
+
+/// The transition zone from `from` to nextView(from): its first and last azimuths (degrees, the
+/// last possibly past 360) and the sector boundary in its middle.
+struct ZoneBounds {
+  double first = 0.0, boundary = 0.0, last = 0.0;
+};
+ZoneBounds zoneBounds(View from, double halfWidthDeg);
+/// The azimuth at `t` of the zone from `from` (t = 0: its first azimuth; 1: its last).
+double zoneAzimuth(View from, double halfWidthDeg, double t);
+
 }  // namespace standee
