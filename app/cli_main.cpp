@@ -1019,8 +1019,8 @@ int runTransitionStrip(const Args& args) {
   }
   std::vector<standee::Error> errors;
   const auto drawings = standee::authoring::loadDrawings(project, projectPath, errors);
-  const auto& sourceImage = drawings[standee::authoring::drawingSlot(part, found->from)];
-  const auto& targetImage = drawings[standee::authoring::drawingSlot(part, found->to)];
+  const auto& sourceImage = drawings[standee::partViewSlot(part, found->from)];
+  const auto& targetImage = drawings[standee::partViewSlot(part, found->to)];
   // The region both drawings cover on the canvas, padded.
   const standee::TransitionData& data = found->data;
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;

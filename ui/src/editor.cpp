@@ -760,10 +760,9 @@ void Editor::frame() {
     impl.guarded(Pending::Quit);
   }
   if (impl.document && !impl.autoLambda) {
-    std::vector<std::optional<Image>> drawings(impl.document->project().parts.size() * kViewCount);
+    std::vector<std::optional<Image>> drawings(partViewSlots(impl.document->project().parts.size()));
     for (std::size_t p = 0; p < impl.document->project().parts.size(); ++p)
-      for (View v : kAllViews)
-        drawings[authoring::drawingSlot(static_cast<int>(p), v)] = impl.document->images(p, v).drawing;
+      for (View v : kAllViews) drawings[partViewSlot(static_cast<int>(p), v)] = impl.document->images(p, v).drawing;
     authoring::AutoLambdaParams params;
     params.zeroPart = impl.document->project().lambdaZeroPart;
     impl.autoLambda = authoring::computeAutoLambda(impl.document->project(), drawings, params);

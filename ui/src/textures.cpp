@@ -5,7 +5,7 @@
 namespace standee::ui {
 
 bool DocumentTextures::sync(const authoring::EditDocument& document) {
-  const std::size_t count = document.project().parts.size() * kViewCount;
+  const std::size_t count = partViewSlots(document.project().parts.size());
   bool masksChanged = false;
   const bool fresh = uploadedFor != &document || documentSlots != count;
   if (fresh) {
@@ -19,7 +19,7 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
     drawingRevisions.assign(count, 0);
     for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
       for (View view : kAllViews) {
-        const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+        const std::size_t i = partViewSlot(part, view);
         const auto& images = document.images(part, view);
         if (!images.drawing) continue;
         drawings[i] = render::Texture(*images.drawing);
@@ -30,7 +30,7 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
   }
   for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
     for (View view : kAllViews) {
-      const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+      const std::size_t i = partViewSlot(part, view);
       const auto& images = document.images(part, view);
       if (drawingRevisions[i] != images.drawingRevision) {
         drawingRevisions[i] = images.drawingRevision;
@@ -51,7 +51,7 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
   frames.resize(count);
   for (std::size_t part = 0; part < document.project().parts.size(); ++part) {
     for (View view : kAllViews) {
-      const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+      const std::size_t i = partViewSlot(part, view);
       const int drawingsHeld = std::max(1, document.project().parts[part].view(view).drawingCount());
       frames[i].resize(static_cast<std::size_t>(drawingsHeld - 1));
       for (int k = 1; k < drawingsHeld; ++k) {
@@ -74,14 +74,14 @@ bool DocumentTextures::sync(const authoring::EditDocument& document) {
 }
 
 unsigned DocumentTextures::drawingTexture(std::size_t part, View view, int k) const {
-  const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+  const std::size_t i = partViewSlot(part, view);
   if (k == 0) return i < documentSlots && i < drawings.size() ? drawings[i].id() : 0;
   if (i >= frames.size() || k < 1 || static_cast<std::size_t>(k) > frames[i].size()) return 0;
   return frames[i][static_cast<std::size_t>(k - 1)].drawing.id();
 }
 
 unsigned DocumentTextures::maskTexture(std::size_t part, View view, int k, int slot) const {
-  const std::size_t i = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+  const std::size_t i = partViewSlot(part, view);
   const auto s = static_cast<std::size_t>(slot);
   if (k == 0) return i < masks.size() ? masks[i][s].id() : 0;
   if (i >= frames.size() || k < 1 || static_cast<std::size_t>(k) > frames[i].size()) return 0;

@@ -15,7 +15,7 @@ constexpr double kDegrees = 3.14159265358979323846 / 180.0;
 std::optional<double> canvasCentroidX(const Project& project, const std::vector<std::optional<Image>>& drawings,
                                       int part, View view) {
   const PartView& pv = project.parts[static_cast<std::size_t>(part)].view(view);
-  const std::size_t slot = drawingSlot(part, view);
+  const std::size_t slot = partViewSlot(part, view);
   if (pv.absent || slot >= drawings.size() || !drawings[slot]) return std::nullopt;
   const Image& image = *drawings[slot];
   double weight = 0, sum = 0;

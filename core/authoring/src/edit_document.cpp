@@ -90,11 +90,11 @@ EditDocument::EditDocument() {
 }
 
 void EditDocument::resizeImages() {
-  images_.resize(project_.parts.size() * kViewCount);
+  images_.resize(partViewSlots(project_.parts.size()));
   savedMasks_.resize(images_.size());
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
-      const std::size_t i = slot(p, view);
+      const std::size_t i = partViewSlot(p, view);
       const PartView& pv = project_.parts[p].view(view);
       // One slot per drawing the view lists, also while it is absent (undoing the absence shows
       // them again); a view with fewer drawings sets the unsaved masks of the dropped ones aside
@@ -116,17 +116,17 @@ void EditDocument::resizeImages() {
 
 const DrawingImages& EditDocument::images(std::size_t part, View view, int drawing) const {
   static const DrawingImages kNone;
-  const std::size_t i = slot(part, view);
+  const std::size_t i = partViewSlot(part, view);
   if (i >= images_.size() || drawing < 0 || static_cast<std::size_t>(drawing) >= images_[i].size()) return kNone;
   return images_[i][static_cast<std::size_t>(drawing)];
 }
 
 DrawingImages& EditDocument::mutableImages(std::size_t part, View view, int drawing) {
-  return images_[slot(part, view)].at(static_cast<std::size_t>(drawing));
+  return images_[partViewSlot(part, view)].at(static_cast<std::size_t>(drawing));
 }
 
 bool EditDocument::maskUnsaved(std::size_t part, View view, int slotIndex, int drawing) const {
-  const std::size_t i = slot(part, view);
+  const std::size_t i = partViewSlot(part, view);
   if (i >= images_.size() || drawing < 0 || static_cast<std::size_t>(drawing) >= images_[i].size()) return false;
   const auto k = static_cast<std::size_t>(drawing), s = static_cast<std::size_t>(slotIndex);
   const DrawingImages& d = images_[i][k];
@@ -160,7 +160,7 @@ void EditDocument::reconcileImages() {
     for (View view : kAllViews) {
       const PartView& pv = project_.parts[p].view(view);
       if (pv.absent) continue;
-      const std::size_t i = slot(p, view);
+      const std::size_t i = partViewSlot(p, view);
       for (int k = 0; k < pv.drawingCount(); ++k) {
         DrawingImages& d = images_[i][static_cast<std::size_t>(k)];
         if (d.drawingFile != pv.drawingFile(k) || (!d.drawing && d.error.empty())) {
@@ -269,9 +269,9 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
     for (View view : kAllViews) {
       // Every mask the project names, also in an absent view (undoing the absence shows it).
       const PartView& pv = project_.parts[p].view(view);
-      const auto& held = images_[slot(p, view)];
+      const auto& held = images_[partViewSlot(p, view)];
       for (int k = 0; k <= static_cast<int>(pv.frames.size()) && k < static_cast<int>(held.size()); ++k) {
-        const DrawingImages& files = images_[slot(p, view)][static_cast<std::size_t>(k)];
+        const DrawingImages& files = images_[partViewSlot(p, view)][static_cast<std::size_t>(k)];
         for (std::size_t s = 0; s < 2; ++s) {
           const std::string& name = pv.jointMasksOf(k)[s];
           if (name.empty() || !files.jointMasks[s]) continue;
@@ -312,7 +312,7 @@ Status EditDocument::writeRecovery(const std::filesystem::path& file) const {
   bool frameMasks = false;
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
-      const auto& drawings = images_[slot(p, view)];
+      const auto& drawings = images_[partViewSlot(p, view)];
       for (std::size_t k = 0; k < drawings.size(); ++k) {
         for (std::size_t s = 0; s < 2; ++s) {
           if (!drawings[k].jointMasks[s] || !maskUnsaved(p, view, static_cast<int>(s), static_cast<int>(k))) continue;
@@ -379,11 +379,11 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
     for (View view : kAllViews) {
       const PartView& pv = part.view(view);
       if (pv.absent || before->view(view).absent || before->view(view).drawing != pv.drawing) continue;
-      const auto& onDisk = document.images_[slot(beforeIndex, view)];
-      auto& files = out.images_[slot(p, view)];
+      const auto& onDisk = document.images_[partViewSlot(beforeIndex, view)];
+      auto& files = out.images_[partViewSlot(p, view)];
       for (std::size_t k = 0; k < files.size() && k < onDisk.size(); ++k) {
         files[k] = onDisk[k];
-        out.savedMasks_[slot(p, view)][k] = document.savedMasks_[slot(beforeIndex, view)][k];
+        out.savedMasks_[partViewSlot(p, view)][k] = document.savedMasks_[partViewSlot(beforeIndex, view)][k];
       }
     }
   }

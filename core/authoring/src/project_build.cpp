@@ -75,7 +75,7 @@ double characterHeight(const Project& project, const std::vector<std::optional<I
   double top = std::numeric_limits<double>::infinity(), bottom = -top;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
-      const auto& d = drawings[drawingSlot(static_cast<int>(p), view)];
+      const auto& d = drawings[partViewSlot(static_cast<int>(p), view)];
       if (!d) continue;
       const PartView& pv = project.parts[p].view(view);
       top = std::min(top, pv.placement.y);
@@ -172,12 +172,12 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   if (transitionParams.characterHeightPx <= 0) transitionParams.characterHeightPx = characterHeight(project, drawings);
 
   // Drawing keys: the pixels of the drawing and of what decides its masks, and the mesh parameters.
-  const std::size_t slots = project.parts.size() * kViewCount;
+  const std::size_t slots = partViewSlots(project.parts.size());
   std::vector<std::string> drawingKey(slots);
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
     for (View view : kAllViews) {
-      const std::size_t slot = drawingSlot(static_cast<int>(p), view);
+      const std::size_t slot = partViewSlot(static_cast<int>(p), view);
       if (!drawings[slot]) continue;
       const PartView& pv = part.view(view);
       ContentHash h;
@@ -192,7 +192,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
                            : std::string_view("unreadable"));
         } else {
           const View neighbour = s == 0 ? previousView(view) : nextView(view);
-          const auto& other = drawings[drawingSlot(static_cast<int>(p), neighbour)];
+          const auto& other = drawings[partViewSlot(static_cast<int>(p), neighbour)];
           h.addString("proposed");
           if (other) {
             hashImage(h, *other);
@@ -223,7 +223,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       built.to = to;
       ContentHash h;
       h.addString(kBuildCodeVersion).add(static_cast<std::int64_t>(kTransitionFormatVersion));
-      h.addString(drawingKey[drawingSlot(built.part, from)]).addString(drawingKey[drawingSlot(built.part, to)]);
+      h.addString(drawingKey[partViewSlot(built.part, from)]).addString(drawingKey[partViewSlot(built.part, to)]);
       for (const TransitionPin& pin : pinsFor(project.parts[p], from, to)) {
         h.add(pin.source.x).add(pin.source.y).add(pin.target.x).add(pin.target.y);
       }
@@ -254,7 +254,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       queuedByKey.emplace(built.key, out.transitions.size());
       jobs.push_back({out.transitions.size(), built.part, from, to});
       for (View v : {from, to}) {
-        if (drawings[drawingSlot(built.part, v)]) neededMeshes.insert(drawingSlot(built.part, v));
+        if (drawings[partViewSlot(built.part, v)]) neededMeshes.insert(partViewSlot(built.part, v));
       }
       out.transitions.push_back(std::move(built));
     }
@@ -268,8 +268,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     for (int k = 1; k < expansion.layout.drawingCount[p]; ++k) {
       const int frame = expansion.layout.firstFramePart[p] + k - 1;
       for (View view : kAllViews) {
-        const std::size_t slot = drawingSlot(frame, view);
-        repeatsDrawing0[slot] = drawingKey[slot] == drawingKey[drawingSlot(static_cast<int>(p), view)];
+        const std::size_t slot = partViewSlot(frame, view);
+        repeatsDrawing0[slot] = drawingKey[slot] == drawingKey[partViewSlot(static_cast<int>(p), view)];
       }
     }
   }
@@ -277,8 +277,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   std::vector<std::optional<std::vector<Warning>>> cachedIssues(slots);
   for (std::size_t slot = 0; slot < slots; ++slot) {
     if (drawingKey[slot].empty() || repeatsDrawing0[slot]) continue;
-    const std::string label =
-        project.parts[slot / kViewCount].name + "/" + std::string(viewName(kAllViews[slot % kViewCount]));
+    const std::string label = project.parts[slotPart(slot)].name + "/" + std::string(viewName(slotView(slot)));
     issuesKey[slot] = ContentHash().addString(drawingKey[slot]).addString(label).hex();
     if (neededMeshes.count(slot)) continue;
     if (params.useCache) cachedIssues[slot] = loadDrawingIssues(folder, issuesKey[slot]);
@@ -314,8 +313,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   };
   runParallel(meshList.size(), [&](std::size_t i) {
     const std::size_t slot = meshList[i];
-    const int part = static_cast<int>(slot / kViewCount);
-    const View view = kAllViews[slot % kViewCount];
+    const int part = static_cast<int>(slotPart(slot));
+    const View view = slotView(slot);
     auto meshed = meshPartView(project, projectFile, part, view, drawings, params.mesh);
     if (meshed) {
       meshes[slot] = std::move(*meshed);
@@ -329,7 +328,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
                                                               : nullptr;
     if (issues && !repeatsDrawing0[slot]) {
       for (const Warning& issue : *issues)
-        out.issues.push_back({issue, static_cast<int>(slot / kViewCount), kAllViews[slot % kViewCount]});
+        out.issues.push_back({issue, static_cast<int>(slotPart(slot)), slotView(slot)});
     }
     if (meshErrors[slot]) out.errors.push_back(*meshErrors[slot]);
   }
@@ -341,7 +340,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     TransitionSide sides[2];
     for (int s = 0; s < 2; ++s) {
       const View view = s == 0 ? job.from : job.to;
-      const std::size_t slot = drawingSlot(job.part, view);
+      const std::size_t slot = partViewSlot(job.part, view);
       TransitionSide& side = sides[s];
       side.slot = s == 0 ? 1 : 0;  // the source's mask toward the next view, the target's toward the previous
       side.placement = part.view(view).placement;
@@ -353,15 +352,15 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       if (meshes[slot]) side.mesh = &meshes[slot]->result.mesh;
     }
     BuiltTransition& built = out.transitions[job.index];
-    const bool unmeshable[2] = {drawings[drawingSlot(job.part, job.from)] && !sides[0].mesh,
-                                drawings[drawingSlot(job.part, job.to)] && !sides[1].mesh};
+    const bool unmeshable[2] = {drawings[partViewSlot(job.part, job.from)] && !sides[0].mesh,
+                                drawings[partViewSlot(job.part, job.to)] && !sides[1].mesh};
     if (unmeshable[0] || unmeshable[1]) {
       // A drawing that exists but cannot be meshed: cross-fade (or fade) with the reason.
       TransitionBuild fallback = buildTransition(unmeshable[0] ? TransitionSide{} : sides[0],
                                                  unmeshable[1] ? TransitionSide{} : sides[1], {}, transitionParams);
       built.data = std::move(fallback.data);
       built.report = std::move(fallback.report);
-      const std::size_t bad = drawingSlot(job.part, unmeshable[0] ? job.from : job.to);
+      const std::size_t bad = partViewSlot(job.part, unmeshable[0] ? job.from : job.to);
       const std::string why = meshErrors[bad] ? meshErrors[bad]->message() : "the drawing could not be meshed";
       if (!unmeshable[0] || !unmeshable[1]) {
         if (sides[0].width > 0 && sides[1].width > 0) {

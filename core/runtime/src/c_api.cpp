@@ -159,7 +159,7 @@ StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, in
       view >= standee::kViewCount) {
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_atlas_rect: part or view out of range");
   }
-  const std::size_t slot = static_cast<std::size_t>(part) * standee::kViewCount + static_cast<std::size_t>(view);
+  const std::size_t slot = standee::partViewSlot(part, standee::viewAt(view));
   const auto& rects = character->asset.atlas.rects;
   const standee::AtlasRect r = slot < rects.size() ? rects[slot] : standee::AtlasRect{};  // loaders fill them all
   *out = {r.page, r.x, r.y, r.width, r.height};
@@ -260,7 +260,7 @@ StandeeStatus standee_character_frame_atlas_rect(const StandeeCharacter* charact
   }
   const int shown = framePart(character, part, view, drawing, "standee_character_frame_atlas_rect");
   if (shown < 0) return STANDEE_ERROR_INVALID_ARGUMENT;
-  const std::size_t slot = static_cast<std::size_t>(shown) * standee::kViewCount + static_cast<std::size_t>(view);
+  const std::size_t slot = standee::partViewSlot(shown, standee::viewAt(view));
   const auto& rects = character->asset.atlas.rects;
   const standee::AtlasRect r = slot < rects.size() ? rects[slot] : standee::AtlasRect{};
   *out = {r.page, r.x, r.y, r.width, r.height};

@@ -152,22 +152,22 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   const std::vector<Part>& parts = expansion.project.parts;
   asset.drawingLayout = expansion.layout;
   if (!index.contains("transitions") || !index["transitions"].is_array() ||
-      index["transitions"].size() > parts.size() * kViewCount) {
+      index["transitions"].size() > partViewSlots(parts.size())) {
     return Error{indexName, "/transitions", "missing or too many entries"};
   }
   // (part name, from) -> entry.
-  std::vector<const nlohmann::json*> entries(parts.size() * kViewCount, nullptr);
+  std::vector<const nlohmann::json*> entries(partViewSlots(parts.size()), nullptr);
   for (const auto& entry : index["transitions"]) {
     if (!entry.is_object()) continue;
     const std::string name = json_fields::string(entry, "part");
     const auto from = viewFromName(json_fields::string(entry, "from"));
     if (!from) continue;
     for (std::size_t p = 0; p < parts.size(); ++p) {
-      if (parts[p].name == name) entries[p * kViewCount + static_cast<std::size_t>(viewIndex(*from))] = &entry;
+      if (parts[p].name == name) entries[partViewSlot(p, *from)] = &entry;
     }
   }
-  asset.drawings.resize(parts.size() * kViewCount);
-  asset.transitions.resize(parts.size() * kViewCount);
+  asset.drawings.resize(partViewSlots(parts.size()));
+  asset.transitions.resize(partViewSlots(parts.size()));
   std::map<std::string, std::string> fileHashes;
   for (std::size_t p = 0; p < parts.size(); ++p) {
     for (View view : kAllViews) {
@@ -175,10 +175,10 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       if (pv.absent) continue;
       auto image = loadPng(folder / pv.drawing);
       if (!image) return image.error();
-      asset.drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(view))] = std::move(*image);
+      asset.drawings[partViewSlot(p, view)] = std::move(*image);
     }
     for (View from : kAllViews) {
-      const std::size_t slot = p * kViewCount + static_cast<std::size_t>(viewIndex(from));
+      const std::size_t slot = partViewSlot(p, from);
       const std::string what =
           parts[p].name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from)));
       const nlohmann::json* entry = entries[slot];
@@ -199,7 +199,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       if (!data) return data.error();
       // The drawings the transition was built for must be the ones we have.
       const Image& source = asset.drawings[slot];
-      const Image& target = asset.drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(nextView(from)))];
+      const Image& target = asset.drawings[partViewSlot(p, nextView(from))];
       const bool needSource = data->kind != TransitionKind::FadeIn && data->kind != TransitionKind::Hidden;
       const bool needTarget = data->kind != TransitionKind::FadeOut && data->kind != TransitionKind::Hidden;
       if ((needSource && (source.width != data->sourceWidth || source.height != data->sourceHeight)) ||
@@ -335,7 +335,7 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
     for (int d = 0; d < drawings; ++d) {
       const auto shown = static_cast<std::size_t>(asset.drawingLayout.partFor(static_cast<int>(p), d));
       for (int from = 0; from < kViewCount; ++from) {
-        const TransitionFrame& t = models_[shown * kViewCount + static_cast<std::size_t>(from)]->frameTemplate();
+        const TransitionFrame& t = models_[partViewSlot(shown, viewAt(from))]->frameTemplate();
         vertices = std::max(vertices, t.vertices.size());
         indices = std::max(indices, t.indices.size());
         layers = std::max(layers, t.layers.size());
@@ -407,7 +407,7 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     state.pose = pose;
     state.drawingPart = asset_.drawingLayout.partFor(static_cast<int>(p), pose.drawing);
     const auto shown = static_cast<std::size_t>(state.drawingPart);
-    const std::size_t slot = shown * kViewCount + static_cast<std::size_t>(viewIndex(from));
+    const std::size_t slot = partViewSlot(shown, from);
     TransitionFrame& drawData = frames_[p];
     const TransitionModel& model = *models_[slot];
     const TransitionFrame& empty = model.frameTemplate();

@@ -129,8 +129,9 @@ std::string encodeAtlasTable(const AtlasLayout& layout) {
     const AtlasRect& r = layout.rects[i];
     if (r.empty()) continue;
     for (std::size_t v :
-         {i / kViewCount, i % kViewCount, static_cast<std::size_t>(r.page), static_cast<std::size_t>(r.x),
-          static_cast<std::size_t>(r.y), static_cast<std::size_t>(r.width), static_cast<std::size_t>(r.height)}) {
+         {slotPart(i), static_cast<std::size_t>(viewIndex(slotView(i))), static_cast<std::size_t>(r.page),
+          static_cast<std::size_t>(r.x), static_cast<std::size_t>(r.y), static_cast<std::size_t>(r.width),
+          static_cast<std::size_t>(r.height)}) {
       put<std::uint32_t>(out, static_cast<std::uint32_t>(v));
     }
   }
@@ -202,7 +203,7 @@ Expected<AtlasLayout> decodeAtlasTable(std::string_view bytes, const std::vector
     }
     const std::string what =
         rect + " (part " + std::to_string(part) + " " + std::string(viewName(viewAt(static_cast<int>(view)))) + ")";
-    const std::size_t slot = std::size_t{part} * kViewCount + view;
+    const std::size_t slot = partViewSlot(part, viewAt(static_cast<int>(view)));
     if (!presence[slot]) return Error{file, where, what + ": the part is absent in that view"};
     if (!layout.rects[slot].empty()) return Error{file, where, what + ": a second rectangle for the same drawing"};
     if (page >= pages.size()) return Error{file, where, what + ": no page " + std::to_string(page)};
@@ -220,9 +221,9 @@ Expected<AtlasLayout> decodeAtlasTable(std::string_view bytes, const std::vector
   }
   for (std::size_t slot = 0; slot < presence.size(); ++slot) {
     if (presence[slot] && layout.rects[slot].empty()) {
-      return Error{file, where,
-                   "no rectangle for part " + std::to_string(slot / kViewCount) + " " +
-                       std::string(viewName(viewAt(static_cast<int>(slot % kViewCount))))};
+      return Error{
+          file, where,
+          "no rectangle for part " + std::to_string(slotPart(slot)) + " " + std::string(viewName(slotView(slot)))};
     }
   }
   for (std::size_t page = 0; page < pages.size(); ++page) {
@@ -264,10 +265,10 @@ Status loadAtlasDrawings(const std::function<const std::string*(const std::strin
                        std::to_string(limits::kMaxAtlasDecodedBytes >> 20) + " MiB decoded"};
     }
   }
-  std::vector<bool> presence(p.parts.size() * kViewCount, false);
+  std::vector<bool> presence(partViewSlots(p.parts.size()), false);
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View view : kAllViews) {
-      presence[part * kViewCount + static_cast<std::size_t>(viewIndex(view))] = !p.parts[part].view(view).absent;
+      presence[partViewSlot(part, view)] = !p.parts[part].view(view).absent;
     }
   }
   auto layout = decodeAtlasTable(*table, pages, presence, file);
@@ -311,8 +312,8 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   FrameExpansion expansion = expandDrawingFrames(asset.project);
   asset.drawingLayout = expansion.layout;
   const Project& p = expansion.project;
-  asset.drawings.resize(p.parts.size() * kViewCount);
-  asset.transitions.resize(p.parts.size() * kViewCount);
+  asset.drawings.resize(partViewSlots(p.parts.size()));
+  asset.transitions.resize(partViewSlots(p.parts.size()));
   if (version >= 2) {
     if (auto drawings = loadAtlasDrawings(entry, file, p, asset); !drawings) return drawings.error();
   } else {
@@ -339,7 +340,7 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View view : kAllViews) {
       const PartView& pv = p.parts[part].view(view);
-      const std::size_t slot = part * kViewCount + static_cast<std::size_t>(viewIndex(view));
+      const std::size_t slot = partViewSlot(part, view);
       if (!pv.absent && version < 2) {
         const std::string* png = entry(pv.drawing);
         if (!png) return Error{file, pv.drawing, "a drawing the project names is not in the package"};
@@ -360,9 +361,9 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   // Transitions must match the drawings they were built for.
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View from : kAllViews) {
-      const TransitionData& t = asset.transitions[part * kViewCount + static_cast<std::size_t>(viewIndex(from))];
-      const Image& s = asset.drawings[part * kViewCount + static_cast<std::size_t>(viewIndex(from))];
-      const Image& d = asset.drawings[part * kViewCount + static_cast<std::size_t>(viewIndex(nextView(from)))];
+      const TransitionData& t = asset.transitions[partViewSlot(part, from)];
+      const Image& s = asset.drawings[partViewSlot(part, from)];
+      const Image& d = asset.drawings[partViewSlot(part, nextView(from))];
       const bool needSource = t.kind != TransitionKind::FadeIn && t.kind != TransitionKind::Hidden;
       const bool needTarget = t.kind != TransitionKind::FadeOut && t.kind != TransitionKind::Hidden;
       if ((needSource && (s.width != t.sourceWidth || s.height != t.sourceHeight)) ||

@@ -111,7 +111,7 @@ TEST(AutoLambda, UnknownDepthsAndZeroPartAreReported) {
   std::vector<std::optional<Image>> drawings(kViewCount);
   Image image(2, 2);
   for (auto& byte : image.rgba) byte = 255;
-  drawings[drawingSlot(0, View::Front)] = image;
+  drawings[partViewSlot(0, View::Front)] = image;
   AutoLambdaParams params;
   params.zeroPart = "nobody";
   const AutoLambda automatic = computeAutoLambda(project, drawings, params);

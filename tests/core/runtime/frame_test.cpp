@@ -60,7 +60,7 @@ Project twoPartProject() {
 
 TEST(SnapDrawList, OrdersByDrawOrderAndPlacesQuadsFromTheAnchor) {
   const Project project = twoPartProject();
-  std::vector<std::array<int, 2>> sizes(project.parts.size() * kViewCount, {30, 40});
+  std::vector<std::array<int, 2>> sizes(partViewSlots(project.parts.size()), {30, 40});
   std::vector<DrawItem> items;
   buildSnapDrawList(project, sizes, 10, items);
   ASSERT_EQ(items.size(), 2u);
@@ -76,7 +76,7 @@ TEST(SnapDrawList, OrdersByDrawOrderAndPlacesQuadsFromTheAnchor) {
 
 TEST(SnapDrawList, SkipsAbsentPartsAndReusesTheBuffer) {
   const Project project = twoPartProject();
-  std::vector<std::array<int, 2>> sizes(project.parts.size() * kViewCount, {30, 40});
+  std::vector<std::array<int, 2>> sizes(partViewSlots(project.parts.size()), {30, 40});
   std::vector<DrawItem> items;
   buildSnapDrawList(project, sizes, 180, items);
   ASSERT_EQ(items.size(), 1u);
@@ -91,7 +91,7 @@ TEST(SnapDrawList, SkipsAbsentPartsAndReusesTheBuffer) {
 
 TEST(SnapDrawList, IsAPureFunctionOfThePose) {
   const Project project = twoPartProject();
-  std::vector<std::array<int, 2>> sizes(project.parts.size() * kViewCount, {30, 40});
+  std::vector<std::array<int, 2>> sizes(partViewSlots(project.parts.size()), {30, 40});
   std::vector<DrawItem> first, again;
   buildSnapDrawList(project, sizes, 33, first);
   for (int lap = 0; lap < 10; ++lap) {

@@ -102,10 +102,9 @@ void drawInspectorPanel(PanelContext& context) {
       authoring::AutoLambdaParams params;
       params.zeroPart = project.lambdaZeroPart;
       // Recomputed for the current zero part (the cached values use the zero of the last load).
-      std::vector<std::optional<Image>> drawings(project.parts.size() * kViewCount);
+      std::vector<std::optional<Image>> drawings(partViewSlots(project.parts.size()));
       for (std::size_t p = 0; p < project.parts.size(); ++p)
-        for (View v : kAllViews)
-          drawings[p * kViewCount + static_cast<std::size_t>(viewIndex(v))] = document.images(p, v).drawing;
+        for (View v : kAllViews) drawings[partViewSlot(p, v)] = document.images(p, v).drawing;
       const auto automatic = authoring::computeAutoLambda(project, drawings, params);
       authoring::editProject(document, "apply automatic λ",
                              [&](Project& p) { return authoring::applyAutoLambda(p, automatic) > 0; });

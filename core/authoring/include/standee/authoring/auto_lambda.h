@@ -34,7 +34,7 @@ struct AutoLambda {
   std::vector<Warning> warnings;  ///< Parts whose depth some view cannot tell, an unknown zero part.
 };
 
-/// Computes λ from the drawings (one per drawingSlot(), as loadDrawings() returns them).
+/// Computes λ from the drawings (one per partViewSlot(), as loadDrawings() returns them).
 /// Depth toward the front viewer comes from the horizontal centroid in the right view (the
 /// front is on the canvas' right there) and the left view (on its left), averaged; depth
 /// toward the right-side viewer from the front and rear views. The value for a view at

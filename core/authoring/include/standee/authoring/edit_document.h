@@ -99,9 +99,7 @@ class EditDocument {
   void reconcileImages();
 
  private:
-  static std::size_t slot(std::size_t part, View view) {
-    return part * kViewCount + static_cast<std::size_t>(viewIndex(view));
-  }
+  static std::size_t slot(std::size_t part, View view) { return partViewSlot(part, view); }
   void resizeImages();
   Status writeTo(const std::filesystem::path& path, bool copyDrawings);
   /// A mask's last saved state: its revision and file (a mask is written again when either differs).
@@ -112,7 +110,7 @@ class EditDocument {
 
   std::filesystem::path path_;
   Project project_;
-  std::vector<std::vector<DrawingImages>> images_;                 // slot(part, view), then drawing index
+  std::vector<std::vector<DrawingImages>> images_;                 // partViewSlot(part, view), then drawing index
   std::vector<std::vector<std::array<SavedMask, 2>>> savedMasks_;  // same shape
   std::map<std::string, Image> setAside_;  // unsaved masks a command's rename dropped, by file name
   std::vector<Error> problems_;

@@ -29,11 +29,6 @@ struct ProjectMeshes {
   std::vector<Warning> issues;  ///< Region problems an artist should look at.
 };
 
-/// Index of (part, view) in the per-drawing arrays below.
-inline std::size_t drawingSlot(int part, View view) {
-  return static_cast<std::size_t>(part) * kViewCount + static_cast<std::size_t>(viewIndex(view));
-}
-
 /// Decodes every present drawing (errors collected; a failed drawing stays empty).
 std::vector<std::optional<Image>> loadDrawings(const Project& project, const std::filesystem::path& projectFile,
                                                std::vector<Error>& errors);

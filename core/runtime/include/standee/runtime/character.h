@@ -26,13 +26,13 @@ namespace standee {
 /// Shared, read-only data of one character.
 struct CharacterAsset {
   Project project;
-  /// `drawings`, `transitions` and the atlas rects are indexed by expanded part * 8 + view: the
+  /// `drawings`, `transitions` and the atlas rects are indexed by expanded partViewSlot(part, view): the
   /// project's parts (drawing 0), then the frame parts of expandDrawingFrames() (drawing index
   /// k >= 1 of a part that has frames). This says which expanded part holds which drawing index.
   DrawingLayout drawingLayout;
-  std::vector<Image> drawings;              ///< part * 8 + view; empty where the part is absent.
-  std::vector<TransitionData> transitions;  ///< part * 8 + from (from -> nextView(from)).
-  /// Where each drawing is in the character's texture atlas (rects: part * 8 + view, like
+  std::vector<Image> drawings;              ///< partViewSlot(part, view); empty where the part is absent.
+  std::vector<TransitionData> transitions;  ///< partViewSlot(part, from) (from -> nextView(from)).
+  /// Where each drawing is in the character's texture atlas (rects: partViewSlot(part, view), like
   /// `drawings`). A package stores the pages; the loaders keep only the drawings (cropped from the
   /// pages) and this layout, and atlasPage() composes a page again from the drawings when an
   /// engine asks for one, so the pixels are held once. A project loaded from JSON is packed on load.
@@ -60,18 +60,14 @@ struct CharacterAsset {
 
   /// Parts with their frame parts (transitions.size() / 8).
   [[nodiscard]] int expandedPartCount() const { return static_cast<int>(transitions.size() / kViewCount); }
-  [[nodiscard]] const Image& drawing(int part, View view) const {
-    return drawings[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
-  }
-  [[nodiscard]] const AtlasRect& atlasRect(int part, View view) const {
-    return atlas.rects[static_cast<std::size_t>(part * kViewCount + viewIndex(view))];
-  }
+  [[nodiscard]] const Image& drawing(int part, View view) const { return drawings[partViewSlot(part, view)]; }
+  [[nodiscard]] const AtlasRect& atlasRect(int part, View view) const { return atlas.rects[partViewSlot(part, view)]; }
   /// Page `page` of the atlas (0 <= page < atlas.pages.size()), composed from `drawings`.
   [[nodiscard]] Image atlasPage(int page) const { return composeAtlasPage(drawings, atlas, page); }
   /// Heap bytes of the drawings' pixels.
   [[nodiscard]] std::size_t drawingBytes() const;
   [[nodiscard]] const TransitionData& transition(int part, View from) const {
-    return transitions[static_cast<std::size_t>(part * kViewCount + viewIndex(from))];
+    return transitions[partViewSlot(part, from)];
   }
 };
 
@@ -155,9 +151,9 @@ class CharacterInstance {
 
  private:
   const CharacterAsset& asset_;
-  std::vector<std::shared_ptr<const TransitionModel>> models_;  // part * 8 + from: the asset's, or private
+  std::vector<std::shared_ptr<const TransitionModel>> models_;  // partViewSlot(part, from): the asset's, or private
   bool privateModels_ = false;
-  std::vector<std::unique_ptr<MeshInterpolator>> morphs_;  // part * 8 + from, from the MorphFactory (or empty)
+  std::vector<std::unique_ptr<MeshInterpolator>> morphs_;  // partViewSlot(part, from), from the MorphFactory (or empty)
   TransitionScratch scratch_;                              // one for all transitions, fits the largest
   std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
   std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)

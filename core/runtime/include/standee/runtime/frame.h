@@ -22,7 +22,7 @@ struct PlaneVertex {
   float u = 0, v = 0;
 };
 
-/// One textured piece to draw. `texture` indexes the project's drawings: part * 8 + view.
+/// One textured piece to draw. `texture` indexes the project's drawings: partViewSlot(part, view).
 struct DrawItem {
   int part = 0;
   View view = View::Front;
@@ -32,7 +32,7 @@ struct DrawItem {
   std::array<PlaneVertex, 4> quad;  ///< top-left, top-right, bottom-right, bottom-left
 };
 
-inline int drawingTextureIndex(int part, View view) { return part * kViewCount + viewIndex(view); }
+inline int drawingTextureIndex(int part, View view) { return static_cast<int>(partViewSlot(part, view)); }
 
 /// Fills `out` (cleared first; capacity is kept, so steady-state calls do not allocate) with the
 /// parts of the nearest view, in draw order (back to front). `drawingSizes` gives each drawing's

@@ -48,9 +48,9 @@ std::string packageTransitionName(int part, View from);
 
 /// Name of atlas page `page`.
 std::string packageAtlasPageName(int page);
-/// The atlas table of a layout of `parts` parts (rects: part * 8 + view), and back. The reader
+/// The atlas table of a layout of `parts` parts (rects: partViewSlot(part, view)), and back. The reader
 /// checks counts against the table size, every index, and that each rect is inside its page
-/// (`pages`: the page sizes read from the pages' PNG headers); `presence` (part * 8 + view) says
+/// (`pages`: the page sizes read from the pages' PNG headers); `presence` (partViewSlot(part, view)) says
 /// which part views must have exactly one rect, the others none.
 std::string encodeAtlasTable(const AtlasLayout& layout);
 Expected<AtlasLayout> decodeAtlasTable(std::string_view bytes, const std::vector<ImageSize>& pages,

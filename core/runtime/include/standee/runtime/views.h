@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string_view>
 
@@ -36,6 +37,21 @@ inline constexpr View nextView(View view) { return viewAt(viewIndex(view) + 1); 
 /// The neighbour reached by turning toward the character's left side (k-1 mod 8).
 inline constexpr View previousView(View view) { return viewAt(viewIndex(view) - 1); }
 inline constexpr bool areNeighbours(View a, View b) { return nextView(a) == b || previousView(a) == b; }
+/// Arrays with one entry per part and view (drawings, transitions from a view, atlas rects, ...)
+/// are indexed part * 8 + view: the only place that rule is written.
+template <class PartIndex>
+constexpr std::size_t partViewSlot(PartIndex part, View view) {
+  return static_cast<std::size_t>(part) * kViewCount + static_cast<std::size_t>(viewIndex(view));
+}
+/// The part and the view of a slot (the inverse of partViewSlot).
+constexpr std::size_t slotPart(std::size_t slot) { return slot / kViewCount; }
+constexpr View slotView(std::size_t slot) { return kAllViews[slot % kViewCount]; }
+/// The size of such an array for `parts` parts.
+template <class PartCount>
+constexpr std::size_t partViewSlots(PartCount parts) {
+  return static_cast<std::size_t>(parts) * kViewCount;
+}
+
 /// Centre azimuth of the view's sector, degrees in [0, 360).
 inline constexpr double viewCentreDegrees(View view) { return 45.0 * viewIndex(view); }
 
