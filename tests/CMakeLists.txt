@@ -181,5 +181,18 @@ add_custom_target(regenerate_format_samples
 
 # Fuzzing (issue 10, item 3): the fuzz targets themselves build only with -DSTANDEE_FUZZ=ON and
 # clang (tests/fuzz, scripts/fuzz.sh); every input they crashed on is replayed here.
+# Each target's regressions and its seeds (tests/fuzz/seeds.cmake), listed for the test as
+# "target path" lines.
 standee_add_test(fuzz_regressions_test LABEL core SOURCES fuzz/fuzz_regressions_test.cpp LIBS standee_authoring)
 target_include_directories(fuzz_regressions_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds.cmake)
+set(fuzz_seed_list ${CMAKE_CURRENT_BINARY_DIR}/fuzz_seed_files.txt)
+set(fuzz_seed_lines "")
+foreach(target ${STANDEE_FUZZ_TARGETS})
+  standee_fuzz_seed_files(${target} seeds)
+  foreach(seed ${seeds})
+    string(APPEND fuzz_seed_lines "${target} ${seed}\n")
+  endforeach()
+endforeach()
+file(WRITE ${fuzz_seed_list} "${fuzz_seed_lines}")
+target_compile_definitions(fuzz_regressions_test PRIVATE STANDEE_FUZZ_SEED_LIST="${fuzz_seed_list}")

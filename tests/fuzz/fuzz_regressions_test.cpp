@@ -1,9 +1,12 @@
-// Every input a fuzz target ever crashed on (tests/fuzz/regressions/TARGET/), replayed through
+// Every input a fuzz target ever crashed on (tests/fuzz/regressions/TARGET/) and its seeds, replayed through
 // the same harness in the normal suite and under ASan + UBSan in the sanitizer suite: the
 // harnesses are compiled in here under other names. A harness aborts when its property fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,58 +47,82 @@ namespace {
 
 using Harness = int (*)(const std::uint8_t*, std::size_t);
 
-// Replays every file of tests/fuzz/regressions/TARGET and returns how many there were.
-int replay(const std::string& target, Harness harness) {
-  const std::filesystem::path folder = test::sourceDir() / "tests" / "fuzz" / "regressions" / target;
-  if (!std::filesystem::exists(folder)) return 0;
+struct Replayed {
+  int regressions = 0;
+  int seeds = 0;
+};
+
+// The seed files of a target (tests/fuzz/seeds.cmake, listed by CMake as "target path" lines).
+std::vector<std::filesystem::path> seedFiles(const std::string& target) {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  for (const auto& file : files) {
+  std::istringstream lines(test::readText(STANDEE_FUZZ_SEED_LIST));
+  std::string name, path;
+  while (lines >> name && std::getline(lines >> std::ws, path)) {
+    if (name == target) files.emplace_back(path);
+  }
+  return files;
+}
+
+// Replays every file of tests/fuzz/regressions/TARGET, then the target's seeds (a harness whose
+// property fails on our own files would make every fuzz run report a crash at once).
+Replayed replay(const std::string& target, Harness harness) {
+  Replayed replayed;
+  auto run = [&](const std::filesystem::path& file) {
     SCOPED_TRACE(file.string());
     const std::string bytes = test::readText(file);
     EXPECT_EQ(harness(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), 0);
+  };
+  const std::filesystem::path folder = test::sourceDir() / "tests" / "fuzz" / "regressions" / target;
+  if (std::filesystem::exists(folder)) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) run(file);
+    replayed.regressions = static_cast<int>(files.size());
   }
-  return static_cast<int>(files.size());
+  for (const auto& file : seedFiles(target)) run(file);
+  replayed.seeds = static_cast<int>(seedFiles(target).size());
+  return replayed;
 }
 
-TEST(FuzzRegressions, ProjectJson) { EXPECT_GE(replay("fuzz_project_json", &fuzzProjectJson), 2); }
-TEST(FuzzRegressions, Png) { replay("fuzz_png", &fuzzPng); }
-TEST(FuzzRegressions, Package) { replay("fuzz_package", &fuzzPackage); }
-TEST(FuzzRegressions, Transition) { replay("fuzz_transition", &fuzzTransition); }
-TEST(FuzzRegressions, Recovery) { EXPECT_GE(replay("fuzz_recovery", &fuzzRecovery), 2); }
+const std::vector<std::pair<std::string, Harness>>& harnesses() {
+  static const std::vector<std::pair<std::string, Harness>> all = {
+      {"fuzz_project_json", &fuzzProjectJson},
+      {"fuzz_png", &fuzzPng},
+      {"fuzz_package", &fuzzPackage},
+      {"fuzz_transition", &fuzzTransition},
+      {"fuzz_recovery", &fuzzRecovery},
 #ifdef STANDEE_HAS_IMPORTERS
-TEST(FuzzRegressions, Importers) {
-  replay("fuzz_ora", &fuzzOra);
-  replay("fuzz_atlas", &fuzzAtlas);
-  replay("fuzz_grid_sheet", &fuzzGridSheet);
-  // Their seeds must pass too (see below).
-  const std::filesystem::path seeds = test::sourceDir() / "tests" / "fuzz" / "seeds";
-  for (const auto& [folder, harness] : std::vector<std::pair<std::string, Harness>>{
-           {"ora", &fuzzOra}, {"atlas", &fuzzAtlas}, {"grid_sheet", &fuzzGridSheet}}) {
-    for (const auto& entry : std::filesystem::directory_iterator(seeds / folder)) {
-      SCOPED_TRACE(entry.path().string());
-      const std::string bytes = test::readText(entry.path());
-      EXPECT_EQ(harness(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), 0);
+      {"fuzz_ora", &fuzzOra},
+      {"fuzz_atlas", &fuzzAtlas},
+      {"fuzz_grid_sheet", &fuzzGridSheet},
+#endif
+  };
+  return all;
+}
+
+// No replay runs zero inputs: every target has seeds, and the ones that crashed keep their inputs.
+TEST(FuzzRegressions, EveryTargetReplaysItsRegressionsAndSeeds) {
+  for (const auto& [target, harness] : harnesses()) {
+    SCOPED_TRACE(target);
+    const Replayed replayed = replay(target, harness);
+    EXPECT_GT(replayed.seeds, 0) << "no seeds listed for " << target;
+    if (target == "fuzz_project_json" || target == "fuzz_recovery") {
+      EXPECT_GE(replayed.regressions, 2);
     }
   }
 }
-#endif
 
-// The seeds go through the harnesses too: a harness whose property fails on our own files would
-// make every fuzz run report a crash at once.
-TEST(FuzzRegressions, FormatSamplesPassTheHarnesses) {
-  const std::filesystem::path formats = test::sourceDir() / "tests" / "formats";
-  const std::vector<std::pair<std::string, Harness>> samples = {
-      {"project/v1.json", &fuzzProjectJson},  {"transition/v1.sdt", &fuzzTransition},
-      {"transition/v2.sdt", &fuzzTransition}, {"package/v1.stdpkg", &fuzzPackage},
-      {"package/v2.stdpkg", &fuzzPackage},    {"recovery/v1.recovery.json", &fuzzRecovery},
-      {"recovery/v1.mask.png", &fuzzPng}};
-  for (const auto& [name, harness] : samples) {
-    SCOPED_TRACE(name);
-    const std::string bytes = test::readText(formats / name);
-    ASSERT_FALSE(bytes.empty());
-    EXPECT_EQ(harness(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), 0);
+// Every target the fuzz build knows (seeds.cmake) has a harness here.
+TEST(FuzzRegressions, EveryListedTargetIsReplayed) {
+  std::istringstream lines(test::readText(STANDEE_FUZZ_SEED_LIST));
+  std::string name, path;
+  std::set<std::string> listed;
+  while (lines >> name && std::getline(lines >> std::ws, path)) listed.insert(name);
+  EXPECT_FALSE(listed.empty());
+  for (const std::string& target : listed) {
+    EXPECT_TRUE(std::any_of(harnesses().begin(), harnesses().end(), [&](const auto& h) { return h.first == target; }))
+        << target;
   }
 }
 
