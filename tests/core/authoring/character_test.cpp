@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <numbers>
 #include <thread>
 
 #include "allocation_counter.h"
@@ -323,18 +324,41 @@ TEST_F(BuiltCharacter, EvaluationDoesNotAllocate) {
 }
 
 TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
+  // The formula, written out: each view's shift (lambda / zeta) D sin(a - a_view), blended by t
+  // between the transition's two views (docs/transitions.md, the corrected sign).
+  const Project& project = asset_->project;
+  auto expected = [&](const PartState& p, double a) {
+    const Part& part = project.parts[static_cast<std::size_t>(p.part)];
+    const double zeta = effectiveSettings(project, part).zeta;
+    auto shift = [&](View v) {
+      return part.view(v).lambda / zeta * project.depthUnitPx *
+             std::sin((a - viewCentreDegrees(v)) * std::numbers::pi / 180.0);
+    };
+    return (1 - p.t) * shift(p.from) + p.t * shift(nextView(p.from));
+  };
+  const std::vector<double> azimuths = {0.0, 10.0, 22.5, 30.0, 67.5, 200.0, 337.5};
   CharacterInstance instance(*asset_);
+  std::vector<std::vector<double>> first;  // per azimuth, per part (in the frame's order)
+  int nonZero = 0;
+  for (double a : azimuths) {
+    const auto& frame = instance.evaluate({a, 0});
+    first.emplace_back();
+    for (const PartState& p : frame.parts) {
+      EXPECT_NEAR(p.parallaxPx, expected(p, a), 1e-9) << "azimuth " << a << " part " << p.part;
+      first.back().push_back(p.parallaxPx);
+      nonZero += std::abs(p.parallaxPx) > 0.5;
+    }
+  }
+  EXPECT_GT(nonZero, 10) << "the sample's parts have depth: most shifts are not zero";
+  // A second visit, in another order and after other azimuths, gives the same shifts (no state).
   RigOptions flat;
   flat.parallax = false;
-  for (double a : {0.0, 10.0, 30.0, 200.0}) {
-    const auto& withParallax = instance.evaluate({a, 0});
-    std::vector<double> shifts;
-    for (const PartState& p : withParallax.parts) shifts.push_back(p.parallaxPx);
-    const auto& without = instance.evaluate({a, 0}, flat);
-    for (const PartState& p : without.parts) EXPECT_EQ(p.parallaxPx, 0.0);
-    if (a == 0.0) {
-      for (double s : shifts) EXPECT_NEAR(s, 0.0, 1e-12);  // sin(0) at a view centre
-    }
+  for (std::size_t i = azimuths.size(); i-- > 0;) {
+    instance.evaluate({azimuths[i] + 123.0, 0});
+    const auto& again = instance.evaluate({azimuths[i], 0});
+    ASSERT_EQ(again.parts.size(), first[i].size());
+    for (std::size_t k = 0; k < again.parts.size(); ++k) EXPECT_EQ(again.parts[k].parallaxPx, first[i][k]);
+    for (const PartState& p : instance.evaluate({azimuths[i], 0}, flat).parts) EXPECT_EQ(p.parallaxPx, 0.0);
   }
 }
 
