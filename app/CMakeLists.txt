@@ -1,7 +1,12 @@
 # Thin mains: argument parsing, windows and the hand-off to core/ and ui/.
-# allocation_counter.cpp replaces the global allocator of standee-cli only (for `bench`).
-add_executable(standee-cli cli_main.cpp allocation_counter.cpp)
-target_link_libraries(standee-cli PRIVATE standee_authoring standee_options)
+# allocation_counter.cpp replaces the global allocator of the programs that link it: standee-cli
+# (for `bench`) and the tests that check that per-frame work allocates nothing (one counter, which
+# sees operator new in every form and, outside ASan, malloc and the aligned allocators: Eigen's).
+add_library(standee_allocation_counter OBJECT allocation_counter.cpp)
+target_include_directories(standee_allocation_counter INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(standee_allocation_counter PRIVATE Eigen3::Eigen standee_options)
+add_executable(standee-cli cli_main.cpp)
+target_link_libraries(standee-cli PRIVATE standee_authoring standee_allocation_counter standee_options)
 target_compile_definitions(standee-cli PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(STANDEE_BUILD_GUI)

@@ -1,7 +1,9 @@
-// Counts heap allocations made anywhere in the standee-cli process (the runtime included), for
-// `standee-cli bench`: allocation_counter.cpp replaces the global operator new / delete and, in
-// builds without AddressSanitizer, interposes malloc, calloc, realloc and the aligned allocators
-// (forwarding to glibc), so Eigen's allocations are counted too. Linked into standee-cli only.
+// Counts heap allocations made anywhere in the process (the runtime included), for `standee-cli
+// bench` and for the tests that check that per-frame work allocates nothing: allocation_counter.cpp
+// replaces the global operator new / delete and, in builds without AddressSanitizer, interposes
+// malloc, calloc, realloc and the aligned allocators (forwarding to glibc), so Eigen's allocations
+// are counted too. Linked (the standee_allocation_counter object library) into standee-cli and
+// those tests only.
 #pragma once
 
 namespace standee::cli {

@@ -122,20 +122,21 @@ endif()
 # BDH engine (issue 4): runtime per-frame interpolators and the authoring precompute.
 standee_add_test(mesh2_test LABEL core SOURCES core/runtime/mesh2_test.cpp LIBS standee_authoring)
 standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_interpolation_test.cpp
-                 LIBS standee_authoring)
+                 LIBS standee_authoring standee_allocation_counter)
 standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
 standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
 standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
-                 LIBS standee_authoring)
+                 LIBS standee_authoring standee_allocation_counter)
 standee_add_test(project_build_test LABEL core SOURCES core/authoring/project_build_test.cpp LIBS standee_authoring)
 standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fold_free_map_test.cpp
                  LIBS standee_authoring)
 standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/outline_correspondence_test.cpp
                  LIBS standee_authoring)
-standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp LIBS standee_authoring)
+standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp
+                 LIBS standee_authoring standee_allocation_counter)
 standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/real_art_report_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
-                 LIBS standee_authoring)
+                 LIBS standee_authoring standee_allocation_counter)
 
 # Benchmarks (Google Benchmark; not registered with CTest). Timing sanitized code means nothing,
 # so the sanitizer build skips them.
@@ -154,7 +155,8 @@ if(STANDEE_BUILD_BENCHMARKS)
   target_link_libraries(standee_bench_correspondence PRIVATE standee_authoring standee_options benchmark::benchmark)
   target_include_directories(standee_bench_correspondence PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   add_executable(standee_bench_runtime bench/runtime_bench.cpp)
-  target_link_libraries(standee_bench_runtime PRIVATE standee_authoring standee_options benchmark::benchmark)
+  target_link_libraries(standee_bench_runtime PRIVATE standee_authoring standee_allocation_counter standee_options
+                                                    benchmark::benchmark)
   target_include_directories(standee_bench_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(standee_bench_runtime PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

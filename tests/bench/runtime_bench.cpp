@@ -61,14 +61,14 @@ void BM_CharacterFrame(benchmark::State& state) {
   CharacterInstance instance(asset);
   for (double a = 0; a < 360; a += 5) instance.evaluate({a, 0});  // warm up
   double azimuth = 0;
-  const long long before = test::gAllocations;
+  const long long before = cli::allocationCount();
   for (auto _ : state) {
     benchmark::DoNotOptimize(instance.evaluate({azimuth, 2.0}).parts.data());
     azimuth += 0.37;
     if (azimuth >= 360) azimuth -= 360;
   }
   state.counters["allocs_per_frame"] =
-      static_cast<double>(test::gAllocations - before) / static_cast<double>(state.iterations());
+      static_cast<double>(cli::allocationCount() - before) / static_cast<double>(state.iterations());
   state.counters["vertices_per_8_transitions"] = static_cast<double>(morphVertices(asset)) / 8.0;
 }
 BENCHMARK(BM_CharacterFrame)->Arg(12)->Arg(6)->Arg(4)->Unit(benchmark::kMicrosecond);

@@ -251,7 +251,7 @@ TEST_F(AnimatedCharacter, PlayingAClipDoesNotAllocate) {
       }
     }
   }
-  const long long before = test::gAllocations;
+  const long long before = cli::allocationCount();
   for (int clip = -1; clip < 2; ++clip) {
     options.clip = clip;
     for (double a = 0; a < 360; a += 0.5) {
@@ -259,7 +259,7 @@ TEST_F(AnimatedCharacter, PlayingAClipDoesNotAllocate) {
       instance.evaluate({a, 2.0}, options);
     }
   }
-  EXPECT_EQ(test::gAllocations - before, 0);
+  EXPECT_EQ(cli::allocationCount() - before, 0);
 }
 
 TEST_F(AnimatedCharacter, ChangingAFrameDrawingMakesTheBuildStale) {

@@ -318,9 +318,9 @@ TEST_F(BuiltCharacter, InstancesOnTwoThreadsMatchOneThread) {
 TEST_F(BuiltCharacter, EvaluationDoesNotAllocate) {
   CharacterInstance instance(*asset_);
   for (double a = 0; a < 360; a += 10) instance.evaluate({a, 0});  // warm up
-  const long long before = test::gAllocations;
+  const long long before = cli::allocationCount();
   for (double a = 0; a < 360; a += 0.5) instance.evaluate({a, 3.0});
-  EXPECT_EQ(test::gAllocations - before, 0);
+  EXPECT_EQ(cli::allocationCount() - before, 0);
 }
 
 TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {

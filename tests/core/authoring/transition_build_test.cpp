@@ -175,9 +175,9 @@ TEST_F(EllipsePair, SameTGivesTheSamePictureInEitherDirectionWithoutAllocating) 
   TransitionFrame frame = evaluator.makeFrame();
   evaluator.evaluate(0.3, frame);
   const std::vector<TransitionVertex> first = frame.vertices;
-  const long long before = test::gAllocations;
+  const long long before = cli::allocationCount();
   for (double t : {0.9, 0.7, 0.5, 0.31, 0.3}) evaluator.evaluate(t, frame);  // walking back
-  EXPECT_EQ(test::gAllocations - before, 0);
+  EXPECT_EQ(cli::allocationCount() - before, 0);
   ASSERT_EQ(frame.vertices.size(), first.size());
   EXPECT_EQ(std::memcmp(frame.vertices.data(), first.data(), first.size() * sizeof(TransitionVertex)), 0);
 }
@@ -496,11 +496,11 @@ TEST(Transition, AnUncertifiableMapMorphsByArapAndSaysSo) {
   TransitionEvaluator a(built.data), b(*decoded);
   TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
   a.evaluate(0.4, fa);
-  const long long before = test::gAllocations;
+  const long long before = cli::allocationCount();
   b.evaluate(0.4, fb);
   b.evaluate(0.6, fb);
   b.evaluate(0.4, fb);
-  EXPECT_EQ(test::gAllocations - before, 0);
+  EXPECT_EQ(cli::allocationCount() - before, 0);
   EXPECT_EQ(std::memcmp(fa.vertices.data(), fb.vertices.data(), fa.vertices.size() * sizeof(TransitionVertex)), 0);
   // The ends are the drawings.
   for (const auto& [t, drawing] : {std::pair{0.0, &disc.image}, std::pair{1.0, &target.image}}) {

@@ -19,8 +19,6 @@
 #include "standee/authoring/bdh_build.h"
 #include "standee/authoring/interpolation_report.h"
 
-using standee::test::gAllocations;
-
 namespace {
 
 using namespace standee;
@@ -110,7 +108,7 @@ TEST(PerFrame, EvaluateDoesNotAllocate) {
     Eigen::MatrixX2d positions(pair.a.vertexCount(), 2);
     MeshInterpolator& interpolator = *built->interpolator;
     interpolator.evaluate(0.5, positions);  // warm-up (nothing should be lazily allocated anyway)
-    const long long before = gAllocations.load();
+    const long long before = cli::allocationCount();
     const auto* bdh = dynamic_cast<const BdhInterpolator*>(&interpolator);
     double minSigma2 = 1.0;
     for (int i = 0; i <= 16; ++i) {
@@ -118,14 +116,15 @@ TEST(PerFrame, EvaluateDoesNotAllocate) {
       // BDH's field statistics are documented as allocation-free too.
       if (bdh) minSigma2 = std::min(minSigma2, bdh->lastFieldStats().vertices.minSigma2);
     }
-    const long long after = gAllocations.load();
+    const long long after = cli::allocationCount();
     EXPECT_GT(minSigma2, 0.0);
     EXPECT_EQ(after - before, 0) << methodName(method) << (bdh ? " integration " : "")
                                  << (bdh ? static_cast<int>(bdh->integration()) : 0);
-    // The counter works: a heap allocation is seen.
+    // The counter works: operator new, and outside ASan malloc and Eigen's allocations, are seen.
     auto* probe = new std::vector<int>(100);
-    EXPECT_GT(gAllocations.load(), after);
+    EXPECT_GT(cli::allocationCount(), after);
     delete probe;
+    EXPECT_TRUE(cli::allocationCounterWorks());
     EXPECT_TRUE(positions.allFinite());
   }
 }
