@@ -269,9 +269,12 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   EXPECT_LT(countPixels(side, kPreview, torsoTeal), countPixels(front, kPreview, torsoTeal) * 8 / 10)
       << "seen from the side the torso is narrower";
 
-  // The distortion heat map over the morphs: mostly green (k near 0) on the mannequin.
+  // The distortion heat map over the morphs, mid-transition: at 110 degrees, inside the zone from
+  // right (90) to rear_right (135) where the parts morph (t about 1/3), mostly green (k near 0).
+  session.click(kAzimuthBarX0 + (kAzimuthBarX1 - kAzimuthBarX0) * 110 / 360, kAzimuthBarY);
+  const Image morphing = session.screenshot("6a-morphing");
   const auto heatGreen = [](int r, int g, int b) { return g > 150 && r < 140 && b < 120 && g > r + 40; };
-  const long long greenBefore = countPixels(side, kPreview, heatGreen);
+  const long long greenBefore = countPixels(morphing, kPreview, heatGreen);
   session.click(kHeatToggleX, kHeatToggleY);
   const Image heat = session.screenshot("6b-heat");
   EXPECT_GT(countPixels(heat, kPreview, heatGreen), greenBefore + 500) << "the k heat map is drawn";
@@ -379,16 +382,6 @@ void writeMannequinOra(const std::filesystem::path& file, int headDrop) {
   const auto zip = authoring::writeStoredZip(files);
   std::filesystem::create_directories(file.parent_path());
   test::writeText(file, std::string(zip.begin(), zip.end()));
-}
-
-long long differingPixels(const Image& a, const Image& b) {
-  if (a.width != b.width || a.height != b.height) return -1;
-  long long n = 0;
-  for (std::size_t i = 0; i + 3 < a.rgba.size(); i += 4)
-    n += std::abs(a.rgba[i] - b.rgba[i]) + std::abs(a.rgba[i + 1] - b.rgba[i + 1]) +
-             std::abs(a.rgba[i + 2] - b.rgba[i + 2]) >
-         30;
-  return n;
 }
 
 double headFrontY(const std::filesystem::path& project) {
@@ -550,7 +543,7 @@ TEST(EditorEndToEnd, ImportAnOpenRasterFileThenReimportChangedArtAsOneUndoStep) 
         EXPECT_TRUE(std::filesystem::exists(project.parent_path() / pv.drawing)) << pv.drawing;
       }
   // The dialog was on screen, then the imported character stands in the preview.
-  EXPECT_GT(differingPixels(preview, opened), 10000);
+  EXPECT_GT(test::differingPixels(preview, opened, {0, 0, preview.width, preview.height}), 10000);
   EXPECT_GT(countPixels(opened, kPreview, torsoTeal), 200);
 }
 
@@ -579,17 +572,6 @@ int rowCentreY(int row) { return kRulerTop + kRulerHeight + kRowHeight * row + k
 bool playheadRed(int r, int g, int b) { return test::near(r, g, b, 255, 90, 70, 40); }
 bool selectedKeyWhite(int r, int g, int b) { return r > 235 && g > 235 && b > 235; }
 bool keyBlue(int r, int g, int b) { return test::near(r, g, b, 120, 200, 255, 40); }
-
-long long differingPixelsIn(const Image& a, const Image& b, Region r) {
-  if (a.width != b.width || a.height != b.height) return -1;
-  long long n = 0;
-  for (int y = std::max(0, r.y0); y < std::min(a.height, r.y1); ++y)
-    for (int x = std::max(0, r.x0); x < std::min(a.width, r.x1); ++x) {
-      const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
-      n += std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 30;
-    }
-  return n;
-}
 
 /// The saved project as JSON (null when it cannot be read or parsed).
 nlohmann::json savedJson(const std::filesystem::path& project) {
@@ -773,8 +755,9 @@ TEST(EditorEndToEnd, TimelineKeysAndFrameMasksAreCommandsAndSave) {
   session.click(kDrawing1X, kDrawing1Y);
   away();
   const Image frame1 = screenUntil(
-      "timeline-8-frame1", [&](const Image& image) { return differingPixelsIn(keyed, image, kLeftEye) > 5000; }, 3000);
-  EXPECT_GT(differingPixelsIn(keyed, frame1, kLeftEye), 5000) << "the canvas shows another drawing";
+      "timeline-8-frame1", [&](const Image& image) { return test::differingPixels(keyed, image, kLeftEye) > 5000; },
+      3000);
+  EXPECT_GT(test::differingPixels(keyed, frame1, kLeftEye), 5000) << "the canvas shows another drawing";
   const long long redBefore = countPixels(frame1, kLeftEyeRightEdge, jointRed);
   const int edgeX = kLeftEye.x1 - 14;  // the middle of the drawing's last column (zoom 14)
   session.drag(edgeX, kLeftEye.y0 + 27, edgeX, kLeftEye.y1 - 21, 12, 300);
@@ -784,7 +767,7 @@ TEST(EditorEndToEnd, TimelineKeysAndFrameMasksAreCommandsAndSave) {
       [&](const Image& image) { return countPixels(image, kLeftEyeRightEdge, jointRed) > redBefore + 1500; }, 3000);
   EXPECT_GT(countPixels(painted, kLeftEyeRightEdge, jointRed), redBefore + 1500)
       << "the stroke shows in red over the frame's right edge (timeline-9-painted.png)";
-  EXPECT_LT(differingPixelsIn(frame1, painted, {652, 243, 862, 411}), 300) << "the right drawing is untouched";
+  EXPECT_LT(test::differingPixels(frame1, painted, {652, 243, 862, 411}), 300) << "the right drawing is untouched";
 
   // Saved: painting over the proposal accepted it and gave it a file of its own beside the frame's
   // drawing; the proposal's content-named file, the other slot and drawing 0's masks are untouched.

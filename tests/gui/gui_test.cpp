@@ -61,10 +61,25 @@ TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   EXPECT_GT(countPixels(shot, preview, torsoTeal), 800) << "character in the 3D preview";
   // Once built (--wait-build), the preview runs the rig: mid-transition the character is whole and
   // the build wrote its folder beside the project.
-  const Image built = screenshotOf(kEditor, sample + " --size 1280x720 --azimuth 22.5 --wait-build --frames 3", dir);
+  auto at = [&](double azimuth) {
+    return screenshotOf(
+        kEditor, sample + " --size 1280x720 --azimuth " + std::to_string(azimuth) + " --wait-build --frames 3", dir);
+  };
+  const Image built = at(22.5);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "mannequin.build" / "index.json"));
   EXPECT_GT(countPixels(built, preview, torsoTeal), 800) << "character in the 3D preview, mid-transition";
   EXPECT_GT(countPixels(built, preview, sky), 20000);
+  // And it morphs: the preview changes as much over the degree across the sector boundary (t 0.47
+  // to 0.53) as over the degrees before and after it (the camera turns with the azimuth, so the
+  // ground moves in every step). Showing the nearest view instead would also switch from the front
+  // to the front_right drawing across the boundary.
+  const Image a21 = at(21.0), a22 = at(22.0), a23 = at(23.0), a24 = at(24.0);
+  const long long before = test::differingPixels(a21, a22, preview), across = test::differingPixels(a22, a23, preview),
+                  after = test::differingPixels(a23, a24, preview);
+  EXPECT_GT(std::min(before, after), 1000) << "the preview follows the azimuth";
+  EXPECT_LT(across, 1.3 * static_cast<double>(std::max(before, after)))
+      << "mid-transition the preview jumps between views (" << before << ", " << across << ", " << after
+      << " pixels change over the three degrees)";
 }
 
 TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {

@@ -44,6 +44,19 @@ inline double meanX(const Image& image, const std::function<bool(int, int, int)>
   return n ? sum / static_cast<double>(n) : 0;
 }
 
+/// Pixels of region r whose colours differ by more than 30 (summed over RGB) between two
+/// screenshots of the same size; -1 if their sizes differ.
+inline long long differingPixels(const Image& a, const Image& b, Region r) {
+  if (a.width != b.width || a.height != b.height) return -1;
+  long long n = 0;
+  for (int y = std::max(0, r.y0); y < std::min(a.height, r.y1); ++y)
+    for (int x = std::max(0, r.x0); x < std::min(a.width, r.x1); ++x) {
+      const std::uint8_t *p = a.pixel(x, y), *q = b.pixel(x, y);
+      n += std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 30;
+    }
+  return n;
+}
+
 inline bool near(int r, int g, int b, int R, int G, int B, int tolerance) {
   return std::abs(r - R) + std::abs(g - G) + std::abs(b - B) <= tolerance;
 }
