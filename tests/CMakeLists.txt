@@ -112,6 +112,9 @@ if(STANDEE_BUILD_GUI)
   add_dependencies(viewer_scene_test standee-viewer standee-cli)
   # The viewer's files and eyes, headless (no GL calls).
   standee_add_test(viewer_files_test LABEL core SOURCES ui/render/viewer_files_test.cpp LIBS standee_render)
+  # The editor's shortcut table, headless.
+  standee_add_test(shortcuts_test LABEL core SOURCES ui/shortcuts_test.cpp LIBS standee_ui)
+  target_include_directories(shortcuts_test PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 endif()
 
 find_program(CLANG_FORMAT clang-format)

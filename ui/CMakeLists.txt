@@ -42,6 +42,7 @@ add_library(standee_ui STATIC
   src/import_dialog.cpp
   src/key_presses.cpp
   src/recent_files.cpp
+  src/shortcuts.cpp
   src/textures.cpp
   src/panels/coverage_panel.cpp
   src/panels/canvas_panel.cpp

@@ -15,6 +15,7 @@
 #include "import_dialog.h"
 #include "key_presses.h"
 #include "recent_files.h"
+#include "shortcuts.h"
 #include "standee/authoring/atomic_file.h"
 #include "standee/authoring/import_art.h"
 #include "standee/authoring/mesh_build.h"
@@ -157,7 +158,8 @@ struct Editor::Impl {
       return;
     }
     for (const Warning& w : warnings) otherProblems.push_back({"import", "warning: " + w.message(), -1, std::nullopt});
-    showMessage("Re-imported", summary + ". Undo (Ctrl+Z) brings the previous art back.");
+    showMessage("Re-imported",
+                summary + ". Undo (" + shortcutLabel(ShortcutId::kUndo) + ") brings the previous art back.");
   }
 
   /// A dropped or chosen path: a project opens, art goes to the import dialog.
@@ -418,15 +420,17 @@ struct Editor::Impl {
   void drawMenuBar() {
     if (!ImGui::BeginMainMenuBar()) return;
     if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("New", "Ctrl+N")) actions.newProject();
-      if (ImGui::MenuItem("Open...", "Ctrl+O")) actions.open();
-      if (ImGui::MenuItem("Import Art...", "Ctrl+I")) importDialog.open({}, document.get(), false);
+      if (ImGui::MenuItem("New", shortcutLabel(ShortcutId::kNew).c_str())) actions.newProject();
+      if (ImGui::MenuItem("Open...", shortcutLabel(ShortcutId::kOpen).c_str())) actions.open();
+      if (ImGui::MenuItem("Import Art...", shortcutLabel(ShortcutId::kImport).c_str()))
+        importDialog.open({}, document.get(), false);
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
             "A new project from a layer folder DIR/<part>/<view>.png, sprite sheets, a JSON atlas\n"
             "(TexturePacker, Aseprite) or an OpenRaster file (Krita, GIMP, MyPaint);\n"
             "you can also drop art or a project file onto the window");
-      if (ImGui::MenuItem("Re-import Art...", "Ctrl+Shift+I", false, document && !document->path().empty()))
+      if (ImGui::MenuItem("Re-import Art...", shortcutLabel(ShortcutId::kReimport).c_str(), false,
+                          document && !document->path().empty()))
         importDialog.open({}, document.get(), true);
       if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
         ImGui::SetTooltip("Update the drawings from changed art, keeping masks, pins, lambda and settings");
@@ -439,11 +443,13 @@ struct Editor::Impl {
         ImGui::EndMenu();
       }
       ImGui::Separator();
-      if (ImGui::MenuItem("Save", "Ctrl+S", false, document != nullptr)) actions.save();
-      if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S", false, document != nullptr)) actions.saveAs();
-      if (ImGui::MenuItem("Export Package...", "Ctrl+E", false, document != nullptr)) actions.exportPackage();
+      if (ImGui::MenuItem("Save", shortcutLabel(ShortcutId::kSave).c_str(), false, document != nullptr)) actions.save();
+      if (ImGui::MenuItem("Save As...", shortcutLabel(ShortcutId::kSaveAs).c_str(), false, document != nullptr))
+        actions.saveAs();
+      if (ImGui::MenuItem("Export Package...", shortcutLabel(ShortcutId::kExport).c_str(), false, document != nullptr))
+        actions.exportPackage();
       ImGui::Separator();
-      if (ImGui::MenuItem("Quit", "Ctrl+Q")) guarded(Pending::Quit);
+      if (ImGui::MenuItem("Quit", shortcutLabel(ShortcutId::kQuit).c_str())) guarded(Pending::Quit);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
@@ -451,17 +457,19 @@ struct Editor::Impl {
       const bool canRedo = document && document->history().canRedo();
       const std::string undo = canUndo ? "Undo " + document->history().undoLabel() : "Undo";
       const std::string redo = canRedo ? "Redo " + document->history().redoLabel() : "Redo";
-      if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, canUndo)) actions.undo();
-      if (ImGui::MenuItem(redo.c_str(), "Ctrl+Shift+Z", false, canRedo)) actions.redo();
+      if (ImGui::MenuItem(undo.c_str(), shortcutLabel(ShortcutId::kUndo).c_str(), false, canUndo)) actions.undo();
+      if (ImGui::MenuItem(redo.c_str(), shortcutLabel(ShortcutId::kRedo).c_str(), false, canRedo)) actions.redo();
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Build")) {
-      if (ImGui::MenuItem("Rebuild transitions", "F5", false, document && !document->path().empty())) actions.rebuild();
+      if (ImGui::MenuItem("Rebuild transitions", shortcutLabel(ShortcutId::kRebuild).c_str(), false,
+                          document && !document->path().empty()))
+        actions.rebuild();
       if (ImGui::MenuItem("Cancel build", nullptr, false, build.running())) build.cancel();
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Help")) {
-      if (ImGui::MenuItem("Shortcuts and help", "F1")) showHelp = true;
+      if (ImGui::MenuItem("Shortcuts and help", shortcutLabel(ShortcutId::kHelp).c_str())) showHelp = true;
       ImGui::EndMenu();
     }
     if (document) {
@@ -578,30 +586,13 @@ struct Editor::Impl {
       if (ImGui::Begin("Help", &showHelp, ImGuiWindowFlags_NoCollapse)) {
         ImGui::TextUnformatted("Shortcuts");
         ImGui::Separator();
-        const char* rows[][2] = {{"Ctrl+N", "new project"},
-                                 {"Ctrl+O", "open a project"},
-                                 {"K", "play / pause the clip chosen in the timeline"},
-                                 {"Ctrl+I", "import art: layer folder, sprite sheets, atlas, .ora (or drop it)"},
-                                 {"Ctrl+Shift+I", "re-import changed art, keeping masks, pins and settings"},
-                                 {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
-                                 {"Ctrl+E", "export the character package"},
-                                 {"Ctrl+Z", "undo"},
-                                 {"Ctrl+Shift+Z, Ctrl+Y", "redo"},
-                                 {"F5", "rebuild the transitions"},
-                                 {"Space", "play / pause the orbit"},
-                                 {"Left / Right", "previous / next view"},
-                                 {"Up / Down", "previous / next part"},
-                                 {"B / E / F", "brush / eraser / fill (canvas)"},
-                                 {"[ / ]", "smaller / larger brush"},
-                                 {"F1", "this window"},
-                                 {"Ctrl+Q", "quit"}};
         if (ImGui::BeginTable("keys", 2)) {
-          for (const auto& row : rows) {
+          for (const Shortcut& shortcut : shortcuts()) {
             ImGui::TableNextRow();
             ImGui::TableSetColumnIndex(0);
-            ImGui::TextUnformatted(row[0]);
+            ImGui::TextUnformatted(shortcutLabel(shortcut.id, true).c_str());
             ImGui::TableSetColumnIndex(1);
-            ImGui::TextUnformatted(row[1]);
+            ImGui::TextUnformatted(shortcut.help);
           }
           ImGui::EndTable();
         }
@@ -618,28 +609,28 @@ struct Editor::Impl {
 
   void handleShortcuts() {
     if (ImGui::GetIO().WantTextInput) return;
-    using keys::pressed;
-    if (pressed(GLFW_KEY_N, true)) actions.newProject();
-    if (pressed(GLFW_KEY_O, true)) actions.open();
-    if (pressed(GLFW_KEY_I, true)) importDialog.open({}, document.get(), false);
-    if (pressed(GLFW_KEY_I, true, true) && document && !document->path().empty())
+    using enum ShortcutId;
+    if (shortcutPressed(kNew)) actions.newProject();
+    if (shortcutPressed(kOpen)) actions.open();
+    if (shortcutPressed(kImport)) importDialog.open({}, document.get(), false);
+    if (shortcutPressed(kReimport) && document && !document->path().empty())
       importDialog.open({}, document.get(), true);
-    if (pressed(GLFW_KEY_S, true)) actions.save();
-    if (pressed(GLFW_KEY_S, true, true)) actions.saveAs();
-    if (pressed(GLFW_KEY_E, true)) actions.exportPackage();
-    if (pressed(GLFW_KEY_Z, true)) actions.undo();
-    if (pressed(GLFW_KEY_Z, true, true) || pressed(GLFW_KEY_Y, true)) actions.redo();
-    if (pressed(GLFW_KEY_Q, true)) guarded(Pending::Quit);
-    if (pressed(GLFW_KEY_F1)) showHelp = !showHelp;
-    if (pressed(GLFW_KEY_F5)) actions.rebuild();
+    if (shortcutPressed(kSave)) actions.save();
+    if (shortcutPressed(kSaveAs)) actions.saveAs();
+    if (shortcutPressed(kExport)) actions.exportPackage();
+    if (shortcutPressed(kUndo)) actions.undo();
+    if (shortcutPressed(kRedo)) actions.redo();
+    if (shortcutPressed(kQuit)) guarded(Pending::Quit);
+    if (shortcutPressed(kHelp)) showHelp = !showHelp;
+    if (shortcutPressed(kRebuild)) actions.rebuild();
     if (!document) return;
-    if (pressed(GLFW_KEY_SPACE)) state.playOrbit = !state.playOrbit;
-    if (pressed(GLFW_KEY_K)) state.playClip = !state.playClip;
-    if (pressed(GLFW_KEY_LEFT)) state.selectedView = previousView(state.selectedView);
-    if (pressed(GLFW_KEY_RIGHT)) state.selectedView = nextView(state.selectedView);
+    if (shortcutPressed(kPlayOrbit)) state.playOrbit = !state.playOrbit;
+    if (shortcutPressed(kPlayClip)) state.playClip = !state.playClip;
+    if (shortcutPressed(kPreviousView)) state.selectedView = previousView(state.selectedView);
+    if (shortcutPressed(kNextView)) state.selectedView = nextView(state.selectedView);
     const int parts = static_cast<int>(document->project().parts.size());
-    if (parts > 0 && pressed(GLFW_KEY_UP)) state.selectedPart = (state.selectedPart + parts - 1) % parts;
-    if (parts > 0 && pressed(GLFW_KEY_DOWN)) state.selectedPart = (state.selectedPart + 1) % parts;
+    if (parts > 0 && shortcutPressed(kPreviousPart)) state.selectedPart = (state.selectedPart + parts - 1) % parts;
+    if (parts > 0 && shortcutPressed(kNextPart)) state.selectedPart = (state.selectedPart + 1) % parts;
   }
 
   void bindActions() {
@@ -661,7 +652,8 @@ struct Editor::Impl {
     actions.rebuild = [this] {
       if (!document || document->path().empty()) return;
       if (document->dirty()) {
-        showMessage("Save first", "The build reads the saved files: save the project (Ctrl+S), which rebuilds.");
+        showMessage("Save first", "The build reads the saved files: save the project (" +
+                                      shortcutLabel(ShortcutId::kSave) + "), which rebuilds.");
         return;
       }
       builtIsStale = false;

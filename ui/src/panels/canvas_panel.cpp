@@ -11,6 +11,7 @@
 
 #include "../editor_state.h"
 #include "../key_presses.h"
+#include "../shortcuts.h"
 #include "layout.h"
 #include "standee/authoring/document_commands.h"
 
@@ -95,20 +96,21 @@ const TransitionData* builtTransition(const PanelContext& context, const Side& s
 }
 
 void drawToolbar(EditorState& state) {
-  auto toolButton = [&](const char* label, Tool tool, const char* tip) {
+  auto toolButton = [&](const char* label, Tool tool, ShortcutId key, const char* tip) {
     const bool active = state.tool == tool;
     if (active) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
     if (ImGui::Button(label)) state.tool = tool;
     if (active) ImGui::PopStyleColor();
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (%s)", tip, shortcutLabel(key).c_str());
     ImGui::SameLine();
   };
-  toolButton("Brush", Tool::Brush, "Paint the joint mask (B). One stroke is one undo step.");
-  toolButton("Eraser", Tool::Eraser, "Erase the joint mask (E).");
-  toolButton("Fill", Tool::Fill, "Fill the drawing's connected opaque region (F); Shift+click clears it.");
-  toolButton("Pins", Tool::Pin,
+  toolButton("Brush", Tool::Brush, ShortcutId::kBrush, "Paint the joint mask; one stroke is one undo step");
+  toolButton("Eraser", Tool::Eraser, ShortcutId::kEraser, "Erase the joint mask");
+  toolButton("Fill", Tool::Fill, ShortcutId::kFill,
+             "Fill the drawing's connected opaque region; Shift+click clears it");
+  toolButton("Pins", Tool::Pin, ShortcutId::kPin,
              "Correspondence pins: click a point on the left drawing, then where it lands on the right;\n"
-             "drag a pin end to move it; right-click a pin end to delete the pin.");
+             "drag a pin end to move it; right-click a pin end to delete the pin");
   ImGui::SetNextItemWidth(110);
   ImGui::SliderFloat("##size", &state.brushRadius, 1.0f, 80.0f, "size %.0f px");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Brush radius in drawing pixels ([ and ] change it)");
@@ -130,12 +132,12 @@ void drawToolbar(EditorState& state) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the built morph mesh (white) and margin meshes (blue)");
   const ImGuiIO& io = ImGui::GetIO();
   if (!io.WantTextInput && !io.KeyCtrl) {
-    if (keys::pressed(GLFW_KEY_B)) state.tool = Tool::Brush;
-    if (keys::pressed(GLFW_KEY_E)) state.tool = Tool::Eraser;
-    if (keys::pressed(GLFW_KEY_F)) state.tool = Tool::Fill;
-    if (keys::pressed(GLFW_KEY_P)) state.tool = Tool::Pin;
-    if (keys::pressed(GLFW_KEY_LEFT_BRACKET)) state.brushRadius = std::max(1.0f, state.brushRadius / 1.25f);
-    if (keys::pressed(GLFW_KEY_RIGHT_BRACKET)) state.brushRadius = std::min(80.0f, state.brushRadius * 1.25f);
+    if (shortcutPressed(ShortcutId::kBrush)) state.tool = Tool::Brush;
+    if (shortcutPressed(ShortcutId::kEraser)) state.tool = Tool::Eraser;
+    if (shortcutPressed(ShortcutId::kFill)) state.tool = Tool::Fill;
+    if (shortcutPressed(ShortcutId::kPin)) state.tool = Tool::Pin;
+    if (shortcutPressed(ShortcutId::kSmallerBrush)) state.brushRadius = std::max(1.0f, state.brushRadius / 1.25f);
+    if (shortcutPressed(ShortcutId::kLargerBrush)) state.brushRadius = std::min(80.0f, state.brushRadius * 1.25f);
   }
 }
 
@@ -151,17 +153,23 @@ void drawFrameRow(authoring::EditDocument& document, EditorState& state, std::si
     if (ImGui::SmallButton(std::to_string(k).c_str())) state.selectedDrawing = k;
     if (shown) ImGui::PopStyleColor();
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip(k == 0 ? "The view's own drawing" : "Frame %d of a frame-by-frame animation (, and . step)", k);
+      ImGui::SetTooltip(k == 0 ? "The view's own drawing" : "Frame %d of a frame-by-frame animation (%s and %s step)",
+                        k, shortcutLabel(ShortcutId::kPreviousDrawing).c_str(),
+                        shortcutLabel(ShortcutId::kNextDrawing).c_str());
   }
   const ImGuiIO& io = ImGui::GetIO();
   if (!io.WantTextInput && !io.KeyCtrl) {
-    if (keys::pressed(GLFW_KEY_COMMA)) state.selectedDrawing = std::max(0, state.selectedDrawing - 1);
-    if (keys::pressed(GLFW_KEY_PERIOD)) state.selectedDrawing = std::min(drawingCount - 1, state.selectedDrawing + 1);
+    if (shortcutPressed(ShortcutId::kPreviousDrawing)) state.selectedDrawing = std::max(0, state.selectedDrawing - 1);
+    if (shortcutPressed(ShortcutId::kNextDrawing))
+      state.selectedDrawing = std::min(drawingCount - 1, state.selectedDrawing + 1);
   }
   ImGui::SameLine(0, 16);
   ImGui::Checkbox("frame onion skin", &state.showFrameOnion);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show the previous drawing (red) and the next one (green) faintly (O)");
-  if (!io.WantTextInput && !io.KeyCtrl && keys::pressed(GLFW_KEY_O)) state.showFrameOnion = !state.showFrameOnion;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Show the previous drawing (red) and the next one (green) faintly (%s)",
+                      shortcutLabel(ShortcutId::kFrameOnionSkin).c_str());
+  if (!io.WantTextInput && !io.KeyCtrl && shortcutPressed(ShortcutId::kFrameOnionSkin))
+    state.showFrameOnion = !state.showFrameOnion;
   ImGui::SameLine();
   const Part& part = document.project().parts[partIndex];
   ImGui::BeginDisabled(part.view(view).frames.empty());
@@ -180,7 +188,7 @@ void drawCanvasPanel(PanelContext& context) {
   placeInSlot(Slot::Canvas);
   ImGui::Begin("Canvas", nullptr, kPanelFlags);
   if (!context.document || context.document->project().parts.empty()) {
-    ImGui::TextDisabled("Nothing to show. Open a project (Ctrl+O).");
+    ImGui::TextDisabled("Nothing to show. Open a project (%s).", shortcutLabel(ShortcutId::kOpen).c_str());
     ImGui::End();
     return;
   }
@@ -394,7 +402,7 @@ void drawCanvasPanel(PanelContext& context) {
     state.canvasPan[0] += io.MouseDelta.x;
     state.canvasPan[1] += io.MouseDelta.y;
   }
-  if (hovered && keys::pressed(GLFW_KEY_HOME)) {
+  if (hovered && shortcutPressed(ShortcutId::kFitCanvas)) {
     state.canvasZoom = 0;
     state.canvasPan[0] = state.canvasPan[1] = 0;
   }
@@ -472,7 +480,7 @@ void drawCanvasPanel(PanelContext& context) {
         edit.firstPoint.reset();
       }
     }
-    if (keys::pressed(GLFW_KEY_ESCAPE)) edit.firstPoint.reset();
+    if (shortcutPressed(ShortcutId::kCancelPin)) edit.firstPoint.reset();
     if (edit.dragging >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) &&
         static_cast<std::size_t>(edit.dragging) < part.pins.size()) {
       const Vec2 p = drawingPoint(edit.draggingEnd);

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include "../editor_state.h"
+#include "../shortcuts.h"
 #include "layout.h"
 
 namespace standee::ui {
@@ -16,7 +17,7 @@ void drawCoveragePanel(PanelContext& context) {
   placeInSlot(Slot::Coverage);
   ImGui::Begin("Character", nullptr, kPanelFlags);
   if (!context.document) {
-    ImGui::TextWrapped("No project open. File > Open... (Ctrl+O)");
+    ImGui::TextWrapped("No project open. File > Open... (%s)", shortcutLabel(ShortcutId::kOpen).c_str());
     ImGui::End();
     return;
   }

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "../editor_state.h"
+#include "../shortcuts.h"
 #include "layout.h"
 
 namespace standee::ui {
@@ -17,7 +18,9 @@ void drawOrbitBar(PanelContext& context) {
   ImGui::Begin("Orbit", nullptr, kPanelFlags | ImGuiWindowFlags_NoTitleBar);
   EditorState& state = *context.state;
   ImGui::Checkbox("play", &state.playOrbit);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Orbit the preview camera around the character (Space)");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Orbit the preview camera around the character (%s)",
+                      shortcutLabel(ShortcutId::kPlayOrbit).c_str());
   ImGui::SameLine();
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 420);
   float azimuth = static_cast<float>(state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0));

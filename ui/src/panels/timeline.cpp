@@ -15,6 +15,7 @@
 
 #include "../editor_state.h"
 #include "../key_presses.h"
+#include "../shortcuts.h"
 #include "edit_widgets.h"
 #include "layout.h"
 #include "standee/authoring/animation_authoring.h"
@@ -215,7 +216,8 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
   ImGui::BeginDisabled(clip == nullptr);
   if (ImGui::Button(state.playClip ? "Pause" : "Play", ImVec2(56, 0))) state.playClip = !state.playClip;
   ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Play or pause the clip (K)");
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Play or pause the clip (%s)", shortcutLabel(ShortcutId::kPlayClip).c_str());
   if (!clip) {
     state.playClip = false;
     ImGui::SameLine();
@@ -395,12 +397,12 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
           }
         }
       }
-      if (ImGui::MenuItem("Delete", "Del")) deleteSelectedKey();
+      if (ImGui::MenuItem("Delete", shortcutLabel(ShortcutId::kDeleteKey).c_str())) deleteSelectedKey();
     }
     ImGui::EndPopup();
   }
-  if (state.keyChannel && !io.WantTextInput && (keys::pressed(GLFW_KEY_DELETE) || keys::pressed(GLFW_KEY_BACKSPACE)) &&
-      sel->keys && authoring::findKey(*sel->keys, *state.keyChannel, state.keyTime))
+  if (state.keyChannel && !io.WantTextInput && shortcutPressed(ShortcutId::kDeleteKey) && sel->keys &&
+      authoring::findKey(*sel->keys, *state.keyChannel, state.keyTime))
     deleteSelectedKey();
   if (hovered) {
     if (keyUnder) {
