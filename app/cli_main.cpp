@@ -427,7 +427,7 @@ int runBuild(const Args& args) {
   }
   params.useCache = !parsed.flag("--no-cache");
   const std::filesystem::path projectPath = parsed.positional[0];
-  auto loaded = standee::loadProject(projectPath);
+  auto loaded = standee::authoring::openProject(projectPath);
   if (!loaded) {
     printDiagnostic("", loaded.error());
     return 1;
@@ -724,7 +724,7 @@ int runExport(const Args& args) {
   const std::filesystem::path projectPath = parsed.positional[0];
   if (isInput(*parsed.option("-o"), {projectPath})) return 1;
   // Build first (only what changed is rebuilt), so the package is never stale.
-  auto loaded = standee::loadProject(projectPath);
+  auto loaded = standee::authoring::openProject(projectPath);
   if (!loaded) {
     printDiagnostic("", loaded.error());
     return 1;
@@ -994,7 +994,7 @@ int runTransitionStrip(const Args& args) {
   }
   const std::filesystem::path projectPath = parsed.positional[0];
   if (isInput(*parsed.option("-o"), {projectPath})) return 1;
-  auto loaded = standee::loadProject(projectPath);
+  auto loaded = standee::authoring::openProject(projectPath);
   if (!loaded) {
     printDiagnostic("", loaded.error());
     return 1;
@@ -1097,7 +1097,7 @@ int runProposeJoints(const Args& args) {
     return 2;
   }
   const std::filesystem::path projectPath = parsed.positional[0];
-  auto loaded = standee::loadProject(projectPath);
+  auto loaded = standee::authoring::openProject(projectPath);
   if (!loaded) {
     printDiagnostic("", loaded.error());
     return 1;
@@ -1124,7 +1124,7 @@ int runLambda(const Args& args) {
     return 2;
   }
   const std::filesystem::path projectPath = parsed.positional[0];
-  auto loaded = standee::loadProject(projectPath);
+  auto loaded = standee::authoring::openProject(projectPath);
   if (!loaded) {
     printDiagnostic("", loaded.error());
     return 1;
@@ -1437,7 +1437,7 @@ int runBench(const Args& args) {
   if (!densities.empty() && input.extension() != ".json") {
     std::printf("  cost against vertices: needs a project (a package cannot be rebuilt); skipped\n");
   } else if (!densities.empty()) {
-    auto loaded = standee::loadProject(input);
+    auto loaded = standee::authoring::openProject(input);
     if (!loaded) {
       printDiagnostic("", loaded.error());
       return 1;

@@ -7,9 +7,12 @@
 #include <cerrno>
 #include <cstring>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "standee/runtime/file_io.h"
+#include "standee/runtime/limits.h"
+#include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
 namespace {
@@ -126,6 +129,93 @@ Status writeFileAtomic(const std::filesystem::path& path, std::span<const std::u
 Status writeFileAtomic(const std::filesystem::path& path, std::string_view text, const AtomicWriteOptions& options) {
   return writeFileAtomic(
       path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), options);
+}
+
+// [SECTION] Several files as one save -----------------------------------------------------------
+
+namespace {
+
+std::string& crashPoint() {
+  static std::string step;
+  return step;
+}
+void maybeCrash(std::string_view step) {
+  if (!crashPoint().empty() && crashPoint() == step) ::_exit(86);
+}
+
+std::filesystem::path journalPath(const std::filesystem::path& last) {
+  return std::filesystem::path(last.string() + ".saving");
+}
+std::filesystem::path stagedPath(const std::filesystem::path& file) {
+  return std::filesystem::path(file.string() + ".staged");
+}
+std::string hashOf(std::string_view bytes) { return ContentHash().add(bytes).hex(); }
+
+// The staged file, moved over its target (with the target's backups), then removed.
+Status moveStaged(const std::filesystem::path& target, const AtomicWriteOptions& options) {
+  const auto staged = stagedPath(target);
+  auto bytes = readFileBytes(staged, limits::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  if (Status s = writeFileAtomic(target, *bytes, options); !s) return s;
+  ::unlink(staged.c_str());
+  return Done{};
+}
+
+}  // namespace
+
+void setSaveCrashPointForTesting(std::string_view step) { crashPoint() = step; }
+
+Status writeFilesAtomic(const std::vector<SavedFile>& files, const std::filesystem::path& last,
+                        std::string_view lastText, const AtomicWriteOptions& options) {
+  if (files.empty()) return writeFileAtomic(last, lastText, options);
+  // A previous save killed half-way is settled first, so its journal is not overwritten.
+  if (Status s = recoverInterruptedSave(last, options); !s) return s;
+  const std::filesystem::path folder = last.parent_path();
+  std::string journal = hashOf(lastText) + "\n";
+  for (const SavedFile& f : files)
+    journal += std::filesystem::relative(f.path, folder.empty() ? "." : folder).string() + "\n";
+  if (Status s = writeFileAtomic(journalPath(last), journal); !s) return s;
+  maybeCrash("journal");
+  for (const SavedFile& f : files) {
+    if (Status s = writeFileAtomic(stagedPath(f.path), f.bytes); !s) return s;
+  }
+  maybeCrash("staged");
+  if (Status s = writeFileAtomic(last, lastText, options); !s) return s;
+  maybeCrash("last");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (Status s = moveStaged(files[i].path, options); !s) return s;
+    if (i == 0) maybeCrash("moved one");
+  }
+  ::unlink(journalPath(last).c_str());
+  return syncFolder(last, folder);
+}
+
+Status recoverInterruptedSave(const std::filesystem::path& last, const AtomicWriteOptions& options) {
+  const auto journal = journalPath(last);
+  std::error_code ec;
+  if (!std::filesystem::exists(journal, ec)) return Done{};
+  auto text = readFileText(journal, std::uint64_t{1} << 24);
+  if (!text) return text.error();
+  std::istringstream lines(*text);
+  std::string hash;
+  std::getline(lines, hash);
+  std::vector<std::filesystem::path> targets;
+  const std::filesystem::path folder = last.parent_path();
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty()) targets.push_back(folder / line);
+  }
+  auto current = readFileText(last, std::uint64_t{1} << 30);
+  const bool finished = current && hashOf(*current) == hash;
+  for (const auto& target : targets) {
+    if (!std::filesystem::exists(stagedPath(target), ec)) continue;  // moved already, or never staged
+    if (finished) {
+      if (Status s = moveStaged(target, options); !s) return s;
+    } else {
+      ::unlink(stagedPath(target).c_str());
+    }
+  }
+  ::unlink(journal.c_str());
+  return syncFolder(last, folder);
 }
 
 }  // namespace standee::authoring

@@ -135,7 +135,7 @@ bool EditDocument::maskUnsaved(std::size_t part, View view, int slotIndex, int d
 }
 
 Expected<EditDocument> EditDocument::load(const std::filesystem::path& path) {
-  auto loaded = loadProject(path);
+  auto loaded = openProject(path);
   if (!loaded) return loaded.error();
   EditDocument document;
   document.path_ = path;
@@ -265,6 +265,9 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
       }
     }
   }
+  // The masks and the project as one save (writeFilesAtomic): a crash at any point leaves the
+  // project with the masks of one save, old or new.
+  std::vector<SavedFile> masks;
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
       // Every mask the project names, also in an absent view (undoing the absence shows it).
@@ -278,12 +281,12 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
           if (!copyFiles && !maskUnsaved(p, view, static_cast<int>(s), k)) continue;
           const auto target = folder / name;
           std::filesystem::create_directories(target.parent_path(), ec);
-          if (Status st = writeFileAtomic(target, encodePng(*files.jointMasks[s]), {kProjectBackups}); !st) return st;
+          masks.push_back({target, encodePng(*files.jointMasks[s])});
         }
       }
     }
   }
-  if (Status s = saveProject(path, project_); !s) return s;
+  if (Status s = writeFilesAtomic(masks, path, projectToJson(project_), {kProjectBackups}); !s) return s;
   path_ = path;
   savedVersion_ = history_.version();
   for (std::size_t i = 0; i < images_.size(); ++i) {

@@ -13,6 +13,11 @@ Status saveProject(const std::filesystem::path& path, const Project& project) {
   return writeFileAtomic(path, projectToJson(project), AtomicWriteOptions{.keepBackups = kProjectBackups});
 }
 
+Expected<LoadedProject> openProject(const std::filesystem::path& path) {
+  if (Status s = recoverInterruptedSave(path, {kProjectBackups}); !s) return s.error();
+  return loadProject(path);
+}
+
 Expected<std::filesystem::path> copyProject(const Project& project, const std::filesystem::path& projectFile,
                                             const std::filesystem::path& folder) {
   std::error_code ec;

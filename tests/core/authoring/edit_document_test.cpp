@@ -3,9 +3,12 @@
 #include "standee/authoring/edit_document.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "standee/authoring/atomic_file.h"
 #include "standee/authoring/document_commands.h"
 #include "standee/authoring/project_files.h"
 #include "standee/runtime/project_json.h"
@@ -230,6 +233,53 @@ TEST(EditDocument, SaveWritesChangedMasksAndTheProject) {
   EXPECT_EQ(reloaded->project(), doc.project());
   EXPECT_EQ(*reloaded->images(0, View::Front).jointMasks[1], *doc.images(0, View::Front).jointMasks[1]);
   EXPECT_TRUE(std::filesystem::exists(dir / "mannequin.json.bak1"));
+}
+
+// Masks and project are one save: a save killed at any step (the child process exits there, as
+// if killed) leaves, once the project is opened again, either the old project with the old masks
+// or the new project with the new masks, never a mix, and nothing staged behind.
+TEST(EditDocument, ASaveKilledAtAnyStepLeavesTheProjectWithTheMasksOfOneSave) {
+  for (const char* step : {"journal", "staged", "last", "moved one"}) {
+    SCOPED_TRACE(step);
+    test::TempDir dir;
+    EditDocument doc = sample(dir);
+    const std::filesystem::path project = doc.path();
+    const Image oldFront = *doc.images(0, View::Front).jointMasks[1];
+    const Image oldRight = *doc.images(0, View::Right).jointMasks[0];
+    const double oldZeta = doc.project().settings.zeta;
+    for (auto [view, slot] : {std::pair{View::Front, 1}, std::pair{View::Right, 0}}) {
+      MaskStroke stroke(doc, 0, view, slot);
+      stroke.dab(20, 20, 10, 1, true);  // erase a disc
+      ASSERT_TRUE(stroke.commit(doc, "erase joint"));
+    }
+    editProject(doc, "zeta", [](Project& p) {
+      p.settings.zeta = 1.75;
+      return true;
+    });
+    const Image newFront = *doc.images(0, View::Front).jointMasks[1];
+    const Image newRight = *doc.images(0, View::Right).jointMasks[0];
+    ASSERT_NE(newFront, oldFront);
+    const pid_t child = ::fork();
+    if (child == 0) {
+      setSaveCrashPointForTesting(step);
+      (void)doc.save();
+      ::_exit(0);  // not reached: the save exits at the step
+    }
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 86) << "the save did not stop at the step";
+    auto reopened = EditDocument::load(project);
+    ASSERT_TRUE(reopened.ok()) << reopened.error().message();
+    const bool finished = std::string_view(step) == "last" || std::string_view(step) == "moved one";
+    EXPECT_EQ(reopened->project().settings.zeta, finished ? 1.75 : oldZeta);
+    EXPECT_EQ(*reopened->images(0, View::Front).jointMasks[1], finished ? newFront : oldFront);
+    EXPECT_EQ(*reopened->images(0, View::Right).jointMasks[0], finished ? newRight : oldRight);
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir.path())) {
+      const std::string name = entry.path().filename().string();
+      EXPECT_FALSE(name.ends_with(".staged") || name.ends_with(".saving")) << name << " left behind";
+    }
+  }
 }
 
 TEST(EditDocument, SaveAsToANewFolderCopiesEverythingItNeeds) {

@@ -15,6 +15,11 @@ inline constexpr int kProjectBackups = 3;
 /// Saves the project JSON atomically, keeping kProjectBackups rotated backups.
 Status saveProject(const std::filesystem::path& path, const Project& project);
 
+/// Loads a project for editing or building: an editor save of it that was interrupted (its
+/// masks and the project are one save, atomic_file.h) is finished or undone first, then the
+/// project is read (loadProject).
+Expected<LoadedProject> openProject(const std::filesystem::path& path);
+
 /// Checks the files a parsed project refers to (paths relative to `projectFile`'s folder):
 /// drawings exist, decode, are within limits, are not fully transparent and fit the canvas;
 /// joint masks decode and match their drawing's size; pins lie inside their drawings.
