@@ -87,6 +87,21 @@ TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {
 
 // ---- build data (transition files) -----------------------------------------------------------
 
+// Two transitions of one morph end on the same poses (t = 0 and t = 1: the keyframes).
+void expectSameEndPoses(const TransitionData& first, const TransitionData& second) {
+  TransitionEvaluator a(first), b(second);
+  TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
+  for (double t : {0.0, 1.0}) {
+    a.evaluate(t, fa);
+    b.evaluate(t, fb);
+    ASSERT_EQ(fa.vertices.size(), fb.vertices.size());
+    for (std::size_t i = 0; i < fa.vertices.size(); ++i) {
+      EXPECT_NEAR(fa.vertices[i].x, fb.vertices[i].x, 1e-6) << "t " << t << " vertex " << i;
+      EXPECT_NEAR(fa.vertices[i].y, fb.vertices[i].y, 1e-6) << "t " << t << " vertex " << i;
+    }
+  }
+}
+
 TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
   ASSERT_EQ(kTransitionFormatVersion, 4u) << "a new transition version: add transition/vN.sdt and its golden";
   // Version 4 adds ARAP pieces; a transition without one is still written as version 3, so the
@@ -103,20 +118,8 @@ TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
   EXPECT_EQ(encodeTransition(*current), v3) << "version 3 data re-encodes to its own bytes";
   EXPECT_EQ(current->pieces[0].bdh.integration, BdhIntegration::kTree);
   EXPECT_EQ(current->pieces[0].interpolation, PieceInterpolation::kBdh);
-  {
-    // The same morph either way: both end on the keyframes (the morph UVs).
-    TransitionEvaluator a(*arap), b(*current);
-    TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
-    for (double t : {0.0, 1.0}) {
-      a.evaluate(t, fa);
-      b.evaluate(t, fb);
-      ASSERT_EQ(fa.vertices.size(), fb.vertices.size());
-      for (std::size_t i = 0; i < fa.vertices.size(); ++i) {
-        EXPECT_NEAR(fa.vertices[i].x, fb.vertices[i].x, 1e-6) << "t " << t << " vertex " << i;
-        EXPECT_NEAR(fa.vertices[i].y, fb.vertices[i].y, 1e-6) << "t " << t << " vertex " << i;
-      }
-    }
-  }
+  // The same morph either way: both end on the keyframes (the morph UVs).
+  expectSameEndPoses(*arap, *current);
   // Version 2 held one morph piece and no fades: it loads as one piece covering the morph.
   auto v2 = decodeTransition(sample("transition/v2.sdt"), "v2.sdt");
   ASSERT_TRUE(v2.ok()) << v2.error().message();
@@ -135,17 +138,7 @@ TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
   EXPECT_EQ(v1->pieces[0].bdh.keyframe1, current->pieces[0].bdh.keyframe1);
   EXPECT_EQ(v1->pieces[0].bdh.dlog0.size(), 0);
   // Both evaluate to the same end poses (the keyframes); in between, the integrations differ.
-  TransitionEvaluator a(*v1), b(*current);
-  TransitionFrame fa = a.makeFrame(), fb = b.makeFrame();
-  for (double t : {0.0, 1.0}) {
-    a.evaluate(t, fa);
-    b.evaluate(t, fb);
-    ASSERT_EQ(fa.vertices.size(), fb.vertices.size());
-    for (std::size_t i = 0; i < fa.vertices.size(); ++i) {
-      EXPECT_NEAR(fa.vertices[i].x, fb.vertices[i].x, 1e-6) << "t " << t << " vertex " << i;
-      EXPECT_NEAR(fa.vertices[i].y, fb.vertices[i].y, 1e-6) << "t " << t << " vertex " << i;
-    }
-  }
+  expectSameEndPoses(*v1, *current);
 }
 
 TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {

@@ -378,20 +378,27 @@ TEST(TransitionPieces, TwoLegsInOneDrawingMorphEachOntoItsPartnerEvenWhenTheySwa
   EXPECT_EQ(wrong, 0);
 }
 
+// A 200 x 130 drawing of an upright oval body (centre x0, half-width rx), with a sword (an 8 px bar
+// right of it) or without.
+Image bodyAndSword(double x0, double rx, bool sword) {
+  return paint(200, 130, [=](double x, double y) {
+    return std::hypot((x - x0) / rx, (y - 60) / 45) <= 1 || (sword && x > 100 && x < 108 && y > 20 && y < 100);
+  });
+}
+
+// The transition from drawing a to drawing b (both at the origin, whole drawings as joints).
+TransitionBuild buildPair(const Image& a, const Image& b) {
+  const Drawing source = makeDrawing(a, std::nullopt, 1, {0, 0});
+  const Drawing target = makeDrawing(b, std::nullopt, 0, {0, 0});
+  return buildTransition(side(source, 1, "hero/front"), side(target, 0, "hero/front_right"), {},
+                         TransitionBuildParams{.characterHeightPx = 130});
+}
+
 TEST(TransitionPieces, ASwordWithNoPartnerFadesOutAndMovesWithTheBody) {
   // A body with a sword beside it, turning to a view where the sword is hidden; the body moves
   // 24 px to the right. The sword is not matched: it fades and rides on the body meanwhile.
-  auto body = [](double x0) {
-    return [=](double x, double y) { return std::hypot((x - x0) / 22, (y - 60) / 45) <= 1; };
-  };
-  const auto bodyA = body(60);
-  const Image a =
-      paint(200, 130, [&](double x, double y) { return bodyA(x, y) || (x > 100 && x < 108 && y > 20 && y < 100); });
-  const Image b = paint(200, 130, body(84));
-  const Drawing source = makeDrawing(a, std::nullopt, 1, {0, 0});
-  const Drawing target = makeDrawing(b, std::nullopt, 0, {0, 0});
-  const TransitionBuild built = buildTransition(side(source, 1, "hero/front"), side(target, 0, "hero/front_right"), {},
-                                                TransitionBuildParams{.characterHeightPx = 130});
+  const Image a = bodyAndSword(60, 22, true), b = bodyAndSword(84, 22, false);
+  const TransitionBuild built = buildPair(a, b);
   ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
   EXPECT_EQ(built.report.morphPieces, 1);
   EXPECT_EQ(built.report.fadingPieces, 1);
@@ -425,17 +432,7 @@ TEST(TransitionPieces, AFadingPieceMovesAsOneWhileTheBodyTurnsUnderIt) {
   // The body narrows as it turns (22 px to 11 px half-width), so the outline's local similarity
   // differs from one outline vertex to the next; the sword fading beside it must still move as
   // one rigid (similar) copy of itself, or its triangles shear and fold.
-  auto body = [](double x0, double rx) {
-    return [=](double x, double y) { return std::hypot((x - x0) / rx, (y - 60) / 45) <= 1; };
-  };
-  const auto bodyA = body(60, 22);
-  const Image a =
-      paint(200, 130, [&](double x, double y) { return bodyA(x, y) || (x > 100 && x < 108 && y > 20 && y < 100); });
-  const Image b = paint(200, 130, body(84, 11));
-  const Drawing source = makeDrawing(a, std::nullopt, 1, {0, 0});
-  const Drawing target = makeDrawing(b, std::nullopt, 0, {0, 0});
-  const TransitionBuild built = buildTransition(side(source, 1, "hero/front"), side(target, 0, "hero/right"), {},
-                                                TransitionBuildParams{.characterHeightPx = 130});
+  const TransitionBuild built = buildPair(bodyAndSword(60, 22, true), bodyAndSword(84, 11, false));
   ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
   ASSERT_EQ(built.report.fadingPieces, 1);
   EXPECT_EQ(built.report.flippedTriangles, 0);
