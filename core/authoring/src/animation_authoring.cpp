@@ -168,9 +168,10 @@ Expected<int> propagateFrameMasks(Project& project, const std::filesystem::path&
                    "the joint mask is not the size of its drawing"};
     }
     const View toward = slot == 0 ? previousView(view) : nextView(view);
-    for (DrawingFrame& frame : pv.frames) {
+    for (std::size_t f = 0; f < pv.frames.size(); ++f) {
+      if (pv.jointMaskPainted(static_cast<int>(f) + 1, slot)) continue;  // the artist's
+      DrawingFrame& frame = pv.frames[f];
       const auto s = static_cast<std::size_t>(slot);
-      if (!frame.jointMasks[s].empty() && !frame.jointMaskProposed[s]) continue;  // the artist's
       auto image = loadPng(folder / frame.drawing);
       if (!image) return image.error();
       const Image mask = refitFrameMask(*drawing0, pv.placement, *mask0, *image, frame.placement);

@@ -43,7 +43,7 @@ Expected<PartViewMesh> meshPartView(const Project& project, const std::filesyste
   entry.view = view;
   std::array<std::optional<Image>, 2> masks;
   for (std::size_t s = 0; s < 2; ++s) {
-    if (!pv.jointMasks[s].empty() && !pv.jointMaskProposed[s]) {
+    if (pv.jointMaskPainted(0, static_cast<int>(s))) {
       auto mask = loadPng(folder / pv.jointMasks[s]);
       if (!mask) return mask.error();
       masks[s] = std::move(*mask);

@@ -23,7 +23,7 @@ namespace standee::authoring {
 namespace {
 
 // Bump when the meshing, correspondence or transition algorithms change what they produce.
-constexpr std::string_view kBuildCodeVersion = "transition-build-20";
+constexpr std::string_view kBuildCodeVersion = "transition-build-21";
 
 void hashImage(ContentHash& h, const Image& image) {
   h.add(static_cast<std::int64_t>(image.width)).add(static_cast<std::int64_t>(image.height));
@@ -186,18 +186,14 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       h.add(pv.placement.x).add(pv.placement.y);
       hashMeshParams(h, params.mesh);
       for (std::size_t s = 0; s < 2; ++s) {
-        if (!pv.jointMasks[s].empty()) {
+        if (pv.jointMaskPainted(0, static_cast<int>(s))) {
           auto mask = readFileBytes(projectFolder / pv.jointMasks[s], limits::kMaxImageFileBytes);
           h.addString(mask ? std::string_view(reinterpret_cast<const char*>(mask->data()), mask->size())
                            : std::string_view("unreadable"));
         } else {
+          // The automatic joint is the whole drawing; only whether the neighbour is drawn matters.
           const View neighbour = s == 0 ? previousView(view) : nextView(view);
-          const auto& other = drawings[partViewSlot(static_cast<int>(p), neighbour)];
-          h.addString("proposed");
-          if (other) {
-            hashImage(h, *other);
-            h.add(part.view(neighbour).placement.x).add(part.view(neighbour).placement.y);
-          }
+          h.addString(drawings[partViewSlot(static_cast<int>(p), neighbour)] ? "automatic" : "automatic, no neighbour");
         }
       }
       drawingKey[slot] = h.hex();

@@ -81,7 +81,7 @@ Expected<std::string> transitionInputsHash(const Project& project, const std::fi
   const std::filesystem::path folder = projectFile.parent_path();
   const Part& p = project.parts[static_cast<std::size_t>(part)];
   ContentHash h;
-  h.addString("transition-inputs-2");
+  h.addString("transition-inputs-3");
   for (View view : {from, nextView(from)}) {
     const PartView& pv = p.view(view);
     if (pv.absent) {
@@ -90,19 +90,14 @@ Expected<std::string> transitionInputsHash(const Project& project, const std::fi
     }
     if (Status s = hashFile(h, folder, pv.drawing, fileHashes); !s) return s.error();
     h.add(pv.placement.x).add(pv.placement.y);
-    // Both masks shape the drawing's mesh; an unpainted one is proposed from the neighbour.
+    // Both masks shape the drawing's mesh: a painted one by its pixels, an automatic one (the
+    // whole drawing, PartView::jointMaskPainted) only by whether the neighbour is drawn.
     for (std::size_t slot = 0; slot < 2; ++slot) {
-      if (Status s = hashFile(h, folder, pv.jointMasks[slot], fileHashes); !s) return s.error();
-      if (pv.jointMasks[slot].empty()) {
+      if (pv.jointMaskPainted(0, static_cast<int>(slot))) {
+        if (Status s = hashFile(h, folder, pv.jointMasks[slot], fileHashes); !s) return s.error();
+      } else {
         const View neighbour = slot == 0 ? previousView(view) : nextView(view);
-        const PartView& other = p.view(neighbour);
-        if (other.absent) {
-          h.addString("absent");
-        } else if (Status s = hashFile(h, folder, other.drawing, fileHashes); !s) {
-          return s.error();
-        } else {
-          h.add(other.placement.x).add(other.placement.y);
-        }
+        h.addString(p.view(neighbour).absent ? "automatic, no neighbour" : "automatic");
       }
     }
   }

@@ -76,6 +76,13 @@ struct PartView {
     return k == 0 ? jointMaskProposed : frame(k).jointMaskProposed;
   }
   std::array<bool, 2>& jointMaskProposedOf(int k) { return k == 0 ? jointMaskProposed : frame(k).jointMaskProposed; }
+  /// Whether drawing k's joint mask in `slot` is the artist's (painted, or a proposal accepted or
+  /// repainted): only those shape the build. An unpainted or merely proposed one is derived by
+  /// the build (the whole drawing is the joint), so a proposal never stands in for a painted mask.
+  [[nodiscard]] bool jointMaskPainted(int k, int slot) const {
+    const auto s = static_cast<std::size_t>(slot);
+    return !jointMasksOf(k)[s].empty() && !jointMaskProposedOf(k)[s];
+  }
   bool operator==(const PartView&) const = default;
 
  private:
