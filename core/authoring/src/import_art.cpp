@@ -728,7 +728,12 @@ Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::s
     const Error where{fileName, f.pointer, ""};
     auto rect = rectField(*f.frame, "frame", true, where);
     if (!rect) return rect.error();
-    const bool rotated = f.frame->value("rotated", false) == true;
+    // json::value() throws on a field of another type: checked by hand (a fuzzed "rotated": 1).
+    bool rotated = false;
+    if (const auto it = f.frame->find("rotated"); it != f.frame->end()) {
+      if (!it->is_boolean()) return Error{fileName, f.pointer + "/rotated", "must be true or false"};
+      rotated = it->get<bool>();
+    }
     // TexturePacker stores a rotated frame turned 90° clockwise: its rectangle in the sheet is
     // h wide and w high, where w x h is the sprite's own size.
     const AtlasRect inSheet = rotated ? AtlasRect{rect->x, rect->y, rect->h, rect->w} : *rect;

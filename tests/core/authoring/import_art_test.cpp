@@ -270,6 +270,9 @@ TEST(ImportArt, BadAtlasesAreRefusedWithTheFrameNamed) {
          for (auto& f : j["frames"]) f["filename"] = "sprite";
        },
        "give a name pattern"},
+      // Found by fuzz_atlas: json::value() threw on a field of another type and aborted the import.
+      {"rotated not a bool", [](nlohmann::json& j) { j["frames"][1]["rotated"] = 20; },
+       "rotated: must be true or false"},
   };
   test::TempDir dir;
   makeAtlas(dir.path(), true);
