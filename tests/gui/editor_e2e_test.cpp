@@ -69,7 +69,9 @@ class Session {
       }
     }
     xvfb_ = spawn({"Xvfb", display_, "-screen", "0", "1280x720x24", "-nolisten", "tcp"}, {});
-    for (int i = 0; i < 100 && !std::filesystem::exists("/tmp/.X11-unix/X" + display_.substr(1)); ++i) sleepMs(50);
+    // Up to 30 s: on a loaded machine (the sanitizer build's GUI tests) Xvfb took longer than 5 s
+    // to open its socket, and the editor then found no display.
+    for (int i = 0; i < 600 && !std::filesystem::exists("/tmp/.X11-unix/X" + display_.substr(1)); ++i) sleepMs(50);
   }
   ~Session() {
     if (editor_ > 0 && running(editor_)) {
