@@ -80,8 +80,9 @@ Replayed replay(const std::string& target, Harness harness) {
     for (const auto& file : files) run(file);
     replayed.regressions = static_cast<int>(files.size());
   }
-  for (const auto& file : seedFiles(target)) run(file);
-  replayed.seeds = static_cast<int>(seedFiles(target).size());
+  const std::vector<std::filesystem::path> seeds = seedFiles(target);
+  for (const auto& file : seeds) run(file);
+  replayed.seeds = static_cast<int>(seeds.size());
   return replayed;
 }
 

@@ -140,6 +140,7 @@ double loopArea(const WorkMesh& w, const std::vector<int>& loop) {
 //  * margin islands enclosed by the joint (seen in this view, hidden in the other, with no outside
 //    edge to slide toward) become joint: they morph and cross-dissolve with it.
 void fillJointHoles(WorkMesh& w) {
+  std::vector<Eigen::Vector2d> points;  // w.position for the ear clipper, made on the first hole
   for (int round = 0; round < 4; ++round) {
     std::vector<std::vector<int>> loops;
     if (!boundaryLoops(w, w.joint, loops) || loops.size() < 2) return;
@@ -165,8 +166,10 @@ void fillJointHoles(WorkMesh& w) {
       }
       if (seeds.empty()) {
         std::vector<int> polygon(loop.rbegin(), loop.rend());
-        std::vector<Eigen::Vector2d> points(w.position.size());
-        for (std::size_t v = 0; v < points.size(); ++v) points[v] = {w.position[v].real(), w.position[v].imag()};
+        if (points.size() != w.position.size()) {  // the vertices do not change while holes are filled
+          points.resize(w.position.size());
+          for (std::size_t v = 0; v < points.size(); ++v) points[v] = {w.position[v].real(), w.position[v].imag()};
+        }
         std::vector<std::array<int, 3>> pieces;
         if (!triangulatePolygon(points, polygon, pieces)) continue;
         for (const auto& t : pieces) {
@@ -707,6 +710,15 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, int group
       }
     }
   }
+  // The kMarginAnchors outline vertices of smallest distance (distance[i]: to outline[i]).
+  auto nearestOutline = [&](const std::vector<double>& distance) {
+    std::vector<std::pair<double, int>> nearest;
+    for (std::size_t i = 0; i < outline.size(); ++i) nearest.emplace_back(distance[i], outline[i]);
+    const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
+    std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
+    nearest.resize(k);
+    return nearest;
+  };
   // A fading piece (touching no seam) moves as one: every vertex of it takes the same anchors and
   // weights, those of the outline vertices nearest the piece, so its motion is one similarity
   // (sum of w_j a_j) and none of its triangles can fold, however the outline turns around it.
@@ -726,25 +738,18 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, int group
         d[i] = std::min(d[i], std::abs(o - x));
       }
     }
-    for (int v = 0; v < n; ++v) {
-      const std::vector<double>& d = distance[pieces.find(v)];
-      auto& nearest = found[static_cast<std::size_t>(v)];
-      nearest.clear();
-      for (std::size_t i = 0; i < outline.size(); ++i) nearest.emplace_back(d[i], outline[i]);
-      const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
-      std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
-      nearest.resize(k);
-    }
+    for (int v = 0; v < n; ++v) found[static_cast<std::size_t>(v)] = nearestOutline(distance[pieces.find(v)]);
   }
   for (int v = 0; v < n; ++v) {
     if (layer.glue[v] >= 0) continue;
     std::vector<std::pair<double, int>> nearest = found[static_cast<std::size_t>(v)];
     if (nearest.empty()) {
       const Complex x(layer.rest(v, 0), layer.rest(v, 1));
-      for (int o : outline) nearest.emplace_back(std::abs(Complex(reference(o, 0), reference(o, 1)) - x), o);
-      const auto k = std::min<std::size_t>(kMarginAnchors, nearest.size());
-      std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(k), nearest.end());
-      nearest.resize(k);
+      std::vector<double> d(outline.size());
+      for (std::size_t i = 0; i < outline.size(); ++i) {
+        d[i] = std::abs(Complex(reference(outline[i], 0), reference(outline[i], 1)) - x);
+      }
+      nearest = nearestOutline(d);
     }
     double total = 0;
     for (const auto& [d, o] : nearest) total += 1.0 / (d * d + 1.0);
