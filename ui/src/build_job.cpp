@@ -124,44 +124,6 @@ bool BuildJob::poll() {
   return true;
 }
 
-namespace {
-
-/// The project with every rig parameter (and the image paths) taken from `parameters`.
-Project withRigParameters(Project structure, const Project& parameters) {
-  structure.settings = parameters.settings;
-  structure.depthUnitPx = parameters.depthUnitPx;
-  structure.lambdaZeroPart = parameters.lambdaZeroPart;
-  // Clips are evaluated per frame from their keys (nothing of them is built).
-  structure.clips = parameters.clips;
-  for (std::size_t p = 0; p < structure.parts.size() && p < parameters.parts.size(); ++p) {
-    structure.parts[p].overrides = parameters.parts[p].overrides;
-    for (std::size_t v = 0; v < structure.parts[p].views.size(); ++v) {
-      PartView& pv = structure.parts[p].views[v];
-      const PartView& from = parameters.parts[p].views[v];
-      pv.lambda = from.lambda;
-      pv.lambdaOverride = from.lambdaOverride;
-      pv.drawOrder = from.drawOrder;
-      pv.drawOrderOverride = from.drawOrderOverride;
-      pv.jointMaskProposed = from.jointMaskProposed;
-      // Paths are not structure: a staged build of unsaved edits names the same images
-      // differently, and a changed mask is caught by its revision, not its path.
-      pv.drawing = from.drawing;
-      pv.jointMasks = from.jointMasks;
-      // The same for the frames (a staged build names them through "../" or its masks folder).
-      if (pv.frames.size() == from.frames.size()) {
-        for (std::size_t k = 0; k < pv.frames.size(); ++k) {
-          pv.frames[k].drawing = from.frames[k].drawing;
-          pv.frames[k].jointMasks = from.frames[k].jointMasks;
-          pv.frames[k].jointMaskProposed = from.frames[k].jointMaskProposed;
-        }
-      }
-    }
-  }
-  return structure;
-}
-
-}  // namespace
-
 CharacterInstance* BuildJob::instance(MorphMethod method) {
   if (method == MorphMethod::Bdh || !character_) return instance_.get();
   auto& slot = comparisons_[static_cast<std::size_t>(method)];
@@ -169,17 +131,7 @@ CharacterInstance* BuildJob::instance(MorphMethod method) {
   return slot.get();
 }
 
-bool BuildJob::syncRigParameters(const Project& project) {
-  if (!character_) return false;
-  if (character_->project.parts.size() != project.parts.size()) return false;
-  if (withRigParameters(project, character_->project) != character_->project) return false;
-  character_->project = withRigParameters(character_->project, project);
-  // The assignment replaced the clips' storage, which the instances resolved their tracks into.
-  if (instance_) instance_->resolveClips();
-  for (auto& comparison : comparisons_)
-    if (comparison) comparison->resolveClips();
-  return true;
-}
+bool BuildJob::syncRigParameters(const Project& project) { return character_ && character_->setRigParameters(project); }
 
 void BuildJob::wait() {
   if (worker_.joinable()) {

@@ -225,10 +225,20 @@ CharacterAsset::CharacterAsset(const CharacterAsset& other)
       transitions(other.transitions),
       atlas(other.atlas) {}
 
+bool CharacterAsset::setRigParameters(const Project& parameters) {
+  if (!sameStructure(project, parameters)) return false;
+  Project updated = withRigParameters(project, parameters);
+  if (updated == project) return true;
+  project = std::move(updated);
+  ++rigRevision_;
+  return true;
+}
+
 CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
   if (this == &other) return *this;
   models.clear();  // they read the transitions being replaced
   project = other.project;
+  ++rigRevision_;  // instances re-resolve the clips they point into
   drawingLayout = other.drawingLayout;
   drawings = other.drawings;
   transitions = other.transitions;
@@ -345,7 +355,7 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
 }
 
 void CharacterInstance::resolveClips() {
-  // Clip tracks by part index, resolved once per change of the clips (clips name their parts).
+  clipsRevision_ = asset_.rigRevision();
   const std::size_t parts = asset_.project.parts.size();
   const auto& clips = asset_.project.clips;
   clipTracks_.assign(clips.size() * parts, nullptr);
@@ -371,6 +381,7 @@ std::size_t CharacterInstance::bytes() const {
 }
 
 const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, const RigOptions& options) {
+  if (clipsRevision_ != asset_.rigRevision()) resolveClips();
   const Project& project = asset_.project;
   frame_.angles = angles;
   frame_.parts.clear();

@@ -81,6 +81,39 @@ FrameExpansion expandDrawingFrames(const Project& project) {
   return out;
 }
 
+Project withRigParameters(Project structure, const Project& parameters) {
+  structure.settings = parameters.settings;
+  structure.depthUnitPx = parameters.depthUnitPx;
+  structure.lambdaZeroPart = parameters.lambdaZeroPart;
+  structure.clips = parameters.clips;
+  for (std::size_t p = 0; p < structure.parts.size() && p < parameters.parts.size(); ++p) {
+    structure.parts[p].overrides = parameters.parts[p].overrides;
+    for (std::size_t v = 0; v < structure.parts[p].views.size(); ++v) {
+      PartView& pv = structure.parts[p].views[v];
+      const PartView& from = parameters.parts[p].views[v];
+      pv.lambda = from.lambda;
+      pv.lambdaOverride = from.lambdaOverride;
+      pv.drawOrder = from.drawOrder;
+      pv.drawOrderOverride = from.drawOrderOverride;
+      pv.jointMaskProposed = from.jointMaskProposed;
+      pv.drawing = from.drawing;
+      pv.jointMasks = from.jointMasks;
+      if (pv.frames.size() == from.frames.size()) {
+        for (std::size_t k = 0; k < pv.frames.size(); ++k) {
+          pv.frames[k].drawing = from.frames[k].drawing;
+          pv.frames[k].jointMasks = from.frames[k].jointMasks;
+          pv.frames[k].jointMaskProposed = from.frames[k].jointMaskProposed;
+        }
+      }
+    }
+  }
+  return structure;
+}
+
+bool sameStructure(const Project& a, const Project& b) {
+  return a.parts.size() == b.parts.size() && withRigParameters(a, b) == b;
+}
+
 CharacterSettings effectiveSettings(const Project& project, const Part& part) {
   CharacterSettings settings = project.settings;
   if (part.overrides.zeta) settings.zeta = *part.overrides.zeta;

@@ -375,31 +375,52 @@ TEST(AnimationAuthoring, MovingAKeyKeepsItsValueAndRefusesATakenTime) {
   EXPECT_EQ(authoring::findKey(t, Channel::Rotation, 0.5), nullptr);
 }
 
-TEST_F(AnimatedCharacter, AClipAddedAfterTheInstanceWasMadePlaysOnceResolved) {
+TEST_F(AnimatedCharacter, AClipAddedThroughSetRigParametersPlaysOnTheInstancesNextFrame) {
   CharacterAsset asset = *asset_;
   asset.prepare();
   CharacterInstance instance(asset);
   const int eye = partIndex("eye_r");
   ASSERT_GE(eye, 0);
   // A nod of the right eye in the front view, in a clip of its own (the clips vector grows, so the
-  // instance's resolved tracks would point at the old one).
-  auto clip = authoring::addClip(asset.project, "nod", 1.0);
+  // instance's resolved tracks would point at the old one), edited in the editor's copy.
+  Project edited = asset.project;
+  auto clip = authoring::addClip(edited, "nod", 1.0);
   ASSERT_TRUE(clip.ok());
-  auto track = authoring::trackFor(asset.project, **clip, "eye_r", View::Front, {100, 100});
+  auto track = authoring::trackFor(edited, **clip, "eye_r", View::Front, {100, 100});
   ASSERT_TRUE(track.ok());
   ASSERT_TRUE(authoring::setKey(**clip, **track, Channel::Y, {0.0, 12.0}).ok());
-  const int nod = static_cast<int>(asset.project.clips.size()) - 1;
+  const int nod = static_cast<int>(edited.clips.size()) - 1;
   RigOptions options;
   options.clip = nod;
   options.clipTime = 0.5;
   const ViewAngles front{0, 0};
-  const PartState* unresolved = stateOf(instance.evaluate(front, options), eye);
-  ASSERT_NE(unresolved, nullptr);
-  EXPECT_EQ(unresolved->pose.y, 0) << "not resolved yet: the rest pose, and no read past the old clips";
-  instance.resolveClips();
-  const PartState* resolved = stateOf(instance.evaluate(front, options), eye);
-  ASSERT_NE(resolved, nullptr);
-  EXPECT_EQ(resolved->pose.y, 12.0);
+  const PartState* before = stateOf(instance.evaluate(front, options), eye);
+  ASSERT_NE(before, nullptr);
+  EXPECT_EQ(before->pose.y, 0) << "the asset has no such clip yet: the rest pose";
+  const auto revision = asset.rigRevision();
+  ASSERT_TRUE(asset.setRigParameters(edited)) << "clips are rig parameters";
+  EXPECT_GT(asset.rigRevision(), revision);
+  const PartState* after = stateOf(instance.evaluate(front, options), eye);
+  ASSERT_NE(after, nullptr);
+  EXPECT_EQ(after->pose.y, 12.0) << "the instance noticed the new clips by the revision";
+}
+
+TEST_F(AnimatedCharacter, SetRigParametersRefusesAnotherStructureAndKeepsTheAsset) {
+  CharacterAsset asset = *asset_;
+  asset.prepare();
+  Project edited = asset.project;
+  edited.settings.zeta += 0.5;
+  edited.parts.front().pins.push_back({});  // pins are structure: the build reads them
+  const Project kept = asset.project;
+  const auto revision = asset.rigRevision();
+  EXPECT_FALSE(sameStructure(asset.project, edited));
+  EXPECT_FALSE(asset.setRigParameters(edited));
+  EXPECT_EQ(asset.project, kept) << "nothing taken, not even the rig parameters";
+  EXPECT_EQ(asset.rigRevision(), revision);
+  edited.parts.front().pins.pop_back();
+  EXPECT_TRUE(sameStructure(asset.project, edited));
+  ASSERT_TRUE(asset.setRigParameters(edited));
+  EXPECT_EQ(asset.project.settings.zeta, kept.settings.zeta + 0.5);
 }
 
 // The editor's document on a copy of the animated character (Save As to a new folder copies the

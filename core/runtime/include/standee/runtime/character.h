@@ -8,6 +8,7 @@
 // nothing.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -69,6 +70,18 @@ struct CharacterAsset {
   [[nodiscard]] const TransitionData& transition(int part, View from) const {
     return transitions[partViewSlot(part, from)];
   }
+
+  /// Takes every rig parameter (withRigParameters) of `parameters` into `project`, so a built
+  /// character follows edits of ζ, ξ, δ, D, λ, draw order and clips without a rebuild. Returns
+  /// false and changes nothing when the structure differs (sameStructure): the built data is then
+  /// stale. Instances notice by rigRevision() on their next evaluate(). Not concurrently with an
+  /// evaluate() of any of its instances.
+  bool setRigParameters(const Project& parameters);
+  /// Counts setRigParameters() calls that changed something.
+  [[nodiscard]] std::uint64_t rigRevision() const { return rigRevision_; }
+
+ private:
+  std::uint64_t rigRevision_ = 0;
 };
 
 /// The build folder index (`<stem>.build/index.json`) that ties a project to its transitions.
@@ -139,13 +152,12 @@ class CharacterInstance {
   CharacterInstance(const CharacterInstance&) = delete;
   CharacterInstance& operator=(const CharacterInstance&) = delete;
 
-  /// The frame for these angles. A pure function of its arguments; allocates nothing. The frame
-  /// (and the draw data it points to) stays valid until the next evaluate().
+  /// The frame for these angles. A pure function of its arguments and the asset's rig parameters;
+  /// allocates nothing (except on the first call after CharacterAsset::setRigParameters, which
+  /// resolves the clips' tracks again). The frame (and the draw data it points to) stays valid
+  /// until the next evaluate().
   const CharacterFrame& evaluate(const ViewAngles& angles, const RigOptions& options = {});
   [[nodiscard]] const CharacterFrame& frame() const { return frame_; }
-  /// Call after the asset's project.clips changed (an editor editing keys): the instance resolves
-  /// each clip's tracks once, by part name, and would otherwise read the old clips. Allocates.
-  void resolveClips();
   /// Heap bytes of this instance's own state (scratch, draw data, private models if any).
   [[nodiscard]] std::size_t bytes() const;
 
@@ -160,7 +172,11 @@ class CharacterInstance {
   std::vector<double> frameTimes_;                         // per part: the t frames_ was evaluated at (-1: none)
   std::vector<char> posed_;                    // per part: frames_ holds a clip pose (restore before the next)
   std::vector<const PartTracks*> clipTracks_;  // clip * parts + part: the part's tracks, or null
+  std::uint64_t clipsRevision_ = 0;            // the asset's rigRevision() clipTracks_ was resolved at
   CharacterFrame frame_;
+
+  // Clip tracks by part index, resolved by part name once per change of the rig parameters.
+  void resolveClips();
 };
 
 /// The morph of the joint parts, for side-by-side comparisons (quality report, editor preview).

@@ -151,6 +151,17 @@ struct FrameExpansion {
 };
 FrameExpansion expandDrawingFrames(const Project& project);
 
+/// Rig parameters are what the runtime reads every frame and nothing built depends on: the
+/// character's settings (ζ, ξ, δ), D, the λ = 0 part, every part's overrides, λ and draw order
+/// (with their override flags), the clips, and the image paths (a staged build of unsaved edits
+/// names the same images differently; changed pixels are caught by the build's hashes). The rest
+/// (parts, their names, presence, pins, frames, placements) is the structure the build reads.
+/// `structure` with every rig parameter taken from `parameters` (parts matched by index).
+Project withRigParameters(Project structure, const Project& parameters);
+/// True when `a` and `b` differ at most in rig parameters: a character built from one shows the
+/// other after CharacterAsset::setRigParameters, without a rebuild.
+bool sameStructure(const Project& a, const Project& b);
+
 /// Effective settings of a part: the character's values with the part's overrides applied.
 CharacterSettings effectiveSettings(const Project& project, const Part& part);
 
