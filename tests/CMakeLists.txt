@@ -42,16 +42,16 @@ standee_add_test(runtime_test LABEL core
 
 standee_add_test(authoring_test LABEL core
   SOURCES
-    core/authoring/alpha_mesh_test.cpp
-    core/authoring/atomic_file_test.cpp
-    core/authoring/auto_lambda_test.cpp
-    core/authoring/contours_test.cpp
-    core/authoring/edit_document_test.cpp
-    core/authoring/import_art_test.cpp
-    core/authoring/import_folder_test.cpp
-    core/authoring/mannequin_test.cpp
-    core/authoring/outward_outline_test.cpp
-    core/authoring/project_files_test.cpp
+    core/authoring/mesh/alpha_mesh_test.cpp
+    core/authoring/document/atomic_file_test.cpp
+    core/authoring/build/auto_lambda_test.cpp
+    core/authoring/mesh/contours_test.cpp
+    core/authoring/document/edit_document_test.cpp
+    core/authoring/import/import_art_test.cpp
+    core/authoring/import/import_folder_test.cpp
+    core/authoring/sample/mannequin_test.cpp
+    core/authoring/mesh/outward_outline_test.cpp
+    core/authoring/document/project_files_test.cpp
   LIBS standee_authoring)
 
 standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring)
@@ -126,19 +126,19 @@ endif()
 standee_add_test(mesh2_test LABEL core SOURCES core/runtime/mesh2_test.cpp LIBS standee_authoring)
 standee_add_test(shape_interpolation_test LABEL core SOURCES core/runtime/shape_interpolation_test.cpp
                  LIBS standee_authoring standee_allocation_counter)
-standee_add_test(cauchy_test LABEL core SOURCES core/authoring/cauchy_test.cpp LIBS standee_authoring)
-standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/bdh_build_test.cpp LIBS standee_authoring)
-standee_add_test(transition_build_test LABEL core SOURCES core/authoring/transition_build_test.cpp
+standee_add_test(cauchy_test LABEL core SOURCES core/authoring/fit/cauchy_test.cpp LIBS standee_authoring)
+standee_add_test(bdh_build_test LABEL core SOURCES core/authoring/fit/bdh_build_test.cpp LIBS standee_authoring)
+standee_add_test(transition_build_test LABEL core SOURCES core/authoring/build/transition_build_test.cpp
                  LIBS standee_authoring standee_allocation_counter)
-standee_add_test(project_build_test LABEL core SOURCES core/authoring/project_build_test.cpp LIBS standee_authoring)
-standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fold_free_map_test.cpp
+standee_add_test(project_build_test LABEL core SOURCES core/authoring/build/project_build_test.cpp LIBS standee_authoring)
+standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fit/fold_free_map_test.cpp
                  LIBS standee_authoring)
-standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/outline_correspondence_test.cpp
+standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/fit/outline_correspondence_test.cpp
                  LIBS standee_authoring)
-standee_add_test(character_test LABEL core SOURCES core/authoring/character_test.cpp
+standee_add_test(character_test LABEL core SOURCES core/authoring/build/character_test.cpp
                  LIBS standee_authoring standee_allocation_counter)
-standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/real_art_report_test.cpp LIBS standee_authoring)
-standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/animation_authoring_test.cpp
+standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/reports/real_art_report_test.cpp LIBS standee_authoring)
+standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/document/animation_authoring_test.cpp
                  LIBS standee_authoring standee_allocation_counter)
 
 # Benchmarks (Google Benchmark; not registered with CTest). Timing sanitized code means nothing,

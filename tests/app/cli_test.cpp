@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "standee/authoring/atomic_file.h"
-#include "standee/authoring/project_files.h"
+#include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/project_files.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/project_json.h"
 #include "standee/runtime/views.h"

@@ -9,8 +9,8 @@
 #include <memory>
 #include <tuple>
 
-#include "standee/authoring/bdh_build.h"
-#include "standee/authoring/interpolation_report.h"
+#include "standee/authoring/fit/bdh_build.h"
+#include "standee/authoring/reports/interpolation_report.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <complex>
 
 #include "outline_shapes.h"
-#include "standee/authoring/outline_correspondence.h"
+#include "standee/authoring/fit/outline_correspondence.h"
 
 namespace {
 

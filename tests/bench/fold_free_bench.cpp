@@ -10,7 +10,7 @@
 #include <algorithm>
 
 #include "fold_free_shapes.h"
-#include "standee/authoring/fold_free_map.h"
+#include "standee/authoring/fit/fold_free_map.h"
 
 namespace {
 

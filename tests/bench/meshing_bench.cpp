@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "shapes.h"
-#include "standee/authoring/alpha_mesh.h"
+#include "standee/authoring/mesh/alpha_mesh.h"
 #include "standee/runtime/image.h"
 
 namespace {

@@ -12,8 +12,8 @@
 #include <random>
 
 #include "allocation_counter.h"
-#include "standee/authoring/project_build.h"
-#include "standee/authoring/project_files.h"
+#include "standee/authoring/build/project_build.h"
+#include "standee/authoring/document/project_files.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/project_json.h"
 

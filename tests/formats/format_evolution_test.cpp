@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "standee/authoring/edit_document.h"
+#include "standee/authoring/document/edit_document.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"

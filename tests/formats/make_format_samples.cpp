@@ -11,11 +11,11 @@
 #include <fstream>
 #include <string>
 
-#include "standee/authoring/animation_authoring.h"
-#include "standee/authoring/document_commands.h"
-#include "standee/authoring/edit_document.h"
-#include "standee/authoring/package_export.h"
-#include "standee/authoring/project_build.h"
+#include "standee/authoring/build/package_export.h"
+#include "standee/authoring/build/project_build.h"
+#include "standee/authoring/document/animation_authoring.h"
+#include "standee/authoring/document/document_commands.h"
+#include "standee/authoring/document/edit_document.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "standee/authoring/import_art.h"
+#include "standee/authoring/import/import_art.h"
 
 namespace {
 

@@ -28,7 +28,7 @@
 #define LLVMFuzzerTestOneInput fuzzRecovery
 #include "fuzz_recovery.cpp"
 #undef LLVMFuzzerTestOneInput
-#if __has_include("standee/authoring/import_art.h")
+#if __has_include("standee/authoring/import/import_art.h")
 #define STANDEE_HAS_IMPORTERS 1
 #define LLVMFuzzerTestOneInput fuzzOra
 #include "fuzz_ora.cpp"

@@ -11,8 +11,8 @@ set(STANDEE_FUZZ_SEEDS_fuzz_png ${_seeds}/png/*.png ${PROJECT_SOURCE_DIR}/tests/
 set(STANDEE_FUZZ_SEEDS_fuzz_package ${_formats}/package/*.stdpkg)
 set(STANDEE_FUZZ_SEEDS_fuzz_transition ${_formats}/transition/*.sdt)
 set(STANDEE_FUZZ_SEEDS_fuzz_recovery ${_formats}/recovery/*.recovery.json)
-# The importers of sprite sheets, JSON atlases and OpenRaster files (core/authoring/import_art.h).
-if(EXISTS ${PROJECT_SOURCE_DIR}/core/authoring/include/standee/authoring/import_art.h)
+# The importers of sprite sheets, JSON atlases and OpenRaster files (core/authoring/import/import_art.h).
+if(EXISTS ${PROJECT_SOURCE_DIR}/core/authoring/include/standee/authoring/import/import_art.h)
   list(APPEND STANDEE_FUZZ_TARGETS fuzz_ora fuzz_atlas fuzz_grid_sheet)
   set(STANDEE_FUZZ_SEEDS_fuzz_ora ${_seeds}/ora/*.ora ${PROJECT_SOURCE_DIR}/tests/data/import/*.ora)
   set(STANDEE_FUZZ_SEEDS_fuzz_atlas ${_seeds}/atlas/*.json)

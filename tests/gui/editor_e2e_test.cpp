@@ -18,8 +18,8 @@
 #include <thread>
 
 #include "screenshot_checks.h"
-#include "standee/authoring/atomic_file.h"
-#include "standee/authoring/zip_archive.h"
+#include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/import/zip_archive.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/project_json.h"

@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "large_project.h"
-#include "standee/authoring/atomic_file.h"
-#include "standee/authoring/project_files.h"
+#include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/project_files.h"
 #include "test_support.h"
 
 namespace standee::authoring {

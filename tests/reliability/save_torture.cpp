@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "large_project.h"
-#include "standee/authoring/atomic_file.h"
-#include "standee/authoring/project_files.h"
+#include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/project_files.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "shapes.h"
-#include "standee/authoring/alpha_mesh.h"
+#include "standee/authoring/mesh/alpha_mesh.h"
 #include "standee/runtime/mesh2.h"
 
 namespace standee::test {

@@ -5,7 +5,7 @@
 #include <set>
 #include <tuple>
 
-#include "standee/authoring/project_build.h"
+#include "standee/authoring/build/project_build.h"
 #include "standee/runtime/character.h"
 
 namespace standee::ui {

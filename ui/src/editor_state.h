@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "build_job.h"
-#include "standee/authoring/auto_lambda.h"
-#include "standee/authoring/edit_document.h"
+#include "standee/authoring/build/auto_lambda.h"
+#include "standee/authoring/document/edit_document.h"
 #include "standee/render/scene_renderer.h"
 #include "standee/runtime/frame.h"
 

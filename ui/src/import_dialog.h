@@ -8,9 +8,9 @@
 #include <optional>
 #include <string>
 
-#include "standee/authoring/edit_document.h"
-#include "standee/authoring/import_art.h"
-#include "standee/authoring/reimport.h"
+#include "standee/authoring/document/edit_document.h"
+#include "standee/authoring/import/import_art.h"
+#include "standee/authoring/import/reimport.h"
 
 namespace standee::ui {
 

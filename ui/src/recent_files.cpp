@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "standee/authoring/atomic_file.h"
+#include "standee/authoring/document/atomic_file.h"
 #include "standee/runtime/file_io.h"
 
 namespace standee::ui {

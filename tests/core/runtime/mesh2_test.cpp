@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "standee/authoring/interpolation_report.h"
+#include "standee/authoring/reports/interpolation_report.h"
 
 namespace {
 

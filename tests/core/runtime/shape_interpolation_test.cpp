@@ -16,8 +16,8 @@
 
 #include <Eigen/Dense>
 
-#include "standee/authoring/bdh_build.h"
-#include "standee/authoring/interpolation_report.h"
+#include "standee/authoring/fit/bdh_build.h"
+#include "standee/authoring/reports/interpolation_report.h"
 
 namespace {
 

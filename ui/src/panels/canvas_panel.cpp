@@ -13,7 +13,7 @@
 #include "../key_presses.h"
 #include "../shortcuts.h"
 #include "layout.h"
-#include "standee/authoring/document_commands.h"
+#include "standee/authoring/document/document_commands.h"
 
 namespace standee::ui {
 namespace {

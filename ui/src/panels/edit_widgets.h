@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "standee/authoring/document_commands.h"
+#include "standee/authoring/document/document_commands.h"
 
 namespace standee::ui {
 

@@ -10,7 +10,7 @@
 #include "../editor_state.h"
 #include "edit_widgets.h"
 #include "layout.h"
-#include "standee/authoring/document_commands.h"
+#include "standee/authoring/document/document_commands.h"
 
 namespace standee::ui {
 namespace {

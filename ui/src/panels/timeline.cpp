@@ -18,8 +18,8 @@
 #include "../shortcuts.h"
 #include "edit_widgets.h"
 #include "layout.h"
-#include "standee/authoring/animation_authoring.h"
-#include "standee/authoring/document_commands.h"
+#include "standee/authoring/document/animation_authoring.h"
+#include "standee/authoring/document/document_commands.h"
 
 namespace standee::ui {
 namespace {

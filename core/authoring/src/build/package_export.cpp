@@ -1,0 +1,53 @@
+#include "standee/authoring/build/package_export.h"
+
+#include "standee/runtime/atlas.h"
+#include "standee/runtime/character.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
+#include "standee/runtime/transition_io.h"
+
+namespace standee::authoring {
+
+Expected<std::string> exportPackage(const std::filesystem::path& projectFile) {
+  auto asset = loadBuiltCharacter(projectFile);
+  if (!asset) return asset.error();
+  Project project = asset->project;
+  std::vector<PackageEntry> entries;
+  entries.push_back({"project.json", ""});  // written last, once the drawing names are set
+  // The drawings, packed into atlas pages (loadBuiltCharacter packed them: deterministic).
+  const AtlasLayout& atlas = asset->atlas;
+  entries.push_back({kPackageAtlasTable, encodeAtlasTable(atlas)});
+  for (std::size_t page = 0; page < atlas.pages.size(); ++page) {
+    const auto png = encodePng(asset->atlasPage(static_cast<int>(page)));
+    entries.push_back({packageAtlasPageName(static_cast<int>(page)), std::string(png.begin(), png.end())});
+  }
+  // The drawings' names (by expanded part index: part names are the artist's and need not be
+  // safe file names); their pixels are in the atlas, not in entries of those names.
+  auto drawingName = [](int part, View view) {
+    return "drawings/" + std::to_string(part) + "/" + std::string(viewName(view)) + ".png";
+  };
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      PartView& pv = project.parts[p].view(view);
+      pv.jointMasks = {};
+      pv.jointMaskProposed = {};
+      if (pv.absent) continue;
+      pv.drawing = drawingName(static_cast<int>(p), view);
+      for (std::size_t k = 0; k < pv.frames.size(); ++k) {
+        DrawingFrame& frame = pv.frames[k];
+        frame.jointMasks = {};
+        frame.jointMaskProposed = {};
+        frame.drawing = drawingName(asset->drawingLayout.partFor(static_cast<int>(p), static_cast<int>(k + 1)), view);
+      }
+    }
+  }
+  for (int p = 0; p < asset->expandedPartCount(); ++p) {
+    for (View from : kAllViews)
+      entries.push_back({packageTransitionName(p, from), encodeTransition(asset->transition(p, from))});
+  }
+  entries.front().bytes = projectToJson(project);
+  return encodePackage(entries, packageVersionFor(project));
+}
+
+}  // namespace standee::authoring

@@ -1,0 +1,765 @@
+// The character rig on a built project (issue 5 build data, runtime evaluation): loading and
+// staleness, zones and t, no jump at zone boundaries, the ten-circles test, no allocation.
+#include "standee/runtime/character.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <thread>
+
+#include "allocation_counter.h"
+#include "standee/authoring/build/package_export.h"
+#include "standee/authoring/build/project_build.h"
+#include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/project_files.h"
+#include "standee/authoring/reports/quality_report.h"
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
+#include "standee/runtime/software_raster.h"
+#include "test_support.h"
+
+namespace standee {
+namespace {
+
+// A built copy of the mannequin's first `parts` parts.
+std::filesystem::path builtMannequin(const test::TempDir& dir, int parts) {
+  const auto file = test::sampleCopy(dir.path(), parts, "small.json");
+  auto loaded = loadProject(file);
+  EXPECT_TRUE(loaded.ok());
+  const auto build = authoring::buildProject(loaded->project, file, {});
+  EXPECT_TRUE(build.errors.empty());
+  return file;
+}
+
+Image render(CharacterInstance& instance, const Project& project, double azimuth) {
+  RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
+  rasterizeCharacter(instance.evaluate({azimuth, 0}), canvas);
+  return canvas.toImage();
+}
+
+int differingPixels(const Image& a, const Image& b) {
+  int count = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); i += 4) count += std::memcmp(&a.rgba[i], &b.rgba[i], 4) != 0;
+  return count;
+}
+
+int coveredPixels(const Image& a) {
+  int count = 0;
+  for (std::size_t i = 3; i < a.rgba.size(); i += 4) count += a.rgba[i] > 0;
+  return count;
+}
+
+// FNV-1a over every byte of a frame's draw data (field by field: no padding bytes).
+struct FrameHash {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* data, std::size_t size) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  template <class T>
+  void value(const T& v) {
+    add(&v, sizeof v);
+  }
+  void frame(const CharacterAsset& asset, const CharacterFrame& f) {
+    for (const PartState& p : f.parts) {
+      value(p.part), value(p.from), value(p.t), value(p.inZone), value(p.parallaxPx), value(p.drawOrder);
+      for (const Image* image : {p.source, p.target}) {
+        const std::ptrdiff_t drawing = image ? image - asset.drawings.data() : -1;  // not the address
+        value(drawing);
+      }
+      const TransitionFrame& tf = *p.frame;
+      value(tf.t);
+      for (const TransitionVertex& v : tf.vertices)
+        value(v.x), value(v.y), value(v.u0), value(v.v0), value(v.u1), value(v.v1), value(v.m);
+      add(tf.indices.data(), tf.indices.size() * sizeof(std::uint32_t));
+      for (const TransitionLayer& l : tf.layers) {
+        value(l.kind), value(l.firstIndex), value(l.indexCount), value(l.blend), value(l.opacity),
+            value(l.cutThreshold);
+      }
+    }
+  }
+};
+
+// Hash of the frames of an orbit (elevation 0 and 4 degrees), every zone and sector visited.
+std::uint64_t orbitHash(const CharacterAsset& asset, CharacterInstance& instance, double start = 0.0) {
+  FrameHash h;
+  for (double a = start; a < start + 360.0; a += 0.7) h.frame(asset, instance.evaluate({a, 4.0 * (a > 180.0)}));
+  return h.h;
+}
+
+TEST(Character, RefusesAProjectThatWasNeverBuiltOrIsStale) {
+  test::TempDir dir;
+  auto unbuilt = loadBuiltCharacter(test::sampleCopy(dir.path(), 0, "m.json"));
+  ASSERT_FALSE(unbuilt.ok());
+  EXPECT_NE(unbuilt.error().message().find("standee-cli build"), std::string::npos) << unbuilt.error().message();
+
+  test::TempDir builtDir;
+  const auto file = builtMannequin(builtDir, 2);
+  auto built = loadBuiltCharacter(file);
+  ASSERT_TRUE(built.ok()) << built.error().message();
+  EXPECT_EQ(built->transitions.size(), 16u);
+  // Repaint a mask: the build data no longer matches.
+  auto project = loadProject(file);
+  ASSERT_TRUE(project.ok());
+  const std::string mask = project->project.parts[1].view(View::Left).jointMasks[0];
+  auto image = loadPng(builtDir.path() / mask);
+  ASSERT_TRUE(image.ok());
+  image->pixel(image->width / 2, image->height / 2)[3] ^= 0xff;
+  ASSERT_TRUE(authoring::writeFileAtomic(builtDir.path() / mask, encodePng(*image)).ok());
+  auto stale = loadBuiltCharacter(file);
+  ASSERT_FALSE(stale.ok());
+  EXPECT_NE(stale.error().what.find("stale"), std::string::npos) << stale.error().message();
+  EXPECT_NE(stale.error().where.find("left"), std::string::npos) << stale.error().message();
+  // A hostile index (a key that walks out of the build folder) is refused.
+  authoring::buildProject(project->project, file, {});
+  const auto indexFile = authoring::buildFolderFor(file) / "index.json";
+  std::string index = test::readText(indexFile);
+  const auto at = index.find("\"key\": \"");
+  ASSERT_NE(at, std::string::npos);
+  index.replace(at + 8, 16, "../../../etc/pas");
+  test::writeText(indexFile, index);
+  auto hostile = loadBuiltCharacter(file);
+  ASSERT_FALSE(hostile.ok());
+  EXPECT_NE(hostile.error().what.find("malformed"), std::string::npos) << hostile.error().message();
+}
+
+class BuiltCharacter : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    const auto file = builtMannequin(*dir_, 6);
+    auto loaded = loadBuiltCharacter(file);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+    asset_ = new CharacterAsset(std::move(*loaded));
+  }
+  static void TearDownTestSuite() {
+    delete asset_;
+    delete dir_;
+  }
+  static test::TempDir* dir_;
+  static CharacterAsset* asset_;
+};
+test::TempDir* BuiltCharacter::dir_ = nullptr;
+CharacterAsset* BuiltCharacter::asset_ = nullptr;
+
+TEST_F(BuiltCharacter, ZonesAndTFollowTheAzimuth) {
+  CharacterInstance instance(*asset_);
+  const double delta = asset_->project.settings.thresholdHalfWidthDeg;
+  for (View v : kAllViews) {
+    const auto& centre = instance.evaluate({viewCentreDegrees(v), 0});
+    for (const PartState& p : centre.parts) {
+      EXPECT_FALSE(p.inZone);
+      EXPECT_EQ(p.from, v);
+      EXPECT_EQ(p.t, 0.0);
+    }
+    const double boundary = viewCentreDegrees(v) + 22.5;
+    const auto& mid = instance.evaluate({boundary, 0});
+    for (const PartState& p : mid.parts) {
+      EXPECT_TRUE(p.inZone);
+      EXPECT_EQ(p.from, v);
+      EXPECT_NEAR(p.t, 0.5, 1e-12);
+    }
+    const auto& quarter = instance.evaluate({boundary - delta / 2, 0});
+    for (const PartState& p : quarter.parts) EXPECT_NEAR(p.t, 0.25, 1e-12);
+  }
+  // Approaching a boundary from the other side runs the same transition backwards.
+  const auto& back = instance.evaluate({360.0 - 22.5 + delta / 2, 0});
+  for (const PartState& p : back.parts) {
+    EXPECT_EQ(p.from, View::FrontLeft);
+    EXPECT_NEAR(p.t, 0.75, 1e-12);
+  }
+}
+
+TEST_F(BuiltCharacter, NothingJumpsAtTheZoneBoundaries) {
+  CharacterInstance instance(*asset_);
+  const Project& project = asset_->project;
+  const double delta = project.settings.thresholdHalfWidthDeg;
+  for (View v : kAllViews) {
+    for (double edge : {viewCentreDegrees(v) + 22.5 - delta, viewCentreDegrees(v) + 22.5 + delta}) {
+      const Image before = render(instance, project, edge - 1e-7), after = render(instance, project, edge + 1e-7);
+      const int covered = coveredPixels(before);
+      ASSERT_GT(covered, 100);
+      // Different triangulations of the same outline: only pixel centres on an outline edge differ.
+      EXPECT_LE(differingPixels(before, after), covered / 500 + 4) << viewName(v) << " at " << edge;
+    }
+  }
+}
+
+// Where a part's shown drawing sits on the canvas: every shown vertex is its drawing UV plus one
+// offset (the drawing's placement), so the part's position is that offset plus the parallax
+// shift. Returns false if the part shows no morph (fades and hidden parts are skipped); `spread`
+// is the largest deviation from a single offset (0 at a keyframe, up to float noise).
+bool shownOffset(const PartState& p, Vec2& offset, double& spread) {
+  const TransitionFrame& f = *p.frame;
+  if (f.layers.size() != 3 || f.layers[2].kind != LayerKind::Morph) return false;
+  const bool target = p.t >= 0.5;  // the drawing that dominates (t is 0 or about 1 here)
+  double sx = 0, sy = 0, n = 0;
+  std::vector<std::pair<double, double>> offsets;
+  for (int l : {target ? 1 : 0, 2}) {  // the shown margin layer and the morph
+    const TransitionLayer& layer = f.layers[static_cast<std::size_t>(l)];
+    for (int i = layer.firstIndex; i < layer.firstIndex + layer.indexCount; ++i) {
+      const TransitionVertex& v = f.vertices[f.indices[static_cast<std::size_t>(i)]];
+      const bool useTarget = target && l == 2;  // margins carry their own drawing's UV in both sets
+      const double ox = v.x - (useTarget ? v.u1 : v.u0), oy = v.y - (useTarget ? v.v1 : v.v0);
+      offsets.emplace_back(ox, oy);
+      sx += ox, sy += oy, n += 1;
+    }
+  }
+  offset = {sx / n + p.parallaxPx, sy / n};
+  spread = 0;
+  for (const auto& [ox, oy] : offsets) spread = std::max(spread, std::hypot(ox - sx / n, oy - sy / n));
+  return true;
+}
+
+TEST_F(BuiltCharacter, PartPositionsDoNotJumpAtTheZoneBoundaries) {
+  CharacterInstance before(*asset_), after(*asset_);
+  const double delta = asset_->project.settings.thresholdHalfWidthDeg;
+  int compared = 0;
+  for (View v : kAllViews) {
+    for (double edge : {viewCentreDegrees(v) + 22.5 - delta, viewCentreDegrees(v) + 22.5 + delta}) {
+      const auto& in = before.evaluate({edge - 1e-7, 0});
+      const auto& out = after.evaluate({edge + 1e-7, 0});
+      ASSERT_EQ(in.parts.size(), out.parts.size());
+      for (std::size_t i = 0; i < in.parts.size(); ++i) {
+        // Frames are sorted by draw order; find the same part on the other side.
+        const PartState& a = in.parts[i];
+        const PartState* b = nullptr;
+        for (const PartState& candidate : out.parts) {
+          if (candidate.part == a.part) b = &candidate;
+        }
+        ASSERT_NE(b, nullptr);
+        EXPECT_NEAR(a.parallaxPx, b->parallaxPx, 1e-5) << "part " << a.part << " at " << edge;
+        EXPECT_TRUE(a.t < 1e-5 || a.t > 1 - 1e-5) << a.t;
+        Vec2 oa, ob;
+        double spreadA = 0, spreadB = 0;
+        // (A part that is absent on one side is invisible there: its order does not matter.)
+        if (!shownOffset(a, oa, spreadA) || !shownOffset(*b, ob, spreadB)) continue;
+        EXPECT_EQ(a.drawOrder, b->drawOrder) << "part " << a.part << " at " << edge;
+        EXPECT_LT(spreadA, 1e-3) << "part " << a.part << " at " << edge;
+        EXPECT_LT(spreadB, 1e-3) << "part " << a.part << " at " << edge;
+        EXPECT_LT(std::hypot(oa.x - ob.x, oa.y - ob.y), 1e-3) << "part " << a.part << " at " << edge;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 40);
+}
+
+TEST_F(BuiltCharacter, CirclingTenTimesGivesTheSameBytes) {
+  CharacterInstance instance(*asset_);
+  const Project& project = asset_->project;
+  const Image first = render(instance, project, 31.0);
+  for (int turn = 0; turn < 10; ++turn) {
+    for (double a = 0; a < 360; a += 7.3) instance.evaluate({a, 0});
+  }
+  EXPECT_EQ(render(instance, project, 31.0).rgba, first.rgba);
+  // And a fresh instance agrees: no state carried between frames.
+  CharacterInstance other(*asset_);
+  EXPECT_EQ(render(other, project, 31.0 + 3600.0).rgba, first.rgba);
+}
+
+TEST_F(BuiltCharacter, TwoInstancesOfOneAssetGiveIdenticalFrames) {
+  CharacterInstance a(*asset_), b(*asset_);
+  // b first visits other poses: its scratch holds other transitions' data when the orbit starts.
+  for (double x = 3.0; x < 360; x += 11.0) b.evaluate({x, 1.0});
+  const std::uint64_t ha = orbitHash(*asset_, a), hb = orbitHash(*asset_, b);
+  EXPECT_EQ(ha, hb);
+  // Interleaved evaluation of the two instances: each frame only depends on its own pose.
+  FrameHash interleavedA, interleavedB;
+  for (double x = 0; x < 360.0; x += 0.7) {
+    interleavedA.frame(*asset_, a.evaluate({x, 4.0 * (x > 180.0)}));
+    b.evaluate({359.0 - x, 0.0});
+  }
+  EXPECT_EQ(interleavedA.h, ha);
+}
+
+TEST_F(BuiltCharacter, AStillCameraInAZoneKeepsTheFrameAFreshInstanceComputes) {
+  // An instance does not evaluate a transition again at the t it holds (a still camera); what it
+  // keeps must be what a fresh instance computes, also after another view and back.
+  const ViewAngles inZone{22.5 + 3.0, 2.0};
+  CharacterInstance still(*asset_);
+  FrameHash once, twice, afterDetour, fresh;
+  once.frame(*asset_, still.evaluate(inZone));
+  twice.frame(*asset_, still.evaluate(inZone));
+  still.evaluate({200.0, 2.0});
+  afterDetour.frame(*asset_, still.evaluate(inZone));
+  CharacterInstance other(*asset_);
+  fresh.frame(*asset_, other.evaluate(inZone));
+  EXPECT_EQ(twice.h, once.h);
+  EXPECT_EQ(afterDetour.h, once.h);
+  EXPECT_EQ(fresh.h, once.h);
+  bool morphing = false;
+  for (const PartState& s : still.evaluate(inZone).parts) morphing = morphing || (s.inZone && s.t > 0 && s.t < 1);
+  EXPECT_TRUE(morphing) << "the pose is inside a zone";
+}
+
+TEST_F(BuiltCharacter, InstancesOnTwoThreadsMatchOneThread) {
+  CharacterInstance reference(*asset_);
+  const std::uint64_t expected = orbitHash(*asset_, reference);
+  const std::uint64_t expectedShifted = orbitHash(*asset_, reference, 123.4);
+  std::uint64_t results[4] = {};
+  {
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 4; ++i) {
+      threads.emplace_back([&, i] {
+        CharacterInstance instance(*asset_);
+        results[i] = i % 2 ? orbitHash(*asset_, instance, 123.4) : orbitHash(*asset_, instance);
+      });
+    }
+    for (auto& t : threads) t.join();
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(results[i], i % 2 ? expectedShifted : expected) << "thread " << i;
+}
+
+TEST_F(BuiltCharacter, EvaluationDoesNotAllocate) {
+  CharacterInstance instance(*asset_);
+  for (double a = 0; a < 360; a += 10) instance.evaluate({a, 0});  // warm up
+  const long long before = cli::allocationCount();
+  for (double a = 0; a < 360; a += 0.5) instance.evaluate({a, 3.0});
+  EXPECT_EQ(cli::allocationCount() - before, 0);
+}
+
+TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
+  // The formula, written out: each view's shift (lambda / zeta) D sin(a - a_view), blended by t
+  // between the transition's two views (docs/transitions.md, the corrected sign).
+  const Project& project = asset_->project;
+  auto expected = [&](const PartState& p, double a) {
+    const Part& part = project.parts[static_cast<std::size_t>(p.part)];
+    const double zeta = effectiveSettings(project, part).zeta;
+    auto shift = [&](View v) {
+      return part.view(v).lambda / zeta * project.depthUnitPx *
+             std::sin((a - viewCentreDegrees(v)) * std::numbers::pi / 180.0);
+    };
+    return (1 - p.t) * shift(p.from) + p.t * shift(nextView(p.from));
+  };
+  const std::vector<double> azimuths = {0.0, 10.0, 22.5, 30.0, 67.5, 200.0, 337.5};
+  CharacterInstance instance(*asset_);
+  std::vector<std::vector<double>> first;  // per azimuth, per part (in the frame's order)
+  int nonZero = 0;
+  for (double a : azimuths) {
+    const auto& frame = instance.evaluate({a, 0});
+    first.emplace_back();
+    for (const PartState& p : frame.parts) {
+      EXPECT_NEAR(p.parallaxPx, expected(p, a), 1e-9) << "azimuth " << a << " part " << p.part;
+      first.back().push_back(p.parallaxPx);
+      nonZero += std::abs(p.parallaxPx) > 0.5;
+    }
+  }
+  EXPECT_GT(nonZero, 10) << "the sample's parts have depth: most shifts are not zero";
+  // A second visit, in another order and after other azimuths, gives the same shifts (no state).
+  RigOptions flat;
+  flat.parallax = false;
+  for (std::size_t i = azimuths.size(); i-- > 0;) {
+    instance.evaluate({azimuths[i] + 123.0, 0});
+    const auto& again = instance.evaluate({azimuths[i], 0});
+    ASSERT_EQ(again.parts.size(), first[i].size());
+    for (std::size_t k = 0; k < again.parts.size(); ++k) EXPECT_EQ(again.parts[k].parallaxPx, first[i][k]);
+    for (const PartState& p : instance.evaluate({azimuths[i], 0}, flat).parts) EXPECT_EQ(p.parallaxPx, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace standee
+
+namespace standee::authoring {
+namespace {
+
+// The whole pipeline against the 3D truth: at the view centres every method shows the drawings,
+// which are the truth's own pixels; and parallax brings the in-between azimuths closer.
+TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path());  // measureQuality builds it (in a scratch folder)
+  QualityParams params;
+  params.stepDeg = 22.5;        // view centres and zone centres
+  params.truthSupersample = 1;  // 9 times faster; edges differ a little from the drawings
+  params.elevations = {0.0};    // elevations: the test below
+  auto report = measureQuality(dir.path() / "mannequin.json", params);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  const QualityCurve* bdh = nullptr;
+  const QualityCurve* bdhParallax = nullptr;
+  for (const QualityCurve& c : report->curves) {
+    if (c.method == "bdh") bdh = &c;
+    if (c.method == "bdh+parallax") bdhParallax = &c;
+    if (c.method == "truth") continue;
+    for (std::size_t i = 0; i < c.azimuth.size(); i += 2) {  // the view centres
+      EXPECT_GT(c.iou[i], 0.98) << c.method << " at " << c.azimuth[i];
+    }
+  }
+  ASSERT_TRUE(bdh && bdhParallax);
+  double plain = 0, shifted = 0;
+  for (std::size_t i = 1; i < bdh->azimuth.size(); i += 2) {  // the zone centres
+    plain += bdh->iou[i];
+    shifted += bdhParallax->iou[i];
+  }
+  EXPECT_GT(shifted, plain);
+  // Writes the report and its plots.
+  auto md = writeQualityReport(*report, dir.path() / "docs" / "quality.md", params);
+  ASSERT_TRUE(md.ok()) << md.error().message();
+  EXPECT_NE(md->find("| bdh+parallax |"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_iou.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_change.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "docs" / "quality_part_iou.png"));
+  EXPECT_NE(md->find("## Per part"), std::string::npos);
+  EXPECT_NE(md->find("## Elevations"), std::string::npos);
+}
+
+// Per part, centroids and elevations, cheaply: a 45° step (the view centres), three parts.
+TEST(Quality, PartsCentroidsAndElevations) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path());  // measureQuality builds it (in a scratch folder)
+  QualityParams params;
+  params.stepDeg = 45.0;
+  params.truthSupersample = 1;
+  params.elevations = {0.0, 30.0};
+  params.elevationStepDeg = 90.0;
+  params.parts = {"torso", "head", "upper_leg_r"};
+  auto report = measureQuality(dir.path() / "mannequin.json", params);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  ASSERT_EQ(report->partNames.size(), 3u);
+  EXPECT_EQ(report->elevationAzimuths, 4u);
+  EXPECT_DOUBLE_EQ(report->elevationStepDeg, 90.0);
+  for (const QualityCurve& c : report->curves) {
+    ASSERT_EQ(c.partIoU.size(), 3u) << c.method;
+    ASSERT_EQ(c.partIoUByAzimuth.size(), 8u) << c.method;
+    ASSERT_EQ(c.elevationMeanIoU.size(), 2u) << c.method;
+    EXPECT_GT(c.partPairs, 0) << c.method;
+    EXPECT_GE(c.meanPartIoU, 0.0);
+    EXPECT_LE(c.meanPartIoU, 1.0);
+    EXPECT_GE(c.meanCentroidError, 0.0);
+    EXPECT_LE(c.meanCentroidError, c.maxCentroidError + 1e-12);
+    EXPECT_LT(c.maxCentroidError, 50.0) << c.method;
+    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
+      EXPECT_GT(c.elevationMinIoU[e], 0.5) << c.method;
+      EXPECT_LE(c.elevationMinIoU[e], c.elevationMeanIoU[e] + 1e-12);
+      EXPECT_LE(c.elevationMeanIoU[e], 1.0);
+    }
+    if (c.method == "truth") {
+      // The truth against itself: the scoring path gives exactly 1 and 0.
+      for (double v : c.partIoU) EXPECT_DOUBLE_EQ(v, 1.0);
+      EXPECT_DOUBLE_EQ(c.maxCentroidError, 0.0);
+      continue;
+    }
+    // Elevation 0 on the coarse grid is the curve at those azimuths (the vertical scale is 1).
+    double sum = 0;
+    for (std::size_t i = 0; i < c.iou.size(); i += 2) sum += c.iou[i];
+    EXPECT_NEAR(c.elevationMeanIoU[0], sum / 4.0, 1e-12) << c.method;
+    if (c.method == "bdh+parallax") {
+      // At the view centres every part is its drawing, which is the truth's own pixels.
+      for (std::size_t k = 0; k < c.partIoU.size(); ++k) EXPECT_GT(c.partIoU[k], 0.95) << report->partNames[k];
+      EXPECT_LT(c.meanCentroidError, 1.0);
+    }
+  }
+  auto md = writeQualityReport(*report, dir.path() / "quality.md", params);
+  ASSERT_TRUE(md.ok()) << md.error().message();
+  EXPECT_NE(md->find("| upper_leg_r |"), std::string::npos);
+  params.parts = {"no_such_part"};
+  EXPECT_FALSE(measureQuality(dir.path() / "mannequin.json", params).ok());
+}
+
+// The automatic path as a row: the mannequin with every joint mask deleted, built afresh (the
+// project's own files untouched) and scored like the painted build.
+TEST(Quality, AutomaticJointsRowScoresABuildWithoutMasks) {
+  test::TempDir dir;
+  const auto file = test::sampleCopy(dir.path());
+  const auto projectBefore = readFileText(file, 1 << 24);
+  ASSERT_TRUE(projectBefore.ok());
+  QualityParams params;
+  params.stepDeg = 45.0;  // the view centres
+  params.truthSupersample = 1;
+  params.elevations = {0.0};
+  params.parts = {"torso", "upper_leg_r"};
+  params.variants = defaultQualityVariants();
+  ASSERT_EQ(params.variants.size(), 2u);
+  params.variants[0].methods = {"bdh+parallax"};
+  auto report = measureQuality(file, params);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  ASSERT_EQ(report->builds.size(), 2u);
+  const QualityBuildSummary& painted = report->builds[0];
+  const QualityBuildSummary& automatic = report->builds[1];
+  EXPECT_GT(painted.jointMasks, 0);
+  EXPECT_EQ(automatic.jointMasks, 0);  // its build has no mask: the joints are the build's own
+  EXPECT_EQ(automatic.transitions, painted.transitions);
+  EXPECT_GT(automatic.morphs, 0);
+  EXPECT_LE(automatic.certifiedMorphs, automatic.morphs);
+  EXPECT_LE(automatic.morphs + automatic.crossFades + automatic.fades, automatic.transitions);  // and hidden
+  const QualityCurve* bdh = nullptr;
+  const QualityCurve* bdhAutomatic = nullptr;
+  for (const QualityCurve& c : report->curves) {
+    if (c.method == "bdh+parallax" && c.variant.empty()) bdh = &c;
+    if (c.method == "bdh+parallax" && c.variant == automatic.variant) bdhAutomatic = &c;
+  }
+  ASSERT_TRUE(bdh && bdhAutomatic);
+  EXPECT_EQ(bdhAutomatic->label(), "bdh+parallax, automatic joints");
+  ASSERT_EQ(bdhAutomatic->iou.size(), bdh->iou.size());
+  ASSERT_EQ(bdhAutomatic->partIoU.size(), 2u);
+  for (std::size_t i = 0; i < bdhAutomatic->iou.size(); ++i) {
+    EXPECT_GT(bdhAutomatic->iou[i], 0.98) << bdhAutomatic->azimuth[i];  // at the view centres: the drawings
+  }
+  EXPECT_GT(bdhAutomatic->partPairs, 0);
+  // The project is left alone: no build folder beside it, the same JSON.
+  EXPECT_FALSE(std::filesystem::exists(buildFolderFor(file)));
+  EXPECT_EQ(*readFileText(file, 1 << 24), *projectBefore);
+  auto md = writeQualityReport(*report, dir.path() / "quality.md", params);
+  ASSERT_TRUE(md.ok()) << md.error().message();
+  EXPECT_NE(md->find("| bdh+parallax, automatic joints |"), std::string::npos);
+  EXPECT_NE(md->find("| automatic joints | 0 |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace standee::authoring
+
+namespace standee::authoring {
+namespace {
+
+std::uint32_t u32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, s.data() + at, 4);
+  return v;
+}
+
+std::string& entryNamed(std::vector<PackageEntry>& entries, const std::string& name) {
+  for (auto& e : entries) {
+    if (e.name == name) return e.bytes;
+  }
+  ADD_FAILURE() << "no entry " << name;
+  static std::string none;
+  return none;
+}
+
+// The first 33 bytes of a PNG: enough for probePng(), which is all the loader reads before its limits.
+std::string pngHeader(std::uint32_t width, std::uint32_t height) {
+  std::string out = "\x89PNG\r\n\x1a\n";
+  out += std::string("\0\0\0\x0dIHDR", 8);
+  for (std::uint32_t v : {width, height}) {
+    for (int shift = 24; shift >= 0; shift -= 8) out += static_cast<char>((v >> shift) & 0xff);
+  }
+  out += std::string("\x08\x06\0\0\0\0\0\0\0", 9);
+  return out;
+}
+
+bool overlapsWithPadding(const AtlasRect& a, const AtlasRect& b) {
+  return a.page == b.page && a.x < b.x + b.width + kAtlasPadding && b.x < a.x + a.width + kAtlasPadding &&
+         a.y < b.y + b.height + kAtlasPadding && b.y < a.y + a.height + kAtlasPadding;
+}
+
+TEST(Package, AtlasPackerIsDeterministicPaddedAndBounded) {
+  // Many drawings, more than one 4096 page; some absent; one larger than a page.
+  std::vector<ImageSize> sizes;
+  for (int i = 0; i < 300; ++i)
+    sizes.push_back(i % 7 == 3 ? ImageSize{} : ImageSize{40 + (i * 37) % 400, 30 + (i * 53) % 500});
+  sizes.push_back({5000, 100});
+  const AtlasLayout layout = packAtlas(sizes);
+  EXPECT_EQ(layout, packAtlas(sizes));
+  ASSERT_EQ(layout.rects.size(), sizes.size());
+  EXPECT_GE(layout.pages.size(), 3u);
+  std::int64_t drawn = 0, pages = 0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const AtlasRect& r = layout.rects[i];
+    if (sizes[i].width == 0) {
+      EXPECT_TRUE(r.empty());
+      continue;
+    }
+    ASSERT_FALSE(r.empty());
+    EXPECT_EQ(r.width, sizes[i].width);
+    EXPECT_EQ(r.height, sizes[i].height);
+    const ImageSize page = layout.pages[static_cast<std::size_t>(r.page)];
+    EXPECT_TRUE(r.x >= 0 && r.y >= 0 && r.x + r.width <= page.width && r.y + r.height <= page.height) << i;
+    if (sizes[i].width <= kAtlasMaxSide) {
+      EXPECT_LE(page.width, kAtlasMaxSide);
+      EXPECT_LE(page.height, kAtlasMaxSide);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!layout.rects[j].empty()) {
+        EXPECT_FALSE(overlapsWithPadding(r, layout.rects[j])) << i << " " << j;
+      }
+    }
+    drawn += std::int64_t{r.width} * r.height;
+  }
+  for (const ImageSize& p : layout.pages) pages += std::int64_t{p.width} * p.height;
+  EXPECT_GT(static_cast<double>(drawn) / static_cast<double>(pages), 0.6);  // not wasteful
+  // The oversize drawing has a page of its own, of its size; nothing at all gives no pages.
+  EXPECT_EQ(layout.pages[static_cast<std::size_t>(layout.rects.back().page)], (ImageSize{5000, 100}));
+  EXPECT_TRUE(packAtlas({}).pages.empty());
+  EXPECT_TRUE(packAtlas(std::vector<ImageSize>(2)).pages.empty());
+  // A few small drawings: one small page.
+  const AtlasLayout small = packAtlas({{10, 20}, {30, 5}, {7, 7}});
+  ASSERT_EQ(small.pages.size(), 1u);
+  EXPECT_LE(small.pages[0].width * small.pages[0].height, 64 * 32);
+}
+
+TEST(Package, EntryNamesCannotLeaveThePackage) {
+  for (const char* ok : {"project.json", "drawings/0/front.png", "transitions/12/rear_left.sdt", "a-b_c.d"}) {
+    EXPECT_TRUE(isSafePackageName(ok)) << ok;
+  }
+  for (const char* bad : {"", "/etc/passwd", "../x", "a/../b", "a/./b", "a//b", "a/", "c:\\x", "a\\b", "é.png",
+                          "drawings/0/front.png\n", ".."}) {
+    EXPECT_FALSE(isSafePackageName(bad)) << bad;
+  }
+  EXPECT_FALSE(isSafePackageName(std::string(257, 'a')));
+}
+
+TEST(Package, ExportedPackageShowsTheSamePictureAsTheProject) {
+  test::TempDir dir;
+  const auto file = builtMannequin(dir, 4);
+  auto bytes = exportPackage(file);
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message();
+  auto fromPackage = loadCharacterPackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(fromPackage.ok()) << fromPackage.error().message();
+  auto fromProject = loadBuiltCharacter(file);
+  ASSERT_TRUE(fromProject.ok());
+  CharacterInstance a(*fromPackage), b(*fromProject);
+  for (double azimuth : {0.0, 22.5, 100.0, 205.0}) {
+    EXPECT_EQ(render(a, fromPackage->project, azimuth).rgba, render(b, fromProject->project, azimuth).rgba) << azimuth;
+  }
+  // Every entry name is safe, and the masks stayed behind.
+  auto entries = decodePackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(entries.ok());
+  for (const auto& e : *entries) {
+    EXPECT_TRUE(isSafePackageName(e.name));
+    EXPECT_EQ(e.name.find("joint"), std::string::npos) << e.name;
+  }
+  // A package missing one transition, or whose atlas rectangle gives a drawing of another size, is refused.
+  std::vector<PackageEntry> damaged = *entries;
+  damaged.pop_back();
+  EXPECT_FALSE(loadCharacterPackage(encodePackage(damaged), "p.stdpkg").ok());
+  damaged = *entries;
+  AtlasLayout smaller = fromPackage->atlas;
+  --smaller.rects[0].width;
+  entryNamed(damaged, kPackageAtlasTable) = encodeAtlasTable(smaller);
+  auto swapped = loadCharacterPackage(encodePackage(damaged), "p.stdpkg");
+  ASSERT_FALSE(swapped.ok());
+  EXPECT_NE(swapped.error().what.find("another size"), std::string::npos) << swapped.error().message();
+  // The drawings are in atlas pages, the same every export, and the loaded drawings are the project's.
+  EXPECT_EQ(*bytes, *exportPackage(file));
+  EXPECT_EQ(fromPackage->drawings, fromProject->drawings);
+  EXPECT_EQ(fromPackage->atlas, fromProject->atlas);
+  ASSERT_EQ(fromPackage->atlas.pages.size(), 1u);
+  for (const auto& e : *entries) EXPECT_NE(e.name.rfind("drawings/", 0), 0u) << e.name;
+  // Export refuses a project that was not built.
+  test::TempDir other;
+  EXPECT_FALSE(exportPackage(test::sampleCopy(other.path(), 0, "m.json")).ok());
+}
+
+TEST(Package, PreviousVersionWithOneImagePerDrawingStillLoads) {
+  test::TempDir dir;
+  const auto file = builtMannequin(dir, 4);
+  auto current = loadBuiltCharacter(file);
+  ASSERT_TRUE(current.ok());
+  auto entries = decodePackage(*exportPackage(file), "p.stdpkg");
+  ASSERT_TRUE(entries.ok());
+  // Version 1: the same project and transitions, one PNG per drawing under the name the project gives it.
+  auto project = parseProject(entryNamed(*entries, "project.json"), "project.json");
+  ASSERT_TRUE(project.ok());
+  std::vector<PackageEntry> v1;
+  for (const auto& e : *entries) {
+    if (e.name.rfind("atlas/", 0) != 0) v1.push_back(e);
+  }
+  for (std::size_t p = 0; p < project->project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project->project.parts[p].view(view);
+      if (pv.absent) continue;
+      const auto png = encodePng(current->drawing(static_cast<int>(p), view));
+      v1.push_back({pv.drawing, std::string(png.begin(), png.end())});
+    }
+  }
+  const std::string bytes = encodePackage(v1, 1);
+  ASSERT_EQ(bytes[8], 1);
+  auto old = loadCharacterPackage(bytes, "old.stdpkg");
+  ASSERT_TRUE(old.ok()) << old.error().message();
+  EXPECT_EQ(old->drawings, current->drawings);
+  EXPECT_EQ(old->atlas, current->atlas);  // packed on load, as for a project
+  CharacterInstance a(*old), b(*current);
+  for (double azimuth : {0.0, 22.5, 205.0}) {
+    EXPECT_EQ(render(a, old->project, azimuth).rgba, render(b, current->project, azimuth).rgba) << azimuth;
+  }
+  // A version-1 package missing a drawing is refused, naming it.
+  v1.pop_back();
+  auto missing = loadCharacterPackage(encodePackage(v1, 1), "old.stdpkg");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().what.find("not in the package"), std::string::npos) << missing.error().message();
+}
+
+TEST(Package, HostileAtlasTablesAndPagesAreRefusedNamingTheEntry) {
+  test::TempDir dir;
+  const auto file = builtMannequin(dir, 4);
+  auto bytes = exportPackage(file);
+  ASSERT_TRUE(bytes.ok());
+  auto good = decodePackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(good.ok());
+  auto asset = loadCharacterPackage(*bytes, "p.stdpkg");
+  ASSERT_TRUE(asset.ok());
+  const AtlasLayout& atlas = asset->atlas;
+  const std::string table = entryNamed(*good, kPackageAtlasTable);
+  auto refused = [&](const std::vector<PackageEntry>& entries, const std::string& entry, const std::string& words) {
+    auto loaded = loadCharacterPackage(encodePackage(entries), "p.stdpkg");
+    ASSERT_FALSE(loaded.ok()) << words;
+    EXPECT_EQ(loaded.error().file, "p.stdpkg");
+    EXPECT_EQ(loaded.error().where, entry) << loaded.error().message();
+    EXPECT_NE(loaded.error().what.find(words), std::string::npos) << loaded.error().message();
+  };
+  auto with = [&](const std::string& name, const std::string& value) {
+    std::vector<PackageEntry> entries = *good;
+    entryNamed(entries, name) = value;
+    return entries;
+  };
+  auto put32 = [](std::string s, std::size_t at, std::uint32_t v) {
+    std::memcpy(s.data() + at, &v, 4);
+    return s;
+  };
+  // The table: damaged header, newer version, absurd and mismatched counts, truncation.
+  refused(with(kPackageAtlasTable, "STDATLAS"), kPackageAtlasTable, "bad header");
+  refused(with(kPackageAtlasTable, put32(table, 8, 7)), kPackageAtlasTable, "version 7");
+  refused(with(kPackageAtlasTable, put32(table, 12, 0xffffffffu)), kPackageAtlasTable, "absurd atlas page count");
+  refused(with(kPackageAtlasTable, put32(table, 16, 0xffffffffu)), kPackageAtlasTable, "absurd rectangle count");
+  refused(with(kPackageAtlasTable, table.substr(0, table.size() - 3)), kPackageAtlasTable, "truncated");
+  refused(with(kPackageAtlasTable, table + "x"), kPackageAtlasTable, "unexpected bytes");
+  // Rectangles: outside the page, overflowing, naming a view that is absent or a part that does not
+  // exist, twice the same drawing, a drawing without one, a page that does not exist.
+  AtlasLayout bad = atlas;
+  bad.rects[0].x = atlas.pages[0].width - bad.rects[0].width + 1;
+  refused(with(kPackageAtlasTable, encodeAtlasTable(bad)), kPackageAtlasTable, "not inside page 0");
+  const std::size_t rect0 = 20;  // the first rectangle's record; fields part, view, page, x, y, w, h
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 12, 0xfffffff0u)), kPackageAtlasTable, "not inside");
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 20, 0)), kPackageAtlasTable, "not inside");
+  refused(with(kPackageAtlasTable, put32(table, rect0, 4)), kPackageAtlasTable, "does not have");
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 4, 8)), kPackageAtlasTable, "does not have");
+  refused(with(kPackageAtlasTable, put32(table, rect0 + 8, 1)), kPackageAtlasTable, "no page 1");
+  std::size_t absentSlot = 0;
+  while (!atlas.rects[absentSlot].empty()) ++absentSlot;
+  bad = atlas;
+  std::swap(bad.rects[absentSlot], bad.rects[absentSlot - 1]);
+  refused(with(kPackageAtlasTable, encodeAtlasTable(bad)), kPackageAtlasTable, "absent in that view");
+  std::string twice = put32(table, 16, u32(table, 16) + 1) + table.substr(table.size() - 28);
+  refused(with(kPackageAtlasTable, twice), kPackageAtlasTable, "a second rectangle");
+  std::string fewer = put32(table, 16, u32(table, 16) - 1).substr(0, table.size() - 28);
+  refused(with(kPackageAtlasTable, fewer), kPackageAtlasTable, "no rectangle for part");
+  // Pages: missing, not a PNG, a page no drawing is on, over the size limits before any decoding.
+  std::vector<PackageEntry> entries = *good;
+  std::erase_if(entries, [](const PackageEntry& e) { return e.name == "atlas/0.png"; });
+  refused(entries, "atlas/0.png", "not in the package");
+  {
+    auto loaded = loadCharacterPackage(encodePackage(with("atlas/0.png", "not a png")), "p.stdpkg");
+    ASSERT_FALSE(loaded.ok());
+    EXPECT_NE(loaded.error().message().find("p.stdpkg:atlas/0.png"), std::string::npos) << loaded.error().message();
+  }
+  entries = with(kPackageAtlasTable, put32(table, 12, 2));
+  entries.push_back(PackageEntry{"atlas/1.png", entryNamed(entries, "atlas/0.png")});
+  refused(entries, "atlas/1.png", "a page no drawing is on");
+  // Nine pages each claiming 8192 x 4096 (128 MiB): over 1 GiB together, refused from their headers.
+  entries = with(kPackageAtlasTable, put32(table, 12, 9));
+  entryNamed(entries, "atlas/0.png") = pngHeader(8192, 4096);
+  for (int page = 1; page < 9; ++page)
+    entries.push_back(PackageEntry{packageAtlasPageName(page), pngHeader(8192, 4096)});
+  refused(entries, "atlas/8.png", "MiB decoded");
+  // And the package has to have a table.
+  entries = *good;
+  std::erase_if(entries, [](const PackageEntry& e) { return e.name == kPackageAtlasTable; });
+  refused(entries, kPackageAtlasTable, "no atlas table");
+}
+
+}  // namespace
+}  // namespace standee::authoring

@@ -1,0 +1,111 @@
+// What a project build reports (core/authoring/src/build/project_build.cpp): every issue names its
+// drawing, a build that reuses every transition still reports the drawings' region problems, and
+// the fallbacks are listed with their reasons. (The build and its cache: transition_build_test.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "standee/authoring/build/project_build.h"
+#include "standee/authoring/document/atomic_file.h"
+#include "standee/runtime/image.h"
+#include "standee/runtime/project_json.h"
+#include "test_support.h"
+
+namespace standee::authoring {
+namespace {
+
+// The sample's head alone, its painted joint mask of front toward front_right erased: the mesh of
+// head/front reports an empty joint region and front -> front_right falls back to a cross-fade.
+struct HeadWithAnEmptyJoint {
+  test::TempDir dir;
+  std::filesystem::path file = test::sampleCopy(dir.path(), 1, "head.json");
+  Project project;
+  HeadWithAnEmptyJoint() {
+    auto loaded = loadProject(file);
+    EXPECT_TRUE(loaded.ok());
+    if (loaded.ok()) project = loaded->project;
+    const auto maskFile = dir / project.parts[0].view(View::Front).jointMasks[1];
+    auto mask = loadPng(maskFile);
+    EXPECT_TRUE(mask.ok());
+    if (!mask.ok()) return;
+    for (std::size_t i = 3; i < mask->rgba.size(); i += 4) mask->rgba[i] = 0;
+    EXPECT_TRUE(writeFileAtomic(maskFile, encodePng(*mask)).ok());
+  }
+};
+
+std::vector<const BuildIssue*> emptyJointIssues(const ProjectBuild& build) {
+  std::vector<const BuildIssue*> found;
+  for (const BuildIssue& issue : build.issues) {
+    if (issue.what.find("the joint region is empty") != std::string::npos) found.push_back(&issue);
+  }
+  return found;
+}
+
+TEST(ProjectBuildReport, IssuesNameTheirDrawingAndAReusedBuildStillReportsThem) {
+  HeadWithAnEmptyJoint head;
+  const ProjectBuild first = buildProject(head.project, head.file, {});
+  ASSERT_TRUE(first.errors.empty());
+  ASSERT_EQ(first.rebuilt, 8);
+  const auto issues = emptyJointIssues(first);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0]->part, 0);
+  EXPECT_EQ(issues[0]->view, View::Front);
+  EXPECT_EQ(issues[0]->file, "head/front");
+
+  // Everything reused: the same issues, located the same, from the build folder.
+  const ProjectBuild second = buildProject(head.project, head.file, {});
+  EXPECT_EQ(second.reused, 8);
+  ASSERT_EQ(second.issues.size(), first.issues.size());
+  for (std::size_t i = 0; i < first.issues.size(); ++i) {
+    EXPECT_EQ(second.issues[i].message(), first.issues[i].message());
+    EXPECT_EQ(second.issues[i].part, first.issues[i].part);
+    EXPECT_EQ(second.issues[i].view, first.issues[i].view);
+  }
+  // One cached entry per drawing (the head is drawn in all eight views).
+  const auto drawings = buildFolderFor(head.file) / "drawings";
+  int entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(drawings)) {
+    ++entries;
+    // A damaged entry is not trusted: that drawing is meshed again.
+    if (entry.path().extension() == ".json") {
+      ASSERT_TRUE(writeFileAtomic(entry.path(), std::string("{")).ok());
+    }
+  }
+  EXPECT_EQ(entries, 8);
+  const ProjectBuild damaged = buildProject(head.project, head.file, {});
+  EXPECT_EQ(damaged.reused, 8);
+  EXPECT_EQ(emptyJointIssues(damaged).size(), 1u);
+  // Without the cache folder, the same.
+  std::filesystem::remove_all(drawings);
+  EXPECT_EQ(emptyJointIssues(buildProject(head.project, head.file, {})).size(), 1u);
+  // A renamed part reuses its transitions, and its problems name it by its new name.
+  Project renamed = head.project;
+  renamed.parts[0].name = "skull";
+  const ProjectBuild afterRename = buildProject(renamed, head.file, {});
+  EXPECT_EQ(afterRename.reused, 8);
+  const auto renamedIssues = emptyJointIssues(afterRename);
+  ASSERT_EQ(renamedIssues.size(), 1u);
+  EXPECT_EQ(renamedIssues[0]->file, "skull/front");
+}
+
+TEST(ProjectBuildReport, EveryCrossFadeIsAFallbackWithItsReason) {
+  HeadWithAnEmptyJoint head;
+  const ProjectBuild build = buildProject(head.project, head.file, {});
+  const std::vector<BuildIssue> fallbacks = buildFallbacks(build);
+  ASSERT_EQ(fallbacks.size(), 1u);
+  EXPECT_EQ(fallbacks[0].part, 0);
+  EXPECT_EQ(fallbacks[0].view, View::Front);
+  EXPECT_EQ(fallbacks[0].file, "head/front");
+  EXPECT_EQ(fallbacks[0].where, "transition to front_right");
+  const BuiltTransition* crossFade = nullptr;
+  for (const BuiltTransition& t : build.transitions) {
+    if (t.report.kind == TransitionKind::CrossFade) crossFade = &t;
+  }
+  ASSERT_NE(crossFade, nullptr);
+  EXPECT_EQ(crossFade->from, View::Front);
+  ASSERT_FALSE(crossFade->report.reason.empty());
+  EXPECT_NE(fallbacks[0].what.find(crossFade->report.reason), std::string::npos) << fallbacks[0].message();
+}
+
+}  // namespace
+}  // namespace standee::authoring
