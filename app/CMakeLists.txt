@@ -5,7 +5,26 @@
 add_library(standee_allocation_counter OBJECT allocation_counter.cpp)
 target_include_directories(standee_allocation_counter INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(standee_allocation_counter PRIVATE Eigen3::Eigen standee_options)
-add_executable(standee-cli cli_main.cpp)
+add_executable(standee-cli
+  cli/main.cpp
+  cli/cli.cpp
+  cli/bench.cpp
+  cli/build.cpp
+  cli/export.cpp
+  cli/import.cpp
+  cli/interpolate.cpp
+  cli/interpolate_table.cpp
+  cli/lambda.cpp
+  cli/mannequin.cpp
+  cli/mannequin_clips.cpp
+  cli/mesh.cpp
+  cli/propose_joints.cpp
+  cli/quality.cpp
+  cli/real_art.cpp
+  cli/render.cpp
+  cli/shape_pair.cpp
+  cli/transition_strip.cpp
+  cli/validate.cpp)
 target_link_libraries(standee-cli PRIVATE standee_authoring standee_allocation_counter standee_options)
 target_compile_definitions(standee-cli PRIVATE STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

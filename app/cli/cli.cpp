@@ -1,0 +1,152 @@
+#include "cli.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace standee::cli {
+
+void printDiagnostic(const char* kind, const Error& error) {
+  std::fprintf(stderr, "%s%s\n", kind, error.message().c_str());
+}
+
+void printDiagnostics(const std::vector<Error>& warnings, const std::vector<Error>& errors) {
+  for (const Error& w : warnings) printDiagnostic("warning: ", w);
+  for (const Error& e : errors) printDiagnostic("", e);
+}
+
+const std::string* Parsed::option(std::string_view name) const {
+  for (const auto& [key, value] : options) {
+    if (key == name) return &value;
+  }
+  return nullptr;
+}
+
+bool Parsed::flag(std::string_view name) const { return std::find(flags.begin(), flags.end(), name) != flags.end(); }
+
+bool parseArgs(const Args& args, std::initializer_list<std::string_view> valueOptions, Parsed& out,
+               std::initializer_list<std::string_view> flagOptions) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    if (std::find(flagOptions.begin(), flagOptions.end(), a) != flagOptions.end()) {
+      out.flags.emplace_back(a);
+      continue;
+    }
+    if (a.size() > 1 && a[0] == '-') {
+      if (std::find(valueOptions.begin(), valueOptions.end(), a) == valueOptions.end()) {
+        std::fprintf(stderr, "standee-cli: unknown option '%.*s'\n", static_cast<int>(a.size()), a.data());
+        return false;
+      }
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "standee-cli: option '%.*s' needs a value\n", static_cast<int>(a.size()), a.data());
+        return false;
+      }
+      out.options.emplace_back(std::string(a), std::string(args[++i]));
+    } else {
+      out.positional.emplace_back(a);
+    }
+  }
+  return true;
+}
+
+bool wantsHelp(const Args& args) {
+  return std::any_of(args.begin(), args.end(), [](std::string_view a) { return a == "--help" || a == "-h"; });
+}
+
+bool numberOption(const Parsed& parsed, std::string_view name, double lo, double hi, double& out) {
+  const std::string* text = parsed.option(name);
+  if (!text) return true;
+  char* end = nullptr;
+  const double value = std::strtod(text->c_str(), &end);
+  if (end == text->c_str() || *end != '\0' || !(value >= lo && value <= hi)) {
+    std::fprintf(stderr, "standee-cli: %.*s expects a number in [%g, %g], got '%s'\n", static_cast<int>(name.size()),
+                 name.data(), lo, hi, text->c_str());
+    return false;
+  }
+  out = value;
+  return true;
+}
+
+bool parsePositiveInt(const std::string& text, int& value) {
+  try {
+    std::size_t used = 0;
+    value = std::stoi(text, &used);
+    return used == text.size() && value >= 1;
+  } catch (...) {
+    return false;
+  }
+}
+
+bool clipOptions(const Parsed& parsed, const Project& project, RigOptions& rig) {
+  const std::string* name = parsed.option("--clip");
+  if (!name) {
+    if (parsed.option("--time")) {
+      std::fprintf(stderr, "standee-cli: --time needs --clip NAME\n");
+      return false;
+    }
+    return true;
+  }
+  rig.clip = -1;
+  for (std::size_t i = 0; i < project.clips.size(); ++i) {
+    if (project.clips[i].name == *name) rig.clip = static_cast<int>(i);
+  }
+  if (rig.clip < 0) {
+    std::string known;
+    for (const auto& clip : project.clips) known += (known.empty() ? "" : ", ") + clip.name;
+    std::fprintf(stderr, "standee-cli: no clip named '%s' (the character has %s)\n", name->c_str(),
+                 known.empty() ? "no clips" : known.c_str());
+    return false;
+  }
+  return numberOption(parsed, "--time", -1e6, 1e6, rig.clipTime);
+}
+
+bool meshParams(const Parsed& parsed, authoring::AlphaMeshParams& params) {
+  double threshold = params.contour.alphaThreshold;
+  if (!numberOption(parsed, "--max-edge", 0, 1e5, params.maxEdgePx) ||
+      !numberOption(parsed, "--edges-across", 0, 1000, params.edgesAcross) ||
+      !numberOption(parsed, "--min-angle", 1, 33, params.minAngleDeg) ||
+      !numberOption(parsed, "--alpha-threshold", 1, 255, threshold)) {
+    return false;
+  }
+  params.contour.alphaThreshold = static_cast<int>(threshold);
+  return true;
+}
+
+bool meshOutlineParams(const Parsed& parsed, authoring::AlphaMeshParams& params) {
+  using authoring::OutlineMode;
+  if (const std::string* outline = parsed.option("--outline")) {
+    if (*outline == "outward") {
+      params.contour.mode = OutlineMode::Outward;
+    } else if (*outline == "centred") {
+      params.contour.mode = OutlineMode::Centred;
+    } else {
+      std::fprintf(stderr, "standee-cli: --outline expects outward or centred, got '%s'\n", outline->c_str());
+      return false;
+    }
+  }
+  return numberOption(parsed, "--spill", 0, 0.99, params.contour.outwardSpillPx);
+}
+
+bool isSameFile(const std::filesystem::path& candidate, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  const auto target = std::filesystem::weakly_canonical(candidate, ec);
+  for (const auto& input : inputs) {
+    std::error_code ec2;
+    if (!ec && target == std::filesystem::weakly_canonical(input, ec2)) return true;
+  }
+  return false;
+}
+
+bool isInput(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {
+  if (!isSameFile(output, inputs)) return false;
+  std::fprintf(stderr, "%s: is an input; choose another output\n", output.c_str());
+  return true;
+}
+
+bool createOutputFolder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) std::fprintf(stderr, "%s: cannot create folder: %s\n", folder.c_str(), ec.message().c_str());
+  return !ec;
+}
+
+}  // namespace standee::cli

@@ -1,0 +1,38 @@
+// standee-cli mannequin.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.h"
+#include "standee/authoring/sample/mannequin.h"
+
+namespace standee::cli {
+namespace {
+
+int runMannequin(const Args& args) {
+  Parsed parsed;
+  if (!parseArgs(args, {"-o"}, parsed, {"--clips"}) || !parsed.positional.empty() || !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR [--clips]\n");
+    return 2;
+  }
+  const std::filesystem::path folder = *parsed.option("-o");
+  if (!createOutputFolder(folder)) return 1;
+  if (!orSay(authoring::writeMannequinProject(folder))) return 1;
+  if (parsed.flag("--clips")) {
+    if (!orSay(authoring::addMannequinClips(folder / "mannequin.json"))) return 1;
+  }
+  std::printf("wrote %s\n", (folder / "mannequin.json").c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command mannequinCommand() {
+  return {"mannequin", "mannequin -o DIR [--clips]",
+          "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"
+          "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
+          "the same build writes byte-identical files. --clips: the animated test character (as\n"
+          "mannequin-clips).",
+          runMannequin};
+}
+
+}  // namespace standee::cli
