@@ -10,44 +10,64 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${STANDEE_JOBS:-2}
+# Each stage prints its name; the summary at the end says how long each took (CI's budget).
+stage_names=()
+stage_seconds=()
+stage_started=$SECONDS
+stage() {
+  if ((${#stage_names[@]} > 0)); then stage_seconds+=($((SECONDS - stage_started))); fi
+  stage_names+=("$1")
+  stage_started=$SECONDS
+  echo "== $1"
+}
+stage_summary() {
+  stage_seconds+=($((SECONDS - stage_started)))
+  echo "== stages (seconds)"
+  for i in "${!stage_names[@]}"; do printf '  %5d  %s\n' "${stage_seconds[$i]}" "${stage_names[$i]}"; done
+  printf '  %5d  total\n' "$SECONDS"
+}
+trap stage_summary EXIT
+stage "dependencies"
 "$root/scripts/deps.sh"
 
-echo "== build (RelWithDebInfo, warnings as errors)"
+stage "build (RelWithDebInfo, warnings as errors)"
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTANDEE_BUILD_TESTS=ON > /dev/null
 cmake --build "$root/build" -j"$jobs"
-echo "== tests"
+stage "tests"
 ctest --test-dir "$root/build" --output-on-failure -j"$jobs"
 # The runtime alone, through its C ABI, on the whole mannequin package the tests just exported:
 # no invalid access, no use of uninitialised memory, no leak.
-echo "== valgrind memcheck: the C ABI sample (c_api_test) on the mannequin package"
+stage "valgrind memcheck: the C ABI sample (c_api_test) on the mannequin package"
 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
   "$root/build/tests/c_api_test" "$root/build/tests/c_api_data/mannequin.stdpkg"
 
 if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
-  echo "== build (ASan + UBSan)"
+  stage "build (ASan + UBSan)"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTANDEE_SANITIZE=ON \
     -DSTANDEE_BUILD_TESTS=ON > /dev/null
   cmake --build "$root/build-asan" -j"$jobs"
-  echo "== tests under ASan + UBSan"
+  stage "tests under ASan + UBSan"
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/tests/lsan.supp":print_suppressions=0 \
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs" -LE gui
+  stage "GUI tests under ASan + UBSan"
   # The GUI programs load Mesa's driver, which keeps allocations past exit from libraries it has
   # already unloaded (unsymbolisable, so not suppressible by name): leak checking is off for the
   # GUI label only; every other ASan and UBSan check stays on.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs" -L gui
   # The runtime and the test only (no CGAL): instances of one package on four threads.
-  echo "== build (ThreadSanitizer): instance_threads_test"
+  stage "build (ThreadSanitizer): instance_threads_test"
   cmake -S "$root" -B "$root/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTANDEE_TSAN=ON -DSTANDEE_BUILD_TESTS=ON \
     -DSTANDEE_BUILD_GUI=OFF -DSTANDEE_BUILD_BENCHMARKS=OFF > /dev/null
   cmake --build "$root/build-tsan" -j"$jobs" --target instance_threads_test
-  echo "== instance_threads_test under ThreadSanitizer"
+  stage "instance_threads_test under ThreadSanitizer"
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 "$root/build-tsan/tests/instance_threads_test"
 
   fuzz_seconds=${STANDEE_FUZZ_SECONDS:-20}
   if [[ "$fuzz_seconds" != "0" ]]; then
+    stage "fuzzing (build and ${fuzz_seconds} s per target)"
     "$root/scripts/fuzz.sh" "$fuzz_seconds"
   fi
 fi
