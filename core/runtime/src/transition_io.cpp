@@ -1,4 +1,4 @@
-#include "standee/runtime/transition_io.h"
+#include "standee/runtime/detail/transition_io.h"
 
 #include <bit>
 #include <cstring>
@@ -13,13 +13,25 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'T', 'D', 'T', 'R', 'A', 'N', 'S'};
 
+// The format is written once, as the field visitors below (marginFields, bdhFields,
+// transitionFields), each serving both directions: with a Writer every call appends a field, with
+// a Reader it reads the same field back (checking sizes, shapes and enumerations) into the data.
+// `Field<IO, T>` is `const T` when writing and `T` when reading.
+
 class Writer {
  public:
+  static constexpr bool kReading = false;
   std::string bytes;
 
-  template <class T>
-  void scalar(T value) {
-    bytes.append(reinterpret_cast<const char*>(&value), sizeof value);
+  template <class Stored, class T>
+  void scalar(const T& value) {
+    const auto stored = static_cast<Stored>(value);
+    bytes.append(reinterpret_cast<const char*>(&stored), sizeof stored);
+  }
+  void flag(const bool& value) { scalar<std::uint8_t>(value ? 1 : 0); }
+  template <class Stored, class Enum>
+  void enumeration(const Enum& value, Enum /*last*/, const char* /*unknown*/) {
+    scalar<Stored>(static_cast<Stored>(value));
   }
   void string(const std::string& s) {
     scalar<std::uint64_t>(s.size());
@@ -33,35 +45,59 @@ class Writer {
       for (Eigen::Index c = 0; c < m.cols(); ++c) element(m(r, c));
     }
   }
+  void at(const char* /*where*/) {}
 
  private:
-  void element(double v) { scalar(v); }
+  void element(double v) { scalar<double>(v); }
   void element(int v) { scalar<std::int32_t>(v); }
   void element(std::complex<double> v) {
-    scalar(v.real());
-    scalar(v.imag());
+    scalar<double>(v.real());
+    scalar<double>(v.imag());
   }
 };
 
 class Reader {
  public:
+  static constexpr bool kReading = true;
   Reader(std::string_view bytes, const std::string& file) : bytes_(bytes), file_(file) {}
 
   [[nodiscard]] bool failed() const { return !problem_.empty(); }
   [[nodiscard]] Error error() const { return Error{file_, where_, problem_}; }
-  void at(const char* where) { where_ = where; }
+  void at(const char* where) {
+    if (!failed()) where_ = where;
+  }
+  void fail(std::string what) {
+    if (problem_.empty()) problem_ = std::move(what);
+  }
 
-  template <class T>
-  T scalar() {
-    T value{};
-    if (!take(sizeof value)) return value;
-    std::memcpy(&value, bytes_.data() + offset_ - sizeof value, sizeof value);
+  template <class Stored, class T>
+  void scalar(T& value) {
+    Stored stored{};
+    if (take(sizeof stored)) std::memcpy(&stored, bytes_.data() + offset_ - sizeof stored, sizeof stored);
+    value = static_cast<T>(stored);
+  }
+  template <class Stored>
+  Stored scalar() {
+    Stored value{};
+    scalar<Stored>(value);
     return value;
   }
-  std::string string() {
+  void flag(bool& value) { value = scalar<std::uint8_t>() != 0; }
+  /// An enumeration stored as `Stored`, refused past `last` with "unknown ...".
+  template <class Stored, class Enum>
+  void enumeration(Enum& value, Enum last, const char* unknown) {
+    const auto stored = scalar<Stored>();
+    if (failed()) return;
+    if (stored > static_cast<Stored>(last)) {
+      fail(std::string(unknown) + (sizeof(Stored) == 1 ? " " + std::to_string(stored) : ""));
+      return;
+    }
+    value = static_cast<Enum>(stored);
+  }
+  void string(std::string& s) {
     const auto size = count(1);
-    if (failed() || !take(size)) return {};
-    return std::string(bytes_.substr(offset_ - size, size));
+    if (failed() || !take(size)) return;
+    s = std::string(bytes_.substr(offset_ - size, size));
   }
   template <class Matrix>
   void matrix(Matrix& m) {
@@ -93,9 +129,6 @@ class Reader {
   [[nodiscard]] bool atEnd() const { return offset_ == bytes_.size(); }
 
  private:
-  void fail(std::string what) {
-    if (problem_.empty()) problem_ = std::move(what);
-  }
   bool take(std::size_t size) {
     if (failed()) return false;
     if (size > bytes_.size() - offset_) {
@@ -119,11 +152,13 @@ class Reader {
     }
     return n;
   }
-  void element(double& v) { v = scalar<double>(); }
-  void element(int& v) { v = scalar<std::int32_t>(); }
+  void element(double& v) { scalar<double>(v); }
+  void element(int& v) { scalar<std::int32_t>(v); }
   void element(std::complex<double>& v) {
-    const double re = scalar<double>();
-    v = {re, scalar<double>()};
+    double re = 0, im = 0;
+    scalar<double>(re);
+    scalar<double>(im);
+    v = {re, im};
   }
 
   std::string_view bytes_;
@@ -133,105 +168,131 @@ class Reader {
   std::string problem_;
 };
 
-void writeMargin(Writer& w, const MarginLayer& m) {
-  w.matrix(m.rest);
-  w.matrix(m.uv);
-  w.matrix(m.cut);
-  w.matrix(m.triangles);
-  w.matrix(m.glue);
-  w.matrix(m.anchors);
-  w.matrix(m.anchorWeights);
+template <class IO, class T>
+using Field = std::conditional_t<IO::kReading, T, const T>;
+
+template <class IO>
+void marginFields(IO& io, Field<IO, MarginLayer>& m) {
+  io.matrix(m.rest);
+  io.matrix(m.uv);
+  io.matrix(m.cut);
+  io.matrix(m.triangles);
+  io.matrix(m.glue);
+  io.matrix(m.anchors);
+  io.matrix(m.anchorWeights);
 }
 
-void readMargin(Reader& r, MarginLayer& m) {
-  r.matrix(m.rest);
-  r.matrix(m.uv);
-  r.matrix(m.cut);
-  r.matrix(m.triangles);
-  r.matrix(m.glue);
-  r.matrix(m.anchors);
-  r.matrix(m.anchorWeights);
-}
-
-void writeBdh(Writer& w, const BdhTransition& b, std::uint32_t version) {
-  w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.variant));
-  if (version >= 2) w.scalar<std::uint32_t>(static_cast<std::uint32_t>(b.integration));
-  w.scalar<std::uint8_t>(b.mirrorY ? 1 : 0);
-  w.scalar<std::int32_t>(b.vertexCount);
-  w.matrix(b.edges);
-  w.matrix(b.edgeDelta);
-  if (version >= 3) w.matrix(b.edgeWeight);
-  w.matrix(b.vertexWeight);
-  w.matrix(b.log0);
-  w.matrix(b.log1);
-  w.matrix(b.second0);
-  w.matrix(b.second1);
+template <class IO>
+void bdhFields(IO& io, Field<IO, BdhTransition>& b, std::uint32_t version) {
+  io.template enumeration<std::uint32_t>(b.variant, BdhVariant::kMetric, "unknown BDH variant");
   if (version >= 2) {
-    w.matrix(b.dlog0);
-    w.matrix(b.dlog1);
-    w.matrix(b.dsecond0);
-    w.matrix(b.dsecond1);
-  }
-  w.scalar<std::int32_t>(b.segments);
-  w.scalar<std::int32_t>(b.degree);
-  w.matrix(b.logNodes);
-  if (version >= 2) w.matrix(b.dlogNodes);
-  w.matrix(b.sampleLogAbs0);
-  w.matrix(b.sampleLogAbs1);
-  w.matrix(b.sampleSecond0);
-  w.matrix(b.sampleSecond1);
-  w.matrix(b.sampleLogAbsNodes);
-  w.scalar<std::uint8_t>(b.useRho ? 1 : 0);
-  for (double v : {b.boundK, b.boundSigma1, b.boundSigma2}) w.scalar(v);
-  w.matrix(b.keyframe0);
-  w.matrix(b.keyframe1);
-}
-
-Status readBdh(Reader& r, BdhTransition& b, std::uint32_t version, const std::string& file) {
-  const auto variant = r.scalar<std::uint32_t>();
-  if (variant > static_cast<std::uint32_t>(BdhVariant::kMetric)) return Error{file, "morph", "unknown BDH variant"};
-  b.variant = static_cast<BdhVariant>(variant);
-  if (version >= 2) {
-    const auto integration = r.scalar<std::uint32_t>();
-    if (integration > static_cast<std::uint32_t>(BdhIntegration::kLeastSquares)) {
-      return Error{file, "morph", "unknown BDH integration"};
-    }
-    b.integration = static_cast<BdhIntegration>(integration);
-  } else {
+    io.template enumeration<std::uint32_t>(b.integration, BdhIntegration::kLeastSquares, "unknown BDH integration");
+  } else if constexpr (IO::kReading) {
     b.integration = BdhIntegration::kLeastSquares;  // version 1 stored no field derivatives
   }
-  b.mirrorY = r.scalar<std::uint8_t>() != 0;
-  b.vertexCount = r.scalar<std::int32_t>();
-  r.matrix(b.edges);
-  r.matrix(b.edgeDelta);
-  if (version >= 3) r.matrix(b.edgeWeight);
-  r.matrix(b.vertexWeight);
-  r.matrix(b.log0);
-  r.matrix(b.log1);
-  r.matrix(b.second0);
-  r.matrix(b.second1);
+  io.flag(b.mirrorY);
+  io.template scalar<std::int32_t>(b.vertexCount);
+  io.matrix(b.edges);
+  io.matrix(b.edgeDelta);
+  if (version >= 3) io.matrix(b.edgeWeight);
+  io.matrix(b.vertexWeight);
+  io.matrix(b.log0);
+  io.matrix(b.log1);
+  io.matrix(b.second0);
+  io.matrix(b.second1);
   if (version >= 2) {
-    r.matrix(b.dlog0);
-    r.matrix(b.dlog1);
-    r.matrix(b.dsecond0);
-    r.matrix(b.dsecond1);
+    io.matrix(b.dlog0);
+    io.matrix(b.dlog1);
+    io.matrix(b.dsecond0);
+    io.matrix(b.dsecond1);
   }
-  b.segments = r.scalar<std::int32_t>();
-  b.degree = r.scalar<std::int32_t>();
-  r.matrix(b.logNodes);
-  if (version >= 2) r.matrix(b.dlogNodes);
-  r.matrix(b.sampleLogAbs0);
-  r.matrix(b.sampleLogAbs1);
-  r.matrix(b.sampleSecond0);
-  r.matrix(b.sampleSecond1);
-  r.matrix(b.sampleLogAbsNodes);
-  b.useRho = r.scalar<std::uint8_t>() != 0;
-  b.boundK = r.scalar<double>();
-  b.boundSigma1 = r.scalar<double>();
-  b.boundSigma2 = r.scalar<double>();
-  r.matrix(b.keyframe0);
-  r.matrix(b.keyframe1);
-  return Done{};
+  io.template scalar<std::int32_t>(b.segments);
+  io.template scalar<std::int32_t>(b.degree);
+  io.matrix(b.logNodes);
+  if (version >= 2) io.matrix(b.dlogNodes);
+  io.matrix(b.sampleLogAbs0);
+  io.matrix(b.sampleLogAbs1);
+  io.matrix(b.sampleSecond0);
+  io.matrix(b.sampleSecond1);
+  io.matrix(b.sampleLogAbsNodes);
+  io.flag(b.useRho);
+  io.template scalar<double>(b.boundK);
+  io.template scalar<double>(b.boundSigma1);
+  io.template scalar<double>(b.boundSigma2);
+  io.matrix(b.keyframe0);
+  io.matrix(b.keyframe1);
+}
+
+template <class IO>
+void pieceFields(IO& io, Field<IO, MorphPiece>& piece, std::uint32_t version) {
+  io.template scalar<std::int32_t>(piece.firstVertex);
+  io.template scalar<std::int32_t>(piece.vertexCount);
+  io.template scalar<std::int32_t>(piece.firstOutline);
+  io.template scalar<std::int32_t>(piece.outlineCount);
+  if (version >= 4) {
+    io.template enumeration<std::uint8_t>(piece.interpolation, PieceInterpolation::kArap,
+                                          "unknown piece interpolation");
+    if (piece.interpolation == PieceInterpolation::kArap) return;  // its keyframes are the morph UVs
+  } else if constexpr (!IO::kReading) {
+    STANDEE_ASSERT(piece.interpolation == PieceInterpolation::kBdh,
+                   "standee::encodeTransition(): versions before 4 hold BDH pieces only");
+  }
+  bdhFields(io, piece.bdh, version);
+}
+
+template <class IO>
+void transitionFields(IO& io, Field<IO, TransitionData>& d, std::uint32_t version) {
+  io.at("kind");
+  io.template enumeration<std::uint32_t>(d.kind, TransitionKind::Hidden, "unknown transition kind");
+  io.at("drawings");
+  io.string(d.reason);
+  io.template scalar<double>(d.sourcePlacement.x);
+  io.template scalar<double>(d.sourcePlacement.y);
+  io.template scalar<double>(d.targetPlacement.x);
+  io.template scalar<double>(d.targetPlacement.y);
+  io.template scalar<std::int32_t>(d.sourceWidth);
+  io.template scalar<std::int32_t>(d.sourceHeight);
+  io.template scalar<std::int32_t>(d.targetWidth);
+  io.template scalar<std::int32_t>(d.targetHeight);
+  io.at("morph");
+  io.matrix(d.morphTriangles);
+  io.matrix(d.morphUvSource);
+  io.matrix(d.morphUvTarget);
+  if (version >= 3) {
+    std::uint32_t pieces = static_cast<std::uint32_t>(d.pieces.size());
+    io.template scalar<std::uint32_t>(pieces);
+    if constexpr (IO::kReading) {
+      if (!io.failed() && pieces > limits::kMaxTransitionArrayElements) {
+        io.fail("an absurd number of morph pieces (" + std::to_string(pieces) + ")");
+      }
+      for (std::uint32_t k = 0; k < pieces && !io.failed(); ++k) pieceFields(io, d.pieces.emplace_back(), version);
+    } else {
+      for (const MorphPiece& piece : d.pieces) pieceFields(io, piece, version);
+    }
+  } else if constexpr (IO::kReading) {
+    // One piece, the whole morph (its outline is read below); other kinds stored an empty one.
+    MorphPiece piece;
+    bdhFields(io, piece.bdh, version);
+    piece.vertexCount = static_cast<int>(d.morphUvSource.rows());
+    if (d.kind == TransitionKind::Morph) d.pieces.push_back(std::move(piece));
+  } else {
+    STANDEE_ASSERT(d.pieces.size() <= 1, "standee::encodeTransition(): versions before 3 hold one morph piece");
+    bdhFields(io, d.pieces.empty() ? BdhTransition{} : d.pieces[0].bdh, version);
+  }
+  io.matrix(d.morphOutline);
+  if constexpr (IO::kReading) {
+    if (version < 3 && d.pieces.size() == 1) d.pieces[0].outlineCount = static_cast<int>(d.morphOutline.size());
+  }
+  io.at("source margin");
+  marginFields(io, d.sourceMargin);
+  io.at("target margin");
+  marginFields(io, d.targetMargin);
+  if (version >= 3) {
+    io.at("source fade");
+    marginFields(io, d.sourceFade);
+    io.at("target fade");
+    marginFields(io, d.targetFade);
+  }
 }
 
 }  // namespace
@@ -249,39 +310,7 @@ std::string encodeTransition(const TransitionData& d, std::uint32_t version) {
   Writer w;
   w.bytes.append(kMagic, sizeof kMagic);
   w.scalar<std::uint32_t>(version);
-  w.scalar<std::uint32_t>(static_cast<std::uint32_t>(d.kind));
-  w.string(d.reason);
-  for (double v : {d.sourcePlacement.x, d.sourcePlacement.y, d.targetPlacement.x, d.targetPlacement.y}) w.scalar(v);
-  for (int v : {d.sourceWidth, d.sourceHeight, d.targetWidth, d.targetHeight}) w.scalar<std::int32_t>(v);
-  w.matrix(d.morphTriangles);
-  w.matrix(d.morphUvSource);
-  w.matrix(d.morphUvTarget);
-  if (version >= 3) {
-    w.scalar<std::uint32_t>(static_cast<std::uint32_t>(d.pieces.size()));
-    for (const MorphPiece& piece : d.pieces) {
-      for (int v : {piece.firstVertex, piece.vertexCount, piece.firstOutline, piece.outlineCount}) {
-        w.scalar<std::int32_t>(v);
-      }
-      if (version >= 4) {
-        w.scalar<std::uint8_t>(static_cast<std::uint8_t>(piece.interpolation));
-        if (piece.interpolation == PieceInterpolation::kArap) continue;  // its keyframes are the morph UVs
-      } else {
-        STANDEE_ASSERT(piece.interpolation == PieceInterpolation::kBdh,
-                       "standee::encodeTransition(): versions before 4 hold BDH pieces only");
-      }
-      writeBdh(w, piece.bdh, version);
-    }
-  } else {
-    STANDEE_ASSERT(d.pieces.size() <= 1, "standee::encodeTransition(): versions before 3 hold one morph piece");
-    writeBdh(w, d.pieces.empty() ? BdhTransition{} : d.pieces[0].bdh, version);
-  }
-  w.matrix(d.morphOutline);
-  writeMargin(w, d.sourceMargin);
-  writeMargin(w, d.targetMargin);
-  if (version >= 3) {
-    writeMargin(w, d.sourceFade);
-    writeMargin(w, d.targetFade);
-  }
+  transitionFields(w, d, version);
   return std::move(w.bytes);
 }
 
@@ -299,65 +328,7 @@ Expected<TransitionData> decodeTransition(std::string_view bytes, const std::str
   }
   if (version < 1) return Error{file, "header", "unknown transition format version 0"};
   TransitionData d;
-  r.at("drawings");
-  const auto kind = r.scalar<std::uint32_t>();
-  if (kind > static_cast<std::uint32_t>(TransitionKind::Hidden)) return Error{file, "kind", "unknown transition kind"};
-  d.kind = static_cast<TransitionKind>(kind);
-  d.reason = r.string();
-  d.sourcePlacement.x = r.scalar<double>();
-  d.sourcePlacement.y = r.scalar<double>();
-  d.targetPlacement.x = r.scalar<double>();
-  d.targetPlacement.y = r.scalar<double>();
-  d.sourceWidth = r.scalar<std::int32_t>();
-  d.sourceHeight = r.scalar<std::int32_t>();
-  d.targetWidth = r.scalar<std::int32_t>();
-  d.targetHeight = r.scalar<std::int32_t>();
-  r.at("morph");
-  r.matrix(d.morphTriangles);
-  r.matrix(d.morphUvSource);
-  r.matrix(d.morphUvTarget);
-  if (version >= 3) {
-    const auto pieces = r.scalar<std::uint32_t>();
-    if (!r.failed() && pieces > limits::kMaxTransitionArrayElements) {
-      return Error{file, "morph", "an absurd number of morph pieces (" + std::to_string(pieces) + ")"};
-    }
-    for (std::uint32_t k = 0; k < pieces && !r.failed(); ++k) {
-      MorphPiece piece;
-      piece.firstVertex = r.scalar<std::int32_t>();
-      piece.vertexCount = r.scalar<std::int32_t>();
-      piece.firstOutline = r.scalar<std::int32_t>();
-      piece.outlineCount = r.scalar<std::int32_t>();
-      if (version >= 4) {
-        const auto interpolation = r.scalar<std::uint8_t>();
-        if (interpolation > static_cast<std::uint8_t>(PieceInterpolation::kArap)) {
-          return Error{file, "morph", "unknown piece interpolation " + std::to_string(interpolation)};
-        }
-        piece.interpolation = static_cast<PieceInterpolation>(interpolation);
-      }
-      if (piece.interpolation == PieceInterpolation::kBdh) {
-        if (Status s = readBdh(r, piece.bdh, version, file); !s) return s.error();
-      }
-      d.pieces.push_back(std::move(piece));
-    }
-  } else {
-    // One piece, the whole morph (its outline is read below); other kinds stored an empty one.
-    MorphPiece piece;
-    if (Status s = readBdh(r, piece.bdh, version, file); !s) return s.error();
-    piece.vertexCount = static_cast<int>(d.morphUvSource.rows());
-    if (d.kind == TransitionKind::Morph) d.pieces.push_back(std::move(piece));
-  }
-  r.matrix(d.morphOutline);
-  if (version < 3 && d.pieces.size() == 1) d.pieces[0].outlineCount = static_cast<int>(d.morphOutline.size());
-  r.at("source margin");
-  readMargin(r, d.sourceMargin);
-  r.at("target margin");
-  readMargin(r, d.targetMargin);
-  if (version >= 3) {
-    r.at("source fade");
-    readMargin(r, d.sourceFade);
-    r.at("target fade");
-    readMargin(r, d.targetFade);
-  }
+  transitionFields(r, d, version);
   if (r.failed()) return r.error();
   if (!r.atEnd()) return Error{file, "end", "unexpected bytes after the transition data"};
   if (Status valid = validateTransition(d, file); !valid) return valid.error();
