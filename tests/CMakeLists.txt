@@ -111,7 +111,8 @@ if(STANDEE_BUILD_GUI)
     STANDEE_VIEWER_ANIMATED_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
   add_dependencies(viewer_scene_test standee-viewer standee-cli)
   # The viewer's files and eyes, headless (no GL calls).
-  standee_add_test(viewer_files_test LABEL core SOURCES ui/render/viewer_files_test.cpp LIBS standee_render)
+  standee_add_test(viewer_files_test LABEL core SOURCES ui/render/viewer_files_test.cpp ui/render/viewer_navigation_test.cpp
+    LIBS standee_render)
   # The editor's shortcut table, headless.
   standee_add_test(shortcuts_test LABEL core SOURCES ui/shortcuts_test.cpp LIBS standee_ui)
   target_include_directories(shortcuts_test PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
@@ -121,6 +122,12 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME format_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
   set_tests_properties(format_check PROPERTIES LABELS core)
+endif()
+# The naming rules (.clang-tidy), once: in the normal build, not again in the sanitizer builds.
+find_program(CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+if(CLANG_TIDY AND NOT STANDEE_SANITIZE AND NOT STANDEE_TSAN)
+  add_test(NAME naming_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/naming_check.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(naming_check PROPERTIES LABELS core)
 endif()
 # BDH engine (issue 4): runtime per-frame interpolators and the authoring precompute.
 standee_add_test(mesh2_test LABEL core SOURCES core/runtime/mesh2_test.cpp LIBS standee_authoring)

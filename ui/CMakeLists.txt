@@ -30,6 +30,8 @@ add_library(standee_render STATIC
   render/src/scene_file.cpp
   render/src/text_overlay.cpp
   render/src/view_target.cpp
+  render/src/viewer.cpp
+  render/src/viewer_navigation.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp)
 target_include_directories(standee_render PUBLIC render/include)

@@ -15,6 +15,7 @@
 namespace standee::render {
 
 namespace viewer_shaders {
+// Named after the shader files by EmbedResources. NOLINTBEGIN(readability-identifier-naming)
 extern const char* const sky_vert;
 extern const char* const sky_frag;
 extern const char* const lit_vert;
@@ -23,6 +24,7 @@ extern const char* const shadow_vert;
 extern const char* const shadow_frag;
 extern const char* const terrain_vert;
 extern const char* const terrain_frag;
+// NOLINTEND(readability-identifier-naming)
 }  // namespace viewer_shaders
 
 namespace {

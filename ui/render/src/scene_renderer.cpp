@@ -13,12 +13,14 @@
 namespace standee::render {
 
 namespace shaders {
+// Named after the shader files by EmbedResources. NOLINTBEGIN(readability-identifier-naming)
 extern const char* const card_vert;
 extern const char* const card_frag;
 extern const char* const ground_vert;
 extern const char* const ground_frag;
 extern const char* const morph_vert;
 extern const char* const morph_frag;
+// NOLINTEND(readability-identifier-naming)
 }  // namespace shaders
 
 namespace {

@@ -10,8 +10,10 @@
 namespace standee::render {
 
 namespace viewer_shaders {
+// Named after the shader files by EmbedResources. NOLINTBEGIN(readability-identifier-naming)
 extern const char* const text_vert;
 extern const char* const text_frag;
+// NOLINTEND(readability-identifier-naming)
 }  // namespace viewer_shaders
 
 namespace {
