@@ -9,11 +9,11 @@
 #if STANDEE_CLI_HAS_GL
 #include "standee/render/offscreen.h"
 #endif
+#include "standee/authoring/reports/software_raster.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/package.h"
-#include "standee/runtime/software_raster.h"
 
 namespace standee::cli {
 namespace {
@@ -83,8 +83,8 @@ int runRender(const Args& args) {
     // Canvas scaled to fit the output, centred.
     const double scale = std::min(static_cast<double>(width) / asset->project.canvasWidth,
                                   static_cast<double>(height) / asset->project.canvasHeight);
-    RasterCanvas canvas(width, height);
-    rasterizeCharacter(
+    authoring::RasterCanvas canvas(width, height);
+    authoring::rasterizeCharacter(
         frame, canvas, scale,
         {(width - scale * asset->project.canvasWidth) / 2, (height - scale * asset->project.canvasHeight) / 2});
     picture = canvas.toImage();

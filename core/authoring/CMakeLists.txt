@@ -31,9 +31,11 @@ add_library(standee_authoring STATIC
   src/document/project_files.cpp
   # reports: quality, interpolation and real-art reports, the runtime bench, transition strips
   src/reports/interpolation_report.cpp
+  src/reports/morph_comparison.cpp
   src/reports/quality_report.cpp
   src/reports/real_art_report.cpp
   src/reports/runtime_bench.cpp
+  src/reports/software_raster.cpp
   src/reports/transition_strip.cpp
   # sample: the bundled mannequin
   src/sample/mannequin.cpp

@@ -15,7 +15,6 @@ add_library(standee_runtime STATIC
   src/project.cpp
   src/project_json.cpp
   src/shape_interpolation.cpp
-  src/software_raster.cpp
   src/stb_png.cpp
   src/transition.cpp
   src/transition_io.cpp

@@ -17,10 +17,10 @@
 #include "standee/authoring/document/document_commands.h"
 #include "standee/authoring/document/edit_document.h"
 #include "standee/runtime/character.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/transition_io.h"
 
 namespace {
 

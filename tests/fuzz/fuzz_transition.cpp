@@ -6,8 +6,8 @@
 #include <string>
 
 #include "fuzz_support.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/transition.h"
-#include "standee/runtime/transition_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace standee;

@@ -124,10 +124,12 @@ bool BuildJob::poll() {
   return true;
 }
 
-CharacterInstance* BuildJob::instance(MorphMethod method) {
-  if (method == MorphMethod::Bdh || !character_) return instance_.get();
+CharacterInstance* BuildJob::instance(authoring::MorphMethod method) {
+  if ((method != authoring::MorphMethod::Arap && method != authoring::MorphMethod::Linear) || !character_) {
+    return instance_.get();
+  }
   auto& slot = comparisons_[static_cast<std::size_t>(method)];
-  if (!slot) slot = std::make_unique<CharacterInstance>(*character_, morphFactoryFor(method));
+  if (!slot) slot = std::make_unique<CharacterInstance>(*character_, authoring::morphFactoryFor(method));
   return slot.get();
 }
 

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "standee/authoring/reports/morph_comparison.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/project.h"
 
@@ -61,7 +62,7 @@ class BuildJob {
   [[nodiscard]] CharacterInstance* instance() { return instance_.get(); }
   /// An instance of the built character whose joint parts morph with `method` (BDH: instance());
   /// made on first use (ARAP factorizes every transition: a fraction of a second).
-  CharacterInstance* instance(MorphMethod method);
+  CharacterInstance* instance(authoring::MorphMethod method);
   /// Why there is no character (not built yet, the build failed or was cancelled), else empty.
   [[nodiscard]] const std::string& problem() const { return problem_; }
   /// Transitions that fell back to cross-fades in the last build, and its summary line.
@@ -89,7 +90,7 @@ class BuildJob {
   std::unique_ptr<CharacterInstance> workerInstance_;
   std::unique_ptr<CharacterAsset> character_;
   std::unique_ptr<CharacterInstance> instance_;
-  std::array<std::unique_ptr<CharacterInstance>, 3> comparisons_;  // by MorphMethod
+  std::array<std::unique_ptr<CharacterInstance>, 3> comparisons_;  // by authoring::MorphMethod
   std::string problem_ = "not built yet";
   std::string summary_;
 };

@@ -38,7 +38,7 @@ struct EditorState {
   float brushHardness = 0.8f;
   bool parallax = true;  // preview toggles
   bool snapPreview = false;
-  MorphMethod previewMethod = MorphMethod::Bdh;
+  authoring::MorphMethod previewMethod = authoring::MorphMethod::Bdh;
   bool previewMargins = true;
   bool previewHeat = false;
   // Timeline: the clip shown (index into the project's clips, which the built character's follow;

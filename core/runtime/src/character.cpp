@@ -4,12 +4,12 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "standee/runtime/detail/json_fields.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/frame.h"
-#include "standee/runtime/json_fields.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee {
 
@@ -474,24 +474,6 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     parts[j] = item;
   }
   return frame_;
-}
-
-CharacterInstance::MorphFactory morphFactoryFor(MorphMethod method, int* fallbacks) {
-  if (method == MorphMethod::Bdh) return {};
-  return [method, fallbacks](const TransitionData& d) -> std::unique_ptr<MeshInterpolator> {
-    Eigen::MatrixX2d y0 = d.morphUvSource, y1 = d.morphUvTarget;
-    y0.col(0).array() += d.sourcePlacement.x;
-    y0.col(1).array() += d.sourcePlacement.y;
-    y1.col(0).array() += d.targetPlacement.x;
-    y1.col(1).array() += d.targetPlacement.y;
-    if (method == MorphMethod::Linear) return std::make_unique<LinearInterpolator>(y0, y1);
-    auto arap = ArapInterpolator::create(TriMesh2{y0, d.morphTriangles}, y1);
-    if (!arap) {
-      if (fallbacks) ++*fallbacks;
-      return nullptr;
-    }
-    return std::move(*arap);
-  };
 }
 
 }  // namespace standee

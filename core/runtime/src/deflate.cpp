@@ -1,4 +1,4 @@
-#include "standee/runtime/deflate.h"
+#include "standee/runtime/detail/deflate.h"
 
 #include <climits>
 #include <string>

@@ -5,10 +5,10 @@
 #include <map>
 #include <span>
 
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee {
 

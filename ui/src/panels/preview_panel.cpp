@@ -75,7 +75,7 @@ void drawPreviewPanel(PanelContext& context) {
   ImGui::SetNextItemWidth(90);
   const char* methods[] = {"BDH", "ARAP", "linear"};
   int method = static_cast<int>(state.previewMethod);
-  if (ImGui::Combo("morph", &method, methods, 3)) state.previewMethod = static_cast<MorphMethod>(method);
+  if (ImGui::Combo("morph", &method, methods, 3)) state.previewMethod = static_cast<authoring::MorphMethod>(method);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip(
         "How the joint parts morph between views: BDH (the product), or ARAP and linear\n"

@@ -2,10 +2,10 @@
 
 #include "standee/runtime/atlas.h"
 #include "standee/runtime/character.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
 

@@ -12,11 +12,11 @@
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/mesh/mesh_build.h"
 #include "standee/runtime/character.h"
+#include "standee/runtime/detail/json_fields.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
-#include "standee/runtime/json_fields.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
 

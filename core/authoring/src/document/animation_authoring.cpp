@@ -5,10 +5,10 @@
 
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
 

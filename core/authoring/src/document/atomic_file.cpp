@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
 namespace {

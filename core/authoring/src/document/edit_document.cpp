@@ -5,8 +5,8 @@
 
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
+#include "standee/runtime/detail/json_fields.h"
 #include "standee/runtime/file_io.h"
-#include "standee/runtime/json_fields.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
 

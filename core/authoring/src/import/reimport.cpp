@@ -4,8 +4,8 @@
 
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/import/layers.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
-#include "standee/runtime/transition_io.h"
 
 namespace standee::authoring {
 namespace {

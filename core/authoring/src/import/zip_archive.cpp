@@ -4,7 +4,7 @@
 #include <array>
 #include <set>
 
-#include "standee/runtime/deflate.h"
+#include "standee/runtime/detail/deflate.h"
 #include "standee/runtime/limits.h"
 
 namespace standee::authoring {

@@ -14,10 +14,11 @@
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
+#include "standee/authoring/reports/morph_comparison.h"
+#include "standee/authoring/reports/software_raster.h"
 #include "standee/authoring/sample/mannequin.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
-#include "standee/runtime/software_raster.h"
 
 namespace standee::authoring {
 
@@ -30,10 +31,8 @@ using scores::premultiplied;
 using scores::scorePart;
 using scores::unite;
 
-enum class Method { Snap, CrossFade, Linear, Arap, Bdh };
-
 struct MethodSpec {
-  Method method;
+  MorphMethod method;
   bool parallax;
   std::string name;
   std::size_t variant = 0;  // into QualityParams::variants
@@ -41,11 +40,9 @@ struct MethodSpec {
 
 std::vector<MethodSpec> methods() {
   std::vector<MethodSpec> out;
-  for (const auto& [m, name] : std::vector<std::pair<Method, std::string>>{{Method::Snap, "snap"},
-                                                                           {Method::CrossFade, "cross-fade"},
-                                                                           {Method::Linear, "linear"},
-                                                                           {Method::Arap, "arap"},
-                                                                           {Method::Bdh, "bdh"}}) {
+  for (MorphMethod m :
+       {MorphMethod::Snap, MorphMethod::CrossFade, MorphMethod::Linear, MorphMethod::Arap, MorphMethod::Bdh}) {
+    const std::string name(morphMethodName(m));
     out.push_back({m, false, name});
     out.push_back({m, true, name + "+parallax"});
   }
@@ -367,16 +364,13 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     QualityCurve& curve = report.curves[m];
     curve.method = spec.name;
     curve.variant = params.variants[spec.variant].name;
-    const CharacterInstance::MorphFactory factory = morphFactoryFor(spec.method == Method::Linear ? MorphMethod::Linear
-                                                                    : spec.method == Method::Arap ? MorphMethod::Arap
-                                                                                                  : MorphMethod::Bdh,
-                                                                    &curve.fallbacks);
+    const CharacterInstance::MorphFactory factory = morphFactoryFor(spec.method, &curve.fallbacks);
     const CharacterAsset& shownAsset =
-        spec.method == Method::CrossFade ? crossFades[spec.variant] : assets[spec.variant];
+        spec.method == MorphMethod::CrossFade ? crossFades[spec.variant] : assets[spec.variant];
     CharacterInstance instance(shownAsset, factory);
     RigOptions options;
     options.parallax = spec.parallax;
-    options.snap = spec.method == Method::Snap;
+    options.snap = spec.method == MorphMethod::Snap;
     RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
     RasterCanvas partCanvas(project.canvasWidth, project.canvasHeight);
     PartTotals totals(partCount);

@@ -10,9 +10,9 @@
 
 #include "silhouette_scores.h"
 #include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/reports/software_raster.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
-#include "standee/runtime/software_raster.h"
 
 namespace standee::authoring {
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstddef>
 
+#include "standee/authoring/reports/software_raster.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/image.h"
-#include "standee/runtime/software_raster.h"
 
 namespace standee::authoring::scores {
 

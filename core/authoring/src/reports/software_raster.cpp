@@ -1,10 +1,10 @@
-#include "standee/runtime/software_raster.h"
+#include "standee/authoring/reports/software_raster.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-namespace standee {
+namespace standee::authoring {
 
 namespace {
 
@@ -175,4 +175,4 @@ PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale,
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
-}  // namespace standee
+}  // namespace standee::authoring

@@ -6,7 +6,7 @@
 
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/mesh/mesh_build.h"
-#include "standee/runtime/software_raster.h"
+#include "standee/authoring/reports/software_raster.h"
 
 namespace standee::authoring {
 

@@ -16,10 +16,10 @@
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
 #include "standee/authoring/reports/quality_report.h"
+#include "standee/authoring/reports/software_raster.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/software_raster.h"
 #include "test_support.h"
 
 namespace standee {
@@ -36,8 +36,8 @@ std::filesystem::path builtMannequin(const test::TempDir& dir, int parts) {
 }
 
 Image render(CharacterInstance& instance, const Project& project, double azimuth) {
-  RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
-  rasterizeCharacter(instance.evaluate({azimuth, 0}), canvas);
+  authoring::RasterCanvas canvas(project.canvasWidth, project.canvasHeight);
+  authoring::rasterizeCharacter(instance.evaluate({azimuth, 0}), canvas);
   return canvas.toImage();
 }
 

@@ -17,10 +17,10 @@
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
 #include "standee/authoring/mesh/mesh_build.h"
+#include "standee/authoring/reports/software_raster.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/project_json.h"
-#include "standee/runtime/software_raster.h"
-#include "standee/runtime/transition_io.h"
 #include "test_support.h"
 
 namespace standee::authoring {

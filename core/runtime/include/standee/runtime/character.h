@@ -179,13 +179,4 @@ class CharacterInstance {
   void resolveClips();
 };
 
-/// The morph of the joint parts, for side-by-side comparisons (quality report, editor preview).
-enum class MorphMethod { Bdh, Arap, Linear };
-
-/// The morph factory of `method`: null for BDH (each transition's own data); ARAP (Alexa et al.
-/// 2000) and linear vertex interpolation between the transition's two keyframe meshes otherwise.
-/// A transition ARAP cannot factorize keeps BDH and counts in `fallbacks` (if given; the factory
-/// must not outlive it).
-CharacterInstance::MorphFactory morphFactoryFor(MorphMethod method, int* fallbacks = nullptr);
-
 }  // namespace standee

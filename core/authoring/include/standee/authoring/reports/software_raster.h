@@ -11,7 +11,7 @@
 #include "standee/runtime/image.h"
 #include "standee/runtime/transition.h"
 
-namespace standee {
+namespace standee::authoring {
 
 /// A float premultiplied RGBA canvas (what the rasterizer composites into).
 struct RasterCanvas {
@@ -47,4 +47,4 @@ void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 
 /// canvas; empty when the part draws nothing).
 PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale = {1.0, 1.0}, Vec2 offset = {});
 
-}  // namespace standee
+}  // namespace standee::authoring
