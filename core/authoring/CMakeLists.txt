@@ -25,9 +25,11 @@ add_library(standee_authoring STATIC
   # document: the edited document, its commands and history, saving
   src/document/animation_authoring.cpp
   src/document/atomic_file.cpp
+  src/document/build_staging.cpp
   src/document/document_commands.cpp
   src/document/edit_document.cpp
   src/document/history.cpp
+  src/document/project_edits.cpp
   src/document/project_files.cpp
   # reports: quality, interpolation and real-art reports, the runtime bench, transition strips
   src/reports/interpolation_report.cpp

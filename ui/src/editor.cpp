@@ -18,6 +18,8 @@
 #include "shortcuts.h"
 #include "standee/authoring/build/package_export.h"
 #include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/build_staging.h"
+#include "standee/authoring/document/project_edits.h"
 #include "standee/authoring/import/import_art.h"
 #include "standee/authoring/import/reimport.h"
 #include "standee/authoring/mesh/mesh_build.h"
@@ -307,67 +309,18 @@ struct Editor::Impl {
     }
   }
 
-  /// The build reads files, so edits not saved yet are built from a staged copy: the project
-  /// and its unsaved masks in `.<stem>.editing/` beside the project (paths through "../"),
-  /// with its own build folder seeded from the project's (cache entries are keyed by content).
-  /// Runs once the artist pauses (0.4 s without a mask or pin edit, no button held).
+  /// Builds the document as it is (unsaved edits through authoring::stageForBuild) once the
+  /// artist pauses (0.4 s without a mask or pin edit, no button held).
   void buildEditsWhenIdle(double now) {
     if (!builtIsStale || !document || document->path().empty() || build.running()) return;
     if (now - lastEditTime < 0.4 || ImGui::IsMouseDown(ImGuiMouseButton_Left)) return;
     builtIsStale = false;
-    if (!document->dirty()) {
-      build.start(document->project(), document->path());
+    auto input = authoring::stageForBuild(*document);
+    if (!input) {
+      otherProblems.push_back({"build", "cannot stage the edits: " + input.error().message(), -1, {}});
       return;
     }
-    const std::filesystem::path folder = document->path().parent_path();
-    const std::string stem = document->path().stem().string();
-    const std::filesystem::path staging = folder / ("." + stem + ".editing");
-    const std::filesystem::path stagedFile = staging / (stem + ".json");
-    Project staged = document->project();
-    std::error_code ec;
-    std::filesystem::create_directories(staging / "masks", ec);
-    for (std::size_t p = 0; p < staged.parts.size(); ++p) {
-      for (View view : kAllViews) {
-        PartView& pv = staged.parts[p].view(view);
-        if (pv.absent) continue;
-        for (int k = 0; k < pv.drawingCount(); ++k) {
-          pv.drawingFile(k) = "../" + pv.drawingFile(k);
-          for (int s = 0; s < 2; ++s) {
-            std::string& mask = pv.jointMasksOf(k)[static_cast<std::size_t>(s)];
-            if (mask.empty()) continue;
-            const auto& image = document->images(p, view, k).jointMasks[static_cast<std::size_t>(s)];
-            if (document->maskUnsaved(p, view, s, k) && image) {
-              const std::string staged_mask = "masks/" + mask;
-              std::filesystem::create_directories((staging / staged_mask).parent_path(), ec);
-              if (Status w = authoring::writeFileAtomic(staging / staged_mask, encodePng(*image)); !w) {
-                otherProblems.push_back({"build", "cannot stage an edited mask: " + w.error().message(), -1, {}});
-                return;
-              }
-              mask = staged_mask;
-            } else {
-              mask = "../" + mask;
-            }
-          }
-        }
-      }
-    }
-    if (Status w = authoring::writeFileAtomic(stagedFile, projectToJson(staged)); !w) {
-      otherProblems.push_back({"build", "cannot stage the edits: " + w.error().message(), -1, {}});
-      return;
-    }
-    // Seed the staged build cache with the project's: every entry is keyed by its inputs.
-    // (The transitions, and the drawings' region problems.)
-    for (const char* kind : {"transitions", "drawings"}) {
-      const auto cache = folder / (stem + ".build") / kind;
-      const auto stagedCache = staging / (stem + ".build") / kind;
-      if (!std::filesystem::exists(cache, ec) || std::filesystem::exists(stagedCache, ec)) continue;
-      std::filesystem::create_directories(stagedCache, ec);
-      for (const auto& entry : std::filesystem::directory_iterator(cache, ec)) {
-        std::filesystem::create_hard_link(entry.path(), stagedCache / entry.path().filename(), ec);
-        if (ec) std::filesystem::copy_file(entry.path(), stagedCache / entry.path().filename(), ec);
-      }
-    }
-    build.start(staged, stagedFile);
+    build.start(input->project, input->projectFile);
   }
 
   void autosave(double now) {
@@ -751,14 +704,7 @@ void Editor::frame() {
     glfwSetWindowShouldClose(impl.window->handle(), GLFW_FALSE);
     impl.guarded(Pending::Quit);
   }
-  if (impl.document && !impl.autoLambda) {
-    std::vector<std::optional<Image>> drawings(partViewSlots(impl.document->project().parts.size()));
-    for (std::size_t p = 0; p < impl.document->project().parts.size(); ++p)
-      for (View v : kAllViews) drawings[partViewSlot(static_cast<int>(p), v)] = impl.document->images(p, v).drawing;
-    authoring::AutoLambdaParams params;
-    params.zeroPart = impl.document->project().lambdaZeroPart;
-    impl.autoLambda = authoring::computeAutoLambda(impl.document->project(), drawings, params);
-  }
+  if (impl.document && !impl.autoLambda) impl.autoLambda = authoring::automaticLambda(*impl.document);
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();

@@ -11,6 +11,7 @@
 #include "edit_widgets.h"
 #include "layout.h"
 #include "standee/authoring/document/document_commands.h"
+#include "standee/authoring/document/project_edits.h"
 
 namespace standee::ui {
 namespace {
@@ -98,17 +99,8 @@ void drawInspectorPanel(PanelContext& context) {
     }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("The part whose depth is λ = 0 for the automatic values");
     ImGui::SameLine();
-    if (ImGui::Button("Apply automatic λ") && context.autoLambda) {
-      authoring::AutoLambdaParams params;
-      params.zeroPart = project.lambdaZeroPart;
-      // Recomputed for the current zero part (the cached values use the zero of the last load).
-      std::vector<std::optional<Image>> drawings(partViewSlots(project.parts.size()));
-      for (std::size_t p = 0; p < project.parts.size(); ++p)
-        for (View v : kAllViews) drawings[partViewSlot(p, v)] = document.images(p, v).drawing;
-      const auto automatic = authoring::computeAutoLambda(project, drawings, params);
-      authoring::editProject(document, "apply automatic λ",
-                             [&](Project& p) { return authoring::applyAutoLambda(p, automatic) > 0; });
-    }
+    // Recomputed for the current zero part (the cached values use the zero of the last load).
+    if (ImGui::Button("Apply automatic λ") && context.autoLambda) authoring::applyAutomaticLambda(document);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip(
           "Sets λ of every part and view from the drawings (overridden values are kept) and\n"
@@ -153,11 +145,8 @@ void drawInspectorPanel(PanelContext& context) {
         ImGui::SetNextItemWidth(-1);
         const std::string key = "lambda " + part.name + " " + std::string(viewName(view));
         dragValue(document, "##lambda", key, pv.lambda, -100, 100, "%.2f",
-                  "λ: nearer the viewer is larger; editing it marks it overridden", [&](Project& p, double v) {
-                    PartView& target = p.parts[partIndex].view(view);
-                    target.lambda = v;
-                    target.lambdaOverride = true;
-                  });
+                  "λ: nearer the viewer is larger; editing it marks it overridden",
+                  [&](Project& p, double v) { authoring::setLambdaByHand(p, partIndex, view, v); });
         ImGui::TableSetColumnIndex(2);
         const double automatic = context.autoLambda && partIndex < context.autoLambda->lambda.size()
                                      ? context.autoLambda->lambda[partIndex][static_cast<std::size_t>(viewIndex(view))]
@@ -165,9 +154,7 @@ void drawInspectorPanel(PanelContext& context) {
         bool overridden = pv.lambdaOverride;
         if (ImGui::Checkbox("##override", &overridden)) {
           authoring::editProject(document, overridden ? "override λ" : "use automatic λ", [&](Project& p) {
-            PartView& target = p.parts[partIndex].view(view);
-            target.lambdaOverride = overridden;
-            if (!overridden) target.lambda = automatic;
+            authoring::setLambdaOverridden(p, partIndex, view, overridden, automatic);
             return true;
           });
         }
@@ -178,16 +165,13 @@ void drawInspectorPanel(PanelContext& context) {
         ImGui::TableSetColumnIndex(3);
         ImGui::SetNextItemWidth(-1);
         dragInt(document, "##order", "draw order " + part.name + " " + std::string(viewName(view)), pv.drawOrder,
-                "Draw order in this view: higher is drawn later (on top); editing it pins it", [&](Project& p, int v) {
-                  PartView& target = p.parts[partIndex].view(view);
-                  target.drawOrder = v;
-                  target.drawOrderOverride = true;
-                });
+                "Draw order in this view: higher is drawn later (on top); editing it pins it",
+                [&](Project& p, int v) { authoring::setDrawOrderByHand(p, partIndex, view, v); });
         ImGui::TableSetColumnIndex(4);
         bool pinned = pv.drawOrderOverride;
         if (ImGui::Checkbox("##pinOrder", &pinned)) {
           authoring::editProject(document, pinned ? "pin draw order" : "draw order from λ", [&](Project& p) {
-            p.parts[partIndex].view(view).drawOrderOverride = pinned;
+            authoring::setDrawOrderPinned(p, partIndex, view, pinned);
             return true;
           });
         }

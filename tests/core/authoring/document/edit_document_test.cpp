@@ -5,12 +5,16 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/build_staging.h"
 #include "standee/authoring/document/document_commands.h"
 #include "standee/authoring/document/project_files.h"
+#include "standee/runtime/file_io.h"
+#include "standee/runtime/image.h"
 #include "standee/runtime/project_json.h"
 #include "test_support.h"
 
@@ -233,6 +237,48 @@ TEST(EditDocument, SaveWritesChangedMasksAndTheProject) {
   EXPECT_EQ(reloaded->project(), doc.project());
   EXPECT_EQ(*reloaded->images(0, View::Front).jointMasks[1], *doc.images(0, View::Front).jointMasks[1]);
   EXPECT_TRUE(std::filesystem::exists(dir / "mannequin.json.bak1"));
+}
+
+// Unsaved edits are built from a staged copy: the edited mask's pixels under the staging folder,
+// everything else read through "../" from the project's own files, the build cache seeded; a
+// clean document is built where it is.
+TEST(EditDocument, UnsavedEditsAreStagedForTheBuildAndTheProjectIsUntouched) {
+  test::TempDir dir;
+  EditDocument doc = sample(dir);
+  auto clean = stageForBuild(doc);
+  ASSERT_TRUE(clean.ok()) << clean.error().message();
+  EXPECT_FALSE(clean->staged);
+  EXPECT_EQ(clean->projectFile, doc.path());
+  const std::string before = *readFileText(doc.path(), 1 << 24);
+  const auto cache = doc.path().parent_path() / (doc.path().stem().string() + ".build") / "transitions";
+  std::filesystem::create_directories(cache);
+  { std::ofstream(cache / "entry.sdt") << "cached"; }
+  MaskStroke stroke(doc, 0, View::Front, 1);
+  stroke.dab(10, 40, 6, 1.0, false);
+  stroke.line(60, 40, 6, 1.0, false);
+  ASSERT_TRUE(stroke.commit(doc, "paint joint"));
+  ASSERT_TRUE(doc.maskUnsaved(0, View::Front, 1));
+  auto input = stageForBuild(doc);
+  ASSERT_TRUE(input.ok()) << input.error().message();
+  ASSERT_TRUE(input->staged);
+  EXPECT_EQ(input->projectFile, stagedProjectFile(doc.path()));
+  EXPECT_EQ(*readFileText(doc.path(), 1 << 24), before) << "the project file is not written";
+  auto opened = openProject(input->projectFile);
+  ASSERT_TRUE(opened.ok()) << opened.error().message();
+  EXPECT_EQ(opened->project, input->project);
+  const PartView& pv = input->project.parts[0].view(View::Front);
+  EXPECT_EQ(pv.drawing.rfind("../", 0), 0u) << pv.drawing;
+  ASSERT_EQ(pv.jointMasks[1].rfind("masks/", 0), 0u) << "the unsaved mask is staged: " << pv.jointMasks[1];
+  auto staged = loadPng(input->projectFile.parent_path() / pv.jointMasks[1]);
+  ASSERT_TRUE(staged.ok());
+  EXPECT_EQ(*staged, *doc.images(0, View::Front).jointMasks[1]) << "the staged mask holds the edit";
+  const std::string& other = input->project.parts[0].view(View::Front).jointMasks[0];
+  if (!other.empty()) {
+    EXPECT_EQ(other.rfind("../", 0), 0u) << "a saved mask is read where it is";
+  }
+  EXPECT_TRUE(std::filesystem::exists(input->projectFile.parent_path() / (doc.path().stem().string() + ".build") /
+                                      "transitions" / "entry.sdt"))
+      << "the build cache is seeded";
 }
 
 // Masks and project are one save: a save killed at any step (the child process exits there, as

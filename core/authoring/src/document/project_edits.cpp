@@ -1,0 +1,46 @@
+#include "standee/authoring/document/project_edits.h"
+
+#include <optional>
+#include <vector>
+
+#include "standee/authoring/document/document_commands.h"
+
+namespace standee::authoring {
+
+void setLambdaByHand(Project& project, std::size_t part, View view, double lambda) {
+  PartView& pv = project.parts[part].view(view);
+  pv.lambda = lambda;
+  pv.lambdaOverride = true;
+}
+
+void setLambdaOverridden(Project& project, std::size_t part, View view, bool overridden, double automatic) {
+  PartView& pv = project.parts[part].view(view);
+  pv.lambdaOverride = overridden;
+  if (!overridden) pv.lambda = automatic;
+}
+
+void setDrawOrderByHand(Project& project, std::size_t part, View view, int drawOrder) {
+  PartView& pv = project.parts[part].view(view);
+  pv.drawOrder = drawOrder;
+  pv.drawOrderOverride = true;
+}
+
+void setDrawOrderPinned(Project& project, std::size_t part, View view, bool pinned) {
+  project.parts[part].view(view).drawOrderOverride = pinned;
+}
+
+AutoLambda automaticLambda(const EditDocument& document, AutoLambdaParams params) {
+  const Project& project = document.project();
+  if (params.zeroPart.empty()) params.zeroPart = project.lambdaZeroPart;
+  std::vector<std::optional<Image>> drawings(partViewSlots(project.parts.size()));
+  for (std::size_t p = 0; p < project.parts.size(); ++p)
+    for (View v : kAllViews) drawings[partViewSlot(p, v)] = document.images(p, v).drawing;
+  return computeAutoLambda(project, drawings, params);
+}
+
+bool applyAutomaticLambda(EditDocument& document, const AutoLambdaParams& params) {
+  const AutoLambda automatic = automaticLambda(document, params);
+  return editProject(document, "apply automatic λ", [&](Project& p) { return applyAutoLambda(p, automatic) > 0; });
+}
+
+}  // namespace standee::authoring
