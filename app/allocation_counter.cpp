@@ -27,11 +27,13 @@ inline void counted() { gAllocations.fetch_add(1, std::memory_order_relaxed); }
 
 #if STANDEE_CLI_COUNT_MALLOC
 extern "C" {
+// glibc's own names. NOLINTBEGIN(readability-identifier-naming)
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 void __libc_free(void* p);
+// NOLINTEND(readability-identifier-naming)
 
 void* malloc(std::size_t size) noexcept {
   counted();

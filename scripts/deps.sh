@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config ccache clang-format
+  build-essential cmake pkg-config ccache clang-format clang-tidy-14
   libeigen3-dev nlohmann-json3-dev libstb-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libimgui-dev libglfw3-dev libglm-dev libgl-dev libgl1-mesa-dri
   libgtest-dev libbenchmark-dev

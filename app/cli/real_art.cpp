@@ -24,7 +24,9 @@ int runRealArt(const Args& args) {
     characters.push_back({project, {}});
     inputs.emplace_back(project);
   }
-  for (const auto& [key, value] : parsed.options) {
+  for (const auto& option : parsed.options) {
+    const std::string& key = option.first;
+    const std::string& value = option.second;
     if (key != "--truth") continue;
     const auto equals = value.find('=');
     auto named = characters.end();

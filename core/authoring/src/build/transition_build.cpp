@@ -698,7 +698,8 @@ MarginLayer marginLayer(const WorkMesh& w, const TransitionSide& side, int group
     if (layer.glue[v] >= 0) queue.emplace(0.0, v, layer.glue[v]);
   }
   while (!queue.empty()) {
-    const auto [d, v, source] = queue.top();
+    const auto [d, v, fromSource] = queue.top();
+    const int source = fromSource;  // clang 14 cannot capture a structured binding in a lambda
     queue.pop();
     auto& labels = found[static_cast<std::size_t>(v)];
     if (labels.size() >= static_cast<std::size_t>(kMarginAnchors)) continue;

@@ -253,7 +253,6 @@ namespace {
 // a swallowtail loop in the offset. Drops its reflex end vertex (the chord bridges the notch, so
 // the polygon only grows) and gives the merged edge the smaller offset, until no edge turns back.
 void removeSwallowtails(Eigen::VectorXcd& polygon, Eigen::VectorXd& edgeOffsets) {
-  const Complex minusI(0.0, -1.0);
   auto reflex = [&](Eigen::Index i) {
     const Eigen::Index n = polygon.size();
     return cross(polygon[i] - polygon[(i + n - 1) % n], polygon[(i + 1) % n] - polygon[i]) < 0.0;

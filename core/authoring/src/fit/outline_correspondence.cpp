@@ -339,17 +339,17 @@ struct Path {
 Path warp(const CostGrid& c, int shift, const Band& band, int maxStallRun, double stallPenalty) {
   const int n = c.n, m = c.m;
   const int states = maxStallRun > 0 ? maxStallRun + 1 : 1;
-  const auto S = static_cast<std::size_t>(states);
+  const auto stateCount = static_cast<std::size_t>(states);
   std::vector<std::size_t> rowStart(static_cast<std::size_t>(n) + 1, 0);
   for (int i = 0; i < n; ++i) {
     const auto r = static_cast<std::size_t>(i);
     rowStart[r + 1] = rowStart[r] + static_cast<std::size_t>(std::max(0, band.hi[r] - band.lo[r] + 1));
   }
   const std::size_t cells = rowStart.back();
-  std::vector<double> value(cells * S, kInf);
+  std::vector<double> value(cells * stateCount, kInf);
   std::vector<double> best(cells, kInf);  // min over states
   std::vector<std::uint8_t> bestState(cells, 0);
-  std::vector<std::uint8_t> move(cells * S, 0);  // 0 diagonal, 1 vertical, 2 horizontal
+  std::vector<std::uint8_t> move(cells * stateCount, 0);  // 0 diagonal, 1 vertical, 2 horizontal
   const double g = stallPenalty;
   for (int i = 0; i < n; ++i) {
     const auto r = static_cast<std::size_t>(i);
@@ -365,8 +365,8 @@ Path warp(const CostGrid& c, int shift, const Band& band, int maxStallRun, doubl
       const bool hasDiag = j - 1 >= plo && j - 1 <= phi, hasUp = j >= plo && j <= phi, hasLeft = j > lo;
       const std::size_t diag = prow + static_cast<std::size_t>(j - 1 - plo),
                         up = prow + static_cast<std::size_t>(j - plo);
-      double* v = &value[here * S];
-      std::uint8_t* mv = &move[here * S];
+      double* v = &value[here * stateCount];
+      std::uint8_t* mv = &move[here * stateCount];
       if (i == 0 && j == 0) {
         v[0] = cost;
       } else if (states == 1) {
@@ -376,9 +376,9 @@ Path warp(const CostGrid& c, int shift, const Band& band, int maxStallRun, doubl
         v[0] = cost + b;
       } else {
         if (hasDiag) v[0] = cost + best[diag];
-        const double* vu = hasUp ? &value[up * S] : nullptr;
-        const double* vl = hasLeft ? &value[(here - 1) * S] : nullptr;
-        for (std::size_t k = 1; k < S; ++k) {
+        const double* vu = hasUp ? &value[up * stateCount] : nullptr;
+        const double* vl = hasLeft ? &value[(here - 1) * stateCount] : nullptr;
+        for (std::size_t k = 1; k < stateCount; ++k) {
           const double fromUp = vu ? vu[k - 1] : kInf, fromLeft = vl ? vl[k - 1] : kInf;
           mv[k] = fromLeft < fromUp ? 2 : 1;
           v[k] = cost + g + std::min(fromUp, fromLeft);
@@ -386,7 +386,7 @@ Path warp(const CostGrid& c, int shift, const Band& band, int maxStallRun, doubl
       }
       double b = v[0];
       std::uint8_t bs = 0;
-      for (std::size_t k = 1; k < S; ++k) {
+      for (std::size_t k = 1; k < stateCount; ++k) {
         if (v[k] < b) b = v[k], bs = static_cast<std::uint8_t>(k);
       }
       best[here] = b;
@@ -405,7 +405,7 @@ Path warp(const CostGrid& c, int shift, const Band& band, int maxStallRun, doubl
   std::size_t k = bestState[cellIndex(i, j)];
   while (true) {
     const std::size_t here = cellIndex(i, j);
-    const std::uint8_t mv = move[here * S + k];
+    const std::uint8_t mv = move[here * stateCount + k];
     const bool isDiagonal = (i == 0 && j == 0) || (states > 1 ? k == 0 : mv == 0);
     path.cells.emplace_back(i, j);
     path.diagonal.push_back(isDiagonal);

@@ -16,6 +16,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* C naming (snake_case), not the C++ code's: checked by nothing else. NOLINTBEGIN(readability-identifier-naming) */
 
 #define STANDEE_ABI_VERSION 3 /* 2: the atlas entry points; 3: clips and drawing frames */
 
@@ -165,6 +166,7 @@ StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int
  * pixels_per_unit and Y = (anchor_y - y) / pixels_per_unit (3 floats each). */
 StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]);
 
+/* NOLINTEND(readability-identifier-naming) */
 #ifdef __cplusplus
 }
 #endif

@@ -194,7 +194,7 @@ struct BdhBuildReport {
   int attempts = 0;  ///< Cage offset / refinement / regularisation combinations tried.
   /// Per-triangle envelope of the input meshes (what the fits are compared with).
   DistortionStats inputEnvelope;
-  KeyframeReport keyframes[2];
+  std::array<KeyframeReport, 2> keyframes;
   int turns = 0;  ///< Whole turns subtracted from keyframe 1's log (branch choice).
   /// Endpoints calibrated to the inputs (reproduceInputKeyframes, or reproduceInputsBelow held).
   bool reproducesInputs = false;
