@@ -4,6 +4,7 @@ add_library(standee_runtime STATIC
   src/animation.cpp
   src/atlas.cpp
   src/c_api.cpp
+  src/build_inputs.cpp
   src/character.cpp
   src/deflate.cpp
   src/expected.cpp

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "standee/runtime/detail/build_inputs.h"
 #include "standee/runtime/detail/json_fields.h"
 #include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
@@ -16,34 +17,6 @@ namespace standee {
 namespace {
 
 constexpr double kDegrees = std::numbers::pi / 180.0;
-
-std::filesystem::path buildFolder(const std::filesystem::path& projectFile) {
-  return projectFile.parent_path() / (projectFile.stem().string() + ".build");
-}
-
-// Adds a file's content hash (or a marker when it is not set) to the hash; `cache` avoids
-// reading a file again for the next transition that uses it.
-Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::string& relative,
-                std::map<std::string, std::string>* cache) {
-  if (relative.empty()) {
-    h.addString("none");
-    return Done{};
-  }
-  if (cache) {
-    if (const auto it = cache->find(relative); it != cache->end()) {
-      h.addString(it->second);
-      return Done{};
-    }
-  }
-  auto bytes = readFileBytes(folder / relative, limits::kMaxImageFileBytes);
-  if (!bytes) return bytes.error();
-  ContentHash file;
-  file.add(static_cast<std::int64_t>(bytes->size()));
-  file.add(bytes->data(), bytes->size());
-  if (cache) (*cache)[relative] = file.hex();
-  h.addString(file.hex());
-  return Done{};
-}
 
 // Moves the draw data by a clip pose about its pivot: p' = pivot + translation + R S (p - pivot),
 // R counter-clockwise on the canvas (y down), and multiplies the layers' opacity. Returns whether
@@ -76,41 +49,6 @@ bool isHexKey(const std::string& key) {
 
 }  // namespace
 
-Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
-                                           View from, std::map<std::string, std::string>* fileHashes) {
-  const std::filesystem::path folder = projectFile.parent_path();
-  const Part& p = project.parts[static_cast<std::size_t>(part)];
-  ContentHash h;
-  h.addString("transition-inputs-3");
-  for (View view : {from, nextView(from)}) {
-    const PartView& pv = p.view(view);
-    if (pv.absent) {
-      h.addString("absent");
-      continue;
-    }
-    if (Status s = hashFile(h, folder, pv.drawing, fileHashes); !s) return s.error();
-    h.add(pv.placement.x).add(pv.placement.y);
-    // Both masks shape the drawing's mesh: a painted one by its pixels, an automatic one (the
-    // whole drawing, PartView::jointMaskPainted) only by whether the neighbour is drawn.
-    for (std::size_t slot = 0; slot < 2; ++slot) {
-      if (pv.jointMaskPainted(0, static_cast<int>(slot))) {
-        if (Status s = hashFile(h, folder, pv.jointMasks[slot], fileHashes); !s) return s.error();
-      } else {
-        const View neighbour = slot == 0 ? previousView(view) : nextView(view);
-        h.addString(p.view(neighbour).absent ? "automatic, no neighbour" : "automatic");
-      }
-    }
-  }
-  for (const Pin& pin : p.pins) {
-    const bool forward = pin.views[0] == from && pin.views[1] == nextView(from);
-    const bool backward = pin.views[1] == from && pin.views[0] == nextView(from);
-    if (!forward && !backward) continue;
-    const Vec2 s = forward ? pin.points[0] : pin.points[1], t = forward ? pin.points[1] : pin.points[0];
-    h.add(s.x).add(s.y).add(t.x).add(t.y);
-  }
-  return h.hex();
-}
-
 Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& projectFile) {
   auto loaded = loadProject(projectFile);
   if (!loaded) return loaded.error();
@@ -118,7 +56,7 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   asset.project = std::move(loaded->project);
   const Project& project = asset.project;
   const std::filesystem::path folder = projectFile.parent_path();
-  const std::filesystem::path build = buildFolder(projectFile);
+  const std::filesystem::path build = buildFolderOf(projectFile);
   const std::filesystem::path indexFile = build / "index.json";
   const std::string indexName = displayPath(indexFile);
   const std::string rebuild = "; run `standee-cli build " + displayPath(projectFile) + "`";
@@ -163,7 +101,11 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   }
   asset.drawings.resize(partViewSlots(parts.size()));
   asset.transitions.resize(partViewSlots(parts.size()));
-  std::map<std::string, std::string> fileHashes;
+  // Files whose size and modification time are as the build recorded them are not hashed again.
+  FileHashes fileHashes;
+  if (const auto files = index.find("files"); files != index.end()) {
+    fileHashes = trustedFileHashes(*files, projectFile, std::filesystem::last_write_time(indexFile, ec));
+  }
   for (std::size_t p = 0; p < parts.size(); ++p) {
     for (View view : kAllViews) {
       const PartView& pv = parts[p].view(view);

@@ -12,6 +12,7 @@
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/mesh/mesh_build.h"
 #include "standee/runtime/character.h"
+#include "standee/runtime/detail/build_inputs.h"
 #include "standee/runtime/detail/json_fields.h"
 #include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
@@ -437,7 +438,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       index["format"] = {{"name", kBuildIndexFormat}, {"version", kBuildIndexVersion}};
       index["project"] = projectFile.filename().generic_string();
       index["transitions"] = nlohmann::ordered_json::array();
-      std::map<std::string, std::string> fileHashes;
+      FileHashes fileHashes;
       for (const BuiltTransition& b : out.transitions) {
         auto inputs = transitionInputsHash(project, projectFile, b.part, b.from, &fileHashes);
         if (!inputs) continue;  // an unreadable input: reported above, and the runtime refuses it
@@ -448,6 +449,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
                                         {"key", b.key},
                                         {"inputs", *inputs}});
       }
+      index["files"] = fileStampsJson(fileHashes);
       if (Status s = writeFileAtomic(folder / "index.json", index.dump(2) + "\n"); !s) out.errors.push_back(s.error());
     }
     // Drop entries no transition uses any more (only after a complete build).

@@ -3,10 +3,17 @@
 // the fallbacks are listed with their reasons. (The build and its cache: transition_build_test.)
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/document/atomic_file.h"
+#include "standee/runtime/character.h"
+#include "standee/runtime/detail/build_inputs.h"
+#include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/project_json.h"
 #include "test_support.h"
@@ -105,6 +112,58 @@ TEST(ProjectBuildReport, EveryCrossFadeIsAFallbackWithItsReason) {
   EXPECT_EQ(crossFade->from, View::Front);
   ASSERT_FALSE(crossFade->report.reason.empty());
   EXPECT_NE(fallbacks[0].what.find(crossFade->report.reason), std::string::npos) << fallbacks[0].message();
+}
+
+// The index records each input file's size, modification time and hash; a load trusts the hash
+// of a file whose stamp is unchanged and older than the index, and hashes every other file again.
+TEST(BuildIndex, ALoadTrustsOnlyFilesWhoseStampIsUnchangedAndOlderThanTheIndex) {
+  test::TempDir dir;
+  const std::filesystem::path file = test::sampleCopy(dir.path(), 1, "head.json");
+  auto loaded = loadProject(file);
+  ASSERT_TRUE(loaded.ok());
+  const Project& project = loaded->project;
+  // The index must be written after the inputs' clock tick (else every file is racy).
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const ProjectBuild build = buildProject(project, file, {});
+  ASSERT_TRUE(build.errors.empty()) << build.errors.front().message();
+  const auto indexFile = buildFolderOf(file) / "index.json";
+  auto text = readFileText(indexFile, 1 << 24);
+  ASSERT_TRUE(text.ok());
+  const auto index = nlohmann::json::parse(*text);
+  ASSERT_TRUE(index.contains("files"));
+  const std::string mask = project.parts[0].view(View::Front).jointMasks[1];
+  const std::string drawing = project.parts[0].view(View::Front).drawing;
+  ASSERT_TRUE(index["files"].contains(mask)) << index["files"].dump();
+  ASSERT_TRUE(index["files"].contains(drawing));
+  const auto written = std::filesystem::last_write_time(indexFile);
+  FileHashes trusted = trustedFileHashes(index["files"], file, written);
+  EXPECT_EQ(trusted.size(), index["files"].size()) << "nothing changed: every recorded hash is trusted";
+  EXPECT_EQ(trusted[mask].hash, index["files"][mask]["hash"].get<std::string>());
+
+  // The same bytes written again: a new modification time, so the mask is hashed again (and,
+  // its content being the same, the build data is not stale).
+  const auto maskFile = dir / mask;
+  auto bytes = readFileText(maskFile, 1 << 24);
+  ASSERT_TRUE(bytes.ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(writeFileAtomic(maskFile, *bytes).ok());
+  trusted = trustedFileHashes(index["files"], file, written);
+  EXPECT_FALSE(trusted.count(mask)) << "a new modification time is not trusted";
+  EXPECT_TRUE(trusted.count(drawing));
+  EXPECT_TRUE(loadBuiltCharacter(file).ok());
+
+  // A file as new as the index (changed within its clock tick) is hashed again whatever its stamp.
+  const auto drawingTime = std::filesystem::last_write_time(dir / drawing);
+  trusted = trustedFileHashes(index["files"], file, drawingTime);
+  EXPECT_FALSE(trusted.count(drawing)) << "racy: modified no earlier than the index";
+
+  // A damaged record is left out, not trusted.
+  nlohmann::json damaged = index["files"];
+  damaged[drawing]["bytes"] = "many";
+  damaged[mask] = 3;
+  trusted = trustedFileHashes(damaged, file, written);
+  EXPECT_FALSE(trusted.count(drawing));
+  EXPECT_FALSE(trusted.count(mask));
 }
 
 }  // namespace

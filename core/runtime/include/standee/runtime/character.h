@@ -84,18 +84,6 @@ struct CharacterAsset {
   std::uint64_t rigRevision_ = 0;
 };
 
-/// The build folder index (`<stem>.build/index.json`) that ties a project to its transitions.
-inline constexpr const char* kBuildIndexFormat = "standee-build";
-inline constexpr int kBuildIndexVersion = 1;
-
-/// Hash of the files and fields one transition depends on that the runtime can check: the bytes
-/// of both drawings and of their masks facing each other, placements and pins. The build records
-/// it in the index; a mismatch means the build data is stale. Errors name unreadable files.
-/// `fileHashes` (may be null) remembers each file's hash across calls, so hashing every transition
-/// of a character reads each file once.
-Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
-                                           View from, std::map<std::string, std::string>* fileHashes = nullptr);
-
 /// Loads a built project: the project JSON, its drawings and the transitions named by the
 /// build index. Refuses a project that was never built or whose build data is stale, with a
 /// message that says to run `standee-cli build`.
