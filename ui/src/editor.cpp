@@ -57,6 +57,15 @@ struct Editor::Impl {
   std::vector<Problem> loadProblems, buildProblems, otherProblems, problems;
   std::tuple<const void*, int, bool, std::size_t, std::size_t, std::size_t> problemsKey{};
   EditorActions actions;
+  /// A command with a shortcut: its menu label (Undo names its step), when it can run, and what
+  /// it does.
+  struct Action {
+    ShortcutId id;
+    std::function<std::string()> label;
+    std::function<bool()> enabled;
+    std::function<void()> run;
+  };
+  std::vector<Action> actionTable;
 
   // Dialogs.
   PathDialog pathDialog = PathDialog::None;
@@ -373,18 +382,15 @@ struct Editor::Impl {
   void drawMenuBar() {
     if (!ImGui::BeginMainMenuBar()) return;
     if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("New", shortcutLabel(ShortcutId::kNew).c_str())) actions.newProject();
-      if (ImGui::MenuItem("Open...", shortcutLabel(ShortcutId::kOpen).c_str())) actions.open();
-      if (ImGui::MenuItem("Import Art...", shortcutLabel(ShortcutId::kImport).c_str()))
-        importDialog.open({}, document.get(), false);
+      menuItem(ShortcutId::kNew);
+      menuItem(ShortcutId::kOpen);
+      menuItem(ShortcutId::kImport);
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
             "A new project from a layer folder DIR/<part>/<view>.png, sprite sheets, a JSON atlas\n"
             "(TexturePacker, Aseprite) or an OpenRaster file (Krita, GIMP, MyPaint);\n"
             "you can also drop art or a project file onto the window");
-      if (ImGui::MenuItem("Re-import Art...", shortcutLabel(ShortcutId::kReimport).c_str(), false,
-                          document && !document->path().empty()))
-        importDialog.open({}, document.get(), true);
+      menuItem(ShortcutId::kReimport);
       if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
         ImGui::SetTooltip("Update the drawings from changed art, keeping masks, pins, lambda and settings");
       if (ImGui::BeginMenu("Open Recent")) {
@@ -396,33 +402,25 @@ struct Editor::Impl {
         ImGui::EndMenu();
       }
       ImGui::Separator();
-      if (ImGui::MenuItem("Save", shortcutLabel(ShortcutId::kSave).c_str(), false, document != nullptr)) actions.save();
-      if (ImGui::MenuItem("Save As...", shortcutLabel(ShortcutId::kSaveAs).c_str(), false, document != nullptr))
-        actions.saveAs();
-      if (ImGui::MenuItem("Export Package...", shortcutLabel(ShortcutId::kExport).c_str(), false, document != nullptr))
-        actions.exportPackage();
+      menuItem(ShortcutId::kSave);
+      menuItem(ShortcutId::kSaveAs);
+      menuItem(ShortcutId::kExport);
       ImGui::Separator();
-      if (ImGui::MenuItem("Quit", shortcutLabel(ShortcutId::kQuit).c_str())) guarded(Pending::Quit);
+      menuItem(ShortcutId::kQuit);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
-      const bool canUndo = document && document->history().canUndo();
-      const bool canRedo = document && document->history().canRedo();
-      const std::string undo = canUndo ? "Undo " + document->history().undoLabel() : "Undo";
-      const std::string redo = canRedo ? "Redo " + document->history().redoLabel() : "Redo";
-      if (ImGui::MenuItem(undo.c_str(), shortcutLabel(ShortcutId::kUndo).c_str(), false, canUndo)) actions.undo();
-      if (ImGui::MenuItem(redo.c_str(), shortcutLabel(ShortcutId::kRedo).c_str(), false, canRedo)) actions.redo();
+      menuItem(ShortcutId::kUndo);
+      menuItem(ShortcutId::kRedo);
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Build")) {
-      if (ImGui::MenuItem("Rebuild transitions", shortcutLabel(ShortcutId::kRebuild).c_str(), false,
-                          document && !document->path().empty()))
-        actions.rebuild();
+      menuItem(ShortcutId::kRebuild);
       if (ImGui::MenuItem("Cancel build", nullptr, false, build.running())) build.cancel();
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Help")) {
-      if (ImGui::MenuItem("Shortcuts and help", shortcutLabel(ShortcutId::kHelp).c_str())) showHelp = true;
+      menuItem(ShortcutId::kHelp);
       ImGui::EndMenu();
     }
     if (document) {
@@ -562,28 +560,23 @@ struct Editor::Impl {
 
   void handleShortcuts() {
     if (ImGui::GetIO().WantTextInput) return;
-    using enum ShortcutId;
-    if (shortcutPressed(kNew)) actions.newProject();
-    if (shortcutPressed(kOpen)) actions.open();
-    if (shortcutPressed(kImport)) importDialog.open({}, document.get(), false);
-    if (shortcutPressed(kReimport) && document && !document->path().empty())
-      importDialog.open({}, document.get(), true);
-    if (shortcutPressed(kSave)) actions.save();
-    if (shortcutPressed(kSaveAs)) actions.saveAs();
-    if (shortcutPressed(kExport)) actions.exportPackage();
-    if (shortcutPressed(kUndo)) actions.undo();
-    if (shortcutPressed(kRedo)) actions.redo();
-    if (shortcutPressed(kQuit)) guarded(Pending::Quit);
-    if (shortcutPressed(kHelp)) showHelp = !showHelp;
-    if (shortcutPressed(kRebuild)) actions.rebuild();
-    if (!document) return;
-    if (shortcutPressed(kPlayOrbit)) state.playOrbit = !state.playOrbit;
-    if (shortcutPressed(kPlayClip)) state.playClip = !state.playClip;
-    if (shortcutPressed(kPreviousView)) state.selectedView = previousView(state.selectedView);
-    if (shortcutPressed(kNextView)) state.selectedView = nextView(state.selectedView);
-    const int parts = static_cast<int>(document->project().parts.size());
-    if (parts > 0 && shortcutPressed(kPreviousPart)) state.selectedPart = (state.selectedPart + parts - 1) % parts;
-    if (parts > 0 && shortcutPressed(kNextPart)) state.selectedPart = (state.selectedPart + 1) % parts;
+    for (const Action& a : actionTable) {
+      if (shortcutPressed(a.id) && a.enabled()) a.run();
+    }
+  }
+
+  const Action& action(ShortcutId id) const {
+    for (const Action& a : actionTable) {
+      if (a.id == id) return a;
+    }
+    STANDEE_ASSERT(false, "Editor: a menu names an action that is not in the table");
+    return actionTable.front();
+  }
+
+  /// The menu item of an action: its label, its shortcut, greyed out when not enabled.
+  void menuItem(ShortcutId id) {
+    const Action& a = action(id);
+    if (ImGui::MenuItem(a.label().c_str(), shortcutLabel(id).c_str(), false, a.enabled())) a.run();
   }
 
   void bindActions() {
@@ -611,6 +604,47 @@ struct Editor::Impl {
       }
       builtIsStale = false;
       build.start(document->project(), document->path());
+    };
+    // The commands with a shortcut, each once: the menus, the shortcut handler and (by id, in
+    // shortcuts.h) the help window read this table.
+    using enum ShortcutId;
+    const auto always = [] { return true; };
+    const auto open = [this] { return document != nullptr; };
+    const auto saved = [this] { return document && !document->path().empty(); };
+    const auto fixed = [](const char* text) { return [text] { return std::string(text); }; };
+    const auto partCount = [this] { return document ? static_cast<int>(document->project().parts.size()) : 0; };
+    actionTable = {
+        {kNew, fixed("New"), always, [this] { actions.newProject(); }},
+        {kOpen, fixed("Open..."), always, [this] { actions.open(); }},
+        {kImport, fixed("Import Art..."), always, [this] { importDialog.open({}, document.get(), false); }},
+        {kReimport, fixed("Re-import Art..."), saved, [this] { importDialog.open({}, document.get(), true); }},
+        {kSave, fixed("Save"), open, [this] { actions.save(); }},
+        {kSaveAs, fixed("Save As..."), open, [this] { actions.saveAs(); }},
+        {kExport, fixed("Export Package..."), open, [this] { actions.exportPackage(); }},
+        {kQuit, fixed("Quit"), always, [this] { guarded(Pending::Quit); }},
+        {kUndo,
+         [this] {
+           return document && document->history().canUndo() ? "Undo " + document->history().undoLabel()
+                                                            : std::string("Undo");
+         },
+         [this] { return document && document->history().canUndo(); }, [this] { actions.undo(); }},
+        {kRedo,
+         [this] {
+           return document && document->history().canRedo() ? "Redo " + document->history().redoLabel()
+                                                            : std::string("Redo");
+         },
+         [this] { return document && document->history().canRedo(); }, [this] { actions.redo(); }},
+        {kRebuild, fixed("Rebuild transitions"), saved, [this] { actions.rebuild(); }},
+        {kHelp, fixed("Shortcuts and help"), always, [this] { showHelp = !showHelp; }},
+        {kPlayOrbit, fixed("Play orbit"), open, [this] { state.playOrbit = !state.playOrbit; }},
+        {kPlayClip, fixed("Play clip"), open, [this] { state.playClip = !state.playClip; }},
+        {kPreviousView, fixed("Previous view"), open,
+         [this] { state.selectedView = previousView(state.selectedView); }},
+        {kNextView, fixed("Next view"), open, [this] { state.selectedView = nextView(state.selectedView); }},
+        {kPreviousPart, fixed("Previous part"), [partCount] { return partCount() > 0; },
+         [this, partCount] { state.selectedPart = (state.selectedPart + partCount() - 1) % partCount(); }},
+        {kNextPart, fixed("Next part"), [partCount] { return partCount() > 0; },
+         [this, partCount] { state.selectedPart = (state.selectedPart + 1) % partCount(); }},
     };
   }
 };

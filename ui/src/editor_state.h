@@ -19,6 +19,9 @@ namespace standee::ui {
 
 enum class Tool { Brush, Eraser, Fill, Pin };
 
+struct CanvasGestures;    // panels/canvas_panel.cpp
+struct TimelineGestures;  // panels/timeline.cpp
+
 /// Per-document editor state: selection, camera, overlays, tool settings.
 struct EditorState {
   int selectedPart = 0;
@@ -53,6 +56,11 @@ struct EditorState {
   // timeline sets it to the clip's drawing at the clip time.
   int selectedDrawing = 0;
   bool showFrameOnion = false;  // the previous and next drawings, tinted, behind the one shown
+  // What a panel keeps between frames while a gesture lasts (the stroke or pin being dragged, the
+  // key being dragged, a name being typed), defined in the panel's file and made on its first
+  // frame; per document, so a gesture never outlives the document it was made in.
+  std::shared_ptr<CanvasGestures> canvasGestures;
+  std::shared_ptr<TimelineGestures> timelineGestures;
 };
 
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their

@@ -44,10 +44,6 @@ struct ActiveStroke {
   int side = -1;
   render::Texture preview;
 };
-ActiveStroke& activeStroke() {
-  static ActiveStroke active;
-  return active;
-}
 
 // The pin being placed (first point set) or dragged.
 struct PinEdit {
@@ -55,9 +51,19 @@ struct PinEdit {
   int dragging = -1;               // pin index
   int draggingEnd = 0;             // which of its two points (0: views[0])
 };
-PinEdit& pinEdit() {
-  static PinEdit edit;
-  return edit;
+
+}  // namespace
+
+struct CanvasGestures {
+  ActiveStroke stroke;
+  PinEdit pin;
+};
+
+namespace {
+
+CanvasGestures& gestures(EditorState& state) {
+  if (!state.canvasGestures) state.canvasGestures = std::make_shared<CanvasGestures>();
+  return *state.canvasGestures;
 }
 
 void drawCheckerboard(ImDrawList* draw, ImVec2 origin, ImVec2 size) {
@@ -323,7 +329,7 @@ void drawCanvasPanel(PanelContext& context) {
     if (state.showMargins) {
       draw->AddImage(textureId(texture), side.origin, end, ImVec2(0, 0), ImVec2(1, 1), IM_COL32(60, 110, 255, 90));
     }
-    const ActiveStroke& active = activeStroke();
+    const ActiveStroke& active = gestures(state).stroke;
     const unsigned mask = active.stroke && active.side == i
                               ? active.preview.id()
                               : context.textures->maskTexture(side.part, side.view, side.drawing, side.slot);
@@ -375,8 +381,8 @@ void drawCanvasPanel(PanelContext& context) {
       draw->AddText(ImVec2(c.x + 6, c.y - 6), IM_COL32(255, 220, 60, 255), std::to_string(k + 1).c_str());
     }
   }
-  if (pinEdit().firstPoint) {
-    const ImVec2 a = sides[0].toScreen(pinEdit().firstPoint->x, pinEdit().firstPoint->y, zoom);
+  if (gestures(state).pin.firstPoint) {
+    const ImVec2 a = sides[0].toScreen(gestures(state).pin.firstPoint->x, gestures(state).pin.firstPoint->y, zoom);
     draw->AddCircle(a, 6, IM_COL32(255, 220, 60, 255), 0, 2);
     draw->AddLine(a, io.MousePos, IM_COL32(255, 220, 60, 120));
   }
@@ -407,7 +413,7 @@ void drawCanvasPanel(PanelContext& context) {
     state.canvasPan[0] = state.canvasPan[1] = 0;
   }
 
-  ActiveStroke& active = activeStroke();
+  ActiveStroke& active = gestures(state).stroke;
   const bool painting = state.tool == Tool::Brush || state.tool == Tool::Eraser;
   if (painting) {
     const bool erase = state.tool == Tool::Eraser;
@@ -440,7 +446,7 @@ void drawCanvasPanel(PanelContext& context) {
         fill.commit(document, io.KeyShift ? "clear joint region" : "fill joint region");
     }
   } else if (state.tool == Tool::Pin && pinsShown) {
-    PinEdit& edit = pinEdit();
+    PinEdit& edit = gestures(state).pin;
     auto nearestEnd = [&](int& pinIndex, int& end) {
       float best = 8;
       pinIndex = -1;

@@ -118,15 +118,40 @@ struct KeyDrag {
   double from = 0;
   float pressX = 0;
 };
-KeyDrag& keyDrag() {
-  static KeyDrag drag;
-  return drag;
+// A clip being made in the New clip popup, and the clip being renamed in the inspector.
+struct NewClip {
+  char name[64] = "";
+  double duration = 1.0;
+  double frameRate = 12.0;
+  std::string shownProblem;
+};
+struct ClipRename {
+  char name[64] = "";
+  bool typing = false;
+};
+
+}  // namespace
+
+struct TimelineGestures {
+  KeyDrag keyDrag;
+  bool scrubbing = false;
+  std::tuple<double, std::size_t, View> drawingShownAt{-1.0, 0, View::Front};  // clip time, part, view
+  NewClip newClip;
+  ClipRename rename;
+};
+
+namespace {
+
+TimelineGestures& gestures(EditorState& state) {
+  if (!state.timelineGestures) state.timelineGestures = std::make_shared<TimelineGestures>();
+  return *state.timelineGestures;
 }
 
 void newClipPopup(authoring::EditDocument& document, EditorState& state) {
-  static char name[64] = "";
-  static double duration = 1.0;
-  static double frameRate = 12.0;
+  NewClip& popup = gestures(state).newClip;
+  char(&name)[64] = popup.name;
+  double& duration = popup.duration;
+  double& frameRate = popup.frameRate;
   if (ImGui::IsWindowAppearing()) {
     int n = static_cast<int>(document.project().clips.size()) + 1;
     do {
@@ -170,7 +195,7 @@ void newClipPopup(authoring::EditDocument& document, EditorState& state) {
       ImGui::CloseCurrentPopup();
     }
   }
-  static std::string shownProblem;
+  std::string& shownProblem = popup.shownProblem;
   if (create) shownProblem = problem;
   ImGui::SameLine();
   if (ImGui::Button("Cancel") || keys::take(GLFW_KEY_ESCAPE)) {
@@ -319,8 +344,8 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
       }
     }
   }
-  KeyDrag& drag = keyDrag();
-  static bool scrubbing = false;
+  KeyDrag& drag = gestures(state).keyDrag;
+  bool& scrubbing = gestures(state).scrubbing;
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     state.playClip = false;
     if (keyUnder) {
@@ -414,7 +439,7 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
     }
   }
   // The canvas shows the drawing the clip shows at this time (until a drawing is picked there).
-  static std::tuple<double, std::size_t, View> shownAt{-1.0, 0, View::Front};
+  std::tuple<double, std::size_t, View>& shownAt = gestures(state).drawingShownAt;
   if (std::tuple(sel->time, sel->part, sel->view) != shownAt) {
     shownAt = {sel->time, sel->part, sel->view};
     state.selectedDrawing = static_cast<int>(sampleViewPose(clip->findPart(part.name), sel->view, sel->time).drawing);
@@ -443,8 +468,9 @@ void drawClipInspector(PanelContext& context) {
         key);
   };
   // Renaming: typed into a buffer, applied on Enter or when the field is left (a valid, unused name).
-  static char name[64];
-  static bool typing = false;
+  ClipRename& rename = gestures(state).rename;
+  char(&name)[64] = rename.name;
+  bool& typing = rename.typing;
   if (!typing) std::snprintf(name, sizeof name, "%s", clip.name.c_str());
   ImGui::SetNextItemWidth(160);
   ImGui::InputText("name", name, sizeof name);
