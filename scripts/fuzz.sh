@@ -11,13 +11,17 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-20}
 shift || true
-build="$root/build-fuzz"
+# STANDEE_FUZZ_BUILD: a build folder configured with -DSTANDEE_FUZZ=ON already (scripts/test.sh
+# passes its sanitizer build); by default build-fuzz/, configured here with the fuzz targets only.
+build=${STANDEE_FUZZ_BUILD:-$root/build-fuzz}
 clang_version=${STANDEE_CLANG_VERSION:-14}
 
-echo "== build (clang-$clang_version, libFuzzer, ASan + UBSan) in $build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="clang-$clang_version" \
-  -DCMAKE_CXX_COMPILER="clang++-$clang_version" -DSTANDEE_FUZZ=ON -DSTANDEE_BUILD_GUI=OFF \
-  -DSTANDEE_BUILD_TESTS=OFF -DSTANDEE_BUILD_BENCHMARKS=OFF > /dev/null
+if [[ -z "${STANDEE_FUZZ_BUILD:-}" ]]; then
+  echo "== build (clang-$clang_version, libFuzzer, ASan + UBSan) in $build"
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="clang-$clang_version" \
+    -DCMAKE_CXX_COMPILER="clang++-$clang_version" -DSTANDEE_FUZZ=ON -DSTANDEE_BUILD_GUI=OFF \
+    -DSTANDEE_BUILD_TESTS=OFF -DSTANDEE_BUILD_BENCHMARKS=OFF > /dev/null
+fi
 cmake --build "$build" -j"${STANDEE_JOBS:-2}" --target standee_fuzz
 
 mapfile -t listed < "$build/fuzz/targets.txt"

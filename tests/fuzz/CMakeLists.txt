@@ -6,7 +6,6 @@
 #   1. tests/fuzz/fuzz_NAME.cpp defining LLVMFuzzerTestOneInput (see fuzz_png.cpp), calling the
 #      loader on the bytes and checking a property of what loads (fuzz::require);
 #   2. its seed files (our own files, small) in seeds.cmake, and one standee_add_fuzzer() call below;
-#   3. an authoring loader's source file goes into STANDEE_FUZZ_AUTHORING_SOURCES.
 # scripts/fuzz.sh picks every target up from the list this file writes.
 
 set(STANDEE_FUZZ_LIST ${CMAKE_BINARY_DIR}/fuzz/targets.txt)
@@ -43,20 +42,6 @@ function(standee_add_fuzzer name)
   file(APPEND ${STANDEE_FUZZ_LIST} "${name} ${dict}\n")
 endfunction()
 
-# The authoring loaders, without the meshing and building code (and CGAL) the fuzz build needs
-# none of. Sources that do not exist (yet, or any more) are skipped.
-set(STANDEE_FUZZ_AUTHORING_SOURCES)
-foreach(name animation_authoring atomic_file document_commands edit_document history import_art import_folder import_ora layers
-             project_files reimport zip_archive)
-  set(source ${PROJECT_SOURCE_DIR}/core/authoring/src/${name}.cpp)
-  if(EXISTS ${source})
-    list(APPEND STANDEE_FUZZ_AUTHORING_SOURCES ${source})
-  endif()
-endforeach()
-add_library(standee_fuzz_authoring STATIC ${STANDEE_FUZZ_AUTHORING_SOURCES})
-target_include_directories(standee_fuzz_authoring PUBLIC ${PROJECT_SOURCE_DIR}/core/authoring/include)
-target_link_libraries(standee_fuzz_authoring PUBLIC standee_runtime PRIVATE standee_options)
-
 include(${CMAKE_CURRENT_SOURCE_DIR}/seeds.cmake)
 set(json_dict ${CMAKE_CURRENT_SOURCE_DIR}/json.dict)
 
@@ -64,9 +49,9 @@ standee_add_fuzzer(fuzz_project_json SOURCE fuzz_project_json.cpp LIBS standee_r
 standee_add_fuzzer(fuzz_png SOURCE fuzz_png.cpp LIBS standee_runtime)
 standee_add_fuzzer(fuzz_package SOURCE fuzz_package.cpp LIBS standee_runtime)
 standee_add_fuzzer(fuzz_transition SOURCE fuzz_transition.cpp LIBS standee_runtime)
-standee_add_fuzzer(fuzz_recovery SOURCE fuzz_recovery.cpp LIBS standee_fuzz_authoring DICT ${json_dict})
+standee_add_fuzzer(fuzz_recovery SOURCE fuzz_recovery.cpp LIBS standee_authoring DICT ${json_dict})
 if(fuzz_ora IN_LIST STANDEE_FUZZ_TARGETS)
-  standee_add_fuzzer(fuzz_ora SOURCE fuzz_ora.cpp LIBS standee_fuzz_authoring)
-  standee_add_fuzzer(fuzz_atlas SOURCE fuzz_atlas.cpp LIBS standee_fuzz_authoring DICT ${json_dict})
-  standee_add_fuzzer(fuzz_grid_sheet SOURCE fuzz_grid_sheet.cpp LIBS standee_fuzz_authoring)
+  standee_add_fuzzer(fuzz_ora SOURCE fuzz_ora.cpp LIBS standee_authoring)
+  standee_add_fuzzer(fuzz_atlas SOURCE fuzz_atlas.cpp LIBS standee_authoring DICT ${json_dict})
+  standee_add_fuzzer(fuzz_grid_sheet SOURCE fuzz_grid_sheet.cpp LIBS standee_authoring)
 endif()

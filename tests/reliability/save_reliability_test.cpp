@@ -288,6 +288,13 @@ struct Injection {
 
 TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
 #if defined(__SANITIZE_ADDRESS__)
+#define STANDEE_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define STANDEE_UNDER_ASAN 1
+#endif
+#endif
+#if defined(STANDEE_UNDER_ASAN)
   // strace injects into every write of the process, the sanitizer runtime's own included, which
   // then aborts ("CHECK failed ... write_errno"): the save routine's failure paths are checked in
   // the normal build, where nothing else writes.

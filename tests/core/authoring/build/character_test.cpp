@@ -269,7 +269,7 @@ TEST_F(BuiltCharacter, TwoInstancesOfOneAssetGiveIdenticalFrames) {
   const std::uint64_t ha = orbitHash(*asset_, a), hb = orbitHash(*asset_, b);
   EXPECT_EQ(ha, hb);
   // Interleaved evaluation of the two instances: each frame only depends on its own pose.
-  FrameHash interleavedA, interleavedB;
+  FrameHash interleavedA;
   for (double x = 0; x < 360.0; x += 0.7) {
     interleavedA.frame(*asset_, a.evaluate({x, 4.0 * (x > 180.0)}));
     b.evaluate({359.0 - x, 0.0});
