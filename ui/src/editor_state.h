@@ -63,6 +63,14 @@ struct EditorState {
   std::shared_ptr<TimelineGestures> timelineGestures;
 };
 
+/// A panel's gesture state held in `slot` of the EditorState, made on first use (instantiated in
+/// the panel's file, where T is complete).
+template <class T>
+T& gestureState(std::shared_ptr<T>& slot) {
+  if (!slot) slot = std::make_shared<T>();
+  return *slot;
+}
+
 /// GPU copies of a document's images, indexed part * 8 + view; masks re-uploaded when their
 /// revision changes.
 struct DocumentTextures {

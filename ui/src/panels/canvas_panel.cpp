@@ -61,10 +61,7 @@ struct CanvasGestures {
 
 namespace {
 
-CanvasGestures& gestures(EditorState& state) {
-  if (!state.canvasGestures) state.canvasGestures = std::make_shared<CanvasGestures>();
-  return *state.canvasGestures;
-}
+CanvasGestures& gestures(EditorState& state) { return gestureState(state.canvasGestures); }
 
 void drawCheckerboard(ImDrawList* draw, ImVec2 origin, ImVec2 size) {
   const float check = 12;

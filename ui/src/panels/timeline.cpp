@@ -142,10 +142,7 @@ struct TimelineGestures {
 
 namespace {
 
-TimelineGestures& gestures(EditorState& state) {
-  if (!state.timelineGestures) state.timelineGestures = std::make_shared<TimelineGestures>();
-  return *state.timelineGestures;
-}
+TimelineGestures& gestures(EditorState& state) { return gestureState(state.timelineGestures); }
 
 void newClipPopup(authoring::EditDocument& document, EditorState& state) {
   NewClip& popup = gestures(state).newClip;
