@@ -168,8 +168,10 @@ CharacterAsset::CharacterAsset(const CharacterAsset& other)
       atlas(other.atlas) {}
 
 bool CharacterAsset::setRigParameters(const Project& parameters) {
-  if (!sameStructure(project, parameters)) return false;
+  // The built structure with the new rig parameters equals `parameters` exactly when only rig
+  // parameters differ (sameStructure), so one merge answers both questions.
   Project updated = withRigParameters(project, parameters);
+  if (project.parts.size() != parameters.parts.size() || updated != parameters) return false;
   if (updated == project) return true;
   project = std::move(updated);
   ++rigRevision_;

@@ -140,25 +140,25 @@ bool loadCast(const SceneDescription& scene, bool sceneFile, const ViewerOptions
     }
     if (failed.count(key)) {
       if (!sceneFile) {
-        std::fprintf(stderr, "standee-viewer: %s\n", failed[key].c_str());
+        say(failed[key]);
         return false;
       }
-      std::fprintf(stderr, "standee-viewer: %s: %s (package '%s'): the character is left out: %s\n",
-                   displayPath(scene.file).c_str(), spec.entry.c_str(), spec.package.c_str(), failed[key].c_str());
+      say(displayPath(scene.file) + ": " + spec.entry + " (package '" + spec.package +
+          "'): the character is left out: " + failed[key]);
       continue;
     }
     SceneCharacter chosen = spec;
     if (!options.clip.empty()) chosen.clip = options.clip;
     if (!chosen.clip.empty() && !cast.assets[key]->asset.project.findClip(chosen.clip)) {
-      std::fprintf(stderr, "standee-viewer: %s: %s: package '%s' has no clip '%s'; the character stands at rest\n",
-                   displayPath(scene.file).c_str(), spec.entry.c_str(), spec.package.c_str(), chosen.clip.c_str());
+      say(displayPath(scene.file) + ": " + spec.entry + ": package '" + spec.package + "' has no clip '" + chosen.clip +
+          "'; the character stands at rest");
       chosen.clip.clear();
     }
     cast.placed.emplace_back(chosen, cast.assets[key].get());
   }
   if (options.crowd > 0) {
     if (cast.placed.empty()) {
-      std::fprintf(stderr, "standee-viewer: --crowd needs at least one character that loads\n");
+      say("--crowd needs at least one character that loads");
       return false;
     }
     LoadedAsset* model = cast.placed.front().second;
