@@ -5,9 +5,8 @@
 #include <vector>
 
 #include "cli.h"
-#include "standee/authoring/build/auto_lambda.h"
-#include "standee/authoring/document/project_files.h"
-#include "standee/authoring/mesh/mesh_build.h"
+#include "standee/authoring/document/edit_document.h"
+#include "standee/authoring/document/project_edits.h"
 
 namespace standee::cli {
 namespace {
@@ -19,17 +18,15 @@ int runLambda(const Args& args) {
     return 2;
   }
   const std::filesystem::path projectPath = parsed.positional[0];
-  auto loaded = orSay(authoring::openProject(projectPath));
-  if (!loaded) return 1;
-  Project& project = loaded->project;
-  std::vector<Error> errors;
-  const auto drawings = authoring::loadDrawings(project, projectPath, errors);
-  for (const auto& e : errors) printDiagnostic("error", e);
-  if (!errors.empty()) return 1;
+  auto document = orSay(authoring::EditDocument::load(projectPath));
+  if (!document) return 1;
+  for (const auto& e : document->problems()) printDiagnostic("error", e);
+  if (!document->problems().empty()) return 1;
+  const Project& project = document->project();
   authoring::AutoLambdaParams params;
-  params.zeroPart = parsed.option("--zero-part") ? *parsed.option("--zero-part") : project.lambdaZeroPart;
+  if (parsed.option("--zero-part")) params.zeroPart = *parsed.option("--zero-part");
   params.ranked = parsed.flag("--ranked");
-  const auto automatic = authoring::computeAutoLambda(project, drawings, params);
+  const auto automatic = authoring::automaticLambda(*document, params);
   for (const auto& w : automatic.warnings) printDiagnostic("warning", w);
   std::printf("%-16s", "part");
   for (View view : kAllViews) std::printf(" %11s", std::string(viewName(view)).c_str());
@@ -49,12 +46,8 @@ int runLambda(const Args& args) {
     std::printf("\n");
   }
   if (parsed.flag("--dry-run")) return 0;
-  if (parsed.option("--zero-part") && project.findPart(*parsed.option("--zero-part")))
-    project.lambdaZeroPart = *parsed.option("--zero-part");
-  const int changed = authoring::applyAutoLambda(project, automatic);
-  if (changed > 0) {
-    if (!orSay(authoring::saveProject(projectPath, project))) return 1;
-  }
+  const int changed = authoring::applyAutomaticLambda(*document, automatic, params);
+  if (document->dirty() && !orSay(document->save())) return 1;
   std::printf("%d values changed in %s (overridden values kept, shown as set(automatic))\n", changed,
               projectPath.c_str());
   return 0;

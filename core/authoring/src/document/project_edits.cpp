@@ -32,15 +32,25 @@ void setDrawOrderPinned(Project& project, std::size_t part, View view, bool pinn
 AutoLambda automaticLambda(const EditDocument& document, AutoLambdaParams params) {
   const Project& project = document.project();
   if (params.zeroPart.empty()) params.zeroPart = project.lambdaZeroPart;
-  std::vector<std::optional<Image>> drawings(partViewSlots(project.parts.size()));
+  PartViewDrawings drawings(project.parts.size());
   for (std::size_t p = 0; p < project.parts.size(); ++p)
-    for (View v : kAllViews) drawings[partViewSlot(p, v)] = document.images(p, v).drawing;
+    for (View v : kAllViews) drawings(p, v) = document.images(p, v).drawing;
   return computeAutoLambda(project, drawings, params);
 }
 
-bool applyAutomaticLambda(EditDocument& document, const AutoLambdaParams& params) {
-  const AutoLambda automatic = automaticLambda(document, params);
-  return editProject(document, "apply automatic λ", [&](Project& p) { return applyAutoLambda(p, automatic) > 0; });
+int applyAutomaticLambda(EditDocument& document, const AutoLambda& automatic, const AutoLambdaParams& params) {
+  int changed = 0;
+  editProject(document, "apply automatic λ", [&](Project& p) {
+    const bool newZero = !params.zeroPart.empty() && p.findPart(params.zeroPart) && p.lambdaZeroPart != params.zeroPart;
+    if (newZero) p.lambdaZeroPart = params.zeroPart;
+    changed = applyAutoLambda(p, automatic);
+    return changed > 0 || newZero;
+  });
+  return changed;
+}
+
+int applyAutomaticLambda(EditDocument& document, const AutoLambdaParams& params) {
+  return applyAutomaticLambda(document, automaticLambda(document, params), params);
 }
 
 }  // namespace standee::authoring
