@@ -89,18 +89,18 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
     return Error{indexName, "/transitions", "missing or too many entries"};
   }
   // (part name, from) -> entry.
-  std::vector<const nlohmann::json*> entries(partViewSlots(parts.size()), nullptr);
+  PerPartView<const nlohmann::json*> entries(parts.size(), nullptr);
   for (const auto& entry : index["transitions"]) {
     if (!entry.is_object()) continue;
     const std::string name = json_fields::string(entry, "part");
     const auto from = viewFromName(json_fields::string(entry, "from"));
     if (!from) continue;
     for (std::size_t p = 0; p < parts.size(); ++p) {
-      if (parts[p].name == name) entries[partViewSlot(p, *from)] = &entry;
+      if (parts[p].name == name) entries(p, *from) = &entry;
     }
   }
-  asset.drawings.resize(partViewSlots(parts.size()));
-  asset.transitions.resize(partViewSlots(parts.size()));
+  asset.drawings = PerPartView<Image>(parts.size());
+  asset.transitions = PerPartView<TransitionData>(parts.size());
   // Files whose size and modification time are as the build recorded them are not hashed again.
   FileHashes fileHashes;
   if (const auto files = index.find("files"); files != index.end()) {
@@ -112,13 +112,12 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       if (pv.absent) continue;
       auto image = loadPng(folder / pv.drawing);
       if (!image) return image.error();
-      asset.drawings[partViewSlot(p, view)] = std::move(*image);
+      asset.drawings(p, view) = std::move(*image);
     }
     for (View from : kAllViews) {
-      const std::size_t slot = partViewSlot(p, from);
       const std::string what =
           parts[p].name + " " + std::string(viewName(from)) + " -> " + std::string(viewName(nextView(from)));
-      const nlohmann::json* entry = entries[slot];
+      const nlohmann::json* entry = entries(p, from);
       if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
       auto inputs = transitionInputsHash(expansion.project, projectFile, static_cast<int>(p), from, &fileHashes);
       if (!inputs) return inputs.error();
@@ -135,18 +134,18 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
                                    displayPath(dataFile));
       if (!data) return data.error();
       // The drawings the transition was built for must be the ones we have.
-      const Image& source = asset.drawings[slot];
-      const Image& target = asset.drawings[partViewSlot(p, nextView(from))];
+      const Image& source = asset.drawings(p, from);
+      const Image& target = asset.drawings(p, nextView(from));
       const bool needSource = data->kind != TransitionKind::FadeIn && data->kind != TransitionKind::Hidden;
       const bool needTarget = data->kind != TransitionKind::FadeOut && data->kind != TransitionKind::Hidden;
       if ((needSource && (source.width != data->sourceWidth || source.height != data->sourceHeight)) ||
           (needTarget && (target.width != data->targetWidth || target.height != data->targetHeight))) {
         return Error{displayPath(dataFile), what, "built for drawings of another size" + rebuild};
       }
-      asset.transitions[slot] = std::move(*data);
+      asset.transitions(p, from) = std::move(*data);
     }
   }
-  asset.atlas = packAtlas(imageSizes(asset.drawings));
+  asset.atlas = packAtlas(imageSizes(asset.drawings.slots()));
   asset.prepare();
   return asset;
 }
@@ -180,7 +179,7 @@ bool CharacterAsset::setRigParameters(const Project& parameters) {
 
 CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
   if (this == &other) return *this;
-  models.clear();  // they read the transitions being replaced
+  models = {};  // they read the transitions being replaced
   project = other.project;
   ++rigRevision_;  // instances re-resolve the clips they point into
   drawingLayout = other.drawingLayout;
@@ -199,9 +198,9 @@ std::size_t CharacterAsset::drawingBytes() const {
 CharacterAsset::~CharacterAsset() = default;
 
 void CharacterAsset::prepare() {
-  models.clear();
-  models.reserve(transitions.size());
-  for (const TransitionData& data : transitions) models.push_back(std::make_shared<const TransitionModel>(data));
+  models = PerPartView<std::shared_ptr<const TransitionModel>>(transitions.parts());
+  for (std::size_t slot = 0; slot < transitions.size(); ++slot)
+    models[slot] = std::make_shared<const TransitionModel>(transitions[slot]);
 }
 
 std::size_t CharacterAsset::modelBytes() const {
@@ -255,12 +254,12 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
     models_ = asset.models;
   } else {
     privateModels_ = true;
-    models_.reserve(asset.transitions.size());
-    for (const TransitionData& data : asset.transitions)
-      models_.push_back(std::make_shared<const TransitionModel>(data));
+    models_ = PerPartView<std::shared_ptr<const TransitionModel>>(asset.transitions.parts());
+    for (std::size_t slot = 0; slot < asset.transitions.size(); ++slot)
+      models_[slot] = std::make_shared<const TransitionModel>(asset.transitions[slot]);
   }
   if (morphFactory) {
-    morphs_.resize(asset.transitions.size());
+    morphs_ = PerPartView<std::unique_ptr<MeshInterpolator>>(asset.transitions.parts());
     for (std::size_t i = 0; i < asset.transitions.size(); ++i) {
       const TransitionData& data = asset.transitions[i];
       if (data.kind != TransitionKind::Morph) continue;
@@ -284,7 +283,7 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
     for (int d = 0; d < drawings; ++d) {
       const auto shown = static_cast<std::size_t>(asset.drawingLayout.partFor(static_cast<int>(p), d));
       for (int from = 0; from < kViewCount; ++from) {
-        const TransitionFrame& t = models_[partViewSlot(shown, viewAt(from))]->frameTemplate();
+        const TransitionFrame& t = models_(shown, viewAt(from))->frameTemplate();
         vertices = std::max(vertices, t.vertices.size());
         indices = std::max(indices, t.indices.size());
         layers = std::max(layers, t.layers.size());

@@ -312,8 +312,8 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   FrameExpansion expansion = expandDrawingFrames(asset.project);
   asset.drawingLayout = expansion.layout;
   const Project& p = expansion.project;
-  asset.drawings.resize(partViewSlots(p.parts.size()));
-  asset.transitions.resize(partViewSlots(p.parts.size()));
+  asset.drawings = PerPartView<Image>(p.parts.size());
+  asset.transitions = PerPartView<TransitionData>(p.parts.size());
   if (version >= 2) {
     if (auto drawings = loadAtlasDrawings(entry, file, p, asset); !drawings) return drawings.error();
   } else {
@@ -340,14 +340,13 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View view : kAllViews) {
       const PartView& pv = p.parts[part].view(view);
-      const std::size_t slot = partViewSlot(part, view);
       if (!pv.absent && version < 2) {
         const std::string* png = entry(pv.drawing);
         if (!png) return Error{file, pv.drawing, "a drawing the project names is not in the package"};
         auto image = decodePng(std::span(reinterpret_cast<const std::uint8_t*>(png->data()), png->size()),
                                file + ":" + pv.drawing);
         if (!image) return image.error();
-        asset.drawings[slot] = std::move(*image);
+        asset.drawings(part, view) = std::move(*image);
       }
       const std::string name = packageTransitionName(static_cast<int>(part), view);
       const std::string* data = entry(name);
@@ -355,15 +354,15 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
       if (data->size() > limits::kMaxTransitionFileBytes) return Error{file, name, "transition data too large"};
       auto transition = decodeTransition(*data, file + ":" + name);
       if (!transition) return transition.error();
-      asset.transitions[slot] = std::move(*transition);
+      asset.transitions(part, view) = std::move(*transition);
     }
   }
   // Transitions must match the drawings they were built for.
   for (std::size_t part = 0; part < p.parts.size(); ++part) {
     for (View from : kAllViews) {
-      const TransitionData& t = asset.transitions[partViewSlot(part, from)];
-      const Image& s = asset.drawings[partViewSlot(part, from)];
-      const Image& d = asset.drawings[partViewSlot(part, nextView(from))];
+      const TransitionData& t = asset.transitions(part, from);
+      const Image& s = asset.drawings(part, from);
+      const Image& d = asset.drawings(part, nextView(from));
       const bool needSource = t.kind != TransitionKind::FadeIn && t.kind != TransitionKind::Hidden;
       const bool needTarget = t.kind != TransitionKind::FadeOut && t.kind != TransitionKind::Hidden;
       if ((needSource && (s.width != t.sourceWidth || s.height != t.sourceHeight)) ||
@@ -372,7 +371,7 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
       }
     }
   }
-  if (version < 2) asset.atlas = packAtlas(imageSizes(asset.drawings));  // version 1: no atlas stored
+  if (version < 2) asset.atlas = packAtlas(imageSizes(asset.drawings.slots()));  // version 1: no atlas stored
   asset.prepare();
   return asset;
 }

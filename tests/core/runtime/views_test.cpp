@@ -41,6 +41,23 @@ TEST(Views, JointSlotFacesTheNamedNeighbour) {
 
 // The zone rule, written out here independently of views.cpp: sector k is [45k - 22.5, 45k + 22.5),
 // the zone from k to k+1 is [45k + 22.5 - d, 45k + 22.5 + d] with t linear across it.
+TEST(Views, PerPartViewHoldsEachPartAndViewInItsSlot) {
+  PerPartView<int> table(3);
+  ASSERT_EQ(table.parts(), 3U);
+  ASSERT_EQ(table.size(), partViewSlots(3));
+  for (std::size_t p = 0; p < 3; ++p)
+    for (View v : kAllViews) table(p, v) = static_cast<int>(p * 100) + viewIndex(v);
+  for (std::size_t slot = 0; slot < table.size(); ++slot) {
+    EXPECT_EQ(table[slot], static_cast<int>(slotPart(slot) * 100) + viewIndex(slotView(slot))) << slot;
+  }
+  table.resizeParts(4);  // the parts that stay keep their values; the new one starts empty
+  EXPECT_EQ(table(2, View::Left), 206);
+  EXPECT_EQ(table(3, View::Front), 0);
+  table.resizeParts(1);
+  EXPECT_EQ(table.size(), std::size_t{kViewCount});
+  EXPECT_EQ(table(0, View::FrontLeft), 7);
+}
+
 TEST(Zones, SampleFollowsTheRuleAtEveryView) {
   const double d = 8.0;
   for (View v : kAllViews) {

@@ -12,12 +12,10 @@ namespace {
 constexpr double kDegrees = 3.14159265358979323846 / 180.0;
 
 /// Alpha-weighted horizontal centroid on the canvas, or nullopt for an absent or empty drawing.
-std::optional<double> canvasCentroidX(const Project& project, const std::vector<std::optional<Image>>& drawings,
-                                      int part, View view) {
+std::optional<double> canvasCentroidX(const Project& project, const PartViewDrawings& drawings, int part, View view) {
   const PartView& pv = project.parts[static_cast<std::size_t>(part)].view(view);
-  const std::size_t slot = partViewSlot(part, view);
-  if (pv.absent || slot >= drawings.size() || !drawings[slot]) return std::nullopt;
-  const Image& image = *drawings[slot];
+  if (pv.absent || static_cast<std::size_t>(part) >= drawings.parts() || !drawings(part, view)) return std::nullopt;
+  const Image& image = *drawings(part, view);
   double weight = 0, sum = 0;
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -38,8 +36,7 @@ std::optional<double> mean(std::optional<double> a, std::optional<double> b) {
 
 }  // namespace
 
-AutoLambda computeAutoLambda(const Project& project, const std::vector<std::optional<Image>>& drawings,
-                             const AutoLambdaParams& params) {
+AutoLambda computeAutoLambda(const Project& project, const PartViewDrawings& drawings, const AutoLambdaParams& params) {
   AutoLambda out;
   const int partCount = static_cast<int>(project.parts.size());
   out.depths.resize(project.parts.size());

@@ -72,11 +72,11 @@ std::vector<TransitionPin> pinsFor(const Part& part, View from, View to) {
 }
 
 // Character height on the canvas: the union of the drawings' placed rectangles.
-double characterHeight(const Project& project, const std::vector<std::optional<Image>>& drawings) {
+double characterHeight(const Project& project, const PartViewDrawings& drawings) {
   double top = std::numeric_limits<double>::infinity(), bottom = -top;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
-      const auto& d = drawings[partViewSlot(static_cast<int>(p), view)];
+      const auto& d = drawings(p, view);
       if (!d) continue;
       const PartView& pv = project.parts[p].view(view);
       top = std::min(top, pv.placement.y);
@@ -168,22 +168,22 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   ProjectBuild out;
   const std::filesystem::path folder = buildFolderFor(projectFile);
   const std::filesystem::path projectFolder = projectFile.parent_path();
-  const std::vector<std::optional<Image>> drawings = loadDrawings(project, projectFile, out.errors);
+  const PartViewDrawings drawings = loadDrawings(project, projectFile, out.errors);
   TransitionBuildParams transitionParams = params.transition;
   if (transitionParams.characterHeightPx <= 0) transitionParams.characterHeightPx = characterHeight(project, drawings);
 
   // Drawing keys: the pixels of the drawing and of what decides its masks, and the mesh parameters.
-  const std::size_t slots = partViewSlots(project.parts.size());
-  std::vector<std::string> drawingKey(slots);
+  const std::size_t parts = project.parts.size();
+  const std::size_t slots = partViewSlots(parts);
+  PerPartView<std::string> drawingKey(parts);
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
     for (View view : kAllViews) {
-      const std::size_t slot = partViewSlot(static_cast<int>(p), view);
-      if (!drawings[slot]) continue;
+      if (!drawings(p, view)) continue;
       const PartView& pv = part.view(view);
       ContentHash h;
       h.addString(kBuildCodeVersion);
-      hashImage(h, *drawings[slot]);
+      hashImage(h, *drawings(p, view));
       h.add(pv.placement.x).add(pv.placement.y);
       hashMeshParams(h, params.mesh);
       for (std::size_t s = 0; s < 2; ++s) {
@@ -194,10 +194,10 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
         } else {
           // The automatic joint is the whole drawing; only whether the neighbour is drawn matters.
           const View neighbour = s == 0 ? previousView(view) : nextView(view);
-          h.addString(drawings[partViewSlot(static_cast<int>(p), neighbour)] ? "automatic" : "automatic, no neighbour");
+          h.addString(drawings(p, neighbour) ? "automatic" : "automatic, no neighbour");
         }
       }
-      drawingKey[slot] = h.hex();
+      drawingKey(p, view) = h.hex();
     }
   }
 
@@ -220,7 +220,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       built.to = to;
       ContentHash h;
       h.addString(kBuildCodeVersion).add(static_cast<std::int64_t>(kTransitionFormatVersion));
-      h.addString(drawingKey[partViewSlot(built.part, from)]).addString(drawingKey[partViewSlot(built.part, to)]);
+      h.addString(drawingKey(built.part, from)).addString(drawingKey(built.part, to));
       for (const TransitionPin& pin : pinsFor(project.parts[p], from, to)) {
         h.add(pin.source.x).add(pin.source.y).add(pin.target.x).add(pin.target.y);
       }
@@ -251,7 +251,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       queuedByKey.emplace(built.key, out.transitions.size());
       jobs.push_back({out.transitions.size(), built.part, from, to});
       for (View v : {from, to}) {
-        if (drawings[partViewSlot(built.part, v)]) neededMeshes.insert(partViewSlot(built.part, v));
+        if (drawings(built.part, v)) neededMeshes.insert(partViewSlot(built.part, v));
       }
       out.transitions.push_back(std::move(built));
     }
@@ -260,18 +260,17 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   // Drawings whose transitions are all reused: their region problems from the cache, or meshed
   // again for them. Keyed by the drawing and its label too (the problems name the part). A frame
   // part's view that shows drawing 0 again reports nothing of its own.
-  std::vector<bool> repeatsDrawing0(slots, false);
+  PerPartView<char> repeatsDrawing0(parts, 0);
   for (std::size_t p = 0; p < original.parts.size(); ++p) {
     for (int k = 1; k < expansion.layout.drawingCount[p]; ++k) {
       const int frame = expansion.layout.firstFramePart[p] + k - 1;
       for (View view : kAllViews) {
-        const std::size_t slot = partViewSlot(frame, view);
-        repeatsDrawing0[slot] = drawingKey[slot] == drawingKey[partViewSlot(static_cast<int>(p), view)];
+        repeatsDrawing0(frame, view) = drawingKey(frame, view) == drawingKey(p, view);
       }
     }
   }
-  std::vector<std::string> issuesKey(slots);
-  std::vector<std::optional<std::vector<Warning>>> cachedIssues(slots);
+  PerPartView<std::string> issuesKey(parts);
+  PerPartView<std::optional<std::vector<Warning>>> cachedIssues(parts);
   for (std::size_t slot = 0; slot < slots; ++slot) {
     if (drawingKey[slot].empty() || repeatsDrawing0[slot]) continue;
     const std::string label = project.parts[slotPart(slot)].name + "/" + std::string(viewName(slotView(slot)));
@@ -282,8 +281,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   }
 
   // Work: meshes first, then transitions, on `threads` workers; progress from this thread.
-  std::vector<std::optional<PartViewMesh>> meshes(slots);
-  std::vector<std::optional<Error>> meshErrors(slots);
+  PerPartView<std::optional<PartViewMesh>> meshes(parts);
+  PerPartView<std::optional<Error>> meshErrors(parts);
   const std::vector<std::size_t> meshList(neededMeshes.begin(), neededMeshes.end());
   const int total = static_cast<int>(meshList.size() + jobs.size());
   std::atomic<int> done{0};
@@ -337,20 +336,19 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     TransitionSide sides[2];
     for (int s = 0; s < 2; ++s) {
       const View view = s == 0 ? job.from : job.to;
-      const std::size_t slot = partViewSlot(job.part, view);
       TransitionSide& side = sides[s];
       side.slot = s == 0 ? 1 : 0;  // the source's mask toward the next view, the target's toward the previous
       side.placement = part.view(view).placement;
       side.label = part.name + "/" + std::string(viewName(view));
-      if (drawings[slot]) {
-        side.width = drawings[slot]->width;
-        side.height = drawings[slot]->height;
+      if (const auto& drawing = drawings(job.part, view)) {
+        side.width = drawing->width;
+        side.height = drawing->height;
       }
-      if (meshes[slot]) side.mesh = &meshes[slot]->result.mesh;
+      if (const auto& mesh = meshes(job.part, view)) side.mesh = &mesh->result.mesh;
     }
     BuiltTransition& built = out.transitions[job.index];
-    const bool unmeshable[2] = {drawings[partViewSlot(job.part, job.from)] && !sides[0].mesh,
-                                drawings[partViewSlot(job.part, job.to)] && !sides[1].mesh};
+    const bool unmeshable[2] = {drawings(job.part, job.from) && !sides[0].mesh,
+                                drawings(job.part, job.to) && !sides[1].mesh};
     if (unmeshable[0] || unmeshable[1]) {
       // A drawing that exists but cannot be meshed: cross-fade (or fade) with the reason.
       TransitionBuild fallback = buildTransition(unmeshable[0] ? TransitionSide{} : sides[0],

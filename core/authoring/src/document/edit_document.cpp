@@ -90,8 +90,8 @@ EditDocument::EditDocument() {
 }
 
 void EditDocument::resizeImages() {
-  images_.resize(partViewSlots(project_.parts.size()));
-  savedMasks_.resize(images_.size());
+  images_.resizeParts(project_.parts.size());
+  savedMasks_.resizeParts(project_.parts.size());
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
       const std::size_t i = partViewSlot(p, view);
@@ -122,7 +122,7 @@ const DrawingImages& EditDocument::images(std::size_t part, View view, int drawi
 }
 
 DrawingImages& EditDocument::mutableImages(std::size_t part, View view, int drawing) {
-  return images_[partViewSlot(part, view)].at(static_cast<std::size_t>(drawing));
+  return images_(part, view).at(static_cast<std::size_t>(drawing));
 }
 
 bool EditDocument::maskUnsaved(std::size_t part, View view, int slotIndex, int drawing) const {
@@ -272,9 +272,9 @@ Status EditDocument::writeTo(const std::filesystem::path& path, bool copyFiles) 
     for (View view : kAllViews) {
       // Every mask the project names, also in an absent view (undoing the absence shows it).
       const PartView& pv = project_.parts[p].view(view);
-      const auto& held = images_[partViewSlot(p, view)];
+      const auto& held = images_(p, view);
       for (int k = 0; k <= static_cast<int>(pv.frames.size()) && k < static_cast<int>(held.size()); ++k) {
-        const DrawingImages& files = images_[partViewSlot(p, view)][static_cast<std::size_t>(k)];
+        const DrawingImages& files = images_(p, view)[static_cast<std::size_t>(k)];
         for (std::size_t s = 0; s < 2; ++s) {
           const std::string& name = pv.jointMasksOf(k)[s];
           if (name.empty() || !files.jointMasks[s]) continue;
@@ -315,7 +315,7 @@ Status EditDocument::writeRecovery(const std::filesystem::path& file) const {
   bool frameMasks = false;
   for (std::size_t p = 0; p < project_.parts.size(); ++p) {
     for (View view : kAllViews) {
-      const auto& drawings = images_[partViewSlot(p, view)];
+      const auto& drawings = images_(p, view);
       for (std::size_t k = 0; k < drawings.size(); ++k) {
         for (std::size_t s = 0; s < 2; ++s) {
           if (!drawings[k].jointMasks[s] || !maskUnsaved(p, view, static_cast<int>(s), static_cast<int>(k))) continue;
@@ -382,11 +382,11 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
     for (View view : kAllViews) {
       const PartView& pv = part.view(view);
       if (pv.absent || before->view(view).absent || before->view(view).drawing != pv.drawing) continue;
-      const auto& onDisk = document.images_[partViewSlot(beforeIndex, view)];
-      auto& files = out.images_[partViewSlot(p, view)];
+      const auto& onDisk = document.images_(beforeIndex, view);
+      auto& files = out.images_(p, view);
       for (std::size_t k = 0; k < files.size() && k < onDisk.size(); ++k) {
         files[k] = onDisk[k];
-        out.savedMasks_[partViewSlot(p, view)][k] = document.savedMasks_[partViewSlot(beforeIndex, view)][k];
+        out.savedMasks_(p, view)[k] = document.savedMasks_(beforeIndex, view)[k];
       }
     }
   }

@@ -11,10 +11,10 @@
 
 namespace standee::authoring {
 
-std::vector<std::optional<Image>> loadDrawings(const Project& project, const std::filesystem::path& projectFile,
-                                               std::vector<Error>& errors) {
+PartViewDrawings loadDrawings(const Project& project, const std::filesystem::path& projectFile,
+                              std::vector<Error>& errors) {
   const std::filesystem::path folder = projectFile.parent_path();
-  std::vector<std::optional<Image>> drawings(partViewSlots(project.parts.size()));
+  PartViewDrawings drawings(project.parts.size());
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
       const PartView& pv = project.parts[p].view(view);
@@ -24,17 +24,17 @@ std::vector<std::optional<Image>> loadDrawings(const Project& project, const std
         errors.push_back(image.error());
         continue;
       }
-      drawings[partViewSlot(static_cast<int>(p), view)] = std::move(*image);
+      drawings(p, view) = std::move(*image);
     }
   }
   return drawings;
 }
 
 Expected<PartViewMesh> meshPartView(const Project& project, const std::filesystem::path& projectFile, int p, View view,
-                                    const std::vector<std::optional<Image>>& drawings, const AlphaMeshParams& params) {
+                                    const PartViewDrawings& drawings, const AlphaMeshParams& params) {
   const std::filesystem::path folder = projectFile.parent_path();
   const Part& part = project.parts[static_cast<std::size_t>(p)];
-  const auto& drawing = drawings[partViewSlot(p, view)];
+  const auto& drawing = drawings(p, view);
   const PartView& pv = part.view(view);
   const std::string label = part.name + "/" + std::string(viewName(view));
   if (!drawing) return Error{displayPath(folder / pv.drawing), "", "the drawing could not be loaded"};
@@ -52,7 +52,7 @@ Expected<PartViewMesh> meshPartView(const Project& project, const std::filesyste
       // painted mask): the automatic joint is the whole drawing, its pieces matched to the
       // neighbour's by the transition build (proposeJointMask).
       const View neighbour = s == 0 ? previousView(view) : nextView(view);
-      if (!drawings[partViewSlot(p, neighbour)]) continue;  // absent neighbour: the part fades there
+      if (!drawings(p, neighbour)) continue;  // absent neighbour: the part fades there
       entry.maskProposed[s] = true;
     }
   }
@@ -69,13 +69,13 @@ ProjectMeshes meshProject(const Project& project, const std::filesystem::path& p
                           const AlphaMeshParams& params, const std::function<bool(int, int)>& progress) {
   ProjectMeshes out;
   // Decode every drawing once: proposals need the neighbours' drawings.
-  const std::vector<std::optional<Image>> drawings = loadDrawings(project, projectFile, out.errors);
+  const PartViewDrawings drawings = loadDrawings(project, projectFile, out.errors);
   int total = 0;
   for (const auto& d : drawings) total += d ? 1 : 0;
   int done = 0;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     for (View view : kAllViews) {
-      if (!drawings[partViewSlot(static_cast<int>(p), view)]) continue;
+      if (!drawings(p, view)) continue;
       if (progress && !progress(done, total)) return out;
       auto meshed = meshPartView(project, projectFile, static_cast<int>(p), view, drawings, params);
       ++done;

@@ -25,8 +25,8 @@ Expected<TransitionStrip> drawTransitionStrip(const Project& project, const std:
   }
   std::vector<Error> errors;
   const auto drawings = loadDrawings(project, projectFile, errors);
-  const auto& sourceImage = drawings[partViewSlot(part, found->from)];
-  const auto& targetImage = drawings[partViewSlot(part, found->to)];
+  const auto& sourceImage = drawings(part, found->from);
+  const auto& targetImage = drawings(part, found->to);
   // The region both drawings cover on the canvas, padded.
   const TransitionData& data = found->data;
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;

@@ -11,7 +11,7 @@ namespace {
 
 struct Mannequin {
   Project project;
-  std::vector<std::optional<Image>> drawings;
+  PartViewDrawings drawings;
   nlohmann::json truth;  ///< truth/depths.json: metres toward each view's viewer.
 };
 
@@ -108,10 +108,10 @@ TEST(AutoLambda, UnknownDepthsAndZeroPartAreReported) {
   for (View view : kAllViews) part.view(view).absent = view != View::Front;
   part.view(View::Front).drawing = "blob.png";
   project.parts.push_back(part);
-  std::vector<std::optional<Image>> drawings(kViewCount);
+  PartViewDrawings drawings(1);
   Image image(2, 2);
   for (auto& byte : image.rgba) byte = 255;
-  drawings[partViewSlot(0, View::Front)] = image;
+  drawings(0, View::Front) = image;
   AutoLambdaParams params;
   params.zeroPart = "nobody";
   const AutoLambda automatic = computeAutoLambda(project, drawings, params);

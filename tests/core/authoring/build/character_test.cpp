@@ -68,7 +68,7 @@ struct FrameHash {
     for (const PartState& p : f.parts) {
       value(p.part), value(p.from), value(p.t), value(p.inZone), value(p.parallaxPx), value(p.drawOrder);
       for (const Image* image : {p.source, p.target}) {
-        const std::ptrdiff_t drawing = image ? image - asset.drawings.data() : -1;  // not the address
+        const std::ptrdiff_t drawing = image ? image - asset.drawings.slots().data() : -1;  // not the address
         value(drawing);
       }
       const TransitionFrame& tf = *p.frame;

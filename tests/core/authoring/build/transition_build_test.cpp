@@ -572,14 +572,14 @@ TEST(MannequinTransitions, EightTransitionsChainAroundTheCircle) {
     TransitionSide s{&meshes[static_cast<std::size_t>(viewIndex(from))].result.mesh,
                      1,
                      p.view(from).placement,
-                     drawings[partViewSlot(part, from)]->width,
-                     drawings[partViewSlot(part, from)]->height,
+                     drawings(part, from)->width,
+                     drawings(part, from)->height,
                      "torso/from"};
     TransitionSide t{&meshes[static_cast<std::size_t>(viewIndex(to))].result.mesh,
                      0,
                      p.view(to).placement,
-                     drawings[partViewSlot(part, to)]->width,
-                     drawings[partViewSlot(part, to)]->height,
+                     drawings(part, to)->width,
+                     drawings(part, to)->height,
                      "torso/to"};
     transitions.push_back(buildTransition(s, t, {}, {}));
     EXPECT_EQ(transitions.back().report.kind, TransitionKind::Morph) << transitions.back().report.reason;
@@ -594,9 +594,9 @@ TEST(MannequinTransitions, EightTransitionsChainAroundTheCircle) {
     TransitionFrame a = ending.makeFrame(), b = starting.makeFrame();
     ending.evaluate(1.0, a);
     starting.evaluate(0.0, b);
-    const Image& before = *drawings[partViewSlot(part, viewAt(k))];
-    const Image& middle = *drawings[partViewSlot(part, mid)];
-    const Image& after = *drawings[partViewSlot(part, viewAt(k + 2))];
+    const Image& before = *drawings(part, viewAt(k));
+    const Image& middle = *drawings(part, mid);
+    const Image& after = *drawings(part, viewAt(k + 2));
     const Image end = render(a, &before, &middle, w, h), start = render(b, &middle, &after, w, h);
     int covered = 0;
     for (std::size_t i = 3; i < end.rgba.size(); i += 4) covered += end.rgba[i] > 0;

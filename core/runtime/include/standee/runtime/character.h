@@ -27,12 +27,12 @@ namespace standee {
 /// Shared, read-only data of one character.
 struct CharacterAsset {
   Project project;
-  /// `drawings`, `transitions` and the atlas rects are indexed by expanded partViewSlot(part, view): the
+  /// `drawings`, `transitions` and the atlas rects are indexed by expanded part and view: the
   /// project's parts (drawing 0), then the frame parts of expandDrawingFrames() (drawing index
   /// k >= 1 of a part that has frames). This says which expanded part holds which drawing index.
   DrawingLayout drawingLayout;
-  std::vector<Image> drawings;              ///< partViewSlot(part, view); empty where the part is absent.
-  std::vector<TransitionData> transitions;  ///< partViewSlot(part, from) (from -> nextView(from)).
+  PerPartView<Image> drawings;              ///< Empty where the part is absent.
+  PerPartView<TransitionData> transitions;  ///< (part, from): from -> nextView(from).
   /// Where each drawing is in the character's texture atlas (rects: partViewSlot(part, view), like
   /// `drawings`). A package stores the pages; the loaders keep only the drawings (cropped from the
   /// pages) and this layout, and atlasPage() composes a page again from the drawings when an
@@ -42,7 +42,7 @@ struct CharacterAsset {
   /// templates), read by every instance. Built by prepare(), which the loaders call. They read
   /// `transitions`: call prepare() again after editing them. A moved asset keeps its models; a
   /// copy has none until prepare() (an instance of an unprepared asset builds its own).
-  std::vector<std::shared_ptr<const TransitionModel>> models;
+  PerPartView<std::shared_ptr<const TransitionModel>> models;
 
   CharacterAsset() = default;
   CharacterAsset(CharacterAsset&&) = default;
@@ -60,16 +60,14 @@ struct CharacterAsset {
   [[nodiscard]] std::size_t transitionBytes() const;
 
   /// Parts with their frame parts (transitions.size() / 8).
-  [[nodiscard]] int expandedPartCount() const { return static_cast<int>(transitions.size() / kViewCount); }
-  [[nodiscard]] const Image& drawing(int part, View view) const { return drawings[partViewSlot(part, view)]; }
+  [[nodiscard]] int expandedPartCount() const { return static_cast<int>(transitions.parts()); }
+  [[nodiscard]] const Image& drawing(int part, View view) const { return drawings(part, view); }
   [[nodiscard]] const AtlasRect& atlasRect(int part, View view) const { return atlas.rects[partViewSlot(part, view)]; }
   /// Page `page` of the atlas (0 <= page < atlas.pages.size()), composed from `drawings`.
-  [[nodiscard]] Image atlasPage(int page) const { return composeAtlasPage(drawings, atlas, page); }
+  [[nodiscard]] Image atlasPage(int page) const { return composeAtlasPage(drawings.slots(), atlas, page); }
   /// Heap bytes of the drawings' pixels.
   [[nodiscard]] std::size_t drawingBytes() const;
-  [[nodiscard]] const TransitionData& transition(int part, View from) const {
-    return transitions[partViewSlot(part, from)];
-  }
+  [[nodiscard]] const TransitionData& transition(int part, View from) const { return transitions(part, from); }
 
   /// Takes every rig parameter (withRigParameters) of `parameters` into `project`, so a built
   /// character follows edits of ζ, ξ, δ, D, λ, draw order and clips without a rebuild. Returns
@@ -151,9 +149,9 @@ class CharacterInstance {
 
  private:
   const CharacterAsset& asset_;
-  std::vector<std::shared_ptr<const TransitionModel>> models_;  // partViewSlot(part, from): the asset's, or private
+  PerPartView<std::shared_ptr<const TransitionModel>> models_;  // (part, from): the asset's, or private
   bool privateModels_ = false;
-  std::vector<std::unique_ptr<MeshInterpolator>> morphs_;  // partViewSlot(part, from), from the MorphFactory (or empty)
+  PerPartView<std::unique_ptr<MeshInterpolator>> morphs_;  // (part, from), from the MorphFactory (or empty)
   TransitionScratch scratch_;                              // one for all transitions, fits the largest
   std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
   std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace standee {
 
@@ -51,6 +52,47 @@ template <class PartCount>
 constexpr std::size_t partViewSlots(PartCount parts) {
   return static_cast<std::size_t>(parts) * kViewCount;
 }
+
+/// One value per part and view: drawings, transitions from a view, atlas rects, masks. Slot
+/// partViewSlot(part, view) holds (part, view); the reads of a vector of slots (size, [slot],
+/// iteration) work as before, and its size is always a whole number of parts.
+template <class T>
+class PerPartView {
+ public:
+  PerPartView() = default;
+  explicit PerPartView(std::size_t parts) : slots_(partViewSlots(parts)) {}
+  PerPartView(std::size_t parts, const T& value) : slots_(partViewSlots(parts), value) {}
+
+  [[nodiscard]] std::size_t parts() const { return slotPart(slots_.size()); }
+  /// Keeps the slots of the parts below `parts`; new parts' slots hold T{}.
+  void resizeParts(std::size_t parts) { slots_.resize(partViewSlots(parts)); }
+  [[nodiscard]] std::size_t size() const { return slots_.size(); }
+  [[nodiscard]] bool empty() const { return slots_.empty(); }
+  [[nodiscard]] std::size_t capacity() const { return slots_.capacity(); }
+
+  template <class PartIndex>
+  [[nodiscard]] T& operator()(PartIndex part, View view) {
+    return slots_[partViewSlot(part, view)];
+  }
+  template <class PartIndex>
+  [[nodiscard]] const T& operator()(PartIndex part, View view) const {
+    return slots_[partViewSlot(part, view)];
+  }
+  [[nodiscard]] T& operator[](std::size_t slot) { return slots_[slot]; }
+  [[nodiscard]] const T& operator[](std::size_t slot) const { return slots_[slot]; }
+
+  [[nodiscard]] auto begin() { return slots_.begin(); }
+  [[nodiscard]] auto end() { return slots_.end(); }
+  [[nodiscard]] auto begin() const { return slots_.begin(); }
+  [[nodiscard]] auto end() const { return slots_.end(); }
+  /// The slots in order, for code that is indifferent to parts and views (atlas packing, sizes).
+  [[nodiscard]] const std::vector<T>& slots() const { return slots_; }
+
+  bool operator==(const PerPartView&) const = default;
+
+ private:
+  std::vector<T> slots_;
+};
 
 /// Centre azimuth of the view's sector, degrees in [0, 360).
 inline constexpr double viewCentreDegrees(View view) { return 45.0 * viewIndex(view); }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "standee/authoring/mesh/mesh_build.h"
 #include "standee/runtime/expected.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/project.h"
@@ -42,7 +43,7 @@ struct AutoLambda {
 /// left are the negated front and right values, and the diagonal views get the projection
 /// rather than the paper's copy of the left and right values (the parallax of a part at
 /// 45° is the projection, so the copy over- or under-shifts parts that are far to the front).
-AutoLambda computeAutoLambda(const Project& project, const std::vector<std::optional<Image>>& drawings,
+AutoLambda computeAutoLambda(const Project& project, const PartViewDrawings& drawings,
                              const AutoLambdaParams& params = {});
 
 /// Writes the automatic values into every present part view without lambdaOverride, and

@@ -110,8 +110,8 @@ class EditDocument {
 
   std::filesystem::path path_;
   Project project_;
-  std::vector<std::vector<DrawingImages>> images_;                 // partViewSlot(part, view), then drawing index
-  std::vector<std::vector<std::array<SavedMask, 2>>> savedMasks_;  // same shape
+  PerPartView<std::vector<DrawingImages>> images_;                 // (part, view), then drawing index
+  PerPartView<std::vector<std::array<SavedMask, 2>>> savedMasks_;  // same shape
   std::map<std::string, Image> setAside_;  // unsaved masks a command's rename dropped, by file name
   std::vector<Error> problems_;
   std::vector<Warning> warnings_;

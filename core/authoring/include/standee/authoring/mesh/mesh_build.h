@@ -29,15 +29,17 @@ struct ProjectMeshes {
   std::vector<Warning> issues;  ///< Region problems an artist should look at.
 };
 
+/// Every drawing of a project by part and view (empty where absent or unreadable).
+using PartViewDrawings = PerPartView<std::optional<Image>>;
+
 /// Decodes every present drawing (errors collected; a failed drawing stays empty).
-std::vector<std::optional<Image>> loadDrawings(const Project& project, const std::filesystem::path& projectFile,
-                                               std::vector<Error>& errors);
+PartViewDrawings loadDrawings(const Project& project, const std::filesystem::path& projectFile,
+                              std::vector<Error>& errors);
 
 /// Meshes one drawing with its joint masks; an unpainted mask is proposed from the neighbouring
 /// drawing in `drawings` (from loadDrawings()).
 Expected<PartViewMesh> meshPartView(const Project& project, const std::filesystem::path& projectFile, int part,
-                                    View view, const std::vector<std::optional<Image>>& drawings,
-                                    const AlphaMeshParams& params);
+                                    View view, const PartViewDrawings& drawings, const AlphaMeshParams& params);
 
 /// Meshes every present drawing. Unpainted joint masks are replaced by proposals (the overlap
 /// with the neighbouring view's drawing on the canvas). `progress(done, total)` may return false
