@@ -14,6 +14,7 @@ add_library(standee_runtime STATIC
   src/mesh2.cpp
   src/package.cpp
   src/project.cpp
+  src/json_reader.cpp
   src/project_json.cpp
   src/shape_interpolation.cpp
   src/stb_png.cpp

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "standee/runtime/detail/json_fields.h"
+#include "standee/runtime/detail/json_reader.h"
 #include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
@@ -101,9 +101,9 @@ FileHashes trustedFileHashes(const nlohmann::json& files, const std::filesystem:
   if (!files.is_object()) return trusted;
   const std::filesystem::path folder = projectFile.parent_path();
   for (const auto& [relative, stamp] : files.items()) {
-    const auto bytes = json_fields::integer(stamp, "bytes", 0, INT64_MAX);
-    const auto modifiedNs = json_fields::integer(stamp, "modifiedNs", INT64_MIN, INT64_MAX);
-    const std::string hash = json_fields::string(stamp, "hash");
+    const auto bytes = json_reader::integerAt(stamp, "bytes", 0, INT64_MAX);
+    const auto modifiedNs = json_reader::integerAt(stamp, "modifiedNs", INT64_MIN, INT64_MAX);
+    const std::string hash = json_reader::stringOr(stamp, "hash");
     if (!bytes || !modifiedNs || hash.size() != 16) continue;
     std::error_code ec;
     const auto size = std::filesystem::file_size(folder / relative, ec);

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "standee/runtime/detail/build_inputs.h"
-#include "standee/runtime/detail/json_fields.h"
+#include "standee/runtime/detail/json_reader.h"
 #include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/frame.h"
@@ -66,15 +66,16 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   }
   auto text = readFileText(indexFile, limits::kMaxJsonFileBytes);
   if (!text) return text.error();
-  if (jsonNestingDepth(*text) > limits::kMaxJsonDepth) return Error{indexName, "", "JSON nesting is too deep"};
-  const auto index = nlohmann::json::parse(*text, nullptr, false);
-  if (index.is_discarded() || !index.is_object()) return Error{indexName, "", "not a JSON object"};
-  // Fields are read by type (json_fields): value() would throw on a field of another type.
+  auto parsed = json_reader::parse<nlohmann::json>(*text, indexName);
+  if (!parsed) return parsed.error();
+  const nlohmann::json& index = *parsed;
+  if (!index.is_object()) return Error{indexName, "", "not a JSON object"};
+  // Fields are read by type (json_reader's tolerant reads): value() would throw on another type.
   const auto format = index.find("format");
-  if (format == index.end() || json_fields::string(*format, "name") != kBuildIndexFormat) {
+  if (format == index.end() || json_reader::stringOr(*format, "name") != kBuildIndexFormat) {
     return Error{indexName, "/format", "not a Standee build index"};
   }
-  const auto version = json_fields::integer(*format, "version");
+  const auto version = json_reader::integerAt(*format, "version");
   if (!version) return Error{indexName, "/format/version", "missing or not an integer" + rebuild};
   if (*version > kBuildIndexVersion) {
     return Error{indexName, "/format/version",
@@ -92,8 +93,8 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   PerPartView<const nlohmann::json*> entries(parts.size(), nullptr);
   for (const auto& entry : index["transitions"]) {
     if (!entry.is_object()) continue;
-    const std::string name = json_fields::string(entry, "part");
-    const auto from = viewFromName(json_fields::string(entry, "from"));
+    const std::string name = json_reader::stringOr(entry, "part");
+    const auto from = viewFromName(json_reader::stringOr(entry, "from"));
     if (!from) continue;
     for (std::size_t p = 0; p < parts.size(); ++p) {
       if (parts[p].name == name) entries(p, *from) = &entry;
@@ -121,11 +122,11 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
       if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
       auto inputs = transitionInputsHash(expansion.project, projectFile, static_cast<int>(p), from, &fileHashes);
       if (!inputs) return inputs.error();
-      if (json_fields::string(*entry, "inputs") != *inputs) {
+      if (json_reader::stringOr(*entry, "inputs") != *inputs) {
         return Error{displayPath(projectFile), what,
                      "the build data is stale (a drawing, mask, placement or pin changed)" + rebuild};
       }
-      const std::string key = json_fields::string(*entry, "key");
+      const std::string key = json_reader::stringOr(*entry, "key");
       if (!isHexKey(key)) return Error{indexName, what, "malformed transition key"};
       const std::filesystem::path dataFile = build / "transitions" / (key + ".sdt");
       auto bytes = readFileBytes(dataFile, limits::kMaxTransitionFileBytes);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "standee/runtime/detail/json_reader.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
 
@@ -13,173 +14,13 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// JSON pointer token escaping (RFC 6901).
-std::string pointerToken(std::string_view token) {
-  std::string out;
-  for (char c : token) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+using json_reader::child;
+using json_reader::typeName;
 
-std::string child(const std::string& path, std::string_view key) { return path + "/" + pointerToken(key); }
-std::string child(const std::string& path, std::size_t index) { return path + "/" + std::to_string(index); }
-std::string shown(const std::string& path) { return path.empty() ? std::string("/") : path; }
-
-}  // namespace
-
-int jsonNestingDepth(std::string_view text) {
-  int depth = 0;
-  int deepest = 0;
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (inString) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        inString = false;
-      }
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '{' || c == '[') {
-      deepest = std::max(deepest, ++depth);
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
-  }
-  return deepest;
-}
-
-namespace {
-
-const char* typeName(const Json& value) {
-  if (value.is_null()) return "null";
-  if (value.is_boolean()) return "a boolean";
-  if (value.is_number()) return "a number";
-  if (value.is_string()) return "a string";
-  if (value.is_array()) return "an array";
-  return "an object";
-}
-
-// Collects diagnostics while walking the document; every accessor reports its own problems.
-class Reader {
+// The project's reads on top of the one JSON reader: points and relative file paths.
+class Reader : public json_reader::Reader<Json> {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  void error(const std::string& path, std::string what) {
-    diagnostics.errors.push_back({file_, shown(path), std::move(what)});
-  }
-  void warning(const std::string& path, std::string what) {
-    diagnostics.warnings.push_back({file_, shown(path), std::move(what)});
-  }
-
-  // Warns about keys of `object` that are not in `known`.
-  void checkKeys(const Json& object, const std::string& path, std::initializer_list<std::string_view> known) {
-    for (const auto& item : object.items()) {
-      bool isKnown = false;
-      for (std::string_view key : known) isKnown = isKnown || key == item.key();
-      if (!isKnown) warning(child(path, item.key()), "unknown field, ignored");
-    }
-  }
-
-  const Json* object(const Json& parent, const std::string& path, std::string_view key, bool required) {
-    const Json* value = find(parent, path, key, required);
-    if (value && !value->is_object()) {
-      error(child(path, key), std::string("expected an object, found ") + typeName(*value));
-      return nullptr;
-    }
-    return value;
-  }
-
-  const Json* array(const Json& parent, const std::string& path, std::string_view key, bool required) {
-    const Json* value = find(parent, path, key, required);
-    if (value && !value->is_array()) {
-      error(child(path, key), std::string("expected an array, found ") + typeName(*value));
-      return nullptr;
-    }
-    return value;
-  }
-
-  std::string string(const Json& parent, const std::string& path, std::string_view key, bool required) {
-    const Json* value = find(parent, path, key, required);
-    if (!value) return {};
-    if (!value->is_string()) {
-      error(child(path, key), std::string("expected a string, found ") + typeName(*value));
-      return {};
-    }
-    auto text = value->get<std::string>();
-    if (text.size() > limits::kMaxStringBytes) {
-      error(child(path, key), "string is longer than " + std::to_string(limits::kMaxStringBytes) + " bytes");
-      return {};
-    }
-    for (unsigned char c : text) {
-      if (c < 0x20) {
-        error(child(path, key), "string contains a control character");
-        return {};
-      }
-    }
-    return text;
-  }
-
-  // A finite number in [lo, hi] (or (lo, hi] when loOpen).
-  double number(const Json& parent, const std::string& path, std::string_view key, bool required, double fallback,
-                double lo, double hi, bool loOpen = false) {
-    const Json* value = find(parent, path, key, required);
-    if (!value) return fallback;
-    return checkNumber(*value, child(path, key), fallback, lo, hi, loOpen);
-  }
-
-  double checkNumber(const Json& value, const std::string& path, double fallback, double lo, double hi,
-                     bool loOpen = false) {
-    if (!value.is_number()) {
-      error(path, std::string("expected a number, found ") + typeName(value));
-      return fallback;
-    }
-    const double x = value.get<double>();
-    if (!std::isfinite(x) || x < lo || x > hi || (loOpen && x == lo)) {
-      error(path,
-            "value " + value.dump() + " is outside " + (loOpen ? "(" : "[") + format(lo) + ", " + format(hi) + "]");
-      return fallback;
-    }
-    return x;
-  }
-
-  long long integer(const Json& parent, const std::string& path, std::string_view key, bool required,
-                    long long fallback, long long lo, long long hi) {
-    const Json* value = find(parent, path, key, required);
-    if (!value) return fallback;
-    if (!value->is_number_integer()) {
-      error(child(path, key), std::string("expected an integer, found ") +
-                                  (value->is_number() ? "a fractional number" : typeName(*value)));
-      return fallback;
-    }
-    const long long x = value->is_number_unsigned() && value->get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
-                            ? hi + 1
-                            : value->get<long long>();
-    if (x < lo || x > hi) {
-      error(child(path, key),
-            "value " + value->dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      return fallback;
-    }
-    return x;
-  }
-
-  bool boolean(const Json& parent, const std::string& path, std::string_view key, bool fallback) {
-    const Json* value = find(parent, path, key, false);
-    if (!value) return fallback;
-    if (!value->is_boolean()) {
-      error(child(path, key), std::string("expected true or false, found ") + typeName(*value));
-      return fallback;
-    }
-    return value->get<bool>();
-  }
+  using json_reader::Reader<Json>::Reader;
 
   // [x, y] with finite numbers.
   Vec2 point(const Json& value, const std::string& path) {
@@ -211,25 +52,6 @@ class Reader {
     }
     return text;
   }
-
-  ProjectDiagnostics diagnostics;
-
- private:
-  const Json* find(const Json& parent, const std::string& path, std::string_view key, bool required) {
-    auto it = parent.find(std::string(key));
-    if (it == parent.end()) {
-      if (required) error(child(path, key), "missing required field");
-      return nullptr;
-    }
-    return &*it;
-  }
-
-  static std::string format(double x) {
-    Json j = x;
-    return j.dump();
-  }
-
-  std::string file_;
 };
 
 bool validPartName(const std::string& name) {
@@ -761,59 +583,15 @@ Status migrateDocument(nlohmann::ordered_json& document, int fromVersion, int to
 
 ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::string_view fileName, Project* out) {
   Reader reader{std::string(fileName)};
-  if (jsonText.size() > limits::kMaxJsonFileBytes) {
-    reader.error("", "JSON text is over the limit of " + std::to_string(limits::kMaxJsonFileBytes) + " bytes");
+  auto parsed = json_reader::parse<Json>(jsonText, reader.file());
+  if (!parsed) {
+    reader.diagnostics.errors.push_back(parsed.error());
     return reader.diagnostics;
   }
-  if (jsonNestingDepth(jsonText) > limits::kMaxJsonDepth) {
-    reader.error("", "JSON nesting is deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels");
-    return reader.diagnostics;
-  }
-  Json root;
-  try {
-    root = Json::parse(jsonText.begin(), jsonText.end());
-  } catch (const Json::parse_error& e) {
-    // e.byte is the 1-based offset of the problem; turn it into line and column.
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < jsonText.size(); ++i) {
-      if (jsonText[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    std::string what = e.what();
-    const auto colon = what.find("syntax error");
-    reader.error("line " + std::to_string(line) + ", column " + std::to_string(column),
-                 "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon)));
-    reader.diagnostics.errors.back().where = "line " + std::to_string(line) + ", column " + std::to_string(column);
-    return reader.diagnostics;
-  } catch (const Json::exception& e) {
-    // Not a syntax error: a number too large for a double (1e999) is refused by the parser with
-    // out_of_range (found by fuzzing; it used to escape as an exception).
-    reader.error("", std::string("malformed JSON: ") + e.what());
-    return reader.diagnostics;
-  }
-  if (!root.is_object()) {
-    reader.error("", std::string("expected a JSON object at the top, found ") + typeName(root));
-    return reader.diagnostics;
-  }
-  const Json* format = reader.object(root, "", "format", true);
-  if (!format) return reader.diagnostics;
-  reader.checkKeys(*format, "/format", {"name", "version"});
-  const std::string name = reader.string(*format, "/format", "name", true);
-  if (!name.empty() && name != kProjectFormatName) {
-    reader.error("/format/name", "this is a '" + name + "' file, not a " + std::string(kProjectFormatName) + " file");
-  }
-  const long long version = reader.integer(*format, "/format", "version", true, 0, 1, 1000000);
-  if (!reader.diagnostics.ok()) return reader.diagnostics;
-  if (version > kProjectFormatVersion) {
-    reader.error("/format/version", "written by a newer Standee (format version " + std::to_string(version) +
-                                        "; this build reads up to " + std::to_string(kProjectFormatVersion) +
-                                        "); update Standee to open it. The file was not changed");
-    return reader.diagnostics;
-  }
+  Json& root = *parsed;
+  const auto found = reader.formatVersion(root, kProjectFormatName, kProjectFormatVersion);
+  if (!found) return reader.diagnostics;
+  const long long version = *found;
   if (version < kProjectFormatVersion) {
     Status migrated =
         migrateDocument(root, static_cast<int>(version), kProjectFormatVersion, projectMigrations(), fileName);

@@ -87,11 +87,11 @@ TEST(SceneFile, ABadEntryIsLeftOutAndNamedAndTheRestLoads) {
 TEST(SceneFile, RefusesWhatIsNotASceneItCanRead) {
   auto broken = parseScene("{\n  \"format\": ", "a.json");
   ASSERT_FALSE(broken.ok());
-  EXPECT_NE(broken.error().message().find("a.json: line 2: malformed JSON"), std::string::npos)
-      << broken.error().message();
+  EXPECT_NE(broken.error().message().find("a.json: line 2, column"), std::string::npos) << broken.error().message();
   auto newer = parseScene(R"({"format": {"name": "standee-scene", "version": 9}, "characters": []})", "b.json");
   ASSERT_FALSE(newer.ok());
-  EXPECT_NE(newer.error().message().find("b.json: /format/version: version 9 is newer"), std::string::npos)
+  EXPECT_NE(newer.error().message().find("b.json: /format/version: written by a newer Standee (format version 9"),
+            std::string::npos)
       << newer.error().message();
   auto project = parseScene(R"({"format": {"name": "standee-project", "version": 1}})", "c.json");
   ASSERT_FALSE(project.ok());

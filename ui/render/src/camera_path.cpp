@@ -52,7 +52,7 @@ Expected<CameraPath> parseCameraPath(const std::string& text, const std::string&
     const std::string pointer = "/keys/" + std::to_string(i);
     const auto& entry = (*keys)[i];
     if (!entry.is_object()) return Error{file, pointer, "expected an object"};
-    FieldReader read{file, pointer, entry, std::nullopt};
+    FieldReader read{file, pointer, entry};
     CameraKey key;
     const auto time = read.number("time", 0, 1e7);
     const auto position = read.vector("position", 3, 1e4, glm::vec3(0.0f));

@@ -1,5 +1,5 @@
-// Small JSON helpers shared by the viewer's file readers (scene, camera path): bounded parsing
-// and typed field reads that report "FILE: /json/pointer: what".
+// The viewer's file readers (scene, camera path) on the one JSON reader (runtime/detail/
+// json_reader.h): reports read "FILE: /json/pointer: what".
 #pragma once
 
 #include <cmath>
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "standee/runtime/detail/json_reader.h"
 #include "standee/runtime/expected.h"
 #include "standee/runtime/limits.h"
 
@@ -19,59 +20,27 @@ using Json = nlohmann::json;
 
 /// Parses `text` (bounded size and nesting). Errors name the file and, for syntax, the line.
 inline Expected<Json> parse(const std::string& text, const std::string& file) {
-  if (text.size() > limits::kMaxJsonFileBytes) {
-    return Error{file, "", "JSON text is over the limit of " + std::to_string(limits::kMaxJsonFileBytes) + " bytes"};
-  }
-  bool tooDeep = false;
-  Json root;
-  try {
-    root = Json::parse(text, [&](int depth, Json::parse_event_t, Json&) {
-      if (depth > limits::kMaxJsonDepth) tooDeep = true;
-      return !tooDeep;
-    });
-  } catch (const Json::parse_error& e) {
-    std::size_t line = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) line += text[i] == '\n';
-    std::string what = e.what();
-    const auto at = what.find("syntax error");
-    return Error{file, "line " + std::to_string(line),
-                 "malformed JSON: " + (at == std::string::npos ? what : what.substr(at))};
-  }
-  if (tooDeep) {
-    return Error{file, "", "JSON nesting is deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels"};
-  }
-  return root;
+  return json_reader::parse<Json>(text, file);
 }
 
-/// Reads fields of one JSON object; the first problem is kept (later reads are skipped).
-struct FieldReader {
-  std::string file;
-  std::string pointer;  ///< JSON pointer of the object, e.g. "/characters/2".
-  const Json& object;
+/// Reads fields of one JSON object through the one JSON reader, adding the viewer's vectors and
+/// colours; the first problem is kept in `problem` (a file's entry is left out for it).
+class FieldReader {
+ public:
+  FieldReader(std::string file, std::string pointer, const Json& object)
+      : pointer_(std::move(pointer)), object_(object), reader_(std::move(file)) {}
+
   std::optional<Error> problem;
 
   void fail(const std::string& key, const std::string& what) {
-    if (!problem) problem = Error{file, pointer + (key.empty() ? "" : "/" + key), what};
+    reader_.error(key.empty() ? pointer_ : json_reader::child(pointer_, key), what);
+    keepFirst();
   }
-  const Json* find(const std::string& key) {
-    const auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-  }
+  const Json* find(const std::string& key) { return reader_.find(object_, pointer_, key, false); }
   std::optional<double> number(const std::string& key, double lowest, double highest) {
-    const Json* value = find(key);
-    if (!value) return std::nullopt;
-    if (!value->is_number() || !std::isfinite(value->get<double>())) {
-      fail(key, "expected a number");
-      return std::nullopt;
-    }
-    const double v = value->get<double>();
-    if (v < lowest || v > highest) {
-      fail(key, "expected a number from " + trim(lowest) + " to " + trim(highest) + ", found " + trim(v));
-      return std::nullopt;
-    }
-    return v;
+    return kept(reader_.optionalNumber(object_, pointer_, key, false, lowest, highest));
   }
-  /// An array of `minCount`..3 numbers (missing trailing ones stay as in `fallback`).
+  /// An array of `minCount`..3 numbers within ±limit (missing trailing ones stay as in `fallback`).
   std::optional<glm::vec3> vector(const std::string& key, std::size_t minCount, double limit, glm::vec3 fallback) {
     const Json* value = find(key);
     if (!value) return std::nullopt;
@@ -80,13 +49,11 @@ struct FieldReader {
       return std::nullopt;
     }
     glm::vec3 v = fallback;
+    const std::string path = json_reader::child(pointer_, key);
     for (std::size_t i = 0; i < value->size(); ++i) {
-      const Json& n = (*value)[i];
-      if (!n.is_number() || !std::isfinite(n.get<double>()) || std::abs(n.get<double>()) > limit) {
-        fail(key, "element " + std::to_string(i) + " is not a number within ±" + trim(limit));
-        return std::nullopt;
-      }
-      v[static_cast<int>(i)] = static_cast<float>(n.get<double>());
+      const auto n = reader_.numberValue((*value)[i], json_reader::child(path, i), -limit, limit);
+      if (!kept(n)) return std::nullopt;
+      v[static_cast<int>(i)] = static_cast<float>(*n);
     }
     return v;
   }
@@ -99,55 +66,33 @@ struct FieldReader {
     return c;
   }
   std::optional<std::string> string(const std::string& key) {
-    const Json* value = find(key);
-    if (!value) return std::nullopt;
-    if (!value->is_string()) {
-      fail(key, "expected a string");
-      return std::nullopt;
-    }
-    std::string s = value->get<std::string>();
-    if (s.size() > limits::kMaxStringBytes) {
-      fail(key, "string is longer than " + std::to_string(limits::kMaxStringBytes) + " bytes");
-      return std::nullopt;
-    }
-    return s;
+    return kept(reader_.optionalString(object_, pointer_, key, false));
   }
   /// Problems for keys not in `known` (typos should not pass silently).
-  void rejectUnknown(const std::vector<std::string>& known) {
-    for (auto it = object.begin(); it != object.end(); ++it) {
-      bool found = false;
-      for (const std::string& k : known) found = found || k == it.key();
-      if (!found) fail(it.key(), "unknown field");
-    }
+  void rejectUnknown(std::initializer_list<std::string_view> known) {
+    reader_.checkKeys(object_, pointer_, known, true);
+    keepFirst();
   }
 
-  static std::string trim(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", v);
-    return text;
+ private:
+  void keepFirst() {
+    if (!problem && !reader_.diagnostics.errors.empty()) problem = reader_.diagnostics.errors.front();
   }
+  template <class T>
+  std::optional<T> kept(std::optional<T> value) {
+    keepFirst();
+    return value;
+  }
+
+  std::string pointer_;
+  const Json& object_;
+  json_reader::Reader<Json> reader_;
 };
 
 /// Checks {"format": {"name": NAME, "version": <= VERSION}}.
 inline Status checkFormat(const Json& root, const std::string& file, const std::string& name, int version) {
-  if (!root.is_object()) return Error{file, "", "expected a JSON object at the top"};
-  const auto format = root.find("format");
-  if (format == root.end() || !format->is_object()) {
-    return Error{file, "/format", "missing: expected {\"name\": \"" + name + "\", \"version\": N}"};
-  }
-  const auto n = format->find("name");
-  if (n == format->end() || !n->is_string() || n->get<std::string>() != name) {
-    return Error{file, "/format/name", "expected \"" + name + "\""};
-  }
-  const auto v = format->find("version");
-  if (v == format->end() || !v->is_number_integer() || v->get<long long>() < 1) {
-    return Error{file, "/format/version", "expected a positive integer"};
-  }
-  if (v->get<long long>() > version) {
-    return Error{file, "/format/version",
-                 "version " + std::to_string(v->get<long long>()) + " is newer than this program reads (" +
-                     std::to_string(version) + ")"};
-  }
+  json_reader::Reader<Json> reader(file);
+  if (!reader.formatVersion(root, name, version)) return reader.diagnostics.errors.front();
   return Done{};
 }
 

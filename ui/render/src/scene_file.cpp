@@ -21,7 +21,7 @@ std::optional<SceneProp> readProp(const Json& entry, const std::string& file, st
     problems.push_back(Error{file, pointer, "expected an object, the prop is left out"});
     return std::nullopt;
   }
-  FieldReader read{file, pointer, entry, std::nullopt};
+  FieldReader read{file, pointer, entry};
   SceneProp prop;
   const auto type = read.string("type");
   if (!type && !read.problem) read.fail("type", "missing: expected \"box\", \"column\", \"tree\" or \"sphere\"");
@@ -79,7 +79,7 @@ std::optional<SceneCharacter> readCharacter(const Json& entry, const std::filesy
     problems.push_back(Error{file, pointer, "expected an object, the character is left out"});
     return std::nullopt;
   }
-  FieldReader read{file, pointer, entry, std::nullopt};
+  FieldReader read{file, pointer, entry};
   if (auto package = read.string("package")) {
     if (package->empty()) read.fail("package", "empty path");
     character.package = *package;
@@ -116,7 +116,7 @@ void readEnvironment(const Json& root, const std::string& file, SceneEnvironment
     if (!sky->is_object()) {
       problems.push_back(Error{file, "/sky", "expected an object, the default sky is used"});
     } else {
-      FieldReader read{file, "/sky", *sky, std::nullopt};
+      FieldReader read{file, "/sky", *sky};
       if (auto c = read.colour("zenith")) environment.skyZenith = *c;
       if (auto c = read.colour("horizon")) environment.skyHorizon = *c;
       if (auto d = read.vector("sun", 3, 1e6, glm::vec3(0.0f))) {
@@ -134,7 +134,7 @@ void readEnvironment(const Json& root, const std::string& file, SceneEnvironment
     if (!ground->is_object()) {
       problems.push_back(Error{file, "/ground", "expected an object, the default ground is used"});
     } else {
-      FieldReader read{file, "/ground", *ground, std::nullopt};
+      FieldReader read{file, "/ground", *ground};
       if (auto c = read.colour("colour")) environment.groundColour = *c;
       if (auto s = read.number("size", 1, 2000)) environment.groundSize = *s;
       read.rejectUnknown({"colour", "size"});
@@ -201,7 +201,7 @@ Expected<SceneLoad> parseScene(const std::string& text, const std::filesystem::p
     if (auto c = readCharacter((*characters)[i], file, name, i, load.problems)) load.scene.characters.push_back(*c);
   }
   if (const auto camera = root->find("camera"); camera != root->end()) {
-    FieldReader read{name, "/camera", *camera, std::nullopt};
+    FieldReader read{name, "/camera", *camera};
     if (!camera->is_object()) {
       read.fail("", "expected an object");
     } else {

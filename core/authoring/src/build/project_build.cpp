@@ -13,7 +13,7 @@
 #include "standee/authoring/mesh/mesh_build.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/detail/build_inputs.h"
-#include "standee/runtime/detail/json_fields.h"
+#include "standee/runtime/detail/json_reader.h"
 #include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
@@ -104,9 +104,9 @@ std::optional<BuiltTransition> loadCached(const std::filesystem::path& folder, c
   auto data = decodeTransition(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()),
                                displayPath(entry.data));
   if (!data) return std::nullopt;  // a damaged cache entry is rebuilt, not trusted
-  if (jsonNestingDepth(*text) > limits::kMaxJsonDepth) return std::nullopt;
-  const auto json = nlohmann::ordered_json::parse(*text, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) return std::nullopt;
+  const auto parsed = json_reader::parse<nlohmann::ordered_json>(*text, "");
+  if (!parsed || !parsed->is_object()) return std::nullopt;
+  const nlohmann::ordered_json& json = *parsed;
   BuiltTransition built;
   built.key = key;
   built.reused = true;
@@ -137,10 +137,11 @@ std::optional<std::vector<Warning>> loadDrawingIssues(const std::filesystem::pat
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return std::nullopt;
   auto text = readFileText(file, limits::kMaxJsonFileBytes);
-  if (!text || jsonNestingDepth(*text) > limits::kMaxJsonDepth) return std::nullopt;
-  const auto json = nlohmann::ordered_json::parse(*text, nullptr, false);
-  if (json.is_discarded() || !json.is_object() || !json.contains("issues") || !json["issues"].is_array())
+  if (!text) return std::nullopt;
+  const auto parsed = json_reader::parse<nlohmann::ordered_json>(*text, "");
+  if (!parsed || !parsed->is_object() || !parsed->contains("issues") || !(*parsed)["issues"].is_array())
     return std::nullopt;
+  const nlohmann::ordered_json& json = *parsed;
   std::vector<Warning> issues;
   for (const auto& w : json["issues"]) {
     if (!w.is_object()) return std::nullopt;  // damaged: the drawing is meshed again
@@ -500,8 +501,8 @@ DistortionStats statsFromJson(const nlohmann::ordered_json& j) {
   DistortionStats s;
   if (!j.is_object()) return s;
   // Integers by type: value() converts an out-of-range double to int with undefined behaviour.
-  s.count = static_cast<int>(json_fields::integer(j, "count").value_or(0));
-  s.flipped = static_cast<int>(json_fields::integer(j, "flipped").value_or(0));
+  s.count = static_cast<int>(json_reader::integerAt(j, "count").value_or(0));
+  s.flipped = static_cast<int>(json_reader::integerAt(j, "flipped").value_or(0));
   s.maxK = j.value("maxK", 0.0);
   s.maxSigma1 = j.value("maxSigma1", 0.0);
   if (j.contains("minSigma2") && j["minSigma2"].is_number()) s.minSigma2 = j["minSigma2"].get<double>();

@@ -5,7 +5,7 @@
 
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
-#include "standee/runtime/detail/json_fields.h"
+#include "standee/runtime/detail/json_reader.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
@@ -344,20 +344,21 @@ Expected<EditDocument> EditDocument::loadRecovery(const std::filesystem::path& f
 Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const std::filesystem::path& file) {
   const std::string name = displayPath(file);
   if (text.size() > limits::kMaxRecoveryFileBytes) return Error{name, "", "the recovery file is too large"};
-  if (jsonNestingDepth(text) > limits::kMaxJsonDepth) return Error{name, "", "JSON nesting is too deep"};
-  nlohmann::json root = nlohmann::json::parse(text, nullptr, false);
-  if (root.is_discarded() || !root.is_object()) return Error{name, "", "not a recovery file (malformed JSON)"};
-  // Every field is read by type (json_fields): value() would throw on a field of another type.
+  auto parsed = json_reader::parse<nlohmann::json>(text, name);
+  if (!parsed) return parsed.error();
+  nlohmann::json& root = *parsed;
+  if (!root.is_object()) return Error{name, "", "not a recovery file (expected a JSON object)"};
+  // Every field is read by type (json_reader's tolerant reads): value() would throw on another type.
   const auto format = root.find("format");
-  if (format == root.end() || json_fields::string(*format, "name") != kRecoveryFormat)
+  if (format == root.end() || json_reader::stringOr(*format, "name") != kRecoveryFormat)
     return Error{name, "/format", "not a Standee recovery file"};
-  const auto version = json_fields::integer(*format, "version");
+  const auto version = json_reader::integerAt(*format, "version");
   if (!version || *version < 1) return Error{name, "/format/version", "missing or not a positive integer"};
   if (*version > kRecoveryVersion)
     return Error{name, "/format/version", "written by a newer Standee; update to restore it"};
   if (!root.contains("project") || !root["project"].is_string() || !root.contains("masks") || !root["masks"].is_array())
     return Error{name, "", "the recovery file is incomplete"};
-  const std::string projectFile = json_fields::string(root, "projectFile");
+  const std::string projectFile = json_reader::stringOr(root, "projectFile");
   // The images on disk first (the recovered project may refer to masks it painted).
   EditDocument document;
   // The non-throwing overload: a hostile name (too long, say) must not throw out of the loader.
@@ -392,11 +393,11 @@ Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const 
   }
   out.reconcileImages();
   for (const auto& entry : root["masks"]) {
-    const Part* part = out.project_.findPart(json_fields::string(entry, "part"));
-    const auto view = viewFromName(json_fields::string(entry, "view"));
-    const int s = static_cast<int>(json_fields::integer(entry, "slot").value_or(-1));
-    const auto k = json_fields::integer(entry, "drawing").value_or(0);
-    const auto bytes = base64Decode(json_fields::string(entry, "png"));
+    const Part* part = out.project_.findPart(json_reader::stringOr(entry, "part"));
+    const auto view = viewFromName(json_reader::stringOr(entry, "view"));
+    const int s = static_cast<int>(json_reader::integerAt(entry, "slot").value_or(-1));
+    const auto k = json_reader::integerAt(entry, "drawing").value_or(0);
+    const auto bytes = base64Decode(json_reader::stringOr(entry, "png"));
     if (!part || !view || (s != 0 && s != 1) || !bytes || k < 0 ||
         k > static_cast<std::int64_t>(part->view(*view).frames.size()))
       return Error{name, "/masks", "a mask entry is malformed"};

@@ -27,6 +27,13 @@ struct Error {
 /// A non-fatal remark about user data (an unknown JSON field, say). Same shape as Error.
 using Warning = Error;
 
+/// Every problem found in one file: errors make it unusable, warnings do not.
+struct Diagnostics {
+  std::vector<Error> errors;
+  std::vector<Warning> warnings;
+  [[nodiscard]] bool ok() const { return errors.empty(); }
+};
+
 /// Either a T or an Error. Access to the wrong alternative is a programmer error and aborts.
 template <class T>
 class [[nodiscard]] Expected {

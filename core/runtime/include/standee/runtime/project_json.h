@@ -19,11 +19,7 @@ inline constexpr std::string_view kProjectFormatName = "standee-project";
 inline constexpr int kProjectFormatVersion = 2;
 
 /// Everything a parse found: errors make the project unusable, warnings do not.
-struct ProjectDiagnostics {
-  std::vector<Error> errors;
-  std::vector<Warning> warnings;
-  [[nodiscard]] bool ok() const { return errors.empty(); }
-};
+using ProjectDiagnostics = Diagnostics;
 
 struct LoadedProject {
   Project project;
@@ -34,11 +30,6 @@ struct LoadedProject {
 /// `fileName`, a JSON pointer and the problem. `out` is filled when there are no errors.
 /// Never throws. Versions newer than kProjectFormatVersion are refused; older ones migrated.
 ProjectDiagnostics parseProjectDiagnostics(std::string_view jsonText, std::string_view fileName, Project* out);
-
-/// Deepest nesting of objects and arrays in JSON text, found without parsing: every JSON loader
-/// checks it against limits::kMaxJsonDepth first, so a hostile file cannot exhaust the stack of
-/// code that walks the parsed document recursively.
-int jsonNestingDepth(std::string_view text);
 
 /// parseProjectDiagnostics reduced to value-or-first-error.
 Expected<LoadedProject> parseProject(std::string_view jsonText, std::string_view fileName);
