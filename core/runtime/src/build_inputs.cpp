@@ -21,12 +21,18 @@ Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::
     h.addString("none");
     return Done{};
   }
-  if (cache) {
-    if (const auto it = cache->find(relative); it != cache->end()) {
-      h.addString(it->second.hash);
-      return Done{};
-    }
-  }
+  FileHashes local;
+  auto hash = inputFileHash(folder, relative, cache ? *cache : local);
+  if (!hash) return hash.error();
+  h.addString(*hash);
+  return Done{};
+}
+
+}  // namespace
+
+Expected<std::string> inputFileHash(const std::filesystem::path& folder, const std::string& relative,
+                                    FileHashes& hashes) {
+  if (const auto it = hashes.find(relative); it != hashes.end()) return it->second.hash;
   // The stamp before the read: a change after it gives the file a newer stamp than recorded.
   std::error_code sizeError, timeError;
   const auto size = std::filesystem::file_size(folder / relative, sizeError);
@@ -36,16 +42,11 @@ Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::
   ContentHash file;
   file.add(static_cast<std::int64_t>(bytes->size()));
   file.add(bytes->data(), bytes->size());
-  if (cache) {
-    // Stamped only when the stat and the read agree on the size (else it changed meanwhile).
-    const bool stamped = !sizeError && !timeError && size == bytes->size();
-    (*cache)[relative] = HashedFile{file.hex(), stamped ? size : 0, stamped ? nanoseconds(modified) : 0};
-  }
-  h.addString(file.hex());
-  return Done{};
+  // Stamped only when the stat and the read agree on the size (else it changed meanwhile).
+  const bool stamped = !sizeError && !timeError && size == bytes->size();
+  hashes[relative] = HashedFile{file.hex(), stamped ? size : 0, stamped ? nanoseconds(modified) : 0};
+  return file.hex();
 }
-
-}  // namespace
 
 std::filesystem::path buildFolderOf(const std::filesystem::path& projectFile) {
   return projectFile.parent_path() / (projectFile.stem().string() + ".build");

@@ -177,6 +177,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   const std::size_t parts = project.parts.size();
   const std::size_t slots = partViewSlots(parts);
   PerPartView<std::string> drawingKey(parts);
+  // Each input file is read and hashed once: for the drawing keys here and the index at the end.
+  FileHashes fileHashes;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
     for (View view : kAllViews) {
@@ -189,9 +191,8 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       hashMeshParams(h, params.mesh);
       for (std::size_t s = 0; s < 2; ++s) {
         if (pv.jointMaskPainted(0, static_cast<int>(s))) {
-          auto mask = readFileBytes(projectFolder / pv.jointMasks[s], limits::kMaxImageFileBytes);
-          h.addString(mask ? std::string_view(reinterpret_cast<const char*>(mask->data()), mask->size())
-                           : std::string_view("unreadable"));
+          const auto mask = inputFileHash(projectFolder, pv.jointMasks[s], fileHashes);
+          h.addString(mask ? *mask : std::string("unreadable"));
         } else {
           // The automatic joint is the whole drawing; only whether the neighbour is drawn matters.
           const View neighbour = s == 0 ? previousView(view) : nextView(view);
@@ -437,7 +438,6 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       index["format"] = {{"name", kBuildIndexFormat}, {"version", kBuildIndexVersion}};
       index["project"] = projectFile.filename().generic_string();
       index["transitions"] = nlohmann::ordered_json::array();
-      FileHashes fileHashes;
       for (const BuiltTransition& b : out.transitions) {
         auto inputs = transitionInputsHash(project, projectFile, b.part, b.from, &fileHashes);
         if (!inputs) continue;  // an unreadable input: reported above, and the runtime refuses it

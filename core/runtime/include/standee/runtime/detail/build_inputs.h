@@ -32,6 +32,11 @@ struct HashedFile {
 /// Input files by their path relative to the project file.
 using FileHashes = std::map<std::string, HashedFile>;
 
+/// The content hash of the input file `relative` (to `folder`), read and stamped once: later calls
+/// with the same `hashes` take it from there. Errors name an unreadable file.
+Expected<std::string> inputFileHash(const std::filesystem::path& folder, const std::string& relative,
+                                    FileHashes& hashes);
+
 /// Hash of the files and fields one transition depends on that the runtime can check: the bytes
 /// of both drawings and of their masks facing each other, placements and pins. The build records
 /// it in the index; a mismatch means the build data is stale. Errors name unreadable files.
