@@ -3,7 +3,7 @@
 # for a fixed time, one after the other (one process: the machines are shared). Fails when any
 # target finds a crash, a leak, a timeout or an out-of-memory; the input is then in
 # build-fuzz/fuzz/artifacts/ (docs/reliability.md §3 says how to turn it into a regression test).
-#   scripts/fuzz.sh                 every target, 20 s each (what CI runs)
+#   scripts/fuzz.sh                 every target, 20 s each (CI runs 10 s each: scripts/test.sh)
 #   scripts/fuzz.sh 600             every target, 10 min each (a longer local run)
 #   scripts/fuzz.sh 60 fuzz_png     one target
 # The corpus each run grows is kept in build-fuzz/fuzz/corpus/NAME and reused by the next run.

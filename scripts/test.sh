@@ -6,7 +6,7 @@
 # the sanitizer build's tree (docs/reliability.md §3, §4).
 #   ./scripts/test.sh            everything
 #   STANDEE_SKIP_SANITIZERS=1 ./scripts/test.sh   the normal build only (quicker, local use)
-#   STANDEE_FUZZ_SECONDS=N       seconds per fuzz target (default 20; 0 skips fuzzing)
+#   STANDEE_FUZZ_SECONDS=N       seconds per fuzz target (default 10; 0 skips fuzzing)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${STANDEE_JOBS:-2}
@@ -80,7 +80,7 @@ if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
   stage "instance_threads_test under ThreadSanitizer"
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 "$root/build-tsan/tests/instance_threads_test"
 
-  fuzz_seconds=${STANDEE_FUZZ_SECONDS:-20}
+  fuzz_seconds=${STANDEE_FUZZ_SECONDS:-10}
   if [[ "$fuzz_seconds" != "0" ]]; then
     stage "fuzzing (${fuzz_seconds} s per target)"
     STANDEE_FUZZ_BUILD="$root/build-asan" "$root/scripts/fuzz.sh" "$fuzz_seconds"

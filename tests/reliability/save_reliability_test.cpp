@@ -280,103 +280,66 @@ bool straceWorks() {
 
 struct Injection {
   const char* name;
-  std::string inject;  // strace -e inject=... (when= is filled in for openat)
+  std::string inject;  // strace -e inject=...
   const char* step;    // what the error message must name
   bool saveSucceeds;   // only a failed backup link is not an error
   bool newVersionInPlace;
 };
 
 TEST(SaveReliability, InjectedIoFailuresKeepTheOldFileAndReportTheStep) {
-#if defined(__SANITIZE_ADDRESS__)
-#define STANDEE_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define STANDEE_UNDER_ASAN 1
-#endif
-#endif
-#if defined(STANDEE_UNDER_ASAN)
-  // strace injects into every write of the process, the sanitizer runtime's own included, which
-  // then aborts ("CHECK failed ... write_errno"): the save routine's failure paths are checked in
-  // the normal build, where nothing else writes.
-  GTEST_SKIP() << "not under AddressSanitizer: injected write errors abort the sanitizer runtime itself";
-#endif
   if (!straceWorks()) GTEST_SKIP() << "strace fault injection is not available here (scripts/deps.sh installs it)";
   const Versions& v = versions();
   const char* const traced = "write,fsync,close,rename,renameat,renameat2,link,linkat,unlink,unlinkat,openat";
 
-  // The temporary file's openat: found by a clean traced run, then failed by number.
-  int tempOpenat = 0;
-  {
+  // Which call of a kind is the save's first on its temporary file: found by a clean traced run
+  // (-y names each descriptor's file), then failed by number. Counting instead of failing the
+  // first call of a kind matters under AddressSanitizer, whose runtime makes writes of its own
+  // (it probes memory through a pipe) before main.
+  const auto firstCallOnTheTemporaryFile = [&](const char* call) {
     test::TempDir dir;
     test::TempDir traceDir;
-    ASSERT_TRUE(writeFileAtomic(dir / kTarget, v.text[0]).ok());
-    const auto run = test::run(kStrace + " -qq -o " + test::quoted(traceDir / "trace") + " -e trace=openat " +
+    EXPECT_TRUE(writeFileAtomic(dir / kTarget, v.text[0]).ok());
+    const auto run = test::run(kStrace + " -qq -y -o " + test::quoted(traceDir / "trace") + " -e trace=" + call + " " +
                                kTorture + " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
-    ASSERT_EQ(run.exitCode, 0) << run.output;
+    EXPECT_EQ(run.exitCode, 0) << run.output;
     std::istringstream trace(test::readWholeFile(traceDir / "trace"));
     std::string line;
-    for (int n = 1; std::getline(trace, line); ++n) {
-      if (line.find(".tmp-") != std::string::npos) {
-        tempOpenat = n;
-        break;
-      }
+    for (int n = 1; std::getline(trace, line);) {
+      if (!line.starts_with(std::string(call) + "(")) continue;  // strace's own notes
+      if (line.find(".tmp-") != std::string::npos) return n;
+      ++n;
     }
-    ASSERT_GT(tempOpenat, 0);
-  }
+    ADD_FAILURE() << "no " << call << " on the temporary file";
+    return 0;
+  };
+  std::map<std::string, int> first;
+  for (const char* call : {"openat", "write", "fsync", "close"}) first[call] = firstCallOnTheTemporaryFile(call);
+  const auto on = [&](const char* call, const char* error) {
+    return std::string(call) + ":error=" + error + ":when=" + std::to_string(first[call]);
+  };
 
   const std::vector<Injection> cases = {
-      {"create temp ENOSPC", "openat:error=ENOSPC:when=" + std::to_string(tempOpenat), "creating a temporary file",
-       false, false},
-      {"create temp EACCES", "openat:error=EACCES:when=" + std::to_string(tempOpenat), "creating a temporary file",
-       false, false},
-      {"write ENOSPC", "write:error=ENOSPC:when=1", "writing failed: No space left", false, false},
-      {"write EIO", "write:error=EIO:when=1", "writing failed: Input/output error", false, false},
-      {"write EDQUOT", "write:error=EDQUOT:when=1", "writing failed", false, false},
-      {"fsync EIO", "fsync:error=EIO:when=1", "fsync", false, false},
-      {"fsync ENOSPC", "fsync:error=ENOSPC:when=1", "fsync", false, false},
-      {"close EIO", "close:error=EIO:when=CLOSE", "closing", false, false},
+      {"create temp ENOSPC", on("openat", "ENOSPC"), "creating a temporary file", false, false},
+      {"create temp EACCES", on("openat", "EACCES"), "creating a temporary file", false, false},
+      {"write ENOSPC", on("write", "ENOSPC"), "writing failed: No space left", false, false},
+      {"write EIO", on("write", "EIO"), "writing failed: Input/output error", false, false},
+      {"write EDQUOT", on("write", "EDQUOT"), "writing failed", false, false},
+      {"fsync EIO", on("fsync", "EIO"), "fsync", false, false},
+      {"fsync ENOSPC", on("fsync", "ENOSPC"), "fsync", false, false},
+      {"close EIO", on("close", "EIO"), "closing", false, false},
       {"rename EIO", "rename,renameat,renameat2:error=EIO:when=1", "rename", false, false},
       {"rename ENOSPC", "rename,renameat,renameat2:error=ENOSPC:when=1", "rename", false, false},
       {"rename EROFS", "rename,renameat,renameat2:error=EROFS:when=1", "rename", false, false},
       // After the rename nothing can be undone: the new version is in place, the error says so.
-      {"folder fsync EIO", "fsync:error=EIO:when=2", "syncing its folder", false, true},
+      {"folder fsync EIO", "fsync:error=EIO:when=" + std::to_string(first["fsync"] + 1), "syncing its folder", false,
+       true},
       // Backups are best effort: a failed link costs the rotation, never the save.
       {"backup link EIO", "link,linkat:error=EIO:when=1", "", true, true},
   };
 
-  // close(): the temporary file's descriptor is closed right after the first fsync; count the
-  // closes before it in a clean run.
-  int tempClose = 0;
-  {
-    test::TempDir dir;
-    test::TempDir traceDir;
-    ASSERT_TRUE(writeFileAtomic(dir / kTarget, v.text[0]).ok());
-    const auto run = test::run(kStrace + " -qq -o " + test::quoted(traceDir / "trace") + " -e trace=close,fsync " +
-                               kTorture + " once " + test::quoted(dir / kTarget) + " " + test::quoted(v.b()));
-    ASSERT_EQ(run.exitCode, 0) << run.output;
-    std::istringstream trace(test::readWholeFile(traceDir / "trace"));
-    std::string line;
-    int closes = 0;
-    bool afterFsync = false;
-    while (std::getline(trace, line)) {
-      if (line.starts_with("fsync(")) afterFsync = true;
-      if (line.starts_with("close(")) {
-        ++closes;
-        if (afterFsync) {
-          tempClose = closes;
-          break;
-        }
-      }
-    }
-    ASSERT_GT(tempClose, 0);
-  }
-
   int injected = 0;
-  for (Injection c : cases) {
+  for (const Injection& c : cases) {
     SCOPED_TRACE(c.name);
-    if (const auto at = c.inject.find("CLOSE"); at != std::string::npos) {
-      c.inject.replace(at, 5, std::to_string(tempClose));
-    }
     test::TempDir dir;
     test::TempDir traceDir;
     const std::filesystem::path target = dir / kTarget;
