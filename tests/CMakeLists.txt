@@ -100,7 +100,7 @@ if(STANDEE_BUILD_GUI)
     STANDEE_ANIMATED_PACKAGE="${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg")
   # Real input events (xdotool) into the real editor on its own Xvfb screen.
   standee_add_test(editor_e2e_test LABEL gui SOURCES gui/editor_e2e_test.cpp LIBS standee_authoring
-    PROPERTIES RUN_SERIAL TRUE)  # timing-sensitive: never beside another test
+    PROPERTIES RUN_SERIAL TRUE FIXTURES_REQUIRED animated_package)  # timing-sensitive: never beside another test
   add_dependencies(editor_e2e_test standee standee-cli)
   add_dependencies(gui_test standee standee-viewer standee-cli)
   # standee-viewer on scene files: goldens (tests/data/golden/viewer_*.png), stereo, paths, bad packages.
@@ -143,7 +143,7 @@ standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fit/fold_f
 standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/fit/outline_correspondence_test.cpp
                  LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/build/character_test.cpp
-                 LIBS standee_authoring standee_allocation_counter)
+                 LIBS standee_authoring standee_allocation_counter PROPERTIES FIXTURES_REQUIRED animated_package)
 standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/reports/real_art_report_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/document/animation_authoring_test.cpp
                  LIBS standee_authoring standee_allocation_counter)

@@ -214,6 +214,7 @@ constexpr int kHeatToggleX = 1205, kHeatToggleY = 79;
 TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   test::TempDir home;
   const auto project = test::sampleCopy(home.path());
+  test::seedBuildCache(project);
   const std::string originalMask = test::readText(home / "drawings" / "torso" / "front.joint-front_right.png");
   const auto maskBefore = loadPng(home / "drawings" / "torso" / "front.joint-front_right.png");
   ASSERT_TRUE(maskBefore.ok());
@@ -314,6 +315,7 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
 TEST(EditorEndToEnd, AfterACrashTheAutosaveIsOfferedAndRestored) {
   test::TempDir home;
   const auto project = test::sampleCopy(home.path());
+  test::seedBuildCache(project);
   const std::string onDisk = test::readText(project);
   {
     Session session(home);
@@ -622,6 +624,7 @@ nlohmann::json partViewJson(const nlohmann::json& project, const std::string& pa
 TEST(EditorEndToEnd, TimelineKeysAndFrameMasksAreCommandsAndSave) {
   test::TempDir home;
   const auto project = test::sampleCopy(home.path());
+  test::seedBuildCache(project);
   const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
   const auto clips = test::run(cli + " mannequin-clips " + test::quoted(project));
   ASSERT_EQ(clips.exitCode, 0) << clips.output;

@@ -42,7 +42,9 @@ using test::torsoTeal;
 
 TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
   test::TempDir dir;
-  const std::string sample = test::quoted(test::sampleCopy(dir.path()));  // the editor builds beside it
+  const auto sampleFile = test::sampleCopy(dir.path());  // the editor builds beside it
+  test::seedBuildCache(sampleFile);
+  const std::string sample = test::quoted(sampleFile);
   const Image shot = screenshotOf(kEditor, sample + " --size 1280x720 --select torso/front --frames 4", dir);
   ASSERT_EQ(shot.width, 1280);
   ASSERT_EQ(shot.height, 720);

@@ -66,6 +66,22 @@ inline std::filesystem::path sampleCopy(const std::filesystem::path& dir, int pa
   return dir / name;
 }
 
+/// Seeds the build folder of `projectFile` (a sampleCopy) with the cache entries of the tests'
+/// built mannequin (the animated_package fixture's build folder: transitions and drawing reports,
+/// never an index), as an artist's second session finds them: a build then reuses every
+/// transition whose inputs are unchanged and builds the rest. For tests of the editor, not of the
+/// build; the test needs FIXTURES_REQUIRED animated_package.
+inline void seedBuildCache(const std::filesystem::path& projectFile) {
+  const auto from = binaryDir() / "tests" / "animated_data" / "mannequin.build";
+  const auto to = projectFile.parent_path() / (projectFile.stem().string() + ".build");
+  for (const char* entries : {"transitions", "drawings"}) {
+    std::error_code ec;
+    std::filesystem::create_directories(to / entries, ec);
+    std::filesystem::copy(from / entries, to / entries, std::filesystem::copy_options::recursive, ec);
+    EXPECT_FALSE(ec) << "seeding " << (to / entries) << " from " << (from / entries) << ": " << ec.message();
+  }
+}
+
 struct RunResult {
   int exitCode = -1;
   std::string output;  ///< stdout and stderr together

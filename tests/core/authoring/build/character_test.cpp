@@ -25,9 +25,11 @@
 namespace standee {
 namespace {
 
-// A built copy of the mannequin's first `parts` parts.
-std::filesystem::path builtMannequin(const test::TempDir& dir, int parts) {
+// A built copy of the mannequin's first `parts` parts (`seeded`: from the fixture's build cache,
+// for tests of the runtime rather than of the build).
+std::filesystem::path builtMannequin(const test::TempDir& dir, int parts, bool seeded = false) {
   const auto file = test::sampleCopy(dir.path(), parts, "small.json");
+  if (seeded) test::seedBuildCache(file);
   auto loaded = loadProject(file);
   EXPECT_TRUE(loaded.ok());
   const auto build = authoring::buildProject(loaded->project, file, {});
@@ -131,7 +133,7 @@ class BuiltCharacter : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    const auto file = builtMannequin(*dir_, 6);
+    const auto file = builtMannequin(*dir_, 6, true);
     auto loaded = loadBuiltCharacter(file);
     ASSERT_TRUE(loaded.ok()) << loaded.error().message();
     asset_ = new CharacterAsset(std::move(*loaded));
