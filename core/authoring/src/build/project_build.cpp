@@ -111,11 +111,7 @@ std::optional<BuiltTransition> loadCached(const std::filesystem::path& folder, c
   built.key = key;
   built.reused = true;
   built.data = std::move(*data);
-  try {
-    built.report = transitionReportFromJson(json);
-  } catch (const nlohmann::ordered_json::exception&) {
-    return std::nullopt;  // a field of the wrong type: rebuilt as well
-  }
+  built.report = transitionReportFromJson(json);
   return built;
 }
 
@@ -487,113 +483,171 @@ std::vector<BuildIssue> buildFallbacks(const ProjectBuild& build) {
 
 namespace {
 
-nlohmann::ordered_json statsJson(const DistortionStats& s) {
-  nlohmann::ordered_json j;
-  j["count"] = s.count;
-  j["flipped"] = s.flipped;
-  j["maxK"] = s.maxK;
-  j["maxSigma1"] = s.maxSigma1;
-  j["minSigma2"] = std::isfinite(s.minSigma2) ? nlohmann::ordered_json(s.minSigma2) : nlohmann::ordered_json();
-  return j;
+using Json = nlohmann::ordered_json;
+
+// The report's JSON is written once: visitReport lists the fields, a writer and a reader walk
+// them. The reader reads every field by type (json_reader's tolerant reads: a damaged cache entry
+// gives zeros, never an exception or an out-of-range conversion).
+struct ReportWriter {
+  Json& json;
+  template <class T>
+  void field(const char* key, const T& value) {
+    json[key] = value;
+  }
+  void field(const char* key, const View& view) { json[key] = std::string(viewName(view)); }
+  void field(const char* key, const TransitionKind& kind) { json[key] = std::string(transitionKindName(kind)); }
+  void omittedWhenEmpty(const char* key, const std::string& text) {
+    if (!text.empty()) json[key] = text;
+  }
+  template <class T>
+  void writtenWhen(bool written, const char* key, const T& value) {
+    if (written) field(key, value);
+  }
+  void finiteOrNull(const char* key, const double& value) { json[key] = std::isfinite(value) ? Json(value) : Json(); }
+  void messages(const char* key, const std::vector<Warning>& warnings) {
+    if (warnings.empty()) return;
+    json[key] = Json::array();
+    for (const Warning& w : warnings) json[key].push_back(w.message());
+  }
+  template <class Body>
+  void object(const char* key, Body&& body) {
+    ReportWriter inner{json[key] = Json::object()};
+    body(inner);
+  }
+  /// An array of objects, written only when `written`.
+  template <class T, class Body>
+  void objects(const char* key, const std::vector<T>& items, bool written, Body&& body) {
+    if (!written) return;
+    json[key] = Json::array();
+    for (const T& item : items) {
+      Json entry = Json::object();
+      ReportWriter inner{entry};
+      body(inner, item);
+      json[key].push_back(std::move(entry));
+    }
+  }
+};
+
+struct ReportReader {
+  const Json& json;
+  void field(const char* key, std::string& value) { value = json_reader::stringOr(json, key); }
+  void field(const char* key, int& value) { value = static_cast<int>(json_reader::integerAt(json, key).value_or(0)); }
+  void field(const char* key, bool& value) {
+    const auto it = json.find(key);
+    value = it != json.end() && it->is_boolean() && it->get<bool>();
+  }
+  void field(const char* key, double& value) {
+    const auto it = json.find(key);
+    value = it != json.end() && it->is_number() ? it->get<double>() : 0.0;
+  }
+  void field(const char* key, View& view) {
+    if (const auto v = viewFromName(json_reader::stringOr(json, key))) view = *v;
+  }
+  void field(const char* key, TransitionKind& kind) {
+    const std::string name = json_reader::stringOr(json, key);
+    for (auto k : {TransitionKind::Morph, TransitionKind::CrossFade, TransitionKind::FadeOut, TransitionKind::FadeIn,
+                   TransitionKind::Hidden}) {
+      if (transitionKindName(k) == name) kind = k;
+    }
+  }
+  void omittedWhenEmpty(const char* key, std::string& text) { field(key, text); }
+  template <class T>
+  void writtenWhen(bool /*written*/, const char* key, T& value) {
+    field(key, value);
+  }
+  void finiteOrNull(const char* key, double& value) {
+    const auto it = json.find(key);
+    if (it != json.end() && it->is_number()) value = it->get<double>();
+  }
+  void messages(const char* key, std::vector<Warning>& warnings) {
+    const auto it = json.find(key);
+    if (it == json.end() || !it->is_array()) return;
+    for (const auto& w : *it) {
+      if (w.is_string()) warnings.push_back({"", "", w.get<std::string>()});
+    }
+  }
+  template <class Body>
+  void object(const char* key, Body&& body) {
+    const auto it = json.find(key);
+    if (it == json.end() || !it->is_object()) return;
+    ReportReader inner{*it};
+    body(inner);
+  }
+  template <class T, class Body>
+  void objects(const char* key, std::vector<T>& items, bool /*written*/, Body&& body) {
+    const auto it = json.find(key);
+    if (it == json.end() || !it->is_array()) return;
+    for (const auto& entry : *it) {
+      if (!entry.is_object()) continue;
+      ReportReader inner{entry};
+      body(inner, items.emplace_back());
+    }
+  }
+};
+
+template <class IO, class Stats>
+void visitStats(IO& io, Stats& s) {
+  io.field("count", s.count);
+  io.field("flipped", s.flipped);
+  io.field("maxK", s.maxK);
+  io.field("maxSigma1", s.maxSigma1);
+  io.finiteOrNull("minSigma2", s.minSigma2);
 }
 
-DistortionStats statsFromJson(const nlohmann::ordered_json& j) {
-  DistortionStats s;
-  if (!j.is_object()) return s;
-  // Integers by type: value() converts an out-of-range double to int with undefined behaviour.
-  s.count = static_cast<int>(json_reader::integerAt(j, "count").value_or(0));
-  s.flipped = static_cast<int>(json_reader::integerAt(j, "flipped").value_or(0));
-  s.maxK = j.value("maxK", 0.0);
-  s.maxSigma1 = j.value("maxSigma1", 0.0);
-  if (j.contains("minSigma2") && j["minSigma2"].is_number()) s.minSigma2 = j["minSigma2"].get<double>();
-  return s;
+template <class IO, class Report>
+void visitReport(IO& io, Report& r) {
+  io.field("part", r.part);
+  io.field("from", r.from);
+  io.field("to", r.to);
+  io.field("kind", r.kind);
+  io.field("certified", r.certified);
+  io.omittedWhenEmpty("reason", r.reason);
+  io.messages("warnings", r.warnings);
+  io.field("morphVertices", r.morphVertices);
+  io.field("morphTriangles", r.morphTriangles);
+  io.field("marginVertices", r.marginVertices);
+  const bool pieces = !r.pieces.empty() || r.fadingPieces > 0;
+  io.objects("pieces", r.pieces, pieces, [](auto& piece, auto& p) {
+    piece.field("vertices", p.vertices);
+    piece.field("triangles", p.triangles);
+    piece.field("keyframe", p.keyframe);
+    piece.field("interpolation", p.interpolation);
+    piece.field("certified", p.certified);
+    piece.field("milliseconds", p.milliseconds);
+  });
+  io.writtenWhen(pieces, "fadingPieces", r.fadingPieces);
+  io.object("fitResidual", [&](auto& o) {
+    o.field("max", r.residual.max);
+    o.field("rms", r.residual.rms);
+  });
+  io.object("keyframeEnvelope", [&](auto& o) { visitStats(o, r.envelope); });
+  io.object("meshEnvelope", [&](auto& o) { visitStats(o, r.meshEnvelope); });
+  io.object("sampled", [&](auto& o) { visitStats(o, r.sampled); });
+  io.field("flippedTriangles", r.flippedTriangles);
+  io.field("flippedFrames", r.flippedFrames);
+  io.field("envelopeExcess", r.envelopeExcess);
+  io.field("seamGapPx", r.seamGapPx);
+  io.field("seamGap1024Px", r.seamGap1024Px);
+  io.field("milliseconds", r.milliseconds);
 }
 
 }  // namespace
 
 nlohmann::ordered_json transitionReportJson(const TransitionReport& r) {
-  nlohmann::ordered_json j;
-  j["part"] = r.part;
-  j["from"] = std::string(viewName(r.from));
-  j["to"] = std::string(viewName(r.to));
-  j["kind"] = std::string(transitionKindName(r.kind));
-  j["certified"] = r.certified;
-  if (!r.reason.empty()) j["reason"] = r.reason;
-  if (!r.warnings.empty()) {
-    j["warnings"] = nlohmann::ordered_json::array();
-    for (const Warning& w : r.warnings) j["warnings"].push_back(w.message());
-  }
-  j["morphVertices"] = r.morphVertices;
-  j["morphTriangles"] = r.morphTriangles;
-  j["marginVertices"] = r.marginVertices;
-  if (!r.pieces.empty() || r.fadingPieces > 0) {
-    j["pieces"] = nlohmann::ordered_json::array();
-    for (const PieceReport& p : r.pieces) {
-      j["pieces"].push_back({{"vertices", p.vertices},
-                             {"triangles", p.triangles},
-                             {"keyframe", p.keyframe},
-                             {"interpolation", p.interpolation},
-                             {"certified", p.certified},
-                             {"milliseconds", p.milliseconds}});
-    }
-    j["fadingPieces"] = r.fadingPieces;
-  }
-  j["fitResidual"] = {{"max", r.residual.max}, {"rms", r.residual.rms}};
-  j["keyframeEnvelope"] = statsJson(r.envelope);
-  j["meshEnvelope"] = statsJson(r.meshEnvelope);
-  j["sampled"] = statsJson(r.sampled);
-  j["flippedTriangles"] = r.flippedTriangles;
-  j["flippedFrames"] = r.flippedFrames;
-  j["envelopeExcess"] = r.envelopeExcess;
-  j["seamGapPx"] = r.seamGapPx;
-  j["seamGap1024Px"] = r.seamGap1024Px;
-  j["milliseconds"] = r.milliseconds;
+  Json j = Json::object();
+  ReportWriter writer{j};
+  visitReport(writer, r);
   return j;
 }
 
 TransitionReport transitionReportFromJson(const nlohmann::ordered_json& j) {
   TransitionReport r;
   if (!j.is_object()) return r;
-  r.part = j.value("part", "");
-  if (auto v = viewFromName(j.value("from", ""))) r.from = *v;
-  if (auto v = viewFromName(j.value("to", ""))) r.to = *v;
-  const std::string kind = j.value("kind", "");
-  for (auto k : {TransitionKind::Morph, TransitionKind::CrossFade, TransitionKind::FadeOut, TransitionKind::FadeIn,
-                 TransitionKind::Hidden}) {
-    if (transitionKindName(k) == kind) r.kind = k;
-  }
-  r.certified = j.value("certified", false);
-  r.reason = j.value("reason", "");
-  if (j.contains("warnings") && j["warnings"].is_array()) {
-    for (const auto& w : j["warnings"]) {
-      if (w.is_string()) r.warnings.push_back({"", "", w.get<std::string>()});
-    }
-  }
-  r.morphVertices = j.value("morphVertices", 0);
-  r.morphTriangles = j.value("morphTriangles", 0);
-  r.marginVertices = j.value("marginVertices", 0);
-  if (j.contains("pieces") && j["pieces"].is_array()) {
-    for (const auto& p : j["pieces"]) {
-      if (!p.is_object()) continue;
-      r.pieces.push_back({p.value("vertices", 0), p.value("triangles", 0), p.value("keyframe", ""),
-                          p.value("interpolation", ""), p.value("certified", false), p.value("milliseconds", 0.0)});
-    }
-    r.morphPieces = static_cast<int>(r.pieces.size());
-    r.fadingPieces = j.value("fadingPieces", 0);
-  }
-  if (j.contains("fitResidual") && j["fitResidual"].is_object()) {
-    r.residual.max = j["fitResidual"].value("max", 0.0);
-    r.residual.rms = j["fitResidual"].value("rms", 0.0);
-  }
-  if (j.contains("keyframeEnvelope")) r.envelope = statsFromJson(j["keyframeEnvelope"]);
-  if (j.contains("meshEnvelope")) r.meshEnvelope = statsFromJson(j["meshEnvelope"]);
-  if (j.contains("sampled")) r.sampled = statsFromJson(j["sampled"]);
-  r.flippedTriangles = j.value("flippedTriangles", 0);
-  r.flippedFrames = j.value("flippedFrames", 0);
-  r.envelopeExcess = j.value("envelopeExcess", 0.0);
-  r.seamGapPx = j.value("seamGapPx", 0.0);
-  r.seamGap1024Px = j.value("seamGap1024Px", 0.0);
-  r.milliseconds = j.value("milliseconds", 0.0);
+  ReportReader reader{j};
+  visitReport(reader, r);
+  // The fading pieces are read only beside the pieces, as they are written.
+  if (!j.contains("pieces")) r.fadingPieces = 0;
+  r.morphPieces = static_cast<int>(r.pieces.size());
   return r;
 }
 

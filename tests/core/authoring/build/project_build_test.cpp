@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -116,6 +118,85 @@ TEST(ProjectBuildReport, EveryCrossFadeIsAFallbackWithItsReason) {
 
 // The index records each input file's size, modification time and hash; a load trusts the hash
 // of a file whose stamp is unchanged and older than the index, and hashes every other file again.
+// The report is written once (a field visitor): every field read back is the field written, and a
+// damaged cache entry reads as zeros instead of throwing.
+TEST(ProjectBuildReport, AReportReadsBackAsWrittenAndADamagedOneDoesNotThrow) {
+  TransitionReport r;
+  r.part = "torso";
+  r.from = View::Right;
+  r.to = View::RearRight;
+  r.kind = TransitionKind::CrossFade;
+  r.certified = true;
+  r.reason = "no piece pairs";
+  r.warnings = {{"a.png", "pixel 3,4", "thin"}};
+  r.morphVertices = 11;
+  r.morphTriangles = 12;
+  r.marginVertices = 13;
+  r.pieces = {{5, 6, "untangled", "arap", true, 1.5}};
+  r.fadingPieces = 2;
+  r.residual = {0.25, 0.125};
+  r.envelope = {7, 1, 0.5, 1.25, 0.75};
+  r.meshEnvelope = {8, 0, 0.25, 1.5, std::numeric_limits<double>::infinity()};
+  r.sampled = {9, 2, 0.75, 2.5, 0.5};
+  r.flippedTriangles = 3;
+  r.flippedFrames = 4;
+  r.envelopeExcess = 0.0625;
+  r.seamGapPx = 1.75;
+  r.seamGap1024Px = 2.25;
+  r.milliseconds = 42.5;
+  const nlohmann::ordered_json json = transitionReportJson(r);
+  const TransitionReport back = transitionReportFromJson(json);
+  EXPECT_EQ(back.part, r.part);
+  EXPECT_EQ(back.from, r.from);
+  EXPECT_EQ(back.to, r.to);
+  EXPECT_EQ(back.kind, r.kind);
+  EXPECT_EQ(back.certified, r.certified);
+  EXPECT_EQ(back.reason, r.reason);
+  ASSERT_EQ(back.warnings.size(), 1U);
+  EXPECT_EQ(back.warnings[0].what, r.warnings[0].message());
+  EXPECT_EQ(back.morphVertices, 11);
+  EXPECT_EQ(back.morphTriangles, 12);
+  EXPECT_EQ(back.marginVertices, 13);
+  ASSERT_EQ(back.pieces.size(), 1U);
+  EXPECT_EQ(back.pieces[0].vertices, 5);
+  EXPECT_EQ(back.pieces[0].triangles, 6);
+  EXPECT_EQ(back.pieces[0].keyframe, "untangled");
+  EXPECT_EQ(back.pieces[0].interpolation, "arap");
+  EXPECT_TRUE(back.pieces[0].certified);
+  EXPECT_EQ(back.pieces[0].milliseconds, 1.5);
+  EXPECT_EQ(back.morphPieces, 1);
+  EXPECT_EQ(back.fadingPieces, 2);
+  EXPECT_EQ(back.residual.max, 0.25);
+  EXPECT_EQ(back.residual.rms, 0.125);
+  EXPECT_EQ(back.envelope.count, 7);
+  EXPECT_EQ(back.envelope.minSigma2, 0.75);
+  EXPECT_TRUE(std::isinf(back.meshEnvelope.minSigma2)) << "not finite is written as null and read as infinite";
+  EXPECT_EQ(back.sampled.flipped, 2);
+  EXPECT_EQ(back.sampled.maxSigma1, 2.5);
+  EXPECT_EQ(back.flippedTriangles, 3);
+  EXPECT_EQ(back.flippedFrames, 4);
+  EXPECT_EQ(back.envelopeExcess, 0.0625);
+  EXPECT_EQ(back.seamGapPx, 1.75);
+  EXPECT_EQ(back.seamGap1024Px, 2.25);
+  EXPECT_EQ(back.milliseconds, 42.5);
+  EXPECT_EQ(transitionReportJson(back), json) << "and writes the same JSON again";
+
+  // Fields of another type, numbers out of range: zeros, no exception.
+  nlohmann::ordered_json damaged = json;
+  damaged["morphVertices"] = 1e300;
+  damaged["part"] = 7;
+  damaged["pieces"] = "none";
+  damaged["sampled"] = nlohmann::ordered_json::array();
+  damaged["certified"] = "yes";
+  TransitionReport read;
+  EXPECT_NO_THROW(read = transitionReportFromJson(damaged));
+  EXPECT_EQ(read.morphVertices, 0);
+  EXPECT_EQ(read.part, "");
+  EXPECT_TRUE(read.pieces.empty());
+  EXPECT_EQ(read.sampled.count, 0);
+  EXPECT_FALSE(read.certified);
+}
+
 TEST(BuildIndex, ALoadTrustsOnlyFilesWhoseStampIsUnchangedAndOlderThanTheIndex) {
   test::TempDir dir;
   const std::filesystem::path file = test::sampleCopy(dir.path(), 1, "head.json");
