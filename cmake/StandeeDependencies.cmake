@@ -1,12 +1,16 @@
 # Every dependency comes from a Debian package (see scripts/deps.sh): one place finds them all.
+# The runtime needs Eigen, nlohmann_json and stb only.
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
-# CGAL is GPL: only standee_authoring may link it (tests/arch checks the sources too).
-set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
-find_package(CGAL REQUIRED)
+# CGAL is GPL: only standee_authoring may link it (tests/arch checks the sources too). A
+# runtime-only build does not look for it.
+if(NOT STANDEE_RUNTIME_ONLY)
+  set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+  find_package(CGAL REQUIRED)
+endif()
 
 if(STANDEE_BUILD_GUI)
   find_package(OpenGL REQUIRED)

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # One command: install what is missing, build, and run every test — first the normal build
-# (core, app and GUI tests; GUI tests start their own virtual X server) and valgrind memcheck on
-# the C ABI sample, then the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer,
-# the instance threads test under ThreadSanitizer, and a short run of every fuzz target, built in
-# the sanitizer build's tree (docs/reliability.md §3, §4).
+# (core, app and GUI tests; GUI tests start their own virtual X server), valgrind memcheck on
+# the C ABI sample, the runtime built alone, installed and linked from outside
+# (scripts/install_check.sh), then the whole suite again under AddressSanitizer +
+# UndefinedBehaviorSanitizer, the instance threads test under ThreadSanitizer, and a short run of
+# every fuzz target, built in the sanitizer build's tree (docs/reliability.md §3, §4).
 #   ./scripts/test.sh            everything
 #   STANDEE_SKIP_SANITIZERS=1 ./scripts/test.sh   the normal build only (quicker, local use)
 #   STANDEE_FUZZ_SECONDS=N       seconds per fuzz target (default 10; 0 skips fuzzing)
@@ -46,6 +47,12 @@ ctest --test-dir "$root/build" --output-on-failure -j"$jobs" -L gui --repeat unt
 stage "valgrind memcheck: the C ABI sample (c_api_test) on the mannequin package"
 valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
   "$root/build/tests/c_api_test" "$root/build/tests/c_api_data/mannequin.stdpkg"
+
+# What an engine does: the runtime configured and built alone, installed, and a C program built
+# against the installed copy (find_package and pkg-config), docs/engines.md.
+stage "the runtime alone: install, exports, a C program against the installed copy"
+"$root/scripts/install_check.sh" "$root/build/tests/c_api_data/mannequin.stdpkg" \
+  "$root/build/tests/animated_data/animated.stdpkg" "$root/build-install-check"
 
 if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
   # One sanitizer build serves the tests and the fuzz targets: clang (GCC takes twice as long to

@@ -7,12 +7,16 @@ include(GoogleTest)
 
 set(STANDEE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# standee_add_test(NAME LABEL label SOURCES ... LIBS ... [PROPERTIES name value ...])
+# standee_add_test(NAME LABEL label SOURCES ... LIBS ... [PROPERTIES name value ...]
+#                  [WHOLE_SUITES Suite ...])
 # A property value is one word: gtest_discover_tests flattens the list, so "a;b" would set a to a
 # and take b for the next property's name (a test needing both fixtures requires animated_package,
 # whose setup requires mannequin_package: ctest adds and orders both).
+# Every test is its own process, except the WHOLE_SUITES: suites whose tests share an expensive
+# setup (SetUpTestSuite: a built character) run as one CTest test each, "Suite.*", so the setup
+# runs once instead of once per test.
 function(standee_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES;WHOLE_SUITES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} standee_options GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -20,7 +24,18 @@ function(standee_add_test name)
     STANDEE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STANDEE_TEST_DATA_DIR="${STANDEE_TEST_DATA_DIR}"
     STANDEE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
+  set(filter "")
+  foreach(suite IN LISTS ARG_WHOLE_SUITES)
+    add_test(NAME ${suite}.* COMMAND ${name} --gtest_filter=${suite}.*)
+    set_tests_properties(${suite}.* PROPERTIES LABELS ${ARG_LABEL} ${ARG_PROPERTIES})
+    string(APPEND filter "${suite}.*:")
+  endforeach()
+  if(filter)
+    gtest_discover_tests(${name} TEST_FILTER "-${filter}" PROPERTIES LABELS ${ARG_LABEL} ${ARG_PROPERTIES}
+                         DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 standee_add_test(arch_test LABEL core SOURCES arch/dependency_direction_test.cpp LIBS standee_runtime)
@@ -76,6 +91,15 @@ set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
 add_test(NAME c_api_test COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg
                                     ${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg)
 set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package" LABELS app)
+# An older caller: the same C test compiled against standee.h as it was at ABI version 3 (a frozen
+# copy), linked with today's library, must pass (the ABI policy in standee.h).
+add_executable(c_api_abi3_test c_api/c_api_test.c)
+target_include_directories(c_api_abi3_test BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c_api/abi3)
+target_link_libraries(c_api_abi3_test PRIVATE standee_runtime standee_options)
+set_target_properties(c_api_abi3_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME c_api_abi3_test COMMAND c_api_abi3_test ${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.stdpkg
+                                          ${CMAKE_CURRENT_BINARY_DIR}/animated_data/animated.stdpkg)
+set_tests_properties(c_api_abi3_test PROPERTIES FIXTURES_REQUIRED "mannequin_package;animated_package" LABELS app)
 add_dependencies(cli_test standee-cli)
 
 # Golden renders of the built mannequin (tests/data/golden/); `rebaseline_golden` rewrites them.
@@ -143,10 +167,11 @@ standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fit/fold_f
 standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/fit/outline_correspondence_test.cpp
                  LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/build/character_test.cpp
-                 LIBS standee_authoring standee_allocation_counter PROPERTIES FIXTURES_REQUIRED animated_package)
+                 LIBS standee_authoring standee_allocation_counter PROPERTIES FIXTURES_REQUIRED animated_package
+                 WHOLE_SUITES BuiltCharacter)
 standee_add_test(real_art_report_test LABEL core SOURCES core/authoring/reports/real_art_report_test.cpp LIBS standee_authoring)
 standee_add_test(animation_authoring_test LABEL core SOURCES core/authoring/document/animation_authoring_test.cpp
-                 LIBS standee_authoring standee_allocation_counter)
+                 LIBS standee_authoring standee_allocation_counter WHOLE_SUITES AnimatedCharacter)
 
 # Benchmarks (Google Benchmark; not registered with CTest). Timing sanitized code means nothing,
 # so the sanitizer build skips them.

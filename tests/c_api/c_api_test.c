@@ -3,6 +3,7 @@
  * Usage: c_api_test PACKAGE.stdpkg [ANIMATED.stdpkg] (the second: the animated mannequin, for the
  * clip and drawing-frame entry points). Exit status 0 when every check passes. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -346,12 +347,62 @@ static void checkAnimated(const char* path) {
   standee_character_release(character);
 }
 
+#if STANDEE_ABI_VERSION >= 4
+/* ABI 4: the release, the formats read, the log. */
+struct LogRecord {
+  int errors, infos;
+  char last[512];
+};
+
+static void recordLog(int32_t level, const char* message, void* user) {
+  struct LogRecord* record = (struct LogRecord*)user;
+  if (level == STANDEE_LOG_ERROR) ++record->errors;
+  if (level == STANDEE_LOG_INFO) ++record->infos;
+  snprintf(record->last, sizeof record->last, "%s", message);
+}
+
+static void checkAbi4(const char* package) {
+  char expected[32];
+  snprintf(expected, sizeof expected, "%d.%d.%d", STANDEE_VERSION_MAJOR, STANDEE_VERSION_MINOR, STANDEE_VERSION_PATCH);
+  CHECK(strcmp(standee_version_string(), expected) == 0);
+  CHECK(standee_version() == STANDEE_VERSION);
+
+  StandeeFormatVersions versions;
+  memset(&versions, 0, sizeof versions);
+  CHECK(standee_format_versions(&versions) == STANDEE_ERROR_INVALID_ARGUMENT); /* struct_size unset */
+  versions.struct_size = sizeof versions;
+  CHECK(standee_format_versions(&versions) == STANDEE_OK);
+  CHECK(versions.package_oldest == 1 && versions.package_newest >= 3 && versions.project_newest >= 2);
+  CHECK(versions.build_index_newest >= 1 && versions.transition_newest >= 4);
+  /* A caller whose struct ends earlier (an older header) gets only the fields it has. */
+  StandeeFormatVersions shorter;
+  memset(&shorter, 0x5a, sizeof shorter);
+  shorter.struct_size = (uint32_t)offsetof(StandeeFormatVersions, build_index_newest);
+  CHECK(standee_format_versions(&shorter) == STANDEE_OK);
+  CHECK(shorter.package_newest == versions.package_newest && shorter.project_newest == versions.project_newest);
+  CHECK(shorter.build_index_newest == 0x5a5a5a5a && shorter.transition_newest == 0x5a5a5a5a);
+
+  struct LogRecord record = {0, 0, ""};
+  standee_set_log_function(recordLog, &record);
+  StandeeCharacter* character = NULL;
+  CHECK(standee_character_load_file("/nonexistent/x.stdpkg", &character) != STANDEE_OK);
+  CHECK(record.errors == 1 && strcmp(record.last, standee_last_error()) == 0);
+  CHECK(standee_character_load_file(package, &character) == STANDEE_OK);
+  CHECK(record.infos == 1 && strstr(record.last, "parts") != NULL);
+  standee_character_release(character);
+  standee_set_log_function(NULL, NULL);
+  CHECK(standee_character_load_file("/nonexistent/x.stdpkg", &character) != STANDEE_OK);
+  CHECK(record.errors == 1); /* no log function: nothing logged */
+}
+#endif
+
 int main(int argc, char** argv) {
   if (argc != 2 && argc != 3) {
     fprintf(stderr, "usage: c_api_test PACKAGE.stdpkg [ANIMATED.stdpkg]\n");
     return 2;
   }
-  CHECK(standee_abi_version() == STANDEE_ABI_VERSION);
+  /* The ABI policy: a caller built against version N runs on any library of version >= N. */
+  CHECK(standee_abi_version() >= STANDEE_ABI_VERSION);
   checkNulls();
   size_t size = 0;
   unsigned char* bytes = readAll(argv[1], &size);
@@ -368,6 +419,9 @@ int main(int argc, char** argv) {
   standee_character_release(fromFile);
   standee_character_release(fromMemory);
   if (argc == 3) checkAnimated(argv[2]);
+#if STANDEE_ABI_VERSION >= 4
+  checkAbi4(argv[1]);
+#endif
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   return failures ? 1 : 0;
 }

@@ -2,7 +2,10 @@
 // catches, records the message for standee_last_error() and returns a status.
 #include "standee/standee.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -10,7 +13,10 @@
 #include <string>
 
 #include "standee/runtime/character.h"
+#include "standee/runtime/detail/build_inputs.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/package.h"
+#include "standee/runtime/project_json.h"
 
 struct StandeeCharacter {
   standee::CharacterAsset asset;
@@ -35,8 +41,26 @@ namespace {
 
 thread_local std::string gLastError;
 
+// The log function and its argument, set together (standee_set_log_function).
+struct LogTarget {
+  StandeeLogFunction function = nullptr;
+  void* user = nullptr;
+};
+std::mutex gLogMutex;
+LogTarget gLog;
+
+void logMessage(StandeeLogLevel level, const std::string& message) {
+  LogTarget target;
+  {
+    const std::lock_guard lock(gLogMutex);
+    target = gLog;
+  }
+  if (target.function) target.function(level, message.c_str(), target.user);
+}
+
 StandeeStatus fail(StandeeStatus status, std::string message) {
   gLastError = std::move(message);
+  logMessage(STANDEE_LOG_ERROR, gLastError);
   return status;
 }
 
@@ -58,7 +82,8 @@ StandeeStatus guarded(Body&& body) {
   }
 }
 
-StandeeStatus loaded(standee::Expected<standee::CharacterAsset> asset, StandeeCharacter** out) {
+StandeeStatus loaded(standee::Expected<standee::CharacterAsset> asset, const std::string& from,
+                     StandeeCharacter** out) {
   if (!asset) {
     const std::string& what = asset.error().what;
     const bool io = what.find("not found") != std::string::npos || what.find("cannot") != std::string::npos ||
@@ -68,6 +93,10 @@ StandeeStatus loaded(standee::Expected<standee::CharacterAsset> asset, StandeeCh
   auto character = std::make_unique<StandeeCharacter>();
   character->asset = std::move(*asset);
   character->pages.resize(character->asset.atlas.pages.size());
+  const standee::Project& project = character->asset.project;
+  logMessage(STANDEE_LOG_INFO, "loaded " + from + ": " + std::to_string(project.parts.size()) + " parts, " +
+                                   std::to_string(project.clips.size()) + " clips, " +
+                                   std::to_string(character->asset.atlas.pages.size()) + " atlas pages");
   *out = character.release();
   return ok();
 }
@@ -78,13 +107,47 @@ extern "C" {
 
 int32_t standee_abi_version(void) { return STANDEE_ABI_VERSION; }
 
+int32_t standee_version(void) { return STANDEE_VERSION; }
+
+const char* standee_version_string(void) {
+#define STANDEE_TEXT(x) #x
+#define STANDEE_VERSION_TEXT(a, b, c) STANDEE_TEXT(a) "." STANDEE_TEXT(b) "." STANDEE_TEXT(c)
+  return STANDEE_VERSION_TEXT(STANDEE_VERSION_MAJOR, STANDEE_VERSION_MINOR, STANDEE_VERSION_PATCH);
+#undef STANDEE_VERSION_TEXT
+#undef STANDEE_TEXT
+}
+
+StandeeStatus standee_format_versions(StandeeFormatVersions* out) {
+  if (!out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_format_versions: NULL argument");
+  if (out->struct_size < offsetof(StandeeFormatVersions, package_oldest) + sizeof(int32_t)) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_format_versions: struct_size is too small");
+  }
+  StandeeFormatVersions versions{};
+  versions.package_oldest = static_cast<int32_t>(standee::kOldestPackageFormatVersion);
+  versions.package_newest = static_cast<int32_t>(standee::kPackageFormatVersion);
+  versions.project_newest = standee::kProjectFormatVersion;
+  versions.build_index_newest = standee::kBuildIndexVersion;
+  versions.transition_newest = static_cast<int32_t>(standee::kTransitionFormatVersion);
+  // Only the fields the caller's struct has room for (a caller built against an older header).
+  const std::size_t size = std::min<std::size_t>(out->struct_size, sizeof versions);
+  std::memcpy(reinterpret_cast<unsigned char*>(out) + sizeof out->struct_size,
+              reinterpret_cast<const unsigned char*>(&versions) + sizeof versions.struct_size,
+              size - sizeof versions.struct_size);
+  return ok();
+}
+
+void standee_set_log_function(StandeeLogFunction function, void* user) {
+  const std::lock_guard lock(gLogMutex);
+  gLog = {function, user};
+}
+
 const char* standee_last_error(void) { return gLastError.c_str(); }
 
 StandeeStatus standee_character_load_file(const char* path, StandeeCharacter** out) {
   return guarded([&] {
     if (!path || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_load_file: NULL argument");
     *out = nullptr;
-    return loaded(standee::loadCharacter(path), out);
+    return loaded(standee::loadCharacter(path), path, out);
   });
 }
 
@@ -93,7 +156,7 @@ StandeeStatus standee_character_load_memory(const void* data, size_t size, Stand
     if (!data || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_character_load_memory: NULL argument");
     *out = nullptr;
     return loaded(standee::loadCharacterPackage(std::string_view(static_cast<const char*>(data), size), "(memory)"),
-                  out);
+                  "a package in memory", out);
   });
 }
 

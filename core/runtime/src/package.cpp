@@ -88,7 +88,9 @@ Expected<std::vector<PackageEntry>> decodePackage(std::string_view bytes, const 
                  "written by a newer Standee (package format " + std::to_string(version) + ", this one reads up to " +
                      std::to_string(kPackageFormatVersion) + ")"};
   }
-  if (version < 1) return Error{file, "header", "unknown package format version 0"};
+  if (version < kOldestPackageFormatVersion) {
+    return Error{file, "header", "unknown package format version " + std::to_string(version)};
+  }
   if (count > kMaxEntries) return Error{file, "header", "absurd entry count " + std::to_string(count)};
   std::vector<PackageEntry> entries;
   std::map<std::string, bool> seen;

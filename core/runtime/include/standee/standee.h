@@ -18,7 +18,35 @@ extern "C" {
 #endif
 /* C naming (snake_case), not the C++ code's: checked by nothing else. NOLINTBEGIN(readability-identifier-naming) */
 
-#define STANDEE_ABI_VERSION 3 /* 2: the atlas entry points; 3: clips and drawing frames */
+/* The release this header belongs to (CMake reads the project's version from these lines). */
+#define STANDEE_VERSION_MAJOR 0
+#define STANDEE_VERSION_MINOR 2
+#define STANDEE_VERSION_PATCH 0
+#define STANDEE_VERSION (STANDEE_VERSION_MAJOR * 10000 + STANDEE_VERSION_MINOR * 100 + STANDEE_VERSION_PATCH)
+
+/* The ABI grows without breaking callers (docs/engines.md, "ABI policy"): functions and enum
+ * values are only added, never changed or removed, and each addition moves STANDEE_ABI_VERSION
+ * by one; a caller built against version N runs against any library >= N (check
+ * standee_abi_version() at start-up). The structs of versions 1 to 3 are frozen as they are;
+ * structs added since begin with `struct_size`, which the caller sets to sizeof: the library
+ * writes only the fields that fit, so a struct can gain fields at its end. The shared library's
+ * SONAME (libstandee_runtime.so.1) changes only if this promise is ever broken. */
+#define STANDEE_ABI_VERSION 4 /* 2: atlas; 3: clips and drawing frames; 4: versions, formats, log */
+
+/* Exported from the shared library; nothing else is (a version script hides the rest). */
+#if defined(_WIN32)
+#if defined(STANDEE_BUILDING_SHARED)
+#define STANDEE_API __declspec(dllexport)
+#elif defined(STANDEE_USING_SHARED)
+#define STANDEE_API __declspec(dllimport)
+#else
+#define STANDEE_API
+#endif
+#elif defined(__GNUC__)
+#define STANDEE_API __attribute__((visibility("default")))
+#else
+#define STANDEE_API
+#endif
 
 typedef enum StandeeStatus {
   STANDEE_OK = 0,
@@ -99,72 +127,103 @@ typedef enum StandeeClipMode {
 } StandeeClipMode;
 
 /* The library's ABI version (STANDEE_ABI_VERSION it was built with). */
-int32_t standee_abi_version(void);
+STANDEE_API int32_t standee_abi_version(void);
 /* Message of the last failure on this thread ("" if none). Valid until the next call. */
-const char* standee_last_error(void);
+STANDEE_API const char* standee_last_error(void);
+
+/* The library's release, STANDEE_VERSION and "MAJOR.MINOR.PATCH" (ABI 4). */
+STANDEE_API int32_t standee_version(void);
+STANDEE_API const char* standee_version_string(void);
+
+/* The file formats this library reads (ABI 4). Older package versions than `package_oldest` and
+ * newer versions of any format than the `*_newest` values are refused with STANDEE_ERROR_FORMAT;
+ * older projects, build indexes and transitions are read (migrated on load). */
+typedef struct StandeeFormatVersions {
+  uint32_t struct_size; /* set by the caller: sizeof(StandeeFormatVersions) */
+  int32_t package_oldest;
+  int32_t package_newest;     /* .stdpkg character packages */
+  int32_t project_newest;     /* project JSON (standee-project) */
+  int32_t build_index_newest; /* <project>.build/index.json */
+  int32_t transition_newest;  /* built transition data (.sdt, also inside packages) */
+} StandeeFormatVersions;
+STANDEE_API StandeeStatus standee_format_versions(StandeeFormatVersions* out);
+
+/* Where the library reports what happened (ABI 4): every failure (the message standee_last_error
+ * returns, at STANDEE_LOG_ERROR) and every character loaded (at STANDEE_LOG_INFO). Called on the
+ * thread of the call that logs, possibly several at once; NULL (the default) logs nothing. Set it
+ * before other threads use the library. */
+typedef enum StandeeLogLevel { STANDEE_LOG_ERROR = 0, STANDEE_LOG_WARNING = 1, STANDEE_LOG_INFO = 2 } StandeeLogLevel;
+typedef void (*StandeeLogFunction)(int32_t level /* StandeeLogLevel */, const char* message, void* user);
+STANDEE_API void standee_set_log_function(StandeeLogFunction function, void* user);
 
 /* Loads a built project (.json) or a character package from a path, or a package from memory
  * (the bytes are copied). */
-StandeeStatus standee_character_load_file(const char* path, StandeeCharacter** out);
-StandeeStatus standee_character_load_memory(const void* data, size_t size, StandeeCharacter** out);
-void standee_character_release(StandeeCharacter* character);
-StandeeStatus standee_character_part_count(const StandeeCharacter* character, int32_t* out);
+STANDEE_API StandeeStatus standee_character_load_file(const char* path, StandeeCharacter** out);
+STANDEE_API StandeeStatus standee_character_load_memory(const void* data, size_t size, StandeeCharacter** out);
+STANDEE_API void standee_character_release(StandeeCharacter* character);
+STANDEE_API StandeeStatus standee_character_part_count(const StandeeCharacter* character, int32_t* out);
 /* The part's name (UTF-8, owned by the character). */
-StandeeStatus standee_character_part_name(const StandeeCharacter* character, int32_t part, const char** out);
+STANDEE_API StandeeStatus standee_character_part_name(const StandeeCharacter* character, int32_t part,
+                                                      const char** out);
 /* A drawing; width = height = 0 when the part is absent in that view. */
-StandeeStatus standee_character_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
-                                        StandeeImage* out);
+STANDEE_API StandeeStatus standee_character_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                    StandeeImage* out);
 /* The texture atlas: every drawing of the character on a few RGBA pages (at most 4096 pixels a
  * side, except a page holding a single larger drawing), 2 transparent pixels between drawings.
  * A drawing's UVs in its own pixels (StandeeVertex u, v) become page pixels by adding the
  * rectangle's x and y. A page's pixels are composed on the first call for that page and stay
  * valid, unchanged, until the character is released; callable from several threads. */
-StandeeStatus standee_character_atlas_page_count(const StandeeCharacter* character, int32_t* out);
-StandeeStatus standee_character_atlas_page(const StandeeCharacter* character, int32_t page, StandeeImage* out);
-StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
-                                           StandeeAtlasRect* out);
+STANDEE_API StandeeStatus standee_character_atlas_page_count(const StandeeCharacter* character, int32_t* out);
+STANDEE_API StandeeStatus standee_character_atlas_page(const StandeeCharacter* character, int32_t page,
+                                                       StandeeImage* out);
+STANDEE_API StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                       StandeeAtlasRect* out);
 /* Canvas size, and the canvas point that stands on the character's origin, and pixels per metre. */
-StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_t* width, int32_t* height,
-                                       float* anchor_x, float* anchor_y, float* pixels_per_unit);
+STANDEE_API StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_t* width, int32_t* height,
+                                                   float* anchor_x, float* anchor_y, float* pixels_per_unit);
 
 /* Animation clips (docs/animation.md): a clip poses the parts (the draw data's vertices move, the
  * layers' opacity fades) and swaps among the drawings of a part in a view (frame-by-frame art).
  * Clip indices are 0 .. count - 1; the name is UTF-8, owned by the character. */
-StandeeStatus standee_character_clip_count(const StandeeCharacter* character, int32_t* out);
-StandeeStatus standee_character_clip_info(const StandeeCharacter* character, int32_t clip, const char** name,
-                                          float* duration_s, int32_t* mode /* StandeeClipMode */);
+STANDEE_API StandeeStatus standee_character_clip_count(const StandeeCharacter* character, int32_t* out);
+STANDEE_API StandeeStatus standee_character_clip_info(const StandeeCharacter* character, int32_t clip,
+                                                      const char** name, float* duration_s,
+                                                      int32_t* mode /* StandeeClipMode */);
 /* The index of the clip with this name; STANDEE_ERROR_INVALID_ARGUMENT if there is none. */
-StandeeStatus standee_character_find_clip(const StandeeCharacter* character, const char* name, int32_t* out);
+STANDEE_API StandeeStatus standee_character_find_clip(const StandeeCharacter* character, const char* name,
+                                                      int32_t* out);
 /* How many drawings a part has in a view (1 + its frames; 0 when absent), and drawing `drawing`
  * of them: its pixels and its atlas rectangle. Like the runtime, an index past the view's last
  * drawing gives the last one. Drawing 0 is standee_character_drawing / _atlas_rect's. */
-StandeeStatus standee_character_drawing_count(const StandeeCharacter* character, int32_t part, int32_t view,
-                                              int32_t* out);
-StandeeStatus standee_character_frame_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
-                                              int32_t drawing, StandeeImage* out);
-StandeeStatus standee_character_frame_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
-                                                 int32_t drawing, StandeeAtlasRect* out);
+STANDEE_API StandeeStatus standee_character_drawing_count(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                          int32_t* out);
+STANDEE_API StandeeStatus standee_character_frame_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                          int32_t drawing, StandeeImage* out);
+STANDEE_API StandeeStatus standee_character_frame_atlas_rect(const StandeeCharacter* character, int32_t part,
+                                                             int32_t view, int32_t drawing, StandeeAtlasRect* out);
 
-StandeeStatus standee_instance_create(const StandeeCharacter* character, StandeeInstance** out);
-void standee_instance_release(StandeeInstance* instance);
+STANDEE_API StandeeStatus standee_instance_create(const StandeeCharacter* character, StandeeInstance** out);
+STANDEE_API void standee_instance_release(StandeeInstance* instance);
 /* The camera, by position in the character's frame (the character at the origin facing +z). */
-StandeeStatus standee_instance_set_camera(StandeeInstance* instance, float x, float y, float z);
+STANDEE_API StandeeStatus standee_instance_set_camera(StandeeInstance* instance, float x, float y, float z);
 /* Or directly by signed azimuth and elevation, degrees. */
-StandeeStatus standee_instance_set_angles(StandeeInstance* instance, float azimuth_deg, float elevation_deg);
+STANDEE_API StandeeStatus standee_instance_set_angles(StandeeInstance* instance, float azimuth_deg,
+                                                      float elevation_deg);
 /* The clip the instance plays (-1: none, the rest pose; the default) and the time in seconds since
  * it started (wrapped, reflected or held by the clip's mode). Both apply from the next update. */
-StandeeStatus standee_instance_set_clip(StandeeInstance* instance, int32_t clip);
-StandeeStatus standee_instance_set_clip_time(StandeeInstance* instance, double seconds);
+STANDEE_API StandeeStatus standee_instance_set_clip(StandeeInstance* instance, int32_t clip);
+STANDEE_API StandeeStatus standee_instance_set_clip_time(StandeeInstance* instance, double seconds);
 /* Evaluates the frame for the current camera (and clip). Allocates nothing. */
-StandeeStatus standee_instance_update(StandeeInstance* instance);
-StandeeStatus standee_instance_part_count(const StandeeInstance* instance, int32_t* out);
-StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t index, StandeePart* out);
+STANDEE_API StandeeStatus standee_instance_update(StandeeInstance* instance);
+STANDEE_API StandeeStatus standee_instance_part_count(const StandeeInstance* instance, int32_t* out);
+STANDEE_API StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t index, StandeePart* out);
 /* The drawing index a part of the current frame shows (0 without a clip): the UVs of its draw
  * data are in that drawing of the source and target views (standee_character_frame_atlas_rect). */
-StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index, int32_t* drawing);
+STANDEE_API StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index,
+                                                        int32_t* drawing);
 /* The plane of the current frame: world = origin + right * X + up * Y with X = (x + parallax - anchor_x) /
  * pixels_per_unit and Y = (anchor_y - y) / pixels_per_unit (3 floats each). */
-StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]);
+STANDEE_API StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]);
 
 /* NOLINTEND(readability-identifier-naming) */
 #ifdef __cplusplus

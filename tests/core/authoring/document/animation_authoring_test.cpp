@@ -24,8 +24,8 @@
 namespace standee {
 namespace {
 
-// The mannequin's eyes and mouth (small parts: a quick build; every test process builds its own),
-// animated and built.
+// The mannequin's eyes and mouth (small parts: a quick build), animated and built once for the
+// suite (one CTest test, tests/CMakeLists.txt: WHOLE_SUITES); a test that changes files works on a copy.
 class AnimatedCharacter : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

@@ -25,6 +25,8 @@ namespace standee {
 /// (expandDrawingFrames) follow the parts' (part index = expanded part). A package without them
 /// is still written as version 2, which older readers load.
 inline constexpr std::uint32_t kPackageFormatVersion = 3;
+/// The oldest package format version the loader reads.
+inline constexpr std::uint32_t kOldestPackageFormatVersion = 1;
 /// The version a package of this project is written in (2, or 3 when it is animated).
 std::uint32_t packageVersionFor(const Project& project);
 /// The atlas table entry, and its own format version.

@@ -1,0 +1,177 @@
+/* FROZEN: standee.h exactly as it was at STANDEE_ABI_VERSION 3 (commit 4e150a1). c_api_abi3_test
+ * compiles tests/c_api/c_api_test.c against this copy and runs it on the current library: an
+ * older caller must keep working (standee.h, "ABI policy"). Never edit it. */
+/* The Standee runtime's C ABI: for engines and bindings (Unity native plugins, Godot
+ * GDExtension, ...). Opaque handles; every function returns a status and never throws; the
+ * message of the last failure on this thread is standee_last_error(). Pointers returned by the
+ * library stay valid until the next call that changes the object they belong to (for draw data:
+ * the next standee_instance_update on that instance) or until the object is released.
+ *
+ * Coordinates: draw data vertices are canvas pixels (x right, y down) of the character; the
+ * billboard transform (standee_instance_billboard) maps them onto the character's plane in the
+ * world (metres, +y up, character at its origin facing +z). */
+#ifndef STANDEE_STANDEE_H
+#define STANDEE_STANDEE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+/* C naming (snake_case), not the C++ code's: checked by nothing else. NOLINTBEGIN(readability-identifier-naming) */
+
+#define STANDEE_ABI_VERSION 3 /* 2: the atlas entry points; 3: clips and drawing frames */
+
+typedef enum StandeeStatus {
+  STANDEE_OK = 0,
+  STANDEE_ERROR_INVALID_ARGUMENT = 1, /* a NULL handle or pointer, an index out of range */
+  STANDEE_ERROR_IO = 2,               /* a file could not be read */
+  STANDEE_ERROR_FORMAT = 3,           /* corrupt, newer or stale data */
+  STANDEE_ERROR_OUT_OF_MEMORY = 4,
+  STANDEE_ERROR_INTERNAL = 5
+} StandeeStatus;
+
+typedef struct StandeeCharacter StandeeCharacter; /* shared, read-only asset */
+typedef struct StandeeInstance StandeeInstance;   /* per-character-in-the-scene state */
+
+/* A drawing: straight-alpha RGBA8, row-major, top row first. */
+typedef struct StandeeImage {
+  int32_t width;
+  int32_t height;
+  const uint8_t* rgba;
+} StandeeImage;
+
+/* Where a drawing is in the character's texture atlas: its page and its rectangle there
+ * (pixels, top-left origin). page = -1 (and a zero rectangle) when the part is absent. */
+typedef struct StandeeAtlasRect {
+  int32_t page;
+  int32_t x;
+  int32_t y;
+  int32_t width;
+  int32_t height;
+} StandeeAtlasRect;
+
+/* One vertex of a part's draw data: position (canvas pixels), UVs in the source and the target
+ * drawing (pixels), margin coordinate m (fragments with m > the layer's cut threshold are
+ * discarded). */
+typedef struct StandeeVertex {
+  float x, y;
+  float u0, v0;
+  float u1, v1;
+  float m;
+} StandeeVertex;
+
+typedef enum StandeeLayerKind {
+  STANDEE_LAYER_MORPH = 0,          /* both drawings, target weighted by blend */
+  STANDEE_LAYER_SOURCE_MARGIN = 1,  /* source drawing, cut by m */
+  STANDEE_LAYER_TARGET_MARGIN = 2,  /* target drawing, cut by m */
+  STANDEE_LAYER_SOURCE_DRAWING = 3, /* whole source drawing (fades) */
+  STANDEE_LAYER_TARGET_DRAWING = 4
+} StandeeLayerKind;
+
+typedef struct StandeeLayer {
+  int32_t kind; /* StandeeLayerKind */
+  int32_t first_index;
+  int32_t index_count;
+  float blend;
+  float opacity;
+  float cut_threshold; /* hidden when <= 0 */
+} StandeeLayer;
+
+/* One part of the current frame, in drawing order (back to front). */
+typedef struct StandeePart {
+  int32_t part;        /* index in the character */
+  int32_t source_view; /* 0..7: front, front_right, right, rear_right, rear, rear_left, left, front_left */
+  int32_t target_view; /* the next view */
+  float t;             /* position in the transition zone, 0 outside */
+  float parallax_px;   /* add to every vertex x */
+  int32_t draw_order;
+  const StandeeVertex* vertices;
+  int32_t vertex_count;
+  const uint32_t* indices;
+  int32_t index_count;
+  const StandeeLayer* layers;
+  int32_t layer_count;
+} StandeePart;
+
+typedef enum StandeeClipMode {
+  STANDEE_CLIP_LOOP = 0,      /* time wraps around the duration */
+  STANDEE_CLIP_PING_PONG = 1, /* forward, then backward */
+  STANDEE_CLIP_ONCE = 2       /* holds the last pose */
+} StandeeClipMode;
+
+/* The library's ABI version (STANDEE_ABI_VERSION it was built with). */
+int32_t standee_abi_version(void);
+/* Message of the last failure on this thread ("" if none). Valid until the next call. */
+const char* standee_last_error(void);
+
+/* Loads a built project (.json) or a character package from a path, or a package from memory
+ * (the bytes are copied). */
+StandeeStatus standee_character_load_file(const char* path, StandeeCharacter** out);
+StandeeStatus standee_character_load_memory(const void* data, size_t size, StandeeCharacter** out);
+void standee_character_release(StandeeCharacter* character);
+StandeeStatus standee_character_part_count(const StandeeCharacter* character, int32_t* out);
+/* The part's name (UTF-8, owned by the character). */
+StandeeStatus standee_character_part_name(const StandeeCharacter* character, int32_t part, const char** out);
+/* A drawing; width = height = 0 when the part is absent in that view. */
+StandeeStatus standee_character_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                        StandeeImage* out);
+/* The texture atlas: every drawing of the character on a few RGBA pages (at most 4096 pixels a
+ * side, except a page holding a single larger drawing), 2 transparent pixels between drawings.
+ * A drawing's UVs in its own pixels (StandeeVertex u, v) become page pixels by adding the
+ * rectangle's x and y. A page's pixels are composed on the first call for that page and stay
+ * valid, unchanged, until the character is released; callable from several threads. */
+StandeeStatus standee_character_atlas_page_count(const StandeeCharacter* character, int32_t* out);
+StandeeStatus standee_character_atlas_page(const StandeeCharacter* character, int32_t page, StandeeImage* out);
+StandeeStatus standee_character_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                           StandeeAtlasRect* out);
+/* Canvas size, and the canvas point that stands on the character's origin, and pixels per metre. */
+StandeeStatus standee_character_canvas(const StandeeCharacter* character, int32_t* width, int32_t* height,
+                                       float* anchor_x, float* anchor_y, float* pixels_per_unit);
+
+/* Animation clips (docs/animation.md): a clip poses the parts (the draw data's vertices move, the
+ * layers' opacity fades) and swaps among the drawings of a part in a view (frame-by-frame art).
+ * Clip indices are 0 .. count - 1; the name is UTF-8, owned by the character. */
+StandeeStatus standee_character_clip_count(const StandeeCharacter* character, int32_t* out);
+StandeeStatus standee_character_clip_info(const StandeeCharacter* character, int32_t clip, const char** name,
+                                          float* duration_s, int32_t* mode /* StandeeClipMode */);
+/* The index of the clip with this name; STANDEE_ERROR_INVALID_ARGUMENT if there is none. */
+StandeeStatus standee_character_find_clip(const StandeeCharacter* character, const char* name, int32_t* out);
+/* How many drawings a part has in a view (1 + its frames; 0 when absent), and drawing `drawing`
+ * of them: its pixels and its atlas rectangle. Like the runtime, an index past the view's last
+ * drawing gives the last one. Drawing 0 is standee_character_drawing / _atlas_rect's. */
+StandeeStatus standee_character_drawing_count(const StandeeCharacter* character, int32_t part, int32_t view,
+                                              int32_t* out);
+StandeeStatus standee_character_frame_drawing(const StandeeCharacter* character, int32_t part, int32_t view,
+                                              int32_t drawing, StandeeImage* out);
+StandeeStatus standee_character_frame_atlas_rect(const StandeeCharacter* character, int32_t part, int32_t view,
+                                                 int32_t drawing, StandeeAtlasRect* out);
+
+StandeeStatus standee_instance_create(const StandeeCharacter* character, StandeeInstance** out);
+void standee_instance_release(StandeeInstance* instance);
+/* The camera, by position in the character's frame (the character at the origin facing +z). */
+StandeeStatus standee_instance_set_camera(StandeeInstance* instance, float x, float y, float z);
+/* Or directly by signed azimuth and elevation, degrees. */
+StandeeStatus standee_instance_set_angles(StandeeInstance* instance, float azimuth_deg, float elevation_deg);
+/* The clip the instance plays (-1: none, the rest pose; the default) and the time in seconds since
+ * it started (wrapped, reflected or held by the clip's mode). Both apply from the next update. */
+StandeeStatus standee_instance_set_clip(StandeeInstance* instance, int32_t clip);
+StandeeStatus standee_instance_set_clip_time(StandeeInstance* instance, double seconds);
+/* Evaluates the frame for the current camera (and clip). Allocates nothing. */
+StandeeStatus standee_instance_update(StandeeInstance* instance);
+StandeeStatus standee_instance_part_count(const StandeeInstance* instance, int32_t* out);
+StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t index, StandeePart* out);
+/* The drawing index a part of the current frame shows (0 without a clip): the UVs of its draw
+ * data are in that drawing of the source and target views (standee_character_frame_atlas_rect). */
+StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index, int32_t* drawing);
+/* The plane of the current frame: world = origin + right * X + up * Y with X = (x + parallax - anchor_x) /
+ * pixels_per_unit and Y = (anchor_y - y) / pixels_per_unit (3 floats each). */
+StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]);
+
+/* NOLINTEND(readability-identifier-naming) */
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* STANDEE_STANDEE_H */
