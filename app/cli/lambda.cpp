@@ -20,9 +20,20 @@ int runLambda(const Args& args) {
   const std::filesystem::path projectPath = parsed.positional[0];
   auto document = orSay(authoring::EditDocument::load(projectPath));
   if (!document) return 1;
-  for (const auto& e : document->problems()) printDiagnostic("error", e);
-  if (!document->problems().empty()) return 1;
+  // λ needs every drawn view's drawing; a mask or frame that failed to load only warns.
+  for (const auto& e : document->problems()) printDiagnostic("warning", e);
   const Project& project = document->project();
+  bool drawingMissing = false;
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    for (View view : kAllViews) {
+      const PartView& pv = project.parts[p].view(view);
+      if (pv.absent || document->images(p, view).drawing) continue;
+      printDiagnostic("error", Error{(projectPath.parent_path() / pv.drawing).string(), "",
+                                     "the drawing could not be read, and λ is computed from it"});
+      drawingMissing = true;
+    }
+  }
+  if (drawingMissing) return 1;
   authoring::AutoLambdaParams params;
   if (parsed.option("--zero-part")) params.zeroPart = *parsed.option("--zero-part");
   params.ranked = parsed.flag("--ranked");

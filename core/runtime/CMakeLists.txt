@@ -59,6 +59,9 @@ standee_runtime_library(standee_runtime STATIC)
 # A C program linking the static library links the C++ standard library too.
 target_link_libraries(standee_runtime INTERFACE $<INSTALL_INTERFACE:stdc++> $<INSTALL_INTERFACE:m>)
 set_target_properties(standee_runtime PROPERTIES EXPORT_NAME runtime)
+if(WIN32)  # the shared library's import library is standee_runtime.lib
+  set_target_properties(standee_runtime PROPERTIES OUTPUT_NAME standee_runtime_static)
+endif()
 set(standee_installed standee_runtime)
 
 if(STANDEE_RUNTIME_SHARED)
@@ -94,5 +97,14 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/StandeeConfigVersio
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY AnyNewerVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/StandeeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/StandeeConfigVersion.cmake
         DESTINATION ${standee_cmake_dir})
+# -lstandee_runtime finds the shared library when there is one; a static-only install needs the
+# C++ standard library on every link, not only with --static.
+if(STANDEE_RUNTIME_SHARED)
+  set(STANDEE_PC_LIBS "-L\${libdir} -lstandee_runtime")
+  set(STANDEE_PC_LIBS_PRIVATE "-lstdc++ -lm")
+else()
+  set(STANDEE_PC_LIBS "-L\${libdir} -lstandee_runtime -lstdc++ -lm")
+  set(STANDEE_PC_LIBS_PRIVATE "")
+endif()
 configure_file(standee-runtime.pc.in ${CMAKE_CURRENT_BINARY_DIR}/standee-runtime.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/standee-runtime.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -10,10 +10,6 @@
 namespace standee {
 namespace {
 
-std::int64_t nanoseconds(std::filesystem::file_time_type time) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
-}
-
 // Adds a file's content hash (or a marker when it is not set) to the hash; `cache` avoids
 // reading a file again for the next transition that uses it.
 Status hashFile(ContentHash& h, const std::filesystem::path& folder, const std::string& relative, FileHashes* cache) {
@@ -44,7 +40,7 @@ Expected<std::string> inputFileHash(const std::filesystem::path& folder, const s
   file.add(bytes->data(), bytes->size());
   // Stamped only when the stat and the read agree on the size (else it changed meanwhile).
   const bool stamped = !sizeError && !timeError && size == bytes->size();
-  hashes[relative] = HashedFile{file.hex(), stamped ? size : 0, stamped ? nanoseconds(modified) : 0};
+  hashes[relative] = HashedFile{file.hex(), stamped ? size : 0, stamped ? fileTimeNs(modified) : 0};
   return file.hex();
 }
 
@@ -96,8 +92,12 @@ nlohmann::ordered_json fileStampsJson(const FileHashes& hashes) {
   return files;
 }
 
+std::int64_t fileTimeNs(std::filesystem::file_time_type time) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
+}
+
 FileHashes trustedFileHashes(const nlohmann::json& files, const std::filesystem::path& projectFile,
-                             std::filesystem::file_time_type indexWritten) {
+                             std::filesystem::file_time_type stampedAfter) {
   FileHashes trusted;
   if (!files.is_object()) return trusted;
   const std::filesystem::path folder = projectFile.parent_path();
@@ -110,7 +110,7 @@ FileHashes trustedFileHashes(const nlohmann::json& files, const std::filesystem:
     const auto size = std::filesystem::file_size(folder / relative, ec);
     if (ec || size != static_cast<std::uintmax_t>(*bytes)) continue;
     const auto modified = std::filesystem::last_write_time(folder / relative, ec);
-    if (ec || nanoseconds(modified) != *modifiedNs || modified >= indexWritten) continue;
+    if (ec || fileTimeNs(modified) != *modifiedNs || modified >= stampedAfter) continue;
     trusted[relative] = HashedFile{hash, size, *modifiedNs};
   }
   return trusted;

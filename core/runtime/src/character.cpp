@@ -1,5 +1,7 @@
 #include "standee/runtime/character.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -105,7 +107,15 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
   // Files whose size and modification time are as the build recorded them are not hashed again.
   FileHashes fileHashes;
   if (const auto files = index.find("files"); files != index.end()) {
-    fileHashes = trustedFileHashes(*files, projectFile, std::filesystem::last_write_time(indexFile, ec));
+    // Stamps taken after this time (older indexes: the index's own time) cannot be racy.
+    auto stampedAfter = std::filesystem::last_write_time(indexFile, ec);
+    if (const auto ns = json_reader::integerAt(index, kFilesStampedAfterKey, INT64_MIN, INT64_MAX)) {
+      stampedAfter = std::min(
+          stampedAfter,
+          std::filesystem::file_time_type(
+              std::chrono::duration_cast<std::filesystem::file_time_type::duration>(std::chrono::nanoseconds(*ns))));
+    }
+    fileHashes = trustedFileHashes(*files, projectFile, stampedAfter);
   }
   for (std::size_t p = 0; p < parts.size(); ++p) {
     for (View view : kAllViews) {

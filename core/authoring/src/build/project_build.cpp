@@ -165,6 +165,23 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   ProjectBuild out;
   const std::filesystem::path folder = buildFolderFor(projectFile);
   const std::filesystem::path projectFolder = projectFile.parent_path();
+  // Each input file is stamped and hashed once, before it is decoded or meshed, for the drawing
+  // keys here and the index at the end: a file changed during the build then no longer matches
+  // its recorded hash (stale, rebuilt), never the other way round. The stamps count as taken after
+  // `stampedAfter` (the loader's racy-entry rule).
+  const auto stampedAfter = std::filesystem::file_time_type::clock::now();
+  FileHashes fileHashes;
+  for (const Part& part : project.parts) {
+    for (View view : kAllViews) {
+      const PartView& pv = part.view(view);
+      if (pv.absent) continue;
+      (void)inputFileHash(projectFolder, pv.drawing, fileHashes);  // unreadable: loadDrawings says so
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (pv.jointMaskPainted(0, static_cast<int>(s)))
+          (void)inputFileHash(projectFolder, pv.jointMasks[s], fileHashes);
+      }
+    }
+  }
   const PartViewDrawings drawings = loadDrawings(project, projectFile, out.errors);
   TransitionBuildParams transitionParams = params.transition;
   if (transitionParams.characterHeightPx <= 0) transitionParams.characterHeightPx = characterHeight(project, drawings);
@@ -173,8 +190,6 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   const std::size_t parts = project.parts.size();
   const std::size_t slots = partViewSlots(parts);
   PerPartView<std::string> drawingKey(parts);
-  // Each input file is read and hashed once: for the drawing keys here and the index at the end.
-  FileHashes fileHashes;
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
     for (View view : kAllViews) {
@@ -445,6 +460,7 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
                                         {"inputs", *inputs}});
       }
       index["files"] = fileStampsJson(fileHashes);
+      index[kFilesStampedAfterKey] = fileTimeNs(stampedAfter);
       if (Status s = writeFileAtomic(folder / "index.json", index.dump(2) + "\n"); !s) out.errors.push_back(s.error());
     }
     // Drop entries no transition uses any more (only after a complete build).
@@ -494,6 +510,8 @@ struct ReportWriter {
   void field(const char* key, const T& value) {
     json[key] = value;
   }
+  // Not finite (a collapsed triangle's k): null, read back as infinite.
+  void field(const char* key, const double& value) { json[key] = std::isfinite(value) ? Json(value) : Json(); }
   void field(const char* key, const View& view) { json[key] = std::string(viewName(view)); }
   void field(const char* key, const TransitionKind& kind) { json[key] = std::string(transitionKindName(kind)); }
   void omittedWhenEmpty(const char* key, const std::string& text) {
@@ -538,7 +556,10 @@ struct ReportReader {
   }
   void field(const char* key, double& value) {
     const auto it = json.find(key);
-    value = it != json.end() && it->is_number() ? it->get<double>() : 0.0;
+    value = it == json.end()  ? 0.0
+            : it->is_number() ? it->get<double>()
+            : it->is_null()   ? std::numeric_limits<double>::infinity()
+                              : 0.0;
   }
   void field(const char* key, View& view) {
     if (const auto v = viewFromName(json_reader::stringOr(json, key))) view = *v;
@@ -646,7 +667,7 @@ TransitionReport transitionReportFromJson(const nlohmann::ordered_json& j) {
   ReportReader reader{j};
   visitReport(reader, r);
   // The fading pieces are read only beside the pieces, as they are written.
-  if (!j.contains("pieces")) r.fadingPieces = 0;
+  if (!j.contains("pieces") || !j["pieces"].is_array()) r.fadingPieces = 0;
   r.morphPieces = static_cast<int>(r.pieces.size());
   return r;
 }

@@ -344,7 +344,7 @@ Expected<EditDocument> EditDocument::loadRecovery(const std::filesystem::path& f
 Expected<EditDocument> EditDocument::parseRecovery(std::string_view text, const std::filesystem::path& file) {
   const std::string name = displayPath(file);
   if (text.size() > limits::kMaxRecoveryFileBytes) return Error{name, "", "the recovery file is too large"};
-  auto parsed = json_reader::parse<nlohmann::json>(text, name);
+  auto parsed = json_reader::parse<nlohmann::json>(text, name, limits::kMaxRecoveryFileBytes);
   if (!parsed) return parsed.error();
   nlohmann::json& root = *parsed;
   if (!root.is_object()) return Error{name, "", "not a recovery file (expected a JSON object)"};

@@ -137,7 +137,7 @@ TEST(ProjectBuildReport, AReportReadsBackAsWrittenAndADamagedOneDoesNotThrow) {
   r.residual = {0.25, 0.125};
   r.envelope = {7, 1, 0.5, 1.25, 0.75};
   r.meshEnvelope = {8, 0, 0.25, 1.5, std::numeric_limits<double>::infinity()};
-  r.sampled = {9, 2, 0.75, 2.5, 0.5};
+  r.sampled = {9, 2, std::numeric_limits<double>::infinity(), 2.5, 0.5};  // a collapsed triangle's k
   r.flippedTriangles = 3;
   r.flippedFrames = 4;
   r.envelopeExcess = 0.0625;
@@ -173,6 +173,7 @@ TEST(ProjectBuildReport, AReportReadsBackAsWrittenAndADamagedOneDoesNotThrow) {
   EXPECT_TRUE(std::isinf(back.meshEnvelope.minSigma2)) << "not finite is written as null and read as infinite";
   EXPECT_EQ(back.sampled.flipped, 2);
   EXPECT_EQ(back.sampled.maxSigma1, 2.5);
+  EXPECT_TRUE(std::isinf(back.sampled.maxK)) << "an infinite k stays infinite, not zero";
   EXPECT_EQ(back.flippedTriangles, 3);
   EXPECT_EQ(back.flippedFrames, 4);
   EXPECT_EQ(back.envelopeExcess, 0.0625);

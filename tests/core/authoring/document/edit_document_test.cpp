@@ -15,6 +15,7 @@
 #include "standee/authoring/document/project_files.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
+#include "standee/runtime/limits.h"
 #include "standee/runtime/project_json.h"
 #include "test_support.h"
 
@@ -436,6 +437,19 @@ TEST(EditDocument, RecoveryNamingAnImpossibleProjectFileDoesNotThrow) {
   // The project itself is fine: it is restored, its drawings reported missing.
   ASSERT_TRUE(loaded.ok()) << loaded.error().message();
   EXPECT_FALSE(loaded->problems().empty());
+}
+
+// A recovery file holds every unsaved mask: it may be larger than a JSON file the other loaders
+// accept (limits::kMaxRecoveryFileBytes, not kMaxJsonFileBytes).
+TEST(EditDocument, ARecoveryFileLargerThanOtherJsonFilesIsRestored) {
+  const std::string padding(static_cast<std::size_t>(limits::kMaxJsonFileBytes) + 1024, 'x');
+  const std::string text = R"({"format":{"name":"standee-recovery","version":1},"projectFile":"m.json","project":)" +
+                           nlohmann::json(test::readText(test::mannequinProject())).dump() +
+                           R"(,"masks":[],"padding":")" + padding + R"("})";
+  ASSERT_GT(text.size(), limits::kMaxJsonFileBytes);
+  const auto loaded = EditDocument::parseRecovery(text, "big.recovery.json");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  EXPECT_EQ(loaded->project().parts.size(), 19U);
 }
 
 // Found by fuzzing: fields of another type threw out of the loader (nlohmann's value()), and a

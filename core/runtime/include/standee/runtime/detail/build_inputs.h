@@ -48,12 +48,15 @@ Expected<std::string> transitionInputsHash(const Project& project, const std::fi
 /// The index's "files": per input file its size, modification time and hash (the stamp taken
 /// before the file was read).
 nlohmann::ordered_json fileStampsJson(const FileHashes& hashes);
+/// The index's "filesStampedAfterNs": a time before the first of those stamps and reads.
+inline constexpr const char* kFilesStampedAfterKey = "filesStampedAfterNs";
+std::int64_t fileTimeNs(std::filesystem::file_time_type time);
 
 /// The recorded hashes (an index's "files") of the files that still have the recorded size and
-/// modification time and were modified before `indexWritten` (a file changed within the clock
-/// tick of its recording could keep its stamp: it is hashed again, as git does for racy entries).
-/// Anything malformed is left out (then hashed).
+/// modification time and were last modified before `stampedAfter`, the time the build began to
+/// stamp and read them (a file changed within the clock tick of its reading could keep its stamp:
+/// it is hashed again, as git does for racy entries). Anything malformed is left out (then hashed).
 FileHashes trustedFileHashes(const nlohmann::json& files, const std::filesystem::path& projectFile,
-                             std::filesystem::file_time_type indexWritten);
+                             std::filesystem::file_time_type stampedAfter);
 
 }  // namespace standee

@@ -41,15 +41,16 @@ const char* typeName(const Json& value) {
   return "an object";
 }
 
-/// Parses `text` within limits::kMaxJsonFileBytes and kMaxJsonDepth. Errors name `file` and, for
-/// a syntax error, its line and column.
+/// Parses `text` of at most `maxBytes` (a recovery file holds masks: it has its own limit) within
+/// limits::kMaxJsonDepth. Errors name `file` and, for a syntax error, its line and column.
 template <class Json>
-Expected<Json> parse(std::string_view text, const std::string& file) {
-  if (text.size() > limits::kMaxJsonFileBytes) {
-    return Error{file, "", "JSON text is over the limit of " + std::to_string(limits::kMaxJsonFileBytes) + " bytes"};
+Expected<Json> parse(std::string_view text, const std::string& file,
+                     std::uint64_t maxBytes = limits::kMaxJsonFileBytes) {
+  if (text.size() > maxBytes) {
+    return Error{file, "/", "JSON text is over the limit of " + std::to_string(maxBytes) + " bytes"};
   }
   if (nestingDepth(text) > limits::kMaxJsonDepth) {
-    return Error{file, "", "JSON nesting is deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels"};
+    return Error{file, "/", "JSON nesting is deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels"};
   }
   try {
     return Json::parse(text.begin(), text.end());
@@ -66,7 +67,7 @@ Expected<Json> parse(std::string_view text, const std::string& file) {
                  "malformed JSON: " + (at == std::string::npos ? what : what.substr(at))};
   } catch (const typename Json::exception& e) {
     // Not a syntax error: a number too large for a double (1e999) is refused with out_of_range.
-    return Error{file, "", std::string("malformed JSON: ") + e.what()};
+    return Error{file, "/", std::string("malformed JSON: ") + e.what()};
   }
 }
 
@@ -235,9 +236,9 @@ class Reader {
     const Json* format = object(root, "", "format", true);
     if (!format) return std::nullopt;
     checkKeys(*format, "/format", {"name", "version"});
-    const std::string found = string(*format, "/format", "name", true);
-    if (!found.empty() && found != name) {
-      error("/format/name", "this is a '" + found + "' file, not a " + std::string(name) + " file");
+    const auto found = optionalString(*format, "/format", "name", true);
+    if (found && *found != name) {
+      error("/format/name", "this is a '" + *found + "' file, not a " + std::string(name) + " file");
     }
     const long long version = integer(*format, "/format", "version", true, 0, 1, 1000000);
     if (diagnostics.errors.size() != before) return std::nullopt;
