@@ -18,8 +18,6 @@ namespace standee {
 
 namespace {
 
-constexpr double kDegrees = std::numbers::pi / 180.0;
-
 // Moves the draw data by a clip pose about its pivot: p' = pivot + translation + R S (p - pivot),
 // R counter-clockwise on the canvas (y down), and multiplies the layers' opacity. Returns whether
 // it changed anything. No allocation.
@@ -27,7 +25,7 @@ bool applyPose(const PartPose& pose, TransitionFrame& frame) {
   const bool move = !pose.identityTransform();
   const bool fade = pose.opacity != 1;
   if (move) {
-    const double angle = pose.rotationDeg * kDegrees;
+    const double angle = pose.rotationDeg * kRadiansPerDegree;
     const double c = std::cos(angle), s = std::sin(angle);
     for (TransitionVertex& v : frame.vertices) {
       const double dx = (v.x - pose.pivotX) * pose.scaleX, dy = (v.y - pose.pivotY) * pose.scaleY;
@@ -166,7 +164,7 @@ ViewAngles viewAnglesFrom(double viewerX, double viewerY, double viewerZ, double
   ViewAngles a;
   a.azimuthDeg = signedAzimuthDeg(viewerX, viewerZ, characterX, characterZ);
   const double ground = std::hypot(viewerX - characterX, viewerZ - characterZ);
-  a.elevationDeg = std::atan2(viewerY - characterY, ground) / kDegrees;
+  a.elevationDeg = std::atan2(viewerY - characterY, ground) / kRadiansPerDegree;
   return a;
 }
 
@@ -407,7 +405,7 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     if (options.parallax && zeta > 0) {
       auto shift = [&](View v) {
         const double lambda = part.view(v).lambda;
-        return (lambda / zeta) * project.depthUnitPx * std::sin((a - viewCentreDegrees(v)) * kDegrees);
+        return (lambda / zeta) * project.depthUnitPx * std::sin((a - viewCentreDegrees(v)) * kRadiansPerDegree);
       };
       state.parallaxPx = (1 - t) * shift(from) + t * shift(to);
     }

@@ -9,6 +9,7 @@
 
 #include "gl_program.h"
 #include "standee/render/gl.h"
+#include "standee/runtime/views.h"
 
 namespace standee::render {
 
@@ -23,11 +24,7 @@ extern const char* const morph_frag;
 // NOLINTEND(readability-identifier-naming)
 }  // namespace shaders
 
-namespace {
-
-constexpr double kDegree = std::numbers::pi / 180.0;
-
-}  // namespace
+namespace {}  // namespace
 
 // ---- Texture -------------------------------------------------------------------------------
 Texture::Texture(const Image& image) : width_(image.width), height_(image.height) {
@@ -106,7 +103,7 @@ void RenderTarget::bindDefault(int width, int height) {
 
 // ---- OrbitCamera ---------------------------------------------------------------------------
 glm::vec3 OrbitCamera::eye() const {
-  const double a = azimuthDeg * kDegree, e = elevationDeg * kDegree;
+  const double a = azimuthDeg * kRadiansPerDegree, e = elevationDeg * kRadiansPerDegree;
   const glm::dvec3 toViewer{-std::sin(a) * std::cos(e), std::sin(e), std::cos(a) * std::cos(e)};
   return target + glm::vec3(toViewer * distance);
 }
@@ -114,7 +111,7 @@ glm::vec3 OrbitCamera::eye() const {
 glm::mat4 OrbitCamera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 1, 0)); }
 
 glm::mat4 OrbitCamera::projection(float aspect) const {
-  return glm::perspective(static_cast<float>(verticalFovDeg * kDegree), aspect, 0.05f, 200.0f);
+  return glm::perspective(static_cast<float>(verticalFovDeg * kRadiansPerDegree), aspect, 0.05f, 200.0f);
 }
 
 // ---- SceneRenderer -------------------------------------------------------------------------
@@ -205,7 +202,7 @@ void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std:
                                   const CharacterPlacement& placement, const glm::mat4& viewProjection) {
   // Billboard basis (paper eq. 1 with the signed azimuth): the plane's right axis is the screen
   // right of a viewer at that azimuth, its up axis is world up.
-  const double a = placement.billboardAzimuthDeg * kDegree;
+  const double a = placement.billboardAzimuthDeg * kRadiansPerDegree;
   const glm::vec3 right{static_cast<float>(std::cos(a)), 0.0f, static_cast<float>(std::sin(a))};
   const glm::vec3 up{0.0f, 1.0f, 0.0f};
   scratch_.clear();
@@ -273,7 +270,7 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
   const bool margins = style.margins;
   // Billboard basis (eq. 1) and the xi-attenuated tilt: the plane's up axis leans back by tiltDeg
   // about its right axis, toward a camera above.
-  const double a = placement.billboardAzimuthDeg * kDegree, tilt = placement.tiltDeg * kDegree;
+  const double a = placement.billboardAzimuthDeg * kRadiansPerDegree, tilt = placement.tiltDeg * kRadiansPerDegree;
   const glm::vec3 right{static_cast<float>(std::cos(a)), 0.0f, static_cast<float>(std::sin(a))};
   const glm::vec3 normal{static_cast<float>(-std::sin(a)), 0.0f, static_cast<float>(std::cos(a))};
   const glm::vec3 up =

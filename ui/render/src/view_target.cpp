@@ -6,14 +6,13 @@
 #include <numbers>
 
 #include "standee/render/gl.h"
+#include "standee/runtime/views.h"
 
 namespace standee::render {
 namespace {
 
-constexpr double kDegree = std::numbers::pi / 180.0;
-
 glm::mat4 perspective(double verticalFovDeg, int width, int height) {
-  return glm::perspective(static_cast<float>(verticalFovDeg * kDegree),
+  return glm::perspective(static_cast<float>(verticalFovDeg * kRadiansPerDegree),
                           static_cast<float>(width) / static_cast<float>(std::max(1, height)), kNearClip, kFarClip);
 }
 
@@ -28,13 +27,13 @@ void bindViewport(const EyeView& eye) {
 
 // ---- HeadPose ------------------------------------------------------------------------------
 glm::vec3 HeadPose::forward() const {
-  const double yaw = yawDeg * kDegree, pitch = pitchDeg * kDegree;
+  const double yaw = yawDeg * kRadiansPerDegree, pitch = pitchDeg * kRadiansPerDegree;
   return glm::vec3(static_cast<float>(-std::sin(yaw) * std::cos(pitch)), static_cast<float>(std::sin(pitch)),
                    static_cast<float>(-std::cos(yaw) * std::cos(pitch)));
 }
 
 glm::vec3 HeadPose::right() const {
-  const double yaw = yawDeg * kDegree;
+  const double yaw = yawDeg * kRadiansPerDegree;
   return glm::vec3(static_cast<float>(std::cos(yaw)), 0.0f, static_cast<float>(-std::sin(yaw)));
 }
 
@@ -47,8 +46,8 @@ HeadPose HeadPose::lookingAt(const glm::vec3& eye, const glm::vec3& target) {
   head.position = eye;
   const glm::dvec3 d = glm::dvec3(target) - glm::dvec3(eye);
   const double ground = std::hypot(d.x, d.z);
-  head.yawDeg = std::atan2(-d.x, -d.z) / kDegree;
-  head.pitchDeg = std::clamp(std::atan2(d.y, ground) / kDegree, -89.0, 89.0);
+  head.yawDeg = std::atan2(-d.x, -d.z) / kRadiansPerDegree;
+  head.pitchDeg = std::clamp(std::atan2(d.y, ground) / kRadiansPerDegree, -89.0, 89.0);
   return head;
 }
 

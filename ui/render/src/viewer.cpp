@@ -32,7 +32,6 @@ namespace standee::render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kHeadlessStep = 1.0 / 60.0;  // simulated seconds per frame when --frames is given
 
 void say(const std::string& text) { std::fprintf(stderr, "standee-viewer: %s\n", text.c_str()); }
@@ -59,7 +58,7 @@ struct SceneCharacterState {
 /// The head relative to a character that faces `facingDeg`: its own frame, where it faces +z.
 ViewAngles anglesInCharacterFrame(const glm::vec3& head, const SceneCharacterState& c) {
   const glm::dvec3 d = glm::dvec3(head) - glm::dvec3(c.spec.position);
-  const double f = c.spec.facingDeg * kDegree;
+  const double f = c.spec.facingDeg * kRadiansPerDegree;
   const double x = d.x * std::cos(f) - d.z * std::sin(f), z = d.x * std::sin(f) + d.z * std::cos(f);
   return viewAnglesFrom(x, d.y - c.loaded->middle, z);
 }

@@ -1,16 +1,15 @@
 #include "standee/render/viewer_navigation.h"
+#include "standee/runtime/views.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace standee::render {
-namespace {
-constexpr double kDegree = std::numbers::pi / 180.0;
-}  // namespace
+namespace {}  // namespace
 
 HeadPose Navigation::orbitHead(const glm::vec3& target) const {
-  const double a = azimuthDeg * kDegree, e = elevationDeg * kDegree;
+  const double a = azimuthDeg * kRadiansPerDegree, e = elevationDeg * kRadiansPerDegree;
   const glm::vec3 toViewer(static_cast<float>(-std::sin(a) * std::cos(e)), static_cast<float>(std::sin(e)),
                            static_cast<float>(std::cos(a) * std::cos(e)));
   return HeadPose::lookingAt(target + toViewer * static_cast<float>(distance), target);

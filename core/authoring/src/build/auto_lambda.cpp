@@ -5,11 +5,10 @@
 #include <numeric>
 
 #include "standee/authoring/mesh/mesh_build.h"
+#include "standee/runtime/views.h"
 
 namespace standee::authoring {
 namespace {
-
-constexpr double kDegrees = 3.14159265358979323846 / 180.0;
 
 /// Alpha-weighted horizontal centroid on the canvas, or nullopt for an absent or empty drawing.
 std::optional<double> canvasCentroidX(const Project& project, const PartViewDrawings& drawings, int part, View view) {
@@ -76,7 +75,7 @@ AutoLambda computeAutoLambda(const Project& project, const PartViewDrawings& dra
 
   const double unit = project.depthUnitPx > 0 ? project.depthUnitPx : 1.0;
   for (View view : kAllViews) {
-    const double theta = viewCentreDegrees(view) * kDegrees;
+    const double theta = viewCentreDegrees(view) * kRadiansPerDegree;
     const double c = std::abs(std::cos(theta)) < 1e-12 ? 0.0 : std::cos(theta);
     const double s = std::abs(std::sin(theta)) < 1e-12 ? 0.0 : std::sin(theta);
     std::vector<double> measured(project.parts.size());

@@ -13,6 +13,7 @@
 #include "standee/authoring/import/layers.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/project_json.h"
+#include "standee/runtime/views.h"
 
 namespace standee::authoring {
 namespace {
@@ -26,7 +27,6 @@ Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.
 Vec3 normalized(Vec3 a) { return a * (1.0 / std::sqrt(dot(a, a))); }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDegree = std::numbers::pi / 180.0;
 
 // ---- camera ------------------------------------------------------------------------------
 // Orthographic camera of product.md §1: the viewer sits at azimuth a (from the facing direction,
@@ -38,7 +38,7 @@ struct Camera {
   double anchorX, anchorY, pixelsPerUnit;
 
   Camera(double azimuthDeg, double elevationDeg, const MannequinParams& params) {
-    const double a = azimuthDeg * kDegree, e = elevationDeg * kDegree;
+    const double a = azimuthDeg * kRadiansPerDegree, e = elevationDeg * kRadiansPerDegree;
     toViewer = {-std::sin(a) * std::cos(e), std::sin(e), std::cos(a) * std::cos(e)};
     right = {std::cos(a), 0, std::sin(a)};
     up = cross(toViewer, right);

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstddef>
+#include <numbers>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -93,6 +94,9 @@ class PerPartView {
  private:
   std::vector<T> slots_;
 };
+
+/// Degrees to radians: the one place the factor is written.
+inline constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
 /// Centre azimuth of the view's sector, degrees in [0, 360).
 inline constexpr double viewCentreDegrees(View view) { return 45.0 * viewIndex(view); }
