@@ -1,12 +1,15 @@
 # ui/render (standee_render): the OpenGL 3.3 renderer; ui (standee_ui): the ImGui editor.
 include(EmbedResources)
+# The reference renderer (MIT, render/reference/): the morph shaders and the draw routine that the
+# editor, the viewer and `render` use, and that engines port. Plain C; links GL, not our C++.
+add_library(standee_reference_gl STATIC render/reference/standee_gl.c)
+set_target_properties(standee_reference_gl PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_include_directories(standee_reference_gl PUBLIC render/reference)
+target_link_libraries(standee_reference_gl PUBLIC standee_runtime OpenGL::GL PRIVATE standee_options m)
+
 standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp standee::render::shaders
-  ${PROJECT_SOURCE_DIR}/resources/shaders/card.vert
-  ${PROJECT_SOURCE_DIR}/resources/shaders/card.frag
   ${PROJECT_SOURCE_DIR}/resources/shaders/ground.vert
-  ${PROJECT_SOURCE_DIR}/resources/shaders/ground.frag
-  ${PROJECT_SOURCE_DIR}/resources/shaders/morph.vert
-  ${PROJECT_SOURCE_DIR}/resources/shaders/morph.frag)
+  ${PROJECT_SOURCE_DIR}/resources/shaders/ground.frag)
 # The viewer's scene: sky, lit props and ground, contact shadows, overlay text.
 standee_embed_text(${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp standee::render::viewer_shaders
   ${PROJECT_SOURCE_DIR}/resources/shaders/sky.vert
@@ -35,7 +38,8 @@ add_library(standee_render STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp)
 target_include_directories(standee_render PUBLIC render/include)
-target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL::GL PRIVATE standee_options)
+target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL::GL
+  PRIVATE standee_reference_gl standee_options)
 
 add_library(standee_ui STATIC
   src/build_job.cpp

@@ -13,6 +13,7 @@ set(STANDEE_RUNTIME_SOURCES
   src/build_inputs.cpp
   src/character.cpp
   src/deflate.cpp
+  src/draw_data.cpp
   src/expected.cpp
   src/file_io.cpp
   src/frame.cpp
@@ -88,10 +89,17 @@ install(TARGETS ${standee_installed} EXPORT StandeeTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/standee/standee.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/standee)
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/standee-runtime)
+# The reference renderer's sources (MIT, ui/render/reference): an engine compiles or ports them;
+# installed as files, so the runtime's install needs no GL.
+set(standee_reference_gl_dir ${CMAKE_INSTALL_DATADIR}/standee/reference_gl)
+set(standee_reference_gl_source ${CMAKE_CURRENT_SOURCE_DIR}/../../ui/render/reference)
+install(FILES ${standee_reference_gl_source}/standee_gl.h ${standee_reference_gl_source}/standee_gl.c
+              ${standee_reference_gl_source}/README.md ${standee_reference_gl_source}/LICENSE
+        DESTINATION ${standee_reference_gl_dir})
 set(standee_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/Standee)
 install(EXPORT StandeeTargets NAMESPACE Standee:: DESTINATION ${standee_cmake_dir})
 configure_package_config_file(StandeeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/StandeeConfig.cmake
-                              INSTALL_DESTINATION ${standee_cmake_dir})
+                              INSTALL_DESTINATION ${standee_cmake_dir} PATH_VARS standee_reference_gl_dir)
 # A caller built against one version runs against any later one (the ABI policy).
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/StandeeConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY AnyNewerVersion)

@@ -9,12 +9,13 @@
 #include <memory>
 #include <mutex>
 #include <new>
-#include <numbers>
 #include <string>
 
 #include "standee/runtime/character.h"
 #include "standee/runtime/detail/build_inputs.h"
 #include "standee/runtime/detail/transition_io.h"
+#include "standee/runtime/draw_data.h"
+#include "standee/runtime/frame.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
 
@@ -405,8 +406,7 @@ StandeeStatus standee_instance_update(StandeeInstance* instance) {
     instance->layerStart[i] = static_cast<int>(next);
     for (const standee::TransitionLayer& l : frame.parts[i].frame->layers) {
       if (next >= instance->layers.size()) break;
-      instance->layers[next++] = {
-          static_cast<int32_t>(l.kind), l.firstIndex, l.indexCount, l.blend, l.opacity, l.cutThreshold};
+      instance->layers[next++] = standee::cLayer(l);
     }
   }
   instance->updated = true;
@@ -425,34 +425,18 @@ StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t ind
   if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size())) {
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part: index out of range (call update first)");
   }
-  const standee::PartState& p = parts[static_cast<std::size_t>(index)];
-  static_assert(sizeof(StandeeVertex) == sizeof(standee::TransitionVertex), "vertex layouts must match");
-  out->part = p.part;
-  out->source_view = standee::viewIndex(p.from);
-  out->target_view = standee::viewIndex(standee::nextView(p.from));
-  out->t = static_cast<float>(p.t);
-  out->parallax_px = static_cast<float>(p.parallaxPx);
-  out->draw_order = p.drawOrder;
-  out->vertices = reinterpret_cast<const StandeeVertex*>(p.frame->vertices.data());
-  out->vertex_count = static_cast<int32_t>(p.frame->vertices.size());
-  out->indices = p.frame->indices.data();
-  out->index_count = static_cast<int32_t>(p.frame->indices.size());
-  out->layers = instance->layers.data() + instance->layerStart[static_cast<std::size_t>(index)];
-  out->layer_count = static_cast<int32_t>(p.frame->layers.size());
+  *out = standee::cPart(parts[static_cast<std::size_t>(index)],
+                        instance->layers.data() + instance->layerStart[static_cast<std::size_t>(index)]);
   return ok();
 }
 
 StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]) {
   if (!instance || !right || !up)
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_billboard: NULL argument");
-  const double a = instance->angles.azimuthDeg * std::numbers::pi / 180.0;
-  const double tilt =
-      instance->character->asset.project.settings.xi * instance->angles.elevationDeg * std::numbers::pi / 180.0;
-  const double normal[3] = {-std::sin(a), 0.0, std::cos(a)};
-  right[0] = static_cast<float>(std::cos(a));
-  right[1] = 0.0f;
-  right[2] = static_cast<float>(std::sin(a));
-  for (int k = 0; k < 3; ++k) up[k] = static_cast<float>((k == 1 ? std::cos(tilt) : 0.0) - normal[k] * std::sin(tilt));
+  const standee::BillboardBasis basis = standee::billboardBasis(
+      instance->angles.azimuthDeg, instance->character->asset.project.settings.xi * instance->angles.elevationDeg);
+  std::copy(basis.right.begin(), basis.right.end(), right);
+  std::copy(basis.up.begin(), basis.up.end(), up);
   return ok();
 }
 

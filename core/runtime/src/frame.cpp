@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "standee/runtime/views.h"
+
 namespace standee {
 
 double signedAzimuthDeg(double viewerX, double viewerZ, double characterX, double characterZ) {
@@ -14,27 +16,34 @@ double signedAzimuthDeg(double viewerX, double viewerZ, double characterX, doubl
   return degrees;
 }
 
+BillboardBasis billboardBasis(double azimuthDeg, double tiltDeg) {
+  const double a = azimuthDeg * kRadiansPerDegree, tilt = tiltDeg * kRadiansPerDegree;
+  const double normal[3] = {-std::sin(a), 0.0, std::cos(a)};
+  BillboardBasis basis;
+  basis.right = {static_cast<float>(std::cos(a)), 0.0f, static_cast<float>(std::sin(a))};
+  for (std::size_t k = 0; k < 3; ++k)
+    basis.up[k] = static_cast<float>((k == 1 ? std::cos(tilt) : 0.0) - normal[k] * std::sin(tilt));
+  return basis;
+}
+
 void buildSnapDrawList(const Project& project, const std::vector<std::array<int, 2>>& drawingSizes, double azimuthDeg,
                        std::vector<DrawItem>& out) {
   out.clear();
   const View view = sectorView(azimuthDeg);
-  const double scale = 1.0 / project.pixelsPerUnit;
   for (std::size_t index = 0; index < project.parts.size(); ++index) {
     const PartView& pv = project.parts[index].view(view);
     if (pv.absent) continue;
     const int texture = drawingTextureIndex(static_cast<int>(index), view);
     const auto size = drawingSizes[static_cast<std::size_t>(texture)];
-    const auto x0 = static_cast<float>((pv.placement.x - project.anchor.x) * scale);
-    const auto x1 = static_cast<float>((pv.placement.x + size[0] - project.anchor.x) * scale);
-    const auto y0 = static_cast<float>((project.anchor.y - pv.placement.y) * scale);
-    const auto y1 = static_cast<float>((project.anchor.y - pv.placement.y - size[1]) * scale);
+    const auto x0 = static_cast<float>(pv.placement.x), y0 = static_cast<float>(pv.placement.y);
+    const auto w = static_cast<float>(size[0]), h = static_cast<float>(size[1]);
     DrawItem item;
     item.part = static_cast<int>(index);
     item.view = view;
     item.texture = texture;
     item.drawOrder = pv.drawOrder;
-    item.quad = {PlaneVertex{x0, y0, 0, 0}, PlaneVertex{x1, y0, 1, 0}, PlaneVertex{x1, y1, 1, 1},
-                 PlaneVertex{x0, y1, 0, 1}};
+    item.quad = {CanvasVertex{x0, y0, 0, 0}, CanvasVertex{x0 + w, y0, w, 0}, CanvasVertex{x0 + w, y0 + h, w, h},
+                 CanvasVertex{x0, y0 + h, 0, h}};
     out.push_back(item);
   }
   // Insertion sort: stable (equal draw orders keep the file's part order) and, unlike

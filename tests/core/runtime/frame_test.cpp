@@ -58,7 +58,7 @@ Project twoPartProject() {
   return project;
 }
 
-TEST(SnapDrawList, OrdersByDrawOrderAndPlacesQuadsFromTheAnchor) {
+TEST(SnapDrawList, OrdersByDrawOrderAndPlacesQuadsOnTheCanvas) {
   const Project project = twoPartProject();
   std::vector<std::array<int, 2>> sizes(partViewSlots(project.parts.size()), {30, 40});
   std::vector<DrawItem> items;
@@ -67,11 +67,14 @@ TEST(SnapDrawList, OrdersByDrawOrderAndPlacesQuadsFromTheAnchor) {
   EXPECT_EQ(items[0].part, 1);  // lower draw order first
   EXPECT_EQ(items[1].part, 0);
   EXPECT_EQ(items[1].texture, drawingTextureIndex(0, View::Front));
-  // Top-left corner at canvas (10, 20): 40 px left of the anchor, 180 px above it, 100 px/unit.
-  EXPECT_FLOAT_EQ(items[0].quad[0].x, -0.4f);
-  EXPECT_FLOAT_EQ(items[0].quad[0].y, 1.8f);
-  EXPECT_FLOAT_EQ(items[0].quad[2].x, -0.1f);
-  EXPECT_FLOAT_EQ(items[0].quad[2].y, 1.4f);
+  // The 30x40 drawing placed with its top-left corner at canvas (10, 20); UVs in its pixels.
+  EXPECT_FLOAT_EQ(items[0].quad[0].x, 10.0f);
+  EXPECT_FLOAT_EQ(items[0].quad[0].y, 20.0f);
+  EXPECT_FLOAT_EQ(items[0].quad[2].x, 40.0f);
+  EXPECT_FLOAT_EQ(items[0].quad[2].y, 60.0f);
+  EXPECT_FLOAT_EQ(items[0].quad[2].u, 30.0f);
+  EXPECT_FLOAT_EQ(items[0].quad[2].v, 40.0f);
+  EXPECT_FLOAT_EQ(items[0].quad[1].v, 0.0f);
 }
 
 TEST(SnapDrawList, SkipsAbsentPartsAndReusesTheBuffer) {
@@ -103,6 +106,21 @@ TEST(SnapDrawList, IsAPureFunctionOfThePose) {
     EXPECT_EQ(first[i].part, again[i].part);
     EXPECT_EQ(first[i].quad[0].x, again[i].quad[0].x);
   }
+}
+
+TEST(Billboard, FacesTheViewerAndLeansBackByTheTilt) {
+  const BillboardBasis front = billboardBasis(0, 0);
+  EXPECT_FLOAT_EQ(front.right[0], 1.0f);
+  EXPECT_FLOAT_EQ(front.up[1], 1.0f);
+  // A viewer at the character's right (azimuth 90, at -x) sees its right axis along +z.
+  const BillboardBasis right = billboardBasis(90, 0);
+  EXPECT_NEAR(right.right[0], 0.0f, 1e-7f);
+  EXPECT_FLOAT_EQ(right.right[2], 1.0f);
+  // Tilted by 30 degrees, the top leans away from a front viewer (-z), so the plane faces up at him.
+  const BillboardBasis tilted = billboardBasis(0, 30);
+  EXPECT_NEAR(tilted.up[1], std::cos(30 * kRadiansPerDegree), 1e-6);
+  EXPECT_NEAR(tilted.up[2], -0.5, 1e-6);
+  EXPECT_NEAR(tilted.up[0], 0.0, 1e-7);
 }
 
 }  // namespace

@@ -99,7 +99,8 @@ void drawPreviewPanel(PanelContext& context) {
             render::SceneRenderer::FrameStyle{state.previewMargins, state.previewHeat});
       } else {
         buildSnapDrawList(context.document->project(), context.textures->drawingSizes, azimuth, *context.drawList);
-        context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement, viewProjection);
+        context.renderer->drawCharacter(*context.drawList, context.textures->drawings, placement,
+                                        context.document->project(), viewProjection);
       }
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

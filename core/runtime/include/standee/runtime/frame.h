@@ -15,9 +15,19 @@ namespace standee {
 /// (the paper's arccos cannot tell them apart). Only the ground-plane components are used.
 double signedAzimuthDeg(double viewerX, double viewerZ, double characterX = 0, double characterZ = 0);
 
-/// A vertex on the billboard plane: (x, y) in world units from the character's anchor, y up;
-/// (u, v) in the drawing, 0..1, v down.
-struct PlaneVertex {
+/// The billboard plane's axes in the world (paper eq. 1 with the signed azimuth, and the
+/// xi-attenuated tilt): `right` is the screen right of a viewer at that azimuth; `up` is world up
+/// leaned back by tiltDeg about `right`, toward a camera above. A canvas point lands at
+/// origin + right * (x + parallax - anchor.x) / ppu + up * (anchor.y - y) / ppu.
+struct BillboardBasis {
+  std::array<float, 3> right{1, 0, 0};
+  std::array<float, 3> up{0, 1, 0};
+};
+BillboardBasis billboardBasis(double azimuthDeg, double tiltDeg);
+
+/// A corner of a drawing on the canvas: (x, y) canvas pixels (y down), (u, v) pixels in the
+/// drawing, like a transition vertex's.
+struct CanvasVertex {
   float x = 0, y = 0;
   float u = 0, v = 0;
 };
@@ -29,7 +39,7 @@ struct DrawItem {
   int texture = 0;
   int drawOrder = 0;
   float opacity = 1;
-  std::array<PlaneVertex, 4> quad;  ///< top-left, top-right, bottom-right, bottom-left
+  std::array<CanvasVertex, 4> quad;  ///< top-left, top-right, bottom-right, bottom-left
 };
 
 inline int drawingTextureIndex(int part, View view) { return static_cast<int>(partViewSlot(part, view)); }

@@ -1,5 +1,6 @@
 // The OpenGL 3.3 renderer shared by the editor preview, the viewer and headless renders:
-// ground, characters from their draw lists, offscreen targets. Knows nothing of ImGui.
+// ground, characters (drawn by the reference renderer, ui/render/reference), offscreen targets.
+// Knows nothing of ImGui.
 #pragma once
 
 #include <array>
@@ -11,6 +12,9 @@
 #include "standee/runtime/expected.h"
 #include "standee/runtime/frame.h"
 #include "standee/runtime/image.h"
+#include "standee/standee.h"
+
+struct StandeeGl;  // ui/render/reference/standee_gl.h
 
 namespace standee::render {
 
@@ -86,9 +90,9 @@ class SceneRenderer {
   void clear(int width, int height, glm::vec3 colour) const;
   void drawGround(const glm::mat4& viewProjection) const;
   /// Draws a character's draw list (back to front, as given). `textures` is indexed by
-  /// DrawItem::texture.
+  /// DrawItem::texture; canvas pixels map to the plane as for a frame.
   void drawCharacter(const std::vector<DrawItem>& items, const std::vector<Texture>& textures,
-                     const CharacterPlacement& placement, const glm::mat4& viewProjection);
+                     const CharacterPlacement& placement, const Project& project, const glm::mat4& viewProjection);
   /// Draws a character frame of the rig (transitions, margin cuts, parallax), back to front.
   /// `textures` holds the project's drawings, indexed part * 8 + view; canvas pixels map to the
   /// plane through the project's anchor and pixelsPerUnit.
@@ -105,11 +109,9 @@ class SceneRenderer {
 
  private:
   SceneRenderer() = default;
-  unsigned cardProgram_ = 0, groundProgram_ = 0, morphProgram_ = 0;
-  unsigned cardVao_ = 0, cardVbo_ = 0, groundVao_ = 0, groundVbo_ = 0;
-  unsigned morphVao_ = 0, morphVbo_ = 0, morphEbo_ = 0;
-  std::vector<float> scratch_;      // vertex staging, reused every frame
-  std::vector<float> heatScratch_;  // the distortion heat map's triangles
+  StandeeGl* reference_ = nullptr;  // the reference renderer (ui/render/reference): draws the characters
+  unsigned groundProgram_ = 0, groundVao_ = 0, groundVbo_ = 0;
+  std::vector<StandeeLayer> layers_;  // a part's layers in the C ABI's shape, reused every frame
 };
 
 }  // namespace standee::render
