@@ -7,18 +7,23 @@
 #      the shared and with the static library, pkg-config), each run on PACKAGE: the three print
 #      the same draw data;
 #   4. the ABI-3 caller (tests/c_api, compiled against the frozen ABI-3 header) runs on the
-#      installed shared library.
+#      installed shared library;
+#   5. with STANDEE_CLI (a full build's standee-cli): examples/c_glfw, which draws through the
+#      installed reference renderer, built against the installed copy through find_package and
+#      through pkg-config; its headless screenshots at three azimuths match `standee-cli render
+#      --no-ground` (ImageMagick's compare), and its frame cost is printed.
 # Prints the configure + build time, the install tree and library sizes, and the orbit's
 # evaluation cost.
-#   scripts/install_check.sh PACKAGE.stdpkg ANIMATED.stdpkg [WORK_DIR]
+#   scripts/install_check.sh PACKAGE.stdpkg ANIMATED.stdpkg [WORK_DIR [STANDEE_CLI]]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 package=$1
 animated=$2
 work=${3:-$(mktemp -d)}
+cli=${4:-}
 jobs=${STANDEE_JOBS:-2}
 prefix="$work/prefix"
-rm -rf "$work/runtime" "$prefix" "$work/orbit-"* "$work/abi3"
+rm -rf "$work/runtime" "$prefix" "$work/orbit-"* "$work/abi3" "$work/glfw-"*
 mkdir -p "$work"
 say() { echo "install_check: $*"; }
 
@@ -87,3 +92,41 @@ cc -std=c11 -I"$root/tests/c_api/abi3" -o "$work/abi3/c_api_test" "$root/tests/c
 "$work/abi3/c_api_test" "$package" "$animated"
 say "the ABI-3 C test passes on the installed shared library (ABI $(grep -oE 'STANDEE_ABI_VERSION [0-9]+' \
   "$root/core/runtime/include/standee/standee.h" | cut -d' ' -f2))"
+
+# examples/c_glfw: the reference renderer from the installed copy, pictures compared with Standee's.
+if [[ -z "$cli" ]]; then
+  say "no STANDEE_CLI given: examples/c_glfw not checked"
+  exit 0
+fi
+cmake -S "$root/examples/c_glfw" -B "$work/glfw-cmake" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_C_FLAGS="-Wall -Wextra -Wpedantic -Werror" > /dev/null
+cmake --build "$work/glfw-cmake" > /dev/null
+mkdir -p "$work/glfw-pkgconfig"
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+reference=$(pkg-config --variable=reference_gl_dir standee-runtime)
+# shellcheck disable=SC2046
+cc -std=c11 -Wall -Wextra -Wpedantic -Werror -o "$work/glfw-pkgconfig/glfw_orbit" "$root/examples/c_glfw/glfw_orbit.c" \
+  "$reference/standee_gl.c" -I"$reference" $(pkg-config --cflags --libs standee-runtime glfw3 gl) -lm \
+  -Wl,-rpath,"$prefix/lib"
+say "examples/c_glfw built two ways (find_package, pkg-config) with the installed reference renderer"
+# A pixel differs when a channel is off by more than 12 % (the golden tests' 32 of 255); at most
+# 0.5 % of the pixels may differ, and the PSNR must stay above 30 dB.
+size=512
+for azimuth in 0 30 100; do
+  xvfb-run -a "$cli" render "$package" --azimuth "$azimuth" --no-ground --size ${size}x$size \
+    -o "$work/glfw-render-$azimuth.png" > /dev/null
+  for way in cmake pkgconfig; do
+    shot="$work/glfw-$way-$azimuth.ppm"
+    xvfb-run -a "$work/glfw-$way/glfw_orbit" "$package" --screenshot "$azimuth" "$shot" --size ${size}x$size > /dev/null
+    differing=$(compare -metric AE -fuzz 12% "$work/glfw-render-$azimuth.png" "$shot" "$work/glfw-diff-$way-$azimuth.png" 2>&1 || true)
+    psnr=$(compare -metric PSNR "$work/glfw-render-$azimuth.png" "$shot" null: 2>&1 || true)
+    if ! awk -v d="$differing" -v p="$psnr" -v n=$((size * size)) \
+        'BEGIN { exit !(d ~ /^[0-9.e+]+$/ && d <= 0.005 * n && (p == "inf" || p + 0 >= 30)) }'; then
+      say "c_glfw ($way) at azimuth $azimuth differs from standee-cli render: $differing pixels, PSNR $psnr dB" \
+        "(diff: $work/glfw-diff-$way-$azimuth.png)"
+      exit 1
+    fi
+    say "c_glfw ($way) at azimuth $azimuth: $differing of $((size * size)) pixels differ, PSNR $psnr dB"
+  done
+done
+xvfb-run -a "$work/glfw-cmake/glfw_orbit" "$package" --bench 360 | sed 's/^/install_check: c_glfw /'

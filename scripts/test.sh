@@ -52,7 +52,7 @@ valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=de
 # against the installed copy (find_package and pkg-config), docs/engines.md.
 stage "the runtime alone: install, exports, a C program against the installed copy"
 "$root/scripts/install_check.sh" "$root/build/tests/c_api_data/mannequin.stdpkg" \
-  "$root/build/tests/animated_data/animated.stdpkg" "$root/build-install-check"
+  "$root/build/tests/animated_data/animated.stdpkg" "$root/build-install-check" "$root/build/app/standee-cli"
 
 if [[ "${STANDEE_SKIP_SANITIZERS:-0}" != "1" ]]; then
   # One sanitizer build serves the tests and the fuzz targets: clang (GCC takes twice as long to
