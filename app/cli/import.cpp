@@ -96,8 +96,9 @@ Command importCommand() {
           "\"{part}/{view}/{clip}/{frame}\" and the usual separators); frames become drawing frames, and\n"
           "each {clip} a looping clip stepping through its frames at --fps (default 12).\n"
           "-o writes a new project (drawings trimmed into drawings/<part>/ beside it; missing views\n"
-          "marked absent). --into updates an existing project's art and keeps its\n"
-          "masks, pins, lambda, draw order and settings (masks and pins move with a drawing's trim).\n"
+          "marked absent; automatic lambda and draw order from the drawings). --into updates an\n"
+          "existing project's art and keeps its masks, pins, settings and the lambda and draw orders set\n"
+          "by hand (masks and pins move with a drawing's trim; automatic lambda follows the new art).\n"
           "--dry-run prints what would be imported and writes nothing. Never overwrites an input.",
           runImport};
 }

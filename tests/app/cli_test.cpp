@@ -140,6 +140,63 @@ TEST(Cli, ImportWritesAProjectThatValidates) {
   EXPECT_EQ(test::readText(dir / "art" / "blob" / "front.png"), input);
 }
 
+// Imported art has depth from the start: no `lambda` step between import and the render. A body
+// and an arm in front of it (on the canvas' right in the right view, on its left in the left view)
+// and on its left side (on the canvas' right from the front), rendered 13 degrees from the front
+// view with parallax on and off: the arm has moved.
+TEST(Cli, ImportedArtHasParallaxWithoutALambdaStep) {
+  test::TempDir dir;
+  constexpr int kWidth = 80, kHeight = 100;
+  const std::array<int, kViewCount> armX = {52, 62, 66, 40, 22, 12, 8, 24};  // front .. front_left
+  for (View view : kAllViews) {
+    Image body(kWidth, kHeight), arm(kWidth, kHeight);
+    for (int y = 20; y < 90; ++y)
+      for (int x = 30; x < 50; ++x)
+        std::copy_n(std::array<std::uint8_t, 4>{200, 60, 40, 255}.data(), 4, body.pixel(x, y));
+    for (int y = 35; y < 60; ++y)
+      for (int x = armX[static_cast<std::size_t>(viewIndex(view))];
+           x < armX[static_cast<std::size_t>(viewIndex(view))] + 6; ++x)
+        std::copy_n(std::array<std::uint8_t, 4>{40, 60, 220, 255}.data(), 4, arm.pixel(x, y));
+    for (const auto& [part, image] : {std::pair{"body", &body}, std::pair{"arm", &arm}}) {
+      std::filesystem::create_directories(dir / "art" / part);
+      ASSERT_TRUE(
+          authoring::writeFileAtomic(dir / "art" / part / (std::string(viewName(view)) + ".png"), encodePng(*image))
+              .ok());
+    }
+  }
+  const auto project = dir / "out" / "figure.json";
+  const auto imported = cli("import " + test::quoted(dir / "art") + " -o " + test::quoted(project));
+  ASSERT_EQ(imported.exitCode, 0) << imported.output;
+  const auto json = nlohmann::json::parse(test::readText(project));
+  double armFront = 0, armRight = 0;
+  for (const auto& part : json["parts"]) {
+    if (part["name"] != "arm") continue;
+    armFront = part["views"]["front"].value("lambda", 0.0);
+    armRight = part["views"]["right"].value("lambda", 0.0);
+  }
+  EXPECT_GT(armFront, 1.0) << "toward a viewer in front, the arm is in front of the body's axis";
+  EXPECT_LT(armRight, -1.0) << "toward a viewer at the right, it is behind (on the left side)";
+  const auto built = cli("build " + test::quoted(project));
+  ASSERT_EQ(built.exitCode, 0) << built.output;
+  const auto package = dir / "figure.stdpkg";
+  ASSERT_EQ(cli("export " + test::quoted(project) + " -o " + test::quoted(package)).exitCode, 0);
+  auto render = [&](const std::string& extra, const std::string& name) {
+    const auto out = dir / name;
+    const auto result =
+        cli("render " + test::quoted(package) + " --azimuth 13 --ortho" + extra + " -o " + test::quoted(out));
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    auto image = loadPng(out);
+    EXPECT_TRUE(image.ok());
+    return image.ok() ? *image : Image{};
+  };
+  const Image withParallax = render("", "parallax.png"), without = render(" --no-parallax", "flat.png");
+  ASSERT_EQ(withParallax.rgba.size(), without.rgba.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < withParallax.rgba.size(); i += 4)
+    differing += std::abs(int(withParallax.rgba[i + 2]) - int(without.rgba[i + 2])) > 64;
+  EXPECT_GT(differing, 100) << "the arm's layer shifts by its depth";
+}
+
 TEST(Cli, ImportIntoAnExistingProjectUpdatesItsArtAndDryRunWritesNothing) {
   test::TempDir dir;
   auto writeArt = [&](int shift) {

@@ -155,8 +155,9 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
   if (ImGui::RadioButton("Re-import into the open project", mode_ == Mode::Reimport)) mode_ = Mode::Reimport;
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip(canReimport ? "Replaces the drawings and keeps masks, pins, lambda, draw order and settings;\n"
-                                    "masks and pins move with a drawing whose trim moved. One undo step."
+    ImGui::SetTooltip(canReimport ? "Replaces the drawings and keeps masks, pins, settings and the λ and draw orders\n"
+                                    "set by hand; automatic λ follows the new drawings; masks and pins move with a\n"
+                                    "drawing whose trim moved. One undo step."
                                   : "Open (and save) a project first");
   if (mode_ == Mode::NewProject) {
     ImGui::SetNextItemWidth(560);

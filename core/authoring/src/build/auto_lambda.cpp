@@ -59,10 +59,11 @@ AutoLambda computeAutoLambda(const Project& project, const PartViewDrawings& dra
     if (!out.depths[static_cast<std::size_t>(p)][1])
       out.warnings.push_back({"", name, "drawn in neither the front nor the rear view: its left and right λ are 0"});
   }
-  if (!params.zeroPart.empty()) {
-    const Part* zero = project.findPart(params.zeroPart);
+  const std::string& zeroPart = params.zeroPart.empty() ? project.lambdaZeroPart : params.zeroPart;
+  if (!zeroPart.empty()) {
+    const Part* zero = project.findPart(zeroPart);
     if (!zero) {
-      out.warnings.push_back({"", params.zeroPart, "the zero part of λ is not a part; the character's axis is used"});
+      out.warnings.push_back({"", zeroPart, "the zero part of λ is not a part; the character's axis is used"});
     } else {
       const auto index = static_cast<std::size_t>(zero - project.parts.data());
       const auto reference = out.depths[index];

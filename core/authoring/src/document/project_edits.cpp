@@ -29,9 +29,8 @@ void setDrawOrderPinned(Project& project, std::size_t part, View view, bool pinn
   project.parts[part].view(view).drawOrderOverride = pinned;
 }
 
-AutoLambda automaticLambda(const EditDocument& document, AutoLambdaParams params) {
+AutoLambda automaticLambda(const EditDocument& document, const AutoLambdaParams& params) {
   const Project& project = document.project();
-  if (params.zeroPart.empty()) params.zeroPart = project.lambdaZeroPart;
   PartViewDrawings drawings(project.parts.size());
   for (std::size_t p = 0; p < project.parts.size(); ++p)
     for (View v : kAllViews) drawings(p, v) = document.images(p, v).drawing;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "import_canvas_layers.h"
+#include "standee/authoring/build/auto_lambda.h"
 #include "standee/authoring/document/animation_authoring.h"
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/runtime/file_io.h"
@@ -943,6 +944,23 @@ Status addImportedClips(Project& project, const std::vector<ImportedClip>& clips
   return Done{};
 }
 
+/// The automatic λ of freshly imported art, written into every part view (none is overridden yet).
+std::vector<Warning> applyAutomaticLambdaOfArt(Project& project, const LayerStack& stack) {
+  PartViewDrawings drawings(project.parts.size());
+  for (const PartLayers& layers : stack.parts) {
+    const Part* part = project.findPart(layers.name);
+    if (!part) continue;
+    const auto index = static_cast<std::size_t>(part - project.parts.data());
+    for (View view : kAllViews) {
+      const auto& layer = layers.views[static_cast<std::size_t>(viewIndex(view))];
+      if (layer) drawings(index, view) = layer->drawing;
+    }
+  }
+  AutoLambda automatic = computeAutoLambda(project, drawings);
+  applyAutoLambda(project, automatic);
+  return std::move(automatic.warnings);
+}
+
 Expected<FolderImport> writeNewProject(Expected<ArtSet> art, const std::filesystem::path& projectFile,
                                        double clipFrameRate = 12) {
   if (!art) return art.error();
@@ -969,10 +987,13 @@ Expected<FolderImport> writeNewProject(Expected<ArtSet> art, const std::filesyst
   project->pixelsPerUnit = stack.canvasHeight / 2.0;
   project->depthUnitPx = stack.canvasHeight / 40.0;
   if (Status made = addImportedClips(*project, art->clips, clipFrameRate); !made) return made.error();
+  // Depth from the start: automatic λ and draw order from the drawings (`lambda` re-runs it).
+  std::vector<Warning> lambdaWarnings = applyAutomaticLambdaOfArt(*project, stack);
   if (Status saved = writeFileAtomic(projectFile, projectToJson(*project)); !saved) return saved.error();
   FolderImport result;
   result.project = std::move(*project);
   result.warnings = std::move(art->warnings);
+  result.warnings.insert(result.warnings.end(), lambdaWarnings.begin(), lambdaWarnings.end());
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "standee/authoring/build/auto_lambda.h"
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/import/layers.h"
 #include "standee/runtime/detail/transition_io.h"
@@ -65,7 +66,7 @@ std::string ReimportPlan::summary() const {
          std::to_string(framesUpdated) + " frames new or changed, " + std::to_string(partsAdded) + " parts added, " +
          std::to_string(viewsKept) + " kept from before; " + std::to_string(masksMoved) + " masks and " +
          std::to_string(pinsMoved) + " pin ends moved with their drawing, " + std::to_string(masksImported) +
-         " masks imported";
+         " masks imported; " + std::to_string(lambdaUpdated) + " automatic λ or draw orders follow the new drawings";
 }
 
 Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& art) {
@@ -249,6 +250,13 @@ Expected<ReimportPlan> planReimport(const EditDocument& document, const ArtSet& 
           {projectName, project.parts[p].name, "the new art has no such part; it is kept as it was"});
     }
   }
+  // Automatic λ and draw order follow the new drawings, in the same step; values set by hand
+  // (overridden, pinned) stay.
+  PartViewDrawings drawings(project.parts.size());
+  for (std::size_t p = 0; p < document.project().parts.size(); ++p)
+    for (View v : kAllViews) drawings(p, v) = document.images(p, v).drawing;
+  for (const ArtSlotChange& change : plan.changes) drawings(change.part, change.view) = change.drawingAfter;
+  plan.lambdaUpdated = applyAutoLambda(project, computeAutoLambda(project, drawings));
   return plan;
 }
 

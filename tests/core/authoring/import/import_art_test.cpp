@@ -10,6 +10,7 @@
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/document_commands.h"
 #include "standee/authoring/document/edit_document.h"
+#include "standee/authoring/document/project_edits.h"
 #include "standee/authoring/document/project_files.h"
 #include "standee/authoring/import/reimport.h"
 #include "standee/authoring/import/zip_archive.h"
@@ -498,11 +499,22 @@ TEST(Reimport, ChangedArtKeepsMasksPinsAndSettingsAndIsOneUndoStep) {
   auto plan = planReimport(document, *art);
   ASSERT_TRUE(plan.ok()) << plan.error().message();
   EXPECT_EQ(plan->partsAdded, 1);
-  EXPECT_EQ(plan->viewsUpdated, 3);  // body/front, upper_arm/rear, tail/front
-  EXPECT_EQ(plan->viewsKept, 1);     // upper_arm/left
-  EXPECT_EQ(plan->pinsMoved, 0);     // the body moved as a whole (see below)
+  EXPECT_EQ(plan->viewsUpdated, 3);   // body/front, upper_arm/rear, tail/front
+  EXPECT_EQ(plan->viewsKept, 1);      // upper_arm/left
+  EXPECT_EQ(plan->pinsMoved, 0);      // the body moved as a whole (see below)
+  EXPECT_GT(plan->lambdaUpdated, 0);  // the arm's rear view and the tail tell new depths
   const std::string oldDrawing = document.project().parts[0].view(View::Front).drawing;
   ASSERT_TRUE(applyReimport(document, std::move(*plan)).ok());
+  // Automatic λ follows the new drawings in the same step; the λ set by hand stays (below).
+  const AutoLambda automatic = automaticLambda(document);
+  for (std::size_t p = 0; p < document.project().parts.size(); ++p) {
+    for (View v : kAllViews) {
+      const PartView& pv = document.project().parts[p].view(v);
+      if (pv.absent || pv.lambdaOverride) continue;
+      EXPECT_DOUBLE_EQ(pv.lambda, automatic.lambda[p][static_cast<std::size_t>(viewIndex(v))])
+          << document.project().parts[p].name << " " << viewName(v);
+    }
+  }
 
   const Project& after = document.project();
   ASSERT_EQ(after.parts.size(), 3u);

@@ -15,8 +15,8 @@
 namespace standee::authoring {
 
 struct AutoLambdaParams {
-  /// λ = 0 at this part's depth in every view; empty = the character's vertical axis (the
-  /// anchor), which is the paper's "middle point".
+  /// λ = 0 at this part's depth in every view; empty = the project's lambdaZeroPart, and when
+  /// that is empty too the character's vertical axis (the anchor), the paper's "middle point".
   std::string zeroPart;
   /// The paper's regular intervals: consecutive integers in depth order (parts closer than
   /// `rankTolerance` λ units share a value). Off: λ is the measured depth in units of

@@ -24,7 +24,7 @@ void setDrawOrderPinned(Project& project, std::size_t part, View view, bool pinn
 
 /// The automatic λ of the document's drawings (as they are in the document, saved or not) for
 /// the zero part and ranking of `params` (`zeroPart` empty: the project's own).
-AutoLambda automaticLambda(const EditDocument& document, AutoLambdaParams params = {});
+AutoLambda automaticLambda(const EditDocument& document, const AutoLambdaParams& params = {});
 /// Applies `automatic` (from automaticLambda(document, params); overridden values kept, draw
 /// orders re-derived where not pinned) as one undo step, and keeps a `params.zeroPart` that names
 /// a part as the project's zero part. Returns the number of values changed (0: no step).

@@ -32,6 +32,7 @@ struct ReimportPlan {
   std::vector<Warning> warnings;
   int partsAdded = 0, viewsUpdated = 0, viewsUnchanged = 0, viewsKept = 0, masksMoved = 0, masksImported = 0,
       pinsMoved = 0, framesUpdated = 0, framesRemoved = 0;
+  int lambdaUpdated = 0;  ///< Part views whose automatic λ or draw order the new drawings changed.
   [[nodiscard]] std::string summary() const;
 };
 
