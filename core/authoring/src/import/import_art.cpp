@@ -257,7 +257,7 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
         const std::string& clip = std::get<2>(it->first);
         const int frame = std::get<3>(it->first);
         if (ordered.empty() || clip != runClip) {
-          if (clips && !runClip.empty() && runLength > 0)
+          if (clips && runLength > (runClip.empty() ? 1 : 0))
             spans[runClip].push_back({partName, view, static_cast<int>(ordered.size()) - runLength, runLength});
           runClip = clip;
           runLength = 0;
@@ -290,7 +290,9 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
         ordered.push_back(&it->second);
         ++runLength;
       }
-      if (clips && !runClip.empty() && runLength > 0)
+      // The unnamed frames of a part-view, when there are several, are a cycle too: the clip with
+      // no name, which readArt names after the source.
+      if (clips && runLength > (runClip.empty() ? 1 : 0))
         spans[runClip].push_back({partName, view, static_cast<int>(ordered.size()) - runLength, runLength});
       const int frameCount = static_cast<int>(ordered.size());
       if (frameCount == 0) {
@@ -453,7 +455,7 @@ Expected<ArtSet> readLayerFolder(const std::filesystem::path& folder) {
     }
     if (!anyView) return Error{displayPath(partFolder), "", "part has no drawing in any view"};
   }
-  auto stack = layers->finish(false, art.warnings, art.extraFrames, art.masksFound);
+  auto stack = layers->finish(false, art.warnings, art.extraFrames, art.masksFound, &art.clips);
   if (!stack) return stack.error();
   art.stack = std::move(*stack);
   return art;
@@ -539,7 +541,7 @@ Expected<ArtSet> readGridSheet(const Image& sheet, const std::string& partName, 
       }
     }
   }
-  auto stack = layers.finish(false, art.warnings, art.extraFrames, art.masksFound);
+  auto stack = layers.finish(false, art.warnings, art.extraFrames, art.masksFound, &art.clips);
   if (!stack) return stack.error();
   art.stack = std::move(*stack);
   return art;
@@ -876,7 +878,10 @@ Expected<ArtFormat> detectArtFormat(const std::filesystem::path& source) {
                "OpenRaster file (.ora)"};
 }
 
-Expected<ArtSet> readArt(const std::filesystem::path& source, const ImportOptions& options) {
+namespace {
+
+/// The art of `source` as its format's reader gives it.
+Expected<ArtSet> readArtOf(const std::filesystem::path& source, const ImportOptions& options) {
   auto format = detectArtFormat(source);
   if (!format) return format.error();
   switch (*format) {
@@ -907,6 +912,35 @@ Expected<ArtSet> readArt(const std::filesystem::path& source, const ImportOption
     }
   }
   return Error{displayPath(source), "", "unknown format"};
+}
+
+/// The clip of frames named without a clip (a run cycle saved as part/view/frame): named after
+/// the source, in the characters clip names allow, and unlike the clips the names spelled.
+void nameUnnamedClip(ArtSet& art, const std::filesystem::path& source) {
+  for (ImportedClip& clip : art.clips) {
+    if (!clip.name.empty()) continue;
+    std::filesystem::path named = source;
+    if (!named.has_filename()) named = named.parent_path();  // "DIR/"
+    std::string name = named.stem().string();
+    for (char& c : name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+    if (name.empty() || name == "." || name == "..") name = "frames";
+    const auto taken = [&](const std::string& candidate) {
+      return std::any_of(art.clips.begin(), art.clips.end(),
+                         [&](const ImportedClip& other) { return &other != &clip && other.name == candidate; });
+    };
+    const std::string base = name;
+    for (int n = 2; taken(name); ++n) name = base + "-" + std::to_string(n);
+    clip.name = name;
+  }
+}
+
+}  // namespace
+
+Expected<ArtSet> readArt(const std::filesystem::path& source, const ImportOptions& options) {
+  auto art = readArtOf(source, options);
+  if (art) nameUnnamedClip(*art, source);
+  return art;
 }
 
 namespace {

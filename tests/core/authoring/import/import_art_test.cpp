@@ -719,6 +719,52 @@ TEST(ImportArt, ClipNamesBecomeClipsThatStepThroughTheirFrames) {
   EXPECT_TRUE(validateProjectFile(projectFile).ok());
 }
 
+TEST(ImportArt, FramesWithoutAClipNameBecomeALoopNamedAfterTheSource) {
+  // "body/<view>/<frame>": a 3-frame cycle in the front view and 2 frames at the right, no clip
+  // names (as a sprite tool exports a run cycle).
+  test::TempDir dir;
+  Image sheet(kW * 5, kH * 8);
+  nlohmann::json frames = nlohmann::json::array();
+  for (View v : kAllViews) {
+    const int row = viewIndex(v);
+    std::vector<std::string> names = {"0"};
+    if (v == View::Front) names = {"0", "1", "2"};
+    if (v == View::Right) names = {"0", "1"};
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const Image cell = c == 0 ? bodyLayer(v) : blinkFrame(static_cast<int>(c % 3));
+      for (int y = 0; y < kH; ++y)
+        std::copy_n(cell.pixel(0, y), kW * 4, sheet.pixel(static_cast<int>(c) * kW, row * kH + y));
+      frames.push_back({{"filename", "body/" + std::string(viewName(v)) + "/" + names[c]},
+                        {"frame", {{"x", static_cast<int>(c) * kW}, {"y", row * kH}, {"w", kW}, {"h", kH}}}});
+    }
+  }
+  writePng(dir / "sheet.png", sheet);
+  test::writeText(dir / "run cycle.json",
+                  nlohmann::json({{"frames", frames}, {"meta", {{"image", "sheet.png"}}}}).dump());
+  const auto projectFile = dir / "project" / "body.json";
+  ImportOptions options;
+  options.clipFrameRate = 8;
+  ASSERT_TRUE(importArt(dir / "run cycle.json", projectFile, options).ok());
+  auto loaded = loadProject(projectFile);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  const Project& project = loaded->project;
+  ASSERT_EQ(project.clips.size(), 1u);
+  const Clip* cycle = project.findClip("run_cycle");  // the source's name, in clip-name characters
+  ASSERT_NE(cycle, nullptr);
+  EXPECT_EQ(cycle->mode, ClipMode::Loop);
+  EXPECT_DOUBLE_EQ(cycle->duration, 3.0 / 8);
+  EXPECT_DOUBLE_EQ(cycle->frameRate, 8);
+  const auto& front = cycle->findPart("body")->view(View::Front).keys(Channel::Drawing);
+  ASSERT_EQ(front.size(), 3u);
+  EXPECT_EQ(sampleChannel(front, 0.0, -1), 0);
+  EXPECT_EQ(sampleChannel(front, 0.2, -1), 1);
+  EXPECT_EQ(sampleChannel(front, 0.3, -1), 2);
+  const auto& right = cycle->findPart("body")->view(View::Right).keys(Channel::Drawing);
+  EXPECT_EQ(right.size(), 2u);
+  EXPECT_EQ(cycle->findPart("body")->view(View::Rear).keys(Channel::Drawing).size(), 0u);  // one drawing: no track
+  EXPECT_TRUE(validateProjectFile(projectFile).ok());
+}
+
 TEST(ImportArt, AsepriteFrameDurationsTimeTheClip) {
   // Aseprite's frames carry "duration" (ms): a walk of 100, 100, 200 ms keeps that timing, a nod
   // of equal 80 ms frames gets a 12.5 frames/s grid; a bad duration names its frame.
