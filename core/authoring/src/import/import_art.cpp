@@ -351,6 +351,80 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
   return stack;
 }
 
+Expected<ArtSet> composeLayeredArt(ArtSet art, const std::vector<PathLayer>& layers, int canvasWidth, int canvasHeight,
+                                   const std::string& fileName, const std::string& where, const ImportOptions& options,
+                                   const std::function<Expected<Image>(std::size_t)>& pixels) {
+  if (layers.empty()) return Error{fileName, where, "has no layers"};
+  std::vector<std::string> patterns;
+  if (!options.namePattern.empty()) {
+    if (auto ok = checkNamePattern(options.namePattern); !ok) return Error{fileName, "", ok.error().what};
+    patterns = {options.namePattern};
+  } else {
+    patterns = {"{part}/{view}", "{view}/{part}", "{part}/{view}/{frame}", "{part}_{view}",
+                "{part} {view}", "{part}-{view}", "{part}.{view}"};
+  }
+  std::size_t bestCount = 0;
+  for (const std::string& pattern : patterns) {
+    std::size_t count = 0;
+    for (const PathLayer& layer : layers) count += matchArtName(pattern, layer.path).has_value();
+    if (count > bestCount) {
+      bestCount = count;
+      art.patternUsed = pattern;
+    }
+  }
+  if (bestCount == 0) {
+    return Error{fileName, where,
+                 "no layer path says a part and a view (e.g. \"" + layers.front().path +
+                     "\"); name layers \"<part>/<view>\" (a group per part) or give a name pattern"};
+  }
+  std::vector<std::string> hidden, blended;  // reported once each, with a few examples
+  CanvasLayers canvas(canvasWidth, canvasHeight, fileName);
+  // Bottom-most first: a part's first layer fixes its initial draw order.
+  for (std::size_t i = layers.size(); i-- > 0;) {
+    const PathLayer& layer = layers[i];
+    auto name = matchArtName(art.patternUsed, layer.path);
+    if (!name) {
+      art.warnings.push_back(
+          {fileName, "layer \"" + layer.path + "\"", "does not match " + art.patternUsed + ", ignored"});
+      continue;
+    }
+    auto image = pixels(i);
+    if (!image) return image.error();
+    if (layer.hidden) hidden.push_back(layer.path);
+    if (!layer.blendMode.empty()) blended.push_back(layer.path + " (" + layer.blendMode + ")");
+    // Place it on the canvas, clipped; opacity scales alpha.
+    Image placed(canvasWidth, canvasHeight);
+    const int alphaScale = static_cast<int>(std::lround(std::clamp(layer.opacity, 0.0, 1.0) * 255));
+    for (int y = std::max(0, -layer.y); y < image->height && layer.y + y < canvasHeight; ++y) {
+      for (int x = std::max(0, -layer.x); x < image->width && layer.x + x < canvasWidth; ++x) {
+        std::uint8_t* to = placed.pixel(layer.x + x, layer.y + y);
+        const std::uint8_t* from = image->pixel(x, y);
+        std::copy_n(from, 4, to);
+        to[3] = static_cast<std::uint8_t>((from[3] * alphaScale + 127) / 255);
+      }
+    }
+    if (Status s = canvas.add(*name, std::move(placed), fileName + ": layer \"" + layer.path + "\""); !s)
+      return s.error();
+  }
+  auto examples = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (std::size_t i = 0; i < std::min<std::size_t>(names.size(), 3); ++i)
+      text += (i ? ", \"" : "\"") + names[i] + "\"";
+    return names.size() > 3 ? text + "..." : text;
+  };
+  if (!hidden.empty())
+    art.warnings.push_back(
+        {fileName, "", std::to_string(hidden.size()) + " hidden layers imported anyway: " + examples(hidden)});
+  if (!blended.empty())
+    art.warnings.push_back(
+        {fileName, "",
+         std::to_string(blended.size()) + " layers with a blend mode imported as normal: " + examples(blended)});
+  auto stack = canvas.finish(true, art.warnings, art.extraFrames, art.masksFound, &art.clips);
+  if (!stack) return stack.error();
+  art.stack = std::move(*stack);
+  return art;
+}
+
 // ---- Layer folder --------------------------------------------------------------------------------
 
 namespace {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -48,5 +49,25 @@ class CanvasLayers {
   std::map<std::tuple<std::string, int, std::string, int>, Entry> entries_;
   std::map<std::string, int> partOrder_;
 };
+
+/// A layer of a layered file (OpenRaster, PSD): its path (group names and its own name joined by
+/// '/'), where its pixels sit on the canvas, and how it is composed (group opacity and visibility
+/// already folded in).
+struct PathLayer {
+  std::string path;
+  int x = 0, y = 0;
+  double opacity = 1.0;
+  bool hidden = false;
+  std::string blendMode;  ///< Empty: normal ("source over").
+};
+
+/// What a layered file gives, whatever the format: the layers (top-most first) are named by the
+/// pattern that names the most of them (`options.namePattern`, or the usual ones), each named
+/// layer's pixels (`pixels(i)`, straight RGBA) placed on the canvas with its opacity, and the
+/// hidden and blended ones reported once each (they are imported: an artist hides the other views
+/// while drawing one). `where` names the layer list in errors (e.g. "stack.xml").
+Expected<ArtSet> composeLayeredArt(ArtSet art, const std::vector<PathLayer>& layers, int canvasWidth, int canvasHeight,
+                                   const std::string& fileName, const std::string& where, const ImportOptions& options,
+                                   const std::function<Expected<Image>(std::size_t)>& pixels);
 
 }  // namespace standee::authoring

@@ -296,88 +296,33 @@ Expected<ArtSet> readOpenRasterBytes(std::vector<std::uint8_t> bytes, const std:
     // The root stack's own name (if any) is not part of the layer paths.
     if (Status s = collectLayers(child, "", 0, 0, 1.0, false, fileName, layers); !s) return s.error();
   }
-  if (layers.empty()) return Error{fileName, "stack.xml", "has no layers"};
 
-  std::vector<std::string> patterns;
-  if (!options.namePattern.empty()) {
-    if (auto ok = checkNamePattern(options.namePattern); !ok) return Error{fileName, "", ok.error().what};
-    patterns = {options.namePattern};
-  } else {
-    patterns = {"{part}/{view}", "{view}/{part}", "{part}/{view}/{frame}", "{part}_{view}",
-                "{part} {view}", "{part}-{view}", "{part}.{view}"};
-  }
-  std::size_t bestCount = 0;
-  for (const std::string& pattern : patterns) {
-    std::size_t count = 0;
-    for (const OraLayer& layer : layers) count += matchArtName(pattern, layer.path).has_value();
-    if (count > bestCount) {
-      bestCount = count;
-      art.patternUsed = pattern;
-    }
-  }
-  if (bestCount == 0) {
-    return Error{fileName, "stack.xml",
-                 "no layer path says a part and a view (e.g. \"" + layers.front().path +
-                     "\"); name layers \"<part>/<view>\" (a group per part) or give a name pattern"};
-  }
+  std::vector<PathLayer> paths;
+  paths.reserve(layers.size());
+  for (const OraLayer& layer : layers)
+    paths.push_back({layer.path, layer.x, layer.y, layer.opacity, layer.hidden,
+                     layer.compositeOp == "svg:src-over" ? std::string() : layer.compositeOp});
   // Decoded pixels of every layer together, from the PNG headers before anything is decoded.
   std::uint64_t decodedBytes = 0;
-  std::vector<std::string> hidden, blended;  // reported once each, with a few examples
-  CanvasLayers canvas(*width, *height, fileName);
-  // Bottom-most first: a part's first layer fixes its initial draw order.
-  for (auto it = layers.rbegin(); it != layers.rend(); ++it) {
-    const OraLayer& layer = *it;
-    const std::string where = fileName + ": layer \"" + layer.path + "\"";
-    auto name = matchArtName(art.patternUsed, layer.path);
-    if (!name) {
-      art.warnings.push_back(
-          {fileName, "layer \"" + layer.path + "\"", "does not match " + art.patternUsed + ", ignored"});
-      continue;
-    }
-    const ZipEntry* entry = archive->find(layer.src);
-    if (layer.src.empty() || !entry) return Error{where, "", "its image \"" + layer.src + "\" is not in the file"};
-    auto png = archive->read(*entry);
-    if (!png) return png.error();
-    auto size = probePng(*png, fileName + ": " + layer.src);
-    if (!size) return size.error();
-    decodedBytes += static_cast<std::uint64_t>(size->width) * static_cast<std::uint64_t>(size->height) * 4;
-    if (decodedBytes > limits::kMaxAtlasDecodedBytes)
-      return Error{fileName, "",
-                   "its layers decode to more than " + std::to_string(limits::kMaxAtlasDecodedBytes >> 20) + " MiB"};
-    auto image = decodePng(*png, fileName + ": " + layer.src);
-    if (!image) return image.error();
-    if (layer.hidden) hidden.push_back(layer.path);
-    if (layer.compositeOp != "svg:src-over") blended.push_back(layer.path + " (" + layer.compositeOp + ")");
-    // Place it on the canvas, clipped; opacity scales alpha.
-    Image placed(*width, *height);
-    const int alphaScale = static_cast<int>(std::lround(layer.opacity * 255));
-    for (int y = std::max(0, -layer.y); y < image->height && layer.y + y < *height; ++y) {
-      for (int x = std::max(0, -layer.x); x < image->width && layer.x + x < *width; ++x) {
-        std::uint8_t* to = placed.pixel(layer.x + x, layer.y + y);
-        const std::uint8_t* from = image->pixel(x, y);
-        std::copy_n(from, 4, to);
-        to[3] = static_cast<std::uint8_t>((from[3] * alphaScale + 127) / 255);
-      }
-    }
-    if (Status s = canvas.add(*name, std::move(placed), where); !s) return s.error();
-  }
-  auto examples = [](const std::vector<std::string>& names) {
-    std::string text;
-    for (std::size_t i = 0; i < std::min<std::size_t>(names.size(), 3); ++i)
-      text += (i ? ", \"" : "\"") + names[i] + "\"";
-    return names.size() > 3 ? text + "..." : text;
-  };
-  if (!hidden.empty())
-    art.warnings.push_back(
-        {fileName, "", std::to_string(hidden.size()) + " hidden layers imported anyway: " + examples(hidden)});
-  if (!blended.empty())
-    art.warnings.push_back(
-        {fileName, "",
-         std::to_string(blended.size()) + " layers with a blend mode imported as normal: " + examples(blended)});
-  auto stack = canvas.finish(true, art.warnings, art.extraFrames, art.masksFound, &art.clips);
-  if (!stack) return stack.error();
-  art.stack = std::move(*stack);
-  return art;
+  return composeLayeredArt(std::move(art), paths, *width, *height, fileName, "stack.xml", options,
+                           [&](std::size_t index) -> Expected<Image> {
+                             const OraLayer& layer = layers[index];
+                             const ZipEntry* entry = archive->find(layer.src);
+                             if (layer.src.empty() || !entry)
+                               return Error{fileName + ": layer \"" + layer.path + "\"", "",
+                                            "its image \"" + layer.src + "\" is not in the file"};
+                             auto png = archive->read(*entry);
+                             if (!png) return png.error();
+                             auto size = probePng(*png, fileName + ": " + layer.src);
+                             if (!size) return size.error();
+                             decodedBytes +=
+                                 static_cast<std::uint64_t>(size->width) * static_cast<std::uint64_t>(size->height) * 4;
+                             if (decodedBytes > limits::kMaxAtlasDecodedBytes)
+                               return Error{fileName, "",
+                                            "its layers decode to more than " +
+                                                std::to_string(limits::kMaxAtlasDecodedBytes >> 20) + " MiB"};
+                             return decodePng(*png, fileName + ": " + layer.src);
+                           });
 }
 
 }  // namespace standee::authoring
