@@ -15,21 +15,22 @@
 namespace {
 
 void usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
-               "               [--clip NAME] [--time SECONDS]\n"
-               "               [--frames N] [--screenshot OUT.png] [--wait-build] [--bench-frames N]\n"
-               "               [--autosave-seconds S] [--import ART]\n\n"
-               "Opens the Standee editor. The project is built in the background (transitions for the\n"
-               "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
-               "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
-               "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
-               "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
-               "frame time and the time from launch to the first frame. --autosave-seconds sets how often\n"
-               "unsaved work goes to the recovery file (default 60). --import ART opens the import dialog\n"
-               "on ART (a layer folder, sprite sheet, atlas .json or OpenRaster .ora), as dropping it on the\n"
-               "window does. --clip NAME chooses a clip in the timeline (its keys are edited there), at\n"
-               "--time SECONDS.\n");
+  std::fprintf(
+      to,
+      "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
+      "               [--clip NAME] [--time SECONDS]\n"
+      "               [--frames N] [--screenshot OUT.png] [--wait-build] [--bench-frames N]\n"
+      "               [--autosave-seconds S] [--import ART]\n\n"
+      "Opens the Standee editor. The project is built in the background (transitions for the\n"
+      "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
+      "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
+      "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
+      "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
+      "frame time and the time from launch to the first frame. --autosave-seconds sets how often\n"
+      "unsaved work goes to the recovery file (default 60). --import ART opens the import dialog\n"
+      "on ART (a layer folder, sprite sheet, atlas .json, OpenRaster .ora or Photoshop .psd), as dropping it on the\n"
+      "window does. --clip NAME chooses a clip in the timeline (its keys are edited there), at\n"
+      "--time SECONDS.\n");
 }
 
 }  // namespace

@@ -92,6 +92,7 @@ Command importCommand() {
           "  ATLAS.json                 TexturePacker / Aseprite atlas (frames array or object, trimmed\n"
           "                             and rotated frames); frame names say part and view\n"
           "  FILE.ora                   OpenRaster (Krita, GIMP, MyPaint): layer paths say part and view\n"
+          "  FILE.psd                   Photoshop document (8/16-bit RGB): group/layer paths say part and view\n"
           "--names PATTERN maps names with {part} {view} {frame} {clip} {*} (default: tries \"{part}/{view}\",\n"
           "\"{part}/{view}/{clip}/{frame}\" and the usual separators); frames become drawing frames, and\n"
           "each {clip} a looping clip stepping through its frames at --fps (default 12); frames without\n"

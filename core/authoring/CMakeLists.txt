@@ -4,6 +4,7 @@ add_library(standee_authoring STATIC
   # import: drawings in: folders, sheets, atlases, ORA, layer names
   src/import/import_art.cpp
   src/import/import_ora.cpp
+  src/import/import_psd.cpp
   src/import/layers.cpp
   src/import/reimport.cpp
   src/import/zip_archive.cpp

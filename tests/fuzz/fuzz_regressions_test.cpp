@@ -39,6 +39,9 @@
 #define LLVMFuzzerTestOneInput fuzzGridSheet
 #include "fuzz_grid_sheet.cpp"
 #undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzPsd
+#include "fuzz_psd.cpp"
+#undef LLVMFuzzerTestOneInput
 #endif
 // clang-format on
 
@@ -97,6 +100,7 @@ const std::vector<std::pair<std::string, Harness>>& harnesses() {
       {"fuzz_ora", &fuzzOra},
       {"fuzz_atlas", &fuzzAtlas},
       {"fuzz_grid_sheet", &fuzzGridSheet},
+      {"fuzz_psd", &fuzzPsd},
 #endif
   };
   return all;

@@ -11,12 +11,15 @@ set(STANDEE_FUZZ_SEEDS_fuzz_png ${_seeds}/png/*.png ${PROJECT_SOURCE_DIR}/tests/
 set(STANDEE_FUZZ_SEEDS_fuzz_package ${_formats}/package/*.stdpkg)
 set(STANDEE_FUZZ_SEEDS_fuzz_transition ${_formats}/transition/*.sdt)
 set(STANDEE_FUZZ_SEEDS_fuzz_recovery ${_formats}/recovery/*.recovery.json)
-# The importers of sprite sheets, JSON atlases and OpenRaster files (core/authoring/import/import_art.h).
+# The importers of sprite sheets, JSON atlases, OpenRaster and Photoshop files (core/authoring/import/import_art.h).
 if(EXISTS ${PROJECT_SOURCE_DIR}/core/authoring/include/standee/authoring/import/import_art.h)
-  list(APPEND STANDEE_FUZZ_TARGETS fuzz_ora fuzz_atlas fuzz_grid_sheet)
+  list(APPEND STANDEE_FUZZ_TARGETS fuzz_ora fuzz_atlas fuzz_grid_sheet fuzz_psd)
   set(STANDEE_FUZZ_SEEDS_fuzz_ora ${_seeds}/ora/*.ora ${PROJECT_SOURCE_DIR}/tests/data/import/*.ora)
   set(STANDEE_FUZZ_SEEDS_fuzz_atlas ${_seeds}/atlas/*.json)
   set(STANDEE_FUZZ_SEEDS_fuzz_grid_sheet ${_seeds}/grid_sheet/*)
+  # Ours (tests/support/psd_writer.h: groups, masks, ZIP, 16 bits; PsdSeeds.AreTheWritersOutput
+  # keeps them current) and ImageMagick's.
+  set(STANDEE_FUZZ_SEEDS_fuzz_psd ${_seeds}/psd/*.psd ${PROJECT_SOURCE_DIR}/tests/data/import/*.psd)
 endif()
 
 # standee_fuzz_seed_files(TARGET OUT): the seed files of TARGET, sorted per pattern.

@@ -388,7 +388,7 @@ struct Editor::Impl {
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
             "A new project from a layer folder DIR/<part>/<view>.png, sprite sheets, a JSON atlas\n"
-            "(TexturePacker, Aseprite) or an OpenRaster file (Krita, GIMP, MyPaint);\n"
+            "(TexturePacker, Aseprite), an OpenRaster file (Krita, GIMP, MyPaint) or a Photoshop document;\n"
             "you can also drop art or a project file onto the window");
       menuItem(ShortcutId::kReimport);
       if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
@@ -673,7 +673,7 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   ImGui::GetStyle().WindowRounding = 0;
   ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
   keys::install(window.handle());
-  // Drag and drop: a project file opens; art (a folder, sheet, atlas or .ora) is previewed for import.
+  // Drag and drop: a project file opens; art (a folder, sheet, atlas, .ora or .psd) is previewed for import.
   glfwSetWindowUserPointer(window.handle(), &impl);
   glfwSetDropCallback(window.handle(), [](GLFWwindow* w, int count, const char** paths) {
     if (count < 1) return;

@@ -56,19 +56,20 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
 
   ImGui::TextUnformatted("Art to import: a layer folder (DIR/<part>/<view>.png), sprite sheets (DIR/<part>.png or");
   ImGui::TextUnformatted(
-      "one .png; rows = views), an atlas (.json) or an OpenRaster file (.ora, Krita, GIMP, MyPaint).");
+      "one .png; rows = views), an atlas (.json), an OpenRaster file (.ora: Krita, GIMP, MyPaint) or a");
+  ImGui::TextUnformatted("Photoshop document (.psd: Photoshop, Clip Studio Paint, Krita, Procreate, Affinity).");
   ImGui::SetNextItemWidth(560);
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   ImGui::InputText("##source", source_, sizeof source_);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Type a path, pick one below, or drop the art on the window");
-  drawFileBrowser("##browse", source_, sizeof source_, {".ora", ".json", ".png"}, true, 96);
+  drawFileBrowser("##browse", source_, sizeof source_, {".psd", ".ora", ".json", ".png"}, true, 96);
 
   ImGui::SetNextItemWidth(260);
   ImGui::InputTextWithHint("name pattern", "automatic: {part}/{view} and the usual separators", pattern_,
                            sizeof pattern_);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip(
-        "How atlas frame names and OpenRaster layer paths (group/layer) name a part and a view:\n"
+        "How atlas frame names and OpenRaster and PSD layer paths (group/layer) name a part and a view:\n"
         "{part} {view} {frame} {*}, e.g. \"{part}/{view}\" or \"{*} ({part}) {view}\".\n"
         "A \".joint-<view>\" suffix marks a joint mask.");
   ImGui::SameLine();

@@ -1,4 +1,4 @@
-// The import dialog: choose the art (layer folder, sprite sheets, atlas, OpenRaster) with a file
+// The import dialog: choose the art (layer folder, sprite sheets, atlas, OpenRaster, PSD) with a file
 // browser or by dropping it on the window, see what will be imported before anything is
 // written (format, parts x views, masks, missing views, warnings), then import it as a new
 // project or re-import it into the open one (keeping masks, pins and settings; one undo step).

@@ -18,7 +18,7 @@ using enum ShortcutId;
 constexpr std::array kShortcuts = {
     Shortcut{kNew, {ctrl(GLFW_KEY_N)}, "new project"},
     Shortcut{kOpen, {ctrl(GLFW_KEY_O)}, "open a project"},
-    Shortcut{kImport, {ctrl(GLFW_KEY_I)}, "import art: layer folder, sprite sheets, atlas, .ora (or drop it)"},
+    Shortcut{kImport, {ctrl(GLFW_KEY_I)}, "import art: layer folder, sprite sheets, atlas, .ora, .psd (or drop it)"},
     Shortcut{kReimport, {ctrlShift(GLFW_KEY_I)}, "re-import changed art, keeping masks, pins and settings"},
     Shortcut{kSave, {ctrl(GLFW_KEY_S)}, "save"},
     Shortcut{kSaveAs, {ctrlShift(GLFW_KEY_S)}, "save as"},

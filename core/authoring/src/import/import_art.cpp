@@ -28,6 +28,8 @@ std::string_view artFormatName(ArtFormat format) {
       return "JSON atlas";
     case ArtFormat::OpenRaster:
       return "OpenRaster";
+    case ArtFormat::Psd:
+      return "Photoshop document";
   }
   return "?";
 }
@@ -945,11 +947,12 @@ Expected<ArtFormat> detectArtFormat(const std::filesystem::path& source) {
   }
   if (!std::filesystem::exists(source, ec)) return Error{displayPath(source), "", "no such file or folder"};
   if (endsWithNoCase(name, ".ora")) return ArtFormat::OpenRaster;
+  if (endsWithNoCase(name, ".psd") || endsWithNoCase(name, ".psb")) return ArtFormat::Psd;
   if (endsWithNoCase(name, ".json")) return ArtFormat::Atlas;
   if (endsWithNoCase(name, ".png")) return ArtFormat::GridSheets;
   return Error{displayPath(source), "",
-               "not an importable source: use a layer folder, a sprite sheet (.png), an atlas (.json) or an "
-               "OpenRaster file (.ora)"};
+               "not an importable source: use a layer folder, a sprite sheet (.png), an atlas (.json), an "
+               "OpenRaster file (.ora) or a Photoshop document (.psd)"};
 }
 
 namespace {
@@ -981,6 +984,13 @@ Expected<ArtSet> readArtOf(const std::filesystem::path& source, const ImportOpti
       auto bytes = readFileBytes(source, limits::kMaxArchiveFileBytes);
       if (!bytes) return bytes.error();
       auto art = readOpenRasterBytes(std::move(*bytes), displayPath(source), options);
+      if (art) art->inputs = {source};
+      return art;
+    }
+    case ArtFormat::Psd: {
+      auto bytes = readFileBytes(source, limits::kMaxArchiveFileBytes);
+      if (!bytes) return bytes.error();
+      auto art = readPsdBytes(*bytes, displayPath(source), options);
       if (art) art->inputs = {source};
       return art;
     }

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "psd_writer.h"
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/document_commands.h"
 #include "standee/authoring/document/edit_document.h"
@@ -436,6 +437,195 @@ TEST(ImportArt, HostileOrDamagedOpenRasterFilesAreRefused) {
 
 // ---- Writing a project, and re-import ------------------------------------------------------------------
 
+// ---- Photoshop ---------------------------------------------------------------------------------------
+
+// The reference character as Photoshop lays it out: a group per part, a layer per view at its
+// opaque bounds, the arm's group on top; the joint mask a layer of the body's group.
+std::vector<test::PsdLayer> psdCharacter() {
+  std::vector<test::PsdLayer> body, arm;
+  for (View v : kAllViews) {
+    for (int part = 0; part < 2; ++part) {
+      std::optional<Image> canvas = part == 0 ? std::optional<Image>(bodyLayer(v)) : armLayer(v);
+      if (!canvas) continue;
+      const PixelRect r = opaqueBounds(*canvas);
+      test::PsdLayer layer;
+      layer.name = std::string(viewName(v));
+      layer.pixels = crop(*canvas, r.x, r.y, r.width, r.height);
+      layer.left = r.x;
+      layer.top = r.y;
+      (part == 0 ? body : arm).push_back(layer);
+    }
+  }
+  test::PsdLayer mask;
+  mask.name = "front.joint-front_right";
+  mask.pixels = bodyFrontMask();
+  body.push_back(mask);
+  std::vector<test::PsdLayer> all = test::psdGroup("body", body);
+  for (test::PsdLayer& layer : test::psdGroup("upper_arm", arm)) all.push_back(layer);
+  return all;
+}
+
+TEST(ImportArt, PhotoshopReadsTheSameCharacterAsTheLayerFolderAtEveryDepthAndCompression) {
+  test::TempDir dir;
+  const LayerStack reference = referenceStack(dir);
+  for (int depth : {8, 16}) {
+    for (int compression : {0, 1, 2, 3}) {
+      for (bool lr16 : {false, true}) {
+        if (lr16 && depth != 16) continue;
+        test::PsdOptions options;
+        options.depth = depth;
+        options.compression = compression;
+        options.lr16 = lr16;
+        const std::string what =
+            std::to_string(depth) + "-bit, compression " + std::to_string(compression) + (lr16 ? ", Lr16" : "");
+        auto art = readPsdBytes(test::writePsd(kW, kH, psdCharacter(), options), "character.psd");
+        ASSERT_TRUE(art.ok()) << what << ": " << art.error().message();
+        expectSameStack(reference, art->stack, what);
+        EXPECT_EQ(art->patternUsed, "{part}/{view}");
+        ASSERT_EQ(art->stack.parts.size(), 2u);
+        EXPECT_EQ(art->stack.parts[0].name, "body") << "the lower group is drawn first";
+        EXPECT_EQ(art->masksFound, 1);
+      }
+    }
+  }
+}
+
+TEST(ImportArt, PhotoshopLayersNamedWithoutGroupsOpacityVisibilityAndMasks) {
+  // Flat layers named "<part>_<view>"; a hidden layer is imported (and said so); a group at half
+  // opacity halves its layers' alpha; a user mask cuts a layer; a vector mask is reported.
+  std::vector<test::PsdLayer> layers;
+  for (View v : {View::Front, View::Right}) {
+    test::PsdLayer layer;
+    layer.name = "body_" + std::string(viewName(v));
+    layer.pixels = bodyLayer(v);
+    layer.hidden = v == View::Right;
+    layers.push_back(layer);
+  }
+  test::PsdLayer masked;
+  masked.name = "arm_front";
+  masked.pixels = *armLayer(View::Front);
+  masked.mask = Image(kW, kH);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < 28; ++x) masked.mask->pixel(x, y)[0] = 255;  // keeps x < 28 of the arm (26..30)
+  masked.extraKey = "vmsk";
+  layers.push_back(masked);
+  test::PsdLayer faint;
+  faint.name = "front";
+  faint.pixels = *armLayer(View::Right);
+  for (test::PsdLayer& layer : test::psdGroup("tail", {faint}, false, 128)) layers.push_back(layer);
+  auto art = readPsdBytes(test::writePsd(kW, kH, layers), "flat.psd");
+  ASSERT_TRUE(art.ok()) << art.error().message();
+  EXPECT_EQ(art->patternUsed, "{part}_{view}");
+  ASSERT_EQ(art->stack.parts.size(), 2u) << "\"tail/front\" does not match {part}_{view}";
+  const PartLayers* arm = nullptr;
+  for (const PartLayers& part : art->stack.parts)
+    if (part.name == "arm") arm = &part;
+  ASSERT_NE(arm, nullptr);
+  EXPECT_EQ(arm->views[0]->rect.width, 2) << "the mask keeps columns 26 and 27";
+  std::string warnings;
+  for (const Warning& w : art->warnings) warnings += w.message() + "\n";
+  EXPECT_NE(warnings.find("1 hidden layers imported anyway: \"body_right\""), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("vector mask"), std::string::npos) << warnings;
+  // The group's opacity, by the pattern that reads it.
+  ImportOptions grouped;
+  grouped.namePattern = "{part}/{view}";
+  auto tail = readPsdBytes(test::writePsd(kW, kH, layers), "flat.psd", grouped);
+  ASSERT_TRUE(tail.ok()) << tail.error().message();
+  ASSERT_EQ(tail->stack.parts.size(), 1u);
+  const Image& faintDrawing = tail->stack.parts[0].views[0]->drawing;
+  EXPECT_NEAR(faintDrawing.pixel(0, 0)[3], 200 * 128 / 255, 1);
+}
+
+TEST(ImportArt, HostileOrUnsupportedPhotoshopFilesAreRefusedWithTheProblemNamed) {
+  const auto refused = [](const std::vector<std::uint8_t>& bytes, const std::string& fragment) {
+    auto art = readPsdBytes(bytes, "bad.psd");
+    ASSERT_FALSE(art.ok()) << "expected a refusal with \"" << fragment << "\"";
+    EXPECT_NE(art.error().message().find("bad.psd"), std::string::npos) << art.error().message();
+    EXPECT_NE(art.error().message().find(fragment), std::string::npos) << art.error().message();
+  };
+  const std::vector<std::uint8_t> good = test::writePsd(kW, kH, psdCharacter());
+  test::PsdOptions psb;
+  psb.version = 2;
+  refused(test::writePsd(kW, kH, psdCharacter(), psb), "PSB");
+  test::PsdOptions cmyk;
+  cmyk.colourMode = 4;
+  refused(test::writePsd(kW, kH, psdCharacter(), cmyk), "CMYK colour mode");
+  test::PsdOptions deep;
+  deep.depth = 32;
+  refused(test::writePsd(kW, kH, psdCharacter(), deep), "32 bits per channel");
+  refused(test::writePsd(9000, 4, {}), "larger than 8192");
+  refused({good.begin(), good.begin() + 20}, "cut short");
+  // Every prefix of a good file is refused or read, never more.
+  for (std::size_t n = 0; n < good.size(); n += 7)
+    (void)readPsdBytes({good.begin(), good.begin() + static_cast<std::ptrdiff_t>(n)}, "cut.psd");
+  // Adjustment layers and clipping masks change the picture: refused, the layer named.
+  std::vector<test::PsdLayer> adjusted = psdCharacter();
+  test::PsdLayer levels;
+  levels.name = "levels";
+  levels.extraKey = "levl";
+  adjusted.insert(adjusted.end() - 1, levels);  // inside the arm's group
+  refused(test::writePsd(kW, kH, adjusted), "layer \"upper_arm/levels\"");
+  std::vector<test::PsdLayer> clipped = psdCharacter();
+  clipped[clipped.size() - 2].clipped = true;
+  refused(test::writePsd(kW, kH, clipped), "clipping mask");
+  // Groups nested 70 deep.
+  std::vector<test::PsdLayer> nested = {psdCharacter()[1]};
+  for (int level = 0; level < 70; ++level) nested = test::psdGroup("g" + std::to_string(level), nested);
+  refused(test::writePsd(kW, kH, nested), "nested more than 64");
+  // A layer count over the limit, and channel lengths past the end of the file.
+  std::vector<std::uint8_t> many = good;
+  const std::size_t countAt = 26 + 4 + 4 + 4 + 4;  // header, 2 empty sections, section and info lengths
+  many[countAt] = 0x7F;
+  many[countAt + 1] = 0xFF;
+  refused(many, "more than 4096");
+  std::vector<std::uint8_t> longChannel = good;
+  const std::size_t firstChannelLength = countAt + 2 + 16 + 2 + 2;  // count, rect, channel count, channel id
+  longChannel[firstChannelLength] = 0x7F;
+  refused(longChannel, "longer than");
+  // A flattened document and a PSD without a matching layer.
+  refused(test::writePsd(kW, kH, {}), "no layers");
+}
+
+TEST(ImportArt, PhotoshopFilesWrittenByImageMagickAreRead) {
+  // tests/data/import/imagemagick.psd (make_imagemagick_psd.sh): flat layers "body/front",
+  // "upper_arm/front", "body/right", "upper_arm/right", 8-bit RGB, RLE.
+  auto art = readArt(std::filesystem::path(STANDEE_TEST_DATA_DIR) / "import" / "imagemagick.psd");
+  ASSERT_TRUE(art.ok()) << art.error().message();
+  EXPECT_EQ(art->format, ArtFormat::Psd);
+  ASSERT_EQ(art->stack.parts.size(), 2u);
+  for (const PartLayers& part : art->stack.parts) {
+    for (View v : {View::Front, View::Right}) {
+      const auto& layer = part.views[static_cast<std::size_t>(viewIndex(v))];
+      ASSERT_TRUE(layer.has_value()) << part.name << " " << viewName(v);
+      const Image expected = part.name == "body" ? bodyLayer(v) : *armLayer(v);
+      const PixelRect r = opaqueBounds(expected);
+      EXPECT_EQ(layer->rect, r) << part.name << " " << viewName(v);
+      EXPECT_TRUE(layer->drawing == crop(expected, r.x, r.y, r.width, r.height)) << part.name << " " << viewName(v);
+    }
+  }
+}
+
+// The PSD fuzzer's seeds (tests/fuzz/seeds/psd) are this writer's output for the test
+// character: regenerated with STANDEE_WRITE_PSD_SEEDS=1, checked against the writer otherwise.
+TEST(PsdSeeds, AreTheWritersOutput) {
+  const std::filesystem::path folder = test::sourceDir() / "tests" / "fuzz" / "seeds" / "psd";
+  test::PsdOptions zip16;
+  zip16.depth = 16;
+  zip16.compression = 3;
+  zip16.lr16 = true;
+  const std::vector<std::pair<std::string, std::vector<std::uint8_t>>> seeds = {
+      {"character_rle8.psd", test::writePsd(kW, kH, psdCharacter())},
+      {"character_zip16_lr16.psd", test::writePsd(kW, kH, psdCharacter(), zip16)}};
+  for (const auto& [name, bytes] : seeds) {
+    if (std::getenv("STANDEE_WRITE_PSD_SEEDS")) {
+      std::filesystem::create_directories(folder);
+      ASSERT_TRUE(writeFileAtomic(folder / name, std::string(bytes.begin(), bytes.end())).ok());
+    }
+    EXPECT_EQ(test::readText(folder / name), std::string(bytes.begin(), bytes.end()))
+        << name << " differs from the writer's output: run this test with STANDEE_WRITE_PSD_SEEDS=1";
+  }
+}
+
 TEST(ImportArt, EveryFormatWritesAProjectThatLoads) {
   test::TempDir dir;
   makeLayerFolder(dir / "layers");
@@ -443,7 +633,14 @@ TEST(ImportArt, EveryFormatWritesAProjectThatLoads) {
   test::writeText(dir / "x.txt", "");
   auto ora = makeOra();
   ASSERT_TRUE(writeFileAtomic(dir / "character.ora", std::string(ora.begin(), ora.end())).ok());
-  for (const auto& source : {dir / "layers", dir / "atlas" / "atlas.json", dir / "character.ora"}) {
+  ASSERT_TRUE(writeFileAtomic(dir / "character.psd",
+                              [] {
+                                const auto psd = test::writePsd(kW, kH, psdCharacter());
+                                return std::string(psd.begin(), psd.end());
+                              }())
+                  .ok());
+  for (const auto& source :
+       {dir / "layers", dir / "atlas" / "atlas.json", dir / "character.ora", dir / "character.psd"}) {
     SCOPED_TRACE(source.string());
     const auto target = dir / ("out-" + source.stem().string()) / "character.json";
     auto imported = importArt(source, target);

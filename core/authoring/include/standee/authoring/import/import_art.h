@@ -22,11 +22,11 @@
 
 namespace standee::authoring {
 
-enum class ArtFormat { LayerFolder, GridSheets, Atlas, OpenRaster };
+enum class ArtFormat { LayerFolder, GridSheets, Atlas, OpenRaster, Psd };
 std::string_view artFormatName(ArtFormat format);
 
 struct ImportOptions {
-  /// How atlas frame names and OpenRaster layer paths ("group/layer") name a part, a view, a
+  /// How atlas frame names and OpenRaster and PSD layer paths ("group/layer") name a part, a view, a
   /// frame and a clip: placeholders {part} {view} {frame} {clip} and {*} (anything), the rest
   /// literal, e.g. "{part}/{view}" or "{*} ({part}) {view}". Empty: the format's default patterns
   /// are tried and the one that names the most entries wins. A ".joint-<view>" suffix marks a
@@ -95,6 +95,11 @@ Expected<ArtSet> readArt(const std::filesystem::path& source, const ImportOption
 // The format readers on bytes (what the file-level readers use, and what the fuzzers drive).
 Expected<ArtSet> readOpenRasterBytes(std::vector<std::uint8_t> bytes, const std::string& fileName,
                                      const ImportOptions& options = {});
+/// A Photoshop document: its layers (groups and names make the paths the pattern reads), 8- or
+/// 16-bit RGB, raw, RLE or ZIP channels. PSB, other colour modes and depths, adjustment and fill
+/// layers and clipping masks are refused with the file (and layer) named.
+Expected<ArtSet> readPsdBytes(std::span<const std::uint8_t> bytes, const std::string& fileName,
+                              const ImportOptions& options = {});
 /// `loadSheet` resolves the atlas's meta.image (relative to the atlas) to the decoded sheet.
 Expected<ArtSet> readAtlasBytes(std::span<const std::uint8_t> json, const std::string& fileName,
                                 const std::function<Expected<Image>(const std::string& imageName)>& loadSheet,
