@@ -192,6 +192,9 @@ static void draw(StandeeGl* gl, const Character* c, const Camera* camera, int wi
     int32_t drawing = 0;
     if (standee_instance_part(c->instance, i, &part) != STANDEE_OK) continue;
     standee_instance_part_drawing(c->instance, i, &drawing);
+    /* A part may lean by its own ξ: its own plane. */
+    standee_instance_part_billboard(c->instance, i, plane.right, plane.up);
+    standee_gl_set_plane(gl, &plane);
     const StandeeGlTexture source = drawingTexture(c, part.part, part.source_view, drawing);
     const StandeeGlTexture target = drawingTexture(c, part.part, part.target_view, drawing);
     standee_gl_draw_part(gl, &part, &source, &target, STANDEE_GL_ALL_LAYERS);

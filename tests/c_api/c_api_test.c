@@ -396,6 +396,32 @@ static void checkAbi4(const char* package) {
 }
 #endif
 
+#if STANDEE_ABI_VERSION >= 5
+/* ABI 5: each part's plane; without ξ overrides (the mannequin has none) it is the character's. */
+static void checkAbi5(const char* package) {
+  StandeeCharacter* character = NULL;
+  StandeeInstance* instance = NULL;
+  CHECK(standee_character_load_file(package, &character) == STANDEE_OK);
+  CHECK(standee_instance_create(character, &instance) == STANDEE_OK);
+  float right[3], up[3], partRight[3], partUp[3];
+  CHECK(standee_instance_part_billboard(instance, 0, partRight, partUp) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_set_angles(instance, 40.0f, 25.0f) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(standee_instance_billboard(instance, right, up) == STANDEE_OK);
+  CHECK(fabsf(up[1]) < 0.999f); /* leaning: the elevation is not 0 */
+  int32_t count = 0;
+  CHECK(standee_instance_part_count(instance, &count) == STANDEE_OK && count > 0);
+  for (int32_t i = 0; i < count; ++i) {
+    CHECK(standee_instance_part_billboard(instance, i, partRight, partUp) == STANDEE_OK);
+    for (int k = 0; k < 3; ++k) CHECK(fabsf(partRight[k] - right[k]) < 1e-6f && fabsf(partUp[k] - up[k]) < 1e-6f);
+  }
+  CHECK(standee_instance_part_billboard(instance, count, partRight, partUp) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_part_billboard(NULL, 0, partRight, partUp) == STANDEE_ERROR_INVALID_ARGUMENT);
+  standee_instance_release(instance);
+  standee_character_release(character);
+}
+#endif
+
 int main(int argc, char** argv) {
   if (argc != 2 && argc != 3) {
     fprintf(stderr, "usage: c_api_test PACKAGE.stdpkg [ANIMATED.stdpkg]\n");
@@ -421,6 +447,9 @@ int main(int argc, char** argv) {
   if (argc == 3) checkAnimated(argv[2]);
 #if STANDEE_ABI_VERSION >= 4
   checkAbi4(argv[1]);
+#endif
+#if STANDEE_ABI_VERSION >= 5
+  checkAbi5(argv[1]);
 #endif
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   return failures ? 1 : 0;

@@ -2,6 +2,8 @@
 // screenshots are read back and checked pixel by pixel.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <functional>
 
@@ -163,6 +165,45 @@ TEST(RenderGui, PerspectiveRenderIsTheSceneAndIsDeterministic) {
       test::run("env -u DISPLAY " + cli + " render " + project + " --azimuth 0 -o " + test::quoted(dir / "none.png"));
   EXPECT_EQ(headless.exitCode, 1);
   EXPECT_NE(headless.output.find("xvfb-run"), std::string::npos) << headless.output;
+}
+
+// A part's ξ override reaches the renderer: seen from 35 degrees above, the head alone (ξ 1: it
+// faces the camera) differs from the render with the character's ξ; the legs do not move.
+TEST(RenderGui, APartsXiOverrideTiltsThatPartAlone) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path());
+  const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
+  const auto projectFile = dir.path() / "mannequin.json";
+  ASSERT_EQ(test::run(cli + " build " + test::quoted(projectFile)).exitCode, 0);
+  auto render = [&](const std::string& name) {
+    const auto out = dir / name;
+    const auto result =
+        test::run("xvfb-run -a -s '-screen 0 640x480x24' " + cli + " render " + test::quoted(projectFile) +
+                  " --azimuth 0 --elevation 35 --size 320x400 -o " + test::quoted(out));
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    auto image = loadPng(out);
+    EXPECT_TRUE(image.ok());
+    return image.ok() ? *image : Image{};
+  };
+  const Image before = render("before.png");
+  auto json = nlohmann::json::parse(test::readText(projectFile));
+  for (auto& part : json["parts"])
+    if (part["name"] == "head") part["overrides"] = {{"xi", 1.0}};
+  test::writeText(projectFile, json.dump(2));
+  const Image after = render("after.png");
+  ASSERT_EQ(before.rgba.size(), after.rgba.size());
+  auto differing = [&](int y0, int y1) {
+    int count = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < before.width; ++x) {
+        const std::uint8_t* a = before.pixel(x, y);
+        const std::uint8_t* b = after.pixel(x, y);
+        count += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) > 60;
+      }
+    return count;
+  };
+  EXPECT_GT(differing(0, before.height / 3), 200) << "the head leans by its own ξ";
+  EXPECT_EQ(differing(before.height / 2, before.height), 0) << "the rest keeps the character's ξ";
 }
 
 // The OpenGL renderer draws the animated draw data and the frames' textures: the walk moves the

@@ -440,4 +440,19 @@ StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float 
   return ok();
 }
 
+StandeeStatus standee_instance_part_billboard(const StandeeInstance* instance, int32_t index, float right[3],
+                                              float up[3]) {
+  if (!instance || !right || !up)
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_billboard: NULL argument");
+  const auto& parts = instance->rig->frame().parts;
+  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size()))
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT,
+                "standee_instance_part_billboard: index out of range (call update first)");
+  const standee::BillboardBasis basis =
+      standee::billboardBasis(instance->angles.azimuthDeg, parts[static_cast<std::size_t>(index)].tiltDeg);
+  std::copy(basis.right.begin(), basis.right.end(), right);
+  std::copy(basis.up.begin(), basis.up.end(), up);
+  return ok();
+}
+
 }  // extern "C"

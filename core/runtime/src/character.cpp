@@ -415,6 +415,7 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     const PartView& second = part.view(to);
     const bool useSecond = (t >= 0.5 && !second.absent) || first.absent;
     state.drawOrder = useSecond ? second.drawOrder : first.drawOrder;
+    state.tiltDeg = settings.xi * angles.elevationDeg;
     frame_.parts.push_back(state);
   }
   // Back to front; insertion sort is stable and never allocates.

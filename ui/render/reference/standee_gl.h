@@ -6,6 +6,8 @@
  * Frame loop (a current GL 3.3 core context; standee_instance_update done):
  *   standee_gl_begin(gl, view_projection, &plane);          // plane: standee_instance_billboard
  *   for each part i in order: standee_instance_part(instance, i, &part);
+ *                             standee_instance_part_billboard(instance, i, plane.right, plane.up);
+ *                             standee_gl_set_plane(gl, &plane);
  *                             standee_gl_draw_part(gl, &part, &source, &target, STANDEE_GL_ALL_LAYERS);
  *   standee_gl_end(gl);
  *
@@ -35,7 +37,8 @@ void standee_gl_destroy(StandeeGl* gl);
 /* Where the character's canvas lies in the world this frame: a canvas point (x, y) (pixels, y
  * down) of a part whose layer is shifted by parallax_px lands at
  *   origin + right * (x + parallax_px - anchor_x) / pixels_per_unit + up * (anchor_y - y) / pixels_per_unit.
- * right and up come from standee_instance_billboard; anchor and pixels_per_unit from
+ * right and up come from standee_instance_part_billboard (a part may override ξ, so each part may
+ * lean its own way) or standee_instance_billboard; anchor and pixels_per_unit from
  * standee_character_canvas; origin is where the character stands (world units). */
 typedef struct StandeeGlPlane {
   float origin[3];

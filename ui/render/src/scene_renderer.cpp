@@ -156,8 +156,8 @@ void SceneRenderer::drawGround(const glm::mat4& viewProjection) const {
 
 namespace {
 
-StandeeGlPlane planeFor(const CharacterPlacement& placement, const Project& project) {
-  const BillboardBasis basis = billboardBasis(placement.billboardAzimuthDeg, placement.tiltDeg);
+StandeeGlPlane planeFor(const CharacterPlacement& placement, const Project& project, double tiltDeg) {
+  const BillboardBasis basis = billboardBasis(placement.billboardAzimuthDeg, tiltDeg);
   StandeeGlPlane plane{};
   for (int k = 0; k < 3; ++k) {
     plane.origin[k] = placement.position[k];
@@ -184,7 +184,7 @@ void SceneRenderer::drawCharacter(const std::vector<DrawItem>& items, const std:
                                   const glm::mat4& viewProjection) {
   // Each drawing as a part of four vertices with one whole-drawing layer.
   static constexpr std::array<std::uint32_t, 6> kQuadIndices = {0, 1, 2, 0, 2, 3};
-  const StandeeGlPlane plane = planeFor(placement, project);
+  const StandeeGlPlane plane = planeFor(placement, project, placement.tiltDeg);
   standee_gl_begin(reference_, glm::value_ptr(viewProjection), &plane);
   for (const DrawItem& item : items) {
     std::array<StandeeVertex, 4> corners{};
@@ -215,10 +215,17 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
 void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
                                        const std::vector<Texture>& textures, const CharacterPlacement& placement,
                                        const glm::mat4& viewProjection, const FrameStyle& style) {
-  const StandeeGlPlane plane = planeFor(placement, project);
+  // Each part's plane leans by its own tilt (its ξ); consecutive parts mostly share one.
+  double tilt = frame.parts.empty() ? 0.0 : frame.parts.front().tiltDeg;
+  StandeeGlPlane plane = planeFor(placement, project, tilt);
   standee_gl_begin(reference_, glm::value_ptr(viewProjection), &plane);
   for (const PartState& state : frame.parts) {
     if (!state.frame) continue;
+    if (state.tiltDeg != tilt) {
+      tilt = state.tiltDeg;
+      plane = planeFor(placement, project, tilt);
+      standee_gl_set_plane(reference_, &plane);
+    }
     layers_.clear();
     for (const TransitionLayer& layer : state.frame->layers) layers_.push_back(cLayer(layer));
     const StandeePart part = cPart(state, layers_.data());

@@ -92,8 +92,8 @@ void drawPreviewPanel(PanelContext& context) {
     if (context.document) {
       render::CharacterPlacement placement;
       placement.billboardAzimuthDeg = azimuth;
+      placement.tiltDeg = context.document->project().settings.xi * state.orbit.elevationDeg;
       if (frame) {
-        placement.tiltDeg = build->character()->project.settings.xi * state.orbit.elevationDeg;
         context.renderer->drawCharacterFrame(
             *frame, build->character()->project, context.textures->drawings, placement, viewProjection,
             render::SceneRenderer::FrameStyle{state.previewMargins, state.previewHeat});

@@ -412,15 +412,14 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
       curve.partIoUByAzimuth.push_back(azimuthCount ? azimuthSum / azimuthCount : 1.0);
     }
     finishParts(curve, totals);
-    // The elevations: the billboard tilted by ξ·e toward a camera at elevation e, seen
-    // orthographically, is the canvas scaled vertically by cos((1 - ξ)·e) about the anchor.
+    // The elevations: each part's plane tilted by its ξ·e toward a camera at elevation e, seen
+    // orthographically (rasterizeCharacterSeenFromElevation).
     for (std::size_t e = 0; e < params.elevations.size(); ++e) {
-      const double c = std::cos((1.0 - project.settings.xi) * params.elevations[e] * std::numbers::pi / 180.0);
       double sum = 0, lowest = 1.0, unscaled = 0;
       for (std::size_t j = 0; j < elevationIndices.size(); ++j) {
         const CharacterFrame& frame = instance.evaluate({azimuths[elevationIndices[j]], params.elevations[e]}, options);
         std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
-        rasterizeCharacter(frame, canvas, Vec2{1.0, c}, Vec2{0.0, anchorY * (1.0 - c)});
+        rasterizeCharacterSeenFromElevation(frame, canvas, anchorY);
         double iou = 0, colour = 0;
         compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
         sum += iou;

@@ -148,6 +148,13 @@ void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 
   for (const PartState& part : frame.parts) rasterizePart(part, canvas, scale, offset);
 }
 
+void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY) {
+  for (const PartState& part : frame.parts) {
+    const double c = std::cos((frame.angles.elevationDeg - part.tiltDeg) * kRadiansPerDegree);
+    rasterizePart(part, canvas, Vec2{1.0, c}, Vec2{0.0, anchorY * (1.0 - c)});
+  }
+}
+
 PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale, Vec2 offset) {
   if (!part.frame) return {};
   const Vec2 shifted{offset.x + scale.x * part.parallaxPx, offset.y};

@@ -31,7 +31,8 @@ extern "C" {
  * structs added since begin with `struct_size`, which the caller sets to sizeof: the library
  * writes only the fields that fit, so a struct can gain fields at its end. The shared library's
  * SONAME (libstandee_runtime.so.1) changes only if this promise is ever broken. */
-#define STANDEE_ABI_VERSION 4 /* 2: atlas; 3: clips and drawing frames; 4: versions, formats, log */
+/* 2: atlas; 3: clips and drawing frames; 4: versions, formats, log; 5: a part's own plane. */
+#define STANDEE_ABI_VERSION 5
 
 /* Exported from the shared library; nothing else is (a version script hides the rest). */
 #if defined(_WIN32)
@@ -222,8 +223,14 @@ STANDEE_API StandeeStatus standee_instance_part(const StandeeInstance* instance,
 STANDEE_API StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index,
                                                         int32_t* drawing);
 /* The plane of the current frame: world = origin + right * X + up * Y with X = (x + parallax - anchor_x) /
- * pixels_per_unit and Y = (anchor_y - y) / pixels_per_unit (3 floats each). */
+ * pixels_per_unit and Y = (anchor_y - y) / pixels_per_unit (3 floats each). `up` leans back toward a
+ * camera above by the character's ξ times the elevation. */
 STANDEE_API StandeeStatus standee_instance_billboard(const StandeeInstance* instance, float right[3], float up[3]);
+/* The plane of one part of the current frame (ABI 5): as standee_instance_billboard, leaning by the
+ * part's own ξ, which a part may override (a head that tilts toward the camera more than the body).
+ * Draw each part on its plane. */
+STANDEE_API StandeeStatus standee_instance_part_billboard(const StandeeInstance* instance, int32_t index,
+                                                          float right[3], float up[3]);
 
 /* NOLINTEND(readability-identifier-naming) */
 #ifdef __cplusplus

@@ -364,6 +364,20 @@ TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
   }
 }
 
+// The tilt toward a camera above is the part's ξ times the elevation: the character's ξ, or the
+// part's override, which leans that part's plane alone.
+TEST_F(BuiltCharacter, APartsXiOverrideTiltsItsPlaneAlone) {
+  Project& project = asset_->project;
+  const double xi = project.settings.xi;
+  ASSERT_GT(xi, 0.0);
+  CharacterInstance instance(*asset_);
+  for (const PartState& p : instance.evaluate({30, 20}).parts) EXPECT_DOUBLE_EQ(p.tiltDeg, xi * 20);
+  project.parts[0].overrides.xi = 1.0;
+  for (const PartState& p : instance.evaluate({30, 20}).parts)
+    EXPECT_DOUBLE_EQ(p.tiltDeg, p.part == 0 ? 20.0 : xi * 20) << "part " << p.part;
+  project.parts[0].overrides.xi.reset();
+}
+
 }  // namespace
 }  // namespace standee
 

@@ -107,6 +107,9 @@ struct PartState {
   double t = 0;             ///< 0 outside a zone (the view `from` itself).
   bool inZone = false;
   double parallaxPx = 0;  ///< Shift along the canvas x axis, pixels.
+  /// The part's plane leans back by this toward a camera above: its ξ (the part's override or
+  /// the character's) times the elevation, degrees (billboardBasis).
+  double tiltDeg = 0;
   int drawOrder = 0;
   const TransitionFrame* frame = nullptr;  ///< The part's draw data (canvas pixels, before the shift).
   const Image* source = nullptr;           ///< Drawing of `from` (may be null when absent).

@@ -77,7 +77,9 @@ struct OrbitCamera {
 struct CharacterPlacement {
   glm::vec3 position{0.0f};
   double billboardAzimuthDeg = 0;  ///< The plane faces the viewer at this azimuth (eq. 1).
-  double tiltDeg = 0;              ///< Rotation about the plane's x axis toward the camera (xi * pitch).
+  /// Rotation about the plane's x axis toward the camera (ξ × elevation), for a draw list; the
+  /// parts of a frame carry their own (PartState::tiltDeg: a part may override ξ).
+  double tiltDeg = 0;
 };
 
 class SceneRenderer {

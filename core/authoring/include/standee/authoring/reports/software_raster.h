@@ -41,6 +41,10 @@ void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, doubl
 /// scale of cos((1 - ξ)·e) about the anchor is the ξ-tilted billboard seen orthographically from
 /// elevation e.
 void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 scale, Vec2 offset);
+/// The frame as an orthographic camera at its elevation sees it: each part's plane, tilted by its
+/// own tiltDeg (its ξ times the elevation), is its drawing scaled vertically by
+/// cos(elevation − tiltDeg) about the anchor's height `anchorY`.
+void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY);
 
 /// Draws one part of a character frame alone (its layers, shifted by its parallax), as
 /// rasterizeCharacter draws it. Returns the canvas rectangle it may have touched (clipped to the
