@@ -134,6 +134,19 @@ TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   EXPECT_LT(character(between), character(front) * 12 / 10);
 }
 
+// A scene that names a project opens on a fresh clone: the viewer builds the project first (with
+// standee-cli, in its own process), then shows it.
+TEST(ViewerGui, ASceneNamingAnUnbuiltProjectBuildsItAndShowsIt) {
+  test::TempDir dir;
+  test::sampleCopy(dir.path(), 0, "m.json");
+  ASSERT_FALSE(std::filesystem::exists(dir / "m.build"));
+  test::writeText(dir / "scene.json", R"({"format": {"name": "standee-scene", "version": 1},
+    "characters": [{"package": "m.json", "position": [0, 0]}], "camera": {"position": [0, 1, 4], "target": [0, 1, 0]}})");
+  const Image shot = screenshotOf(kViewer, test::quoted(dir / "scene.json") + " --size 480x640", dir);
+  EXPECT_TRUE(std::filesystem::exists(dir / "m.build" / "index.json")) << "built before it was shown";
+  EXPECT_GT(countPixels(shot, {0, 0, 480, 640}, torsoTeal), 300) << "the character stands in the scene";
+}
+
 TEST(RenderGui, PerspectiveRenderIsTheSceneAndIsDeterministic) {
   test::TempDir dir;
   test::sampleCopy(dir.path());

@@ -84,9 +84,9 @@ std::optional<SceneCharacter> readCharacter(const Json& entry, const std::filesy
     if (package->empty()) read.fail("package", "empty path");
     character.package = *package;
     const std::filesystem::path path(*package);
-    character.resolved = path.is_absolute() ? path : sceneFile.parent_path() / path;
+    character.resolved = (path.is_absolute() ? path : sceneFile.parent_path() / path).lexically_normal();
   } else if (!read.problem) {
-    read.fail("package", "missing: expected the path of a package (.stdpkg) or a built project (.json)");
+    read.fail("package", "missing: expected the path of a package (.stdpkg) or a project (.json)");
   }
   if (auto p = read.vector("position", 2, kWorldLimit, glm::vec3(0.0f))) {
     character.position = read.find("position")->size() == 2 ? glm::vec3((*p)[0], 0.0f, (*p)[1]) : *p;

@@ -1,6 +1,9 @@
 #include "standee/render/viewer.h"
 
 #include <GLFW/glfw3.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -107,6 +110,49 @@ std::string describeFrame(const CharacterFrame& frame, const ViewAngles& angles)
 }
 
 /// The scene's characters and their packages, each package loaded once however many use it.
+/// standee-cli, beside this program (as a build tree and an install place them) or on PATH.
+std::filesystem::path standeeCli() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto beside = self.parent_path() / "standee-cli";
+    if (std::filesystem::exists(beside, ec)) return beside;
+  }
+  if (const char* path = std::getenv("PATH")) {
+    std::string folders = path;
+    for (std::size_t start = 0; start <= folders.size();) {
+      const std::size_t end = std::min(folders.find(':', start), folders.size());
+      const auto candidate = std::filesystem::path(folders.substr(start, end - start)) / "standee-cli";
+      if (end > start && access(candidate.c_str(), X_OK) == 0) return candidate;
+      start = end + 1;
+    }
+  }
+  return {};
+}
+
+/// A scene may name a project: it is brought up to date (`standee-cli build`, in its own process,
+/// so the viewer links no authoring code; its progress goes to our output) before it loads.
+/// Returns an empty string when it built, or why not.
+std::string buildForScene(const std::filesystem::path& project) {
+  const auto cli = standeeCli();
+  if (cli.empty())
+    return "it names a project, and building it needs standee-cli (beside standee-viewer or on PATH); or export "
+           "it: standee-cli export PROJECT.json -o PACKAGE.stdpkg";
+  say("building " + displayPath(project) + " for the scene (" + displayPath(cli) + " build)");
+  std::fflush(stdout);
+  const std::string cliPath = cli.string(), command = "build", projectPath = project.string();
+  char* const argv[] = {const_cast<char*>(cliPath.c_str()), const_cast<char*>(command.c_str()),
+                        const_cast<char*>(projectPath.c_str()), nullptr};
+  pid_t child = 0;
+  if (posix_spawn(&child, cliPath.c_str(), nullptr, nullptr, argv, environ) != 0)
+    return "cannot start " + displayPath(cli);
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "standee-cli build failed (its messages are above)";
+  return {};
+}
+
 struct SceneCast {
   std::map<std::filesystem::path, std::unique_ptr<LoadedAsset>> assets;
   std::vector<std::pair<SceneCharacter, LoadedAsset*>> placed;
@@ -122,7 +168,10 @@ bool loadCast(const SceneDescription& scene, bool sceneFile, const ViewerOptions
     std::filesystem::path key = std::filesystem::weakly_canonical(spec.resolved, ec);
     if (ec) key = spec.resolved;
     if (!cast.assets.count(key) && !failed.count(key)) {
-      auto asset = loadCharacter(spec.resolved);
+      const bool namesProject = sceneFile && spec.resolved.extension() == ".json";
+      const std::string unbuilt = namesProject ? buildForScene(spec.resolved) : std::string();
+      auto asset = unbuilt.empty() ? loadCharacter(spec.resolved)
+                                   : Expected<CharacterAsset>(Error{displayPath(spec.resolved), "", unbuilt});
       if (!asset) {
         failed[key] = asset.error().message();
       } else {
