@@ -8,30 +8,24 @@
 #include <string>
 #include <vector>
 
+#include "command_line.h"
 #include "standee/render/run_options.h"
 #include "standee/render/window.h"
 #include "standee/ui/editor.h"
+#include "window_options.h"
 
 namespace {
 
-void usage(std::FILE* to) {
-  std::fprintf(
-      to,
-      "usage: standee [PROJECT.json] [--size WxH] [--azimuth DEG] [--select PART[/VIEW]]\n"
-      "               [--clip NAME] [--time SECONDS]\n"
-      "               [--frames N] [--screenshot OUT.png] [--wait-build] [--bench-frames N]\n"
-      "               [--autosave-seconds S] [--import ART]\n\n"
-      "Opens the Standee editor. The project is built in the background (transitions for the\n"
-      "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
-      "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
-      "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
-      "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
-      "frame time and the time from launch to the first frame. --autosave-seconds sets how often\n"
-      "unsaved work goes to the recovery file (default 60). --import ART opens the import dialog\n"
-      "on ART (a layer folder, sprite sheet, atlas .json, OpenRaster .ora or Photoshop .psd), as dropping it on the\n"
-      "window does. --clip NAME chooses a clip in the timeline (its keys are edited there), at\n"
-      "--time SECONDS.\n");
-}
+constexpr const char* kAbout =
+    "usage: standee [PROJECT.json] [OPTIONS]\n\n"
+    "Opens the Standee editor. The project is built in the background (transitions for the\n"
+    "preview; an unchanged project only reads its build folder); --wait-build finishes that\n"
+    "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
+    "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
+    "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
+    "frame time and the time from launch to the first frame. --import ART opens the import\n"
+    "dialog on ART (a layer folder, sprite sheet, atlas .json, OpenRaster .ora or Photoshop\n"
+    ".psd), as dropping it on the window does.\n\n";
 
 }  // namespace
 
@@ -41,64 +35,54 @@ int main(int argc, char** argv) {
   standee::ui::EditorOptions options;
   standee::render::RunOptions run;
   run.window.title = "Standee";
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto shared = standee::render::parseRunOption("standee", argc, argv, i, run, 320, 240);
-    if (shared == standee::render::ArgResult::Error) return 2;
-    if (shared == standee::render::ArgResult::Handled) continue;
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "standee: option '%s' needs a value\n", arg.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (arg == "--azimuth") {
-      options.azimuthDeg = std::atof(value());
-    } else if (arg == "--wait-build") {
-      options.waitForBuild = true;
-    } else if (arg == "--bench-frames") {
-      benchFrames = std::atoi(value());
-      if (benchFrames < 1) {
-        std::fprintf(stderr, "standee: --bench-frames needs a positive count\n");
+  std::vector<standee::app::OptionSpec> specs = {
+      {"--azimuth", "DEG", "the preview's camera azimuth"},
+      {"--select", "PART[/VIEW]", "select a part (and a view) at start"},
+      {"--clip", "NAME", "choose a clip in the timeline (its keys are edited there)"},
+      {"--time", "SECONDS", "the clip's time"},
+      {"--wait-build", "", "finish the background build before the first frame"},
+      {"--bench-frames", "N", "play the orbit for N frames and print the frame times"},
+      {"--autosave-seconds", "S", "how often unsaved work goes to the recovery file (default 60)"},
+      {"--import", "ART", "open the import dialog on ART"}};
+  for (const auto& spec : standee::app::windowOptionSpecs()) specs.push_back(spec);
+  standee::app::CommandLine line("standee", specs);
+  if (!line.parse(argc, argv)) return 2;
+  if (line.helpRequested()) {
+    std::printf("%s%s", kAbout, line.optionsHelp().c_str());
+    return 0;
+  }
+  if (line.versionRequested()) {
+    std::printf("%s\n", standee::app::versionLine("standee").c_str());
+    return 0;
+  }
+  if (!standee::app::readWindowOptions(line, run, 320, 240)) return 2;
+  if (!line.number("--azimuth", -1e6, 1e6, options.azimuthDeg) || !line.number("--time", 0, 1e6, options.clipTime) ||
+      !line.integer("--bench-frames", 1, 1000000, benchFrames) ||
+      !line.number("--autosave-seconds", 0.1, 86400, options.autosaveSeconds))
+    return 2;
+  options.waitForBuild = line.flag("--wait-build");
+  if (benchFrames > 0) {
+    options.waitForBuild = true;
+    options.playOrbit = true;
+  }
+  if (const std::string* art = line.value("--import")) options.importArt = std::filesystem::path(*art);
+  if (const std::string* clip = line.value("--clip")) options.clip = *clip;
+  if (const std::string* selection = line.value("--select")) {
+    const auto slash = selection->find('/');
+    options.selectPart = selection->substr(0, slash);
+    if (slash != std::string::npos) {
+      options.selectView = standee::viewFromName(selection->substr(slash + 1));
+      if (!options.selectView) {
+        line.complain("unknown view in --select '" + *selection + "'");
         return 2;
       }
-      options.waitForBuild = true;
-      options.playOrbit = true;
-    } else if (arg == "--autosave-seconds") {
-      options.autosaveSeconds = std::atof(value());
-      if (!(options.autosaveSeconds > 0)) {
-        std::fprintf(stderr, "standee: --autosave-seconds needs a positive number\n");
-        return 2;
-      }
-    } else if (arg == "--import") {
-      options.importArt = std::filesystem::path(value());
-    } else if (arg == "--clip") {
-      options.clip = value();
-    } else if (arg == "--time") {
-      options.clipTime = std::atof(value());
-    } else if (arg == "--select") {
-      const std::string selection = value();
-      const auto slash = selection.find('/');
-      options.selectPart = selection.substr(0, slash);
-      if (slash != std::string::npos) {
-        options.selectView = standee::viewFromName(selection.substr(slash + 1));
-        if (!options.selectView) {
-          std::fprintf(stderr, "standee: unknown view in --select '%s'\n", selection.c_str());
-          return 2;
-        }
-      }
-    } else if (!arg.empty() && arg[0] == '-') {
-      std::fprintf(stderr, "standee: unknown option '%s'\n", arg.c_str());
-      usage(stderr);
-      return 2;
-    } else {
-      options.project = arg;
     }
   }
+  if (line.positional().size() > 1) {
+    line.complain("one project at a time ('" + line.positional()[0] + "' and '" + line.positional()[1] + "')");
+    return 2;
+  }
+  if (!line.positional().empty()) options.project = line.positional()[0];
   auto opened = standee::render::Window::open(run.window);
   if (!opened) {
     std::fprintf(stderr, "standee: %s\n", opened.error().message().c_str());

@@ -5,139 +5,87 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
+#include "command_line.h"
 #include "standee/render/run_options.h"
 #include "standee/render/scene_file.h"
 #include "standee/render/viewer.h"
+#include "window_options.h"
 
 namespace {
 
 namespace render = standee::render;
 
-void usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: standee-viewer SCENE.json|PROJECT.json|PACKAGE [options]\n\n"
-               "Shows characters standing in a 3D scene: a scene file (format standee-scene, see app/README.md)\n"
-               "or a single built project or package at the origin.\n\n"
-               "  --size WxH            window size (default 1280x720; 1920x1080 gives two 960x1080 eyes in stereo)\n"
-               "  --mode orbit|walk|auto  navigation at start (default orbit)\n"
-               "  --focus N             the character to orbit (scene order, from 0)\n"
-               "  --azimuth DEG --elevation DEG --distance M   orbit camera around the focus\n"
-               "  --orbit DEG_PER_S     automatic orbit speed (default 20)\n"
-               "  --fov DEG             vertical field of view (default 40 mono, 90 per eye in stereo)\n"
-               "  --stereo              headset view: two eyes side by side\n"
-               "  --ipd MM              interpupillary distance (default 63)\n"
-               "  --path FILE           replay a recorded head path (standee-camera-path JSON)\n"
-               "  --record-path FILE    write the head path of this run on exit\n"
-               "  --crowd N             replace the scene's characters by N copies of the first one (benchmarks)\n"
-               "  --clip NAME           every character plays this animation clip (else each its scene clip)\n"
-               "  --overlay / --no-overlay   the frame-time overlay at start (default on, off with --screenshot)\n"
-               "  --frames N            render N frames (simulated time, 1/60 s a frame) and exit\n"
-               "  --screenshot OUT.png  save the last frame\n"
-               "  --bench-frames N      render N frames as fast as possible and print median and p95 frame time\n"
-               "                        and the runtime's share\n\n"
-               "Keys: M cycles orbit / walk / automatic orbit; Tab picks the next character to orbit; drag with\n"
-               "the left mouse button to orbit or look, wheel to zoom; W A S D walk (Shift runs); F3 toggles\n"
-               "stereo; C plays the next animation clip (then none); H toggles the overlay; Esc quits.\n");
-}
+constexpr const char* kAbout =
+    "usage: standee-viewer SCENE.json|PROJECT.json|PACKAGE [OPTIONS]\n\n"
+    "Shows characters standing in a 3D scene: a scene file (format standee-scene, see app/README.md)\n"
+    "or a single built project or package at the origin.\n\n";
 
-bool parseNumber(const char* text, double lowest, double highest, double& out) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v) || v < lowest || v > highest) return false;
-  out = v;
-  return true;
-}
+constexpr const char* kKeys =
+    "\nKeys: M cycles orbit / walk / automatic orbit; Tab picks the next character to orbit; drag with\n"
+    "the left mouse button to orbit or look, wheel to zoom; W A S D walk (Shift runs); F3 toggles\n"
+    "stereo; C plays the next animation clip (then none); H toggles the overlay; Esc quits.\n";
 
-/// Returns 0 to run, or the exit code.
+/// Returns 0 to run, -1 to exit with 0 (help, version), or the exit code.
 int parseOptions(int argc, char** argv, render::ViewerOptions& o) {
   o.run.window.title = "Standee viewer";
-  int overlay = -1;  // -1: on, unless the run is headless
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto shared = render::parseRunOption("standee-viewer", argc, argv, i, o.run);
-    if (shared == render::ArgResult::Error) return 2;
-    if (shared == render::ArgResult::Handled) continue;
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "standee-viewer: option '%s' needs a value\n", arg.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto number = [&](double lowest, double highest) {
-      double v = 0;
-      const char* text = value();
-      if (!parseNumber(text, lowest, highest, v)) {
-        std::fprintf(stderr, "standee-viewer: %s expects a number from %g to %g, not '%s'\n", arg.c_str(), lowest,
-                     highest, text);
-        std::exit(2);
-      }
-      return v;
-    };
-    if (arg == "--help" || arg == "-h") {
-      usage(stdout);
-      return -1;
-    } else if (arg == "--azimuth") {
-      o.azimuthDeg = number(-1e6, 1e6);
-    } else if (arg == "--elevation") {
-      o.elevationDeg = number(-85, 85);
-    } else if (arg == "--distance") {
-      o.distance = number(0.3, 200);
-    } else if (arg == "--orbit") {
-      o.orbitSpeed = number(-3600, 3600);
-      if (o.mode == render::NavigationMode::Orbit) o.mode = render::NavigationMode::Auto;
-    } else if (arg == "--mode") {
-      const std::string mode = value();
-      if (mode != "orbit" && mode != "walk" && mode != "auto") {
-        std::fprintf(stderr, "standee-viewer: --mode expects orbit, walk or auto\n");
-        return 2;
-      }
-      o.mode = mode == "walk"   ? render::NavigationMode::Walk
-               : mode == "auto" ? render::NavigationMode::Auto
-                                : render::NavigationMode::Orbit;
-    } else if (arg == "--focus") {
-      o.focus = static_cast<int>(number(0, render::kMaxSceneCharacters));
-    } else if (arg == "--fov") {
-      o.fovDeg = number(10, 150);
-    } else if (arg == "--stereo") {
-      o.stereo = true;
-    } else if (arg == "--ipd") {
-      o.ipdMm = number(0, 200);
-    } else if (arg == "--path") {
-      o.path = value();
-    } else if (arg == "--record-path") {
-      o.recordPath = value();
-    } else if (arg == "--clip") {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "standee-viewer: option '--clip' needs a value\n");
-        return 2;
-      }
-      o.clip = argv[++i];
-    } else if (arg == "--crowd") {
-      o.crowd = static_cast<int>(number(1, render::kMaxSceneCharacters));
-    } else if (arg == "--overlay") {
-      overlay = 1;
-    } else if (arg == "--no-overlay") {
-      overlay = 0;
-    } else if (arg == "--bench-frames") {
-      o.benchFrames = static_cast<int>(number(1, 100000));
-    } else if (!arg.empty() && arg[0] == '-') {
-      std::fprintf(stderr, "standee-viewer: unknown option '%s'\n", arg.c_str());
-      usage(stderr);
-      return 2;
-    } else if (o.input.empty()) {
-      o.input = arg;
-    } else {
-      std::fprintf(stderr, "standee-viewer: one scene or character at a time ('%s' and '%s')\n", o.input.c_str(),
-                   arg.c_str());
-      return 2;
-    }
+  std::vector<standee::app::OptionSpec> specs = {
+      {"--mode", "orbit|walk|auto", "navigation at start (default orbit)"},
+      {"--focus", "N", "the character to orbit (scene order, from 0)"},
+      {"--azimuth", "DEG", "orbit camera around the focus: azimuth"},
+      {"--elevation", "DEG", "orbit camera: elevation"},
+      {"--distance", "M", "orbit camera: distance"},
+      {"--orbit", "DEG_PER_S", "automatic orbit speed (default 20)"},
+      {"--fov", "DEG", "vertical field of view (default 40 mono, 90 per eye in stereo)"},
+      {"--stereo", "", "headset view: two eyes side by side"},
+      {"--ipd", "MM", "interpupillary distance (default 63)"},
+      {"--path", "FILE", "replay a recorded head path (standee-camera-path JSON)"},
+      {"--record-path", "FILE", "write the head path of this run on exit"},
+      {"--crowd", "N", "replace the scene's characters by N copies of the first one (benchmarks)"},
+      {"--clip", "NAME", "every character plays this animation clip (else each its scene clip)"},
+      {"--overlay", "", "the frame-time overlay at start (default on, off with --screenshot)"},
+      {"--no-overlay", "", "no overlay at start"},
+      {"--bench-frames", "N", "render N frames as fast as possible; print median and p95 frame time"}};
+  for (const auto& spec : standee::app::windowOptionSpecs()) specs.push_back(spec);
+  standee::app::CommandLine line("standee-viewer", specs);
+  if (!line.parse(argc, argv)) return 2;
+  if (line.helpRequested()) {
+    std::printf("%s%s%s", kAbout, line.optionsHelp().c_str(), kKeys);
+    return -1;
   }
-  if (o.input.empty()) {
-    usage(stderr);
+  if (line.versionRequested()) {
+    std::printf("%s\n", standee::app::versionLine("standee-viewer").c_str());
+    return -1;
+  }
+  if (!standee::app::readWindowOptions(line, o.run)) return 2;
+  std::string mode;
+  if (!line.number("--azimuth", -1e6, 1e6, o.azimuthDeg) || !line.number("--elevation", -85, 85, o.elevationDeg) ||
+      !line.number("--distance", 0.3, 200, o.distance) || !line.number("--orbit", -3600, 3600, o.orbitSpeed) ||
+      !line.choice("--mode", {"orbit", "walk", "auto"}, mode) ||
+      !line.integer("--focus", 0, render::kMaxSceneCharacters, o.focus) || !line.number("--fov", 10, 150, o.fovDeg) ||
+      !line.number("--ipd", 0, 200, o.ipdMm) || !line.integer("--crowd", 1, render::kMaxSceneCharacters, o.crowd) ||
+      !line.integer("--bench-frames", 1, 100000, o.benchFrames))
+    return 2;
+  if (line.has("--orbit")) o.mode = render::NavigationMode::Auto;
+  if (!mode.empty())
+    o.mode = mode == "walk"   ? render::NavigationMode::Walk
+             : mode == "auto" ? render::NavigationMode::Auto
+                              : render::NavigationMode::Orbit;
+  o.stereo = line.flag("--stereo");
+  if (const std::string* path = line.value("--path")) o.path = *path;
+  if (const std::string* path = line.value("--record-path")) o.recordPath = *path;
+  if (const std::string* clip = line.value("--clip")) o.clip = *clip;
+  if (line.positional().size() != 1) {
+    if (line.positional().size() > 1)
+      line.complain("one scene or character at a time ('" + line.positional()[0] + "' and '" + line.positional()[1] +
+                    "')");
+    else
+      std::fprintf(stderr, "%s%s", kAbout, line.optionsHelp().c_str());
     return 2;
   }
+  o.input = line.positional()[0];
+  const int overlay = line.flag("--no-overlay") ? 0 : line.flag("--overlay") ? 1 : -1;
   o.overlay = overlay < 0 ? o.run.screenshot.empty() && o.benchFrames == 0 : overlay == 1;
   return 0;
 }

@@ -69,7 +69,10 @@ standee_add_test(authoring_test LABEL core
     core/authoring/document/project_files_test.cpp
   LIBS standee_authoring)
 
-standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring)
+standee_add_test(cli_test LABEL app SOURCES app/cli_test.cpp LIBS standee_authoring
+                 PROPERTIES FIXTURES_REQUIRED animated_package)
+target_compile_definitions(cli_test PRIVATE STANDEE_BUILT_MANNEQUIN="${CMAKE_CURRENT_BINARY_DIR}/c_api_data/mannequin.json")
+standee_add_test(command_line_test LABEL app SOURCES app/command_line_test.cpp LIBS standee_command_line)
 
 # Fixture: a copy of the whole sample character, built and exported as a package, in this test run
 # (used by the C ABI test and the golden renders).

@@ -1,5 +1,4 @@
 // standee-cli build.
-#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -42,15 +41,8 @@ int runBuild(const Args& args) {
   if (!loaded) return 1;
   const std::string* reportPath = parsed.option("--report");
   if (reportPath && isInput(*reportPath, {projectPath})) return 1;
-  const auto build = authoring::buildProject(loaded->project, projectPath, params, [](int done, int total) {
-    if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\rbuilding %d/%d", done, total);
-    return true;
-  });
-  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
-  for (const auto& issue : build.issues) printDiagnostic("warning: ", issue);
-  for (const auto& error : build.errors) printDiagnostic("", error);
-  const auto fallbackIssues = authoring::buildFallbacks(build);
-  for (const auto& fallback : fallbackIssues) printDiagnostic("warning: ", fallback);
+  std::vector<authoring::BuildIssue> fallbackIssues;
+  const auto build = buildAndReport(loaded->project, projectPath, params, fallbackIssues);
   int morphs = 0, fallbacks = 0, fades = 0, flipped = 0;
   double worstGap = 0, worstExcess = 0, worstMs = 0, totalMs = 0;
   nlohmann::ordered_json report;

@@ -1,5 +1,9 @@
 #include "cli.h"
 
+#include <unistd.h>
+
+#include "command_line.h"
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -25,27 +29,34 @@ bool Parsed::flag(std::string_view name) const { return std::find(flags.begin(),
 
 bool parseArgs(const Args& args, std::initializer_list<std::string_view> valueOptions, Parsed& out,
                std::initializer_list<std::string_view> flagOptions) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string_view a = args[i];
-    if (std::find(flagOptions.begin(), flagOptions.end(), a) != flagOptions.end()) {
-      out.flags.emplace_back(a);
-      continue;
-    }
-    if (a.size() > 1 && a[0] == '-') {
-      if (std::find(valueOptions.begin(), valueOptions.end(), a) == valueOptions.end()) {
-        std::fprintf(stderr, "standee-cli: unknown option '%.*s'\n", static_cast<int>(a.size()), a.data());
-        return false;
-      }
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "standee-cli: option '%.*s' needs a value\n", static_cast<int>(a.size()), a.data());
-        return false;
-      }
-      out.options.emplace_back(std::string(a), std::string(args[++i]));
-    } else {
-      out.positional.emplace_back(a);
-    }
-  }
+  // The programs' one parser: "--name VALUE" and "--name=VALUE", flags, "--" before positional
+  // arguments that start with '-'.
+  std::vector<app::OptionSpec> specs;
+  for (std::string_view name : valueOptions) specs.push_back({name, "VALUE", ""});
+  for (std::string_view name : flagOptions) specs.push_back({name, "", ""});
+  app::CommandLine line("standee-cli", std::move(specs));
+  if (!line.parse(std::vector<std::string_view>(args.begin(), args.end()))) return false;
+  out.positional = line.positional();
+  out.options = line.values();
+  for (std::string_view name : flagOptions)
+    if (line.flag(name)) out.flags.emplace_back(name);
   return true;
+}
+
+authoring::ProjectBuild buildAndReport(const Project& project, const std::filesystem::path& projectPath,
+                                       const authoring::ProjectBuildParams& params,
+                                       std::vector<authoring::BuildIssue>& fallbacks) {
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  auto build = authoring::buildProject(project, projectPath, params, [&](int done, int total) {
+    if (terminal) std::fprintf(stderr, "\rbuilding %d/%d", done, total);
+    return true;
+  });
+  if (terminal) std::fprintf(stderr, "\n");
+  for (const auto& issue : build.issues) printDiagnostic("warning: ", issue);
+  for (const auto& error : build.errors) printDiagnostic("", error);
+  fallbacks = authoring::buildFallbacks(build);
+  for (const auto& fallback : fallbacks) printDiagnostic("warning: ", fallback);
+  return build;
 }
 
 bool wantsHelp(const Args& args) {

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "standee/authoring/build/project_build.h"
 #include "standee/authoring/mesh/alpha_mesh.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/expected.h"
@@ -59,6 +60,14 @@ bool clipOptions(const Parsed& parsed, const Project& project, RigOptions& rig);
 bool meshParams(const Parsed& parsed, authoring::AlphaMeshParams& params);
 /// --outline outward|centred, --spill PX.
 bool meshOutlineParams(const Parsed& parsed, authoring::AlphaMeshParams& params);
+
+/// Builds the project (only what changed), with a progress line on a terminal, and prints what an
+/// artist must look at: every region or pin problem and every cross-fade (with its reason) as a
+/// warning, every error. `fallbacks` receives the cross-fades' diagnostics. `build` and `export`
+/// report the same way.
+authoring::ProjectBuild buildAndReport(const Project& project, const std::filesystem::path& projectPath,
+                                       const authoring::ProjectBuildParams& params,
+                                       std::vector<authoring::BuildIssue>& fallbacks);
 
 /// True if `candidate` names the same file as any input (no message).
 bool isSameFile(const std::filesystem::path& candidate, const std::vector<std::filesystem::path>& inputs);

@@ -43,8 +43,8 @@ int runExport(const Args& args) {
   // Build first (only what changed is rebuilt), so the package is never stale.
   auto loaded = orSay(authoring::openProject(projectPath));
   if (!loaded) return 1;
-  const auto build = authoring::buildProject(loaded->project, projectPath, {});
-  for (const auto& error : build.errors) printDiagnostic("", error);
+  std::vector<authoring::BuildIssue> fallbacks;
+  const auto build = buildAndReport(loaded->project, projectPath, {}, fallbacks);
   if (!build.errors.empty()) return 1;
   auto package = orSay(authoring::exportPackage(projectPath));
   if (!package) return 1;
@@ -59,7 +59,8 @@ int runExport(const Args& args) {
 
 Command exportCommand() {
   return {"export", "export PROJECT.json -o PACKAGE.stdpkg",
-          "Builds the project if anything changed, then writes its character package: the project,\n"
+          "Builds the project if anything changed (reporting as `build` does: progress, every warning\n"
+          "and cross-fade, every error), then writes its character package: the project,\n"
           "its drawings and the built transitions in one file the runtime loads (from a path or from\n"
           "memory). Never overwrites an input.",
           runExport};

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli.h"
+#include "command_line.h"
 
 namespace standee::cli {
 
@@ -67,6 +68,10 @@ int main(int argc, char** argv) {
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     printUsage(stdout);
+    return 0;
+  }
+  if (args[0] == "--version") {
+    std::printf("%s\n", standee::app::versionLine("standee-cli").c_str());
     return 0;
   }
   for (const standee::cli::Command& c : standee::cli::commands()) {

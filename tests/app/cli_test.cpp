@@ -4,6 +4,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
@@ -195,6 +196,27 @@ TEST(Cli, ImportedArtHasParallaxWithoutALambdaStep) {
   for (std::size_t i = 0; i < withParallax.rgba.size(); i += 4)
     differing += std::abs(int(withParallax.rgba[i + 2]) - int(without.rgba[i + 2])) > 64;
   EXPECT_GT(differing, 100) << "the arm's layer shifts by its depth";
+}
+
+// export builds first and reports as build does: the built mannequin's one cross-fade (its mouth
+// between front_right and right) is a warning of both, with its reason.
+TEST(Cli, ExportPrintsTheWarningsBuildPrints) {
+  test::TempDir dir;
+  const std::string project = test::quoted(STANDEE_BUILT_MANNEQUIN);
+  const auto built = cli("build " + project);
+  ASSERT_EQ(built.exitCode, 0) << built.output;
+  const auto exported = cli("export " + project + " -o " + test::quoted(dir / "m.stdpkg"));
+  ASSERT_EQ(exported.exitCode, 0) << exported.output;
+  auto warnings = [](const std::string& output) {
+    std::vector<std::string> lines;
+    std::istringstream in(output);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("warning: ", 0) == 0) lines.push_back(line);
+    return lines;
+  };
+  EXPECT_FALSE(warnings(built.output).empty());
+  EXPECT_EQ(warnings(exported.output), warnings(built.output));
+  EXPECT_TRUE(contains(exported.output, "a cross-fade")) << exported.output;
 }
 
 TEST(Cli, ImportIntoAnExistingProjectUpdatesItsArtAndDryRunWritesNothing) {

@@ -9,6 +9,7 @@
 
 #include "screenshot_checks.h"
 #include "standee/runtime/image.h"
+#include "standee/standee.h"
 #include "test_support.h"
 
 namespace standee {
@@ -94,6 +95,33 @@ TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {
   test::writeText(dir / "broken.json", "{ \"format\": ");
   const Image broken = screenshotOf(kEditor, test::quoted(dir / "broken.json") + " --size 1280x720 --frames 3", dir);
   EXPECT_EQ(broken.width, 1280);
+}
+
+// The three programs parse their options one way: --version, typed values refused with the option
+// named (before any window opens), --opt=value.
+TEST(EditorGui, OptionsAreTypedAndEveryProgramHasAVersion) {
+  const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
+  for (const auto& [program, name] :
+       {std::pair{test::quoted(kEditor), "standee"}, std::pair{test::quoted(kViewer), "standee-viewer"},
+        std::pair{cli, "standee-cli"}}) {
+    const auto version = test::run(program + " --version");
+    EXPECT_EQ(version.exitCode, 0) << version.output;
+    EXPECT_EQ(version.output.rfind(std::string(name) + " " + std::to_string(STANDEE_VERSION_MAJOR) + ".", 0), 0u)
+        << version.output;
+  }
+  const auto editor = test::run("env -u DISPLAY " + test::quoted(kEditor) + " --azimuth abc");
+  EXPECT_EQ(editor.exitCode, 2);
+  EXPECT_NE(editor.output.find("standee: --azimuth expects a number"), std::string::npos) << editor.output;
+  const auto viewer = test::run("env -u DISPLAY " + test::quoted(kViewer) + " x.json --mode=fly");
+  EXPECT_EQ(viewer.exitCode, 2);
+  EXPECT_NE(viewer.output.find("--mode expects one of orbit, walk, auto, not 'fly'"), std::string::npos)
+      << viewer.output;
+  const auto help = test::run(test::quoted(kViewer) + " --help");
+  EXPECT_EQ(help.exitCode, 0);
+  EXPECT_NE(help.output.find("--record-path FILE"), std::string::npos) << help.output;
+  const auto equals = test::run(cli + " render --azimuth=30");
+  EXPECT_EQ(equals.exitCode, 2) << "a usage error (no character), not an unknown option";
+  EXPECT_EQ(equals.output.find("unknown option"), std::string::npos) << equals.output;
 }
 
 TEST(ViewerGui, RefusesAProjectThatWasNotBuilt) {
