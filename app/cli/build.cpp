@@ -24,7 +24,7 @@ int runBuild(const Args& args) {
     std::fprintf(
         stderr,
         "usage: standee-cli build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--edges-across N] "
-        "[--min-angle DEG] [--outline centred|outward] [--spill PX] [--threads N] [--no-cache]\n");
+        "[--min-angle DEG] [--outline centred|outward] [--spill PX] [--threads N] [--no-cache] [--json]\n");
     return 2;
   }
   authoring::ProjectBuildParams params;
@@ -102,8 +102,8 @@ int runBuild(const Args& args) {
   for (const auto& issue : build.issues) report["issues"].push_back(located(issue));
   report["errors"] = nlohmann::ordered_json::array();
   for (const auto& error : build.errors) report["errors"].push_back(error.message());
-  std::printf(
-      "%zu transitions: %d morphs, %d cross-fades, %d fades; %d rebuilt, %d reused; max %d flipped triangles, "
+  if (auto* json = jsonResult()) *json = report;
+  say("%zu transitions: %d morphs, %d cross-fades, %d fades; %d rebuilt, %d reused; max %d flipped triangles, "
       "seam gap %.3f px at 1024 px, envelope excess %.2f%%; slowest transition %.0f ms, %.0f ms of transition "
       "builds, %.0f ms wall\n",
       build.transitions.size(), morphs, fallbacks, fades, build.rebuilt, build.reused, flipped, worstGap,
@@ -127,7 +127,7 @@ int runBuild(const Args& args) {
 Command buildCommand() {
   return {"build",
           "build PROJECT.json [--report R.json] [--strict] [--max-edge PX] [--edges-across N] [--min-angle DEG]\n"
-          "      [--outline centred|outward] [--spill PX] [--threads N] [--no-cache]",
+          "      [--outline centred|outward] [--spill PX] [--threads N] [--no-cache] [--json]",
           "Meshes every drawing of the project with its joint masks (where a mask is unpainted or only\n"
           "proposed, the whole drawing is the joint: its pieces are matched to the neighbouring view's\n"
           "and each pair morphs, a piece with no partner fades) and builds every view transition (a\n"
@@ -140,8 +140,9 @@ Command buildCommand() {
           "or a file could not be written; 2: bad usage; 3: --strict and a transition between two\n"
           "drawn views is a cross-fade instead of a morph. --outline outward meshes around every\n"
           "half-opaque pixel as `mesh` does (the build keeps the centred outline by default for now).\n"
-          "--max-edge, --edges-across and --min-angle set the meshes' density as for `mesh`.",
-          runBuild};
+          "--max-edge, --edges-across and --min-angle set the meshes' density as for `mesh`. --json\n"
+          "prints what --report writes, as one JSON object on stdout, with every warning and error.",
+          runBuild, true};
 }
 
 }  // namespace standee::cli

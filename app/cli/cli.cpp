@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cstdarg>
+
 #include "command_line.h"
 
 #include <algorithm>
@@ -9,8 +11,48 @@
 
 namespace standee::cli {
 
+namespace {
+nlohmann::ordered_json* currentJson = nullptr;
+nlohmann::ordered_json* currentDiagnostics = nullptr;  // {"warnings": [], "errors": []}
+}  // namespace
+
+nlohmann::ordered_json* jsonResult() { return currentJson; }
+
+void say(const char* format, ...) {
+  if (currentJson) return;
+  va_list arguments;
+  va_start(arguments, format);
+  std::vprintf(format, arguments);
+  va_end(arguments);
+}
+
+int runCommand(const Command& command, const Args& args) {
+  const auto json = std::find(args.begin(), args.end(), std::string_view("--json"));
+  if (!command.json || json == args.end()) return command.run(args);
+  Args rest(args.begin(), json);
+  rest.insert(rest.end(), json + 1, args.end());
+  nlohmann::ordered_json result = nlohmann::ordered_json::object();
+  nlohmann::ordered_json diagnostics = {{"warnings", nlohmann::ordered_json::array()},
+                                        {"errors", nlohmann::ordered_json::array()}};
+  currentJson = &result;
+  currentDiagnostics = &diagnostics;
+  const int code = command.run(rest);
+  currentJson = nullptr;
+  currentDiagnostics = nullptr;
+  nlohmann::ordered_json out = {{"command", std::string(command.name)}, {"exitCode", code}};
+  for (auto& [key, value] : result.items()) out[key] = value;
+  out["warnings"] = diagnostics["warnings"];
+  out["errors"] = diagnostics["errors"];
+  std::printf("%s\n", out.dump(2).c_str());
+  return code;
+}
+
 void printDiagnostic(const char* kind, const Error& error) {
   std::fprintf(stderr, "%s%s\n", kind, error.message().c_str());
+  if (currentDiagnostics) {
+    (*currentDiagnostics)[kind[0] ? "warnings" : "errors"].push_back(
+        {{"file", error.file}, {"where", error.where}, {"what", error.what}, {"message", error.message()}});
+  }
 }
 
 void printDiagnostics(const std::vector<Error>& warnings, const std::vector<Error>& errors) {

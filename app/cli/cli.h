@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/mesh/alpha_mesh.h"
 #include "standee/runtime/character.h"
@@ -26,7 +28,18 @@ struct Command {
   std::string_view usage;  ///< After "standee-cli ", one line per form.
   std::string_view help;   ///< What --help prints below the usage.
   std::function<int(const Args&)> run;
+  /// Takes --json: the result as one JSON object on stdout instead of the human lines (jsonResult).
+  bool json = false;
 };
+
+/// With --json (main sets it up for the commands that take it): the object the command fills with
+/// its result; main adds "command", "exitCode" and every diagnostic printed ("warnings",
+/// "errors": file, where, what, message) and prints it. Null without --json.
+nlohmann::ordered_json* jsonResult();
+/// Runs `command` with --json handled: strips it from the arguments, collects, prints.
+int runCommand(const Command& command, const Args& args);
+/// A human line on stdout: printf, unless the result goes out as JSON.
+[[gnu::format(printf, 1, 2)]] void say(const char* format, ...);
 
 /// Every command, in the order of the usage text.
 const std::vector<Command>& commands();

@@ -35,7 +35,7 @@ std::string atlasSummary(const std::string& package) {
 int runExport(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args, {"-o"}, parsed) || parsed.positional.size() != 1 || !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli export PROJECT.json -o PACKAGE.stdpkg\n");
+    std::fprintf(stderr, "usage: standee-cli export PROJECT.json -o PACKAGE.stdpkg [--json]\n");
     return 2;
   }
   const std::filesystem::path projectPath = parsed.positional[0];
@@ -49,21 +49,26 @@ int runExport(const Args& args) {
   auto package = orSay(authoring::exportPackage(projectPath));
   if (!package) return 1;
   if (!orSay(authoring::writeFileAtomic(*parsed.option("-o"), *package))) return 1;
-  std::printf("%s: %zu bytes, %zu parts, %s, %zu transitions (%d rebuilt)\n", parsed.option("-o")->c_str(),
-              package->size(), loaded->project.parts.size(), atlasSummary(*package).c_str(), build.transitions.size(),
-              build.rebuilt);
+  if (auto* json = jsonResult()) {
+    *json = {{"project", projectPath.string()}, {"package", *parsed.option("-o")},
+             {"bytes", package->size()},        {"parts", loaded->project.parts.size()},
+             {"atlas", atlasSummary(*package)}, {"transitions", build.transitions.size()},
+             {"crossFades", fallbacks.size()},  {"rebuilt", build.rebuilt}};
+  }
+  say("%s: %zu bytes, %zu parts, %s, %zu transitions (%d rebuilt)\n", parsed.option("-o")->c_str(), package->size(),
+      loaded->project.parts.size(), atlasSummary(*package).c_str(), build.transitions.size(), build.rebuilt);
   return 0;
 }
 
 }  // namespace
 
 Command exportCommand() {
-  return {"export", "export PROJECT.json -o PACKAGE.stdpkg",
+  return {"export", "export PROJECT.json -o PACKAGE.stdpkg [--json]",
           "Builds the project if anything changed (reporting as `build` does: progress, every warning\n"
           "and cross-fade, every error), then writes its character package: the project,\n"
           "its drawings and the built transitions in one file the runtime loads (from a path or from\n"
-          "memory). Never overwrites an input.",
-          runExport};
+          "memory). Never overwrites an input. --json prints the result as one JSON object.",
+          runExport, true};
 }
 
 }  // namespace standee::cli

@@ -1,4 +1,5 @@
 // standee-cli import.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,7 +17,7 @@ int runImport(const Args& args) {
   Parsed parsed;
   const char* usage =
       "usage: standee-cli import SOURCE (-o NEW.json | --into PROJECT.json) [--names PATTERN] [--grid COLUMNS]\n"
-      "                          [--fps N] [--dry-run]\n";
+      "                          [--fps N] [--dry-run] [--json]\n";
   if (!parseArgs(args, {"-o", "--into", "--names", "--grid", "--fps"}, parsed, {"--dry-run"}) ||
       parsed.positional.size() != 1 || (!parsed.option("-o") == !parsed.option("--into"))) {
     std::fputs(usage, stderr);
@@ -51,20 +52,33 @@ int runImport(const Args& args) {
   auto art = orSay(authoring::readArt(source, options));
   if (!art) return 1;
   for (const auto& w : art->warnings) printDiagnostic("warning: ", w);
-  std::printf("%s: %s, %zu parts, %d drawings, %d further frames, %d joint masks%s%s\n", source.c_str(),
-              std::string(authoring::artFormatName(art->format)).c_str(), art->stack.parts.size(), art->drawingsFound(),
-              art->extraFrames, art->masksFound, art->patternUsed.empty() ? "" : ", names ", art->patternUsed.c_str());
+  if (auto* json = jsonResult()) {
+    *json = {{"source", source.string()},         {"format", std::string(authoring::artFormatName(art->format))},
+             {"parts", art->stack.parts.size()},  {"drawings", art->drawingsFound()},
+             {"furtherFrames", art->extraFrames}, {"jointMasks", art->masksFound},
+             {"clips", art->clips.size()},        {"pattern", art->patternUsed},
+             {"dryRun", parsed.flag("--dry-run")}};
+  }
+  say("%s: %s, %zu parts, %d drawings, %d further frames, %d joint masks%s%s\n", source.c_str(),
+      std::string(authoring::artFormatName(art->format)).c_str(), art->stack.parts.size(), art->drawingsFound(),
+      art->extraFrames, art->masksFound, art->patternUsed.empty() ? "" : ", names ", art->patternUsed.c_str());
   if (const auto* into = parsed.option("--into")) {
     auto document = orSay(authoring::EditDocument::load(*into));
     if (!document) return 1;
     auto plan = orSay(authoring::planReimport(*document, *art));
     if (!plan) return 1;
     for (const auto& w : plan->warnings) printDiagnostic("warning: ", w);
-    std::printf("re-import into %s: %s\n", into->c_str(), plan->summary().c_str());
+    if (auto* json = jsonResult()) {
+      (*json)["into"] = *into;
+      (*json)["reimport"] = {{"summary", plan->summary()},         {"partsAdded", plan->partsAdded},
+                             {"viewsUpdated", plan->viewsUpdated}, {"viewsUnchanged", plan->viewsUnchanged},
+                             {"viewsKept", plan->viewsKept},       {"lambdaUpdated", plan->lambdaUpdated}};
+    }
+    say("re-import into %s: %s\n", into->c_str(), plan->summary().c_str());
     if (parsed.flag("--dry-run")) return 0;
     if (!orSay(authoring::applyReimport(*document, std::move(*plan)))) return 1;
     if (!orSay(document->save())) return 1;
-    std::printf("saved %s\n", into->c_str());
+    say("saved %s\n", into->c_str());
     return 0;
   }
   if (parsed.flag("--dry-run")) return 0;
@@ -77,14 +91,21 @@ int runImport(const Args& args) {
   }
   auto imported = orSay(authoring::importArt(source, target, options));
   if (!imported) return 1;
-  std::printf("imported %zu parts into %s\n", imported->project.parts.size(), target.c_str());
+  // The art's warnings were printed above; the project's own (automatic λ) follow.
+  for (const auto& w : imported->warnings)
+    if (std::find(art->warnings.begin(), art->warnings.end(), w) == art->warnings.end())
+      printDiagnostic("warning: ", w);
+  if (auto* json = jsonResult()) (*json)["project"] = target.string();
+  say("imported %zu parts into %s\n", imported->project.parts.size(), target.c_str());
   return 0;
 }
 
 }  // namespace
 
 Command importCommand() {
-  return {"import", "import SOURCE (-o NEW.json | --into PROJECT.json) [--names PATTERN] [--grid COLUMNS] [--dry-run]",
+  return {"import",
+          "import SOURCE (-o NEW.json | --into PROJECT.json) [--names PATTERN] [--grid COLUMNS] [--fps N] [--dry-run]\n"
+          "       [--json]",
           "Imports a character's art (formats and naming: docs/import.md). SOURCE is one of:\n"
           "  DIR/<part>/<view>.png      full-canvas layers, optional <view>.joint-<neighbour>.png masks\n"
           "  SHEET.png or DIR/*.png     grid sprite sheets, one per part (rows = the 8 views, columns =\n"
@@ -101,8 +122,10 @@ Command importCommand() {
           "marked absent; automatic lambda and draw order from the drawings). --into updates an\n"
           "existing project's art and keeps its masks, pins, settings and the lambda and draw orders set\n"
           "by hand (masks and pins move with a drawing's trim; automatic lambda follows the new art).\n"
-          "--dry-run prints what would be imported and writes nothing. Never overwrites an input.",
-          runImport};
+          "--dry-run prints what would be imported and writes nothing. Never overwrites an input.\n"
+          "--json prints the result as one JSON object (what was read, the project written or the\n"
+          "re-import's counts, every warning and error).",
+          runImport, true};
 }
 
 }  // namespace standee::cli

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
                   static_cast<int>(c.help.size()), c.help.data());
       return 0;
     }
-    return c.run(rest);
+    return standee::cli::runCommand(c, rest);
   }
   std::fprintf(stderr, "standee-cli: unknown command '%s'\n", argv[1]);
   printUsage(stderr);

@@ -1,4 +1,6 @@
 // standee-cli quality.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -34,6 +36,14 @@ int runQuality(const Args& args) {
   }
   const std::filesystem::path projectPath = parsed.positional[0];
   if (isInput(*parsed.option("-o"), {projectPath})) return 1;
+  // Progress as build shows it: one line rewritten on a terminal.
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (terminal) {
+    params.progress = [](std::string_view stage, int done, int total) {
+      std::fprintf(stderr, "\r%.*s %d/%d   ", static_cast<int>(stage.size()), stage.data(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+  }
   auto report = orSay(authoring::measureQuality(projectPath, params));
   if (!report) return 1;
   auto written = orSay(authoring::writeQualityReport(*report, *parsed.option("-o"), params));

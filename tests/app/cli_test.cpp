@@ -76,6 +76,49 @@ TEST(Cli, ValidateNamesFilePointerAndProblem) {
   EXPECT_EQ(test::readText(copy.json), before) << "validate must not touch the file";
 }
 
+// --json: one object on stdout (the human lines are not printed), every diagnostic in it with
+// its file, where and what.
+TEST(Cli, JsonOutputIsOneObjectWithTheDiagnostics) {
+  DamagedCopy copy;
+  copy.edit([](auto& j) { j["parts"][5]["views"]["left"]["lambda"] = "near"; });
+  const auto stdoutOf = [](const std::string& args) {
+    return test::run("{ " + kCli + " " + args + " 2>/dev/null; }");  // stdout alone
+  };
+  const auto bad = stdoutOf("validate " + test::quoted(copy.json) + " --json");
+  EXPECT_EQ(bad.exitCode, 1);
+  const auto report = nlohmann::json::parse(bad.output);
+  EXPECT_EQ(report["command"], "validate");
+  EXPECT_EQ(report["exitCode"], 1);
+  EXPECT_EQ(report["ok"], false);
+  ASSERT_EQ(report["errors"].size(), 1u) << bad.output;
+  EXPECT_EQ(report["errors"][0]["where"], "/parts/5/views/left/lambda");
+  EXPECT_EQ(report["errors"][0]["file"], copy.json.generic_string());
+  // Import, then build, each one object.
+  test::TempDir dir;
+  Image layer(24, 32);
+  for (int y = 4; y < 28; ++y)
+    for (int x = 6; x < 18; ++x)
+      std::copy_n(std::array<std::uint8_t, 4>{90, 200, 60, 255}.data(), 4, layer.pixel(x, y));
+  std::filesystem::create_directories(dir / "art" / "blob");
+  for (View view : {View::Front, View::Right})
+    ASSERT_TRUE(
+        authoring::writeFileAtomic(dir / "art" / "blob" / (std::string(viewName(view)) + ".png"), encodePng(layer))
+            .ok());
+  const auto imported =
+      stdoutOf("import " + test::quoted(dir / "art") + " -o " + test::quoted(dir / "p" / "b.json") + " --json");
+  ASSERT_EQ(imported.exitCode, 0) << imported.output;
+  const auto importReport = nlohmann::json::parse(imported.output);
+  EXPECT_EQ(importReport["parts"], 1);
+  EXPECT_EQ(importReport["drawings"], 2);
+  EXPECT_FALSE(importReport["warnings"].empty()) << "six views are missing";
+  EXPECT_EQ(importReport["project"], (dir / "p" / "b.json").string());
+  const auto built = stdoutOf("build " + test::quoted(dir / "p" / "b.json") + " --json");
+  ASSERT_EQ(built.exitCode, 0) << built.output;
+  const auto buildReport = nlohmann::json::parse(built.output);
+  EXPECT_EQ(buildReport["command"], "build");
+  EXPECT_EQ(buildReport["summary"]["transitions"], 8);
+}
+
 TEST(Cli, ValidateReportsTruncatedJsonWithLineAndColumn) {
   DamagedCopy copy;
   const std::string text = test::readText(copy.json);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <mutex>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -216,10 +217,19 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   if (parts.size() != (params.parts.empty() ? mannequin.parts.size() : params.parts.size())) {
     return Error{displayPath(projectFile), "", "unknown part name in the parts to compare"};
   }
+  // Progress, one call at a time from whichever thread advanced it.
+  std::mutex progressMutex;
+  auto advanced = [&](std::string_view stage, std::atomic<int>& done, std::size_t total) {
+    const int now = ++done;
+    if (!params.progress) return;
+    const std::lock_guard<std::mutex> lock(progressMutex);
+    params.progress(stage, now, static_cast<int>(total));
+  };
   // Each variant built in its own scratch folder (removed at the end; the assets are in memory).
   std::vector<CharacterAsset> assets;
   {
     const ScratchFolder scratch;
+    std::atomic<int> built{0};
     for (std::size_t v = 0; v < params.variants.size(); ++v) {
       QualityBuildSummary summary;
       auto asset = buildVariant(loaded->project, projectFile, params.variants[v], scratch.path() / std::to_string(v),
@@ -227,6 +237,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
       if (!asset) return asset.error();
       assets.push_back(std::move(*asset));
       report.builds.push_back(std::move(summary));
+      advanced("builds", built, params.variants.size());
     }
   }
   const auto truthStart = std::chrono::steady_clock::now();
@@ -271,6 +282,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     worker();
     for (auto& t : threads) t.join();
   };
+  std::atomic<int> rendered{0};
   parallel(jobs.size(), [&](std::size_t k) {
     const Job& job = jobs[k];
     if (job.elevation == kCurves) {
@@ -281,6 +293,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
       elevationTruth[job.elevation][job.index] = renderMannequinTruth(
           mannequin, azimuths[elevationIndices[job.index]], params.elevations[job.elevation], mannequinParams);
     }
+    advanced("truth renders", rendered, jobs.size());
   });
   for (std::size_t e = 0; e < params.elevations.size(); ++e) {
     if (params.elevations[e] != 0.0) continue;
@@ -359,6 +372,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     curve.meanCentroidErrorNoFade = totals.noFadeCount ? totals.noFadeSum / totals.noFadeCount : 0.0;
   };
   const double anchorY = project.anchor.y;
+  std::atomic<int> measured{0};
   parallel(specs.size(), [&](std::size_t m) {
     const MethodSpec& spec = specs[m];
     QualityCurve& curve = report.curves[m];
@@ -435,6 +449,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
                                                                 : sum / static_cast<double>(elevationIndices.size()));
       curve.elevationMinIoU.push_back(lowest);
     }
+    advanced("methods", measured, specs.size());
   });
   // The truth against itself: the yardstick of the change per degree, and a check of the per-part
   // scoring (IoU 1, centroid error 0).

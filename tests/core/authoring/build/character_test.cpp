@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -433,8 +435,15 @@ TEST(Quality, PartsCentroidsAndElevations) {
   params.elevations = {0.0, 30.0};
   params.elevationStepDeg = 90.0;
   params.parts = {"torso", "head", "upper_leg_r"};
+  std::map<std::string, std::pair<int, int>> progress;  // stage: last (done, total)
+  params.progress = [&](std::string_view stage, int done, int total) { progress[std::string(stage)] = {done, total}; };
   auto report = measureQuality(dir.path() / "mannequin.json", params);
   ASSERT_TRUE(report.ok()) << report.error().message();
+  // Progress reached the end of every stage: 8 azimuths and 4 at 30 degrees rendered, every method.
+  EXPECT_EQ(progress["builds"], std::make_pair(2, 2));
+  EXPECT_EQ(progress["truth renders"], std::make_pair(12, 12));
+  EXPECT_EQ(progress["methods"].first, progress["methods"].second);
+  EXPECT_GE(progress["methods"].second, 4);
   ASSERT_EQ(report->partNames.size(), 3u);
   EXPECT_EQ(report->elevationAzimuths, 4u);
   EXPECT_DOUBLE_EQ(report->elevationStepDeg, 90.0);

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "standee/runtime/expected.h"
@@ -40,6 +42,9 @@ struct QualityParams {
   std::vector<std::string> parts;
   /// The builds scored; the first one's methods are the reference of the comparisons and plots.
   std::vector<QualityVariant> variants = defaultQualityVariants();
+  /// Called as the work advances: the stage ("builds", "truth renders", "methods"), how much of
+  /// it is done and its total. From the measuring threads, one call at a time.
+  std::function<void(std::string_view stage, int done, int total)> progress;
 };
 
 /// One method's curves over the azimuths.
