@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
       {"--wait-build", "", "finish the background build before the first frame"},
       {"--bench-frames", "N", "play the orbit for N frames and print the frame times"},
       {"--autosave-seconds", "S", "how often unsaved work goes to the recovery file (default 60)"},
-      {"--import", "ART", "open the import dialog on ART"}};
+      {"--import", "ART", "open the import dialog on ART"},
+      {"--ui-scale", "S", "fonts and sizes (default: the monitor's content scale)"}};
   for (const auto& spec : standee::app::windowOptionSpecs()) specs.push_back(spec);
   standee::app::CommandLine line("standee", specs);
   if (!line.parse(argc, argv)) return 2;
@@ -58,7 +59,8 @@ int main(int argc, char** argv) {
   if (!standee::app::readWindowOptions(line, run, 320, 240)) return 2;
   if (!line.number("--azimuth", -1e6, 1e6, options.azimuthDeg) || !line.number("--time", 0, 1e6, options.clipTime) ||
       !line.integer("--bench-frames", 1, 1000000, benchFrames) ||
-      !line.number("--autosave-seconds", 0.1, 86400, options.autosaveSeconds))
+      !line.number("--autosave-seconds", 0.1, 86400, options.autosaveSeconds) ||
+      !line.number("--ui-scale", 0.5, 4, options.uiScale))
     return 2;
   options.waitForBuild = line.flag("--wait-build");
   if (benchFrames > 0) {

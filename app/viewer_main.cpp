@@ -46,7 +46,8 @@ int parseOptions(int argc, char** argv, render::ViewerOptions& o) {
       {"--clip", "NAME", "every character plays this animation clip (else each its scene clip)"},
       {"--overlay", "", "the frame-time overlay at start (default on, off with --screenshot)"},
       {"--no-overlay", "", "no overlay at start"},
-      {"--bench-frames", "N", "render N frames as fast as possible; print median and p95 frame time"}};
+      {"--bench-frames", "N", "render N frames as fast as possible; print median and p95 frame time"},
+      {"--ui-scale", "S", "size of the overlay's text (default: the monitor's content scale)"}};
   for (const auto& spec : standee::app::windowOptionSpecs()) specs.push_back(spec);
   standee::app::CommandLine line("standee-viewer", specs);
   if (!line.parse(argc, argv)) return 2;
@@ -65,7 +66,7 @@ int parseOptions(int argc, char** argv, render::ViewerOptions& o) {
       !line.choice("--mode", {"orbit", "walk", "auto"}, mode) ||
       !line.integer("--focus", 0, render::kMaxSceneCharacters, o.focus) || !line.number("--fov", 10, 150, o.fovDeg) ||
       !line.number("--ipd", 0, 200, o.ipdMm) || !line.integer("--crowd", 1, render::kMaxSceneCharacters, o.crowd) ||
-      !line.integer("--bench-frames", 1, 100000, o.benchFrames))
+      !line.integer("--bench-frames", 1, 100000, o.benchFrames) || !line.number("--ui-scale", 0.5, 4, o.uiScale))
     return 2;
   if (line.has("--orbit")) o.mode = render::NavigationMode::Auto;
   if (!mode.empty())

@@ -87,6 +87,26 @@ TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
       << " pixels change over the three degrees)";
 }
 
+// High-DPI: --ui-scale (by default the monitor's content scale) rasterises the font at that size
+// and scales ImGui's sizes: the menu bar is twice as tall at 2 as at 1.
+TEST(EditorGui, TheUiScaleEnlargesFontsAndSizes) {
+  test::TempDir dir;
+  const std::string sample = test::quoted(test::mannequinProject());
+  auto menuBarRows = [](const Image& shot) {  // the menu bar's colour, from below its top line
+    const int x = shot.width - 20;
+    const std::uint8_t* colour = shot.pixel(x, 2);
+    int rows = 0;
+    for (int y = 2; y < shot.height && std::equal(colour, colour + 3, shot.pixel(x, y)); ++y) ++rows;
+    return rows;
+  };
+  const Image one = screenshotOf(kEditor, sample + " --size 1280x720 --ui-scale 1 --frames 3", dir);
+  const Image two = screenshotOf(kEditor, sample + " --size 1280x720 --ui-scale 2 --frames 3", dir);
+  ASSERT_EQ(one.width, 1280);
+  ASSERT_EQ(two.width, 1280);
+  EXPECT_GT(menuBarRows(one), 10);
+  EXPECT_NEAR(menuBarRows(two), 2 * menuBarRows(one), 3) << menuBarRows(one) << " rows at 1";
+}
+
 TEST(EditorGui, StartsWithoutAProjectAndSurvivesABrokenOne) {
   test::TempDir dir;
   const Image empty = screenshotOf(kEditor, "--size 1280x720 --frames 3", dir);

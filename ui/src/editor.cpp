@@ -1,5 +1,7 @@
 #include "standee/ui/editor.h"
 
+#include "ui_scale.h"
+
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -32,6 +34,49 @@
 namespace standee::ui {
 namespace {
 
+/// A font with the Greek letters the parameters are named by (λ, ζ, ξ, δ), which ImGui's built-in
+/// font lacks: the one fontconfig picks for a sans-serif with λ, else DejaVu Sans where Debian
+/// puts it, else none (the built-in font; the names then read "?").
+std::string findUiFont() {
+  if (std::FILE* pipe = ::popen("fc-match -f '%{file}' 'sans-serif:charset=3bb 3b6 3be 3b4' 2>/dev/null", "r")) {
+    char path[1024] = {};
+    const std::size_t n = std::fread(path, 1, sizeof path - 1, pipe);
+    ::pclose(pipe);
+    const std::string file(path, n);
+    std::error_code ec;
+    if (file.size() > 4 && (file.ends_with(".ttf") || file.ends_with(".otf")) && std::filesystem::exists(file, ec))
+      return file;
+  }
+  const char* debian = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  std::error_code ec;
+  return std::filesystem::exists(debian, ec) ? debian : "";
+}
+
+/// Fonts rasterised at the scale (crisp, not stretched) and the style's sizes scaled from the
+/// defaults; `rebuild`: the GL font texture is made again (after start-up).
+void applyUiScale(float scale, const std::string& fontFile, bool rebuild) {
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+  ImGuiIO& io = ImGui::GetIO();
+  io.Fonts->Clear();
+  ImFont* font =
+      fontFile.empty() ? nullptr : io.Fonts->AddFontFromFileTTF(fontFile.c_str(), 15.0f * scale, nullptr, ranges);
+  if (!font) {
+    ImFontConfig config;
+    config.SizePixels = 13.0f * scale;
+    io.Fonts->AddFontDefault(&config);
+  }
+  ImGuiStyle style;
+  ImGui::StyleColorsDark(&style);
+  style.WindowRounding = 0;
+  style.ScaleAllSizes(scale);
+  ImGui::GetStyle() = style;
+  uiScale() = scale;
+  if (rebuild) {
+    ImGui_ImplOpenGL3_DestroyFontsTexture();
+    ImGui_ImplOpenGL3_CreateFontsTexture();
+  }
+}
+
 enum class PathDialog { None, Open, SaveAs, Export };
 
 /// What to do once the artist has answered "save changes?".
@@ -44,6 +89,7 @@ std::string fileLabel(const authoring::EditDocument& document) {
 }  // namespace
 
 struct Editor::Impl {
+  std::string uiFont;  // the font file the UI is drawn with (findUiFont)
   render::Window* window = nullptr;
   EditorOptions options;
   std::unique_ptr<render::SceneRenderer> renderer;
@@ -450,7 +496,7 @@ struct Editor::Impl {
                            : pathDialog == PathDialog::SaveAs ? "Save the project as (.json; drawings are copied):"
                                                               : "Export the character package to (.stdpkg):";
       ImGui::TextUnformatted(prompt);
-      ImGui::SetNextItemWidth(560);
+      ImGui::SetNextItemWidth(px(560));
       if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
       const bool entered =
           ImGui::InputText("##path", pathBuffer, sizeof pathBuffer, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -533,7 +579,7 @@ struct Editor::Impl {
     }
 
     if (showHelp) {
-      ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
+      ImGui::SetNextWindowSize(ImVec2(px(560), 0), ImGuiCond_Appearing);
       if (ImGui::Begin("Help", &showHelp, ImGuiWindowFlags_NoCollapse)) {
         ImGui::TextUnformatted("Shortcuts");
         ImGui::Separator();
@@ -664,13 +710,8 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // fixed layout
-  // DejaVu Sans has the Greek letters the parameters are named by (λ, ζ, ξ, δ); ImGui's built-in
-  // font has none. Without the font file the built-in font is used and the names read "?".
-  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
-  const char* fontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-  if (std::filesystem::exists(fontFile)) io.Fonts->AddFontFromFileTTF(fontFile, 15.0f, nullptr, ranges);
-  ImGui::StyleColorsDark();
-  ImGui::GetStyle().WindowRounding = 0;
+  impl.uiFont = findUiFont();
+  applyUiScale(options.uiScale > 0 ? static_cast<float>(options.uiScale) : window.contentScale(), impl.uiFont, false);
   ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);
   keys::install(window.handle());
   // Drag and drop: a project file opens; art (a folder, sheet, atlas, .ora or .psd) is previewed for import.
@@ -740,6 +781,9 @@ void Editor::frame() {
   }
   if (impl.document && !impl.autoLambda) impl.autoLambda = authoring::automaticLambda(*impl.document);
 
+  // Moved to a monitor of another scale: fonts and sizes follow.
+  const float scale = impl.options.uiScale > 0 ? static_cast<float>(impl.options.uiScale) : impl.window->contentScale();
+  if (scale != uiScale()) applyUiScale(scale, impl.uiFont, true);
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();

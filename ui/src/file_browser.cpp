@@ -1,5 +1,7 @@
 #include "file_browser.h"
 
+#include "ui_scale.h"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -60,7 +62,7 @@ FileBrowserResult drawFileBrowser(const char* id, char* buffer, std::size_t size
   });
 
   ImGui::TextDisabled("%s", folder.c_str());
-  if (ImGui::BeginChild(id, ImVec2(560, height), true)) {
+  if (ImGui::BeginChild(id, ImVec2(px(560), height), true)) {
     if (folder.has_parent_path() && folder != folder.root_path()) {
       if (ImGui::Selectable("../", false, ImGuiSelectableFlags_AllowDoubleClick)) {
         std::filesystem::path parent = folder.parent_path();

@@ -1,5 +1,7 @@
 #include "import_dialog.h"
 
+#include "ui_scale.h"
+
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
@@ -58,13 +60,13 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
   ImGui::TextUnformatted(
       "one .png; rows = views), an atlas (.json), an OpenRaster file (.ora: Krita, GIMP, MyPaint) or a");
   ImGui::TextUnformatted("Photoshop document (.psd: Photoshop, Clip Studio Paint, Krita, Procreate, Affinity).");
-  ImGui::SetNextItemWidth(560);
+  ImGui::SetNextItemWidth(px(560));
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   ImGui::InputText("##source", source_, sizeof source_);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Type a path, pick one below, or drop the art on the window");
   drawFileBrowser("##browse", source_, sizeof source_, {".psd", ".ora", ".json", ".png"}, true, 96);
 
-  ImGui::SetNextItemWidth(260);
+  ImGui::SetNextItemWidth(px(260));
   ImGui::InputTextWithHint("name pattern", "automatic: {part}/{view} and the usual separators", pattern_,
                            sizeof pattern_);
   if (ImGui::IsItemHovered())
@@ -73,7 +75,7 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
         "{part} {view} {frame} {*}, e.g. \"{part}/{view}\" or \"{*} ({part}) {view}\".\n"
         "A \".joint-<view>\" suffix marks a joint mask.");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(90);
+  ImGui::SetNextItemWidth(px(90));
   if (ImGui::InputInt("sheet columns", &gridColumns_)) gridColumns_ = std::clamp(gridColumns_, 0, 4096);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Grid sprite sheets: frames per row (0 = square cells, side = sheet height / 8)");
@@ -102,9 +104,10 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
                 std::string(authoring::artFormatName(art->format)).c_str(), art->stack.canvasWidth,
                 art->stack.canvasHeight, art->stack.parts.size(), art->drawingsFound(), art->extraFrames,
                 art->masksFound, art->patternUsed.empty() ? "" : ", names ", art->patternUsed.c_str());
-    if (ImGui::BeginTable("##preview", kViewCount + 1,
-                          ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit,
-                          ImVec2(720, std::min(150.0f, 26.0f + 20.0f * static_cast<float>(art->stack.parts.size()))))) {
+    if (ImGui::BeginTable(
+            "##preview", kViewCount + 1,
+            ImGuiTableFlags_Borders | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit,
+            ImVec2(px(720), std::min(150.0f, 26.0f + 20.0f * static_cast<float>(art->stack.parts.size()))))) {
       ImGui::TableSetupScrollFreeze(0, 1);
       ImGui::TableSetupColumn("part", ImGuiTableColumnFlags_WidthFixed, 110);
       static constexpr const char* kShort[kViewCount] = {"F", "FR", "R", "RR", "B", "RL", "L", "FL"};
@@ -141,7 +144,8 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
     if (!art->warnings.empty()) {
       ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.4f, 1.0f), "%zu warning(s):", art->warnings.size());
       if (ImGui::BeginChild("##warnings",
-                            ImVec2(720, std::min(90.0f, 18.0f * static_cast<float>(art->warnings.size()) + 8)), true)) {
+                            ImVec2(px(720), std::min(90.0f, 18.0f * static_cast<float>(art->warnings.size()) + 8)),
+                            true)) {
         for (const Warning& w : art->warnings) ImGui::TextUnformatted(w.message().c_str());
       }
       ImGui::EndChild();
@@ -161,7 +165,7 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
                                     "drawing whose trim moved. One undo step."
                                   : "Open (and save) a project first");
   if (mode_ == Mode::NewProject) {
-    ImGui::SetNextItemWidth(560);
+    ImGui::SetNextItemWidth(px(560));
     ImGui::InputText("project file", target_, sizeof target_);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("The new project; drawings are written beside it in drawings/");
   } else if (art && canReimport) {

@@ -243,7 +243,7 @@ double percentile(std::vector<double> values, double p) {
 /// Frame time, the runtime's time, the head, and per character its time, azimuth and transition.
 void drawOverlay(TextOverlay& overlay, const std::vector<SceneCharacterState>& characters, const Navigation& nav,
                  const HeadPose& head, bool onPath, bool stereo, double lastFrameMs, double runtimeThisFrame,
-                 const std::array<int, 2>& size) {
+                 const std::array<int, 2>& size, float uiScale) {
   struct Line {
     std::string text;
     glm::vec4 colour;
@@ -278,7 +278,8 @@ void drawOverlay(TextOverlay& overlay, const std::vector<SceneCharacterState>& c
   }
   lines.push_back({"", dim});
   lines.push_back({"H OVERLAY  M MODE  TAB NEXT  F3 STEREO  WASD WALK", dim});
-  const int scale = size[1] >= 600 ? 2 : 1;
+  // Pixel-font cells: doubled on a tall window, and by the monitor's content scale.
+  const int scale = std::max(1, static_cast<int>(std::lround((size[1] >= 600 ? 2 : 1) * uiScale)));
   const float lineHeight = static_cast<float>(TextOverlay::cellHeight(scale) + scale);
   std::size_t longest = 0;
   for (const Line& l : lines) longest = std::max(longest, l.text.size());
@@ -512,7 +513,8 @@ int runViewer(const ViewerOptions& options) {
       target.end(eyeIndex);
     }
     if (showOverlay) {
-      drawOverlay(**overlay, characters, nav, head, !path.keys.empty(), stereo, lastFrameMs, runtimeThisFrame, size);
+      drawOverlay(**overlay, characters, nav, head, !path.keys.empty(), stereo, lastFrameMs, runtimeThisFrame, size,
+                  options.uiScale > 0 ? static_cast<float>(options.uiScale) : win.contentScale());
     }
 
     const bool last = totalFrames > 0 && frame + 1 >= totalFrames;

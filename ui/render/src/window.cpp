@@ -1,5 +1,7 @@
 #include "standee/render/window.h"
 
+#include <algorithm>
+
 #include <GLFW/glfw3.h>
 
 #include <array>
@@ -41,6 +43,7 @@ Expected<std::unique_ptr<Window>> Window::open(const WindowOptions& options) {
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_SAMPLES, 0);
+  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);  // a high-DPI monitor gets a window of the same apparent size
   GLFWwindow* window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
   if (!window) return Error{"", "window", "cannot create an OpenGL 3.3 core window: " + lastGlfwError};
   glfwMakeContextCurrent(window);
@@ -55,6 +58,12 @@ Window::~Window() {
 bool Window::shouldClose() const { return glfwWindowShouldClose(window_) == GLFW_TRUE; }
 void Window::swapBuffers() { glfwSwapBuffers(window_); }
 void Window::pollEvents() { glfwPollEvents(); }
+
+float Window::contentScale() const {
+  float x = 1, y = 1;
+  glfwGetWindowContentScale(window_, &x, &y);
+  return std::clamp(std::max(x, y), 0.5f, 4.0f);
+}
 
 std::array<int, 2> Window::framebufferSize() const {
   int w = 0, h = 0;

@@ -14,6 +14,7 @@
 #include "../shortcuts.h"
 #include "layout.h"
 #include "standee/authoring/document/document_commands.h"
+#include "ui_scale.h"
 
 namespace standee::ui {
 namespace {
@@ -114,11 +115,11 @@ void drawToolbar(EditorState& state) {
   toolButton("Pins", Tool::Pin, ShortcutId::kPin,
              "Correspondence pins: click a point on the left drawing, then where it lands on the right;\n"
              "drag a pin end to move it; right-click a pin end to delete the pin");
-  ImGui::SetNextItemWidth(110);
+  ImGui::SetNextItemWidth(px(110));
   ImGui::SliderFloat("##size", &state.brushRadius, 1.0f, 80.0f, "size %.0f px");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Brush radius in drawing pixels ([ and ] change it)");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(110);
+  ImGui::SetNextItemWidth(px(110));
   ImGui::SliderFloat("##hardness", &state.brushHardness, 0.0f, 1.0f, "hardness %.2f");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Share of the radius painted at full strength");
   ImGui::Checkbox("joints", &state.showJointToward[0]);

@@ -12,6 +12,7 @@
 #include "layout.h"
 #include "standee/authoring/document/document_commands.h"
 #include "standee/authoring/document/project_edits.h"
+#include "ui_scale.h"
 
 namespace standee::ui {
 namespace {
@@ -30,7 +31,7 @@ void overrideRow(authoring::EditDocument& document, std::size_t partIndex, const
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Override the character's %s for this part", name);
   ImGui::SameLine();
   if (on) {
-    ImGui::SetNextItemWidth(140);
+    ImGui::SetNextItemWidth(px(140));
     dragValue(document, name, std::string("part ") + key, current.value_or(characterValue), lo, hi, "%.3f", nullptr,
               [&](Project& p, double v) { field(p.parts[partIndex]) = v; });
   } else {
@@ -60,25 +61,25 @@ void drawInspectorPanel(PanelContext& context) {
   // While a clip is chosen in the timeline, its keys come first (animating is what the artist is doing).
   drawClipInspector(context);
   if (ImGui::CollapsingHeader("Character", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::SetNextItemWidth(160);
+    ImGui::SetNextItemWidth(px(160));
     dragValue(document, "zeta", "zeta", project.settings.zeta, 0.05, 20.0, "%.3f",
               "ζ: how far one λ unit moves a part; larger = less parallax",
               [](Project& p, double v) { p.settings.zeta = v; });
-    ImGui::SetNextItemWidth(160);
+    ImGui::SetNextItemWidth(px(160));
     dragValue(document, "xi", "xi", project.settings.xi, 0.0, 1.0, "%.3f",
               "ξ: how much of the camera's pitch the billboard follows (0 = stays upright)",
               [](Project& p, double v) { p.settings.xi = v; });
-    ImGui::SetNextItemWidth(160);
+    ImGui::SetNextItemWidth(px(160));
     dragValue(
         document, "delta (deg)", "delta", project.settings.thresholdHalfWidthDeg, kMinEditableZoneHalfWidthDeg,
         kMaxZoneHalfWidthDeg, "%.2f", "δ: half-width of each transition zone around a sector boundary, degrees",
         [](Project& p, double v) { p.settings.thresholdHalfWidthDeg = v; }, 0.05f);
-    ImGui::SetNextItemWidth(160);
+    ImGui::SetNextItemWidth(px(160));
     dragValue(
         document, "D (px)", "depth unit", project.depthUnitPx, 0.0, 500.0, "%.2f",
         "D: parallax shift in canvas pixels of one λ unit at ζ = 1", [](Project& p, double v) { p.depthUnitPx = v; },
         0.1f);
-    ImGui::SetNextItemWidth(160);
+    ImGui::SetNextItemWidth(px(160));
     const char* zeroLabel = project.lambdaZeroPart.empty() ? "(character axis)" : project.lambdaZeroPart.c_str();
     if (ImGui::BeginCombo("λ = 0 at", zeroLabel)) {
       if (ImGui::Selectable("(character axis)", project.lambdaZeroPart.empty()))

@@ -3,6 +3,8 @@
 
 #include <imgui.h>
 
+#include "ui_scale.h"
+
 #include <algorithm>
 #include <cstdint>
 
@@ -13,7 +15,7 @@ enum class Slot { Coverage, Inspector, Canvas, Preview, Problems, OrbitBar };
 /// The height of the orbit bar at the bottom: it grows to hold the timeline's key rows while a
 /// clip is chosen (the orbit bar sets it; the other panels follow from the next frame).
 inline float& orbitBarHeight() {
-  static float height = 96;
+  static float height = 96;  // at scale 1; the orbit bar sets it from its content
   return height;
 }
 
@@ -23,7 +25,7 @@ inline void placeInSlot(Slot slot) {
   const ImVec2 origin = viewport->WorkPos;
   const ImVec2 size = viewport->WorkSize;
   const float orbitHeight = std::min(orbitBarHeight(), size.y * 0.45f);
-  const float leftWidth = std::max(380.0f, size.x * 0.33f);
+  const float leftWidth = std::max(px(380.0f), size.x * 0.33f);
   const float rightWidth = size.x * 0.32f;
   const float top = origin.y, bottom = origin.y + size.y - orbitHeight;
   const float leftSplit = top + (bottom - top) * 0.5f, rightSplit = top + (bottom - top) * 0.72f;

@@ -10,6 +10,7 @@
 #include "../editor_state.h"
 #include "../shortcuts.h"
 #include "layout.h"
+#include "ui_scale.h"
 
 namespace standee::ui {
 
@@ -22,7 +23,7 @@ void drawOrbitBar(PanelContext& context) {
     ImGui::SetTooltip("Orbit the preview camera around the character (%s)",
                       shortcutLabel(ShortcutId::kPlayOrbit).c_str());
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 420);
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - px(420));
   float azimuth = static_cast<float>(state.orbit.azimuthDeg - 360.0 * std::floor(state.orbit.azimuthDeg / 360.0));
   if (ImGui::SliderFloat("##azimuth", &azimuth, 0.0f, 360.0f, "azimuth %.1f")) state.orbit.azimuthDeg = azimuth;
   if (ImGui::IsItemHovered())
@@ -48,19 +49,19 @@ void drawOrbitBar(PanelContext& context) {
   }
   ImGui::SameLine();
   float elevation = static_cast<float>(state.orbit.elevationDeg);
-  ImGui::SetNextItemWidth(170);
+  ImGui::SetNextItemWidth(px(170));
   if (ImGui::SliderFloat("##elevation", &elevation, -60.0f, 80.0f, "elevation %.0f"))
     state.orbit.elevationDeg = elevation;
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Camera elevation in degrees: the billboard tilts by xi times this (Ctrl+click to type)");
   ImGui::SameLine();
   float distance = static_cast<float>(state.orbit.distance);
-  ImGui::SetNextItemWidth(170);
+  ImGui::SetNextItemWidth(px(170));
   if (ImGui::SliderFloat("##distance", &distance, 0.8f, 30.0f, "distance %.1f m")) state.orbit.distance = distance;
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Camera distance in metres (the wheel in the preview zooms too)");
   const float windowTop = ImGui::GetWindowPos().y;
   const float used = drawTimeline(context, ImGui::GetWindowPos().x + 8, y1 + 18, ImGui::GetWindowWidth() - 16);
-  orbitBarHeight() = std::max(96.0f, y1 + 18 + used + 8 - windowTop);
+  orbitBarHeight() = std::max(px(96.0f), y1 + px(18) + used + px(8) - windowTop);
   ImGui::End();
 }
 

@@ -7,6 +7,7 @@
 #include "../editor_state.h"
 #include "layout.h"
 #include "standee/render/gl.h"
+#include "ui_scale.h"
 
 namespace standee::ui {
 
@@ -42,7 +43,7 @@ void drawPreviewPanel(PanelContext& context) {
   if (build && context.document) {
     if (build->running()) {
       ImGui::SameLine();
-      ImGui::ProgressBar(build->progress(), ImVec2(140, 0), "building");
+      ImGui::ProgressBar(build->progress(), ImVec2(px(140), 0), "building");
       ImGui::SameLine();
       if (ImGui::SmallButton("Cancel")) build->cancel();
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("Stop the build; the preview keeps the last good build");
@@ -72,7 +73,7 @@ void drawPreviewPanel(PanelContext& context) {
         "Distortion heat map of the morphs: conformal distortion k per triangle\n"
         "(green 0, yellow 0.25, red >= 0.5, magenta flipped)");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(90);
+  ImGui::SetNextItemWidth(px(90));
   const char* methods[] = {"BDH", "ARAP", "linear"};
   int method = static_cast<int>(state.previewMethod);
   if (ImGui::Combo("morph", &method, methods, 3)) state.previewMethod = static_cast<authoring::MorphMethod>(method);

@@ -20,6 +20,7 @@
 #include "layout.h"
 #include "standee/authoring/document/animation_authoring.h"
 #include "standee/authoring/document/document_commands.h"
+#include "ui_scale.h"
 
 namespace standee::ui {
 namespace {
@@ -155,13 +156,13 @@ void newClipPopup(authoring::EditDocument& document, EditorState& state) {
       std::snprintf(name, sizeof name, "clip%d", n++);
     } while (document.project().findClip(name));
   }
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   ImGui::InputText("name", name, sizeof name);
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   const double minDuration = 0.05, maxDuration = 600, minRate = 0, maxRate = 120;
   ImGui::DragScalar("duration (s)", ImGuiDataType_Double, &duration, 0.01f, &minDuration, &maxDuration, "%.2f",
                     ImGuiSliderFlags_AlwaysClamp);
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   ImGui::DragScalar("frame rate", ImGuiDataType_Double, &frameRate, 0.1f, &minRate, &maxRate, "%.1f",
                     ImGuiSliderFlags_AlwaysClamp);
   if (ImGui::IsItemHovered())
@@ -212,7 +213,7 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
   const std::vector<Clip>& clips = document.project().clips;
   if (state.clip >= static_cast<int>(clips.size())) state.clip = -1;
   const Clip* clip = state.clip >= 0 ? &clips[static_cast<std::size_t>(state.clip)] : nullptr;
-  ImGui::SetNextItemWidth(150);
+  ImGui::SetNextItemWidth(px(150));
   if (ImGui::BeginCombo("##clip", clip ? clip->name.c_str() : "(rest pose)")) {
     if (ImGui::Selectable("(rest pose)", state.clip < 0)) state.clip = -1;
     for (std::size_t i = 0; i < clips.size(); ++i) {
@@ -236,7 +237,7 @@ float drawTimeline(PanelContext& context, float x, float y, float width) {
                                                                         : nullptr;
   ImGui::SameLine();
   ImGui::BeginDisabled(clip == nullptr);
-  if (ImGui::Button(state.playClip ? "Pause" : "Play", ImVec2(56, 0))) state.playClip = !state.playClip;
+  if (ImGui::Button(state.playClip ? "Pause" : "Play", ImVec2(px(56), 0))) state.playClip = !state.playClip;
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Play or pause the clip (%s)", shortcutLabel(ShortcutId::kPlayClip).c_str());
@@ -469,7 +470,7 @@ void drawClipInspector(PanelContext& context) {
   char(&name)[64] = rename.name;
   bool& typing = rename.typing;
   if (!typing) std::snprintf(name, sizeof name, "%s", clip.name.c_str());
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   ImGui::InputText("name", name, sizeof name);
   typing = ImGui::IsItemActive();
   if (ImGui::IsItemDeactivatedAfterEdit() && clip.name != name) {
@@ -485,7 +486,7 @@ void drawClipInspector(PanelContext& context) {
     }
   }
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Letters, digits, '_', '-' and '.'; engines ask for clips by name");
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   dragValue(document, "duration (s)", "clip duration", clip.duration, 0.05, 600, "%.2f",
             "Seconds; it cannot be shorter than the last key", [&](Project& p, double duration) {
               // Keys past the new end would be outside the clip: the duration stops at the last key.
@@ -497,12 +498,12 @@ void drawClipInspector(PanelContext& context) {
                     if (!keys.empty()) lastKey = std::max(lastKey, keys.back().time);
               c.duration = std::max(duration, lastKey);
             });
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   dragValue(
       document, "frame rate", "clip frame rate", clip.frameRate, 0, 120, "%.1f",
       "Frames per second the clip time is held on (sprite timing); 0: continuous",
       [&](Project& p, double frameRate) { p.clips[clipIndex].frameRate = frameRate; }, 0.1f);
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   if (ImGui::BeginCombo("playback", std::string(clipModeName(clip.mode)).c_str())) {
     for (ClipMode mode : {ClipMode::Loop, ClipMode::PingPong, ClipMode::Once}) {
       if (ImGui::Selectable(std::string(clipModeName(mode)).c_str(), clip.mode == mode))
@@ -529,7 +530,7 @@ void drawClipInspector(PanelContext& context) {
   const ViewTrack* own = tracks ? &tracks->view(sel->view) : nullptr;
   const std::string shareLabel =
       own && own->sharedFrom ? "keys of " + std::string(viewName(*own->sharedFrom)) : std::string("own keys");
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   if (ImGui::BeginCombo("keys", shareLabel.c_str())) {
     if (ImGui::Selectable("own keys", !own || !own->sharedFrom)) {
       const std::string partName = part.name;
@@ -579,7 +580,7 @@ void drawClipInspector(PanelContext& context) {
   const Vec2 pivot =
       own && !own->empty() ? Vec2{own->pivotX, own->pivotY} : defaultPivot(document, sel->part, sel->view);
   double pivotXY[2] = {pivot.x, pivot.y};
-  ImGui::SetNextItemWidth(160);
+  ImGui::SetNextItemWidth(px(160));
   const double lo = -4096, hi = 8192;
   if (ImGui::DragScalarN("pivot", ImGuiDataType_Double, pivotXY, 2, 0.5f, &lo, &hi, "%.1f",
                          ImGuiSliderFlags_AlwaysClamp)) {

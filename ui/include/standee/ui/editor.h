@@ -22,6 +22,7 @@ struct EditorOptions {
   double clipTime = 0;          ///< Its time, seconds.
   bool waitForBuild = false;    ///< Finish the character build before the first frame (scripts, tests).
   double autosaveSeconds = 60;  ///< Unsaved work goes to the recovery file this often.
+  double uiScale = 0;           ///< Fonts and sizes; <= 0: the monitor's content scale.
   bool playOrbit = false;       ///< Start with the orbit playing (benchmarks).
   /// Art to preview in the import dialog at start, as if dropped on the window.
   std::optional<std::filesystem::path> importArt;

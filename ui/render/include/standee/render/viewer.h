@@ -26,6 +26,7 @@ struct ViewerOptions {
   int crowd = 0;
   std::string clip;     ///< Overrides every character's clip.
   bool overlay = true;  ///< The frame-time overlay at start.
+  double uiScale = 0;   ///< Size of the overlay's text; <= 0: the monitor's content scale.
   int benchFrames = 0;
 };
 

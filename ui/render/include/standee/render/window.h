@@ -35,6 +35,8 @@ class Window {
   static void pollEvents();
   /// Framebuffer size in pixels.
   [[nodiscard]] std::array<int, 2> framebufferSize() const;
+  /// The monitor's content scale (1 on a 96-dpi screen, 2 on a high-DPI one; Xft.dpi / 96 on X11).
+  [[nodiscard]] float contentScale() const;
 
  private:
   explicit Window(GLFWwindow* window) : window_(window) {}
