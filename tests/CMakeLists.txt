@@ -143,6 +143,8 @@ if(STANDEE_BUILD_GUI)
   # The editor's shortcut table, headless.
   standee_add_test(shortcuts_test LABEL core SOURCES ui/shortcuts_test.cpp LIBS standee_ui)
   target_include_directories(shortcuts_test PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
+  standee_add_test(native_dialog_test LABEL core SOURCES ui/native_dialog_test.cpp LIBS standee_ui)
+  target_include_directories(native_dialog_test PRIVATE ${PROJECT_SOURCE_DIR}/ui/src)
 endif()
 
 find_program(CLANG_FORMAT clang-format)

@@ -47,6 +47,7 @@ add_library(standee_ui STATIC
   src/file_browser.cpp
   src/import_dialog.cpp
   src/key_presses.cpp
+  src/native_dialog.cpp
   src/recent_files.cpp
   src/shortcuts.cpp
   src/textures.cpp

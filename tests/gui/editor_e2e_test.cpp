@@ -82,13 +82,15 @@ class Session {
     waitpid(xvfb_, nullptr, 0);
   }
 
-  void startEditor(const std::string& args) {
+  void startEditor(const std::string& args, std::vector<std::string> extraEnvironment = {}) {
     std::vector<std::string> argv = {kEditor.string(), "--size", "1280x720"};
     std::istringstream words(args);
     for (std::string w; words >> w;) argv.push_back(w);
-    editor_ =
-        spawn(argv, {"DISPLAY=" + display_, "HOME=" + home_.path().string(),
-                     "XDG_CONFIG_HOME=" + (home_ / "config").string(), "XDG_STATE_HOME=" + (home_ / "state").string()});
+    std::vector<std::string> env = {"DISPLAY=" + display_, "HOME=" + home_.path().string(),
+                                    "XDG_CONFIG_HOME=" + (home_ / "config").string(),
+                                    "XDG_STATE_HOME=" + (home_ / "state").string()};
+    env.insert(env.end(), extraEnvironment.begin(), extraEnvironment.end());
+    editor_ = spawn(argv, env);
     // Wait for the window.
     for (int i = 0; i < 200; ++i) {
       if (xdotool("search --name Standee").exitCode == 0) break;
@@ -310,6 +312,28 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   EXPECT_TRUE(std::filesystem::exists(saved.parent_path() / "drawings" / "torso" / "front.png"))
       << "Save As copied the drawings";
   EXPECT_FALSE(std::filesystem::exists(home / "state" / "standee")) << "no recovery file after a clean exit";
+}
+
+// On a desktop with zenity, File > Open shows the desktop's dialog (a stand-in zenity here, which
+// answers with another project) instead of the built-in one, and the editor opens what it chose.
+TEST(EditorEndToEnd, OpenUsesTheDesktopsFileDialogWhenThereIsOne) {
+  test::TempDir home;
+  std::filesystem::create_directories(home / "first");
+  std::filesystem::create_directories(home / "second");
+  const auto first = test::sampleCopy(home / "first", 3);
+  const auto second = test::sampleCopy(home / "second", 3, "other.json");
+  std::filesystem::create_directories(home / "bin");
+  test::writeText(home / "bin" / "zenity",
+                  "#!/bin/sh\necho \"$@\" > '" + (home / "asked").string() + "'\necho '" + second.string() + "'\n");
+  std::filesystem::permissions(home / "bin" / "zenity", std::filesystem::perms::owner_all);
+  Session session(home);
+  session.startEditor(first.string(),
+                      {"XDG_CURRENT_DESKTOP=GNOME", "PATH=" + (home / "bin").string() + ":" + std::getenv("PATH")});
+  ASSERT_TRUE(session.editorRunning());
+  session.key("ctrl+o");
+  EXPECT_TRUE(waitFor([&] { return session.xdotool("search --name 'other.json'").exitCode == 0; }, 15000))
+      << "the project the dialog chose is open";
+  EXPECT_NE(test::readText(home / "asked").find("--file-filter=Standee project | *.json"), std::string::npos);
 }
 
 TEST(EditorEndToEnd, AfterACrashTheAutosaveIsOfferedAndRestored) {

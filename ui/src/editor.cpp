@@ -1,5 +1,6 @@
 #include "standee/ui/editor.h"
 
+#include "native_dialog.h"
 #include "ui_scale.h"
 
 #include <GLFW/glfw3.h>
@@ -115,6 +116,8 @@ struct Editor::Impl {
 
   // Dialogs.
   PathDialog pathDialog = PathDialog::None;
+  NativeDialog nativeDialog;  // the desktop's file dialog, when there is one (native_dialog.h)
+  PathDialog nativeDialogKind = PathDialog::None;
   bool openPathPopup = false;
   char pathBuffer[1024] = {};
   ImportDialog importDialog;
@@ -339,7 +342,29 @@ struct Editor::Impl {
     message = std::move(text);
   }
 
+  /// What a chosen path does, from the built-in dialog or the desktop's.
+  void choosePath(PathDialog kind, const std::filesystem::path& path) {
+    if (kind == PathDialog::Open) guarded(Pending::Open, path);
+    if (kind == PathDialog::SaveAs) saveTo(path);
+    if (kind == PathDialog::Export) exportTo(path);
+  }
+
   void askPath(PathDialog kind) {
+    if (nativeDialog.running()) return;  // the desktop's dialog is open already
+    if (const auto program = nativeDialogProgram(); !program.empty()) {
+      NativeDialogRequest request;
+      request.save = kind != PathDialog::Open;
+      request.title = kind == PathDialog::Open     ? "Open a Standee project"
+                      : kind == PathDialog::SaveAs ? "Save the project as"
+                                                   : "Export the character package";
+      request.filterName = kind == PathDialog::Export ? "Standee character package" : "Standee project";
+      request.extensions = {kind == PathDialog::Export ? ".stdpkg" : ".json"};
+      request.start = std::filesystem::path(pathBuffer);
+      if (nativeDialog.start(program, request)) {
+        nativeDialogKind = kind;
+        return;
+      }
+    }
     pathDialog = kind;
     openPathPopup = true;
     if (kind == PathDialog::Export && document && !document->path().empty()) {
@@ -487,6 +512,7 @@ struct Editor::Impl {
         guarded(Pending::Import, choice->source);
       }
     }
+    if (const auto chosen = nativeDialog.poll(); chosen && !chosen->empty()) choosePath(nativeDialogKind, *chosen);
     if (openPathPopup) {
       ImGui::OpenPopup("Choose file");
       openPathPopup = false;
@@ -506,10 +532,7 @@ struct Editor::Impl {
       const char* verb = pathDialog == PathDialog::Open ? "Open" : pathDialog == PathDialog::SaveAs ? "Save" : "Export";
       if (ImGui::Button(verb) || entered || picked) {
         ImGui::CloseCurrentPopup();
-        const std::filesystem::path path = pathBuffer;
-        if (pathDialog == PathDialog::Open) guarded(Pending::Open, path);
-        if (pathDialog == PathDialog::SaveAs) saveTo(path);
-        if (pathDialog == PathDialog::Export) exportTo(path);
+        choosePath(pathDialog, std::filesystem::path(pathBuffer));
       }
       ImGui::SameLine();
       if (ImGui::Button("Cancel") || keys::take(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();

@@ -1,7 +1,7 @@
 // A file browser inside the editor's file dialogs: the folder of the path being typed, folders
 // first, filtered by extension; click selects, double-click opens a folder (or picks a file).
-// Built in ImGui rather than a native dialog: the editor has no toolkit besides GLFW, and a
-// dialog of our own works the same under Xvfb tests and on every desktop.
+// Built in ImGui: used where the desktop's dialog (native_dialog.h: zenity or kdialog) is not
+// there, under Xvfb tests, and inside the import dialog (which can pick a folder).
 #pragma once
 
 #include <cstddef>
