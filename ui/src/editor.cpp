@@ -235,6 +235,31 @@ struct Editor::Impl {
     importDialog.open(path, document.get(), document && !document->path().empty());
   }
 
+  /// Files dropped on the window: one is opened or previewed for import; several sprite sheets of
+  /// one folder are previewed as one character (a sheet per part); of anything else the first is
+  /// taken and the rest named as left out.
+  void dropped(const std::vector<std::filesystem::path>& paths) {
+    if (paths.empty()) return;
+    const bool sheets = paths.size() > 1 && std::all_of(paths.begin(), paths.end(), [&](const auto& p) {
+                          std::error_code ec;
+                          return p.extension() == ".png" && p.parent_path() == paths.front().parent_path() &&
+                                 std::filesystem::is_regular_file(p, ec);
+                        });
+    if (sheets) {
+      importDialog.open(paths.front().parent_path(), document.get(), document && !document->path().empty(), paths);
+      return;
+    }
+    openOrImport(paths.front());
+    if (paths.size() > 1) {
+      std::string rest;
+      for (std::size_t i = 1; i < paths.size(); ++i) rest += "\n" + displayPath(paths[i]);
+      showMessage("Several files dropped", "Took " + displayPath(paths.front()) +
+                                               "; one project or one piece of art at a time (several sprite "
+                                               "sheets of one folder import together). Left out:" +
+                                               rest);
+    }
+  }
+
   void newNow() {
     adopt(std::make_unique<authoring::EditDocument>());
     if (std::filesystem::exists(recoveryFile())) recoveryOffer = recoveryFile();
@@ -741,7 +766,8 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
   glfwSetWindowUserPointer(window.handle(), &impl);
   glfwSetDropCallback(window.handle(), [](GLFWwindow* w, int count, const char** paths) {
     if (count < 1) return;
-    static_cast<Impl*>(glfwGetWindowUserPointer(w))->openOrImport(paths[0]);
+    std::vector<std::filesystem::path> dropped(paths, paths + count);
+    static_cast<Impl*>(glfwGetWindowUserPointer(w))->dropped(dropped);
   });
   ImGui_ImplOpenGL3_Init("#version 330");
 

@@ -13,8 +13,10 @@
 
 namespace standee::ui {
 
-void ImportDialog::open(const std::filesystem::path& source, const authoring::EditDocument* document, bool reimport) {
+void ImportDialog::open(const std::filesystem::path& source, const authoring::EditDocument* document, bool reimport,
+                        std::vector<std::filesystem::path> sheets) {
   openRequested_ = true;
+  sheets_ = std::move(sheets);
   if (!source.empty()) std::snprintf(source_, sizeof source_, "%s", source.c_str());
   const bool canReimport = document && !document->path().empty();
   mode_ = reimport && canReimport ? Mode::Reimport : Mode::NewProject;
@@ -33,6 +35,7 @@ void ImportDialog::refresh(const authoring::EditDocument* document) {
   authoring::ImportOptions options;
   options.namePattern = pattern_;
   options.gridColumns = gridColumns_;
+  options.sheets = sheets_;
   std::error_code ec;
   if (source_[0] == 0 || !std::filesystem::exists(source_, ec)) {
     art_.reset();
@@ -195,6 +198,7 @@ std::optional<ImportDialog::Choice> ImportDialog::draw(const authoring::EditDocu
     c.target = target_;
     c.options.namePattern = pattern_;
     c.options.gridColumns = gridColumns_;
+    c.options.sheets = sheets_;
     choice = std::move(c);
     ImGui::CloseCurrentPopup();
   }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "standee/authoring/document/edit_document.h"
 #include "standee/authoring/import/import_art.h"
@@ -23,8 +24,10 @@ class ImportDialog {
     authoring::ImportOptions options;
   };
 
-  /// Opens the dialog on `source` (may be empty). `reimport`: start in re-import mode.
-  void open(const std::filesystem::path& source, const authoring::EditDocument* document, bool reimport);
+  /// Opens the dialog on `source` (may be empty). `reimport`: start in re-import mode. `sheets`:
+  /// these sprite sheets of the folder `source` only (several files dropped at once).
+  void open(const std::filesystem::path& source, const authoring::EditDocument* document, bool reimport,
+            std::vector<std::filesystem::path> sheets = {});
   /// Draws it (every frame); returns the artist's choice once confirmed.
   std::optional<Choice> draw(const authoring::EditDocument* document, double now);
   [[nodiscard]] bool isOpen() const { return visible_; }
@@ -38,6 +41,7 @@ class ImportDialog {
   char target_[1024] = {};
   char pattern_[256] = {};
   int gridColumns_ = 0;
+  std::vector<std::filesystem::path> sheets_;  // several sheets dropped: only these of the folder
   // The preview, recomputed when the inputs have been stable for a moment.
   std::string previewKey_;
   std::string pendingKey_;

@@ -629,7 +629,13 @@ Expected<ArtSet> readGridSheets(const std::filesystem::path& source, const Impor
   std::vector<std::filesystem::path> sheets;
   std::error_code ec;
   const bool folder = std::filesystem::is_directory(source, ec);
-  if (folder) {
+  if (folder && !options.sheets.empty()) {
+    for (const auto& sheet : options.sheets) {
+      if (!endsWithNoCase(sheet.filename().string(), ".png") || !std::filesystem::is_regular_file(sheet, ec))
+        return Error{displayPath(sheet), "", "not a sprite sheet (.png)"};
+      sheets.push_back(sheet);
+    }
+  } else if (folder) {
     for (const auto& entry : std::filesystem::directory_iterator(source, ec)) {
       const std::string name = entry.path().filename().string();
       if (entry.is_regular_file() && endsWithNoCase(name, ".png") && name.find(".joint-") == std::string::npos)

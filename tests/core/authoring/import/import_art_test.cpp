@@ -166,6 +166,27 @@ TEST(ImportArt, GridSheetsReadTheSameCharacterAsTheLayerFolder) {
   EXPECT_NE(bad.error().message().find("body.png"), std::string::npos);
 }
 
+// Several sheets dropped on the editor at once: exactly those of the folder, one part each.
+TEST(ImportArt, GridSheetsChosenFromAFolderAreTheOnlyOnesRead) {
+  test::TempDir dir;
+  writePng(dir / "sheets" / "body.png", gridSheet([](View v) { return bodyLayer(v); }, 3));
+  writePng(dir / "sheets" / "upper_arm.png", gridSheet(armLayer, 3));
+  writePng(dir / "sheets" / "tail.png", gridSheet([](View v) { return bodyLayer(v); }, 3));
+  ImportOptions options;
+  options.gridColumns = 3;
+  options.sheets = {dir / "sheets" / "body.png", dir / "sheets" / "tail.png"};
+  auto art = readArt(dir / "sheets", options);
+  ASSERT_TRUE(art.ok()) << art.error().message();
+  ASSERT_EQ(art->stack.parts.size(), 2u);
+  EXPECT_EQ(art->stack.parts[0].name, "body");
+  EXPECT_EQ(art->stack.parts[1].name, "tail");
+  options.sheets.push_back(dir / "sheets" / "notes.txt");
+  auto refused = readArt(dir / "sheets", options);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("notes.txt: not a sprite sheet"), std::string::npos)
+      << refused.error().message();
+}
+
 TEST(ImportArt, GridSheetWithAGapBetweenFramesIsRefused) {
   Image sheet = gridSheet([](View v) { return bodyLayer(v); }, 3);
   // Clear column 1 of the front row: frames 0 and 2 are drawn, 1 is missing.

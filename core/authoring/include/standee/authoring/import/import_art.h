@@ -34,6 +34,9 @@ struct ImportOptions {
   std::string namePattern;
   /// Grid sheets: frame columns per sheet. 0: square cells (cell side = sheet height / 8).
   int gridColumns = 0;
+  /// Grid sheets from a folder: exactly these sheets (one per part; several files dropped on the
+  /// editor at once) instead of every sheet in it. Empty: every .png of the folder.
+  std::vector<std::filesystem::path> sheets;
   /// Frames named with a {clip} become clips that step through them at this rate (frames/s).
   double clipFrameRate = 12;
 };
