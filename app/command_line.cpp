@@ -34,6 +34,20 @@ bool CommandLine::parse(int argc, char** argv) {
   return parse(args);
 }
 
+std::optional<int> CommandLine::parseOrExit(int argc, char** argv, std::string_view about, std::string_view epilogue) {
+  if (!parse(argc, argv)) return 2;
+  if (help_) {
+    std::printf("%.*s%s%.*s", static_cast<int>(about.size()), about.data(), optionsHelp().c_str(),
+                static_cast<int>(epilogue.size()), epilogue.data());
+    return 0;
+  }
+  if (version_) {
+    std::printf("%s\n", versionLine(program_).c_str());
+    return 0;
+  }
+  return std::nullopt;
+}
+
 bool CommandLine::parse(const std::vector<std::string_view>& args) {
   bool optionsEnded = false;
   for (std::size_t i = 0; i < args.size(); ++i) {

@@ -29,6 +29,9 @@ class CommandLine {
   /// unknown option, a missing value, or a value given to a flag.
   bool parse(const std::vector<std::string_view>& args);
   bool parse(int argc, char** argv);
+  /// What a program does first: parse; on an error exit 2; for --help print `about`, the options
+  /// and `epilogue` and exit 0; for --version print versionLine and exit 0. Nullopt: go on.
+  std::optional<int> parseOrExit(int argc, char** argv, std::string_view about, std::string_view epilogue = "");
 
   [[nodiscard]] bool helpRequested() const { return help_; }
   [[nodiscard]] bool versionRequested() const { return version_; }

@@ -47,15 +47,7 @@ int main(int argc, char** argv) {
       {"--ui-scale", "S", "fonts and sizes (default: the monitor's content scale)"}};
   for (const auto& spec : standee::app::windowOptionSpecs()) specs.push_back(spec);
   standee::app::CommandLine line("standee", specs);
-  if (!line.parse(argc, argv)) return 2;
-  if (line.helpRequested()) {
-    std::printf("%s%s", kAbout, line.optionsHelp().c_str());
-    return 0;
-  }
-  if (line.versionRequested()) {
-    std::printf("%s\n", standee::app::versionLine("standee").c_str());
-    return 0;
-  }
+  if (const auto exit = line.parseOrExit(argc, argv, kAbout)) return *exit;
   if (!standee::app::readWindowOptions(line, run, 320, 240)) return 2;
   if (!line.number("--azimuth", -1e6, 1e6, options.azimuthDeg) || !line.number("--time", 0, 1e6, options.clipTime) ||
       !line.integer("--bench-frames", 1, 1000000, benchFrames) ||

@@ -50,15 +50,7 @@ int parseOptions(int argc, char** argv, render::ViewerOptions& o) {
       {"--ui-scale", "S", "size of the overlay's text (default: the monitor's content scale)"}};
   for (const auto& spec : standee::app::windowOptionSpecs()) specs.push_back(spec);
   standee::app::CommandLine line("standee-viewer", specs);
-  if (!line.parse(argc, argv)) return 2;
-  if (line.helpRequested()) {
-    std::printf("%s%s%s", kAbout, line.optionsHelp().c_str(), kKeys);
-    return -1;
-  }
-  if (line.versionRequested()) {
-    std::printf("%s\n", standee::app::versionLine("standee-viewer").c_str());
-    return -1;
-  }
+  if (const auto exit = line.parseOrExit(argc, argv, kAbout, kKeys)) return *exit == 0 ? -1 : *exit;
   if (!standee::app::readWindowOptions(line, o.run)) return 2;
   std::string mode;
   if (!line.number("--azimuth", -1e6, 1e6, o.azimuthDeg) || !line.number("--elevation", -85, 85, o.elevationDeg) ||

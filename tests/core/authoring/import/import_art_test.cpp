@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <nlohmann/json.hpp>
 
 #include "psd_writer.h"
@@ -882,27 +884,38 @@ TEST(Reimport, ChangedFramesGetNewFilesAndUnchangedOnesKeepTheirs) {
   EXPECT_TRUE(std::filesystem::exists(projectFile.parent_path() / before[1].drawing));
 }
 
-TEST(ImportArt, ClipNamesBecomeClipsThatStepThroughTheirFrames) {
-  // An atlas of "body/<view>/<clip>/<frame>": an idle of 2 frames and a blink of 3 in the front
-  // view, one frame of each elsewhere.
-  test::TempDir dir;
+// A one-sheet atlas of the body: in each view a row of frames, frame c named
+// "body/<view>/<names(v)[c]>" and drawn by cell(v, c).
+void writeBodyAtlas(const std::filesystem::path& atlas, const std::function<std::vector<std::string>(View)>& names,
+                    const std::function<Image(View, std::size_t)>& cell) {
   Image sheet(kW * 5, kH * 8);
   nlohmann::json frames = nlohmann::json::array();
   for (View v : kAllViews) {
     const int row = viewIndex(v);
-    std::vector<std::pair<std::string, int>> names = {{"idle", 0}};
-    if (v == View::Front) names = {{"idle", 0}, {"idle", 1}, {"blink", 0}, {"blink", 1}, {"blink", 2}};
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      Image cell = names[c].first == "blink" ? blinkFrame(names[c].second) : bodyLayer(v);
+    const std::vector<std::string> named = names(v);
+    for (std::size_t c = 0; c < named.size(); ++c) {
+      const Image drawn = cell(v, c);
       for (int y = 0; y < kH; ++y)
-        std::copy_n(cell.pixel(0, y), kW * 4, sheet.pixel(static_cast<int>(c) * kW, row * kH + y));
-      frames.push_back({{"filename", "body/" + std::string(viewName(v)) + "/" + names[c].first + "/" +
-                                         std::to_string(names[c].second)},
+        std::copy_n(drawn.pixel(0, y), kW * 4, sheet.pixel(static_cast<int>(c) * kW, row * kH + y));
+      frames.push_back({{"filename", "body/" + std::string(viewName(v)) + "/" + named[c]},
                         {"frame", {{"x", static_cast<int>(c) * kW}, {"y", row * kH}, {"w", kW}, {"h", kH}}}});
     }
   }
-  writePng(dir / "sheet.png", sheet);
-  test::writeText(dir / "atlas.json", nlohmann::json({{"frames", frames}, {"meta", {{"image", "sheet.png"}}}}).dump());
+  writePng(atlas.parent_path() / "sheet.png", sheet);
+  test::writeText(atlas, nlohmann::json({{"frames", frames}, {"meta", {{"image", "sheet.png"}}}}).dump());
+}
+
+TEST(ImportArt, ClipNamesBecomeClipsThatStepThroughTheirFrames) {
+  // An atlas of "body/<view>/<clip>/<frame>": an idle of 2 frames and a blink of 3 in the front
+  // view, one frame of each elsewhere.
+  test::TempDir dir;
+  const auto names = [](View v) {
+    return v == View::Front ? std::vector<std::string>{"idle/0", "idle/1", "blink/0", "blink/1", "blink/2"}
+                            : std::vector<std::string>{"idle/0"};
+  };
+  writeBodyAtlas(dir / "atlas.json", names, [](View v, std::size_t c) {
+    return v == View::Front && c >= 2 ? blinkFrame(static_cast<int>(c) - 2) : bodyLayer(v);
+  });
   auto art = readArt(dir / "atlas.json");
   ASSERT_TRUE(art.ok()) << art.error().message();
   EXPECT_EQ(art->patternUsed, "{part}/{view}/{clip}/{frame}");
@@ -941,24 +954,14 @@ TEST(ImportArt, FramesWithoutAClipNameBecomeALoopNamedAfterTheSource) {
   // "body/<view>/<frame>": a 3-frame cycle in the front view and 2 frames at the right, no clip
   // names (as a sprite tool exports a run cycle).
   test::TempDir dir;
-  Image sheet(kW * 5, kH * 8);
-  nlohmann::json frames = nlohmann::json::array();
-  for (View v : kAllViews) {
-    const int row = viewIndex(v);
-    std::vector<std::string> names = {"0"};
-    if (v == View::Front) names = {"0", "1", "2"};
-    if (v == View::Right) names = {"0", "1"};
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      const Image cell = c == 0 ? bodyLayer(v) : blinkFrame(static_cast<int>(c % 3));
-      for (int y = 0; y < kH; ++y)
-        std::copy_n(cell.pixel(0, y), kW * 4, sheet.pixel(static_cast<int>(c) * kW, row * kH + y));
-      frames.push_back({{"filename", "body/" + std::string(viewName(v)) + "/" + names[c]},
-                        {"frame", {{"x", static_cast<int>(c) * kW}, {"y", row * kH}, {"w", kW}, {"h", kH}}}});
-    }
-  }
-  writePng(dir / "sheet.png", sheet);
-  test::writeText(dir / "run cycle.json",
-                  nlohmann::json({{"frames", frames}, {"meta", {{"image", "sheet.png"}}}}).dump());
+  writeBodyAtlas(
+      dir / "run cycle.json",
+      [](View v) {
+        return v == View::Front   ? std::vector<std::string>{"0", "1", "2"}
+               : v == View::Right ? std::vector<std::string>{"0", "1"}
+                                  : std::vector<std::string>{"0"};
+      },
+      [](View v, std::size_t c) { return c == 0 ? bodyLayer(v) : blinkFrame(static_cast<int>(c % 3)); });
   const auto projectFile = dir / "project" / "body.json";
   ImportOptions options;
   options.clipFrameRate = 8;
