@@ -158,8 +158,9 @@ bool viewerSky(int r, int g, int b) { return b > 150 && b > r + 25 && b > g + 5;
 
 TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
   test::TempDir dir;
-  // The viewer shows built characters: build a copy of the sample first.
-  test::sampleCopy(dir.path());
+  // The viewer shows built characters: build a copy of the sample first (reusing the fixture's
+  // transitions, as a second session would).
+  test::seedBuildCache(test::sampleCopy(dir.path()));
   const auto built = test::run(test::quoted(test::binaryDir() / "app" / "standee-cli") + " build " +
                                test::quoted(dir.path() / "mannequin.json"));
   ASSERT_EQ(built.exitCode, 0) << built.output;
@@ -186,8 +187,8 @@ TEST(ViewerGui, CharacterStandsInTheSceneWithLeftAndRightInPlace) {
 // standee-cli, in its own process), then shows it.
 TEST(ViewerGui, ASceneNamingAnUnbuiltProjectBuildsItAndShowsIt) {
   test::TempDir dir;
-  test::sampleCopy(dir.path(), 0, "m.json");
-  ASSERT_FALSE(std::filesystem::exists(dir / "m.build"));
+  test::seedBuildCache(test::sampleCopy(dir.path(), 0, "m.json"));  // transitions to reuse, no index: unbuilt
+  ASSERT_FALSE(std::filesystem::exists(dir / "m.build" / "index.json"));
   test::writeText(dir / "scene.json", R"({"format": {"name": "standee-scene", "version": 1},
     "characters": [{"package": "m.json", "position": [0, 0]}], "camera": {"position": [0, 1, 4], "target": [0, 1, 0]}})");
   const Image shot = screenshotOf(kViewer, test::quoted(dir / "scene.json") + " --size 480x640", dir);
@@ -197,7 +198,7 @@ TEST(ViewerGui, ASceneNamingAnUnbuiltProjectBuildsItAndShowsIt) {
 
 TEST(RenderGui, PerspectiveRenderIsTheSceneAndIsDeterministic) {
   test::TempDir dir;
-  test::sampleCopy(dir.path());
+  test::seedBuildCache(test::sampleCopy(dir.path()));
   const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
   const std::string project = test::quoted(dir.path() / "mannequin.json");
   ASSERT_EQ(test::run(cli + " build " + project).exitCode, 0);
@@ -232,7 +233,7 @@ TEST(RenderGui, PerspectiveRenderIsTheSceneAndIsDeterministic) {
 // faces the camera) differs from the render with the character's ξ; the legs do not move.
 TEST(RenderGui, APartsXiOverrideTiltsThatPartAlone) {
   test::TempDir dir;
-  test::sampleCopy(dir.path());
+  test::seedBuildCache(test::sampleCopy(dir.path()));
   const std::string cli = test::quoted(test::binaryDir() / "app" / "standee-cli");
   const auto projectFile = dir.path() / "mannequin.json";
   ASSERT_EQ(test::run(cli + " build " + test::quoted(projectFile)).exitCode, 0);
