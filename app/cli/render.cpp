@@ -22,13 +22,13 @@ int runRender(const Args& args) {
   Parsed parsed;
   if (!parseArgs(args,
                  {"-o", "--azimuth", "--elevation", "--size", "--method", "--fov", "--distance", "--clip", "--time"},
-                 parsed, {"--ortho", "--no-parallax", "--no-ground"}) ||
+                 parsed, {"--ortho", "--no-parallax", "--no-vertical-parallax", "--no-ground"}) ||
       parsed.positional.size() != 1 || !parsed.option("-o") || !parsed.option("--azimuth")) {
     std::fprintf(
         stderr,
         "usage: standee-cli render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] "
-        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] [--clip NAME [--time S]] "
-        "-o OUT.png\n");
+        "[--fov DEG] [--distance M] [--no-ground] [--method bdh|snap] [--no-parallax] [--no-vertical-parallax] "
+        "[--clip NAME [--time S]] -o OUT.png\n");
     return 2;
   }
   const bool ortho = parsed.flag("--ortho");
@@ -42,10 +42,9 @@ int runRender(const Args& args) {
     std::fprintf(stderr, "standee-cli render: --azimuth, --elevation, --fov and --distance need numbers\n");
     return 2;
   }
-  if (ortho &&
-      (elevation != 0 || parsed.option("--fov") || parsed.option("--distance") || parsed.flag("--no-ground"))) {
+  if (ortho && (parsed.option("--fov") || parsed.option("--distance") || parsed.flag("--no-ground"))) {
     std::fprintf(stderr,
-                 "standee-cli render: --ortho is the elevation-0 orthographic view of the canvas (no camera, no "
+                 "standee-cli render: --ortho is the orthographic view of the canvas (no field of view, distance or "
                  "ground)\n");
     return 2;
   }
@@ -56,6 +55,7 @@ int runRender(const Args& args) {
   }
   RigOptions rig;
   rig.parallax = !parsed.flag("--no-parallax");
+  rig.verticalParallax = !parsed.flag("--no-vertical-parallax");
   if (const auto* m = parsed.option("--method")) {
     if (*m != "bdh" && *m != "snap") {
       std::fprintf(stderr, "standee-cli render: --method is bdh or snap\n");
@@ -79,13 +79,13 @@ int runRender(const Args& args) {
   Image picture;
   if (ortho) {
     CharacterInstance instance(*asset);
-    const auto& frame = instance.evaluate({azimuth, 0.0}, rig);
+    const auto& frame = instance.evaluate({azimuth, elevation}, rig);
     // Canvas scaled to fit the output, centred.
     const double scale = std::min(static_cast<double>(width) / asset->project.canvasWidth,
                                   static_cast<double>(height) / asset->project.canvasHeight);
     authoring::RasterCanvas canvas(width, height);
-    authoring::rasterizeCharacter(
-        frame, canvas, scale,
+    authoring::rasterizeCharacterSeenFromElevation(
+        frame, canvas, asset->project.anchor.y, scale,
         {(width - scale * asset->project.canvasWidth) / 2, (height - scale * asset->project.canvasHeight) / 2});
     picture = canvas.toImage();
   } else {
@@ -118,14 +118,16 @@ Command renderCommand() {
   return {
       "render",
       "render PROJECT.json|PACKAGE --azimuth DEG [--elevation DEG] [--ortho] [--size WxH] [--fov DEG] [--distance M] "
-      "[--no-ground] [--method bdh|snap] [--no-parallax] [--clip NAME [--time S]] -o OUT.png",
+      "[--no-ground] [--method bdh|snap] [--no-parallax] [--no-vertical-parallax] [--clip NAME [--time S]] -o OUT.png",
       "Renders the built character at an azimuth. By default as the scene shows it: OpenGL,\n"
       "perspective, the camera aimed at the middle of the canvas from --distance metres (default:\n"
       "the canvas fills 80 % of the height), on the ground, 512x512; needs a display (run under\n"
-      "xvfb-run when headless). --ortho: elevation 0, orthographic, the canvas mapped 1:1 (scaled\n"
-      "to --size) on the CPU rasterizer, transparent, so it compares pixel by pixel with the\n"
-      "mannequin's truth renders. --method snap shows the nearest view only. --clip NAME plays\n"
-      "that clip, posed at --time S seconds since it started (default 0).",
+      "xvfb-run when headless). --ortho: orthographic from --elevation (default 0) on the CPU\n"
+      "rasterizer, the canvas mapped 1:1 (scaled to --size) with the anchor at its canvas pixel:\n"
+      "screen right unchanged, screen up = y cos E - d sin E; transparent, so it compares pixel by\n"
+      "pixel with a true 3D render from that elevation (the mannequin's truth renders).\n"
+      "--no-vertical-parallax keeps the layers' shift horizontal. --method snap shows the nearest\n"
+      "view only. --clip NAME plays that clip, posed at --time S seconds since it started (default 0).",
       runRender};
 }
 

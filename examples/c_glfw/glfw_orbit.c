@@ -192,8 +192,15 @@ static void draw(StandeeGl* gl, const Character* c, const Camera* camera, int wi
     int32_t drawing = 0;
     if (standee_instance_part(c->instance, i, &part) != STANDEE_OK) continue;
     standee_instance_part_drawing(c->instance, i, &drawing);
-    /* A part may lean by its own ξ: its own plane. */
-    standee_instance_part_billboard(c->instance, i, plane.right, plane.up);
+    /* A part may lean by its own ξ and shift by its own vertical parallax: its own plane. */
+    StandeePartPlane own;
+    memset(&own, 0, sizeof own);
+    own.struct_size = sizeof own;
+    if (standee_instance_part_plane(c->instance, i, &own) == STANDEE_OK) {
+      memcpy(plane.right, own.right, sizeof plane.right);
+      memcpy(plane.up, own.up, sizeof plane.up);
+      plane.shift_y_px = own.shift_y_px;
+    }
     standee_gl_set_plane(gl, &plane);
     const StandeeGlTexture source = drawingTexture(c, part.part, part.source_view, drawing);
     const StandeeGlTexture target = drawingTexture(c, part.part, part.target_view, drawing);

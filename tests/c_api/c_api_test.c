@@ -422,6 +422,61 @@ static void checkAbi5(const char* package) {
 }
 #endif
 
+#if STANDEE_ABI_VERSION >= 6
+/* ABI 6: a part's plane with its shift. The plane is part_billboard's, shift_x the part's
+ * parallax_px; shift_y, the vertical parallax, is 0 at elevation 0, not 0 for some part from
+ * above, and changes sign with the elevation (sin e over the even cos(e - ξe)). */
+static void partShifts(StandeeInstance* instance, float azimuth, float elevation, float* shiftY, int32_t* count) {
+  CHECK(standee_instance_set_angles(instance, azimuth, elevation) == STANDEE_OK);
+  CHECK(standee_instance_update(instance) == STANDEE_OK);
+  CHECK(standee_instance_part_count(instance, count) == STANDEE_OK && *count > 0 && *count <= 64);
+  for (int32_t i = 0; i < *count && i < 64; ++i) {
+    StandeePartPlane plane;
+    memset(&plane, 0, sizeof plane);
+    plane.struct_size = sizeof plane;
+    CHECK(standee_instance_part_plane(instance, i, &plane) == STANDEE_OK);
+    float right[3], up[3];
+    StandeePart part;
+    CHECK(standee_instance_part_billboard(instance, i, right, up) == STANDEE_OK);
+    CHECK(standee_instance_part(instance, i, &part) == STANDEE_OK);
+    for (int k = 0; k < 3; ++k) CHECK(plane.right[k] == right[k] && plane.up[k] == up[k]);
+    CHECK(plane.shift_x_px == part.parallax_px);
+    if (part.part >= 0 && part.part < 64) shiftY[part.part] = plane.shift_y_px;
+  }
+}
+
+static void checkAbi6(const char* package) {
+  StandeeCharacter* character = NULL;
+  StandeeInstance* instance = NULL;
+  CHECK(standee_character_load_file(package, &character) == STANDEE_OK);
+  CHECK(standee_instance_create(character, &instance) == STANDEE_OK);
+  StandeePartPlane plane;
+  memset(&plane, 0, sizeof plane);
+  plane.struct_size = sizeof plane;
+  CHECK(standee_instance_part_plane(instance, 0, &plane) == STANDEE_ERROR_INVALID_ARGUMENT); /* no update yet */
+  float level[64] = {0}, above[64] = {0}, below[64] = {0};
+  int32_t count = 0;
+  partShifts(instance, 40.0f, 0.0f, level, &count);
+  partShifts(instance, 40.0f, 25.0f, above, &count);
+  partShifts(instance, 40.0f, -25.0f, below, &count);
+  int moved = 0;
+  for (int32_t i = 0; i < count && i < 64; ++i) {
+    CHECK(level[i] == 0.0f);
+    CHECK(fabsf(above[i] + below[i]) < 1e-4f);
+    moved += fabsf(above[i]) > 0.5f;
+  }
+  CHECK(moved > 0);
+  plane.struct_size = sizeof(uint32_t) + 6 * sizeof(float); /* no room for the shifts */
+  CHECK(standee_instance_part_plane(instance, 0, &plane) == STANDEE_ERROR_INVALID_ARGUMENT);
+  plane.struct_size = sizeof plane;
+  CHECK(standee_instance_part_plane(instance, count, &plane) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_part_plane(NULL, 0, &plane) == STANDEE_ERROR_INVALID_ARGUMENT);
+  CHECK(standee_instance_part_plane(instance, 0, NULL) == STANDEE_ERROR_INVALID_ARGUMENT);
+  standee_instance_release(instance);
+  standee_character_release(character);
+}
+#endif
+
 int main(int argc, char** argv) {
   if (argc != 2 && argc != 3) {
     fprintf(stderr, "usage: c_api_test PACKAGE.stdpkg [ANIMATED.stdpkg]\n");
@@ -450,6 +505,9 @@ int main(int argc, char** argv) {
 #endif
 #if STANDEE_ABI_VERSION >= 5
   checkAbi5(argv[1]);
+#endif
+#if STANDEE_ABI_VERSION >= 6
+  checkAbi6(argv[1]);
 #endif
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   return failures ? 1 : 0;

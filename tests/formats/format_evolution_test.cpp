@@ -54,10 +54,10 @@ std::string withU32At(std::string bytes, std::size_t at, std::uint32_t value) {
 // ---- project JSON ----------------------------------------------------------------------------
 
 TEST(FormatEvolution, EveryProjectVersionLoadsToItsGolden) {
-  ASSERT_EQ(kProjectFormatVersion, 2) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
-  // Version 2 only adds clips and drawing frames; a project without them is still written as
-  // version 1, so the v1 sample is its own golden and v2 (animated) re-writes to itself.
-  for (const char* name : {"project/v1.json", "project/v2.json"}) {
+  ASSERT_EQ(kProjectFormatVersion, 3) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
+  // Version 2 only adds clips and drawing frames, version 3 only `verticalParallax`; a project
+  // that uses neither is still written as version 1, so each sample is its own golden.
+  for (const char* name : {"project/v1.json", "project/v2.json", "project/v3.json"}) {
     SCOPED_TRACE(name);
     const std::string text = sample(name);
     auto loaded = parseProject(text, name);
@@ -72,6 +72,13 @@ TEST(FormatEvolution, EveryProjectVersionLoadsToItsGolden) {
   auto v1 = parseProject(sample("project/v1.json"), "v1.json");
   ASSERT_TRUE(v1.ok());
   EXPECT_FALSE(v1->project.animated());
+  EXPECT_TRUE(v1->project.settings.verticalParallax) << "older projects get the vertical parallax";
+  auto v3 = parseProject(sample("project/v3.json"), "v3.json");
+  ASSERT_TRUE(v3.ok());
+  EXPECT_FALSE(v3->project.settings.verticalParallax);
+  Project v3AsV1 = v3->project;
+  v3AsV1.settings.verticalParallax = true;
+  EXPECT_EQ(v3AsV1, v1->project) << "v3 is the v1 sample with the setting switched off";
 }
 
 TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {
@@ -153,7 +160,7 @@ TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
 // ---- character packages ----------------------------------------------------------------------
 
 TEST(FormatEvolution, EveryPackageVersionLoadsToTheSameCharacter) {
-  ASSERT_EQ(kPackageFormatVersion, 3u) << "a new package version: add package/vN.stdpkg";
+  ASSERT_EQ(kPackageFormatVersion, 4u) << "a new package version: add package/vN.stdpkg";
   // Version 3 carries clips and frame parts and is written only for animated projects (see
   // EveryAnimatedPackageVersionLoads); versions 1 and 2 of a plain character load alike.
   test::TempDir dir;
@@ -201,6 +208,37 @@ TEST(FormatEvolution, EveryAnimatedPackageVersionLoads) {
   ASSERT_EQ(frame.parts.size(), 1u);
   EXPECT_EQ(frame.parts[0].pose.drawing, 1);
   EXPECT_EQ(frame.parts[0].drawingPart, v3->drawingLayout.partFor(0, 1));
+}
+
+TEST(FormatEvolution, APackageOfVersion4HoldsAProjectOfVersion3) {
+  test::TempDir dir;
+  test::writeText(dir / "v4.stdpkg", sample("package/v4.stdpkg"));
+  test::writeText(dir / "v2.stdpkg", sample("package/v2.stdpkg"));
+  auto v4 = loadCharacter(dir / "v4.stdpkg");
+  auto v2 = loadCharacter(dir / "v2.stdpkg");
+  ASSERT_TRUE(v4.ok()) << v4.error().message();
+  ASSERT_TRUE(v2.ok()) << v2.error().message();
+  EXPECT_FALSE(v4->project.settings.verticalParallax);
+  EXPECT_TRUE(v2->project.settings.verticalParallax);
+  // From above, only the package with the setting on shifts its layers down the canvas.
+  CharacterInstance level(*v4), shifted(*v2);
+  const CharacterFrame& a = level.evaluate({20.0, 30.0});
+  const CharacterFrame& b = shifted.evaluate({20.0, 30.0});
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  double largest = 0;
+  for (std::size_t p = 0; p < a.parts.size(); ++p) {
+    EXPECT_EQ(a.parts[p].verticalParallaxPx, 0.0);
+    EXPECT_EQ(a.parts[p].parallaxPx, b.parts[p].parallaxPx);
+    largest = std::max(largest, std::abs(b.parts[p].verticalParallaxPx));
+  }
+  EXPECT_GT(largest, 1.0) << "the mouth stands in front of the torso plane";
+  // The same bytes claiming version 3 are refused: a version-3 reader could not read the project.
+  const std::string claimsV3 = withU32At(sample("package/v4.stdpkg"), 8, 3);
+  test::writeText(dir / "claims3.stdpkg", claimsV3);
+  auto refused = loadCharacter(dir / "claims3.stdpkg");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("needs a package of format 4"), std::string::npos)
+      << refused.error().message();
 }
 
 TEST(FormatEvolution, ANewerPackageIsRefusedAndLeftUntouched) {

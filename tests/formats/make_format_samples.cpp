@@ -200,6 +200,19 @@ int main(int argc, char** argv) {
     write(out / "recovery/v2.mask.png", asString(encodePng(frameMask)));
     write(out / "recovery/v2.frame.png", asString(encodePng(open)));
   }
+  // Project v3 and package v4 (issue 21): the plain mouth with vertical parallax switched off, the
+  // one setting version 3 adds. With it on (the default) a project is still written as v1.
+  {
+    Project level = project;
+    level.settings.verticalParallax = false;
+    write(projectFile, projectToJson(level));
+    write(out / "project/v3.json", projectToJson(level));
+    const auto levelBuild = authoring::buildProject(level, projectFile, {});
+    if (!levelBuild.errors.empty()) die(levelBuild.errors.front().message());
+    auto levelPackage = authoring::exportPackage(projectFile);
+    if (!levelPackage) die(levelPackage.error().message());
+    write(out / "package/v4.stdpkg", *levelPackage);
+  }
   fs::remove_all(work);
   return 0;
 }

@@ -455,4 +455,28 @@ StandeeStatus standee_instance_part_billboard(const StandeeInstance* instance, i
   return ok();
 }
 
+StandeeStatus standee_instance_part_plane(const StandeeInstance* instance, int32_t index, StandeePartPlane* out) {
+  if (!instance || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_plane: NULL argument");
+  if (out->struct_size < offsetof(StandeePartPlane, shift_y_px) + sizeof(float)) {
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_plane: struct_size is too small");
+  }
+  const auto& parts = instance->rig->frame().parts;
+  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size()))
+    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_plane: index out of range (call update first)");
+  const standee::PartState& part = parts[static_cast<std::size_t>(index)];
+  const standee::BillboardBasis basis = standee::billboardBasis(instance->angles.azimuthDeg, part.tiltDeg);
+  StandeePartPlane plane{};
+  plane.struct_size = sizeof plane;
+  std::copy(basis.right.begin(), basis.right.end(), plane.right);
+  std::copy(basis.up.begin(), basis.up.end(), plane.up);
+  plane.shift_x_px = static_cast<float>(part.parallaxPx);
+  plane.shift_y_px = static_cast<float>(part.verticalParallaxPx);
+  // The fields that fit the caller's struct (a later ABI may add some at the end).
+  const std::size_t size = std::min<std::size_t>(out->struct_size, sizeof plane);
+  std::memcpy(reinterpret_cast<unsigned char*>(out) + sizeof out->struct_size,
+              reinterpret_cast<const unsigned char*>(&plane) + sizeof plane.struct_size,
+              size - sizeof plane.struct_size);
+  return ok();
+}
+
 }  // extern "C"

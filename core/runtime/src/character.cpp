@@ -397,17 +397,18 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     const Image& target = asset_.drawing(state.drawingPart, to);
     state.source = source.empty() ? nullptr : &source;
     state.target = target.empty() ? nullptr : &target;
-    // Parallax, stateless: each view's shift at this azimuth, blended by t. With our azimuth
-    // (increasing toward the character's right side) and canvas x to the right, a point nearer the
-    // viewer moves right as the azimuth grows: x = x_c cos(a - a_c) + depth sin(a - a_c). So the
-    // shift is +(lambda / zeta) D sin(a - a_c); the paper's minus sign belongs to the opposite
-    // azimuth orientation (product.md §2.2 is corrected accordingly).
+    // Parallax, stateless: each view's shift at this pose (layerShift), blended by t, so the
+    // depth moves through the zone as the drawing does.
+    state.tiltDeg = settings.xi * angles.elevationDeg;
     if (options.parallax && zeta > 0) {
+      const bool vertical = options.verticalParallax && settings.verticalParallax;
       auto shift = [&](View v) {
-        const double lambda = part.view(v).lambda;
-        return (lambda / zeta) * project.depthUnitPx * std::sin((a - viewCentreDegrees(v)) * kRadiansPerDegree);
+        const double depth = (part.view(v).lambda / zeta) * project.depthUnitPx;
+        return layerShift(depth, a - viewCentreDegrees(v), vertical ? angles.elevationDeg : 0.0, state.tiltDeg);
       };
-      state.parallaxPx = (1 - t) * shift(from) + t * shift(to);
+      const LayerShift first = shift(from), second = shift(to);
+      state.parallaxPx = (1 - t) * first.x + t * second.x;
+      state.verticalParallaxPx = (1 - t) * first.y + t * second.y;
     }
     // Draw order of the dominant view (switching at t = 1/2); a view where the part is absent
     // lends the other's.
@@ -415,7 +416,6 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     const PartView& second = part.view(to);
     const bool useSecond = (t >= 0.5 && !second.absent) || first.absent;
     state.drawOrder = useSecond ? second.drawOrder : first.drawOrder;
-    state.tiltDeg = settings.xi * angles.elevationDeg;
     frame_.parts.push_back(state);
   }
   // Back to front; insertion sort is stable and never allocates.

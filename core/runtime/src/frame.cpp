@@ -1,5 +1,6 @@
 #include "standee/runtime/frame.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -24,6 +25,12 @@ BillboardBasis billboardBasis(double azimuthDeg, double tiltDeg) {
   for (std::size_t k = 0; k < 3; ++k)
     basis.up[k] = static_cast<float>((k == 1 ? std::cos(tilt) : 0.0) - normal[k] * std::sin(tilt));
   return basis;
+}
+
+LayerShift layerShift(double depthPx, double azimuthFromViewDeg, double elevationDeg, double tiltDeg) {
+  const double a = azimuthFromViewDeg * kRadiansPerDegree, e = elevationDeg * kRadiansPerDegree;
+  const double facing = std::max(std::cos((elevationDeg - tiltDeg) * kRadiansPerDegree), kMinPlaneFacing);
+  return {depthPx * std::sin(a), depthPx * std::cos(a) * std::sin(e) / facing};
 }
 
 void buildSnapDrawList(const Project& project, const std::vector<std::array<int, 2>>& drawingSizes, double azimuthDeg,

@@ -1,5 +1,6 @@
 #include "standee/runtime/package.h"
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -53,7 +54,16 @@ bool isSafePackageName(std::string_view name) {
   return true;
 }
 
-std::uint32_t packageVersionFor(const Project& project) { return project.animated() ? 3 : 2; }
+namespace {
+// The oldest package version whose readers understand this project (1 and 2 differ in the
+// drawings' storage, not in the project).
+std::uint32_t oldestPackageVersionHolding(const Project& project) {
+  if (projectFormatVersionFor(project) >= 3) return 4;
+  return project.animated() ? 3 : 1;
+}
+}  // namespace
+
+std::uint32_t packageVersionFor(const Project& project) { return std::max(2u, oldestPackageVersionHolding(project)); }
 
 std::string encodePackage(const std::vector<PackageEntry>& entries, std::uint32_t version) {
   std::string out(kMagic, sizeof kMagic);
@@ -306,9 +316,12 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
   if (!project) return project.error();
   CharacterAsset asset;
   asset.project = std::move(project->project);
-  if (asset.project.animated() && version < 3) {
+  if (const std::uint32_t needed = oldestPackageVersionHolding(asset.project); needed > version) {
     return Error{file, "project.json",
-                 "clips or drawing frames in a package of format " + std::to_string(version) + " (they need format 3)"};
+                 "the project needs a package of format " + std::to_string(needed) +
+                     " (clips or drawing frames need 3, vertical parallax switched off 4), but the package is of "
+                     "format " +
+                     std::to_string(version)};
   }
   // Drawings and transitions of every expanded part: the parts, then their frame parts.
   FrameExpansion expansion = expandDrawingFrames(asset.project);

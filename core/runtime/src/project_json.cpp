@@ -427,7 +427,7 @@ void readProject(Reader& reader, const Json& root, Project& project) {
     const std::string path = "/character";
     reader.checkKeys(*character, path,
                      {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "lambdaZeroPart", "zeta", "xi",
-                      "thresholdHalfWidthDeg"});
+                      "thresholdHalfWidthDeg", "verticalParallax"});
     project.name = reader.string(*character, path, "name", true);
     if (const Json* canvas = reader.object(*character, path, "canvas", true)) {
       const std::string canvasPath = path + "/canvas";
@@ -443,6 +443,7 @@ void readProject(Reader& reader, const Json& root, Project& project) {
     if (character->contains("lambdaZeroPart"))
       project.lambdaZeroPart = reader.string(*character, path, "lambdaZeroPart", true);
     readSettingsInto(reader, *character, path, project.settings);
+    project.settings.verticalParallax = reader.boolean(*character, path, "verticalParallax", true);
   }
   if (const Json* parts = reader.array(root, "", "parts", true)) {
     if (parts->size() > static_cast<std::size_t>(limits::kMaxParts)) {
@@ -555,12 +556,19 @@ namespace {
 // Version 2 only adds optional fields (clips, drawing frames): a version 1 document is a version 2
 // document as it is.
 Status migrateV1ToV2(nlohmann::ordered_json&) { return Done{}; }
+// Version 3 only adds the optional `verticalParallax` (on when absent).
+Status migrateV2ToV3(nlohmann::ordered_json&) { return Done{}; }
 
-constexpr MigrationStep kMigrations[] = {{1, &migrateV1ToV2}};
+constexpr MigrationStep kMigrations[] = {{1, &migrateV1ToV2}, {2, &migrateV2ToV3}};
 
 }  // namespace
 
 std::span<const MigrationStep> projectMigrations() { return kMigrations; }
+
+int projectFormatVersionFor(const Project& project) {
+  if (!project.settings.verticalParallax) return 3;
+  return project.animated() ? 2 : 1;
+}
 
 Status migrateDocument(nlohmann::ordered_json& document, int fromVersion, int toVersion,
                        std::span<const MigrationStep> steps, std::string_view fileName) {
@@ -627,7 +635,7 @@ Expected<LoadedProject> loadProject(const std::filesystem::path& path) {
 std::string projectToJson(const Project& project) {
   Json root;
   // The oldest version that holds everything the project uses (docs/format.md).
-  root["format"] = {{"name", kProjectFormatName}, {"version", project.animated() ? kProjectFormatVersion : 1}};
+  root["format"] = {{"name", kProjectFormatName}, {"version", projectFormatVersionFor(project)}};
   Json character;
   character["name"] = project.name;
   character["canvas"] = {{"width", project.canvasWidth}, {"height", project.canvasHeight}};
@@ -638,6 +646,7 @@ std::string projectToJson(const Project& project) {
   character["zeta"] = project.settings.zeta;
   character["xi"] = project.settings.xi;
   character["thresholdHalfWidthDeg"] = project.settings.thresholdHalfWidthDeg;
+  if (!project.settings.verticalParallax) character["verticalParallax"] = false;
   root["character"] = std::move(character);
   Json parts = Json::array();
   for (const Part& part : project.parts) {

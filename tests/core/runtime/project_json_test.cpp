@@ -420,8 +420,9 @@ TEST(Migration, AMissingStepOrAFailingStepIsAnError) {
   auto missing = migrateDocument(document, 1, 3, {}, "f.json");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().what.find("no migration from format version 1"), std::string::npos);
-  ASSERT_EQ(projectMigrations().size(), 1u);
+  ASSERT_EQ(projectMigrations().size(), 2u);
   EXPECT_EQ(projectMigrations()[0].fromVersion, 1);
+  EXPECT_EQ(projectMigrations()[1].fromVersion, 2);
 }
 
 // ---- version 2: clips and drawing frames (docs/animation.md) ---------------------------------

@@ -31,6 +31,7 @@ static const char* const kVertexShader =
     "uniform vec2 uAnchor;\n"
     "uniform float uUnitsPerPixel;\n"
     "uniform float uParallax;\n"
+    "uniform float uShiftY;\n"
     "uniform vec4 uSourceRect;\n" /* the drawing's offset in its texture (xy) and the texture's size (zw) */
     "uniform vec4 uTargetRect;\n"
     "out vec2 vUvSource;\n"
@@ -41,7 +42,7 @@ static const char* const kVertexShader =
     "  vUvTarget = (inUvTarget + uTargetRect.xy) / uTargetRect.zw;\n"
     "  vCut = inCut;\n"
     "  float x = (inCanvas.x + uParallax - uAnchor.x) * uUnitsPerPixel;\n"
-    "  float y = (uAnchor.y - inCanvas.y) * uUnitsPerPixel;\n"
+    "  float y = (uAnchor.y - (inCanvas.y + uShiftY)) * uUnitsPerPixel;\n"
     "  gl_Position = uViewProjection * vec4(uOrigin + uRight * x + uUp * y, 1.0);\n"
     "}\n";
 
@@ -91,7 +92,7 @@ enum { kModeMorph = 0, kModeSource = 1, kModeTarget = 2, kModeDistortion = 3 };
 
 struct StandeeGl {
   GLuint program, vao, vbo, ebo;
-  GLint viewProjection, origin, right, up, anchor, unitsPerPixel, parallax, sourceRect, targetRect;
+  GLint viewProjection, origin, right, up, anchor, unitsPerPixel, parallax, shiftY, sourceRect, targetRect;
   GLint mode, blend, opacity, cutThreshold;
   StandeeVertex* distortion; /* the distortion view's triangles, grown as needed */
   size_t distortionCapacity;
@@ -156,6 +157,7 @@ StandeeGl* standee_gl_create(char* error, size_t error_size) {
   gl->anchor = glGetUniformLocation(program, "uAnchor");
   gl->unitsPerPixel = glGetUniformLocation(program, "uUnitsPerPixel");
   gl->parallax = glGetUniformLocation(program, "uParallax");
+  gl->shiftY = glGetUniformLocation(program, "uShiftY");
   gl->sourceRect = glGetUniformLocation(program, "uSourceRect");
   gl->targetRect = glGetUniformLocation(program, "uTargetRect");
   gl->mode = glGetUniformLocation(program, "uMode");
@@ -217,6 +219,7 @@ void standee_gl_set_plane(StandeeGl* gl, const StandeeGlPlane* plane) {
   glUniform3fv(gl->up, 1, plane->up);
   glUniform2f(gl->anchor, plane->anchor_x, plane->anchor_y);
   glUniform1f(gl->unitsPerPixel, plane->pixels_per_unit > 0 ? 1.0f / plane->pixels_per_unit : 0.0f);
+  glUniform1f(gl->shiftY, plane->shift_y_px);
 }
 
 void standee_gl_begin(StandeeGl* gl, const float view_projection[16], const StandeeGlPlane* plane) {

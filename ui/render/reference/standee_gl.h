@@ -34,18 +34,21 @@ StandeeGl* standee_gl_create(char* error, size_t error_size);
 /* Deletes what standee_gl_create made; the context that made it must be current. NULL is fine. */
 void standee_gl_destroy(StandeeGl* gl);
 
-/* Where the character's canvas lies in the world this frame: a canvas point (x, y) (pixels, y
- * down) of a part whose layer is shifted by parallax_px lands at
- *   origin + right * (x + parallax_px - anchor_x) / pixels_per_unit + up * (anchor_y - y) / pixels_per_unit.
- * right and up come from standee_instance_part_billboard (a part may override ξ, so each part may
- * lean its own way) or standee_instance_billboard; anchor and pixels_per_unit from
- * standee_character_canvas; origin is where the character stands (world units). */
+/* Where one part's canvas lies in the world this frame: a canvas point (x, y) (pixels, y down) of
+ * a part whose layer is shifted by parallax_px lands at
+ *   origin + right * (x + parallax_px - anchor_x) / pixels_per_unit
+ *          + up * (anchor_y - (y + shift_y_px)) / pixels_per_unit.
+ * right, up and shift_y_px come from standee_instance_part_plane (ABI 6: each part leans by its
+ * own ξ and shifts by its own vertical parallax; with ABI 5, standee_instance_part_billboard and
+ * shift_y_px 0); anchor and pixels_per_unit from standee_character_canvas; origin is where the
+ * character stands (world units). */
 typedef struct StandeeGlPlane {
   float origin[3];
   float right[3];
   float up[3];
   float anchor_x, anchor_y;
   float pixels_per_unit;
+  float shift_y_px;
 } StandeeGlPlane;
 
 /* A drawing on a GL texture: the texture's name, where the drawing's top-left pixel is in it

@@ -156,7 +156,8 @@ void SceneRenderer::drawGround(const glm::mat4& viewProjection) const {
 
 namespace {
 
-StandeeGlPlane planeFor(const CharacterPlacement& placement, const Project& project, double tiltDeg) {
+StandeeGlPlane planeFor(const CharacterPlacement& placement, const Project& project, double tiltDeg,
+                        double shiftYPx = 0.0) {
   const BillboardBasis basis = billboardBasis(placement.billboardAzimuthDeg, tiltDeg);
   StandeeGlPlane plane{};
   for (int k = 0; k < 3; ++k) {
@@ -167,6 +168,7 @@ StandeeGlPlane planeFor(const CharacterPlacement& placement, const Project& proj
   plane.anchor_x = static_cast<float>(project.anchor.x);
   plane.anchor_y = static_cast<float>(project.anchor.y);
   plane.pixels_per_unit = static_cast<float>(project.pixelsPerUnit);
+  plane.shift_y_px = static_cast<float>(shiftYPx);
   return plane;
 }
 
@@ -215,17 +217,15 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
 void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
                                        const std::vector<Texture>& textures, const CharacterPlacement& placement,
                                        const glm::mat4& viewProjection, const FrameStyle& style) {
-  // Each part's plane leans by its own tilt (its ξ); consecutive parts mostly share one.
-  double tilt = frame.parts.empty() ? 0.0 : frame.parts.front().tiltDeg;
-  StandeeGlPlane plane = planeFor(placement, project, tilt);
+  // Each part's plane leans by its own tilt (its ξ) and shifts by its own vertical parallax.
+  StandeeGlPlane plane = frame.parts.empty() ? planeFor(placement, project, 0.0)
+                                             : planeFor(placement, project, frame.parts.front().tiltDeg,
+                                                        frame.parts.front().verticalParallaxPx);
   standee_gl_begin(reference_, glm::value_ptr(viewProjection), &plane);
   for (const PartState& state : frame.parts) {
     if (!state.frame) continue;
-    if (state.tiltDeg != tilt) {
-      tilt = state.tiltDeg;
-      plane = planeFor(placement, project, tilt);
-      standee_gl_set_plane(reference_, &plane);
-    }
+    plane = planeFor(placement, project, state.tiltDeg, state.verticalParallaxPx);
+    standee_gl_set_plane(reference_, &plane);
     layers_.clear();
     for (const TransitionLayer& layer : state.frame->layers) layers_.push_back(cLayer(layer));
     const StandeePart part = cPart(state, layers_.data());

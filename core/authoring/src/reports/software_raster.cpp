@@ -148,16 +148,17 @@ void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 
   for (const PartState& part : frame.parts) rasterizePart(part, canvas, scale, offset);
 }
 
-void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY) {
+void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY,
+                                         double scale, Vec2 offset) {
   for (const PartState& part : frame.parts) {
     const double c = std::cos((frame.angles.elevationDeg - part.tiltDeg) * kRadiansPerDegree);
-    rasterizePart(part, canvas, Vec2{1.0, c}, Vec2{0.0, anchorY * (1.0 - c)});
+    rasterizePart(part, canvas, Vec2{scale, scale * c}, Vec2{offset.x, offset.y + scale * anchorY * (1.0 - c)});
   }
 }
 
 PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale, Vec2 offset) {
   if (!part.frame) return {};
-  const Vec2 shifted{offset.x + scale.x * part.parallaxPx, offset.y};
+  const Vec2 shifted{offset.x + scale.x * part.parallaxPx, offset.y + scale.y * part.verticalParallaxPx};
   rasterizeFrame(*part.frame, part.source, part.target, canvas, scale, shifted);
   // Bounds of the visible layers' vertices, as fillTriangle bounds each triangle.
   double minX = 0, minY = 0, maxX = 0, maxY = 0;

@@ -31,8 +31,9 @@ extern "C" {
  * structs added since begin with `struct_size`, which the caller sets to sizeof: the library
  * writes only the fields that fit, so a struct can gain fields at its end. The shared library's
  * SONAME (libstandee_runtime.so.1) changes only if this promise is ever broken. */
-/* 2: atlas; 3: clips and drawing frames; 4: versions, formats, log; 5: a part's own plane. */
-#define STANDEE_ABI_VERSION 5
+/* 2: atlas; 3: clips and drawing frames; 4: versions, formats, log; 5: a part's own plane;
+ * 6: a part's plane with its vertical parallax (standee_instance_part_plane). */
+#define STANDEE_ABI_VERSION 6
 
 /* Exported from the shared library; nothing else is (a version script hides the rest). */
 #if defined(_WIN32)
@@ -231,6 +232,22 @@ STANDEE_API StandeeStatus standee_instance_billboard(const StandeeInstance* inst
  * Draw each part on its plane. */
 STANDEE_API StandeeStatus standee_instance_part_billboard(const StandeeInstance* instance, int32_t index,
                                                           float right[3], float up[3]);
+
+/* Where one part of the current frame lies (ABI 6): its plane, as standee_instance_part_billboard
+ * gives it, and its layers' shift on that plane, both in canvas pixels. A canvas point (x, y) of
+ * the part lands at
+ *   origin + right * (x + shift_x_px - anchor_x) / pixels_per_unit + up * (anchor_y - (y + shift_y_px)) /
+ * pixels_per_unit. shift_x_px is StandeePart's parallax_px; shift_y_px is the vertical parallax of a camera above or
+ * below (0 at elevation 0, or when the character switches it off): a caller that ignores it draws what ABI 5 drew. */
+typedef struct StandeePartPlane {
+  uint32_t struct_size; /* set by the caller: sizeof(StandeePartPlane) */
+  float right[3];
+  float up[3];
+  float shift_x_px;
+  float shift_y_px;
+} StandeePartPlane;
+STANDEE_API StandeeStatus standee_instance_part_plane(const StandeeInstance* instance, int32_t index,
+                                                      StandeePartPlane* out);
 
 /* NOLINTEND(readability-identifier-naming) */
 #ifdef __cplusplus

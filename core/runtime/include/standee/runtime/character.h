@@ -106,7 +106,8 @@ struct PartState {
   View from = View::Front;  ///< The transition being shown (from -> nextView(from)).
   double t = 0;             ///< 0 outside a zone (the view `from` itself).
   bool inZone = false;
-  double parallaxPx = 0;  ///< Shift along the canvas x axis, pixels.
+  double parallaxPx = 0;          ///< Shift along the canvas x axis, pixels.
+  double verticalParallaxPx = 0;  ///< Shift down the canvas (on the part's plane), pixels: seen from above.
   /// The part's plane leans back by this toward a camera above: its ξ (the part's override or
   /// the character's) times the elevation, degrees (billboardBasis).
   double tiltDeg = 0;
@@ -123,8 +124,10 @@ struct CharacterFrame {
 
 /// Options of the per-frame evaluation (the methods compared in the quality report).
 struct RigOptions {
-  bool parallax = true;  ///< Shift parts by -(lambda/zeta) D sin(a - a_c), blended through zones.
-  bool snap = false;     ///< Nearest view only, no transitions (baseline).
+  bool parallax = true;  ///< Shift parts by their depth (layerShift), blended through zones.
+  /// With parallax, the vertical shift too where the character's setting asks for it.
+  bool verticalParallax = true;
+  bool snap = false;  ///< Nearest view only, no transitions (baseline).
   /// The clip playing (index into project.clips; -1 or out of range: none, the rest pose) and the
   /// playback time in seconds since it started (clipLocalTime() wraps it).
   int clip = -1;

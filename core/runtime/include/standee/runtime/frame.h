@@ -25,6 +25,20 @@ struct BillboardBasis {
 };
 BillboardBasis billboardBasis(double azimuthDeg, double tiltDeg);
 
+/// Where a layer at depth `depthPx` toward the viewer of its view (λ/ζ·D, canvas pixels) moves
+/// on its part's plane (docs/transitions.md, "Parallax"): `x` along the canvas x axis, `y` down
+/// the canvas. The viewer is `azimuthFromViewDeg` round from the view's centre (a − a_c) and
+/// `elevationDeg` above, the plane leans back by `tiltDeg`. x = d·sin(a − a_c) (eq. 2 with the
+/// corrected sign); y = d·cos(a − a_c)·sin(e) / cos(e − tilt): the layer's displacement seen
+/// along the camera's ray on the leaning plane, so that on screen it moves down by
+/// d·cos(a − a_c)·sin(e), as a point that much nearer the viewer does.
+struct LayerShift {
+  double x = 0, y = 0;
+};
+LayerShift layerShift(double depthPx, double azimuthFromViewDeg, double elevationDeg, double tiltDeg);
+/// The plane seen from almost edge-on: the vertical shift's divisor cos(e − tilt) stops here.
+inline constexpr double kMinPlaneFacing = 0.1;
+
 /// A corner of a drawing on the canvas: (x, y) canvas pixels (y down), (u, v) pixels in the
 /// drawing, like a transition vertex's.
 struct CanvasVertex {

@@ -22,12 +22,14 @@
 namespace standee {
 
 /// Version 3: the project may have clips and drawing frames; the entries of the frame parts
-/// (expandDrawingFrames) follow the parts' (part index = expanded part). A package without them
-/// is still written as version 2, which older readers load.
-inline constexpr std::uint32_t kPackageFormatVersion = 3;
+/// (expandDrawingFrames) follow the parts' (part index = expanded part). Version 4: its project
+/// may be of project format 3. A package is written in the oldest version that holds its project
+/// (packageVersionFor), so older readers load what they can.
+inline constexpr std::uint32_t kPackageFormatVersion = 4;
 /// The oldest package format version the loader reads.
 inline constexpr std::uint32_t kOldestPackageFormatVersion = 1;
-/// The version a package of this project is written in (2, or 3 when it is animated).
+/// The version a package of this project is written in: 2; 3 when it is animated; 4 when the
+/// project needs project format 3.
 std::uint32_t packageVersionFor(const Project& project);
 /// The atlas table entry, and its own format version.
 inline constexpr const char* kPackageAtlasTable = "atlas/table.bin";

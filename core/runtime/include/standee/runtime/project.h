@@ -24,6 +24,8 @@ struct CharacterSettings {
   double zeta = 1.0;                   ///< ζ: balances how far one λ unit moves a part (> 0).
   double xi = 0.3;                     ///< ξ: attenuation of the billboard tilt about x, in [0, 1].
   double thresholdHalfWidthDeg = 8.0;  ///< δ: half-width of each transition zone, degrees, (0, kMaxZoneHalfWidthDeg].
+  /// Seen from above or below, layers also shift down the screen by their depth (layerShift).
+  bool verticalParallax = true;
   bool operator==(const CharacterSettings&) const = default;
 };
 

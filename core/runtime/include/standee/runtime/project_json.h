@@ -14,9 +14,13 @@
 namespace standee {
 
 inline constexpr std::string_view kProjectFormatName = "standee-project";
-/// 2: clips and drawing frames (docs/animation.md). A project without them is still written as
-/// version 1, so older Standee builds keep reading it; one with them is written as 2.
-inline constexpr int kProjectFormatVersion = 2;
+/// 2: clips and drawing frames (docs/animation.md); 3: the `verticalParallax` setting. A project
+/// is written in the oldest version that holds what it uses (projectFormatVersionFor), so older
+/// Standee builds keep reading what they can.
+inline constexpr int kProjectFormatVersion = 3;
+/// The version projectToJson writes for this project: 1, 2 with clips or drawing frames, 3 with
+/// vertical parallax switched off.
+int projectFormatVersionFor(const Project& project);
 
 /// Everything a parse found: errors make the project unusable, warnings do not.
 using ProjectDiagnostics = Diagnostics;

@@ -37,14 +37,16 @@ void rasterizeDrawing(const Image& drawing, Vec2 placement, RasterCanvas& canvas
 /// Draws a character frame back to front, each part shifted by its parallax, canvas pixels
 /// mapped by x' = scale * x + offset (orthographic, elevation 0: the `render --ortho` picture).
 void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, double scale = 1.0, Vec2 offset = {});
-/// The same with separate x and y scales (the parallax shift is scaled by scale.x). A vertical
+/// The same with separate x and y scales (the parallax shifts are scaled by scale.x and scale.y). A vertical
 /// scale of cos((1 - ξ)·e) about the anchor is the ξ-tilted billboard seen orthographically from
 /// elevation e.
 void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 scale, Vec2 offset);
-/// The frame as an orthographic camera at its elevation sees it: each part's plane, tilted by its
-/// own tiltDeg (its ξ times the elevation), is its drawing scaled vertically by
-/// cos(elevation − tiltDeg) about the anchor's height `anchorY`.
-void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY);
+/// The frame as an orthographic camera at its elevation sees it (`render --ortho --elevation`):
+/// each part's plane, tilted by its own tiltDeg (its ξ times the elevation), is its drawing,
+/// shifted by its parallax, scaled vertically by cos(elevation − tiltDeg) about the anchor's
+/// height `anchorY`; the canvas 1:1 otherwise. Then mapped as rasterizeCharacter maps it: x' = scale * x + offset.
+void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY,
+                                         double scale = 1.0, Vec2 offset = {});
 
 /// Draws one part of a character frame alone (its layers, shifted by its parallax), as
 /// rasterizeCharacter draws it. Returns the canvas rectangle it may have touched (clipped to the
