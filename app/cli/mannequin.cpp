@@ -1,6 +1,7 @@
 // standee-cli mannequin.
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "cli.h"
 #include "standee/authoring/sample/mannequin.h"
@@ -10,13 +11,27 @@ namespace {
 
 int runMannequin(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o"}, parsed, {"--clips"}) || !parsed.positional.empty() || !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR [--clips]\n");
+  if (!parseArgs(args, {"-o", "--truth-elevation"}, parsed, {"--clips"}) || !parsed.positional.empty() ||
+      !parsed.option("-o")) {
+    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR [--clips] [--truth-elevation DEG]\n");
     return 2;
+  }
+  double elevation = 0;
+  if (const auto* e = parsed.option("--truth-elevation")) {
+    try {
+      elevation = std::stod(*e);
+    } catch (...) {
+      elevation = 1000;
+    }
+    if (!(elevation > -89 && elevation < 89)) {
+      std::fprintf(stderr, "standee-cli mannequin: --truth-elevation needs degrees in (-89, 89)\n");
+      return 2;
+    }
   }
   const std::filesystem::path folder = *parsed.option("-o");
   if (!createOutputFolder(folder)) return 1;
   if (!orSay(authoring::writeMannequinProject(folder))) return 1;
+  if (elevation != 0 && !orSay(authoring::writeMannequinTruth(folder, elevation))) return 1;
   if (parsed.flag("--clips")) {
     if (!orSay(authoring::addMannequinClips(folder / "mannequin.json"))) return 1;
   }
@@ -27,11 +42,13 @@ int runMannequin(const Args& args) {
 }  // namespace
 
 Command mannequinCommand() {
-  return {"mannequin", "mannequin -o DIR [--clips]",
+  return {"mannequin", "mannequin -o DIR [--clips] [--truth-elevation DEG]",
           "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"
           "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
           "the same build writes byte-identical files. --clips: the animated test character (as\n"
-          "mannequin-clips).",
+          "mannequin-clips). --truth-elevation DEG: also the true renders from that elevation\n"
+          "(truth/elevation_+EEE_azimuth_AAAA.png, tenths of a degree), which compare pixel by pixel\n"
+          "with `render --ortho --elevation DEG`.",
           runMannequin};
 }
 

@@ -60,8 +60,9 @@ int runQuality(const Args& args) {
         "centroid %.2f / %.2f px  elevations",
         c.label().c_str(), c.meanIoU, c.minIoU, c.meanColourError, c.smoothness, c.meanPartIoU, c.worstPart.c_str(),
         c.worstPartIoU, c.meanCentroidError, c.maxCentroidError);
-    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
-      std::printf(" %g: %.4f", report->elevations[e], c.elevationMeanIoU[e]);
+    for (std::size_t e = 0; e < c.elevation.meanIoU.size(); ++e) {
+      std::printf(" %g: %.4f", report->elevations[e], c.elevation.meanIoU[e]);
+      if (e < c.elevationVertical.meanIoU.size()) std::printf(" (+vertical %.4f)", c.elevationVertical.meanIoU[e]);
     }
     std::printf("\n");
   }

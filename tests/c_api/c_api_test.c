@@ -408,7 +408,7 @@ static void checkAbi5(const char* package) {
   CHECK(standee_instance_set_angles(instance, 40.0f, 25.0f) == STANDEE_OK);
   CHECK(standee_instance_update(instance) == STANDEE_OK);
   CHECK(standee_instance_billboard(instance, right, up) == STANDEE_OK);
-  CHECK(fabsf(up[1]) < 0.999f); /* leaning: the elevation is not 0 */
+  CHECK(fabsf(up[1] - 1.0f) < 1e-6f); /* the mannequin's ξ is 0: its plane stands upright from above too */
   int32_t count = 0;
   CHECK(standee_instance_part_count(instance, &count) == STANDEE_OK && count > 0);
   for (int32_t i = 0; i < count; ++i) {

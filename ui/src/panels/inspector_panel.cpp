@@ -69,6 +69,19 @@ void drawInspectorPanel(PanelContext& context) {
     dragValue(document, "xi", "xi", project.settings.xi, 0.0, 1.0, "%.3f",
               "ξ: how much of the camera's pitch the billboard follows (0 = stays upright)",
               [](Project& p, double v) { p.settings.xi = v; });
+    bool vertical = project.settings.verticalParallax;
+    if (ImGui::Checkbox("vertical parallax", &vertical)) {
+      authoring::editProject(document, vertical ? "vertical parallax on" : "vertical parallax off",
+                             [vertical](Project& p) {
+                               p.settings.verticalParallax = vertical;
+                               return true;
+                             });
+    }
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip(
+          "Seen from above or below, each layer also moves down or up the screen by its depth (λ), as a body's "
+          "nearer parts do");
+    }
     ImGui::SetNextItemWidth(px(160));
     dragValue(
         document, "delta (deg)", "delta", project.settings.thresholdHalfWidthDeg, kMinEditableZoneHalfWidthDeg,

@@ -84,6 +84,7 @@ int jointMaskCount(const Project& project) {
 // The variant's project: a copy of `project` changed as the variant says.
 Project variantProject(const Project& project, const QualityVariant& variant) {
   Project out = project;
+  if (variant.xi) out.settings.xi = *variant.xi;
   if (!variant.clearJointMasks) return out;
   for (Part& part : out.parts) {
     for (PartView& pv : part.views) {
@@ -186,12 +187,19 @@ Image plot(const std::vector<const QualityCurve*>& curves, const std::vector<std
 }  // namespace
 
 std::vector<QualityVariant> defaultQualityVariants() {
-  return {{"", "the project as painted", false, {}},
+  return {{"", "the project as painted", false, {}, {}},
           {"automatic joints",
            "the same project with every joint mask deleted (painted and proposed), so the build derives each joint "
            "itself: the path of art with no painted masks",
            true,
-           {"cross-fade+parallax", "bdh+parallax"}}};
+           {},
+           {"cross-fade+parallax", "bdh+parallax"}},
+          {"ξ = 0.3",
+           "the same project with ξ = 0.3 (the planes lean toward a camera above by 0.3 × the elevation; the "
+           "default before vertical parallax): the same at elevation 0, compared from above",
+           false,
+           0.3,
+           {"snap+parallax", "bdh+parallax"}}};
 }
 
 Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile, const QualityParams& params) {
@@ -260,18 +268,27 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   std::vector<Image> truth(azimuths.size());
   std::vector<std::vector<TruthPartCoverage>> truthParts(azimuths.size());
   std::vector<std::vector<Image>> elevationTruth(params.elevations.size());
+  std::vector<std::vector<std::vector<TruthPartCoverage>>> elevationTruthParts(params.elevations.size());
+  // The elevation sweep at one azimuth, every 1°.
+  if (params.sweepToDeg > 0) {
+    report.sweepAzimuthDeg = params.sweepAzimuthDeg;
+    for (double e = 0; e <= params.sweepToDeg + 1e-9; e += 1.0) report.sweepElevations.push_back(e);
+  }
+  std::vector<Image> sweepTruth(report.sweepElevations.size());
   struct Job {
-    std::size_t elevation;  // index into params.elevations, or npos for the curves
-    std::size_t index;      // into azimuths / elevationIndices
+    std::size_t elevation;  // index into params.elevations, or kCurves / kSweep
+    std::size_t index;      // into azimuths / elevationIndices / sweepElevations
   };
-  constexpr std::size_t kCurves = static_cast<std::size_t>(-1);
+  constexpr std::size_t kCurves = static_cast<std::size_t>(-1), kSweep = static_cast<std::size_t>(-2);
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < azimuths.size(); ++i) jobs.push_back({kCurves, i});
   for (std::size_t e = 0; e < params.elevations.size(); ++e) {
     if (params.elevations[e] == 0.0) continue;
     elevationTruth[e].resize(elevationIndices.size());
+    elevationTruthParts[e].resize(elevationIndices.size());
     for (std::size_t j = 0; j < elevationIndices.size(); ++j) jobs.push_back({e, j});
   }
+  for (std::size_t j = 0; j < report.sweepElevations.size(); ++j) jobs.push_back({kSweep, j});
   auto parallel = [&params](std::size_t count, const std::function<void(std::size_t)>& work) {
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
@@ -285,19 +302,27 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   std::atomic<int> rendered{0};
   parallel(jobs.size(), [&](std::size_t k) {
     const Job& job = jobs[k];
-    if (job.elevation == kCurves) {
-      std::vector<TruthPartCoverage> coverage;
-      truth[job.index] = renderMannequinTruth(mannequin, azimuths[job.index], 0.0, mannequinParams, &coverage);
-      for (std::size_t p : parts) truthParts[job.index].push_back(std::move(coverage[p]));
+    if (job.elevation == kSweep) {
+      sweepTruth[job.index] =
+          renderMannequinTruth(mannequin, report.sweepAzimuthDeg, report.sweepElevations[job.index], mannequinParams);
     } else {
-      elevationTruth[job.elevation][job.index] = renderMannequinTruth(
-          mannequin, azimuths[elevationIndices[job.index]], params.elevations[job.elevation], mannequinParams);
+      const bool curves = job.elevation == kCurves;
+      const double azimuth = azimuths[curves ? job.index : elevationIndices[job.index]];
+      std::vector<TruthPartCoverage> coverage;
+      Image image = renderMannequinTruth(mannequin, azimuth, curves ? 0.0 : params.elevations[job.elevation],
+                                         mannequinParams, &coverage);
+      auto& chosen = curves ? truthParts[job.index] : elevationTruthParts[job.elevation][job.index];
+      for (std::size_t p : parts) chosen.push_back(std::move(coverage[p]));
+      (curves ? truth[job.index] : elevationTruth[job.elevation][job.index]) = std::move(image);
     }
     advanced("truth renders", rendered, jobs.size());
   });
   for (std::size_t e = 0; e < params.elevations.size(); ++e) {
     if (params.elevations[e] != 0.0) continue;
-    for (std::size_t i : elevationIndices) elevationTruth[e].push_back(truth[i]);
+    for (std::size_t i : elevationIndices) {
+      elevationTruth[e].push_back(truth[i]);
+      elevationTruthParts[e].push_back(truthParts[i]);
+    }
   }
   report.truthMilliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - truthStart).count();
@@ -427,28 +452,69 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     }
     finishParts(curve, totals);
     // The elevations: each part's plane tilted by its ξ·e toward a camera at elevation e, seen
-    // orthographically (rasterizeCharacterSeenFromElevation).
-    for (std::size_t e = 0; e < params.elevations.size(); ++e) {
-      double sum = 0, lowest = 1.0, unscaled = 0;
-      for (std::size_t j = 0; j < elevationIndices.size(); ++j) {
-        const CharacterFrame& frame = instance.evaluate({azimuths[elevationIndices[j]], params.elevations[e]}, options);
+    // orthographically (rasterizeCharacterSeenFromElevation, as `render --ortho --elevation`),
+    // with the horizontal shift only and, for the methods with parallax, with vertical parallax.
+    auto scoreElevations = [&](const RigOptions& rig, ElevationScores& out, bool unscaledCheck) {
+      for (std::size_t e = 0; e < params.elevations.size(); ++e) {
+        double sum = 0, lowest = 1.0, unscaled = 0, partSum = 0;
+        int partPairs = 0;
+        for (std::size_t j = 0; j < elevationIndices.size(); ++j) {
+          const CharacterFrame& frame = instance.evaluate({azimuths[elevationIndices[j]], params.elevations[e]}, rig);
+          std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
+          rasterizeCharacterSeenFromElevation(frame, canvas, anchorY);
+          double iou = 0, colour = 0;
+          compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
+          sum += iou;
+          lowest = std::min(lowest, iou);
+          std::fill(byPart.begin(), byPart.end(), nullptr);
+          for (const PartState& p : frame.parts) {
+            if (p.part >= 0 && static_cast<std::size_t>(p.part) < byPart.size())
+              byPart[static_cast<std::size_t>(p.part)] = &p;
+          }
+          for (std::size_t k = 0; k < partCount; ++k) {
+            const PartState* state = byPart[parts[k]];
+            const PixelRect drawn =
+                state ? rasterizePartSeenFromElevation(*state, params.elevations[e], partCanvas, anchorY) : PixelRect{};
+            const TruthPartCoverage& t = elevationTruthParts[e][j][k];
+            const PartScore score = scorePart(
+                unite(drawn, t.rect), [&](int x, int y) { return scores::canvasAlpha(partCanvas, x, y); },
+                [&](int x, int y) { return t.at(x, y) / 255.0; }, t.visibleFraction);
+            if (score.counted) {
+              partSum += score.iou;
+              ++partPairs;
+            }
+            clearRect(partCanvas, drawn);
+          }
+          if (unscaledCheck) {
+            std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
+            rasterizeCharacter(frame, canvas);
+            compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
+            unscaled += iou;
+          }
+        }
+        const double n = std::max<double>(1.0, static_cast<double>(elevationIndices.size()));
+        if (unscaledCheck) curve.elevationMeanIoUUnscaled.push_back(unscaled / n);
+        out.meanIoU.push_back(sum / n);
+        out.minIoU.push_back(lowest);
+        out.meanPartIoU.push_back(partPairs ? partSum / partPairs : 0.0);
+      }
+      // The sweep: change per degree of elevation at a fixed azimuth.
+      Image last;
+      std::vector<double> change;
+      for (std::size_t j = 0; j < report.sweepElevations.size(); ++j) {
+        const CharacterFrame& frame = instance.evaluate({report.sweepAzimuthDeg, report.sweepElevations[j]}, rig);
         std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
         rasterizeCharacterSeenFromElevation(frame, canvas, anchorY);
-        double iou = 0, colour = 0;
-        compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
-        sum += iou;
-        lowest = std::min(lowest, iou);
-        std::fill(canvas.rgba.begin(), canvas.rgba.end(), 0.f);
-        rasterizeCharacter(frame, canvas);
-        compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
-        unscaled += iou;
+        Image shown = canvas.toImage();
+        if (j > 0) change.push_back(meanChange(shown, last));
+        last = std::move(shown);
       }
-      curve.elevationMeanIoUUnscaled.push_back(
-          elevationIndices.empty() ? 0.0 : unscaled / static_cast<double>(elevationIndices.size()));
-      curve.elevationMeanIoU.push_back(elevationIndices.empty() ? 0.0
-                                                                : sum / static_cast<double>(elevationIndices.size()));
-      curve.elevationMinIoU.push_back(lowest);
-    }
+      out.sweepSmoothness = change.empty() ? 0.0 : *std::max_element(change.begin(), change.end());
+    };
+    RigOptions level = options;
+    level.verticalParallax = false;
+    scoreElevations(level, curve.elevation, true);
+    if (spec.parallax) scoreElevations(options, curve.elevationVertical, false);
     advanced("methods", measured, specs.size());
   });
   // The truth against itself: the yardstick of the change per degree, and a check of the per-part
@@ -473,10 +539,25 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
   }
   finishParts(truthCurve, truthTotals);
   for (std::size_t e = 0; e < params.elevations.size(); ++e) {
-    truthCurve.elevationMeanIoU.push_back(1.0);
-    truthCurve.elevationMinIoU.push_back(1.0);
+    truthCurve.elevation.meanIoU.push_back(1.0);
+    truthCurve.elevation.minIoU.push_back(1.0);
+    truthCurve.elevation.meanPartIoU.push_back(1.0);
     truthCurve.elevationMeanIoUUnscaled.push_back(1.0);
   }
+  // The sweep's yardstick: the truth's median change per degree of elevation.
+  std::vector<double> sweepChange;
+  for (std::size_t j = 1; j < sweepTruth.size(); ++j)
+    sweepChange.push_back(meanChange(sweepTruth[j], sweepTruth[j - 1]));
+  const double sweepMedian = sweepChange.empty() ? 0.0 : median(sweepChange);
+  truthCurve.elevation.sweepSmoothness =
+      sweepChange.empty() || sweepMedian <= 0 ? 0.0 : *std::max_element(sweepChange.begin(), sweepChange.end());
+  for (QualityCurve& c : report.curves) {
+    for (ElevationScores* scores : {&c.elevation, &c.elevationVertical}) {
+      if (!scores->meanIoU.empty())
+        scores->sweepSmoothness = sweepMedian > 0 ? scores->sweepSmoothness / sweepMedian : 0.0;
+    }
+  }
+  truthCurve.elevation.sweepSmoothness = sweepMedian > 0 ? truthCurve.elevation.sweepSmoothness / sweepMedian : 0.0;
   report.curves.push_back(std::move(truthCurve));
   for (QualityCurve& c : report.curves) {
     if (c.azimuth.size() > 1) c.change[0] = c.change[1];  // the first azimuth has no predecessor
@@ -671,10 +752,13 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
     md += line;
     md += "- max centroid error: " + versus(bdh->maxCentroidError, snap, snap->maxCentroidError, false, 2) + "; " +
           versus(bdh->maxCentroidError, fade, fade->maxCentroidError, false, 2) + ".\n";
-    for (std::size_t e = 0; e < report.elevations.size() && e < bdh->elevationMeanIoU.size(); ++e) {
-      std::snprintf(line, sizeof line, "- mean IoU at elevation %g°: ", report.elevations[e]);
-      md += line + versus(bdh->elevationMeanIoU[e], snap, snap->elevationMeanIoU[e], true, 4) + "; " +
-            versus(bdh->elevationMeanIoU[e], fade, fade->elevationMeanIoU[e], true, 4) + ".\n";
+    const std::vector<double>& bdhAbove = bdh->elevationVertical.meanIoU;
+    for (std::size_t e = 0; e < report.elevations.size() && e < bdhAbove.size(); ++e) {
+      if (snap->elevationVertical.meanIoU.size() <= e || fade->elevationVertical.meanIoU.size() <= e) break;
+      std::snprintf(line, sizeof line,
+                    "- mean IoU at elevation %g° (each with vertical parallax): ", report.elevations[e]);
+      md += line + versus(bdhAbove[e], snap, snap->elevationVertical.meanIoU[e], true, 4) + "; " +
+            versus(bdhAbove[e], fade, fade->elevationVertical.meanIoU[e], true, 4) + ".\n";
     }
     std::vector<std::string> belowSnap, belowFade;
     for (std::size_t k = 0; k < report.partNames.size(); ++k) {
@@ -729,27 +813,46 @@ Expected<std::string> writeQualityReport(const QualityReport& report, const std:
                 "the depth of the figure, which a flat billboard cannot show, costs IoU as e grows.\n\n",
                 report.xi);
   md += line;
+  std::snprintf(line, sizeof line,
+                "Rows ending in \"+vertical\" add vertical parallax (docs/transitions.md, \"Parallax\"): seen from "
+                "above, a layer at depth d toward its view's viewer also moves down the screen by "
+                "d·cos(a − a_c)·sin(e), as a point that much nearer the viewer does; the rows without it shift "
+                "the layers horizontally only, as the paper does. Part IoU: each part alone against that part "
+                "alone in the truth, as at elevation 0. Sweep: the camera rising from 0° to %g° at azimuth %g°, "
+                "every 1°: the largest change per degree over the truth's median change per degree (1 = as "
+                "smooth as the truth's steadiest change).\n\n",
+                report.sweepElevations.empty() ? 0.0 : report.sweepElevations.back(), report.sweepAzimuthDeg);
+  md += line;
   md += "| method |";
   for (double e : report.elevations) {
-    std::snprintf(line, sizeof line, " mean IoU e = %g° | min IoU e = %g° |", e, e);
+    std::snprintf(line, sizeof line, " mean IoU %g° | min IoU %g° | part IoU %g° |", e, e, e);
     md += line;
   }
-  md += "\n|---|";
-  for (std::size_t e = 0; e < report.elevations.size(); ++e) md += "---|---|";
-  md += "\n";
-  for (const QualityCurve& c : report.curves) {
-    md += "| " + c.label() + " |";
-    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
-      std::snprintf(line, sizeof line, " %.4f | %.4f |", c.elevationMeanIoU[e], c.elevationMinIoU[e]);
+  md += " sweep smoothness |\n|---|";
+  for (std::size_t e = 0; e < report.elevations.size(); ++e) md += "---|---|---|";
+  md += "---|\n";
+  auto elevationRow = [&](const std::string& label, const ElevationScores& scores) {
+    md += "| " + label + " |";
+    for (std::size_t e = 0; e < scores.meanIoU.size(); ++e) {
+      std::snprintf(line, sizeof line, " %.4f | %.4f | %.4f |", scores.meanIoU[e], scores.minIoU[e],
+                    scores.meanPartIoU[e]);
       md += line;
     }
-    md += "\n";
+    std::snprintf(line, sizeof line, " %.1f |\n", scores.sweepSmoothness);
+    md += line;
+  };
+  for (const QualityCurve& c : report.curves) {
+    elevationRow(c.label(), c.elevation);
+    if (!c.elevationVertical.meanIoU.empty()) {
+      elevationRow(c.variant.empty() ? c.method + "+vertical" : c.method + "+vertical, " + c.variant,
+                   c.elevationVertical);
+    }
   }
   if (bdh && bdh->elevationMeanIoUUnscaled.size() == report.elevations.size()) {
     md += "\nCheck of the vertical scale: bdh+parallax drawn 1:1 instead (no scale) gets mean IoU";
     for (std::size_t e = 0; e < report.elevations.size(); ++e) {
       std::snprintf(line, sizeof line, "%s %.4f at %g° (scaled: %.4f)", e ? "," : "", bdh->elevationMeanIoUUnscaled[e],
-                    report.elevations[e], bdh->elevationMeanIoU[e]);
+                    report.elevations[e], bdh->elevation.meanIoU[e]);
       md += line;
     }
     md += ".\n";

@@ -150,10 +150,14 @@ void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 
 
 void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY,
                                          double scale, Vec2 offset) {
-  for (const PartState& part : frame.parts) {
-    const double c = std::cos((frame.angles.elevationDeg - part.tiltDeg) * kRadiansPerDegree);
-    rasterizePart(part, canvas, Vec2{scale, scale * c}, Vec2{offset.x, offset.y + scale * anchorY * (1.0 - c)});
-  }
+  for (const PartState& part : frame.parts)
+    rasterizePartSeenFromElevation(part, frame.angles.elevationDeg, canvas, anchorY, scale, offset);
+}
+
+PixelRect rasterizePartSeenFromElevation(const PartState& part, double elevationDeg, RasterCanvas& canvas,
+                                         double anchorY, double scale, Vec2 offset) {
+  const double c = std::cos((elevationDeg - part.tiltDeg) * kRadiansPerDegree);
+  return rasterizePart(part, canvas, Vec2{scale, scale * c}, Vec2{offset.x, offset.y + scale * anchorY * (1.0 - c)});
 }
 
 PixelRect rasterizePart(const PartState& part, RasterCanvas& canvas, Vec2 scale, Vec2 offset) {

@@ -564,11 +564,24 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
   }
   if (Status s = writeFileAtomic(folder / "mannequin.json", projectToJson(project)); !s) return s;
   if (Status s = writeFileAtomic(folder / "truth" / "depths.json", depths.dump(2) + "\n"); !s) return s;
+  return writeMannequinTruth(folder, 0.0, params);
+}
+
+Status writeMannequinTruth(const std::filesystem::path& folder, double elevationDeg, const MannequinParams& params) {
+  const Mannequin mannequin = buildMannequin();
+  std::error_code ec;
+  std::filesystem::create_directories(folder / "truth", ec);
+  if (ec) return Error{displayPath(folder / "truth"), "", "cannot create the folder: " + ec.message()};
   for (int step = 0; step < 16; ++step) {
     const int azimuth = static_cast<int>(std::lround(step * 22.5 * 10));  // tenths of a degree
     char name[64];
-    std::snprintf(name, sizeof name, "azimuth_%04d.png", azimuth);
-    const Image truth = renderMannequinTruth(mannequin, azimuth / 10.0, 0, params);
+    if (elevationDeg == 0.0) {
+      std::snprintf(name, sizeof name, "azimuth_%04d.png", azimuth);
+    } else {
+      std::snprintf(name, sizeof name, "elevation_%+04d_azimuth_%04d.png",
+                    static_cast<int>(std::lround(elevationDeg * 10)), azimuth);
+    }
+    const Image truth = renderMannequinTruth(mannequin, azimuth / 10.0, elevationDeg, params);
     if (Status s = writeFileAtomic(folder / "truth" / name, encodePng(truth)); !s) return s;
   }
   return Done{};

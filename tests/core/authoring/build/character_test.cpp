@@ -370,14 +370,15 @@ TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
 // part's override, which leans that part's plane alone.
 TEST_F(BuiltCharacter, APartsXiOverrideTiltsItsPlaneAlone) {
   Project& project = asset_->project;
-  const double xi = project.settings.xi;
-  ASSERT_GT(xi, 0.0);
+  const double before = project.settings.xi, xi = 0.3;
+  project.settings.xi = xi;
   CharacterInstance instance(*asset_);
   for (const PartState& p : instance.evaluate({30, 20}).parts) EXPECT_DOUBLE_EQ(p.tiltDeg, xi * 20);
   project.parts[0].overrides.xi = 1.0;
   for (const PartState& p : instance.evaluate({30, 20}).parts)
     EXPECT_DOUBLE_EQ(p.tiltDeg, p.part == 0 ? 20.0 : xi * 20) << "part " << p.part;
   project.parts[0].overrides.xi.reset();
+  project.settings.xi = before;
 }
 
 }  // namespace
@@ -395,6 +396,8 @@ TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   params.stepDeg = 22.5;        // view centres and zone centres
   params.truthSupersample = 1;  // 9 times faster; edges differ a little from the drawings
   params.elevations = {0.0};    // elevations: the test below
+  params.sweepToDeg = 0;
+  params.variants.resize(2);  // without the ξ variant (the same at elevation 0)
   auto report = measureQuality(dir.path() / "mannequin.json", params);
   ASSERT_TRUE(report.ok()) << report.error().message();
   const QualityCurve* bdh = nullptr;
@@ -434,14 +437,17 @@ TEST(Quality, PartsCentroidsAndElevations) {
   params.truthSupersample = 1;
   params.elevations = {0.0, 30.0};
   params.elevationStepDeg = 90.0;
+  params.sweepToDeg = 2.0;  // 3 truth renders: 0, 1 and 2 degrees
   params.parts = {"torso", "head", "upper_leg_r"};
   std::map<std::string, std::pair<int, int>> progress;  // stage: last (done, total)
   params.progress = [&](std::string_view stage, int done, int total) { progress[std::string(stage)] = {done, total}; };
   auto report = measureQuality(dir.path() / "mannequin.json", params);
   ASSERT_TRUE(report.ok()) << report.error().message();
-  // Progress reached the end of every stage: 8 azimuths and 4 at 30 degrees rendered, every method.
-  EXPECT_EQ(progress["builds"], std::make_pair(2, 2));
-  EXPECT_EQ(progress["truth renders"], std::make_pair(12, 12));
+  // Progress reached the end of every stage: 8 azimuths, 4 at 30 degrees and the 3 of the sweep
+  // rendered, every method.
+  EXPECT_EQ(progress["builds"], std::make_pair(3, 3));
+  EXPECT_EQ(progress["truth renders"], std::make_pair(15, 15));
+  ASSERT_EQ(report->sweepElevations.size(), 3u);
   EXPECT_EQ(progress["methods"].first, progress["methods"].second);
   EXPECT_GE(progress["methods"].second, 4);
   ASSERT_EQ(report->partNames.size(), 3u);
@@ -450,17 +456,26 @@ TEST(Quality, PartsCentroidsAndElevations) {
   for (const QualityCurve& c : report->curves) {
     ASSERT_EQ(c.partIoU.size(), 3u) << c.method;
     ASSERT_EQ(c.partIoUByAzimuth.size(), 8u) << c.method;
-    ASSERT_EQ(c.elevationMeanIoU.size(), 2u) << c.method;
+    ASSERT_EQ(c.elevation.meanIoU.size(), 2u) << c.method;
     EXPECT_GT(c.partPairs, 0) << c.method;
     EXPECT_GE(c.meanPartIoU, 0.0);
     EXPECT_LE(c.meanPartIoU, 1.0);
     EXPECT_GE(c.meanCentroidError, 0.0);
     EXPECT_LE(c.meanCentroidError, c.maxCentroidError + 1e-12);
     EXPECT_LT(c.maxCentroidError, 50.0) << c.method;
-    for (std::size_t e = 0; e < c.elevationMeanIoU.size(); ++e) {
-      EXPECT_GT(c.elevationMinIoU[e], 0.5) << c.method;
-      EXPECT_LE(c.elevationMinIoU[e], c.elevationMeanIoU[e] + 1e-12);
-      EXPECT_LE(c.elevationMeanIoU[e], 1.0);
+    for (std::size_t e = 0; e < c.elevation.meanIoU.size(); ++e) {
+      EXPECT_GT(c.elevation.minIoU[e], 0.5) << c.method;
+      EXPECT_LE(c.elevation.minIoU[e], c.elevation.meanIoU[e] + 1e-12);
+      EXPECT_LE(c.elevation.meanIoU[e], 1.0);
+      EXPECT_GT(c.elevation.meanPartIoU[e], 0.3) << c.method;
+    }
+    EXPECT_GE(c.elevation.sweepSmoothness, 0.0) << c.method;
+    // Vertical parallax: scored for the methods with parallax, the same picture at elevation 0.
+    const bool parallax = c.method.find("+parallax") != std::string::npos;
+    ASSERT_EQ(c.elevationVertical.meanIoU.size(), parallax ? 2u : 0u) << c.method;
+    if (parallax) {
+      EXPECT_DOUBLE_EQ(c.elevationVertical.meanIoU[0], c.elevation.meanIoU[0]) << c.method;
+      EXPECT_GT(c.elevationVertical.sweepSmoothness, 0.0) << c.method << ": the layers move as the camera rises";
     }
     if (c.method == "truth") {
       // The truth against itself: the scoring path gives exactly 1 and 0.
@@ -471,16 +486,27 @@ TEST(Quality, PartsCentroidsAndElevations) {
     // Elevation 0 on the coarse grid is the curve at those azimuths (the vertical scale is 1).
     double sum = 0;
     for (std::size_t i = 0; i < c.iou.size(); i += 2) sum += c.iou[i];
-    EXPECT_NEAR(c.elevationMeanIoU[0], sum / 4.0, 1e-12) << c.method;
+    EXPECT_NEAR(c.elevation.meanIoU[0], sum / 4.0, 1e-12) << c.method;
     if (c.method == "bdh+parallax") {
       // At the view centres every part is its drawing, which is the truth's own pixels.
       for (std::size_t k = 0; k < c.partIoU.size(); ++k) EXPECT_GT(c.partIoU[k], 0.95) << report->partNames[k];
       EXPECT_LT(c.meanCentroidError, 1.0);
     }
   }
+  // The ξ variant: the same picture at elevation 0, another from above.
+  const QualityCurve* upright = nullptr;
+  const QualityCurve* leaning = nullptr;
+  for (const QualityCurve& c : report->curves) {
+    if (c.method == "bdh+parallax" && c.variant.empty()) upright = &c;
+    if (c.method == "bdh+parallax" && c.variant == "ξ = 0.3") leaning = &c;
+  }
+  ASSERT_TRUE(upright && leaning);
+  EXPECT_EQ(leaning->elevationVertical.meanIoU[0], upright->elevationVertical.meanIoU[0]);
+  EXPECT_NE(leaning->elevationVertical.meanIoU[1], upright->elevationVertical.meanIoU[1]);
   auto md = writeQualityReport(*report, dir.path() / "quality.md", params);
   ASSERT_TRUE(md.ok()) << md.error().message();
   EXPECT_NE(md->find("| upper_leg_r |"), std::string::npos);
+  EXPECT_NE(md->find("| bdh+parallax+vertical, ξ = 0.3 |"), std::string::npos);
   params.parts = {"no_such_part"};
   EXPECT_FALSE(measureQuality(dir.path() / "mannequin.json", params).ok());
 }
@@ -496,9 +522,11 @@ TEST(Quality, AutomaticJointsRowScoresABuildWithoutMasks) {
   params.stepDeg = 45.0;  // the view centres
   params.truthSupersample = 1;
   params.elevations = {0.0};
+  params.sweepToDeg = 0;
   params.parts = {"torso", "upper_leg_r"};
   params.variants = defaultQualityVariants();
-  ASSERT_EQ(params.variants.size(), 2u);
+  ASSERT_EQ(params.variants.size(), 3u);
+  params.variants.resize(2);  // as painted, automatic joints
   params.variants[0].methods = {"bdh+parallax"};
   auto report = measureQuality(file, params);
   ASSERT_TRUE(report.ok()) << report.error().message();

@@ -21,8 +21,11 @@ struct Vec2 {
 
 /// Character-wide parameters (product.md §1, §2.2).
 struct CharacterSettings {
-  double zeta = 1.0;                   ///< ζ: balances how far one λ unit moves a part (> 0).
-  double xi = 0.3;                     ///< ξ: attenuation of the billboard tilt about x, in [0, 1].
+  double zeta = 1.0;  ///< ζ: balances how far one λ unit moves a part (> 0).
+  /// ξ: attenuation of the billboard tilt about x, in [0, 1]. 0 (the default) keeps the plane
+  /// upright, as a body stands: with vertical parallax that is what a 3D figure seen from above
+  /// looks like (docs/quality.md, "Elevations"); more leans it toward a camera above.
+  double xi = 0.0;
   double thresholdHalfWidthDeg = 8.0;  ///< δ: half-width of each transition zone, degrees, (0, kMaxZoneHalfWidthDeg].
   /// Seen from above or below, layers also shift down the screen by their depth (layerShift).
   bool verticalParallax = true;

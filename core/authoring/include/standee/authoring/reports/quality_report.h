@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +24,7 @@ struct QualityVariant {
   /// Every joint mask removed (painted and proposed): the build derives each joint itself (the
   /// automatic path, docs/transitions.md "Build").
   bool clearJointMasks = false;
+  std::optional<double> xi;          ///< The character's ξ replaced by this (the tilt toward a camera above).
   std::vector<std::string> methods;  ///< Methods scored on it ("bdh+parallax", ...); empty = every method.
 };
 
@@ -34,7 +36,11 @@ struct QualityParams {
   int threads = 2;           ///< Truth renders and methods run in parallel (the ray caster is the slow part).
   int truthSupersample = 3;  ///< Rays per pixel per axis of the truth (3 = as the drawings were made).
   /// Elevations (degrees) of the whole-character IoU table, besides the azimuth curves at 0.
-  std::vector<double> elevations = {0.0, 15.0, 30.0};
+  std::vector<double> elevations = {0.0, 15.0, 30.0, 45.0};
+  /// The elevation sweep's fixed azimuth and its elevations (every 1° from 0 to the largest):
+  /// the smoothness while the camera rises. sweepToDeg 0: no sweep.
+  double sweepAzimuthDeg = 20.0;
+  double sweepToDeg = 45.0;
   /// Azimuth step at those elevations: rounded to a multiple of stepDeg (their azimuths are a
   /// subset of the curves', so elevation 0 reuses the curves' truth renders).
   double elevationStepDeg = 5.0;
@@ -45,6 +51,15 @@ struct QualityParams {
   /// Called as the work advances: the stage ("builds", "truth renders", "methods"), how much of
   /// it is done and its total. From the measuring threads, one call at a time.
   std::function<void(std::string_view stage, int done, int total)> progress;
+};
+
+/// One way of drawing at the elevations of the table and along the elevation sweep.
+struct ElevationScores {
+  /// Per QualityParams::elevations entry: whole-character IoU, mean and min over the azimuth
+  /// grid, and the mean part IoU (each part alone, as at elevation 0).
+  std::vector<double> meanIoU, minIoU, meanPartIoU;
+  /// Largest change per degree of elevation along the sweep, divided by the truth's median.
+  double sweepSmoothness = 0;
 };
 
 /// One method's curves over the azimuths.
@@ -82,8 +97,10 @@ struct QualityCurve {
   bool maxCentroidInFade = false;  ///< The largest error is in a fade (the part absent in one view).
   /// The same over the pairs outside fades (a fading part stays at its drawing; the truth moves on).
   double meanCentroidErrorNoFade = 0, maxCentroidErrorNoFade = 0;
-  /// Whole-character IoU per QualityParams::elevations entry (mean and min over that grid).
-  std::vector<double> elevationMeanIoU, elevationMinIoU;
+  /// At the elevations, drawn with the horizontal shift only (the paper's parallax).
+  ElevationScores elevation;
+  /// The same with vertical parallax (methods with parallax only; empty otherwise).
+  ElevationScores elevationVertical;
   /// The same mean without the vertical scale (the canvas drawn 1:1 at every elevation), as a
   /// check of the tilt's derivation.
   std::vector<double> elevationMeanIoUUnscaled;
@@ -105,7 +122,9 @@ struct QualityReport {
   std::vector<double> elevations;           ///< Of the elevation table.
   double elevationStepDeg = 0;              ///< Azimuth step actually used at the elevations.
   std::size_t elevationAzimuths = 0;        ///< Azimuths per elevation.
-  double xi = 0;                            ///< ξ of the project (the tilt of the billboard).
+  double sweepAzimuthDeg = 0;               ///< The elevation sweep (empty when not run).
+  std::vector<double> sweepElevations;
+  double xi = 0;  ///< ξ of the project (the tilt of the billboard).
   double milliseconds = 0;
   double truthMilliseconds = 0;  ///< Of which truth renders.
 };

@@ -48,6 +48,10 @@ void rasterizeCharacter(const CharacterFrame& frame, RasterCanvas& canvas, Vec2 
 void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanvas& canvas, double anchorY,
                                          double scale = 1.0, Vec2 offset = {});
 
+/// One part as rasterizeCharacterSeenFromElevation draws it; returns what rasterizePart returns.
+PixelRect rasterizePartSeenFromElevation(const PartState& part, double elevationDeg, RasterCanvas& canvas,
+                                         double anchorY, double scale = 1.0, Vec2 offset = {});
+
 /// Draws one part of a character frame alone (its layers, shifted by its parallax), as
 /// rasterizeCharacter draws it. Returns the canvas rectangle it may have touched (clipped to the
 /// canvas; empty when the part draws nothing).

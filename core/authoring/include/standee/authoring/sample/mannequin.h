@@ -97,6 +97,11 @@ double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View vie
 /// Writes the sample project into `folder`: mannequin.json, drawings/, truth/ (renders at every
 /// view centre and sector boundary, depths.json). Parts hidden in a view are marked absent.
 Status writeMannequinProject(const std::filesystem::path& folder, const MannequinParams& params = {});
+/// The true renders every 22.5° from `elevationDeg` into folder/truth/: azimuth_AAAA.png at 0
+/// (tenths of a degree), elevation_+EEE_azimuth_AAAA.png otherwise (tenths too). They compare
+/// pixel by pixel with `standee-cli render --ortho --elevation`.
+Status writeMannequinTruth(const std::filesystem::path& folder, double elevationDeg,
+                           const MannequinParams& params = {});
 
 /// The animated test character (docs/animation.md). Adds to the mannequin project `projectFile`
 /// (written by writeMannequinProject with the same `params`): a closed-eye drawing for both eyes
