@@ -129,6 +129,17 @@ bool parsePositiveInt(const std::string& text, int& value) {
   }
 }
 
+bool poseOption(const Parsed& parsed, authoring::MannequinPose& pose) {
+  const std::string* word = parsed.option("--pose");
+  if (!word) return true;
+  if (*word == "walking" || *word == "reaching") {
+    pose = *word == "walking" ? authoring::MannequinPose::Walking : authoring::MannequinPose::Reaching;
+    return true;
+  }
+  std::fprintf(stderr, "standee-cli: --pose is walking or reaching, not '%s'\n", word->c_str());
+  return false;
+}
+
 bool clipOptions(const Parsed& parsed, const Project& project, RigOptions& rig) {
   const std::string* name = parsed.option("--clip");
   if (!name) {

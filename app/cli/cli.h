@@ -16,6 +16,7 @@
 
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/mesh/alpha_mesh.h"
+#include "standee/authoring/sample/mannequin.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/expected.h"
 
@@ -69,6 +70,8 @@ bool parsePositiveInt(const std::string& text, int& value);
 /// --clip NAME [--time S]: the clip's index in `project` (-1 without --clip), or false (with a
 /// message) for an unknown clip or a bad time.
 bool clipOptions(const Parsed& parsed, const Project& project, RigOptions& rig);
+/// --pose walking|reaching (the mannequin's figure); false (with a message) for another word.
+bool poseOption(const Parsed& parsed, authoring::MannequinPose& pose);
 /// --max-edge, --edges-across, --min-angle, --alpha-threshold.
 bool meshParams(const Parsed& parsed, authoring::AlphaMeshParams& params);
 /// --outline outward|centred, --spill PX.

@@ -11,11 +11,14 @@ namespace {
 
 int runMannequin(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o", "--truth-elevation"}, parsed, {"--clips"}) || !parsed.positional.empty() ||
+  if (!parseArgs(args, {"-o", "--truth-elevation", "--pose"}, parsed, {"--clips"}) || !parsed.positional.empty() ||
       !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli mannequin -o DIR [--clips] [--truth-elevation DEG]\n");
+    std::fprintf(stderr,
+                 "usage: standee-cli mannequin -o DIR [--clips] [--truth-elevation DEG] [--pose walking|reaching]\n");
     return 2;
   }
+  authoring::MannequinParams params;
+  if (!poseOption(parsed, params.pose)) return 2;
   double elevation = 0;
   if (const auto* e = parsed.option("--truth-elevation")) {
     try {
@@ -30,8 +33,8 @@ int runMannequin(const Args& args) {
   }
   const std::filesystem::path folder = *parsed.option("-o");
   if (!createOutputFolder(folder)) return 1;
-  if (!orSay(authoring::writeMannequinProject(folder))) return 1;
-  if (elevation != 0 && !orSay(authoring::writeMannequinTruth(folder, elevation))) return 1;
+  if (!orSay(authoring::writeMannequinProject(folder, params))) return 1;
+  if (elevation != 0 && !orSay(authoring::writeMannequinTruth(folder, elevation, params))) return 1;
   if (parsed.flag("--clips")) {
     if (!orSay(authoring::addMannequinClips(folder / "mannequin.json"))) return 1;
   }
@@ -42,13 +45,14 @@ int runMannequin(const Args& args) {
 }  // namespace
 
 Command mannequinCommand() {
-  return {"mannequin", "mannequin -o DIR [--clips] [--truth-elevation DEG]",
+  return {"mannequin", "mannequin -o DIR [--clips] [--truth-elevation DEG] [--pose walking|reaching]",
           "Writes the procedural sample character: DIR/mannequin.json, its drawings and joint masks,\n"
           "and DIR/truth/ (true 3D renders every 22.5 degrees and true part depths). Deterministic:\n"
           "the same build writes byte-identical files. --clips: the animated test character (as\n"
           "mannequin-clips). --truth-elevation DEG: also the true renders from that elevation\n"
           "(truth/elevation_+EEE_azimuth_AAAA.png, tenths of a degree), which compare pixel by pixel\n"
-          "with `render --ortho --elevation DEG`.",
+          "with `render --ortho --elevation DEG`. --pose reaching: a second figure (an arm stretched\n"
+          "toward the viewer, a knee raised) for the reports; the sample walks.",
           runMannequin};
 }
 

@@ -13,12 +13,15 @@ namespace {
 
 int runQuality(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"-o", "--step", "--threads"}, parsed) || parsed.positional.size() != 1 ||
+  if (!parseArgs(args, {"-o", "--step", "--threads", "--pose"}, parsed) || parsed.positional.size() != 1 ||
       !parsed.option("-o")) {
-    std::fprintf(stderr, "usage: standee-cli quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]\n");
+    std::fprintf(stderr,
+                 "usage: standee-cli quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N] [--pose "
+                 "walking|reaching]\n");
     return 2;
   }
   authoring::QualityParams params;
+  if (!poseOption(parsed, params.pose)) return 2;
   if (const auto* threads = parsed.option("--threads"); threads && !parsePositiveInt(*threads, params.threads)) {
     std::fprintf(stderr, "standee-cli quality: --threads needs a positive integer\n");
     return 2;
@@ -73,11 +76,12 @@ int runQuality(const Args& args) {
 }  // namespace
 
 Command qualityCommand() {
-  return {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N]",
+  return {"quality", "quality MANNEQUIN.json -o REPORT.md [--step DEG] [--threads N] [--pose walking|reaching]",
           "Regenerates the quality report (docs/quality.md and its plots): the mannequin, built afresh in a\n"
           "scratch folder, at every --step degrees (default 1) against its true 3D render, per method\n"
           "(snap, cross-fade, linear, ARAP, BDH, each with and without parallax): silhouette IoU, colour\n"
-          "error, smoothness; and the same mannequin with its joint masks deleted (the automatic path).",
+          "error, smoothness; and the same mannequin with its joint masks deleted (the automatic path).\n"
+          "--pose: the figure the project was made from (`mannequin --pose`; default walking).",
           runQuality};
 }
 

@@ -239,6 +239,29 @@ TEST(Cli, ImportedArtHasParallaxWithoutALambdaStep) {
   for (std::size_t i = 0; i < withParallax.rgba.size(); i += 4)
     differing += std::abs(int(withParallax.rgba[i + 2]) - int(without.rgba[i + 2])) > 64;
   EXPECT_GT(differing, 100) << "the arm's layer shifts by its depth";
+  // From above: --elevation 0 is the level view byte for byte; at 30° the picture is the canvas
+  // foreshortened (fewer covered rows), and vertical parallax moves the arm down its plane.
+  auto differ = [](const Image& a, const Image& b) {
+    int n = 0;
+    for (std::size_t i = 0; i < a.rgba.size() && i < b.rgba.size(); i += 4)
+      n += std::abs(int(a.rgba[i + 3]) - int(b.rgba[i + 3])) > 64 || std::abs(int(a.rgba[i]) - int(b.rgba[i])) > 64;
+    return n;
+  };
+  EXPECT_EQ(render(" --elevation 0", "level.png").rgba, withParallax.rgba);
+  const Image above = render(" --elevation 30", "above.png");
+  const Image aboveLevel = render(" --elevation 30 --no-vertical-parallax", "above_flat.png");
+  ASSERT_EQ(above.rgba.size(), withParallax.rgba.size());
+  auto coveredRows = [](const Image& image) {
+    int rows = 0;
+    for (int y = 0; y < image.height; ++y) {
+      bool any = false;
+      for (int x = 0; x < image.width && !any; ++x) any = image.pixel(x, y)[3] > 128;
+      rows += any;
+    }
+    return rows;
+  };
+  EXPECT_LT(coveredRows(aboveLevel), coveredRows(withParallax)) << "seen from 30°, the upright plane is foreshortened";
+  EXPECT_GT(differ(above, aboveLevel), 50) << "vertical parallax moves the arm's layer";
 }
 
 // export builds first and reports as build does: the built mannequin's one cross-fade (its mouth

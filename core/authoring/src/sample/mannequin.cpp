@@ -327,7 +327,7 @@ MannequinPart makePart(std::string name, std::vector<Solid> solids, std::array<u
 
 }  // namespace
 
-Mannequin buildMannequin() {
+Mannequin buildMannequin(MannequinPose pose) {
   Mannequin m;
   auto& p = m.parts;
   // Head with a nose, so the facing direction reads in every view.
@@ -347,34 +347,58 @@ Mannequin buildMannequin() {
                        {230, 230, 210}, 0.06));
   p.push_back(makePart("pelvis", {ellipsoid({0, 0.96, 0}, {0.16, 0.1, 0.11})}, {40, 50, 110}, Pattern::Dots,
                        {200, 200, 230}, 0.04));
-  // Walking pose: right arm forward, left arm back; left leg forward, right leg back.
-  const Vec3 shoulder{-0.205, 1.43, 0}, elbow{-0.265, 1.17, 0.07}, wrist{-0.275, 0.94, 0.13}, hand{-0.28, 0.88, 0.15};
-  const Vec3 hip{-0.09, 0.93, 0}, knee{-0.10, 0.52, -0.07}, ankle{-0.10, 0.10, -0.10};
+  // The joints of each side, the right side (-x) first. Walking: right arm forward, left arm
+  // back; left leg forward, right leg back (the left side mirrors x and swings the other way).
+  // Reaching: the right arm stretched toward the viewer, the left hanging; the left knee raised
+  // forward, the right leg standing.
+  struct Limbs {
+    Vec3 shoulder, elbow, wrist, hand, hip, knee, ankle;
+  };
+  const Limbs walkingRight{{-0.205, 1.43, 0}, {-0.265, 1.17, 0.07}, {-0.275, 0.94, 0.13}, {-0.28, 0.88, 0.15},
+                           {-0.09, 0.93, 0},  {-0.10, 0.52, -0.07}, {-0.10, 0.10, -0.10}};
+  auto swung = [](const Limbs& l) {
+    auto mirror = [](Vec3 v) { return Vec3{-v.x, v.y, -v.z}; };
+    return Limbs{mirror(l.shoulder), mirror(l.elbow), mirror(l.wrist), mirror(l.hand),
+                 mirror(l.hip),      mirror(l.knee),  mirror(l.ankle)};
+  };
+  const std::array<Limbs, 2> limbs = pose == MannequinPose::Walking
+                                         ? std::array<Limbs, 2>{walkingRight, swung(walkingRight)}
+                                         : std::array<Limbs, 2>{Limbs{{-0.205, 1.43, 0},
+                                                                      {-0.235, 1.35, 0.25},
+                                                                      {-0.245, 1.32, 0.49},
+                                                                      {-0.25, 1.31, 0.55},
+                                                                      {-0.09, 0.93, 0},
+                                                                      {-0.095, 0.52, 0.0},
+                                                                      {-0.10, 0.10, -0.02}},
+                                                                Limbs{{0.205, 1.43, 0},
+                                                                      {0.27, 1.17, -0.05},
+                                                                      {0.29, 0.94, 0.02},
+                                                                      {0.295, 0.88, 0.03},
+                                                                      {0.09, 0.93, 0},
+                                                                      {0.11, 0.66, 0.26},
+                                                                      {0.11, 0.30, 0.22}}};
   struct Side {
     const char* suffix;
-    double mirrorX;
     std::array<unsigned char, 3> upperArm, lowerArm, hand, upperLeg, lowerLeg, foot;
   };
   const std::array<Side, 2> sides = {{
-      {"_r", 1.0, {220, 70, 50}, {240, 140, 40}, {240, 200, 120}, {150, 30, 40}, {110, 30, 60}, {120, 80, 40}},
-      {"_l", -1.0, {50, 90, 210}, {40, 180, 220}, {180, 200, 240}, {120, 60, 170}, {160, 110, 210}, {70, 70, 80}},
+      {"_r", {220, 70, 50}, {240, 140, 40}, {240, 200, 120}, {150, 30, 40}, {110, 30, 60}, {120, 80, 40}},
+      {"_l", {50, 90, 210}, {40, 180, 220}, {180, 200, 240}, {120, 60, 170}, {160, 110, 210}, {70, 70, 80}},
   }};
-  for (const Side& side : sides) {
-    // The right side is modelled; the left side mirrors x and swings the other way (z negated).
-    // Feet keep pointing forward on both sides.
-    auto place = [&](Vec3 v) { return side.mirrorX > 0 ? v : Vec3{-v.x, v.y, -v.z}; };
+  for (std::size_t k = 0; k < sides.size(); ++k) {
+    const Side& side = sides[k];
+    const Limbs& l = limbs[k];
     const std::string s = side.suffix;
-    p.push_back(makePart("upper_arm" + s, {capsule(place(shoulder), place(elbow), 0.046)}, side.upperArm,
-                         Pattern::Rings, {250, 240, 220}, 0.05));
-    p.push_back(makePart("lower_arm" + s, {capsule(place(elbow), place(wrist), 0.038)}, side.lowerArm, Pattern::Dots,
+    p.push_back(makePart("upper_arm" + s, {capsule(l.shoulder, l.elbow, 0.046)}, side.upperArm, Pattern::Rings,
+                         {250, 240, 220}, 0.05));
+    p.push_back(makePart("lower_arm" + s, {capsule(l.elbow, l.wrist, 0.038)}, side.lowerArm, Pattern::Dots,
                          {255, 250, 230}, 0.03));
-    p.push_back(makePart("hand" + s, {ellipsoid(place(hand), {0.03, 0.05, 0.04})}, side.hand));
-    p.push_back(makePart("upper_leg" + s, {capsule(place(hip), place(knee), 0.07)}, side.upperLeg, Pattern::Rings,
+    p.push_back(makePart("hand" + s, {ellipsoid(l.hand, {0.03, 0.05, 0.04})}, side.hand));
+    p.push_back(makePart("upper_leg" + s, {capsule(l.hip, l.knee, 0.07)}, side.upperLeg, Pattern::Rings,
                          {240, 220, 200}, 0.07));
-    p.push_back(makePart("lower_leg" + s, {capsule(place(knee), place(ankle), 0.055)}, side.lowerLeg, Pattern::Dots,
+    p.push_back(makePart("lower_leg" + s, {capsule(l.knee, l.ankle, 0.055)}, side.lowerLeg, Pattern::Dots,
                          {235, 225, 240}, 0.04));
-    p.push_back(
-        makePart("foot" + s, {ellipsoid(place(ankle) + Vec3{0, -0.055, 0.05}, {0.045, 0.045, 0.1})}, side.foot));
+    p.push_back(makePart("foot" + s, {ellipsoid(l.ankle + Vec3{0, -0.055, 0.05}, {0.045, 0.045, 0.1})}, side.foot));
   }
   return m;
 }
@@ -521,7 +545,7 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
   constexpr double kAbsentBelowVisibleFraction = 0.03;
   // λ spacing: one λ unit is 5 cm of depth.
   constexpr double kDepthPerLambda = 0.05;
-  const Mannequin mannequin = buildMannequin();
+  const Mannequin mannequin = buildMannequin(params.pose);
   LayerStack stack{params.canvasWidth, params.canvasHeight, {}};
   for (std::size_t index = 0; index < mannequin.parts.size(); ++index) {
     PartLayers layers{mannequin.parts[index].name, {}, {}};
@@ -568,7 +592,7 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
 }
 
 Status writeMannequinTruth(const std::filesystem::path& folder, double elevationDeg, const MannequinParams& params) {
-  const Mannequin mannequin = buildMannequin();
+  const Mannequin mannequin = buildMannequin(params.pose);
   std::error_code ec;
   std::filesystem::create_directories(folder / "truth", ec);
   if (ec) return Error{displayPath(folder / "truth"), "", "cannot create the folder: " + ec.message()};

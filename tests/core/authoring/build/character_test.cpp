@@ -366,6 +366,61 @@ TEST_F(BuiltCharacter, ParallaxIsAPureFunctionOfTheAzimuth) {
   }
 }
 
+// Seen from above, each layer also shifts down its plane: d cos(a - a_view) sin(e) / cos(e - tilt)
+// per view, blended by t (docs/transitions.md, "Parallax"), the same at every visit, 0 at elevation
+// 0 and with the setting off, and what a point that much nearer the viewer does on screen.
+TEST_F(BuiltCharacter, VerticalParallaxFollowsTheFormulaAndIsStateless) {
+  Project& project = asset_->project;
+  auto expected = [&](const PartState& p, double a, double e) {
+    const Part& part = project.parts[static_cast<std::size_t>(p.part)];
+    const CharacterSettings settings = effectiveSettings(project, part);
+    const double rad = std::numbers::pi / 180.0, tilt = settings.xi * e;
+    auto shift = [&](View v) {
+      const double d = part.view(v).lambda / settings.zeta * project.depthUnitPx;
+      return d * std::cos((a - viewCentreDegrees(v)) * rad) * std::sin(e * rad) / std::cos((e - tilt) * rad);
+    };
+    return (1 - p.t) * shift(p.from) + p.t * shift(nextView(p.from));
+  };
+  const std::vector<std::array<double, 2>> poses = {{0, 15}, {10, 30}, {22.5, 45}, {67.5, -20}, {200, 30}, {337, 5}};
+  CharacterInstance instance(*asset_);
+  std::vector<std::vector<double>> first;
+  int nonZero = 0;
+  for (const auto& [a, e] : poses) {
+    first.emplace_back();
+    for (const PartState& p : instance.evaluate({a, e}).parts) {
+      EXPECT_NEAR(p.verticalParallaxPx, expected(p, a, e), 1e-9) << "azimuth " << a << " elevation " << e;
+      first.back().push_back(p.verticalParallaxPx);
+      nonZero += std::abs(p.verticalParallaxPx) > 0.5;
+    }
+  }
+  EXPECT_GT(nonZero, 10) << "the sample's parts have depth: most vertical shifts are not zero";
+  // On screen (the plane's shift times cos(e - tilt)) a nearer layer moves down by d cos(a - a_c) sin e.
+  const double before = project.settings.xi;
+  project.settings.xi = 0.4;
+  for (const PartState& p : instance.evaluate({0, 30}).parts) {
+    const Part& part = project.parts[static_cast<std::size_t>(p.part)];
+    const double d = part.view(View::Front).lambda / effectiveSettings(project, part).zeta * project.depthUnitPx;
+    const double onScreen = p.verticalParallaxPx * std::cos((30 - p.tiltDeg) * std::numbers::pi / 180.0);
+    EXPECT_NEAR(onScreen, d * 0.5, 1e-9) << "part " << p.part;
+  }
+  project.settings.xi = before;
+  // Revisits in reverse order, after other poses: the same shifts.
+  for (std::size_t i = poses.size(); i-- > 0;) {
+    instance.evaluate({poses[i][0] + 77.0, -poses[i][1]});
+    const auto& again = instance.evaluate({poses[i][0], poses[i][1]});
+    ASSERT_EQ(again.parts.size(), first[i].size());
+    for (std::size_t k = 0; k < again.parts.size(); ++k) EXPECT_EQ(again.parts[k].verticalParallaxPx, first[i][k]);
+  }
+  // Level, or switched off (the project's setting or the rig option): no vertical shift.
+  for (const PartState& p : instance.evaluate({30, 0}).parts) EXPECT_EQ(p.verticalParallaxPx, 0.0);
+  RigOptions horizontal;
+  horizontal.verticalParallax = false;
+  for (const PartState& p : instance.evaluate({30, 30}, horizontal).parts) EXPECT_EQ(p.verticalParallaxPx, 0.0);
+  project.settings.verticalParallax = false;
+  for (const PartState& p : instance.evaluate({30, 30}).parts) EXPECT_EQ(p.verticalParallaxPx, 0.0);
+  project.settings.verticalParallax = true;
+}
+
 // The tilt toward a camera above is the part's ξ times the elevation: the character's ξ, or the
 // part's override, which leans that part's plane alone.
 TEST_F(BuiltCharacter, APartsXiOverrideTiltsItsPlaneAlone) {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "standee/authoring/sample/mannequin.h"
 #include "standee/runtime/expected.h"
 
 namespace standee::authoring {
@@ -32,6 +33,8 @@ struct QualityVariant {
 std::vector<QualityVariant> defaultQualityVariants();
 
 struct QualityParams {
+  /// The mannequin the project was made from (`standee-cli mannequin --pose`): its 3D truth.
+  MannequinPose pose = MannequinPose::Walking;
   double stepDeg = 1.0;      ///< Azimuth step.
   int threads = 2;           ///< Truth renders and methods run in parallel (the ray caster is the slow part).
   int truthSupersample = 3;  ///< Rays per pixel per axis of the truth (3 = as the drawings were made).

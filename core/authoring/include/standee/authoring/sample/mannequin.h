@@ -49,15 +49,20 @@ struct Mannequin {
   std::vector<MannequinPart> parts;
 };
 
+/// The figure's pose: the bundled sample walks; the reaching one (an arm stretched toward the
+/// viewer, a knee raised) is a second character for the reports, with more depth to show.
+enum class MannequinPose { Walking, Reaching };
+
 struct MannequinParams {
+  MannequinPose pose = MannequinPose::Walking;
   int canvasWidth = 480;
   int canvasHeight = 720;
   double pixelsPerUnit = 360;  ///< Canvas pixels per metre.
   int supersample = 3;         ///< Rays per pixel per axis (anti-aliasing).
 };
 
-/// The 19-part mannequin in a walking pose (right arm and left leg forward).
-Mannequin buildMannequin();
+/// The 19-part mannequin, walking (right arm and left leg forward) or reaching.
+Mannequin buildMannequin(MannequinPose pose = MannequinPose::Walking);
 
 /// Canvas point that the character's origin (between the feet, on the ground) projects to.
 std::array<double, 2> mannequinAnchor(const MannequinParams& params);
