@@ -25,11 +25,11 @@ std::filesystem::path defaultBenchProject() {
 
 int runBench(const Args& args) {
   Parsed parsed;
-  if (!parseArgs(args, {"--repetitions", "--frames", "--densities", "--crowd", "--json"}, parsed) ||
+  if (!parseArgs(args, {"--repetitions", "--frames", "--densities", "--crowd", "--threads", "--json"}, parsed) ||
       parsed.positional.size() > 1) {
     std::fprintf(stderr,
                  "usage: standee-cli bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] "
-                 "[--densities PX,PX,..|none] [--json OUT.json]\n");
+                 "[--threads N] [--densities PX,PX,..|none] [--json OUT.json]\n");
     return 2;
   }
   authoring::RuntimeBenchParams params;
@@ -38,8 +38,9 @@ int runBench(const Args& args) {
   int& crowd = params.crowd;
   if ((parsed.option("--repetitions") && !parsePositiveInt(*parsed.option("--repetitions"), repetitions)) ||
       (parsed.option("--frames") && !parsePositiveInt(*parsed.option("--frames"), frames)) ||
-      (parsed.option("--crowd") && !parsePositiveInt(*parsed.option("--crowd"), crowd))) {
-    std::fprintf(stderr, "standee-cli bench: --repetitions, --frames and --crowd need positive integers\n");
+      (parsed.option("--crowd") && !parsePositiveInt(*parsed.option("--crowd"), crowd)) ||
+      (parsed.option("--threads") && !parsePositiveInt(*parsed.option("--threads"), params.threads))) {
+    std::fprintf(stderr, "standee-cli bench: --repetitions, --frames, --crowd and --threads need positive integers\n");
     return 2;
   }
   std::vector<double>& densities = params.densities;
@@ -87,6 +88,11 @@ int runBench(const Args& args) {
   }
   std::printf("  %d characters, one asset, 1 thread:  median %.3f ms per frame (%.4f ms per character)\n", crowd,
               bench->crowdFrame.medianMs(), bench->crowdFrame.medianMs() / crowd);
+  if (!bench->crowdFrameThreaded.msPerFrame.empty()) {
+    const double one = bench->crowdFrame.medianMs(), many = bench->crowdFrameThreaded.medianMs();
+    std::printf("  %d characters, one asset, %d threads: median %.3f ms per frame (%.4f ms per character, %.2fx)\n",
+                crowd, bench->threads, many, many / crowd, many > 0 ? one / many : 0.0);
+  }
   std::printf("  heap allocations per frame:          %g (%lld in %lld frames after warm-up; counting %s)\n",
               bench->allocationsPerFrame(), bench->allocations, bench->measuredFrames,
               countsMalloc() ? counter : "operator new only (sanitizer build)");
@@ -123,11 +129,13 @@ int runBench(const Args& args) {
 Command benchCommand() {
   return {
       "bench",
-      "bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] [--densities PX,..|none] [--json OUT]",
+      "bench [PROJECT.json|PACKAGE] [--repetitions N] [--frames N] [--crowd N] [--threads N] [--densities PX,..|none] "
+      "[--json OUT]",
       "Measures the runtime on a built project or a package (default: the mannequin sample), one\n"
       "thread, and prints medians over --repetitions (default 5): the per-frame cost of the whole\n"
       "character over an orbit of --frames poses (default 720) and inside the transition zones\n"
-      "(every part morphing), --crowd characters (default 100) sharing the asset, the heap\n"
+      "(every part morphing), --crowd characters (default 100) sharing the asset (on 1 thread, and\n"
+      "again on --threads threads, default 2, each evaluating a slice of them), the heap\n"
       "allocations per frame after warm-up (counted by this program's own operator new and malloc,\n"
       "so the runtime's are included; must be 0), the memory of the asset and of one instance, and\n"
       "the cost against vertex count: the project rebuilt in a temporary folder at each --densities\n"

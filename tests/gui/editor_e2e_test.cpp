@@ -209,6 +209,7 @@ constexpr int kTorsoFrontX = 136, kTorsoFrontY = 271;
 constexpr Region kLeftDrawing{440, 240, 630, 500};
 constexpr int kEraserX = 508, kEraserY = 85;
 constexpr int kZetaX = 88, kZetaY = 386;
+constexpr int kVerticalParallaxX = 18, kVerticalParallaxY = 435;  // the checkbox under ξ
 constexpr int kAzimuthBarX0 = 70, kAzimuthBarX1 = 850, kAzimuthBarY = 642;
 constexpr Region kPreview{875, 90, 1275, 445};
 constexpr int kHeatToggleX = 1205, kHeatToggleY = 79;
@@ -267,6 +268,12 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   session.type("2.5");
   session.key("Return");
 
+  // Vertical parallax off, on again, and the second click undone: each click one undo step, so
+  // the project is saved with it off.
+  session.click(kVerticalParallaxX, kVerticalParallaxY);
+  session.click(kVerticalParallaxX, kVerticalParallaxY);
+  session.key("ctrl+z");
+
   // Scrub the azimuth to 100 degrees: the preview shows the character's right side.
   const Image front = session.screenshot("5-front");
   session.click(kAzimuthBarX0 + (kAzimuthBarX1 - kAzimuthBarX0) * 100 / 360, kAzimuthBarY);
@@ -302,6 +309,8 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
 
   const auto json = nlohmann::json::parse(test::readText(saved));
   EXPECT_DOUBLE_EQ(json["character"]["zeta"].get<double>(), 2.5);
+  EXPECT_EQ(json["character"].value("verticalParallax", true), false) << "off, on, and the second click undone";
+  EXPECT_EQ(json["format"]["version"], 3) << "the setting switched off needs project format 3";
   const auto mask = loadPng(saved.parent_path() / "drawings" / "torso" / "front.joint-front_right.png");
   ASSERT_TRUE(mask.ok());
   const int lost = maskPixels(*maskBefore) - maskPixels(*mask);

@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/document/project_files.h"
@@ -185,6 +187,43 @@ Expected<RuntimeBench> benchRuntime(const std::filesystem::path& input, const Ru
     tally.frames += static_cast<long long>(crowdFrames) * crowd;
     bench.crowdFrame.msPerFrame.push_back(ms / crowdFrames);
   }
+  // The same crowd on several threads (instances are independent; they share the asset's models
+  // read-only): each thread evaluates its slice of the characters for every frame. The threads
+  // start and wait before the clock and the allocation count start, so neither counts them.
+  bench.threads = std::max(1, params.threads);
+  if (bench.threads > 1) {
+    for (int r = 0; r < repetitions; ++r) {
+      std::atomic<bool> go{false};
+      std::atomic<int> ready{0}, finished{0};
+      std::vector<std::thread> workers;
+      workers.reserve(static_cast<std::size_t>(bench.threads));
+      for (int t = 0; t < bench.threads; ++t) {
+        workers.emplace_back([&, t] {
+          ++ready;
+          while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
+          for (int f = 0; f < crowdFrames; ++f) {
+            for (int i = t; i < crowd; i += bench.threads) {
+              ViewAngles pose = orbitPose(f, crowdFrames, r);
+              pose.azimuthDeg += 360.0 * i / crowd;
+              const auto& frame = many[static_cast<std::size_t>(i)]->evaluate(pose);
+              asm volatile("" : : "g"(&frame) : "memory");
+            }
+          }
+          ++finished;
+        });
+      }
+      while (ready.load() < bench.threads) std::this_thread::yield();
+      const long long before = tally.now();
+      const auto start = BenchClock::now();
+      go.store(true, std::memory_order_release);
+      while (finished.load() < bench.threads) std::this_thread::yield();
+      const double ms = std::chrono::duration<double, std::milli>(BenchClock::now() - start).count();
+      tally.allocations += tally.now() - before;
+      tally.frames += static_cast<long long>(crowdFrames) * crowd;
+      for (std::thread& w : workers) w.join();
+      bench.crowdFrameThreaded.msPerFrame.push_back(ms / crowdFrames);
+    }
+  }
   bench.allocations = tally.allocations;
   bench.measuredFrames = tally.frames;
   bench.instanceBytes = many.empty() ? instance.bytes() : many.front()->bytes();
@@ -250,7 +289,7 @@ nlohmann::ordered_json runtimeBenchJson(const RuntimeBench& bench, const std::st
   report["morphs"] = bench.morphs;
   report["repetitions"] = bench.repetitions;
   report["framesPerRepetition"] = bench.frames;
-  report["threads"] = 1;
+  report["threads"] = 1;  // every series but crowd.threaded
   report["allocationCounter"] = counter;
   report["verticesPerFrame"] = bench.verticesPerFrame;
   report["frameOrbit"] = seriesJson(bench.orbit);
@@ -262,6 +301,9 @@ nlohmann::ordered_json runtimeBenchJson(const RuntimeBench& bench, const std::st
         {{"clip", c.name}, {"frameOrbit", seriesJson(c.orbit)}, {"frameInZones", seriesJson(c.zones)}});
   }
   report["crowd"] = {{"characters", bench.crowd}, {"frame", seriesJson(bench.crowdFrame)}};
+  if (!bench.crowdFrameThreaded.msPerFrame.empty()) {
+    report["crowd"]["threaded"] = {{"threads", bench.threads}, {"frame", seriesJson(bench.crowdFrameThreaded)}};
+  }
   report["allocationsPerFrame"] = bench.allocationsPerFrame();
   report["allocations"] = bench.allocations;
   report["measuredFrames"] = bench.measuredFrames;

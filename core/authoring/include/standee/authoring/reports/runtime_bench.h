@@ -1,7 +1,7 @@
 // The runtime's speed and memory on one character (what `standee-cli bench` prints and writes):
 // the per-frame cost over an orbit and inside the zones, with each clip playing, a crowd sharing
 // one asset, heap allocations per frame, memory, and the cost against vertex count from rebuilds
-// at several mesh densities. One thread; medians over repetitions.
+// at several mesh densities. One thread (the crowd also on several); medians over repetitions.
 #pragma once
 
 #include <cstddef>
@@ -29,6 +29,9 @@ struct RuntimeBenchParams {
   int repetitions = 5;
   int frames = 720;  ///< Poses per orbit.
   int crowd = 100;   ///< Characters sharing the asset.
+  /// The crowd again on this many threads (each a slice of the characters), beside the one-thread
+  /// figure; 1: not measured again.
+  int threads = 2;
   /// Max-edge lengths (px) the project is rebuilt at for the cost against vertices (a package
   /// cannot be rebuilt: then none).
   std::vector<double> densities = {16, 12, 8, 6, 4};
@@ -64,7 +67,9 @@ struct RuntimeBench {
   std::vector<ClipBench> clips;
   BenchSeries orbitAfterClips;  ///< The orbit without a clip again, right after the clips.
   int crowd = 0;
-  BenchSeries crowdFrame;  ///< All `crowd` characters.
+  BenchSeries crowdFrame;  ///< All `crowd` characters, one thread.
+  int threads = 1;
+  BenchSeries crowdFrameThreaded;  ///< The same on `threads` threads (empty with one).
   long long allocations = 0, measuredFrames = 0;
   [[nodiscard]] double allocationsPerFrame() const;
   std::size_t assetTransitionBytes = 0, assetModelBytes = 0, instanceBytes = 0, instanceDrawDataBytes = 0;
