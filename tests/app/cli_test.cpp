@@ -495,6 +495,7 @@ TEST(Cli, BenchPrintsMediansAndNoAllocations) {
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(orbit of 48 poses, 1 thread: +median \d+\.\d+ ms)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(inside the zones, 1 thread: +median \d+\.\d+ ms)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(3 characters, one asset, 1 thread: +median \d+\.\d+ ms)"))) << out;
+  EXPECT_TRUE(std::regex_search(out, std::regex(R"(3 characters, one asset, 2 threads: +median \d+\.\d+ ms)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(heap allocations per frame: +0 \(0 in \d+ frames)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(per instance \d+\.\d kB)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(max-edge +12\.0 px: +\d+ vertices, median \d+\.\d+ ms)"))) << out;
@@ -507,6 +508,9 @@ TEST(Cli, BenchPrintsMediansAndNoAllocations) {
   EXPECT_EQ(report["frameOrbit"]["repetitionsMs"].size(), 2u);
   EXPECT_GT(report["frameOrbit"]["medianMs"].get<double>(), 0.0);
   EXPECT_EQ(report["crowd"]["characters"], 3);
+  EXPECT_EQ(report["crowd"]["threaded"]["threads"], 2);
+  EXPECT_EQ(report["crowd"]["threaded"]["frame"]["repetitionsMs"].size(), 2u);
+  EXPECT_EQ(cli("bench " + project + " --threads 0").exitCode, 2);
   ASSERT_EQ(report["density"].size(), 2u);
   EXPECT_LT(report["density"][0]["verticesPerFrame"].get<double>(),
             report["density"][1]["verticesPerFrame"].get<double>());
