@@ -23,7 +23,9 @@ constexpr const char* kAbout =
     "before the first frame. --frames N renders N frames and exits; with --screenshot the\n"
     "last frame is saved as a PNG (use under xvfb-run for headless checks). --bench-frames N\n"
     "plays the orbit for N frames (after the build) and prints the median and 95th percentile\n"
-    "frame time and the time from launch to the first frame. --import ART opens the import\n"
+    "frame time and the time from launch to the first frame; with --clip NAME --play the clip\n"
+    "plays instead, and with --bench-stroke the eraser makes one long stroke on the canvas's left\n"
+    "drawing (select it with --select PART/VIEW) while the orbit plays. --import ART opens the import\n"
     "dialog on ART (a layer folder, sprite sheet, atlas .json, OpenRaster .ora or Photoshop\n"
     ".psd), as dropping it on the window does.\n\n";
 
@@ -42,6 +44,8 @@ int main(int argc, char** argv) {
       {"--time", "SECONDS", "the clip's time"},
       {"--wait-build", "", "finish the background build before the first frame"},
       {"--bench-frames", "N", "play the orbit for N frames and print the frame times"},
+      {"--play", "", "start the --clip playing (with --bench-frames: instead of the orbit)"},
+      {"--bench-stroke", "", "with --bench-frames: erase one long stroke on the canvas meanwhile"},
       {"--autosave-seconds", "S", "how often unsaved work goes to the recovery file (default 60)"},
       {"--import", "ART", "open the import dialog on ART"},
       {"--ui-scale", "S", "fonts and sizes (default: the monitor's content scale)"}};
@@ -55,9 +59,11 @@ int main(int argc, char** argv) {
       !line.number("--ui-scale", 0.5, 4, options.uiScale))
     return 2;
   options.waitForBuild = line.flag("--wait-build");
+  options.playClip = line.flag("--play");
+  options.benchStroke = benchFrames > 0 && line.flag("--bench-stroke");
   if (benchFrames > 0) {
     options.waitForBuild = true;
-    options.playOrbit = true;
+    options.playOrbit = !options.playClip;
   }
   if (const std::string* art = line.value("--import")) options.importArt = std::filesystem::path(*art);
   if (const std::string* clip = line.value("--clip")) options.clip = *clip;
@@ -117,10 +123,13 @@ int main(int argc, char** argv) {
         const double median = frameMs[frameMs.size() / 2];
         const double p95 = frameMs[std::min(frameMs.size() - 1, frameMs.size() * 95 / 100)];
         const auto size = (*opened)->framebufferSize();
+        const std::string doing = options.playClip      ? "while the clip '" + options.clip + "' plays"
+                                  : options.benchStroke ? "while orbiting and painting a stroke"
+                                                        : "while orbiting";
         std::printf(
-            "%d frames at %dx%d while orbiting: median %.2f ms (%.0f frames/s), 95th percentile %.2f ms; "
+            "%d frames at %dx%d %s: median %.2f ms (%.0f frames/s), 95th percentile %.2f ms; "
             "launch to first frame %.0f ms (including the build)\n",
-            benchFrames, size[0], size[1], median, 1000.0 / median, p95, firstFrameMs);
+            benchFrames, size[0], size[1], doing.c_str(), median, 1000.0 / median, p95, firstFrameMs);
         break;
       }
     }

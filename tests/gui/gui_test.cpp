@@ -87,6 +87,23 @@ TEST(EditorGui, OpensTheSampleShowingCoverageCanvasAndPreview) {
       << " pixels change over the three degrees)";
 }
 
+// The editor's stroke benchmark paints through the real input path, and the stroke preview, which
+// uploads only what each frame's dabs changed, shows the whole stroke so far: at frame 100 (inside
+// the first stroke) the eraser's ring is missing from the torso's red joint overlay.
+TEST(EditorGui, TheStrokeBenchmarkErasesAndThePreviewShowsTheWholeStroke) {
+  test::TempDir dir;
+  const auto sampleFile = test::sampleCopy(dir.path());
+  test::seedBuildCache(sampleFile);
+  const std::string args = test::quoted(sampleFile) + " --size 1280x720 --select torso/front --frames 100";
+  const Image still = screenshotOf(kEditor, args, dir);
+  const Image stroked = screenshotOf(kEditor, args + " --bench-frames 1000 --bench-stroke", dir);
+  const Region leftDrawing{440, 240, 630, 500};
+  const long long before = countPixels(still, leftDrawing, jointRed),
+                  after = countPixels(stroked, leftDrawing, jointRed);
+  EXPECT_GT(before, 20000);
+  EXPECT_LT(after, before - 2000) << "the ring of 100 frames of dabs (not only the first dab) is erased";
+}
+
 // High-DPI: --ui-scale (by default the monitor's content scale) rasterises the font at that size
 // and scales ImGui's sizes: the menu bar is twice as tall at 2 as at 1.
 TEST(EditorGui, TheUiScaleEnlargesFontsAndSizes) {

@@ -9,6 +9,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <tuple>
@@ -17,6 +18,7 @@
 #include "file_browser.h"
 #include "import_dialog.h"
 #include "key_presses.h"
+#include "panels/layout.h"
 #include "recent_files.h"
 #include "shortcuts.h"
 #include "standee/authoring/build/package_export.h"
@@ -133,6 +135,7 @@ struct Editor::Impl {
 
   // Bookkeeping.
   double lastTime = 0;
+  long long benchStrokeFrames = 0;  // frames of the benchmark stroke so far
   double lastAutosave = 0;
   std::uint64_t autosavedVersion = 0;
   std::uint64_t syncedRevision = ~std::uint64_t{0};
@@ -773,6 +776,8 @@ Expected<std::unique_ptr<Editor>> Editor::create(render::Window& window, const E
 
   impl.state.orbit.azimuthDeg = options.azimuthDeg;
   impl.state.playOrbit = options.playOrbit;
+  impl.state.playClip = options.playClip;
+  if (options.benchStroke) impl.state.tool = Tool::Eraser;  // visible on a painted mask
   if (options.project) {
     (void)editor->openProject(*options.project);  // a failure is shown in the window
     if (impl.document) {
@@ -835,6 +840,17 @@ void Editor::frame() {
   if (scale != uiScale()) applyUiScale(scale, impl.uiFont, true);
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  if (impl.options.benchStroke) {
+    // After the backend has read the real pointer, so this one wins.
+    const SlotRect canvas = slotRect(Slot::Canvas);
+    const float radius = std::min(canvas.extent.x, canvas.extent.y) * 0.08f;
+    const double angle = 0.15 * static_cast<double>(impl.benchStrokeFrames++);
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = {canvas.pos.x + canvas.extent.x * 0.25f + radius * static_cast<float>(std::cos(angle)),
+                   canvas.pos.y + canvas.extent.y * 0.5f + radius * static_cast<float>(std::sin(angle))};
+    // Lifted for one frame in every 120: strokes of two seconds each, as an artist paints.
+    io.MouseDown[ImGuiMouseButton_Left] = impl.benchStrokeFrames % 120 != 1;
+  }
   ImGui::NewFrame();
   impl.handleShortcuts();
   impl.drawMenuBar();

@@ -1,5 +1,6 @@
 #include "standee/render/scene_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -30,6 +31,20 @@ Texture::Texture(const Image& image)
 
 Texture::~Texture() {
   if (id_) glDeleteTextures(1, &id_);
+}
+
+void Texture::update(const Image& image, PixelRect rect) {
+  if (!id_ || image.width != width_ || image.height != height_) return;
+  const int x0 = std::clamp(rect.x, 0, width_), y0 = std::clamp(rect.y, 0, height_);
+  const int x1 = std::clamp(rect.x + rect.width, 0, width_), y1 = std::clamp(rect.y + rect.height, 0, height_);
+  if (x1 <= x0 || y1 <= y0) return;
+  glBindTexture(GL_TEXTURE_2D, id_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, width_);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, x0, y0, x1 - x0, y1 - y0, GL_RGBA, GL_UNSIGNED_BYTE,
+                  image.rgba.data() + (static_cast<std::size_t>(y0) * width_ + x0) * 4);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 Texture::Texture(Texture&& other) noexcept : id_(other.id_), width_(other.width_), height_(other.height_) {

@@ -418,6 +418,7 @@ void drawCanvasPanel(PanelContext& context) {
     if (hovered && hoveredSide >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
       const Side& side = sides[static_cast<std::size_t>(hoveredSide)];
       active.stroke.emplace(document, side.part, side.view, side.slot, side.drawing);
+      active.preview = render::Texture();  // made from this stroke's mask below
       active.side = hoveredSide;
       const Vec2 p = drawingPoint(hoveredSide);
       active.stroke->dab(p.x, p.y, state.brushRadius, state.brushHardness, erase);
@@ -425,7 +426,15 @@ void drawCanvasPanel(PanelContext& context) {
       const Vec2 p = drawingPoint(active.side);
       active.stroke->line(p.x, p.y, state.brushRadius, state.brushHardness, erase);
     }
-    if (active.stroke) active.preview = render::Texture(active.stroke->mask());
+    if (active.stroke) {
+      // The whole mask once when the stroke starts, then only what each frame's dabs changed.
+      const PixelRect changed = active.stroke->takeUnshown();
+      if (!active.preview.id()) {
+        active.preview = render::Texture(active.stroke->mask());
+      } else {
+        active.preview.update(active.stroke->mask(), changed);
+      }
+    }
     if (active.stroke && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       active.stroke->commit(document, erase ? "erase joint" : "paint joint");
       active.stroke.reset();

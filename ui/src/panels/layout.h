@@ -19,8 +19,11 @@ inline float& orbitBarHeight() {
   return height;
 }
 
-/// Positions the next window in its slot (call before ImGui::Begin).
-inline void placeInSlot(Slot slot) {
+/// Where a slot is in the main viewport: its top-left corner and size.
+struct SlotRect {
+  ImVec2 pos, extent;
+};
+inline SlotRect slotRect(Slot slot) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   const ImVec2 origin = viewport->WorkPos;
   const ImVec2 size = viewport->WorkSize;
@@ -56,6 +59,12 @@ inline void placeInSlot(Slot slot) {
       extent = {size.x, orbitHeight};
       break;
   }
+  return {pos, extent};
+}
+
+/// Positions the next window in its slot (call before ImGui::Begin).
+inline void placeInSlot(Slot slot) {
+  const auto [pos, extent] = slotRect(slot);
   ImGui::SetNextWindowPos(pos);
   ImGui::SetNextWindowSize(extent);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "standee/authoring/document/animation_authoring.h"
@@ -120,16 +121,22 @@ MaskStroke::MaskStroke(const EditDocument& document, std::size_t part, View view
 }
 
 void MaskStroke::touch(int x, int y) {
-  if (dirty_.empty()) {
-    dirty_ = {x, y, 1, 1};
-    return;
-  }
-  const int x1 = std::max(dirty_.x + dirty_.width, x + 1), y1 = std::max(dirty_.y + dirty_.height, y + 1);
-  dirty_.x = std::min(dirty_.x, x);
-  dirty_.y = std::min(dirty_.y, y);
-  dirty_.width = x1 - dirty_.x;
-  dirty_.height = y1 - dirty_.y;
+  auto grow = [x, y](PixelRect& rect) {
+    if (rect.empty()) {
+      rect = {x, y, 1, 1};
+      return;
+    }
+    const int x1 = std::max(rect.x + rect.width, x + 1), y1 = std::max(rect.y + rect.height, y + 1);
+    rect.x = std::min(rect.x, x);
+    rect.y = std::min(rect.y, y);
+    rect.width = x1 - rect.x;
+    rect.height = y1 - rect.y;
+  };
+  grow(dirty_);
+  grow(unshown_);
 }
+
+PixelRect MaskStroke::takeUnshown() { return std::exchange(unshown_, PixelRect{}); }
 
 bool MaskStroke::dab(double x, double y, double radius, double hardness, bool erase) {
   if (working_.empty()) return false;

@@ -24,6 +24,11 @@ struct EditorOptions {
   double autosaveSeconds = 60;  ///< Unsaved work goes to the recovery file this often.
   double uiScale = 0;           ///< Fonts and sizes; <= 0: the monitor's content scale.
   bool playOrbit = false;       ///< Start with the orbit playing (benchmarks).
+  bool playClip = false;        ///< Start with the chosen clip playing.
+  /// Benchmarks: every frame the pointer moves on a circle over the canvas's left drawing with
+  /// the button held (lifted one frame in 120), so the eraser paints strokes through the real
+  /// input path.
+  bool benchStroke = false;
   /// Art to preview in the import dialog at start, as if dropped on the window.
   std::optional<std::filesystem::path> importArt;
 };

@@ -29,6 +29,8 @@ class Texture {
   Texture(const Texture&) = delete;
   Texture& operator=(const Texture&) = delete;
 
+  /// Uploads `rect` of `image` (the texture's size) again: what a brush stroke changed.
+  void update(const Image& image, PixelRect rect);
   [[nodiscard]] unsigned id() const { return id_; }
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }

@@ -107,6 +107,8 @@ class MaskStroke {
   /// The working mask, to preview the stroke before it is committed.
   [[nodiscard]] const Image& mask() const { return working_; }
   [[nodiscard]] bool changed() const { return !dirty_.empty(); }
+  /// The pixels changed since the last call (empty: none), so a preview uploads only those.
+  PixelRect takeUnshown();
   /// Applies the stroke as one step (nothing when no pixel changed). Returns whether it did.
   bool commit(EditDocument& document, const std::string& label);
 
@@ -120,6 +122,7 @@ class MaskStroke {
   Image original_, working_;
   const Image* drawing_ = nullptr;
   PixelRect dirty_;
+  PixelRect unshown_;  // changed since takeUnshown()
   std::optional<std::array<double, 2>> last_;
 };
 
