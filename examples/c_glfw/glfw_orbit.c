@@ -182,7 +182,7 @@ static void draw(StandeeGl* gl, const Character* c, const Camera* camera, int wi
   glViewport(0, 0, width, height);
   glClearColor(kSky[0], kSky[1], kSky[2], 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  StandeeGlPlane plane = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, c->anchorX, c->anchorY, c->pixelsPerUnit};
+  StandeeGlPlane plane = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, c->anchorX, c->anchorY, c->pixelsPerUnit, 0};
   standee_instance_billboard(c->instance, plane.right, plane.up);
   standee_gl_begin(gl, viewProjection, &plane);
   int32_t parts = 0;
