@@ -169,13 +169,15 @@ Expected<RuntimeBench> benchRuntime(const std::filesystem::path& input, const Ru
   bench.crowd = crowd;
   bench.measuredHeapBytesPerInstance = (heapBytesInUse() - heapBefore) / std::max(1, crowd);
   const int crowdFrames = std::max(1, frames / 20);
+  // Character i of the crowd at frame f: its own instance, its own place on the orbit.
+  auto evaluateMember = [&](int i, int f, int r) {
+    ViewAngles pose = orbitPose(f, crowdFrames, r);
+    pose.azimuthDeg += 360.0 * i / crowd;
+    const auto& frame = many[static_cast<std::size_t>(i)]->evaluate(pose);
+    asm volatile("" : : "g"(&frame) : "memory");
+  };
   auto crowdFrame = [&](int f, int r) {
-    for (int i = 0; i < crowd; ++i) {
-      ViewAngles pose = orbitPose(f, crowdFrames, r);
-      pose.azimuthDeg += 360.0 * i / crowd;
-      const auto& frame = many[static_cast<std::size_t>(i)]->evaluate(pose);
-      asm volatile("" : : "g"(&frame) : "memory");
-    }
+    for (int i = 0; i < crowd; ++i) evaluateMember(i, f, r);
   };
   for (int f = 0; f < crowdFrames; ++f) crowdFrame(f, 0);
   for (int r = 0; r < repetitions; ++r) {
@@ -202,12 +204,7 @@ Expected<RuntimeBench> benchRuntime(const std::filesystem::path& input, const Ru
           ++ready;
           while (!go.load(std::memory_order_acquire)) std::this_thread::yield();
           for (int f = 0; f < crowdFrames; ++f) {
-            for (int i = t; i < crowd; i += bench.threads) {
-              ViewAngles pose = orbitPose(f, crowdFrames, r);
-              pose.azimuthDeg += 360.0 * i / crowd;
-              const auto& frame = many[static_cast<std::size_t>(i)]->evaluate(pose);
-              asm volatile("" : : "g"(&frame) : "memory");
-            }
+            for (int i = t; i < crowd; i += bench.threads) evaluateMember(i, f, r);
           }
           ++finished;
         });
