@@ -321,6 +321,7 @@ TEST(EditorEndToEnd, PaintUndoRedoParameterScrubAndSaveAs) {
   EXPECT_TRUE(std::filesystem::exists(saved.parent_path() / "drawings" / "torso" / "front.png"))
       << "Save As copied the drawings";
   EXPECT_FALSE(std::filesystem::exists(home / "state" / "standee")) << "no recovery file after a clean exit";
+  EXPECT_FALSE(std::filesystem::exists(home / ".mannequin.editing")) << "the staged copy of the edits is removed";
 }
 
 // On a desktop with zenity, File > Open shows the desktop's dialog (a stand-in zenity here, which

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <set>
 #include <tuple>
 
 #include "editor_state.h"
@@ -428,7 +429,18 @@ struct Editor::Impl {
       otherProblems.push_back({"build", "cannot stage the edits: " + input.error().message(), -1, {}});
       return;
     }
+    if (input->staged) stagingFolders.insert(input->projectFile.parent_path());
     build.start(input->project, input->projectFile);
+  }
+
+  /// The staged copies this session made (derived data: unsaved work is in the recovery file).
+  std::set<std::filesystem::path> stagingFolders;
+  void removeStagingFolders() {
+    for (const auto& folder : stagingFolders) {
+      std::error_code ignored;
+      std::filesystem::remove_all(folder, ignored);
+    }
+    stagingFolders.clear();
   }
 
   void autosave(double now) {
@@ -806,6 +818,7 @@ Editor::~Editor() {
     // crash) keeps it for the next start.
     if (impl_->document && !impl_->document->dirty()) impl_->removeRecovery();
     impl_->build.stop();
+    impl_->removeStagingFolders();  // after the build that may read them has stopped
     impl_->textures.clear();
     impl_->renderer.reset();
     ImGui_ImplOpenGL3_Shutdown();
