@@ -1,7 +1,6 @@
 // standee-cli mannequin.
 #include <cstdio>
 #include <filesystem>
-#include <string>
 
 #include "cli.h"
 #include "standee/authoring/sample/mannequin.h"
@@ -20,17 +19,7 @@ int runMannequin(const Args& args) {
   authoring::MannequinParams params;
   if (!poseOption(parsed, params.pose)) return 2;
   double elevation = 0;
-  if (const auto* e = parsed.option("--truth-elevation")) {
-    try {
-      elevation = std::stod(*e);
-    } catch (...) {
-      elevation = 1000;
-    }
-    if (!(elevation > -89 && elevation < 89)) {
-      std::fprintf(stderr, "standee-cli mannequin: --truth-elevation needs degrees in (-89, 89)\n");
-      return 2;
-    }
-  }
+  if (!numberOption(parsed, "--truth-elevation", -89, 89, elevation)) return 2;
   const std::filesystem::path folder = *parsed.option("-o");
   if (!createOutputFolder(folder)) return 1;
   if (!orSay(authoring::writeMannequinProject(folder, params))) return 1;

@@ -42,6 +42,15 @@ namespace {
 
 thread_local std::string gLastError;
 
+// A struct that begins with struct_size: the fields of `full` after it that fit the caller's size
+// (a caller built against an older header has fewer).
+template <class T>
+void copyFittingFields(T* out, const T& full) {
+  const std::size_t size = std::min<std::size_t>(out->struct_size, sizeof full);
+  std::memcpy(reinterpret_cast<unsigned char*>(out) + sizeof out->struct_size,
+              reinterpret_cast<const unsigned char*>(&full) + sizeof full.struct_size, size - sizeof full.struct_size);
+}
+
 // The log function and its argument, set together (standee_set_log_function).
 struct LogTarget {
   StandeeLogFunction function = nullptr;
@@ -129,11 +138,7 @@ StandeeStatus standee_format_versions(StandeeFormatVersions* out) {
   versions.project_newest = standee::kProjectFormatVersion;
   versions.build_index_newest = standee::kBuildIndexVersion;
   versions.transition_newest = static_cast<int32_t>(standee::kTransitionFormatVersion);
-  // Only the fields the caller's struct has room for (a caller built against an older header).
-  const std::size_t size = std::min<std::size_t>(out->struct_size, sizeof versions);
-  std::memcpy(reinterpret_cast<unsigned char*>(out) + sizeof out->struct_size,
-              reinterpret_cast<const unsigned char*>(&versions) + sizeof versions.struct_size,
-              size - sizeof versions.struct_size);
+  copyFittingFields(out, versions);
   return ok();
 }
 
@@ -295,6 +300,17 @@ int framePart(const StandeeCharacter* character, int32_t part, int32_t view, int
   return character->asset.drawingLayout.partFor(part, drawing);
 }
 
+// Part `index` of the instance's current frame, or null with the failure recorded (not updated
+// yet, or out of range).
+const standee::PartState* instancePart(const StandeeInstance* instance, int32_t index, const char* function) {
+  const auto& parts = instance->rig->frame().parts;
+  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size())) {
+    fail(STANDEE_ERROR_INVALID_ARGUMENT, std::string(function) + ": index out of range (call update first)");
+    return nullptr;
+  }
+  return &parts[static_cast<std::size_t>(index)];
+}
+
 }  // namespace
 
 StandeeStatus standee_character_drawing_count(const StandeeCharacter* character, int32_t part, int32_t view,
@@ -386,12 +402,9 @@ StandeeStatus standee_instance_set_clip_time(StandeeInstance* instance, double s
 StandeeStatus standee_instance_part_drawing(const StandeeInstance* instance, int32_t index, int32_t* drawing) {
   if (!instance || !drawing)
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_drawing: NULL argument");
-  const auto& parts = instance->rig->frame().parts;
-  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size())) {
-    return fail(STANDEE_ERROR_INVALID_ARGUMENT,
-                "standee_instance_part_drawing: index out of range (call update first)");
-  }
-  *drawing = parts[static_cast<std::size_t>(index)].pose.drawing;
+  const standee::PartState* part = instancePart(instance, index, "standee_instance_part_drawing");
+  if (!part) return STANDEE_ERROR_INVALID_ARGUMENT;
+  *drawing = part->pose.drawing;
   return ok();
 }
 
@@ -421,12 +434,9 @@ StandeeStatus standee_instance_part_count(const StandeeInstance* instance, int32
 
 StandeeStatus standee_instance_part(const StandeeInstance* instance, int32_t index, StandeePart* out) {
   if (!instance || !out) return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part: NULL argument");
-  const auto& parts = instance->rig->frame().parts;
-  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size())) {
-    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part: index out of range (call update first)");
-  }
-  *out = standee::cPart(parts[static_cast<std::size_t>(index)],
-                        instance->layers.data() + instance->layerStart[static_cast<std::size_t>(index)]);
+  const standee::PartState* part = instancePart(instance, index, "standee_instance_part");
+  if (!part) return STANDEE_ERROR_INVALID_ARGUMENT;
+  *out = standee::cPart(*part, instance->layers.data() + instance->layerStart[static_cast<std::size_t>(index)]);
   return ok();
 }
 
@@ -444,12 +454,9 @@ StandeeStatus standee_instance_part_billboard(const StandeeInstance* instance, i
                                               float up[3]) {
   if (!instance || !right || !up)
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_billboard: NULL argument");
-  const auto& parts = instance->rig->frame().parts;
-  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size()))
-    return fail(STANDEE_ERROR_INVALID_ARGUMENT,
-                "standee_instance_part_billboard: index out of range (call update first)");
-  const standee::BillboardBasis basis =
-      standee::billboardBasis(instance->angles.azimuthDeg, parts[static_cast<std::size_t>(index)].tiltDeg);
+  const standee::PartState* part = instancePart(instance, index, "standee_instance_part_billboard");
+  if (!part) return STANDEE_ERROR_INVALID_ARGUMENT;
+  const standee::BillboardBasis basis = standee::billboardBasis(instance->angles.azimuthDeg, part->tiltDeg);
   std::copy(basis.right.begin(), basis.right.end(), right);
   std::copy(basis.up.begin(), basis.up.end(), up);
   return ok();
@@ -460,22 +467,16 @@ StandeeStatus standee_instance_part_plane(const StandeeInstance* instance, int32
   if (out->struct_size < offsetof(StandeePartPlane, shift_y_px) + sizeof(float)) {
     return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_plane: struct_size is too small");
   }
-  const auto& parts = instance->rig->frame().parts;
-  if (!instance->updated || index < 0 || index >= static_cast<int32_t>(parts.size()))
-    return fail(STANDEE_ERROR_INVALID_ARGUMENT, "standee_instance_part_plane: index out of range (call update first)");
-  const standee::PartState& part = parts[static_cast<std::size_t>(index)];
-  const standee::BillboardBasis basis = standee::billboardBasis(instance->angles.azimuthDeg, part.tiltDeg);
+  const standee::PartState* part = instancePart(instance, index, "standee_instance_part_plane");
+  if (!part) return STANDEE_ERROR_INVALID_ARGUMENT;
+  const standee::BillboardBasis basis = standee::billboardBasis(instance->angles.azimuthDeg, part->tiltDeg);
   StandeePartPlane plane{};
   plane.struct_size = sizeof plane;
   std::copy(basis.right.begin(), basis.right.end(), plane.right);
   std::copy(basis.up.begin(), basis.up.end(), plane.up);
-  plane.shift_x_px = static_cast<float>(part.parallaxPx);
-  plane.shift_y_px = static_cast<float>(part.verticalParallaxPx);
-  // The fields that fit the caller's struct (a later ABI may add some at the end).
-  const std::size_t size = std::min<std::size_t>(out->struct_size, sizeof plane);
-  std::memcpy(reinterpret_cast<unsigned char*>(out) + sizeof out->struct_size,
-              reinterpret_cast<const unsigned char*>(&plane) + sizeof plane.struct_size,
-              size - sizeof plane.struct_size);
+  plane.shift_x_px = static_cast<float>(part->parallaxPx);
+  plane.shift_y_px = static_cast<float>(part->verticalParallaxPx);
+  copyFittingFields(out, plane);
   return ok();
 }
 
