@@ -109,12 +109,18 @@ TEST(EditorGui, TheStrokeBenchmarkErasesAndThePreviewShowsTheWholeStroke) {
 TEST(EditorGui, TheUiScaleEnlargesFontsAndSizes) {
   test::TempDir dir;
   const std::string sample = test::quoted(test::mannequinProject());
-  auto menuBarRows = [](const Image& shot) {  // the menu bar's colour, from below its top line
-    const int x = shot.width - 20;
-    const std::uint8_t* colour = shot.pixel(x, 2);
-    int rows = 0;
-    for (int y = 2; y < shot.height && std::equal(colour, colour + 3, shot.pixel(x, y)); ++y) ++rows;
-    return rows;
+  // The menu bar's colour, from below its top line, in the longest run over the right-hand
+  // columns: the project's path in the bar reaches there when the checkout's path is long, and
+  // a column through its text is cut short.
+  auto menuBarRows = [](const Image& shot) {
+    int longest = 0;
+    for (int x = shot.width - 300; x < shot.width - 2; ++x) {
+      const std::uint8_t* colour = shot.pixel(x, 2);
+      int rows = 0;
+      for (int y = 2; y < shot.height && std::equal(colour, colour + 3, shot.pixel(x, y)); ++y) ++rows;
+      longest = std::max(longest, rows);
+    }
+    return longest;
   };
   const Image one = screenshotOf(kEditor, sample + " --size 1280x720 --ui-scale 1 --frames 3", dir);
   const Image two = screenshotOf(kEditor, sample + " --size 1280x720 --ui-scale 2 --frames 3", dir);
