@@ -46,17 +46,29 @@ int runExport(const Args& args) {
   std::vector<authoring::BuildIssue> fallbacks;
   const auto build = buildAndReport(loaded->project, projectPath, {}, fallbacks);
   if (!build.errors.empty()) return 1;
-  auto package = orSay(authoring::exportPackage(projectPath));
+  authoring::PackageExportReport report;
+  auto package = orSay(authoring::exportPackage(projectPath, &report));
   if (!package) return 1;
   if (!orSay(authoring::writeFileAtomic(*parsed.option("-o"), *package))) return 1;
   if (auto* json = jsonResult()) {
-    *json = {{"project", projectPath.string()}, {"package", *parsed.option("-o")},
-             {"bytes", package->size()},        {"parts", loaded->project.parts.size()},
-             {"atlas", atlasSummary(*package)}, {"transitions", build.transitions.size()},
-             {"crossFades", fallbacks.size()},  {"rebuilt", build.rebuilt}};
+    *json = {{"project", projectPath.string()},
+             {"package", *parsed.option("-o")},
+             {"bytes", package->size()},
+             {"parts", loaded->project.parts.size()},
+             {"atlas", atlasSummary(*package)},
+             {"transitions", build.transitions.size()},
+             {"crossFades", fallbacks.size()},
+             {"rebuilt", build.rebuilt},
+             {"exactTransitions", report.exactTransitions},
+             {"maxPositionChangePx", report.maxPositionChange}};
   }
   say("%s: %zu bytes, %zu parts, %s, %zu transitions (%d rebuilt)\n", parsed.option("-o")->c_str(), package->size(),
       loaded->project.parts.size(), atlasSummary(*package).c_str(), build.transitions.size(), build.rebuilt);
+  say("  transitions quantised: positions within %.4f px of the build's at every checked t", report.maxPositionChange);
+  if (report.exactTransitions > 0)
+    say("; %d kept exact (quantised they moved more than %.2f px)", report.exactTransitions,
+        authoring::kMaxPackagePositionChange);
+  say("\n");
   return 0;
 }
 

@@ -110,7 +110,21 @@ void expectSameEndPoses(const TransitionData& first, const TransitionData& secon
 }
 
 TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
-  ASSERT_EQ(kTransitionFormatVersion, 4u) << "a new transition version: add transition/vN.sdt and its golden";
+  ASSERT_EQ(kTransitionFormatVersion, 5u) << "a new transition version: add transition/vN.sdt and its golden";
+  // Version 5 adds the rho table and the runtime encoding (packages): both samples are the v3
+  // sample with its tables, and each re-encodes to its own bytes.
+  const std::string v5 = sample("transition/v5.sdt");
+  auto tabulated = decodeTransition(v5, "v5.sdt");
+  ASSERT_TRUE(tabulated.ok()) << tabulated.error().message();
+  EXPECT_EQ(encodeTransition(*tabulated), v5);
+  ASSERT_EQ(tabulated->pieces[0].bdh.rhoTable.size(), kRhoTableIntervals + 1);
+  const std::string v5runtime = sample("transition/v5.runtime.sdt");
+  auto quantised = decodeTransition(v5runtime, "v5.runtime.sdt");
+  ASSERT_TRUE(quantised.ok()) << quantised.error().message();
+  EXPECT_EQ(encodeTransition(*quantised, 5, TransitionEncoding::kRuntime), v5runtime);
+  EXPECT_LT(v5runtime.size() * 4, v5.size()) << "the runtime encoding is at least 4 times smaller";
+  EXPECT_EQ(quantised->pieces[0].bdh.sampleLogAbs0.size(), 0) << "the rho table stands in for the samples";
+  EXPECT_LE(maxTransitionPositionChange(*tabulated, *quantised, 32), 0.01);
   // Version 4 adds ARAP pieces; a transition without one is still written as version 3, so the
   // v3 sample re-encodes to its own bytes.
   const std::string v4 = sample("transition/v4.sdt");
@@ -127,6 +141,8 @@ TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
   EXPECT_EQ(current->pieces[0].interpolation, PieceInterpolation::kBdh);
   // The same morph either way: both end on the keyframes (the morph UVs).
   expectSameEndPoses(*arap, *current);
+  // Without a table (before version 5) the model tabulates rho on load: the same picture.
+  EXPECT_EQ(maxTransitionPositionChange(*current, *tabulated, 32), 0.0);
   // Version 2 held one morph piece and no fades: it loads as one piece covering the morph.
   auto v2 = decodeTransition(sample("transition/v2.sdt"), "v2.sdt");
   ASSERT_TRUE(v2.ok()) << v2.error().message();
@@ -150,7 +166,7 @@ TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
 
 TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
   test::TempDir dir;
-  const std::string newer = withU32At(sample("transition/v4.sdt"), 8, kTransitionFormatVersion + 1);
+  const std::string newer = withU32At(sample("transition/v5.sdt"), 8, kTransitionFormatVersion + 1);
   expectNewerRefusedAndUntouched(dir / "newer.sdt", newer, [](const fs::path& f) {
     auto bytes = readFileText(f, 1u << 30);
     return bytes ? errorOf(decodeTransition(*bytes, displayPath(f))) : bytes.error().message();
@@ -160,7 +176,7 @@ TEST(FormatEvolution, ANewerTransitionIsRefusedAndLeftUntouched) {
 // ---- character packages ----------------------------------------------------------------------
 
 TEST(FormatEvolution, EveryPackageVersionLoadsToTheSameCharacter) {
-  ASSERT_EQ(kPackageFormatVersion, 4u) << "a new package version: add package/vN.stdpkg";
+  ASSERT_EQ(kPackageFormatVersion, 5u) << "a new package version: add package/vN.stdpkg";
   // Version 3 carries clips and frame parts and is written only for animated projects (see
   // EveryAnimatedPackageVersionLoads); versions 1 and 2 of a plain character load alike.
   test::TempDir dir;
@@ -188,6 +204,29 @@ TEST(FormatEvolution, EveryPackageVersionLoadsToTheSameCharacter) {
       EXPECT_EQ(fa.parts[p].frame->vertices.size(), fb.parts[p].frame->vertices.size());
     }
   }
+}
+
+TEST(FormatEvolution, APackageOfVersion5HoldsQuantisedTransitions) {
+  // Version 5 (the export of the plain mouth) stores its transitions in the runtime encoding.
+  const std::string v5 = sample("package/v5.stdpkg");
+  auto entries = decodePackage(v5, "v5.stdpkg");
+  ASSERT_TRUE(entries.ok()) << entries.error().message();
+  int morphs = 0;
+  for (const PackageEntry& e : *entries) {
+    if (e.name.rfind("transitions/", 0) != 0) continue;
+    ASSERT_GT(e.bytes.size(), 13u);
+    EXPECT_EQ(static_cast<unsigned char>(e.bytes[12]), static_cast<unsigned>(TransitionEncoding::kRuntime)) << e.name;
+    auto t = decodeTransition(e.bytes, e.name);
+    ASSERT_TRUE(t.ok()) << t.error().message();
+    if (t->kind == TransitionKind::Morph) ++morphs;
+  }
+  EXPECT_GT(morphs, 0);
+  test::TempDir dir;
+  test::writeText(dir / "v5.stdpkg", v5);
+  auto loaded = loadCharacter(dir / "v5.stdpkg");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  CharacterInstance instance(*loaded);
+  EXPECT_FALSE(instance.evaluate({30.0, 5}).parts.empty());
 }
 
 TEST(FormatEvolution, EveryAnimatedPackageVersionLoads) {

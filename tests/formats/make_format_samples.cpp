@@ -89,6 +89,11 @@ int main(int argc, char** argv) {
     piece.bdh = {};
   }
   write(out / "transition/v4.sdt", encodeTransition(arap, 4));
+  // Version 5: the committed version 3 sample with its rho tables, in both encodings.
+  TransitionData tabulated = *committed;
+  for (MorphPiece& piece : tabulated.pieces) piece.bdh.rhoTable = tabulateRho(piece.bdh);
+  write(out / "transition/v5.sdt", encodeTransition(tabulated, 5));
+  write(out / "transition/v5.runtime.sdt", encodeTransition(tabulated, 5, TransitionEncoding::kRuntime));
   for (std::uint32_t version : {1u, 2u}) {
     const std::string old = encodeTransition(*morph, version);
     const std::string name = "transition/v" + std::to_string(version);
@@ -99,8 +104,11 @@ int main(int argc, char** argv) {
   }
 
   // Packages: version 2 as exported, version 1 (one PNG per drawing, no atlas) of the same character.
+  // Since version 5 an export is a version 5 package (transitions in the runtime encoding), so the
+  // committed v2 sample (an export of its day) no longer comes out of this line byte for byte.
   auto package = authoring::exportPackage(projectFile);
   if (!package) die(package.error().message());
+  write(out / "package/v5.stdpkg", *package);
   write(out / "package/v2.stdpkg", *package);
   auto entries = decodePackage(*package, "v2.stdpkg");
   if (!entries) die(entries.error().message());

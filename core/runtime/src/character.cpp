@@ -236,7 +236,8 @@ std::size_t bdhBytes(const BdhTransition& b) {
          matrixBytes(b.dlog0) + matrixBytes(b.dlog1) + matrixBytes(b.dsecond0) + matrixBytes(b.dsecond1) +
          matrixBytes(b.logNodes) + matrixBytes(b.dlogNodes) + matrixBytes(b.sampleLogAbs0) +
          matrixBytes(b.sampleLogAbs1) + matrixBytes(b.sampleSecond0) + matrixBytes(b.sampleSecond1) +
-         matrixBytes(b.sampleLogAbsNodes) + matrixBytes(b.keyframe0) + matrixBytes(b.keyframe1);
+         matrixBytes(b.sampleLogAbsNodes) + matrixBytes(b.rhoTable) + matrixBytes(b.keyframe0) +
+         matrixBytes(b.keyframe1);
 }
 
 std::size_t frameBytes(const TransitionFrame& f) {

@@ -49,6 +49,15 @@ std::uint64_t edgeKey(int a, int b) {
 
 }  // namespace
 
+Eigen::VectorXd lumpedAreaWeights(const TriMesh2& mesh) {
+  Eigen::VectorXd weights = Eigen::VectorXd::Zero(mesh.vertexCount());
+  for (int f = 0; f < mesh.triangleCount(); ++f) {
+    const double area = std::abs(signedTriangleArea(mesh.vertices, mesh.triangles, f));
+    for (int k = 0; k < 3; ++k) weights[mesh.triangles(f, k)] += area / 3.0;
+  }
+  return weights / weights.sum();
+}
+
 Eigen::MatrixX2i uniqueEdges(const Eigen::MatrixX3i& triangles, int vertexCount) {
   (void)vertexCount;
   std::vector<std::uint64_t> keys;

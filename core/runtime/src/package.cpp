@@ -63,7 +63,9 @@ std::uint32_t oldestPackageVersionHolding(const Project& project) {
 }
 }  // namespace
 
-std::uint32_t packageVersionFor(const Project& project) { return std::max(2u, oldestPackageVersionHolding(project)); }
+std::uint32_t packageVersionFor(const Project& project, bool runtimeTransitions) {
+  return std::max(runtimeTransitions ? 5u : 2u, oldestPackageVersionHolding(project));
+}
 
 std::string encodePackage(const std::vector<PackageEntry>& entries, std::uint32_t version) {
   std::string out(kMagic, sizeof kMagic);

@@ -450,6 +450,14 @@ BdhModel::BdhModel(const BdhTransition& transition) : data_(transition) {
     const bool factored = solver_.factor(nv - 1, entries);
     STANDEE_ASSERT(factored, "standee::BdhModel(): mesh graph is not connected");
   }
+  if (data_.useRho) {
+    STANDEE_ASSERT(data_.rhoTable.size() == 0 || data_.rhoTable.size() >= 2,
+                   "standee::BdhModel(): malformed transition (rho table)");
+    if (data_.rhoTable.size() == 0) ownRhoTable_ = tabulateRho(data_);
+    const Eigen::VectorXd& table = data_.rhoTable.size() > 0 ? data_.rhoTable : ownRhoTable_;
+    rhoTable_ = table.data();
+    rhoIntervals_ = static_cast<int>(table.size()) - 1;
+  }
   BdhScratch scratch;
   reserve(scratch);
   const Eigen::VectorXcd w = data_.vertexWeight.cast<Complex>();
@@ -595,8 +603,6 @@ void BdhModel::reserve(BdhScratch& s) const {
   const Complex zero(0.0, 0.0);
   if (s.blend_.size() < nv) s.blend_.assign(nv, LogBlend{zero, zero, zero, zero});
   if (s.p_.size() < nv) s.p_.assign(nv, zero);
-  if (data_.useRho && s.samples_.size() < static_cast<std::size_t>(data_.sampleLogAbs0.size()))
-    s.samples_.assign(static_cast<std::size_t>(data_.sampleLogAbs0.size()), 0.0);
   if (integration_ == BdhIntegration::kTree) {
     if (s.nodeA_.size() < nv) s.nodeA_.assign(nv, zero);
     if (s.fields_.size() < nv) s.fields_.assign(nv, Fields{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()});
@@ -613,13 +619,13 @@ std::size_t BdhModel::bytes() const {
          static_cast<std::size_t>(solver_.factorNonZeros()) * 2 * (sizeof(int) + sizeof(double)) +
          static_cast<std::size_t>(solver_.size()) * (3 * sizeof(int) + sizeof(double)) +
          slot_.capacity() * sizeof(int) +
-         static_cast<std::size_t>(correction0_.size() + correction1_.size()) * sizeof(Complex);
+         static_cast<std::size_t>(correction0_.size() + correction1_.size()) * sizeof(Complex) +
+         static_cast<std::size_t>(ownRhoTable_.size()) * sizeof(double);
 }
 
 std::size_t BdhScratch::bytes() const {
   return blend_.capacity() * sizeof(LogBlend) + fields_.capacity() * sizeof(Fields) +
-         (nodeA_.capacity() + a_.capacity() + b_.capacity() + p_.capacity() + work_.capacity()) * sizeof(Complex) +
-         samples_.capacity() * sizeof(double);
+         (nodeA_.capacity() + a_.capacity() + b_.capacity() + p_.capacity() + work_.capacity()) * sizeof(Complex);
 }
 
 std::pair<double, double> BdhModel::sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange,
@@ -635,38 +641,73 @@ std::pair<double, double> BdhModel::sampleFactors(Eigen::Index s, double w0, dou
   return {std::exp(logAbs), std::sqrt(std::norm(q))};  // |q|: hypot's care for overflow is not needed here
 }
 
-double BdhModel::computeRho(double w1, const double* lagrange, int firstNode, int nodeCount,
-                            BdhScratch& scratch) const {
-  // The three bounds at every boundary sample, as whole-array expressions (Eigen vectorises the
-  // exp and the arithmetic; the per-sample loop with a scalar exp was a quarter of a frame):
-  // rho <= K a / b, (S1 - a) / b and (a - S2) / b with b = q a (nu) or q / a (eta, metric).
+namespace {
+
+// The exact rho at w1 = t over every boundary sample, as whole-array expressions; `a` holds #S.
+// rho <= K a / b, (S1 - a) / b and (a - S2) / b with b = q a (nu) or q / a (eta, metric).
+double exactRho(const BdhTransition& data, double w1, Eigen::ArrayXd& a) {
   const double w0 = 1.0 - w1;
-  const Eigen::Index ns = data_.sampleLogAbs0.size();
+  const Eigen::Index ns = data.sampleLogAbs0.size();
   if (ns == 0) return 1.0;
-  STANDEE_ASSERT(scratch.samples_.size() >= static_cast<std::size_t>(ns),
-                 "standee::BdhModel::evaluate(): scratch not reserved for this model");
-  Eigen::Map<Eigen::ArrayXd> a(scratch.samples_.data(), ns);
-  if (data_.variant == BdhVariant::kMetric) {
+  if (data.variant == BdhVariant::kMetric) {
+    double lagrange[kMaxBdhNodesPerSegment] = {};
+    int firstNode = 0;
+    const int nodeCount = chebyshevLobattoWeights(data.segments, data.degree, w1, lagrange, firstNode);
     const Eigen::Map<const Eigen::VectorXd> weights(lagrange, nodeCount);
-    a.matrix().noalias() = data_.sampleLogAbsNodes.middleCols(firstNode, nodeCount) * weights;
+    a.matrix().noalias() = data.sampleLogAbsNodes.middleCols(firstNode, nodeCount) * weights;
   } else {
-    a = w0 * data_.sampleLogAbs0.array() + w1 * data_.sampleLogAbs1.array();
+    a = w0 * data.sampleLogAbs0.array() + w1 * data.sampleLogAbs1.array();
   }
   a = a.exp();
-  const auto re = w0 * data_.sampleSecond0.real().array() + w1 * data_.sampleSecond1.real().array();
-  const auto im = w0 * data_.sampleSecond0.imag().array() + w1 * data_.sampleSecond1.imag().array();
+  const auto re = w0 * data.sampleSecond0.real().array() + w1 * data.sampleSecond1.real().array();
+  const auto im = w0 * data.sampleSecond0.imag().array() + w1 * data.sampleSecond1.imag().array();
   const auto q = (re * re + im * im).sqrt();
   // Samples where b = 0 bound nothing.
   double rho = 1.0;
-  if (data_.variant == BdhVariant::kNu) {
-    const auto bound = (data_.boundK * a).min(data_.boundSigma1 - a).min(a - data_.boundSigma2) / (q * a);
+  if (data.variant == BdhVariant::kNu) {
+    const auto bound = (data.boundK * a).min(data.boundSigma1 - a).min(a - data.boundSigma2) / (q * a);
     rho = (q > 0.0).select(bound, 1.0).minCoeff();
   } else {
-    const auto bound = (data_.boundK * a).min(data_.boundSigma1 - a).min(a - data_.boundSigma2) * a / q;
+    const auto bound = (data.boundK * a).min(data.boundSigma1 - a).min(a - data.boundSigma2) * a / q;
     rho = (q > 0.0).select(bound, 1.0).minCoeff();
   }
   // A NaN (an overflowing |f_z|, which a certified map never has) scales the anisotropy away.
   return rho >= 0.0 ? std::min(rho, 1.0) : 0.0;
+}
+
+}  // namespace
+
+Eigen::VectorXd tabulateRho(const BdhTransition& transition) {
+  if (!transition.useRho) return {};
+  constexpr int n = kRhoTableIntervals;
+  constexpr int sub = kRhoTableSubsamples;
+  Eigen::ArrayXd buffer(transition.sampleLogAbs0.size());
+  Eigen::VectorXd exact(n * sub + 1);
+  for (int i = 0; i <= n * sub; ++i) exact[i] = exactRho(transition, static_cast<double>(i) / (n * sub), buffer);
+  // The chord of each interval rises above rho where rho is convex (between the min's kinks, which
+  // are concave, the bounds are smooth); lowering both ends of an interval by its largest excess
+  // keeps the table at or under rho there. The excess is O(h^2), far below rho's change per step.
+  Eigen::VectorXd excess = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < n; ++k) {
+    for (int j = 1; j < sub; ++j) {
+      const double s = static_cast<double>(j) / sub;
+      const double chord = (1.0 - s) * exact[k * sub] + s * exact[(k + 1) * sub];
+      excess[k] = std::max(excess[k], chord - exact[k * sub + j]);
+    }
+  }
+  Eigen::VectorXd table(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    const double lower = std::max(k > 0 ? excess[k - 1] : 0.0, k < n ? excess[k] : 0.0);
+    table[k] = std::max(exact[k * sub] - lower, 0.0);
+  }
+  return table;
+}
+
+double BdhModel::rhoAt(double w1) const {
+  const double x = std::clamp(w1, 0.0, 1.0) * rhoIntervals_;
+  const int k = std::min(static_cast<int>(x), rhoIntervals_ - 1);
+  const double s = x - k;
+  return (1.0 - s) * rhoTable_[k] + s * rhoTable_[k + 1];
 }
 
 BdhModel::Frame BdhModel::prepareFrame(double t, BdhScratch& scratch) const {
@@ -679,7 +720,7 @@ BdhModel::Frame BdhModel::prepareFrame(double t, BdhScratch& scratch) const {
       chebyshevLobattoWeights(data_.segments, 2, f.w1, f.dlagrange, f.firstDerivative);
     }
   }
-  f.rho = data_.useRho ? computeRho(f.w1, f.lagrange, f.firstNode, f.nodeCount, scratch) : 1.0;
+  f.rho = data_.useRho ? rhoAt(f.w1) : 1.0;
   scratch.lastT_ = f.w1;
   scratch.lastRho_ = f.rho;
   return f;

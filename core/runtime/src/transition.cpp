@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+
+#include "standee/runtime/limits.h"
 
 namespace standee {
 
@@ -58,6 +61,11 @@ Status checkBdh(const BdhTransition& b, int vertexCount, const std::string& file
       b.sampleSecond0.size() != ns || b.sampleSecond1.size() != ns || b.sampleLogAbs1.size() != ns) {
     return bad("array sizes of the BDH data do not match");
   }
+  if (b.rhoTable.size() == 1 || b.rhoTable.size() > limits::kMaxRhoTableSize || !allFinite(b.rhoTable) ||
+      (b.rhoTable.size() > 0 && (b.rhoTable.minCoeff() < 0.0 || b.rhoTable.maxCoeff() > 1.0))) {
+    return bad("the rho table is malformed");
+  }
+  if (b.useRho && ns == 0 && b.rhoTable.size() == 0) return bad("rho needs its table or the boundary samples");
   if (b.variant == BdhVariant::kMetric) {
     if (b.segments < 1 || b.segments > 4096 || b.degree < 1 || b.degree >= kMaxBdhNodesPerSegment) {
       return bad("metric interpolation grid out of range");
@@ -561,6 +569,24 @@ TransitionEvaluator::~TransitionEvaluator() = default;
 
 void TransitionEvaluator::evaluate(double t, TransitionFrame& frame) {
   model_->evaluate(t, scratch_, frame, morph_.get(), true);  // morphPositions() and marginPositions() read it
+}
+
+double maxTransitionPositionChange(const TransitionData& a, const TransitionData& b, int steps) {
+  TransitionEvaluator first(a), second(b);
+  TransitionFrame fa = first.makeFrame(), fb = second.makeFrame();
+  if (fa.vertices.size() != fb.vertices.size() || fa.indices != fb.indices || fa.layers.size() != fb.layers.size())
+    return std::numeric_limits<double>::infinity();
+  double worst = 0.0;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / std::max(steps, 1);
+    first.evaluate(t, fa);
+    second.evaluate(t, fb);
+    for (std::size_t i = 0; i < fa.vertices.size(); ++i) {
+      worst = std::max(worst, std::hypot(static_cast<double>(fa.vertices[i].x) - fb.vertices[i].x,
+                                         static_cast<double>(fa.vertices[i].y) - fb.vertices[i].y));
+    }
+  }
+  return worst;
 }
 
 }  // namespace standee

@@ -1,5 +1,8 @@
 #include "standee/authoring/build/package_export.h"
 
+#include <algorithm>
+#include <limits>
+
 #include "standee/runtime/atlas.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/detail/transition_io.h"
@@ -9,7 +12,31 @@
 
 namespace standee::authoring {
 
-Expected<std::string> exportPackage(const std::filesystem::path& projectFile) {
+namespace {
+
+// The runtime encoding of `data` if it moves no vertex by more than kMaxPackagePositionChange at
+// any sampled t (recorded in `report`), else the exact one.
+std::string packagedTransition(const TransitionData& data, PackageExportReport& report) {
+  constexpr int kCheckedSteps = 32;
+  ++report.transitions;
+  std::string compact = encodeTransition(data, 0, TransitionEncoding::kRuntime);
+  auto decoded = decodeTransition(compact, "");
+  const double change =
+      decoded ? maxTransitionPositionChange(data, *decoded, kCheckedSteps) : std::numeric_limits<double>::infinity();
+  if (change <= kMaxPackagePositionChange) {
+    report.maxPositionChange = std::max(report.maxPositionChange, change);
+    return compact;
+  }
+  ++report.exactTransitions;
+  return encodeTransition(data);
+}
+
+}  // namespace
+
+Expected<std::string> exportPackage(const std::filesystem::path& projectFile, PackageExportReport* report) {
+  PackageExportReport local;
+  PackageExportReport& done = report ? *report : local;
+  done = {};
   auto asset = loadBuiltCharacter(projectFile);
   if (!asset) return asset.error();
   Project project = asset->project;
@@ -44,10 +71,10 @@ Expected<std::string> exportPackage(const std::filesystem::path& projectFile) {
   }
   for (int p = 0; p < asset->expandedPartCount(); ++p) {
     for (View from : kAllViews)
-      entries.push_back({packageTransitionName(p, from), encodeTransition(asset->transition(p, from))});
+      entries.push_back({packageTransitionName(p, from), packagedTransition(asset->transition(p, from), done)});
   }
   entries.front().bytes = projectToJson(project);
-  return encodePackage(entries, packageVersionFor(project));
+  return encodePackage(entries, packageVersionFor(project, done.exactTransitions < done.transitions));
 }
 
 }  // namespace standee::authoring

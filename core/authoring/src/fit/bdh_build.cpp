@@ -54,12 +54,7 @@ Expected<WorkingDomain> prepareDomain(const TriMesh2& domain, const std::string&
   if (d.mirror) d.x = d.x.conjugate();
   d.size = boundingBoxDiagonal(domain.vertices);
   const int nv = domain.vertexCount();
-  d.weights = Eigen::VectorXd::Zero(nv);
-  for (int f = 0; f < domain.triangleCount(); ++f) {
-    const double area = std::abs(signedTriangleArea(domain.vertices, domain.triangles, f));
-    for (int k = 0; k < 3; ++k) d.weights[domain.triangles(f, k)] += area / 3.0;
-  }
-  d.weights /= d.weights.sum();
+  d.weights = lumpedAreaWeights(domain);
   // boundaryLoop() is topological: the loop runs along the triangles' own half-edge direction,
   // which is CCW in the working frame (where every triangle is positive).
   d.loop = boundaryLoop(domain.triangles, nv);
@@ -990,6 +985,7 @@ Expected<BdhBuild> buildBdhTransition(const TriMesh2& domain, const Eigen::Matri
     t.dlog0 = std::move(dl0);
     t.dlog1 = std::move(dl1);
   }
+  t.rhoTable = tabulateRho(t);
   report.cageVertices = static_cast<int>(c.cage.size());
   report.cageOffsetFraction = c.offsetFraction;
   report.cageRefinement = c.refinement;

@@ -19,6 +19,7 @@
 #include "standee/authoring/document/project_files.h"
 #include "standee/authoring/reports/quality_report.h"
 #include "standee/authoring/reports/software_raster.h"
+#include "standee/runtime/detail/transition_io.h"
 #include "standee/runtime/file_io.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
@@ -713,15 +714,38 @@ TEST(Package, EntryNamesCannotLeaveThePackage) {
 TEST(Package, ExportedPackageShowsTheSamePictureAsTheProject) {
   test::TempDir dir;
   const auto file = builtMannequin(dir, 4);
-  auto bytes = exportPackage(file);
+  PackageExportReport report;
+  auto bytes = exportPackage(file, &report);
   ASSERT_TRUE(bytes.ok()) << bytes.error().message();
   auto fromPackage = loadCharacterPackage(*bytes, "p.stdpkg");
   ASSERT_TRUE(fromPackage.ok()) << fromPackage.error().message();
   auto fromProject = loadBuiltCharacter(file);
   ASSERT_TRUE(fromProject.ok());
+  // The transitions are quantised (TransitionEncoding::kRuntime): every vertex within the bound
+  // of the build's at every sampled t, and the package far smaller than the exact transitions.
+  EXPECT_EQ(report.exactTransitions, 0);
+  EXPECT_GT(report.maxPositionChange, 0.0) << "quantised, so not exactly the build's";
+  double worst = 0.0;
+  std::size_t exactBytes = 0;
+  ASSERT_EQ(fromPackage->transitions.size(), fromProject->transitions.size());
+  for (std::size_t i = 0; i < fromProject->transitions.size(); ++i) {
+    worst = std::max(worst, maxTransitionPositionChange(fromProject->transitions[i], fromPackage->transitions[i], 64));
+    exactBytes += encodeTransition(fromProject->transitions[i]).size();
+  }
+  EXPECT_LE(worst, kMaxPackagePositionChange);
+  EXPECT_LE(worst, 0.02) << "the steps leave a wide margin";
+  EXPECT_LT(bytes->size() * 4, exactBytes);
   CharacterInstance a(*fromPackage), b(*fromProject);
   for (double azimuth : {0.0, 22.5, 100.0, 205.0}) {
-    EXPECT_EQ(render(a, fromPackage->project, azimuth).rgba, render(b, fromProject->project, azimuth).rgba) << azimuth;
+    const Image pa = render(a, fromPackage->project, azimuth), pb = render(b, fromProject->project, azimuth);
+    ASSERT_EQ(pa.rgba.size(), pb.rgba.size());
+    // Sub-pixel moves flip a few edge pixels of the (unantialiased) software raster, no more.
+    std::size_t covered = 0, differing = 0;
+    for (std::size_t k = 3; k < pa.rgba.size(); k += 4) {
+      covered += pa.rgba[k] > 0 || pb.rgba[k] > 0;
+      differing += std::abs(pa.rgba[k] - pb.rgba[k]) > 8;
+    }
+    EXPECT_LE(differing * 200, covered) << differing << " of " << covered << " pixels at azimuth " << azimuth;
   }
   // Every entry name is safe, and the masks stayed behind.
   auto entries = decodePackage(*bytes, "p.stdpkg");
@@ -780,9 +804,12 @@ TEST(Package, PreviousVersionWithOneImagePerDrawingStillLoads) {
   ASSERT_TRUE(old.ok()) << old.error().message();
   EXPECT_EQ(old->drawings, current->drawings);
   EXPECT_EQ(old->atlas, current->atlas);  // packed on load, as for a project
-  CharacterInstance a(*old), b(*current);
+  // The same transitions as the current package's (quantised alike): the same picture.
+  auto currentPackage = loadCharacterPackage(encodePackage(*entries), "p.stdpkg");
+  ASSERT_TRUE(currentPackage.ok()) << currentPackage.error().message();
+  CharacterInstance a(*old), b(*currentPackage);
   for (double azimuth : {0.0, 22.5, 205.0}) {
-    EXPECT_EQ(render(a, old->project, azimuth).rgba, render(b, current->project, azimuth).rgba) << azimuth;
+    EXPECT_EQ(render(a, old->project, azimuth).rgba, render(b, currentPackage->project, azimuth).rgba) << azimuth;
   }
   // A version-1 package missing a drawing is refused, naming it.
   v1.pop_back();

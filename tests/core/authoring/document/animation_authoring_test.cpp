@@ -153,7 +153,7 @@ TEST_F(AnimatedCharacter, SaveLoadAndExportLoadKeepClipsAndFrames) {
   EXPECT_EQ(package->drawingLayout.drawingCount, asset_->drawingLayout.drawingCount);
   EXPECT_EQ(package->drawings, asset_->drawings);
   EXPECT_EQ(package->atlas, asset_->atlas);
-  // Both play the clips identically.
+  // Both play the clips alike: the same draw data up to the package's quantisation.
   CharacterInstance a(*asset_), b(*package);
   for (int clip : {0, 1}) {
     for (double azimuth : {0.0, 20.0, 67.5, 190.0, 300.0}) {
@@ -167,9 +167,15 @@ TEST_F(AnimatedCharacter, SaveLoadAndExportLoadKeepClipsAndFrames) {
         for (std::size_t i = 0; i < fa.parts.size(); ++i) {
           EXPECT_EQ(fa.parts[i].drawingPart, fb.parts[i].drawingPart);
           ASSERT_EQ(fa.parts[i].frame->vertices.size(), fb.parts[i].frame->vertices.size());
-          EXPECT_EQ(std::memcmp(fa.parts[i].frame->vertices.data(), fb.parts[i].frame->vertices.data(),
-                                fa.parts[i].frame->vertices.size() * sizeof(TransitionVertex)),
-                    0);
+          float largest = 0.0f;
+          for (std::size_t k = 0; k < fa.parts[i].frame->vertices.size(); ++k) {
+            const TransitionVertex& va = fa.parts[i].frame->vertices[k];
+            const TransitionVertex& vb = fb.parts[i].frame->vertices[k];
+            for (float d :
+                 {va.x - vb.x, va.y - vb.y, va.u0 - vb.u0, va.v0 - vb.v0, va.u1 - vb.u1, va.v1 - vb.v1, va.m - vb.m})
+              largest = std::max(largest, std::abs(d));
+          }
+          EXPECT_LE(largest, authoring::kMaxPackagePositionChange);
         }
       }
     }

@@ -35,6 +35,8 @@ inline constexpr int kMaxCanvasSide = kMaxImageSide;
 /// Build data (transitions): file size, and elements per array (vertices, triangles, entries).
 inline constexpr std::uint64_t kMaxTransitionFileBytes = 256ull << 20;
 inline constexpr std::uint64_t kMaxTransitionArrayElements = 8ull << 20;
+/// Entries of a BDH piece's rho table (BdhTransition::rhoTable; the build writes 65).
+inline constexpr long kMaxRhoTableSize = 65536;
 
 /// Character packages: atlas pages (at most one per drawing), and all pages decoded together
 /// (checked from their PNG headers before any page is decoded).

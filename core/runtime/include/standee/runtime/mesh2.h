@@ -34,6 +34,10 @@ Eigen::MatrixX2d fromComplex(const Eigen::VectorXcd& positions);
 /// Signed area of triangle f of `mesh` with the given positions (#V x 2).
 double signedTriangleArea(const Eigen::MatrixX2d& positions, const Eigen::MatrixX3i& triangles, int f);
 
+/// Lumped area weights of the vertices (a third of each adjacent triangle's area), summing to 1:
+/// the weights of a mesh's area centroid.
+Eigen::VectorXd lumpedAreaWeights(const TriMesh2& mesh);
+
 /// Length of the diagonal of the axis-aligned bounding box of the positions ("shape size").
 double boundingBoxDiagonal(const Eigen::MatrixX2d& positions);
 

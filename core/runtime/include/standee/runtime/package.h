@@ -23,14 +23,16 @@ namespace standee {
 
 /// Version 3: the project may have clips and drawing frames; the entries of the frame parts
 /// (expandDrawingFrames) follow the parts' (part index = expanded part). Version 4: its project
-/// may be of project format 3. A package is written in the oldest version that holds its project
-/// (packageVersionFor), so older readers load what they can.
-inline constexpr std::uint32_t kPackageFormatVersion = 4;
+/// may be of project format 3. Version 5: its transitions are of transition format 5, in the
+/// runtime encoding (TransitionEncoding::kRuntime), as every export since writes them. A package
+/// is written in the oldest version that holds it (packageVersionFor), so older readers load what
+/// they can.
+inline constexpr std::uint32_t kPackageFormatVersion = 5;
 /// The oldest package format version the loader reads.
 inline constexpr std::uint32_t kOldestPackageFormatVersion = 1;
 /// The version a package of this project is written in: 2; 3 when it is animated; 4 when the
-/// project needs project format 3.
-std::uint32_t packageVersionFor(const Project& project);
+/// project needs project format 3; 5 with `runtimeTransitions` (transitions in the runtime encoding).
+std::uint32_t packageVersionFor(const Project& project, bool runtimeTransitions = false);
 /// The atlas table entry, and its own format version.
 inline constexpr const char* kPackageAtlasTable = "atlas/table.bin";
 inline constexpr std::uint32_t kAtlasTableVersion = 1;

@@ -245,6 +245,11 @@ struct BdhTransition {
   double boundK = 1.0;
   double boundSigma1 = 0.0;
   double boundSigma2 = 0.0;
+  /// rho(t) tabulated at t = k / (size - 1) (tabulateRho()), read piecewise linearly per frame
+  /// instead of evaluating every boundary sample; empty: the model tabulates it on construction
+  /// (files before transition format 5). With a table the samples are needed only for
+  /// BdhFieldStats, so a package may leave them out.
+  Eigen::VectorXd rhoTable;
 
   /// Keyframe positions f_i(X) of the two certified maps (#V, working frame). Used for the pose:
   /// the evaluation is calibrated so that t = 0 and t = 1 reproduce them (the integration error
@@ -289,7 +294,6 @@ class BdhScratch {
   std::vector<std::complex<double>> a_, b_;  // fields by vertex (kLeastSquares)
   std::vector<std::complex<double>> p_;      // raw positions of the frame, by slot
   std::vector<std::complex<double>> work_;   // the least-squares solve
-  std::vector<double> samples_;              // |f_z| at the boundary samples (rho)
   double lastT_ = 0.0;
   double lastRho_ = 1.0;
 };
@@ -366,7 +370,8 @@ class BdhModel {
   void vertexFields(const BdhScratch& scratch, Eigen::VectorXcd& a, Eigen::VectorXcd& b) const;
   /// Analytic field statistics of the last frame of `scratch` (a, b from vertexFields()).
   BdhFieldStats fieldStats(const BdhScratch& scratch, const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) const;
-  double computeRho(double w1, const double* lagrange, int firstNode, int nodeCount, BdhScratch& scratch) const;
+  /// rho of the frame at w1 = t, from the table.
+  [[nodiscard]] double rhoAt(double w1) const;
   /// |f_z| and |eta| (unscaled) at boundary sample s for time weights w0, w1 (+ metric nodes).
   std::pair<double, double> sampleFactors(Eigen::Index s, double w0, double w1, const double* lagrange, int firstNode,
                                           int nodeCount) const;
@@ -382,6 +387,9 @@ class BdhModel {
   // Both
   std::vector<int> slot_;  // scratch position of each vertex: tree position (kTree) or itself
   Eigen::VectorXcd correction0_, correction1_;
+  Eigen::VectorXd ownRhoTable_;  // tabulated on construction when the transition holds no table
+  const double* rhoTable_ = nullptr;
+  int rhoIntervals_ = 0;
   std::complex<double> centroid0_, centroid1_;
   double rawEndpointError_ = 0.0;
 };
@@ -431,5 +439,16 @@ double chebyshevLobattoNodeTime(int segments, int degree, int index);
 /// weights for nodes firstNode .. firstNode + degree and returns degree + 1. No allocation.
 /// Precondition: 1 <= degree < kMaxBdhNodesPerSegment, segments >= 1.
 int chebyshevLobattoWeights(int segments, int degree, double t, double* weights, int& firstNode);
+
+/// Intervals and points per interval of tabulateRho().
+inline constexpr int kRhoTableIntervals = 64;
+inline constexpr int kRhoTableSubsamples = 8;
+
+/// rho(t) of `transition` (its scale of the second quantity, bdh.md §3.3) at t = k / 64, k = 0..64,
+/// for BdhTransition::rhoTable: the exact rho at each node, lowered where rho is convex so that the
+/// piecewise-linear table is at most the exact rho at the 8 points of every interval (the frame
+/// then never scales the anisotropy more than the bounds allow there). Empty when !useRho.
+/// Evaluates every boundary sample 513 times; allocates.
+Eigen::VectorXd tabulateRho(const BdhTransition& transition);
 
 }  // namespace standee

@@ -209,6 +209,11 @@ class TransitionModel {
   std::array<std::vector<float>, 2> keyPositions_;
 };
 
+/// The largest distance (canvas pixels) between the draw-data vertices of two transitions of the
+/// same layout (one, say, decoded from a quantised copy of the other) at t = k / steps,
+/// k = 0..steps; infinity when their layouts (vertex counts, indices, layers) differ.
+double maxTransitionPositionChange(const TransitionData& a, const TransitionData& b, int steps);
+
 /// Evaluation of one transition on its own: a model (its own or a shared one) and its own scratch.
 /// evaluate() allocates nothing. Not thread-safe on one object; share the model instead.
 class TransitionEvaluator {
