@@ -453,10 +453,7 @@ BdhModel::BdhModel(const BdhTransition& transition) : data_(transition) {
   if (data_.useRho) {
     STANDEE_ASSERT(data_.rhoTable.size() == 0 || data_.rhoTable.size() >= 2,
                    "standee::BdhModel(): malformed transition (rho table)");
-    if (data_.rhoTable.size() == 0) ownRhoTable_ = tabulateRho(data_);
-    const Eigen::VectorXd& table = data_.rhoTable.size() > 0 ? data_.rhoTable : ownRhoTable_;
-    rhoTable_ = table.data();
-    rhoIntervals_ = static_cast<int>(table.size()) - 1;
+    rhoTable_ = data_.rhoTable.size() > 0 ? data_.rhoTable : tabulateRho(data_);
   }
   BdhScratch scratch;
   reserve(scratch);
@@ -620,7 +617,7 @@ std::size_t BdhModel::bytes() const {
          static_cast<std::size_t>(solver_.size()) * (3 * sizeof(int) + sizeof(double)) +
          slot_.capacity() * sizeof(int) +
          static_cast<std::size_t>(correction0_.size() + correction1_.size()) * sizeof(Complex) +
-         static_cast<std::size_t>(ownRhoTable_.size()) * sizeof(double);
+         static_cast<std::size_t>(rhoTable_.size()) * sizeof(double);
 }
 
 std::size_t BdhScratch::bytes() const {
@@ -704,8 +701,9 @@ Eigen::VectorXd tabulateRho(const BdhTransition& transition) {
 }
 
 double BdhModel::rhoAt(double w1) const {
-  const double x = std::clamp(w1, 0.0, 1.0) * rhoIntervals_;
-  const int k = std::min(static_cast<int>(x), rhoIntervals_ - 1);
+  const auto intervals = static_cast<int>(rhoTable_.size()) - 1;
+  const double x = std::clamp(w1, 0.0, 1.0) * intervals;
+  const int k = std::min(static_cast<int>(x), intervals - 1);
   const double s = x - k;
   return (1.0 - s) * rhoTable_[k] + s * rhoTable_[k + 1];
 }

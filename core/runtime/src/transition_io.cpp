@@ -112,7 +112,9 @@ class Writer {
   void fixedPoint(const Matrix& m, double step) {
     constexpr bool integral = std::is_same_v<typename Matrix::Scalar, int>;
     const Eigen::Index columns = m.cols() * componentsOf<Matrix>();
-    std::vector<double> origin(static_cast<std::size_t>(columns)), steps(static_cast<std::size_t>(columns));
+    // Offsets by row, then column; each column's bits are those of its largest offset actually
+    // used, so that decoding and encoding again gives the same bytes.
+    std::vector<std::uint64_t> offsets(static_cast<std::size_t>(m.rows() * columns));
     std::vector<int> bits(static_cast<std::size_t>(columns));
     for (Eigen::Index c = 0; c < columns; ++c) {
       double lo = 0.0, hi = 0.0;
@@ -122,53 +124,32 @@ class Writer {
         lo = r == 0 ? v : std::min(lo, v);
         hi = r == 0 ? v : std::max(hi, v);
       }
-      const auto k = static_cast<std::size_t>(c);
-      double levels = std::ceil((hi - lo) / step);
-      steps[k] = step;
-      if (levels >= std::ldexp(1.0, kMaxFixedPointBits)) {
-        levels = std::ldexp(1.0, kMaxFixedPointBits) - 1.0;
-        steps[k] = (hi - lo) / levels;
-      }
-      origin[k] = lo;
-      // The bits of the largest offset actually used, so that decoding and encoding again gives the
-      // same bytes.
+      const double most = std::ldexp(1.0, kMaxFixedPointBits) - 1.0;
+      const double columnStep = std::ceil((hi - lo) / step) > most ? (hi - lo) / most : step;
       std::uint64_t largest = 0;
       for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        const double offset = std::round((component(m, r, c) - lo) / steps[k]);
-        largest = std::max(largest, static_cast<std::uint64_t>(std::clamp(offset, 0.0, levels)));
+        const double offset = std::clamp(std::round((component(m, r, c) - lo) / columnStep), 0.0, most);
+        largest =
+            std::max(largest, offsets[static_cast<std::size_t>(r * columns + c)] = static_cast<std::uint64_t>(offset));
       }
-      bits[k] = std::bit_width(largest);
+      bits[static_cast<std::size_t>(c)] = std::bit_width(largest);
       if (integral) {
         scalar<std::int64_t>(static_cast<std::int64_t>(lo));
       } else {
         scalar<double>(lo);
-        scalar<double>(steps[k]);
+        scalar<double>(columnStep);
       }
-      scalar<std::uint8_t>(bits[k]);
+      scalar<std::uint8_t>(bits[static_cast<std::size_t>(c)]);
     }
+    // At most 52 bits join fewer than 8 pending ones, so the 64-bit buffer never overflows.
     std::uint64_t buffer = 0;
-    int filled = 0;
-    for (Eigen::Index r = 0; r < m.rows(); ++r) {
-      for (Eigen::Index c = 0; c < columns; ++c) {
-        const auto k = static_cast<std::size_t>(c);
-        if (bits[k] == 0) continue;
-        const double offset = std::round((component(m, r, c) - origin[k]) / steps[k]);
-        auto q = static_cast<std::uint64_t>(std::clamp(offset, 0.0, std::ldexp(1.0, bits[k]) - 1.0));
-        for (int remaining = bits[k]; remaining > 0;) {
-          const int take = std::min(remaining, 64 - filled);
-          buffer |= (take == 64 ? q : q & ((std::uint64_t{1} << take) - 1)) << filled;
-          filled += take;
-          remaining -= take;
-          q = take == 64 ? 0 : q >> take;
-          if (filled == 64) {
-            scalar<std::uint64_t>(buffer);
-            buffer = 0;
-            filled = 0;
-          }
-        }
-      }
+    int pending = 0;
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      buffer |= offsets[i] << pending;
+      pending += bits[i % static_cast<std::size_t>(columns)];
+      for (; pending >= 8; pending -= 8, buffer >>= 8) scalar<std::uint8_t>(static_cast<std::uint8_t>(buffer & 0xff));
     }
-    for (; filled > 0; filled -= 8, buffer >>= 8) scalar<std::uint8_t>(static_cast<std::uint8_t>(buffer & 0xff));
+    if (pending > 0) scalar<std::uint8_t>(static_cast<std::uint8_t>(buffer & 0xff));
   }
 
   void element(double v) { scalar<double>(v); }

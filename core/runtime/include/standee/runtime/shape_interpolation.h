@@ -387,9 +387,7 @@ class BdhModel {
   // Both
   std::vector<int> slot_;  // scratch position of each vertex: tree position (kTree) or itself
   Eigen::VectorXcd correction0_, correction1_;
-  Eigen::VectorXd ownRhoTable_;  // tabulated on construction when the transition holds no table
-  const double* rhoTable_ = nullptr;
-  int rhoIntervals_ = 0;
+  Eigen::VectorXd rhoTable_;  // the transition's, or tabulated on construction when it has none
   std::complex<double> centroid0_, centroid1_;
   double rawEndpointError_ = 0.0;
 };
