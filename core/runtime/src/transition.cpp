@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "standee/runtime/limits.h"
 
@@ -316,8 +317,6 @@ TransitionFrame frameTemplateOf(const TransitionData& d) {
 
 TransitionModel::TransitionModel(const TransitionData& data) : data_(data), template_(frameTemplateOf(data)) {
   if (data_.kind != TransitionKind::Morph) return;
-  outlineIndex_.assign(static_cast<std::size_t>(data_.morphVertexCount()), -1);
-  outlinePiece_.assign(static_cast<std::size_t>(data_.morphOutline.size()), 0);
   for (std::size_t k = 0; k < data_.pieces.size(); ++k) {
     const MorphPiece& piece = data_.pieces[k];
     if (piece.interpolation == PieceInterpolation::kArap) {
@@ -331,11 +330,8 @@ TransitionModel::TransitionModel(const TransitionData& data) : data_(data), temp
       STANDEE_ASSERT(bdh_.back()->vertexCount() == piece.vertexCount,
                      "standee::TransitionModel(): the BDH data has another vertex count");
     }
-    for (int i = piece.firstOutline; i < piece.firstOutline + piece.outlineCount; ++i) {
-      outlineIndex_[static_cast<std::size_t>(data_.morphOutline[i])] = i;
-      outlinePiece_[static_cast<std::size_t>(i)] = static_cast<int>(k);
-    }
   }
+  prepareMarginFollow();
   TransitionScratch scratch;
   reserve(scratch);
   TransitionFrame frame = template_;
@@ -370,9 +366,6 @@ void TransitionModel::reserve(TransitionScratch& s) const {
   };
   grow(s.morph, data_.morphVertexCount());
   for (int layer = 0; layer < 4; ++layer) grow(s.margins[layer], layerData(layer).vertexCount());
-  if (s.similarity.size() < static_cast<std::size_t>(data_.morphOutline.size())) {
-    s.similarity.assign(static_cast<std::size_t>(data_.morphOutline.size()), Complex(1.0, 0.0));
-  }
   for (const auto& model : bdh_) {
     if (model) model->reserve(s.bdh);
   }
@@ -388,71 +381,121 @@ std::size_t TransitionModel::bytes() const {
   std::size_t models = 0;
   for (const auto& model : bdh_) models += model ? sizeof(BdhModel) + model->bytes() : 0;
   for (const auto& model : arap_) models += model ? sizeof(ArapModel) + model->bytes() : 0;
-  return frame + (outlineIndex_.capacity() + outlinePiece_.capacity()) * sizeof(int) + models +
-         (keyPositions_[0].capacity() + keyPositions_[1].capacity()) * sizeof(float);
+  std::size_t follow = 0;
+  for (const auto& layer : follow_) follow += layer.capacity() * sizeof(MarginFollow);
+  return frame + follow + models + (keyPositions_[0].capacity() + keyPositions_[1].capacity()) * sizeof(float);
 }
 
 std::size_t TransitionScratch::bytes() const {
   std::size_t margin = 0;
   for (const auto& m : margins) margin += static_cast<std::size_t>(m.size());
-  return (static_cast<std::size_t>(morph.size()) + margin) * sizeof(double) + similarity.capacity() * sizeof(Complex) +
-         bdh.bytes() + arap.bytes();
+  return (static_cast<std::size_t>(morph.size()) + margin) * sizeof(double) + bdh.bytes() + arap.bytes();
 }
 
-void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
-  // Reference keyframe: 0 for the source layers (margin, fade), 1 for the target layers.
-  const bool atEnd = layer % 2 == 1;
-  const MarginLayer& m = layerData(layer);
-  if (m.vertexCount() == 0) return;
-  const Eigen::MatrixX2d& morph = scratch.morph;
-  Eigen::MatrixX2d& positions = scratch.margins[layer];
-  Complex* similarity = scratch.similarity.data();
-  // The layer's own keyframe positions of the morph (rest for the source, t = 1 for the target).
-  const Eigen::MatrixX2d& keyUv = atEnd ? data_.morphUvTarget : data_.morphUvSource;
-  const Vec2 placement = atEnd ? data_.targetPlacement : data_.sourcePlacement;
-  auto reference = [&](int v) { return Complex(keyUv(v, 0) + placement.x, keyUv(v, 1) + placement.y); };
-  auto current = [&](int v) { return Complex(morph(v, 0), morph(v, 1)); };
-  // Local similarity of the outline at each outline vertex, from its two neighbours on its
-  // piece's loop.
+void TransitionModel::prepareMarginFollow() {
+  // The outline position of each morph vertex, for the similarity of one-point anchors.
+  std::vector<int> outlineIndex(static_cast<std::size_t>(data_.morphVertexCount()), -1);
+  std::vector<std::pair<int, int>> neighbours(static_cast<std::size_t>(data_.morphOutline.size()));
   for (const MorphPiece& piece : data_.pieces) {
     const int n = piece.outlineCount, first = piece.firstOutline;
     for (int i = 0; i < n; ++i) {
-      const int prev = data_.morphOutline[first + (i + n - 1) % n], next = data_.morphOutline[first + (i + 1) % n];
-      const Complex dr = reference(next) - reference(prev);
-      similarity[first + i] = std::norm(dr) > 1e-18 ? (current(next) - current(prev)) / dr : Complex(1.0, 0.0);
+      outlineIndex[static_cast<std::size_t>(data_.morphOutline[first + i])] = first + i;
+      neighbours[static_cast<std::size_t>(first + i)] = {data_.morphOutline[first + (i + 1) % n],
+                                                         data_.morphOutline[first + (i + n - 1) % n]};
     }
   }
-  for (int v = 0; v < m.vertexCount(); ++v) {
-    if (m.glue[v] >= 0) {
-      positions(v, 0) = morph(m.glue[v], 0);
-      positions(v, 1) = morph(m.glue[v], 1);
+  for (int layer = 0; layer < 4; ++layer) {
+    // Reference keyframe: 0 for the source layers (margin, fade), 1 for the target layers: the
+    // layer's own keyframe positions of the morph.
+    const bool atEnd = layer % 2 == 1;
+    const MarginLayer& m = layerData(layer);
+    const Eigen::MatrixX2d& keyUv = atEnd ? data_.morphUvTarget : data_.morphUvSource;
+    const Vec2 placement = atEnd ? data_.targetPlacement : data_.sourcePlacement;
+    auto reference = [&](int v) { return Complex(keyUv(v, 0) + placement.x, keyUv(v, 1) + placement.y); };
+    std::vector<MarginFollow>& follow = follow_[static_cast<std::size_t>(layer)];
+    follow.assign(static_cast<std::size_t>(m.vertexCount()), MarginFollow{});
+    for (int v = 0; v < m.vertexCount(); ++v) {
+      MarginFollow& f = follow[static_cast<std::size_t>(v)];
+      f.vertex.fill(-1);
+      if (m.glue[v] >= 0) {
+        f.glue = m.glue[v];
+        continue;
+      }
+      // Weighted best similarity of the anchors (r_k -> now_k) about their weighted centres:
+      // alpha = sum w_k conj(r_k - r) (now_k - c) / sum w_k |r_k - r|^2, linear in the now_k. With
+      // the two ends of a seam edge it is exactly that edge's motion, so margin triangles hanging
+      // from the seam move rigidly with it and cannot fold.
+      Complex restMean;
+      int first = -1;
+      for (int k = 0; k < kMarginAnchors; ++k) {
+        const int a = m.anchors(v, k);
+        if (a < 0) continue;
+        if (first < 0) first = a;
+        f.vertex[static_cast<std::size_t>(k)] = a;
+        f.weight[static_cast<std::size_t>(k)] = m.anchorWeights(v, k);
+        restMean += m.anchorWeights(v, k) * reference(a);
+      }
+      double den = 0;
+      Complex sum;
+      for (int k = 0; k < kMarginAnchors; ++k) {
+        const int a = m.anchors(v, k);
+        if (a < 0) continue;
+        const Complex r = reference(a) - restMean;
+        const auto kk = static_cast<std::size_t>(k);
+        f.coefficient[kk] = m.anchorWeights(v, k) * std::conj(r);
+        sum += f.coefficient[kk];
+        den += m.anchorWeights(v, k) * std::norm(r);
+      }
+      f.offset = Complex(m.rest(v, 0), m.rest(v, 1)) - restMean;
+      if (den > 1e-12) {
+        // sum_k coefficient_k (now_k - c) = sum_k (coefficient_k - sum weight_k) now_k.
+        for (int k = 0; k < kMarginAnchors; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          f.coefficient[kk] = (f.coefficient[kk] - sum * f.weight[kk]) / den;
+        }
+        continue;
+      }
+      // The anchors are one point: the local similarity of the outline there, from its two
+      // neighbours on its piece's loop.
+      f.coefficient.fill(Complex(0.0, 0.0));
+      const int at = first >= 0 ? outlineIndex[static_cast<std::size_t>(first)] : -1;
+      const Complex dr = at >= 0 ? reference(neighbours[static_cast<std::size_t>(at)].first) -
+                                       reference(neighbours[static_cast<std::size_t>(at)].second)
+                                 : Complex(0.0, 0.0);
+      if (std::norm(dr) > 1e-18) {
+        std::tie(f.next, f.prev) = neighbours[static_cast<std::size_t>(at)];
+        f.inverse = 1.0 / dr;
+      } else {
+        f.constant = Complex(1.0, 0.0);
+      }
+    }
+  }
+}
+
+void TransitionModel::placeMargin(int layer, TransitionScratch& scratch) const {
+  const std::vector<MarginFollow>& follow = follow_[static_cast<std::size_t>(layer)];
+  const Eigen::MatrixX2d& morph = scratch.morph;
+  Eigen::MatrixX2d& positions = scratch.margins[layer];
+  auto now = [&](int v) { return Complex(morph(v, 0), morph(v, 1)); };
+  for (std::size_t v = 0; v < follow.size(); ++v) {
+    const MarginFollow& f = follow[v];
+    const auto row = static_cast<Eigen::Index>(v);
+    if (f.glue >= 0) {
+      positions(row, 0) = morph(f.glue, 0);
+      positions(row, 1) = morph(f.glue, 1);
       continue;
     }
-    // Weighted best similarity of the anchors (r_j -> c_j) about their weighted centres: with the
-    // two ends of a seam edge it is exactly that edge's motion, so margin triangles hanging from
-    // the seam move rigidly with it and cannot fold.
-    const Complex x(m.rest(v, 0), m.rest(v, 1));
-    Complex restMean, nowMean;
-    for (int k = 0; k < kMarginAnchors; ++k) {
-      const int a = m.anchors(v, k);
-      if (a < 0) continue;
-      restMean += m.anchorWeights(v, k) * reference(a);
-      nowMean += m.anchorWeights(v, k) * current(a);
+    Complex mean, alpha = f.constant;
+    for (std::size_t k = 0; k < kMarginAnchors; ++k) {
+      if (f.vertex[k] < 0) continue;
+      const Complex c = now(f.vertex[k]);
+      mean += f.weight[k] * c;
+      alpha += f.coefficient[k] * c;
     }
-    Complex num;
-    double den = 0;
-    for (int k = 0; k < kMarginAnchors; ++k) {
-      const int a = m.anchors(v, k);
-      if (a < 0) continue;
-      const Complex r = reference(a) - restMean;
-      num += m.anchorWeights(v, k) * std::conj(r) * (current(a) - nowMean);
-      den += m.anchorWeights(v, k) * std::norm(r);
-    }
-    const Complex alpha =
-        den > 1e-12 ? num / den : similarity[outlineIndex_[static_cast<std::size_t>(m.anchors(v, 0))]];
-    const Complex p = nowMean + alpha * (x - restMean);
-    positions(v, 0) = p.real();
-    positions(v, 1) = p.imag();
+    if (f.next >= 0) alpha += f.inverse * (now(f.next) - now(f.prev));
+    const Complex p = mean + alpha * f.offset;
+    positions(row, 0) = p.real();
+    positions(row, 1) = p.imag();
   }
 }
 

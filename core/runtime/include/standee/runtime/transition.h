@@ -149,7 +149,6 @@ struct TransitionScratch {
   Eigen::MatrixX2d morph;  ///< Top #V rows: morph positions of the last evaluation.
   /// Top rows: margin positions (0 = source, 1 = target margin, 2 = source, 3 = target fade).
   Eigen::MatrixX2d margins[4];
-  std::vector<std::complex<double>> similarity;  ///< Per outline position: local similarity a_j.
   BdhScratch bdh;
   ArapScratch arap;
   /// Heap bytes held.
@@ -190,6 +189,21 @@ class TransitionModel {
   [[nodiscard]] std::size_t bytes() const;
 
  private:
+  /// How one margin vertex follows the morph, with all that does not depend on t folded in at
+  /// construction (placeMargin()): on the morph vertex `glue`, or at p = c + alpha (x - r), where
+  /// c = sum weight_k now(vertex_k) and alpha = sum coefficient_k now(vertex_k) is the anchors'
+  /// weighted best similarity, or, when the anchors are one point, alpha = constant +
+  /// inverse (now(next) - now(prev)), the outline's local similarity there.
+  struct MarginFollow {
+    int glue = -1;
+    std::array<int, kMarginAnchors> vertex{};
+    std::array<double, kMarginAnchors> weight{};
+    std::array<std::complex<double>, kMarginAnchors> coefficient{};
+    int next = -1, prev = -1;  // the outline neighbours of the similarity, or -1
+    std::complex<double> inverse, constant;
+    std::complex<double> offset;  // x - r
+  };
+  void prepareMarginFollow();
   void placeMargin(int layer, TransitionScratch& scratch) const;
   /// The morph and margin positions at t into frame.vertices, computed (the morph, then the
   /// margins that hang from it).
@@ -201,8 +215,7 @@ class TransitionModel {
   const TransitionData& data_;
   std::vector<std::unique_ptr<const BdhModel>> bdh_;    // per piece (null: an ARAP piece)
   std::vector<std::unique_ptr<const ArapModel>> arap_;  // per piece (null: a BDH piece)
-  std::vector<int> outlinePiece_;                       // morph outline position -> piece
-  std::vector<int> outlineIndex_;                       // morph vertex -> position in morphOutline, or -1
+  std::array<std::vector<MarginFollow>, 4> follow_;     // per margin layer (layerData), per vertex
   TransitionFrame template_;
   /// Every vertex's (x, y) at t = 0 and t = 1 (a Morph): the keyframes are where every part sits
   /// outside the zones, so they are computed once, here, and copied per frame.
