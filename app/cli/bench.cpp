@@ -108,9 +108,11 @@ int runBench(const Args& args) {
     std::printf("  cost against vertices (rebuilt in %s):\n", bench->densityScratch.generic_string().c_str());
     printDiagnostics({}, bench->problems);
     for (const authoring::DensityBench& d : bench->densities) {
-      std::printf("    max-edge %5.1f px: %7.0f vertices, median %.4f ms, %.1f ns per vertex (built in %.0f s)\n",
-                  d.maxEdgePx, d.verticesPerFrame, d.frame.medianMs(), 1e6 * d.frame.medianMs() / d.verticesPerFrame,
-                  d.buildSeconds);
+      std::printf(
+          "    max-edge %5.1f px: %7.0f vertices, orbit median %.4f ms (%.1f ns per vertex), inside the zones %.4f ms "
+          "(built in %.0f s)\n",
+          d.maxEdgePx, d.verticesPerFrame, d.frame.medianMs(), 1e6 * d.frame.medianMs() / d.verticesPerFrame,
+          d.inZones.medianMs(), d.buildSeconds);
     }
     if (bench->fit) {
       std::printf("    linear fit: %.4f ms + %.1f ns per vertex, R^2 %.4f\n", bench->fit->interceptMs,

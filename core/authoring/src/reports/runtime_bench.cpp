@@ -268,6 +268,7 @@ Expected<RuntimeBench> benchRuntime(const std::filesystem::path& input, const Ru
       d.maxEdgePx = edge;
       d.verticesPerFrame = verticesPerFrame(density, frames);
       d.frame = timeFrames(density, repetitions, frames, orbit, ignored);
+      d.inZones = timeFrames(density, repetitions, frames, zones, ignored);
       d.buildSeconds = buildSeconds;
       bench.densities.push_back(std::move(d));
     }
@@ -314,6 +315,7 @@ nlohmann::ordered_json runtimeBenchJson(const RuntimeBench& bench, const std::st
     report["density"].push_back({{"maxEdgePx", d.maxEdgePx},
                                  {"verticesPerFrame", d.verticesPerFrame},
                                  {"frame", seriesJson(d.frame)},
+                                 {"frameInZones", seriesJson(d.inZones)},
                                  {"buildSeconds", d.buildSeconds}});
   }
   if (bench.fit) {

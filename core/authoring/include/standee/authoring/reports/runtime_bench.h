@@ -48,7 +48,8 @@ struct ClipBench {
 struct DensityBench {
   double maxEdgePx = 0;
   double verticesPerFrame = 0;
-  BenchSeries frame;
+  BenchSeries frame;    ///< Over the orbit.
+  BenchSeries inZones;  ///< With every part inside its zone.
   double buildSeconds = 0;
 };
 
