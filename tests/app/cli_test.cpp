@@ -498,7 +498,9 @@ TEST(Cli, BenchPrintsMediansAndNoAllocations) {
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(3 characters, one asset, 2 threads: +median \d+\.\d+ ms)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(heap allocations per frame: +0 \(0 in \d+ frames)"))) << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(per instance \d+\.\d kB)"))) << out;
-  EXPECT_TRUE(std::regex_search(out, std::regex(R"(max-edge +12\.0 px: +\d+ vertices, orbit median \d+\.\d+ ms .*inside the zones \d+\.\d+ ms)"))) << out;
+  EXPECT_TRUE(std::regex_search(
+      out, std::regex(R"(max-edge +12\.0 px: +\d+ vertices, orbit median \d+\.\d+ ms .*inside the zones \d+\.\d+ ms)")))
+      << out;
   EXPECT_TRUE(std::regex_search(out, std::regex(R"(max-edge +8\.0 px: +\d+ vertices)"))) << out;
   EXPECT_TRUE(contains(out, "linear fit: ")) << out;
   const auto report = nlohmann::json::parse(test::readText(dir / "bench.json"));
