@@ -171,6 +171,8 @@ standee_add_test(fold_free_map_test LABEL core SOURCES core/authoring/fit/fold_f
                  LIBS standee_authoring)
 standee_add_test(outline_correspondence_test LABEL core SOURCES core/authoring/fit/outline_correspondence_test.cpp
                  LIBS standee_authoring)
+standee_add_test(frame_certificate_test LABEL core SOURCES core/authoring/fit/frame_certificate_test.cpp
+                 LIBS standee_authoring)
 standee_add_test(character_test LABEL core SOURCES core/authoring/build/character_test.cpp
                  LIBS standee_authoring standee_allocation_counter PROPERTIES FIXTURES_REQUIRED animated_package
                  WHOLE_SUITES BuiltCharacter)

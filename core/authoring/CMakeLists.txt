@@ -17,6 +17,7 @@ add_library(standee_authoring STATIC
   src/fit/bdh_build.cpp
   src/fit/cauchy.cpp
   src/fit/fold_free_map.cpp
+  src/fit/frame_certificate.cpp
   src/fit/outline_correspondence.cpp
   # build: transitions and whole projects built, automatic λ, the package
   src/build/auto_lambda.cpp

@@ -177,6 +177,30 @@ int nearestTurns(const Eigen::VectorXd& angle, const Eigen::VectorXd& weight) {
 
 }  // namespace
 
+// [SECTION] Acceleration bounds ------------------------------------------------------------------
+
+namespace {
+
+// For every output vertex u, the row u of solve(S) for a linear model p = K S phi(t) whose
+// factored matrix K^-1 pins vertex 0 (so p_0 = 0 and reduced index u - 1 is vertex u): `row`
+// receives K e_u over all vertices (0 at the pinned one; K is symmetric, so the row is the solve of
+// the unit vector) and `accumulate(u, row)` turns it into the bound of vertex u.
+template <class Accumulate>
+void forEachInverseRow(const SparseSpdSolver& solver, int vertexCount, Accumulate accumulate) {
+  std::vector<Complex> reduced(static_cast<std::size_t>(vertexCount)), work(static_cast<std::size_t>(vertexCount));
+  std::vector<double> row(static_cast<std::size_t>(vertexCount), 0.0);
+  for (int u = 1; u < vertexCount; ++u) {
+    std::fill(reduced.begin(), reduced.end(), Complex(0.0, 0.0));
+    reduced[static_cast<std::size_t>(u - 1)] = 1.0;
+    solver.solveInPlace(reduced.data(), work.data());
+    for (int v = 1; v < vertexCount; ++v)
+      row[static_cast<std::size_t>(v)] = reduced[static_cast<std::size_t>(v - 1)].real();
+    accumulate(u, row);
+  }
+}
+
+}  // namespace
+
 // [SECTION] ARAP --------------------------------------------------------------------------------
 
 Expected<std::unique_ptr<const ArapModel>> ArapModel::create(const TriMesh2& keyframe0,
@@ -325,6 +349,35 @@ void ArapModel::evaluate(double t, ArapScratch& scratch, Eigen::Ref<Eigen::Matri
     positions(v, 0) = p.real();
     positions(v, 1) = p.imag();
   }
+}
+
+Eigen::VectorXd ArapModel::positionAccelerationBound() const {
+  // Triangle f's target Jacobian is alpha dz + beta conj(dz) with alpha = e^{i t theta}(1 + t(s - 1))
+  // and beta = t w e^{i t theta}, so over t in [0, 1]
+  // |alpha''| <= theta^2 max(1, s) + 2 |theta| |s - 1| and |beta''| <= |w| (2 |theta| + theta^2).
+  const Eigen::Index nf = triangles_.rows();
+  Eigen::VectorXd alpha(nf), beta(nf);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const double theta = std::abs(theta_[f]), s = stretchReal_[f];
+    alpha[f] = theta * theta * std::max(1.0, s) + 2.0 * theta * std::abs(s - 1.0);
+    beta[f] = std::abs(stretchConj_[f]) * (2.0 * theta + theta * theta);
+  }
+  // p = K rhs, rhs_v = sum over the triangles at v of alpha conj(areaU) + beta areaU.
+  Eigen::VectorXd bound = Eigen::VectorXd::Zero(vertexCount_);
+  forEachInverseRow(solver_, vertexCount_, [&](int u, const std::vector<double>& row) {
+    double sum = 0.0;
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      Complex ofAlpha(0.0, 0.0), ofBeta(0.0, 0.0);
+      for (int k = 0; k < 3; ++k) {
+        const double c = row[static_cast<std::size_t>(triangles_(f, k))];
+        ofAlpha += c * std::conj(areaU_(f, k));
+        ofBeta += c * areaU_(f, k);
+      }
+      sum += std::abs(ofAlpha) * alpha[f] + std::abs(ofBeta) * beta[f];
+    }
+    bound[u] = sum;
+  });
+  return bound;
 }
 
 Expected<std::unique_ptr<ArapInterpolator>> ArapInterpolator::create(const TriMesh2& keyframe0,
@@ -955,6 +1008,50 @@ void BdhModel::evaluate(double t, BdhScratch& scratch, Eigen::Ref<Eigen::MatrixX
     positions(v, 0) = pv.real() + shift.real() + w0 * c0[v].real() + w1 * c1[v].real();
     positions(v, 1) = ySign * (pv.imag() + shift.imag() + w0 * c0[v].imag() + w1 * c1[v].imag());
   }
+}
+
+Eigen::VectorXd BdhModel::positionAccelerationBound() const {
+  const int nv = data_.vertexCount;
+  if (integration_ != BdhIntegration::kLeastSquares || data_.variant == BdhVariant::kMetric || data_.useRho) return {};
+  // a = exp(l) and b = q E with E = exp(+-l) (nu: q a; eta: q / a), l and q linear in t: a'' = dl^2 a
+  // and b'' = (+-2 dq dl + q dl^2) E, where |exp(+-l)| = exp(+-Re l) is largest at an end.
+  const double sign = data_.variant == BdhVariant::kNu ? 1.0 : -1.0;
+  Eigen::VectorXd alpha(nv), beta(nv);
+  for (int v = 0; v < nv; ++v) {
+    const double dl = std::abs(data_.log1[v] - data_.log0[v]);
+    const double dq = std::abs(data_.second1[v] - data_.second0[v]);
+    const double q = std::max(std::abs(data_.second0[v]), std::abs(data_.second1[v]));
+    const double ea = std::exp(std::max(data_.log0[v].real(), data_.log1[v].real()));
+    const double eb = std::exp(std::max(sign * data_.log0[v].real(), sign * data_.log1[v].real()));
+    alpha[v] = dl * dl * ea;
+    beta[v] = eb * (2.0 * dq * dl + q * dl * dl);
+  }
+  // p = K G^T g with g_e = w_e (a_s + a_d) delta_e / 2 + conj(w_e (b_s + b_d) delta_e) / 2 added at d and
+  // taken at s (integrateLeastSquares).
+  const Eigen::Index ne = data_.edges.rows();
+  Eigen::VectorXd bound = Eigen::VectorXd::Zero(nv);
+  std::vector<Complex> ofA(static_cast<std::size_t>(nv)), ofB(static_cast<std::size_t>(nv));
+  forEachInverseRow(solver_, nv, [&](int u, const std::vector<double>& row) {
+    std::fill(ofA.begin(), ofA.end(), Complex(0.0, 0.0));
+    std::fill(ofB.begin(), ofB.end(), Complex(0.0, 0.0));
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const int s = data_.edges(e, 0), d = data_.edges(e, 1);
+      const double w = data_.edgeWeight.size() > 0 ? data_.edgeWeight[e] : 1.0;
+      const double c = 0.5 * w * (row[static_cast<std::size_t>(d)] - row[static_cast<std::size_t>(s)]);
+      const Complex delta = data_.edgeDelta[e];
+      for (int end : {s, d}) {
+        ofA[static_cast<std::size_t>(end)] += c * delta;
+        ofB[static_cast<std::size_t>(end)] += c * std::conj(delta);
+      }
+    }
+    double sum = 0.0;
+    for (int v = 0; v < nv; ++v) {
+      sum +=
+          std::abs(ofA[static_cast<std::size_t>(v)]) * alpha[v] + std::abs(ofB[static_cast<std::size_t>(v)]) * beta[v];
+    }
+    bound[u] = sum;
+  });
+  return bound;
 }
 
 void BdhModel::vertexFields(const BdhScratch& scratch, Eigen::VectorXcd& a, Eigen::VectorXcd& b) const {

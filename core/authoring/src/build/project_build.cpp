@@ -24,7 +24,7 @@ namespace standee::authoring {
 namespace {
 
 // Bump when the meshing, correspondence or transition algorithms change what they produce.
-constexpr std::string_view kBuildCodeVersion = "transition-build-22";
+constexpr std::string_view kBuildCodeVersion = "transition-build-23";
 
 void hashImage(ContentHash& h, const Image& image) {
   h.add(static_cast<std::int64_t>(image.width)).add(static_cast<std::int64_t>(image.height));
@@ -634,6 +634,10 @@ void visitReport(IO& io, Report& r) {
     piece.field("keyframe", p.keyframe);
     piece.field("interpolation", p.interpolation);
     piece.field("certified", p.certified);
+    piece.omittedWhenEmpty("certificate", p.certificate);
+    const bool frames = p.certificate == "frames";
+    piece.writtenWhen(frames, "certifiedMinSigma2", p.certifiedMinSigma2);
+    piece.writtenWhen(frames, "certifiedMaxK", p.certifiedMaxK);
     piece.field("milliseconds", p.milliseconds);
   });
   io.writtenWhen(pieces, "fadingPieces", r.fadingPieces);

@@ -1,6 +1,7 @@
 #include "standee/authoring/build/transition_build.h"
 
 #include "standee/authoring/fit/fold_free_map.h"
+#include "standee/authoring/fit/frame_certificate.h"
 #include "standee/authoring/fit/outline_correspondence.h"
 
 #include <algorithm>
@@ -848,6 +849,34 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const TransitionBui
   r.seamGap1024Px = params.characterHeightPx > 0 ? r.seamGapPx * 1024.0 / params.characterHeightPx : r.seamGapPx;
 }
 
+// Pieces without BDH's certificate (own differentials, ARAP) are certified frame by frame
+// (frame_certificate.h): fold-free at every t, not only at the sampled ones. The transition is
+// certified when every piece is.
+void certifyEveryFrame(TransitionBuild& build, const std::string& label) {
+  TransitionReport& r = build.report;
+  bool all = true;
+  for (std::size_t k = 0; k < build.data.pieces.size() && k < r.pieces.size(); ++k) {
+    PieceReport& piece = r.pieces[k];
+    if (piece.certified) {
+      piece.certificate = "bdh";
+      continue;
+    }
+    const FrameCertificate c = certifyMorphPiece(build.data, k);
+    if (c.certified) {
+      piece.certified = true;
+      piece.certificate = "frames";
+      piece.certifiedMinSigma2 = c.minSigma2;
+      piece.certifiedMaxK = c.maxK;
+    } else {
+      all = false;
+      r.warnings.push_back({label, "morph",
+                            "piece " + std::to_string(k) + " (" + piece.interpolation +
+                                ") is fold-free at every sampled t but not certified between them (" + c.why + ")"});
+    }
+  }
+  r.certified = all;
+}
+
 void fillDrawings(TransitionData& d, const TransitionSide& source, const TransitionSide& target) {
   d.sourcePlacement = source.placement;
   d.targetPlacement = target.placement;
@@ -1344,7 +1373,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
       alternative.report.warnings.push_back(
           {source.label, "morph",
            "neither certified BDH frames nor the fold-free keyframe's own differentials stay fold-free; ARAP "
-           "interpolates the fold-free keyframe instead (not certified)"});
+           "interpolates the fold-free keyframe instead"});
       build = std::move(alternative);
     }
   }
@@ -1362,6 +1391,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
         "fading pieces) at " + std::to_string(measured.flippedFrames) + " of the sampled frames";
     return folded;
   }
+  certifyEveryFrame(build, source.label);
   return build;
 }
 

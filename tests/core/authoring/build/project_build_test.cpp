@@ -132,7 +132,7 @@ TEST(ProjectBuildReport, AReportReadsBackAsWrittenAndADamagedOneDoesNotThrow) {
   r.morphVertices = 11;
   r.morphTriangles = 12;
   r.marginVertices = 13;
-  r.pieces = {{5, 6, "untangled", "arap", true, 1.5}};
+  r.pieces = {{5, 6, "untangled", "arap", true, "frames", 0.125, 0.75, 1.5}};
   r.fadingPieces = 2;
   r.residual = {0.25, 0.125};
   r.envelope = {7, 1, 0.5, 1.25, 0.75};
@@ -163,6 +163,9 @@ TEST(ProjectBuildReport, AReportReadsBackAsWrittenAndADamagedOneDoesNotThrow) {
   EXPECT_EQ(back.pieces[0].keyframe, "untangled");
   EXPECT_EQ(back.pieces[0].interpolation, "arap");
   EXPECT_TRUE(back.pieces[0].certified);
+  EXPECT_EQ(back.pieces[0].certificate, "frames");
+  EXPECT_EQ(back.pieces[0].certifiedMinSigma2, 0.125);
+  EXPECT_EQ(back.pieces[0].certifiedMaxK, 0.75);
   EXPECT_EQ(back.pieces[0].milliseconds, 1.5);
   EXPECT_EQ(back.morphPieces, 1);
   EXPECT_EQ(back.fadingPieces, 2);

@@ -16,6 +16,7 @@
 #include "standee/authoring/build/project_build.h"
 #include "standee/authoring/document/atomic_file.h"
 #include "standee/authoring/document/project_files.h"
+#include "standee/authoring/fit/frame_certificate.h"
 #include "standee/authoring/mesh/mesh_build.h"
 #include "standee/authoring/reports/software_raster.h"
 #include "standee/runtime/detail/transition_io.h"
@@ -461,7 +462,8 @@ TEST(Transition, AnUncertifiableMapMorphsByArapAndSaysSo) {
   // A disc onto a thin horseshoe: the harmonic extension of the outline correspondence folds, so
   // keyframe 1 is untangled; no BDH fit of it certifies, and interpolating its own differentials
   // folds where the map creases. ARAP between the fold-free keyframes (per-triangle rotations)
-  // does not: the piece morphs by ARAP, uncertified, and the warnings say why.
+  // does not: the piece morphs by ARAP, the warnings say why, and its frames are certified at
+  // every t by the frame bound (frame_certificate.h) instead of BDH's.
   const Drawing disc = makeDrawing(ellipse(120, 120, 50, 50), std::nullopt, 1, {0, 0});
   const Image horseshoe = paint(120, 120, [](double x, double y) {
     const double r = std::hypot(x - 60, y - 60);
@@ -470,11 +472,16 @@ TEST(Transition, AnUncertifiableMapMorphsByArapAndSaysSo) {
   const Drawing target = makeDrawing(horseshoe, std::nullopt, 0, {0, 0});
   const TransitionBuild built = buildTransition(side(disc, 1, "p/front"), side(target, 0, "p/front_right"), {}, {});
   ASSERT_EQ(built.report.kind, TransitionKind::Morph) << built.report.reason;
-  EXPECT_FALSE(built.report.certified);
+  EXPECT_TRUE(built.report.certified);
   EXPECT_EQ(built.report.flippedTriangles, 0);
   ASSERT_EQ(built.report.pieces.size(), 1u);
   EXPECT_EQ(built.report.pieces[0].keyframe, "untangled");
   EXPECT_EQ(built.report.pieces[0].interpolation, "arap");
+  EXPECT_TRUE(built.report.pieces[0].certified);
+  EXPECT_EQ(built.report.pieces[0].certificate, "frames");
+  EXPECT_GT(built.report.pieces[0].certifiedMinSigma2, 0.0);
+  EXPECT_LT(built.report.pieces[0].certifiedMaxK, 1.0);
+  EXPECT_TRUE(certifyMorphPiece(built.data, 0).certified);
   ASSERT_EQ(built.data.pieces.size(), 1u);
   EXPECT_EQ(built.data.pieces[0].interpolation, PieceInterpolation::kArap);
   auto warned = [&](const std::string& fragment) {

@@ -139,6 +139,11 @@ class ArapModel {
   /// model). No heap allocation; thread-safe for distinct scratches.
   void evaluate(double t, ArapScratch& scratch, Eigen::Ref<Eigen::MatrixX2d> positions) const;
   [[nodiscard]] int vertexCount() const { return vertexCount_; }
+  /// An upper bound, per vertex, on |d^2 p / dt^2| over every t in [0, 1] of the positions that
+  /// evaluate() writes, up to one translation common to all vertices (which no triangle's Jacobian
+  /// sees): what a certificate of every frame needs between sampled t
+  /// (standee::authoring::certifyFrames). Allocates; O(V) solves.
+  [[nodiscard]] Eigen::VectorXd positionAccelerationBound() const;
   /// Heap bytes of the precomputed data.
   [[nodiscard]] std::size_t bytes() const;
 
@@ -329,6 +334,9 @@ class BdhModel {
   [[nodiscard]] double rawEndpointError() const { return rawEndpointError_; }
   /// Heap bytes of the precomputed data (not counting the BdhTransition it reads).
   [[nodiscard]] std::size_t bytes() const;
+  /// As ArapModel::positionAccelerationBound(), for least-squares nu or eta transitions without
+  /// rho (the keyframe's own differentials); empty for the others.
+  [[nodiscard]] Eigen::VectorXd positionAccelerationBound() const;
 
  private:
   friend class BdhInterpolator;

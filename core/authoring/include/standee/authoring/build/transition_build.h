@@ -77,6 +77,11 @@ struct PieceReport {
   /// the keyframes, when both others fold).
   std::string interpolation;
   bool certified = false;
+  /// What certifies it: "bdh" (BDH's own bounds on the harmonic fit) or "frames" (every frame at
+  /// every t, by the bound of frame_certificate.h: own differentials and ARAP); empty when nothing does.
+  std::string certificate;
+  /// With the "frames" certificate: sigma2 >= certifiedMinSigma2 and k <= certifiedMaxK at every t.
+  double certifiedMinSigma2 = 0, certifiedMaxK = 0;
   double milliseconds = 0;
 };
 
