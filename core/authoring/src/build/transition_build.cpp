@@ -849,6 +849,65 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const TransitionBui
   r.seamGap1024Px = params.characterHeightPx > 0 ? r.seamGapPx * 1024.0 / params.characterHeightPx : r.seamGapPx;
 }
 
+constexpr int kStiffeningRounds = 6;
+constexpr double kStiffening = 4.0;
+
+// The morph triangles that fold at some sampled t.
+std::vector<int> foldingMorphTriangles(const TransitionData& d, const TriMesh2& domain, int steps) {
+  TransitionEvaluator evaluator(d);
+  TransitionFrame frame = evaluator.makeFrame();
+  std::vector<bool> folds(static_cast<std::size_t>(domain.triangleCount()), false);
+  for (int i = 0; i <= steps; ++i) {
+    evaluator.evaluate(static_cast<double>(i) / steps, frame);
+    const Eigen::MatrixX2d& p = evaluator.morphPositions();
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      if (signedTriangleArea(domain.vertices, domain.triangles, f) * signedTriangleArea(p, domain.triangles, f) <= 0) {
+        folds[static_cast<std::size_t>(f)] = true;
+      }
+    }
+  }
+  std::vector<int> out;
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    if (folds[f]) out.push_back(static_cast<int>(f));
+  }
+  return out;
+}
+
+// Multiplies the least-squares weight of every edge of a folding morph triangle (in pieces that
+// interpolate by least squares) by kStiffening. False when there is nothing to stiffen.
+bool stiffenFoldingEdges(TransitionData& d, const TransitionBuildParams& params) {
+  TriMesh2 domain;
+  domain.vertices = d.morphUvSource;
+  domain.vertices.col(0).array() += d.sourcePlacement.x;
+  domain.vertices.col(1).array() += d.sourcePlacement.y;
+  domain.triangles = d.morphTriangles;
+  const std::vector<int> folding = foldingMorphTriangles(d, domain, std::max(1, params.statisticsSteps));
+  bool changed = false;
+  for (MorphPiece& piece : d.pieces) {
+    BdhTransition& b = piece.bdh;
+    if (piece.interpolation != PieceInterpolation::kBdh || b.integration != BdhIntegration::kLeastSquares ||
+        b.edgeWeight.size() != b.edges.rows()) {
+      continue;
+    }
+    std::map<std::pair<int, int>, Eigen::Index> edgeOf;
+    for (Eigen::Index e = 0; e < b.edges.rows(); ++e) {
+      edgeOf[{std::min(b.edges(e, 0), b.edges(e, 1)), std::max(b.edges(e, 0), b.edges(e, 1))}] = e;
+    }
+    for (int f : folding) {
+      for (int k = 0; k < 3; ++k) {
+        const int u = d.morphTriangles(f, k) - piece.firstVertex,
+                  v = d.morphTriangles(f, (k + 1) % 3) - piece.firstVertex;
+        if (u < 0 || v < 0 || u >= piece.vertexCount || v >= piece.vertexCount) continue;
+        const auto it = edgeOf.find({std::min(u, v), std::max(u, v)});
+        if (it == edgeOf.end()) continue;
+        b.edgeWeight[it->second] *= kStiffening;
+        changed = true;
+      }
+    }
+  }
+  return changed;
+}
+
 // Pieces without BDH's certificate (own differentials, ARAP) are certified frame by frame
 // (frame_certificate.h): fold-free at every t, not only at the sampled ones. The transition is
 // certified when every piece is.
@@ -1353,6 +1412,18 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
              "the certified BDH frames fold; the fold-free keyframe's own differentials interpolate instead"});
         build = std::move(alternative);
       }
+    }
+  }
+  // Own differentials that fold a few triangles: their edge least squares puts the blend's
+  // incompatibility where the weights are small. Stiffening the folding triangles' edges moves it
+  // to neighbours with more slack (iteratively reweighted; the data format already has the weights).
+  if (build.report.flippedTriangles > 0 && !build.report.certified) {
+    for (int round = 0; round < kStiffeningRounds && build.report.flippedTriangles > 0; ++round) {
+      TransitionBuild alternative = build;
+      if (!stiffenFoldingEdges(alternative.data, params)) break;
+      alternative = remeasured(std::move(alternative));
+      if (score(alternative.report) >= score(build.report)) break;
+      build = std::move(alternative);
     }
   }
   // Still folding: ARAP between the fold-free keyframes (per-triangle rotations and stretches, one

@@ -1,11 +1,14 @@
 #include "standee/authoring/fit/fold_free_map.h"
 
+#include "standee/authoring/mesh/alpha_mesh.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <set>
 #include <string>
@@ -310,6 +313,10 @@ class ConvexPolygonMap {
     return g;
   }
 
+  [[nodiscard]] const std::vector<Triangle>& sourceTriangles() const { return sourceTriangles_; }
+  [[nodiscard]] const std::vector<Triangle>& targetTriangles() const { return targetTriangles_; }
+  [[nodiscard]] const std::vector<Point>& circle() const { return circle_; }
+
   // Maps many points with the locators built once.
   std::vector<Point> map(const std::vector<Point>& points) const {
     const Locator inSource(source_, sourceTriangles_), inCircle(circle_, targetTriangles_);
@@ -345,6 +352,288 @@ class ConvexPolygonMap {
   std::vector<Point> source_, target_, circle_;
   std::vector<Triangle> sourceTriangles_, targetTriangles_;
 };
+
+// [SECTION] Common refinement (real-art.md §4.4, route F) ---------------------------------------
+
+// The diagonals (chords) of a triangulation of an n-gon, each once, (low, high).
+std::set<std::pair<int, int>> diagonalsOf(const std::vector<Triangle>& triangles, int n) {
+  std::set<std::pair<int, int>> out;
+  for (const Triangle& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      int a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)];
+      if (a > b) std::swap(a, b);
+      if (b - a != 1 && !(a == 0 && b == n - 1)) out.insert({a, b});
+    }
+  }
+  return out;
+}
+
+// See commonRefinement.
+void flipOutlineSlivers(std::vector<std::array<int, 3>>& triangles, const std::vector<Vec2>& points,
+                        const std::vector<Point>& targets, const std::vector<bool>& onOutline, int inputVertices) {
+  auto at = [&](int v) { return Point(points[static_cast<std::size_t>(v)].x, points[static_cast<std::size_t>(v)].y); };
+  auto outline = [&](int v) { return v < inputVertices && onOutline[static_cast<std::size_t>(v)]; };
+  auto positive = [&](int a, int b, int c) {
+    return orient(at(a), at(b), at(c)) > 0 &&
+           orient(targets[static_cast<std::size_t>(a)], targets[static_cast<std::size_t>(b)],
+                  targets[static_cast<std::size_t>(c)]) > 0;
+  };
+  std::map<std::pair<int, int>, std::size_t> triangleOf;  // directed edge -> triangle
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    for (int k = 0; k < 3; ++k) triangleOf[{triangles[f][k], triangles[f][(k + 1) % 3]}] = f;
+  }
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    std::array<int, 3>& t = triangles[f];
+    if (!outline(t[0]) || !outline(t[1]) || !outline(t[2]) || positive(t[0], t[1], t[2])) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const auto across = triangleOf.find({b, a});
+      if (across == triangleOf.end()) continue;
+      std::array<int, 3>& u = triangles[across->second];
+      int d = -1;
+      for (int v : u) {
+        if (v != a && v != b) d = v;
+      }
+      if (d < 0 || !positive(c, a, d) || !positive(c, d, b)) continue;
+      t = {c, a, d};
+      u = {c, d, b};
+      break;
+    }
+  }
+}
+
+// A mesh of the source polygon on which g = phi_t^-1 o phi_s is affine per triangle, so that g
+// sampled at its vertices is g itself: fold-free by construction. In the common convex polygon both
+// triangulations are straight; a source and a target chord cross iff their ends interleave around
+// it. A crossing lies on the source chord (straight in the source polygon) and on the target chord
+// (straight in the target polygon), so both of its images are read off the two chords' parameters,
+// and the pieces of every chord between its crossings are straight in the source polygon (each
+// within one source triangle). The domain's own vertices are kept at their indices (interior ones
+// mapped by g); the constrained triangulation of everything gives the connectivity.
+Expected<FoldFreeMap> commonRefinement(const TriMesh2& domain, const std::vector<int>& loop,
+                                       const std::vector<bool>& onOutline, const Eigen::MatrixX2d& fixedValues,
+                                       const ConvexPolygonMap& g, const std::string& file) {
+  const int n = static_cast<int>(loop.size());
+  const std::set<std::pair<int, int>> sourceChords = diagonalsOf(g.sourceTriangles(), n);
+  const std::set<std::pair<int, int>> targetChords = diagonalsOf(g.targetTriangles(), n);
+  const std::vector<Point>& circle = g.circle();
+  auto sourceAt = [&](int k) -> Point { return domain.vertices.row(loop[static_cast<std::size_t>(k)]).transpose(); };
+  auto targetAt = [&](int k) -> Point { return fixedValues.row(loop[static_cast<std::size_t>(k)]).transpose(); };
+  // Points: the domain's vertices, then the crossings; their targets alongside.
+  std::vector<Vec2> points;
+  for (int v = 0; v < domain.vertexCount(); ++v) points.push_back({domain.vertices(v, 0), domain.vertices(v, 1)});
+  std::vector<Point> interior;
+  for (int v = 0; v < domain.vertexCount(); ++v) {
+    if (!onOutline[static_cast<std::size_t>(v)]) interior.push_back(domain.vertices.row(v).transpose());
+  }
+  const std::vector<Point> mappedInterior = g.map(interior);
+  std::vector<Point> targets;
+  for (int v = 0, next = 0; v < domain.vertexCount(); ++v) {
+    targets.push_back(onOutline[static_cast<std::size_t>(v)] ? Point(fixedValues.row(v).transpose())
+                                                             : mappedInterior[static_cast<std::size_t>(next++)]);
+  }
+  // Crossings along each chord: (parameter, point index).
+  std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> along;
+  auto between = [](int a, int b, int x) { return a < x && x < b; };
+  for (const auto& s : sourceChords) {
+    for (const auto& t : targetChords) {
+      if (s == t || s.first == t.first || s.first == t.second || s.second == t.first || s.second == t.second) continue;
+      if (between(s.first, s.second, t.first) == between(s.first, s.second, t.second)) continue;
+      // Solve circle[s.first] + a (circle[s.second] - circle[s.first]) = circle[t.first] + b (...).
+      const Point p = circle[static_cast<std::size_t>(s.first)], u = circle[static_cast<std::size_t>(s.second)] - p;
+      const Point q = circle[static_cast<std::size_t>(t.first)], w = circle[static_cast<std::size_t>(t.second)] - q;
+      const double det = cross(u, w);
+      if (det == 0) continue;
+      const double a = std::clamp(cross(q - p, w) / det, 0.0, 1.0), b = std::clamp(cross(q - p, u) / det, 0.0, 1.0);
+      const Point x = sourceAt(s.first) + a * (sourceAt(s.second) - sourceAt(s.first));
+      const Point y = targetAt(t.first) + b * (targetAt(t.second) - targetAt(t.first));
+      const int index = static_cast<int>(points.size());
+      points.push_back({x.x(), x.y()});
+      targets.push_back(y);
+      along[s].emplace_back(a, index);
+      along[t].emplace_back(b, index);
+    }
+  }
+  // Constraints: every chord of either triangulation, split at its crossings.
+  std::vector<std::array<int, 2>> segments;
+  std::set<std::pair<int, int>> chords = sourceChords;
+  chords.insert(targetChords.begin(), targetChords.end());
+  for (const auto& c : chords) {
+    std::vector<std::pair<double, int>> stops = along[c];
+    std::sort(stops.begin(), stops.end());
+    int previous = loop[static_cast<std::size_t>(c.first)];
+    for (const auto& [parameter, index] : stops) {
+      segments.push_back({previous, index});
+      previous = index;
+    }
+    segments.push_back({previous, loop[static_cast<std::size_t>(c.second)]});
+  }
+  const std::size_t given = points.size();
+  auto triangles = constrainedTriangulation(points, segments, loop, file);
+  if (!triangles) return triangles.error();
+  // Points the triangulation added (two chords crossing by rounding) are mapped by g.
+  std::vector<Point> added;
+  for (std::size_t v = given; v < points.size(); ++v) added.emplace_back(points[v].x, points[v].y);
+  for (const Point& y : g.map(added)) targets.push_back(y);
+  // The domain's vertices keep their indices; new points that no triangle uses (a crossing that
+  // coincides with another point) are dropped.
+  std::vector<int> index(points.size(), -1);
+  for (int v = 0; v < domain.vertexCount(); ++v) index[static_cast<std::size_t>(v)] = v;
+  int count = domain.vertexCount();
+  for (const auto& t : *triangles) {
+    for (int v : t) {
+      if (index[static_cast<std::size_t>(v)] < 0) index[static_cast<std::size_t>(v)] = count++;
+    }
+  }
+  // Nearly collinear outline vertices leave slivers whose three corners are on the outline (the
+  // untangler cannot move them) and whose target orientation is rounding noise. Each lies in one
+  // face of the refinement with its neighbour across its inner edge (that edge is no chord), where
+  // g is affine: flipping the edge gives two triangles that g maps as they are.
+  flipOutlineSlivers(*triangles, points, targets, onOutline, domain.vertexCount());
+  FoldFreeMap result;
+  result.refined = true;
+  result.domain.vertices.resize(count, 2);
+  result.target.resize(count, 2);
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    if (index[v] < 0) continue;
+    result.domain.vertices.row(index[v]) << points[v].x, points[v].y;
+    result.target.row(index[v]) = targets[v].transpose();
+  }
+  result.domain.triangles.resize(static_cast<Eigen::Index>(triangles->size()), 3);
+  for (std::size_t f = 0; f < triangles->size(); ++f) {
+    const auto& t = (*triangles)[f];
+    result.domain.triangles.row(static_cast<Eigen::Index>(f)) << index[static_cast<std::size_t>(t[0])],
+        index[static_cast<std::size_t>(t[1])], index[static_cast<std::size_t>(t[2])];
+  }
+  return result;
+}
+
+// Shape of a triangle: area over its longest edge squared (0 for a sliver, sqrt(3)/4 equilateral).
+double shapeOf(const Point& a, const Point& b, const Point& c) {
+  const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return longest > 0 ? 0.5 * orient(a, b, c) / longest : 0.0;
+}
+
+constexpr double kMinCollapsedShape = 1e-6;
+
+// Removes interior vertices from index `firstRemovable` on (the common refinement's crossings) by
+// collapsing each onto a neighbour where that keeps every triangle of its star positive in the
+// domain and in the target and the star's worst shape does not get worse: fewer vertices and
+// slivers, the map still fold-free. Compacts the mesh (vertices below firstRemovable keep their
+// indices). Returns the number removed.
+int collapseAddedVertices(TriMesh2& domain, Eigen::MatrixX2d& target, const std::vector<bool>& onOutline,
+                          int firstRemovable) {
+  const int nv = domain.vertexCount();
+  std::vector<std::array<int, 3>> triangles(static_cast<std::size_t>(domain.triangleCount()));
+  for (int f = 0; f < domain.triangleCount(); ++f) {
+    triangles[static_cast<std::size_t>(f)] = {domain.triangles(f, 0), domain.triangles(f, 1), domain.triangles(f, 2)};
+  }
+  std::vector<std::vector<int>> star(static_cast<std::size_t>(nv));
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    for (int v : triangles[f]) star[static_cast<std::size_t>(v)].push_back(static_cast<int>(f));
+  }
+  std::vector<bool> alive(triangles.size(), true), removed(static_cast<std::size_t>(nv), false);
+  auto point = [&](const Eigen::MatrixX2d& m, int v) -> Point { return m.row(v).transpose(); };
+  auto worstShape = [&](const std::array<int, 3>& t, const Eigen::MatrixX2d& m) {
+    return shapeOf(point(m, t[0]), point(m, t[1]), point(m, t[2]));
+  };
+  int count = 0;
+  for (int v = firstRemovable; v < nv; ++v) {
+    if (onOutline.size() > static_cast<std::size_t>(v) && onOutline[static_cast<std::size_t>(v)]) continue;
+    std::vector<int> around;
+    for (int f : star[static_cast<std::size_t>(v)]) {
+      if (alive[static_cast<std::size_t>(f)]) around.push_back(f);
+    }
+    double before = std::numeric_limits<double>::infinity();
+    std::set<int> neighbours;
+    for (int f : around) {
+      before = std::min(before, worstShape(triangles[static_cast<std::size_t>(f)], domain.vertices));
+      for (int u : triangles[static_cast<std::size_t>(f)]) {
+        if (u != v) neighbours.insert(u);
+      }
+    }
+    // Nearest neighbours first.
+    std::vector<int> order(neighbours.begin(), neighbours.end());
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return (point(domain.vertices, a) - point(domain.vertices, v)).squaredNorm() <
+             (point(domain.vertices, b) - point(domain.vertices, v)).squaredNorm();
+    });
+    for (int u : order) {
+      // Link condition: u and v share exactly the two neighbours across their edge, so the
+      // collapse keeps the mesh a disk.
+      std::set<int> ofU;
+      int opposite = 0;
+      for (int f : star[static_cast<std::size_t>(u)]) {
+        if (!alive[static_cast<std::size_t>(f)]) continue;
+        const std::array<int, 3>& t = triangles[static_cast<std::size_t>(f)];
+        if (std::find(t.begin(), t.end(), v) != t.end()) ++opposite;
+        for (int w : t) ofU.insert(w);
+      }
+      int shared = 0;
+      for (int w : neighbours) shared += w != u && ofU.count(w) > 0;
+      bool ok = opposite == 2 && shared == 2;
+      double after = std::numeric_limits<double>::infinity();
+      for (int f : around) {
+        if (!ok) break;
+        std::array<int, 3> t = triangles[static_cast<std::size_t>(f)];
+        if (std::find(t.begin(), t.end(), u) != t.end()) continue;  // disappears
+        for (int& w : t) {
+          if (w == v) w = u;
+        }
+        const Point a = point(domain.vertices, t[0]), b = point(domain.vertices, t[1]),
+                    c = point(domain.vertices, t[2]);
+        // Clearly positive (not a rounding-noise sliver) in both.
+        if (!(shapeOf(a, b, c) > kMinCollapsedShape) ||
+            !(shapeOf(point(target, t[0]), point(target, t[1]), point(target, t[2])) > kMinCollapsedShape)) {
+          ok = false;
+          break;
+        }
+        after = std::min(after, shapeOf(a, b, c));
+      }
+      if (!ok || after < before) continue;
+      for (int f : around) {
+        std::array<int, 3>& t = triangles[static_cast<std::size_t>(f)];
+        if (std::find(t.begin(), t.end(), u) != t.end()) {
+          alive[static_cast<std::size_t>(f)] = false;
+          continue;
+        }
+        for (int& w : t) {
+          if (w == v) w = u;
+        }
+        star[static_cast<std::size_t>(u)].push_back(f);
+      }
+      removed[static_cast<std::size_t>(v)] = true;
+      ++count;
+      break;
+    }
+  }
+  if (count == 0) return 0;
+  std::vector<int> index(static_cast<std::size_t>(nv), -1);
+  int next = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (!removed[static_cast<std::size_t>(v)]) index[static_cast<std::size_t>(v)] = next++;
+  }
+  TriMesh2 out;
+  Eigen::MatrixX2d outTarget(next, 2);
+  out.vertices.resize(next, 2);
+  for (int v = 0; v < nv; ++v) {
+    if (index[static_cast<std::size_t>(v)] < 0) continue;
+    out.vertices.row(index[static_cast<std::size_t>(v)]) = domain.vertices.row(v);
+    outTarget.row(index[static_cast<std::size_t>(v)]) = target.row(v);
+  }
+  std::vector<std::array<int, 3>> kept;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    if (alive[f]) kept.push_back(triangles[f]);
+  }
+  out.triangles.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t f = 0; f < kept.size(); ++f) {
+    for (int k = 0; k < 3; ++k)
+      out.triangles(static_cast<Eigen::Index>(f), k) = index[static_cast<std::size_t>(kept[f][k])];
+  }
+  domain = std::move(out);
+  target = std::move(outTarget);
+  return count;
+}
 
 // [SECTION] Chords ------------------------------------------------------------------------------
 
@@ -875,6 +1164,8 @@ const char* foldFreeMethodName(FoldFreeMethod method) {
       return "convex-polygon";
     case FoldFreeMethod::kUntangled:
       return "untangled";
+    case FoldFreeMethod::kCommonRefinement:
+      return "common-refinement";
   }
   return "?";
 }
@@ -1062,6 +1353,71 @@ Expected<FoldFreeMap> foldFreeMap(const TriMesh2& domain, const std::vector<int>
     outcome = untangle(result.domain, onOutline, result.target, params, deadline);
     report.outerIterations += outcome.outer;
     report.lbfgsIterations += outcome.inner;
+  }
+  // Still folding: the common refinement, on which the homeomorphism is exact (up to rounding in
+  // its slivers, which the untangler mends), then smoothed. The smoothed map at the domain's own
+  // vertices is a far better start than the convex-polygon sampling: untangled from there on the
+  // input connectivity, it keeps the mesh as it was; else the refinement is the domain.
+  if (!outcome.success && params.commonRefinement) {
+    const std::vector<bool> inputOutline(onOutline.begin(), onOutline.begin() + nv);
+    auto refined = commonRefinement(domain, loop, inputOutline, fixedValues.topRows(nv), *g, file);
+    bool valid = refined.ok();
+    for (int f = 0; valid && f < refined->domain.triangleCount(); ++f) {
+      valid = signedTriangleArea(refined->domain.vertices, refined->domain.triangles, f) > 0;
+    }
+    if (valid) {
+      std::vector<bool> refinedOutline(static_cast<std::size_t>(refined->domain.vertexCount()), false);
+      for (int v : loop) refinedOutline[static_cast<std::size_t>(v)] = true;
+      UntangleOutcome exact = untangle(refined->domain, refinedOutline, refined->target, params, deadline);
+      report.outerIterations += exact.outer;
+      report.lbfgsIterations += exact.inner;
+      if (exact.success) {
+        report.method = FoldFreeMethod::kCommonRefinement;
+        Eigen::MatrixX2d transferred = refined->target.topRows(nv);
+        UntangleOutcome kept = untangle(domain, inputOutline, transferred, params, deadline);
+        report.outerIterations += kept.outer;
+        report.lbfgsIterations += kept.inner;
+        if (kept.success) {
+          result.domain = domain;
+          result.refined = false;
+          result.target = std::move(transferred);
+          onOutline = inputOutline;
+          outcome = kept;
+        } else {
+          for (std::size_t k = 0; k < n; ++k) refined->target.row(loop[k]) = target[k].transpose();
+          result.domain = refined->domain;
+          result.target = refined->target;
+          result.refined = true;
+          onOutline = refinedOutline;
+          outcome = exact;
+          int collapsed = 0;
+          for (int pass = 0; pass < 4; ++pass) {
+            const int now = collapseAddedVertices(result.domain, result.target, onOutline, nv);
+            onOutline.resize(static_cast<std::size_t>(result.domain.vertexCount()));
+            collapsed += now;
+            if (now == 0) break;
+          }
+          if (collapsed > 0) {
+            Eigen::MatrixX2d smoothedTarget = result.target;
+            UntangleOutcome smoothed = untangle(result.domain, onOutline, smoothedTarget, params, deadline);
+            report.outerIterations += smoothed.outer;
+            report.lbfgsIterations += smoothed.inner;
+            if (smoothed.success) {
+              outcome = smoothed;
+              result.target = std::move(smoothedTarget);
+            }
+          }
+          // Kept only when still fold-free with the outline exactly on its targets.
+          for (std::size_t k = 0; k < n; ++k) result.target.row(loop[k]) = target[k].transpose();
+          if (triangleDistortion(result.domain, result.target).flipped > 0) {
+            result.domain = std::move(refined->domain);
+            result.target = std::move(refined->target);
+            onOutline = std::move(refinedOutline);
+            outcome = exact;
+          }
+        }
+      }
+    }
   }
   report.smoothingConverged = outcome.smoothingConverged;
   if (outcome.success) report.foldFreeMs = std::chrono::duration<double, std::milli>(outcome.foldFree - start).count();

@@ -1,6 +1,7 @@
 // The only translation unit that includes CGAL (it compiles slowly): constrained Delaunay
 // triangulation with Delaunay refinement of a drawing's outline and its joint seams, then the
-// region split and margin coordinates.
+// region split and margin coordinates; and the plain constrained triangulation that the fold-free
+// map's common refinement needs (fold_free_map.cpp).
 #include "standee/authoring/mesh/alpha_mesh.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -9,6 +10,7 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -863,5 +865,70 @@ Expected<MeshResult> meshDrawingUnguarded(const Image& drawing, const std::array
 }
 
 }  // namespace
+
+namespace {
+struct PointIndex {
+  int value = -1;  // -1: added by the triangulation
+};
+using IndexedVertexBase = CGAL::Triangulation_vertex_base_with_info_2<PointIndex, Kernel>;
+using IndexedTds =
+    CGAL::Triangulation_data_structure_2<IndexedVertexBase, CGAL::Constrained_triangulation_face_base_2<Kernel>>;
+using IndexedCdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, IndexedTds, CGAL::Exact_predicates_tag>;
+}  // namespace
+
+Expected<std::vector<std::array<int, 3>>> constrainedTriangulation(std::vector<Vec2>& points,
+                                                                   const std::vector<std::array<int, 2>>& segments,
+                                                                   const std::vector<int>& outline,
+                                                                   const std::string& file) {
+  try {
+    IndexedCdt cdt;
+    std::vector<IndexedCdt::Vertex_handle> handle(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      handle[i] = cdt.insert(IndexedCdt::Point(points[i].x, points[i].y));
+      if (handle[i]->info().value < 0) handle[i]->info().value = static_cast<int>(i);
+    }
+    auto constrain = [&](int a, int b) {
+      const auto u = handle[static_cast<std::size_t>(a)], v = handle[static_cast<std::size_t>(b)];
+      if (u != v) cdt.insert_constraint(u, v);  // both ends the same point: nothing to keep apart
+    };
+    for (std::size_t k = 0; k < outline.size(); ++k) constrain(outline[k], outline[(k + 1) % outline.size()]);
+    for (const auto& [a, b] : segments) constrain(a, b);
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+      if (v->info().value < 0) {
+        v->info().value = static_cast<int>(points.size());
+        points.push_back({v->point().x(), v->point().y()});
+      }
+    }
+    // Inside: the faces not reachable from the infinite face without crossing an outline edge
+    // (a parity test of centroids misjudges slivers along nearly straight stretches).
+    std::set<std::pair<int, int>> outlineEdges;
+    for (std::size_t k = 0; k < outline.size(); ++k) {
+      const int a = handle[static_cast<std::size_t>(outline[k])]->info().value;
+      const int b = handle[static_cast<std::size_t>(outline[(k + 1) % outline.size()])]->info().value;
+      outlineEdges.insert({std::min(a, b), std::max(a, b)});
+    }
+    std::set<IndexedCdt::Face_handle> outside{cdt.infinite_face()};
+    std::vector<IndexedCdt::Face_handle> stack{cdt.infinite_face()};
+    while (!stack.empty()) {
+      const IndexedCdt::Face_handle f = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        const int a = f->vertex(IndexedCdt::cw(i))->info().value, b = f->vertex(IndexedCdt::ccw(i))->info().value;
+        const IndexedCdt::Face_handle g = f->neighbor(i);
+        if (outside.count(g) || outlineEdges.count({std::min(a, b), std::max(a, b)})) continue;
+        outside.insert(g);
+        stack.push_back(g);
+      }
+    }
+    std::vector<std::array<int, 3>> triangles;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (outside.count(f)) continue;
+      triangles.push_back({f->vertex(0)->info().value, f->vertex(1)->info().value, f->vertex(2)->info().value});
+    }
+    return triangles;
+  } catch (const std::exception& e) {
+    return Error{file, "joint", std::string("the common refinement could not be triangulated: ") + e.what()};
+  }
+}
 
 }  // namespace standee::authoring

@@ -148,9 +148,16 @@ TEST(FoldFreeMap, EarOnANotchIsRepairedBySplittingItsChord) {
   EXPECT_GE(map->report.splitChords, 1);
   expectFoldFree(d, targets, *map);
   params.splitChords = false;
+  params.commonRefinement = false;
   auto unsplit = foldFreeMap(d.mesh, d.loop, targets, params);
   ASSERT_FALSE(unsplit);
   EXPECT_NE(unsplit.error().what.find("triangles fold"), std::string::npos) << unsplit.error().message();
+  // The common refinement needs no chord split: its own connectivity has no such ear.
+  params.commonRefinement = true;
+  auto refined = foldFreeMap(d.mesh, d.loop, targets, params);
+  ASSERT_TRUE(refined) << refined.error().message();
+  EXPECT_EQ(refined->report.method, FoldFreeMethod::kCommonRefinement);
+  expectFoldFree(d, targets, *refined);
 }
 
 TEST(FoldFreeMap, SelfIntersectingTargetIsAnError) {
@@ -191,25 +198,41 @@ TEST(FoldFreeMap, ClockwiseTargetAndBadLoopsAreErrors) {
 
 // A real pair the untangler stalls on with the input connectivity (tests/data/real_art): splitting
 // the folded triangles' interior edges and untangling again finds a fold-free map.
-TEST(FoldFreeMap, AStallOnRealArtIsUntangledAfterSplittingAroundTheFolds) {
-  std::ifstream in(std::string(STANDEE_TEST_DATA_DIR) + "/real_art/droid-123_right_to_rear_right.keyframe");
-  ASSERT_TRUE(in) << "missing test data";
+// A joint mesh with its outline targets, as the build met it on real art (tests/data/real_art).
+struct KeyframeCase {
+  DiskDomain d;
+  Eigen::MatrixX2d targets;
+  bool ok = false;
+};
+
+KeyframeCase loadKeyframeCase(const std::string& name) {
+  KeyframeCase c;
+  std::ifstream in(std::string(STANDEE_TEST_DATA_DIR) + "/real_art/" + name);
+  if (!in) return c;
   std::string line;
   while (in.peek() == '#') std::getline(in, line);
   int nv = 0, nf = 0, n = 0;
   in >> nv >> nf >> n;
-  DiskDomain d;
-  d.mesh.vertices.resize(nv, 2);
-  d.mesh.triangles.resize(nf, 3);
-  for (int v = 0; v < nv; ++v) in >> d.mesh.vertices(v, 0) >> d.mesh.vertices(v, 1);
-  for (int f = 0; f < nf; ++f) in >> d.mesh.triangles(f, 0) >> d.mesh.triangles(f, 1) >> d.mesh.triangles(f, 2);
-  Eigen::MatrixX2d targets(n, 2);
-  d.loop.resize(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) in >> d.loop[static_cast<std::size_t>(k)] >> targets(k, 0) >> targets(k, 1);
-  ASSERT_TRUE(in) << "truncated test data";
+  c.d.mesh.vertices.resize(nv, 2);
+  c.d.mesh.triangles.resize(nf, 3);
+  for (int v = 0; v < nv; ++v) in >> c.d.mesh.vertices(v, 0) >> c.d.mesh.vertices(v, 1);
+  for (int f = 0; f < nf; ++f) in >> c.d.mesh.triangles(f, 0) >> c.d.mesh.triangles(f, 1) >> c.d.mesh.triangles(f, 2);
+  c.targets.resize(n, 2);
+  c.d.loop.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) in >> c.d.loop[static_cast<std::size_t>(k)] >> c.targets(k, 0) >> c.targets(k, 1);
+  c.ok = static_cast<bool>(in);
+  return c;
+}
+
+TEST(FoldFreeMap, AStallOnRealArtIsUntangledAfterSplittingAroundTheFolds) {
+  const KeyframeCase c = loadKeyframeCase("droid-123_right_to_rear_right.keyframe");
+  ASSERT_TRUE(c.ok) << "missing or truncated test data";
+  const DiskDomain& d = c.d;
+  const Eigen::MatrixX2d& targets = c.targets;
 
   FoldFreeMapParams without;
   without.refinementRounds = 0;
+  without.commonRefinement = false;
   auto stalled = foldFreeMap(d.mesh, d.loop, targets, without, "droid");
   ASSERT_FALSE(stalled.ok()) << "the pair no longer stalls without refinement: pick another";
   EXPECT_NE(stalled.error().what.find("stalled"), std::string::npos) << stalled.error().what;
@@ -220,6 +243,27 @@ TEST(FoldFreeMap, AStallOnRealArtIsUntangledAfterSplittingAroundTheFolds) {
   EXPECT_GT(map->report.splitAroundFolds, 0);
   EXPECT_TRUE(map->refined);
   expectFoldFree(d, targets, *map);
+}
+
+// Where the untangler stalls even after splitting around the folds (the connectivity admits no
+// fold-free placement it can reach), the common refinement of the two outline triangulations
+// carries the convex-polygon homeomorphism exactly: fold-free, with the input vertices kept.
+TEST(FoldFreeMap, WhereUntanglingStallsTheCommonRefinementMapsFoldFree) {
+  const KeyframeCase c = loadKeyframeCase("droid-123_left_to_front_left.keyframe");
+  ASSERT_TRUE(c.ok) << "missing or truncated test data";
+  FoldFreeMapParams without;
+  without.commonRefinement = false;
+  auto stalled = foldFreeMap(c.d.mesh, c.d.loop, c.targets, without, "droid");
+  ASSERT_FALSE(stalled.ok()) << "the pair no longer stalls without the common refinement: pick another";
+  EXPECT_NE(stalled.error().what.find("stalled"), std::string::npos) << stalled.error().what;
+
+  auto map = foldFreeMap(c.d.mesh, c.d.loop, c.targets, {}, "droid");
+  ASSERT_TRUE(map.ok()) << map.error().message();
+  EXPECT_EQ(map->report.method, FoldFreeMethod::kCommonRefinement);
+  EXPECT_STREQ(foldFreeMethodName(map->report.method), "common-refinement");
+  expectFoldFree(c.d, c.targets, *map);
+  // The crossings that survive the simplification stay a fraction of the mesh.
+  EXPECT_LT(map->domain.vertexCount(), 2 * c.d.mesh.vertexCount());
 }
 
 // A hole's outline traced from pixels has runs of points collinear up to rounding: no triangle of

@@ -72,7 +72,7 @@ struct TransitionBuildParams {
 /// One morph piece of a transition (a matched pair of joint pieces).
 struct PieceReport {
   int vertices = 0, triangles = 0;
-  std::string keyframe;  ///< How keyframe 1 was made fold-free: "harmonic", "convex-polygon", "untangled".
+  std::string keyframe;  ///< How keyframe 1 was made fold-free (foldFreeMethodName).
   /// "bdh" (a certified fit), "own-differentials" (the keyframe's own) or "arap" (ARAP between
   /// the keyframes, when both others fold).
   std::string interpolation;

@@ -2,7 +2,9 @@
 // one-to-one outline correspondence (real-art.md §4.3, route A): the harmonic extension when it
 // does not fold, else the PL homeomorphism through a common convex polygon, sampled at the
 // vertices and, where the sampling folds, untangled with the foldover-free energy of Garanzha et
-// al. (2021) with the outline fixed. No CGAL: Eigen and the standard library.
+// al. (2021) with the outline fixed; where that stalls, the same homeomorphism on the common
+// refinement of the two outline triangulations, exact (route F). CGAL only through
+// constrainedTriangulation() of mesh/alpha_mesh.h.
 //
 // Frame: any, as stored; the domain's triangles must all have positive signed area in it, and its
 // outline loop runs with the interior on the left (standee::boundaryLoop). The target outline must
@@ -25,9 +27,12 @@ enum class FoldFreeMethod {
   kHarmonic,       ///< Cotangent harmonic extension of the outline (0 flips as solved).
   kConvexPolygon,  ///< PL homeomorphism through a common convex polygon, 0 flips as sampled (then smoothed).
   kUntangled,      ///< The convex-polygon map, folds removed by the foldover-free energy (then smoothed).
+  /// Where untangling stalls: the convex-polygon map itself on the common refinement of the two
+  /// outline triangulations (real-art.md §4.4), exact and so fold-free (then smoothed).
+  kCommonRefinement,
 };
 
-/// "harmonic", "convex-polygon" or "untangled".
+/// "harmonic", "convex-polygon", "untangled" or "common-refinement".
 const char* foldFreeMethodName(FoldFreeMethod method);
 
 struct FoldFreeMapParams {
@@ -49,6 +54,8 @@ struct FoldFreeMapParams {
   /// When the untangler stalls with folds left: split the folded triangles' interior edges and
   /// untangle again, at most this many times (0 = never).
   int refinementRounds = 2;
+  /// When untangling fails even so: remesh on the common refinement (kCommonRefinement).
+  bool commonRefinement = true;
   int untangleRings = 2;         ///< First untangling region: vertices this many edges from a fold.
   int maxOuterIterations = 60;   ///< Untangler: epsilon updates.
   int maxInnerIterations = 100;  ///< Untangler: L-BFGS iterations per epsilon.
@@ -79,8 +86,9 @@ struct FoldFreeMapReport {
 /// segment between two fixed outline points, which may leave a concave target; or it stalled
 /// with folds left): `domain` keeps every input vertex at its index with its rest position,
 /// appends the new vertices (midpoints of the split chords and of the folded triangles' interior
-/// edges, rest positions in domain.vertices), and replaces the triangles. The outline loop is
-/// unchanged (new vertices are interior).
+/// edges, or, with kCommonRefinement, the crossings of the two outline triangulations that survive
+/// the simplification; rest positions in domain.vertices), and replaces the triangles. The outline
+/// loop is unchanged (new vertices are interior).
 struct FoldFreeMap {
   TriMesh2 domain;
   bool refined = false;

@@ -102,6 +102,17 @@ struct MeshResult {
 Expected<MeshResult> meshDrawing(const Image& drawing, const std::array<const Image*, 2>& jointMasks,
                                  const AlphaMeshParams& params, const std::string& label);
 
+/// Constrained Delaunay triangulation (CGAL, no refinement) of `points` with `segments` (pairs of
+/// indices into `points`) as constraints, keeping the triangles inside the simple CCW polygon
+/// `outline` (indices; its edges are constraints too). Every point is the vertex of its index, but
+/// a point given twice is the vertex of its first index (the later one is then in no triangle);
+/// points the triangulation adds where two segments cross are appended to `points`. Triangles are
+/// positively oriented. Errors (naming `file`): a triangulation failure.
+Expected<std::vector<std::array<int, 3>>> constrainedTriangulation(std::vector<Vec2>& points,
+                                                                   const std::vector<std::array<int, 2>>& segments,
+                                                                   const std::vector<int>& outline,
+                                                                   const std::string& file);
+
 /// Smallest angle of a triangle, degrees.
 double minAngleDeg(Vec2 a, Vec2 b, Vec2 c);
 
