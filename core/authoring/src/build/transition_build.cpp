@@ -873,8 +873,8 @@ std::vector<int> foldingMorphTriangles(const TransitionData& d, const TriMesh2& 
   return out;
 }
 
-// Multiplies the least-squares weight of every edge of a folding morph triangle (in pieces that
-// interpolate by least squares) by kStiffening. False when there is nothing to stiffen.
+// Stiffens (stiffenEdges) the edges of every folding morph triangle in the pieces that interpolate
+// by least squares. False when there is nothing to stiffen.
 bool stiffenFoldingEdges(TransitionData& d, const TransitionBuildParams& params) {
   TriMesh2 domain;
   domain.vertices = d.morphUvSource;
@@ -884,26 +884,14 @@ bool stiffenFoldingEdges(TransitionData& d, const TransitionBuildParams& params)
   const std::vector<int> folding = foldingMorphTriangles(d, domain, std::max(1, params.statisticsSteps));
   bool changed = false;
   for (MorphPiece& piece : d.pieces) {
-    BdhTransition& b = piece.bdh;
-    if (piece.interpolation != PieceInterpolation::kBdh || b.integration != BdhIntegration::kLeastSquares ||
-        b.edgeWeight.size() != b.edges.rows()) {
-      continue;
-    }
-    std::map<std::pair<int, int>, Eigen::Index> edgeOf;
-    for (Eigen::Index e = 0; e < b.edges.rows(); ++e) {
-      edgeOf[{std::min(b.edges(e, 0), b.edges(e, 1)), std::max(b.edges(e, 0), b.edges(e, 1))}] = e;
-    }
+    if (piece.interpolation != PieceInterpolation::kBdh) continue;
+    std::vector<int> own;  // the piece's folding triangles (a piece's triangles use only its vertices)
     for (int f : folding) {
-      for (int k = 0; k < 3; ++k) {
-        const int u = d.morphTriangles(f, k) - piece.firstVertex,
-                  v = d.morphTriangles(f, (k + 1) % 3) - piece.firstVertex;
-        if (u < 0 || v < 0 || u >= piece.vertexCount || v >= piece.vertexCount) continue;
-        const auto it = edgeOf.find({std::min(u, v), std::max(u, v)});
-        if (it == edgeOf.end()) continue;
-        b.edgeWeight[it->second] *= kStiffening;
-        changed = true;
-      }
+      const int v = d.morphTriangles(f, 0);
+      if (v >= piece.firstVertex && v < piece.firstVertex + piece.vertexCount) own.push_back(f);
     }
+    const Eigen::MatrixX3i local = d.morphTriangles.array() - piece.firstVertex;
+    changed = stiffenEdges(piece.bdh, local, own, kStiffening) > 0 || changed;
   }
   return changed;
 }

@@ -9,6 +9,7 @@
 #include <map>
 #include <numbers>
 #include <queue>
+#include <set>
 
 namespace standee::authoring {
 
@@ -1057,6 +1058,27 @@ Expected<BdhTransition> buildPlDifferentialsTransition(const TriMesh2& domain, c
   // No boundary samples: nothing for rho to bound (the blend keeps |nu_t| <= |nu_1| < 1 anyway).
   t.useRho = false;
   return t;
+}
+
+int stiffenEdges(BdhTransition& transition, const Eigen::MatrixX3i& mesh, const std::vector<int>& triangles,
+                 double factor) {
+  BdhTransition& b = transition;
+  if (b.integration != BdhIntegration::kLeastSquares || b.edgeWeight.size() != b.edges.rows()) return 0;
+  std::map<std::pair<int, int>, Eigen::Index> edgeOf;
+  for (Eigen::Index e = 0; e < b.edges.rows(); ++e) {
+    edgeOf[{std::min(b.edges(e, 0), b.edges(e, 1)), std::max(b.edges(e, 0), b.edges(e, 1))}] = e;
+  }
+  std::set<Eigen::Index> stiffened;
+  for (int f : triangles) {
+    if (f < 0 || f >= mesh.rows()) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int u = mesh(f, k), v = mesh(f, (k + 1) % 3);
+      const auto it = edgeOf.find({std::min(u, v), std::max(u, v)});
+      if (it != edgeOf.end()) stiffened.insert(it->second);
+    }
+  }
+  for (Eigen::Index e : stiffened) b.edgeWeight[e] *= factor;
+  return static_cast<int>(stiffened.size());
 }
 
 // [SECTION] Factory -----------------------------------------------------------------------------

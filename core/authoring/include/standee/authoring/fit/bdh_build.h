@@ -245,6 +245,14 @@ Expected<KeyframeFit> fitKeyframe(const TriMesh2& domain, const Eigen::MatrixX2d
 Expected<BdhTransition> buildPlDifferentialsTransition(const TriMesh2& domain, const Eigen::MatrixX2d& y1,
                                                        const std::string& file);
 
+/// Multiplies by `factor` the least-squares weight of every edge of the `triangles` (rows of
+/// `mesh`, the transition's own vertex indices) in a least-squares transition: the blend's
+/// incompatibility then goes where the weights are smaller (the build's repair of own
+/// differentials that fold a few triangles, iteratively reweighted). Returns how many weights
+/// changed (0 for a transition without edge weights or integrated otherwise).
+int stiffenEdges(BdhTransition& transition, const Eigen::MatrixX3i& mesh, const std::vector<int>& triangles,
+                 double factor);
+
 // [SECTION] Interpolator factory ----------------------------------------------------------------
 
 struct InterpolationParams {
