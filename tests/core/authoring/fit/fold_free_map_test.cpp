@@ -10,6 +10,8 @@
 #include <string>
 
 #include "fold_free_shapes.h"
+#include "standee/authoring/fit/bdh_build.h"
+#include "standee/runtime/shape_interpolation.h"
 
 namespace standee::authoring {
 namespace {
@@ -264,6 +266,54 @@ TEST(FoldFreeMap, WhereUntanglingStallsTheCommonRefinementMapsFoldFree) {
   expectFoldFree(c.d, c.targets, *map);
   // The crossings that survive the simplification stay a fraction of the mesh.
   EXPECT_LT(map->domain.vertexCount(), 2 * c.d.mesh.vertexCount());
+}
+
+// The morph triangles of an own-differentials transition of `mesh` that fold at some of 101 t.
+std::vector<int> foldingAtSampledTimes(const TriMesh2& mesh, const BdhTransition& transition) {
+  const BdhModel model(transition);
+  BdhScratch scratch;
+  model.reserve(scratch);
+  Eigen::MatrixX2d p(mesh.vertexCount(), 2);
+  std::vector<bool> folds(static_cast<std::size_t>(mesh.triangleCount()), false);
+  for (int i = 0; i <= 100; ++i) {
+    model.evaluate(i / 100.0, scratch, p);
+    for (int f = 0; f < mesh.triangleCount(); ++f) {
+      if (signedTriangleArea(mesh.vertices, mesh.triangles, f) * signedTriangleArea(p, mesh.triangles, f) <= 0) {
+        folds[static_cast<std::size_t>(f)] = true;
+      }
+    }
+  }
+  std::vector<int> out;
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    if (folds[f]) out.push_back(static_cast<int>(f));
+  }
+  return out;
+}
+
+// Interpolating a creased keyframe's own differentials can fold a few triangles where the blend
+// is least integrable; stiffening those triangles' edges (iteratively reweighted least squares)
+// moves the misfit to neighbours with slack.
+TEST(OwnDifferentials, FoldingTrianglesAreMendedByStiffeningTheirEdges) {
+  const KeyframeCase c = loadKeyframeCase("droid-614_front_to_front_right.keyframe");
+  ASSERT_TRUE(c.ok) << "missing or truncated test data";
+  auto map = foldFreeMap(c.d.mesh, c.d.loop, c.targets, {}, "droid");
+  ASSERT_TRUE(map.ok()) << map.error().message();
+  auto own = buildPlDifferentialsTransition(map->domain, map->target, "droid");
+  ASSERT_TRUE(own.ok()) << own.error().message();
+  std::vector<int> folding = foldingAtSampledTimes(map->domain, *own);
+  ASSERT_GT(folding.size(), 0U) << "the keyframe's own differentials no longer fold: pick another";
+  int rounds = 0;
+  for (; rounds < 6 && !folding.empty(); ++rounds) {
+    const Eigen::VectorXd before = own->edgeWeight;
+    EXPECT_GT(stiffenEdges(*own, map->domain.triangles, folding, 4.0), 0);
+    EXPECT_GT((own->edgeWeight - before).cwiseAbs().maxCoeff(), 0.0);
+    folding = foldingAtSampledTimes(map->domain, *own);
+  }
+  EXPECT_TRUE(folding.empty()) << folding.size() << " triangles still fold after " << rounds << " rounds";
+  // Nothing to stiffen in a transition integrated otherwise.
+  BdhTransition tree = *own;
+  tree.integration = BdhIntegration::kTree;
+  EXPECT_EQ(stiffenEdges(tree, map->domain.triangles, {0}, 4.0), 0);
 }
 
 // A hole's outline traced from pixels has runs of points collinear up to rounding: no triangle of
