@@ -43,7 +43,7 @@ int runBuild(const Args& args) {
   if (reportPath && isInput(*reportPath, {projectPath})) return 1;
   std::vector<authoring::BuildIssue> fallbackIssues;
   const auto build = buildAndReport(loaded->project, projectPath, params, fallbackIssues);
-  int morphs = 0, fallbacks = 0, fades = 0, flipped = 0;
+  int morphs = 0, certified = 0, certifiedByFrames = 0, fallbacks = 0, fades = 0, flipped = 0;
   double worstGap = 0, worstExcess = 0, worstMs = 0, totalMs = 0;
   nlohmann::ordered_json report;
   report["project"] = projectPath.generic_string();
@@ -51,7 +51,15 @@ int runBuild(const Args& args) {
   report["transitions"] = nlohmann::ordered_json::array();
   for (const auto& t : build.transitions) {
     const auto& r = t.report;
-    if (r.kind == TransitionKind::Morph) ++morphs;
+    if (r.kind == TransitionKind::Morph) {
+      ++morphs;
+      if (r.certified) {
+        ++certified;
+        const bool byFrames = std::any_of(r.pieces.begin(), r.pieces.end(),
+                                          [](const authoring::PieceReport& p) { return p.certificate == "frames"; });
+        if (byFrames) ++certifiedByFrames;
+      }
+    }
     if (r.kind == TransitionKind::CrossFade) ++fallbacks;
     if (r.kind == TransitionKind::FadeIn || r.kind == TransitionKind::FadeOut) ++fades;
     flipped = std::max(flipped, r.flippedTriangles);
@@ -68,6 +76,8 @@ int runBuild(const Args& args) {
   }
   report["summary"] = {{"transitions", build.transitions.size()},
                        {"morphs", morphs},
+                       {"certifiedMorphs", certified},
+                       {"certifiedFrameByFrame", certifiedByFrames},
                        {"crossFades", fallbacks},
                        {"fades", fades},
                        {"rebuilt", build.rebuilt},
@@ -108,6 +118,8 @@ int runBuild(const Args& args) {
       "builds, %.0f ms wall\n",
       build.transitions.size(), morphs, fallbacks, fades, build.rebuilt, build.reused, flipped, worstGap,
       100 * worstExcess, worstMs, totalMs, build.milliseconds);
+  say("certified morphs: %d of %d (%d by BDH's bounds, %d frame by frame)\n", certified, morphs,
+      certified - certifiedByFrames, certifiedByFrames);
   if (reportPath) {
     if (!orSay(authoring::writeFileAtomic(*reportPath, report.dump(2) + "\n"))) return 1;
   }

@@ -428,6 +428,7 @@ TEST(Cli, BuildStrictRefusesACrossFadeAndTheReportGivesEveryReasonAndWarning) {
   const auto clean = cli("build " + projectArg + " --strict --no-cache");
   ASSERT_EQ(clean.exitCode, 0) << clean.output;
   EXPECT_TRUE(contains(clean.output, "8 morphs, 0 cross-fades")) << clean.output;
+  EXPECT_TRUE(contains(clean.output, "certified morphs: 8 of 8 (8 by BDH's bounds, 0 frame by frame)")) << clean.output;
 
   const auto maskFile = dir / "drawings" / "head" / "front.joint-front_right.png";
   auto mask = standee::loadPng(maskFile);
