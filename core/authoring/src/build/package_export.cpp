@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "standee/authoring/fit/frame_certificate.h"
 #include "standee/runtime/atlas.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/detail/transition_io.h"
@@ -15,7 +16,17 @@ namespace standee::authoring {
 namespace {
 
 // The runtime encoding of `data` if it moves no vertex by more than kMaxPackagePositionChange at
-// any sampled t (recorded in `report`), else the exact one.
+// any sampled t (recorded in `report`) and keeps every frame certificate, else the exact one.
+// A piece certified frame by frame (frame_certificate.h) as built stays certified as the runtime
+// encoding stores it: a certificate with little margin (sigma2 near 0) may not survive rounding.
+bool keepsFrameCertificates(const TransitionData& exact, const TransitionData& stored) {
+  if (exact.kind != TransitionKind::Morph) return true;
+  for (std::size_t k = 0; k < exact.pieces.size(); ++k) {
+    if (certifyMorphPiece(exact, k).certified && !certifyMorphPiece(stored, k).certified) return false;
+  }
+  return true;
+}
+
 std::string packagedTransition(const TransitionData& data, PackageExportReport& report) {
   constexpr int kCheckedSteps = 32;
   ++report.transitions;
@@ -23,7 +34,7 @@ std::string packagedTransition(const TransitionData& data, PackageExportReport& 
   auto decoded = decodeTransition(compact, "");
   const double change =
       decoded ? maxTransitionPositionChange(data, *decoded, kCheckedSteps) : std::numeric_limits<double>::infinity();
-  if (change <= kMaxPackagePositionChange) {
+  if (change <= kMaxPackagePositionChange && keepsFrameCertificates(data, *decoded)) {
     report.maxPositionChange = std::max(report.maxPositionChange, change);
     return compact;
   }
