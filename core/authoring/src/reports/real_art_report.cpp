@@ -9,7 +9,9 @@
 #include <regex>
 
 #include "silhouette_scores.h"
+#include "standee/authoring/build/project_build.h"
 #include "standee/authoring/document/atomic_file.h"
+#include "standee/authoring/document/project_files.h"
 #include "standee/authoring/reports/software_raster.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/file_io.h"
@@ -135,6 +137,24 @@ Expected<RealArtCharacterReport> measureCharacter(const RealArtCharacter& charac
       if (kind == TransitionKind::Morph || kind == TransitionKind::CrossFade) ++report.presentTransitions;
       if (kind == TransitionKind::Morph) ++report.morphs;
       if (kind == TransitionKind::FadeIn || kind == TransitionKind::FadeOut) ++report.fades;
+    }
+  }
+  {
+    // The certificates are in the build's reports: the build again in memory, from its cache (the
+    // characters are built with the default settings before the page is written).
+    auto opened = openProject(character.project);
+    if (!opened) return opened.error();
+    ProjectBuildParams buildParams;
+    buildParams.writeCache = false;
+    const ProjectBuild build = buildProject(opened->project, character.project, buildParams);
+    for (const BuiltTransition& t : build.transitions) {
+      const TransitionReport& r = t.report;
+      if (t.part >= parts || r.kind != TransitionKind::Morph || !r.certified) continue;
+      ++report.certifiedMorphs;
+      if (std::any_of(r.pieces.begin(), r.pieces.end(),
+                      [](const PieceReport& p) { return p.certificate == "frames"; })) {
+        ++report.certifiedFrameByFrame;
+      }
     }
   }
   std::map<std::string, int> reasons;
@@ -414,14 +434,20 @@ Expected<std::string> writeRealArtPage(const RealArtReport& report, const std::f
   char line[512];
   md += "## Summary\n\n";
   md +=
-      "| character | canvas | transitions between drawn views | morphs | ghosting as built, mean / max over the 8 "
-      "zones | ghosting cross-fade | ghosting snap |\n|---|---|---|---|---|---|---|\n";
+      "| character | canvas | transitions between drawn views | morphs | certified morphs (of them frame by frame) | "
+      "ghosting as built, mean / max over the 8 zones | ghosting cross-fade | ghosting snap |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   for (const RealArtCharacterReport& c : report.characters) {
-    std::snprintf(line, sizeof line, "| %s | %dx%d | %d | %d | %s | %s | %s |\n", c.name.c_str(), c.canvasWidth,
-                  c.canvasHeight, c.presentTransitions, c.morphs, meanAndMax(c.ghosting[0]).c_str(),
-                  meanAndMax(c.ghosting[1]).c_str(), meanAndMax(c.ghosting[2]).c_str());
+    std::snprintf(line, sizeof line, "| %s | %dx%d | %d | %d | %d (%d) | %s | %s | %s |\n", c.name.c_str(),
+                  c.canvasWidth, c.canvasHeight, c.presentTransitions, c.morphs, c.certifiedMorphs,
+                  c.certifiedFrameByFrame, meanAndMax(c.ghosting[0]).c_str(), meanAndMax(c.ghosting[1]).c_str(),
+                  meanAndMax(c.ghosting[2]).c_str());
     md += line;
   }
+  md +=
+      "\nA certified morph is proven locally injective at every t: by BDH's own bounds on its harmonic fit, or "
+      "frame by frame where a piece interpolates its fold-free keyframe's own differentials or by ARAP (a bound on "
+      "how fast its frames change between evaluated ones; docs/transitions.md, build step 11).\n";
   md += "\n## Why transitions fall back\n\nThe build's reasons for each cross-fade, names and numbers dropped.\n\n";
   md += "| character | cross-fades | reason |\n|---|---|---|\n";
   for (const RealArtCharacterReport& c : report.characters) {

@@ -131,6 +131,8 @@ TEST(RealArtReport, MeasuresGhostingAndIoUAgainstTheTruthAndDrawsTheStrips) {
   // Cross-fading boxes of different widths ghosts at every zone centre; the morphs and the nearest
   // view do not.
   EXPECT_EQ(box.morphs, 8);
+  EXPECT_EQ(box.certifiedMorphs, 8);  // from the build's reports: boxes fit BDH
+  EXPECT_EQ(box.certifiedFrameByFrame, 0);
   EXPECT_TRUE(box.fallbackReasons.empty());
   for (std::size_t z = 0; z < 8; ++z) {
     EXPECT_GT(box.ghosting[1][z], 0.05) << z;

@@ -40,6 +40,9 @@ struct RealArtCharacterReport {
   int canvasWidth = 0, canvasHeight = 0;
   /// Transitions of the build between two drawn views, how many morph, and fades (a view absent).
   int presentTransitions = 0, morphs = 0, fades = 0;
+  /// Morphs certified at every t (the build's reports), and of those how many frame by frame
+  /// (frame_certificate.h) rather than by BDH's own bounds.
+  int certifiedMorphs = 0, certifiedFrameByFrame = 0;
   /// The cross-fades' reasons, shortened (shortenedReason), with their counts, most frequent first.
   std::vector<std::pair<std::string, int>> fallbackReasons;
   std::vector<double> zoneCentres;  ///< 22.5°, 67.5°, ... 337.5°
