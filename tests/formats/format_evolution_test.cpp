@@ -110,7 +110,28 @@ void expectSameEndPoses(const TransitionData& first, const TransitionData& secon
 }
 
 TEST(FormatEvolution, EveryTransitionVersionLoadsToItsGolden) {
-  ASSERT_EQ(kTransitionFormatVersion, 5u) << "a new transition version: add transition/vN.sdt and its golden";
+  ASSERT_EQ(kTransitionFormatVersion, 6u) << "a new transition version: add transition/vN.sdt and its golden";
+  // Version 6 adds ARAP triangle weights: both samples are the v4 sample with weights, each
+  // re-encodes to its own bytes, and the weights change the frames in between, not the ends.
+  const std::string v6 = sample("transition/v6.sdt");
+  auto weighted = decodeTransition(v6, "v6.sdt");
+  ASSERT_TRUE(weighted.ok()) << weighted.error().message();
+  EXPECT_EQ(encodeTransition(*weighted), v6);
+  ASSERT_FALSE(weighted->pieces.empty());
+  EXPECT_EQ(weighted->pieces[0].interpolation, PieceInterpolation::kArap);
+  ASSERT_GT(weighted->pieces[0].arapWeights.size(), 0);
+  EXPECT_EQ(weighted->pieces[0].arapWeights[0], 4.0);
+  const std::string v6runtime = sample("transition/v6.runtime.sdt");
+  auto weightedRuntime = decodeTransition(v6runtime, "v6.runtime.sdt");
+  ASSERT_TRUE(weightedRuntime.ok()) << weightedRuntime.error().message();
+  EXPECT_EQ(encodeTransition(*weightedRuntime, 6, TransitionEncoding::kRuntime), v6runtime);
+  EXPECT_EQ(weightedRuntime->pieces[0].arapWeights, weighted->pieces[0].arapWeights) << "weights are stored exact";
+  {
+    auto unweighted = decodeTransition(sample("transition/v4.sdt"), "v4.sdt");
+    ASSERT_TRUE(unweighted.ok());
+    expectSameEndPoses(*weighted, *unweighted);
+    EXPECT_GT(maxTransitionPositionChange(*weighted, *unweighted, 32), 0.01) << "the weights do nothing";
+  }
   // Version 5 adds the rho table and the runtime encoding (packages): both samples are the v3
   // sample with its tables, and each re-encodes to its own bytes.
   const std::string v5 = sample("transition/v5.sdt");

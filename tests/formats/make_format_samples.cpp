@@ -94,6 +94,15 @@ int main(int argc, char** argv) {
   for (MorphPiece& piece : tabulated.pieces) piece.bdh.rhoTable = tabulateRho(piece.bdh);
   write(out / "transition/v5.sdt", encodeTransition(tabulated, 5));
   write(out / "transition/v5.runtime.sdt", encodeTransition(tabulated, 5, TransitionEncoding::kRuntime));
+  // Version 6: the version 4 sample (ARAP pieces) with triangle weights (every third triangle of
+  // each piece stiffened, as the build stiffens folding ones).
+  TransitionData weighted = arap;
+  for (MorphPiece& piece : weighted.pieces) {
+    piece.arapWeights = Eigen::VectorXd::Ones(morphPieceMesh(weighted, piece, 0).triangleCount());
+    for (Eigen::Index f = 0; f < piece.arapWeights.size(); f += 3) piece.arapWeights[f] = 4.0;
+  }
+  write(out / "transition/v6.sdt", encodeTransition(weighted, 6));
+  write(out / "transition/v6.runtime.sdt", encodeTransition(weighted, 6, TransitionEncoding::kRuntime));
   for (std::uint32_t version : {1u, 2u}) {
     const std::string old = encodeTransition(*morph, version);
     const std::string name = "transition/v" + std::to_string(version);

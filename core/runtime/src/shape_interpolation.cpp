@@ -243,18 +243,19 @@ Expected<std::unique_ptr<const ArapModel>> ArapModel::create(const TriMesh2& key
     arap->stretchConj_[f] = std::conj(r) * j.fzbar;
     const double a = signedTriangleArea(keyframe0.vertices, keyframe0.triangles, f);
     area[f] = std::abs(a);
+    const double weight = area[f] * (params.triangleWeights.size() == nf ? params.triangleWeights[f] : 1.0);
     const Complex e[3] = {x[v[2]] - x[v[1]], x[v[0]] - x[v[2]], x[v[1]] - x[v[0]]};
     Complex u[3];
     for (int k = 0; k < 3; ++k) u[k] = std::conj(i * e[k]) / (4.0 * a);
     for (int k = 0; k < 3; ++k) {
-      arap->areaU_(f, k) = area[f] * u[k];
+      arap->areaU_(f, k) = weight * u[k];
       arap->vertexWeight_[v[k]] += area[f] / 3.0;
     }
     // Energy sum_T area (|fz - alpha|^2 + |fzbar - beta|^2): matrix 2 area Re(conj(u_j) u_k).
     for (int r0 = 0; r0 < 3; ++r0) {
       for (int c0 = 0; c0 < 3; ++c0) {
         if (v[r0] == 0 || v[c0] == 0) continue;  // vertex 0 pinned
-        entries.push_back({v[r0] - 1, v[c0] - 1, 2.0 * area[f] * (std::conj(u[r0]) * u[c0]).real()});
+        entries.push_back({v[r0] - 1, v[c0] - 1, 2.0 * weight * (std::conj(u[r0]) * u[c0]).real()});
       }
     }
   }

@@ -179,10 +179,16 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
     }
     if (piece.interpolation == PieceInterpolation::kBdh) {
       if (Status s = checkBdh(piece.bdh, piece.vertexCount, file); !s) return s;
+      if (piece.arapWeights.size() != 0) return Error{file, where, "a BDH piece has ARAP triangle weights"};
     } else if (piece.interpolation == PieceInterpolation::kArap) {
       // What ArapModel::create() needs: a disk mesh at t = 0 and finite positions at t = 1.
-      auto disk = checkDiskMesh(morphPieceMesh(d, piece, 0), file);
+      const TriMesh2 rest = morphPieceMesh(d, piece, 0);
+      auto disk = checkDiskMesh(rest, file);
       if (!disk) return Error{file, where, "the ARAP piece is not a disk mesh (" + disk.error().what + ")"};
+      const Eigen::VectorXd& w = piece.arapWeights;
+      if (w.size() != 0 && (w.size() != rest.triangleCount() || !w.allFinite() || !(w.array() > 0).all())) {
+        return Error{file, where, "the ARAP triangle weights are malformed"};
+      }
     } else {
       return Error{file, where, "unknown piece interpolation"};
     }
@@ -205,6 +211,12 @@ Status validateTransition(const TransitionData& d, const std::string& file) {
   if (Status s = checkMargin(d.sourceFade, onOutline, file, "source fade"); !s) return s;
   if (Status s = checkMargin(d.targetFade, onOutline, file, "target fade"); !s) return s;
   return Done{};
+}
+
+ArapParams arapParamsOf(const MorphPiece& piece) {
+  ArapParams params;
+  params.triangleWeights = piece.arapWeights;
+  return params;
 }
 
 TriMesh2 morphPieceMesh(const TransitionData& data, const MorphPiece& piece, int key) {
@@ -320,7 +332,8 @@ TransitionModel::TransitionModel(const TransitionData& data) : data_(data), temp
   for (std::size_t k = 0; k < data_.pieces.size(); ++k) {
     const MorphPiece& piece = data_.pieces[k];
     if (piece.interpolation == PieceInterpolation::kArap) {
-      auto arap = ArapModel::create(morphPieceMesh(data_, piece, 0), morphPieceMesh(data_, piece, 1).vertices);
+      auto arap = ArapModel::create(morphPieceMesh(data_, piece, 0), morphPieceMesh(data_, piece, 1).vertices,
+                                    arapParamsOf(piece));
       STANDEE_ASSERT(arap.ok(), "standee::TransitionModel(): an ARAP piece is not a disk mesh");
       arap_.push_back(std::move(*arap));
       bdh_.push_back(nullptr);

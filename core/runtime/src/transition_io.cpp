@@ -442,7 +442,15 @@ void pieceFields(IO& io, Field<IO, MorphPiece>& piece, std::uint32_t version, st
   if (version >= 4) {
     io.template enumeration<std::uint8_t>(piece.interpolation, PieceInterpolation::kArap,
                                           "unknown piece interpolation");
-    if (piece.interpolation == PieceInterpolation::kArap) return;  // its keyframes are the morph UVs
+    if (piece.interpolation == PieceInterpolation::kArap) {  // its keyframes are the morph UVs
+      if (version >= 6) {
+        io.matrix(piece.arapWeights);
+      } else if constexpr (!IO::kReading) {
+        STANDEE_ASSERT(piece.arapWeights.size() == 0,
+                       "standee::encodeTransition(): versions before 6 hold no ARAP triangle weights");
+      }
+      return;
+    }
   } else if constexpr (!IO::kReading) {
     STANDEE_ASSERT(piece.interpolation == PieceInterpolation::kBdh,
                    "standee::encodeTransition(): versions before 4 hold BDH pieces only");
@@ -526,13 +534,17 @@ std::uint32_t transitionFormatVersionFor(const TransitionData& d) {
   std::uint32_t version = 3;
   for (const MorphPiece& piece : d.pieces) {
     if (piece.interpolation != PieceInterpolation::kBdh) version = std::max(version, 4u);
-    if (piece.bdh.rhoTable.size() > 0) version = 5;
+    if (piece.bdh.rhoTable.size() > 0) version = std::max(version, 5u);
+    if (piece.arapWeights.size() > 0) version = 6;
   }
   return version;
 }
 
 std::string encodeTransition(const TransitionData& d, std::uint32_t version, TransitionEncoding encoding) {
-  if (version == 0) version = encoding == TransitionEncoding::kRuntime ? 5 : transitionFormatVersionFor(d);
+  if (version == 0) {
+    version = encoding == TransitionEncoding::kRuntime ? std::max(5u, transitionFormatVersionFor(d))
+                                                       : transitionFormatVersionFor(d);
+  }
   STANDEE_ASSERT(version >= 1 && version <= kTransitionFormatVersion, "standee::encodeTransition(): unknown version");
   STANDEE_ASSERT(encoding == TransitionEncoding::kExact || version >= 5,
                  "standee::encodeTransition(): the runtime encoding needs version 5");

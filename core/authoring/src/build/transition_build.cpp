@@ -849,7 +849,7 @@ void measure(TransitionBuild& build, const TriMesh2& domain, const TransitionBui
   r.seamGap1024Px = params.characterHeightPx > 0 ? r.seamGapPx * 1024.0 / params.characterHeightPx : r.seamGapPx;
 }
 
-constexpr int kStiffeningRounds = 6;
+constexpr int kStiffeningRounds = 12;
 constexpr double kStiffening = 4.0;
 
 // The morph triangles that fold at some sampled t.
@@ -892,6 +892,37 @@ bool stiffenFoldingEdges(TransitionData& d, const TransitionBuildParams& params)
     }
     const Eigen::MatrixX3i local = d.morphTriangles.array() - piece.firstVertex;
     changed = stiffenEdges(piece.bdh, local, own, kStiffening) > 0 || changed;
+  }
+  return changed;
+}
+
+// Multiplies by kStiffening the fit weight of every folding triangle of the ARAP pieces. False
+// when there is nothing to stiffen.
+bool stiffenFoldingTriangles(TransitionData& d, const TransitionBuildParams& params) {
+  TriMesh2 domain;
+  domain.vertices = d.morphUvSource;
+  domain.vertices.col(0).array() += d.sourcePlacement.x;
+  domain.vertices.col(1).array() += d.sourcePlacement.y;
+  domain.triangles = d.morphTriangles;
+  const std::vector<int> folding = foldingMorphTriangles(d, domain, std::max(1, params.statisticsSteps));
+  std::vector<bool> folds(static_cast<std::size_t>(domain.triangleCount()), false);
+  for (int f : folding) folds[static_cast<std::size_t>(f)] = true;
+  bool changed = false;
+  for (MorphPiece& piece : d.pieces) {
+    if (piece.interpolation != PieceInterpolation::kArap) continue;
+    // The piece's triangles in morphPieceMesh order: those on its vertex range, in order.
+    int local = 0;
+    for (int f = 0; f < domain.triangleCount(); ++f) {
+      const int v = d.morphTriangles(f, 0);
+      if (v < piece.firstVertex || v >= piece.firstVertex + piece.vertexCount) continue;
+      if (folds[static_cast<std::size_t>(f)]) {
+        if (piece.arapWeights.size() == 0)
+          piece.arapWeights = Eigen::VectorXd::Ones(morphPieceMesh(d, piece, 0).triangleCount());
+        piece.arapWeights[local] *= kStiffening;
+        changed = true;
+      }
+      ++local;
+    }
   }
   return changed;
 }
@@ -1335,8 +1366,13 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
                                 "); the fold-free keyframe's own differentials interpolate instead"});
     }
     r.pieces.push_back(m.report);
-    d.pieces.push_back({vertexBase, n, outlineBase, static_cast<int>(m.loop.size()), PieceInterpolation::kBdh,
-                        std::move(m.bdh.transition)});
+    d.pieces.push_back({vertexBase,
+                        n,
+                        outlineBase,
+                        static_cast<int>(m.loop.size()),
+                        PieceInterpolation::kBdh,
+                        std::move(m.bdh.transition),
+                        {}});
     vertexBase += n;
     triangleBase += m.domain.triangleCount();
     outlineBase += static_cast<int>(m.loop.size());
@@ -1428,6 +1464,14 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
       alternative.report.pieces[k].certified = false;
     }
     alternative = remeasured(std::move(alternative));
+    // ARAP that folds a few triangles: stiffened as the own differentials are (their weight in
+    // the fit), the rounds going on from the last, the best kept.
+    TransitionBuild current = alternative;
+    for (int round = 0; round < kStiffeningRounds && alternative.report.flippedTriangles > 0; ++round) {
+      if (!stiffenFoldingTriangles(current.data, params)) break;
+      current = remeasured(std::move(current));
+      if (score(current.report) < score(alternative.report)) alternative = current;
+    }
     if (score(alternative.report) < score(build.report)) {
       alternative.report.warnings.push_back(
           {source.label, "morph",

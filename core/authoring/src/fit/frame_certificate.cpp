@@ -152,7 +152,7 @@ FrameCertificate certifyMorphPiece(const TransitionData& data, std::size_t index
   const MorphPiece& piece = data.pieces.at(index);
   const TriMesh2 rest = morphPieceMesh(data, piece, 0);
   if (piece.interpolation == PieceInterpolation::kArap) {
-    auto model = ArapModel::create(rest, morphPieceMesh(data, piece, 1).vertices);
+    auto model = ArapModel::create(rest, morphPieceMesh(data, piece, 1).vertices, arapParamsOf(piece));
     if (!model) {
       FrameCertificate c;
       c.why = model.error().what;

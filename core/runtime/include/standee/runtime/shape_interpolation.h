@@ -97,6 +97,9 @@ struct ArapParams {
   /// Whole turns added to the rotation path (0: the path whose area-weighted mean rotation has the
   /// smallest magnitude, the same rule the BDH build uses).
   int extraTurns = 0;
+  /// Per triangle, a factor on its area weight in the least-squares fit (empty: 1 each): the build
+  /// stiffens triangles that fold between the keyframes.
+  Eigen::VectorXd triangleWeights;
 };
 
 class ArapModel;

@@ -73,7 +73,13 @@ struct MorphPiece {
   int firstOutline = 0, outlineCount = 0;
   PieceInterpolation interpolation = PieceInterpolation::kBdh;
   BdhTransition bdh;  ///< kBdh: domain = the piece's rest positions in canvas pixels. kArap: empty.
+  /// kArap: per triangle of the piece (morphPieceMesh order), a factor on its weight in the fit
+  /// (ArapParams::triangleWeights); empty: 1 each.
+  Eigen::VectorXd arapWeights;
 };
+
+/// The ARAP settings of an ARAP piece (its triangle weights).
+ArapParams arapParamsOf(const MorphPiece& piece);
 
 /// Everything the runtime needs for one transition of one part.
 struct TransitionData {

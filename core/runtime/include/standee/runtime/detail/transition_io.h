@@ -21,7 +21,7 @@ namespace standee {
 /// the fade layers of unpartnered pieces (version 1 and 2 files load as one piece, no fades).
 /// 4: a piece may interpolate by ARAP (no BDH data). 5: a BDH piece's tabulated rho(t)
 /// (BdhTransition::rhoTable), and with it the boundary samples may be left out.
-inline constexpr std::uint32_t kTransitionFormatVersion = 5;
+inline constexpr std::uint32_t kTransitionFormatVersion = 6;
 
 /// The oldest version that holds `data`: 5 with a rho table, else 4 with an ARAP piece, else 3
 /// (so readers of version 3 keep reading every transition that needs nothing newer).
