@@ -316,6 +316,51 @@ TEST(OwnDifferentials, FoldingTrianglesAreMendedByStiffeningTheirEdges) {
   EXPECT_EQ(stiffenEdges(tree, map->domain.triangles, {0}, 4.0), 0);
 }
 
+// The triangles of `mesh` that fold at some of 101 t of ARAP onto `target` with `params`.
+std::vector<int> arapFoldingAtSampledTimes(const TriMesh2& mesh, const Eigen::MatrixX2d& target,
+                                           const ArapParams& params) {
+  auto model = ArapModel::create(mesh, target, params);
+  EXPECT_TRUE(model.ok());
+  if (!model) return {};
+  ArapScratch scratch;
+  (*model)->reserve(scratch);
+  Eigen::MatrixX2d p(mesh.vertexCount(), 2);
+  std::vector<bool> folds(static_cast<std::size_t>(mesh.triangleCount()), false);
+  for (int i = 0; i <= 100; ++i) {
+    (*model)->evaluate(i / 100.0, scratch, p);
+    for (int f = 0; f < mesh.triangleCount(); ++f) {
+      if (signedTriangleArea(mesh.vertices, mesh.triangles, f) * signedTriangleArea(p, mesh.triangles, f) <= 0) {
+        folds[static_cast<std::size_t>(f)] = true;
+      }
+    }
+  }
+  std::vector<int> out;
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    if (folds[f]) out.push_back(static_cast<int>(f));
+  }
+  return out;
+}
+
+// ARAP between a fold-free keyframe pair can fold where the per-triangle targets disagree most;
+// a larger weight on the folding triangles in the fit (what the build does, MorphPiece::arapWeights)
+// makes them follow their own targets, and the frames stop folding.
+TEST(Arap, FoldingTrianglesAreMendedByStiffeningTheirWeights) {
+  const KeyframeCase c = loadKeyframeCase("droid-red_guard_left_to_front_left.keyframe");
+  ASSERT_TRUE(c.ok) << "missing or truncated test data";
+  auto map = foldFreeMap(c.d.mesh, c.d.loop, c.targets, {}, "droid");
+  ASSERT_TRUE(map.ok()) << map.error().message();
+  ArapParams params;
+  std::vector<int> folding = arapFoldingAtSampledTimes(map->domain, map->target, params);
+  ASSERT_GT(folding.size(), 0U) << "ARAP no longer folds on this pair: pick another";
+  params.triangleWeights = Eigen::VectorXd::Ones(map->domain.triangleCount());
+  int rounds = 0;
+  for (; rounds < 12 && !folding.empty(); ++rounds) {
+    for (int f : folding) params.triangleWeights[f] *= 4.0;
+    folding = arapFoldingAtSampledTimes(map->domain, map->target, params);
+  }
+  EXPECT_TRUE(folding.empty()) << folding.size() << " triangles still fold after " << rounds << " rounds";
+}
+
 // A hole's outline traced from pixels has runs of points collinear up to rounding: no triangle of
 // its fill may be flat (checkDiskMesh refuses those, which cross-faded two real-art transitions).
 TEST(TriangulatePolygon, NearlyCollinearRunsGiveNoFlatTriangle) {
