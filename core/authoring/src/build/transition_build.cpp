@@ -1406,6 +1406,17 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     return alternative;
   };
   const auto score = [](const TransitionReport& x) { return std::pair(x.flippedTriangles, x.envelopeExcess); };
+  // Rounds of `stiffen` (a stiffening of the folding triangles) while the frames fold, each from
+  // the last (a round may fold more before the next mends it); the best kept.
+  const auto stiffenWhileFolding = [&](TransitionBuild& best,
+                                       bool (*stiffen)(TransitionData&, const TransitionBuildParams&)) {
+    TransitionBuild current = best;
+    for (int round = 0; round < kStiffeningRounds && best.report.flippedTriangles > 0; ++round) {
+      if (!stiffen(current.data, params)) break;
+      current = remeasured(std::move(current));
+      if (score(current.report) < score(best.report)) best = current;
+    }
+  };
   // The tree integration is fast but, on a coarse mesh with strong distortion, less accurate than
   // edge least squares: if its frames leave the keyframe envelope or fold, keep least squares when
   // that does better.
@@ -1442,13 +1453,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   // incompatibility where the weights are small. Stiffening the folding triangles' edges moves it
   // to neighbours with more slack (iteratively reweighted; the data format already has the weights).
   if (build.report.flippedTriangles > 0 && !build.report.certified) {
-    for (int round = 0; round < kStiffeningRounds && build.report.flippedTriangles > 0; ++round) {
-      TransitionBuild alternative = build;
-      if (!stiffenFoldingEdges(alternative.data, params)) break;
-      alternative = remeasured(std::move(alternative));
-      if (score(alternative.report) >= score(build.report)) break;
-      build = std::move(alternative);
-    }
+    stiffenWhileFolding(build, stiffenFoldingEdges);
   }
   // Still folding: ARAP between the fold-free keyframes (per-triangle rotations and stretches, one
   // solve per frame) follows a sharply creased keyframe where blending differentials per vertex
@@ -1465,13 +1470,8 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     }
     alternative = remeasured(std::move(alternative));
     // ARAP that folds a few triangles: stiffened as the own differentials are (their weight in
-    // the fit), the rounds going on from the last, the best kept.
-    TransitionBuild current = alternative;
-    for (int round = 0; round < kStiffeningRounds && alternative.report.flippedTriangles > 0; ++round) {
-      if (!stiffenFoldingTriangles(current.data, params)) break;
-      current = remeasured(std::move(current));
-      if (score(current.report) < score(alternative.report)) alternative = current;
-    }
+    // the fit).
+    stiffenWhileFolding(alternative, stiffenFoldingTriangles);
     if (score(alternative.report) < score(build.report)) {
       alternative.report.warnings.push_back(
           {source.label, "morph",

@@ -448,11 +448,18 @@ Expected<std::string> writeRealArtPage(const RealArtReport& report, const std::f
       "\nA certified morph is proven locally injective at every t: by BDH's own bounds on its harmonic fit, or "
       "frame by frame where a piece interpolates its fold-free keyframe's own differentials or by ARAP (a bound on "
       "how fast its frames change between evaluated ones; docs/transitions.md, build step 11).\n";
-  md += "\n## Why transitions fall back\n\nThe build's reasons for each cross-fade, names and numbers dropped.\n\n";
-  md += "| character | cross-fades | reason |\n|---|---|---|\n";
-  for (const RealArtCharacterReport& c : report.characters) {
-    for (const auto& [reason, count] : c.fallbackReasons) {
-      md += "| " + c.name + " | " + std::to_string(count) + " | " + reason + " |\n";
+  md += "\n## Why transitions fall back\n\n";
+  const bool anyFallback = std::any_of(report.characters.begin(), report.characters.end(),
+                                       [](const RealArtCharacterReport& c) { return !c.fallbackReasons.empty(); });
+  if (!anyFallback) {
+    md += "No transition between two drawn views falls back to a cross-fade.\n";
+  } else {
+    md += "The build's reasons for each cross-fade, names and numbers dropped.\n\n";
+    md += "| character | cross-fades | reason |\n|---|---|---|\n";
+    for (const RealArtCharacterReport& c : report.characters) {
+      for (const auto& [reason, count] : c.fallbackReasons) {
+        md += "| " + c.name + " | " + std::to_string(count) + " | " + reason + " |\n";
+      }
     }
   }
   for (const RealArtCharacterReport& c : report.characters) {
