@@ -24,7 +24,7 @@ namespace standee::authoring {
 namespace {
 
 // Bump when the meshing, correspondence or transition algorithms change what they produce.
-constexpr std::string_view kBuildCodeVersion = "transition-build-23";
+constexpr std::string_view kBuildCodeVersion = "transition-build-24";
 
 void hashImage(ContentHash& h, const Image& image) {
   h.add(static_cast<std::int64_t>(image.width)).add(static_cast<std::int64_t>(image.height));

@@ -54,6 +54,9 @@ struct TransitionBuildParams {
     // (The metric variant's rotation path is wrong on some mannequin transitions: it turns a
     // full extra circle; see the issue notes.)
     p.variant = BdhVariant::kEta;
+    // One cage refinement: the finer cage certified no transition more on the real art or the
+    // mannequin, and a search that fails took twice as long with it (docs/transitions.md).
+    p.cageRefinements = {1};
     p.reproduceInputKeyframes = true;
     // No line-search repair: a repaired keyframe only approximates the target joint, and with
     // reproduceInputKeyframes its (larger) residual would be blended in linearly, outside what the
