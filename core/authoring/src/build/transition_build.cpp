@@ -873,55 +873,36 @@ std::vector<int> foldingMorphTriangles(const TransitionData& d, const TriMesh2& 
   return out;
 }
 
-// Stiffens (stiffenEdges) the edges of every folding morph triangle in the pieces that interpolate
-// by least squares. False when there is nothing to stiffen.
-bool stiffenFoldingEdges(TransitionData& d, const TransitionBuildParams& params) {
-  TriMesh2 domain;
-  domain.vertices = d.morphUvSource;
-  domain.vertices.col(0).array() += d.sourcePlacement.x;
-  domain.vertices.col(1).array() += d.sourcePlacement.y;
-  domain.triangles = d.morphTriangles;
-  const std::vector<int> folding = foldingMorphTriangles(d, domain, std::max(1, params.statisticsSteps));
-  bool changed = false;
-  for (MorphPiece& piece : d.pieces) {
-    if (piece.interpolation != PieceInterpolation::kBdh) continue;
-    std::vector<int> own;  // the piece's folding triangles (a piece's triangles use only its vertices)
-    for (int f : folding) {
-      const int v = d.morphTriangles(f, 0);
-      if (v >= piece.firstVertex && v < piece.firstVertex + piece.vertexCount) own.push_back(f);
-    }
-    const Eigen::MatrixX3i local = d.morphTriangles.array() - piece.firstVertex;
-    changed = stiffenEdges(piece.bdh, local, own, kStiffening) > 0 || changed;
-  }
-  return changed;
-}
-
-// Multiplies by kStiffening the fit weight of every folding triangle of the ARAP pieces. False
-// when there is nothing to stiffen.
-bool stiffenFoldingTriangles(TransitionData& d, const TransitionBuildParams& params) {
-  TriMesh2 domain;
-  domain.vertices = d.morphUvSource;
-  domain.vertices.col(0).array() += d.sourcePlacement.x;
-  domain.vertices.col(1).array() += d.sourcePlacement.y;
-  domain.triangles = d.morphTriangles;
+// Stiffens every morph triangle that folds at some sampled t: in a piece integrated by least
+// squares its edges' weights (stiffenEdges), in an ARAP piece its own weight in the fit
+// (arapWeights, in morphPieceMesh order: the piece's triangles in morph order), by kStiffening.
+// False when there is nothing to stiffen.
+bool stiffenFolding(TransitionData& d, const TriMesh2& domain, const TransitionBuildParams& params) {
   const std::vector<int> folding = foldingMorphTriangles(d, domain, std::max(1, params.statisticsSteps));
   std::vector<bool> folds(static_cast<std::size_t>(domain.triangleCount()), false);
   for (int f : folding) folds[static_cast<std::size_t>(f)] = true;
   bool changed = false;
   for (MorphPiece& piece : d.pieces) {
-    if (piece.interpolation != PieceInterpolation::kArap) continue;
-    // The piece's triangles in morphPieceMesh order: those on its vertex range, in order.
+    // The piece's folding triangles (a piece's triangles use only its vertices), and their index
+    // among the piece's own.
+    std::vector<int> own, ownLocal;
     int local = 0;
     for (int f = 0; f < domain.triangleCount(); ++f) {
       const int v = d.morphTriangles(f, 0);
       if (v < piece.firstVertex || v >= piece.firstVertex + piece.vertexCount) continue;
       if (folds[static_cast<std::size_t>(f)]) {
-        if (piece.arapWeights.size() == 0)
-          piece.arapWeights = Eigen::VectorXd::Ones(morphPieceMesh(d, piece, 0).triangleCount());
-        piece.arapWeights[local] *= kStiffening;
-        changed = true;
+        own.push_back(f);
+        ownLocal.push_back(local);
       }
       ++local;
+    }
+    if (piece.interpolation == PieceInterpolation::kBdh) {
+      const Eigen::MatrixX3i vertices = d.morphTriangles.array() - piece.firstVertex;
+      changed = stiffenEdges(piece.bdh, vertices, own, kStiffening) > 0 || changed;
+    } else if (!ownLocal.empty()) {
+      if (piece.arapWeights.size() == 0) piece.arapWeights = Eigen::VectorXd::Ones(local);
+      for (int f : ownLocal) piece.arapWeights[f] *= kStiffening;
+      changed = true;
     }
   }
   return changed;
@@ -1406,13 +1387,12 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     return alternative;
   };
   const auto score = [](const TransitionReport& x) { return std::pair(x.flippedTriangles, x.envelopeExcess); };
-  // Rounds of `stiffen` (a stiffening of the folding triangles) while the frames fold, each from
+  // Rounds of stiffenFolding while the frames fold, each from
   // the last (a round may fold more before the next mends it); the best kept.
-  const auto stiffenWhileFolding = [&](TransitionBuild& best,
-                                       bool (*stiffen)(TransitionData&, const TransitionBuildParams&)) {
+  const auto stiffenWhileFolding = [&](TransitionBuild& best) {
     TransitionBuild current = best;
     for (int round = 0; round < kStiffeningRounds && best.report.flippedTriangles > 0; ++round) {
-      if (!stiffen(current.data, params)) break;
+      if (!stiffenFolding(current.data, domain, params)) break;
       current = remeasured(std::move(current));
       if (score(current.report) < score(best.report)) best = current;
     }
@@ -1453,7 +1433,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   // incompatibility where the weights are small. Stiffening the folding triangles' edges moves it
   // to neighbours with more slack (iteratively reweighted; the data format already has the weights).
   if (build.report.flippedTriangles > 0 && !build.report.certified) {
-    stiffenWhileFolding(build, stiffenFoldingEdges);
+    stiffenWhileFolding(build);
   }
   // Still folding: ARAP between the fold-free keyframes (per-triangle rotations and stretches, one
   // solve per frame) follows a sharply creased keyframe where blending differentials per vertex
@@ -1471,7 +1451,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
     alternative = remeasured(std::move(alternative));
     // ARAP that folds a few triangles: stiffened as the own differentials are (their weight in
     // the fit).
-    stiffenWhileFolding(alternative, stiffenFoldingTriangles);
+    stiffenWhileFolding(alternative);
     if (score(alternative.report) < score(build.report)) {
       alternative.report.warnings.push_back(
           {source.label, "morph",

@@ -268,15 +268,13 @@ TEST(FoldFreeMap, WhereUntanglingStallsTheCommonRefinementMapsFoldFree) {
   EXPECT_LT(map->domain.vertexCount(), 2 * c.d.mesh.vertexCount());
 }
 
-// The morph triangles of an own-differentials transition of `mesh` that fold at some of 101 t.
-std::vector<int> foldingAtSampledTimes(const TriMesh2& mesh, const BdhTransition& transition) {
-  const BdhModel model(transition);
-  BdhScratch scratch;
-  model.reserve(scratch);
+// The triangles of `mesh` that fold at some of 101 t of `evaluate(t, positions)`.
+template <class Evaluate>
+std::vector<int> foldingAt101Times(const TriMesh2& mesh, Evaluate evaluate) {
   Eigen::MatrixX2d p(mesh.vertexCount(), 2);
   std::vector<bool> folds(static_cast<std::size_t>(mesh.triangleCount()), false);
   for (int i = 0; i <= 100; ++i) {
-    model.evaluate(i / 100.0, scratch, p);
+    evaluate(i / 100.0, p);
     for (int f = 0; f < mesh.triangleCount(); ++f) {
       if (signedTriangleArea(mesh.vertices, mesh.triangles, f) * signedTriangleArea(p, mesh.triangles, f) <= 0) {
         folds[static_cast<std::size_t>(f)] = true;
@@ -288,6 +286,13 @@ std::vector<int> foldingAtSampledTimes(const TriMesh2& mesh, const BdhTransition
     if (folds[f]) out.push_back(static_cast<int>(f));
   }
   return out;
+}
+
+std::vector<int> foldingAtSampledTimes(const TriMesh2& mesh, const BdhTransition& transition) {
+  const BdhModel model(transition);
+  BdhScratch scratch;
+  model.reserve(scratch);
+  return foldingAt101Times(mesh, [&](double t, Eigen::MatrixX2d& p) { model.evaluate(t, scratch, p); });
 }
 
 // Interpolating a creased keyframe's own differentials can fold a few triangles where the blend
@@ -324,21 +329,7 @@ std::vector<int> arapFoldingAtSampledTimes(const TriMesh2& mesh, const Eigen::Ma
   if (!model) return {};
   ArapScratch scratch;
   (*model)->reserve(scratch);
-  Eigen::MatrixX2d p(mesh.vertexCount(), 2);
-  std::vector<bool> folds(static_cast<std::size_t>(mesh.triangleCount()), false);
-  for (int i = 0; i <= 100; ++i) {
-    (*model)->evaluate(i / 100.0, scratch, p);
-    for (int f = 0; f < mesh.triangleCount(); ++f) {
-      if (signedTriangleArea(mesh.vertices, mesh.triangles, f) * signedTriangleArea(p, mesh.triangles, f) <= 0) {
-        folds[static_cast<std::size_t>(f)] = true;
-      }
-    }
-  }
-  std::vector<int> out;
-  for (std::size_t f = 0; f < folds.size(); ++f) {
-    if (folds[f]) out.push_back(static_cast<int>(f));
-  }
-  return out;
+  return foldingAt101Times(mesh, [&](double t, Eigen::MatrixX2d& p) { (*model)->evaluate(t, scratch, p); });
 }
 
 // ARAP between a fold-free keyframe pair can fold where the per-triangle targets disagree most;
