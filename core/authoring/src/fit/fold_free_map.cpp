@@ -368,40 +368,6 @@ std::set<std::pair<int, int>> diagonalsOf(const std::vector<Triangle>& triangles
   return out;
 }
 
-// See commonRefinement.
-void flipOutlineSlivers(std::vector<std::array<int, 3>>& triangles, const std::vector<Vec2>& points,
-                        const std::vector<Point>& targets, const std::vector<bool>& onOutline, int inputVertices) {
-  auto at = [&](int v) { return Point(points[static_cast<std::size_t>(v)].x, points[static_cast<std::size_t>(v)].y); };
-  auto outline = [&](int v) { return v < inputVertices && onOutline[static_cast<std::size_t>(v)]; };
-  auto positive = [&](int a, int b, int c) {
-    return orient(at(a), at(b), at(c)) > 0 &&
-           orient(targets[static_cast<std::size_t>(a)], targets[static_cast<std::size_t>(b)],
-                  targets[static_cast<std::size_t>(c)]) > 0;
-  };
-  std::map<std::pair<int, int>, std::size_t> triangleOf;  // directed edge -> triangle
-  for (std::size_t f = 0; f < triangles.size(); ++f) {
-    for (int k = 0; k < 3; ++k) triangleOf[{triangles[f][k], triangles[f][(k + 1) % 3]}] = f;
-  }
-  for (std::size_t f = 0; f < triangles.size(); ++f) {
-    std::array<int, 3>& t = triangles[f];
-    if (!outline(t[0]) || !outline(t[1]) || !outline(t[2]) || positive(t[0], t[1], t[2])) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
-      const auto across = triangleOf.find({b, a});
-      if (across == triangleOf.end()) continue;
-      std::array<int, 3>& u = triangles[across->second];
-      int d = -1;
-      for (int v : u) {
-        if (v != a && v != b) d = v;
-      }
-      if (d < 0 || !positive(c, a, d) || !positive(c, d, b)) continue;
-      t = {c, a, d};
-      u = {c, d, b};
-      break;
-    }
-  }
-}
-
 // A mesh of the source polygon on which g = phi_t^-1 o phi_s is affine per triangle, so that g
 // sampled at its vertices is g itself: fold-free by construction. In the common convex polygon both
 // triangulations are straight; a source and a target chord cross iff their ends interleave around
@@ -485,11 +451,6 @@ Expected<FoldFreeMap> commonRefinement(const TriMesh2& domain, const std::vector
       if (index[static_cast<std::size_t>(v)] < 0) index[static_cast<std::size_t>(v)] = count++;
     }
   }
-  // Nearly collinear outline vertices leave slivers whose three corners are on the outline (the
-  // untangler cannot move them) and whose target orientation is rounding noise. Each lies in one
-  // face of the refinement with its neighbour across its inner edge (that edge is no chord), where
-  // g is affine: flipping the edge gives two triangles that g maps as they are.
-  flipOutlineSlivers(*triangles, points, targets, onOutline, domain.vertexCount());
   FoldFreeMap result;
   result.refined = true;
   result.domain.vertices.resize(count, 2);
