@@ -408,9 +408,11 @@ CauchyMatrices cauchyCoordinates(const Eigen::VectorXcd& cage, const Eigen::Vect
   if (wantD) out.d.resize(np, n);
   if (wantE) out.e.resize(np, n);
   // edge[j] = v_{j+1} - v_j (the bdh.md A_{j+1}); k = 1 / (2 pi i).
-  Eigen::VectorXcd edge(n);
-  for (Eigen::Index j = 0; j < n; ++j) edge[j] = cage[(j + 1) % n] - cage[j];
+  // k / edge[j], once per edge: the loops below multiply (a complex division is several times
+  // slower, and its library routine is not inlined).
   const Complex k = 1.0 / Complex(0.0, 2.0 * std::numbers::pi);
+  Eigen::VectorXcd kOverEdge(n);
+  for (Eigen::Index j = 0; j < n; ++j) kOverEdge[j] = k / (cage[(j + 1) % n] - cage[j]);
   Eigen::VectorXcd b(n), logRatio(n);
   Eigen::VectorXd logAbs(n);
   for (Eigen::Index p = 0; p < np; ++p) {
@@ -432,8 +434,8 @@ CauchyMatrices cauchyCoordinates(const Eigen::VectorXcd& cage, const Eigen::Vect
     for (Eigen::Index j = 0; j < n; ++j) {
       const Eigen::Index jm = (j + n - 1) % n;
       const Eigen::Index jp = (j + 1) % n;
-      if (wantC) out.c(p, j) = k * (b[jp] / edge[j] * logRatio[j] - b[jm] / edge[jm] * logRatio[jm]);
-      if (wantD) out.d(p, j) = k * (logRatio[jm] / edge[jm] - logRatio[j] / edge[j]);
+      if (wantC) out.c(p, j) = b[jp] * kOverEdge[j] * logRatio[j] - b[jm] * kOverEdge[jm] * logRatio[jm];
+      if (wantD) out.d(p, j) = logRatio[jm] * kOverEdge[jm] - logRatio[j] * kOverEdge[j];
       if (wantE) out.e(p, j) = k * (b[jp] - b[jm]) / (b[jm] * b[j] * b[jp]);
     }
   }
