@@ -90,8 +90,21 @@ static const char* const kFragmentShader =
 
 enum { kModeMorph = 0, kModeSource = 1, kModeTarget = 2, kModeDistortion = 3 };
 
+/* Vertices and indices stream through one buffer each: every part is written past the last with
+ * an unsynchronised map, and a full buffer is orphaned (given fresh storage), so nothing a queued
+ * draw still reads is ever rewritten. Rewriting such storage makes a tiling rasteriser (Mesa's
+ * llvmpipe, mobile GPUs) finish everything queued first: one buffer refilled per part did that
+ * once per part, most of a character's cost on llvmpipe (app/README.md, "Measured"). */
+typedef struct {
+  GLenum target;
+  size_t capacity, used; /* bytes */
+} StreamBuffer;
+
+enum { kFirstStreamBytes = 1 << 20 };
+
 struct StandeeGl {
   GLuint program, vao, vbo, ebo;
+  StreamBuffer vertexStream, indexStream;
   GLint viewProjection, origin, right, up, anchor, unitsPerPixel, parallax, shiftY, sourceRect, targetRect;
   GLint mode, blend, opacity, cutThreshold;
   StandeeVertex* distortion; /* the distortion view's triangles, grown as needed */
@@ -150,6 +163,8 @@ StandeeGl* standee_gl_create(char* error, size_t error_size) {
     return NULL;
   }
   gl->program = program;
+  gl->vertexStream.target = GL_ARRAY_BUFFER;
+  gl->indexStream.target = GL_ELEMENT_ARRAY_BUFFER;
   gl->viewProjection = glGetUniformLocation(program, "uViewProjection");
   gl->origin = glGetUniformLocation(program, "uOrigin");
   gl->right = glGetUniformLocation(program, "uRight");
@@ -235,6 +250,29 @@ void standee_gl_begin(StandeeGl* gl, const float view_projection[16], const Stan
   glBindBuffer(GL_ARRAY_BUFFER, gl->vbo);
 }
 
+/* Copies `bytes` into the stream bound to its target, at an offset that is a multiple of `align`;
+ * returns that offset. */
+static size_t streamWrite(StreamBuffer* stream, const void* data, size_t bytes, size_t align) {
+  size_t offset = (stream->used + align - 1) / align * align;
+  if (offset + bytes > stream->capacity) {
+    size_t capacity = stream->capacity ? stream->capacity : (size_t)kFirstStreamBytes;
+    while (capacity < bytes) capacity *= 2;
+    glBufferData(stream->target, (GLsizeiptr)capacity, NULL, GL_STREAM_DRAW);
+    stream->capacity = capacity;
+    offset = 0;
+  }
+  void* mapped = glMapBufferRange(stream->target, (GLintptr)offset, (GLsizeiptr)bytes,
+                                  GL_MAP_WRITE_BIT | GL_MAP_UNSYNCHRONIZED_BIT | GL_MAP_INVALIDATE_RANGE_BIT);
+  if (mapped) {
+    memcpy(mapped, data, bytes);
+    glUnmapBuffer(stream->target);
+  } else {
+    glBufferSubData(stream->target, (GLintptr)offset, (GLsizeiptr)bytes, data); /* correct, if slower */
+  }
+  stream->used = offset + bytes;
+  return offset;
+}
+
 static int hasDrawing(const StandeeGlTexture* texture) {
   return texture && texture->id != 0 && texture->width > 0 && texture->height > 0;
 }
@@ -260,10 +298,11 @@ static int drawable(const StandeePart* part, const StandeeLayer* layer) {
 void standee_gl_draw_part(StandeeGl* gl, const StandeePart* part, const StandeeGlTexture* source,
                           const StandeeGlTexture* target, uint32_t layer_mask) {
   if (!part || part->vertex_count <= 0 || part->index_count <= 0) return;
-  glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)part->vertex_count * sizeof(StandeeVertex)), part->vertices,
-               GL_STREAM_DRAW);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)((size_t)part->index_count * sizeof(uint32_t)), part->indices,
-               GL_STREAM_DRAW);
+  const size_t vertexOffset = streamWrite(&gl->vertexStream, part->vertices,
+                                          (size_t)part->vertex_count * sizeof(StandeeVertex), sizeof(StandeeVertex));
+  const size_t indexOffset =
+      streamWrite(&gl->indexStream, part->indices, (size_t)part->index_count * sizeof(uint32_t), sizeof(uint32_t));
+  const GLint baseVertex = (GLint)(vertexOffset / sizeof(StandeeVertex));
   glUniform1f(gl->parallax, part->parallax_px);
   bindDrawing(GL_TEXTURE0, gl->sourceRect, source);
   bindDrawing(GL_TEXTURE1, gl->targetRect, target);
@@ -280,8 +319,8 @@ void standee_gl_draw_part(StandeeGl* gl, const StandeePart* part, const StandeeG
     glUniform1f(gl->blend, layer->blend);
     glUniform1f(gl->opacity, layer->opacity);
     glUniform1f(gl->cutThreshold, layer->cut_threshold);
-    glDrawElements(GL_TRIANGLES, layer->index_count, GL_UNSIGNED_INT,
-                   (const void*)((size_t)layer->first_index * sizeof(uint32_t)));
+    glDrawElementsBaseVertex(GL_TRIANGLES, layer->index_count, GL_UNSIGNED_INT,
+                             (const void*)(indexOffset + (size_t)layer->first_index * sizeof(uint32_t)), baseVertex);
   }
 }
 
@@ -331,11 +370,12 @@ void standee_gl_draw_distortion(StandeeGl* gl, const StandeePart* part, float op
       }
     }
   }
-  glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(next * sizeof(StandeeVertex)), gl->distortion, GL_STREAM_DRAW);
+  const size_t offset =
+      streamWrite(&gl->vertexStream, gl->distortion, next * sizeof(StandeeVertex), sizeof(StandeeVertex));
   glUniform1f(gl->parallax, part->parallax_px);
   glUniform1i(gl->mode, kModeDistortion);
   glUniform1f(gl->opacity, opacity);
-  glDrawArrays(GL_TRIANGLES, 0, (GLsizei)next);
+  glDrawArrays(GL_TRIANGLES, (GLint)(offset / sizeof(StandeeVertex)), (GLsizei)next);
 }
 
 void standee_gl_end(StandeeGl* gl) {
