@@ -38,8 +38,8 @@ add_library(standee_render STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_shaders.cpp)
 target_include_directories(standee_render PUBLIC render/include)
-target_link_libraries(standee_render PUBLIC standee_runtime glm::glm glfw OpenGL::GL
-  PRIVATE standee_reference_gl standee_options)
+target_link_libraries(standee_render PUBLIC standee_runtime standee_reference_gl glm::glm glfw OpenGL::GL
+  PRIVATE standee_options)
 
 add_library(standee_ui STATIC
   src/build_job.cpp

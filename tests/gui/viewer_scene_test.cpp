@@ -115,7 +115,8 @@ TEST(ViewerScene, ThreeCharactersMatchTheGoldenFromTwoCameraPositions) {
   const long long right = countPixels(front.shot, {426, 0, 640, 360}, torsoTeal);
   EXPECT_GT(left, 100) << "character 1";
   EXPECT_GT(middle, 300) << "character 0";
-  EXPECT_GT(right, 100) << "character 2";
+  // The farthest is drawn from a coarser mipmap level: its teal and white stripes blend.
+  EXPECT_GT(right, 40) << "character 2";
   expectMatchesGolden(front.shot, "viewer_three_front");
 
   const ViewerRun behind =

@@ -29,6 +29,80 @@ Texture::Texture(const Image& image)
       width_(image.width),
       height_(image.height) {}
 
+Texture Texture::mipmapped(const Image& image, int levels) {
+  Texture texture(image);
+  if (texture.id_ == 0 || levels <= 0) return texture;
+  glBindTexture(GL_TEXTURE_2D, texture.id_);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, levels);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  return texture;
+}
+
+namespace {
+
+// Gives every transparent texel the colour (not the alpha) of its nearest visible texel, by a
+// breadth-first flood from all visible texels at once: the mipmap levels then average an
+// outline's colour with itself, not with the black of the transparent texels around it.
+void bleedColourIntoTransparent(Image& image) {
+  const int w = image.width, h = image.height;
+  std::vector<int> queue;
+  std::vector<char> coloured(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  for (int i = 0; i < w * h; ++i) {
+    if (image.rgba[static_cast<std::size_t>(i) * 4 + 3] > 0) {
+      coloured[static_cast<std::size_t>(i)] = 1;
+      queue.push_back(i);
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int i = queue[head], x = i % w, y = i / w;
+    for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+      const int nx = x + dx, ny = y + dy;
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      const int n = ny * w + nx;
+      if (coloured[static_cast<std::size_t>(n)]) continue;
+      coloured[static_cast<std::size_t>(n)] = 1;
+      std::copy_n(&image.rgba[static_cast<std::size_t>(i) * 4], 3, &image.rgba[static_cast<std::size_t>(n) * 4]);
+      queue.push_back(n);
+    }
+  }
+}
+
+}  // namespace
+
+AtlasTextures::AtlasTextures(const std::vector<Image>& drawings) {
+  constexpr int pad = kMipPadding;
+  std::vector<ImageSize> padded(drawings.size());
+  for (std::size_t i = 0; i < drawings.size(); ++i) {
+    if (!drawings[i].empty()) padded[i] = {drawings[i].width + 2 * pad, drawings[i].height + 2 * pad};
+  }
+  const AtlasLayout layout = packAtlas(padded);
+  std::vector<Image> pages;
+  for (const ImageSize& size : layout.pages) pages.emplace_back(size.width, size.height);
+  for (std::size_t i = 0; i < drawings.size(); ++i) {
+    const AtlasRect& r = layout.rects[i];
+    if (r.empty()) continue;
+    Image& page = pages[static_cast<std::size_t>(r.page)];
+    const Image& d = drawings[i];
+    for (int y = 0; y < d.height; ++y) {
+      std::copy_n(d.pixel(0, y), static_cast<std::size_t>(d.width) * 4, page.pixel(r.x + pad, r.y + pad + y));
+    }
+  }
+  for (Image& page : pages) {
+    bleedColourIntoTransparent(page);
+    pages_.push_back(Texture::mipmapped(page, kMipLevels));
+  }
+  regions_.resize(drawings.size());
+  for (std::size_t i = 0; i < drawings.size(); ++i) {
+    const AtlasRect& r = layout.rects[i];
+    if (r.empty()) continue;
+    const Texture& page = pages_[static_cast<std::size_t>(r.page)];
+    regions_[i] = {page.id(), static_cast<float>(r.x + pad), static_cast<float>(r.y + pad),
+                   static_cast<float>(page.width()), static_cast<float>(page.height())};
+  }
+}
+
 Texture::~Texture() {
   if (id_) glDeleteTextures(1, &id_);
 }
@@ -232,6 +306,27 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
 void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
                                        const std::vector<Texture>& textures, const CharacterPlacement& placement,
                                        const glm::mat4& viewProjection, const FrameStyle& style) {
+  drawFrame(
+      frame, project, [&](int index) { return drawingTexture(textures, static_cast<std::size_t>(index)); }, placement,
+      viewProjection, style);
+}
+
+void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Project& project,
+                                       const std::vector<StandeeGlTexture>& regions,
+                                       const CharacterPlacement& placement, const glm::mat4& viewProjection) {
+  drawFrame(
+      frame, project,
+      [&](int index) {
+        return static_cast<std::size_t>(index) < regions.size() ? regions[static_cast<std::size_t>(index)]
+                                                                : StandeeGlTexture{};
+      },
+      placement, viewProjection, FrameStyle{});
+}
+
+template <typename TextureOf>
+void SceneRenderer::drawFrame(const CharacterFrame& frame, const Project& project, const TextureOf& textureOf,
+                              const CharacterPlacement& placement, const glm::mat4& viewProjection,
+                              const FrameStyle& style) {
   // Each part's plane leans by its own tilt (its ξ) and shifts by its own vertical parallax.
   StandeeGlPlane plane = frame.parts.empty() ? planeFor(placement, project, 0.0)
                                              : planeFor(placement, project, frame.parts.front().tiltDeg,
@@ -244,10 +339,8 @@ void SceneRenderer::drawCharacterFrame(const CharacterFrame& frame, const Projec
     layers_.clear();
     for (const TransitionLayer& layer : state.frame->layers) layers_.push_back(cLayer(layer));
     const StandeePart part = cPart(state, layers_.data());
-    const StandeeGlTexture source =
-        drawingTexture(textures, static_cast<std::size_t>(drawingTextureIndex(state.drawingPart, state.from)));
-    const StandeeGlTexture target = drawingTexture(
-        textures, static_cast<std::size_t>(drawingTextureIndex(state.drawingPart, nextView(state.from))));
+    const StandeeGlTexture source = textureOf(drawingTextureIndex(state.drawingPart, state.from));
+    const StandeeGlTexture target = textureOf(drawingTextureIndex(state.drawingPart, nextView(state.from)));
     standee_gl_draw_part(reference_, &part, &source, &target,
                          style.margins ? STANDEE_GL_ALL_LAYERS : STANDEE_GL_NO_MARGINS);
     if (style.distortionHeat) standee_gl_draw_distortion(reference_, &part, 0.75f);

@@ -41,7 +41,7 @@ void say(const std::string& text) { std::fprintf(stderr, "standee-viewer: %s\n",
 
 struct LoadedAsset {
   CharacterAsset asset;
-  std::vector<Texture> textures;
+  AtlasTextures textures;        // mipmapped pages: characters are seen from afar
   float height = 2, middle = 1;  // metres: canvas height, and its middle above the feet
   float radius = 1.2f;           // of a sphere around the canvas middle that holds the card
 };
@@ -369,10 +369,7 @@ int runViewer(const ViewerOptions& options) {
     return 1;
   }
   for (auto& [key, loaded] : cast.assets) {
-    loaded->textures.resize(loaded->asset.drawings.size());
-    for (std::size_t i = 0; i < loaded->textures.size(); ++i) {
-      if (!loaded->asset.drawings[i].empty()) loaded->textures[i] = Texture(loaded->asset.drawings[i]);
-    }
+    loaded->textures = AtlasTextures(loaded->asset.drawings.slots());
   }
   std::vector<SceneCharacterState> characters;
   characters.reserve(cast.placed.size());
@@ -507,8 +504,8 @@ int runViewer(const ViewerOptions& options) {
         if (!sphereInView(viewProjection, c.spec.position + glm::vec3(0, c.loaded->middle, 0), c.loaded->radius))
           continue;
         (*characterRenderer)
-            ->drawCharacterFrame(c.instance->frame(), c.loaded->asset.project, c.loaded->textures, c.placement,
-                                 viewProjection);
+            ->drawCharacterFrame(c.instance->frame(), c.loaded->asset.project, c.loaded->textures.regions(),
+                                 c.placement, viewProjection);
       }
       target.end(eyeIndex);
     }

@@ -13,6 +13,7 @@
 #include "standee/runtime/frame.h"
 #include "standee/runtime/image.h"
 #include "standee/standee.h"
+#include "standee_gl.h"
 
 struct StandeeGl;  // ui/render/reference/standee_gl.h
 
@@ -29,6 +30,8 @@ class Texture {
   Texture(const Texture&) = delete;
   Texture& operator=(const Texture&) = delete;
 
+  /// With `levels` mipmap levels below the image (trilinear filtering; none: as the constructor).
+  static Texture mipmapped(const Image& image, int levels);
   /// Uploads `rect` of `image` (the texture's size) again: what a brush stroke changed.
   void update(const Image& image, PixelRect rect);
   [[nodiscard]] unsigned id() const { return id_; }
@@ -39,6 +42,27 @@ class Texture {
   unsigned id_ = 0;
   int width_ = 0;
   int height_ = 0;
+};
+
+/// A character's drawings on mipmapped pages of their own packing, for characters seen from afar
+/// (the viewer): each drawing has kMipPadding transparent texels around it, holding the colour of
+/// its nearest opaque texel, so the kMipLevels levels below neither mix in a neighbour nor darken
+/// the outline (the shader premultiplies after filtering), and a distant character does not
+/// shimmer. The editor, which repaints single drawings, keeps a texture per drawing.
+class AtlasTextures {
+ public:
+  static constexpr int kMipLevels = 4;
+  static constexpr int kMipPadding = 1 << kMipLevels;
+  AtlasTextures() = default;
+  /// `drawings` as CharacterAsset::drawings (an empty image: no drawing).
+  explicit AtlasTextures(const std::vector<Image>& drawings);
+  /// Per drawing, its region of a page (id 0 where there is none).
+  [[nodiscard]] const std::vector<StandeeGlTexture>& regions() const { return regions_; }
+  [[nodiscard]] std::size_t pageCount() const { return pages_.size(); }
+
+ private:
+  std::vector<Texture> pages_;
+  std::vector<StandeeGlTexture> regions_;
 };
 
 /// Colour texture + depth buffer to render into (the editor's 3D preview).
@@ -110,12 +134,19 @@ class SceneRenderer {
   void drawCharacterFrame(const CharacterFrame& frame, const Project& project, const std::vector<Texture>& textures,
                           const CharacterPlacement& placement, const glm::mat4& viewProjection,
                           const FrameStyle& style);
+  /// The same from regions of textures (AtlasTextures::regions()), indexed like `textures`.
+  void drawCharacterFrame(const CharacterFrame& frame, const Project& project,
+                          const std::vector<StandeeGlTexture>& regions, const CharacterPlacement& placement,
+                          const glm::mat4& viewProjection);
 
  private:
   SceneRenderer() = default;
   StandeeGl* reference_ = nullptr;  // the reference renderer (ui/render/reference): draws the characters
   unsigned groundProgram_ = 0, groundVao_ = 0, groundVbo_ = 0;
   std::vector<StandeeLayer> layers_;  // a part's layers in the C ABI's shape, reused every frame
+  template <typename TextureOf>
+  void drawFrame(const CharacterFrame& frame, const Project& project, const TextureOf& textureOf,
+                 const CharacterPlacement& placement, const glm::mat4& viewProjection, const FrameStyle& style);
 };
 
 }  // namespace standee::render
