@@ -23,7 +23,7 @@ mapfile -t headers < <(git ls-files 'core/*.h' 'ui/*.h' 'app/*.h' | grep -v '/st
 } > "$work/all_headers.cpp"
 includes=()
 for dir in core/runtime/include core/runtime/src core/authoring/include core/authoring/src/reports \
-  core/authoring/src/import ui/render/include ui/render/src ui/src app; do
+  core/authoring/src/import ui/render/include ui/render/reference ui/render/src ui/src app; do
   includes+=("-I$root/$dir")
 done
 "$tidy" --quiet --config-file="$root/.clang-tidy" "$work/all_headers.cpp" -- -std=c++20 -x c++ "${includes[@]}" -isystem /usr/include/eigen3 \
