@@ -108,6 +108,20 @@ int runBuild(const Args& args) {
                                    {"reason", r.reason},
                                    {"message", fallbackIssues[f++].message()}});
   }
+  // The elevation ring's transitions: each view of a part toward the same view from above.
+  int verticalMorphs = 0, verticalFallbacks = 0, verticalFades = 0;
+  if (!build.verticalTransitions.empty()) {
+    report["verticalTransitions"] = nlohmann::ordered_json::array();
+    for (const auto& t : build.verticalTransitions) {
+      verticalMorphs += t.report.kind == TransitionKind::Morph;
+      verticalFallbacks += t.report.kind == TransitionKind::CrossFade;
+      verticalFades += t.report.kind == TransitionKind::FadeIn || t.report.kind == TransitionKind::FadeOut;
+      auto entry = authoring::transitionReportJson(t.report);
+      entry["reused"] = t.reused;
+      entry["key"] = t.key;
+      report["verticalTransitions"].push_back(std::move(entry));
+    }
+  }
   report["issues"] = nlohmann::ordered_json::array();
   for (const auto& issue : build.issues) report["issues"].push_back(located(issue));
   report["errors"] = nlohmann::ordered_json::array();
@@ -118,6 +132,10 @@ int runBuild(const Args& args) {
       "builds, %.0f ms wall\n",
       build.transitions.size(), morphs, fallbacks, fades, build.rebuilt, build.reused, flipped, worstGap,
       100 * worstExcess, worstMs, totalMs, build.milliseconds);
+  if (!build.verticalTransitions.empty()) {
+    say("%zu transitions to the same view from above (the elevation ring): %d morphs, %d cross-fades, %d fades\n",
+        build.verticalTransitions.size(), verticalMorphs, verticalFallbacks, verticalFades);
+  }
   say("certified morphs: %d of %d (%d by BDH's bounds, %d frame by frame)\n", certified, morphs,
       certified - certifiedByFrames, certifiedByFrames);
   if (reportPath) {

@@ -54,10 +54,11 @@ std::string withU32At(std::string bytes, std::size_t at, std::uint32_t value) {
 // ---- project JSON ----------------------------------------------------------------------------
 
 TEST(FormatEvolution, EveryProjectVersionLoadsToItsGolden) {
-  ASSERT_EQ(kProjectFormatVersion, 3) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
-  // Version 2 only adds clips and drawing frames, version 3 only `verticalParallax`; a project
-  // that uses neither is still written as version 1, so each sample is its own golden.
-  for (const char* name : {"project/v1.json", "project/v2.json", "project/v3.json"}) {
+  ASSERT_EQ(kProjectFormatVersion, 4) << "a new project version: add project/vN.json and a vN-1.migrated.json golden";
+  // Version 2 only adds clips and drawing frames, version 3 only `verticalParallax`, version 4
+  // only the elevation ring; a project that uses none is still written as version 1, so each
+  // sample is its own golden.
+  for (const char* name : {"project/v1.json", "project/v2.json", "project/v3.json", "project/v4.json"}) {
     SCOPED_TRACE(name);
     const std::string text = sample(name);
     auto loaded = parseProject(text, name);
@@ -79,6 +80,19 @@ TEST(FormatEvolution, EveryProjectVersionLoadsToItsGolden) {
   Project v3AsV1 = v3->project;
   v3AsV1.settings.verticalParallax = true;
   EXPECT_EQ(v3AsV1, v1->project) << "v3 is the v1 sample with the setting switched off";
+  auto v4 = parseProject(sample("project/v4.json"), "v4.json");
+  ASSERT_TRUE(v4.ok());
+  const Part& mouth = v4->project.parts[0];
+  ASSERT_TRUE(mouth.hasRing());
+  EXPECT_DOUBLE_EQ(v4->project.settings.ringElevationDeg, 30.0);
+  EXPECT_DOUBLE_EQ(mouth.ringView(View::Front).placement.y, 140.0) << "drawn from above";
+  EXPECT_TRUE(mouth.ringView(View::Rear).absent) << "hidden from above";
+  EXPECT_EQ(&mouth.ringView(View::Right), &mouth.view(View::Right)) << "not drawn from above: the level drawing";
+  Project v4WithoutRing = v4->project;
+  v4WithoutRing.parts[0].ring = {};
+  EXPECT_EQ(v4WithoutRing, v1->project) << "v4 is the v1 sample with a ring";
+  EXPECT_NE(projectToJson(v4WithoutRing).find("\"version\": 1"), std::string::npos)
+      << "without a ring, written as version 1";
 }
 
 TEST(FormatEvolution, ANewerProjectIsRefusedAndLeftUntouched) {

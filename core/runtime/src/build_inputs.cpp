@@ -48,6 +48,45 @@ std::filesystem::path buildFolderOf(const std::filesystem::path& projectFile) {
   return projectFile.parent_path() / (projectFile.stem().string() + ".build");
 }
 
+namespace {
+
+// One drawing a transition reads: its bytes, placement and both masks, which shape its mesh.
+Status hashDrawingInputs(ContentHash& h, const std::filesystem::path& folder, const Part& p, View view,
+                         FileHashes* fileHashes) {
+  const PartView& pv = p.view(view);
+  if (pv.absent) {
+    h.addString("absent");
+    return Done{};
+  }
+  if (Status s = hashFile(h, folder, pv.drawing, fileHashes); !s) return s.error();
+  h.add(pv.placement.x).add(pv.placement.y);
+  // Both masks shape the drawing's mesh: a painted one by its pixels, an automatic one (the
+  // whole drawing, PartView::jointMaskPainted) only by whether the neighbour is drawn.
+  for (std::size_t slot = 0; slot < 2; ++slot) {
+    if (pv.jointMaskPainted(0, static_cast<int>(slot))) {
+      if (Status s = hashFile(h, folder, pv.jointMasks[slot], fileHashes); !s) return s.error();
+    } else {
+      const View neighbour = slot == 0 ? previousView(view) : nextView(view);
+      h.addString(p.view(neighbour).absent ? "automatic, no neighbour" : "automatic");
+    }
+  }
+  return Done{};
+}
+
+}  // namespace
+
+Expected<std::string> verticalInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
+                                         int ringPart, View view, FileHashes* fileHashes) {
+  const std::filesystem::path folder = projectFile.parent_path();
+  ContentHash h;
+  h.addString("vertical-inputs-1");
+  for (const int p : {part, ringPart}) {
+    if (Status s = hashDrawingInputs(h, folder, project.parts[static_cast<std::size_t>(p)], view, fileHashes); !s)
+      return s.error();
+  }
+  return h.hex();
+}
+
 Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
                                            View from, FileHashes* fileHashes) {
   const std::filesystem::path folder = projectFile.parent_path();
@@ -55,23 +94,7 @@ Expected<std::string> transitionInputsHash(const Project& project, const std::fi
   ContentHash h;
   h.addString("transition-inputs-3");
   for (View view : {from, nextView(from)}) {
-    const PartView& pv = p.view(view);
-    if (pv.absent) {
-      h.addString("absent");
-      continue;
-    }
-    if (Status s = hashFile(h, folder, pv.drawing, fileHashes); !s) return s.error();
-    h.add(pv.placement.x).add(pv.placement.y);
-    // Both masks shape the drawing's mesh: a painted one by its pixels, an automatic one (the
-    // whole drawing, PartView::jointMaskPainted) only by whether the neighbour is drawn.
-    for (std::size_t slot = 0; slot < 2; ++slot) {
-      if (pv.jointMaskPainted(0, static_cast<int>(slot))) {
-        if (Status s = hashFile(h, folder, pv.jointMasks[slot], fileHashes); !s) return s.error();
-      } else {
-        const View neighbour = slot == 0 ? previousView(view) : nextView(view);
-        h.addString(p.view(neighbour).absent ? "automatic, no neighbour" : "automatic");
-      }
-    }
+    if (Status s = hashDrawingInputs(h, folder, p, view, fileHashes); !s) return s.error();
   }
   for (const Pin& pin : p.pins) {
     const bool forward = pin.views[0] == from && pin.views[1] == nextView(from);

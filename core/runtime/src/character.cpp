@@ -49,6 +49,31 @@ bool isHexKey(const std::string& key) {
 
 }  // namespace
 
+namespace {
+
+// The transition file `key` names in the build folder, checked against the drawings it was built
+// for: they must be the ones we have.
+Expected<TransitionData> readBuiltTransition(const std::filesystem::path& build, const std::string& key,
+                                             const std::string& indexName, const std::string& what, const Image& source,
+                                             const Image& target, const std::string& rebuild) {
+  if (!isHexKey(key)) return Error{indexName, what, "malformed transition key"};
+  const std::filesystem::path dataFile = build / "transitions" / (key + ".sdt");
+  auto bytes = readFileBytes(dataFile, limits::kMaxTransitionFileBytes);
+  if (!bytes) return bytes.error();
+  auto data = decodeTransition(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()),
+                               displayPath(dataFile));
+  if (!data) return data.error();
+  const bool needSource = data->kind != TransitionKind::FadeIn && data->kind != TransitionKind::Hidden;
+  const bool needTarget = data->kind != TransitionKind::FadeOut && data->kind != TransitionKind::Hidden;
+  if ((needSource && (source.width != data->sourceWidth || source.height != data->sourceHeight)) ||
+      (needTarget && (target.width != data->targetWidth || target.height != data->targetHeight))) {
+    return Error{displayPath(dataFile), what, "built for drawings of another size" + rebuild};
+  }
+  return data;
+}
+
+}  // namespace
+
 Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& projectFile) {
   auto loaded = loadProject(projectFile);
   if (!loaded) return loaded.error();
@@ -134,24 +159,47 @@ Expected<CharacterAsset> loadBuiltCharacter(const std::filesystem::path& project
         return Error{displayPath(projectFile), what,
                      "the build data is stale (a drawing, mask, placement or pin changed)" + rebuild};
       }
-      const std::string key = json_reader::stringOr(*entry, "key");
-      if (!isHexKey(key)) return Error{indexName, what, "malformed transition key"};
-      const std::filesystem::path dataFile = build / "transitions" / (key + ".sdt");
-      auto bytes = readFileBytes(dataFile, limits::kMaxTransitionFileBytes);
-      if (!bytes) return bytes.error();
-      auto data = decodeTransition(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()),
-                                   displayPath(dataFile));
+      auto data = readBuiltTransition(build, json_reader::stringOr(*entry, "key"), indexName, what,
+                                      asset.drawings(p, from), asset.drawings(p, nextView(from)), rebuild);
       if (!data) return data.error();
-      // The drawings the transition was built for must be the ones we have.
-      const Image& source = asset.drawings(p, from);
-      const Image& target = asset.drawings(p, nextView(from));
-      const bool needSource = data->kind != TransitionKind::FadeIn && data->kind != TransitionKind::Hidden;
-      const bool needTarget = data->kind != TransitionKind::FadeOut && data->kind != TransitionKind::Hidden;
-      if ((needSource && (source.width != data->sourceWidth || source.height != data->sourceHeight)) ||
-          (needTarget && (target.width != data->targetWidth || target.height != data->targetHeight))) {
-        return Error{displayPath(dataFile), what, "built for drawings of another size" + rebuild};
-      }
       asset.transitions(p, from) = std::move(*data);
+    }
+  }
+  // The elevation ring: each view of a part with a ring toward the same view from above.
+  asset.verticalTransitions = PerPartView<TransitionData>(project.parts.size());
+  if (project.hasRing()) {
+    const auto vertical = index.find("verticalTransitions");
+    if (vertical == index.end() || !vertical->is_array() || vertical->size() > partViewSlots(project.parts.size()))
+      return Error{indexName, "/verticalTransitions", "missing or too many entries" + rebuild};
+    PerPartView<const nlohmann::json*> verticalEntries(project.parts.size(), nullptr);
+    for (const auto& entry : *vertical) {
+      if (!entry.is_object()) continue;
+      const std::string name = json_reader::stringOr(entry, "part");
+      const auto view = viewFromName(json_reader::stringOr(entry, "from"));
+      if (!view) continue;
+      for (std::size_t p = 0; p < project.parts.size(); ++p) {
+        if (project.parts[p].name == name) verticalEntries(p, *view) = &entry;
+      }
+    }
+    for (std::size_t p = 0; p < project.parts.size(); ++p) {
+      const int ring = asset.drawingLayout.ringPart[p];
+      if (ring < 0) continue;
+      for (View view : kAllViews) {
+        const std::string what = parts[p].name + " " + std::string(viewName(view)) + " -> the same view from above";
+        const nlohmann::json* entry = verticalEntries(p, view);
+        if (!entry) return Error{indexName, "", "no build data for " + what + rebuild};
+        auto inputs = verticalInputsHash(expansion.project, projectFile, static_cast<int>(p), ring, view, &fileHashes);
+        if (!inputs) return inputs.error();
+        if (json_reader::stringOr(*entry, "inputs") != *inputs) {
+          return Error{displayPath(projectFile), what,
+                       "the build data is stale (a drawing, mask or placement changed)" + rebuild};
+        }
+        auto data =
+            readBuiltTransition(build, json_reader::stringOr(*entry, "key"), indexName, what, asset.drawings(p, view),
+                                asset.drawings(static_cast<std::size_t>(ring), view), rebuild);
+        if (!data) return data.error();
+        asset.verticalTransitions(p, view) = std::move(*data);
+      }
     }
   }
   asset.atlas = packAtlas(imageSizes(asset.drawings.slots()));
@@ -173,7 +221,8 @@ CharacterAsset::CharacterAsset(const CharacterAsset& other)
       drawingLayout(other.drawingLayout),
       drawings(other.drawings),
       transitions(other.transitions),
-      atlas(other.atlas) {}
+      atlas(other.atlas),
+      verticalTransitions(other.verticalTransitions) {}
 
 bool CharacterAsset::setRigParameters(const Project& parameters) {
   // The built structure with the new rig parameters equals `parameters` exactly when only rig
@@ -195,6 +244,8 @@ CharacterAsset& CharacterAsset::operator=(const CharacterAsset& other) {
   drawings = other.drawings;
   transitions = other.transitions;
   atlas = other.atlas;
+  verticalModels = {};
+  verticalTransitions = other.verticalTransitions;
   return *this;
 }
 
@@ -206,15 +257,33 @@ std::size_t CharacterAsset::drawingBytes() const {
 
 CharacterAsset::~CharacterAsset() = default;
 
+namespace {
+
+// The models of a character's vertical transitions: for the parts with a ring, null elsewhere.
+PerPartView<std::shared_ptr<const TransitionModel>> verticalModelsOf(const CharacterAsset& asset) {
+  PerPartView<std::shared_ptr<const TransitionModel>> out(asset.verticalTransitions.parts());
+  for (std::size_t p = 0; p < asset.verticalTransitions.parts(); ++p) {
+    if (p >= asset.drawingLayout.ringPart.size() || asset.drawingLayout.ringPart[p] < 0) continue;
+    for (View v : kAllViews) out(p, v) = std::make_shared<const TransitionModel>(asset.verticalTransitions(p, v));
+  }
+  return out;
+}
+
+}  // namespace
+
 void CharacterAsset::prepare() {
   models = PerPartView<std::shared_ptr<const TransitionModel>>(transitions.parts());
   for (std::size_t slot = 0; slot < transitions.size(); ++slot)
     models[slot] = std::make_shared<const TransitionModel>(transitions[slot]);
+  verticalModels = verticalModelsOf(*this);
 }
 
 std::size_t CharacterAsset::modelBytes() const {
-  std::size_t bytes = models.capacity() * sizeof(models[0]);
+  std::size_t bytes = models.capacity() * sizeof(models[0]) + verticalModels.capacity() * sizeof(models[0]);
   for (const auto& m : models) bytes += sizeof(TransitionModel) + m->bytes();
+  for (const auto& m : verticalModels) {
+    if (m) bytes += sizeof(TransitionModel) + m->bytes();
+  }
   return bytes;
 }
 
@@ -278,32 +347,50 @@ CharacterInstance::CharacterInstance(const CharacterAsset& asset, const MorphFac
                      "standee::CharacterInstance(): a morph interpolator has another vertex count");
     }
   }
+  verticalModels_ = asset.verticalModels.parts() == asset.verticalTransitions.parts() ? asset.verticalModels
+                                                                                      : verticalModelsOf(asset);
   for (const auto& model : models_) model->reserve(scratch_);
-  // One frame per part, with room for the largest of its transitions' draw data (over all of its
-  // drawings).
+  for (const auto& model : verticalModels_) {
+    if (model) model->reserve(scratch_);
+  }
+  // Per part one draw buffer, four with an elevation ring (the corners of the two zones), each
+  // with room for the largest of its transitions' draw data (over all of its drawings).
   const std::size_t parts = asset.project.parts.size();
-  frames_.resize(parts);
-  frameSlots_.assign(parts, -1);
-  frameTimes_.assign(parts, -1.0);
-  posed_.assign(parts, 0);
+  drawsPerPart_ = asset.hasRing() ? 4 : 1;
+  const std::size_t buffers = parts * drawsPerPart_;
+  frames_.resize(buffers);
+  frameSlots_.assign(buffers, -1);
+  frameTimes_.assign(buffers, -1.0);
+  posed_.assign(buffers, 0);
   for (std::size_t p = 0; p < parts; ++p) {
     std::size_t vertices = 0, indices = 0, layers = 0;
+    auto fit = [&](const TransitionModel& model) {
+      const TransitionFrame& t = model.frameTemplate();
+      vertices = std::max(vertices, t.vertices.size());
+      indices = std::max(indices, t.indices.size());
+      layers = std::max(layers, t.layers.size());
+    };
     const int drawings =
         static_cast<std::size_t>(p) < asset.drawingLayout.drawingCount.size() ? asset.drawingLayout.drawingCount[p] : 1;
     for (int d = 0; d < drawings; ++d) {
       const auto shown = static_cast<std::size_t>(asset.drawingLayout.partFor(static_cast<int>(p), d));
-      for (int from = 0; from < kViewCount; ++from) {
-        const TransitionFrame& t = models_(shown, viewAt(from))->frameTemplate();
-        vertices = std::max(vertices, t.vertices.size());
-        indices = std::max(indices, t.indices.size());
-        layers = std::max(layers, t.layers.size());
+      for (int from = 0; from < kViewCount; ++from) fit(*models_(shown, viewAt(from)));
+    }
+    const int ring = p < asset.drawingLayout.ringPart.size() ? asset.drawingLayout.ringPart[p] : -1;
+    if (ring >= 0) {
+      for (View v : kAllViews) {
+        fit(*models_(static_cast<std::size_t>(ring), v));
+        fit(*verticalModels_(p, v));
       }
     }
-    frames_[p].vertices.reserve(vertices);
-    frames_[p].indices.reserve(indices);
-    frames_[p].layers.reserve(layers);
+    for (std::size_t k = 0; k < drawsPerPart_; ++k) {
+      TransitionFrame& f = frames_[p * drawsPerPart_ + k];
+      f.vertices.reserve(vertices);
+      f.indices.reserve(indices);
+      f.layers.reserve(layers);
+    }
   }
-  frame_.parts.reserve(parts);
+  frame_.parts.reserve(buffers);
   resolveClips();
 }
 
@@ -333,6 +420,47 @@ std::size_t CharacterInstance::bytes() const {
   return bytes;
 }
 
+void CharacterInstance::drawInto(std::size_t buffer, int key, const TransitionModel& model, double t,
+                                 const PartPose& pose, float opacity, PartState& state) {
+  TransitionFrame& drawData = frames_[buffer];
+  const TransitionFrame& empty = model.frameTemplate();
+  if (frameSlots_[buffer] != key) {
+    // Another transition: its template into the buffer (within the reserved capacity, so no
+    // allocation). evaluate() then overwrites everything that varies with t.
+    drawData.vertices.assign(empty.vertices.begin(), empty.vertices.end());
+    drawData.indices.assign(empty.indices.begin(), empty.indices.end());
+    drawData.layers.assign(empty.layers.begin(), empty.layers.end());
+    frameSlots_[buffer] = key;
+    frameTimes_[buffer] = -1.0;
+  } else if (posed_[buffer]) {
+    // The last pose or opacity share changed what evaluate() does not rewrite: quads of fades and
+    // cross-fades, and layer opacities.
+    if (model.data().kind != TransitionKind::Morph) {
+      std::copy(empty.vertices.begin(), empty.vertices.end(), drawData.vertices.begin());
+    }
+    std::copy(empty.layers.begin(), empty.layers.end(), drawData.layers.begin());
+  }
+  // The same transition at the same t, not posed since: the draw data is what evaluate() would
+  // write again (it is a pure function of t), so a still camera costs nothing.
+  if (posed_[buffer] || frameTimes_[buffer] != t) {
+    const std::size_t slot = static_cast<std::size_t>(key);
+    model.evaluate(t, scratch_, drawData, morphs_.empty() || slot >= morphs_.size() ? nullptr : morphs_[slot].get());
+    frameTimes_[buffer] = t;
+  }
+  bool changed = applyPose(pose, drawData);
+  if (opacity < 1) {
+    for (TransitionLayer& layer : drawData.layers) layer.opacity *= opacity;
+    changed = true;
+  }
+  posed_[buffer] = changed ? 1 : 0;
+  state.frame = &drawData;
+  state.opacity = opacity;
+  const Image& source = asset_.drawing(state.drawingPart, state.from);
+  const Image& target = asset_.drawing(state.targetPart, state.to);
+  state.source = source.empty() ? nullptr : &source;
+  state.target = target.empty() ? nullptr : &target;
+}
+
 const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, const RigOptions& options) {
   if (clipsRevision_ != asset_.rigRevision()) resolveClips();
   const Project& project = asset_.project;
@@ -343,6 +471,13 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
                        (static_cast<std::size_t>(options.clip) + 1) * project.parts.size() <= clipTracks_.size();
   const double clipTime =
       playing ? clipLocalTime(project.clips[static_cast<std::size_t>(options.clip)], options.clipTime) : 0.0;
+  // Where the camera is between the level views and the ring: 0 below its zone, 1 above.
+  const double ringCentre = 0.5 * project.settings.ringElevationDeg;
+  const double ringHalfWidth = project.settings.ringZoneHalfWidthDeg;
+  const double ringT =
+      options.snap ? (angles.elevationDeg >= ringCentre ? 1.0 : 0.0)
+                   : std::clamp((angles.elevationDeg - (ringCentre - ringHalfWidth)) / (2 * ringHalfWidth), 0.0, 1.0);
+  const std::size_t verticalKeys = asset_.transitions.size();  // vertical transitions' keys come after
   for (std::size_t p = 0; p < project.parts.size(); ++p) {
     const Part& part = project.parts[p];
     const CharacterSettings settings = effectiveSettings(project, part);
@@ -356,6 +491,7 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     state.t = t;
     state.inZone = !options.snap && zone.inZone;
     const View to = nextView(from);
+    state.to = to;
     // The clip pose of both views at the same clip time, blended by t; the drawing index (which
     // of the part's drawings, hence which transition) is the blend's, so both views swap together.
     PartPose pose;
@@ -364,60 +500,103 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
       if (tracks) pose = blendPoses(sampleViewPose(tracks, from, clipTime), sampleViewPose(tracks, to, clipTime), t);
     }
     state.pose = pose;
-    state.drawingPart = asset_.drawingLayout.partFor(static_cast<int>(p), pose.drawing);
-    const auto shown = static_cast<std::size_t>(state.drawingPart);
-    const std::size_t slot = partViewSlot(shown, from);
-    TransitionFrame& drawData = frames_[p];
-    const TransitionModel& model = *models_[slot];
-    const TransitionFrame& empty = model.frameTemplate();
-    if (frameSlots_[p] != static_cast<int>(slot)) {
-      // Another transition: its template into the part's frame (within the reserved capacity, so
-      // no allocation). evaluate() then overwrites everything that varies with t.
-      drawData.vertices.assign(empty.vertices.begin(), empty.vertices.end());
-      drawData.indices.assign(empty.indices.begin(), empty.indices.end());
-      drawData.layers.assign(empty.layers.begin(), empty.layers.end());
-      frameSlots_[p] = static_cast<int>(slot);
-      frameTimes_[p] = -1.0;
-    } else if (posed_[p]) {
-      // The last pose changed what evaluate() does not rewrite: quads of fades and cross-fades,
-      // and layer opacities.
-      if (model.data().kind != TransitionKind::Morph) {
-        std::copy(empty.vertices.begin(), empty.vertices.end(), drawData.vertices.begin());
-      }
-      std::copy(empty.layers.begin(), empty.layers.end(), drawData.layers.begin());
-    }
-    // The same transition at the same t, not posed since: the draw data is what evaluate() would
-    // write again (it is a pure function of t), so a still camera costs nothing.
-    if (posed_[p] || frameTimes_[p] != t) {
-      model.evaluate(t, scratch_, drawData, morphs_.empty() ? nullptr : morphs_[slot].get());
-      frameTimes_[p] = t;
-    }
-    posed_[p] = applyPose(pose, drawData) ? 1 : 0;
-    state.frame = &drawData;
-    const Image& source = asset_.drawing(state.drawingPart, from);
-    const Image& target = asset_.drawing(state.drawingPart, to);
-    state.source = source.empty() ? nullptr : &source;
-    state.target = target.empty() ? nullptr : &target;
-    // Parallax, stateless: each view's shift at this pose (layerShift), blended by t, so the
-    // depth moves through the zone as the drawing does.
-    state.tiltDeg = settings.xi * angles.elevationDeg;
-    if (options.parallax && zeta > 0) {
-      const bool vertical = options.verticalParallax && settings.verticalParallax;
-      auto shift = [&](View v) {
-        const double depth = (part.view(v).lambda / zeta) * project.depthUnitPx;
-        return layerShift(depth, a - viewCentreDegrees(v), vertical ? angles.elevationDeg : 0.0, state.tiltDeg);
+    // The plane and the parallax, stateless: each view's shift at this pose (layerShift), blended
+    // by t, so the depth moves through the zone as the drawing does. A drawing from above
+    // (`above` = 1, the ring; between 0 and 1 during a tilt) lies on a plane leaned back by the
+    // ring's elevation, facing the camera it was drawn for, and seen from there everything is as
+    // at the level views: the elevation and the lean count from the ring's elevation, and λ
+    // blends from the level view's toward the ring's (docs/transitions.md, "Elevation ring").
+    const bool vertical = options.verticalParallax && settings.verticalParallax;
+    auto placeLayers = [&](PartState& s, double above) {
+      const double ringElevation = above * project.settings.ringElevationDeg;
+      const double elevation = angles.elevationDeg - ringElevation;
+      s.tiltDeg = ringElevation + settings.xi * elevation;
+      if (!options.parallax || zeta <= 0) return;
+      auto at = [&](View v) {
+        const double lambda = (1 - above) * part.view(v).lambda + above * part.ringView(v).lambda;
+        return layerShift((lambda / zeta) * project.depthUnitPx, a - viewCentreDegrees(v), vertical ? elevation : 0.0,
+                          settings.xi * elevation);
       };
-      const LayerShift first = shift(from), second = shift(to);
-      state.parallaxPx = (1 - t) * first.x + t * second.x;
-      state.verticalParallaxPx = (1 - t) * first.y + t * second.y;
+      const LayerShift first = at(s.from), second = at(s.to);
+      const double w = s.vertical ? 0.0 : s.t;
+      s.parallaxPx = (1 - w) * first.x + w * second.x;
+      s.verticalParallaxPx = (1 - w) * first.y + w * second.y;
+    };
+    // Draw order of the dominant drawing (switching at t = 1/2); an absent one lends the other's.
+    auto orderOf = [](const PartView& first, const PartView& second, double w) {
+      const bool useSecond = (w >= 0.5 && !second.absent) || first.absent;
+      return useSecond ? second.drawOrder : first.drawOrder;
+    };
+    const int ring = p < asset_.drawingLayout.ringPart.size() ? asset_.drawingLayout.ringPart[p] : -1;
+    const std::size_t firstBuffer = p * drawsPerPart_;
+    // The turn from view `start` of the level views (above = 0) or of the ring (above = 1) at tTurn.
+    auto turnFrom = [&](std::size_t buffer, View start, double tTurn, double above, float opacity) {
+      PartState s = state;
+      const bool ringShown = above > 0.5 && ring >= 0;
+      s.from = start;
+      s.to = nextView(start);
+      s.t = tTurn;
+      s.drawingPart = ringShown ? ring : asset_.drawingLayout.partFor(static_cast<int>(p), pose.drawing);
+      s.targetPart = s.drawingPart;
+      const std::size_t slot = partViewSlot(static_cast<std::size_t>(s.drawingPart), start);
+      drawInto(buffer, static_cast<int>(slot), *models_[slot], tTurn, pose, opacity, s);
+      placeLayers(s, ringShown ? 1.0 : 0.0);
+      s.drawOrder = ringShown ? orderOf(part.ringView(s.from), part.ringView(s.to), tTurn)
+                              : orderOf(part.view(s.from), part.view(s.to), tTurn);
+      frame_.parts.push_back(s);
+    };
+    auto turn = [&](std::size_t buffer, double above, float opacity) { turnFrom(buffer, from, t, above, opacity); };
+    // View v to the same view from above at ringT. Where one of the two is absent the part fades
+    // as the other's own drawing on its own mesh (what the zone's edges show), not as a quad.
+    auto tilt = [&](std::size_t buffer, View v, float opacity) {
+      switch (verticalModels_[partViewSlot(p, v)]->data().kind) {
+        case TransitionKind::Hidden:
+          return;
+        case TransitionKind::FadeOut:
+          if (const auto share = static_cast<float>(opacity * (1 - ringT)); share > 0) turnFrom(buffer, v, 0, 0, share);
+          return;
+        case TransitionKind::FadeIn:
+          if (const auto share = static_cast<float>(opacity * ringT); share > 0) turnFrom(buffer, v, 0, 1, share);
+          return;
+        default:
+          break;
+      }
+      PartState s = state;
+      s.from = v;
+      s.to = v;
+      s.t = ringT;
+      s.vertical = true;
+      s.inZone = true;
+      s.drawingPart = static_cast<int>(p);
+      s.targetPart = ring;
+      s.pose = {};
+      const std::size_t slot = partViewSlot(p, v);
+      drawInto(buffer, static_cast<int>(verticalKeys + slot), *verticalModels_[slot], ringT, {}, opacity, s);
+      placeLayers(s, ringT);
+      s.drawOrder = orderOf(part.view(v), part.ringView(v), ringT);
+      frame_.parts.push_back(s);
+    };
+    if (ring < 0 || ringT <= 0.0 || ringT >= 1.0) {
+      turn(firstBuffer, ring >= 0 ? ringT : 0.0, 1.0f);
+    } else if (!state.inZone) {
+      tilt(firstBuffer, from, 1.0f);
+    } else {
+      // In both zones: the turns of the two rings and the tilts of the two views, weighted so that
+      // the tilts alone remain on the edges of the azimuth zone and the turns alone on the edges of
+      // the elevation zone (phi(t) = t (1 - t) vanishes there), so nothing jumps.
+      const double phiTurn = t * (1 - t), phiTilt = ringT * (1 - ringT);
+      const double w = phiTurn / (phiTurn + phiTilt);
+      const std::array<double, 4> shares = {w * (1 - ringT), w * ringT, (1 - w) * (1 - t), (1 - w) * t};
+      for (std::size_t k = 0; k < 4; ++k) {
+        const auto opacity = static_cast<float>(shares[k]);
+        if (opacity <= 0) continue;
+        if (k < 2) {
+          turn(firstBuffer + k, k == 0 ? 0.0 : 1.0, opacity);
+        } else {
+          tilt(firstBuffer + k, k == 2 ? from : to, opacity);
+        }
+      }
     }
-    // Draw order of the dominant view (switching at t = 1/2); a view where the part is absent
-    // lends the other's.
-    const PartView& first = part.view(from);
-    const PartView& second = part.view(to);
-    const bool useSecond = (t >= 0.5 && !second.absent) || first.absent;
-    state.drawOrder = useSecond ? second.drawOrder : first.drawOrder;
-    frame_.parts.push_back(state);
   }
   // Back to front; insertion sort is stable and never allocates.
   auto& parts = frame_.parts;

@@ -19,7 +19,7 @@ StandeePart cPart(const PartState& part, const StandeeLayer* layers) {
   StandeePart out{};
   out.part = part.part;
   out.source_view = viewIndex(part.from);
-  out.target_view = viewIndex(nextView(part.from));
+  out.target_view = viewIndex(part.to);
   out.t = static_cast<float>(part.t);
   out.parallax_px = static_cast<float>(part.parallaxPx);
   out.draw_order = part.drawOrder;

@@ -325,6 +325,9 @@ Expected<CharacterAsset> loadCharacterPackage(std::string_view bytes, const std:
                      "format " +
                      std::to_string(version)};
   }
+  if (asset.project.hasRing()) {
+    return Error{file, "project.json", "the project has an elevation ring, which no package format carries yet"};
+  }
   // Drawings and transitions of every expanded part: the parts, then their frame parts.
   FrameExpansion expansion = expandDrawingFrames(asset.project);
   asset.drawingLayout = expansion.layout;

@@ -29,6 +29,14 @@ bool Project::animated() const {
   return false;
 }
 
+bool Part::hasRing() const {
+  return std::any_of(ring.begin(), ring.end(), [](const auto& above) { return above.has_value(); });
+}
+
+bool Project::hasRing() const {
+  return std::any_of(parts.begin(), parts.end(), [](const Part& part) { return part.hasRing(); });
+}
+
 int DrawingLayout::partFor(int part, int drawing) const {
   if (static_cast<std::size_t>(part) >= drawingCount.size()) return part;
   const int count = drawingCount[static_cast<std::size_t>(part)];
@@ -75,8 +83,26 @@ FrameExpansion expandDrawingFrames(const Project& project) {
       out.project.parts.push_back(std::move(frame));
     }
   }
+  out.layout.ringPart.assign(parts, -1);
+  for (std::size_t p = 0; p < parts; ++p) {
+    const Part& part = project.parts[p];
+    if (!part.hasRing()) continue;
+    Part ringPart;
+    ringPart.name = part.name + "@ring";
+    ringPart.overrides = part.overrides;
+    for (View v : kAllViews) ringPart.view(v) = part.ringView(v);
+    // Pins are in drawing pixels: they hold between two views the ring shows as drawn level.
+    for (const Pin& pin : part.pins) {
+      if (!part.ring[static_cast<std::size_t>(viewIndex(pin.views[0]))] &&
+          !part.ring[static_cast<std::size_t>(viewIndex(pin.views[1]))])
+        ringPart.pins.push_back(pin);
+    }
+    out.layout.ringPart[p] = static_cast<int>(out.project.parts.size());
+    out.project.parts.push_back(std::move(ringPart));
+  }
   for (Part& part : out.project.parts) {
     for (PartView& view : part.views) view.frames.clear();
+    for (auto& above : part.ring) above.reset();
   }
   return out;
 }
@@ -86,18 +112,26 @@ Project withRigParameters(Project structure, const Project& parameters) {
   structure.depthUnitPx = parameters.depthUnitPx;
   structure.lambdaZeroPart = parameters.lambdaZeroPart;
   structure.clips = parameters.clips;
+  auto takeRigFields = [](PartView& pv, const PartView& from) {
+    pv.lambda = from.lambda;
+    pv.lambdaOverride = from.lambdaOverride;
+    pv.drawOrder = from.drawOrder;
+    pv.drawOrderOverride = from.drawOrderOverride;
+    pv.jointMaskProposed = from.jointMaskProposed;
+    pv.drawing = from.drawing;
+    pv.jointMasks = from.jointMasks;
+  };
   for (std::size_t p = 0; p < structure.parts.size() && p < parameters.parts.size(); ++p) {
     structure.parts[p].overrides = parameters.parts[p].overrides;
+    for (std::size_t v = 0; v < kViewCount; ++v) {
+      auto& above = structure.parts[p].ring[v];
+      const auto& fromAbove = parameters.parts[p].ring[v];
+      if (above && fromAbove) takeRigFields(*above, *fromAbove);
+    }
     for (std::size_t v = 0; v < structure.parts[p].views.size(); ++v) {
       PartView& pv = structure.parts[p].views[v];
       const PartView& from = parameters.parts[p].views[v];
-      pv.lambda = from.lambda;
-      pv.lambdaOverride = from.lambdaOverride;
-      pv.drawOrder = from.drawOrder;
-      pv.drawOrderOverride = from.drawOrderOverride;
-      pv.jointMaskProposed = from.jointMaskProposed;
-      pv.drawing = from.drawing;
-      pv.jointMasks = from.jointMasks;
+      takeRigFields(pv, from);
       if (pv.frames.size() == from.frames.size()) {
         for (std::size_t k = 0; k < pv.frames.size(); ++k) {
           pv.frames[k].drawing = from.frames[k].drawing;

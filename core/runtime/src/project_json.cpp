@@ -205,7 +205,7 @@ void readPart(Reader& reader, const Json& object, const std::string& path, Part&
     reader.error(path, std::string("expected an object, found ") + typeName(object));
     return;
   }
-  reader.checkKeys(object, path, {"name", "views", "overrides", "pins"});
+  reader.checkKeys(object, path, {"name", "views", "ring", "overrides", "pins"});
   part.name = reader.string(object, path, "name", true);
   if (object.contains("name") && !validPartName(part.name)) {
     reader.error(child(path, "name"),
@@ -234,6 +234,26 @@ void readPart(Reader& reader, const Json& object, const std::string& path, Part&
       } else if (viewObject) {
         readPartView(reader, *viewObject, child(viewsPath, name), view, part.view(view));
       }
+    }
+  }
+  if (const Json* ring = reader.object(object, path, "ring", false)) {
+    // The views drawn from above; a view left out shows its level drawing from above too.
+    const std::string ringPath = child(path, "ring");
+    for (const auto& item : ring->items()) {
+      const auto view = viewFromName(item.key());
+      if (!view) {
+        reader.error(child(ringPath, item.key()), "'" + item.key() + "' is not a view name");
+        continue;
+      }
+      const std::string viewPath = child(ringPath, item.key());
+      if (!item.value().is_object()) {
+        reader.error(viewPath, std::string("expected an object, found ") + typeName(item.value()));
+        continue;
+      }
+      PartView above;
+      readPartView(reader, item.value(), viewPath, *view, above);
+      if (!above.frames.empty()) reader.error(child(viewPath, "frames"), "a view from above has no drawing frames");
+      part.ring[static_cast<std::size_t>(viewIndex(*view))] = std::move(above);
     }
   }
   if (const Json* pins = reader.array(object, path, "pins", false)) {
@@ -427,7 +447,7 @@ void readProject(Reader& reader, const Json& root, Project& project) {
     const std::string path = "/character";
     reader.checkKeys(*character, path,
                      {"name", "canvas", "anchor", "pixelsPerUnit", "depthUnitPx", "lambdaZeroPart", "zeta", "xi",
-                      "thresholdHalfWidthDeg", "verticalParallax"});
+                      "thresholdHalfWidthDeg", "verticalParallax", "ring"});
     project.name = reader.string(*character, path, "name", true);
     if (const Json* canvas = reader.object(*character, path, "canvas", true)) {
       const std::string canvasPath = path + "/canvas";
@@ -444,6 +464,19 @@ void readProject(Reader& reader, const Json& root, Project& project) {
       project.lambdaZeroPart = reader.string(*character, path, "lambdaZeroPart", true);
     readSettingsInto(reader, *character, path, project.settings);
     project.settings.verticalParallax = reader.boolean(*character, path, "verticalParallax", true);
+    if (const Json* ring = reader.object(*character, path, "ring", false)) {
+      const std::string ringPath = path + "/ring";
+      reader.checkKeys(*ring, ringPath, {"elevationDeg", "zoneHalfWidthDeg"});
+      CharacterSettings& s = project.settings;
+      s.ringElevationDeg = reader.number(*ring, ringPath, "elevationDeg", true, s.ringElevationDeg, 1, 80);
+      s.ringZoneHalfWidthDeg =
+          reader.number(*ring, ringPath, "zoneHalfWidthDeg", false, s.ringZoneHalfWidthDeg, 0.5, 40, true);
+      if (s.ringZoneHalfWidthDeg > 0.5 * s.ringElevationDeg) {
+        reader.error(ringPath + "/zoneHalfWidthDeg", "the zone (half-width " + Json(s.ringZoneHalfWidthDeg).dump() +
+                                                         "°) must fit between the level views and the ring at " +
+                                                         Json(s.ringElevationDeg).dump() + "°: at most half of it");
+      }
+    }
   }
   if (const Json* parts = reader.array(root, "", "parts", true)) {
     if (parts->size() > static_cast<std::size_t>(limits::kMaxParts)) {
@@ -506,6 +539,38 @@ Json proposedJson(View view, const std::array<bool, 2>& proposed) {
   return out;
 }
 
+// One view of a part, level or from above.
+Json partViewJson(View view, const PartView& pv) {
+  Json v;
+  if (pv.absent) {
+    v["absent"] = true;
+  } else {
+    v["drawing"] = pv.drawing;
+    v["placement"] = pointJson(pv.placement);
+    if (Json masks = masksJson(view, pv.jointMasks); !masks.empty()) v["jointMasks"] = std::move(masks);
+    if (Json proposed = proposedJson(view, pv.jointMaskProposed); !proposed.empty())
+      v["proposedJointMasks"] = std::move(proposed);
+    v["lambda"] = pv.lambda;
+    if (pv.lambdaOverride) v["lambdaOverride"] = true;
+    v["drawOrder"] = pv.drawOrder;
+    if (pv.drawOrderOverride) v["drawOrderOverride"] = true;
+    if (!pv.frames.empty()) {
+      Json frames = Json::array();
+      for (const DrawingFrame& d : pv.frames) {
+        Json f;
+        f["drawing"] = d.drawing;
+        f["placement"] = pointJson(d.placement);
+        if (Json masks = masksJson(view, d.jointMasks); !masks.empty()) f["jointMasks"] = std::move(masks);
+        if (Json proposed = proposedJson(view, d.jointMaskProposed); !proposed.empty())
+          f["proposedJointMasks"] = std::move(proposed);
+        frames.push_back(std::move(f));
+      }
+      v["frames"] = std::move(frames);
+    }
+  }
+  return v;
+}
+
 Json clipJson(const Clip& clip) {
   Json out;
   out["name"] = clip.name;
@@ -559,13 +624,17 @@ Status migrateV1ToV2(nlohmann::ordered_json&) { return Done{}; }
 // Version 3 only adds the optional `verticalParallax` (on when absent).
 Status migrateV2ToV3(nlohmann::ordered_json&) { return Done{}; }
 
-constexpr MigrationStep kMigrations[] = {{1, &migrateV1ToV2}, {2, &migrateV2ToV3}};
+// Version 4 only adds the optional elevation ring (character "ring", part "ring").
+Status migrateV3ToV4(nlohmann::ordered_json&) { return Done{}; }
+
+constexpr MigrationStep kMigrations[] = {{1, &migrateV1ToV2}, {2, &migrateV2ToV3}, {3, &migrateV3ToV4}};
 
 }  // namespace
 
 std::span<const MigrationStep> projectMigrations() { return kMigrations; }
 
 int projectFormatVersionFor(const Project& project) {
+  if (project.hasRing()) return 4;
   if (!project.settings.verticalParallax) return 3;
   return project.animated() ? 2 : 1;
 }
@@ -647,6 +716,10 @@ std::string projectToJson(const Project& project) {
   character["xi"] = project.settings.xi;
   character["thresholdHalfWidthDeg"] = project.settings.thresholdHalfWidthDeg;
   if (!project.settings.verticalParallax) character["verticalParallax"] = false;
+  if (project.hasRing()) {
+    character["ring"] = {{"elevationDeg", project.settings.ringElevationDeg},
+                         {"zoneHalfWidthDeg", project.settings.ringZoneHalfWidthDeg}};
+  }
   root["character"] = std::move(character);
   Json parts = Json::array();
   for (const Part& part : project.parts) {
@@ -660,37 +733,18 @@ std::string projectToJson(const Project& project) {
     if (!overrides.empty()) partJson["overrides"] = std::move(overrides);
     Json views = Json::object();
     for (View view : kAllViews) {
-      const PartView& pv = part.view(view);
-      Json v;
-      if (pv.absent) {
-        v["absent"] = true;
-      } else {
-        v["drawing"] = pv.drawing;
-        v["placement"] = pointJson(pv.placement);
-        if (Json masks = masksJson(view, pv.jointMasks); !masks.empty()) v["jointMasks"] = std::move(masks);
-        if (Json proposed = proposedJson(view, pv.jointMaskProposed); !proposed.empty())
-          v["proposedJointMasks"] = std::move(proposed);
-        v["lambda"] = pv.lambda;
-        if (pv.lambdaOverride) v["lambdaOverride"] = true;
-        v["drawOrder"] = pv.drawOrder;
-        if (pv.drawOrderOverride) v["drawOrderOverride"] = true;
-        if (!pv.frames.empty()) {
-          Json frames = Json::array();
-          for (const DrawingFrame& d : pv.frames) {
-            Json f;
-            f["drawing"] = d.drawing;
-            f["placement"] = pointJson(d.placement);
-            if (Json masks = masksJson(view, d.jointMasks); !masks.empty()) f["jointMasks"] = std::move(masks);
-            if (Json proposed = proposedJson(view, d.jointMaskProposed); !proposed.empty())
-              f["proposedJointMasks"] = std::move(proposed);
-            frames.push_back(std::move(f));
-          }
-          v["frames"] = std::move(frames);
-        }
-      }
+      Json v = partViewJson(view, part.view(view));
       views[std::string(viewName(view))] = std::move(v);
     }
     partJson["views"] = std::move(views);
+    if (part.hasRing()) {
+      Json ring = Json::object();
+      for (View view : kAllViews) {
+        if (const auto& above = part.ring[static_cast<std::size_t>(viewIndex(view))])
+          ring[std::string(viewName(view))] = partViewJson(view, *above);
+      }
+      partJson["ring"] = std::move(ring);
+    }
     if (!part.pins.empty()) {
       Json pins = Json::array();
       for (const Pin& pin : part.pins) {

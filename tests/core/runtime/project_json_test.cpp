@@ -28,6 +28,10 @@ class ProjectGenerator {
     p.settings = {real(0.01, 10), real(0, 1), real(0.5, 22.5)};
     const int parts = integer(0, 12);
     for (int i = 0; i < parts; ++i) p.parts.push_back(part("part_" + std::to_string(i) + "." + partWord()));
+    if (p.hasRing()) {
+      p.settings.ringElevationDeg = real(2, 80);
+      p.settings.ringZoneHalfWidthDeg = real(0.6, std::min(40.0, p.settings.ringElevationDeg / 2));
+    }
     if (!p.parts.empty() && coin()) p.lambdaZeroPart = p.parts[static_cast<std::size_t>(integer(0, parts - 1))].name;
     if (!p.parts.empty() && integer(0, 2) == 0) {
       const int clips = integer(1, 2);
@@ -72,6 +76,23 @@ class ProjectGenerator {
           }
           pv.frames.push_back(frame);
         }
+      }
+    }
+    if (integer(0, 3) == 0) {
+      // Some views drawn from above (or hidden from above); no frames there.
+      for (View view : kAllViews) {
+        if (coin()) continue;
+        PartView above;
+        if (integer(0, 3) == 0) {
+          above.absent = true;
+        } else {
+          above.drawing = "ring/" + part.name + "/" + std::string(viewName(view)) + ".png";
+          above.placement = point();
+          if (coin()) above.jointMasks[0] = "ring/" + word() + ".png";
+          above.lambda = real(-10, 10);
+          above.drawOrder = integer(-50, 50);
+        }
+        part.ring[static_cast<std::size_t>(viewIndex(view))] = above;
       }
     }
     const int pins = integer(0, 4);
@@ -166,7 +187,7 @@ TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
   // The property above is only as good as its inputs: check they exercise every feature.
   bool absent = false, mask = false, pins = false, overrides = false, noParts = false, proposed = false,
        zeroPart = false, pinnedOrder = false, frames = false, clips = false, shared = false, mirrored = false,
-       drawingKeys = false, smooth = false;
+       drawingKeys = false, smooth = false, ring = false, ringAbsent = false;
   for (unsigned seed = 1; seed <= 300; ++seed) {
     const Project p = ProjectGenerator(seed).make();
     noParts = noParts || p.parts.empty();
@@ -185,6 +206,10 @@ TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
     }
     for (const Part& part : p.parts) {
       pins = pins || !part.pins.empty();
+      for (const auto& above : part.ring) {
+        ring = ring || (above && !above->absent);
+        ringAbsent = ringAbsent || (above && above->absent);
+      }
       overrides = overrides || part.overrides.zeta.has_value();
       for (const PartView& pv : part.views) {
         absent = absent || pv.absent;
@@ -197,6 +222,7 @@ TEST(ProjectJsonProperty, GeneratorCoversTheFormat) {
   }
   EXPECT_TRUE(absent && mask && pins && overrides && noParts && proposed && zeroPart && pinnedOrder);
   EXPECT_TRUE(frames && clips && shared && mirrored && drawingKeys && smooth);
+  EXPECT_TRUE(ring && ringAbsent);
 }
 
 TEST(ProjectJson, TheBundledSampleRoundTripsByteForByte) {
@@ -420,9 +446,10 @@ TEST(Migration, AMissingStepOrAFailingStepIsAnError) {
   auto missing = migrateDocument(document, 1, 3, {}, "f.json");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().what.find("no migration from format version 1"), std::string::npos);
-  ASSERT_EQ(projectMigrations().size(), 2u);
+  ASSERT_EQ(projectMigrations().size(), 3u);
   EXPECT_EQ(projectMigrations()[0].fromVersion, 1);
   EXPECT_EQ(projectMigrations()[1].fromVersion, 2);
+  EXPECT_EQ(projectMigrations()[2].fromVersion, 3);
 }
 
 // ---- version 2: clips and drawing frames (docs/animation.md) ---------------------------------
@@ -431,6 +458,7 @@ TEST(Migration, AMissingStepOrAFailingStepIsAnError) {
 nlohmann::ordered_json animatedJson() {
   Project project = ProjectGenerator(7).make();
   if (project.parts.empty()) project = ProjectGenerator(8).make();
+  for (Part& p : project.parts) p.ring = {};  // version 4
   Part& part = project.parts[0];
   part.view(View::Front) = PartView{};
   part.view(View::Front).drawing = "a.png";
@@ -453,6 +481,7 @@ TEST(ProjectJsonVersion2, OnlyAnimatedProjectsAreWrittenAsVersion2) {
   generated.clips.clear();
   for (Part& part : generated.parts) {
     for (PartView& view : part.views) view.frames.clear();
+    part.ring = {};
   }
   const auto plain = nlohmann::ordered_json::parse(projectToJson(generated));
   EXPECT_EQ(plain["format"]["version"], 1) << "a project without clips or frames stays readable by v1 readers";
@@ -531,6 +560,50 @@ TEST(ProjectJsonVersion2, FramesNeedADrawingAndAPlacement) {
   const auto d = parse(json);
   EXPECT_TRUE(hasError(d, "/parts/0/views/front/frames/0/placement", "missing required field")) << listed(d);
   EXPECT_TRUE(hasError(d, "/parts/0/views/front/frames/1/drawing", "relative")) << listed(d);
+}
+
+TEST(ProjectJsonErrors, ARingOutsideItsRulesIsNamed) {
+  auto json = sampleJson();
+  json["format"]["version"] = 4;
+  json["character"]["ring"] = {{"elevationDeg", 20.0}, {"zoneHalfWidthDeg", 12.0}};
+  json["parts"][0]["ring"] = {
+      {"sideways", {{"absent", true}}},
+      {"front",
+       {{"drawing", "a.png"}, {"placement", {0, 0}}, {"frames", {{{"drawing", "b.png"}, {"placement", {0, 0}}}}}}}};
+  const ProjectDiagnostics d = parse(json);
+  EXPECT_TRUE(hasError(d, "/character/ring/zoneHalfWidthDeg", "at most half")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/parts/0/ring/sideways", "not a view name")) << listed(d);
+  EXPECT_TRUE(hasError(d, "/parts/0/ring/front/frames", "no drawing frames")) << listed(d);
+}
+
+TEST(ProjectExpansion, ARingIsAPartOfItsOwnThatHoldsTheLevelDrawingsWhereNothingIsDrawnFromAbove) {
+  Project project = ProjectGenerator(11).make();
+  ASSERT_FALSE(project.parts.empty());
+  for (Part& part : project.parts) part.ring = {};
+  Part& first = project.parts.front();
+  first.view(View::Front).absent = false;
+  first.view(View::Front).drawing = "front.png";
+  first.view(View::Front).frames.clear();
+  PartView above;
+  above.drawing = "front_above.png";
+  above.lambda = 3;
+  first.ring[static_cast<std::size_t>(viewIndex(View::Front))] = above;
+  PartView hidden;
+  hidden.absent = true;
+  first.ring[static_cast<std::size_t>(viewIndex(View::Rear))] = hidden;
+  const FrameExpansion expansion = expandDrawingFrames(project);
+  const int ring = expansion.layout.ringPart.front();
+  ASSERT_GE(ring, static_cast<int>(project.parts.size()));
+  const Part& ringPart = expansion.project.parts[static_cast<std::size_t>(ring)];
+  EXPECT_EQ(ringPart.name, first.name + "@ring");
+  EXPECT_EQ(ringPart.view(View::Front).drawing, "front_above.png");
+  EXPECT_DOUBLE_EQ(ringPart.view(View::Front).lambda, 3);
+  EXPECT_TRUE(ringPart.view(View::Rear).absent);
+  PartView level = first.view(View::Left);
+  level.frames.clear();
+  EXPECT_EQ(ringPart.view(View::Left), level) << "not drawn from above: the level drawing";
+  for (std::size_t p = 1; p < project.parts.size(); ++p) EXPECT_EQ(expansion.layout.ringPart[p], -1);
+  for (const Part& part : expansion.project.parts) EXPECT_FALSE(part.hasRing()) << "expanded parts carry no ring";
 }
 
 }  // namespace

@@ -340,7 +340,7 @@ void SceneRenderer::drawFrame(const CharacterFrame& frame, const Project& projec
     for (const TransitionLayer& layer : state.frame->layers) layers_.push_back(cLayer(layer));
     const StandeePart part = cPart(state, layers_.data());
     const StandeeGlTexture source = textureOf(drawingTextureIndex(state.drawingPart, state.from));
-    const StandeeGlTexture target = textureOf(drawingTextureIndex(state.drawingPart, nextView(state.from)));
+    const StandeeGlTexture target = textureOf(drawingTextureIndex(state.targetPart, state.to));
     standee_gl_draw_part(reference_, &part, &source, &target,
                          style.margins ? STANDEE_GL_ALL_LAYERS : STANDEE_GL_NO_MARGINS);
     if (style.distortionHeat) standee_gl_draw_distortion(reference_, &part, 0.75f);

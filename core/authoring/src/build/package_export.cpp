@@ -7,6 +7,7 @@
 #include "standee/runtime/atlas.h"
 #include "standee/runtime/character.h"
 #include "standee/runtime/detail/transition_io.h"
+#include "standee/runtime/file_io.h"
 #include "standee/runtime/image.h"
 #include "standee/runtime/package.h"
 #include "standee/runtime/project_json.h"
@@ -50,6 +51,11 @@ Expected<std::string> exportPackage(const std::filesystem::path& projectFile, Pa
   done = {};
   auto asset = loadBuiltCharacter(projectFile);
   if (!asset) return asset.error();
+  if (asset->project.hasRing()) {
+    return Error{displayPath(projectFile), "",
+                 "packages do not carry the elevation ring yet (parts drawn from above): show this character from "
+                 "its project, or remove its ring views to export it"};
+  }
   Project project = asset->project;
   std::vector<PackageEntry> entries;
   entries.push_back({"project.json", ""});  // written last, once the drawing names are set

@@ -58,7 +58,19 @@ void hashTransitionParams(ContentHash& h, const TransitionBuildParams& p) {
   h.add(static_cast<std::int64_t>(p.alignmentSamples))
       .add(p.snapFraction)
       .add(static_cast<std::int64_t>(p.statisticsSteps));
-  h.add(p.characterHeightPx);
+  h.add(p.characterHeightPx).add(p.tiltDeg);
+}
+
+// The mesh with the whole drawing as the joint of its region split 0: a vertical transition's
+// joint (no mask faces the view from above).
+DrawingMesh wholeDrawingJoint(const DrawingMesh& mesh) {
+  DrawingMesh whole = mesh;
+  RegionSplit& split = whole.regions[0];
+  split.hasMask = false;
+  split.triangleRegion.assign(mesh.triangles.size(), Region::Joint);
+  split.marginCoordinate.assign(mesh.vertices.size(), 0.0);
+  split.seamVertex.assign(mesh.vertices.size(), false);
+  return whole;
 }
 
 // Pins of `part` for the transition from -> to, oriented source -> target.
@@ -219,55 +231,67 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
     std::size_t index;
     int part;
     View from, to;
+    int targetPart;  // the part `to` is drawn by: `part` for a turn, its ring part for a tilt
   };
   std::vector<Job> jobs;
   std::map<std::string, std::size_t> queuedByKey;               // key -> index of its job's transition
   std::vector<std::pair<std::size_t, std::size_t>> duplicates;  // (transition, the transition it copies)
   std::set<std::size_t> neededMeshes;
-  for (std::size_t p = 0; p < project.parts.size(); ++p) {
-    for (View from : kAllViews) {
-      const View to = nextView(from);
-      BuiltTransition built;
-      built.part = static_cast<int>(p);
-      built.from = from;
-      built.to = to;
-      ContentHash h;
-      h.addString(kBuildCodeVersion).add(static_cast<std::int64_t>(kTransitionFormatVersion));
-      h.addString(drawingKey(built.part, from)).addString(drawingKey(built.part, to));
-      for (const TransitionPin& pin : pinsFor(project.parts[p], from, to)) {
-        h.add(pin.source.x).add(pin.source.y).add(pin.target.x).add(pin.target.y);
+  // Vertical transitions (the elevation ring) have their own piece-matching prior.
+  TransitionBuildParams tiltParams = transitionParams;
+  tiltParams.tiltDeg = original.settings.ringElevationDeg;
+  auto enqueue = [&](int p, View from, int targetPart, View to) {
+    const bool tilt = targetPart != p;
+    BuiltTransition built;
+    built.part = p;
+    built.from = from;
+    built.to = to;
+    built.targetPart = tilt ? targetPart : -1;
+    const std::vector<TransitionPin> pins =
+        tilt ? std::vector<TransitionPin>{} : pinsFor(project.parts[static_cast<std::size_t>(p)], from, to);
+    ContentHash h;
+    h.addString(kBuildCodeVersion).add(static_cast<std::int64_t>(kTransitionFormatVersion));
+    h.addString(drawingKey(p, from)).addString(drawingKey(targetPart, to));
+    for (const TransitionPin& pin : pins) h.add(pin.source.x).add(pin.source.y).add(pin.target.x).add(pin.target.y);
+    hashTransitionParams(h, tilt ? tiltParams : transitionParams);
+    built.key = h.hex();
+    if (params.useCache) {
+      if (auto cached = loadCached(folder, built.key)) {
+        cached->part = built.part;
+        cached->from = from;
+        cached->to = to;
+        cached->targetPart = built.targetPart;
+        cached->report.part = project.parts[static_cast<std::size_t>(p)].name;
+        cached->report.from = from;
+        cached->report.to = to;
+        out.transitions.push_back(std::move(*cached));
+        ++out.reused;
+        return;
       }
-      hashTransitionParams(h, transitionParams);
-      built.key = h.hex();
-      if (params.useCache) {
-        if (auto cached = loadCached(folder, built.key)) {
-          cached->part = built.part;
-          cached->from = from;
-          cached->to = to;
-          cached->report.part = project.parts[p].name;
-          cached->report.from = from;
-          cached->report.to = to;
-          out.transitions.push_back(std::move(*cached));
-          ++out.reused;
-          continue;
-        }
-      }
-      // A transition with the inputs of one already queued (a frame part between two views that
-      // show drawing 0, like its original) is built once and copied.
-      // (Frame parts only: a project without frames builds exactly as before.)
-      const bool framePart = p >= original.parts.size();
-      if (const auto queued = queuedByKey.find(built.key); framePart && queued != queuedByKey.end()) {
-        duplicates.emplace_back(out.transitions.size(), queued->second);
-        out.transitions.push_back(std::move(built));
-        continue;
-      }
-      queuedByKey.emplace(built.key, out.transitions.size());
-      jobs.push_back({out.transitions.size(), built.part, from, to});
-      for (View v : {from, to}) {
-        if (drawings(built.part, v)) neededMeshes.insert(partViewSlot(built.part, v));
-      }
-      out.transitions.push_back(std::move(built));
     }
+    // A transition with the inputs of one already queued (a frame part between two views that
+    // show drawing 0, like its original) is built once and copied.
+    // (Frame parts only: a project without frames builds exactly as before.)
+    const bool framePart = static_cast<std::size_t>(p) >= original.parts.size();
+    if (const auto queued = queuedByKey.find(built.key); framePart && queued != queuedByKey.end()) {
+      duplicates.emplace_back(out.transitions.size(), queued->second);
+      out.transitions.push_back(std::move(built));
+      return;
+    }
+    queuedByKey.emplace(built.key, out.transitions.size());
+    jobs.push_back({out.transitions.size(), p, from, to, targetPart});
+    if (drawings(p, from)) neededMeshes.insert(partViewSlot(p, from));
+    if (drawings(targetPart, to)) neededMeshes.insert(partViewSlot(targetPart, to));
+    out.transitions.push_back(std::move(built));
+  };
+  for (std::size_t p = 0; p < project.parts.size(); ++p) {
+    for (View from : kAllViews) enqueue(static_cast<int>(p), from, static_cast<int>(p), nextView(from));
+  }
+  // Each view of a part with a ring toward the same view from above.
+  for (std::size_t p = 0; p < original.parts.size(); ++p) {
+    const int ring = expansion.layout.ringPart[p];
+    if (ring < 0) continue;
+    for (View view : kAllViews) enqueue(static_cast<int>(p), view, ring, view);
   }
 
   // Drawings whose transitions are all reused: their region problems from the cache, or meshed
@@ -346,29 +370,39 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
   runParallel(jobs.size(), [&](std::size_t i) {
     const Job& job = jobs[i];
     const Part& part = project.parts[static_cast<std::size_t>(job.part)];
+    const bool tilt = job.targetPart != job.part;
     TransitionSide sides[2];
+    std::array<DrawingMesh, 2> wholeJoints;  // a tilt's sides: the whole drawing is the joint
     for (int s = 0; s < 2; ++s) {
       const View view = s == 0 ? job.from : job.to;
+      const int sidePart = s == 0 ? job.part : job.targetPart;
+      const Part& shown = project.parts[static_cast<std::size_t>(sidePart)];
       TransitionSide& side = sides[s];
       side.slot = s == 0 ? 1 : 0;  // the source's mask toward the next view, the target's toward the previous
-      side.placement = part.view(view).placement;
-      side.label = part.name + "/" + std::string(viewName(view));
-      if (const auto& drawing = drawings(job.part, view)) {
+      side.placement = shown.view(view).placement;
+      side.label = shown.name + "/" + std::string(viewName(view));
+      if (const auto& drawing = drawings(sidePart, view)) {
         side.width = drawing->width;
         side.height = drawing->height;
       }
-      if (const auto& mesh = meshes(job.part, view)) side.mesh = &mesh->result.mesh;
+      if (const auto& mesh = meshes(sidePart, view)) side.mesh = &mesh->result.mesh;
+      if (tilt && side.mesh) {
+        wholeJoints[static_cast<std::size_t>(s)] = wholeDrawingJoint(*side.mesh);
+        side.mesh = &wholeJoints[static_cast<std::size_t>(s)];
+        side.slot = 0;
+      }
     }
     BuiltTransition& built = out.transitions[job.index];
     const bool unmeshable[2] = {drawings(job.part, job.from) && !sides[0].mesh,
-                                drawings(job.part, job.to) && !sides[1].mesh};
+                                drawings(job.targetPart, job.to) && !sides[1].mesh};
     if (unmeshable[0] || unmeshable[1]) {
       // A drawing that exists but cannot be meshed: cross-fade (or fade) with the reason.
-      TransitionBuild fallback = buildTransition(unmeshable[0] ? TransitionSide{} : sides[0],
-                                                 unmeshable[1] ? TransitionSide{} : sides[1], {}, transitionParams);
+      TransitionBuild fallback =
+          buildTransition(unmeshable[0] ? TransitionSide{} : sides[0], unmeshable[1] ? TransitionSide{} : sides[1], {},
+                          tilt ? tiltParams : transitionParams);
       built.data = std::move(fallback.data);
       built.report = std::move(fallback.report);
-      const std::size_t bad = partViewSlot(job.part, unmeshable[0] ? job.from : job.to);
+      const std::size_t bad = unmeshable[0] ? partViewSlot(job.part, job.from) : partViewSlot(job.targetPart, job.to);
       const std::string why = meshErrors[bad] ? meshErrors[bad]->message() : "the drawing could not be meshed";
       if (!unmeshable[0] || !unmeshable[1]) {
         if (sides[0].width > 0 && sides[1].width > 0) {
@@ -379,7 +413,9 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       built.data.reason = why;
       built.report.reason = why;
     } else {
-      TransitionBuild result = buildTransition(sides[0], sides[1], pinsFor(part, job.from, job.to), transitionParams);
+      TransitionBuild result =
+          tilt ? buildTransition(sides[0], sides[1], {}, tiltParams)
+               : buildTransition(sides[0], sides[1], pinsFor(part, job.from, job.to), transitionParams);
       built.data = std::move(result.data);
       built.report = std::move(result.report);
     }
@@ -450,14 +486,19 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       index["project"] = projectFile.filename().generic_string();
       index["transitions"] = nlohmann::ordered_json::array();
       for (const BuiltTransition& b : out.transitions) {
-        auto inputs = transitionInputsHash(project, projectFile, b.part, b.from, &fileHashes);
+        const bool tilt = b.targetPart >= 0;
+        auto inputs = tilt ? verticalInputsHash(project, projectFile, b.part, b.targetPart, b.from, &fileHashes)
+                           : transitionInputsHash(project, projectFile, b.part, b.from, &fileHashes);
         if (!inputs) continue;  // an unreadable input: reported above, and the runtime refuses it
-        index["transitions"].push_back({{"part", project.parts[static_cast<std::size_t>(b.part)].name},
-                                        {"from", std::string(viewName(b.from))},
-                                        {"to", std::string(viewName(b.to))},
-                                        {"kind", std::string(transitionKindName(b.data.kind))},
-                                        {"key", b.key},
-                                        {"inputs", *inputs}});
+        if (tilt && !index.contains("verticalTransitions"))
+          index["verticalTransitions"] = nlohmann::ordered_json::array();
+        index[tilt ? "verticalTransitions" : "transitions"].push_back(
+            {{"part", project.parts[static_cast<std::size_t>(b.part)].name},
+             {"from", std::string(viewName(b.from))},
+             {"to", std::string(viewName(b.to))},
+             {"kind", std::string(transitionKindName(b.data.kind))},
+             {"key", b.key},
+             {"inputs", *inputs}});
       }
       index["files"] = fileStampsJson(fileHashes);
       index[kFilesStampedAfterKey] = fileTimeNs(stampedAfter);
@@ -476,17 +517,27 @@ ProjectBuild buildProject(const Project& original, const std::filesystem::path& 
       }
     }
   }
+  // The vertical transitions apart: `transitions` keeps one per (part, from) toward the next view.
+  const auto vertical = std::stable_partition(out.transitions.begin(), out.transitions.end(),
+                                              [](const BuiltTransition& b) { return b.targetPart < 0; });
+  out.verticalTransitions.assign(std::make_move_iterator(vertical), std::make_move_iterator(out.transitions.end()));
+  out.transitions.erase(vertical, out.transitions.end());
   out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 
 std::vector<BuildIssue> buildFallbacks(const ProjectBuild& build) {
   std::vector<BuildIssue> fallbacks;
-  for (const BuiltTransition& b : build.transitions) {
+  std::vector<const BuiltTransition*> all;
+  for (const BuiltTransition& b : build.transitions) all.push_back(&b);
+  for (const BuiltTransition& b : build.verticalTransitions) all.push_back(&b);
+  for (const BuiltTransition* built : all) {
+    const BuiltTransition& b = *built;
     if (b.report.kind != TransitionKind::CrossFade) continue;
     BuildIssue issue;
     issue.file = b.report.part + "/" + std::string(viewName(b.from));
-    issue.where = "transition to " + std::string(viewName(b.to));
+    issue.where =
+        b.targetPart >= 0 ? "transition to the same view from above" : "transition to " + std::string(viewName(b.to));
     issue.what = "no certified morph, a cross-fade: " + (b.report.reason.empty() ? "no reason given" : b.report.reason);
     issue.part = b.part;
     issue.view = b.from;

@@ -1030,11 +1030,13 @@ std::vector<int> assignment(const std::vector<std::vector<double>>& cost) {
 
 // Matches the joint pieces of the source to those of the target (real-art.md §1.2-1.3): the cost
 // of a pair is its residual against where a 45° turn about the vertical axis puts the source
-// piece (depth unknown, so x is loose and y tight), its area change beyond what foreshortening
-// explains and its change of height; a pair costing more than the gate does not match, and a
-// piece without a partner (or too small to match: a speck) fades. One piece on each side always
-// matches. Returns the target piece of each source piece (-1: none).
-std::vector<int> matchPieces(const std::vector<PieceShape>& a, const std::vector<PieceShape>& b, double heightPx) {
+// piece (depth unknown, so x is loose and y tight; a tilt of `tiltDeg` > 0 toward a viewer above,
+// the elevation ring: y loose and x tight), its area change beyond what foreshortening explains
+// and its change of height; a pair costing more than the gate does not match, and a piece without
+// a partner (or too small to match: a speck) fades. One piece on each side always matches.
+// Returns the target piece of each source piece (-1: none).
+std::vector<int> matchPieces(const std::vector<PieceShape>& a, const std::vector<PieceShape>& b, double heightPx,
+                             double tiltDeg) {
   constexpr double kGate = 25.0;
   const double total = [&] {
     double sum = 0;
@@ -1055,10 +1057,11 @@ std::vector<int> matchPieces(const std::vector<PieceShape>& a, const std::vector
   }
   centre /= std::max(total, 1e-12);
   const double h = heightPx > 0 ? heightPx : std::max(bottom - top, 1.0);
-  const double turn = std::numbers::pi / 4;
+  const bool tilt = tiltDeg > 0;
+  const double turn = tilt ? tiltDeg * std::numbers::pi / 180 : std::numbers::pi / 4;
   const double depth = 0.25 * h;  // half the character's width in the side view, roughly
-  const double sigmaY = 0.03 * h;
-  const double sigmaX = std::sqrt(sigmaY * sigmaY + depth * depth * std::sin(turn) * std::sin(turn) / 3.0);
+  const double sigmaTight = 0.03 * h;
+  const double sigmaLoose = std::sqrt(sigmaTight * sigmaTight + depth * depth * std::sin(turn) * std::sin(turn) / 3.0);
   const std::size_t na = a.size(), nb = b.size(), n = na + nb;
   const double forbidden = 1e9;
   // One piece on each side (a one-part sprite, a painted joint): nothing to choose from, so it
@@ -1068,9 +1071,17 @@ std::vector<int> matchPieces(const std::vector<PieceShape>& a, const std::vector
   for (std::size_t i = 0; i < na; ++i) {
     for (std::size_t j = 0; j < nb; ++j) {
       if (speck(a[i]) || speck(b[j])) continue;
-      const double predictedX = centre.real() + (a[i].centroid.real() - centre.real()) * std::cos(turn);
-      const double dx = (b[j].centroid.real() - predictedX) / sigmaX;
-      const double dy = (b[j].centroid.imag() - a[i].centroid.imag()) / sigmaY;
+      // Along the axis the view turns about, pieces stay; across it they foreshorten by cos(turn).
+      double dx, dy;
+      if (tilt) {
+        const double predictedY = centre.imag() + (a[i].centroid.imag() - centre.imag()) * std::cos(turn);
+        dx = (b[j].centroid.real() - a[i].centroid.real()) / sigmaTight;
+        dy = (b[j].centroid.imag() - predictedY) / sigmaLoose;
+      } else {
+        const double predictedX = centre.real() + (a[i].centroid.real() - centre.real()) * std::cos(turn);
+        dx = (b[j].centroid.real() - predictedX) / sigmaLoose;
+        dy = (b[j].centroid.imag() - a[i].centroid.imag()) / sigmaTight;
+      }
       const double areaChange = std::max(0.0, std::abs(std::log(b[j].area / a[i].area)) - 0.35) / 0.2;
       const double heightChange =
           std::log(std::max(b[j].bottom - b[j].top, 1.0) / std::max(a[i].bottom - a[i].top, 1.0)) / 0.1;
@@ -1236,7 +1247,7 @@ TransitionBuild buildTransition(const TransitionSide& source, const TransitionSi
   if (sourcePieces == 0) return fallback(Error{source.label, "joint", "the joint region is empty"});
   if (targetPieces == 0) return fallback(Error{target.label, "joint", "the joint region is empty"});
   const std::vector<int> partner =
-      matchPieces(pieceShapes(s, sourcePieces), pieceShapes(t, targetPieces), params.characterHeightPx);
+      matchPieces(pieceShapes(s, sourcePieces), pieceShapes(t, targetPieces), params.characterHeightPx, params.tiltDeg);
   std::vector<bool> targetMatched(static_cast<std::size_t>(targetPieces), false);
   std::vector<PieceLoop> sourceLoops(static_cast<std::size_t>(sourcePieces)),
       targetLoops(static_cast<std::size_t>(targetPieces));

@@ -246,7 +246,7 @@ Expected<LayerStack> CanvasLayers::finish(bool partsInAddOrder, std::vector<Warn
   if (names.size() > static_cast<std::size_t>(limits::kMaxParts))
     return Error{sourceName_, "", "more than " + std::to_string(limits::kMaxParts) + " parts"};
   for (const std::string& partName : names) {
-    PartLayers layers{partName, {}, {}};
+    PartLayers layers{partName, {}, {}, {}};
     for (View view : kAllViews) {
       // The drawings of this part-view in order: the unnamed frames, then each named clip's,
       // each run numbered 0..n-1 without a gap. A clip's run becomes its span of drawing indices.

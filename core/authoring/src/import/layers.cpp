@@ -40,6 +40,15 @@ std::string jointMaskFileName(std::string_view part, View view, View toward) {
          std::string(viewName(toward)) + ".png";
 }
 
+std::string ringFileName(std::string_view part, View view) {
+  return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + "@ring.png";
+}
+
+std::string ringMaskFileName(std::string_view part, View view, View toward) {
+  return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + "@ring.joint-" +
+         std::string(viewName(toward)) + ".png";
+}
+
 std::string frameFileName(std::string_view part, View view, int frame) {
   return "drawings/" + std::string(part) + "/" + std::string(viewName(view)) + ".frame-" + std::to_string(frame) +
          ".png";
@@ -105,6 +114,23 @@ Expected<Project> writeLayerStack(const LayerStack& stack, const std::filesystem
           planned.push_back({frame.jointMasks[slot], &*frames[k].jointMasks[slot]});
         }
         pv.frames.push_back(std::move(frame));
+      }
+      const PartLayers::RingLayer& above = layers.ring[static_cast<std::size_t>(viewIndex(view))];
+      if (!above.drawn) continue;
+      PartView& ring = part.ring[static_cast<std::size_t>(viewIndex(view))].emplace();
+      if (!above.layer) {
+        ring.absent = true;
+        continue;
+      }
+      ring.drawing = ringFileName(part.name, view);
+      ring.placement = {static_cast<double>(above.layer->rect.x), static_cast<double>(above.layer->rect.y)};
+      ring.drawOrder = static_cast<int>(index);
+      planned.push_back({ring.drawing, &above.layer->drawing});
+      for (std::size_t slot = 0; slot < 2; ++slot) {
+        if (!above.layer->jointMasks[slot]) continue;
+        const View toward = slot == 0 ? previousView(view) : nextView(view);
+        ring.jointMasks[slot] = ringMaskFileName(part.name, view, toward);
+        planned.push_back({ring.jointMasks[slot], &*above.layer->jointMasks[slot]});
       }
     }
     project.parts.push_back(std::move(part));

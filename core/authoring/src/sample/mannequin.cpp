@@ -245,8 +245,8 @@ std::vector<double> partDepthMap(const MannequinPart& part, const Camera& camera
 // front in most of the overlapping pixels must be drawn later. Topological order of those
 // constraints (far parts first, ties by centroid depth); a cycle is broken at its weakest link.
 // Returns the rank of each part.
-std::vector<int> layerOrder(const Mannequin& mannequin, View view, const MannequinParams& params) {
-  const Camera camera(viewCentreDegrees(view), 0, params);
+std::vector<int> layerOrder(const Mannequin& mannequin, View view, double elevationDeg, const MannequinParams& params) {
+  const Camera camera(viewCentreDegrees(view), elevationDeg, params);
   const std::size_t n = mannequin.parts.size();
   std::vector<std::vector<double>> depths;
   for (const MannequinPart& part : mannequin.parts) depths.push_back(partDepthMap(part, camera, params));
@@ -474,12 +474,12 @@ Image renderMannequinTruth(const Mannequin& mannequin, double azimuthDeg, double
   return image;
 }
 
-MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t partIndex, View view,
+MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t partIndex, View view, double elevationDeg,
                                     const MannequinParams& params) {
   const MannequinPart& part = mannequin.parts[partIndex];
-  const Camera camera(viewCentreDegrees(view), 0, params);
-  const std::array<Camera, 2> neighbours = {Camera(viewCentreDegrees(previousView(view)), 0, params),
-                                            Camera(viewCentreDegrees(nextView(view)), 0, params)};
+  const Camera camera(viewCentreDegrees(view), elevationDeg, params);
+  const std::array<Camera, 2> neighbours = {Camera(viewCentreDegrees(previousView(view)), elevationDeg, params),
+                                            Camera(viewCentreDegrees(nextView(view)), elevationDeg, params)};
   MannequinLayer layer;
   layer.drawing = Image(params.canvasWidth, params.canvasHeight);
   layer.jointMasks = {Image(params.canvasWidth, params.canvasHeight), Image(params.canvasWidth, params.canvasHeight)};
@@ -535,8 +535,8 @@ MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part
   return layer;
 }
 
-double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view) {
-  const Camera camera(viewCentreDegrees(view), 0, MannequinParams{});
+double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view, double elevationDeg) {
+  const Camera camera(viewCentreDegrees(view), elevationDeg, MannequinParams{});
   return dot(mannequin.parts[part].massCentre, camera.toViewer);
 }
 
@@ -548,12 +548,21 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
   const Mannequin mannequin = buildMannequin(params.pose);
   LayerStack stack{params.canvasWidth, params.canvasHeight, {}};
   for (std::size_t index = 0; index < mannequin.parts.size(); ++index) {
-    PartLayers layers{mannequin.parts[index].name, {}, {}};
+    PartLayers layers{mannequin.parts[index].name, {}, {}, {}};
     for (View view : kAllViews) {
-      MannequinLayer layer = renderMannequinLayer(mannequin, index, view, params);
+      MannequinLayer layer = renderMannequinLayer(mannequin, index, view, 0, params);
       if (layer.visibleFraction < kAbsentBelowVisibleFraction) continue;
       layers.views[static_cast<std::size_t>(viewIndex(view))] =
           trimLayer(layer.drawing, {std::move(layer.jointMasks[0]), std::move(layer.jointMasks[1])});
+    }
+    if (params.ringElevationDeg > 0) {
+      for (View view : kAllViews) {
+        PartLayers::RingLayer& above = layers.ring[static_cast<std::size_t>(viewIndex(view))];
+        above.drawn = true;
+        MannequinLayer layer = renderMannequinLayer(mannequin, index, view, params.ringElevationDeg, params);
+        if (layer.visibleFraction < kAbsentBelowVisibleFraction) continue;
+        above.layer = trimLayer(layer.drawing, {std::move(layer.jointMasks[0]), std::move(layer.jointMasks[1])});
+      }
     }
     stack.parts.push_back(std::move(layers));
   }
@@ -568,8 +577,15 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
   project.pixelsPerUnit = params.pixelsPerUnit;
   project.depthUnitPx = kDepthPerLambda * params.pixelsPerUnit;
 
-  std::array<std::vector<int>, kViewCount> orders;
-  for (View view : kAllViews) orders[static_cast<std::size_t>(viewIndex(view))] = layerOrder(mannequin, view, params);
+  std::array<std::vector<int>, kViewCount> orders, ringOrders;
+  for (View view : kAllViews) {
+    orders[static_cast<std::size_t>(viewIndex(view))] = layerOrder(mannequin, view, 0, params);
+    if (params.ringElevationDeg > 0) {
+      ringOrders[static_cast<std::size_t>(viewIndex(view))] =
+          layerOrder(mannequin, view, params.ringElevationDeg, params);
+    }
+  }
+  if (params.ringElevationDeg > 0) project.settings.ringElevationDeg = params.ringElevationDeg;
   nlohmann::ordered_json depths;
   depths["about"] =
       "True depth of each part's volume-weighted centre toward the viewer of each view, metres (+ = nearer).";
@@ -580,6 +596,12 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
       const double depth = mannequinPartDepth(mannequin, index, view);
       perView[std::string(viewName(view))] = std::round(depth * 1e4) / 1e4;
       PartView& pv = part.view(view);
+      if (auto& above = part.ring[static_cast<std::size_t>(viewIndex(view))]; above && !above->absent) {
+        // The depth toward the viewer of the ring's view (above and in front).
+        const double ringDepth = mannequinPartDepth(mannequin, index, view, params.ringElevationDeg);
+        above->lambda = std::round(ringDepth / kDepthPerLambda * 100.0) / 100.0;
+        above->drawOrder = ringOrders[static_cast<std::size_t>(viewIndex(view))][index];
+      }
       if (pv.absent) continue;
       pv.lambda = std::round(depth / kDepthPerLambda * 100.0) / 100.0;
       pv.drawOrder = orders[static_cast<std::size_t>(viewIndex(view))][index];

@@ -74,7 +74,7 @@ Status addMannequinClips(const std::filesystem::path& projectFile, const Mannequ
       if (pv.absent) continue;
       auto open = loadPng(folder / pv.drawing);
       if (!open) return open.error();
-      const MannequinLayer layer = renderMannequinLayer(shut, index, view, params);
+      const MannequinLayer layer = renderMannequinLayer(shut, index, view, 0, params);
       auto trimmed = trimLayer(layer.drawing, {});
       if (!trimmed) continue;
       const Vec2 placement{static_cast<double>(trimmed->rect.x), static_cast<double>(trimmed->rect.y)};

@@ -8,6 +8,7 @@
 // nothing.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -43,6 +44,15 @@ struct CharacterAsset {
   /// `transitions`: call prepare() again after editing them. A moved asset keeps its models; a
   /// copy has none until prepare() (an instance of an unprepared asset builds its own).
   PerPartView<std::shared_ptr<const TransitionModel>> models;
+  /// (part, view): the project's part in that view toward the same view from above, its ring
+  /// part's (drawingLayout.ringPart; docs/transitions.md, "Elevation ring"). Empty for the parts
+  /// without a ring. `verticalModels` are their models (null there), built by prepare() too.
+  PerPartView<TransitionData> verticalTransitions;
+  PerPartView<std::shared_ptr<const TransitionModel>> verticalModels;
+  /// True when some part has an elevation ring.
+  [[nodiscard]] bool hasRing() const {
+    return std::any_of(drawingLayout.ringPart.begin(), drawingLayout.ringPart.end(), [](int r) { return r >= 0; });
+  }
 
   CharacterAsset() = default;
   CharacterAsset(CharacterAsset&&) = default;
@@ -105,6 +115,15 @@ struct PartState {
   PartPose pose;            ///< The clip pose applied to `frame` (blended between the two views by t).
   View from = View::Front;  ///< The transition being shown (from -> nextView(from)).
   double t = 0;             ///< 0 outside a zone (the view `from` itself).
+  /// The drawing the transition ends on: view `to` of expanded part `targetPart`, which are
+  /// nextView(from) and drawingPart for a turn, and `from` and the ring part between a view and
+  /// the same view from above (the elevation ring, `vertical`).
+  View to = View::FrontRight;
+  int targetPart = 0;
+  bool vertical = false;
+  /// Between the level views and the ring a part may be drawn twice to four times, each draw
+  /// with its share of the opacity (already multiplied into `frame`'s layers): 1 elsewhere.
+  float opacity = 1;
   bool inZone = false;
   double parallaxPx = 0;          ///< Shift along the canvas x axis, pixels.
   double verticalParallaxPx = 0;  ///< Shift down the canvas (on the part's plane), pixels: seen from above.
@@ -159,16 +178,23 @@ class CharacterInstance {
   bool privateModels_ = false;
   PerPartView<std::unique_ptr<MeshInterpolator>> morphs_;  // (part, from), from the MorphFactory (or empty)
   TransitionScratch scratch_;                              // one for all transitions, fits the largest
-  std::vector<TransitionFrame> frames_;                    // per part: draw data of its current transition
-  std::vector<int> frameSlots_;                            // per part: the transition frames_ holds (-1: none)
-  std::vector<double> frameTimes_;                         // per part: the t frames_ was evaluated at (-1: none)
-  std::vector<char> posed_;                    // per part: frames_ holds a clip pose (restore before the next)
+  // Per draw buffer (drawsPerPart_ for each part: one, or four with an elevation ring):
+  std::vector<TransitionFrame> frames_;  // draw data of its current transition
+  std::vector<int> frameSlots_;          // the transition frames_ holds (-1: none; vertical ones after the others)
+  std::vector<double> frameTimes_;       // the t frames_ was evaluated at (-1: none)
+  std::vector<char> posed_;              // frames_ holds a clip pose or an opacity share (restore before the next)
+  std::size_t drawsPerPart_ = 1;
+  PerPartView<std::shared_ptr<const TransitionModel>> verticalModels_;  // (part, view): the asset's, or private
   std::vector<const PartTracks*> clipTracks_;  // clip * parts + part: the part's tracks, or null
   std::uint64_t clipsRevision_ = 0;            // the asset's rigRevision() clipTracks_ was resolved at
   CharacterFrame frame_;
 
   // Clip tracks by part index, resolved by part name once per change of the rig parameters.
   void resolveClips();
+  // Evaluates `model` at t into draw buffer `buffer` (model key `key`: its slot, or a vertical
+  // transition's after them), poses it, scales its layers by `opacity` and fills `state`'s draw data.
+  void drawInto(std::size_t buffer, int key, const TransitionModel& model, double t, const PartPose& pose,
+                float opacity, PartState& state);
 };
 
 }  // namespace standee

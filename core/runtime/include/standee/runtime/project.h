@@ -29,6 +29,11 @@ struct CharacterSettings {
   double thresholdHalfWidthDeg = 8.0;  ///< δ: half-width of each transition zone, degrees, (0, kMaxZoneHalfWidthDeg].
   /// Seen from above or below, layers also shift down the screen by their depth (layerShift).
   bool verticalParallax = true;
+  /// The elevation ring (parts drawn from above, Part::ring): the elevation it is drawn from and
+  /// the half-width of the zone around half of it where the runtime morphs between the rings
+  /// (docs/transitions.md, "Elevation ring"). Unused without ring drawings.
+  double ringElevationDeg = 30.0;
+  double ringZoneHalfWidthDeg = 8.0;
   bool operator==(const CharacterSettings&) const = default;
 };
 
@@ -109,8 +114,20 @@ struct Pin {
 struct Part {
   std::string name;
   std::array<PartView, kViewCount> views;  ///< Indexed by viewIndex().
+  /// The part drawn from above (CharacterSettings::ringElevationDeg), indexed by viewIndex():
+  /// empty where the view is not drawn from above (the ring shows the level drawing there); a
+  /// PartView marked absent where the part is hidden from above. No drawing frames.
+  std::array<std::optional<PartView>, kViewCount> ring;
   PartOverrides overrides;
   std::vector<Pin> pins;
+
+  /// True when some view is drawn (or marked absent) from above.
+  [[nodiscard]] bool hasRing() const;
+  /// What the ring shows in view v: its drawing from above, or the level one.
+  [[nodiscard]] const PartView& ringView(View v) const {
+    const auto& above = ring[static_cast<std::size_t>(viewIndex(v))];
+    return above ? *above : view(v);
+  }
 
   PartView& view(View v) { return views[static_cast<std::size_t>(viewIndex(v))]; }
   [[nodiscard]] const PartView& view(View v) const { return views[static_cast<std::size_t>(viewIndex(v))]; }
@@ -133,11 +150,15 @@ struct Project {
   [[nodiscard]] const Clip* findClip(std::string_view clipName) const;
   /// True if the project uses a feature of format version 2 (clips or drawing frames).
   [[nodiscard]] bool animated() const;
+  /// True if some part has an elevation ring (format version 4).
+  [[nodiscard]] bool hasRing() const;
   bool operator==(const Project&) const = default;
 };
 
 /// The project as the build and the runtime see it: its parts, then one part per further drawing
-/// index k >= 1 of a part that has frames, named "<part>#<k>" (a name no real part can have).
+/// index k >= 1 of a part that has frames, named "<part>#<k>" (a name no real part can have),
+/// then one part per part with an elevation ring, named "<part>@ring", whose view v is
+/// Part::ringView(v) (drawing 0 only).
 /// In view v that part shows drawing min(k, count_v - 1) of the original (absent where the
 /// original is), so transitions exist for every pair of drawings with the same index, and a view
 /// with fewer drawings holds its last one. Its pins are the original's between views that both
@@ -146,6 +167,8 @@ struct Project {
 struct DrawingLayout {
   std::vector<int> firstFramePart;  ///< Per original part: index of its "#1" part, or -1.
   std::vector<int> drawingCount;    ///< Per original part: drawing indices in use (max over views, >= 1).
+  /// Per original part: index of its ring part ("<part>@ring", after every frame part), or -1.
+  std::vector<int> ringPart;
   /// The expanded part that shows drawing index `drawing` (clamped to the part's count) of `part`.
   /// An empty layout (a project without frames) maps every part to itself.
   [[nodiscard]] int partFor(int part, int drawing) const;

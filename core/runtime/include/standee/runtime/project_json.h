@@ -17,7 +17,7 @@ inline constexpr std::string_view kProjectFormatName = "standee-project";
 /// 2: clips and drawing frames (docs/animation.md); 3: the `verticalParallax` setting. A project
 /// is written in the oldest version that holds what it uses (projectFormatVersionFor), so older
 /// Standee builds keep reading what they can.
-inline constexpr int kProjectFormatVersion = 3;
+inline constexpr int kProjectFormatVersion = 4;
 /// The version projectToJson writes for this project: 1, 2 with clips or drawing frames, 3 with
 /// vertical parallax switched off.
 int projectFormatVersionFor(const Project& project);

@@ -32,6 +32,10 @@ struct BuiltTransition {
   int part = 0;
   View from = View::Front;
   View to = View::FrontRight;
+  /// -1: a turn, part's view `from` to its view `to` = nextView(from). Else a vertical transition
+  /// (the elevation ring): part's view `from` to the same view (`to` = `from`) of this part, the
+  /// ring part ("<part>@ring") of expandDrawingFrames().
+  int targetPart = -1;
   std::string key;      ///< Content hash of everything the transition depends on.
   bool reused = false;  ///< Loaded from the build folder instead of rebuilt.
   TransitionData data;
@@ -47,7 +51,9 @@ struct BuildIssue : Warning {
 
 struct ProjectBuild {
   std::vector<BuiltTransition> transitions;  ///< Expanded-part-major, from = front .. front_left.
-  std::vector<Error> errors;                 ///< Drawings or masks that could not be read or meshed.
+  /// Per part with an elevation ring, its views front .. front_left toward the same views from above.
+  std::vector<BuiltTransition> verticalTransitions;
+  std::vector<Error> errors;  ///< Drawings or masks that could not be read or meshed.
   /// Every drawing's region problems (also of drawings whose transitions were all reused: they
   /// are cached beside the transitions), then every transition's warnings.
   std::vector<BuildIssue> issues;

@@ -47,6 +47,10 @@ struct TransitionBuildParams {
   double snapFraction = 0.35;
   int statisticsSteps = 100;     ///< The report samples t = 0, 1/N, ..., 1.
   double characterHeightPx = 0;  ///< Canvas height of the character, for the seam gap at 1024 px (0: unscaled).
+  /// 0: the two drawings are neighbouring views of a turn (45° about the vertical axis). > 0: they
+  /// are one view from the level and from this many degrees above (the elevation ring), which
+  /// the piece matching expects instead.
+  double tiltDeg = 0;
 
   static BdhBuildParams defaultBdhParams() {
     BdhBuildParams p;

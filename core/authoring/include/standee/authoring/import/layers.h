@@ -25,6 +25,13 @@ struct PartLayers {
   std::array<std::optional<TrimmedLayer>, kViewCount> views;  ///< nullopt = absent in that view.
   /// Further drawings (frames 1, 2, ... of a frame-by-frame animation) of each present view.
   std::array<std::vector<TrimmedLayer>, kViewCount> frames;
+  /// The views drawn from above (Part::ring): `drawn` false = not drawn from above (the ring shows
+  /// the level drawing); drawn without a layer = hidden from above.
+  struct RingLayer {
+    bool drawn = false;
+    std::optional<TrimmedLayer> layer;
+  };
+  std::array<RingLayer, kViewCount> ring;
 };
 
 struct LayerStack {
@@ -42,6 +49,10 @@ std::optional<TrimmedLayer> trimLayer(const Image& canvasLayer, const std::array
 /// Where the files of a project go, relative to the project file's folder.
 std::string drawingFileName(std::string_view part, View view);
 std::string jointMaskFileName(std::string_view part, View view, View toward);
+/// A part's view drawn from above (the elevation ring), and its joint masks toward the ring's
+/// neighbouring views: "<view>@ring.png", "<view>@ring.joint-<neighbour>.png".
+std::string ringFileName(std::string_view part, View view);
+std::string ringMaskFileName(std::string_view part, View view, View toward);
 /// Frame k >= 1 of a part in a view, and its joint masks.
 std::string frameFileName(std::string_view part, View view, int frame);
 std::string frameMaskFileName(std::string_view part, View view, int frame, View toward);

@@ -59,6 +59,9 @@ struct MannequinParams {
   int canvasHeight = 720;
   double pixelsPerUnit = 360;  ///< Canvas pixels per metre.
   int supersample = 3;         ///< Rays per pixel per axis (anti-aliasing).
+  /// > 0: writeMannequinProject also draws every part in every view from this elevation (the
+  /// elevation ring, Part::ring; for the tests and the quality report: the sample has none).
+  double ringElevationDeg = 0;
 };
 
 /// The 19-part mannequin, walking (right arm and left leg forward) or reaching.
@@ -86,18 +89,19 @@ struct TruthPartCoverage {
 Image renderMannequinTruth(const Mannequin& mannequin, double azimuthDeg, double elevationDeg,
                            const MannequinParams& params, std::vector<TruthPartCoverage>* parts = nullptr);
 
-/// One part drawn alone in a view (a full-canvas layer), with its two joint masks: pixels whose
-/// surface point is also visible in the neighbouring view ([0] toward k-1, [1] toward k+1).
+/// One part drawn alone in a view from an elevation (a full-canvas layer), with its two joint
+/// masks: pixels whose surface point is also visible in the neighbouring view from the same
+/// elevation ([0] toward k-1, [1] toward k+1).
 struct MannequinLayer {
   Image drawing;
   std::array<Image, 2> jointMasks;
   double visibleFraction = 0;  ///< Share of the layer's pixels not hidden by other parts.
 };
-MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part, View view,
+MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part, View view, double elevationDeg,
                                     const MannequinParams& params);
 
 /// Signed depth of a part's reference point toward the viewer of `view` (metres; + = nearer).
-double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view);
+double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view, double elevationDeg = 0);
 
 /// Writes the sample project into `folder`: mannequin.json, drawings/, truth/ (renders at every
 /// view centre and sector boundary, depths.json). Parts hidden in a view are marked absent.

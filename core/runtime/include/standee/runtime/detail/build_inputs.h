@@ -44,6 +44,10 @@ Expected<std::string> inputFileHash(const std::filesystem::path& folder, const s
 /// of a character reads each file once; hashes already in it are trusted.
 Expected<std::string> transitionInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
                                            View from, FileHashes* fileHashes = nullptr);
+/// The same for a vertical transition: `part`'s view `view` toward `ringPart`'s (the elevation
+/// ring's part in expandDrawingFrames()).
+Expected<std::string> verticalInputsHash(const Project& project, const std::filesystem::path& projectFile, int part,
+                                         int ringPart, View view, FileHashes* fileHashes = nullptr);
 
 /// The index's "files": per input file its size, modification time and hash (the stamp taken
 /// before the file was read).
