@@ -101,10 +101,21 @@ Project variantProject(const Project& project, const QualityVariant& variant) {
 // loads it as the runtime does; `summary` gets what became of its transitions.
 Expected<CharacterAsset> buildVariant(const Project& project, const std::filesystem::path& projectFile,
                                       const QualityVariant& variant, const std::filesystem::path& folder, int threads,
-                                      QualityBuildSummary& summary) {
-  const Project changed = variantProject(project, variant);
-  auto file = copyProject(changed, projectFile, folder);
-  if (!file) return file.error();
+                                      MannequinPose pose, QualityBuildSummary& summary) {
+  Project changed = variantProject(project, variant);
+  Expected<std::filesystem::path> file = folder / "mannequin.json";
+  if (variant.ringElevationDeg > 0) {
+    MannequinParams drawn;
+    drawn.pose = pose;
+    drawn.ringElevationDeg = variant.ringElevationDeg;
+    if (Status written = writeMannequinProject(folder, drawn); !written) return written.error();
+    auto loaded = loadProject(*file);
+    if (!loaded) return loaded.error();
+    changed = std::move(loaded->project);
+  } else {
+    file = copyProject(changed, projectFile, folder);
+    if (!file) return file.error();
+  }
   ProjectBuildParams buildParams;
   buildParams.threads = threads;
   const ProjectBuild build = buildProject(changed, *file, buildParams);
@@ -187,19 +198,29 @@ Image plot(const std::vector<const QualityCurve*>& curves, const std::vector<std
 }  // namespace
 
 std::vector<QualityVariant> defaultQualityVariants() {
-  return {{"", "the project as painted", false, {}, {}},
+  return {{"", "the project as painted", false, {}, {}, 0},
           {"automatic joints",
            "the same project with every joint mask deleted (painted and proposed), so the build derives each joint "
            "itself: the path of art with no painted masks",
            true,
            {},
-           {"cross-fade+parallax", "bdh+parallax"}},
+           {"cross-fade+parallax", "bdh+parallax"},
+           0},
           {"ξ = 0.3",
            "the same project with ξ = 0.3 (the planes lean toward a camera above by 0.3 × the elevation; the "
            "default before vertical parallax): the same at elevation 0, compared from above",
            false,
            0.3,
-           {"snap+parallax", "bdh+parallax"}}};
+           {"snap+parallax", "bdh+parallax"},
+           0},
+          {"ring 30°",
+           "the mannequin drawn again with an elevation ring from 30° (`standee-cli mannequin --ring 30`: every part "
+           "in every view also drawn from above, which the runtime morphs to between 7° and 23°; "
+           "docs/transitions.md, \"Elevation ring\")",
+           false,
+           {},
+           {"snap+parallax", "bdh+parallax"},
+           30}};
 }
 
 Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile, const QualityParams& params) {
@@ -241,7 +262,7 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
     for (std::size_t v = 0; v < params.variants.size(); ++v) {
       QualityBuildSummary summary;
       auto asset = buildVariant(loaded->project, projectFile, params.variants[v], scratch.path() / std::to_string(v),
-                                params.threads, summary);
+                                params.threads, params.pose, summary);
       if (!asset) return asset.error();
       assets.push_back(std::move(*asset));
       report.builds.push_back(std::move(summary));

@@ -25,6 +25,8 @@
 #include "standee/runtime/project_json.h"
 #include "test_support.h"
 
+#include <fstream>
+
 namespace standee {
 namespace {
 
@@ -445,6 +447,161 @@ namespace {
 
 // The whole pipeline against the 3D truth: at the view centres every method shows the drawings,
 // which are the truth's own pixels; and parallax brings the in-between azimuths closer.
+// ---- the elevation ring --------------------------------------------------------------------
+
+// The mannequin's first parts with the first part drawn from above in front (its level drawing,
+// 8 px lower: a drawing the level one must morph into) and hidden from above behind.
+class RingCharacter : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    const auto file = test::sampleCopy(dir_->path(), 4, "ring.json");
+    auto loaded = loadProject(file);
+    ASSERT_TRUE(loaded.ok());
+    Project project = loaded->project;
+    Part& first = project.parts.front();
+    PartView above = first.view(View::Front);
+    above.jointMasks = {};
+    above.jointMaskProposed = {};
+    above.placement.y += 8;
+    first.ring[static_cast<std::size_t>(viewIndex(View::Front))] = above;
+    PartView hidden;
+    hidden.absent = true;
+    first.ring[static_cast<std::size_t>(viewIndex(View::Rear))] = hidden;
+    ASSERT_TRUE(writeFileAtomicForTest(file, projectToJson(project)));
+    const auto build = authoring::buildProject(project, file, {});
+    ASSERT_TRUE(build.errors.empty());
+    ASSERT_EQ(build.verticalTransitions.size(), 8u);
+    EXPECT_EQ(build.verticalTransitions[0].report.kind, TransitionKind::Morph) << "front to front from above";
+    auto asset = loadBuiltCharacter(file);
+    ASSERT_TRUE(asset.ok()) << asset.error().message();
+    asset_ = new CharacterAsset(std::move(*asset));
+    level_ = new CharacterAsset(*asset_);
+    // The same drawings without the ring: what the level views show.
+    level_->project.parts.front().ring = {};
+    level_->drawingLayout.ringPart.assign(level_->drawingLayout.ringPart.size(), -1);
+  }
+  static void TearDownTestSuite() {
+    delete asset_;
+    delete level_;
+    delete dir_;
+  }
+  static bool writeFileAtomicForTest(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream out(file, std::ios::binary);
+    out << text;
+    return static_cast<bool>(out);
+  }
+  static Image renderAt(CharacterInstance& instance, double azimuth, double elevation) {
+    authoring::RasterCanvas canvas(asset_->project.canvasWidth, asset_->project.canvasHeight);
+    authoring::rasterizeCharacter(instance.evaluate({azimuth, elevation}), canvas);
+    return canvas.toImage();
+  }
+  static test::TempDir* dir_;
+  static CharacterAsset* asset_;
+  static CharacterAsset* level_;
+};
+test::TempDir* RingCharacter::dir_ = nullptr;
+CharacterAsset* RingCharacter::asset_ = nullptr;
+CharacterAsset* RingCharacter::level_ = nullptr;
+
+TEST_F(RingCharacter, BelowTheZoneItIsTheLevelCharacterAndAboveItTheRing) {
+  CharacterInstance ring(*asset_);
+  const CharacterSettings& s = asset_->project.settings;
+  const double below = 0.5 * s.ringElevationDeg - s.ringZoneHalfWidthDeg - 0.5;
+  const double above = 0.5 * s.ringElevationDeg + s.ringZoneHalfWidthDeg + 0.5;
+  level_->prepare();
+  CharacterInstance level(*level_);
+  for (double azimuth : {0.0, 20.0, 180.0}) {
+    EXPECT_EQ(differingPixels(renderAt(ring, azimuth, below), renderAt(level, azimuth, below)), 0) << azimuth;
+  }
+  const CharacterFrame& top = ring.evaluate({0.0, above});
+  const int ringPart = asset_->drawingLayout.ringPart.front();
+  int shown = 0;
+  for (const PartState& p : top.parts) {
+    if (p.part != 0) continue;
+    ++shown;
+    EXPECT_EQ(p.drawingPart, ringPart);
+    EXPECT_FLOAT_EQ(p.opacity, 1.0f);
+  }
+  EXPECT_EQ(shown, 1);
+  EXPECT_GT(differingPixels(renderAt(ring, 0.0, above), renderAt(level, 0.0, above)), 20) << "the ring is drawn";
+}
+
+TEST_F(RingCharacter, NothingJumpsAtTheEdgesOfEitherZone) {
+  CharacterInstance instance(*asset_);
+  const CharacterSettings& s = asset_->project.settings;
+  const double centre = 0.5 * s.ringElevationDeg, half = s.ringZoneHalfWidthDeg;
+  const double delta = asset_->project.settings.thresholdHalfWidthDeg;
+  // Across an edge a part may change how it is drawn (a draw that vanishes there still rounds a
+  // few texels differently): count the pixels that visibly change.
+  auto expectContinuous = [&](double a0, double e0, double a1, double e1) {
+    const Image before = renderAt(instance, a0, e0), after = renderAt(instance, a1, e1);
+    const int covered = coveredPixels(before);
+    ASSERT_GT(covered, 100);
+    int changed = 0, largest = 0;
+    for (std::size_t i = 0; i < before.rgba.size(); i += 4) {
+      int most = 0;
+      for (std::size_t c = 0; c < 4; ++c) most = std::max(most, std::abs(before.rgba[i + c] - after.rgba[i + c]));
+      changed += most > 8;
+      largest = std::max(largest, most);
+    }
+    EXPECT_LE(changed, covered / 500 + 4)
+        << a0 << "/" << e0 << " to " << a1 << "/" << e1 << ", largest change " << largest;
+  };
+  // The elevation zone's edges, outside and inside an azimuth zone (front to front_right: the
+  // ring's front drawing turns to its level front_right one).
+  for (double azimuth : {0.0, 10.0, 22.5, 170.0, 180.0}) {
+    for (double edge : {centre - half, centre + half}) expectContinuous(azimuth, edge - 1e-7, azimuth, edge + 1e-7);
+  }
+  // The azimuth zone's edges inside the elevation zone, where the tilt alone meets the corner.
+  for (double elevation : {centre - 0.5 * half, centre, centre + 0.5 * half}) {
+    for (double edge : {22.5 - delta, 22.5 + delta, 180 - 22.5 - delta, 180 - 22.5 + delta})
+      expectContinuous(edge - 1e-7, elevation, edge + 1e-7, elevation);
+  }
+}
+
+TEST_F(RingCharacter, InTheCornerTheSharesAddUpAndTheFrameIsAPureFunctionOfThePose) {
+  CharacterInstance instance(*asset_), fresh(*asset_);
+  const CharacterSettings& s = asset_->project.settings;
+  const double centre = 0.5 * s.ringElevationDeg;
+  std::vector<std::pair<double, double>> poses;
+  for (double a = 5; a < 40; a += 3.1) {
+    for (double e = centre - 6; e <= centre + 6; e += 2.3) poses.emplace_back(a, e);
+  }
+  std::vector<std::uint64_t> hashes;
+  for (const auto& [a, e] : poses) {
+    const CharacterFrame& f = instance.evaluate({a, e});
+    double share = 0;
+    int draws = 0;
+    for (const PartState& p : f.parts) {
+      if (p.part != 0) continue;
+      share += p.opacity;
+      ++draws;
+    }
+    EXPECT_NEAR(share, 1.0, 1e-6) << a << "/" << e;
+    EXPECT_LE(draws, 4);
+    FrameHash h;
+    h.frame(*asset_, f);
+    hashes.push_back(h.h);
+  }
+  for (std::size_t i = poses.size(); i-- > 0;) {
+    FrameHash h;
+    h.frame(*asset_, instance.evaluate({poses[i].first, poses[i].second}));
+    EXPECT_EQ(h.h, hashes[i]) << "revisited in reverse";
+  }
+  FrameHash h;
+  h.frame(*asset_, fresh.evaluate({poses[3].first, poses[3].second}));
+  EXPECT_EQ(h.h, hashes[3]) << "a fresh instance";
+  // Some pose is in both zones: four draws of the part.
+  int most = 0;
+  for (const auto& [a, e] : poses) {
+    int draws = 0;
+    for (const PartState& p : instance.evaluate({a, e}).parts) draws += p.part == 0;
+    most = std::max(most, draws);
+  }
+  EXPECT_EQ(most, 4);
+}
+
 TEST(Quality, ViewCentresMatchTheTruthAndParallaxHelps) {
   test::TempDir dir;
   test::sampleCopy(dir.path());  // measureQuality builds it (in a scratch folder)
@@ -581,7 +738,7 @@ TEST(Quality, AutomaticJointsRowScoresABuildWithoutMasks) {
   params.sweepToDeg = 0;
   params.parts = {"torso", "upper_leg_r"};
   params.variants = defaultQualityVariants();
-  ASSERT_EQ(params.variants.size(), 3u);
+  ASSERT_EQ(params.variants.size(), 4u);
   params.variants.resize(2);  // as painted, automatic joints
   params.variants[0].methods = {"bdh+parallax"};
   auto report = measureQuality(file, params);

@@ -27,9 +27,13 @@ struct QualityVariant {
   bool clearJointMasks = false;
   std::optional<double> xi;          ///< The character's ξ replaced by this (the tilt toward a camera above).
   std::vector<std::string> methods;  ///< Methods scored on it ("bdh+parallax", ...); empty = every method.
+  /// > 0: not the project but the mannequin drawn again (its pose) with an elevation ring from
+  /// this elevation (`standee-cli mannequin --ring`).
+  double ringElevationDeg = 0;
 };
 
-/// The variants of docs/quality.md: the mannequin as painted, and with its joint masks deleted.
+/// The variants of docs/quality.md: the mannequin as painted, with its joint masks deleted, with
+/// ξ = 0.3, and drawn again with an elevation ring from 30°.
 std::vector<QualityVariant> defaultQualityVariants();
 
 struct QualityParams {
