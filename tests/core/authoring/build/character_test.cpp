@@ -25,8 +25,6 @@
 #include "standee/runtime/project_json.h"
 #include "test_support.h"
 
-#include <fstream>
-
 namespace standee {
 namespace {
 
@@ -468,7 +466,7 @@ class RingCharacter : public ::testing::Test {
     PartView hidden;
     hidden.absent = true;
     first.ring[static_cast<std::size_t>(viewIndex(View::Rear))] = hidden;
-    ASSERT_TRUE(writeFileAtomicForTest(file, projectToJson(project)));
+    ASSERT_TRUE(authoring::writeFileAtomic(file, projectToJson(project)).ok());
     const auto build = authoring::buildProject(project, file, {});
     ASSERT_TRUE(build.errors.empty());
     ASSERT_EQ(build.verticalTransitions.size(), 8u);
@@ -485,11 +483,6 @@ class RingCharacter : public ::testing::Test {
     delete asset_;
     delete level_;
     delete dir_;
-  }
-  static bool writeFileAtomicForTest(const std::filesystem::path& file, const std::string& text) {
-    std::ofstream out(file, std::ios::binary);
-    out << text;
-    return static_cast<bool>(out);
   }
   static Image renderAt(CharacterInstance& instance, double azimuth, double elevation) {
     authoring::RasterCanvas canvas(asset_->project.canvasWidth, asset_->project.canvasHeight);
@@ -558,6 +551,19 @@ TEST_F(RingCharacter, NothingJumpsAtTheEdgesOfEitherZone) {
     for (double edge : {22.5 - delta, 22.5 + delta, 180 - 22.5 - delta, 180 - 22.5 + delta})
       expectContinuous(edge - 1e-7, elevation, edge + 1e-7, elevation);
   }
+}
+
+TEST_F(RingCharacter, EvaluationDoesNotAllocateAndPackagesSayTheyCannotCarryTheRingYet) {
+  CharacterInstance instance(*asset_);
+  for (double a = 0; a < 360; a += 10) instance.evaluate({a, 15.0});  // warm up
+  const long long before = cli::allocationCount();
+  for (double e = 0; e <= 40; e += 2.5) {
+    for (double a = 0; a < 360; a += 3.3) instance.evaluate({a, e});
+  }
+  EXPECT_EQ(cli::allocationCount() - before, 0);
+  const auto package = authoring::exportPackage(dir_->path() / "ring.json");
+  ASSERT_FALSE(package.ok());
+  EXPECT_NE(package.error().what.find("elevation ring"), std::string::npos) << package.error().message();
 }
 
 TEST_F(RingCharacter, InTheCornerTheSharesAddUpAndTheFrameIsAPureFunctionOfThePose) {
