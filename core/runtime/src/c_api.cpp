@@ -473,7 +473,9 @@ StandeeStatus standee_instance_part_plane(const StandeeInstance* instance, int32
   StandeePartPlane plane{};
   plane.struct_size = sizeof plane;
   std::copy(basis.right.begin(), basis.right.end(), plane.right);
-  std::copy(basis.up.begin(), basis.up.end(), plane.up);
+  // A drawing from above is longer on its plane than on its canvas (PartState::verticalScale).
+  const auto stretch = static_cast<float>(part->verticalScale);
+  for (int k = 0; k < 3; ++k) plane.up[k] = basis.up[static_cast<std::size_t>(k)] * stretch;
   plane.shift_x_px = static_cast<float>(part->parallaxPx);
   plane.shift_y_px = static_cast<float>(part->verticalParallaxPx);
   copyFittingFields(out, plane);

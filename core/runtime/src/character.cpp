@@ -500,22 +500,22 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
       if (tracks) pose = blendPoses(sampleViewPose(tracks, from, clipTime), sampleViewPose(tracks, to, clipTime), t);
     }
     state.pose = pose;
-    // The plane and the parallax, stateless: each view's shift at this pose (layerShift), blended
-    // by t, so the depth moves through the zone as the drawing does. A drawing from above
-    // (`above` = 1, the ring; between 0 and 1 during a tilt) lies on a plane leaned back by the
-    // ring's elevation, facing the camera it was drawn for, and seen from there everything is as
-    // at the level views: the elevation and the lean count from the ring's elevation, and λ
-    // blends from the level view's toward the ring's (docs/transitions.md, "Elevation ring").
+    // The parallax, stateless: each view's shift at this pose (layerShift), blended by t, so the
+    // depth moves through the zone as the drawing does. A drawing from above (`above` = 1, the
+    // ring; between 0 and 1 during a tilt, whose drawing blends the two) is foreshortened: the
+    // renderers stretch it back (verticalScale) and its shift allows for its lift
+    // (docs/transitions.md, "Elevation ring"); λ blends from the level view's toward the ring's.
     const bool vertical = options.verticalParallax && settings.verticalParallax;
     auto placeLayers = [&](PartState& s, double above) {
-      const double ringElevation = above * project.settings.ringElevationDeg;
-      const double elevation = angles.elevationDeg - ringElevation;
-      s.tiltDeg = ringElevation + settings.xi * elevation;
+      const double ringElevation = project.settings.ringElevationDeg;
+      s.tiltDeg = settings.xi * angles.elevationDeg;
+      s.verticalScale = above == 0 ? 1.0 : drawingVerticalScale(above, ringElevation);
       if (!options.parallax || zeta <= 0) return;
       auto at = [&](View v) {
         const double lambda = (1 - above) * part.view(v).lambda + above * part.ringView(v).lambda;
-        return layerShift((lambda / zeta) * project.depthUnitPx, a - viewCentreDegrees(v), vertical ? elevation : 0.0,
-                          settings.xi * elevation);
+        const LayerShift shift = layerShift((lambda / zeta) * project.depthUnitPx, a - viewCentreDegrees(v),
+                                            angles.elevationDeg, s.tiltDeg, above, ringElevation);
+        return LayerShift{shift.x, vertical ? shift.y : 0.0};
       };
       const LayerShift first = at(s.from), second = at(s.to);
       const double w = s.vertical ? 0.0 : s.t;

@@ -27,10 +27,27 @@ BillboardBasis billboardBasis(double azimuthDeg, double tiltDeg) {
   return basis;
 }
 
-LayerShift layerShift(double depthPx, double azimuthFromViewDeg, double elevationDeg, double tiltDeg) {
+namespace {
+
+// The foreshortening f of a drawing `drawnAbove` from above (layerShift).
+double foreshortening(double drawnAbove, double ringElevationDeg) {
+  return 1.0 - drawnAbove + drawnAbove * std::cos(ringElevationDeg * kRadiansPerDegree);
+}
+
+}  // namespace
+
+LayerShift layerShift(double depthPx, double azimuthFromViewDeg, double elevationDeg, double tiltDeg, double drawnAbove,
+                      double ringElevationDeg) {
   const double a = azimuthFromViewDeg * kRadiansPerDegree, e = elevationDeg * kRadiansPerDegree;
   const double facing = std::max(std::cos((elevationDeg - tiltDeg) * kRadiansPerDegree), kMinPlaneFacing);
-  return {depthPx * std::sin(a), depthPx * std::cos(a) * std::sin(e) / facing};
+  const double down = drawnAbove == 0 ? std::sin(e) / facing
+                                      : foreshortening(drawnAbove, ringElevationDeg) * std::sin(e) / facing -
+                                            drawnAbove * std::sin(ringElevationDeg * kRadiansPerDegree);
+  return {depthPx * std::sin(a), depthPx * std::cos(a) * down};
+}
+
+double drawingVerticalScale(double drawnAbove, double ringElevationDeg) {
+  return 1.0 / std::max(foreshortening(drawnAbove, ringElevationDeg), kMinPlaneFacing);
 }
 
 void buildSnapDrawList(const Project& project, const std::vector<std::array<int, 2>>& drawingSizes, double azimuthDeg,

@@ -246,13 +246,14 @@ void SceneRenderer::drawGround(const glm::mat4& viewProjection) const {
 namespace {
 
 StandeeGlPlane planeFor(const CharacterPlacement& placement, const Project& project, double tiltDeg,
-                        double shiftYPx = 0.0) {
+                        double shiftYPx = 0.0, double verticalScale = 1.0) {
   const BillboardBasis basis = billboardBasis(placement.billboardAzimuthDeg, tiltDeg);
+  const auto stretch = static_cast<float>(verticalScale);
   StandeeGlPlane plane{};
   for (int k = 0; k < 3; ++k) {
     plane.origin[k] = placement.position[k];
     plane.right[k] = basis.right[static_cast<std::size_t>(k)];
-    plane.up[k] = basis.up[static_cast<std::size_t>(k)];
+    plane.up[k] = basis.up[static_cast<std::size_t>(k)] * stretch;
   }
   plane.anchor_x = static_cast<float>(project.anchor.x);
   plane.anchor_y = static_cast<float>(project.anchor.y);
@@ -334,7 +335,7 @@ void SceneRenderer::drawFrame(const CharacterFrame& frame, const Project& projec
   standee_gl_begin(reference_, glm::value_ptr(viewProjection), &plane);
   for (const PartState& state : frame.parts) {
     if (!state.frame) continue;
-    plane = planeFor(placement, project, state.tiltDeg, state.verticalParallaxPx);
+    plane = planeFor(placement, project, state.tiltDeg, state.verticalParallaxPx, state.verticalScale);
     standee_gl_set_plane(reference_, &plane);
     layers_.clear();
     for (const TransitionLayer& layer : state.frame->layers) layers_.push_back(cLayer(layer));

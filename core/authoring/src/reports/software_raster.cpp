@@ -1,4 +1,5 @@
 #include "standee/authoring/reports/software_raster.h"
+#include "standee/runtime/frame.h"
 
 #include <algorithm>
 #include <array>
@@ -156,7 +157,7 @@ void rasterizeCharacterSeenFromElevation(const CharacterFrame& frame, RasterCanv
 
 PixelRect rasterizePartSeenFromElevation(const PartState& part, double elevationDeg, RasterCanvas& canvas,
                                          double anchorY, double scale, Vec2 offset) {
-  const double c = std::cos((elevationDeg - part.tiltDeg) * kRadiansPerDegree);
+  const double c = std::cos((elevationDeg - part.tiltDeg) * kRadiansPerDegree) * part.verticalScale;
   return rasterizePart(part, canvas, Vec2{scale, scale * c}, Vec2{offset.x, offset.y + scale * anchorY * (1.0 - c)});
 }
 

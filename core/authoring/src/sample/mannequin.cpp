@@ -535,8 +535,8 @@ MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part
   return layer;
 }
 
-double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view, double elevationDeg) {
-  const Camera camera(viewCentreDegrees(view), elevationDeg, MannequinParams{});
+double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view) {
+  const Camera camera(viewCentreDegrees(view), 0, MannequinParams{});
   return dot(mannequin.parts[part].massCentre, camera.toViewer);
 }
 
@@ -597,9 +597,9 @@ Status writeMannequinProject(const std::filesystem::path& folder, const Mannequi
       perView[std::string(viewName(view))] = std::round(depth * 1e4) / 1e4;
       PartView& pv = part.view(view);
       if (auto& above = part.ring[static_cast<std::size_t>(viewIndex(view))]; above && !above->absent) {
-        // The depth toward the viewer of the ring's view (above and in front).
-        const double ringDepth = mannequinPartDepth(mannequin, index, view, params.ringElevationDeg);
-        above->lambda = std::round(ringDepth / kDepthPerLambda * 100.0) / 100.0;
+        // λ is the depth toward the view's horizontal direction from above too (the runtime counts
+        // the vertical shift from the ring's elevation); the order is the one seen from above.
+        above->lambda = std::round(depth / kDepthPerLambda * 100.0) / 100.0;
         above->drawOrder = ringOrders[static_cast<std::size_t>(viewIndex(view))][index];
       }
       if (pv.absent) continue;

@@ -518,6 +518,14 @@ TEST_F(RingCharacter, BelowTheZoneItIsTheLevelCharacterAndAboveItTheRing) {
   }
   EXPECT_EQ(shown, 1);
   EXPECT_GT(differingPixels(renderAt(ring, 0.0, above), renderAt(level, 0.0, above)), 20) << "the ring is drawn";
+  // Seen from the ring's own elevation, its drawing is shown as drawn: stretched by 1 / cos E on
+  // the plane, which the camera foreshortens by cos E again, and no vertical shift.
+  for (const PartState& p : ring.evaluate({0.0, s.ringElevationDeg}).parts) {
+    if (p.part != 0) continue;
+    EXPECT_NEAR(p.verticalScale * std::cos(s.ringElevationDeg * std::numbers::pi / 180), 1.0, 1e-12);
+    EXPECT_NEAR(p.verticalParallaxPx, 0.0, 1e-9);
+  }
+  for (const PartState& p : level.evaluate({0.0, s.ringElevationDeg}).parts) EXPECT_EQ(p.verticalScale, 1.0);
 }
 
 TEST_F(RingCharacter, NothingJumpsAtTheEdgesOfEitherZone) {

@@ -130,6 +130,10 @@ struct PartState {
   /// The part's plane leans back by this toward a camera above: its ξ (the part's override or
   /// the character's) times the elevation, degrees (billboardBasis).
   double tiltDeg = 0;
+  /// How much longer the shown drawing is on its plane than on its canvas, vertically about the
+  /// anchor (drawingVerticalScale): 1 for the level views, 1 / cos E for the ring's, between
+  /// during a tilt (docs/transitions.md, "Elevation ring"). The renderers stretch by it.
+  double verticalScale = 1;
   int drawOrder = 0;
   const TransitionFrame* frame = nullptr;  ///< The part's draw data (canvas pixels, before the shift).
   const Image* source = nullptr;           ///< Drawing of `from` (may be null when absent).

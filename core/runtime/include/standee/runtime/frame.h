@@ -35,7 +35,17 @@ BillboardBasis billboardBasis(double azimuthDeg, double tiltDeg);
 struct LayerShift {
   double x = 0, y = 0;
 };
-LayerShift layerShift(double depthPx, double azimuthFromViewDeg, double elevationDeg, double tiltDeg);
+/// A drawing made from above is foreshortened: a drawing of the ring (elevation E) shows a point
+/// at height h and depth d at h·cos E − d·sin E above the anchor instead of h. `drawnAbove` is how
+/// much of the shown drawing is from above (0 level, 1 the ring, between during a tilt, whose
+/// drawing blends the two): its foreshortening is f = 1 − s + s·cos E and its lift s·sin E. The
+/// renderers stretch the drawing back by 1 / f (drawingVerticalScale), and y becomes
+/// d·cos(a − a_c)·(f·sin e / cos(e − tilt) − s·sin E), in the drawing's canvas pixels
+/// (docs/transitions.md, "Elevation ring"); with s = 0 the formula above.
+LayerShift layerShift(double depthPx, double azimuthFromViewDeg, double elevationDeg, double tiltDeg,
+                      double drawnAbove = 0, double ringElevationDeg = 0);
+/// 1 / f: how much longer a drawing is on its plane than on its canvas, vertically.
+double drawingVerticalScale(double drawnAbove, double ringElevationDeg);
 /// The plane seen from almost edge-on: the vertical shift's divisor cos(e − tilt) stops here.
 inline constexpr double kMinPlaneFacing = 0.1;
 

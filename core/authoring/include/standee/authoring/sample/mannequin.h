@@ -101,7 +101,7 @@ MannequinLayer renderMannequinLayer(const Mannequin& mannequin, std::size_t part
                                     const MannequinParams& params);
 
 /// Signed depth of a part's reference point toward the viewer of `view` (metres; + = nearer).
-double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view, double elevationDeg = 0);
+double mannequinPartDepth(const Mannequin& mannequin, std::size_t part, View view);
 
 /// Writes the sample project into `folder`: mannequin.json, drawings/, truth/ (renders at every
 /// view centre and sector boundary, depths.json). Parts hidden in a view are marked absent.
