@@ -491,15 +491,14 @@ Expected<QualityReport> measureQuality(const std::filesystem::path& projectFile,
           compare(elevationTruth[e][j], canvas.toImage(), iou, colour);
           sum += iou;
           lowest = std::min(lowest, iou);
-          std::fill(byPart.begin(), byPart.end(), nullptr);
-          for (const PartState& p : frame.parts) {
-            if (p.part >= 0 && static_cast<std::size_t>(p.part) < byPart.size())
-              byPart[static_cast<std::size_t>(p.part)] = &p;
-          }
           for (std::size_t k = 0; k < partCount; ++k) {
-            const PartState* state = byPart[parts[k]];
-            const PixelRect drawn =
-                state ? rasterizePartSeenFromElevation(*state, params.elevations[e], partCanvas, anchorY) : PixelRect{};
+            // Every draw of the part (between the level views and the ring it has up to four, each
+            // with its share of the opacity), composited.
+            PixelRect drawn{};
+            for (const PartState& p : frame.parts) {
+              if (p.part >= 0 && static_cast<std::size_t>(p.part) == parts[k])
+                drawn = unite(drawn, rasterizePartSeenFromElevation(p, params.elevations[e], partCanvas, anchorY));
+            }
             const TruthPartCoverage& t = elevationTruthParts[e][j][k];
             const PartScore score = scorePart(
                 unite(drawn, t.rect), [&](int x, int y) { return scores::canvasAlpha(partCanvas, x, y); },
