@@ -666,6 +666,9 @@ TEST(Quality, PartsCentroidsAndElevations) {
   params.elevationStepDeg = 90.0;
   params.sweepToDeg = 2.0;  // 3 truth renders: 0, 1 and 2 degrees
   params.parts = {"torso", "head", "upper_leg_r"};
+  // Without the ring variant, whose mannequin is drawn again (20 s; RingCharacter tests the ring).
+  ASSERT_EQ(params.variants.back().ringElevationDeg, 30.0);
+  params.variants.pop_back();
   std::map<std::string, std::pair<int, int>> progress;  // stage: last (done, total)
   params.progress = [&](std::string_view stage, int done, int total) { progress[std::string(stage)] = {done, total}; };
   auto report = measureQuality(dir.path() / "mannequin.json", params);
