@@ -495,10 +495,9 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
     // The clip pose of both views at the same clip time, blended by t; the drawing index (which
     // of the part's drawings, hence which transition) is the blend's, so both views swap together.
     PartPose pose;
-    if (playing) {
-      const PartTracks* tracks = clipTracks_[static_cast<std::size_t>(options.clip) * project.parts.size() + p];
-      if (tracks) pose = blendPoses(sampleViewPose(tracks, from, clipTime), sampleViewPose(tracks, to, clipTime), t);
-    }
+    const PartTracks* tracks =
+        playing ? clipTracks_[static_cast<std::size_t>(options.clip) * project.parts.size() + p] : nullptr;
+    if (tracks) pose = blendPoses(sampleViewPose(tracks, from, clipTime), sampleViewPose(tracks, to, clipTime), t);
     state.pose = pose;
     // The parallax, stateless: each view's shift at this pose (layerShift), blended by t, so the
     // depth moves through the zone as the drawing does. A drawing from above (`above` = 1, the
@@ -569,9 +568,12 @@ const CharacterFrame& CharacterInstance::evaluate(const ViewAngles& angles, cons
       s.inZone = true;
       s.drawingPart = static_cast<int>(p);
       s.targetPart = ring;
-      s.pose = {};
+      // The clip's pose of the view, moving the drawing 0 the ring is built for (a ring part holds
+      // no other drawing).
+      s.pose = tracks ? sampleViewPose(tracks, v, clipTime) : PartPose{};
+      s.pose.drawing = 0;
       const std::size_t slot = partViewSlot(p, v);
-      drawInto(buffer, static_cast<int>(verticalKeys + slot), *verticalModels_[slot], ringT, {}, opacity, s);
+      drawInto(buffer, static_cast<int>(verticalKeys + slot), *verticalModels_[slot], ringT, s.pose, opacity, s);
       placeLayers(s, ringT);
       s.drawOrder = orderOf(part.view(v), part.ringView(v), ringT);
       frame_.parts.push_back(s);

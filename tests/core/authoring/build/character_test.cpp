@@ -574,6 +574,35 @@ TEST_F(RingCharacter, EvaluationDoesNotAllocateAndPackagesSayTheyCannotCarryTheR
   EXPECT_NE(package.error().what.find("elevation ring"), std::string::npos) << package.error().message();
 }
 
+TEST_F(RingCharacter, AClipMovesThePartDuringTheTiltToo) {
+  CharacterAsset animated = *asset_;
+  Clip clip;
+  clip.name = "shift";
+  clip.duration = 1;
+  PartTracks tracks;
+  tracks.part = animated.project.parts.front().name;
+  tracks.view(View::Front).keys(Channel::X) = {{0, 10}};
+  clip.parts.push_back(tracks);
+  animated.project.clips.push_back(clip);
+  animated.prepare();
+  CharacterInstance still(animated), playing(animated);
+  RigOptions play;
+  play.clip = 0;
+  play.clipTime = 0.5;
+  const double midZone = 0.5 * animated.project.settings.ringElevationDeg;
+  auto centreX = [](const CharacterFrame& frame) {
+    for (const PartState& p : frame.parts) {
+      if (p.part != 0) continue;
+      EXPECT_TRUE(p.vertical) << "the tilt alone, at a view centre in the elevation zone";
+      double x = 0;
+      for (const TransitionVertex& v : p.frame->vertices) x += v.x;
+      return x / static_cast<double>(p.frame->vertices.size());
+    }
+    return 0.0;
+  };
+  EXPECT_NEAR(centreX(playing.evaluate({0.0, midZone}, play)) - centreX(still.evaluate({0.0, midZone})), 10.0, 1e-6);
+}
+
 TEST_F(RingCharacter, InTheCornerTheSharesAddUpAndTheFrameIsAPureFunctionOfThePose) {
   CharacterInstance instance(*asset_), fresh(*asset_);
   const CharacterSettings& s = asset_->project.settings;
